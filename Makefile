@@ -1,0 +1,19 @@
+# Two commands do everything on a fresh clone:
+#   make run    set up (first time: about 2 minutes), then run the default scenario
+#   make test   set up, then lint and run the test suite
+.PHONY: setup run test lint clean
+
+setup:
+	@bash scripts/setup.sh
+
+run: setup
+	@bin/rail-adhesion run --out out/default $(ARGS)
+
+test: setup
+	@bash scripts/test.sh $(ARGS)
+
+lint: setup
+	@. scripts/env.sh && ruff check rail_adhesion tests benchmarks
+
+clean:
+	rm -rf build install log .stamps .colcon

@@ -1,0 +1,136 @@
+"""The ``rail-adhesion`` command: run, replay, report, evaluate, curves (contract.md).
+
+Exit codes: 0 success; 2 bad input (one line on stderr naming the problem, no traceback);
+1 anything else.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class InputError(Exception):
+    """Bad input from the user: reported as one line, exit code 2."""
+
+
+class NotAvailable(Exception):
+    """A verb that this version does not provide yet: exit code 1."""
+
+
+def _csv_floats(text: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r}") from exc
+    if not values:
+        raise argparse.ArgumentTypeError("empty list")
+    return values
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rail-adhesion",
+        description="On-board low wheel-rail adhesion detection: simulate, estimate, detect.",
+    )
+    sub = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
+
+    run = sub.add_parser("run", help="simulate a scenario, estimate, detect and record a bag")
+    run.add_argument("scenario", nargs="?", help="scenario YAML (default: the built-in one)")
+    run.add_argument("--out", required=True, help="output rosbag2 directory")
+    run.add_argument("--engine", choices=("ros", "offline"), default="ros")
+    run.add_argument("--processes", action="store_true", help="run each node in its own process")
+
+    replay = sub.add_parser("replay", help="feed a recorded bag through estimator and detector")
+    replay.add_argument("bag", help="rosbag2 directory or .mcap file")
+    replay.add_argument("--out", required=True, help="output rosbag2 directory")
+
+    report = sub.add_parser("report", help="plots and a summary of a recorded run")
+    report.add_argument("dir", help="rosbag2 directory written by run or replay")
+
+    evaluate = sub.add_parser("evaluate", help="batch: scenarios x seeds, metrics and report")
+    evaluate.add_argument("scenarios", nargs="+", help="scenario YAML files")
+    evaluate.add_argument("--out", required=True)
+    evaluate.add_argument("--seeds", type=int, default=1)
+    evaluate.add_argument("--workers", type=int, default=None)
+    evaluate.add_argument("--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT")
+
+    curves = sub.add_parser("curves", help="force-creepage curves of the contact law")
+    curves.add_argument("--out", required=True, help="output directory")
+    curves.add_argument(
+        "--condition", nargs="+", default=None, metavar="NAME",
+        help="dry wet low very_low (default: all four)",
+    )
+    curves.add_argument("--family", default=None, help="preset family: paper or polach2005")
+    curves.add_argument("--load-n", type=float, default=None, help="wheel normal load Q [N]")
+    curves.add_argument(
+        "--semi-axes-mm", type=float, nargs=2, default=None, metavar=("A", "B"),
+        help="contact ellipse semi-axes: rolling direction a_e, then lateral b_e [mm]",
+    )
+    curves.add_argument("--shear-modulus-pa", type=float, default=None)
+    curves.add_argument("--poisson", type=float, default=None)
+    curves.add_argument("--speed-mps", type=float, default=None)
+    curves.add_argument("--creepages", type=_csv_floats, default=None, help="comma-separated list")
+    curves.add_argument("--vehicle", default=None, help="vehicle YAML (default: the packaged one)")
+    return parser
+
+
+def _not_yet(verb: str) -> int:
+    raise NotAvailable(f"rail-adhesion {verb}: not available in this version yet")
+
+
+def cmd_curves(args: argparse.Namespace) -> int:
+    from rail_adhesion.commands.curves import run_curves
+
+    return run_curves(args)
+
+
+def dispatch(args: argparse.Namespace) -> int:
+    if args.verb == "curves":
+        return cmd_curves(args)
+    if args.verb == "run":
+        from rail_adhesion.commands.run import run_scenario
+
+        return run_scenario(args)
+    return _not_yet(args.verb)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
+    try:
+        return dispatch(args)
+    except NotAvailable as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_FAILURE
+    except (InputError, FileNotFoundError, IsADirectoryError) as exc:
+        print(f"rail-adhesion {args.verb}: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as exc:
+        # configuration errors are ValueError subclasses that name the key
+        if type(exc).__name__ in {"ConfigError", "ScenarioError", "BagError"}:
+            print(f"rail-adhesion {args.verb}: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        raise
+    except KeyboardInterrupt:
+        print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
+        return 130
+
+
+def output_dir(path: str, *, must_be_new: bool = False) -> Path:
+    """Create an output directory, refusing to overwrite a bag when ``must_be_new``."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {path}: exists and is not a directory")
+    if must_be_new and out.exists() and any(out.iterdir()):
+        raise InputError(f"--out {path}: directory exists and is not empty")
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Implementations of the rail-adhesion verbs (argument handling around the core)."""

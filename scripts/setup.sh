@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Set up the project on a fresh clone: a project-local virtual environment with the pinned
+# requirements, then a colcon build of rail_adhesion_msgs and rail_adhesion into build/ and
+# install/. Idempotent: each step runs again only when its inputs changed.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+VENV="$ROOT/.venv"
+STAMPS="$ROOT/.stamps"
+mkdir -p "$STAMPS"
+PYTHON="${PYTHON:-python3}"
+
+say() { printf '[setup] %s\n' "$*"; }
+
+# 1. virtual environment with the pinned requirements
+REQ_HASH="$(cat requirements/*.txt | sha256sum | cut -d' ' -f1)"
+if [[ ! -x "$VENV/bin/python" ]] || [[ "$(cat "$STAMPS/venv" 2>/dev/null)" != "$REQ_HASH" ]]; then
+  start=$SECONDS
+  if [[ ! -x "$VENV/bin/python" ]]; then
+    say "creating the virtual environment .venv ($("$PYTHON" --version))"
+    "$PYTHON" -m venv "$VENV"
+  fi
+  say "installing pinned requirements (about a minute on a fresh machine)"
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
+    -r requirements/ros-runtime.txt -r requirements/ros-build.txt \
+    -r requirements/runtime.txt -r requirements/tools.txt
+  echo "$REQ_HASH" > "$STAMPS/venv"
+  rm -f "$STAMPS/build"
+  say "requirements installed in $((SECONDS - start)) s"
+fi
+
+# 2. colcon build of both packages (only when a source file is newer than the last build)
+needs_build=0
+if [[ ! -f "$STAMPS/build" ]] || [[ ! -f install/setup.bash ]]; then
+  needs_build=1
+elif [[ -n "$(find msg_defs rail_adhesion config bags resource setup.py setup.cfg package.xml \
+               -newer "$STAMPS/build" -not -name '*.pyc' -print -quit)" ]]; then
+  needs_build=1
+fi
+if [[ $needs_build == 1 ]]; then
+  start=$SECONDS
+  say "building rail_adhesion_msgs and rail_adhesion with colcon"
+  export VIRTUAL_ENV="$VENV"
+  export PATH="$VENV/bin:$PATH"
+  export AMENT_PREFIX_PATH="$VENV"
+  export COLCON_HOME="$ROOT/.colcon"
+  export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+  if ! colcon --log-base log build --paths "$ROOT" "$ROOT/msg_defs" \
+        --build-base build --install-base install \
+        > "$STAMPS/colcon.log" 2>&1; then
+    cat "$STAMPS/colcon.log" >&2
+    say "colcon build failed (log above)" >&2
+    exit 1
+  fi
+  rm -rf "$ROOT"/rail_adhesion.egg-info
+  touch "$STAMPS/build"
+  say "built in $((SECONDS - start)) s"
+fi
