@@ -13,7 +13,7 @@ test: setup
 	@bash scripts/test.sh $(ARGS)
 
 lint: setup
-	@. scripts/env.sh && ruff check rail_adhesion tests benchmarks
+	@. scripts/env.sh && ruff check .
 
 clean:
 	rm -rf build install log .stamps .colcon

@@ -26,7 +26,9 @@ def _csv_floats(text: str) -> list[float]:
     try:
         values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r}") from exc
+        raise argparse.ArgumentTypeError(
+            f"not a comma-separated list of numbers: {text!r}"
+        ) from exc
     if not values:
         raise argparse.ArgumentTypeError("empty list")
     return values
@@ -57,18 +59,27 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--out", required=True)
     evaluate.add_argument("--seeds", type=int, default=1)
     evaluate.add_argument("--workers", type=int, default=None)
-    evaluate.add_argument("--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT")
+    evaluate.add_argument(
+        "--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT"
+    )
 
     curves = sub.add_parser("curves", help="force-creepage curves of the contact law")
     curves.add_argument("--out", required=True, help="output directory")
     curves.add_argument(
-        "--condition", nargs="+", default=None, metavar="NAME",
+        "--condition",
+        nargs="+",
+        default=None,
+        metavar="NAME",
         help="dry wet low very_low (default: all four)",
     )
     curves.add_argument("--family", default=None, help="preset family: paper or polach2005")
     curves.add_argument("--load-n", type=float, default=None, help="wheel normal load Q [N]")
     curves.add_argument(
-        "--semi-axes-mm", type=float, nargs=2, default=None, metavar=("A", "B"),
+        "--semi-axes-mm",
+        type=float,
+        nargs=2,
+        default=None,
+        metavar=("A", "B"),
         help="contact ellipse semi-axes: rolling direction a_e, then lateral b_e [mm]",
     )
     curves.add_argument("--shear-modulus-pa", type=float, default=None)

@@ -6,6 +6,6 @@ cd "$ROOT"
 # shellcheck disable=SC1091
 . scripts/env.sh
 echo "[test] ruff check"
-ruff check rail_adhesion tests benchmarks
+ruff check .
 echo "[test] pytest (ROS_DOMAIN_ID=$ROS_DOMAIN_ID, discovery range $ROS_AUTOMATIC_DISCOVERY_RANGE)"
 exec python -m pytest "$@"

@@ -32,7 +32,7 @@ def spin_node(make_node: Callable[[], object], args: Sequence[str] | None = None
     rclpy.init(args=argv, context=context)
     stop = {"requested": False}
 
-    def request_stop(signum, frame):  # noqa: ARG001 - signal handler signature
+    def request_stop(signum, frame):
         stop["requested"] = True
 
     signal.signal(signal.SIGTERM, request_stop)

@@ -11,10 +11,9 @@ NODE_NAME = "detector"
 
 def make_node(context):
     from diagnostic_msgs.msg import DiagnosticArray
+    from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
     from rclpy.node import Node
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-
-    from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
 
     class DetectorNode(Node):
         def __init__(self):

@@ -11,11 +11,10 @@ NODE_NAME = "simulator"
 
 def make_node(context):
     from diagnostic_msgs.msg import DiagnosticArray
+    from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
     from rclpy.node import Node
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import Imu
-
-    from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
 
     class SimulatorNode(Node):
         def __init__(self):

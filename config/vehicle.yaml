@@ -1,0 +1,56 @@
+# Vehicle parameters: one wheelset, linear primary suspension, suspended mass fixed in yaw.
+# SI units throughout. The paper's own parameters are NOT published (domain.md §6.1), so these
+# are the defaults of domain.md §6.3, built on the nearest public set of §6.2 ("a public code
+# source": a MATLAB parameter file for a high-speed bogie vehicle, origin not stated) plus
+# placeholders marked as such. Every key is required; null is allowed only where stated.
+
+wheelset:
+  mass_kg: 1650.0                 # m_w [kg]; §6.2 public set
+  yaw_inertia_kgm2: 1200.0        # I_w [kg m^2]; §6.2 public set
+  axle_load_n: 1.117e5            # W [N], load per wheelset incl. its own weight; §6.2 public set
+  rolling_radius_m: 0.4575        # r0 [m]; §6.2 public set
+  half_contact_spacing_m: 0.7465  # a [m], half lateral distance between contact points; §6.2 ("b" there)
+
+suspended_mass:
+  mass_kg: null                   # M_s [kg]; null -> W/g - m_w = 9736 kg (§6.3, [computed],
+                                  # assuming W includes the wheelset weight)
+
+suspension:
+  lateral_stiffness_npm: 7.5e6       # k_y [N/m] per wheelset; §6.2 "double" k_py, our interpretation (§6.3)
+  lateral_damping_nspm: 1.0e4        # c_y [N s/m]; placeholder (§6.3), tune
+  longitudinal_stiffness_npm: 7.25e6 # k_x [N/m] per side; half of the §6.2 "double" k_px (§6.3)
+  longitudinal_damping_nspm: 1.0e4   # c_x [N s/m] per side; placeholder (§6.3), tune
+  spring_semi_spacing_m: 1.0         # b_1 [m], lateral semi-spacing of the springs; placeholder (§6.3)
+                                     # -> k_psi = 2 k_x b_1^2 = 1.45e7 N m/rad (§4.1, §6.3)
+
+profile:
+  kind: conical                   # conical | table (§2.7)
+  conicity: 0.15                  # lambda [-]; typical value (§6.2: 0.15-0.2; the §6.2 public file has 0.05,
+                                  # which puts the §5.2 example beyond flange clearance, §6.3). For kind: table,
+                                  # null -> the table's equivalent conicity at 3 mm.
+  contact_angle_rad: null         # delta0 [rad], tread contact angle; null -> = conicity (cone, §6.3).
+                                  # Real treads: 0.02-0.05 (§2.7); for kind: table, null -> table value at y = 0
+  # table: profiles/synthetic_cone_arc.csv   # kind: table only; path relative to this file
+
+contact:
+  semi_axis_x_m: 0.006            # a_e [m], rolling direction; a public code source, "not from measured profiles" (§2.6)
+  semi_axis_y_m: 0.004            # b_e [m], lateral; same source (§2.6)
+  shear_modulus_pa: 8.0e10        # G [Pa]; public code sources (8.1e10 and 8.4e10 also used) (§6.3)
+  poisson: 0.25                   # nu [-]; public code sources (0.3 in one) (§6.3)
+  preset_family: paper            # Polach parameter family: paper (Table 2, §2.2) | polach2005
+  spin_method: linear             # none | linear (the paper's "linear, Kalker approach") | polach1999 (§2.5)
+
+flange:
+  clearance_m: 0.007              # y_fl [m], tread-to-flange clearance of the minimum flange model (§4.2)
+  stiffness_npm: 5.0e7            # k_fl [N/m], one-sided flange spring (§4.2); our default
+
+normal_load:
+  load_transfer: false            # false: N_L = N_R = W/2 (default, consistent with K_gy = W lambda/a, §4.3)
+  cg_height_m: 1.5                # h_s [m], suspended-mass centre of gravity above rail; placeholder,
+                                  # used only with load_transfer (§4.2)
+
+track:
+  rail_spacing_m: 1.50            # 2b_r [m], rail-centre spacing for 1435 mm gauge (§5.2)
+
+constants:
+  gravity_mps2: 9.81              # g [m/s^2]; standard value (§6.3)

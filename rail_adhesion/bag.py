@@ -1,0 +1,374 @@
+"""MCAP bags in the rosbag2 layout: schema text, writing and reading (contract.md "Bags").
+
+A bag is a directory with ``metadata.yaml`` and one MCAP file (profile ``ros2``, schema encoding
+``ros2msg`` with full nested definitions, message encoding ``cdr``, ``offered_qos_profiles`` and
+``topic_type_hash`` in the channel metadata). The schema text follows rosbag2_storage_mcap's
+MessageDefinitionCache: the root ``.msg`` verbatim, then every dependency not yet emitted,
+depth first in sorted order, each after a line of 80 ``=`` and ``MSG: pkg/Type``.
+
+This module needs the ament index (AMENT_PREFIX_PATH including the venv and the install tree)
+for schema text, and rclpy only to serialise and deserialise messages.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from collections.abc import Iterable, Iterator
+from functools import cache
+from io import StringIO
+from pathlib import Path
+
+import yaml
+
+from rail_adhesion.topics import BY_NAME, Topic, qos_profile_dict
+
+ROS_DISTRO = "kilted"
+_FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
+_PRIMITIVES = {
+    "bool",
+    "byte",
+    "char",
+    "float32",
+    "float64",
+    "int8",
+    "uint8",
+    "int16",
+    "uint16",
+    "int32",
+    "uint32",
+    "int64",
+    "uint64",
+    "string",
+    "wstring",
+}
+
+
+class BagError(ValueError):
+    """A bag that cannot be read or written: missing, empty, not MCAP, inconsistent."""
+
+
+def _split(type_name: str) -> tuple[str, str, str]:
+    parts = type_name.split("/")
+    return (parts[0], parts[1], parts[2]) if len(parts) == 3 else (parts[0], "msg", parts[1])
+
+
+def _share(package: str) -> Path:
+    from ament_index_python.packages import get_package_share_directory
+
+    return Path(get_package_share_directory(package))
+
+
+def _msg_text(type_name: str) -> str:
+    pkg, ns, name = _split(type_name)
+    return (_share(pkg) / ns / f"{name}.msg").read_text()
+
+
+def _dependencies(text: str, package: str) -> list[str]:
+    found = set()
+    for field_type in _FIELD_TYPE.findall(_strip_comments(text)):
+        base = re.sub(r"<=\d+$", "", field_type)
+        if base in _PRIMITIVES or base.startswith(("string<", "wstring<")):
+            continue
+        if base == "Header":
+            base = "std_msgs/Header"
+        found.add(base if "/" in base else f"{package}/{base}")
+    return sorted(found)
+
+
+def _strip_comments(text: str) -> str:
+    lines = []
+    for line in text.splitlines():
+        code = line.split("#", 1)[0].strip()
+        if code and "=" not in code.split()[-1] and not _is_constant(code):
+            lines.append(code)
+    return "\n" + "\n".join(lines) + "\n"
+
+
+def _is_constant(code: str) -> bool:
+    parts = code.split(None, 1)
+    return len(parts) == 2 and "=" in parts[1]
+
+
+@cache
+def full_msg_definition(type_name: str) -> str:
+    """The ``ros2msg`` schema text of ``pkg/msg/Type`` with every nested definition."""
+    seen: set[str] = set()
+
+    def rec(name: str) -> str:
+        text = _msg_text(name)
+        out = text
+        for dep in _dependencies(text, _split(name)[0]):
+            if dep not in seen:
+                seen.add(dep)
+                out += "\n" + "=" * 80 + "\nMSG: " + dep + "\n" + rec(dep)
+        return out
+
+    return rec(type_name)
+
+
+@cache
+def type_hash(type_name: str) -> str:
+    """The RIHS01 type hash of ``pkg/msg/Type`` from its installed type description."""
+    pkg, ns, name = _split(type_name)
+    data = json.loads((_share(pkg) / ns / f"{name}.json").read_text())
+    wanted = f"{pkg}/{ns}/{name}"
+    return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == wanted)
+
+
+@cache
+def message_class(type_name: str):
+    """The rosidl Python class of ``pkg/msg/Type`` (rosidl_runtime_py is not in the wheels)."""
+    import importlib
+
+    pkg, ns, name = _split(type_name)
+    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
+
+
+def _qos_yaml(kind: str) -> str:
+    stream = StringIO()
+    yaml.safe_dump([qos_profile_dict(kind)], stream, sort_keys=False)
+    return stream.getvalue().strip()
+
+
+class BagWriter:
+    """Write a rosbag2 directory ``DIR/metadata.yaml`` + ``DIR/<name>_0.mcap``.
+
+    Use as a context manager: the MCAP summary and metadata.yaml are written on exit, also when
+    the body raises, so a crash loses nothing already written.
+    """
+
+    def __init__(
+        self,
+        directory: str | os.PathLike,
+        *,
+        chunk_size: int = 256 * 1024,
+        compression: str = "zstd",
+    ) -> None:
+        from mcap.writer import CompressionType, Writer
+
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        if (self.directory / "metadata.yaml").exists():
+            raise BagError(f"{self.directory}: already holds a bag")
+        self.file_name = f"{self.directory.name or 'bag'}_0.mcap"
+        self.path = self.directory / self.file_name
+        self._file = open(self.path, "wb")
+        kinds = {
+            "zstd": CompressionType.ZSTD,
+            "lz4": CompressionType.LZ4,
+            "none": CompressionType.NONE,
+        }
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=kinds[compression])
+        self._writer.start(profile="ros2", library="rail_adhesion")
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self._topics: dict[str, Topic] = {}
+        self._counts: dict[str, int] = {}
+        self._sequence = 0
+        self._first_ns: int | None = None
+        self._last_ns: int | None = None
+        self._serialize = None
+        self.closed = False
+
+    def add_topic(self, topic: Topic | str) -> int:
+        if isinstance(topic, str):
+            topic = BY_NAME[topic]
+        if topic.name in self._channels:
+            return self._channels[topic.name]
+        schema_id = self._schemas.get(topic.type_name)
+        if schema_id is None:
+            schema_id = self._writer.register_schema(
+                name=topic.type_name,
+                encoding="ros2msg",
+                data=full_msg_definition(topic.type_name).encode(),
+            )
+            self._schemas[topic.type_name] = schema_id
+        channel_id = self._writer.register_channel(
+            topic=topic.name,
+            message_encoding="cdr",
+            schema_id=schema_id,
+            metadata={
+                "offered_qos_profiles": _qos_yaml(topic.qos),
+                "topic_type_hash": type_hash(topic.type_name),
+            },
+        )
+        self._channels[topic.name] = channel_id
+        self._topics[topic.name] = topic
+        self._counts[topic.name] = 0
+        return channel_id
+
+    def write(self, topic_name: str, t_ns: int, data: bytes) -> None:
+        """Write one serialised (CDR) message with log and publish time ``t_ns``."""
+        channel_id = self._channels.get(topic_name)
+        if channel_id is None:
+            channel_id = self.add_topic(topic_name)
+        self._writer.add_message(
+            channel_id=channel_id,
+            log_time=t_ns,
+            publish_time=t_ns,
+            data=data,
+            sequence=self._sequence,
+        )
+        self._sequence += 1
+        self._counts[topic_name] += 1
+        if self._first_ns is None or t_ns < self._first_ns:
+            self._first_ns = t_ns
+        if self._last_ns is None or t_ns > self._last_ns:
+            self._last_ns = t_ns
+
+    def write_message(self, topic_name: str, t_ns: int, msg) -> None:
+        if self._serialize is None:
+            from rclpy.serialization import serialize_message
+
+            self._serialize = serialize_message
+        self.write(topic_name, t_ns, self._serialize(msg))
+
+    def write_many(self, topic_name: str, stamps_ns: Iterable[int], blobs: Iterable[bytes]) -> None:
+        for t_ns, data in zip(stamps_ns, blobs, strict=True):
+            self.write(topic_name, int(t_ns), data)
+
+    @property
+    def message_count(self) -> int:
+        return sum(self._counts.values())
+
+    def metadata(self) -> dict:
+        start = self._first_ns or 0
+        duration = (self._last_ns - self._first_ns) if self._first_ns is not None else 0
+        topics = [
+            {
+                "topic_metadata": {
+                    "name": name,
+                    "type": topic.type_name,
+                    "serialization_format": "cdr",
+                    "offered_qos_profiles": [qos_profile_dict(topic.qos)],
+                    "type_description_hash": type_hash(topic.type_name),
+                },
+                "message_count": self._counts[name],
+            }
+            for name, topic in self._topics.items()
+        ]
+        return {
+            "rosbag2_bagfile_information": {
+                "version": 9,
+                "storage_identifier": "mcap",
+                "duration": {"nanoseconds": duration},
+                "starting_time": {"nanoseconds_since_epoch": start},
+                "message_count": self.message_count,
+                "topics_with_message_count": topics,
+                "compression_format": "",
+                "compression_mode": "",
+                "relative_file_paths": [self.file_name],
+                "files": [
+                    {
+                        "path": self.file_name,
+                        "starting_time": {"nanoseconds_since_epoch": start},
+                        "duration": {"nanoseconds": duration},
+                        "message_count": self.message_count,
+                    }
+                ],
+                "custom_data": {},
+                "ros_distro": ROS_DISTRO,
+            }
+        }
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        self.closed = True
+        text = yaml.safe_dump(self.metadata(), sort_keys=False)
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+        self._writer.finish()
+        self._file.close()
+        tmp = self.directory / "metadata.yaml.tmp"
+        tmp.write_text(text)
+        tmp.replace(self.directory / "metadata.yaml")
+
+    def __enter__(self) -> BagWriter:
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        self.close()
+
+
+def resolve_bag(path: str | os.PathLike) -> Path:
+    """The MCAP file of a bag given as a rosbag2 directory or a bare ``.mcap`` file."""
+    p = Path(path)
+    if not p.exists():
+        raise BagError(f"{path}: no such bag (neither a directory nor an .mcap file)")
+    if p.is_file():
+        return p
+    meta = p / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+            files = info["relative_file_paths"]
+        except (yaml.YAMLError, KeyError, TypeError) as exc:
+            raise BagError(f"{meta}: not a rosbag2 metadata file ({exc})") from None
+        if not files:
+            raise BagError(f"{meta}: lists no storage file")
+        candidate = p / files[0]
+        if not candidate.is_file():
+            raise BagError(f"{candidate}: storage file named in metadata.yaml is missing")
+        return candidate
+    mcaps = sorted(p.glob("*.mcap"))
+    if len(mcaps) == 1:
+        return mcaps[0]
+    raise BagError(f"{path}: directory holds no metadata.yaml and {len(mcaps)} .mcap files")
+
+
+class BagReader:
+    """Read the messages of a bag (rosbag2 directory or bare ``.mcap``), in log-time order."""
+
+    def __init__(self, path: str | os.PathLike) -> None:
+        self.path = resolve_bag(path)
+        if self.path.stat().st_size == 0:
+            raise BagError(f"{self.path}: empty file")
+        with open(self.path, "rb") as f:
+            magic = f.read(8)
+        if magic != b"\x89MCAP0\r\n":
+            raise BagError(f"{self.path}: not an MCAP file")
+        self.topics: dict[str, str] = {}
+        self.qos: dict[str, str] = {}
+        from mcap.reader import make_reader
+
+        with open(self.path, "rb") as f:
+            try:
+                summary = make_reader(f).get_summary()
+            except Exception as exc:  # the mcap library raises several types on bad input
+                raise BagError(f"{self.path}: unreadable MCAP summary ({exc})") from None
+        if summary is None:
+            raise BagError(f"{self.path}: MCAP file has no summary (truncated?)")
+        for channel in summary.channels.values():
+            schema = summary.schemas.get(channel.schema_id)
+            self.topics[channel.topic] = schema.name if schema else ""
+            self.qos[channel.topic] = channel.metadata.get("offered_qos_profiles", "")
+        self.message_counts = (
+            {
+                summary.channels[cid].topic: n
+                for cid, n in summary.statistics.channel_message_counts.items()
+            }
+            if summary.statistics
+            else {}
+        )
+
+    def raw(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
+        """(topic, log_time_ns, CDR bytes) in log-time order."""
+        from mcap.reader import make_reader
+
+        wanted = list(topics) if topics is not None else None
+        with open(self.path, "rb") as f:
+            reader = make_reader(f)
+            for _schema, channel, message in reader.iter_messages(
+                topics=wanted, log_time_order=True
+            ):
+                yield channel.topic, message.log_time, message.data
+
+    def messages(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, object]]:
+        """(topic, log_time_ns, deserialised message) in log-time order."""
+        from rclpy.serialization import deserialize_message
+
+        classes = {name: message_class(t) for name, t in self.topics.items()}
+        for topic, t_ns, data in self.raw(topics):
+            yield topic, t_ns, deserialize_message(data, classes[topic])
