@@ -12,7 +12,7 @@ Python loops, so they can sit in the simulator's right-hand side.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -42,10 +42,12 @@ CONDITION_CODES: dict[str, int] = {name: code for code, name in enumerate(CONDIT
 UNKNOWN_CODE = 255
 SPIN_METHODS: tuple[str, ...] = ("none", "linear", "polach1999")
 
-# Creepage magnitudes beyond this are saturated to double precision (g(ε) = π/2 exactly); capping
-# keeps ε, w and their squares finite for any finite input without changing any result.
-_S_CAP = 1e30
+# Creepage magnitudes beyond _S_CAP are saturated to double precision in ε (g(ε) = π/2 exactly for
+# any load below ~1e180 N); capping s inside ε, and ε itself, keeps ε² finite for any finite input
+# without changing any result.  The slip velocity w = |V| s is never capped.
+_S_CAP = 1e200
 _EPS_CAP = 1e100
+_FLOAT_MAX = float(np.finfo(float).max)
 
 
 # --------------------------------------------------------------------------------------------
@@ -142,6 +144,8 @@ def friction_coefficient(preset: AdhesionPreset, slip_velocity_mps: ArrayLike) -
     ``slip_velocity_mps`` is the slip (creep) velocity magnitude w = V·s [m/s]; its sign is ignored.
     """
     w = np.abs(slip_velocity_mps)
+    if preset.b_spm == 0.0:  # constant μ; also avoids 0·∞ for an overflowing w
+        return np.full_like(w, preset.mu0, dtype=float)[()]
     return preset.mu0 * ((1.0 - preset.a_ratio) * np.exp(-preset.b_spm * w) + preset.a_ratio)
 
 
@@ -281,7 +285,10 @@ class ContactPatch:
                            ("shear_modulus_pa", g)):
             if not math.isfinite(value) or value <= 0.0:
                 raise ValueError(f"ContactPatch: {key} must be finite and > 0 (got {value})")
-        c11, c22, c23, c33 = _coefficients_cached(a_e / b_e, float(self.poisson))
+        self._set_derived(*_coefficients_cached(a_e / b_e, float(self.poisson)))
+
+    def _set_derived(self, c11: float, c22: float, c23: float, c33: float) -> None:
+        a_e, b_e, g = self.semi_axis_x_m, self.semi_axis_y_m, self.shear_modulus_pa
         ab = a_e * b_e
         derived = {
             "c11": c11, "c22": c22, "c23": c23, "c33": c33,
@@ -302,8 +309,14 @@ class ContactPatch:
             raise ValueError(f"ContactPatch.scaled: load_ratio must be finite and > 0 "
                              f"(got {load_ratio})")
         k = float(load_ratio) ** (1.0 / 3.0)
-        return replace(self, semi_axis_x_m=self.semi_axis_x_m * k,
-                       semi_axis_y_m=self.semi_axis_y_m * k)
+        # a_e/b_e is unchanged, so reuse the C's rather than re-reading the table (hot loop).
+        new = object.__new__(ContactPatch)
+        for key, value in (("semi_axis_x_m", self.semi_axis_x_m * k),
+                           ("semi_axis_y_m", self.semi_axis_y_m * k),
+                           ("shear_modulus_pa", self.shear_modulus_pa), ("poisson", self.poisson)):
+            object.__setattr__(new, key, value)
+        new._set_derived(self.c11, self.c22, self.c23, self.c33)
+        return new
 
 
 # --------------------------------------------------------------------------------------------
@@ -311,16 +324,18 @@ class ContactPatch:
 # --------------------------------------------------------------------------------------------
 def _direction(creepage_x: ArrayLike, creepage_y: ArrayLike):
     """Total creepage s (eq 3) and unit vector (s_x/s, s_y/s); (0, 0) at s = 0, never 0/0."""
-    s = np.hypot(creepage_x, creepage_y)
-    inv_s = 1.0 / (s + (s == 0.0))
-    return s, creepage_x * inv_s, creepage_y * inv_s
+    # hypot overflows only beyond the largest float; clipping keeps the direction and w = V·s
+    # meaningful there (no ∞/∞ or 0·∞).
+    s = np.minimum(np.hypot(creepage_x, creepage_y), _FLOAT_MAX)
+    s_safe = s + (s == 0.0)  # divide (not multiply by 1/s): 1/s overflows for subnormal s
+    return s, creepage_x / s_safe, creepage_y / s_safe
 
 
 def _polach_magnitude(s, u_x, u_y, normal_load_n, speed_mps, preset, patch):
-    """|F| of the corrected eq 1 and μ(w); also returns the clamped load and Q·μ (guarded)."""
+    """Returns (|F| of the corrected eq 1, μ(w), load clamped at 0); Q·μ = 0 is guarded."""
     q = np.maximum(normal_load_n, 0.0)  # a lifted wheel (Q ≤ 0) carries no creep force
     s_c = np.minimum(s, _S_CAP)
-    mu = friction_coefficient(preset, np.abs(speed_mps) * s_c)  # eq 6, w = V s
+    mu = friction_coefficient(preset, np.abs(speed_mps) * s)  # eq 6, w = V s
     c_jj = np.hypot(patch.c11 * u_x, patch.c22 * u_y)          # §2.1, 0 at s = 0
     q_mu = q * mu
     eps = np.minimum(patch._eps_factor * c_jj * s_c / (q_mu + (q_mu == 0.0)), _EPS_CAP)
@@ -331,7 +346,8 @@ def _polach_magnitude(s, u_x, u_y, normal_load_n, speed_mps, preset, patch):
 
 
 def polach_force(creepage_x: ArrayLike, creepage_y: ArrayLike, normal_load_n: ArrayLike,
-                 speed_mps: ArrayLike, preset: AdhesionPreset, patch: ContactPatch):
+                 speed_mps: ArrayLike, preset: AdhesionPreset, patch: ContactPatch
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """Polach 2005 creep forces on the wheel, corrected form of domain.md §2.1 (eqs 1–6).
 
     F = (2Qμ/π)[k_A ε/(1 + (k_A ε)²) + arctan(k_S ε)],  ε = π G a_e b_e c_jj s/(4 Q μ),
@@ -364,10 +380,10 @@ def _polach_1999(creepage_x, creepage_y, spin_per_m, normal_load_n, speed_mps, p
     s, u_x, u_y = _direction(creepage_x, creepage_y)
     s_y_spin = creepage_y + spin_per_m * a_e
     s_yc = np.where(np.abs(s_y_spin) > np.abs(creepage_y), s_y_spin, creepage_y)
-    s_cmb = np.hypot(creepage_x, s_yc)
-    inv_s_cmb = 1.0 / (s_cmb + (s_cmb == 0.0))
+    s_cmb = np.minimum(np.hypot(creepage_x, s_yc), _FLOAT_MAX)
+    s_cmb_safe = s_cmb + (s_cmb == 0.0)
     q = np.maximum(normal_load_n, 0.0)
-    mu = friction_coefficient(preset, np.abs(speed_mps) * np.minimum(s, _S_CAP))
+    mu = friction_coefficient(preset, np.abs(speed_mps) * s)
     q_mu = q * mu
     inv_q_mu = 1.0 / (q_mu + (q_mu == 0.0))
     c_jj = np.hypot(patch.c11 * u_x, patch.c22 * u_y)
@@ -383,22 +399,23 @@ def _polach_1999(creepage_x, creepage_y, spin_per_m, normal_load_n, speed_mps, p
     )
     one_eps2 = 1.0 + eps_m * eps_m
     q_f_ys = 0.375 * a_e * k_spin * q_mu * eps_m / one_eps2 / one_eps2  # Q·F_yS
-    force_x = -q_mu_f * creepage_x * inv_s_cmb
-    force_y = -(q_mu_f * creepage_y + q_f_ys * spin_per_m) * inv_s_cmb
+    force_x = -q_mu_f * (creepage_x / s_cmb_safe)
+    force_y = -(q_mu_f * (creepage_y / s_cmb_safe) + q_f_ys * (spin_per_m / s_cmb_safe))
     return force_x, force_y, mu, q
 
 
 def wheel_creep_forces(creepage_x: ArrayLike, creepage_y: ArrayLike, spin_per_m: ArrayLike,
                        normal_load_n: ArrayLike, speed_mps: ArrayLike, preset: AdhesionPreset,
                        patch: ContactPatch, spin_method: str = "linear",
-                       limit_to_friction: bool = False):
+                       limit_to_friction: bool = False
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Creep forces and yaw moment on one wheel, Polach 2005 plus spin (domain.md §2.1, §2.5).
 
     ``spin_method``:
 
     * ``"none"`` — Polach 2005 only (§2.1); M_z = 0.
     * ``"linear"`` (paper default, §2.5) — F_y gets −f23 φ_s; M_z = f23 s_y − f33 φ_s (§2.4).
-      Linear spin is not bounded by friction (§2.5 caution).
+      Linear spin is not bounded by friction and does not depend on Q (§2.5 caution).
     * ``"polach1999"`` — Polach's 1999 spin method with the 2005 curve (§2.5, branch rule
       s_yC = s_y + φ_s a_e when |s_y + φ_s a_e| > |s_y|); M_z as for ``"linear"`` (the method
       gives no moment).

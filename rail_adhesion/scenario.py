@@ -10,11 +10,17 @@ Optional keys and their defaults: ``seed`` 0; ``vehicle`` the packaged vehicle.y
 ``sensors.noise_scale`` 1.0, ``sensors.noise_file`` the packaged sensors.yaml (our addition).
 A curve's ``cant_mm`` defaults to 0. Irregularity with ``kind: psd`` also accepts
 ``wavelength_min_m`` / ``wavelength_max_m`` (band, default 1–200 m, §5.3).
+
+Paths (``vehicle``, ``sensors.noise_file``) are tried relative to the scenario file, then to the
+package share root (so contract.md's ``config/vehicle.yaml`` works), then to the config
+directory. A bad vehicle file raises :class:`ConfigError` naming that file and key. The
+irregularity is seeded from ``seed`` (its own stream, independent of the sensor noise).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -214,11 +220,11 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
         cond = rd.string(p["condition"], f"{key}.condition", CONDITIONS)
         patches.append((start, end, cond, i))
     ordered = sorted(patches)
-    for (s0, e0, _, i0), (s1, e1, _, i1) in zip(ordered, ordered[1:], strict=False):
+    for (s0, e0, _, i0), (s1, e1, _, i1) in itertools.pairwise(ordered):
         if s1 < e0:
             j = max(i0, i1)
-            raise rd.fail(f"adhesion.patches[{j}]",
-                          f"overlaps patches[{min(i0, i1)}] ([{s0:g}, {e0:g}) and [{s1:g}, {e1:g}))")
+            raise rd.fail(f"adhesion.patches[{j}]", f"overlaps patches[{min(i0, i1)}] "
+                          f"([{s0:g}, {e0:g}) and [{s1:g}, {e1:g}))")
     adhesion = AdhesionMap(default, [(s, e, c) for s, e, c, _ in patches])
 
     sen = rd.mapping(top.get("sensors", {}), "sensors", set(),

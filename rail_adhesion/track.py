@@ -8,6 +8,7 @@ same shape; chainage outside [0, length_m] is clamped to the track ends.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -76,7 +77,8 @@ class Section:
             if self.radius_m is None or not self.radius_m > 0:
                 raise ValueError(f"a curve needs radius_m > 0 (got {self.radius_m})")
             if self.direction not in ("right", "left"):
-                raise ValueError(f"curve direction must be 'right' or 'left' (got {self.direction!r})")
+                raise ValueError(
+                    f"curve direction must be 'right' or 'left' (got {self.direction!r})")
             if self.cant_mm is not None and self.cant_mm < 0:
                 raise ValueError(f"cant_mm must be >= 0 (got {self.cant_mm})")
         elif (self.radius_m, self.cant_mm, self.direction) != (None, None, None):
@@ -409,7 +411,7 @@ class AdhesionMap:
                 raise ValueError(f"unknown condition {c!r}")
             if not (0.0 <= s < e):
                 raise ValueError(f"patch [{s}, {e}) needs 0 <= start < end")
-        for (s0, e0, _), (s1, e1, _) in zip(ordered, ordered[1:], strict=False):
+        for (s0, e0, _), (s1, e1, _) in itertools.pairwise(ordered):
             if s1 < e0:
                 raise ValueError(f"patches [{s0}, {e0}) and [{s1}, {e1}) overlap")
         self.default = default

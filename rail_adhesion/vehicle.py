@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from rail_adhesion.contact import ContactPatch, preset_family
+from rail_adhesion.contact import SPIN_METHODS, ContactPatch, preset_family
 from rail_adhesion.geometry import ConicalProfile, TabulatedProfile
 
 __all__ = [
@@ -36,8 +36,6 @@ __all__ = [
     "vehicle_from_dict",
 ]
 
-SPIN_METHODS = ("none", "linear", "polach1999")
-
 
 class ConfigError(ValueError):
     """Bad configuration input; ``str()`` is one line: ``"<source>: <key>: <problem>"``."""
@@ -45,6 +43,9 @@ class ConfigError(ValueError):
     def __init__(self, source: str, key: str, problem: str) -> None:
         self.source, self.key, self.problem = source, key, problem
         super().__init__(f"{source}: {key}: {problem}" if key else f"{source}: {problem}")
+
+    def __reduce__(self):  # keep it picklable (errors cross process boundaries in batch runs)
+        return (type(self), (self.source, self.key, self.problem))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -72,7 +73,18 @@ def default_config_dir() -> Path:
 
 class _Loader(yaml.SafeLoader):
     """SafeLoader that also reads 1e5 / 7.5e6 as floats (YAML 1.1 wants a dot and a signed
-    exponent, so PyYAML would otherwise return the string "7.5e6")."""
+    exponent, so PyYAML would otherwise return the string "7.5e6") and rejects duplicate keys
+    (PyYAML silently keeps the last one)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if isinstance(key, str) and key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
 
 
 _Loader.add_implicit_resolver(
@@ -97,7 +109,7 @@ def load_yaml(path: str | Path, error: type[ConfigError] = ConfigError) -> Any:
     except OSError as exc:
         raise error(path.name, "", f"cannot read file ({exc.strerror or exc})") from None
     try:
-        return yaml.load(text, Loader=_Loader)  # noqa: S506 - SafeLoader subclass
+        return yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"

@@ -1,0 +1,69 @@
+"""The rail-adhesion command as a user runs it: installed console script, exit codes, outputs."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+
+import pytest
+from conftest import INSTALL_LIB
+
+CLI = str(INSTALL_LIB / "rail-adhesion")
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300)
+
+
+def test_curves_writes_csv_and_png(tmp_path):
+    result = run_cli("curves", "--out", str(tmp_path), "--condition", "dry", "low",
+                     "--creepages", "1e-4,1e-3,1e-2", "--load-n", "50000")
+    assert result.returncode == 0, result.stderr
+    with open(tmp_path / "creep_curves.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == ["condition", "creepage", "force_n", "force_over_load"]
+    assert [(r["condition"], float(r["creepage"])) for r in rows] == [
+        ("dry", 1e-4), ("dry", 1e-3), ("dry", 1e-2), ("low", 1e-4), ("low", 1e-3), ("low", 1e-2)]
+    for r in rows:
+        assert float(r["force_over_load"]) == pytest.approx(float(r["force_n"]) / 50000.0)
+    # saturation is bounded by the limiting friction of each condition (Table 2: mu0 0.55, 0.06)
+    assert max(float(r["force_over_load"]) for r in rows if r["condition"] == "dry") < 0.55
+    assert max(float(r["force_over_load"]) for r in rows if r["condition"] == "low") < 0.06
+    assert (tmp_path / "creep_curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_curves_small_creepage_matches_linear_kalker(tmp_path):
+    # Independent value: with a_e = b_e = 5 mm, G = 8e10 Pa, nu = 0.25 (C11 = 4.12, table),
+    # Q = 50 kN, the Dry slope is Kalker's f11 = G a b C11 = 8.24e6 N (domain.md §10).
+    result = run_cli("curves", "--out", str(tmp_path), "--condition", "dry", "--creepages",
+                     "1e-6", "--load-n", "50000", "--semi-axes-mm", "5", "5",
+                     "--shear-modulus-pa", "8e10", "--poisson", "0.25")
+    assert result.returncode == 0, result.stderr
+    with open(tmp_path / "creep_curves.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert float(row["force_n"]) == pytest.approx(8.24e6 * 1e-6, rel=2e-3)
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["curves", "--condition", "sticky"], "--condition sticky"),
+        (["curves", "--load-n", "-5"], "--load-n"),
+        (["curves", "--semi-axes-mm", "6", "0.1"], "--semi-axes-mm"),
+        (["curves", "--poisson", "0.7"], "--poisson"),
+        (["curves", "--creepages", "1e-3,-1"], "--creepages"),
+        (["curves", "--vehicle", "/nonexistent/vehicle.yaml"], "vehicle.yaml"),
+    ],
+)
+def test_bad_input_exit_2_one_line(tmp_path, args, needle):
+    result = run_cli(*args, "--out", str(tmp_path / "out"))
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_unavailable_verb_says_so_and_exits_1(tmp_path):
+    result = run_cli("evaluate", "x.yaml", "--out", str(tmp_path))
+    assert result.returncode == 1
+    assert "not available" in result.stderr
