@@ -7,7 +7,7 @@ setup:
 	@bash scripts/setup.sh
 
 run: setup
-	@bin/rail-adhesion run --out out/default $(ARGS)
+	@rm -rf out/default && bin/rail-adhesion run --engine offline --out out/default $(ARGS)
 
 test: setup
 	@bash scripts/test.sh $(ARGS)

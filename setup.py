@@ -11,7 +11,8 @@ HERE = Path(__file__).parent
 def tree(directory: str) -> list[tuple[str, list[str]]]:
     """data_files entries installing every file below `directory` under share/<package>/."""
     entries = []
-    for folder in sorted(p for p in (HERE / directory).rglob("*") if p.is_dir()) + [HERE / directory]:
+    folders = sorted(p for p in (HERE / directory).rglob("*") if p.is_dir())
+    for folder in [HERE / directory, *folders]:
         files = sorted(
             str(f.relative_to(HERE)) for f in folder.iterdir() if f.is_file() and f.suffix != ".pyc"
         )

@@ -37,6 +37,7 @@ Geometry is evaluated at y − y_t and φ̇ = (dφ/dy)(ẏ − V y_t′) (§3.3)
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass, fields
@@ -46,7 +47,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rail_adhesion.contact import CONDITIONS, preset_family, wheel_creep_forces
-from rail_adhesion.creepage import wheel_creepages_on_track
 from rail_adhesion.geometry import ConicalProfile
 from rail_adhesion.track import AdhesionMap, Track
 from rail_adhesion.vehicle import Vehicle
@@ -179,7 +179,8 @@ def steady_curving(
 
 
 def _max_real_eig(vehicle: Vehicle, speed_mps: float, slope_ratio: float) -> float:
-    return float(np.max(np.linalg.eigvals(linear_state_matrix(vehicle, speed_mps, slope_ratio)).real))
+    eig = np.linalg.eigvals(linear_state_matrix(vehicle, speed_mps, slope_ratio))
+    return float(np.max(eig.real))
 
 
 def critical_speed_mps(
@@ -243,8 +244,7 @@ def max_stable_step_s(vehicle: Vehicle, speed_mps: float, h_lambda: float = 1.0)
 # ----------------------------------------------------------------------------------------------
 # Contact state and truth record
 # ----------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class ContactState:
+class ContactState(NamedTuple):
     """Everything at the two tread contacts at one instant (§3, §4.2); floats.
 
     Per-wheel forces act from the rail on the wheel in contact-plane axes (§1); the totals are
@@ -284,6 +284,7 @@ class TruthSample(NamedTuple):
 
     t_s: float
     chainage_m: float
+    speed_mps: float
     lateral_m: float
     lateral_rate_mps: float
     yaw_rad: float
@@ -341,6 +342,7 @@ class TruthRecord:
 
     t_s: NDArray[np.float64]
     chainage_m: NDArray[np.float64]
+    speed_mps: NDArray[np.float64]
     lateral_m: NDArray[np.float64]
     lateral_rate_mps: NDArray[np.float64]
     yaw_rad: NDArray[np.float64]
@@ -469,6 +471,76 @@ class _Core:
         self.preset_params = tuple(
             (pr.k_a, pr.k_s, pr.mu0, pr.a_ratio, pr.b_spm) for pr in self.presets
         )
+
+        self.derivatives_only = self._make_fast_rhs() if (
+            self.fast and not self.load_transfer) else self.evaluate
+
+    def _make_fast_rhs(self):
+        """Closure over local constants: the same arithmetic as :meth:`evaluate` (conical,
+        fixed normal loads, fast contact), derivatives only. Saves attribute look-ups in the
+        RK4 stages (the hot loop)."""
+        v, a, r0, lam, d0 = self.speed, self.a, self.r0, self.lam, self.cone_delta
+        m_w, i_w, m_s = self.m_w, self.i_w, self.m_s
+        k_y, c_y, k_psi, c_psi = self.k_y, self.c_y, self.k_psi, self.c_psi
+        y_fl, k_fl = self.y_fl, self.k_fl
+        q = self.normal_ref
+        g_ab, c11, c22, f23 = self.g_ab, self.c11, self.c22, self.f23
+        params = self.preset_params
+        sin_d0_r0 = math.sin(d0) / r0
+        lam_a = lam / a
+        sqrt, exp, atan, cos, sin, pi = math.sqrt, math.exp, math.atan, math.cos, math.sin, math.pi
+
+        def wheel(sx, sy, spin, prm):
+            k_a, k_s, mu0, a_ratio, b_spm = prm
+            s = sqrt(sx * sx + sy * sy)
+            if s == 0.0:
+                fx = fy = 0.0
+            else:
+                mu = mu0 * ((1.0 - a_ratio) * exp(-b_spm * v * s) + a_ratio)
+                cx = c11 * sx
+                cy = c22 * sy
+                c_jj = sqrt(cx * cx + cy * cy) / s
+                eps = pi * g_ab * c_jj * s / (4.0 * q * mu)
+                ke = k_a * eps
+                force = (2.0 * q * mu / pi) * (ke / (1.0 + ke * ke) + atan(k_s * eps))
+                fx = -force * sx / s
+                fy = -force * sy / s
+            return fx, fy - f23 * spin
+
+        def rhs(x, kappa, a_nc, dvk, y_t, y_tp, cond):
+            y, yd, psi, psid, ys, ysd = x
+            y_rel = y - y_t
+            r_l = r0 + lam * y_rel
+            r_r = r0 - lam * y_rel
+            phi = lam * y_rel / a
+            phi_dot = lam_a * (yd - v * y_tp)
+            yaw_term = a * psid / v
+            sxl = 1.0 + a * kappa - r_l / r0 - yaw_term
+            sxr = 1.0 - a * kappa - r_r / r0 + yaw_term
+            syl = (yd + r_l * phi_dot) / v - psi
+            syr = (yd + r_r * phi_dot) / v - psi
+            dlt = d0 + phi
+            drt = d0 - phi
+            cos_l, sin_l = cos(dlt), sin(dlt)
+            cos_r, sin_r = cos(drt), sin(drt)
+            abs_yaw = psid / v - kappa
+            spl = -sin_d0_r0 + abs_yaw * cos_l
+            spr = sin_d0_r0 + abs_yaw * cos_r
+            prm = params[cond]
+            fxl, fyl = wheel(sxl, syl, spl, prm)
+            fxr, fyr = wheel(sxr, syr, spr, prm)
+            mz = f23 * (syl + syr) - self_f33 * (spl + spr)
+            dev = abs(y_rel) - y_fl
+            f_fl = (-k_fl * dev if y_rel > 0.0 else k_fl * dev) if dev > 0.0 else 0.0
+            susp = k_y * (ys - y) + c_y * (ysd - yd)
+            ydd = (fyl * cos_l + fyr * cos_r + (-q * sin_l + q * sin_r) + susp + f_fl) / m_w + a_nc
+            psidd = (a * (fxr - fxl) + mz + a * psi * (q * sin_l + q * sin_r) - k_psi * psi
+                     - c_psi * psid) / i_w + dvk
+            ysdd = -susp / m_s + a_nc
+            return (yd, ydd, psid, psidd, ysd, ysdd)
+
+        self_f33 = self.f33
+        return rhs
 
     # -- contact forces ------------------------------------------------------------------------
     def _wheel_fast(self, sx, sy, spin, q, prm):
@@ -687,7 +759,7 @@ class WheelsetDynamics:
 
 def _sample_times(track: Track, speed_mps: float, rate_hz: float) -> NDArray[np.float64]:
     duration = track.length_m / speed_mps
-    n = int(math.floor(duration * rate_hz + 1e-9)) + 1
+    n = math.floor(duration * rate_hz + 1e-9) + 1
     return np.arange(n) / rate_hz
 
 
@@ -718,20 +790,21 @@ def simulate_reference(
     x = np.zeros(N_STATE) if initial_state is None else np.asarray(initial_state, dtype=float)
     states = np.empty((times.size, N_STATE))
     states[0] = x
-    for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
+    for t0, t1 in itertools.pairwise(edges):
         hold = 0.5 * (t0 + t1) * v
 
         def rhs(t, z, hold=hold):
             return dyn.derivatives(t, z, hold_x_m=hold)
 
         mask = (times > t0) & (times <= t1)
-        sol = solve_ivp(rhs, (t0, t1), x, method="Radau", rtol=rtol, atol=atol,
-                        t_eval=times[mask] if mask.any() else None, dense_output=False)
+        t_eval = np.unique(np.append(times[mask], t1))  # always end exactly at t1 (restart)
+        sol = solve_ivp(rhs, (t0, t1), x, method="Radau", rtol=rtol, atol=atol, t_eval=t_eval)
         if not sol.success:
             raise RuntimeError(f"Radau failed on [{t0}, {t1}] s: {sol.message}")
         if mask.any():
-            states[mask] = sol.y.T[-mask.sum():]
-        x = sol.y[:, -1] if sol.t[-1] == t1 else states[mask][-1]
+            sel = np.isin(sol.t, times[mask])
+            states[mask] = sol.y.T[sel]
+        x = sol.y[:, -1]
     samples = []
     x_m = v * times
     seg = np.asarray(track.segment(x_m))
@@ -741,15 +814,15 @@ def simulate_reference(
         inp = (float(kappa[k]), float(a_nc[k]), float(dvk[k]), float(y_t[k]), float(y_tp[k]),
                int(cond[k]))
         deriv, cs = dyn._core.evaluate(tuple(states[k].tolist()), *inp, detail=True)
-        samples.append(_make_sample(float(t), float(x_m[k]), tuple(states[k].tolist()), deriv, cs,
-                                    inp, float(cant[k]), int(seg[k])))
+        samples.append(_make_sample(float(t), float(x_m[k]), v, tuple(states[k].tolist()), deriv,
+                                    cs, inp, float(cant[k]), int(seg[k])))
     return TruthRecord.from_samples(samples)
 
 
-def _make_sample(t, x_m, x, deriv, cs: ContactState, inp, cant, seg) -> TruthSample:
+def _make_sample(t, x_m, v, x, deriv, cs: ContactState, inp, cant, seg) -> TruthSample:
     kappa, a_nc, dvk, y_t, y_tp, cond = inp
     return TruthSample(
-        t, x_m, x[0], x[1], x[2], x[3], x[4], x[5],
+        t, x_m, v, x[0], x[1], x[2], x[3], x[4], x[5],
         deriv[1], deriv[3], deriv[5],
         kappa, cant, a_nc, dvk, seg, cond, y_t, y_tp,
         cs.lateral_force_n, cs.yaw_moment_nm, cs.flange_force_n, cs.normal_lateral_force_n,
@@ -853,27 +926,32 @@ class Simulator:
                 owner = np.insert(owner, i + 1, owner[i])
         hh = en - st
         m = st.size
-        pts = np.concatenate([st, st + 0.5 * hh, en]) * v
-        kappa, _, a_nc, y_t, y_tp = self._inputs.continuous(pts)
+        # Continuous inputs at substep starts and midpoints; a substep's end is the next one's
+        # start (en[j] == st[j+1] by construction), so 2 evaluations per substep + 1 per chunk.
+        last_x = (en[-1] if m else times[k0]) * v
+        pts = np.concatenate([st * v, (st + 0.5 * hh) * v, [last_x]])
+        kappa, cant, a_nc, y_t, y_tp = self._inputs.continuous(pts)
         dvk, cond = self._inputs.piecewise((st + 0.5 * hh) * v)
-        # Per-sample inputs (right-continuous at breakpoints, like the track functions).
+        # Per-sample inputs: continuous ones are the first substep's start values (same x);
+        # piecewise ones right-continuous at breakpoints, like the track functions.
+        first = np.searchsorted(owner, np.arange(k0, k1)) if m else np.zeros(k1 - k0, int)
+        idx = np.where(np.arange(k0, k1) < self.n_samples - 1, first, 2 * m)
         xs = times[k0:k1] * v
-        s_kappa, s_cant, s_anc, s_yt, s_ytp = self._inputs.continuous(xs)
         s_dvk, s_cond = self._inputs.piecewise(xs)
         s_seg = np.asarray(self.track.segment(xs)).astype(np.int64)
 
-        def stage(i: int) -> list:
-            sl = slice(i * m, (i + 1) * m)
+        def stage(sl) -> list:
             return list(zip(kappa[sl].tolist(), a_nc[sl].tolist(), y_t[sl].tolist(),
                             y_tp[sl].tolist(), strict=True))
 
         owner_l = owner.tolist()
-        self._plan = [owner_l, hh.tolist(), stage(0), stage(1), stage(2), dvk.tolist(),
+        self._plan = [owner_l, hh.tolist(), stage(slice(0, m)), stage(slice(m, 2 * m)),
+                      stage(slice(1, m)) + stage(slice(2 * m, 2 * m + 1)), dvk.tolist(),
                       cond.tolist()]
         self._sample_inputs = list(zip(
-            s_kappa.tolist(), s_anc.tolist(), s_dvk.tolist(), s_yt.tolist(), s_ytp.tolist(),
-            s_cond.tolist(), s_cant.tolist(), s_seg.tolist(), strict=True))
-        first = np.searchsorted(owner, np.arange(k0, k1)) if m else np.zeros(k1 - k0, int)
+            kappa[idx].tolist(), a_nc[idx].tolist(), s_dvk.tolist(), y_t[idx].tolist(),
+            y_tp[idx].tolist(), s_cond.tolist(), cant[idx].tolist(), s_seg.tolist(),
+            strict=True))
         self._first_sub = first.tolist()
         self._chunk_start = k0
         self._chunk_end = k1
@@ -900,13 +978,14 @@ class Simulator:
         kappa, a_nc, dvk, y_t, y_tp, cond, cant, seg = self._sample_inputs[k - self._chunk_start]
         inp = (kappa, a_nc, dvk, y_t, y_tp, cond)
         deriv, cs = core.evaluate(x, *inp, detail=True)
-        sample = _make_sample(float(self._times[k]), self.speed_mps * float(self._times[k]),
-                              x, deriv, cs, inp, cant, seg)
+        t_k = float(self._times[k])
+        sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, x, deriv, cs, inp, cant,
+                              seg)
         if k + 1 < self.n_samples:
             owner, lengths, p0, pm, p1, dvks, conds = self._plan
             j = self._first_sub[k - self._chunk_start]
             n = len(owner)
-            ev = core.evaluate
+            ev = core.derivatives_only
             first = True
             while j < n and owner[j] == k:
                 h = lengths[j]
