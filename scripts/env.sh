@@ -9,6 +9,8 @@ export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 # A domain of this shell's own, so that parallel runs on one machine do not see each other.
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( $$ % 90 + 10 ))}"
+# rcl writes its log files below ROS_HOME (default ~/.ros): keep them in the checkout.
+export ROS_HOME="${ROS_HOME:-$_ra_root/.ros}"
 export MPLCONFIGDIR="$_ra_root/.cache/matplotlib"
 export MPLBACKEND=Agg
 if [[ -f "$_ra_root/install/setup.bash" ]]; then

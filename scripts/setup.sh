@@ -23,7 +23,8 @@ if [[ ! -x "$VENV/bin/python" ]] || [[ "$(cat "$STAMPS/venv" 2>/dev/null)" != "$
   say "installing pinned requirements (about a minute on a fresh machine)"
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
     -r requirements/ros-runtime.txt -r requirements/ros-build.txt \
-    -r requirements/runtime.txt -r requirements/tools.txt
+    -r requirements/runtime.txt -r requirements/tools.txt \
+    2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
   echo "$REQ_HASH" > "$STAMPS/venv"
   rm -f "$STAMPS/build"
   say "requirements installed in $((SECONDS - start)) s"

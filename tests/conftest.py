@@ -20,6 +20,7 @@ import pytest
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 90 + 10))
 os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("ROS_HOME", str(Path(__file__).resolve().parents[1] / ".ros"))
 
 try:
     from hypothesis import settings
