@@ -1,0 +1,741 @@
+"""Creep-force estimator: sampled-data Kalman–Bucy filter on the §7.2 augmented model.
+
+Domain.md §7. The continuous filter of §7.4 (x̂̇ = A x̂ + B u + K(z − C x̂ − D u)) is run as its
+exact sampled-data equivalent (§7.5b): between measurements the state and covariance are
+propagated with Φ = expm(AΔt), Γ (zero-order-hold input) and the Van Loan Q_d; each sensor block
+is applied on its own at its own time stamp with R_d = R_v/Δt_s, so asynchronous, multi-rate
+and missing sensors need no special handling. ``mode: steady_state`` replaces the covariance
+recursion by the CARE solution (§7.5a) and a constant gain per block.
+
+Model and measurement blocks: :mod:`rail_adhesion.estimator_model`. Configuration:
+``config/estimator.yaml`` (every key documented there), loaded by
+:func:`load_estimator_config`.
+
+Typical use (one call per sensor reading, times in seconds, chainage and speed from odometry)::
+
+    est = CreepForceEstimator(load_vehicle(), track=scenario.track)
+    out = est.process("wheelset_gyro", z, t_s, chainage_m, speed_mps)
+    out.lateral_force_n, out.yaw_moment_nm, out.force_covariance
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import solve_continuous_are
+
+from rail_adhesion.estimator_model import (
+    FY,
+    MZ,
+    N_STATE,
+    NOISE_NAMES,
+    PSI,
+    PSID,
+    SENSOR_BLOCKS,
+    STATE_NAMES,
+    YD,
+    AugmentedModel,
+    ObservabilityReport,
+    Y,
+    augmented_model,
+    discretise,
+    observability_report,
+)
+from rail_adhesion.vehicle import ConfigError, default_config_dir, load_yaml
+
+__all__ = [
+    "MODES",
+    "CreepForceEstimate",
+    "CreepForceEstimator",
+    "EstimatorConfig",
+    "SensorConfig",
+    "TrackInputs",
+    "UnobservableSensorSetError",
+    "estimator_config_from_dict",
+    "load_estimator_config",
+]
+
+MODES = ("sampled_data", "steady_state")
+BACKENDS = ("numpy", "filterpy")
+SOURCE = "estimator.yaml"
+
+
+# ---------------------------------------------------------------------------------------------
+# Configuration
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    """Noise of one measurement block (§7.3).
+
+    ``white_std`` is the per-sample standard deviation at ``rate_hz`` [sensor unit];
+    the continuous intensity is R_v = white_std² / rate_hz (= σ²Δt_s) [unit² s] unless
+    ``noise_intensity`` > 0 gives it directly. The update uses R_d = R_v · rate_hz = R_v/Δt_s.
+    """
+
+    name: str
+    enabled: bool
+    white_std: float
+    rate_hz: float
+    noise_intensity: float = 0.0
+
+    @property
+    def intensity(self) -> float:
+        """R_v [unit² s]."""
+        if self.noise_intensity > 0.0:
+            return self.noise_intensity
+        return self.white_std**2 / self.rate_hz
+
+
+@dataclass(frozen=True)
+class EstimatorConfig:
+    """Validated contents of ``estimator.yaml`` (see the file for units and tuning)."""
+
+    mode: str
+    backend: str
+    use_curve_inputs: bool
+    accel_roll_term: bool
+    bias_robust_observability: bool
+    dt_relative_tolerance: float
+    dt_cache_size: int
+    max_predict_step_s: float
+    min_speed_mps: float
+    covariance_check_interval: int
+    process_noise: dict[str, float]
+    initial_std: dict[str, float]
+    sensors: dict[str, SensorConfig]
+    source: str = SOURCE
+
+    @property
+    def enabled_sensors(self) -> tuple[str, ...]:
+        """Enabled blocks in canonical order."""
+        return tuple(s for s in SENSOR_BLOCKS if self.sensors[s].enabled)
+
+    def with_changes(self, **changes: Any) -> EstimatorConfig:
+        """Copy with top-level fields replaced; ``sensors`` may map name → dict of changes, and
+        ``enabled_sensors`` (a sequence of names) enables exactly those blocks."""
+        import dataclasses
+
+        sensors = dict(self.sensors)
+        if "enabled_sensors" in changes:
+            names = set(changes.pop("enabled_sensors"))
+            bad = names - set(SENSOR_BLOCKS)
+            if bad:
+                raise ConfigError(self.source, "sensors", f"unknown block(s) {sorted(bad)}")
+            sensors = {k: dataclasses.replace(v, enabled=k in names) for k, v in sensors.items()}
+        for name, delta in dict(changes.pop("sensors", {})).items():
+            sensors[name] = dataclasses.replace(sensors[name], **delta)
+        for key in ("process_noise", "initial_std"):
+            if key in changes:
+                changes[key] = {**getattr(self, key), **changes[key]}
+        return dataclasses.replace(self, sensors=sensors, **changes)
+
+
+_PROCESS_KEYS = {
+    "lateral_force_n2ps": "lateral_force",
+    "yaw_moment_n2m2ps": "yaw_moment",
+    "lateral_accel_m2ps3": "lateral_accel",
+    "yaw_accel_rad2ps3": "yaw_accel",
+    "mass_accel_m2ps3": "mass_accel",
+}
+_TOP_KEYS = {
+    "mode", "backend", "use_curve_inputs", "accel_roll_term", "bias_robust_observability",
+    "dt_relative_tolerance", "dt_cache_size", "max_predict_step_s", "min_speed_mps",
+    "covariance_check_interval", "process_noise", "initial_std", "sensors",
+}
+_SENSOR_KEYS = {"enabled", "white_std", "rate_hz", "noise_intensity"}
+
+
+class _Check:
+    """Typed reads that name the dotted key on error (ConfigError: "<src>: <key>: <why>")."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def fail(self, key: str, problem: str) -> ConfigError:
+        return ConfigError(self.source, key, problem)
+
+    def mapping(self, value: Any, key: str, allowed: set[str]) -> dict:
+        if not isinstance(value, Mapping):
+            raise self.fail(key or "<top level>", f"must be a mapping (got {type(value).__name__})")
+        prefix = f"{key}." if key else ""
+        for k in value:
+            if k not in allowed:
+                raise self.fail(f"{prefix}{k}",
+                                f"unknown key (allowed: {', '.join(sorted(allowed))})")
+        for k in sorted(allowed):
+            if k not in value:
+                raise self.fail(f"{prefix}{k}", "missing required key")
+        return dict(value)
+
+    def number(self, value: Any, key: str, *, gt: float | None = None,
+               ge: float | None = None) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(key, f"must be a number (got {value!r})")
+        v = float(value)
+        if not math.isfinite(v):
+            raise self.fail(key, f"must be finite (got {value!r})")
+        if gt is not None and not v > gt:
+            raise self.fail(key, f"must be > {gt:g} (got {v:g})")
+        if ge is not None and not v >= ge:
+            raise self.fail(key, f"must be >= {ge:g} (got {v:g})")
+        return v
+
+    def integer(self, value: Any, key: str, *, ge: int) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or value < ge:
+            raise self.fail(key, f"must be an integer >= {ge} (got {value!r})")
+        return int(value)
+
+    def boolean(self, value: Any, key: str) -> bool:
+        if not isinstance(value, bool):
+            raise self.fail(key, f"must be true or false (got {value!r})")
+        return value
+
+    def choice(self, value: Any, key: str, choices: tuple[str, ...]) -> str:
+        if value not in choices:
+            raise self.fail(key, f"must be one of {', '.join(choices)} (got {value!r})")
+        return str(value)
+
+
+def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
+    """Validate a parsed estimator.yaml. Accepts the ROS 2 parameter-file form
+    ``{estimator: {ros__parameters: {...}}}`` or the bare inner mapping.
+
+    Raises :class:`rail_adhesion.vehicle.ConfigError` naming the offending key.
+    """
+    ck = _Check(source)
+    prefix = ""
+    if isinstance(d, Mapping) and set(d) == {"estimator"}:
+        inner = ck.mapping(d["estimator"], "estimator", {"ros__parameters"})
+        d, prefix = inner["ros__parameters"], "estimator.ros__parameters."
+    top = ck.mapping(d, prefix.rstrip("."), _TOP_KEYS)
+
+    def key(k: str) -> str:
+        return prefix + k
+
+    pn = ck.mapping(top["process_noise"], key("process_noise"), set(_PROCESS_KEYS))
+    process = {
+        _PROCESS_KEYS[k]: ck.number(v, key(f"process_noise.{k}"), ge=0.0) for k, v in pn.items()
+    }
+    if process["lateral_force"] <= 0 or process["yaw_moment"] <= 0:
+        bad = "lateral_force_n2ps" if process["lateral_force"] <= 0 else "yaw_moment_n2m2ps"
+        raise ck.fail(key(f"process_noise.{bad}"), "must be > 0 (random-walk force states)")
+    ist = ck.mapping(top["initial_std"], key("initial_std"), set(STATE_NAMES))
+    initial = {k: ck.number(v, key(f"initial_std.{k}"), gt=0.0) for k, v in ist.items()}
+    sens = ck.mapping(top["sensors"], key("sensors"), set(SENSOR_BLOCKS))
+    sensors = {}
+    for name in SENSOR_BLOCKS:
+        sk = key(f"sensors.{name}")
+        s = ck.mapping(sens[name], sk, _SENSOR_KEYS)
+        sensors[name] = SensorConfig(
+            name=name,
+            enabled=ck.boolean(s["enabled"], f"{sk}.enabled"),
+            white_std=ck.number(s["white_std"], f"{sk}.white_std", gt=0.0),
+            rate_hz=ck.number(s["rate_hz"], f"{sk}.rate_hz", gt=0.0),
+            noise_intensity=ck.number(s["noise_intensity"], f"{sk}.noise_intensity", ge=0.0),
+        )
+    if not any(s.enabled for s in sensors.values()):
+        raise ck.fail(key("sensors"), "no sensor enabled")
+    return EstimatorConfig(
+        mode=ck.choice(top["mode"], key("mode"), MODES),
+        backend=ck.choice(top["backend"], key("backend"), BACKENDS),
+        use_curve_inputs=ck.boolean(top["use_curve_inputs"], key("use_curve_inputs")),
+        accel_roll_term=ck.boolean(top["accel_roll_term"], key("accel_roll_term")),
+        bias_robust_observability=ck.boolean(top["bias_robust_observability"],
+                                             key("bias_robust_observability")),
+        dt_relative_tolerance=ck.number(top["dt_relative_tolerance"],
+                                        key("dt_relative_tolerance"), ge=0.0),
+        dt_cache_size=ck.integer(top["dt_cache_size"], key("dt_cache_size"), ge=1),
+        max_predict_step_s=ck.number(top["max_predict_step_s"], key("max_predict_step_s"),
+                                     gt=0.0),
+        min_speed_mps=ck.number(top["min_speed_mps"], key("min_speed_mps"), gt=0.0),
+        covariance_check_interval=ck.integer(top["covariance_check_interval"],
+                                             key("covariance_check_interval"), ge=1),
+        process_noise=process,
+        initial_std=initial,
+        sensors=sensors,
+        source=source,
+    )
+
+
+def load_estimator_config(path: str | Path | None = None) -> EstimatorConfig:
+    """Load and validate ``estimator.yaml`` (``None`` → the packaged ``config/estimator.yaml``)."""
+    path = Path(path) if path is not None else default_config_dir() / "estimator.yaml"
+    return estimator_config_from_dict(load_yaml(path), source=path.name)
+
+
+class UnobservableSensorSetError(ConfigError):
+    """The configured sensor set cannot observe F_y and M_z (§7.3); ``modes`` lists why."""
+
+    def __init__(self, source: str, report: ObservabilityReport) -> None:
+        self.report = report
+        modes = "; ".join(m.description for m in report.modes)
+        super().__init__(
+            source, "sensors",
+            f"sensor set [{', '.join(report.sensors)}] cannot observe the creep forces: "
+            f"unobservable mode {modes}",
+        )
+
+
+# ---------------------------------------------------------------------------------------------
+# Inputs and outputs
+
+
+class TrackInputs(NamedTuple):
+    """Known inputs at one instant (§7.2): u = [a_nc, Vκ, d(Vκ)/dt], plus κ, θ_c and V."""
+
+    cant_deficiency_mps2: float
+    track_yaw_rate_radps: float
+    track_yaw_accel_radps2: float
+    curvature_per_m: float
+    cant_rad: float
+    speed_mps: float
+
+    @classmethod
+    def straight(cls, speed_mps: float) -> TrackInputs:
+        return cls(0.0, 0.0, 0.0, 0.0, 0.0, float(speed_mps))
+
+    @classmethod
+    def from_track(cls, curvature_per_m: float, cant_rad: float, curvature_gradient_per_m2: float,
+                   speed_mps: float, accel_mps2: float = 0.0,
+                   gravity_mps2: float = 9.81) -> TrackInputs:
+        """a_nc = V²κ − g θ_c (§1, §5.2 small-angle form, as the simulator), d(Vκ)/dt =
+        V² dκ/dx + V̇ κ (§4.2 "Transition term")."""
+        v, k = float(speed_mps), float(curvature_per_m)
+        return cls(v * v * k - gravity_mps2 * float(cant_rad), v * k,
+                   v * v * float(curvature_gradient_per_m2) + float(accel_mps2) * k,
+                   k, float(cant_rad), v)
+
+    def vector(self) -> NDArray[np.float64]:
+        return np.array([self.cant_deficiency_mps2, self.track_yaw_rate_radps,
+                         self.track_yaw_accel_radps2])
+
+
+@dataclass(frozen=True)
+class CreepForceEstimate:
+    """Filter output after one measurement update (physical units, track frame, §1).
+
+    ``force_covariance`` is the 2×2 covariance of (F_y, M_z) [N², N² m, N² m²]; ``state`` and
+    ``state_variance`` follow :data:`rail_adhesion.estimator_model.STATE_NAMES`.
+    Creepages (§8.2): ŝ_y = (ẏ̂ + r0 (dφ/dy) ẏ̂)/V − ψ̂ and ŝ_xL = aκ − λŷ/r0 − aψ̂̇/V
+    (NaN below ``min_speed_mps``). ``innovation`` z − Cx̂⁻ − Du, ``nis`` = νᵀS⁻¹ν with ``nis_dof``
+    degrees of freedom (χ² under a consistent filter). ``covariance_repairs`` counts how often
+    the PSD guard had to clip an eigenvalue so far (health).
+    """
+
+    t_s: float
+    chainage_m: float
+    sensor: str
+    lateral_force_n: float
+    yaw_moment_nm: float
+    force_covariance: NDArray[np.float64]
+    state: NDArray[np.float64]
+    state_variance: NDArray[np.float64]
+    creepage_lateral: float
+    creepage_longitudinal_left: float
+    innovation: NDArray[np.float64]
+    nis: float
+    nis_dof: int
+    covariance_repairs: int = 0
+
+    @property
+    def lateral_force_std_n(self) -> float:
+        return math.sqrt(self.force_covariance[0, 0])
+
+    @property
+    def yaw_moment_std_nm(self) -> float:
+        return math.sqrt(self.force_covariance[1, 1])
+
+
+@dataclass
+class _Discrete:
+    dt_s: float
+    phi: NDArray[np.float64]
+    gamma: NDArray[np.float64]
+    qd: NDArray[np.float64]
+    phi_t: NDArray[np.float64] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.phi_t = np.ascontiguousarray(self.phi.T)
+
+
+# ---------------------------------------------------------------------------------------------
+# The filter
+
+
+class CreepForceEstimator:
+    """Sampled-data Kalman–Bucy filter with F_y, M_z as augmented random-walk states (§7).
+
+    Parameters
+    ----------
+    vehicle:
+        :class:`rail_adhesion.vehicle.Vehicle` (masses, stiffnesses, a, r0, λ, load transfer).
+    config:
+        :class:`EstimatorConfig`; ``None`` → the packaged ``config/estimator.yaml``.
+    track:
+        Any object with ``curvature(x)``, ``cant_rad(x)``, ``curvature_gradient(x)``
+        (:class:`rail_adhesion.track.Track`); needed by :meth:`process`. ``None`` → straight.
+    sensor_rates_hz:
+        Actual sample rates that override the configured ``rate_hz`` (R_v is kept, so
+        R_d = R_v·rate: constant noise density, as :mod:`rail_adhesion.sensors` models it).
+
+    Raises :class:`UnobservableSensorSetError` (a ``ConfigError``/``ValueError``) when the
+    enabled sensors cannot observe F_y and M_z (scaled PBH test, §7.3).
+
+    Internally the states are scaled (x = S x̃, :data:`~rail_adhesion.estimator_model.
+    STATE_SCALES`); every public quantity is in physical units.
+    """
+
+    def __init__(
+        self,
+        vehicle,
+        config: EstimatorConfig | None = None,
+        track=None,
+        sensor_rates_hz: Mapping[str, float] | None = None,
+    ) -> None:
+        self.config = cfg = config if config is not None else load_estimator_config()
+        self.vehicle = vehicle
+        self.track = track
+        self.model: AugmentedModel = augmented_model(vehicle, cfg.accel_roll_term)
+        self.sensors = cfg.enabled_sensors
+        self.observability = observability_report(self.model, self.sensors,
+                                                   bias_robust=cfg.bias_robust_observability)
+        if not self.observability.forces_observable:
+            raise UnobservableSensorSetError(cfg.source, self.observability)
+        self._gravity = float(vehicle.gravity_mps2)
+        self._scales = self.model.scales
+        self._a_s, self._b_s, self._g_s = self.model.scaled()
+        qw = np.array([cfg.process_noise[n] for n in NOISE_NAMES])
+        self._gqg_s = (self._g_s * qw) @ self._g_s.T
+        rates = dict(sensor_rates_hz or {})
+        bad = set(rates) - set(SENSOR_BLOCKS)
+        if bad:
+            raise ValueError(f"sensor_rates_hz: unknown block(s) {sorted(bad)}")
+        self._rv: dict[str, float] = {}
+        self._rd: dict[str, float] = {}
+        self._c_s: dict[str, NDArray[np.float64]] = {}
+        for name in self.sensors:
+            sc = cfg.sensors[name]
+            rate = float(rates.get(name, sc.rate_hz))
+            if not rate > 0:
+                raise ValueError(f"sensor_rates_hz[{name!r}] must be > 0")
+            self._rv[name] = sc.intensity
+            self._rd[name] = sc.intensity * rate
+            self._c_s[name] = self.model.blocks[name].c * self._scales
+        self._rate = {name: float(rates.get(name, cfg.sensors[name].rate_hz))
+                      for name in self.sensors}
+        self._cache: OrderedDict[int, _Discrete] = OrderedDict()
+        self._last: _Discrete | None = None
+        self._log_tol = math.log1p(cfg.dt_relative_tolerance) if cfg.dt_relative_tolerance else 0.0
+        self.discretisations = 0  # number of expm evaluations (cache misses), for diagnostics
+        self._eye = np.eye(N_STATE)
+        self._scales_sq = self._scales**2
+        self._force_scale_sq = np.outer(self._scales[FY:], self._scales[FY:])
+        self._kf = None
+        if cfg.backend == "filterpy":
+            from filterpy.kalman import KalmanFilter
+
+            self._kf = KalmanFilter(dim_x=N_STATE, dim_z=1, dim_u=3)
+        self._ss_p: NDArray[np.float64] | None = None
+        self._ss_gain: dict[str, NDArray[np.float64]] = {}
+        self._ss_s: dict[str, float] = {}
+        if cfg.mode == "steady_state":
+            self._setup_steady_state()
+        self.reset()
+
+    # -- set-up ----------------------------------------------------------------------------
+    def _setup_steady_state(self) -> None:
+        """CARE (§7.4, §7.5a) for the enabled blocks at their configured intensities:
+        P = solve_continuous_are(Ãᵀ, C̃ᵀ, G̃QG̃ᵀ, R_v). Constant gain per block, discretised
+        like the sampled-data update at the block's rate: k_i = P c_iᵀ/(c_i P c_iᵀ + R_v/Δt_i)
+        (→ the Kalman–Bucy column P c_iᵀ R_v⁻¹ · Δt_i for R_v/Δt_i ≫ c_i P c_iᵀ)."""
+        c = np.array([self._c_s[n] for n in self.sensors])
+        rv = np.diag([self._rv[n] for n in self.sensors])
+        try:
+            p = solve_continuous_are(self._a_s.T, c.T, self._gqg_s, rv)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            raise ConfigError(self.config.source, "mode",
+                              f"steady_state: no stabilising CARE solution ({exc})") from None
+        p = 0.5 * (p + p.T)
+        self._ss_p = p
+        for n in self.sensors:
+            ph = p @ self._c_s[n]
+            s = float(self._c_s[n] @ ph) + self._rd[n]
+            self._ss_gain[n] = ph / s
+            self._ss_s[n] = s
+
+    @property
+    def continuous_gain(self) -> NDArray[np.float64] | None:
+        """Steady-state Kalman–Bucy gain K = P Cᵀ R_v⁻¹ (physical units, columns in
+        ``self.sensors`` order); ``None`` outside steady_state mode."""
+        if self._ss_p is None:
+            return None
+        s = self._scales
+        cols = [(self._ss_p @ self._c_s[n]) / self._rv[n] * s for n in self.sensors]
+        return np.array(cols).T
+
+    def reset(self, x0: NDArray | None = None, p0: NDArray | None = None,
+              t_s: float | None = None) -> None:
+        """Back to x̂0 (default 0, §7.4) and P0 (default diag(initial_std²))."""
+        s = self._scales
+        x = np.zeros(N_STATE) if x0 is None else np.asarray(x0, float).copy()
+        if p0 is None:
+            p = np.diag([(self.config.initial_std[n] / s[i]) ** 2
+                         for i, n in enumerate(STATE_NAMES)])
+        else:
+            p = np.asarray(p0, float) / np.outer(s, s)
+        self._x = x / s
+        self._p = 0.5 * (p + p.T)
+        if self._ss_p is not None:
+            self._p = self._ss_p.copy()
+        if self._kf is not None:
+            self._kf.x = self._x.reshape(-1, 1).copy()
+            self._kf.P = self._p.copy()
+        self.t_s = t_s
+        self._chainage_m: float | None = None
+        self._speed_mps: float | None = None
+        self._t_pseudo: float | None = None
+        self._inputs: TrackInputs | None = None
+        self._n_updates = 0
+        self.covariance_repairs = 0
+        self.late_measurements = 0
+
+    # -- discretisation cache ----------------------------------------------------------------
+    def discrete(self, dt_s: float) -> _Discrete:
+        """Scaled Φ̃, Γ̃, Q̃_d for Δt, cached; a cached entry is reused while Δt stays within
+        ``dt_relative_tolerance`` of it (A does not depend on V, so Δt is the only key)."""
+        last = self._last
+        tol = self.config.dt_relative_tolerance
+        if last is not None and abs(dt_s - last.dt_s) <= tol * last.dt_s:
+            return last
+        key = round(math.log(dt_s) / self._log_tol) if self._log_tol else dt_s
+        entry = self._cache.get(key)
+        if entry is None or abs(dt_s - entry.dt_s) > tol * entry.dt_s:
+            phi, gamma, qd = discretise(self._a_s, self._b_s, self._gqg_s, dt_s)
+            entry = _Discrete(dt_s, phi, gamma, qd)
+            self.discretisations += 1
+            self._cache[key] = entry
+            if len(self._cache) > self.config.dt_cache_size:
+                self._cache.popitem(last=False)
+        else:
+            self._cache.move_to_end(key)
+        self._last = entry
+        return entry
+
+    # -- inputs ----------------------------------------------------------------------------
+    def inputs_at(self, chainage_m: float, speed_mps: float, accel_mps2: float = 0.0
+                  ) -> TrackInputs:
+        """Track inputs at a chainage from ``self.track`` (straight without a track, or with
+        ``use_curve_inputs: false``, which zeroes κ, θ_c, dκ/dx)."""
+        if self.track is None or not self.config.use_curve_inputs:
+            return TrackInputs.straight(speed_mps)
+        tr = self.track
+        return TrackInputs.from_track(
+            float(tr.curvature(chainage_m)), float(tr.cant_rad(chainage_m)),
+            float(tr.curvature_gradient(chainage_m)), speed_mps, accel_mps2, self._gravity)
+
+    def _effective(self, inputs: TrackInputs) -> TrackInputs:
+        if self.config.use_curve_inputs:
+            return inputs
+        return TrackInputs.straight(inputs.speed_mps)
+
+    # -- low-level cycle ---------------------------------------------------------------------
+    def predict(self, dt_s: float, inputs: TrackInputs) -> None:
+        """Propagate over Δt with inputs held (ZOH): x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d.
+        Gaps longer than ``max_predict_step_s`` are split (same inputs)."""
+        if dt_s <= 0.0:
+            return
+        u = self._effective(inputs).vector()
+        h_max = self.config.max_predict_step_s
+        n = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
+        d = self.discrete(dt_s / n)
+        steady = self._ss_p is not None
+        for _ in range(n):
+            if self._kf is not None:
+                kf = self._kf
+                if steady:
+                    kf.x = d.phi @ kf.x + d.gamma @ u.reshape(-1, 1)
+                else:
+                    kf.predict(u=u.reshape(-1, 1), B=d.gamma, F=d.phi, Q=d.qd)
+            else:
+                self._x = d.phi @ self._x + d.gamma @ u
+                if not steady:
+                    self._p = d.phi @ self._p @ d.phi_t + d.qd
+
+    def update(self, sensor: str, z: float | None, inputs: TrackInputs,
+               t_s: float = math.nan, chainage_m: float = math.nan) -> CreepForceEstimate:
+        """Apply one measurement block (Joseph-form covariance update).
+
+        ``z`` may be ``None`` only for ``lateral_pseudo`` (the reading a r0 κ/λ is made here).
+        """
+        if sensor not in self._c_s:
+            raise KeyError(f"sensor {sensor!r} is not enabled (enabled: {', '.join(self.sensors)})")
+        inputs_eff = self._effective(inputs)
+        block = self.model.blocks[sensor]
+        if block.pseudo:
+            z = self.model.pseudo_lateral_m(inputs_eff.curvature_per_m)
+        elif z is None:
+            raise ValueError(f"{sensor}: a reading is required")
+        h = self._c_s[sensor]
+        z_eff = float(z) - float(block.d_row(inputs_eff.cant_rad) @ inputs_eff.vector())
+        r = self._rd[sensor]
+        if self._ss_p is not None:
+            x = self._kf.x[:, 0] if self._kf is not None else self._x
+            nu = z_eff - float(h @ x)
+            s = self._ss_s[sensor]
+            x = x + self._ss_gain[sensor] * nu
+            if self._kf is not None:
+                self._kf.x = x.reshape(-1, 1)
+            else:
+                self._x = x
+        elif self._kf is not None:
+            kf = self._kf
+            kf.update(np.array([[z_eff]]), R=np.array([[r]]), H=h.reshape(1, -1))
+            nu, s = float(kf.y[0, 0]), float(kf.S[0, 0])
+        else:
+            p = self._p
+            ph = p @ h
+            s = float(h @ ph) + r
+            k = ph / s
+            nu = z_eff - float(h @ self._x)
+            self._x = self._x + k * nu
+            ikh = self._eye - k[:, None] * h
+            self._p = ikh @ p @ ikh.T + (r * k)[:, None] * k  # Joseph form
+        self._n_updates += 1
+        if self._ss_p is None:
+            self._guard_covariance()
+        return self._output(sensor, np.array([nu]), nu * nu / s, 1, inputs_eff, t_s, chainage_m)
+
+    def _guard_covariance(self) -> None:
+        """Keep P symmetric every update; every ``covariance_check_interval`` updates clip
+        negative eigenvalues (PSD), counting repairs."""
+        kf = self._kf
+        p = kf.P if kf is not None else self._p
+        p = 0.5 * (p + p.T)
+        if self._n_updates % self.config.covariance_check_interval == 0:
+            w, v = np.linalg.eigh(p)
+            floor = 1e-12 * max(float(w[-1]), 1.0)
+            if w[0] < floor * 1e-3:
+                self.covariance_repairs += 1
+                p = (v * np.maximum(w, floor)) @ v.T
+        if kf is not None:
+            kf.P = p
+        else:
+            self._p = p
+
+    # -- timestamped interface ------------------------------------------------------------------
+    def _advance(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
+                 ) -> TrackInputs | None:
+        """Predict from the last time to t with inputs at the mid-chainage (second-order in
+        the input ramp of a transition). Returns the inputs at t, or None if t is in the past."""
+        if self.t_s is not None and t_s < self.t_s - 1e-9:
+            self.late_measurements += 1
+            return None
+        if (self._inputs is not None and chainage_m == self._chainage_m
+                and speed_mps == self._speed_mps):
+            now = self._inputs  # same instant (several sensors of one message): no re-lookup
+        else:
+            now = self.inputs_at(chainage_m, speed_mps, accel_mps2)
+        if self.t_s is not None and t_s > self.t_s:
+            if self._chainage_m is not None:
+                mid = self.inputs_at(0.5 * (chainage_m + self._chainage_m),
+                                     0.5 * (speed_mps + self._speed_mps), accel_mps2)
+            else:
+                mid = now
+            self.predict(t_s - self.t_s, mid)
+        self.t_s = float(t_s)
+        self._chainage_m, self._speed_mps = float(chainage_m), float(speed_mps)
+        self._inputs = now
+        if "lateral_pseudo" in self._c_s:
+            period = 1.0 / self._rate["lateral_pseudo"]
+            if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
+                self._t_pseudo = self.t_s
+                self.update("lateral_pseudo", None, now, t_s, chainage_m)
+        return now
+
+    def process(self, sensor: str, z: float, t_s: float, chainage_m: float, speed_mps: float,
+                accel_mps2: float = 0.0) -> CreepForceEstimate | None:
+        """Predict to ``t_s`` and apply one reading. The pseudo-measurement (if enabled) is
+        applied by the estimator itself at its configured rate. A reading older than the
+        filter time is dropped (``late_measurements``) and None returned."""
+        inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
+        if inputs is None:
+            return None
+        return self.update(sensor, z, inputs, t_s, chainage_m)
+
+    def process_many(self, readings: Mapping[str, float], t_s: float, chainage_m: float,
+                     speed_mps: float, accel_mps2: float = 0.0) -> CreepForceEstimate | None:
+        """Several blocks with one time stamp (e.g. one IMU message): sequential scalar
+        updates, which equal the joint update for independent noise. The returned NIS is the
+        sum (= the joint NIS) with dof = number of readings; ``sensor`` joins the names."""
+        inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
+        if inputs is None or not readings:
+            return None
+        outs = [self.update(name, z, inputs, t_s, chainage_m) for name, z in readings.items()]
+        last = outs[-1]
+        import dataclasses
+
+        return dataclasses.replace(
+            last, sensor="+".join(readings), nis=float(sum(o.nis for o in outs)),
+            nis_dof=len(outs), innovation=np.concatenate([o.innovation for o in outs]))
+
+    # -- state access ----------------------------------------------------------------------
+    @property
+    def state(self) -> NDArray[np.float64]:
+        """x̂ in physical units (STATE_NAMES order)."""
+        x = self._kf.x[:, 0] if self._kf is not None else self._x
+        return x * self._scales
+
+    @property
+    def covariance(self) -> NDArray[np.float64]:
+        """P in physical units (the CARE P in steady_state mode)."""
+        if self._ss_p is not None:
+            p = self._ss_p
+        else:
+            p = self._kf.P if self._kf is not None else self._p
+        return p * np.outer(self._scales, self._scales)
+
+    def gain(self, sensor: str) -> NDArray[np.float64]:
+        """Discrete gain the next update of ``sensor`` would use (physical units)."""
+        h = self._c_s[sensor]
+        if self._ss_p is not None:
+            k = self._ss_gain[sensor]
+        else:
+            p = self._kf.P if self._kf is not None else self._p
+            ph = p @ h
+            k = ph / (float(h @ ph) + self._rd[sensor])
+        return k * self._scales
+
+    def _output(self, sensor: str, nu: NDArray, nis: float, dof: int, inputs: TrackInputs,
+                t_s: float, chainage_m: float) -> CreepForceEstimate:
+        s = self._scales
+        if self._ss_p is not None:
+            p = self._ss_p
+        else:
+            p = self._kf.P if self._kf is not None else self._p
+        x = (self._kf.x[:, 0] if self._kf is not None else self._x) * s
+        var = p.diagonal() * self._scales_sq
+        fc = p[FY:, FY:] * self._force_scale_sq
+        v = inputs.speed_mps
+        m = self.model
+        if v >= self.config.min_speed_mps:
+            s_y = (x[YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - x[PSI]
+            s_xl = (m.half_spacing_m * inputs.curvature_per_m
+                    - m.conicity * x[Y] / m.rolling_radius_m - m.half_spacing_m * x[PSID] / v)
+        else:
+            s_y = s_xl = math.nan
+        return CreepForceEstimate(
+            t_s=t_s, chainage_m=chainage_m, sensor=sensor,
+            lateral_force_n=float(x[FY]), yaw_moment_nm=float(x[MZ]),
+            force_covariance=fc, state=x, state_variance=var,
+            creepage_lateral=float(s_y), creepage_longitudinal_left=float(s_xl),
+            innovation=nu, nis=float(nis), nis_dof=dof,
+            covariance_repairs=self.covariance_repairs,
+        )
