@@ -1,0 +1,98 @@
+# Low-adhesion detector (rail_adhesion.detector, domain.md §8, §9.2): creep-force estimates ->
+# adhesion class per distance window -> low-adhesion events.
+# ROS 2 parameter-file layout (node "detector"); rail_adhesion.detector.load_detector_config()
+# reads the same file. Every key is required; unknown keys and bad values are rejected with the
+# key named (rail_adhesion.vehicle.ConfigError). The paper's post-processing is not available
+# (§8.1): every number here is our default, with the reason next to it.
+#
+# NO CLASS THRESHOLD APPEARS HERE. The classes are scored against the slope ratios that the
+# configured Polach presets (contact.preset_family) predict at each window's observed creepages
+# (§8.2); change the presets and every decision boundary moves with them. The numbers below are
+# windowing, noise-model, gating and event-logic settings.
+
+detector:
+  ros__parameters:
+    # -- windows (§8.5) -------------------------------------------------------------------------
+    window_length_m: 30.0         # [m] distance window of one slope fit (§8.5: 20-50 m). 30 m keeps
+                                  #   >= 5 windows at >= 2/3 patch fraction for a 30 m patch at a
+                                  #   5 m hop, and ~1 s of data at 30 m/s against the slowest
+                                  #   wheelset mode (tau 0.1-0.35 s, §4.4)
+    window_hop_m: 5.0             # [m] spacing of window ends (overlap = length - hop); a multiple of
+                                  #   bin_length_m. Sets the event localisation granularity before the
+                                  #   change-point refinement
+    bin_length_m: 1.0             # [m] samples are averaged in bins of this length before fitting:
+                                  #   a quasi-static low-pass that cuts estimate noise (and with it the
+                                  #   errors-in-variables attenuation of the fit, §8.4) and decimates.
+                                  #   1 m = 33 ms at 30 m/s, above the estimator's ~7 ms correlation
+    min_window_coverage: 0.8      # [-] fraction of a window's bins that must hold valid samples;
+                                  #   otherwise the window is UNKNOWN (dropouts, standstill)
+    min_bins_per_fit: 5           # [-] fewest bins a slope fit may use (>= 2)
+    min_speed_mps: 1.0            # [m/s] windows slower than this are UNKNOWN (creepage = slip/V)
+
+    # -- excitation and fit quality gates (§8.4: report UNKNOWN, never a guess) ---------------------
+    min_rms_creepage: 2.0e-5      # [-] RMS creepage a channel needs in a window to be fitted. Steady
+                                  #   curving at a_nc = 0.34 m/s^2 gives ~2.3e-4 (§8.3); at balance
+                                  #   the creepages are a few 1e-6 and the window is UNKNOWN. 2e-5 is
+                                  #   ~10x the bin-mean creepage noise of the estimator
+    min_fit_r2: 0.5               # [-] origin-fit R^2 = (sum F s)^2/(sum F^2 sum s^2) = forward/reverse
+                                  #   regression slope; below it the errors-in-variables bracket of the
+                                  #   slope is wider than a factor 2 and the channel is not used
+    fit_intercept: false          # false: F = -2 k s through the origin (§8.2), uses the steady curving
+                                  #   level (the main excitation). true: F = c - 2 k s, robust to
+                                  #   constant creepage/force biases but blind to steady curving
+    longitudinal_min_curvature_per_m: 3.333e-4  # [1/m] (R <= 3000 m) the k_x fit is used only in
+                                  #   curves: elsewhere the excitation of s_xL is irregularity-driven
+                                  #   and its unmeasured -lambda y_t/r0 term biases k_x toward LOW
+                                  #   (§8.4); the lateral fit carries straight track
+
+    # -- noise model of the fitted slope ratios -----------------------------------------------------
+    residual_correlation_length_m: 3.0   # [m] residual correlation length: effective number of
+                                  #   independent bins = n * min(1, this/bin_length_m) in the slope
+                                  #   standard error (dynamic response ~ V*tau = 3-10 m)
+    estimate_correlation_length_m: 0.3   # [m] correlation length of the estimator's force error
+                                  #   (~V/omega = 30/150 m): bin-mean force variance = P*min(1, this/bin)
+                                  #   is a floor under the residual variance
+    slope_ratio_model_std_lateral: 0.05  # [-] model-error std added to the lateral slope ratio: the
+                                  #   estimator/contact-law mismatch (spin, K_gy, roll-rate term, c_jj)
+                                  #   of a few %; also what keeps Dry/Wet honestly tied at small creepage
+    slope_ratio_model_std_longitudinal: 0.15  # [-] same for the longitudinal ratio: s_xL is a small
+                                  #   difference a kappa - lambda y/r0, so a 0.1 mm error in y-hat moves
+                                  #   it by ~15 % in steady curving (§7.3 z6, §8.2)
+    max_model_distance_sigma: 6.0 # [sigma] if no preset explains the fitted ratios within this RMS
+                                  #   distance the window is UNKNOWN (estimate or model failure, not a
+                                  #   condition)
+
+    # -- classes --------------------------------------------------------------------------------------
+    preset_family: null           # Polach preset family for the class models: null -> the vehicle's
+                                  #   contact.preset_family; paper | polach2005 (the latter has only dry
+                                  #   and wet; low and very_low then come from the paper's Table 2)
+    prior_probabilities: [0.25, 0.25, 0.25, 0.25]  # [-] prior P(DRY, WET, LOW, VERY_LOW), normalised;
+                                  #   uniform = decide on the data alone
+    saturation_check: true        # multiply each class likelihood by P(|F_wheel| <= mu0 Q (1+margin)),
+                                  #   per-wheel force from M_z/(2a) and F_y/2 (§8.3, §8.5): a force
+                                  #   above a preset's friction limit excludes it, whatever the creepage
+    saturation_margin: 0.1        # [-] allowance above mu0 Q (linear spin is not friction-bounded, §2.5)
+
+    # -- flange contact (§4.2, §4.4, §7.2, §8.5) --------------------------------------------------
+    flange_window_fraction: 0.3   # [-] a window is in flange contact if the caller's flange_hint is
+                                  #   true in at least this fraction of its bins
+    flange_clearance_fraction: 0.9  # [-] ... or if the quasi-static displacement r0(a kappa - s_xL)/lambda
+                                  #   reaches this fraction of the vehicle's flange clearance
+    flange_evidence_factor: 0.3   # [-] likelihood factor, in a flange-contact window, for classes that
+                                  #   could curve creep-only at the window's |a_nc| (§4.4): flange contact
+                                  #   is evidence of low adhesion; not 0, because irregularity can also
+                                  #   push a dry wheelset briefly onto the flange
+
+    # -- events (§8.5, §9.2) ----------------------------------------------------------------------
+    open_after_windows: 3         # [-] consecutive LOW/VERY_LOW windows needed to open an event (N)
+    close_after_windows: 3        # [-] consecutive not-low windows (incl. UNKNOWN) that close it (M,
+                                  #   hysteresis); with the 5 m hop = 15 m of contrary evidence
+    min_event_length_m: 20.0      # [m] an event opens only once its localised extent reaches this
+    worst_condition_min_probability: 0.5  # [-] an event is VERY_LOW only if some window classified
+                                  #   VERY_LOW with at least this probability (edge windows, which mix
+                                  #   dry and very-low data, look LOW and do not downgrade it)
+    localise_change_point: true   # refine event start/end by a two-slope change point over the bins of
+                                  #   the first/last low window; false -> window midpoint
+    change_point_min_bins: 3      # [-] fewest bins on either side of a change point
+    change_point_min_gain: 9.0    # [-] the change point must cut the normalised SSE by this (chi^2-
+                                  #   like, ~3 sigma) over a single slope, else the midpoint is used
