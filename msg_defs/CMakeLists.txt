@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/CreepForceEstimate.msg"
   "msg/AdhesionState.msg"
   "msg/AdhesionEvent.msg"
+  "msg/StreamStatus.msg"
   DEPENDENCIES std_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

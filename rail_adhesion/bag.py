@@ -170,6 +170,7 @@ class BagWriter:
         self._first_ns: int | None = None
         self._last_ns: int | None = None
         self._serialize = None
+        self._run_info: dict[str, str] = {}
         self.closed = False
 
     def add_topic(self, topic: Topic | str) -> int:
@@ -229,6 +230,11 @@ class BagWriter:
         for t_ns, data in zip(stamps_ns, blobs, strict=True):
             self.write(topic_name, int(t_ns), data)
 
+    def add_run_info(self, info: dict[str, str]) -> None:
+        """Key/value text stored as the MCAP metadata record ``rail_adhesion`` and in
+        metadata.yaml's ``custom_data``."""
+        self._run_info.update({str(k): str(v) for k, v in info.items()})
+
     @property
     def message_count(self) -> int:
         return sum(self._counts.values())
@@ -268,7 +274,8 @@ class BagWriter:
                         "message_count": self.message_count,
                     }
                 ],
-                "custom_data": {},
+                "custom_data": {k: v for k, v in self._run_info.items()
+                                if not k.startswith("file:")},
                 "ros_distro": ROS_DISTRO,
             }
         }
@@ -279,6 +286,8 @@ class BagWriter:
         self.closed = True
         text = yaml.safe_dump(self.metadata(), sort_keys=False)
         self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+        if self._run_info:
+            self._writer.add_metadata(RUN_INFO, self._run_info)
         self._writer.finish()
         self._file.close()
         tmp = self.directory / "metadata.yaml.tmp"
@@ -372,3 +381,66 @@ class BagReader:
         classes = {name: message_class(t) for name, t in self.topics.items()}
         for topic, t_ns, data in self.raw(topics):
             yield topic, t_ns, deserialize_message(data, classes[topic])
+
+
+# -- the scenario travels with the bag ---------------------------------------------------------
+
+RUN_INFO = "rail_adhesion"
+
+
+def scenario_files(scenario) -> dict[str, str]:
+    """The text of a scenario and of the files it names, made self-contained: the scenario's
+    ``vehicle`` (and ``sensors.noise_file``) point at files stored alongside it."""
+    raw = dict(scenario.raw)
+    files = {"vehicle.yaml": Path(scenario.vehicle_path).read_text()}
+    raw["vehicle"] = "vehicle.yaml"
+    sensors = dict(raw.get("sensors") or {})
+    if "noise_file" in sensors:
+        base = Path(scenario.source_path).parent if scenario.source_path else Path.cwd()
+        from rail_adhesion.vehicle import default_config_dir
+
+        for candidate in (base / sensors["noise_file"], default_config_dir().parent /
+                          sensors["noise_file"], default_config_dir() / sensors["noise_file"]):
+            if candidate.is_file():
+                files["sensors.yaml"] = candidate.read_text()
+                sensors["noise_file"] = "sensors.yaml"
+                raw["sensors"] = sensors
+                break
+    files["scenario.yaml"] = yaml.safe_dump(raw, sort_keys=False)
+    return files
+
+
+def write_run_info(writer: BagWriter, scenario) -> None:
+    """Store the scenario (and its vehicle) in the bag, so a replay has its track database."""
+    files = scenario_files(scenario)
+    writer.add_run_info({"scenario_name": scenario.name,
+                         **{f"file:{name}": text for name, text in files.items()}})
+
+
+def read_run_info(path: str | os.PathLike) -> dict[str, str]:
+    """The run information stored by :func:`write_run_info` ({} when the bag has none)."""
+    from mcap.reader import make_reader
+
+    mcap_path = resolve_bag(path)
+    with open(mcap_path, "rb") as f:
+        try:
+            for record in make_reader(f).iter_metadata():
+                if record.name == RUN_INFO:
+                    return dict(record.metadata)
+        except Exception as exc:
+            raise BagError(f"{mcap_path}: unreadable metadata ({exc})") from None
+    return {}
+
+
+def extract_scenario(path: str | os.PathLike, directory: str | os.PathLike) -> Path | None:
+    """Write the bag's stored scenario files into ``directory``; the scenario's path, or None
+    if the bag carries no scenario."""
+    info = read_run_info(path)
+    files = {k[5:]: v for k, v in info.items() if k.startswith("file:")}
+    if "scenario.yaml" not in files:
+        return None
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        (out / name).write_text(text)
+    return out / "scenario.yaml"

@@ -50,6 +50,14 @@ def build_parser() -> argparse.ArgumentParser:
     replay = sub.add_parser("replay", help="feed a recorded bag through estimator and detector")
     replay.add_argument("bag", help="rosbag2 directory or .mcap file")
     replay.add_argument("--out", required=True, help="output rosbag2 directory")
+    replay.add_argument("--rate", type=float, default=0.0,
+                        help="0: as fast as the graph allows (default); >0: recorded timing x rate")
+    replay.add_argument("--topics", nargs="+", default=None, metavar="TOPIC",
+                        help="topics to replay (default: the sensor topics and ground truth)")
+    replay.add_argument("--start-offset-s", type=float, default=0.0,
+                        help="skip this much of the bag from its start [s]")
+    replay.add_argument("--scenario", default=None,
+                        help="scenario (track database) to use instead of the one in the bag")
 
     report = sub.add_parser("report", help="plots and a summary of a recorded run")
     report.add_argument("dir", help="rosbag2 directory written by run or replay")
@@ -103,6 +111,10 @@ def cmd_curves(args: argparse.Namespace) -> int:
 def dispatch(args: argparse.Namespace) -> int:
     if args.verb == "curves":
         return cmd_curves(args)
+    if args.verb == "replay":
+        from rail_adhesion.commands.replay import run_replay_command
+
+        return run_replay_command(args)
     if args.verb == "run":
         from rail_adhesion.commands.run import run_scenario
 

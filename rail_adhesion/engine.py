@@ -47,3 +47,128 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     if progress is not None:
         progress(1.0)
     return SimulationRun(scenario, truth, readings, variances)
+
+
+def sensor_messages(run: SimulationRun):
+    """The run's sensor messages in the pipeline's canonical order (time, then kind)."""
+    from rail_adhesion.pipeline import (
+        BOGIE_IMU,
+        DEFLECTION,
+        POSITION,
+        WHEELSET_IMU,
+        SensorMessage,
+    )
+    from rail_adhesion.ros_time import seconds_to_ns
+
+    r = run.readings
+    columns = (
+        (POSITION, r["odometry_chainage"], r["odometry_speed"]),
+        (WHEELSET_IMU, r["wheelset_gyro"], r["wheelset_accelerometer"]),
+        (BOGIE_IMU, r["bogie_gyro"], r["bogie_accelerometer"]),
+        (DEFLECTION, r["suspension_lateral_deflection"], r["suspension_yaw_deflection"]),
+    )
+    stamps = [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+    lists = [(kind, a.tolist(), b.tolist()) for kind, a, b in columns]
+    for k, t_ns in enumerate(stamps):
+        yield [SensorMessage(kind, t_ns, a[k], b[k]) for kind, a, b in lists]
+
+
+@dataclass
+class EstimateRecord:
+    """One creep-force estimate per sample time (after all of its sensor messages)."""
+
+    t_ns: np.ndarray
+    chainage_m: np.ndarray
+    lateral_force_n: np.ndarray
+    yaw_moment_nm: np.ndarray
+    force_covariance: np.ndarray  # (n, 2, 2)
+    creepage_lateral: np.ndarray
+    creepage_longitudinal_left: np.ndarray
+    state: np.ndarray  # (n, 8)
+    state_variance: np.ndarray  # (n, 8)
+    nis: np.ndarray
+    nis_dof: np.ndarray
+    estimates: list = field(default_factory=list, repr=False)
+
+    @classmethod
+    def from_estimates(cls, t_ns: list[int], estimates: list) -> EstimateRecord:
+        def col(name):
+            return np.array([getattr(e, name) for e in estimates], dtype=float)
+
+        return cls(
+            t_ns=np.asarray(t_ns, dtype=np.int64), chainage_m=col("chainage_m"),
+            lateral_force_n=col("lateral_force_n"), yaw_moment_nm=col("yaw_moment_nm"),
+            force_covariance=np.array([e.force_covariance for e in estimates]).reshape(-1, 2, 2),
+            creepage_lateral=col("creepage_lateral"),
+            creepage_longitudinal_left=col("creepage_longitudinal_left"),
+            state=np.array([e.state for e in estimates]).reshape(-1, 8),
+            state_variance=np.array([e.state_variance for e in estimates]).reshape(-1, 8),
+            nis=col("nis"), nis_dof=col("nis_dof"), estimates=list(estimates))
+
+
+def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None
+             ) -> EstimateRecord:
+    """Run the estimator stage over the run's sensor messages (the ROS node's code path)."""
+    from rail_adhesion.pipeline import EstimatorStage
+
+    scenario = run.scenario
+    stage = EstimatorStage(scenario.vehicle, scenario.track, config, scenario.sensors.rate_hz)
+    stamps, outs = [], []
+    n = len(run.truth)
+    every = max(1, n // 50)
+    for k, group in enumerate(sensor_messages(run)):
+        out = stage.feed_group(group)
+        if out is not None:
+            stamps.append(group[0].t_ns)
+            outs.append(out)
+        if progress is not None and k % every == 0:
+            progress(k / n)
+    return EstimateRecord.from_estimates(stamps, outs)
+
+
+def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
+    """Run the detector stage over the estimates (the ROS node's code path); the outputs
+    (AdhesionState and AdhesionEvent, in publication order) with the stamp they follow."""
+    from rail_adhesion.pipeline import DetectorStage
+
+    scenario = run.scenario
+    stage = DetectorStage(scenario.vehicle, scenario.track, config)
+    outputs = []
+    for t_ns, e in zip(estimates.t_ns.tolist(), estimates.estimates, strict=True):
+        cov = e.force_covariance
+        cov = ((float(cov[0, 0]), float(cov[0, 1])), (float(cov[1, 0]), float(cov[1, 1])))
+        outputs += stage.feed(t_ns * 1e-9, float(e.chainage_m), float(e.lateral_force_n),
+                              float(e.yaw_moment_nm), float(e.creepage_lateral),
+                              float(e.creepage_longitudinal_left), cov)
+    outputs += stage.finish()
+    return outputs
+
+
+@dataclass
+class PipelineRun:
+    """Everything one offline run produced."""
+
+    simulation: SimulationRun
+    estimates: EstimateRecord
+    detections: list
+
+    @property
+    def events(self) -> list:
+        from rail_adhesion.detector import AdhesionEvent
+
+        return [d for d in self.detections if isinstance(d, AdhesionEvent)]
+
+
+def run_offline(scenario: Scenario, estimator_config=None, detector_config=None,
+                progress: Callable[[float], None] | None = None) -> PipelineRun:
+    """Simulate, estimate and detect in one process (no ROS)."""
+
+    def part(lo, hi):
+        return None if progress is None else (lambda f: progress(lo + (hi - lo) * f))
+
+    simulation = simulate(scenario, part(0.0, 0.3))
+    estimates = estimate(simulation, estimator_config, part(0.3, 0.95))
+    detections = detect(simulation, estimates, detector_config)
+    if progress is not None:
+        progress(1.0)
+    return PipelineRun(simulation, estimates, detections)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 from rail_adhesion import ros_messages as rm
 from rail_adhesion import topics
-from rail_adhesion.bag import BagWriter
-from rail_adhesion.engine import SimulationRun
+from rail_adhesion.bag import BagWriter, write_run_info
+from rail_adhesion.engine import EstimateRecord, PipelineRun, SimulationRun
 
 
 def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
@@ -39,7 +39,35 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     return written
 
 
+def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list) -> int:
+    """Creep-force estimates, adhesion states and events, as the estimator and detector
+    nodes publish them (ROS engine) — the same conversions, so the same messages."""
+    from rail_adhesion.detector import AdhesionEvent
+
+    for topic in topics.ESTIMATE_TOPICS:
+        bag.add_topic(topic)
+    for t_ns, e in zip(estimates.t_ns.tolist(), estimates.estimates, strict=True):
+        bag.write_message(topics.CREEP_FORCES.name, t_ns, rm.estimate_message(e, t_ns))
+    for d in detections:
+        if isinstance(d, AdhesionEvent):
+            msg = rm.adhesion_event_message(d)
+            bag.write_message(topics.ADHESION_EVENTS.name, rm.stamp_ns(msg.header), msg)
+        else:
+            msg = rm.adhesion_state_message(d)
+            bag.write_message(topics.ADHESION_STATE.name, rm.stamp_ns(msg.header), msg)
+    return len(estimates.estimates) + len(detections)
+
+
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
     with BagWriter(out_dir) as bag:
         write_simulation(bag, run)
+    return Path(out_dir)
+
+
+def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
+    """The offline engine's bag: the topics the ROS engine's recorder writes."""
+    with BagWriter(out_dir) as bag:
+        write_run_info(bag, result.simulation.scenario)
+        write_simulation(bag, result.simulation)
+        write_detections(bag, result.estimates, result.detections)
     return Path(out_dir)

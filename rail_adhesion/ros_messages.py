@@ -15,8 +15,18 @@ from __future__ import annotations
 import math
 
 from builtin_interfaces.msg import Time
-from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition, WheelContact
+from rail_adhesion_msgs.msg import (
+    AdhesionEvent,
+    AdhesionState,
+    CreepForceEstimate,
+    GroundTruth,
+    SuspensionDeflection,
+    TrackPosition,
+    WheelContact,
+)
 from sensor_msgs.msg import Imu
+
+from rail_adhesion.ros_time import seconds_to_ns
 
 UNMEASURED_VARIANCE = 1.0e9
 
@@ -24,10 +34,6 @@ FRAME_WHEELSET = "wheelset"
 FRAME_BOGIE = "bogie"
 FRAME_TRACK = "track"
 FRAME_MAP = "map"
-
-
-def seconds_to_ns(t_s: float) -> int:
-    return round(t_s * 1e9)
 
 
 def stamp(t_ns: int) -> Time:
@@ -128,3 +134,73 @@ def truth_message(t_ns: int, sample) -> GroundTruth:
     msg.left = _wheel(sample, "left")
     msg.right = _wheel(sample, "right")
     return msg
+
+
+def estimate_message(out, t_ns: int):
+    """CreepForceEstimate from a core :class:`rail_adhesion.estimator.CreepForceEstimate`."""
+    msg = CreepForceEstimate()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_TRACK
+    msg.chainage_m = float(out.chainage_m)
+    msg.lateral_force_n = float(out.lateral_force_n)
+    msg.yaw_moment_nm = float(out.yaw_moment_nm)
+    msg.covariance = [float(v) for v in out.force_covariance.ravel()]
+    msg.creepage_y = float(out.creepage_lateral)
+    msg.creepage_x_left = float(out.creepage_longitudinal_left)
+    msg.state = [float(v) for v in out.state]
+    msg.state_variance = [float(v) for v in out.state_variance]
+    msg.nis = float(out.nis) if math.isfinite(out.nis) else 0.0
+    msg.nis_dof = int(out.nis_dof)
+    msg.last_sensor = out.sensor
+    msg.healthy = True
+    return msg
+
+
+def adhesion_state_message(state) -> AdhesionState:
+    """AdhesionState from a core :class:`rail_adhesion.detector.AdhesionState`."""
+    msg = AdhesionState()
+    msg.header.stamp = stamp(seconds_to_ns(state.stamp_s))
+    msg.header.frame_id = state.frame_id
+    msg.chainage_m = float(state.chainage_m)
+    msg.window_start_m = float(state.window_start_m)
+    msg.condition = int(state.condition)
+    msg.probabilities = [float(p) for p in state.probabilities]
+    msg.excitation_ok = bool(state.excitation_ok)
+    msg.excitation = float(state.excitation)
+    msg.slope_ratio_lateral = float(state.slope_ratio_lateral)
+    msg.slope_ratio_longitudinal = float(state.slope_ratio_longitudinal)
+    msg.confidence = float(state.confidence)
+    msg.flange_contact = bool(state.flange_contact)
+    return msg
+
+
+def adhesion_event_message(event) -> AdhesionEvent:
+    """AdhesionEvent from a core :class:`rail_adhesion.detector.AdhesionEvent`."""
+    msg = AdhesionEvent()
+    msg.header.stamp = stamp(seconds_to_ns(event.stamp_s))
+    msg.header.frame_id = event.frame_id
+    msg.event_id = int(event.event_id)
+    msg.status = int(event.status)
+    msg.condition = int(event.condition)
+    msg.start_chainage_m = float(event.start_chainage_m)
+    msg.end_chainage_m = float(event.end_chainage_m)
+    msg.latitude_deg = float(event.latitude_deg)
+    msg.longitude_deg = float(event.longitude_deg)
+    msg.end_latitude_deg = float(event.end_latitude_deg)
+    msg.end_longitude_deg = float(event.end_longitude_deg)
+    msg.confidence = float(event.confidence)
+    msg.min_slope_ratio = float(event.min_slope_ratio)
+    return msg
+
+
+def estimate_fields(msg) -> tuple:
+    """The detector's inputs from a CreepForceEstimate message."""
+    return (
+        msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
+        msg.chainage_m,
+        msg.lateral_force_n,
+        msg.yaw_moment_nm,
+        msg.creepage_y,
+        msg.creepage_x_left,
+        ((msg.covariance[0], msg.covariance[1]), (msg.covariance[2], msg.covariance[3])),
+    )

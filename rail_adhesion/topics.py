@@ -27,6 +27,8 @@ QOS = {
     "latched": QosSpec("reliable", "transient_local", 1),
     "events": QosSpec("reliable", "transient_local", 1000),
     "clock": QosSpec("best_effort", "volatile", 1),
+    # each node's latest status survives for late joiners (the end of a stream is never missed)
+    "status": QosSpec("reliable", "transient_local", 50),
 }
 
 
@@ -53,12 +55,13 @@ ADHESION_STATE = Topic("/adhesion/state", MSGS + "AdhesionState", "stream")
 ADHESION_EVENTS = Topic("/adhesion/events", MSGS + "AdhesionEvent", "events")
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "stream")
 CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", "clock")
+STATUS = Topic("/pipeline/status", MSGS + "StreamStatus", "status")
 
 SENSOR_TOPICS = (WHEELSET_IMU, BOGIE_IMU, SUSPENSION, POSITION)
 SIMULATOR_TOPICS = (*SENSOR_TOPICS, GROUND_TRUTH)
 ESTIMATE_TOPICS = (CREEP_FORCES, ADHESION_STATE, ADHESION_EVENTS)
 ALL_TOPICS = (*SIMULATOR_TOPICS, *ESTIMATE_TOPICS, DIAGNOSTICS)
-BY_NAME = {t.name: t for t in (*ALL_TOPICS, CLOCK)}
+BY_NAME = {t.name: t for t in (*ALL_TOPICS, CLOCK, STATUS)}
 
 _INFINITE = {"sec": 9223372036, "nsec": 854775807}  # rmw's "infinite" duration as rosbag2 writes it
 

@@ -16,6 +16,7 @@ MESSAGE_TYPES = (
     "AdhesionState",
     "AdhesionEvent",
     "WheelContact",
+    "StreamStatus",
 )
 
 
@@ -41,6 +42,10 @@ def _fill(msg, seed: float):
             setattr(msg, field, int(value_seed) % 200)
         elif ftype == "boolean":
             setattr(msg, field, index % 2 == 0)
+        elif ftype == "sequence<string>":
+            setattr(msg, field, [f"{field}-a", f"{field}-b"])
+        elif ftype.startswith("sequence<uint"):
+            setattr(msg, field, [int(value_seed), int(value_seed) + 7])
         elif ftype == "string":
             setattr(msg, field, f"field-{field}")
         elif ftype == "std_msgs/Header":
@@ -59,6 +64,8 @@ def _assert_equal(sent, received, path: str = ""):
             assert list(b) == pytest.approx(list(a)), where
         elif ftype in ("double", "float"):
             assert math.isclose(a, b, rel_tol=1e-6), where
+        elif ftype.startswith("sequence<"):
+            assert list(b) == list(a), where
         elif "/" in ftype:
             if ftype == "std_msgs/Header":
                 assert (a.stamp.sec, a.stamp.nanosec, a.frame_id) == (

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 
 import pytest
 from conftest import INSTALL_LIB, NODE_EXECUTABLES
@@ -19,11 +20,49 @@ def test_executable_installed(name):
     assert first_line.startswith("#!") and ".venv" in first_line
 
 
+@pytest.fixture
+def small_bag(tmp_path):
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion.bag import BagWriter
+
+    with BagWriter(tmp_path / "small") as bag:
+        bag.write_message("/wheelset/imu", 1_000_000, Imu())
+    return tmp_path / "small"
+
+
+def _args(name, tmp_path, small_bag):
+    if name == "recorder":
+        return ["--ros-args", "-p", f"output:={tmp_path / 'rec'}"]
+    if name == "replay":
+        return ["--ros-args", "-p", f"bag:={small_bag}"]
+    return []
+
+
 @pytest.mark.parametrize("name", NODE_EXECUTABLES)
-def test_node_joins_graph_and_stops_cleanly(ros_graph, node_process, name):
+def test_node_joins_graph_and_stops_cleanly(ros_graph, node_process, tmp_path, small_bag, name):
     observer = ros_graph.node(f"observer_{name}")
-    proc = node_process(name)
+    proc = node_process(name, *_args(name, tmp_path, small_bag))
     joined = ros_graph.wait_for_node(observer, name, timeout_s=30.0)
     code, output = proc.stop()
     assert joined, f"{name} never appeared in the graph; output:\n{output}"
     assert code == 0, f"{name} exited {code}; output:\n{output}"
+
+
+@pytest.mark.parametrize(
+    "name, args, needle",
+    [
+        ("recorder", [], "output"),
+        ("replay", ["-p", "bag:=/nonexistent/bag"], "no such bag"),
+        ("simulator", ["-p", "pace:=warp"], "pace"),
+        ("simulator", ["-p", "scenario:=/nonexistent.yaml"], "nonexistent"),
+        ("estimator", ["-p", "mode:=fastest"], "mode"),
+        ("detector", ["-p", "window_length_m:=-3.0"], "window_length_m"),
+    ],
+)
+def test_invalid_parameters_refused_with_reason(name, args, needle):
+    result = subprocess.run([str(INSTALL_LIB / name), "--ros-args", *args], capture_output=True,
+                            text=True, timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert needle in result.stderr
+    assert "Traceback" not in result.stderr

@@ -6,7 +6,7 @@ import argparse
 import sys
 import time
 
-from rail_adhesion.cli import InputError, NotAvailable, output_dir
+from rail_adhesion.cli import InputError, output_dir
 
 
 class Progress:
@@ -16,43 +16,43 @@ class Progress:
         self.label = label
         self.start = time.monotonic()
         self.tty = sys.stderr.isatty()
-        self.last_pct = -1
+        self.last_step = -1
 
     def __call__(self, fraction: float) -> None:
-        pct = int(100 * fraction)
-        if pct == self.last_pct or (not self.tty and pct % 25 and pct != 100):
+        step = int(100 * fraction) if self.tty else int(4 * fraction) * 25
+        if step == self.last_step:
             return
-        self.last_pct = pct
+        self.last_step = step
         elapsed = time.monotonic() - self.start
-        end = "\r" if self.tty and pct < 100 else "\n"
-        print(f"{self.label}: {pct:3d} % ({elapsed:.1f} s)", end=end, file=sys.stderr, flush=True)
+        end = "\r" if self.tty and fraction < 1.0 else "\n"
+        print(f"{self.label}: {step:3d} % ({elapsed:.1f} s)", end=end, file=sys.stderr,
+              flush=True)
 
 
 def run_scenario(args: argparse.Namespace) -> int:
     from rail_adhesion.scenario import load_scenario
 
-    if args.engine == "ros":
-        raise NotAvailable(
-            "rail-adhesion run --engine ros: not available in this version yet; "
-            "use --engine offline"
-        )
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario)  # validates before anything runs
     out = output_dir(args.out, must_be_new=True)
-    if (out / "metadata.yaml").exists():
-        raise InputError(f"--out {args.out}: already holds a bag")
-
-    from rail_adhesion.engine import simulate
-    from rail_adhesion.recording import record_simulation
-
+    if args.processes and args.engine != "ros":
+        raise InputError("--processes: only with --engine ros")
+    progress = Progress(f"{scenario.name} ({args.engine})")
     started = time.monotonic()
-    run = simulate(scenario, progress=Progress(f"simulating {scenario.name}"))
-    record_simulation(out, run)
+    if args.engine == "offline":
+        from rail_adhesion.engine import run_offline
+        from rail_adhesion.recording import record_pipeline
+
+        record_pipeline(out, run_offline(scenario, progress=progress))
+    else:
+        from rail_adhesion.ros_engine import run_pipeline
+
+        run_pipeline(args.scenario, out, processes=args.processes,
+                     progress=None if args.processes else progress)
     elapsed = time.monotonic() - started
-    truth = run.truth
-    print(f"scenario {scenario.name}: {scenario.track.length_m:.0f} m at {scenario.speed_mps:g} m/s"
-          f" ({scenario.duration_s:.1f} s simulated in {elapsed:.1f} s), {len(truth)} samples")
-    print(f"  peak |F_y| {abs(truth.lateral_force_n).max():.0f} N, "
-          f"peak |M_z| {abs(truth.yaw_moment_nm).max():.0f} N m, "
-          f"flange contact {100 * (truth.flange_force_n != 0).mean():.1f} % of samples")
-    print(f"bag written to {out}")
+    from rail_adhesion.summary import print_summary
+
+    print(f"scenario {scenario.name}: {scenario.track.length_m:.0f} m at "
+          f"{scenario.speed_mps:g} m/s, {scenario.duration_s:.1f} s simulated in {elapsed:.1f} s "
+          f"({scenario.duration_s / max(elapsed, 1e-9):.1f}x real time), engine {args.engine}")
+    print_summary(out)
     return 0

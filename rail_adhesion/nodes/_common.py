@@ -1,11 +1,15 @@
-"""Shared plumbing of the node executables: environment, init, spin and clean shutdown."""
+"""Shared plumbing of the nodes: environment, QoS, YAML parameters, stream status, spinning."""
 
 from __future__ import annotations
 
 import os
 import signal
 import sys
-from collections.abc import Callable, Sequence
+import time
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+
+from rail_adhesion.topics import QOS, STATUS
 
 
 def ros_environment() -> None:
@@ -17,45 +21,288 @@ def ros_environment() -> None:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 
-def spin_node(make_node: Callable[[], object], args: Sequence[str] | None = None) -> int:
-    """Init rclpy, build the node, spin until SIGINT/SIGTERM or until the node asks to stop.
+def qos_profile(kind: str):
+    """rclpy QoS profile of a :data:`rail_adhesion.topics.QOS` entry."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-    A node may set ``node.done = True`` to end the spin (e.g. the simulator at the end of the
-    route). Returns the process exit code.
+    spec = QOS[kind]
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST if spec.history == "keep_last" else HistoryPolicy.KEEP_ALL,
+        depth=spec.depth,
+        reliability=(ReliabilityPolicy.RELIABLE if spec.reliability == "reliable"
+                     else ReliabilityPolicy.BEST_EFFORT),
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL if spec.durability == "transient_local"
+                    else DurabilityPolicy.VOLATILE),
+    )
+
+
+# -- parameters -------------------------------------------------------------------------------
+
+def flatten(tree: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def unflatten(flat: dict) -> dict:
+    tree: dict = {}
+    for name, value in flat.items():
+        node = tree
+        *parents, leaf = name.split(".")
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = value
+    return tree
+
+
+def read_ros_parameters(path: Path, node_name: str) -> dict:
+    """The ``<node>: ros__parameters:`` mapping of a parameter file (nested, as written)."""
+    import yaml
+
+    data = yaml.safe_load(Path(path).read_text()) or {}
+    try:
+        return dict(data[node_name]["ros__parameters"])
+    except (KeyError, TypeError):
+        raise ValueError(f"{path}: no '{node_name}: ros__parameters:' section") from None
+
+
+def declare_tree(node, defaults: dict, descriptions: dict | None = None) -> dict:
+    """Declare every (flattened) key of ``defaults`` as a parameter and return the values in
+    force (defaults overridden by --params-file / -p), as a nested dict.
+
+    The types come from the defaults; rclpy refuses an override of another type.
     """
+    from rcl_interfaces.msg import ParameterDescriptor
+
+    descriptions = descriptions or {}
+    values = {}
+    for name, default in flatten(defaults).items():
+        descriptor = ParameterDescriptor(description=descriptions.get(name, ""))
+        nullable = default is None
+        if nullable:
+            default = ""  # YAML null ("use the built-in choice") is the empty string here
+        elif isinstance(default, list) and not default:
+            default = [""]  # an empty list has no type; string list by convention
+        value = node.declare_parameter(name, default, descriptor).value
+        values[name] = None if nullable and value == "" else value
+    return unflatten(values)
+
+
+def share_config(name: str) -> Path:
+    from rail_adhesion.vehicle import default_config_dir
+
+    return default_config_dir() / name
+
+
+# -- stream status (flow control and end of stream) -------------------------------------------
+
+class StreamReporter:
+    """Publishes this node's :data:`STATUS` (counts per topic, newest stamp, finished)."""
+
+    def __init__(self, node, name: str, topics: Iterable[str], every: int = 25) -> None:
+        from rail_adhesion_msgs.msg import StreamStatus
+
+        self._cls = StreamStatus
+        self.node = node
+        self.name = name
+        self.counts = dict.fromkeys(topics, 0)
+        self.every = max(1, int(every))
+        self.stamp_ns = 0
+        self.finished = False
+        self._since = 0
+        self.publisher = node.create_publisher(StreamStatus, STATUS.name, qos_profile("status"))
+
+    def count(self, topic: str, stamp_ns: int | None = None, n: int = 1) -> None:
+        self.counts[topic] = self.counts.get(topic, 0) + n
+        if stamp_ns is not None and stamp_ns > self.stamp_ns:
+            self.stamp_ns = stamp_ns
+        self._since += n
+
+    def progress(self, stamp_ns: int | None = None) -> None:
+        """Publish when ``every`` messages have been counted since the last report."""
+        if stamp_ns is not None and stamp_ns > self.stamp_ns:
+            self.stamp_ns = stamp_ns
+        if self._since >= self.every:
+            self.publish()
+
+    def publish(self, finished: bool = False) -> None:
+        from rail_adhesion.ros_messages import stamp
+
+        self.finished = self.finished or finished
+        msg = self._cls()
+        msg.header.stamp = stamp(self.stamp_ns)
+        msg.header.frame_id = self.name
+        msg.node = self.name
+        msg.finished = self.finished
+        msg.topics = list(self.counts)
+        msg.counts = [int(c) for c in self.counts.values()]
+        self.publisher.publish(msg)
+        self._since = 0
+
+
+class StreamMonitor:
+    """Latest status of every other node: who is up, who has finished, how far they are."""
+
+    def __init__(self, node, own_name: str) -> None:
+        from rail_adhesion_msgs.msg import StreamStatus
+
+        self.own_name = own_name
+        self.latest: dict = {}
+        node.create_subscription(StreamStatus, STATUS.name, self._on_status,
+                                 qos_profile("status"))
+
+    def _on_status(self, msg) -> None:
+        if msg.node != self.own_name:
+            self.latest[msg.node] = msg
+
+    def seen(self, name: str) -> bool:
+        return name in self.latest
+
+    def finished(self, name: str) -> bool:
+        msg = self.latest.get(name)
+        return bool(msg and msg.finished)
+
+    def stamp_ns(self, name: str) -> int:
+        msg = self.latest.get(name)
+        if msg is None:
+            return -1
+        return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+
+    def counts(self, name: str) -> dict[str, int]:
+        msg = self.latest.get(name)
+        return {} if msg is None else dict(zip(msg.topics, msg.counts, strict=False))
+
+    def complete(self, producers: Iterable[str], received: dict[str, int]) -> bool:
+        """True when every producer has finished and every message it announced on a topic
+        in ``received`` has arrived."""
+        for name in producers:
+            if not self.finished(name):
+                return False
+            for topic, count in self.counts(name).items():
+                if topic in received and received[topic] < count:
+                    return False
+        return True
+
+
+# -- diagnostics ------------------------------------------------------------------------------
+
+class Diagnostics:
+    """One DiagnosticStatus per node on /diagnostics, about once a second."""
+
+    def __init__(self, node, name: str, period_s: float = 1.0) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        from rail_adhesion.topics import DIAGNOSTICS
+
+        self.node = node
+        self.name = name
+        self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name,
+                                               qos_profile("stream"))
+        self.period_s = period_s
+        self._last = 0.0
+        self._start = time.monotonic()
+
+    def maybe_publish(self, stamp_ns: int, level: int, message: str, values: dict) -> None:
+        now = time.monotonic()
+        if now - self._last < self.period_s:
+            return
+        self.publish(stamp_ns, level, message, values)
+
+    def publish(self, stamp_ns: int, level: int, message: str, values: dict) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        from rail_adhesion.ros_messages import stamp
+
+        self._last = time.monotonic()
+        array = DiagnosticArray()
+        array.header.stamp = stamp(stamp_ns)
+        status = DiagnosticStatus(level=bytes([level]), name=f"rail_adhesion/{self.name}",
+                                  message=message, hardware_id=self.name)
+        status.values = [KeyValue(key=str(k), value=str(v)) for k, v in values.items()]
+        array.status = [status]
+        self.publisher.publish(array)
+
+
+# -- spinning ---------------------------------------------------------------------------------
+
+def make_executor(context):
+    """The fastest executor rclpy offers here (EventsExecutor), else the single-threaded one."""
+    try:
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    except Exception:  # pragma: no cover - depends on the rclpy build
+        from rclpy.executors import SingleThreadedExecutor
+
+        return SingleThreadedExecutor(context=context)
+
+
+def spin_nodes(context, nodes: Sequence, until: Callable[[], bool] | None = None,
+               timeout_s: float | None = None) -> bool:
+    """Spin ``nodes`` on one executor until ``until()`` (or every node's ``done``), a signal,
+    or the timeout. Returns True if the stop condition was met."""
+    import rclpy
+
+    executor = make_executor(context)
+    for node in nodes:
+        executor.add_node(node)
+    stop = {"signal": False}
+
+    def on_signal(signum, frame):
+        stop["signal"] = True
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+    done = until or (lambda: all(getattr(n, "done", False) for n in nodes))
+    reached = False
+    try:
+        while rclpy.ok(context=context) and not stop["signal"]:
+            if done():
+                reached = True
+                break
+            if deadline is not None and time.monotonic() > deadline:
+                break
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        for node in nodes:
+            executor.remove_node(node)
+        executor.shutdown()
+    return reached
+
+
+def spin_node(make_node: Callable, args: Sequence[str] | None = None) -> int:
+    """Entry point of a node executable: init, build the node, spin until SIGINT/SIGTERM or
+    until the node sets ``done``; ``node.close()`` runs on every exit path."""
     ros_environment()
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
     argv = list(sys.argv if args is None else args)
     context = rclpy.Context()
     rclpy.init(args=argv, context=context)
-    stop = {"requested": False}
-
-    def request_stop(signum, frame):
-        stop["requested"] = True
-
-    signal.signal(signal.SIGTERM, request_stop)
-    signal.signal(signal.SIGINT, request_stop)
-    executor = SingleThreadedExecutor(context=context)
     node = None
+    code = 0
     try:
-        node = make_node(context)
-        executor.add_node(node)
-        while rclpy.ok(context=context) and not stop["requested"]:
-            executor.spin_once(timeout_sec=0.1)
-            if getattr(node, "done", False):
-                break
-    except (KeyboardInterrupt, ExternalShutdownException):
+        try:
+            node = make_node(context)
+        except ValueError as exc:  # invalid parameter or configuration: say why, exit 2
+            print(f"{Path(argv[0]).name}: {exc}", file=sys.stderr)
+            return 2
+        spin_nodes(context, [node])
+    except KeyboardInterrupt:
         pass
     finally:
         if node is not None:
             close = getattr(node, "close", None)
             if close is not None:
                 close()
-            executor.remove_node(node)
             node.destroy_node()
-        executor.shutdown()
         if context.ok():
             rclpy.shutdown(context=context)
-    return 0
+    return code

@@ -1,21 +1,106 @@
-"""Recorder node: writes the pipeline's topics to an MCAP rosbag2 directory."""
+"""Recorder node: writes the pipeline's topics to an MCAP rosbag2 directory.
+
+Subscriptions are raw (the serialised CDR is written as received, nothing is deserialised);
+the log time of a message is its header stamp, i.e. sensor/simulation time, so bags from the
+ROS and the offline engines line up sample for sample. The bag is finished (summary and
+metadata.yaml) when every producer has finished and all its messages have arrived, and on
+SIGINT/SIGTERM.
+"""
 
 from __future__ import annotations
 
+import struct
 import sys
 
-from rail_adhesion.nodes._common import spin_node
+from rail_adhesion.nodes._common import (
+    StreamMonitor,
+    StreamReporter,
+    declare_tree,
+    qos_profile,
+    read_ros_parameters,
+    share_config,
+    spin_node,
+)
 
 NODE_NAME = "recorder"
+_STAMP = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
 
 
-def make_node(context):
+def header_stamp_ns(data: bytes) -> int:
+    """Stamp of a CDR message whose first field is a Header (or a Time, as in Clock)."""
+    sec, nanosec = _STAMP.unpack_from(data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
+def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
+
+    from rail_adhesion import topics
+    from rail_adhesion.bag import BagWriter, message_class
+
+    defaults = read_ros_parameters(share_config("recorder.yaml"), NODE_NAME)
 
     class RecorderNode(Node):
         def __init__(self):
-            super().__init__(NODE_NAME, context=context)
-            self.declare_parameter("output", "")
+            params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
+            super().__init__(name, context=context, parameter_overrides=params)
+            p = declare_tree(self, defaults)
+            if not p["output"]:
+                raise ValueError("parameter output: the bag directory is required")
+            if p["compression"] not in ("zstd", "lz4", "none"):
+                raise ValueError(f"parameter compression: zstd, lz4 or none (got "
+                                 f"{p['compression']!r})")
+            unknown = [t for t in p["topics"] if t not in topics.BY_NAME]
+            if unknown:
+                raise ValueError(f"parameter topics: unknown topic(s) {unknown}")
+            self.bag = BagWriter(p["output"], chunk_size=int(p["chunk_size"]),
+                                 compression=p["compression"])
+            if p["scenario"]:
+                from rail_adhesion.bag import write_run_info
+                from rail_adhesion.scenario import load_scenario
+
+                write_run_info(self.bag, load_scenario(p["scenario"]))
+            self.producers = [x for x in p["producers"] if x]
+            self.received = {}
+            for topic_name in p["topics"]:
+                topic = topics.BY_NAME[topic_name]
+                self.bag.add_topic(topic)
+                self.received[topic_name] = 0
+                self.create_subscription(message_class(topic.type_name), topic_name,
+                                         self._callback(topic_name), qos_profile(topic.qos),
+                                         raw=True)
+            self.reporter = StreamReporter(self, name, self.received, every=250)
+            self.monitor = StreamMonitor(self, name)
+            self.done = False
+            self.create_timer(0.05, self._check_end)
+            self.reporter.publish()
+
+        def _callback(self, topic_name):
+            write = self.bag.write
+
+            def on_message(data: bytes) -> None:
+                t_ns = header_stamp_ns(data)
+                write(topic_name, t_ns, data)
+                self.received[topic_name] += 1
+                self.reporter.count(topic_name, t_ns)
+                self.reporter.progress()
+
+            return on_message
+
+        def _check_end(self) -> None:
+            if self.done or not self.producers:
+                return
+            if self.monitor.complete(self.producers, self.received):
+                self.close()
+                self.get_logger().info(
+                    f"bag complete: {self.bag.message_count} messages in {self.bag.directory}")
+
+        def close(self) -> None:
+            if not self.bag.closed:
+                self.bag.close()
+                self.reporter.publish(finished=True)
+            self.done = True
 
     return RecorderNode()
 

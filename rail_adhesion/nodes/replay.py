@@ -1,24 +1,135 @@
-"""Replay node: publishes a recorded bag's sensor topics with their original timing."""
+"""Replay node: publishes a recorded bag's topics with their original timing, scaled by
+``rate``, or as fast as the consumers allow (rate 0). The serialised messages are published
+as recorded (no deserialisation); /clock follows the recorded time.
+"""
 
 from __future__ import annotations
 
 import sys
+import time
 
-from rail_adhesion.nodes._common import spin_node
+from rail_adhesion.nodes._common import (
+    StreamMonitor,
+    StreamReporter,
+    declare_tree,
+    qos_profile,
+    read_ros_parameters,
+    share_config,
+    spin_node,
+)
 
 NODE_NAME = "replay"
 
 
-def make_node(context):
+def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
     from rosgraph_msgs.msg import Clock
+
+    from rail_adhesion import ros_messages as rm
+    from rail_adhesion import topics
+    from rail_adhesion.bag import BagReader, message_class
+
+    defaults = read_ros_parameters(share_config("replay.yaml"), NODE_NAME)
 
     class ReplayNode(Node):
         def __init__(self):
-            super().__init__(NODE_NAME, context=context)
-            self.declare_parameter("bag", "")
-            self.declare_parameter("rate", 1.0)
-            self.clock = self.create_publisher(Clock, "/clock", 10)
+            params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
+            super().__init__(name, context=context, parameter_overrides=params)
+            p = declare_tree(self, defaults)
+            if not p["bag"]:
+                raise ValueError("parameter bag: the bag to replay is required")
+            if p["rate"] < 0 or p["start_offset_s"] < 0 or p["lead_s"] <= 0:
+                raise ValueError("parameters rate, start_offset_s must be >= 0 and lead_s > 0")
+            self.p = p
+            self.reader = BagReader(p["bag"])
+            wanted = [t for t in p["topics"] if t in self.reader.topics]
+            if not wanted:
+                raise ValueError(f"parameter topics: none of {p['topics']} is in {p['bag']}")
+            self.pub = {}
+            for topic_name in wanted:
+                type_name = self.reader.topics[topic_name]
+                known = topics.BY_NAME.get(topic_name)
+                qos = qos_profile(known.qos if known else "sensor")
+                self.pub[topic_name] = self.create_publisher(message_class(type_name),
+                                                             topic_name, qos)
+            self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
+            self.messages = self.reader.raw(wanted)
+            self.pending = next(self.messages, None)
+            self.first_ns = None if self.pending is None else self.pending[1]
+            self.skip_until = (None if self.first_ns is None
+                               else self.first_ns + int(p["start_offset_s"] * 1e9))
+            self.consumers = [c for c in p["consumers"] if c]
+            self.reporter = StreamReporter(self, name, self.pub, every=500)
+            self.monitor = StreamMonitor(self, name)
+            self.lead_ns = int(p["lead_s"] * 1e9)
+            self.clock_ns = int(p["clock_period_s"] * 1e9)
+            self.next_clock = 0
+            self.running = False
+            self.done = False
+            self.finished_at = None
+            self.created = time.monotonic()
+            self.started = None
+            self.published = 0
+            self.reporter.publish()
+            self.create_timer(0.001 if p["rate"] == 0 else 0.005, self._tick)
+
+        def _ready(self) -> bool:
+            if not all(self.monitor.seen(c) for c in self.consumers):
+                return False
+            wanted: dict[str, int] = {}
+            for consumer in self.consumers:
+                for topic in self.monitor.counts(consumer):
+                    wanted[topic] = wanted.get(topic, 0) + 1
+            return all(self.pub[t].get_subscription_count() >= n
+                       for t, n in wanted.items() if t in self.pub)
+
+        def _tick(self) -> None:
+            if self.done:
+                return
+            if not self.running:
+                if self._ready():
+                    self.running = True
+                    self.started = time.monotonic()
+                elif time.monotonic() - self.created > self.p["start_timeout_s"]:
+                    self.get_logger().error("consumers did not appear; giving up")
+                    self.done = True
+                return
+            if self.pending is None:
+                self._linger()
+                return
+            budget = self.p["batch"]
+            while self.pending is not None and budget > 0:
+                topic_name, t_ns, data = self.pending
+                if t_ns < self.skip_until:
+                    self.pending = next(self.messages, None)
+                    continue
+                if self.p["rate"] > 0:
+                    due = (time.monotonic() - self.started) * self.p["rate"]
+                    if (t_ns - self.skip_until) * 1e-9 > due:
+                        break
+                elif not all(self.monitor.stamp_ns(c) >= t_ns - self.lead_ns
+                             for c in self.consumers):
+                    break
+                self.pub[topic_name].publish(data)
+                self.reporter.count(topic_name, t_ns)
+                if self.clock_ns and t_ns >= self.next_clock:
+                    self.clock.publish(Clock(clock=rm.stamp(t_ns)))
+                    self.next_clock = t_ns + self.clock_ns
+                self.published += 1
+                budget -= 1
+                self.pending = next(self.messages, None)
+            self.reporter.progress()
+
+        def _linger(self) -> None:
+            if self.finished_at is None:
+                self.finished_at = time.monotonic()
+                self.reporter.publish(finished=True)
+                self.get_logger().info(f"replayed {self.published} messages")
+            if all(self.monitor.finished(c) for c in self.consumers):
+                self.done = True
+            elif time.monotonic() - self.finished_at > self.p["linger_s"]:
+                self.done = True
 
     return ReplayNode()
 

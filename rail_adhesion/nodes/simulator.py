@@ -1,33 +1,193 @@
-"""Simulator node: publishes the wheelset and suspended-mass sensors, position and ground truth."""
+"""Simulator node: integrates the scenario and publishes the sensors, position and truth.
+
+A thin adapter: :class:`rail_adhesion.dynamics.Simulator` and
+:class:`rail_adhesion.sensors.SensorSuite` compute every sample; this node converts them with
+:mod:`rail_adhesion.ros_messages` and publishes. In ``max`` pace it runs ahead of its slowest
+consumer by at most ``lead_s`` of sensor time (their progress arrives on /pipeline/status), so
+no sample is ever dropped from a queue.
+"""
 
 from __future__ import annotations
 
 import sys
+import time
 
-from rail_adhesion.nodes._common import spin_node
+from rail_adhesion.nodes._common import (
+    Diagnostics,
+    StreamMonitor,
+    StreamReporter,
+    declare_tree,
+    qos_profile,
+    read_ros_parameters,
+    share_config,
+    spin_node,
+)
 
 NODE_NAME = "simulator"
 
 
-def make_node(context):
-    from diagnostic_msgs.msg import DiagnosticArray
+def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
     from rclpy.node import Node
-    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.parameter import Parameter
+    from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Imu
+
+    from rail_adhesion import ros_messages as rm
+    from rail_adhesion import topics
+    from rail_adhesion.dynamics import Simulator
+    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.sensors import SensorSuite
+
+    defaults = read_ros_parameters(share_config("simulator.yaml"), NODE_NAME)
 
     class SimulatorNode(Node):
         def __init__(self):
-            super().__init__(NODE_NAME, context=context)
-            self.declare_parameter("scenario", "")
-            self.wheelset_imu = self.create_publisher(Imu, "/wheelset/imu", qos_profile_sensor_data)
-            self.bogie_imu = self.create_publisher(Imu, "/bogie/imu", qos_profile_sensor_data)
-            self.deflection = self.create_publisher(
-                SuspensionDeflection, "/suspension/deflection", qos_profile_sensor_data
-            )
-            self.position = self.create_publisher(TrackPosition, "/train/position", 10)
-            self.truth = self.create_publisher(GroundTruth, "/sim/ground_truth", 10)
-            self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+            params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
+            super().__init__(name, context=context, parameter_overrides=params)
+            p = declare_tree(self, defaults)
+            if p["pace"] not in ("max", "realtime"):
+                raise ValueError(f"parameter pace: must be max or realtime (got {p['pace']!r})")
+            for key in ("real_time_factor", "lead_s", "start_timeout_s", "linger_s"):
+                if not p[key] > 0:
+                    raise ValueError(f"parameter {key}: must be > 0 (got {p[key]})")
+            if p["batch"] < 1:
+                raise ValueError(f"parameter batch: must be >= 1 (got {p['batch']})")
+            self.p = p
+            self.scenario = load_scenario(p["scenario"] or None)
+            self.sim = Simulator.from_scenario(self.scenario)
+            self.sensors = SensorSuite.from_scenario(self.scenario)
+            self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
+            self.track = self.scenario.track
+            sensor_qos = qos_profile("sensor")
+            self.pub = {
+                topics.WHEELSET_IMU.name: self.create_publisher(
+                    Imu, topics.WHEELSET_IMU.name, sensor_qos),
+                topics.BOGIE_IMU.name: self.create_publisher(
+                    Imu, topics.BOGIE_IMU.name, sensor_qos),
+                topics.SUSPENSION.name: self.create_publisher(
+                    SuspensionDeflection, topics.SUSPENSION.name, sensor_qos),
+                topics.POSITION.name: self.create_publisher(
+                    TrackPosition, topics.POSITION.name, sensor_qos),
+            }
+            if p["publish_truth"]:
+                self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
+                    GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
+            self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
+            self.clock_every = (max(1, round(p["clock_period_s"] * self.sim.rate_hz))
+                                if p["clock_period_s"] > 0 else 0)
+            self.consumers = [c for c in p["consumers"] if c]
+            self.reporter = StreamReporter(self, name, self.pub, every=200)
+            self.monitor = StreamMonitor(self, name)
+            self.diagnostics = Diagnostics(self, name)
+            self.published = 0
+            self.running = False
+            self.finished_at = None
+            self.done = False
+            self.created = time.monotonic()
+            self.started = None
+            self.lead_ns = int(p["lead_s"] * 1e9)
+            self.reporter.publish()
+            period = 0.001 if p["pace"] == "max" else 0.005
+            self.timer = self.create_timer(period, self._tick)
+
+        # -- start: wait until every consumer is up and subscribed -------------------------
+        def _ready(self) -> bool:
+            for consumer in self.consumers:
+                if not self.monitor.seen(consumer):
+                    return False
+            wanted: dict[str, int] = {}
+            for consumer in self.consumers:
+                for topic in self.monitor.counts(consumer):
+                    wanted[topic] = wanted.get(topic, 0) + 1
+            return all(self.pub[t].get_subscription_count() >= n
+                       for t, n in wanted.items() if t in self.pub)
+
+        def _tick(self) -> None:
+            if self.done:
+                return
+            if not self.running:
+                if self._ready():
+                    self.running = True
+                    self.started = time.monotonic()
+                    self.get_logger().info(
+                        f"scenario {self.scenario.name}: {self.sim.n_samples} samples at "
+                        f"{self.sim.rate_hz:g} Hz, pace {self.p['pace']}")
+                elif time.monotonic() - self.created > self.p["start_timeout_s"]:
+                    self.get_logger().error(
+                        f"consumers {self.consumers} did not appear within "
+                        f"{self.p['start_timeout_s']} s; giving up")
+                    self.done = True
+                return
+            if self.sim.done:
+                self._linger()
+                return
+            if self.p["pace"] == "realtime":
+                sim_time = (time.monotonic() - self.started) * self.p["real_time_factor"]
+                budget = 10 * self.p["batch"]
+                while (not self.sim.done and budget > 0
+                       and self.sim.state is not None and self._next_time() <= sim_time):
+                    self._publish_one()
+                    budget -= 1
+            else:
+                for _ in range(self.p["batch"]):
+                    if self.sim.done or not self._may_publish():
+                        break
+                    self._publish_one()
+            self.reporter.progress()
+            self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "running", {
+                "samples published": self.published, "of": self.sim.n_samples})
+
+        def _next_time(self) -> float:
+            return self.published / self.sim.rate_hz
+
+        def _may_publish(self) -> bool:
+            t_ns = rm.seconds_to_ns(self._next_time())
+            return all(self.monitor.stamp_ns(c) >= t_ns - self.lead_ns for c in self.consumers)
+
+        def _publish_one(self) -> None:
+            sample = self.sim.step()
+            r = self.sensors.sample(sample)
+            var = self.var
+            t_ns = rm.seconds_to_ns(sample.t_s)
+            self.pub[topics.POSITION.name].publish(rm.position_message(
+                t_ns, r["odometry_chainage"], r["odometry_speed"], self.track,
+                var["odometry_chainage"], var["odometry_speed"]))
+            self.pub[topics.WHEELSET_IMU.name].publish(rm.imu_message(
+                t_ns, rm.FRAME_WHEELSET, r["wheelset_gyro"], r["wheelset_accelerometer"],
+                var["wheelset_gyro"], var["wheelset_accelerometer"]))
+            self.pub[topics.BOGIE_IMU.name].publish(rm.imu_message(
+                t_ns, rm.FRAME_BOGIE, r["bogie_gyro"], r["bogie_accelerometer"],
+                var["bogie_gyro"], var["bogie_accelerometer"]))
+            self.pub[topics.SUSPENSION.name].publish(rm.deflection_message(
+                t_ns, r["suspension_lateral_deflection"], r["suspension_yaw_deflection"],
+                var["suspension_lateral_deflection"], var["suspension_yaw_deflection"]))
+            for topic in (topics.POSITION, topics.WHEELSET_IMU, topics.BOGIE_IMU,
+                          topics.SUSPENSION):
+                self.reporter.count(topic.name, t_ns)
+            if topics.GROUND_TRUTH.name in self.pub:
+                self.pub[topics.GROUND_TRUTH.name].publish(rm.truth_message(t_ns, sample))
+                self.reporter.count(topics.GROUND_TRUTH.name, t_ns)
+            if self.clock_every and self.published % self.clock_every == 0:
+                self.clock.publish(Clock(clock=rm.stamp(t_ns)))
+            self.published += 1
+
+        def _linger(self) -> None:
+            if self.finished_at is None:
+                self.finished_at = time.monotonic()
+                self.reporter.publish(finished=True)
+                elapsed = self.finished_at - self.started
+                self.get_logger().info(
+                    f"published {self.published} samples in {elapsed:.1f} s "
+                    f"({self.sim.n_samples / self.sim.rate_hz / max(elapsed, 1e-9):.1f}x real "
+                    "time)")
+                self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
+                                         {"samples published": self.published})
+            if all(self.monitor.finished(c) for c in self.consumers):
+                self.done = True
+            elif time.monotonic() - self.finished_at > self.p["linger_s"]:
+                self.get_logger().warning("consumers did not finish; stopping anyway")
+                self.done = True
 
     return SimulatorNode()
 

@@ -1,0 +1,20 @@
+# Parameters of the recorder node (rail_adhesion/nodes/recorder.py).
+recorder:
+  ros__parameters:
+    output: ""                # rosbag2 directory to create (required); refused if it holds a bag
+    scenario: ""              # scenario YAML stored in the bag (with its vehicle file), so that a
+                              #   replay has the track database; "" = none
+    topics:                   # topics to record (their types are fixed by the pipeline)
+      - /wheelset/imu
+      - /bogie/imu
+      - /suspension/deflection
+      - /train/position
+      - /sim/ground_truth
+      - /adhesion/creep_forces
+      - /adhesion/state
+      - /adhesion/events
+    producers: [simulator, estimator, detector]  # the bag is complete (and closed) once each of
+                              #   these has finished and every message it announced has arrived;
+                              #   [""] = record until SIGINT/SIGTERM
+    chunk_size: 262144        # [bytes] MCAP chunk size; a chunk is the most a crash can lose
+    compression: zstd         # zstd | lz4 | none

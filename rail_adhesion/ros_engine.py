@@ -1,0 +1,207 @@
+"""The ROS engine: simulator, estimator, detector and recorder as nodes of a real ROS 2 graph.
+
+In one process (one executor, the default) or as separate node processes (``processes=True``,
+started like ``ros2 run`` would from the install tree). Either way the recorder closes the bag
+once every producer has finished and all their messages have arrived.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from rail_adhesion.nodes._common import ros_environment
+
+
+def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = "max",
+                 processes: bool = False, timeout_s: float = 3600.0,
+                 progress: Callable[[float], None] | None = None) -> dict:
+    """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary."""
+    if not scenario_path:
+        from rail_adhesion.vehicle import default_config_dir
+
+        scenario_path = default_config_dir() / "scenarios" / "default.yaml"
+    scenario = str(Path(scenario_path).resolve())
+    out = str(Path(out_dir).resolve())
+    if processes:
+        return _run_processes(scenario, out, pace, timeout_s)
+    return _run_in_process(scenario, out, pace, timeout_s, progress)
+
+
+def _run_in_process(scenario: str, out: str, pace: str, timeout_s: float, progress) -> dict:
+    ros_environment()
+    import rclpy
+
+    from rail_adhesion.nodes import detector, estimator, recorder, simulator
+    from rail_adhesion.nodes._common import make_executor
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    nodes = []
+    try:
+        sim = simulator.make_node(context, {"scenario": scenario, "pace": pace})
+        nodes = [
+            sim,
+            estimator.make_node(context, {"scenario": scenario}),
+            detector.make_node(context, {"scenario": scenario}),
+            recorder.make_node(context, {"output": out, "scenario": scenario}),
+        ]
+        rec = nodes[-1]
+        executor = make_executor(context)
+        for node in nodes:
+            executor.add_node(node)
+        start = time.monotonic()
+        deadline = start + timeout_s
+        last = -1.0
+        try:
+            while not rec.done and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.05)
+                if sim.done and not sim.running:
+                    raise RuntimeError("the simulator gave up waiting for its consumers")
+                if progress is not None and sim.sim.n_samples:
+                    fraction = sim.published / sim.sim.n_samples
+                    if fraction - last >= 0.02:
+                        last = fraction
+                        progress(min(fraction, 0.999))
+        finally:
+            for node in nodes:
+                executor.remove_node(node)
+            executor.shutdown()
+        if not rec.done:
+            raise TimeoutError(f"pipeline did not finish within {timeout_s:.0f} s")
+        if progress is not None:
+            progress(1.0)
+        return {
+            "samples": sim.published,
+            "estimates": nodes[1].reporter.counts.get("/adhesion/creep_forces", 0),
+            "recorded": rec.bag.message_count,
+            "seconds": time.monotonic() - start,
+        }
+    finally:
+        for node in nodes:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)
+
+
+def install_lib() -> Path:
+    """Where the node executables are installed (``<prefix>/lib/rail_adhesion``)."""
+    from ament_index_python.packages import get_package_prefix
+
+    return Path(get_package_prefix("rail_adhesion")) / "lib" / "rail_adhesion"
+
+
+def _run_processes(scenario: str, out: str, pace: str, timeout_s: float) -> dict:
+    ros_environment()
+    lib = install_lib()
+    env = os.environ.copy()
+    commands = {
+        "recorder": ["-p", f"output:={out}", "-p", f"scenario:={scenario}"],
+        "estimator": ["-p", f"scenario:={scenario}"],
+        "detector": ["-p", f"scenario:={scenario}"],
+        "simulator": ["-p", f"scenario:={scenario}", "-p", f"pace:={pace}"],
+    }
+    procs: dict[str, subprocess.Popen] = {}
+    start = time.monotonic()
+    try:
+        for name, params in commands.items():
+            procs[name] = subprocess.Popen([str(lib / name), "--ros-args", *params], env=env,
+                                           stdout=sys.stderr, stderr=sys.stderr)
+        code = procs["recorder"].wait(timeout=timeout_s)
+        if code != 0:
+            raise RuntimeError(f"recorder exited with code {code}")
+        procs["simulator"].wait(timeout=60)
+    finally:
+        for proc in procs.values():
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
+        for proc in procs.values():
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+    return {"seconds": time.monotonic() - start}
+
+
+def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, *,
+               rate: float = 0.0, topics: list[str] | None = None,
+               start_offset_s: float = 0.0, timeout_s: float = 3600.0,
+               progress: Callable[[float], None] | None = None) -> dict:
+    """Replay a bag's sensor topics through estimator and detector into a new bag."""
+    ros_environment()
+    import rclpy
+
+    from rail_adhesion import topics as t
+    from rail_adhesion.bag import BagReader
+    from rail_adhesion.nodes import detector, estimator, recorder, replay
+    from rail_adhesion.nodes._common import make_executor
+
+    reader = BagReader(bag)
+    wanted = topics or [x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)]
+    missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
+    if missing:
+        from rail_adhesion.bag import BagError
+
+        raise BagError(f"{bag}: no {', '.join(missing)} to replay")
+    recorded = [x for x in wanted if x in reader.topics]
+    total = sum(reader.message_counts.get(x, 0) for x in recorded)
+    scenario = str(Path(scenario_path).resolve())
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    nodes = []
+    try:
+        player = replay.make_node(context, {
+            "bag": str(Path(bag).resolve()), "rate": float(rate), "topics": recorded,
+            "start_offset_s": float(start_offset_s)})
+        nodes = [
+            player,
+            estimator.make_node(context, {"scenario": scenario, "producers": ["replay"]}),
+            detector.make_node(context, {"scenario": scenario}),
+            recorder.make_node(context, {
+                "output": str(Path(out_dir).resolve()), "scenario": scenario,
+                "topics": [*recorded, *(x.name for x in t.ESTIMATE_TOPICS)],
+                "producers": ["replay", "estimator", "detector"]}),
+        ]
+        rec = nodes[-1]
+        executor = make_executor(context)
+        for node in nodes:
+            executor.add_node(node)
+        start = time.monotonic()
+        deadline = start + timeout_s
+        last = -1.0
+        try:
+            while not rec.done and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.05)
+                if player.done and not player.running:
+                    raise RuntimeError("replay gave up waiting for its consumers")
+                if progress is not None and total:
+                    fraction = player.published / total
+                    if fraction - last >= 0.02:
+                        last = fraction
+                        progress(min(fraction, 0.999))
+        finally:
+            for node in nodes:
+                executor.remove_node(node)
+            executor.shutdown()
+        if not rec.done:
+            raise TimeoutError(f"replay did not finish within {timeout_s:.0f} s")
+        if progress is not None:
+            progress(1.0)
+        return {"replayed": player.published, "recorded": rec.bag.message_count,
+                "seconds": time.monotonic() - start}
+    finally:
+        for node in nodes:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)

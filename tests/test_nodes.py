@@ -1,0 +1,230 @@
+"""Each node alone on a real ROS 2 graph, fed and read by a test node (no launch, no mocks).
+
+The reference for each node is the offline engine run on the same scenario: the node must
+give the same numbers as the core it adapts.
+"""
+
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+import pytest
+
+from rail_adhesion import ros_messages as rm
+
+pytestmark = pytest.mark.ros
+
+SCENARIO = textwrap.dedent("""\
+    name: node_test
+    seed: 11
+    speed_mps: 20.0
+    track:
+      sections:
+        - {kind: straight, length_m: 20}
+        - {kind: transition, length_m: 20}
+        - {kind: curve, length_m: 40, radius_m: 500, cant_mm: 80, direction: right}
+      irregularity: {kind: psd, level: low}
+    adhesion: {default: dry, patches: [{start_m: 50, end_m: 70, condition: very_low}]}
+    sensors: {rate_hz: 100, noise_scale: 1.0}
+    """)
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory):
+    from rail_adhesion.scenario import load_scenario
+
+    path = tmp_path_factory.mktemp("nodes") / "node_test.yaml"
+    path.write_text(SCENARIO)
+    return load_scenario(path)
+
+
+@pytest.fixture(scope="module")
+def offline(scenario):
+    from rail_adhesion.engine import run_offline
+
+    return run_offline(scenario)
+
+
+def _status(name, counts, finished, stamp_ns=0):
+    from rail_adhesion_msgs.msg import StreamStatus
+
+    msg = StreamStatus(node=name, finished=finished, topics=list(counts),
+                       counts=[int(c) for c in counts.values()])
+    msg.header.stamp = rm.stamp(stamp_ns)
+    msg.header.frame_id = name
+    return msg
+
+
+def _status_publisher(node):
+    from rail_adhesion_msgs.msg import StreamStatus
+
+    from rail_adhesion.nodes._common import qos_profile
+
+    return node.create_publisher(StreamStatus, "/pipeline/status", qos_profile("status"))
+
+
+def test_estimator_node_alone(ros_graph, scenario, offline):
+    from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion.engine import sensor_messages
+    from rail_adhesion.nodes import estimator
+    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
+
+    node = ros_graph.add(estimator.make_node(ros_graph.context,
+                                             {"scenario": str(scenario.source_path)}))
+    tester = ros_graph.node("estimator_tester")
+    qos = qos_profile("sensor")
+    pubs = {POSITION: tester.create_publisher(TrackPosition, "/train/position", qos),
+            WHEELSET_IMU: tester.create_publisher(Imu, "/wheelset/imu", qos),
+            BOGIE_IMU: tester.create_publisher(Imu, "/bogie/imu", qos),
+            DEFLECTION: tester.create_publisher(SuspensionDeflection, "/suspension/deflection",
+                                                qos)}
+    status = _status_publisher(tester)
+    got = []
+    tester.create_subscription(CreepForceEstimate, "/adhesion/creep_forces", got.append,
+                               qos_profile("stream"))
+    for pub in pubs.values():
+        assert ros_graph.wait_for_subscribers(pub)
+    assert ros_graph.spin_until(lambda: node.publisher.get_subscription_count() > 0)
+
+    track = scenario.track
+    n = 0
+    for group in sensor_messages(offline.simulation):
+        for m in group:
+            if m.kind == POSITION:
+                msg = rm.position_message(m.t_ns, m.a, m.b, track)
+            elif m.kind == DEFLECTION:
+                msg = rm.deflection_message(m.t_ns, m.a, m.b, 0.0, 0.0)
+            else:
+                msg = rm.imu_message(m.t_ns, "x", m.a, m.b, 0.0, 0.0)
+            pubs[m.kind].publish(msg)
+        n += 1
+        if n % 20 == 0:
+            ros_graph.spin_until(lambda: False, timeout_s=0.05)  # let the node drain
+    counts = {t: n for t in ("/train/position", "/wheelset/imu", "/bogie/imu",
+                             "/suspension/deflection")}
+    status.publish(_status("simulator", counts, finished=True))
+    assert ros_graph.spin_until(lambda: len(got) >= n and node.finished, timeout_s=30)
+    values = np.array([(m.lateral_force_n, m.yaw_moment_nm, m.creepage_y) for m in got])
+    ref = offline.estimates
+    expected = np.column_stack([ref.lateral_force_n, ref.yaw_moment_nm, ref.creepage_lateral])
+    np.testing.assert_allclose(values, expected, rtol=1e-9, atol=1e-9)
+    assert [rm.stamp_ns(m.header) for m in got] == ref.t_ns.tolist()
+
+
+def test_detector_node_alone(ros_graph, scenario, offline):
+    from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
+
+    from rail_adhesion.detector import AdhesionEvent as CoreEvent
+    from rail_adhesion.nodes import detector
+    from rail_adhesion.nodes._common import qos_profile
+
+    node = ros_graph.add(detector.make_node(ros_graph.context,
+                                            {"scenario": str(scenario.source_path)}))
+    tester = ros_graph.node("detector_tester")
+    pub = tester.create_publisher(CreepForceEstimate, "/adhesion/creep_forces",
+                                  qos_profile("stream"))
+    status = _status_publisher(tester)
+    states, events = [], []
+    tester.create_subscription(AdhesionState, "/adhesion/state", states.append,
+                               qos_profile("stream"))
+    tester.create_subscription(AdhesionEvent, "/adhesion/events", events.append,
+                               qos_profile("events"))
+    assert ros_graph.wait_for_subscribers(pub)
+    assert ros_graph.spin_until(lambda: node.states.get_subscription_count() > 0)
+    est = offline.estimates
+    for k, (t_ns, e) in enumerate(zip(est.t_ns.tolist(), est.estimates, strict=True)):
+        pub.publish(rm.estimate_message(e, t_ns))
+        if k % 50 == 0:
+            ros_graph.spin_until(lambda: False, timeout_s=0.05)
+    status.publish(_status("estimator", {"/adhesion/creep_forces": len(est.estimates)}, True))
+    expected_states = [d for d in offline.detections if not isinstance(d, CoreEvent)]
+    expected_events = [d for d in offline.detections if isinstance(d, CoreEvent)]
+    assert len(expected_states) > 5
+    assert ros_graph.spin_until(lambda: node.finished and len(states) >= len(expected_states)
+                                and len(events) >= len(expected_events), timeout_s=30)
+    assert [(s.chainage_m, s.condition) for s in states] == [
+        (d.chainage_m, d.condition) for d in expected_states]
+    assert [(e.event_id, e.status, e.condition) for e in events] == [
+        (d.event_id, d.status, d.condition) for d in expected_events]
+
+
+def test_recorder_node_alone(ros_graph, tmp_path):
+    from rail_adhesion.bag import BagReader
+    from rail_adhesion.nodes import recorder
+    from rail_adhesion.nodes._common import qos_profile
+
+    node = ros_graph.add(recorder.make_node(ros_graph.context, {
+        "output": str(tmp_path / "bag"), "topics": ["/wheelset/imu", "/train/position"],
+        "producers": ["simulator"]}))
+    tester = ros_graph.node("recorder_tester")
+    from rail_adhesion_msgs.msg import TrackPosition
+    from sensor_msgs.msg import Imu
+
+    imu = tester.create_publisher(Imu, "/wheelset/imu", qos_profile("sensor"))
+    pos = tester.create_publisher(TrackPosition, "/train/position", qos_profile("sensor"))
+    status = _status_publisher(tester)
+    assert ros_graph.wait_for_subscribers(imu) and ros_graph.wait_for_subscribers(pos)
+    for k in range(30):
+        t_ns = 1_000_000_000 + 10_000_000 * k
+        imu.publish(rm.imu_message(t_ns, "wheelset", 0.01 * k, 0.0, 1e-6, 1e-4))
+        pos.publish(TrackPosition(header=rm.imu_message(t_ns, "map", 0, 0, 0, 0).header,
+                                  chainage_m=0.3 * k))
+    status.publish(_status("simulator", {"/wheelset/imu": 30, "/train/position": 30}, True))
+    assert ros_graph.spin_until(lambda: node.done, timeout_s=30)
+    reader = BagReader(tmp_path / "bag")
+    assert reader.message_counts == {"/wheelset/imu": 30, "/train/position": 30}
+    gyro = [m.angular_velocity.z for _, _, m in reader.messages(["/wheelset/imu"])]
+    assert gyro == pytest.approx([0.01 * k for k in range(30)])
+    stamps = [t for _, t, _ in reader.raw(["/train/position"])]
+    assert stamps == [1_000_000_000 + 10_000_000 * k for k in range(30)]  # log time = stamp
+
+
+def test_simulator_node_alone(ros_graph, scenario, offline):
+    from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion.nodes import simulator
+    from rail_adhesion.nodes._common import qos_profile
+
+    tester = ros_graph.node("tester")
+    status = _status_publisher(tester)
+    topics = {"/wheelset/imu": Imu, "/bogie/imu": Imu,
+              "/suspension/deflection": SuspensionDeflection,
+              "/train/position": TrackPosition, "/sim/ground_truth": GroundTruth}
+    got = {t: [] for t in topics}
+    newest = {"ns": 0}
+
+    def on(topic):
+        def callback(msg):
+            got[topic].append(msg)
+            newest["ns"] = max(newest["ns"], rm.stamp_ns(msg.header))
+        return callback
+
+    for topic, cls in topics.items():
+        tester.create_subscription(cls, topic, on(topic), qos_profile("sensor"))
+    node = ros_graph.add(simulator.make_node(ros_graph.context, {
+        "scenario": str(scenario.source_path), "consumers": ["tester"], "lead_s": 0.2}))
+    n = len(offline.simulation.truth)
+
+    def report():
+        counts = {t: len(v) for t, v in got.items()}
+        status.publish(_status("tester", counts, all(c >= n for c in counts.values()),
+                               newest["ns"]))
+        return all(c >= n for c in counts.values())
+
+    report()
+    timer = tester.create_timer(0.02, report)
+    assert ros_graph.spin_until(lambda: node.done, timeout_s=60)
+    timer.cancel()
+    assert {t: len(v) for t, v in got.items()} == dict.fromkeys(topics, n)
+    readings = offline.simulation.readings
+    np.testing.assert_array_equal([m.angular_velocity.z for m in got["/wheelset/imu"]],
+                                  readings["wheelset_gyro"])
+    np.testing.assert_array_equal([m.yaw_rad for m in got["/suspension/deflection"]],
+                                  readings["suspension_yaw_deflection"])
+    np.testing.assert_array_equal([m.lateral_force_n for m in got["/sim/ground_truth"]],
+                                  offline.simulation.truth.lateral_force_n)

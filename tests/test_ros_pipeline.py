@@ -1,0 +1,151 @@
+"""The pipeline on a real ROS 2 graph: engines agree, nothing is lost, replay reproduces.
+
+The scenario is short (150 m at 200 Hz, 1201 samples) so that the whole file runs in well under
+a minute; the ROS engine runs the four nodes in one process, and once as separate processes.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import textwrap
+
+import numpy as np
+import pytest
+from conftest import INSTALL_LIB
+
+from rail_adhesion.bag import BagReader, read_run_info
+
+pytestmark = pytest.mark.ros
+
+SCENARIO = textwrap.dedent("""\
+    name: short_curve_patch
+    seed: 3
+    speed_mps: 25.0
+    track:
+      geo_origin: {lat_deg: 52.7650, lon_deg: -1.2300, heading_deg: 90.0}
+      sections:
+        - {kind: straight, length_m: 40}
+        - {kind: transition, length_m: 30}
+        - {kind: curve, length_m: 80, radius_m: 600, cant_mm: 100, direction: left}
+      irregularity: {kind: psd, level: low}
+    adhesion:
+      default: dry
+      patches:
+        - {start_m: 100, end_m: 140, condition: low}
+    sensors: {rate_hz: 200, noise_scale: 1.0}
+    """)
+N_SAMPLES = 1 + round(150.0 / 25.0 * 200)
+SENSOR_TOPICS = ("/wheelset/imu", "/bogie/imu", "/suspension/deflection", "/train/position")
+
+
+@pytest.fixture(scope="module")
+def scenario_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scenario") / "short_curve_patch.yaml"
+    path.write_text(SCENARIO)
+    return path
+
+
+@pytest.fixture(scope="module")
+def offline_bag(tmp_path_factory, scenario_path):
+    from rail_adhesion.engine import run_offline
+    from rail_adhesion.recording import record_pipeline
+    from rail_adhesion.scenario import load_scenario
+
+    out = tmp_path_factory.mktemp("offline") / "bag"
+    record_pipeline(out, run_offline(load_scenario(scenario_path)))
+    return out
+
+
+@pytest.fixture(scope="module")
+def ros_bag(tmp_path_factory, scenario_path):
+    from rail_adhesion.ros_engine import run_pipeline
+
+    out = tmp_path_factory.mktemp("ros") / "bag"
+    summary = run_pipeline(str(scenario_path), out, timeout_s=300)
+    assert summary["samples"] == N_SAMPLES
+    return out
+
+
+def _estimates(path):
+    rows = [(t, m.chainage_m, m.lateral_force_n, m.yaw_moment_nm, m.creepage_y,
+             m.creepage_x_left, *m.covariance)
+            for _, t, m in BagReader(path).messages(["/adhesion/creep_forces"])]
+    return np.array(rows, dtype=float)
+
+
+def _detections(path):
+    reader = BagReader(path)
+    states = [(m.chainage_m, m.window_start_m, m.condition, *m.probabilities, m.excitation_ok,
+               m.slope_ratio_lateral, m.slope_ratio_longitudinal, m.flange_contact)
+              for _, _, m in reader.messages(["/adhesion/state"])]
+    events = [(m.event_id, m.status, m.condition, m.start_chainage_m, m.end_chainage_m,
+               m.latitude_deg, m.longitude_deg)
+              for _, _, m in reader.messages(["/adhesion/events"])]
+    return np.array(states, dtype=float), events
+
+
+def test_no_sample_lost_and_every_sample_reaches_the_estimator(ros_bag):
+    counts = BagReader(ros_bag).message_counts
+    for topic in (*SENSOR_TOPICS, "/sim/ground_truth"):
+        assert counts[topic] == N_SAMPLES, topic
+    # one estimate per sensor time stamp: every sample reached (and was applied by) the filter
+    assert counts["/adhesion/creep_forces"] == N_SAMPLES
+
+
+def test_ros_and_offline_engines_agree(ros_bag, offline_bag):
+    ros, offline = _estimates(ros_bag), _estimates(offline_bag)
+    assert ros.shape == offline.shape == (N_SAMPLES, 10)
+    np.testing.assert_array_equal(ros[:, 0], offline[:, 0])  # same stamps
+    scale = np.abs(offline).max(axis=0) + 1e-300
+    assert np.max(np.abs(ros - offline) / scale) <= 1e-6
+    (ros_states, ros_events), (off_states, off_events) = _detections(ros_bag), _detections(
+        offline_bag)
+    assert len(off_states) > 10
+    np.testing.assert_allclose(ros_states, off_states, rtol=1e-6, atol=1e-9)
+    assert ros_events == off_events
+
+
+def test_bag_carries_its_scenario(ros_bag, offline_bag):
+    for bag in (ros_bag, offline_bag):
+        info = read_run_info(bag)
+        assert info["scenario_name"] == "short_curve_patch"
+        assert "radius_m: 600" in info["file:scenario.yaml"]
+
+
+@pytest.mark.parametrize("form", ["directory", "mcap"])
+def test_replay_reproduces_estimates_and_detections(tmp_path, offline_bag, form):
+    bag = offline_bag if form == "directory" else next(offline_bag.glob("*.mcap"))
+    out = tmp_path / "replayed"
+    result = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "replay", str(bag),
+                             "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    counts = BagReader(out).message_counts
+    for topic in SENSOR_TOPICS:
+        assert counts[topic] == N_SAMPLES
+    np.testing.assert_allclose(_estimates(out), _estimates(offline_bag), rtol=1e-9, atol=1e-9)
+    (states, events), (ref_states, ref_events) = _detections(out), _detections(offline_bag)
+    np.testing.assert_allclose(states, ref_states, rtol=1e-9, atol=1e-9)
+    assert events == ref_events
+
+
+def test_nodes_as_separate_processes(tmp_path, scenario_path):
+    out = tmp_path / "bag"
+    result = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "run", str(scenario_path),
+                             "--processes", "--out", str(out)],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    counts = BagReader(out).message_counts
+    for topic in (*SENSOR_TOPICS, "/sim/ground_truth", "/adhesion/creep_forces"):
+        assert counts[topic] == N_SAMPLES, topic
+
+
+def test_replay_of_a_bag_without_scenario_is_refused(tmp_path):
+    from rail_adhesion.bag import BagWriter
+
+    with BagWriter(tmp_path / "bare") as bag:
+        bag.add_topic("/wheelset/imu")
+    result = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "replay", str(tmp_path / "bare"),
+                             "--out", str(tmp_path / "o")], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 2
+    assert "scenario" in result.stderr and "Traceback" not in result.stderr
