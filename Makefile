@@ -7,7 +7,7 @@ setup:
 	@bash scripts/setup.sh
 
 run: setup
-	@rm -rf out/default && bin/rail-adhesion run --engine offline --out out/default $(ARGS)
+	@rm -rf out/default && bin/rail-adhesion run --out out/default $(ARGS) && bin/rail-adhesion report out/default
 
 test: setup
 	@bash scripts/test.sh $(ARGS)

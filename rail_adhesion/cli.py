@@ -111,6 +111,10 @@ def cmd_curves(args: argparse.Namespace) -> int:
 def dispatch(args: argparse.Namespace) -> int:
     if args.verb == "curves":
         return cmd_curves(args)
+    if args.verb == "report":
+        from rail_adhesion.commands.report import run_report
+
+        return run_report(args)
     if args.verb == "replay":
         from rail_adhesion.commands.replay import run_replay_command
 

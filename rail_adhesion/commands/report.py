@@ -1,0 +1,17 @@
+"""``rail-adhesion report DIR``: plots and a summary written into DIR."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def run_report(args: argparse.Namespace) -> int:
+    from rail_adhesion.report import write_report
+
+    write_report(args.dir)
+    out = Path(args.dir)
+    print((out / "summary.txt").read_text(), end="")
+    written = [p.name for p in sorted(out.glob("report_*.png"))]
+    print(f"wrote {', '.join([*written, 'summary.json', 'summary.txt'])} in {out}")
+    return 0
