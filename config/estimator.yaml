@@ -60,7 +60,16 @@ estimator:
                                   #   RMS error 11 % → 1.7 % (straight) / 3.6 % (curve body) of |F_y|
       yaw_moment_n2m2ps: 1.75e+7  # q_M [N² m²/s], random walk of M_z; method: 5.8e+6 (ω ≈ 150 rad/s);
                                   #   ×3 (ω ≈ 200 rad/s) gave 9.7 % RMS of |M_z| (×1: 11.6 %,
-                                  #   ×100: 18.6 %, noise-dominated)
+                                  #   ×100: 18.6 %, noise-dominated). Sweep on the whole
+                                  #   config/scenarios/estimator set with the auto-zero (never per
+                                  #   scenario; curve-body RMS error / curve-body RMS truth):
+                                  #   q_M 1.75e6 / 5e6 / 1.75e7 / 6e7 / 2e8 → Dry+Wet 9.1-13.2 /
+                                  #   7.2-10.2 / 5.8-7.6 / 5.6-7.9 / 6.8-11.2 %, balanced Low+Very
+                                  #   Low 9.4-19.5 / 9.2-20.1 / 10.2-24 / 13-32 / 19-47 %: kept.
+                                  #   q_F ×0.1 (2.3e5) raised Dry/Wet F_y 1.5-3.6 % → 4.8-10.2 %
+                                  #   (lag): q_F kept. The ≈ 6 % M_z floor is a ≈ 5 ms lag of the
+                                  #   random walk behind the 1-5 Hz irregularity yaw moment
+                                  #   (docs/estimator.md)
       lateral_accel_m2ps3: 0.0    # [(m/s²)²/s] optional model-error noise on ÿ   (row 1)
       yaw_accel_rad2ps3: 0.0      # [(rad/s²)²/s] optional model-error noise on ψ̈ (row 3)
       mass_accel_m2ps3: 0.0       # [(m/s²)²/s] optional model-error noise on ÿ_s (row 5); raise it
@@ -110,3 +119,23 @@ estimator:
                                   #   K_gy·δy (≈ 22 N per mm)
         rate_hz: 50.0
         noise_intensity: 0.0
+
+    calibration:                  # straight-track auto-zero of sensor offsets
+                                  #   (rail_adhesion.calibration). On straight track away from
+                                  #   curves/transitions the true means of the zeroed readings are
+                                  #   ≈ 0 (a_nc = 0, zero-mean irregularity response): each offset is
+                                  #   the running distance-weighted mean there, subtracted from every
+                                  #   reading. Residual: the irregularity response averaged over the
+                                  #   calibration length (yaw deflection ≈ Δy_t/L) + noise/sqrt(n)
+      enabled: true
+      margin_m: 50.0              # [m] distance kept from any curve/transition: the wheelset
+                                  #   modes decay in < 0.4 s (§4.4), i.e. < 15 m at 35 m/s
+      min_length_m: 500.0         # [m] averaging length before estimates are flagged calibrated;
+                                  #   the yaw-deflection residual rms(Δy_t)/L of the German spectrum
+                                  #   (§5.3) is 15 / 25 µrad (low / high level) over 200 m and
+                                  #   4.5 / 7.7 µrad over 600 m, i.e. 65-110 N m of M_z (×1.45e7)
+      memory_length_m: 0.0        # [m] exponential forgetting length of the mean (0: cumulative,
+                                  #   right for constant offsets; a few km to follow slow drift)
+      max_gap_s: 0.05             # [s] a longer gap between readings of a sensor adds no weight
+      sensors: [wheelset_gyro, wheelset_accelerometer, bogie_accelerometer,
+                suspension_lateral_deflection, suspension_yaw_deflection]

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import solve_continuous_are
 
+from rail_adhesion.calibration import CALIBRATABLE_SENSORS, CalibrationConfig, OffsetCalibrator
 from rail_adhesion.estimator_model import (
     FY,
     MZ,
@@ -111,6 +112,7 @@ class EstimatorConfig:
     process_noise: dict[str, float]
     initial_std: dict[str, float]
     sensors: dict[str, SensorConfig]
+    calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     source: str = SOURCE
 
     @property
@@ -135,6 +137,9 @@ class EstimatorConfig:
         for key in ("process_noise", "initial_std"):
             if key in changes:
                 changes[key] = {**getattr(self, key), **changes[key]}
+        if isinstance(changes.get("calibration"), Mapping):
+            changes["calibration"] = dataclasses.replace(self.calibration,
+                                                         **changes["calibration"])
         return dataclasses.replace(self, sensors=sensors, **changes)
 
 
@@ -148,8 +153,10 @@ _PROCESS_KEYS = {
 _TOP_KEYS = {
     "mode", "backend", "use_curve_inputs", "accel_roll_term", "bias_robust_observability",
     "dt_relative_tolerance", "dt_cache_size", "max_predict_step_s", "min_speed_mps",
-    "covariance_check_interval", "process_noise", "initial_std", "sensors",
+    "covariance_check_interval", "process_noise", "initial_std", "sensors", "calibration",
 }
+_CALIBRATION_KEYS = {"enabled", "margin_m", "min_length_m", "memory_length_m", "max_gap_s",
+                     "sensors"}
 _SENSOR_KEYS = {"enabled", "white_std", "rate_hz", "noise_intensity"}
 
 
@@ -243,6 +250,23 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
         )
     if not any(s.enabled for s in sensors.values()):
         raise ck.fail(key("sensors"), "no sensor enabled")
+    cal = ck.mapping(top["calibration"], key("calibration"), _CALIBRATION_KEYS)
+    cal_sensors = cal["sensors"]
+    if isinstance(cal_sensors, list | tuple):  # a ROS string array: "" marks an empty list
+        cal_sensors = [n for n in cal_sensors if n != ""]
+    if (not isinstance(cal_sensors, list | tuple)
+            or any(n not in CALIBRATABLE_SENSORS for n in cal_sensors)):
+        raise ck.fail(key("calibration.sensors"),
+                      f"must be a list of {', '.join(CALIBRATABLE_SENSORS)} (got {cal_sensors!r})")
+    calibration = CalibrationConfig(
+        enabled=ck.boolean(cal["enabled"], key("calibration.enabled")),
+        margin_m=ck.number(cal["margin_m"], key("calibration.margin_m"), ge=0.0),
+        min_length_m=ck.number(cal["min_length_m"], key("calibration.min_length_m"), ge=0.0),
+        memory_length_m=ck.number(cal["memory_length_m"], key("calibration.memory_length_m"),
+                                  ge=0.0),
+        max_gap_s=ck.number(cal["max_gap_s"], key("calibration.max_gap_s"), gt=0.0),
+        sensors=tuple(str(n) for n in cal_sensors),
+    )
     return EstimatorConfig(
         mode=ck.choice(top["mode"], key("mode"), MODES),
         backend=ck.choice(top["backend"], key("backend"), BACKENDS),
@@ -261,6 +285,7 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
         process_noise=process,
         initial_std=initial,
         sensors=sensors,
+        calibration=calibration,
         source=source,
     )
 
@@ -327,7 +352,10 @@ class CreepForceEstimate:
     Creepages (§8.2): ŝ_y = (ẏ̂ + r0 (dφ/dy) ẏ̂)/V − ψ̂ and ŝ_xL = aκ − λŷ/r0 − aψ̂̇/V
     (NaN below ``min_speed_mps``). ``innovation`` z − Cx̂⁻ − Du, ``nis`` = νᵀS⁻¹ν with ``nis_dof``
     degrees of freedom (χ² under a consistent filter). ``covariance_repairs`` counts how often
-    the PSD guard had to clip an eigenvalue so far (health).
+    the PSD guard had to clip an eigenvalue so far (health). ``calibrated`` is true once the
+    straight-track auto-zero (:mod:`rail_adhesion.calibration`) has averaged every zeroed
+    sensor over its minimum length; ``sensor_offsets`` are the offsets being subtracted
+    [sensor units] (empty with calibration off).
     """
 
     t_s: float
@@ -344,6 +372,8 @@ class CreepForceEstimate:
     nis: float
     nis_dof: int
     covariance_repairs: int = 0
+    calibrated: bool = False
+    sensor_offsets: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def lateral_force_std_n(self) -> float:
@@ -443,6 +473,7 @@ class CreepForceEstimator:
             from filterpy.kalman import KalmanFilter
 
             self._kf = KalmanFilter(dim_x=N_STATE, dim_z=1, dim_u=3)
+        self.calibration = OffsetCalibrator(cfg.calibration, track, self.sensors)
         self._ss_p: NDArray[np.float64] | None = None
         self._ss_gain: dict[str, NDArray[np.float64]] = {}
         self._ss_s: dict[str, float] = {}
@@ -506,6 +537,7 @@ class CreepForceEstimator:
         self._n_updates = 0
         self.covariance_repairs = 0
         self.late_measurements = 0
+        self.calibration.reset()
 
     # -- discretisation cache ----------------------------------------------------------------
     def discrete(self, dt_s: float) -> _Discrete:
@@ -668,6 +700,7 @@ class CreepForceEstimator:
         inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
         if inputs is None:
             return None
+        z = self.calibration.correct(sensor, float(z), t_s, chainage_m, speed_mps)
         return self.update(sensor, z, inputs, t_s, chainage_m)
 
     def process_many(self, readings: Mapping[str, float], t_s: float, chainage_m: float,
@@ -678,7 +711,11 @@ class CreepForceEstimator:
         inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
         if inputs is None or not readings:
             return None
-        outs = [self.update(name, z, inputs, t_s, chainage_m) for name, z in readings.items()]
+        cal = self.calibration
+        zone = cal.in_zone(chainage_m)
+        outs = [self.update(name, cal.correct(name, float(z), t_s, chainage_m, speed_mps, zone),
+                            inputs, t_s, chainage_m)
+                for name, z in readings.items()]
         last = outs[-1]
         import dataclasses
 
@@ -738,4 +775,6 @@ class CreepForceEstimator:
             creepage_lateral=float(s_y), creepage_longitudinal_left=float(s_xl),
             innovation=nu, nis=float(nis), nis_dof=dof,
             covariance_repairs=self.covariance_repairs,
+            calibrated=self.calibration.calibrated,
+            sensor_offsets=dict(self.calibration.offsets),
         )

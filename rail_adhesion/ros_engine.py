@@ -115,9 +115,21 @@ def _run_processes(scenario: str, out: str, pace: str, timeout_s: float) -> dict
         for name, params in commands.items():
             procs[name] = subprocess.Popen([str(lib / name), "--ros-args", *params], env=env,
                                            stdout=sys.stderr, stderr=sys.stderr)
-        code = procs["recorder"].wait(timeout=timeout_s)
-        if code != 0:
-            raise RuntimeError(f"recorder exited with code {code}")
+        deadline = time.monotonic() + timeout_s
+        simulator_gone = None
+        while procs["recorder"].poll() is None:
+            for name, proc in procs.items():
+                if name != "recorder" and proc.poll() not in (None, 0):
+                    raise RuntimeError(f"{name} exited with code {proc.returncode}")
+            if procs["simulator"].poll() is not None and simulator_gone is None:
+                simulator_gone = time.monotonic()
+            if simulator_gone is not None and time.monotonic() - simulator_gone > 30:
+                raise RuntimeError("the simulator finished but the recorder did not complete")
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"pipeline did not finish within {timeout_s:.0f} s")
+            time.sleep(0.1)
+        if procs["recorder"].returncode != 0:
+            raise RuntimeError(f"recorder exited with code {procs['recorder'].returncode}")
         procs["simulator"].wait(timeout=60)
     finally:
         for proc in procs.values():

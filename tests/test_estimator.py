@@ -595,3 +595,58 @@ def test_config_errors_name_the_key(mutate, key):
     with pytest.raises(ConfigError, match=re.escape(key)):
         estimator_config_from_dict(raw)
 
+
+
+# ---------------------------------------------------------------------------------------------
+# Straight-track auto-zero (rail_adhesion.calibration)
+
+
+def test_calibration_zones_keep_the_margin_from_curves_and_the_route_start():
+    from rail_adhesion.calibration import calibration_zones
+    from rail_adhesion.track import Section, Track
+
+    track = Track([Section("straight", 300.0), Section("transition", 60.0),
+                   Section("curve", 200.0, radius_m=800.0, cant_mm=120.0, direction="right"),
+                   Section("transition", 60.0), Section("straight", 400.0)])
+    zones = calibration_zones(track, 50.0)
+    np.testing.assert_allclose(zones, [[50.0, 250.0], [670.0, 1020.0]])
+    assert calibration_zones(ConstantCurve(1 / 800, 0.08), 50.0).shape == (0, 2)
+
+
+def test_offset_calibrator_is_the_distance_weighted_mean_and_freezes_outside_zones():
+    from rail_adhesion.calibration import CalibrationConfig, OffsetCalibrator
+    from rail_adhesion.track import Section, Track
+
+    track = Track([Section("straight", 200.0), Section("transition", 60.0),
+                   Section("curve", 100.0, radius_m=800.0, cant_mm=120.0, direction="right")])
+    cfg = CalibrationConfig(min_length_m=100.0, max_gap_s=0.5)
+    cal = OffsetCalibrator(cfg, track, REAL_SENSORS)
+    # 10 m/s: readings 1.0 for 5 s then 3.0 for 5 s at 10 Hz, from x = 50 m (zone 50..150 m)
+    out = []
+    for k in range(101):
+        t = 0.1 * k
+        z = 1.0 if t <= 5.0 else 3.0
+        out.append(cal.correct(DEFL_PSI, z, t, 50.0 + 10.0 * t, 10.0))
+    # weights V·Δt = 1 m each: 50 samples of 1.0 and 50 of 3.0 after the first (weight 0)
+    assert cal.offsets[DEFL_PSI] == pytest.approx(2.0, rel=1e-12)
+    assert cal.calibrated is False            # the other sensors have seen nothing
+    assert out[0] == out[1] == 1.0 and out[2] == 0.0   # offset from the readings before
+    assert out[60] == pytest.approx(3.0 - (50 * 1.0 + 9 * 3.0) / 59, rel=1e-12)
+    frozen = cal.offsets[DEFL_PSI]
+    assert cal.correct(DEFL_PSI, 10.0, 10.1, 300.0, 10.0) == pytest.approx(10.0 - frozen)
+    assert cal.offsets[DEFL_PSI] == frozen    # outside the zone: no update
+
+
+@pytest.mark.parametrize(
+    ("mutate", "key"),
+    [
+        (lambda p: p["calibration"].update(margin_m=-1.0), "calibration.margin_m"),
+        (lambda p: p["calibration"].update(sensors=["odometry_speed"]), "calibration.sensors"),
+        (lambda p: p["calibration"].pop("min_length_m"), "calibration.min_length_m"),
+    ],
+)
+def test_calibration_config_errors_name_the_key(mutate, key):
+    raw = _raw()
+    mutate(raw["estimator"]["ros__parameters"])
+    with pytest.raises(ConfigError, match=re.escape(key)):
+        estimator_config_from_dict(raw)

@@ -228,3 +228,23 @@ def test_simulator_node_alone(ros_graph, scenario, offline):
                                   readings["suspension_yaw_deflection"])
     np.testing.assert_array_equal([m.lateral_force_n for m in got["/sim/ground_truth"]],
                                   offline.simulation.truth.lateral_force_n)
+
+
+@pytest.mark.parametrize("name", ["simulator", "estimator", "detector", "recorder", "replay"])
+def test_every_parameter_is_described(ros_graph, tmp_path, name):
+    import importlib
+
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion.bag import BagWriter
+
+    with BagWriter(tmp_path / "b") as bag:
+        bag.write_message("/wheelset/imu", 1, Imu())
+    overrides = {"recorder": {"output": str(tmp_path / "rec")},
+                 "replay": {"bag": str(tmp_path / "b")}}.get(name, {})
+    module = importlib.import_module(f"rail_adhesion.nodes.{name}")
+    node = ros_graph.add(module.make_node(ros_graph.context, overrides))
+    names = [n for n in node._parameters if n != "use_sim_time"]
+    assert len(names) >= 5
+    undocumented = [n for n in names if not node.describe_parameter(n).description]
+    assert undocumented == []

@@ -55,8 +55,10 @@ def test_offline_run_writes_a_bag_rosbags_reads(tmp_path, short_scenario):
 
     with AnyReader([out], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
-        assert counts == {"/wheelset/imu": n, "/bogie/imu": n, "/suspension/deflection": n,
-                          "/train/position": n, "/sim/ground_truth": n}
+        for topic in ("/wheelset/imu", "/bogie/imu", "/suspension/deflection",
+                      "/train/position", "/sim/ground_truth", "/adhesion/creep_forces"):
+            assert counts[topic] == n, topic
+        assert counts["/adhesion/state"] > 0 and "/adhesion/events" in counts
         gt = next(c for c in reader.connections if c.topic == "/sim/ground_truth")
         recorded = [reader.deserialize(raw, gt.msgtype) for _, _, raw in reader.messages([gt])]
     forces = np.array([m.lateral_force_n for m in recorded])

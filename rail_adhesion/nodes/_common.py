@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import sys
 import time
@@ -71,6 +72,47 @@ def read_ros_parameters(path: Path, node_name: str) -> dict:
         raise ValueError(f"{path}: no '{node_name}: ros__parameters:' section") from None
 
 
+_KEY_LINE = re.compile(r"^(?P<indent> *)(?P<key>[A-Za-z0-9_]+):(?P<value>[^#]*)(#\s?(?P<doc>.*))?$")
+_COMMENT_LINE = re.compile(r"^ +#\s?(?P<doc>.*)$")
+
+
+def parameter_descriptions(path: Path, node_name: str) -> dict[str, str]:
+    """The comment written next to each key of a ``<node>: ros__parameters:`` file (and its
+    continuation lines), by dotted parameter name: the parameter's description."""
+    docs: dict[str, str] = {}
+    section_docs: dict[str, str] = {}
+    stack: list[tuple[int, str]] = []
+    last = None
+    for line in Path(path).read_text().splitlines():
+        match = _KEY_LINE.match(line)
+        if match:
+            indent = len(match["indent"])
+            while stack and stack[-1][0] >= indent:
+                stack.pop()
+            stack.append((indent, match["key"]))
+            keys = [k for _, k in stack]
+            last = None
+            if keys[:2] == [node_name, "ros__parameters"] and len(keys) > 2:
+                last = ".".join(keys[2:])
+                docs[last] = (match["doc"] or "").strip()
+                if not match["value"].strip():
+                    section_docs[last] = docs[last]  # a mapping: its doc describes its keys
+            continue
+        comment = _COMMENT_LINE.match(line)
+        if comment and last is not None:
+            docs[last] = (docs[last] + " " + comment["doc"].strip()).strip()
+        elif line.strip() and not line.lstrip().startswith("-"):
+            last = None
+    for name in list(docs):
+        if name in section_docs and any(k.startswith(name + ".") for k in docs):
+            del docs[name]
+        elif not docs[name]:
+            parts = name.split(".")
+            context = [section_docs.get(".".join(parts[:i]), "") for i in range(1, len(parts))]
+            docs[name] = " | ".join(c for c in context if c) + f" ({parts[-1]})"
+    return docs
+
+
 def declare_tree(node, defaults: dict, descriptions: dict | None = None) -> dict:
     """Declare every (flattened) key of ``defaults`` as a parameter and return the values in
     force (defaults overridden by --params-file / -p), as a nested dict.
@@ -91,6 +133,19 @@ def declare_tree(node, defaults: dict, descriptions: dict | None = None) -> dict
         value = node.declare_parameter(name, default, descriptor).value
         values[name] = None if nullable and value == "" else value
     return unflatten(values)
+
+
+def declare_from_file(node, file_name: str, node_name: str,
+                      extra: dict[str, tuple] | None = None) -> dict:
+    """Declare the parameters of ``config/<file_name>`` (``<node_name>: ros__parameters:``),
+    described by the file's comments, plus ``extra`` = {name: (default, description)}."""
+    path = share_config(file_name)
+    defaults = read_ros_parameters(path, node_name)
+    docs = parameter_descriptions(path, node_name)
+    for name, (default, doc) in (extra or {}).items():
+        defaults[name] = default
+        docs[name] = doc
+    return declare_tree(node, defaults, docs)
 
 
 def share_config(name: str) -> Path:
@@ -128,6 +183,12 @@ class StreamReporter:
         if stamp_ns is not None and stamp_ns > self.stamp_ns:
             self.stamp_ns = stamp_ns
         if self._since >= self.every:
+            self.publish()
+
+    def heartbeat(self) -> None:
+        """Publish if anything was counted since the last report (call from a timer), so that
+        progress is seen even when fewer than ``every`` messages arrive (flow control)."""
+        if self._since > 0:
             self.publish()
 
     def publish(self, finished: bool = False) -> None:

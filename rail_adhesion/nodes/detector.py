@@ -13,17 +13,16 @@ from rail_adhesion.nodes._common import (
     Diagnostics,
     StreamMonitor,
     StreamReporter,
-    declare_tree,
+    declare_from_file,
     qos_profile,
-    read_ros_parameters,
-    share_config,
     spin_node,
 )
 
 NODE_NAME = "detector"
 NODE_PARAMETERS = {
-    "scenario": "",              # scenario YAML giving the vehicle and the track database
-    "producers": ["estimator"],  # nodes whose end of stream ends this node's input
+    "scenario": ("", "scenario YAML giving the vehicle and the track database "
+                     "(\"\" = the packaged default)"),
+    "producers": (["estimator"], "nodes whose end of stream ends this node's input"),
 }
 
 
@@ -39,13 +38,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion.pipeline import DetectorStage
     from rail_adhesion.scenario import load_scenario
 
-    detector_defaults = read_ros_parameters(share_config("detector.yaml"), NODE_NAME)
 
     class DetectorNode(Node):
         def __init__(self):
             params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
             super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_tree(self, {**NODE_PARAMETERS, **detector_defaults})
+            p = declare_from_file(self, "detector.yaml", NODE_NAME, NODE_PARAMETERS)
             node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
             config = detector_config_from_dict({NODE_NAME: {"ros__parameters": p}},
                                                source=f"{name} parameters")
@@ -93,6 +91,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 "rejected": self.stage.detector.rejected_samples})
 
         def _check_end(self) -> None:
+            self.reporter.heartbeat()
             if self.finished or not self.producers:
                 return
             if self.monitor.complete(self.producers, self.received):

@@ -14,18 +14,18 @@ from rail_adhesion.nodes._common import (
     Diagnostics,
     StreamMonitor,
     StreamReporter,
-    declare_tree,
+    declare_from_file,
     qos_profile,
-    read_ros_parameters,
-    share_config,
     spin_node,
 )
 
 NODE_NAME = "estimator"
 NODE_PARAMETERS = {
-    "scenario": "",          # scenario YAML giving the vehicle and the track database
-    "reorder_window_s": 0.02,  # [s] hold messages this long to put them in stamp order
-    "producers": ["simulator"],  # nodes whose end of stream ends this node's input
+    "scenario": ("", "scenario YAML giving the vehicle and the track database "
+                     "(\"\" = the packaged default)"),
+    "reorder_window_s": (0.02, "[s] hold sensor messages this long to apply them in stamp "
+                               "order (topics arrive independently)"),
+    "producers": (["simulator"], "nodes whose end of stream ends this node's input"),
 }
 
 
@@ -49,14 +49,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     )
     from rail_adhesion.scenario import load_scenario
 
-    config_file = share_config("estimator.yaml")
-    filter_defaults = read_ros_parameters(config_file, NODE_NAME)
 
     class EstimatorNode(Node):
         def __init__(self):
             params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
             super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_tree(self, {**NODE_PARAMETERS, **filter_defaults})
+            p = declare_from_file(self, "estimator.yaml", NODE_NAME, NODE_PARAMETERS)
             node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
             if not node_p["reorder_window_s"] >= 0:
                 raise ValueError("parameter reorder_window_s: must be >= 0")
@@ -126,6 +124,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 "nis": getattr(out, "nis", float("nan"))})
 
         def _check_end(self) -> None:
+            self.reporter.heartbeat()
             if self.finished or not self.producers:
                 return
             if self.monitor.complete(self.producers, self.received):

@@ -15,10 +15,8 @@ import sys
 from rail_adhesion.nodes._common import (
     StreamMonitor,
     StreamReporter,
-    declare_tree,
+    declare_from_file,
     qos_profile,
-    read_ros_parameters,
-    share_config,
     spin_node,
 )
 
@@ -39,13 +37,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion import topics
     from rail_adhesion.bag import BagWriter, message_class
 
-    defaults = read_ros_parameters(share_config("recorder.yaml"), NODE_NAME)
-
     class RecorderNode(Node):
         def __init__(self):
             params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
             super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_tree(self, defaults)
+            p = declare_from_file(self, "recorder.yaml", NODE_NAME)
             if not p["output"]:
                 raise ValueError("parameter output: the bag directory is required")
             if p["compression"] not in ("zstd", "lz4", "none"):
@@ -89,6 +85,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             return on_message
 
         def _check_end(self) -> None:
+            self.reporter.heartbeat()
             if self.done or not self.producers:
                 return
             if self.monitor.complete(self.producers, self.received):

@@ -11,10 +11,8 @@ import time
 from rail_adhesion.nodes._common import (
     StreamMonitor,
     StreamReporter,
-    declare_tree,
+    declare_from_file,
     qos_profile,
-    read_ros_parameters,
-    share_config,
     spin_node,
 )
 
@@ -30,13 +28,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion import topics
     from rail_adhesion.bag import BagReader, message_class
 
-    defaults = read_ros_parameters(share_config("replay.yaml"), NODE_NAME)
-
     class ReplayNode(Node):
         def __init__(self):
             params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
             super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_tree(self, defaults)
+            p = declare_from_file(self, "replay.yaml", NODE_NAME)
             if not p["bag"]:
                 raise ValueError("parameter bag: the bag to replay is required")
             if p["rate"] < 0 or p["start_offset_s"] < 0 or p["lead_s"] <= 0:

@@ -16,10 +16,8 @@ from rail_adhesion.nodes._common import (
     Diagnostics,
     StreamMonitor,
     StreamReporter,
-    declare_tree,
+    declare_from_file,
     qos_profile,
-    read_ros_parameters,
-    share_config,
     spin_node,
 )
 
@@ -39,13 +37,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion.scenario import load_scenario
     from rail_adhesion.sensors import SensorSuite
 
-    defaults = read_ros_parameters(share_config("simulator.yaml"), NODE_NAME)
-
     class SimulatorNode(Node):
         def __init__(self):
             params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
             super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_tree(self, defaults)
+            p = declare_from_file(self, "simulator.yaml", NODE_NAME)
             if p["pace"] not in ("max", "realtime"):
                 raise ValueError(f"parameter pace: must be max or realtime (got {p['pace']!r})")
             for key in ("real_time_factor", "lead_s", "start_timeout_s", "linger_s"):

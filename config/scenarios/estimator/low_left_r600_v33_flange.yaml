@@ -1,0 +1,24 @@
+# Estimator accuracy set (rail_adhesion.evaluation.force_accuracy): Low, left-hand curve,
+# R = 600 m, cant 150 mm (theta_c = 0.1002 rad), V = 33.0 m/s: cant deficiency
+# V^2/R - g theta_c = +0.832 m/s^2 (positive: deficiency),
+# V_bal = 24.3 m/s; above the creep-only a_nc limit: flange contact expected (§4.4), reported separately.
+# 650 m straight lead-in (straight-track auto-zero of the sensor offsets over 550 m: its residual
+# on the yaw deflection is ≈ rms(Δy_t)/L ≈ 5-8 µrad here, against 15-25 µrad over 200 m),
+# 70 m transitions, 300 m curve body, 150 m straight run-out (1240 m). Low-level
+# German alignment irregularity; Low adhesion over the whole route.
+name: low_left_r600_v33_flange
+seed: 21
+speed_mps: 33.0
+track:
+  sections:
+    - {kind: straight, length_m: 650}
+    - {kind: transition, length_m: 70}
+    - {kind: curve, length_m: 300, radius_m: 600, cant_mm: 150, direction: left}
+    - {kind: transition, length_m: 70}
+    - {kind: straight, length_m: 150}
+  irregularity: {kind: psd, level: low}
+adhesion:
+  default: low
+sensors:
+  rate_hz: 500
+  noise_scale: 1.0

@@ -1,0 +1,24 @@
+# Estimator accuracy set (rail_adhesion.evaluation.force_accuracy): Low, right-hand curve,
+# R = 800 m, cant 120 mm (theta_c = 0.0801 rad), V = 25.5 m/s: cant deficiency
+# V^2/R - g theta_c = +0.027 m/s^2 (positive: deficiency),
+# V_bal = 25.1 m/s; near balance, creep-only (§4.4 limit |a_nc| <= 0.07 Low / 0.018 Very Low m/s^2).
+# 650 m straight lead-in (straight-track auto-zero of the sensor offsets over 550 m: its residual
+# on the yaw deflection is ≈ rms(Δy_t)/L ≈ 5-8 µrad here, against 15-25 µrad over 200 m),
+# 80 m transitions, 400 m curve body, 150 m straight run-out (1360 m). Low-level
+# German alignment irregularity; Low adhesion over the whole route.
+name: low_right_r800_v25_balanced
+seed: 17
+speed_mps: 25.5
+track:
+  sections:
+    - {kind: straight, length_m: 650}
+    - {kind: transition, length_m: 80}
+    - {kind: curve, length_m: 400, radius_m: 800, cant_mm: 120, direction: right}
+    - {kind: transition, length_m: 80}
+    - {kind: straight, length_m: 150}
+  irregularity: {kind: psd, level: low}
+adhesion:
+  default: low
+sensors:
+  rate_hz: 500
+  noise_scale: 1.0

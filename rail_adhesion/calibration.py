@@ -1,0 +1,156 @@
+"""Straight-track auto-zero of sensor offsets (domain.md §7.3 mode (i), §5.3, §4.2).
+
+A constant offset δψ on the yaw deflection is unobservable in the §7.2 model: M_z ≈ (k_ψ+K_gψ)ψ,
+so it reads directly as δM_z = (k_ψ + K_gψ)·δψ (mode (i) of §7.3; 1.45e7 N m/rad, i.e. a 5 % error
+on a ≈3.3 kN m curving moment for |δψ| ≈ 1e-5 rad). Offsets on the lateral deflection
+(δF_y ≈ k_y·δ), the accelerometers (δF_y ≈ m·δ) and the gyro are equally hard to separate from
+the forces. They must be removed by calibration.
+
+Assumption. On straight track well away from curves and transitions (the track database says
+κ = θ_c = 0 over [x − margin, x + margin]) the true means of the body-mounted readings are ≈ 0:
+
+* gyro ψ̇ and the accelerometers' ÿ, ÿ_s average to zero (derivatives of bounded motions);
+* a_nc = 0, so the suspension carries no steady lateral load: mean(y − y_s) ≈ 0;
+* the wheelset follows the zero-mean alignment irregularity (§5.3), y ≈ y_t, ψ ≈ y_t′
+  (§10 #24), so mean(ψ) ≈ [y_t(x1) − y_t(x0)]/L and mean(gφ) = g(dφ/dy)·mean(y).
+
+Each sensor's offset is therefore estimated as the running distance-weighted mean of its raw
+reading over the calibration zones seen so far (weight V·Δt; optional exponential forgetting
+over ``memory_length_m``), and subtracted from every reading, in and out of the zones (frozen
+outside them). Residual error: the irregularity response averaged over the calibration length
+L, dominated for the yaw deflection by Δy_t/L (a few mm over a few hundred metres, i.e. a few
+µrad), plus the white noise σ/sqrt(n). The estimate is flagged ``calibrated`` once every zeroed
+sensor has been averaged over ``min_length_m``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["CALIBRATABLE_SENSORS", "CalibrationConfig", "OffsetCalibrator", "calibration_zones"]
+
+#: Readings whose true mean on straight track is ≈ 0 (module docstring).
+CALIBRATABLE_SENSORS: tuple[str, ...] = (
+    "wheelset_gyro",
+    "wheelset_accelerometer",
+    "bogie_accelerometer",
+    "suspension_lateral_deflection",
+    "suspension_yaw_deflection",
+)
+
+
+@dataclass(frozen=True)
+class CalibrationConfig:
+    """``calibration`` block of ``estimator.yaml`` (units there)."""
+
+    enabled: bool = True
+    margin_m: float = 50.0
+    min_length_m: float = 500.0
+    memory_length_m: float = 0.0  # 0 = no forgetting (cumulative mean)
+    max_gap_s: float = 0.05  # a longer gap between two readings of a sensor adds no weight
+    sensors: tuple[str, ...] = CALIBRATABLE_SENSORS
+
+
+def calibration_zones(track, margin_m: float) -> np.ndarray:
+    """Chainage intervals (k, 2) of straight track at least ``margin_m`` from any curve or
+    transition (κ = θ_c = 0 over the whole interval ± margin). The start of the route also gets
+    the margin (start-up transient of the vehicle and the filter); its end needs none. Needs
+    ``track.sections`` and ``track.breakpoints_m`` (:class:`rail_adhesion.track.Track`); any
+    other track object gives no zone."""
+    sections = getattr(track, "sections", None)
+    bp = getattr(track, "breakpoints_m", None)
+    if sections is None or bp is None:
+        return np.zeros((0, 2))
+    zones = []
+    n = len(sections)
+    for i, s in enumerate(sections):
+        if s.kind != "straight":
+            continue
+        lo = float(bp[i]) + (margin_m if i == 0 or sections[i - 1].kind != "straight" else 0.0)
+        hi = float(bp[i + 1]) - (margin_m if i + 1 < n and sections[i + 1].kind != "straight"
+                                 else 0.0)
+        if zones and abs(zones[-1][1] - float(bp[i])) < 1e-9 and i > 0 and lo == float(bp[i]):
+            zones[-1][1] = hi  # consecutive straights merge
+        elif hi > lo:
+            zones.append([lo, hi])
+    out = np.array([z for z in zones if z[1] > z[0]], dtype=float)
+    return out.reshape(-1, 2)
+
+
+class OffsetCalibrator:
+    """Running distance-weighted mean of each zeroed sensor inside the calibration zones.
+
+    Use :meth:`correct` on every raw reading: it returns the reading minus the current offset,
+    then (inside a zone) adds the raw reading to the mean. Offsets are frozen outside the zones.
+    """
+
+    def __init__(self, config: CalibrationConfig, track, sensors: Iterable[str]) -> None:
+        self.config = config
+        wanted = set(config.sensors)
+        self.sensors = tuple(s for s in sensors if s in wanted) if config.enabled else ()
+        self.zones = (calibration_zones(track, config.margin_m) if config.enabled
+                      else np.zeros((0, 2)))
+        self._decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
+        self.reset()
+
+    def reset(self) -> None:
+        self._sum = dict.fromkeys(self.sensors, 0.0)
+        self._weight = dict.fromkeys(self.sensors, 0.0)
+        self._length = dict.fromkeys(self.sensors, 0.0)
+        self._last_t: dict[str, float] = {}
+        self.offsets: dict[str, float] = dict.fromkeys(self.sensors, 0.0)
+        self._zone_hint = 0
+
+    def in_zone(self, chainage_m: float) -> bool:
+        """Whether the chainage lies in a calibration zone."""
+        z = self.zones
+        if z.shape[0] == 0 or not math.isfinite(chainage_m):
+            return False
+        i = self._zone_hint
+        if z[i, 0] <= chainage_m <= z[i, 1]:
+            return True
+        j = int(np.searchsorted(z[:, 0], chainage_m, side="right")) - 1
+        if j >= 0 and chainage_m <= z[j, 1]:
+            self._zone_hint = j
+            return True
+        return False
+
+    def correct(self, name: str, z: float, t_s: float, chainage_m: float,
+                speed_mps: float, in_zone: bool | None = None) -> float:
+        """Offset-corrected reading (offset from the readings before this one)."""
+        if name not in self._sum:
+            return z
+        corrected = z - self.offsets[name]
+        if in_zone is None:
+            in_zone = self.in_zone(chainage_m)
+        last = self._last_t.get(name)
+        self._last_t[name] = t_s
+        if not in_zone or last is None:
+            return corrected
+        dt = t_s - last
+        if not 0.0 < dt <= self.config.max_gap_s:
+            return corrected
+        w = abs(speed_mps) * dt
+        if self._decay_per_m:
+            f = math.exp(-w * self._decay_per_m)
+            self._sum[name] *= f
+            self._weight[name] *= f
+        self._sum[name] += w * z
+        self._weight[name] += w
+        self._length[name] += w
+        self.offsets[name] = self._sum[name] / self._weight[name]
+        return corrected
+
+    @property
+    def averaged_length_m(self) -> float:
+        """Shortest averaging length over the zeroed sensors [m] (0 without any)."""
+        return min(self._length.values()) if self._length else 0.0
+
+    @property
+    def calibrated(self) -> bool:
+        """Every zeroed sensor averaged over at least ``min_length_m``."""
+        return bool(self.sensors) and self.averaged_length_m >= self.config.min_length_m
