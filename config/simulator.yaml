@@ -14,7 +14,7 @@ simulator:
     lead_s: 0.5               # [s] max pace: how far sensor time may run ahead of the slowest
                               #   consumer; with 1000-deep queues 0.5 s at up to 1 kHz cannot
                               #   overflow
-    batch: 25                 # samples published per timer tick at most (max pace)
+    batch: 25                 # samples published per timer tick at most
     start_timeout_s: 60.0     # [s] give up when the consumers have not appeared by then
     linger_s: 30.0            # [s] after the last sample, wait this long at most for the
                               #   consumers to report that they have finished

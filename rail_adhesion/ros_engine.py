@@ -19,7 +19,8 @@ from rail_adhesion.nodes._common import ros_environment
 
 
 def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = "max",
-                 processes: bool = False, timeout_s: float = 3600.0,
+                 real_time_factor: float = 1.0, processes: bool = False,
+                 timeout_s: float = 3600.0,
                  progress: Callable[[float], None] | None = None) -> dict:
     """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary."""
     if not scenario_path:
@@ -29,11 +30,12 @@ def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = 
     scenario = str(Path(scenario_path).resolve())
     out = str(Path(out_dir).resolve())
     if processes:
-        return _run_processes(scenario, out, pace, timeout_s)
-    return _run_in_process(scenario, out, pace, timeout_s, progress)
+        return _run_processes(scenario, out, pace, real_time_factor, timeout_s)
+    return _run_in_process(scenario, out, pace, real_time_factor, timeout_s, progress)
 
 
-def _run_in_process(scenario: str, out: str, pace: str, timeout_s: float, progress) -> dict:
+def _run_in_process(scenario: str, out: str, pace: str, real_time_factor: float,
+                    timeout_s: float, progress) -> dict:
     ros_environment()
     import rclpy
 
@@ -44,7 +46,8 @@ def _run_in_process(scenario: str, out: str, pace: str, timeout_s: float, progre
     rclpy.init(context=context)
     nodes = []
     try:
-        sim = simulator.make_node(context, {"scenario": scenario, "pace": pace})
+        sim = simulator.make_node(context, {"scenario": scenario, "pace": pace,
+                                            "real_time_factor": float(real_time_factor)})
         nodes = [
             sim,
             estimator.make_node(context, {"scenario": scenario}),
@@ -99,7 +102,8 @@ def install_lib() -> Path:
     return Path(get_package_prefix("rail_adhesion")) / "lib" / "rail_adhesion"
 
 
-def _run_processes(scenario: str, out: str, pace: str, timeout_s: float) -> dict:
+def _run_processes(scenario: str, out: str, pace: str, real_time_factor: float,
+                   timeout_s: float) -> dict:
     ros_environment()
     lib = install_lib()
     env = os.environ.copy()
@@ -107,7 +111,8 @@ def _run_processes(scenario: str, out: str, pace: str, timeout_s: float) -> dict
         "recorder": ["-p", f"output:={out}", "-p", f"scenario:={scenario}"],
         "estimator": ["-p", f"scenario:={scenario}"],
         "detector": ["-p", f"scenario:={scenario}"],
-        "simulator": ["-p", f"scenario:={scenario}", "-p", f"pace:={pace}"],
+        "simulator": ["-p", f"scenario:={scenario}", "-p", f"pace:={pace}",
+                      "-p", f"real_time_factor:={float(real_time_factor)}"],
     }
     procs: dict[str, subprocess.Popen] = {}
     start = time.monotonic()

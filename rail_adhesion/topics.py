@@ -23,7 +23,7 @@ class QosSpec:
 
 QOS = {
     "sensor": QosSpec("reliable", "volatile", 1000),
-    "stream": QosSpec("reliable", "volatile", 200),
+    "stream": QosSpec("reliable", "volatile", 1000),
     "latched": QosSpec("reliable", "transient_local", 1),
     "events": QosSpec("reliable", "transient_local", 1000),
     "clock": QosSpec("best_effort", "volatile", 1),

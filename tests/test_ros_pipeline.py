@@ -149,3 +149,42 @@ def test_replay_of_a_bag_without_scenario_is_refused(tmp_path):
                             timeout=60)
     assert result.returncode == 2
     assert "scenario" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_independent_reader_opens_every_topic_with_type_and_qos(ros_bag):
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    expected = {
+        "/wheelset/imu": ("sensor_msgs/msg/Imu", "VOLATILE"),
+        "/bogie/imu": ("sensor_msgs/msg/Imu", "VOLATILE"),
+        "/suspension/deflection": ("rail_adhesion_msgs/msg/SuspensionDeflection", "VOLATILE"),
+        "/train/position": ("rail_adhesion_msgs/msg/TrackPosition", "VOLATILE"),
+        "/sim/ground_truth": ("rail_adhesion_msgs/msg/GroundTruth", "VOLATILE"),
+        "/adhesion/creep_forces": ("rail_adhesion_msgs/msg/CreepForceEstimate", "VOLATILE"),
+        "/adhesion/state": ("rail_adhesion_msgs/msg/AdhesionState", "VOLATILE"),
+        "/adhesion/events": ("rail_adhesion_msgs/msg/AdhesionEvent", "TRANSIENT_LOCAL"),
+    }
+    with AnyReader([ros_bag], default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
+        found = {}
+        for connection in reader.connections:
+            (qos,) = connection.ext.offered_qos_profiles
+            found[connection.topic] = (connection.msgtype, qos.durability.name)
+            assert qos.reliability.name == "RELIABLE", connection.topic
+            # every message of every topic decodes with the schema stored in the bag
+            decoded = [reader.deserialize(raw, connection.msgtype)
+                       for _, _, raw in reader.messages([connection])]
+            assert len(decoded) == connection.msgcount
+        assert found == expected
+
+
+def test_realtime_pace_never_runs_ahead_of_the_clock(tmp_path, scenario_path):
+    from rail_adhesion.ros_engine import run_pipeline
+
+    # 6 s of sensor time at 3x real time must take at least 2 s of wall time (a lower bound
+    # only: a loaded machine may take longer, never shorter), and still lose nothing.
+    summary = run_pipeline(str(scenario_path), tmp_path / "bag", pace="realtime",
+                           real_time_factor=3.0, timeout_s=300)
+    assert summary["seconds"] >= 0.9 * 6.0 / 3.0
+    counts = BagReader(tmp_path / "bag").message_counts
+    assert counts["/wheelset/imu"] == counts["/adhesion/creep_forces"] == N_SAMPLES

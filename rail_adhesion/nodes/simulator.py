@@ -9,6 +9,7 @@ no sample is ever dropped from a queue.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
@@ -118,18 +119,16 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if self.sim.done:
                 self._linger()
                 return
+            # Both paces keep within lead_s of the slowest consumer (nothing is ever dropped
+            # from a queue); realtime additionally waits for the scaled wall clock.
+            sim_time = math.inf
             if self.p["pace"] == "realtime":
                 sim_time = (time.monotonic() - self.started) * self.p["real_time_factor"]
-                budget = 10 * self.p["batch"]
-                while (not self.sim.done and budget > 0
-                       and self.sim.state is not None and self._next_time() <= sim_time):
-                    self._publish_one()
-                    budget -= 1
-            else:
-                for _ in range(self.p["batch"]):
-                    if self.sim.done or not self._may_publish():
-                        break
-                    self._publish_one()
+            for _ in range(self.p["batch"]):
+                if (self.sim.done or self._next_time() > sim_time
+                        or not self._may_publish()):
+                    break
+                self._publish_one()
             self.reporter.progress()
             self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "running", {
                 "samples published": self.published, "of": self.sim.n_samples})
