@@ -1,7 +1,8 @@
 # Two commands do everything on a fresh clone:
 #   make run    set up (first time: about 2 minutes), then run the default scenario
 #   make test   set up, then lint and run the test suite
-.PHONY: setup run test lint clean
+#   make bench  set up, then run the performance benchmarks (about 4 minutes; docs/performance.md)
+.PHONY: setup run test lint bench clean
 
 setup:
 	@bash scripts/setup.sh
@@ -14,6 +15,9 @@ test: setup
 
 lint: setup
 	@. scripts/env.sh && ruff check .
+
+bench: setup
+	@. scripts/env.sh && python -m benchmarks.run $(ARGS)
 
 clean:
 	rm -rf build install log .stamps .colcon

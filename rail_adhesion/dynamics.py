@@ -683,12 +683,19 @@ class _TrackInputs:
     """Vectorised track/adhesion inputs at chainages (one call per chunk, §5.1)."""
 
     def __init__(
-        self, track: Track, adhesion: AdhesionMap, speed_mps: float, gravity_mps2: float = 9.81
+        self, track: Track, adhesion: AdhesionMap, speed_mps: float, gravity_mps2: float = 9.81,
+        tabulate: bool = False,
     ) -> None:
         self.track = track
         self.adhesion = adhesion
         self.speed = float(speed_mps)
         self.gravity = float(gravity_mps2)
+        # The production path interpolates a tabulated irregularity (error bound in
+        # TabulatedIrregularity, ≈ 1e-9 of its rms); the reference path keeps the exact sum.
+        model = track.irregularity_model
+        self._irregularity = track.irregularity
+        if tabulate and hasattr(model, "tabulated"):
+            self._irregularity = model.tabulated(-1.0, track.length_m + 1.0)
 
     def continuous(self, x_m: NDArray[np.float64]):
         """κ, θ_c, a_nc, y_t, y_t′ at chainages (continuous in x)."""
@@ -696,7 +703,7 @@ class _TrackInputs:
         kappa = np.asarray(tr.curvature(x_m), dtype=float)
         cant = np.asarray(tr.cant_rad(x_m), dtype=float)
         a_nc = np.asarray(tr.cant_deficiency_mps2(x_m, self.speed, self.gravity), dtype=float)
-        y_t, y_tp = tr.irregularity(x_m)
+        y_t, y_tp = self._irregularity(x_m)
         y_t = np.broadcast_to(np.asarray(y_t, dtype=float), x_m.shape)
         y_tp = np.broadcast_to(np.asarray(y_tp, dtype=float), x_m.shape)
         return kappa, cant, a_nc, y_t, y_tp
@@ -845,9 +852,11 @@ class Simulator:
     interval is split into n equal substeps with h·|λ_max| ≤ ``h_lambda`` (see
     :func:`max_stable_step_s`); a substep containing a track or adhesion breakpoint is split
     there, so piecewise-constant inputs (d(Vκ)/dt, condition) never change inside an RK4 step.
-    Track inputs are precomputed in vectorised chunks. ``step()`` returns the current sample
-    and advances; iterating yields all samples; ``run()`` returns a :class:`TruthRecord` and
-    uses the same code path, hence identical numbers.
+    Track inputs are precomputed in vectorised chunks, the alignment irregularity from its
+    tabulated form (:class:`rail_adhesion.track.TabulatedIrregularity`: |Δy_t| ≈ 3e-12 m, an
+    error far below the RK4 truncation error) when it offers one. ``step()`` returns the
+    current sample and advances; iterating yields all samples; ``run()`` returns a
+    :class:`TruthRecord` and uses the same code path, hence identical numbers.
     """
 
     def __init__(
@@ -870,7 +879,8 @@ class Simulator:
         self.speed_mps = float(speed_mps)
         self.rate_hz = float(rate_hz)
         self._core = _Core(vehicle, speed_mps, backend)
-        self._inputs = _TrackInputs(track, adhesion, speed_mps, vehicle.gravity_mps2)
+        self._inputs = _TrackInputs(track, adhesion, speed_mps, vehicle.gravity_mps2,
+                                    tabulate=True)
         self.dt_s = 1.0 / self.rate_hz
         h_max = max_stable_step_s(vehicle, speed_mps, h_lambda)
         self.substeps = max(1, math.ceil(self.dt_s / h_max - 1e-12))

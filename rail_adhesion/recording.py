@@ -1,42 +1,133 @@
-"""Write a run's values to a bag as the pipeline's messages (offline engine's recorder)."""
+"""Write a run's values to a bag as the pipeline's messages (offline engine's recorder).
+
+The fixed-layout topics (sensors, position, ground truth, creep-force estimates) are encoded in
+batch with :mod:`rail_adhesion.cdr` from the run's arrays, using the messages that
+:mod:`rail_adhesion.ros_messages` builds — the nodes' conversions — as templates, so the offline
+bag decodes to the same message contents as the ROS engine's. The few adhesion states and events
+go through rclpy one by one. Messages are written in the same order as before: per sample the
+wheelset IMU, suspended-mass IMU, deflection, position and ground truth.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
+from rail_adhesion import cdr, topics
 from rail_adhesion import ros_messages as rm
-from rail_adhesion import topics
 from rail_adhesion.bag import BagWriter, write_run_info
 from rail_adhesion.engine import EstimateRecord, PipelineRun, SimulationRun
+
+#: GroundTruth field ← TruthRecord column (the mapping of ros_messages.truth_message).
+_TRUTH_FIELDS = {
+    "chainage_m": "chainage_m", "condition": "condition", "segment": "segment",
+    "lateral_force_n": "lateral_force_n", "yaw_moment_nm": "yaw_moment_nm",
+    "flange_force_n": "flange_force_n", "curvature_per_m": "curvature_per_m",
+    "cant_rad": "cant_rad", "cant_deficiency_mps2": "cant_deficiency_mps2",
+    "curvature_rate_per_ms": "speed_curvature_rate_radps2",
+    "irregularity_m": "irregularity_m", "lateral_m": "lateral_m",
+    "lateral_rate_mps": "lateral_rate_mps", "lateral_accel_mps2": "lateral_accel_mps2",
+    "yaw_rad": "yaw_rad", "yaw_rate_radps": "yaw_rate_radps", "roll_rad": "roll_rad",
+    "mass_lateral_m": "mass_lateral_m", "mass_lateral_rate_mps": "mass_lateral_rate_mps",
+}
+#: WheelContact field ← TruthRecord column pattern ({side} = left/right).
+_WHEEL_FIELDS = {
+    "creepage_x": "creepage_x_{side}", "creepage_y": "creepage_y_{side}",
+    "spin_per_m": "spin_{side}_per_m", "force_x_n": "force_x_{side}_n",
+    "force_y_n": "force_y_{side}_n", "yaw_moment_nm": "moment_z_{side}_nm",
+    "normal_load_n": "normal_{side}_n", "rolling_radius_m": "radius_{side}_m",
+    "contact_angle_rad": "angle_{side}_rad",
+}
+
+
+def sample_stamps_ns(run: SimulationRun) -> list[int]:
+    """Header stamps of the run's samples (the nodes' rounding rule)."""
+    return [rm.seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+
+
+def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
+                     ) -> dict[str, list[bytes]]:
+    """CDR of every sample's sensor, position and ground-truth message, per topic."""
+    truth, r, var = run.truth, run.readings, run.sensor_variances
+    track = run.scenario.track
+    t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
+    n = len(t_ns)
+    stamp = cdr.stamp_columns(t_ns)
+    out = {}
+    for topic, frame, gyro, accel in (
+            (topics.WHEELSET_IMU, rm.FRAME_WHEELSET, "wheelset_gyro", "wheelset_accelerometer"),
+            (topics.BOGIE_IMU, rm.FRAME_BOGIE, "bogie_gyro", "bogie_accelerometer")):
+        template = rm.imu_message(0, frame, 0.0, 0.0, var[gyro], var[accel])
+        out[topic.name] = cdr.encode_batch(template, {
+            **stamp, "angular_velocity.z": r[gyro], "linear_acceleration.y": r[accel]}, n)
+    template = rm.deflection_message(0, 0.0, 0.0, var["suspension_lateral_deflection"],
+                                     var["suspension_yaw_deflection"])
+    out[topics.SUSPENSION.name] = cdr.encode_batch(template, {
+        **stamp, "lateral_m": r["suspension_lateral_deflection"],
+        "yaw_rad": r["suspension_yaw_deflection"]}, n)
+    x = np.asarray(r["odometry_chainage"], dtype=float)
+    lat, lon = (np.asarray(v, dtype=float) for v in track.latlon(x))
+    heading = np.where(np.isfinite(lat), np.asarray(track.heading_deg(x), dtype=float), np.nan)
+    template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
+                                   var["odometry_speed"])
+    out[topics.POSITION.name] = cdr.encode_batch(template, {
+        **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
+        "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": track.curvature(x),
+        "cant_rad": track.cant_rad(x)}, n)
+    columns = {**stamp, **{f: getattr(truth, c) for f, c in _TRUTH_FIELDS.items()}}
+    for side in ("left", "right"):
+        for f, c in _WHEEL_FIELDS.items():
+            columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))
+    template = rm.truth_message(0, truth.sample(0)) if n else None
+    out[topics.GROUND_TRUTH.name] = cdr.encode_batch(template, columns, n) if n else []
+    return out
 
 
 def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     """Sensor topics, position and ground truth of every sample; returns the message count."""
-    truth, readings, var = run.truth, run.readings, run.sensor_variances
-    track = run.scenario.track
     for topic in topics.SIMULATOR_TOPICS:
         bag.add_topic(topic)
-    written = 0
-    for k in range(len(truth)):
-        t_ns = rm.seconds_to_ns(float(truth.t_s[k]))
-        bag.write_message(topics.WHEELSET_IMU.name, t_ns, rm.imu_message(
-            t_ns, rm.FRAME_WHEELSET, float(readings["wheelset_gyro"][k]),
-            float(readings["wheelset_accelerometer"][k]),
-            var["wheelset_gyro"], var["wheelset_accelerometer"]))
-        bag.write_message(topics.BOGIE_IMU.name, t_ns, rm.imu_message(
-            t_ns, rm.FRAME_BOGIE, float(readings["bogie_gyro"][k]),
-            float(readings["bogie_accelerometer"][k]),
-            var["bogie_gyro"], var["bogie_accelerometer"]))
-        bag.write_message(topics.SUSPENSION.name, t_ns, rm.deflection_message(
-            t_ns, float(readings["suspension_lateral_deflection"][k]),
-            float(readings["suspension_yaw_deflection"][k]),
-            var["suspension_lateral_deflection"], var["suspension_yaw_deflection"]))
-        bag.write_message(topics.POSITION.name, t_ns, rm.position_message(
-            t_ns, float(readings["odometry_chainage"][k]), float(readings["odometry_speed"][k]),
-            track, var["odometry_chainage"], var["odometry_speed"]))
-        bag.write_message(topics.GROUND_TRUTH.name, t_ns, rm.truth_message(t_ns, truth.sample(k)))
-        written += 5
-    return written
+    t_ns = sample_stamps_ns(run)
+    blobs = simulation_blobs(run, t_ns)
+    order = [(name, blobs[name]) for name in (
+        topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
+        topics.POSITION.name, topics.GROUND_TRUTH.name)]
+    write = bag.write
+    for k, t in enumerate(t_ns):
+        for name, column in order:
+            write(name, t, column[k])
+    return len(order) * len(t_ns)
+
+
+def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
+    """CDR of the CreepForceEstimate messages (``ros_messages.estimate_message`` contents),
+    encoded per distinct ``last_sensor`` (the only field of variable length)."""
+    n = len(estimates.estimates)
+    if n == 0:
+        return []
+    t_ns = estimates.t_ns
+    nis = np.where(np.isfinite(estimates.nis), estimates.nis, 0.0)
+    columns = {
+        **cdr.stamp_columns(t_ns), "chainage_m": estimates.chainage_m,
+        "lateral_force_n": estimates.lateral_force_n, "yaw_moment_nm": estimates.yaw_moment_nm,
+        "covariance": estimates.force_covariance.reshape(n, 4),
+        "creepage_y": estimates.creepage_lateral,
+        "creepage_x_left": estimates.creepage_longitudinal_left,
+        "state": estimates.state, "state_variance": estimates.state_variance,
+        "nis": nis, "nis_dof": estimates.nis_dof.astype(np.uint32),
+    }
+    sensors = np.array([e.sensor for e in estimates.estimates], dtype=object)
+    blobs: list[bytes] = [b""] * n
+    for name in dict.fromkeys(sensors.tolist()):
+        rows = np.flatnonzero(sensors == name)
+        first = estimates.estimates[int(rows[0])]
+        template = rm.estimate_message(first, int(t_ns[rows[0]]))
+        part = cdr.encode_batch(template, {k: np.asarray(v)[rows] for k, v in columns.items()},
+                                rows.size)
+        for i, blob in zip(rows.tolist(), part, strict=True):
+            blobs[i] = blob
+    return blobs
 
 
 def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list) -> int:
@@ -46,8 +137,9 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
 
     for topic in topics.ESTIMATE_TOPICS:
         bag.add_topic(topic)
-    for t_ns, e in zip(estimates.t_ns.tolist(), estimates.estimates, strict=True):
-        bag.write_message(topics.CREEP_FORCES.name, t_ns, rm.estimate_message(e, t_ns))
+    name = topics.CREEP_FORCES.name
+    for t_ns, blob in zip(estimates.t_ns.tolist(), estimate_blobs(estimates), strict=True):
+        bag.write(name, t_ns, blob)
     for d in detections:
         if isinstance(d, AdhesionEvent):
             msg = rm.adhesion_event_message(d)

@@ -27,6 +27,7 @@ __all__ = [
     "AlignmentIrregularity",
     "GeoOrigin",
     "Section",
+    "TabulatedIrregularity",
     "Track",
     "german_alignment_psd",
     "german_alignment_variance",
@@ -131,6 +132,10 @@ def german_alignment_variance(omega_lo: float, omega_hi: float, level: str = "lo
     return amp * (primitive(omega_hi) - primitive(omega_lo))
 
 
+#: Grid spacing of :meth:`AlignmentIrregularity.tabulated` [m]: 20 nodes per shortest wave.
+TABULATION_STEP_M = 0.05
+
+
 class AlignmentIrregularity:
     """Lateral alignment y_t(x) drawn from the German spectrum (§5.3), with analytic y_t′(x).
 
@@ -197,6 +202,104 @@ class AlignmentIrregularity:
             arg = np.outer(flat[i:i + chunk], self.omega_radpm) + self.phase_rad
             y[i:i + chunk] = np.cos(arg) @ self.amplitude_m
             dy[i:i + chunk] = -(np.sin(arg) @ (self.amplitude_m * self.omega_radpm))
+        return _out(y.reshape(xa.shape), scalar), _out(dy.reshape(xa.shape), scalar)
+
+    def derivative_bound(self, order: int) -> float:
+        """max |d^n y_t/dx^n| ≤ Σ_k A_k Ω_k^n (every term's amplitude adds at worst)."""
+        return float(np.sum(self.amplitude_m * self.omega_radpm**order))
+
+    def tabulated(self, x_min_m: float, x_max_m: float,
+                  step_m: float = TABULATION_STEP_M) -> TabulatedIrregularity:
+        """y_t and y_t′ as quintic Hermite interpolants on a uniform grid over
+        [x_min_m, x_max_m] (see :class:`TabulatedIrregularity` for the error bound)."""
+        return TabulatedIrregularity(self, x_min_m, x_max_m, step_m)
+
+
+class TabulatedIrregularity:
+    """An :class:`AlignmentIrregularity` on a uniform grid, evaluated by interpolation (§5.3).
+
+    The exact sum costs 2 × 512 trigonometric terms per point; the simulator evaluates it at
+    two points per RK4 substep, which made it the largest single cost of the simulation. Here
+    y_t, y_t′, y_t″, y_t‴ are computed exactly once at the nodes x_j = x_min + j h and
+
+    * y_t between nodes is the quintic Hermite interpolant of (y_t, y_t′, y_t″) at both ends,
+    * y_t′ the quintic Hermite interpolant of (y_t′, y_t″, y_t‴),
+
+    whose remainder is f⁽⁶⁾(ξ)/6! · (x − x_j)³(x − x_{j+1})³, so (``error_bound``)
+
+        |Δy_t| ≤ h⁶/46080 · Σ A_k Ω_k⁶,   |Δy_t′| ≤ h⁶/46080 · Σ A_k Ω_k⁷.
+
+    For h = 0.05 m and the 1 m shortest wavelength these are ≈ 3e-12 m and ≈ 2e-11 (the
+    "high" level), i.e. 1e-9 of the irregularity's standard deviation. The nodes are computed
+    blockwise as e^{i(Ω x_b + ϕ)} · e^{iΩ d} (a complex matrix product, exact to rounding).
+    Points outside [x_min, x_max] use the exact sum.
+    """
+
+    _BLOCK = 64  # nodes per block of the node computation
+
+    def __init__(self, exact: AlignmentIrregularity, x_min_m: float, x_max_m: float,
+                 step_m: float = TABULATION_STEP_M) -> None:
+        if not step_m > 0 or not x_max_m > x_min_m:
+            raise ValueError("need step_m > 0 and x_max_m > x_min_m")
+        self.exact = exact
+        self.step_m = float(step_m)
+        self.x_min_m = float(x_min_m)
+        n_int = max(1, math.ceil((x_max_m - x_min_m) / step_m))
+        self.x_max_m = self.x_min_m + n_int * self.step_m
+        w, amp, phase = exact.omega_radpm, exact.amplitude_m, exact.phase_rad
+        d = np.arange(self._BLOCK) * self.step_m
+        n_blocks = (n_int + 1 + self._BLOCK - 1) // self._BLOCK
+        base = self.x_min_m + np.arange(n_blocks) * (self._BLOCK * self.step_m)
+        rot = np.exp(1j * np.outer(w, d))  # (K, D)
+        # S_p = Σ A Ω^p e^{iθ}: y = Re S0, y′ = −Im S1, y″ = −Re S2, y‴ = Im S3.
+        weights = np.concatenate([(amp * w**p)[:, None] * rot for p in range(4)], axis=1)
+        nodes = np.empty((4, n_blocks * self._BLOCK))
+        chunk = max(1, 2**18 // w.size)
+        for i in range(0, n_blocks, chunk):
+            e_base = np.exp(1j * (np.outer(base[i:i + chunk], w) + phase))
+            s = (e_base @ weights).reshape(-1, 4, self._BLOCK)
+            sl = slice(i * self._BLOCK, (i + s.shape[0]) * self._BLOCK)
+            nodes[0, sl] = s[:, 0].real.ravel()
+            nodes[1, sl] = -s[:, 1].imag.ravel()
+            nodes[2, sl] = -s[:, 2].real.ravel()
+            nodes[3, sl] = s[:, 3].imag.ravel()
+        self._nodes = np.ascontiguousarray(nodes[:, :n_int + 1])
+        self._n_int = n_int
+
+    def error_bound(self) -> tuple[float, float]:
+        """Interpolation bounds (|Δy_t| [m], |Δy_t′| [-]) of the class docstring."""
+        c = self.step_m**6 / 46080.0
+        return c * self.exact.derivative_bound(6), c * self.exact.derivative_bound(7)
+
+    def __call__(self, x: ArrayLike) -> tuple[np.ndarray | float, np.ndarray | float]:
+        """(y_t [m], dy_t/dx [-]) at chainage x."""
+        xa, scalar = _as_array(x)
+        flat = xa.reshape(-1)
+        u = (flat - self.x_min_m) / self.step_m
+        j = np.clip(np.floor(u), 0, self._n_int - 1).astype(np.intp)
+        t = u - j
+        t2 = t * t
+        t3 = t2 * t
+        t4 = t3 * t
+        t5 = t4 * t
+        h0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5
+        h1 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5
+        h2 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5)
+        g0 = 1.0 - h0
+        g1 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5
+        g2 = 0.5 * (t3 - 2.0 * t4 + t5)
+        h = self.step_m
+        f = self._nodes
+        a, b = j, j + 1
+
+        def hermite(p):
+            return (f[p, a] * h0 + f[p, b] * g0 + h * (f[p + 1, a] * h1 + f[p + 1, b] * g1)
+                    + h * h * (f[p + 2, a] * h2 + f[p + 2, b] * g2))
+
+        y, dy = hermite(0), hermite(1)
+        outside = (flat < self.x_min_m) | (flat > self.x_max_m)
+        if outside.any():
+            y[outside], dy[outside] = self.exact(flat[outside])
         return _out(y.reshape(xa.shape), scalar), _out(dy.reshape(xa.shape), scalar)
 
 

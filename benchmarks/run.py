@@ -1,0 +1,503 @@
+"""Performance benchmarks of the offline and ROS engines (docs/performance.md).
+
+    . scripts/env.sh && python -m benchmarks.run            # default: about 4 minutes
+    python -m benchmarks.run --quick                        # shorter routes, about 1.5 minutes
+    python -m benchmarks.run --only offline estimator       # some sections
+
+Every section runs in a fresh interpreter (so its peak RSS is its own) and reports ratios
+measured in the same run (engine against its ceiling); timings are the best of ``--repeats``.
+Not part of the test suite: it asserts nothing, it prints a table (and ``--json`` writes it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+SECTIONS = ("offline", "estimator", "ros_ceiling", "ros_engine", "live")
+
+_ROUTE_SECTIONS = """\
+    - {kind: straight, length_m: 600}
+    - {kind: transition, length_m: 80}
+    - {kind: curve, length_m: 500, radius_m: 800, cant_mm: 120, direction: right}
+    - {kind: transition, length_m: 80}
+    - {kind: straight, length_m: 400}
+    - {kind: transition, length_m: 60}
+    - {kind: curve, length_m: 200, radius_m: 1200, cant_mm: 80, direction: left}
+    - {kind: transition, length_m: 80}
+"""  # 2000 m, repeated
+
+
+def route_scenario(length_km: float, rate_hz: float, path: Path) -> Path:
+    """A route of ``length_km`` (2 km blocks of straights, transitions and both-hand curves),
+    low-level irregularity, one Low and one Wet patch per block, at 30 m/s."""
+    blocks = max(1, round(length_km / 2.0))
+    patches = "".join(
+        f"    - {{start_m: {2000 * b + 900}, end_m: {2000 * b + 1000}, condition: low}}\n"
+        f"    - {{start_m: {2000 * b + 1750}, end_m: {2000 * b + 1850}, condition: wet}}\n"
+        for b in range(blocks))
+    text = textwrap.dedent(f"""\
+        name: bench_route_{blocks * 2}km
+        seed: 11
+        speed_mps: 30.0
+        track:
+          geo_origin: {{lat_deg: 52.7650, lon_deg: -1.2300, heading_deg: 90.0}}
+          sections:
+        """) + "".join("  " + line + "\n"
+                       for _ in range(blocks) for line in _ROUTE_SECTIONS.splitlines()) + \
+        textwrap.dedent("""\
+          irregularity: {kind: psd, level: low}
+        adhesion:
+          default: dry
+          patches:
+        """) + patches + f"sensors: {{rate_hz: {rate_hz:g}, noise_scale: 1.0}}\n"
+    path.write_text(text)
+    return path
+
+
+def short_scenario(duration_s: float, rate_hz: float, path: Path) -> Path:
+    """The first ``duration_s`` of the route at 30 m/s (for the ROS runs)."""
+    length = 30.0 * duration_s
+    text = textwrap.dedent(f"""\
+        name: bench_short
+        seed: 5
+        speed_mps: 30.0
+        track:
+          geo_origin: {{lat_deg: 52.7650, lon_deg: -1.2300, heading_deg: 90.0}}
+          sections:
+            - {{kind: straight, length_m: {0.3 * length:.1f}}}
+            - {{kind: transition, length_m: {0.2 * length:.1f}}}
+            - {{kind: curve, length_m: {0.5 * length:.1f}, radius_m: 800, cant_mm: 120,
+                direction: right}}
+          irregularity: {{kind: psd, level: low}}
+        adhesion:
+          default: dry
+          patches:
+            - {{start_m: {0.6 * length:.1f}, end_m: {0.8 * length:.1f}, condition: low}}
+        sensors: {{rate_hz: {rate_hz:g}, noise_scale: 1.0}}
+        """)
+    path.write_text(text)
+    return path
+
+
+def _peak_rss_mb() -> dict:
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
+    return {"peak_rss_mb": round(own, 1), "peak_rss_children_mb": round(children, 1)}
+
+
+# -- sections (each runs in its own interpreter) -----------------------------------------------
+
+def bench_offline(args, work: Path) -> dict:
+    """Offline engine on the route at 500 Hz with the full bag: RTF and per-stage breakdown."""
+    from rail_adhesion import engine
+    from rail_adhesion.recording import record_pipeline
+    from rail_adhesion.scenario import load_scenario
+
+    scenario = load_scenario(route_scenario(args.route_km, 500.0, work / "route.yaml"))
+    best = None
+    for rep in range(args.repeats):
+        t = {}
+        t0 = time.perf_counter()
+        sim = engine.simulate(scenario)
+        t["simulator"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        est = engine.estimate(sim)
+        t["estimator"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        det = engine.detect(sim, est)
+        t["detector"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        record_pipeline(work / f"bag{rep}", engine.PipelineRun(sim, est, det))
+        t["recording"] = time.perf_counter() - t0
+        t["total"] = sum(t.values())
+        if best is None or t["total"] < best["total"]:
+            best = t
+    n = len(sim.truth)
+    sim_s = n / scenario.sensors.rate_hz
+    return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
+            "seconds": best, "rtf": {k: sim_s / v for k, v in best.items()},
+            "us_per_sample": {k: 1e6 * v / n for k, v in best.items()}}
+
+
+def bench_estimator(args, work: Path) -> dict:
+    """Estimator stage cost per sample against filterpy predict/update on the same model."""
+    import numpy as np
+    from filterpy.kalman import KalmanFilter
+
+    from rail_adhesion import engine
+    from rail_adhesion.pipeline import EstimatorStage
+    from rail_adhesion.scenario import load_scenario
+
+    scenario = load_scenario(route_scenario(2.0, 500.0, work / "route.yaml"))
+    sim = engine.simulate(scenario)
+    n = min(len(sim.truth), args.estimator_samples)
+    sim.truth = sim.truth.__class__(**{k: v[:n] for k, v in vars(sim.truth).items()})
+    sim.readings = {k: v[:n] for k, v in sim.readings.items()}
+    best_est = math.inf
+    for _ in range(args.repeats):
+        t0 = time.perf_counter()
+        engine.estimate(sim)
+        best_est = min(best_est, time.perf_counter() - t0)
+    # The same model through filterpy: one predict (Φ, Γ, Q_d of the filter's own sample
+    # interval) and one scalar update per measurement block the stage applies per sample.
+    est = EstimatorStage(scenario.vehicle, scenario.track, None, scenario.sensors.rate_hz
+                         ).estimator
+    d = est.discrete(1.0 / scenario.sensors.rate_hz)
+    names = [s for s in ("wheelset_gyro", "wheelset_accelerometer", "bogie_accelerometer",
+                         "suspension_lateral_deflection", "suspension_yaw_deflection")
+             if s in est._c_s]
+    rows = [(np.asarray(est._c_s[s], float).reshape(1, -1), np.array([[est._rd[s]]]))
+            for s in names]
+    dim = d.phi.shape[0]
+    kf = KalmanFilter(dim_x=dim, dim_z=1, dim_u=d.gamma.shape[1])
+    kf.F, kf.B, kf.Q = d.phi, d.gamma, d.qd
+    u = np.zeros((d.gamma.shape[1], 1))
+    z = np.array([[0.0]])
+    best_fp = math.inf
+    for _ in range(args.repeats):
+        kf.x = np.zeros((dim, 1))
+        kf.P = np.eye(dim)
+        t0 = time.perf_counter()
+        for _k in range(n):
+            kf.predict(u=u)
+            for h, r in rows:
+                kf.update(z, R=r, H=h)
+        best_fp = min(best_fp, time.perf_counter() - t0)
+    # What a steady-state filter costs per sample when vectorised over samples: the constant
+    # gain turns the filter into a linear recursion x_{k+1} = A x_k + B z_k; its cost here is
+    # the recursion as one matrix product per sample on precomputed inputs (numpy, no objects).
+    a_mat = d.phi  # (I − K H)Φ in a real one; the cost does not depend on the values
+    b_mat = np.zeros((dim, len(rows)))
+    zs = np.zeros((n, len(rows)))
+    best_ss = math.inf
+    for _ in range(args.repeats):
+        x = np.zeros(dim)
+        t0 = time.perf_counter()
+        drive = zs @ b_mat.T
+        for k in range(n):
+            x = a_mat @ x + drive[k]
+        best_ss = min(best_ss, time.perf_counter() - t0)
+    return {"samples": n, "updates_per_sample": len(rows),
+            "estimator_us": 1e6 * best_est / n, "filterpy_us": 1e6 * best_fp / n,
+            "steady_state_recursion_us": 1e6 * best_ss / n,
+            "ratio_estimator_to_filterpy": best_est / best_fp}
+
+
+def _imu():
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion import ros_messages as rm
+
+    return Imu, rm.imu_message(0, rm.FRAME_WHEELSET, 0.01, 0.2, 1e-6, 1e-3)
+
+
+def bench_ros_ceiling(args, work: Path) -> dict:
+    """Raw rclpy: one publisher, one subscriber of sensor_msgs/Imu, one process, the project's
+    executor and sensor QoS; messages delivered per second."""
+    from rail_adhesion.nodes._common import make_executor, qos_profile, ros_environment
+
+    ros_environment()
+    import rclpy
+
+    imu_cls, msg = _imu()
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("bench_ceiling", context=context)
+    got = [0]
+    node.create_subscription(imu_cls, "/bench/imu", lambda m: got.__setitem__(0, got[0] + 1),
+                             qos_profile("sensor"))
+    pub = node.create_publisher(imu_cls, "/bench/imu", qos_profile("sensor"))
+    executor = make_executor(context)
+    executor.add_node(node)
+    deadline = time.monotonic() + 10
+    while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    best = 0.0
+    n = args.ceiling_messages
+    burst = 100
+    for _ in range(args.repeats):
+        got[0] = 0
+        t0 = time.perf_counter()
+        sent = 0
+        while sent < n:
+            for _ in range(burst):
+                msg.header.stamp.nanosec = sent % 1_000_000_000
+                pub.publish(msg)
+                sent += 1
+            while got[0] < sent - burst // 2:
+                executor.spin_once(timeout_sec=0.1)
+        while got[0] < sent and time.perf_counter() - t0 < 60:
+            executor.spin_once(timeout_sec=0.1)
+        best = max(best, got[0] / (time.perf_counter() - t0))
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+    return {"messages": n, "messages_per_s": best}
+
+
+def bench_ros_engine(args, work: Path) -> dict:
+    """The ROS engine (four nodes in one process, then as processes) at max pace: recorded
+    messages per second, after start-up (discovery)."""
+    from rail_adhesion.bag import BagReader
+    from rail_adhesion.ros_engine import run_pipeline
+
+    scenario = short_scenario(args.ros_seconds, 500.0, work / "short.yaml")
+    out = {}
+    marks: list[tuple[float, float]] = []
+
+    def progress(f):
+        marks.append((time.monotonic(), f))
+
+    t0 = time.monotonic()
+    summary = run_pipeline(str(scenario), work / "inproc", progress=progress)
+    t1 = time.monotonic()
+    started = next((t for t, f in marks if f > 0.0), t0)
+    first_f = next((f for _, f in marks if f > 0.0), 0.0)
+    recorded = summary["recorded"]
+    out["in_process"] = {"samples": summary["samples"], "recorded": recorded,
+                         "wall_s": t1 - t0,
+                         "messages_per_s": recorded * (1.0 - first_f) / max(t1 - started, 1e-9),
+                         "messages_per_s_incl_startup": recorded / (t1 - t0)}
+    if not args.no_processes:
+        t0 = time.monotonic()
+        run_pipeline(str(scenario), work / "procs", processes=True)
+        wall = time.monotonic() - t0
+        counts = BagReader(work / "procs").message_counts
+        total = sum(counts.values())
+        out["processes"] = {"recorded": total, "wall_s": wall,
+                            "messages_per_s_incl_startup": total / wall}
+    return out
+
+
+def bench_live(args, work: Path) -> dict:
+    """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (a probe
+    subscriber's receive time of /adhesion/creep_forces minus that of /train/position with the
+    same stamp) and lost samples; once with the estimator's default reorder window and once
+    with the window at 0."""
+    from rail_adhesion.nodes._common import ros_environment
+
+    ros_environment()
+    scenario = short_scenario(args.live_seconds, 1000.0, work / "live.yaml")
+    n_expected = 1 + round(args.live_seconds * 1000.0)
+    return {label: _live_once(args, work, scenario, n_expected, label, window)
+            for label, window in (("default_window", None), ("window_0", 0.0))}
+
+
+def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
+               window: float | None) -> dict:
+    """One live run (see :func:`bench_live`)."""
+    import numpy as np
+    import rclpy
+    from rail_adhesion_msgs.msg import CreepForceEstimate, TrackPosition
+
+    from rail_adhesion.bag import BagReader
+    from rail_adhesion.nodes._common import make_executor, qos_profile
+    from rail_adhesion.ros_engine import install_lib
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("bench_probe", context=context)
+    sensor_t: dict[int, float] = {}
+    est_t: dict[int, float] = {}
+
+    def stamp(m):
+        return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+
+    node.create_subscription(TrackPosition, "/train/position",
+                             lambda m: sensor_t.setdefault(stamp(m), time.monotonic()),
+                             qos_profile("sensor"))
+    node.create_subscription(CreepForceEstimate, "/adhesion/creep_forces",
+                             lambda m: est_t.setdefault(stamp(m), time.monotonic()),
+                             qos_profile("stream"))
+    executor = make_executor(context)
+    executor.add_node(node)
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.02)
+
+    thread = threading.Thread(target=spin, daemon=True)
+    thread.start()
+    bag = work / f"live_{label}"
+    lib = install_lib()
+    est_args = ["-p", f"scenario:={scenario}"]
+    if window is not None:
+        est_args += ["-p", f"reorder_window_s:={window}"]
+    commands = {
+        "recorder": ["-p", f"output:={bag}", "-p", f"scenario:={scenario}"],
+        "estimator": est_args,
+        "detector": ["-p", f"scenario:={scenario}"],
+        "simulator": ["-p", f"scenario:={scenario}", "-p", "pace:=realtime"],
+    }
+    procs = {name: subprocess.Popen([str(lib / name), "--ros-args", *p],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+             for name, p in commands.items()}
+    try:
+        procs["recorder"].wait(timeout=120 + 3 * args.live_seconds)
+    finally:
+        for proc in procs.values():
+            if proc.poll() is None:
+                proc.terminate()
+        for proc in procs.values():
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+        stop.set()
+        thread.join()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    lat = np.array([est_t[k] - sensor_t[k] for k in est_t if k in sensor_t]) * 1e3
+    counts = BagReader(bag).message_counts if (bag / "metadata.yaml").exists() else {}
+    recorded_estimates = counts.get("/adhesion/creep_forces", 0)
+    return {
+        "samples": n_expected,
+        "latency_ms_p50": float(np.percentile(lat, 50)) if lat.size else math.nan,
+        "latency_ms_p99": float(np.percentile(lat, 99)) if lat.size else math.nan,
+        "latency_ms_max": float(lat.max()) if lat.size else math.nan,
+        "lost_sensor_samples": n_expected - counts.get("/train/position", 0),
+        "lost_estimates": n_expected - recorded_estimates,
+    }
+
+
+# -- driver ------------------------------------------------------------------------------------
+
+def _run_section(name: str, args) -> dict:
+    cmd = [sys.executable, "-m", "benchmarks.run", "--section", name, *args.passthrough]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
+    if proc.returncode != 0 or not lines:
+        return {"error": (proc.stderr or proc.stdout).strip().splitlines()[-1:]}
+    return json.loads(lines[-1])
+
+
+def _fmt(v, spec=".1f") -> str:
+    return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
+
+
+def print_table(res: dict) -> None:
+    rows = []
+    off = res.get("offline", {})
+    if "seconds" in off:
+        rows.append(("offline: real-time factor, full bag",
+                     f"{_fmt(off['rtf']['total'])}x",
+                     f"{off['route_km']:.0f} km at 500 Hz, {off['samples']} samples, "
+                     f"{_fmt(off['seconds']['total'], '.1f')} s"))
+        for stage in ("simulator", "estimator", "detector", "recording"):
+            rows.append((f"  {stage}", f"{_fmt(off['rtf'][stage])}x",
+                         f"{_fmt(off['us_per_sample'][stage])} us/sample, "
+                         f"{100 * off['seconds'][stage] / off['seconds']['total']:.0f} %"))
+        rows.append(("  peak RSS", f"{off['peak_rss_mb']:.0f} MB", ""))
+    est = res.get("estimator", {})
+    if "estimator_us" in est:
+        rows.append(("estimator: cost per sample", f"{_fmt(est['estimator_us'])} us",
+                     f"{est['updates_per_sample']} scalar updates + 1 predict per sample"))
+        rows.append(("  filterpy predict/update, same model", f"{_fmt(est['filterpy_us'])} us",
+                     f"estimator / filterpy = {_fmt(est['ratio_estimator_to_filterpy'], '.2f')}"))
+        ss = _fmt(est["steady_state_recursion_us"], ".2f")
+        rows.append(("  steady-state linear recursion", f"{ss} us",
+                     "what a batch steady-state path costs per sample"))
+    ceil = res.get("ros_ceiling", {})
+    eng = res.get("ros_engine", {})
+    if "messages_per_s" in ceil:
+        rows.append(("ROS: raw rclpy ceiling (1 pub, 1 sub, Imu)",
+                     f"{ceil['messages_per_s']:.0f}/s", f"peak RSS {ceil['peak_rss_mb']:.0f} MB"))
+    if "in_process" in eng:
+        ip = eng["in_process"]
+        ratio = ip["messages_per_s"] / ceil["messages_per_s"] if "messages_per_s" in ceil else None
+        rows.append(("ROS engine, one process: recorded msgs", f"{ip['messages_per_s']:.0f}/s",
+                     f"{_fmt(ratio, '.2f')} of ceiling; peak RSS {eng['peak_rss_mb']:.0f} MB"))
+        if "processes" in eng:
+            pr = eng["processes"]
+            ratio = (pr["messages_per_s_incl_startup"] / ceil["messages_per_s"]
+                     if "messages_per_s" in ceil else None)
+            rows.append(("ROS engine, processes (incl. start-up)",
+                         f"{pr['messages_per_s_incl_startup']:.0f}/s",
+                         f"{_fmt(ratio, '.2f')} of ceiling; largest process "
+                         f"{eng['peak_rss_children_mb']:.0f} MB"))
+    live = res.get("live", {})
+    for label in ("default_window", "window_0"):
+        if label in live:
+            lv = live[label]
+            rows.append((f"live 1 kHz ({label.replace('_', ' ')}): latency p50/p99",
+                         f"{_fmt(lv['latency_ms_p50'], '.2f')}/{_fmt(lv['latency_ms_p99'], '.2f')}"
+                         " ms", f"max {_fmt(lv['latency_ms_max'], '.1f')} ms, lost samples "
+                         f"{lv['lost_sensor_samples']}, lost estimates {lv['lost_estimates']}"))
+    if "peak_rss_children_mb" in live:
+        rows.append(("  live: largest node process", f"{live['peak_rss_children_mb']:.0f} MB", ""))
+    for name, r in res.items():
+        if "error" in r:
+            rows.append((f"{name}: FAILED", "", " ".join(r["error"])[:100]))
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    print(f"| {'measure'.ljust(w0)} | {'value'.ljust(w1)} | notes")
+    print(f"| {'-' * w0} | {'-' * w1} | -----")
+    for a, b, c in rows:
+        print(f"| {a.ljust(w0)} | {b.ljust(w1)} | {c}")
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--only", nargs="+", choices=SECTIONS, default=list(SECTIONS))
+    p.add_argument("--quick", action="store_true", help="shorter routes and runs")
+    p.add_argument("--repeats", type=int, default=None, help="best of N (default 3; offline 1)")
+    p.add_argument("--route-km", type=float, default=None, help="offline route (default 10)")
+    p.add_argument("--json", type=Path, default=None, help="also write the results here")
+    p.add_argument("--no-processes", action="store_true", help="skip the multi-process run")
+    p.add_argument("--section", choices=SECTIONS, help=argparse.SUPPRESS)
+    args = p.parse_args(argv)
+    args.route_km = args.route_km or (2.0 if args.quick else 10.0)
+    args.estimator_samples = 5000 if args.quick else 20000
+    args.ceiling_messages = 10000 if args.quick else 30000
+    args.ros_seconds = 4.0 if args.quick else 10.0
+    args.live_seconds = 5.0 if args.quick else 10.0
+    if args.section:
+        if args.repeats is None:
+            args.repeats = 1 if args.section == "offline" else 3
+        with tempfile.TemporaryDirectory(prefix="rail_bench_") as tmp:
+            result = globals()[f"bench_{args.section}"](args, Path(tmp))
+        result.update(_peak_rss_mb())
+        print(json.dumps(result))
+        return 0
+    args.passthrough = ["--route-km", str(args.route_km)]
+    args.passthrough += ["--quick"] if args.quick else []
+    args.passthrough += ["--no-processes"] if args.no_processes else []
+    args.passthrough += ["--repeats", str(args.repeats)] if args.repeats else []
+    results = {}
+    print(f"machine: {os.cpu_count()} CPUs, {_cpu_model()}; python {sys.version.split()[0]}",
+          flush=True)
+    for name in args.only:
+        t0 = time.monotonic()
+        results[name] = _run_section(name, args)
+        print(f"  {name}: {time.monotonic() - t0:.0f} s", file=sys.stderr, flush=True)
+    print_table(results)
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2))
+    return 0
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,144 @@
+"""Batch CDR encoding of fixed-layout ROS 2 messages with numpy structured arrays.
+
+``rclpy.serialization.serialize_message`` costs ≈ 11 µs per message and building the rosidl
+Python object about as much again (ros2_from_pypi.md §11); the offline engine writes ≈ 6
+messages per sample, so per-message encoding dominated its recording. Here a message type whose
+layout does not change within a batch (every string and sequence has the same length in every
+message: the frame ids and sensor names are constant) is encoded for all rows at once.
+
+Layout (XCDR1, little endian, what rmw_fastrtps writes): a 4-byte encapsulation header
+``00 01 00 00`` (CDR_LE), then the fields in declaration order, each primitive aligned to its
+own size (at most 8) relative to the end of the encapsulation header; a string is a uint32
+length (including the terminating NUL), its bytes and the NUL; a sequence is a uint32 count and
+its elements; fixed arrays and nested messages are inlined. The layout is read from a *template*
+message (a rosidl instance): every field not given as a column keeps the template's value, and
+the template fixes the string and sequence lengths. Padding bytes are zero here (rclpy leaves
+them undefined), so encoded messages are checked by decoding them
+(``rclpy.serialization.deserialize_message``), never by comparing bytes.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["CdrLayout", "encode_batch", "split_blobs", "stamp_columns"]
+
+ENCAPSULATION_CDR_LE = b"\x00\x01\x00\x00"
+
+_PRIMITIVES = {
+    "double": "<f8", "float": "<f4",
+    "int64": "<i8", "uint64": "<u8", "int32": "<i4", "uint32": "<u4",
+    "int16": "<i2", "uint16": "<u2", "int8": "i1", "uint8": "u1",
+    "octet": "u1", "char": "u1", "boolean": "u1",
+}
+
+
+def _align(pos: int, size: int) -> int:
+    a = min(size, 8)
+    return (pos + a - 1) // a * a
+
+
+def _nested_class(type_name: str):
+    pkg, name = type_name.split("/")[0], type_name.split("/")[-1]
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+
+
+@dataclass(frozen=True)
+class _Field:
+    path: str
+    offset: int  # from the start of the serialised buffer (encapsulation header included)
+    dtype: str
+    shape: tuple[int, ...]
+    value: object
+
+
+class CdrLayout:
+    """The byte layout of one message type for a given template (fixed strings/sequences)."""
+
+    def __init__(self, template) -> None:
+        self.template = template
+        self.fields: list[_Field] = [_Field("_encapsulation", 0, "u1", (4,),
+                                            np.frombuffer(ENCAPSULATION_CDR_LE, np.uint8))]
+        self._pos = 0  # relative to the end of the encapsulation header
+        self._walk(template, "")
+        self.size = 4 + self._pos
+        names = [f.path for f in self.fields]
+        formats = [(f.dtype, f.shape) if f.shape else f.dtype for f in self.fields]
+        self.dtype = np.dtype({"names": names, "formats": formats,
+                               "offsets": [f.offset for f in self.fields],
+                               "itemsize": self.size})
+        self.paths = frozenset(names)
+
+    def _add(self, path: str, dtype: str, shape: tuple[int, ...], value) -> None:
+        size = np.dtype(dtype).itemsize
+        self._pos = _align(self._pos, size)
+        self.fields.append(_Field(path, 4 + self._pos, dtype, shape, value))
+        self._pos += size * int(np.prod(shape, dtype=np.int64)) if shape else size
+
+    def _string(self, path: str, text: str) -> None:
+        data = text.encode("utf-8") + b"\x00"
+        self._add(path + "#length", "<u4", (), len(data))
+        self.fields.append(_Field(path, 4 + self._pos, f"S{len(data)}", (), data))
+        self._pos += len(data)
+
+    def _walk(self, msg, prefix: str) -> None:
+        for name, type_name in msg.get_fields_and_field_types().items():
+            path = prefix + name
+            value = getattr(msg, name)
+            base, shape, sequence = type_name, (), False
+            if type_name.startswith("sequence<"):
+                base, sequence = type_name[len("sequence<"):-1].split(",")[0], True
+                shape = (len(value),)
+            elif type_name.endswith("]"):
+                base, count = type_name[:-1].split("[")
+                shape = (int(count),)
+            if sequence:
+                self._add(path + "#count", "<u4", (), len(value))
+            if base in _PRIMITIVES:
+                if shape and shape[0] == 0:
+                    continue
+                self._add(path, _PRIMITIVES[base], shape,
+                          np.asarray(value if base != "boolean" else np.asarray(value, bool),
+                                     dtype=_PRIMITIVES[base]))
+            elif base == "string" and not shape:
+                self._string(path, value)
+            elif "/" in base and not shape:
+                self._walk(value, path + ".")
+            else:
+                raise TypeError(f"{path}: {type_name} is not supported by batch CDR encoding")
+
+    def encode(self, columns: Mapping[str, object], n: int) -> np.ndarray:
+        """A structured array of ``n`` encoded messages: ``columns`` (dotted field path →
+        array of n values, or of shape (n, *shape) for arrays) override the template."""
+        unknown = set(columns) - self.paths
+        if unknown:
+            raise KeyError(f"no such field(s): {', '.join(sorted(unknown))}")
+        out = np.zeros(n, dtype=self.dtype)
+        for f in self.fields:
+            if f.path in columns:
+                out[f.path] = np.asarray(columns[f.path])
+            else:
+                out[f.path] = f.value
+        return out
+
+
+def split_blobs(encoded: np.ndarray) -> list[bytes]:
+    """One ``bytes`` per message of a structured array from :meth:`CdrLayout.encode`."""
+    size = encoded.dtype.itemsize
+    buf = encoded.tobytes()
+    return [buf[i:i + size] for i in range(0, len(buf), size)]
+
+
+def encode_batch(template, columns: Mapping[str, object], n: int) -> list[bytes]:
+    """Encode ``n`` messages of ``template``'s type (see :class:`CdrLayout`)."""
+    return split_blobs(CdrLayout(template).encode(columns, n))
+
+
+def stamp_columns(t_ns, prefix: str = "header.stamp") -> dict[str, np.ndarray]:
+    """builtin_interfaces/Time columns (sec, nanosec) from integer nanoseconds."""
+    sec, nanosec = np.divmod(np.asarray(t_ns, dtype=np.int64), 1_000_000_000)
+    return {f"{prefix}.sec": sec.astype(np.int32), f"{prefix}.nanosec": nanosec.astype(np.uint32)}

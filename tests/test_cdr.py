@@ -1,0 +1,150 @@
+"""Batch CDR encoding (rail_adhesion.cdr): every encoded message decodes with rclpy to the
+message the per-message conversions (rosidl objects, ros_messages) build — never compared as
+bytes, padding is undefined in rclpy's output."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.ros
+
+
+def _same(a, b, path=""):
+    """Field-by-field equality of two rosidl messages (NaN equals NaN)."""
+    for name in a.get_fields_and_field_types():
+        x, y = getattr(a, name), getattr(b, name)
+        if hasattr(x, "get_fields_and_field_types"):
+            _same(x, y, f"{path}{name}.")
+        elif isinstance(x, str | bool | int):
+            assert x == y, f"{path}{name}: {x!r} != {y!r}"
+        else:
+            xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+            assert xa.shape == ya.shape, f"{path}{name}"
+            assert np.array_equal(xa, ya, equal_nan=True), f"{path}{name}: {x} != {y}"
+
+
+def test_imu_batch_decodes_to_the_per_message_conversion():
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion import cdr
+    from rail_adhesion import ros_messages as rm
+
+    t_ns = [0, 2_000_000, 1_999_999_999, 3_000_000_001]
+    gyro = [0.0, -1.5e-3, 2.0, math.pi]
+    accel = [0.25, -9.81, 1e-300, -0.0]
+    for frame in (rm.FRAME_WHEELSET, rm.FRAME_BOGIE):  # strings of different lengths
+        template = rm.imu_message(0, frame, 0.0, 0.0, 1e-6, 4e-4)
+        blobs = cdr.encode_batch(template, {**cdr.stamp_columns(t_ns),
+                                            "angular_velocity.z": gyro,
+                                            "linear_acceleration.y": accel}, len(t_ns))
+        for k, blob in enumerate(blobs):
+            expected = rm.imu_message(t_ns[k], frame, gyro[k], accel[k], 1e-6, 4e-4)
+            _same(deserialize_message(blob, Imu), expected)
+
+
+def test_nested_message_and_fixed_arrays_round_trip():
+    from rail_adhesion_msgs.msg import GroundTruth, WheelContact
+    from rclpy.serialization import deserialize_message
+
+    from rail_adhesion import cdr
+
+    template = GroundTruth()
+    template.header.frame_id = "track"
+    template.left = WheelContact(creepage_x=1.0)
+    n = 3
+    cols = {**cdr.stamp_columns([5, 6, 7]), "condition": np.array([0, 3, 255], np.uint8),
+            "segment": [2, 1, 0], "right.normal_load_n": [1e5, 2e5, np.nan], "yaw_rad": [1, 2, 3]}
+    for k, blob in enumerate(cdr.encode_batch(template, cols, n)):
+        msg = deserialize_message(blob, GroundTruth)
+        assert (msg.header.stamp.nanosec, msg.header.frame_id) == (5 + k, "track")
+        assert (msg.condition, msg.segment) == ([0, 3, 255][k], [2, 1, 0][k])
+        assert msg.left.creepage_x == 1.0 and msg.yaw_rad == k + 1
+        assert np.array_equal(msg.right.normal_load_n, cols["right.normal_load_n"][k],
+                              equal_nan=True)
+
+
+def test_layout_size_matches_rclpy_serialisation():
+    from rclpy.serialization import serialize_message
+
+    from rail_adhesion import cdr
+    from rail_adhesion import ros_messages as rm
+
+    template = rm.imu_message(0, rm.FRAME_BOGIE, 0.0, 0.0, 1.0, 1.0)
+    assert cdr.CdrLayout(template).size == len(serialize_message(template))
+
+
+def test_unknown_column_is_refused():
+    from rail_adhesion import cdr
+    from rail_adhesion import ros_messages as rm
+
+    with pytest.raises(KeyError):
+        cdr.encode_batch(rm.deflection_message(0, 0.0, 0.0, 1.0, 1.0), {"lateral": [1.0]}, 1)
+
+
+@pytest.fixture(scope="module")
+def pipeline_run():
+    from rail_adhesion.engine import run_offline
+    from rail_adhesion.scenario import Scenario, load_scenario
+
+    scenario = load_scenario(None)
+    assert isinstance(scenario, Scenario)
+    import dataclasses
+
+    track = scenario.track
+    from rail_adhesion.track import Section, Track
+
+    short = Track([Section("straight", 30.0)], track.rail_spacing_m, track.geo_origin,
+                  track.irregularity_model)
+    return run_offline(dataclasses.replace(scenario, track=short))
+
+
+def test_recorded_offline_messages_decode_to_the_node_conversions(pipeline_run):
+    """Every batch-encoded topic of the offline bag equals what the nodes publish
+    (ros_messages conversions of the same values)."""
+    from rail_adhesion_msgs.msg import (
+        CreepForceEstimate,
+        GroundTruth,
+        SuspensionDeflection,
+        TrackPosition,
+    )
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion import ros_messages as rm
+    from rail_adhesion import topics
+    from rail_adhesion.recording import estimate_blobs, sample_stamps_ns, simulation_blobs
+
+    sim = pipeline_run.simulation
+    r, var, track = sim.readings, sim.sensor_variances, sim.scenario.track
+    t_ns = sample_stamps_ns(sim)
+    blobs = simulation_blobs(sim, t_ns)
+    assert len(t_ns) > 100
+    for k in range(0, len(t_ns), 37):
+        t = t_ns[k]
+        expected = {
+            topics.WHEELSET_IMU.name: (Imu, rm.imu_message(
+                t, rm.FRAME_WHEELSET, float(r["wheelset_gyro"][k]),
+                float(r["wheelset_accelerometer"][k]), var["wheelset_gyro"],
+                var["wheelset_accelerometer"])),
+            topics.BOGIE_IMU.name: (Imu, rm.imu_message(
+                t, rm.FRAME_BOGIE, float(r["bogie_gyro"][k]), float(r["bogie_accelerometer"][k]),
+                var["bogie_gyro"], var["bogie_accelerometer"])),
+            topics.SUSPENSION.name: (SuspensionDeflection, rm.deflection_message(
+                t, float(r["suspension_lateral_deflection"][k]),
+                float(r["suspension_yaw_deflection"][k]), var["suspension_lateral_deflection"],
+                var["suspension_yaw_deflection"])),
+            topics.POSITION.name: (TrackPosition, rm.position_message(
+                t, float(r["odometry_chainage"][k]), float(r["odometry_speed"][k]), track,
+                var["odometry_chainage"], var["odometry_speed"])),
+            topics.GROUND_TRUTH.name: (GroundTruth, rm.truth_message(t, sim.truth.sample(k))),
+        }
+        for topic, (cls, msg) in expected.items():
+            _same(deserialize_message(blobs[topic][k], cls), msg)
+    est = pipeline_run.estimates
+    for k, blob in enumerate(estimate_blobs(est)):
+        expected = rm.estimate_message(est.estimates[k], int(est.t_ns[k]))
+        _same(deserialize_message(blob, CreepForceEstimate), expected)
