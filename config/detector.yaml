@@ -37,6 +37,12 @@ detector:
     min_fit_r2: 0.5               # [-] origin-fit R^2 = (sum F s)^2/(sum F^2 sum s^2) = forward/reverse
                                   #   regression slope; below it the errors-in-variables bracket of the
                                   #   slope is wider than a factor 2 and the channel is not used
+    creepage_noise_correction: false # correct the errors-in-variables attenuation of the slope
+                                  #   (§8.4) by the signal fraction 1 - n sigma_s^2 / sum s^2, sigma_s^2 from
+                                  #   successive bin differences of s-hat; when true, min_fit_r2 should be
+                                  #   0 (a LOW window has a small force, hence a small R^2, by nature)
+    min_signal_fraction: 0.5      # [-] fewest share of the creepage sum of squares that is excitation,
+                                  #   not estimate noise; below it the channel is not used (UNKNOWN)
     fit_intercept: false          # false: F = -2 k s through the origin (§8.2), uses the steady curving
                                   #   level (the main excitation). true: F = c - 2 k s, robust to
                                   #   constant creepage/force biases but blind to steady curving

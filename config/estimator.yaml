@@ -53,6 +53,36 @@ estimator:
     covariance_check_interval: 256  # [updates] P is symmetrised every update; every N updates its
                                   #   eigenvalues are checked and negative ones clipped (PSD guard)
 
+    force_model:                  # model of each force state (rail_adhesion.estimator_model)
+      lateral_force: random_walk  # random_walk: Ḟ = w_F (first order); integrated_random_walk:
+                                  #   Ḟ = Ḟ_r + w_F, Ḟ_r = −β Ḟ_r + w_Ḟ (second order: an internal
+                                  #   rate state, not exported in `state`; follows a ramp without lag)
+      yaw_moment: integrated_random_walk  # sweep (docs/estimator.md): curve-body M_z error Dry/Wet
+                                  #   5.4-7.6 % (random walk) → 3.9-6.3 %; F_y kept first order
+                                  #   (already 1.5-3.6 %; a rate state adds noise to small F_y)
+      lateral_rate_decay_per_s: 0.0  # [1/s] β of the F_y rate state (0: integrated random walk;
+                                  #   > 0: the rate is first-order Gauss–Markov, coloured noise)
+      yaw_rate_decay_per_s: 0.0   # [1/s] β of the M_z rate state
+
+    gating:                       # innovation χ² gate and divergence reset (robustness)
+      enabled: true
+      nis_threshold: 37.33        # [-] refuse a scalar update with NIS ν²/S above this: the
+                                  #   1 − 1e-9 quantile of χ²(1 dof) (6.1σ); counted in
+                                  #   rejected_updates. The 99.99 % quantile (15.14) refused
+                                  #   20-3400 updates per scenario (irregularity, flange hits)
+                                  #   and raised Dry curve-body F_y error 2.1 → 8.4 %
+      max_consecutive_rejections: 10  # [updates] after that many refused updates in a row on one
+                                  #   block (20 ms at 500 Hz) its next update is applied ungated:
+                                  #   the gate must not lock the filter out after a genuine jump
+                                  #   (flange contact, which F_y absorbs)
+      divergence_window_updates: 2500  # [updates] window of the mean-NIS divergence test (≈ 1 s)
+      divergence_nis_ratio: 10.0  # [-] reset when the window's mean NIS per update, each clipped
+                                  #   at nis_threshold (a refused update counts as nis_threshold),
+                                  #   exceeds this (expectation ≈ 1; the clipping keeps single
+                                  #   outliers such as flange impacts from resetting the filter)
+      divergence_std_factor: 20.0  # [-] reset when a force std exceeds this × its initial_std
+                                  #   (covariance blow-up; a 20 s sensor dropout stays below)
+
     process_noise:                # intensities of the white noises w in ẋ = Ax + Bu + Gw
       lateral_force_n2ps: 2.3e+6  # q_F [N²/s], random walk of F_y. Method above gives 7.7e+4 for
                                   #   ω ≈ 150 rad/s; first simulator pass (default scenario without
@@ -74,6 +104,11 @@ estimator:
       yaw_accel_rad2ps3: 0.0      # [(rad/s²)²/s] optional model-error noise on ψ̈ (row 3)
       mass_accel_m2ps3: 0.0       # [(m/s²)²/s] optional model-error noise on ÿ_s (row 5); raise it
                                   #   on real data (car-body roll, §7.3), 0 for the model truth
+      lateral_force_rate_n2ps3: 0.0  # q_Ḟ [N²/s³], drives the F_y rate state (used only by an
+                                  #   integrated_random_walk lateral_force; must then be > 0)
+      yaw_moment_rate_n2m2ps3: 1.0e+11  # q_Ṁ [N² m²/s³], drives the M_z rate state: ≈ 2σ_Ṁ²ω_b
+                                  #   with σ_Ṁ ≈ 2π·3 Hz·2.9 kN m (irregularity yaw moment) and
+                                  #   ω_b ≈ 20 rad/s; sweep in docs/estimator.md
 
     initial_std:                  # P0 = diag(std²); x̂0 = 0 (§7.4). Large on the forces
       lateral_m: 5.0e-3           # [m]
@@ -84,6 +119,8 @@ estimator:
       mass_lateral_rate_mps: 5.0e-2  # [m/s]
       lateral_force_n: 5.0e+3      # [N]   ≈ m_t·0.4 m/s², above a curving F_y of ≈ 3.8 kN
       yaw_moment_nm: 5.0e+3        # [N m] above a curving M_z of ≈ 3.3 kN m
+      lateral_force_rate_nps: 1.0e+5  # [N/s] rate states (integrated_random_walk only):
+      yaw_moment_rate_nmps: 1.0e+5    #   ≈ 1 kN × 2π·15 Hz, the irregularity-driven rates
 
     sensors:                      # §7.3 blocks; white_std per sample at rate_hz [sensor unit];
                                   # R_v = white_std²/rate_hz unless noise_intensity > 0 [unit² s]

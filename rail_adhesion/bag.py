@@ -16,9 +16,11 @@ import json
 import os
 import re
 from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
 from functools import cache
 from io import StringIO
 from pathlib import Path
+from typing import NamedTuple
 
 import yaml
 
@@ -132,11 +134,22 @@ def _qos_yaml(kind: str) -> str:
     return stream.getvalue().strip()
 
 
+class _TopicInfo(NamedTuple):
+    type_name: str
+    qos: list  # offered QoS profiles (rosbag2 metadata form)
+    type_hash: str
+
+
 class BagWriter:
     """Write a rosbag2 directory ``DIR/metadata.yaml`` + ``DIR/<name>_0.mcap``.
 
     Use as a context manager: the MCAP summary and metadata.yaml are written on exit, also when
     the body raises, so a crash loses nothing already written.
+
+    ``flush_period_s`` bounds what a killed process (SIGKILL, power loss) can lose: the chunk in
+    progress is finished and handed to the OS once it spans that much log time (and on
+    :meth:`flush`), not only when it reaches ``chunk_size``. A bag without its summary is then
+    readable up to the last finished chunk (:func:`recover_bag`, ``rail-adhesion reindex``).
     """
 
     def __init__(
@@ -145,6 +158,7 @@ class BagWriter:
         *,
         chunk_size: int = 256 * 1024,
         compression: str = "zstd",
+        flush_period_s: float | None = None,
     ) -> None:
         from mcap.writer import CompressionType, Writer
 
@@ -164,13 +178,17 @@ class BagWriter:
         self._writer.start(profile="ros2", library="rail_adhesion")
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
-        self._topics: dict[str, Topic] = {}
+        self._topics: dict[str, _TopicInfo] = {}
         self._counts: dict[str, int] = {}
         self._sequence = 0
         self._first_ns: int | None = None
         self._last_ns: int | None = None
         self._serialize = None
         self._run_info: dict[str, str] = {}
+        self._run_info_written: dict[str, str] = {}
+        self._flush_ns = None if not flush_period_s else round(flush_period_s * 1e9)
+        self._chunk_first_ns: int | None = None
+        self.flushes = 0
         self.closed = False
 
     def add_topic(self, topic: Topic | str) -> int:
@@ -196,8 +214,33 @@ class BagWriter:
             },
         )
         self._channels[topic.name] = channel_id
-        self._topics[topic.name] = topic
+        self._topics[topic.name] = _TopicInfo(topic.type_name, [qos_profile_dict(topic.qos)],
+                                              type_hash(topic.type_name))
         self._counts[topic.name] = 0
+        return channel_id
+
+    def add_channel(self, topic_name: str, type_name: str, schema_data: bytes,
+                    channel_metadata: dict[str, str]) -> int:
+        """Register a topic as another bag stored it (schema text and channel metadata copied
+        verbatim): how :func:`recover_bag` keeps what it recovers."""
+        if topic_name in self._channels:
+            return self._channels[topic_name]
+        schema_id = self._schemas.get(type_name)
+        if schema_id is None:
+            schema_id = self._writer.register_schema(name=type_name, encoding="ros2msg",
+                                                     data=schema_data)
+            self._schemas[type_name] = schema_id
+        channel_id = self._writer.register_channel(topic=topic_name, message_encoding="cdr",
+                                                   schema_id=schema_id,
+                                                   metadata=dict(channel_metadata))
+        try:
+            qos = yaml.safe_load(channel_metadata.get("offered_qos_profiles", "")) or []
+        except yaml.YAMLError:
+            qos = []
+        self._channels[topic_name] = channel_id
+        self._topics[topic_name] = _TopicInfo(type_name, qos if isinstance(qos, list) else [],
+                                              channel_metadata.get("topic_type_hash", ""))
+        self._counts[topic_name] = 0
         return channel_id
 
     def write(self, topic_name: str, t_ns: int, data: bytes) -> None:
@@ -218,6 +261,27 @@ class BagWriter:
             self._first_ns = t_ns
         if self._last_ns is None or t_ns > self._last_ns:
             self._last_ns = t_ns
+        if self._flush_ns is not None:
+            if self._chunk_first_ns is None:
+                self._chunk_first_ns = t_ns
+            elif t_ns - self._chunk_first_ns >= self._flush_ns:
+                self.flush()
+
+    def flush(self) -> None:
+        """Finish the chunk in progress and hand everything written so far to the OS (a
+        process killed after this loses none of it)."""
+        if self.closed:
+            return
+        self._writer.flush()  # mcap >= 1.2: finishes the open chunk, flushes the stream
+        self._chunk_first_ns = None
+        self.flushes += 1
+
+    def commit_run_info(self) -> None:
+        """Write the run information now (not only at close), so that a bag whose recorder
+        was killed still carries its scenario."""
+        if self._run_info and self._run_info != self._run_info_written:
+            self._writer.add_metadata(RUN_INFO, self._run_info)
+            self._run_info_written = dict(self._run_info)
 
     def write_message(self, topic_name: str, t_ns: int, msg) -> None:
         if self._serialize is None:
@@ -248,8 +312,8 @@ class BagWriter:
                     "name": name,
                     "type": topic.type_name,
                     "serialization_format": "cdr",
-                    "offered_qos_profiles": [qos_profile_dict(topic.qos)],
-                    "type_description_hash": type_hash(topic.type_name),
+                    "offered_qos_profiles": topic.qos,
+                    "type_description_hash": topic.type_hash,
                 },
                 "message_count": self._counts[name],
             }
@@ -286,7 +350,7 @@ class BagWriter:
         self.closed = True
         text = yaml.safe_dump(self.metadata(), sort_keys=False)
         self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
-        if self._run_info:
+        if self._run_info and self._run_info != self._run_info_written:
             self._writer.add_metadata(RUN_INFO, self._run_info)
         self._writer.finish()
         self._file.close()
@@ -314,7 +378,10 @@ def resolve_bag(path: str | os.PathLike) -> Path:
             info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
             files = info["relative_file_paths"]
         except (yaml.YAMLError, KeyError, TypeError) as exc:
-            raise BagError(f"{meta}: not a rosbag2 metadata file ({exc})") from None
+            reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+            raise BagError(f"{meta}: not a rosbag2 metadata file ({reason}); recover the bag "
+                           f"from its MCAP file with `rail-adhesion reindex "
+                           f"{next(iter(sorted(p.glob('*.mcap'))), p)} --out DIR`") from None
         if not files:
             raise BagError(f"{meta}: lists no storage file")
         candidate = p / files[0]
@@ -346,9 +413,13 @@ class BagReader:
             try:
                 summary = make_reader(f).get_summary()
             except Exception as exc:  # the mcap library raises several types on bad input
-                raise BagError(f"{self.path}: unreadable MCAP summary ({exc})") from None
+                raise BagError(f"{self.path}: unreadable MCAP summary ({type(exc).__name__}: "
+                               f"{exc}); if the recording was cut short, recover it with "
+                               f"`rail-adhesion reindex {path}`") from None
         if summary is None:
-            raise BagError(f"{self.path}: MCAP file has no summary (truncated?)")
+            raise BagError(f"{self.path}: MCAP file has no summary (truncated, or its recorder "
+                           f"was killed); recover its messages with `rail-adhesion reindex "
+                           f"{path}`")
         for channel in summary.channels.values():
             schema = summary.schemas.get(channel.schema_id)
             self.topics[channel.topic] = schema.name if schema else ""
@@ -415,6 +486,7 @@ def write_run_info(writer: BagWriter, scenario) -> None:
     files = scenario_files(scenario)
     writer.add_run_info({"scenario_name": scenario.name,
                          **{f"file:{name}": text for name, text in files.items()}})
+    writer.commit_run_info()
 
 
 def read_run_info(path: str | os.PathLike) -> dict[str, str]:
@@ -444,3 +516,126 @@ def extract_scenario(path: str | os.PathLike, directory: str | os.PathLike) -> P
     for name, text in files.items():
         (out / name).write_text(text)
     return out / "scenario.yaml"
+
+
+# -- recovery of a bag whose writer did not finish ----------------------------------------------
+
+@dataclass
+class Recovery:
+    """What :func:`recover_bag` read back from a damaged or unfinished MCAP file."""
+
+    source: Path
+    output: Path
+    messages: dict[str, int]
+    first_ns: int | None
+    last_ns: int | None
+    size_bytes: int
+    read_bytes: int  # the file up to the end of the last intact record
+    stopped_by: str  # why reading stopped ("" at a proper end of file)
+    had_summary: bool
+
+    @property
+    def message_count(self) -> int:
+        return sum(self.messages.values())
+
+    @property
+    def lost_bytes(self) -> int:
+        return self.size_bytes - self.read_bytes
+
+    def describe(self) -> str:
+        span = ((self.last_ns - self.first_ns) * 1e-9 if self.first_ns is not None else 0.0)
+        text = (f"recovered {self.message_count} messages ({span:.3f} s of log time) on "
+                f"{len(self.messages)} topics from {self.source}")
+        if self.stopped_by:
+            text += (f"; {self.lost_bytes} of {self.size_bytes} bytes at the end unreadable "
+                     f"({self.stopped_by}) — the unfinished chunk, at most the writer's flush "
+                     "period of log time")
+        return text
+
+
+def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recovery:
+    """Read an MCAP file record by record (mcap's StreamReader, CRCs checked) up to the first
+    damaged or missing record, and write what was intact as a complete bag in ``out_dir``
+    (summary, metadata.yaml; schemas, channel metadata and run information copied).
+
+    Messages of a chunk are kept only if the whole chunk is intact (its CRC matches). Raises
+    :class:`BagError` if the file is not MCAP or holds nothing recoverable.
+    """
+    from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
+    from mcap.stream_reader import StreamReader, breakup_chunk
+
+    src = resolve_bag(source)
+    size = src.stat().st_size
+    if size < 8:
+        raise BagError(f"{src}: empty or too short to be an MCAP file")
+    with open(src, "rb") as f:
+        if f.read(8) != b"\x89MCAP0\r\n":
+            raise BagError(f"{src}: not an MCAP file (nothing to recover)")
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    metadata: list[Metadata] = []
+    messages: list[Message] = []
+    read_bytes, stopped_by, had_summary = 8, "", False
+    with open(src, "rb") as f:
+        reader = StreamReader(f, emit_chunks=True, validate_crcs=True,
+                              record_size_limit=max(size, 1024))
+        records = reader.records
+        while True:
+            try:
+                record = next(records)
+                inner = (breakup_chunk(record, validate_crc=True)
+                         if isinstance(record, Chunk) else [record])
+            except StopIteration:
+                break
+            except Exception as exc:  # truncation, bad CRC, garbage: the damage starts here
+                stopped_by = f"{type(exc).__name__}" + (f": {exc}" if str(exc) else "")
+                break
+            read_bytes = f.tell() if not isinstance(record, Footer) else size
+            for r in inner:
+                if isinstance(r, Schema):
+                    schemas[r.id] = r
+                elif isinstance(r, Channel):
+                    channels[r.id] = r
+                elif isinstance(r, Message):
+                    messages.append(r)
+                elif isinstance(r, Metadata):
+                    metadata.append(r)
+            if isinstance(record, Footer):
+                had_summary = True
+                break
+    if stopped_by:
+        read_bytes = min(read_bytes, size)
+    usable = [m for m in messages if m.channel_id in channels
+              and channels[m.channel_id].schema_id in schemas]
+    if not channels:
+        raise BagError(f"{src}: no intact channel record — nothing recoverable")
+    out = Path(out_dir)
+    counts: dict[str, int] = {}
+    with BagWriter(out) as writer:
+        for channel in channels.values():
+            schema = schemas.get(channel.schema_id)
+            if schema is None:
+                continue
+            writer.add_channel(channel.topic, schema.name, schema.data, dict(channel.metadata))
+            counts[channel.topic] = 0
+        for record in metadata:
+            if record.name == RUN_INFO:
+                writer.add_run_info(dict(record.metadata))
+        for m in sorted(usable, key=lambda m: (m.log_time, m.sequence)):
+            topic = channels[m.channel_id].topic
+            writer.write(topic, m.log_time, m.data)
+            counts[topic] += 1
+        first, last = writer._first_ns, writer._last_ns
+    return Recovery(src, out, counts, first, last, size, read_bytes, stopped_by, had_summary)
+
+
+def bag_is_complete(path: str | os.PathLike) -> bool:
+    """True if the bag has metadata.yaml (directories) and a readable MCAP summary."""
+    p = Path(path)
+    if p.is_dir() and not (p / "metadata.yaml").is_file():
+        return False
+    try:
+        BagReader(p)
+    except BagError:
+        return False
+    return True

@@ -71,6 +71,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT"
     )
 
+    reindex = sub.add_parser("reindex", help="recover a bag whose recorder was killed or cut "
+                                             "short (rebuild summary and metadata.yaml)")
+    reindex.add_argument("bag", help="rosbag2 directory or .mcap file")
+    reindex.add_argument("--out", default=None,
+                         help="write the recovered bag here (default: repair the directory "
+                              "in place)")
+
     curves = sub.add_parser("curves", help="force-creepage curves of the contact law")
     curves.add_argument("--out", required=True, help="output directory")
     curves.add_argument(
@@ -119,10 +126,18 @@ def dispatch(args: argparse.Namespace) -> int:
         from rail_adhesion.commands.replay import run_replay_command
 
         return run_replay_command(args)
+    if args.verb == "reindex":
+        from rail_adhesion.commands.reindex import run_reindex
+
+        return run_reindex(args)
     if args.verb == "run":
         from rail_adhesion.commands.run import run_scenario
 
         return run_scenario(args)
+    if args.verb == "evaluate":
+        from rail_adhesion.commands.evaluate import run_evaluate
+
+        return run_evaluate(args)
     return _not_yet(args.verb)
 
 
@@ -135,17 +150,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(str(exc), file=sys.stderr)
         return EXIT_FAILURE
     except (InputError, FileNotFoundError, IsADirectoryError) as exc:
-        print(f"rail-adhesion {args.verb}: {exc}", file=sys.stderr)
+        print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ValueError as exc:
         # configuration errors are ValueError subclasses that name the key
         if type(exc).__name__ in {"ConfigError", "ScenarioError", "BagError"}:
-            print(f"rail-adhesion {args.verb}: {exc}", file=sys.stderr)
+            print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
         raise
     except KeyboardInterrupt:
         print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
         return 130
+
+
+def one_line(exc: BaseException) -> str:
+    """The error as one line (a key or value read from a file may hold a line break)."""
+    return str(exc).replace("\r", "\\r").replace("\n", "\\n")
 
 
 def output_dir(path: str, *, must_be_new: bool = False) -> Path:

@@ -163,6 +163,8 @@ class DetectorConfig:
     min_speed_mps: float = 1.0
     min_rms_creepage: float = 2.0e-5
     min_fit_r2: float = 0.5
+    creepage_noise_correction: bool = True
+    min_signal_fraction: float = 0.5
     fit_intercept: bool = False
     longitudinal_min_curvature_per_m: float = 1.0 / 3000.0
     residual_correlation_length_m: float = 3.0
@@ -203,6 +205,7 @@ _NUMBER_RULES: dict[str, dict[str, float]] = {
     "min_speed_mps": {"gt": 0.0},
     "min_rms_creepage": {"gt": 0.0},
     "min_fit_r2": {"ge": 0.0, "le": 1.0},
+    "min_signal_fraction": {"ge": 0.0, "lt": 1.0},
     "longitudinal_min_curvature_per_m": {"ge": 0.0},
     "residual_correlation_length_m": {"gt": 0.0},
     "estimate_correlation_length_m": {"gt": 0.0},
@@ -219,7 +222,8 @@ _NUMBER_RULES: dict[str, dict[str, float]] = {
 }
 _INT_RULES = {"min_bins_per_fit": 2, "open_after_windows": 1, "close_after_windows": 1,
               "change_point_min_bins": 1}
-_BOOL_KEYS = {"fit_intercept", "saturation_check", "localise_change_point"}
+_BOOL_KEYS = {"fit_intercept", "saturation_check", "localise_change_point",
+              "creepage_noise_correction"}
 _ALL_KEYS = set(_NUMBER_RULES) | set(_INT_RULES) | _BOOL_KEYS | {"preset_family",
                                                                    "prior_probabilities"}
 
@@ -249,9 +253,9 @@ def detector_config_from_dict(d: Any, source: str = SOURCE) -> DetectorConfig:
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
             raise ConfigError(source, prefix + k, f"must be a finite number (got {v!r})")
         for op, lim in rule.items():
-            ok = {"gt": v > lim, "ge": v >= lim, "le": v <= lim}[op]
+            ok = {"gt": v > lim, "ge": v >= lim, "le": v <= lim, "lt": v < lim}[op]
             if not ok:
-                sym = {"gt": ">", "ge": ">=", "le": "<="}[op]
+                sym = {"gt": ">", "ge": ">=", "le": "<=", "lt": "<"}[op]
                 raise ConfigError(source, prefix + k, f"must be {sym} {lim:g} (got {v:g})")
         out[k] = float(v)
     for k, lo in _INT_RULES.items():
@@ -628,11 +632,24 @@ class Detector:
             cov_var = float(np.nanmean(v)) * cov_scale if np.isfinite(v).any() else 0.0
             n_eff = max(n * n_eff_scale, 1.0)
             se_force = math.sqrt(max(res_var, cov_var) * n / n_eff / sxx) if sxx > 0 else math.inf
-            ratio = b / scale
-            se = se_force / abs(scale)
+            gain = 1.0
+            fit_ok = r2 >= cfg.min_fit_r2
+            if cfg.creepage_noise_correction:
+                # Errors in variables (§8.4): noise in ŝ attenuates the fitted slope by
+                # Σs²/(Σs² + nσ²), i.e. toward LOW. σ² from successive bin differences (the
+                # excitation is smooth on the bin scale: the irregularity PSD falls as Ω⁻⁴
+                # above Ω_c, §5.3; the estimator's creepage error is white there). The
+                # moment correction divides by the signal fraction; a window whose creepage
+                # is mostly noise has no usable excitation (UNKNOWN, not LOW).
+                noise_ss = 0.5 * float(np.mean(np.diff(s) ** 2)) * n if n > 2 else math.inf
+                frac = 1.0 - noise_ss / sxx if sxx > 0 else 0.0
+                fit_ok = frac >= cfg.min_signal_fraction
+                gain = 1.0 / frac if frac > 0 else math.nan
+            ratio = b / scale * gain
+            se = se_force / abs(scale) * gain
             # A slope of the wrong sign (force along the creepage) is no creep law at all:
             # estimate lag in a transient, not a condition (§2.1: the force opposes creepage).
-            ok = r2 >= cfg.min_fit_r2 and math.isfinite(ratio) and ratio > 0.0
+            ok = fit_ok and math.isfinite(ratio) and ratio > 0.0
             return {"ms": ms, "ok": ok, "ratio": ratio, "sigma": math.hypot(se, floor),
                     "mask": mask, "r2": r2}
 

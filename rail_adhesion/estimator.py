@@ -33,12 +33,14 @@ from scipy.linalg import solve_continuous_are
 
 from rail_adhesion.calibration import CALIBRATABLE_SENSORS, CalibrationConfig, OffsetCalibrator
 from rail_adhesion.estimator_model import (
+    FORCE_MODELS,
     FY,
     MZ,
     N_STATE,
     NOISE_NAMES,
     PSI,
     PSID,
+    RATE_STATE_NAMES,
     SENSOR_BLOCKS,
     STATE_NAMES,
     YD,
@@ -96,6 +98,36 @@ class SensorConfig:
 
 
 @dataclass(frozen=True)
+class ForceModelConfig:
+    """``force_model`` block: the model of each force state (estimator_model docstring)."""
+
+    lateral_force: str = "random_walk"
+    yaw_moment: str = "random_walk"
+    lateral_rate_decay_per_s: float = 0.0
+    yaw_rate_decay_per_s: float = 0.0
+
+    @property
+    def kinds(self) -> tuple[str, str]:
+        return (self.lateral_force, self.yaw_moment)
+
+    @property
+    def decays(self) -> tuple[float, float]:
+        return (self.lateral_rate_decay_per_s, self.yaw_rate_decay_per_s)
+
+
+@dataclass(frozen=True)
+class GatingConfig:
+    """``gating`` block: innovation χ² gate and divergence reset (units in estimator.yaml)."""
+
+    enabled: bool = True
+    nis_threshold: float = 37.33  # χ²(1 dof) 1 − 1e-9 quantile
+    max_consecutive_rejections: int = 10
+    divergence_window_updates: int = 2500
+    divergence_nis_ratio: float = 10.0
+    divergence_std_factor: float = 20.0
+
+
+@dataclass(frozen=True)
 class EstimatorConfig:
     """Validated contents of ``estimator.yaml`` (see the file for units and tuning)."""
 
@@ -113,6 +145,8 @@ class EstimatorConfig:
     initial_std: dict[str, float]
     sensors: dict[str, SensorConfig]
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
+    force_model: ForceModelConfig = field(default_factory=ForceModelConfig)
+    gating: GatingConfig = field(default_factory=GatingConfig)
     source: str = SOURCE
 
     @property
@@ -137,9 +171,9 @@ class EstimatorConfig:
         for key in ("process_noise", "initial_std"):
             if key in changes:
                 changes[key] = {**getattr(self, key), **changes[key]}
-        if isinstance(changes.get("calibration"), Mapping):
-            changes["calibration"] = dataclasses.replace(self.calibration,
-                                                         **changes["calibration"])
+        for key in ("calibration", "force_model", "gating"):
+            if isinstance(changes.get(key), Mapping):
+                changes[key] = dataclasses.replace(getattr(self, key), **changes[key])
         return dataclasses.replace(self, sensors=sensors, **changes)
 
 
@@ -149,12 +183,19 @@ _PROCESS_KEYS = {
     "lateral_accel_m2ps3": "lateral_accel",
     "yaw_accel_rad2ps3": "yaw_accel",
     "mass_accel_m2ps3": "mass_accel",
+    "lateral_force_rate_n2ps3": "lateral_force_rate",
+    "yaw_moment_rate_n2m2ps3": "yaw_moment_rate",
 }
 _TOP_KEYS = {
     "mode", "backend", "use_curve_inputs", "accel_roll_term", "bias_robust_observability",
     "dt_relative_tolerance", "dt_cache_size", "max_predict_step_s", "min_speed_mps",
     "covariance_check_interval", "process_noise", "initial_std", "sensors", "calibration",
+    "force_model", "gating",
 }
+_FORCE_MODEL_KEYS = {"lateral_force", "yaw_moment", "lateral_rate_decay_per_s",
+                     "yaw_rate_decay_per_s"}
+_GATING_KEYS = {"enabled", "nis_threshold", "max_consecutive_rejections",
+                "divergence_window_updates", "divergence_nis_ratio", "divergence_std_factor"}
 _CALIBRATION_KEYS = {"enabled", "margin_m", "min_length_m", "memory_length_m", "max_gap_s",
                      "sensors"}
 _SENSOR_KEYS = {"enabled", "white_std", "rate_hz", "noise_intensity"}
@@ -234,7 +275,37 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
     if process["lateral_force"] <= 0 or process["yaw_moment"] <= 0:
         bad = "lateral_force_n2ps" if process["lateral_force"] <= 0 else "yaw_moment_n2m2ps"
         raise ck.fail(key(f"process_noise.{bad}"), "must be > 0 (random-walk force states)")
-    ist = ck.mapping(top["initial_std"], key("initial_std"), set(STATE_NAMES))
+    fm = ck.mapping(top["force_model"], key("force_model"), _FORCE_MODEL_KEYS)
+    force_model = ForceModelConfig(
+        lateral_force=ck.choice(fm["lateral_force"], key("force_model.lateral_force"),
+                                FORCE_MODELS),
+        yaw_moment=ck.choice(fm["yaw_moment"], key("force_model.yaw_moment"), FORCE_MODELS),
+        lateral_rate_decay_per_s=ck.number(fm["lateral_rate_decay_per_s"],
+                                           key("force_model.lateral_rate_decay_per_s"), ge=0.0),
+        yaw_rate_decay_per_s=ck.number(fm["yaw_rate_decay_per_s"],
+                                       key("force_model.yaw_rate_decay_per_s"), ge=0.0),
+    )
+    for kind, qkey in zip(force_model.kinds, ("lateral_force_rate", "yaw_moment_rate"),
+                          strict=True):
+        if kind == "integrated_random_walk" and process[qkey] <= 0:
+            bad = next(k for k, v in _PROCESS_KEYS.items() if v == qkey)
+            raise ck.fail(key(f"process_noise.{bad}"),
+                          "must be > 0 for an integrated_random_walk force")
+    gt = ck.mapping(top["gating"], key("gating"), _GATING_KEYS)
+    gating = GatingConfig(
+        enabled=ck.boolean(gt["enabled"], key("gating.enabled")),
+        nis_threshold=ck.number(gt["nis_threshold"], key("gating.nis_threshold"), gt=0.0),
+        max_consecutive_rejections=ck.integer(gt["max_consecutive_rejections"],
+                                              key("gating.max_consecutive_rejections"), ge=1),
+        divergence_window_updates=ck.integer(gt["divergence_window_updates"],
+                                             key("gating.divergence_window_updates"), ge=1),
+        divergence_nis_ratio=ck.number(gt["divergence_nis_ratio"],
+                                       key("gating.divergence_nis_ratio"), gt=1.0),
+        divergence_std_factor=ck.number(gt["divergence_std_factor"],
+                                        key("gating.divergence_std_factor"), gt=1.0),
+    )
+    ist = ck.mapping(top["initial_std"], key("initial_std"),
+                     set(STATE_NAMES) | set(RATE_STATE_NAMES))
     initial = {k: ck.number(v, key(f"initial_std.{k}"), gt=0.0) for k, v in ist.items()}
     sens = ck.mapping(top["sensors"], key("sensors"), set(SENSOR_BLOCKS))
     sensors = {}
@@ -286,6 +357,8 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
         initial_std=initial,
         sensors=sensors,
         calibration=calibration,
+        force_model=force_model,
+        gating=gating,
         source=source,
     )
 
@@ -356,6 +429,15 @@ class CreepForceEstimate:
     straight-track auto-zero (:mod:`rail_adhesion.calibration`) has averaged every zeroed
     sensor over its minimum length; ``sensor_offsets`` are the offsets being subtracted
     [sensor units] (empty with calibration off).
+
+    Health (cumulative counts since construction; :meth:`CreepForceEstimator.reset` clears
+    them): ``rejected_updates`` = updates refused by the innovation χ² gate (NIS above
+    ``gating.nis_threshold``) or because they would have made the state non-finite;
+    ``nonfinite_readings`` = NaN/inf readings refused; ``resets`` = divergence resets (forces
+    back to zero, covariance to P0); ``reset`` marks the output of the update that triggered
+    one. A refused reading contributes nothing to ``nis``/``nis_dof``. ``force_rate`` =
+    (dF̂_y/dt, dM̂_z/dt) [N/s, N m/s] from the integrated-random-walk rate states (0 for a
+    random-walk force); the rate states are never part of ``state``.
     """
 
     t_s: float
@@ -374,6 +456,11 @@ class CreepForceEstimate:
     covariance_repairs: int = 0
     calibrated: bool = False
     sensor_offsets: Mapping[str, float] = field(default_factory=dict)
+    rejected_updates: int = 0
+    nonfinite_readings: int = 0
+    resets: int = 0
+    reset: bool = False
+    force_rate: tuple[float, float] = (0.0, 0.0)
 
     @property
     def lateral_force_std_n(self) -> float:
@@ -433,7 +520,11 @@ class CreepForceEstimator:
         self.config = cfg = config if config is not None else load_estimator_config()
         self.vehicle = vehicle
         self.track = track
-        self.model: AugmentedModel = augmented_model(vehicle, cfg.accel_roll_term)
+        self.model: AugmentedModel = augmented_model(
+            vehicle, cfg.accel_roll_term, cfg.force_model.kinds, cfg.force_model.decays)
+        self._n = self.model.n_state
+        self._rate_index = {name: i for i, name in enumerate(self.model.state_names)
+                            if name in RATE_STATE_NAMES}
         self.sensors = cfg.enabled_sensors
         self.observability = observability_report(self.model, self.sensors,
                                                    bias_robust=cfg.bias_robust_observability)
@@ -465,14 +556,16 @@ class CreepForceEstimator:
         self._last: _Discrete | None = None
         self._log_tol = math.log1p(cfg.dt_relative_tolerance) if cfg.dt_relative_tolerance else 0.0
         self.discretisations = 0  # number of expm evaluations (cache misses), for diagnostics
-        self._eye = np.eye(N_STATE)
-        self._scales_sq = self._scales**2
-        self._force_scale_sq = np.outer(self._scales[FY:], self._scales[FY:])
+        self._eye = np.eye(self._n)
+        self._scales_sq = self._scales[:N_STATE] ** 2
+        self._force_scale_sq = np.outer(self._scales[FY:MZ + 1], self._scales[FY:MZ + 1])
+        self._p0_force_var = np.array([(cfg.initial_std[STATE_NAMES[i]] / self._scales[i]) ** 2
+                                       for i in (FY, MZ)])
         self._kf = None
         if cfg.backend == "filterpy":
             from filterpy.kalman import KalmanFilter
 
-            self._kf = KalmanFilter(dim_x=N_STATE, dim_z=1, dim_u=3)
+            self._kf = KalmanFilter(dim_x=self._n, dim_z=1, dim_u=3)
         self.calibration = OffsetCalibrator(cfg.calibration, track, self.sensors)
         self._ss_p: NDArray[np.float64] | None = None
         self._ss_gain: dict[str, NDArray[np.float64]] = {}
@@ -504,31 +597,54 @@ class CreepForceEstimator:
 
     @property
     def continuous_gain(self) -> NDArray[np.float64] | None:
-        """Steady-state Kalman–Bucy gain K = P Cᵀ R_v⁻¹ (physical units, columns in
-        ``self.sensors`` order); ``None`` outside steady_state mode."""
+        """Steady-state Kalman–Bucy gain K = P Cᵀ R_v⁻¹ (physical units, rows = the 8 public
+        states, columns in ``self.sensors`` order); ``None`` outside steady_state mode."""
         if self._ss_p is None:
             return None
         s = self._scales
         cols = [(self._ss_p @ self._c_s[n]) / self._rv[n] * s for n in self.sensors]
-        return np.array(cols).T
+        return np.array(cols).T[:N_STATE]  # public states only
 
-    def reset(self, x0: NDArray | None = None, p0: NDArray | None = None,
-              t_s: float | None = None) -> None:
-        """Back to x̂0 (default 0, §7.4) and P0 (default diag(initial_std²))."""
+    def _initial_p(self) -> NDArray[np.float64]:
+        """Scaled P0 = diag(initial_std²) over the internal states."""
         s = self._scales
-        x = np.zeros(N_STATE) if x0 is None else np.asarray(x0, float).copy()
-        if p0 is None:
-            p = np.diag([(self.config.initial_std[n] / s[i]) ** 2
-                         for i, n in enumerate(STATE_NAMES)])
-        else:
-            p = np.asarray(p0, float) / np.outer(s, s)
-        self._x = x / s
+        return np.diag([(self.config.initial_std[n] / s[i]) ** 2
+                        for i, n in enumerate(self.model.state_names)])
+
+    def _set(self, x: NDArray, p: NDArray) -> None:
+        """Install a scaled state and covariance (P symmetrised; the CARE P in steady_state)."""
+        self._x = x
         self._p = 0.5 * (p + p.T)
         if self._ss_p is not None:
             self._p = self._ss_p.copy()
         if self._kf is not None:
             self._kf.x = self._x.reshape(-1, 1).copy()
             self._kf.P = self._p.copy()
+
+    def reset(self, x0: NDArray | None = None, p0: NDArray | None = None,
+              t_s: float | None = None) -> None:
+        """Back to x̂0 (default 0, §7.4) and P0 (default diag(initial_std²)); clears every
+        counter and the auto-zero. ``x0``/``p0`` are in physical units, for the 8 public
+        states or all internal ones (rate states otherwise start at 0 with their initial_std)."""
+        s = self._scales
+        x = np.zeros(self._n)
+        if x0 is not None:
+            x0 = np.asarray(x0, float)
+            x[: x0.size] = x0
+        p = self._initial_p()
+        if p0 is not None:
+            p0 = np.asarray(p0, float)
+            k = p0.shape[0]
+            p[:k, :k] = p0 / np.outer(s[:k], s[:k])
+        self._set(x / s, p)
+        self._consecutive = dict.fromkeys(self.sensors, 0)
+        self._released = dict.fromkeys(self.sensors, False)
+        self._window_nis = 0.0
+        self._window_n = 0
+        self._reset_pending = False
+        self.rejected_updates = 0
+        self.nonfinite_readings = 0
+        self.resets = 0
         self.t_s = t_s
         self._chainage_m: float | None = None
         self._speed_mps: float | None = None
@@ -603,9 +719,14 @@ class CreepForceEstimator:
 
     def update(self, sensor: str, z: float | None, inputs: TrackInputs,
                t_s: float = math.nan, chainage_m: float = math.nan) -> CreepForceEstimate:
-        """Apply one measurement block (Joseph-form covariance update).
+        """Apply one measurement block (Joseph-form covariance update), behind the gate.
 
         ``z`` may be ``None`` only for ``lateral_pseudo`` (the reading a r0 κ/λ is made here).
+        A non-finite reading is refused (``nonfinite_readings``); an update whose NIS ν²/S
+        exceeds ``gating.nis_threshold`` (robot_localization-style Mahalanobis gate) or would
+        make the state non-finite is refused (``rejected_updates``). Refused updates leave x̂
+        and P as predicted and add nothing to the NIS. Divergence (``_check_divergence``)
+        resets the filter.
         """
         if sensor not in self._c_s:
             raise KeyError(f"sensor {sensor!r} is not enabled (enabled: {', '.join(self.sensors)})")
@@ -615,43 +736,121 @@ class CreepForceEstimator:
             z = self.model.pseudo_lateral_m(inputs_eff.curvature_per_m)
         elif z is None:
             raise ValueError(f"{sensor}: a reading is required")
+        z = float(z)
+        if not math.isfinite(z):
+            self.nonfinite_readings += 1
+            return self._output(sensor, np.zeros(1), 0.0, 0, inputs_eff, t_s, chainage_m)
         h = self._c_s[sensor]
-        z_eff = float(z) - float(block.d_row(inputs_eff.cant_rad) @ inputs_eff.vector())
+        z_eff = z - float(block.d_row(inputs_eff.cant_rad) @ inputs_eff.vector())
         r = self._rd[sensor]
+        kf = self._kf
+        x = kf.x[:, 0] if kf is not None else self._x
         if self._ss_p is not None:
-            x = self._kf.x[:, 0] if self._kf is not None else self._x
-            nu = z_eff - float(h @ x)
             s = self._ss_s[sensor]
-            x = x + self._ss_gain[sensor] * nu
-            if self._kf is not None:
-                self._kf.x = x.reshape(-1, 1)
-            else:
-                self._x = x
-        elif self._kf is not None:
-            kf = self._kf
-            kf.update(np.array([[z_eff]]), R=np.array([[r]]), H=h.reshape(1, -1))
-            nu, s = float(kf.y[0, 0]), float(kf.S[0, 0])
         else:
-            p = self._p
+            p = kf.P if kf is not None else self._p
             ph = p @ h
             s = float(h @ ph) + r
+        nu = z_eff - float(h @ x)
+        with np.errstate(over="ignore", invalid="ignore"):
+            nis = nu * nu / s
+        gate = self.config.gating
+        # steady_state has no covariance that could grow while updates are refused, so a gate
+        # would lock it out after any transient: there only non-finite updates are refused
+        gated = gate.enabled and self._ss_p is None and not self._released[sensor]
+        if not (math.isfinite(nis) and s > 0.0) or (gated and nis > gate.nis_threshold):
+            return self._refuse(sensor, nu, inputs_eff, t_s, chainage_m)
+        x_prior = x.copy()
+        p_prior = None
+        if self._ss_p is not None:
+            x = x + self._ss_gain[sensor] * nu
+            if kf is not None:
+                kf.x = x.reshape(-1, 1)
+            else:
+                self._x = x
+        elif kf is not None:
+            p_prior = kf.P.copy()
+            kf.update(np.array([[z_eff]]), R=np.array([[r]]), H=h.reshape(1, -1))
+            nu, s = float(kf.y[0, 0]), float(kf.S[0, 0])
+            x = kf.x[:, 0]
+        else:
+            p_prior = p
             k = ph / s
-            nu = z_eff - float(h @ self._x)
-            self._x = self._x + k * nu
+            x = x + k * nu
+            self._x = x
             ikh = self._eye - k[:, None] * h
             self._p = ikh @ p @ ikh.T + (r * k)[:, None] * k  # Joseph form
+        if not np.all(np.isfinite(x)):  # overflow of a huge finite reading: undo, refuse
+            self._set(x_prior, p_prior if p_prior is not None else self._p)
+            return self._refuse(sensor, nu, inputs_eff, t_s, chainage_m)
+        self._consecutive[sensor] = 0
+        self._released[sensor] = False
         self._n_updates += 1
         if self._ss_p is None:
             self._guard_covariance()
-        return self._output(sensor, np.array([nu]), nu * nu / s, 1, inputs_eff, t_s, chainage_m)
+        self._window_nis += min(nis, gate.nis_threshold)
+        self._window_n += 1
+        self._check_divergence()
+        return self._output(sensor, np.array([nu]), nis, 1, inputs_eff, t_s, chainage_m)
+
+    def _refuse(self, sensor: str, nu: float, inputs: TrackInputs, t_s: float,
+                chainage_m: float) -> CreepForceEstimate:
+        """Count a refused update. After ``max_consecutive_rejections`` in a row the block's
+        next finite update is applied ungated: the gate must not lock the filter out after a
+        genuine jump of the forces (e.g. flange contact, which the F_y state absorbs, §7.2).
+        A refused update enters the divergence window at the gate value."""
+        gate = self.config.gating
+        self.rejected_updates += 1
+        self._consecutive[sensor] += 1
+        if gate.enabled and self._consecutive[sensor] >= gate.max_consecutive_rejections:
+            self._released[sensor] = True
+        if gate.enabled:
+            self._window_nis += gate.nis_threshold
+            self._window_n += 1
+            self._check_divergence()
+        nu = nu if math.isfinite(nu) else 0.0
+        return self._output(sensor, np.array([nu]), 0.0, 0, inputs, t_s, chainage_m)
+
+    def _check_divergence(self) -> None:
+        """Divergence test over ``divergence_window_updates`` updates: the mean of the NIS
+        clipped at the gate (a refused update counts as the gate value) above
+        ``divergence_nis_ratio`` (expectation ≈ 1; clipping keeps single outliers such as a
+        flange impact from resetting the filter), or a force variance above
+        (``divergence_std_factor`` × initial_std)² (covariance blow-up)."""
+        gate = self.config.gating
+        if not gate.enabled or self._window_n < gate.divergence_window_updates:
+            return
+        mean = self._window_nis / self._window_n
+        self._window_nis, self._window_n = 0.0, 0
+        p = self._kf.P if self._kf is not None else self._p
+        var = np.array([p[FY, FY], p[MZ, MZ]])
+        if mean > gate.divergence_nis_ratio or np.any(
+                var > gate.divergence_std_factor**2 * self._p0_force_var):
+            self._diverged()
+
+    def _diverged(self) -> None:
+        """Reset: force (and rate) states to zero, covariance to P0; finite kinematic states
+        are kept. Counted in ``resets``; the next output carries ``reset = True``."""
+        x = (self._kf.x[:, 0] if self._kf is not None else self._x).copy()
+        x[~np.isfinite(x)] = 0.0
+        x[FY:] = 0.0
+        self._set(x, self._initial_p())
+        self._consecutive = dict.fromkeys(self.sensors, 0)
+        self._released = dict.fromkeys(self.sensors, False)
+        self._window_nis, self._window_n = 0.0, 0
+        self.resets += 1
+        self._reset_pending = True
 
     def _guard_covariance(self) -> None:
         """Keep P symmetric every update; every ``covariance_check_interval`` updates clip
-        negative eigenvalues (PSD), counting repairs."""
+        negative eigenvalues (PSD), counting repairs. A non-finite P is a divergence."""
         kf = self._kf
         p = kf.P if kf is not None else self._p
         p = 0.5 * (p + p.T)
         if self._n_updates % self.config.covariance_check_interval == 0:
+            if not np.all(np.isfinite(p)):
+                self._diverged()
+                return
             w, v = np.linalg.eigh(p)
             floor = 1e-12 * max(float(w[-1]), 1.0)
             if w[0] < floor * 1e-3:
@@ -689,55 +888,76 @@ class CreepForceEstimator:
             period = 1.0 / self._rate["lateral_pseudo"]
             if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
                 self._t_pseudo = self.t_s
-                self.update("lateral_pseudo", None, now, t_s, chainage_m)
+                if self.update("lateral_pseudo", None, now, t_s, chainage_m).reset:
+                    self._reset_pending = True  # report it on the returned output
         return now
 
     def process(self, sensor: str, z: float, t_s: float, chainage_m: float, speed_mps: float,
                 accel_mps2: float = 0.0) -> CreepForceEstimate | None:
         """Predict to ``t_s`` and apply one reading. The pseudo-measurement (if enabled) is
         applied by the estimator itself at its configured rate. A reading older than the
-        filter time is dropped (``late_measurements``) and None returned."""
+        filter time is dropped (``late_measurements``) and None returned; so is one with a
+        non-finite time, chainage or speed (counted in ``nonfinite_readings``). A non-finite
+        reading is refused by :meth:`update` and never enters the auto-zero."""
+        if not self._finite_stamp(t_s, chainage_m, speed_mps, accel_mps2):
+            return None
         inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
         if inputs is None:
             return None
-        z = self.calibration.correct(sensor, float(z), t_s, chainage_m, speed_mps)
+        z = float(z)
+        if math.isfinite(z):
+            z = self.calibration.correct(sensor, z, t_s, chainage_m, speed_mps)
         return self.update(sensor, z, inputs, t_s, chainage_m)
+
+    def _finite_stamp(self, *values: float) -> bool:
+        if all(math.isfinite(float(v)) for v in values):
+            return True
+        self.nonfinite_readings += 1
+        return False
 
     def process_many(self, readings: Mapping[str, float], t_s: float, chainage_m: float,
                      speed_mps: float, accel_mps2: float = 0.0) -> CreepForceEstimate | None:
         """Several blocks with one time stamp (e.g. one IMU message): sequential scalar
         updates, which equal the joint update for independent noise. The returned NIS is the
         sum (= the joint NIS) with dof = number of readings; ``sensor`` joins the names."""
+        if not self._finite_stamp(t_s, chainage_m, speed_mps, accel_mps2):
+            return None
         inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
         if inputs is None or not readings:
             return None
         cal = self.calibration
         zone = cal.in_zone(chainage_m)
-        outs = [self.update(name, cal.correct(name, float(z), t_s, chainage_m, speed_mps, zone),
-                            inputs, t_s, chainage_m)
-                for name, z in readings.items()]
+        outs = []
+        for name, z in readings.items():
+            z = float(z)
+            if math.isfinite(z):
+                z = cal.correct(name, z, t_s, chainage_m, speed_mps, zone)
+            outs.append(self.update(name, z, inputs, t_s, chainage_m))
         last = outs[-1]
         import dataclasses
 
         return dataclasses.replace(
             last, sensor="+".join(readings), nis=float(sum(o.nis for o in outs)),
-            nis_dof=len(outs), innovation=np.concatenate([o.innovation for o in outs]))
+            nis_dof=int(sum(o.nis_dof for o in outs)),
+            innovation=np.concatenate([o.innovation for o in outs]),
+            reset=any(o.reset for o in outs))
 
     # -- state access ----------------------------------------------------------------------
     @property
     def state(self) -> NDArray[np.float64]:
-        """x̂ in physical units (STATE_NAMES order)."""
+        """x̂ in physical units (STATE_NAMES order; rate states not included)."""
         x = self._kf.x[:, 0] if self._kf is not None else self._x
-        return x * self._scales
+        return x[:N_STATE] * self._scales[:N_STATE]
 
     @property
     def covariance(self) -> NDArray[np.float64]:
-        """P in physical units (the CARE P in steady_state mode)."""
+        """P of the 8 public states in physical units (the CARE P in steady_state mode)."""
         if self._ss_p is not None:
             p = self._ss_p
         else:
             p = self._kf.P if self._kf is not None else self._p
-        return p * np.outer(self._scales, self._scales)
+        s = self._scales[:N_STATE]
+        return p[:N_STATE, :N_STATE] * np.outer(s, s)
 
     def gain(self, sensor: str) -> NDArray[np.float64]:
         """Discrete gain the next update of ``sensor`` would use (physical units)."""
@@ -757,9 +977,14 @@ class CreepForceEstimator:
             p = self._ss_p
         else:
             p = self._kf.P if self._kf is not None else self._p
-        x = (self._kf.x[:, 0] if self._kf is not None else self._x) * s
-        var = p.diagonal() * self._scales_sq
-        fc = p[FY:, FY:] * self._force_scale_sq
+        x_all = (self._kf.x[:, 0] if self._kf is not None else self._x) * s
+        x = x_all[:N_STATE]
+        var = p.diagonal()[:N_STATE] * self._scales_sq
+        fc = p[FY:MZ + 1, FY:MZ + 1] * self._force_scale_sq
+        ri = self._rate_index
+        rate = (float(x_all[ri[RATE_STATE_NAMES[0]]]) if RATE_STATE_NAMES[0] in ri else 0.0,
+                float(x_all[ri[RATE_STATE_NAMES[1]]]) if RATE_STATE_NAMES[1] in ri else 0.0)
+        reset, self._reset_pending = self._reset_pending, False
         v = inputs.speed_mps
         m = self.model
         if v >= self.config.min_speed_mps:
@@ -777,4 +1002,6 @@ class CreepForceEstimator:
             covariance_repairs=self.covariance_repairs,
             calibrated=self.calibration.calibrated,
             sensor_offsets=dict(self.calibration.offsets),
+            rejected_updates=self.rejected_updates, nonfinite_readings=self.nonfinite_readings,
+            resets=self.resets, reset=reset, force_rate=rate,
         )

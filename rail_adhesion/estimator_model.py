@@ -8,10 +8,19 @@ unknown force states, the total lateral creep force F_y and the creep yaw moment
     m_w ÿ   = F_y − K_gy y + k_y (y_s − y) + c_y (ẏ_s − ẏ) + m_w a_nc  (+ load-transfer term)
     I_w ψ̈   = M_z − (k_ψ + K_gψ) ψ − c_ψ ψ̇ + I_w d(Vκ)/dt
     M_s ÿ_s = k_y (y − y_s) + c_y (ẏ − ẏ_s) + M_s a_nc
-    Ḟ_y = w_F,  Ṁ_z = w_M                           (random walks)
+    Ḟ_y = w_F,  Ṁ_z = w_M                           (random walks, ``random_walk``)
+
+Force models (:data:`FORCE_MODELS`, per force). ``integrated_random_walk`` appends a rate state
+(:data:`RATE_STATE_NAMES`) after the eight above, a second-order model that follows a ramp (the
+1–5 Hz irregularity-driven content, §7.5) without the lag of a random walk::
+
+    Ḟ = Ḟ_r + w_F,   Ḟ_r = −β Ḟ_r + w_Ḟ            (β = 0: integrated random walk; β > 0: the
+                                                    rate is first-order Gauss–Markov noise of
+                                                    bandwidth β, i.e. coloured force noise)
 
 A holds no creep coefficient, so it does not depend on the speed V or on adhesion; V enters only
-through u. The discretisation Φ, Γ, Q_d therefore depends on Δt alone and can be cached.
+through u. The discretisation Φ, Γ, Q_d therefore depends on Δt alone and can be cached. The
+public state (:data:`STATE_NAMES`) is always the first eight entries.
 
 Measurements (§7.3), one scalar block each, names as in :mod:`rail_adhesion.sensors`::
 
@@ -38,8 +47,10 @@ from numpy.typing import NDArray
 from scipy.linalg import expm
 
 __all__ = [
+    "FORCE_MODELS",
     "INPUT_NAMES",
     "NOISE_NAMES",
+    "RATE_STATE_NAMES",
     "SENSOR_BLOCKS",
     "STATE_NAMES",
     "STATE_SCALES",
@@ -70,9 +81,17 @@ Y, YD, PSI, PSID, YS, YSD, FY, MZ = range(N_STATE)
 INPUT_NAMES: tuple[str, ...] = ("cant_deficiency_mps2", "track_yaw_rate_radps",
                                 "track_yaw_accel_radps2")
 
-#: Process-noise channels and the state row each one drives (§7.2 G).
+#: Force models per force state (module docstring).
+FORCE_MODELS: tuple[str, ...] = ("random_walk", "integrated_random_walk")
+#: Internal rate states of ``integrated_random_walk`` (appended after STATE_NAMES, in this
+#: order, only for the forces that use it); never part of the public 8-element state.
+RATE_STATE_NAMES: tuple[str, ...] = ("lateral_force_rate_nps", "yaw_moment_rate_nmps")
+RATE_SCALE = 1e5  # [N/s, N m/s]: ≈ 1e3 N × 2π·15 Hz, the irregularity-driven force rates
+
+#: Process-noise channels and the state row each one drives (§7.2 G); the two rate channels
+#: drive the rate states and are unused (zero column) for a random-walk force.
 NOISE_NAMES: tuple[str, ...] = ("lateral_force", "yaw_moment", "lateral_accel", "yaw_accel",
-                                "mass_accel")
+                                "mass_accel", "lateral_force_rate", "yaw_moment_rate")
 _NOISE_ROWS = (FY, MZ, YD, PSID, YSD)
 
 #: Measurement blocks (§7.3) in their canonical order.
@@ -138,6 +157,18 @@ class AugmentedModel:
     accel_roll_per_m: float
     roll_per_m: float
     scales: NDArray[np.float64] = field(default_factory=lambda: STATE_SCALES.copy())
+    state_names: tuple[str, ...] = STATE_NAMES
+    force_models: tuple[str, str] = ("random_walk", "random_walk")
+
+    @property
+    def n_state(self) -> int:
+        """Number of internal states (8 + one per integrated-random-walk force)."""
+        return len(self.state_names)
+
+    @property
+    def force_indices(self) -> tuple[int, ...]:
+        """F_y, M_z and any rate states: the directions a PBH null vector must not move."""
+        return (FY, MZ, *range(N_STATE, self.n_state))
 
     def scaled(self) -> tuple[NDArray, NDArray, NDArray]:
         """(Ã, B̃, G̃) = (S⁻¹AS, S⁻¹B, S⁻¹G)."""
@@ -149,8 +180,13 @@ class AugmentedModel:
         return self.half_spacing_m * self.rolling_radius_m * curvature_per_m / self.conicity
 
 
-def augmented_model(vehicle, accel_roll_term: bool = True) -> AugmentedModel:
+def augmented_model(vehicle, accel_roll_term: bool = True,
+                    force_models: Sequence[str] = ("random_walk", "random_walk"),
+                    rate_decay_per_s: Sequence[float] = (0.0, 0.0)) -> AugmentedModel:
     """Build the §7.2 A, B, G and the §7.3 blocks from a :class:`rail_adhesion.vehicle.Vehicle`.
+
+    ``force_models`` = (F_y model, M_z model), each one of :data:`FORCE_MODELS`;
+    ``rate_decay_per_s`` = β of each rate state (0: integrated random walk).
 
     Without load transfer K_gy = ``vehicle.gravitational_stiffness_npm`` (= Wλ/a, the value the
     truth simulator's normal-load rule linearises to exactly). With ``vehicle.load_transfer``
@@ -189,7 +225,17 @@ def augmented_model(vehicle, accel_roll_term: bool = True) -> AugmentedModel:
         k_gy_y = float(vehicle.gravitational_stiffness_npm)
         k_gy_ys = 0.0
 
-    a = np.zeros((N_STATE, N_STATE))
+    force_models = tuple(force_models)
+    if len(force_models) != 2 or any(m not in FORCE_MODELS for m in force_models):
+        raise ValueError(f"force_models must be two of {FORCE_MODELS} (got {force_models!r})")
+    rate_of = {f: N_STATE + k for k, f in enumerate(
+        f for f, m in zip((FY, MZ), force_models, strict=True) if m == "integrated_random_walk")}
+    names = STATE_NAMES + tuple(RATE_STATE_NAMES[(FY, MZ).index(f)] for f in rate_of)
+    n = len(names)
+    a = np.zeros((n, n))
+    for f, r in rate_of.items():
+        a[f, r] = 1.0
+        a[r, r] = -float(rate_decay_per_s[(FY, MZ).index(f)])
     a[Y, YD] = 1.0
     a[YD, Y] = -(k_gy_y + k_y) / m_w
     a[YD, YD] = -c_y / m_w
@@ -206,20 +252,23 @@ def augmented_model(vehicle, accel_roll_term: bool = True) -> AugmentedModel:
     a[YSD, YS] = -k_y / m_s
     a[YSD, YSD] = -c_y / m_s
 
-    b = np.zeros((N_STATE, 3))
+    b = np.zeros((n, 3))
     b[YD, 0] = b_anc
     b[YSD, 0] = 1.0
     b[PSID, 2] = 1.0
 
-    gm = np.zeros((N_STATE, len(NOISE_NAMES)))
+    gm = np.zeros((n, len(NOISE_NAMES)))
     for j, row in enumerate(_NOISE_ROWS):
         gm[row, j] = 1.0
+    for f, r in rate_of.items():
+        gm[r, len(_NOISE_ROWS) + (FY, MZ).index(f)] = 1.0
+    scales = np.concatenate([STATE_SCALES, np.full(n - N_STATE, RATE_SCALE)])
 
     profile = getattr(vehicle, "profile", None)
     roll_per_m = float(profile.evaluate(0.0).roll_per_m) if profile is not None else lam / a_half
 
     def unit_row(i: int) -> NDArray[np.float64]:
-        r = np.zeros(N_STATE)
+        r = np.zeros(n)
         r[i] = 1.0
         return r
 
@@ -248,6 +297,7 @@ def augmented_model(vehicle, accel_roll_term: bool = True) -> AugmentedModel:
         conicity=lam, gravity_mps2=g, lateral_stiffness_total_npm=k_gy_y + k_gy_ys,
         yaw_stiffness_total_nmprad=k_psi, load_transfer=load_transfer,
         accel_roll_per_m=roll_per_m if accel_roll_term else 0.0, roll_per_m=roll_per_m,
+        scales=scales, state_names=names, force_models=force_models,
     )
 
 
@@ -324,8 +374,10 @@ class ObservabilityReport:
 
 def _describe(v: NDArray, model: AugmentedModel) -> str:
     names = {Y: "y", YD: "ẏ", PSI: "ψ", PSID: "ψ̇", YS: "y_s", YSD: "ẏ_s", FY: "F_y", MZ: "M_z"}
+    for i in range(N_STATE, model.n_state):
+        names[i] = "dF_y/dt" if model.state_names[i] == RATE_STATE_NAMES[0] else "dM_z/dt"
     vs = np.abs(v) / model.scales  # compare in scaled units: physical ones are incommensurate
-    big = {i for i in range(N_STATE) if vs[i] > 1e-6 * vs.max()}
+    big = {i for i in range(model.n_state) if vs[i] > 1e-6 * vs.max()}
     text = ", ".join(f"δ{names[i]} = {v[i]:.4g}" for i in sorted(big))
     if big == {PSI, MZ}:
         text += (f" — mode (i): a yaw offset held by δM_z = (k_ψ + K_gψ)·δψ "
@@ -379,15 +431,16 @@ def observability_report(
         raise ValueError(f"unknown sensor block(s): {', '.join(unknown)}")
     a_s, _, _ = model.scaled()
     biased = [s for s in sensors if bias_robust and s in ACCELEROMETER_BLOCKS]
-    n = N_STATE + len(biased)
+    nm = model.n_state
+    n = nm + len(biased)
     a_aug = np.zeros((n, n))
-    a_aug[:N_STATE, :N_STATE] = a_s
+    a_aug[:nm, :nm] = a_s
     rows = []
     for name in sensors:
         r = np.zeros(n)
-        r[:N_STATE] = model.blocks[name].c * model.scales
+        r[:nm] = model.blocks[name].c * model.scales
         if name in biased:
-            r[N_STATE + biased.index(name)] = np.linalg.norm(r[:N_STATE]) or 1.0
+            r[nm + biased.index(name)] = np.linalg.norm(r[:nm]) or 1.0
         norm = np.linalg.norm(r)
         rows.append(r / norm if norm > 0 else r)
     c_aug = np.array(rows) if rows else np.zeros((0, n))
@@ -411,7 +464,7 @@ def observability_report(
             continue
         basis = _pivoted_basis(vh[null].conj().T, model)
         for v_s in basis.T:
-            v = v_s[:N_STATE] * model.scales
+            v = v_s[:nm] * model.scales
             v = np.real(v) if np.allclose(np.imag(v), 0.0) else np.abs(v)
             norm = np.max(np.abs(v))
             if norm == 0:
@@ -420,7 +473,8 @@ def observability_report(
             kin = [i for i in (PSI, Y, YS) if vs[i] > 1e-6 * vs.max()]
             if kin:
                 v = v / v[kin[0]]
-            force_part = np.abs(v_s[[FY, MZ]]).max() / np.abs(v_s[:N_STATE]).max()
+            force_part = (np.abs(v_s[list(model.force_indices)]).max()
+                          / np.abs(v_s[:nm]).max())
             modes.append(UnobservableMode(
                 eigenvalue=s, direction=np.asarray(v, float), moves_forces=bool(force_part > 1e-6),
                 description=f"s = {s.real:.4g}{s.imag:+.4g}j: " + _describe(v, model),

@@ -11,13 +11,17 @@ IMU and the suspension deflection.
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 import itertools
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+import numpy as np
+
 from rail_adhesion.estimator import CreepForceEstimate, CreepForceEstimator, EstimatorConfig
+from rail_adhesion.faults import FaultConfig, SensorGuard
 
 POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
 KIND_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bogie_imu",
@@ -35,55 +39,116 @@ class SensorMessage:
 
 
 class EstimatorStage:
-    """Feeds sensor messages to the :class:`CreepForceEstimator` (§7).
+    """Feeds sensor messages to the :class:`CreepForceEstimator` (§7), behind a
+    :class:`~rail_adhesion.faults.SensorGuard`.
 
     The filter starts at the first position message (it needs chainage and speed to look the
     track up). Returns an estimate after every applied IMU or deflection message, None for
     position messages and for messages that could not be applied (counted).
+
+    The guard drops faulty readings (non-finite, out of range, duplicate or out-of-order
+    stamps, stuck sensors) and restarts the filter on a time jump (``restarts``); while the
+    odometry is in a gap the chainage is dead-reckoned from the last speed. An estimate with a
+    non-finite force, covariance or state is never returned (``nonfinite_outputs``); creepages,
+    undefined below the filter's ``min_speed_mps``, come out as 0 there (no excitation). A clean
+    stream goes through unchanged.
     """
 
     def __init__(self, vehicle, track, config: EstimatorConfig | None = None,
-                 rate_hz: float | None = None) -> None:
+                 rate_hz: float | None = None, faults: FaultConfig | None = None) -> None:
         rates = None
         if rate_hz is not None:
             from rail_adhesion.estimator_model import SENSOR_BLOCKS
 
             rates = {name: float(rate_hz) for name in SENSOR_BLOCKS if name != "lateral_pseudo"}
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
+        self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
         self.chainage_m = math.nan
         self.speed_mps = math.nan
+        self._position_ns = 0
         self.received = dict.fromkeys(KIND_NAMES, 0)
         self.applied = dict.fromkeys(KIND_NAMES, 0)
+        self.rejected = dict.fromkeys(KIND_NAMES, 0)
+        self.restarts = 0
+        self.nonfinite_outputs = 0
+        self.errors = 0  # filter exceptions on a reading (the reading is dropped, counted)
+        self.last_error = ""
 
-    def _readings(self, message: SensorMessage) -> dict[str, float]:
+    def _readings(self, message: SensorMessage, valid=(True, True)) -> dict[str, float]:
         if message.kind == WHEELSET_IMU:
             names = ("wheelset_gyro", "wheelset_accelerometer")
             values = (message.a, message.b)
         elif message.kind == BOGIE_IMU:
-            names, values = ("bogie_accelerometer",), (message.b,)
+            names, values, valid = ("bogie_accelerometer",), (message.b,), valid[1:]
         else:
             names = ("suspension_lateral_deflection", "suspension_yaw_deflection")
             values = (message.a, message.b)
-        return {n: v for n, v in zip(names, values, strict=True) if n in self.enabled}
+        return {n: v for n, v, ok in zip(names, values, valid, strict=True)
+                if ok and n in self.enabled}
+
+    def reset(self) -> None:
+        """Restart the stream: filter back to its initial state, position unknown."""
+        self.estimator.reset()
+        self.chainage_m = math.nan
+        self.speed_mps = math.nan
+        self.restarts += 1
 
     def feed(self, message: SensorMessage) -> CreepForceEstimate | None:
         self.received[message.kind] += 1
+        verdict = self.guard.check(message.kind, message.t_ns, message.a, message.b)
+        if verdict.restart:
+            self.reset()
+        if not verdict.accept:
+            self.rejected[message.kind] += 1
+            return None
         if message.kind == POSITION:
             self.chainage_m, self.speed_mps = message.a, message.b
+            self._position_ns = message.t_ns
             self.applied[POSITION] += 1
             return None
         if math.isnan(self.chainage_m):
             return None  # no position yet: the track inputs are unknown
-        readings = self._readings(message)
+        readings = self._readings(message, verdict.valid)
         if not readings:
+            if verdict.faults:
+                self.rejected[message.kind] += 1
             return None
-        estimate = self.estimator.process_many(readings, message.t_ns * 1e-9, self.chainage_m,
-                                               self.speed_mps)
+        chainage_m = self.chainage_m
+        if self.guard.position_stale(message.t_ns) is not None:
+            # odometry in a gap: dead-reckon from the last speed (clean streams never get here)
+            chainage_m += self.speed_mps * (message.t_ns - self._position_ns) * 1e-9
+        try:
+            estimate = self.estimator.process_many(readings, message.t_ns * 1e-9, chainage_m,
+                                                   self.speed_mps)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            # a reading the filter could not use: drop it and restart cleanly, never crash
+            self.errors += 1
+            self.last_error = f"{type(exc).__name__}: {exc}"
+            self.reset()
+            return None
+        if estimate is None:
+            return None
+        estimate = self._finite(estimate)
         if estimate is not None:
             self.applied[message.kind] += 1
         return estimate
 
+    def _finite(self, e: CreepForceEstimate) -> CreepForceEstimate | None:
+        """The estimate if every published number is finite (creepages: 0 where undefined),
+        else None; a non-finite filter state is restarted."""
+        core = (e.chainage_m, e.lateral_force_n, e.yaw_moment_nm)
+        if not (all(math.isfinite(v) for v in core) and np.isfinite(e.force_covariance).all()
+                and np.isfinite(e.state).all() and np.isfinite(e.state_variance).all()):
+            self.nonfinite_outputs += 1
+            self.reset()
+            return None
+        if math.isfinite(e.creepage_lateral) and math.isfinite(e.creepage_longitudinal_left):
+            return e
+        return dataclasses.replace(
+            e, creepage_lateral=e.creepage_lateral if math.isfinite(e.creepage_lateral) else 0.0,
+            creepage_longitudinal_left=(e.creepage_longitudinal_left
+                                        if math.isfinite(e.creepage_longitudinal_left) else 0.0))
 
     def feed_group(self, messages) -> CreepForceEstimate | None:
         """All messages of one time stamp, in order; the estimate after the last of them."""
@@ -130,6 +195,13 @@ class ReorderBuffer:
 
     def flush(self) -> Iterator[SensorMessage]:
         yield from self._release(2**63 - 1)
+
+    def restart(self) -> Iterator[SensorMessage]:
+        """Release everything held, then accept any stamp again (after a backward time jump,
+        e.g. a bag loop: without this every later message would count as late)."""
+        yield from self.flush()
+        self._newest = -(2**63)
+        self.released_until = -(2**63)
 
     def _release(self, until_ns: int) -> Iterator[SensorMessage]:
         while self._heap and self._heap[0][0] <= until_ns:

@@ -102,6 +102,15 @@ def install_lib() -> Path:
     return Path(get_package_prefix("rail_adhesion")) / "lib" / "rail_adhesion"
 
 
+def _die_with_parent() -> None:
+    """In the child, before exec: SIGTERM when the parent dies, however it dies (Linux
+    prctl PR_SET_PDEATHSIG), so no node process outlives an interrupted run."""
+    import ctypes
+
+    pr_set_pdeathsig = 1
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(pr_set_pdeathsig, signal.SIGTERM)
+
+
 def _run_processes(scenario: str, out: str, pace: str, real_time_factor: float,
                    timeout_s: float) -> dict:
     ros_environment()
@@ -119,7 +128,8 @@ def _run_processes(scenario: str, out: str, pace: str, real_time_factor: float,
     try:
         for name, params in commands.items():
             procs[name] = subprocess.Popen([str(lib / name), "--ros-args", *params], env=env,
-                                           stdout=sys.stderr, stderr=sys.stderr)
+                                           stdout=sys.stderr, stderr=sys.stderr,
+                                           preexec_fn=_die_with_parent)
         deadline = time.monotonic() + timeout_s
         simulator_gone = None
         while procs["recorder"].poll() is None:

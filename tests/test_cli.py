@@ -63,7 +63,8 @@ def test_bad_input_exit_2_one_line(tmp_path, args, needle):
     assert "Traceback" not in result.stderr
 
 
-def test_unavailable_verb_says_so_and_exits_1(tmp_path):
-    result = run_cli("evaluate", "x.yaml", "--out", str(tmp_path))
-    assert result.returncode == 1
-    assert "not available" in result.stderr
+def test_help_lists_every_verb_of_the_contract():
+    result = run_cli("--help")
+    assert result.returncode == 0
+    for verb in ("run", "replay", "report", "evaluate", "curves"):
+        assert verb in result.stdout

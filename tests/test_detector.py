@@ -493,3 +493,30 @@ def test_end_to_end_low_patch_near_balanced_speed():
     assert abs(closed.end_chainage_m - 360.0) <= 10.0
     dry_body = [s for s in states(out) if s.window_start_m >= 180 and s.chainage_m <= 290]
     assert dry_body and all(s.condition in (DRY, WET) for s in dry_body)
+
+
+def test_creepage_noise_correction_undoes_errors_in_variables_attenuation(vehicle):
+    """§8.4: white noise of variance σ² on the bin-mean ŝ_y attenuates the origin-fit slope by
+    S/(S + nσ²), S = Σ s² (classical errors in variables). Dry at s_y ≈ 2.3e-4 has a secant
+    ratio of 0.999 (§8.2 table at 2e-4); with σ_bin² = 0.5·mean(s²) the uncorrected ratio is
+    ≈ 1/(1 + 0.5) ≈ 0.67 and the moment correction restores ≈ 1."""
+    track = curve_track()
+    rate, bin_m = 100.0, 1.0
+    per_bin = bin_m / (SPEED / rate)
+    mean_s2 = (2.3e-4) ** 2 * (1.0 + 0.25**2 / 2.0)  # wobble ±25 % (sin²: mean 1/2)
+    s_std = math.sqrt(0.5 * mean_s2 * per_bin)
+    data = synthetic(vehicle, track, patch_map(0, 0, "dry"), rate_hz=rate, s_std=s_std,
+                     f_std=5.0, seed=4)
+    base = dataclasses.replace(load_detector_config(), min_fit_r2=0.0, min_signal_fraction=0.2,
+                               bin_length_m=bin_m)
+    medians = {}
+    for corr in (False, True):
+        cfg = dataclasses.replace(base, creepage_noise_correction=corr)
+        out = states(detect_batch(vehicle, track, cfg, *data))
+        r = [s.slope_ratio_lateral for s in out if in_body(s)
+             and math.isfinite(s.slope_ratio_lateral)]
+        assert len(r) > 50
+        medians[corr] = float(np.median(r))
+    assert medians[False] == pytest.approx(1.0 / (1.0 + 0.5 / (1.0 + 0.25**2 / 2.0)) * 0.999,
+                                           abs=0.08)
+    assert medians[True] == pytest.approx(0.999, abs=0.1)

@@ -206,7 +206,7 @@ def test_van_loan_matches_filterpy_on_the_8_state_model(vehicle, config, dt):
     q = np.array([config.process_noise[n] for n in
                   ("lateral_force", "yaw_moment", "lateral_accel", "yaw_accel", "mass_accel")])
     q[2:] = [1e-2, 1e-3, 1e-2]   # exercise the optional rows as well
-    g_sqrt = model.g * np.sqrt(q)
+    g_sqrt = model.g[:, :5] * np.sqrt(q)   # the two rate channels drive no state here
     phi, qd = van_loan(model.a, g_sqrt @ g_sqrt.T, dt)
     phi_fp, qd_fp = van_loan_discretization(model.a, g_sqrt, dt)
     np.testing.assert_allclose(phi, phi_fp, rtol=1e-10, atol=1e-14)
@@ -269,8 +269,11 @@ def test_z1_to_z4_are_refused_naming_both_modes(vehicle, config):
     assert isinstance(err.value, ValueError) and isinstance(err.value, ConfigError)
     assert "cannot observe the creep forces" in msg and "mode (i)" in msg and "mode (ii)" in msg
     p = Params.of(vehicle)
-    dirs = {tuple(np.nonzero(np.abs(m.direction) / np.array(
-        [1e-3, 1e-1, 1e-4, 1e-2, 1e-3, 1e-1, 1e3, 1e3]) > 1e-6)[0]): m.direction
+    # (a rate state of an integrated_random_walk force is zero in both: the offsets are static)
+    for m in err.value.report.modes:
+        assert np.all(np.abs(m.direction[8:]) < 1e-6 * np.abs(m.direction[6:8]).max())
+    dirs = {tuple(np.nonzero(np.abs(m.direction[:8]) / np.array(
+        [1e-3, 1e-1, 1e-4, 1e-2, 1e-3, 1e-1, 1e3, 1e3]) > 1e-6)[0]): m.direction[:8]
         for m in err.value.report.modes}
     mode_i = dirs[(2, 7)]        # δψ = c, δM_z = (k_ψ + K_gψ) c
     mode_ii = dirs[(0, 4, 6)]    # δy = δy_s = c, δF_y = K_gy c
@@ -370,11 +373,13 @@ def test_noise_only_consistency_nis_within_chi2_bounds(vehicle, config, curve_ru
     The truth forces are constant, i.e. a random walk of zero intensity, so the filter is run
     with q_F, q_M reduced 1e4-fold to match; with the default (tracking) q the predicted
     innovation variance is deliberately larger than the constant-force truth produces (gyro
-    NIS ≈ 0.9).
+    NIS ≈ 0.9). The χ² gate is off: it truncates the NIS distribution it is judged by.
     """
     q = config.process_noise
     cfg = config.with_changes(process_noise={"lateral_force": q["lateral_force"] * 1e-4,
-                                             "yaw_moment": q["yaw_moment"] * 1e-4})
+                                             "yaw_moment": q["yaw_moment"] * 1e-4,
+                                              "yaw_moment_rate": q["yaw_moment_rate"] * 1e-4},
+                              gating={"enabled": False})
     est = CreepForceEstimator(vehicle, cfg, track=curve_run.track)
     outs = run_filter(est, curve_run)
     sel = [o for o in tail(outs, 1.0) if o.sensor in REAL_SENSORS]
@@ -449,9 +454,10 @@ def test_steady_state_mode_agrees_with_sampled_data_after_convergence(vehicle, c
     # gains: converged sampled-data gain of each block vs the CARE-based constant gain
     for name in REAL_SENSORS:
         # the CARE gain is the Δt → 0 limit; at 500 Hz with a ≈150 rad/s force bandwidth
-        # (ω·Δt ≈ 0.3) the sampled-data gains differ by up to ≈30 %
+        # (ω·Δt ≈ 0.3) the sampled-data gains differ by up to ≈30 %, and by ≈45 % on the
+        # yaw deflection with the integrated-random-walk M_z (its bandwidth is higher)
         k_sd, k_ss = sampled.gain(name), steady.gain(name)
-        assert np.linalg.norm((k_sd - k_ss)[6:]) < 0.35 * np.linalg.norm(k_ss[6:]), name
+        assert np.linalg.norm((k_sd - k_ss)[6:]) < 0.5 * np.linalg.norm(k_ss[6:]), name
     # estimates: difference well inside the force uncertainty
     sel_sd = tail(outs, 3.0)
     sel_ss = tail(outs_ss, 3.0)
@@ -481,7 +487,9 @@ def test_without_curve_inputs_the_force_estimate_is_biased_by_m_t_a_nc(vehicle, 
     p = Params.of(vehicle)
     tr, v = curve_run.track, curve_run.speed
     a_nc = v**2 * tr.k - p.g * tr.c
-    est = CreepForceEstimator(vehicle, config.with_changes(use_curve_inputs=False), track=tr)
+    # gate off: the wrong model is what is measured here, not the gate's response to it
+    cfg = config.with_changes(use_curve_inputs=False, gating={"enabled": False})
+    est = CreepForceEstimator(vehicle, cfg, track=tr)
     outs = run_filter(est, curve_run)
     f, m = _mean_force(outs, 4.0)
     bias_f, bias_m = f - curve_run.force, m - curve_run.moment
@@ -492,7 +500,7 @@ def test_without_curve_inputs_the_force_estimate_is_biased_by_m_t_a_nc(vehicle, 
     q = np.diag([config.process_noise[n] for n in
                  ("lateral_force", "yaw_moment", "lateral_accel", "yaw_accel", "mass_accel")])
     sc = np.array([1e-3, 1e-1, 1e-4, 1e-2, 1e-3, 1e-1, 1e3, 1e3])     # for conditioning only
-    a_s, c_s, g_s = model.a * sc / sc[:, None], c * sc, model.g / sc[:, None]
+    a_s, c_s, g_s = model.a * sc / sc[:, None], c * sc, model.g[:, :5] / sc[:, None]
     p_care = solve_continuous_are(a_s.T, c_s.T, g_s @ q @ g_s.T, rv)
     k = p_care @ c_s.T @ np.linalg.inv(rv)
     y, _, psi, _, ys, *_ = curve_run.x[-1]
@@ -650,3 +658,158 @@ def test_calibration_config_errors_name_the_key(mutate, key):
     mutate(raw["estimator"]["ros__parameters"])
     with pytest.raises(ConfigError, match=re.escape(key)):
         estimator_config_from_dict(raw)
+
+
+# ---------------------------------------------------------------------------------------------
+# Force models (integrated random walk), gating, divergence reset, finite outputs
+
+
+def test_integrated_random_walk_block_matches_the_closed_form_q_d(vehicle):
+    """The force states are driven by noise only (nothing feeds back into them), so the
+    (M_z, dM_z/dt) block of the Van Loan Q_d is the textbook integrated random walk:
+    q_Ṁ [[Δt³/3, Δt²/2], [Δt²/2, Δt]] + q_M [[Δt, 0], [0, 0]], and Φ[M_z, rate] = Δt."""
+    model = augmented_model(vehicle, force_models=("random_walk", "integrated_random_walk"))
+    assert model.n_state == 9 and model.state_names[8] == "yaw_moment_rate_nmps"
+    q = np.zeros(7)
+    q[1], q[6] = 2.0e7, 3.0e11
+    dt = 2e-3
+    phi, _, qd = discretise(model.a, model.b, (model.g * q) @ model.g.T, dt)
+    assert phi[7, 8] == pytest.approx(dt, rel=1e-12)
+    expect = q[6] * np.array([[dt**3 / 3, dt**2 / 2], [dt**2 / 2, dt]])
+    expect[0, 0] += q[1] * dt
+    np.testing.assert_allclose(qd[np.ix_([7, 8], [7, 8])], expect, rtol=1e-9)
+
+
+@pytest.mark.parametrize("models", [("integrated_random_walk", "integrated_random_walk"),
+                                    ("random_walk", "integrated_random_walk")])
+def test_observability_with_rate_states(vehicle, models):
+    """§7.3 with the second-order force model: z1–z4 still miss modes (i) and (ii), which now
+    show as unobservable at the (double) eigenvalue 0; z1–z6 observe everything."""
+    model = augmented_model(vehicle, force_models=models)
+    bad = observability_report(model, REAL_SENSORS[:4])
+    assert not bad.forces_observable
+    text = " ".join(m.description for m in bad.modes)
+    assert "mode (i)" in text and "mode (ii)" in text
+    assert observability_report(model, (*REAL_SENSORS, PSEUDO)).forces_observable
+
+
+def _feed(est, run, *, replace=None, skip=()):
+    """run_filter with readings replaced ({(sensor, k): value}) or skipped ({(sensor, k)})."""
+    outs = []
+    for k, t in enumerate(run.t):
+        for name in REAL_SENSORS:
+            if (name, k) in skip:
+                continue
+            z = (replace or {}).get((name, k), float(run.z[name][k]))
+            outs.append(est.process(name, z, t, run.speed * t, run.speed))
+    return outs
+
+
+def test_gate_refuses_an_outlier_exactly_as_if_it_were_missing(vehicle, config, curve_run):
+    """An outlier 200σ off on the gyro (NIS ≈ 4e4 ≫ the gate, χ²₁ 1 − 1e-9 = 37.3) is refused and
+    counted; the filter then equals one that never received the reading. Without the gate
+    the same reading moves M̂_z by kN m."""
+    k0 = 1500
+    bad = {(GYRO, k0): float(curve_run.z[GYRO][k0]) + 200 * config.sensors[GYRO].white_std}
+    short = LinearRun(curve_run.t[:1600], curve_run.x[:1600], curve_run.z, curve_run.speed,
+                      curve_run.track, curve_run.force, curve_run.moment)
+    gated = _feed(CreepForceEstimator(vehicle, config, track=short.track), short, replace=bad)
+    missing = _feed(CreepForceEstimator(vehicle, config, track=short.track), short,
+                    skip={(GYRO, k0)})
+    refused = gated[k0 * len(REAL_SENSORS)]
+    # (the start-up transient, off equilibrium, may be gated too: count relative to it)
+    before = missing[k0 * len(REAL_SENSORS) - 1].rejected_updates
+    assert refused.nis_dof == 0 and refused.rejected_updates == before + 1
+    np.testing.assert_allclose(gated[-1].state, missing[-1].state, rtol=1e-9, atol=1e-12)
+    assert gated[-1].rejected_updates == missing[-1].rejected_updates + 1
+    assert gated[-1].resets == 0
+    plain = _feed(CreepForceEstimator(vehicle, config.with_changes(gating={"enabled": False}),
+                                      track=short.track), short, replace=bad)
+    i = k0 * len(REAL_SENSORS)
+    assert abs(plain[i].yaw_moment_nm - missing[i - 1].yaw_moment_nm) > 1e3
+    assert plain[-1].rejected_updates == 0 and plain[-1].resets == 0
+
+
+def test_non_finite_readings_are_refused_counted_and_never_calibrated(vehicle, config,
+                                                                       curve_run):
+    nan_at = {(ACC, 700): math.nan, (DEFL_PSI, 701): math.inf, (GYRO, 702): -math.inf}
+    short = LinearRun(curve_run.t[:800], curve_run.x[:800], curve_run.z, curve_run.speed,
+                      curve_run.track, curve_run.force, curve_run.moment)
+    outs = _feed(CreepForceEstimator(vehicle, config, track=short.track), short,
+                 replace=nan_at)
+    ref = _feed(CreepForceEstimator(vehicle, config, track=short.track), short,
+                skip=set(nan_at))
+    assert outs[-1].nonfinite_readings == 3
+    assert outs[-1].rejected_updates == ref[-1].rejected_updates and ref[-1].resets == 0
+    np.testing.assert_allclose(outs[-1].state, ref[-1].state, rtol=1e-9, atol=1e-12)
+    est = CreepForceEstimator(vehicle, config, track=short.track)
+    assert est.process(GYRO, 0.0, 0.0, math.nan, 30.0) is None  # non-finite chainage
+    assert est.nonfinite_readings == 1
+
+
+def test_divergence_resets_forces_and_covariance_and_says_so(vehicle, config, curve_run):
+    """A gyro gone mad (±0.5 rad/s random, NIS ~1e5) keeps the clipped mean NIS at the gate
+    value (≈ 37 > 10): the filter resets (forces 0, P = P0), counts it and flags the output."""
+    cfg = config.with_changes(gating={"divergence_window_updates": 500})
+    est = CreepForceEstimator(vehicle, cfg, track=curve_run.track)
+    rng = np.random.default_rng(4)
+    mad = {(GYRO, k): float(rng.choice([-0.5, 0.5])) for k in range(300, 1200)}
+    short = LinearRun(curve_run.t[:1200], curve_run.x[:1200], curve_run.z, curve_run.speed,
+                      curve_run.track, curve_run.force, curve_run.moment)
+    outs = _feed(est, short, replace=mad)
+    flagged = [o for o in outs if o.reset]
+    assert outs[-1].resets >= 1 and len(flagged) == outs[-1].resets
+    std = config.initial_std
+    for o in flagged:
+        assert o.lateral_force_n == 0.0 and o.yaw_moment_nm == 0.0
+        np.testing.assert_allclose(o.force_covariance, np.diag(
+            [std["lateral_force_n"] ** 2, std["yaw_moment_nm"] ** 2]), rtol=1e-12)
+    assert not any(o.reset for o in outs[: 300 * len(REAL_SENSORS)])
+
+
+_FINITE = dict(allow_nan=False, allow_infinity=False, min_value=-1e300, max_value=1e300)
+
+
+def _reading():
+    from hypothesis import strategies as st
+
+    return st.one_of(st.floats(-1.0, 1.0), st.floats(**_FINITE),
+                     st.sampled_from([math.nan, math.inf, -math.inf, 1e308, -1e308, 0.0]))
+
+
+def test_outputs_stay_finite_for_any_readings(vehicle, config):
+    """Hypothesis: random sensors, finite (up to ±1e300) and non-finite readings, with the
+    gate on and off, in sampled-data and steady-state mode: every output is finite and every
+    non-finite reading is refused and counted, never applied."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    track = ConstantCurve(1 / 800, 0.08)
+    estimators = {
+        (gate, mode): CreepForceEstimator(
+            vehicle, config.with_changes(mode=mode, gating={"enabled": gate}), track=track)
+        for gate in (True, False) for mode in ("sampled_data", "steady_state")}
+
+    @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(st.sampled_from(sorted(estimators)),
+           st.lists(st.tuples(st.sampled_from(REAL_SENSORS), _reading(),
+                              st.floats(1e-4, 0.2)), min_size=1, max_size=60))
+    def check(key, readings):
+        est = estimators[key]
+        est.reset()
+        t = 0.0
+        nonfinite = 0
+        for name, z, dt in readings:
+            t += dt
+            nonfinite += not math.isfinite(z)
+            out = est.process(name, z, t, 30.0 * t, 30.0)
+            values = [out.lateral_force_n, out.yaw_moment_nm, out.nis, out.creepage_lateral,
+                      out.creepage_longitudinal_left, *out.force_rate]
+            assert all(math.isfinite(v) for v in values), out
+            for a in (out.state, out.state_variance, out.force_covariance, out.innovation):
+                assert np.all(np.isfinite(a)), out
+            fc = out.force_covariance
+            assert np.allclose(fc, fc.T) and np.all(np.linalg.eigvalsh(fc) >= -1e-9 * abs(fc).max())
+        assert out.nonfinite_readings == nonfinite
+
+    check()

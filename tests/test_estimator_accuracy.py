@@ -93,9 +93,10 @@ def test_curve_body_and_transition_accuracy_on_simulator_runs(name, request, dry
     truth, 20 m settling after each segment change, after calibration): F_y ≤ 5 % in the
     curve body and ≤ 10 % in transitions and on straights; M_z ≤ 10 % everywhere.
 
-    M_z in the curve body is held to 7.5 %, not 5 %: with a random-walk force model the
-    estimate lags the 1–5 Hz irregularity-driven yaw moment by ≈ 5 ms, a ≈ 300 N m floor
-    (6 % of ≈ 5 kN m) that no choice of q_M removes (docs/estimator.md, "Misses")."""
+    M_z in the curve body: 6 % here (the scenario set meets 5 % in 4 of 6 Dry/Wet runs with
+    the integrated-random-walk yaw moment, docs/estimator.md). These short runs calibrate over
+    320 m only, so their yaw-deflection residual (≈ 10 µrad, i.e. ≈ 145 N m of M_z) is about
+    twice that of the set; they measure 5.0 / 5.2 %, the random walk 6-7 %."""
     run = request.getfixturevalue(name)
     record = dry_right_estimate if name == "dry_right" else estimate(run, short_config())
     result = evaluate(run, record, settle_m=20.0)
@@ -103,7 +104,8 @@ def test_curve_body_and_transition_accuracy_on_simulator_runs(name, request, dry
     seg = {s.segment: s for s in result.segments}
     assert seg["curve"].n_scored > 2000 and seg["transition"].n_scored > 1000
     assert seg["curve"].norm_err_fy <= TARGETS["curve"], seg["curve"]
-    assert seg["curve"].norm_err_mz <= 0.075, seg["curve"]
+    assert seg["curve"].norm_err_mz <= 0.06, seg["curve"]
+    assert result.resets == 0
     for s in ("transition", "straight"):
         assert seg[s].norm_err_fy <= TARGETS[s], seg[s]
         assert seg[s].norm_err_mz <= TARGETS[s], seg[s]
@@ -123,7 +125,7 @@ def test_without_curve_inputs_the_simulator_curve_is_biased(dry_right, dry_right
     a_nc = float(np.mean(run.truth.cant_deficiency_mps2[: body.size][body]))
     assert a_nc == pytest.approx(30.0**2 / 800 - 9.81 * math.asin(0.12 / 1.5), rel=1e-3)
     truth = run.truth.lateral_force_n[: body.size][body]
-    plain = estimate(run, short_config(use_curve_inputs=False))
+    plain = estimate(run, short_config(use_curve_inputs=False, gating={"enabled": False}))
     bias = float(np.mean(plain.lateral_force_n[body] - truth))
     good = float(np.mean(dry_right_estimate.lateral_force_n[body] - truth))
     assert 0.5 * m_t * abs(a_nc) < abs(bias) < 2.0 * m_t * abs(a_nc)
@@ -178,7 +180,8 @@ def test_nis_on_a_noise_only_simulator_run():
     cfg = load_estimator_config()
     q = cfg.process_noise
     matched = cfg.with_changes(process_noise={"lateral_force": q["lateral_force"] * 1e-6,
-                                              "yaw_moment": q["yaw_moment"] * 1e-6})
+                                              "yaw_moment": q["yaw_moment"] * 1e-6,
+                                              "yaw_moment_rate": q["yaw_moment_rate"] * 1e-6})
     from rail_adhesion.estimator import CreepForceEstimator
 
     cases = ((matched.with_changes(calibration={"enabled": False}), True), (matched, False),

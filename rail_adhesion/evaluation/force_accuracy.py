@@ -18,6 +18,9 @@ Rules (stated in the report):
 * **Normalisation.** Errors are normalised by the RMS of the truth over the scenario's curve
   body (all curve-body samples, creep force only): ``rms_err / rms(truth, curve body)``, per
   quantity. Peak = max |error| over the scored samples of the segment.
+* **Creepages** (the detector's inputs, §8.2), on the same scored samples: ŝ_y against the
+  mean of the per-wheel truth creepage_y_left/right, ŝ_xL against creepage_x_left; bias (mean
+  error), RMS error and the RMS of the truth per segment, absolute (no normalisation).
 
 Command line::
 
@@ -78,6 +81,12 @@ class SegmentAccuracy:
     bias_fy_n: float
     bias_mz_nm: float
     flange_rms_err_fy_n: float  # F̂_y vs F_y + F_fl on flange-contact samples (NaN if none)
+    bias_sy: float = math.nan  # ŝ_y − s_y truth (mean of the two wheels), scored samples
+    rms_err_sy: float = math.nan
+    rms_sy: float = math.nan  # RMS of the truth s_y
+    bias_sxl: float = math.nan  # ŝ_xL − s_xL truth
+    rms_err_sxl: float = math.nan
+    rms_sxl: float = math.nan
 
     def meets(self) -> bool:
         t = TARGETS[self.segment]
@@ -105,6 +114,8 @@ class ScenarioAccuracy:
     sensor_bias: dict[str, float]
     nis_mean: float
     segments: list[SegmentAccuracy] = field(default_factory=list)
+    rejected_updates: int = 0  # χ²-gate refusals over the run
+    resets: int = 0  # divergence resets over the run
 
     @property
     def flange_case(self) -> bool:
@@ -148,6 +159,10 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
     flange = tr.flange_force_n[idx]
     ef = record.lateral_force_n - fy_true
     em = record.yaw_moment_nm - mz_true
+    sy_true = 0.5 * (tr.creepage_y_left[idx] + tr.creepage_y_right[idx])
+    sxl_true = tr.creepage_x_left[idx]
+    esy = np.array([e.creepage_lateral for e in record.estimates]) - sy_true
+    esx = np.array([e.creepage_longitudinal_left for e in record.estimates]) - sxl_true
     # distance since the last segment change (the start of the route counts as one)
     change = np.flatnonzero(np.diff(tr.segment.astype(int)) != 0) + 1
     starts = np.concatenate([[0.0], tr.chainage_m[change]])
@@ -177,6 +192,10 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
             bias_fy_n=float(np.mean(ef[ok])) if ok.any() else math.nan,
             bias_mz_nm=float(np.mean(em[ok])) if ok.any() else math.nan,
             flange_rms_err_fy_n=_rms((record.lateral_force_n - fy_true - flange)[fl]),
+            bias_sy=float(np.mean(esy[ok])) if ok.any() else math.nan,
+            rms_err_sy=_rms(esy[ok]), rms_sy=_rms(sy_true[ok]),
+            bias_sxl=float(np.mean(esx[ok])) if ok.any() else math.nan,
+            rms_err_sxl=_rms(esx[ok]), rms_sxl=_rms(sxl_true[ok]),
         ))
     # calibration: subtracted offset − true per-run bias (the bias is the first draw of each
     # sensor's stream, reproduced here from the scenario seed)
@@ -197,6 +216,7 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
         sensor_bias={k: float(biases[k]) for k in last.sensor_offsets},
         nis_mean=float(np.mean(nis)) if nis.size else math.nan,
         segments=segments,
+        rejected_updates=int(last.rejected_updates), resets=int(last.resets),
     )
 
 
@@ -249,8 +269,9 @@ def markdown_table(results: list[ScenarioAccuracy]) -> str:
 def summary_table(results: list[ScenarioAccuracy]) -> str:
     """Per scenario: curve-body normalisers, flange share, calibration, NIS."""
     lines = ["| scenario | curve RMS F_y N | curve RMS M_z N m | flange % of curve | max F_fl N |"
-             " calibrated at m | yaw-defl. residual µrad | lat-defl. residual µm | mean NIS |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             " calibrated at m | yaw-defl. residual µrad | lat-defl. residual µm | mean NIS |"
+             " gated | resets |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         res = r.calibration_residual
         lines.append(
@@ -259,7 +280,23 @@ def summary_table(results: list[ScenarioAccuracy]) -> str:
             f" {r.calibrated_at_m:.0f} |"
             f" {1e6 * res.get('suspension_yaw_deflection', math.nan):+.1f} |"
             f" {1e6 * res.get('suspension_lateral_deflection', math.nan):+.1f} |"
-            f" {r.nis_mean:.2f} |")
+            f" {r.nis_mean:.2f} | {r.rejected_updates} | {r.resets} |")
+    return "\n".join(lines)
+
+
+def creepage_table(results: list[ScenarioAccuracy]) -> str:
+    """Per scenario and segment: bias and RMS error of ŝ_y and ŝ_xL against the truth, with
+    the RMS of the truth (units 1e-4)."""
+    lines = ["| scenario | segment | ŝ_y bias | ŝ_y RMS err | s_y RMS | ŝ_xL bias | ŝ_xL RMS err |"
+             " s_xL RMS |", "|---|---|---|---|---|---|---|---|"]
+    for r in results:
+        for s in r.segments:
+            if s.n_scored == 0:
+                continue
+            lines.append(
+                f"| {r.name} | {s.segment} | {1e4 * s.bias_sy:+.2f} | {1e4 * s.rms_err_sy:.2f} |"
+                f" {1e4 * s.rms_sy:.2f} | {1e4 * s.bias_sxl:+.2f} | {1e4 * s.rms_err_sxl:.2f} |"
+                f" {1e4 * s.rms_sxl:.2f} |")
     return "\n".join(lines)
 
 
@@ -368,6 +405,8 @@ def main(argv: list[str] | None = None) -> int:
     print(markdown_table(ordered))
     print()
     print(summary_table(ordered))
+    print("\nCreepages (units 1e-4):\n")
+    print(creepage_table(ordered))
     if args.out:
         rows = _rows(ordered)
         with open(Path(args.out) / "force_accuracy.csv", "w", newline="") as fh:

@@ -250,6 +250,37 @@ class StreamMonitor:
         return True
 
 
+# -- output guard -----------------------------------------------------------------------------
+
+#: Fields whose message definition gives NaN a meaning ("not fitted", "no geographic origin").
+DOCUMENTED_NAN = frozenset({"slope_ratio_lateral", "slope_ratio_longitudinal", "min_slope_ratio",
+                            "latitude_deg", "longitude_deg", "end_latitude_deg",
+                            "end_longitude_deg"})
+
+
+def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
+    """Names of the floating-point fields of ``msg`` (scalars and arrays, top level) that hold
+    NaN or ±inf, except the ``allowed`` ones whose definition documents NaN."""
+    import math
+
+    import numpy as np
+
+    bad = []
+    for name in msg.get_fields_and_field_types():
+        if name in allowed:
+            continue
+        value = getattr(msg, name)
+        if isinstance(value, float):
+            if not math.isfinite(value):
+                bad.append(name)
+        elif isinstance(value, (list, tuple)) or hasattr(value, "typecode") or isinstance(
+                value, np.ndarray):
+            arr = np.asarray(value)
+            if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+                bad.append(name)
+    return bad
+
+
 # -- diagnostics ------------------------------------------------------------------------------
 
 class Diagnostics:

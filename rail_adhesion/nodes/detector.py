@@ -3,10 +3,16 @@
 Converts each CreepForceEstimate and calls :class:`rail_adhesion.pipeline.DetectorStage` (the
 offline engine's code path); publishes /adhesion/state per window and /adhesion/events on open,
 update and close. Events are RELIABLE + TRANSIENT_LOCAL: a late subscriber still gets them.
+
+Nothing non-finite is published: an input estimate with a non-finite force or chainage is
+dropped before the detector (``nonfinite_inputs``), and an output whose numbers are NaN/inf
+(other than the fields documented as NaN: unfitted slope ratios, positions without a geographic
+origin) is withheld (``nonfinite_withheld``); both are counted on /diagnostics (ERROR).
 """
 
 from __future__ import annotations
 
+import math
 import sys
 
 from rail_adhesion.nodes._common import (
@@ -14,6 +20,7 @@ from rail_adhesion.nodes._common import (
     StreamMonitor,
     StreamReporter,
     declare_from_file,
+    nonfinite_fields,
     qos_profile,
     spin_node,
 )
@@ -64,6 +71,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.diagnostics = Diagnostics(self, name)
             self.finished = False
             self.open_events = 0
+            self.nonfinite_inputs = 0
+            self.withheld = 0
             self.create_timer(0.05, self._check_end)
             self.reporter.publish()
 
@@ -72,23 +81,52 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             t_ns = rm.stamp_ns(msg.header)
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
             t_s, x, f, m, s_y, s_x, cov = rm.estimate_fields(msg)
-            self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov), t_ns)
+            if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
+                self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
+                self._publish([], t_ns)
+            else:
+                self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov), t_ns)
             self.reporter.progress()
 
         def _publish(self, outputs, t_ns: int) -> None:
             for out in outputs:
+                msg = self._message(out)
+                if msg is None:
+                    continue
                 if isinstance(out, CoreEvent):
-                    self.events.publish(rm.adhesion_event_message(out))
+                    self.events.publish(msg)
                     self.reporter.count(topics.ADHESION_EVENTS.name)
                     self.get_logger().info(
                         f"event {out.event_id} status {out.status} condition {out.condition} "
                         f"{out.start_chainage_m:.0f}-{out.end_chainage_m:.0f} m")
                 else:
-                    self.states.publish(rm.adhesion_state_message(out))
+                    self.states.publish(msg)
                     self.reporter.count(topics.ADHESION_STATE.name)
-            self.diagnostics.maybe_publish(t_ns, 0, "ok", {
+            bad = self.nonfinite_inputs + self.withheld
+            level = 2 if bad else 0
+            text = (f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
+                    "non-finite output(s) withheld") if bad else "ok"
+            self.diagnostics.maybe_publish(t_ns, level, text, {
                 "estimates": self.stage.received,
-                "rejected": self.stage.detector.rejected_samples})
+                "rejected": self.stage.detector.rejected_samples,
+                "nonfinite_inputs": self.nonfinite_inputs,
+                "nonfinite_withheld": self.withheld})
+
+        def _message(self, out):
+            """The ROS message of a detector output, or None (withheld, counted) if it holds a
+            non-finite number that its definition does not allow."""
+            try:
+                msg = (rm.adhesion_event_message(out) if isinstance(out, CoreEvent)
+                       else rm.adhesion_state_message(out))
+            except (ValueError, OverflowError):  # e.g. a NaN stamp
+                msg, bad = None, ["header.stamp"]
+            else:
+                bad = nonfinite_fields(msg)
+            if bad:
+                self.withheld += 1
+                self.get_logger().error(f"{type(out).__name__} withheld: non-finite {bad}")
+                return None
+            return msg
 
         def _check_end(self) -> None:
             self.reporter.heartbeat()

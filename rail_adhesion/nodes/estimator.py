@@ -3,18 +3,27 @@
 Each sensor topic has its own subscription; messages go through a small reorder buffer so
 the filter applies them in time-stamp order (asynchronous topics, multi-rate sensors), then
 through :class:`rail_adhesion.pipeline.EstimatorStage` — the same code the offline engine
-runs. One CreepForceEstimate is published per sensor time stamp.
+runs, with its :class:`rail_adhesion.faults.SensorGuard` (parameters ``fault_detection.*``
+from config/faults.yaml). One CreepForceEstimate is published per sensor time stamp.
+
+Faults are counted and reported on /diagnostics (WARN once any fault was seen, ERROR while a
+sensor is stuck or silent, or when an output had to be withheld); a backward time jump (bag
+loop) restarts the reorder buffer and the filter. Nothing non-finite is ever published: an
+estimate with a NaN/inf number is withheld and counted (``nonfinite_withheld``).
 """
 
 from __future__ import annotations
 
+import math
 import sys
+import time
 
 from rail_adhesion.nodes._common import (
     Diagnostics,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
+    nonfinite_fields,
     qos_profile,
     spin_node,
 )
@@ -38,6 +47,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion import ros_messages as rm
     from rail_adhesion import topics
     from rail_adhesion.estimator import estimator_config_from_dict
+    from rail_adhesion.faults import SECTION, fault_config_from_dict
     from rail_adhesion.pipeline import (
         BOGIE_IMU,
         DEFLECTION,
@@ -56,14 +66,21 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             super().__init__(name, context=context, parameter_overrides=params)
             p = declare_from_file(self, "estimator.yaml", NODE_NAME, NODE_PARAMETERS)
             node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
-            if not node_p["reorder_window_s"] >= 0:
-                raise ValueError("parameter reorder_window_s: must be >= 0")
+            window = node_p["reorder_window_s"]
+            if not (math.isfinite(window) and 0 <= window <= 10.0):
+                raise ValueError(f"parameter reorder_window_s: must be within [0, 10] s "
+                                 f"(got {window})")
+            fd = declare_from_file(self, "faults.yaml", NODE_NAME)[SECTION]
+            faults = fault_config_from_dict(fd, source=f"{name} parameters")
             config = estimator_config_from_dict({NODE_NAME: {"ros__parameters": p}},
                                                 source=f"{name} parameters")
             self.scenario = load_scenario(node_p["scenario"] or None)
             self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.track, config,
-                                        self.scenario.sensors.rate_hz)
-            self.buffer = ReorderBuffer(int(node_p["reorder_window_s"] * 1e9))
+                                        self.scenario.sensors.rate_hz, faults=faults)
+            self.buffer = ReorderBuffer(int(window * 1e9))
+            self._jump_ns = int(faults.time_jump_s * 1e9) if faults.enabled else None
+            self.late = 0  # late messages of earlier buffers (before a time-jump restart)
+            self.withheld = 0
             self.producers = [x for x in node_p["producers"] if x]
             self.group: list = []
             self.publisher = self.create_publisher(
@@ -88,6 +105,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self, name, [*self.received, topics.CREEP_FORCES.name], every=100)
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
+            self._last_level = 0
             self.done = False
             self.finished = False
             self.create_timer(0.05, self._check_end)
@@ -99,6 +117,16 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 a, b = fields(msg)
                 self.received[topic] += 1
                 self.reporter.count(topic)
+                if (self._jump_ns is not None
+                        and t_ns < self.buffer.released_until - self._jump_ns):
+                    # backward time jump (bag loop): apply what the old timeline left, then
+                    # take the new one from its start (the stage resets the filter)
+                    self.late += self.buffer.late
+                    for message in self.buffer.restart():
+                        self._apply(message)
+                    if self.group:
+                        self._flush_group()
+                    self.buffer.late = 0
                 for message in self.buffer.push(SensorMessage(kind, t_ns, a, b)):
                     self._apply(message)
                 self.reporter.progress()
@@ -113,15 +141,60 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
         def _flush_group(self) -> None:
             group, self.group = self.group, []
             out = self.stage.feed_group(group)
+            guard = self.stage.guard
             t_ns = group[0].t_ns
+            msg = None
             if out is not None:
-                self.publisher.publish(rm.estimate_message(out, t_ns))
+                msg = rm.estimate_message(out, t_ns)
+                msg.healthy = not guard.silent_topics() and not guard.stuck_topics()
+                bad = nonfinite_fields(msg)
+                if bad:  # never publish a non-finite number (final guard)
+                    self.withheld += 1
+                    self.get_logger().error(f"estimate at {t_ns} ns withheld: non-finite {bad}")
+                    msg = None
+            if msg is not None:
+                self.publisher.publish(msg)
                 self.reporter.count(topics.CREEP_FORCES.name, t_ns)
             else:
                 self.reporter.stamp_ns = max(self.reporter.stamp_ns, t_ns)
-            self.diagnostics.maybe_publish(t_ns, 0, "ok", {
-                "applied": self.stage.applied, "late": self.buffer.late,
-                "nis": getattr(out, "nis", float("nan"))})
+            self._diagnose(t_ns, out)
+
+        def health(self, out=None) -> tuple[int, str, dict]:
+            """(level, message, values) of this node's DiagnosticStatus."""
+            stage, guard = self.stage, self.stage.guard
+            level = guard.level()
+            if self.withheld or stage.nonfinite_outputs or stage.errors:
+                level = 2
+            problems = []
+            if guard.stuck_topics():
+                problems.append(f"stuck: {','.join(guard.stuck_topics())}")
+            if guard.silent_topics():
+                problems.append(f"silent: {','.join(guard.silent_topics())}")
+            if stage.restarts:
+                problems.append(f"{stage.restarts} filter restart(s)")
+            if self.withheld or stage.nonfinite_outputs:
+                problems.append(f"{self.withheld + stage.nonfinite_outputs} non-finite "
+                                "estimate(s) withheld")
+            if guard.total:
+                problems.append(f"{guard.total} sensor fault(s), last {guard.last_fault}")
+            message = "; ".join(problems) if problems else "ok"
+            values = {"applied": stage.applied, "rejected": stage.rejected,
+                      "late": self.late + self.buffer.late, "restarts": stage.restarts,
+                      "nonfinite_withheld": self.withheld + stage.nonfinite_outputs,
+                      "filter_errors": stage.errors, "last_filter_error": stage.last_error,
+                      "nis": getattr(out, "nis", 0.0), **guard.summary()}
+            return level, message, values
+
+        def _diagnose(self, t_ns: int, out=None, force: bool = False) -> None:
+            # the cheap level every stamp; the full status only when it is to be published
+            guard = self.stage.guard
+            level = 2 if (self.withheld or self.stage.nonfinite_outputs or self.stage.errors
+                          ) else guard.level()
+            due = time.monotonic() - self.diagnostics._last >= self.diagnostics.period_s
+            if force or level != self._last_level or due:
+                level, message, values = self.health(out)
+                self.diagnostics.publish(t_ns, level, message, values)
+            self._last_level = level
 
         def _check_end(self) -> None:
             self.reporter.heartbeat()
@@ -134,6 +207,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     self._flush_group()
                 self.finished = True
                 self.reporter.publish(finished=True)
+                self._diagnose(self.reporter.stamp_ns, force=True)
                 self.get_logger().info(f"end of stream: received {self.received}")
 
         def close(self) -> None:

@@ -5,10 +5,16 @@ the log time of a message is its header stamp, i.e. sensor/simulation time, so b
 ROS and the offline engines line up sample for sample. The bag is finished (summary and
 metadata.yaml) when every producer has finished and all its messages have arrived, and on
 SIGINT/SIGTERM.
+
+A SIGKILL cannot be caught: to bound what it loses, the chunk in progress is finished and
+handed to the OS every ``flush_period_s`` of log time and of wall time (whichever comes
+first), so a killed recording loses at most that much; ``rail-adhesion reindex`` makes the
+rest a complete bag again.
 """
 
 from __future__ import annotations
 
+import math
 import struct
 import sys
 
@@ -21,6 +27,11 @@ from rail_adhesion.nodes._common import (
 )
 
 NODE_NAME = "recorder"
+NODE_PARAMETERS = {
+    "flush_period_s": (1.0, "[s] finish the MCAP chunk in progress at least this often (log "
+                            "time and wall time): the most a SIGKILL can lose; 0 = only by "
+                            "chunk_size"),
+}
 _STAMP = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
 
 
@@ -41,7 +52,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
         def __init__(self):
             params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
             super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_from_file(self, "recorder.yaml", NODE_NAME)
+            p = declare_from_file(self, "recorder.yaml", NODE_NAME, NODE_PARAMETERS)
+            flush_s = p["flush_period_s"]
+            if not (math.isfinite(flush_s) and flush_s >= 0):
+                raise ValueError(f"parameter flush_period_s: must be >= 0 (got {flush_s})")
+            if not p["chunk_size"] > 0:
+                raise ValueError(f"parameter chunk_size: must be > 0 (got {p['chunk_size']})")
             if not p["output"]:
                 raise ValueError("parameter output: the bag directory is required")
             if p["compression"] not in ("zstd", "lz4", "none"):
@@ -50,8 +66,13 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             unknown = [t for t in p["topics"] if t not in topics.BY_NAME]
             if unknown:
                 raise ValueError(f"parameter topics: unknown topic(s) {unknown}")
-            self.bag = BagWriter(p["output"], chunk_size=int(p["chunk_size"]),
-                                 compression=p["compression"])
+            try:
+                self.bag = BagWriter(p["output"], chunk_size=int(p["chunk_size"]),
+                                     compression=p["compression"],
+                                     flush_period_s=flush_s or None)
+            except OSError as exc:
+                raise ValueError(f"parameter output: cannot create {p['output']!r} "
+                                 f"({exc.strerror})") from None
             if p["scenario"]:
                 from rail_adhesion.bag import write_run_info
                 from rail_adhesion.scenario import load_scenario
@@ -70,6 +91,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.monitor = StreamMonitor(self, name)
             self.done = False
             self.create_timer(0.05, self._check_end)
+            if flush_s:
+                self.create_timer(flush_s, self._flush)
+            self._written_at_flush = 0
             self.reporter.publish()
 
         def _callback(self, topic_name):
@@ -83,6 +107,13 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self.reporter.progress()
 
             return on_message
+
+        def _flush(self) -> None:
+            """Wall-clock bound: a stalled stream's last messages reach the disk too."""
+            count = self.bag.message_count
+            if not self.bag.closed and count != self._written_at_flush:
+                self.bag.flush()
+                self._written_at_flush = count
 
         def _check_end(self) -> None:
             self.reporter.heartbeat()
