@@ -173,12 +173,20 @@ def stamp_groups(messages) -> Iterator[list[SensorMessage]]:
 
 
 class ReorderBuffer:
-    """Releases messages in (stamp, kind) order once they are older than the newest by
-    ``window_ns``: topics arrive independently, the filter must see them in time order."""
+    """Releases messages in (stamp, kind) order: topics arrive independently, the filter must
+    see them in time order.
 
-    def __init__(self, window_ns: int) -> None:
+    A stamp is released as soon as every kind in ``complete_kinds`` has arrived for it and all
+    older stamps are out (each topic is delivered in order, so nothing older can still come),
+    and otherwise once it is older than the newest stamp by ``window_ns`` (a sensor that has
+    dropped out delays the others by at most the window).
+    """
+
+    def __init__(self, window_ns: int, complete_kinds=None) -> None:
         self.window_ns = int(window_ns)
+        self.complete_kinds = frozenset(complete_kinds) if complete_kinds else None
         self._heap: list[tuple[int, int, int, SensorMessage]] = []
+        self._kinds: dict[int, set[int]] = {}
         self._counter = itertools.count()
         self._newest = -(2**63)
         self.released_until = -(2**63)
@@ -190,7 +198,11 @@ class ReorderBuffer:
             self.late += 1  # older than what was already released: would go back in time
             return
         heapq.heappush(self._heap, (message.t_ns, message.kind, next(self._counter), message))
+        self._kinds.setdefault(message.t_ns, set()).add(message.kind)
         self._newest = max(self._newest, message.t_ns)
+        if self.complete_kinds is not None:
+            while self._heap and self._kinds[self._heap[0][0]] >= self.complete_kinds:
+                yield from self._release(self._heap[0][0])
         yield from self._release(self._newest - self.window_ns)
 
     def flush(self) -> Iterator[SensorMessage]:
@@ -204,9 +216,12 @@ class ReorderBuffer:
         self.released_until = -(2**63)
 
     def _release(self, until_ns: int) -> Iterator[SensorMessage]:
-        while self._heap and self._heap[0][0] <= until_ns:
-            t_ns, _, _, message = heapq.heappop(self._heap)
+        heap = self._heap
+        while heap and heap[0][0] <= until_ns:
+            t_ns, _, _, message = heapq.heappop(heap)
             self.released_until = t_ns
+            if not heap or heap[0][0] != t_ns:
+                self._kinds.pop(t_ns, None)
             yield message
 
     def __len__(self) -> int:

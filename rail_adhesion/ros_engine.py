@@ -34,65 +34,81 @@ def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = 
     return _run_in_process(scenario, out, pace, real_time_factor, timeout_s, progress)
 
 
-def _run_in_process(scenario: str, out: str, pace: str, real_time_factor: float,
-                    timeout_s: float, progress) -> dict:
-    ros_environment()
-    import rclpy
+class _Graph:
+    """Nodes of one run on one executor in a fresh rclpy context; always cleaned up."""
 
-    from rail_adhesion.nodes import detector, estimator, recorder, simulator
-    from rail_adhesion.nodes._common import make_executor
+    def __init__(self) -> None:
+        ros_environment()
+        import rclpy
 
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    nodes = []
-    try:
-        sim = simulator.make_node(context, {"scenario": scenario, "pace": pace,
-                                            "real_time_factor": float(real_time_factor)})
-        nodes = [
-            sim,
-            estimator.make_node(context, {"scenario": scenario}),
-            detector.make_node(context, {"scenario": scenario}),
-            recorder.make_node(context, {"output": out, "scenario": scenario}),
-        ]
-        rec = nodes[-1]
-        executor = make_executor(context)
-        for node in nodes:
+        self._rclpy = rclpy
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.nodes: list = []
+
+    def __enter__(self) -> _Graph:
+        return self
+
+    def add(self, node):
+        self.nodes.append(node)
+        return node
+
+    def spin(self, producer, recorder, total: int, timeout_s: float, progress) -> float:
+        """Spin until the recorder has closed its bag; progress = producer.published / total.
+        Returns the seconds it took."""
+        from rail_adhesion.nodes._common import make_executor
+
+        executor = make_executor(self.context)
+        for node in self.nodes:
             executor.add_node(node)
         start = time.monotonic()
         deadline = start + timeout_s
         last = -1.0
         try:
-            while not rec.done and time.monotonic() < deadline:
+            while not recorder.done and time.monotonic() < deadline:
                 executor.spin_once(timeout_sec=0.05)
-                if sim.done and not sim.running:
-                    raise RuntimeError("the simulator gave up waiting for its consumers")
-                if progress is not None and sim.sim.n_samples:
-                    fraction = sim.published / sim.sim.n_samples
+                if producer.done and not producer.running:
+                    raise RuntimeError(f"{producer.get_name()} gave up waiting for its consumers")
+                if progress is not None and total:
+                    fraction = producer.published / total
                     if fraction - last >= 0.02:
                         last = fraction
                         progress(min(fraction, 0.999))
         finally:
-            for node in nodes:
+            for node in self.nodes:
                 executor.remove_node(node)
             executor.shutdown()
-        if not rec.done:
-            raise TimeoutError(f"pipeline did not finish within {timeout_s:.0f} s")
+        if not recorder.done:
+            raise TimeoutError(f"the run did not finish within {timeout_s:.0f} s")
         if progress is not None:
             progress(1.0)
-        return {
-            "samples": sim.published,
-            "estimates": nodes[1].reporter.counts.get("/adhesion/creep_forces", 0),
-            "recorded": rec.bag.message_count,
-            "seconds": time.monotonic() - start,
-        }
-    finally:
-        for node in nodes:
+        return time.monotonic() - start
+
+    def __exit__(self, *exc_info) -> None:
+        for node in self.nodes:
             close = getattr(node, "close", None)
             if close is not None:
                 close()
             node.destroy_node()
-        if context.ok():
-            rclpy.shutdown(context=context)
+        if self.context.ok():
+            self._rclpy.shutdown(context=self.context)
+
+
+def _run_in_process(scenario: str, out: str, pace: str, real_time_factor: float,
+                    timeout_s: float, progress) -> dict:
+    from rail_adhesion.nodes import detector, estimator, recorder, simulator
+
+    with _Graph() as graph:
+        ctx = graph.context
+        sim = graph.add(simulator.make_node(ctx, {"scenario": scenario, "pace": pace,
+                                                  "real_time_factor": float(real_time_factor)}))
+        est = graph.add(estimator.make_node(ctx, {"scenario": scenario}))
+        graph.add(detector.make_node(ctx, {"scenario": scenario}))
+        rec = graph.add(recorder.make_node(ctx, {"output": out, "scenario": scenario}))
+        seconds = graph.spin(sim, rec, sim.sim.n_samples, timeout_s, progress)
+        return {"samples": sim.published,
+                "estimates": est.reporter.counts.get("/adhesion/creep_forces", 0),
+                "recorded": rec.bag.message_count, "seconds": seconds}
 
 
 def install_lib() -> Path:
@@ -163,13 +179,9 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
                start_offset_s: float = 0.0, timeout_s: float = 3600.0,
                progress: Callable[[float], None] | None = None) -> dict:
     """Replay a bag's sensor topics through estimator and detector into a new bag."""
-    ros_environment()
-    import rclpy
-
     from rail_adhesion import topics as t
     from rail_adhesion.bag import BagReader
     from rail_adhesion.nodes import detector, estimator, recorder, replay
-    from rail_adhesion.nodes._common import make_executor
 
     reader = BagReader(bag)
     wanted = topics or [x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)]
@@ -181,54 +193,17 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
     recorded = [x for x in wanted if x in reader.topics]
     total = sum(reader.message_counts.get(x, 0) for x in recorded)
     scenario = str(Path(scenario_path).resolve())
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    nodes = []
-    try:
-        player = replay.make_node(context, {
+    with _Graph() as graph:
+        ctx = graph.context
+        player = graph.add(replay.make_node(ctx, {
             "bag": str(Path(bag).resolve()), "rate": float(rate), "topics": recorded,
-            "start_offset_s": float(start_offset_s)})
-        nodes = [
-            player,
-            estimator.make_node(context, {"scenario": scenario, "producers": ["replay"]}),
-            detector.make_node(context, {"scenario": scenario}),
-            recorder.make_node(context, {
-                "output": str(Path(out_dir).resolve()), "scenario": scenario,
-                "topics": [*recorded, *(x.name for x in t.ESTIMATE_TOPICS)],
-                "producers": ["replay", "estimator", "detector"]}),
-        ]
-        rec = nodes[-1]
-        executor = make_executor(context)
-        for node in nodes:
-            executor.add_node(node)
-        start = time.monotonic()
-        deadline = start + timeout_s
-        last = -1.0
-        try:
-            while not rec.done and time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=0.05)
-                if player.done and not player.running:
-                    raise RuntimeError("replay gave up waiting for its consumers")
-                if progress is not None and total:
-                    fraction = player.published / total
-                    if fraction - last >= 0.02:
-                        last = fraction
-                        progress(min(fraction, 0.999))
-        finally:
-            for node in nodes:
-                executor.remove_node(node)
-            executor.shutdown()
-        if not rec.done:
-            raise TimeoutError(f"replay did not finish within {timeout_s:.0f} s")
-        if progress is not None:
-            progress(1.0)
+            "start_offset_s": float(start_offset_s)}))
+        graph.add(estimator.make_node(ctx, {"scenario": scenario, "producers": ["replay"]}))
+        graph.add(detector.make_node(ctx, {"scenario": scenario}))
+        rec = graph.add(recorder.make_node(ctx, {
+            "output": str(Path(out_dir).resolve()), "scenario": scenario,
+            "topics": [*recorded, *(x.name for x in t.ESTIMATE_TOPICS)],
+            "producers": ["replay", "estimator", "detector"]}))
+        seconds = graph.spin(player, rec, total, timeout_s, progress)
         return {"replayed": player.published, "recorded": rec.bag.message_count,
-                "seconds": time.monotonic() - start}
-    finally:
-        for node in nodes:
-            close = getattr(node, "close", None)
-            if close is not None:
-                close()
-            node.destroy_node()
-        if context.ok():
-            rclpy.shutdown(context=context)
+                "seconds": seconds}

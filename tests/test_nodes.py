@@ -86,6 +86,11 @@ def test_estimator_node_alone(ros_graph, scenario, offline):
     got = []
     tester.create_subscription(CreepForceEstimate, "/adhesion/creep_forces", got.append,
                                qos_profile("stream"))
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    diagnostics = []
+    tester.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append,
+                               qos_profile("stream"))
     for pub in pubs.values():
         assert ros_graph.wait_for_subscribers(pub)
     assert ros_graph.spin_until(lambda: node.publisher.get_subscription_count() > 0)
@@ -113,6 +118,13 @@ def test_estimator_node_alone(ros_graph, scenario, offline):
     expected = np.column_stack([ref.lateral_force_n, ref.yaw_moment_nm, ref.creepage_lateral])
     np.testing.assert_allclose(values, expected, rtol=1e-9, atol=1e-9)
     assert [rm.stamp_ns(m.header) for m in got] == ref.t_ns.tolist()
+    # health on /diagnostics: the node's processing rate and delay, level OK on a clean stream
+    assert ros_graph.spin_until(lambda: any(
+        st.name == "rail_adhesion/estimator" for d in diagnostics for st in d.status))
+    last = [st for d in diagnostics for st in d.status if st.name == "rail_adhesion/estimator"][-1]
+    values = {kv.key: kv.value for kv in last.values}
+    assert {"rate_hz", "delay_ms_mean", "delay_ms_max"} <= set(values)
+    assert float(values["delay_ms_max"]) >= 0.0 and last.level == b"\x00"
 
 
 def test_detector_node_alone(ros_graph, scenario, offline):

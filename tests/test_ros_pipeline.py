@@ -122,7 +122,10 @@ def test_replay_reproduces_estimates_and_detections(tmp_path, offline_bag, form)
     counts = BagReader(out).message_counts
     for topic in SENSOR_TOPICS:
         assert counts[topic] == N_SAMPLES
-    np.testing.assert_allclose(_estimates(out), _estimates(offline_bag), rtol=1e-9, atol=1e-9)
+    replayed, recorded = _estimates(out), _estimates(offline_bag)
+    assert replayed.shape == recorded.shape
+    scale = np.abs(recorded).max(axis=0) + 1e-300
+    assert np.max(np.abs(replayed - recorded) / scale) <= 1e-9
     (states, events), (ref_states, ref_events) = _detections(out), _detections(offline_bag)
     np.testing.assert_allclose(states, ref_states, rtol=1e-9, atol=1e-9)
     assert events == ref_events

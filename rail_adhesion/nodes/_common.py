@@ -238,6 +238,28 @@ class StreamMonitor:
         msg = self.latest.get(name)
         return {} if msg is None else dict(zip(msg.topics, msg.counts, strict=False))
 
+    def ready(self, consumers: Iterable[str], publishers: dict) -> bool:
+        """A producer may start: every consumer has reported, and each of the producer's
+        ``publishers`` (topic → rclpy publisher) is matched by as many subscriptions as
+        consumers that listed the topic in their status."""
+        consumers = list(consumers)
+        if not all(self.seen(c) for c in consumers):
+            return False
+        wanted: dict[str, int] = {}
+        for consumer in consumers:
+            for topic in self.counts(consumer):
+                wanted[topic] = wanted.get(topic, 0) + 1
+        return all(publishers[t].get_subscription_count() >= n
+                   for t, n in wanted.items() if t in publishers)
+
+    def behind(self, consumers: Iterable[str], t_ns: int, lead_ns: int) -> bool:
+        """True if some consumer has not processed up to ``t_ns − lead_ns`` yet (flow
+        control: the producer must wait before publishing stamp ``t_ns``)."""
+        return any(self.stamp_ns(c) < t_ns - lead_ns for c in consumers)
+
+    def all_finished(self, names: Iterable[str]) -> bool:
+        return all(self.finished(n) for n in names)
+
     def complete(self, producers: Iterable[str], received: dict[str, int]) -> bool:
         """True when every producer has finished and every message it announced on a topic
         in ``received`` has arrived."""
@@ -284,7 +306,12 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
 # -- diagnostics ------------------------------------------------------------------------------
 
 class Diagnostics:
-    """One DiagnosticStatus per node on /diagnostics, about once a second."""
+    """One DiagnosticStatus per node on /diagnostics, about once a second.
+
+    Every status carries the node's processing rate (``rate_hz``: messages handled per second
+    since the last status) and delay (``delay_ms_mean`` / ``delay_ms_max``: from the arrival of
+    the input to the end of its processing), fed by :meth:`tick`.
+    """
 
     def __init__(self, node, name: str, period_s: float = 1.0) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
@@ -298,6 +325,31 @@ class Diagnostics:
         self.period_s = period_s
         self._last = 0.0
         self._start = time.monotonic()
+        self._window_start = self._start
+        self._count = 0
+        self._delay_sum = 0.0
+        self._delay_n = 0
+        self._delay_max = 0.0
+
+    def tick(self, delay_s: float | None = None, n: int = 1) -> None:
+        """Count ``n`` handled messages; ``delay_s`` = arrival-to-done time of this one."""
+        self._count += n
+        if delay_s is not None:
+            self._delay_sum += delay_s
+            self._delay_n += 1
+            self._delay_max = max(self._delay_max, delay_s)
+
+    def _rate_and_delay(self) -> dict:
+        now = time.monotonic()
+        elapsed = max(now - self._window_start, 1e-9)
+        out = {"rate_hz": f"{self._count / elapsed:.1f}"}
+        if self._delay_n:
+            out["delay_ms_mean"] = f"{1e3 * self._delay_sum / self._delay_n:.3f}"
+            out["delay_ms_max"] = f"{1e3 * self._delay_max:.3f}"
+        self._window_start = now
+        self._count = self._delay_n = 0
+        self._delay_sum = self._delay_max = 0.0
+        return out
 
     def maybe_publish(self, stamp_ns: int, level: int, message: str, values: dict) -> None:
         now = time.monotonic()
@@ -315,6 +367,7 @@ class Diagnostics:
         array.header.stamp = stamp(stamp_ns)
         status = DiagnosticStatus(level=bytes([level]), name=f"rail_adhesion/{self.name}",
                                   message=message, hardware_id=self.name)
+        values = {**self._rate_and_delay(), **values}
         status.values = [KeyValue(key=str(k), value=str(v)) for k, v in values.items()]
         array.status = [status]
         self.publisher.publish(array)

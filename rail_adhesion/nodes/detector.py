@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import sys
+import time
 
 from rail_adhesion.nodes._common import (
     Diagnostics,
@@ -77,6 +78,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.reporter.publish()
 
         def _on_estimate(self, msg) -> None:
+            arrival = time.monotonic()
             self.received[topics.CREEP_FORCES.name] += 1
             t_ns = rm.stamp_ns(msg.header)
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
@@ -86,6 +88,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self._publish([], t_ns)
             else:
                 self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov), t_ns)
+            self.diagnostics.tick(time.monotonic() - arrival)
             self.reporter.progress()
 
         def _publish(self, outputs, t_ns: int) -> None:

@@ -59,6 +59,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     )
     from rail_adhesion.scenario import load_scenario
 
+    ALL_KINDS = frozenset((POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION))
+
 
     class EstimatorNode(Node):
         def __init__(self):
@@ -77,12 +79,14 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.scenario = load_scenario(node_p["scenario"] or None)
             self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.track, config,
                                         self.scenario.sensors.rate_hz, faults=faults)
-            self.buffer = ReorderBuffer(int(window * 1e9))
+            # a stamp goes to the filter as soon as its four messages are in (no added latency)
+            self.buffer = ReorderBuffer(int(window * 1e9), complete_kinds=ALL_KINDS)
             self._jump_ns = int(faults.time_jump_s * 1e9) if faults.enabled else None
             self.late = 0  # late messages of earlier buffers (before a time-jump restart)
             self.withheld = 0
             self.producers = [x for x in node_p["producers"] if x]
             self.group: list = []
+            self._arrival = time.monotonic()
             self.publisher = self.create_publisher(
                 CreepForceEstimate, topics.CREEP_FORCES.name, qos_profile("stream"))
             sensor_qos = qos_profile("sensor")
@@ -113,6 +117,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
         def _callback(self, topic, kind, fields):
             def on_message(msg):
+                self._arrival = time.monotonic()
                 t_ns = rm.stamp_ns(msg.header)
                 a, b = fields(msg)
                 self.received[topic] += 1
@@ -137,6 +142,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if self.group and message.t_ns != self.group[0].t_ns:
                 self._flush_group()
             self.group.append(message)
+            if len(self.group) == len(ALL_KINDS) and {m.kind for m in self.group} == ALL_KINDS:
+                self._flush_group()  # complete: publish now rather than at the next stamp
 
         def _flush_group(self) -> None:
             group, self.group = self.group, []
@@ -157,6 +164,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self.reporter.count(topics.CREEP_FORCES.name, t_ns)
             else:
                 self.reporter.stamp_ns = max(self.reporter.stamp_ns, t_ns)
+            # delay: from the arrival of the stamp's last message to the estimate's publication
+            self.diagnostics.tick(time.monotonic() - self._arrival)
             self._diagnose(t_ns, out)
 
         def health(self, out=None) -> tuple[int, str, dict]:

@@ -19,6 +19,7 @@ import struct
 import sys
 
 from rail_adhesion.nodes._common import (
+    Diagnostics,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
@@ -89,6 +90,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                                          raw=True)
             self.reporter = StreamReporter(self, name, self.received, every=250)
             self.monitor = StreamMonitor(self, name)
+            self.diagnostics = Diagnostics(self, name)
             self.done = False
             self.create_timer(0.05, self._check_end)
             if flush_s:
@@ -103,6 +105,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 t_ns = header_stamp_ns(data)
                 write(topic_name, t_ns, data)
                 self.received[topic_name] += 1
+                self.diagnostics.tick()
                 self.reporter.count(topic_name, t_ns)
                 self.reporter.progress()
 
@@ -117,6 +120,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
         def _check_end(self) -> None:
             self.reporter.heartbeat()
+            if not self.done:
+                self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "recording", {
+                    "messages written": self.bag.message_count,
+                    "bag": str(self.bag.directory)})
             if self.done or not self.producers:
                 return
             if self.monitor.complete(self.producers, self.received):

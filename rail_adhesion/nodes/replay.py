@@ -9,6 +9,7 @@ import sys
 import time
 
 from rail_adhesion.nodes._common import (
+    Diagnostics,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
@@ -58,6 +59,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.consumers = [c for c in p["consumers"] if c]
             self.reporter = StreamReporter(self, name, self.pub, every=500)
             self.monitor = StreamMonitor(self, name)
+            self.diagnostics = Diagnostics(self, name)
             self.lead_ns = int(p["lead_s"] * 1e9)
             self.clock_ns = int(p["clock_period_s"] * 1e9)
             self.next_clock = 0
@@ -71,14 +73,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.create_timer(0.001 if p["rate"] == 0 else 0.005, self._tick)
 
         def _ready(self) -> bool:
-            if not all(self.monitor.seen(c) for c in self.consumers):
-                return False
-            wanted: dict[str, int] = {}
-            for consumer in self.consumers:
-                for topic in self.monitor.counts(consumer):
-                    wanted[topic] = wanted.get(topic, 0) + 1
-            return all(self.pub[t].get_subscription_count() >= n
-                       for t, n in wanted.items() if t in self.pub)
+            return self.monitor.ready(self.consumers, self.pub)
 
         def _tick(self) -> None:
             if self.done:
@@ -104,8 +99,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     due = (time.monotonic() - self.started) * self.p["rate"]
                     if (t_ns - self.skip_until) * 1e-9 > due:
                         break
-                elif not all(self.monitor.stamp_ns(c) >= t_ns - self.lead_ns
-                             for c in self.consumers):
+                elif self.monitor.behind(self.consumers, t_ns, self.lead_ns):
                     break
                 self.pub[topic_name].publish(data)
                 self.reporter.count(topic_name, t_ns)
@@ -113,16 +107,19 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     self.clock.publish(Clock(clock=rm.stamp(t_ns)))
                     self.next_clock = t_ns + self.clock_ns
                 self.published += 1
+                self.diagnostics.tick()
                 budget -= 1
                 self.pending = next(self.messages, None)
             self.reporter.progress()
+            self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "replaying", {
+                "messages published": self.published})
 
         def _linger(self) -> None:
             if self.finished_at is None:
                 self.finished_at = time.monotonic()
                 self.reporter.publish(finished=True)
                 self.get_logger().info(f"replayed {self.published} messages")
-            if all(self.monitor.finished(c) for c in self.consumers):
+            if self.monitor.all_finished(self.consumers):
                 self.done = True
             elif time.monotonic() - self.finished_at > self.p["linger_s"]:
                 self.done = True

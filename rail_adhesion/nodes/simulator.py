@@ -90,15 +90,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
         # -- start: wait until every consumer is up and subscribed -------------------------
         def _ready(self) -> bool:
-            for consumer in self.consumers:
-                if not self.monitor.seen(consumer):
-                    return False
-            wanted: dict[str, int] = {}
-            for consumer in self.consumers:
-                for topic in self.monitor.counts(consumer):
-                    wanted[topic] = wanted.get(topic, 0) + 1
-            return all(self.pub[t].get_subscription_count() >= n
-                       for t, n in wanted.items() if t in self.pub)
+            return self.monitor.ready(self.consumers, self.pub)
 
         def _tick(self) -> None:
             if self.done:
@@ -138,7 +130,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
         def _may_publish(self) -> bool:
             t_ns = rm.seconds_to_ns(self._next_time())
-            return all(self.monitor.stamp_ns(c) >= t_ns - self.lead_ns for c in self.consumers)
+            return not self.monitor.behind(self.consumers, t_ns, self.lead_ns)
 
         def _publish_one(self) -> None:
             sample = self.sim.step()
@@ -166,6 +158,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if self.clock_every and self.published % self.clock_every == 0:
                 self.clock.publish(Clock(clock=rm.stamp(t_ns)))
             self.published += 1
+            self.diagnostics.tick()
 
         def _linger(self) -> None:
             if self.finished_at is None:
@@ -178,7 +171,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     "time)")
                 self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
                                          {"samples published": self.published})
-            if all(self.monitor.finished(c) for c in self.consumers):
+            if self.monitor.all_finished(self.consumers):
                 self.done = True
             elif time.monotonic() - self.finished_at > self.p["linger_s"]:
                 self.get_logger().warning("consumers did not finish; stopping anyway")
