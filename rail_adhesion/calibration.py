@@ -26,6 +26,7 @@ sensor has been averaged over ``min_length_m``.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -94,6 +95,9 @@ class OffsetCalibrator:
         self.sensors = tuple(s for s in sensors if s in wanted) if config.enabled else ()
         self.zones = (calibration_zones(track, config.margin_m) if config.enabled
                       else np.zeros((0, 2)))
+        # zone bounds as Python floats: in_zone runs once per reading group (scalar bisect)
+        self._lo = self.zones[:, 0].tolist()
+        self._hi = self.zones[:, 1].tolist()
         self._decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
         self.reset()
 
@@ -107,14 +111,14 @@ class OffsetCalibrator:
 
     def in_zone(self, chainage_m: float) -> bool:
         """Whether the chainage lies in a calibration zone."""
-        z = self.zones
-        if z.shape[0] == 0 or not math.isfinite(chainage_m):
+        lo, hi = self._lo, self._hi
+        if not lo or not math.isfinite(chainage_m):
             return False
         i = self._zone_hint
-        if z[i, 0] <= chainage_m <= z[i, 1]:
+        if lo[i] <= chainage_m <= hi[i]:
             return True
-        j = int(np.searchsorted(z[:, 0], chainage_m, side="right")) - 1
-        if j >= 0 and chainage_m <= z[j, 1]:
+        j = bisect_right(lo, chainage_m) - 1
+        if j >= 0 and chainage_m <= hi[j]:
             self._zone_hint = j
             return True
         return False

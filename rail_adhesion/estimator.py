@@ -5,7 +5,8 @@ exact sampled-data equivalent (§7.5b): between measurements the state and covar
 propagated with Φ = expm(AΔt), Γ (zero-order-hold input) and the Van Loan Q_d; each sensor block
 is applied on its own at its own time stamp with R_d = R_v/Δt_s, so asynchronous, multi-rate
 and missing sensors need no special handling. ``mode: steady_state`` replaces the covariance
-recursion by the CARE solution (§7.5a) and a constant gain per block.
+recursion by the CARE solution (§7.5a) and a constant gain per block; offline,
+:meth:`CreepForceEstimator.run_steady_state_batch` runs that mode over a whole run at once.
 
 Model and measurement blocks: :mod:`rail_adhesion.estimator_model`. Configuration:
 ``config/estimator.yaml`` (every key documented there), loaded by
@@ -20,7 +21,9 @@ Typical use (one call per sensor reading, times in seconds, chainage and speed f
 
 from __future__ import annotations
 
+import itertools
 import math
+from bisect import bisect_right
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -55,6 +58,7 @@ from rail_adhesion.vehicle import ConfigError, default_config_dir, load_yaml
 
 __all__ = [
     "MODES",
+    "BatchEstimate",
     "CreepForceEstimate",
     "CreepForceEstimator",
     "EstimatorConfig",
@@ -471,6 +475,24 @@ class CreepForceEstimate:
         return math.sqrt(self.force_covariance[1, 1])
 
 
+class BatchEstimate(NamedTuple):
+    """Outputs of :meth:`CreepForceEstimator.run_steady_state_batch`, one row per sample after
+    all of its updates (fields as :class:`CreepForceEstimate`, physical units); ``innovation``
+    and ``nis`` have one column per measured block (``sensors``, canonical order)."""
+
+    t_s: NDArray[np.float64]
+    lateral_force_n: NDArray[np.float64]
+    yaw_moment_nm: NDArray[np.float64]
+    force_covariance: NDArray[np.float64]
+    state: NDArray[np.float64]
+    state_variance: NDArray[np.float64]
+    creepage_lateral: NDArray[np.float64]
+    creepage_longitudinal_left: NDArray[np.float64]
+    innovation: NDArray[np.float64]
+    nis: NDArray[np.float64]
+    sensors: tuple[str, ...]
+
+
 @dataclass
 class _Discrete:
     dt_s: float
@@ -481,6 +503,55 @@ class _Discrete:
 
     def __post_init__(self) -> None:
         self.phi_t = np.ascontiguousarray(self.phi.T)
+
+
+class _TrackTable:
+    """Scalar look-up of a piecewise-linear track (:class:`rail_adhesion.track.Track`): κ, θ_c
+    and dκ/dx at one chainage with ``bisect`` on Python floats instead of the array API (the
+    estimator asks for one chainage at a time, twice per sample). Same arithmetic as
+    ``Track`` (clip to the route, section by breakpoint, value = start + slope × distance), so
+    the same numbers; :meth:`of` checks that on the breakpoints and mid-points."""
+
+    def __init__(self, breakpoints_m, k0, dk, t0, dt) -> None:
+        self.bp = [float(b) for b in breakpoints_m]
+        self.inner = self.bp[1:-1]
+        self.length_m = self.bp[-1]
+        self.k0, self.dk, self.t0, self.dt = k0, dk, t0, dt
+
+    @classmethod
+    def of(cls, track) -> _TrackTable | None:
+        """The table of ``track``, or None if it is not a piecewise-linear track (or does not
+        reproduce it exactly)."""
+        need = ("breakpoints_m", "curvature", "cant_rad", "curvature_gradient", "cant_gradient")
+        if track is None or not all(hasattr(track, a) for a in need):
+            return None
+        try:
+            bp = [float(b) for b in np.asarray(track.breakpoints_m, float)]
+            if len(bp) < 2 or any(b1 <= b0 for b0, b1 in itertools.pairwise(bp)):
+                return None
+            mids = [0.5 * (b0 + b1) for b0, b1 in itertools.pairwise(bp)]
+            table = cls(bp, [float(track.curvature(b)) for b in bp[:-1]],
+                        [float(track.curvature_gradient(m)) for m in mids],
+                        [float(track.cant_rad(b)) for b in bp[:-1]],
+                        [float(track.cant_gradient(m)) for m in mids])
+            probes = [*bp, *mids, bp[0] - 1.0, bp[-1] + 1.0,
+                      *(b0 + 0.3 * (b1 - b0) for b0, b1 in itertools.pairwise(bp))]
+            for x in probes:
+                if table.lookup(x) != (float(track.curvature(x)), float(track.cant_rad(x)),
+                                       float(track.curvature_gradient(x))):
+                    return None
+        except (TypeError, ValueError, IndexError):
+            return None
+        return table
+
+    def lookup(self, x: float) -> tuple[float, float, float]:
+        """(κ [1/m], θ_c [rad], dκ/dx [1/m²]) at chainage x (dκ/dx = 0 off the route)."""
+        xc = 0.0 if x < 0.0 else (self.length_m if x > self.length_m else x)
+        i = bisect_right(self.inner, xc)
+        d = xc - self.bp[i]
+        dk = self.dk[i]
+        grad = dk if 0.0 <= x <= self.length_m else 0.0
+        return self.k0[i] + dk * d, self.t0[i] + self.dt[i] * d, grad
 
 
 # ---------------------------------------------------------------------------------------------
@@ -567,6 +638,19 @@ class CreepForceEstimator:
 
             self._kf = KalmanFilter(dim_x=self._n, dim_z=1, dim_u=3)
         self.calibration = OffsetCalibrator(cfg.calibration, track, self.sensors)
+        self._track_table = _TrackTable.of(track) if cfg.use_curve_inputs else None
+        # per block, what one scalar update needs: (C̃ row, R_d, pseudo, gyro cos θ_c term,
+        # constant D row as floats or None when it is zero)
+        self._block: dict[str, tuple] = {}
+        for name in self.sensors:
+            b = self.model.blocks[name]
+            d = tuple(float(v) for v in b.d)
+            self._block[name] = (self._c_s[name], self._rd[name], b.pseudo, b.cos_cant_input,
+                                 d if any(d) else None)
+        # the lean path (numpy backend, sampled_data): P stays exactly symmetric through the
+        # rank-one updates, so it is symmetrised once per predict instead of once per update
+        self._lean = self._kf is None and cfg.mode == "sampled_data"
+        self._out_rate = tuple(self._rate_index.get(n) for n in RATE_STATE_NAMES)
         self._ss_p: NDArray[np.float64] | None = None
         self._ss_gain: dict[str, NDArray[np.float64]] = {}
         self._ss_s: dict[str, float] = {}
@@ -684,6 +768,9 @@ class CreepForceEstimator:
         ``use_curve_inputs: false``, which zeroes κ, θ_c, dκ/dx)."""
         if self.track is None or not self.config.use_curve_inputs:
             return TrackInputs.straight(speed_mps)
+        if self._track_table is not None:
+            kappa, cant, grad = self._track_table.lookup(float(chainage_m))
+            return TrackInputs.from_track(kappa, cant, grad, speed_mps, accel_mps2, self._gravity)
         tr = self.track
         return TrackInputs.from_track(
             float(tr.curvature(chainage_m)), float(tr.cant_rad(chainage_m)),
@@ -705,6 +792,15 @@ class CreepForceEstimator:
         n = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
         d = self.discrete(dt_s / n)
         steady = self._ss_p is not None
+        if self._lean:
+            x, p, phi, phi_t, qd = self._x, self._p, d.phi, d.phi_t, d.qd
+            gu = d.gamma @ u
+            for _ in range(n):
+                x = phi @ x + gu
+                p = phi @ p @ phi_t + qd
+                p = 0.5 * (p + p.T)
+            self._x, self._p = x, p
+            return
         for _ in range(n):
             if self._kf is not None:
                 kf = self._kf
@@ -728,21 +824,36 @@ class CreepForceEstimator:
         and P as predicted and add nothing to the NIS. Divergence (``_check_divergence``)
         resets the filter.
         """
-        if sensor not in self._c_s:
-            raise KeyError(f"sensor {sensor!r} is not enabled (enabled: {', '.join(self.sensors)})")
         inputs_eff = self._effective(inputs)
-        block = self.model.blocks[sensor]
-        if block.pseudo:
-            z = self.model.pseudo_lateral_m(inputs_eff.curvature_per_m)
+        nu, nis, dof = self._apply(sensor, z, inputs_eff)
+        return self._output(sensor, np.array([nu]), nis, dof, inputs_eff, t_s, chainage_m)
+
+    def _apply(self, sensor: str, z: float | None, inputs: TrackInputs) -> tuple[float, float, int]:
+        """:meth:`update` without building the output: (innovation, NIS, dof) with ``inputs``
+        already effective. The innovation is 0 for a non-finite reading or innovation."""
+        blk = self._block.get(sensor)
+        if blk is None:
+            raise KeyError(f"sensor {sensor!r} is not enabled (enabled: {', '.join(self.sensors)})")
+        h, r, pseudo, cos_cant, d_row = blk
+        if pseudo:
+            z = self.model.pseudo_lateral_m(inputs.curvature_per_m)
         elif z is None:
             raise ValueError(f"{sensor}: a reading is required")
         z = float(z)
         if not math.isfinite(z):
             self.nonfinite_readings += 1
-            return self._output(sensor, np.zeros(1), 0.0, 0, inputs_eff, t_s, chainage_m)
-        h = self._c_s[sensor]
-        z_eff = z - float(block.d_row(inputs_eff.cant_rad) @ inputs_eff.vector())
-        r = self._rd[sensor]
+            return 0.0, 0.0, 0
+        # z − D(θ_c) u, written out: D has at most one non-zero entry per block
+        if cos_cant:
+            z_eff = z - (-math.cos(inputs.cant_rad)) * inputs.track_yaw_rate_radps
+        elif d_row is not None:
+            z_eff = z - (d_row[0] * inputs.cant_deficiency_mps2
+                         + d_row[1] * inputs.track_yaw_rate_radps
+                         + d_row[2] * inputs.track_yaw_accel_radps2)
+        else:
+            z_eff = z
+        if self._lean:
+            return self._apply_lean(sensor, h, r, z_eff)
         kf = self._kf
         x = kf.x[:, 0] if kf is not None else self._x
         if self._ss_p is not None:
@@ -759,7 +870,7 @@ class CreepForceEstimator:
         # would lock it out after any transient: there only non-finite updates are refused
         gated = gate.enabled and self._ss_p is None and not self._released[sensor]
         if not (math.isfinite(nis) and s > 0.0) or (gated and nis > gate.nis_threshold):
-            return self._refuse(sensor, nu, inputs_eff, t_s, chainage_m)
+            return self._refuse(sensor, nu)
         x_prior = x.copy()
         p_prior = None
         if self._ss_p is not None:
@@ -768,33 +879,61 @@ class CreepForceEstimator:
                 kf.x = x.reshape(-1, 1)
             else:
                 self._x = x
-        elif kf is not None:
+        else:
             p_prior = kf.P.copy()
             kf.update(np.array([[z_eff]]), R=np.array([[r]]), H=h.reshape(1, -1))
             nu, s = float(kf.y[0, 0]), float(kf.S[0, 0])
             x = kf.x[:, 0]
-        else:
-            p_prior = p
-            k = ph / s
-            x = x + k * nu
-            self._x = x
-            ikh = self._eye - k[:, None] * h
-            self._p = ikh @ p @ ikh.T + (r * k)[:, None] * k  # Joseph form
         if not np.all(np.isfinite(x)):  # overflow of a huge finite reading: undo, refuse
             self._set(x_prior, p_prior if p_prior is not None else self._p)
-            return self._refuse(sensor, nu, inputs_eff, t_s, chainage_m)
+            return self._refuse(sensor, nu)
+        self._accepted(sensor, nis)
+        return nu, nis, 1
+
+    def _apply_lean(self, sensor: str, h: NDArray, r: float, z_eff: float
+                    ) -> tuple[float, float, int]:
+        """The numpy sampled-data update. With ph = P̃c̃ᵀ, s = c̃ph + R_d and K = ph/s the
+        Joseph form (I − Kc̃)P̃(I − Kc̃)ᵀ + R_d KKᵀ equals P̃ − ph phᵀ/s (it expands to
+        P̃ − K phᵀ − ph Kᵀ + s KKᵀ); it is applied as P̃ − g gᵀ with g = ph/√s, which keeps P̃
+        exactly symmetric (g_i g_j = g_j g_i in floating point)."""
+        x, p = self._x, self._p
+        ph = p @ h
+        s = float(h @ ph) + r
+        nu = z_eff - float(h @ x)
+        gate = self.config.gating
+        if not s > 0.0:
+            return self._refuse(sensor, nu)
+        nis = nu * nu / s
+        if not math.isfinite(nis) or (gate.enabled and not self._released[sensor]
+                                      and nis > gate.nis_threshold):
+            return self._refuse(sensor, nu)
+        x_new = x + (ph / s) * nu
+        if not math.isfinite(x_new.sum()) and not np.isfinite(x_new).all():
+            return self._refuse(sensor, nu)  # overflow of a huge finite reading: refuse
+        g = ph * (1.0 / math.sqrt(s))
+        self._x = x_new
+        self._p = p - g[:, None] * g
+        self._accepted(sensor, nis)
+        return nu, nis, 1
+
+    def _accepted(self, sensor: str, nis: float) -> None:
+        """Book-keeping of an applied update: gate counters, PSD guard, divergence window."""
         self._consecutive[sensor] = 0
         self._released[sensor] = False
         self._n_updates += 1
+        gate = self.config.gating
         if self._ss_p is None:
-            self._guard_covariance()
+            if self._lean:
+                if self._n_updates % self.config.covariance_check_interval == 0:
+                    self._guard_covariance()
+            else:
+                self._guard_covariance()
         self._window_nis += min(nis, gate.nis_threshold)
         self._window_n += 1
-        self._check_divergence()
-        return self._output(sensor, np.array([nu]), nis, 1, inputs_eff, t_s, chainage_m)
+        if gate.enabled and self._window_n >= gate.divergence_window_updates:
+            self._check_divergence()
 
-    def _refuse(self, sensor: str, nu: float, inputs: TrackInputs, t_s: float,
-                chainage_m: float) -> CreepForceEstimate:
+    def _refuse(self, sensor: str, nu: float) -> tuple[float, float, int]:
         """Count a refused update. After ``max_consecutive_rejections`` in a row the block's
         next finite update is applied ungated: the gate must not lock the filter out after a
         genuine jump of the forces (e.g. flange contact, which the F_y state absorbs, §7.2).
@@ -808,8 +947,7 @@ class CreepForceEstimator:
             self._window_nis += gate.nis_threshold
             self._window_n += 1
             self._check_divergence()
-        nu = nu if math.isfinite(nu) else 0.0
-        return self._output(sensor, np.array([nu]), 0.0, 0, inputs, t_s, chainage_m)
+        return (nu if math.isfinite(nu) else 0.0), 0.0, 0
 
     def _check_divergence(self) -> None:
         """Divergence test over ``divergence_window_updates`` updates: the mean of the NIS
@@ -888,8 +1026,8 @@ class CreepForceEstimator:
             period = 1.0 / self._rate["lateral_pseudo"]
             if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
                 self._t_pseudo = self.t_s
-                if self.update("lateral_pseudo", None, now, t_s, chainage_m).reset:
-                    self._reset_pending = True  # report it on the returned output
+                # a reset it triggers stays pending and is reported on the returned output
+                self._apply("lateral_pseudo", None, self._effective(now))
         return now
 
     def process(self, sensor: str, z: float, t_s: float, chainage_m: float, speed_mps: float,
@@ -927,20 +1065,199 @@ class CreepForceEstimator:
             return None
         cal = self.calibration
         zone = cal.in_zone(chainage_m)
-        outs = []
+        inputs_eff = self._effective(inputs)
+        apply = self._apply
+        innovations = []
+        nis_sum, dof_sum = 0, 0
         for name, z in readings.items():
             z = float(z)
             if math.isfinite(z):
                 z = cal.correct(name, z, t_s, chainage_m, speed_mps, zone)
-            outs.append(self.update(name, z, inputs, t_s, chainage_m))
-        last = outs[-1]
-        import dataclasses
+            nu, nis, dof = apply(name, z, inputs_eff)
+            innovations.append(nu)
+            nis_sum += nis
+            dof_sum += dof
+        return self._output("+".join(readings), np.array(innovations), nis_sum, dof_sum,
+                            inputs_eff, t_s, chainage_m)
 
-        return dataclasses.replace(
-            last, sensor="+".join(readings), nis=float(sum(o.nis for o in outs)),
-            nis_dof=int(sum(o.nis_dof for o in outs)),
-            innovation=np.concatenate([o.innovation for o in outs]),
-            reset=any(o.reset for o in outs))
+    # -- batch steady-state path (offline) -----------------------------------------------------
+    def run_steady_state_batch(self, t_s, chainage_m, speed_mps,
+                               readings: Mapping[str, Any]) -> BatchEstimate:
+        """The whole run at once in ``mode: steady_state`` (§7.5a): with constant gains the
+        filter is the linear recursion x̃_k = M(Φ̃x̃_{k−1} + Γ̃u_k) + N z̃_k (M, N: the block
+        updates composed in canonical order, with and without the pseudo-measurement), run as
+        one matrix–vector product per sample on inputs and offset-corrected readings
+        precomputed over the run; innovations and NIS follow vectorised.
+
+        Same numbers as feeding the samples one by one to :meth:`process_many` in that mode
+        (each sample's blocks in canonical order), to rounding. Needs a freshly reset filter,
+        a uniform sample interval (within ``dt_relative_tolerance``, ≤ ``max_predict_step_s``),
+        every enabled block in ``readings`` and finite values; raises ValueError otherwise,
+        and if the run would trip the divergence reset (the per-sample path handles that).
+        An explicit offline option: nothing in the per-sample path uses it.
+        """
+        if self.config.mode != "steady_state" or self._kf is not None:
+            raise ValueError("run_steady_state_batch needs mode steady_state, backend numpy")
+        if self.t_s is not None:
+            raise ValueError("run_steady_state_batch needs a freshly reset filter")
+        t = np.asarray(t_s, float)
+        xc = np.asarray(chainage_m, float)
+        v = np.asarray(speed_mps, float)
+        names = [s for s in self.sensors if s != "lateral_pseudo"]
+        if set(readings) != set(names):
+            raise ValueError(f"readings must hold exactly {', '.join(names)}")
+        z = np.array([np.asarray(readings[s], float) for s in names])  # (m, n)
+        n = t.size
+        if n < 2 or not all(a.shape == (n,) for a in (xc, v)) or z.shape != (len(names), n):
+            raise ValueError("t_s, chainage_m, speed_mps and every reading need one length")
+        if not (np.isfinite(t).all() and np.isfinite(xc).all() and np.isfinite(v).all()
+                and np.isfinite(z).all()):
+            raise ValueError("run_steady_state_batch needs finite stamps and readings")
+        dt = np.diff(t)
+        d = self.discrete(float(dt[0]))
+        tol = self.config.dt_relative_tolerance
+        if (np.abs(dt - d.dt_s) > tol * d.dt_s).any() or d.dt_s > self.config.max_predict_step_s:
+            raise ValueError("run_steady_state_batch needs a uniform sample interval")
+        # offset-corrected readings: the auto-zero depends on the readings only, not on x̂
+        cal = self.calibration
+        for k in range(n):
+            zone = cal.in_zone(float(xc[k]))
+            for i, s in enumerate(names):
+                z[i, k] = cal.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
+                                      float(v[k]), zone)
+        # inputs now (readings, pseudo) and at the mid-chainage (predict), as inputs_at
+        now = self._batch_inputs(xc, v)
+        mid = self._batch_inputs(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
+        u_mid = np.stack(mid[:3], axis=1)
+        a_nc, vk, dvk, kappa, cant = now
+        z_eff = z.copy()
+        for i, s in enumerate(names):
+            blk = self.model.blocks[s]
+            if blk.cos_cant_input:
+                z_eff[i] -= -np.cos(cant) * vk
+            elif blk.d.any():
+                z_eff[i] -= blk.d[0] * a_nc + blk.d[1] * vk + blk.d[2] * dvk
+        # the pseudo-measurement schedule of _advance
+        pseudo = "lateral_pseudo" in self._c_s
+        due = np.zeros(n, bool)
+        if pseudo:
+            period = (1.0 / self._rate["lateral_pseudo"]) * (1.0 - 1e-6)
+            last = None
+            for k, tk in enumerate(t.tolist()):
+                if last is None or tk - last >= period:
+                    due[k], last = True, tk
+            z_p = self.model.pseudo_lateral_m(1.0) * kappa
+        # composed updates: x ← (I − k c) x + k z̃ per block, in order
+        dim = self._n
+        eye = np.eye(dim)
+        order = (["lateral_pseudo"] if pseudo else []) + names
+
+        def composed(blocks):
+            m_mat, n_cols = eye.copy(), {}
+            for s in blocks:
+                f = eye - np.outer(self._ss_gain[s], self._c_s[s])
+                m_mat = f @ m_mat
+                n_cols = {k: f @ c for k, c in n_cols.items()}
+                n_cols[s] = self._ss_gain[s].copy()
+            return m_mat, n_cols
+
+        m_all, n_all = composed(order)
+        m_np, n_np = composed(names)
+        drive_np = z_eff.T @ np.array([n_np[s] for s in names])
+        drive_all = z_eff.T @ np.array([n_all[s] for s in names])
+        if pseudo:
+            drive_all += z_p[:, None] * n_all["lateral_pseudo"]
+        drive = np.where(due[:, None], drive_all, drive_np)
+        a_np, a_all = m_np @ d.phi, m_all @ d.phi
+        drive[1:] += np.where(due[1:, None], u_mid @ (m_all @ d.gamma).T,
+                              u_mid @ (m_np @ d.gamma).T)
+        x = self._x.copy()
+        xs = np.empty((n, dim))
+        x = (m_all if due[0] else m_np) @ x + drive[0]
+        xs[0] = x
+        dues = due.tolist()
+        for k in range(1, n):
+            x = (a_all if dues[k] else a_np) @ x + drive[k]
+            xs[k] = x
+        # innovations and NIS: the per-block sub-steps, vectorised over the samples
+        x_sub = np.empty((n, dim))
+        x_sub[0] = self._x
+        x_sub[1:] = xs[:-1] @ d.phi.T + u_mid @ d.gamma.T
+        nis_blocks = []
+        if pseudo:
+            nu = z_p - x_sub @ self._c_s["lateral_pseudo"]
+            nis_p = np.where(due, nu * nu / self._ss_s["lateral_pseudo"], 0.0)
+            x_sub += np.where(due, nu, 0.0)[:, None] * self._ss_gain["lateral_pseudo"]
+        innovation = np.empty((n, len(names)))
+        for i, s in enumerate(names):
+            nu = z_eff[i] - x_sub @ self._c_s[s]
+            innovation[:, i] = nu
+            nis_blocks.append(nu * nu / self._ss_s[s])
+            x_sub += nu[:, None] * self._ss_gain[s]
+        nis = np.array(nis_blocks).T  # (n, m)
+        self._batch_divergence_check(nis, nis_p if pseudo else None, due)
+        # outputs in physical units, as _output
+        s_all = self._scales
+        state = xs[:, :N_STATE] * s_all[:N_STATE]
+        p = self._ss_p
+        var = np.broadcast_to(p.diagonal()[:N_STATE] * self._scales_sq, (n, N_STATE)).copy()
+        fc = np.broadcast_to(p[FY:MZ + 1, FY:MZ + 1] * self._force_scale_sq, (n, 2, 2)).copy()
+        m = self.model
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_y = (state[:, YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - state[:, PSI]
+            s_xl = (m.half_spacing_m * kappa - m.conicity * state[:, Y] / m.rolling_radius_m
+                    - m.half_spacing_m * state[:, PSID] / v)
+        slow = v < self.config.min_speed_mps
+        s_y[slow] = s_xl[slow] = math.nan
+        # leave the filter where the per-sample path would be
+        self._x = xs[-1].copy()
+        self.t_s = float(t[-1])
+        self._chainage_m, self._speed_mps = float(xc[-1]), float(v[-1])
+        self._inputs = TrackInputs(*(float(a[-1]) for a in now), float(v[-1]))
+        if pseudo:
+            self._t_pseudo = float(t[due][-1])
+        self._n_updates += int(due.sum()) + n * len(names)
+        return BatchEstimate(t_s=t, lateral_force_n=state[:, FY].copy(),
+                             yaw_moment_nm=state[:, MZ].copy(), force_covariance=fc,
+                             state=state, state_variance=var, creepage_lateral=s_y,
+                             creepage_longitudinal_left=s_xl, innovation=innovation,
+                             nis=nis, sensors=tuple(names))
+
+    def _batch_inputs(self, chainage_m: NDArray, speed_mps: NDArray) -> tuple[NDArray, ...]:
+        """(a_nc, Vκ, d(Vκ)/dt, κ, θ_c) over arrays, the arithmetic of TrackInputs.from_track."""
+        if self.track is None or not self.config.use_curve_inputs:
+            zero = np.zeros_like(chainage_m)
+            return zero, zero, zero, zero, zero
+        tr = self.track
+        kappa = np.asarray(tr.curvature(chainage_m), float)
+        cant = np.asarray(tr.cant_rad(chainage_m), float)
+        grad = np.asarray(tr.curvature_gradient(chainage_m), float)
+        v = speed_mps
+        return v * v * kappa - self._gravity * cant, v * kappa, v * v * grad + 0.0 * kappa, \
+            kappa, cant
+
+    def _batch_divergence_check(self, nis: NDArray, nis_pseudo: NDArray | None,
+                                due: NDArray) -> None:
+        """Raise if the run would trip the mean-NIS divergence reset (_check_divergence)."""
+        gate = self.config.gating
+        if not gate.enabled:
+            return
+        var = np.array([self._ss_p[FY, FY], self._ss_p[MZ, MZ]])
+        if np.any(var > gate.divergence_std_factor**2 * self._p0_force_var):
+            raise ValueError("run_steady_state_batch: the CARE force variance trips the "
+                             "divergence reset")
+        clipped = np.minimum(nis, gate.nis_threshold)
+        if nis_pseudo is not None:
+            clipped = np.concatenate(
+                [np.where(due, np.minimum(nis_pseudo, gate.nis_threshold), np.nan)[:, None],
+                 clipped], axis=1)
+        seq = clipped.ravel()
+        seq = seq[np.isfinite(seq)]
+        w = gate.divergence_window_updates
+        full = seq[: (seq.size // w) * w].reshape(-1, w)
+        if full.size and (full.mean(axis=1) > gate.divergence_nis_ratio).any():
+            raise ValueError("run_steady_state_batch: the run trips the divergence reset; "
+                             "use the per-sample path")
 
     # -- state access ----------------------------------------------------------------------
     @property
@@ -972,36 +1289,28 @@ class CreepForceEstimator:
 
     def _output(self, sensor: str, nu: NDArray, nis: float, dof: int, inputs: TrackInputs,
                 t_s: float, chainage_m: float) -> CreepForceEstimate:
-        s = self._scales
         if self._ss_p is not None:
             p = self._ss_p
         else:
             p = self._kf.P if self._kf is not None else self._p
-        x_all = (self._kf.x[:, 0] if self._kf is not None else self._x) * s
+        x_all = (self._kf.x[:, 0] if self._kf is not None else self._x) * self._scales
         x = x_all[:N_STATE]
         var = p.diagonal()[:N_STATE] * self._scales_sq
         fc = p[FY:MZ + 1, FY:MZ + 1] * self._force_scale_sq
-        ri = self._rate_index
-        rate = (float(x_all[ri[RATE_STATE_NAMES[0]]]) if RATE_STATE_NAMES[0] in ri else 0.0,
-                float(x_all[ri[RATE_STATE_NAMES[1]]]) if RATE_STATE_NAMES[1] in ri else 0.0)
+        xs = x_all.tolist()
+        ri_f, ri_m = self._out_rate
+        rate = (xs[ri_f] if ri_f is not None else 0.0, xs[ri_m] if ri_m is not None else 0.0)
         reset, self._reset_pending = self._reset_pending, False
         v = inputs.speed_mps
         m = self.model
         if v >= self.config.min_speed_mps:
-            s_y = (x[YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - x[PSI]
+            s_y = (xs[YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - xs[PSI]
             s_xl = (m.half_spacing_m * inputs.curvature_per_m
-                    - m.conicity * x[Y] / m.rolling_radius_m - m.half_spacing_m * x[PSID] / v)
+                    - m.conicity * xs[Y] / m.rolling_radius_m - m.half_spacing_m * xs[PSID] / v)
         else:
             s_y = s_xl = math.nan
+        cal = self.calibration
         return CreepForceEstimate(
-            t_s=t_s, chainage_m=chainage_m, sensor=sensor,
-            lateral_force_n=float(x[FY]), yaw_moment_nm=float(x[MZ]),
-            force_covariance=fc, state=x, state_variance=var,
-            creepage_lateral=float(s_y), creepage_longitudinal_left=float(s_xl),
-            innovation=nu, nis=float(nis), nis_dof=dof,
-            covariance_repairs=self.covariance_repairs,
-            calibrated=self.calibration.calibrated,
-            sensor_offsets=dict(self.calibration.offsets),
-            rejected_updates=self.rejected_updates, nonfinite_readings=self.nonfinite_readings,
-            resets=self.resets, reset=reset, force_rate=rate,
-        )
+            t_s, chainage_m, sensor, xs[FY], xs[MZ], fc, x, var, s_y, s_xl, nu, float(nis), dof,
+            self.covariance_repairs, cal.calibrated, dict(cal.offsets), self.rejected_updates,
+            self.nonfinite_readings, self.resets, reset, rate)
