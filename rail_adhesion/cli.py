@@ -153,11 +153,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ValueError as exc:
-        # configuration errors are ValueError subclasses that name the key
-        if type(exc).__name__ in {"ConfigError", "ScenarioError", "BagError"}:
+        # configuration and bag errors are ValueError subclasses that name the key or file
+        from rail_adhesion.bag import BagError
+        from rail_adhesion.vehicle import ConfigError
+
+        if isinstance(exc, ConfigError | BagError):
             print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
         raise
+    except (RuntimeError, TimeoutError) as exc:
+        # a run that could not complete (a node gave up, a timeout): say so in one line
+        print(f"rail-adhesion {args.verb}: failed: {one_line(exc)}", file=sys.stderr)
+        return EXIT_FAILURE
     except KeyboardInterrupt:
         print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
         return 130

@@ -11,3 +11,6 @@ string node                     # name of the reporting node
 bool finished                   # true once the node publishes nothing more on its topics
 string[] topics                 # topics the node published (producer) or consumed (consumer)
 uint64[] counts                 # messages published (producer) or received (consumer), per topic
+string[] published_topics       # the topics among `topics` that this node publishes
+uint32[] subscriptions          # matched subscriptions of each published topic (a producer starts
+                                #   only once every downstream link of the graph is matched)

@@ -159,13 +159,16 @@ def share_config(name: str) -> Path:
 class StreamReporter:
     """Publishes this node's :data:`STATUS` (counts per topic, newest stamp, finished)."""
 
-    def __init__(self, node, name: str, topics: Iterable[str], every: int = 25) -> None:
+    def __init__(self, node, name: str, topics: Iterable[str], every: int = 25,
+                 publishers: dict | None = None) -> None:
         from rail_adhesion_msgs.msg import StreamStatus
 
         self._cls = StreamStatus
         self.node = node
         self.name = name
         self.counts = dict.fromkeys(topics, 0)
+        self.publishers = dict(publishers or {})  # published topic → rclpy publisher
+        self._matched: list[int] = []
         self.every = max(1, int(every))
         self.stamp_ns = 0
         self.finished = False
@@ -185,10 +188,14 @@ class StreamReporter:
         if self._since >= self.every:
             self.publish()
 
+    def _subscriptions(self) -> list[int]:
+        return [p.get_subscription_count() for p in self.publishers.values()]
+
     def heartbeat(self) -> None:
-        """Publish if anything was counted since the last report (call from a timer), so that
-        progress is seen even when fewer than ``every`` messages arrive (flow control)."""
-        if self._since > 0:
+        """Publish if anything was counted, or a downstream subscription matched, since the last
+        report (call from a timer): progress is seen even when fewer than ``every`` messages
+        arrive (flow control), and producers learn when the graph is fully connected."""
+        if self._since > 0 or self._subscriptions() != self._matched:
             self.publish()
 
     def publish(self, finished: bool = False) -> None:
@@ -202,6 +209,9 @@ class StreamReporter:
         msg.finished = self.finished
         msg.topics = list(self.counts)
         msg.counts = [int(c) for c in self.counts.values()]
+        self._matched = self._subscriptions()
+        msg.published_topics = list(self.publishers)
+        msg.subscriptions = self._matched
         self.publisher.publish(msg)
         self._since = 0
 
@@ -245,12 +255,22 @@ class StreamMonitor:
         consumers = list(consumers)
         if not all(self.seen(c) for c in consumers):
             return False
-        wanted: dict[str, int] = {}
+        wanted: dict[str, int] = {}  # consumed topic → number of consumers reading it
         for consumer in consumers:
+            published = set(self.latest[consumer].published_topics)
             for topic in self.counts(consumer):
-                wanted[topic] = wanted.get(topic, 0) + 1
-        return all(publishers[t].get_subscription_count() >= n
-                   for t, n in wanted.items() if t in publishers)
+                if topic not in published:
+                    wanted[topic] = wanted.get(topic, 0) + 1
+        if not all(publishers[t].get_subscription_count() >= n
+                   for t, n in wanted.items() if t in publishers):
+            return False
+        # downstream links too: each consumer's own outputs must reach the consumers of them
+        for consumer in consumers:
+            msg = self.latest[consumer]
+            for topic, matched in zip(msg.published_topics, msg.subscriptions, strict=False):
+                if matched < wanted.get(topic, 0):
+                    return False
+        return True
 
     def behind(self, consumers: Iterable[str], t_ns: int, lead_ns: int) -> bool:
         """True if some consumer has not processed up to ``t_ns − lead_ns`` yet (flow

@@ -67,7 +67,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                                      self._on_estimate, qos_profile("stream"))
             self.reporter = StreamReporter(
                 self, name, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,
-                             topics.ADHESION_EVENTS.name], every=100)
+                             topics.ADHESION_EVENTS.name], every=100,
+                publishers={topics.ADHESION_STATE.name: self.states,
+                            topics.ADHESION_EVENTS.name: self.events})
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
             self.finished = False

@@ -106,7 +106,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self.create_subscription(cls, topic, self._callback(topic, kind, fields),
                                          sensor_qos)
             self.reporter = StreamReporter(
-                self, name, [*self.received, topics.CREEP_FORCES.name], every=100)
+                self, name, [*self.received, topics.CREEP_FORCES.name], every=100,
+                publishers={topics.CREEP_FORCES.name: self.publisher})
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
             self._last_level = 0

@@ -57,7 +57,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.skip_until = (None if self.first_ns is None
                                else self.first_ns + int(p["start_offset_s"] * 1e9))
             self.consumers = [c for c in p["consumers"] if c]
-            self.reporter = StreamReporter(self, name, self.pub, every=500)
+            self.reporter = StreamReporter(self, name, self.pub, every=500, publishers=self.pub)
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
             self.lead_ns = int(p["lead_s"] * 1e9)
