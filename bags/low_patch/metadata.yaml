@@ -1,0 +1,199 @@
+rosbag2_bagfile_information:
+  version: 9
+  storage_identifier: mcap
+  duration:
+    nanoseconds: 53040000000
+  starting_time:
+    nanoseconds_since_epoch: 0
+  message_count: 63893
+  topics_with_message_count:
+  - topic_metadata:
+      name: /wheelset/imu
+      type: sensor_msgs/msg/Imu
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
+    message_count: 10609
+  - topic_metadata:
+      name: /bogie/imu
+      type: sensor_msgs/msg/Imu
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
+    message_count: 10609
+  - topic_metadata:
+      name: /suspension/deflection
+      type: rail_adhesion_msgs/msg/SuspensionDeflection
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_d1e49224d223bd2a0155f9df66f4133ffb32f6bda5b7d69031777a2f16e1c100
+    message_count: 10609
+  - topic_metadata:
+      name: /train/position
+      type: rail_adhesion_msgs/msg/TrackPosition
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_4461be08e5f51b17472a0d038747f4afb38f4905721d59ff25ee19f654673091
+    message_count: 10609
+  - topic_metadata:
+      name: /sim/ground_truth
+      type: rail_adhesion_msgs/msg/GroundTruth
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_a687803926327335dddd863f23ee5baf5cad28b402f59e3de6c739ff162a2244
+    message_count: 10609
+  - topic_metadata:
+      name: /adhesion/creep_forces
+      type: rail_adhesion_msgs/msg/CreepForceEstimate
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_0dbd74c81a783772031a5cfec0cbd3b477dd3e6cf00d577e945b01b0a4d46fc6
+    message_count: 10609
+  - topic_metadata:
+      name: /adhesion/state
+      type: rail_adhesion_msgs/msg/AdhesionState
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_5c4bb883d82d070b3e381fcc4986caceebdadb552a55ef23b3f2ca54d48552f2
+    message_count: 239
+  - topic_metadata:
+      name: /adhesion/events
+      type: rail_adhesion_msgs/msg/AdhesionEvent
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_ad436a5aec00d396cd2268dcca7fb7f385cb34ad1abd05c29470b1bc7ae66b6c
+    message_count: 0
+  compression_format: ''
+  compression_mode: ''
+  relative_file_paths:
+  - low_patch_0.mcap
+  files:
+  - path: low_patch_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: 0
+    duration:
+      nanoseconds: 53040000000
+    message_count: 63893
+  custom_data:
+    scenario_name: low_patch
+  ros_distro: kilted
