@@ -63,6 +63,7 @@ F_y = F_yL + F_yR, M_z = a (F_xR − F_xL).
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -103,6 +104,9 @@ SOURCE = "detector.yaml"
 
 # ---------------------------------------------------------------------------------------------
 # Outputs (fields of AdhesionState.msg / AdhesionEvent.msg)
+
+
+WINDOW_HISTORY = 2000  # window states kept for diagnostics (10 km at the default 5 m hop)
 
 
 @dataclass(frozen=True)
@@ -466,7 +470,8 @@ class Detector:
         self._run: list[_WindowResult] = []     # consecutive low windows (before opening)
         self._not_low = 0
         self._last_x = -math.inf
-        self.windows: list[AdhesionState] = []  # every window state so far (diagnostics)
+        # the latest window states (diagnostics); bounded so an endless run keeps flat memory
+        self.windows: deque[AdhesionState] = deque(maxlen=WINDOW_HISTORY)
 
     # -- streaming input ---------------------------------------------------------------------
     def update(self, t_s: float, chainage_m: float, lateral_force_n: float,
