@@ -323,6 +323,46 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     return bad
 
 
+class ProducerPhase:
+    """Start and end of a producer node (simulator, replay): it starts once its consumers are
+    up and every link of the graph is matched, and after its last message waits for them to
+    report that they have finished — or gives up after the configured timeouts."""
+
+    WAITING, RUNNING, GAVE_UP = "waiting", "running", "gave up"
+
+    def __init__(self, monitor: StreamMonitor, consumers: Iterable[str], start_timeout_s: float,
+                 linger_s: float) -> None:
+        self.monitor = monitor
+        self.consumers = list(consumers)
+        self.start_timeout_s = start_timeout_s
+        self.linger_s = linger_s
+        self.created = time.monotonic()
+        self.started: float | None = None
+        self.finished_at: float | None = None
+
+    def start(self, publishers: dict) -> str:
+        """WAITING, RUNNING (from now on) or GAVE_UP (the consumers never appeared)."""
+        if self.started is not None:
+            return self.RUNNING
+        if self.monitor.ready(self.consumers, publishers):
+            self.started = time.monotonic()
+            return self.RUNNING
+        if time.monotonic() - self.created > self.start_timeout_s:
+            return self.GAVE_UP
+        return self.WAITING
+
+    def end(self) -> bool | None:
+        """Call after the last message, repeatedly: None while waiting for the consumers, True
+        once they have all finished, False when they did not within ``linger_s``."""
+        if self.finished_at is None:
+            self.finished_at = time.monotonic()
+        if self.monitor.all_finished(self.consumers):
+            return True
+        if time.monotonic() - self.finished_at > self.linger_s:
+            return False
+        return None
+
+
 # -- diagnostics ------------------------------------------------------------------------------
 
 class Diagnostics:

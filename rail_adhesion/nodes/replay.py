@@ -10,6 +10,7 @@ import time
 
 from rail_adhesion.nodes._common import (
     Diagnostics,
+    ProducerPhase,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
@@ -65,24 +66,20 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.next_clock = 0
             self.running = False
             self.done = False
-            self.finished_at = None
-            self.created = time.monotonic()
-            self.started = None
+            self.phase = ProducerPhase(self.monitor, self.consumers, p["start_timeout_s"],
+                                       p["linger_s"])
             self.published = 0
             self.reporter.publish()
             self.create_timer(0.001 if p["rate"] == 0 else 0.005, self._tick)
-
-        def _ready(self) -> bool:
-            return self.monitor.ready(self.consumers, self.pub)
 
         def _tick(self) -> None:
             if self.done:
                 return
             if not self.running:
-                if self._ready():
+                phase = self.phase.start(self.pub)
+                if phase == ProducerPhase.RUNNING:
                     self.running = True
-                    self.started = time.monotonic()
-                elif time.monotonic() - self.created > self.p["start_timeout_s"]:
+                elif phase == ProducerPhase.GAVE_UP:
                     self.get_logger().error("consumers did not appear; giving up")
                     self.done = True
                 return
@@ -96,7 +93,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     self.pending = next(self.messages, None)
                     continue
                 if self.p["rate"] > 0:
-                    due = (time.monotonic() - self.started) * self.p["rate"]
+                    due = (time.monotonic() - self.phase.started) * self.p["rate"]
                     if (t_ns - self.skip_until) * 1e-9 > due:
                         break
                 elif self.monitor.behind(self.consumers, t_ns, self.lead_ns):
@@ -115,14 +112,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 "messages published": self.published})
 
         def _linger(self) -> None:
-            if self.finished_at is None:
-                self.finished_at = time.monotonic()
+            if self.phase.finished_at is None:
                 self.reporter.publish(finished=True)
                 self.get_logger().info(f"replayed {self.published} messages")
-            if self.monitor.all_finished(self.consumers):
-                self.done = True
-            elif time.monotonic() - self.finished_at > self.p["linger_s"]:
-                self.done = True
+            self.done = self.phase.end() is not None
 
     return ReplayNode()
 

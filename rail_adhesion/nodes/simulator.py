@@ -15,6 +15,7 @@ import time
 
 from rail_adhesion.nodes._common import (
     Diagnostics,
+    ProducerPhase,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
@@ -79,30 +80,25 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.diagnostics = Diagnostics(self, name)
             self.published = 0
             self.running = False
-            self.finished_at = None
+            self.phase = ProducerPhase(self.monitor, self.consumers, p["start_timeout_s"],
+                                       p["linger_s"])
             self.done = False
-            self.created = time.monotonic()
-            self.started = None
             self.lead_ns = int(p["lead_s"] * 1e9)
             self.reporter.publish()
             period = 0.001 if p["pace"] == "max" else 0.005
             self.timer = self.create_timer(period, self._tick)
 
-        # -- start: wait until every consumer is up and subscribed -------------------------
-        def _ready(self) -> bool:
-            return self.monitor.ready(self.consumers, self.pub)
-
         def _tick(self) -> None:
             if self.done:
                 return
             if not self.running:
-                if self._ready():
+                phase = self.phase.start(self.pub)
+                if phase == ProducerPhase.RUNNING:
                     self.running = True
-                    self.started = time.monotonic()
                     self.get_logger().info(
                         f"scenario {self.scenario.name}: {self.sim.n_samples} samples at "
                         f"{self.sim.rate_hz:g} Hz, pace {self.p['pace']}")
-                elif time.monotonic() - self.created > self.p["start_timeout_s"]:
+                elif phase == ProducerPhase.GAVE_UP:
                     self.get_logger().error(
                         f"consumers {self.consumers} did not appear within "
                         f"{self.p['start_timeout_s']} s; giving up")
@@ -115,7 +111,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             # from a queue); realtime additionally waits for the scaled wall clock.
             sim_time = math.inf
             if self.p["pace"] == "realtime":
-                sim_time = (time.monotonic() - self.started) * self.p["real_time_factor"]
+                sim_time = (time.monotonic() - self.phase.started) * self.p["real_time_factor"]
             for _ in range(self.p["batch"]):
                 if (self.sim.done or self._next_time() > sim_time
                         or not self._may_publish()):
@@ -161,21 +157,19 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.diagnostics.tick()
 
         def _linger(self) -> None:
-            if self.finished_at is None:
-                self.finished_at = time.monotonic()
+            if self.phase.finished_at is None:
                 self.reporter.publish(finished=True)
-                elapsed = self.finished_at - self.started
+                elapsed = time.monotonic() - self.phase.started
                 self.get_logger().info(
                     f"published {self.published} samples in {elapsed:.1f} s "
                     f"({self.sim.n_samples / self.sim.rate_hz / max(elapsed, 1e-9):.1f}x real "
                     "time)")
                 self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
                                          {"samples published": self.published})
-            if self.monitor.all_finished(self.consumers):
-                self.done = True
-            elif time.monotonic() - self.finished_at > self.p["linger_s"]:
+            outcome = self.phase.end()
+            if outcome is False:
                 self.get_logger().warning("consumers did not finish; stopping anyway")
-                self.done = True
+            self.done = outcome is not None
 
     return SimulatorNode()
 
