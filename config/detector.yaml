@@ -13,10 +13,13 @@
 detector:
   ros__parameters:
     # -- windows (§8.5) -------------------------------------------------------------------------
-    window_length_m: 30.0         # [m] distance window of one slope fit (§8.5: 20-50 m). 30 m keeps
-                                  #   >= 5 windows at >= 2/3 patch fraction for a 30 m patch at a
-                                  #   5 m hop, and ~1 s of data at 30 m/s against the slowest
-                                  #   wheelset mode (tau 0.1-0.35 s, §4.4)
+    window_length_m: 20.0         # [m] distance window of one slope fit (§8.5: 20-50 m). 20 m puts
+                                  #   3 windows (open_after_windows) wholly inside a 30 m patch at a
+                                  #   5 m hop: the response-bank evidence of a window that is partly
+                                  #   Dry is dominated by its Dry part (measured: a Dry 20 m stretch
+                                  #   scores -400 to -9000, a Low one +200 to +450), so only wholly
+                                  #   covered windows turn low; 20 m is still ~0.7 s at 30 m/s
+                                  #   against the slowest wheelset mode (tau 0.1-0.35 s, §4.4)
     window_hop_m: 5.0             # [m] spacing of window ends (overlap = length - hop); a multiple of
                                   #   bin_length_m. Sets the event localisation granularity before the
                                   #   change-point refinement
@@ -78,6 +81,21 @@ detector:
                                   #   per-wheel force from M_z/(2a) and F_y/2 (§8.3, §8.5): a force
                                   #   above a preset's friction limit excludes it, whatever the creepage
     saturation_margin: 0.1        # [-] allowance above mu0 Q (linear spin is not friction-bounded, §2.5)
+
+    # -- dynamic-response evidence (rail_adhesion.response_bank, published with each estimate) -------
+    response_weight: 0.1          # [-] tempering of the bank's summed per-sample log-likelihoods
+                                  #   (they count every 2 ms sample as independent; model errors are
+                                  #   correlated over ~0.1 s, hence ~1/50 would be the strict value,
+                                  #   0.1 keeps a 30 m Low patch decisive). 0 switches the bank off
+    response_min_coverage: 0.8    # [-] share of a window's samples that must carry bank outputs
+    response_max_nis_ratio: 6.0   # [-] the bank is used only if its best hypothesis has a window
+                                  #   mean NIS <= this x 5 dof: in flange contact, or with a sensor
+                                  #   fault, every linear creep model misfits and the bank says nothing.
+                                  #   Measured: creep-only windows 2.7-3.3 at the configured sensor
+                                  #   noise, ~4x that with twice the noise (noise_scale 2 runs);
+                                  #   flange contact 50-460
+    response_flange_nis_ratio: 10.0  # [-] above this x 5 dof the misfit itself flags the window as
+                                  #   flange contact (§8.5 flange logic applies); >= the above
 
     # -- flange contact (§4.2, §4.4, §7.2, §8.5) --------------------------------------------------
     flange_window_fraction: 0.3   # [-] a window is in flange contact if the caller's flange_hint is

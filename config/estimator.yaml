@@ -83,6 +83,41 @@ estimator:
       divergence_std_factor: 20.0  # [-] reset when a force std exceeds this × its initial_std
                                   #   (covariance blow-up; a 20 s sensor dropout stays below)
 
+    response_bank:                # dynamic-response likelihood bank (rail_adhesion.response_bank):
+                                  #   one steady-state Kalman filter per distinct preset slope ratio
+                                  #   (k_A + k_S)/2 on the §4.3 linear model with linear creep; its
+                                  #   per-sample innovation log-likelihoods are published with every
+                                  #   estimate and give the detector Dry/Wet vs Low/Very Low from
+                                  #   the raw readings (no errors-in-variables, §8.4)
+      enabled: true               # needs all five blocks z1-z5 enabled at one rate; off otherwise
+      irregularity_level: low     # German-spectrum level of the y_t shaping filter (§5.3): low or
+                                  #   high. The unit does not know the track's level; low is the
+                                  #   well-maintained main line (measured: dry windows on high-level
+                                  #   track still favour the dry slope)
+      lateral_accel_m2ps3: 1.0e-3 # [(m/s²)²/Hz] unmodelled wheelset lateral acceleration (spin,
+                                  #   profile and load-transfer terms the linear model leaves out).
+                                  #   Tuned on the suite's s01, s02, s04, s07 (truth known): 1e-2
+                                  #   gave 9 % of Wet windows at 22 m/s favouring Low, 1e-3 2 %, with
+                                  #   every Low/Very Low window of s01 and s07 still favouring Low;
+                                  #   1e-4 lost Low windows on the noisier s02
+      yaw_accel_rad2ps3: 1.0e-2   # [(rad/s²)²/Hz] unmodelled wheelset yaw acceleration (same runs)
+      residual_force_n2ps: 1.0e+2 # [N²/s] random walk of the residual lateral force F_r: absorbs
+                                  #   the quasi-static misfit (steady-curving saturation, offsets
+                                  #   left by the auto-zero) within ~10 s so that the likelihood
+                                  #   rests on the dynamic response, which the slope changes
+      residual_moment_n2m2ps: 1.0e+2  # [N² m²/s] random walk of the residual yaw moment M_r
+      settle_s: 0.5               # [s] no likelihood for this long after a (re)start (the
+                                  #   filters' initial transient; the slowest pole is ~0.1 s)
+      speed_relative_tolerance: 0.02  # [-] rebuild the bank (DARE per hypothesis) when the speed
+                                  #   leaves ±2 % of the speed it was built for; built models are
+                                  #   cached (32 speeds)
+      operating_creepage: 5.0e-4  # [-] each hypothesis uses its preset's tangent slope dF/ds / f11
+                                  #   at this longitudinal creepage (response_bank.
+                                  #   tangent_slope_ratio): the irregularity-driven s_x on straight
+                                  #   Dry track is 2.5-6e-4 rms (suite, truth), where Low and Very
+                                  #   Low are already saturating (tangent 0.19 / 0.10 against
+                                  #   (k_A+k_S)/2 = 0.4 / 0.2). 0 = the small-creepage ratios
+
     process_noise:                # intensities of the white noises w in ẋ = Ax + Bu + Gw
       lateral_force_n2ps: 2.3e+6  # q_F [N²/s], random walk of F_y. Method above gives 7.7e+4 for
                                   #   ω ≈ 150 rad/s; first simulator pass (default scenario without

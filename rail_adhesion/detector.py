@@ -180,6 +180,10 @@ class DetectorConfig:
     prior_probabilities: tuple[float, float, float, float] = (0.25, 0.25, 0.25, 0.25)
     saturation_check: bool = True
     saturation_margin: float = 0.1
+    response_weight: float = 0.1
+    response_min_coverage: float = 0.8
+    response_max_nis_ratio: float = 6.0
+    response_flange_nis_ratio: float = 10.0
     flange_window_fraction: float = 0.3
     flange_clearance_fraction: float = 0.9
     flange_evidence_factor: float = 0.3
@@ -217,6 +221,10 @@ _NUMBER_RULES: dict[str, dict[str, float]] = {
     "slope_ratio_model_std_longitudinal": {"gt": 0.0},
     "max_model_distance_sigma": {"gt": 0.0},
     "saturation_margin": {"ge": 0.0},
+    "response_weight": {"ge": 0.0},
+    "response_min_coverage": {"gt": 0.0, "le": 1.0},
+    "response_max_nis_ratio": {"gt": 0.0},
+    "response_flange_nis_ratio": {"gt": 0.0},
     "flange_window_fraction": {"gt": 0.0, "le": 1.0},
     "flange_clearance_fraction": {"gt": 0.0},
     "flange_evidence_factor": {"gt": 0.0, "le": 1.0},
@@ -300,6 +308,9 @@ def detector_config_from_dict(d: Any, source: str = SOURCE) -> DetectorConfig:
     if cfg.window_hop_m > cfg.window_length_m:
         raise ConfigError(source, prefix + "window_hop_m",
                           f"must be <= window_length_m (got {cfg.window_hop_m:g} m)")
+    if cfg.response_flange_nis_ratio < cfg.response_max_nis_ratio:
+        raise ConfigError(source, prefix + "response_flange_nis_ratio",
+                          f"must be >= response_max_nis_ratio ({cfg.response_max_nis_ratio:g})")
     if cfg.window_bins < cfg.min_bins_per_fit:
         raise ConfigError(source, prefix + "min_bins_per_fit",
                           f"exceeds the bins per window ({cfg.window_bins})")
@@ -390,7 +401,11 @@ def creep_only_cant_deficiency_limit_mps2(vehicle, preset: AdhesionPreset,
 # Bins
 
 _FIELDS = ("n", "t_first", "t_last", "x_first", "x_last", "f_y", "m_z", "s_y", "s_x",
-           "var_f", "var_m", "n_var", "n_hint", "n_hint_true")
+           "var_f", "var_m", "n_var", "n_hint", "n_hint_true", "n_bank",
+           "ll_0", "ll_1", "ll_2", "ll_3", "nis_0", "nis_1", "nis_2", "nis_3")
+_LL = ("ll_0", "ll_1", "ll_2", "ll_3")
+_NIS = ("nis_0", "nis_1", "nis_2", "nis_3")
+BANK_DOF = 5  # the response bank's blocks z1-z5
 
 
 @dataclass
@@ -412,6 +427,15 @@ class _Bin:
     n_var: int = 0
     n_hint: int = 0
     n_hint_true: int = 0
+    n_bank: int = 0
+    ll_0: float = 0.0
+    ll_1: float = 0.0
+    ll_2: float = 0.0
+    ll_3: float = 0.0
+    nis_0: float = 0.0
+    nis_1: float = 0.0
+    nis_2: float = 0.0
+    nis_3: float = 0.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -477,9 +501,14 @@ class Detector:
     def update(self, t_s: float, chainage_m: float, lateral_force_n: float,
                yaw_moment_nm: float, creepage_y: float, creepage_x_left: float,
                covariance: ArrayLike | None = None,
-               flange_hint: bool | None = None) -> list[AdhesionState | AdhesionEvent]:
+               flange_hint: bool | None = None,
+               response_log_likelihood: Sequence[float] | None = None,
+               response_nis: Sequence[float] | None = None,
+               ) -> list[AdhesionState | AdhesionEvent]:
         """Add one estimate. ``covariance`` = 2×2 covariance of (F̂_y, M̂_z) or None;
-        ``flange_hint`` = caller's flange-contact indication for this sample, or None."""
+        ``flange_hint`` = caller's flange-contact indication for this sample, or None;
+        ``response_log_likelihood``, ``response_nis`` = the estimator's response-bank outputs
+        per condition (:mod:`rail_adhesion.response_bank`), or None / NaN when it gave none."""
         x = float(chainage_m)
         if not x >= self._last_x:
             self.rejected_samples += 1
@@ -501,7 +530,8 @@ class Detector:
             c = np.asarray(covariance, float)
             var_f, var_m = float(c[0, 0]), float(c[1, 1])
         _add_sample(self._cur, float(t_s), x, float(lateral_force_n), float(yaw_moment_nm),
-                    float(creepage_y), float(creepage_x_left), var_f, var_m, flange_hint)
+                    float(creepage_y), float(creepage_x_left), var_f, var_m, flange_hint,
+                    response_log_likelihood, response_nis)
         return out
 
     def finish(self) -> list[AdhesionState | AdhesionEvent]:
@@ -618,6 +648,8 @@ class Detector:
         # -- flange (a): caller's hint; (b): quasi-static displacement from ŝ_xL ----------
         hint = arr["hint"]
         flange = bool(hint.mean() >= cfg.flange_window_fraction) if hint.size else False
+        # (d): every linear creep hypothesis of the response bank misfits (flange impacts)
+        flange = flange or self._response_misfit(arr)
         use_x = float(np.mean(np.abs(kappa))) >= cfg.longitudinal_min_curvature_per_m
 
         chans: dict[str, dict[str, Any]] = {}
@@ -675,7 +707,11 @@ class Detector:
         excitation = float(np.mean(sy * sy) + (np.mean(sx * sx) if use_x else 0.0))
         ry = chans["y"]["ratio"] if "y" in chans else math.nan
         rx = chans["x"]["ratio"] if "x" in chans else math.nan
-        if not chans:
+        # the bank is not skipped on the flange flags above: those come from the estimated
+        # creepages, which can be biased (§8.4); true flange contact shows as the bank's own
+        # misfit (NIS), which _response_evidence checks
+        bank = self._response_evidence(arr)
+        if not chans and bank is None and not flange:
             return unknown(excitation, ry, rx, flange)
 
         # -- per-preset expected ratios at the observed creepages (§8.2) ---------------------
@@ -706,8 +742,18 @@ class Detector:
         z2 = np.zeros(len(CONDITIONS))
         for k, ch in chans.items():
             z2 += ((ch["ratio"] - preds[k]) / ch["sigma"]) ** 2
-        if math.sqrt(float(z2.min()) / len(chans)) > cfg.max_model_distance_sigma:
-            return unknown(excitation, ry, rx, flange)
+        if chans and math.sqrt(float(z2.min()) / len(chans)) > cfg.max_model_distance_sigma:
+            if bank is None:
+                return unknown(excitation, ry, rx, flange)
+            ll = np.zeros(len(CONDITIONS))  # the fits are off (estimate error): the bank decides
+        if bank is not None:
+            # The bank decides between the pairs {Dry, Wet} and {Low, Very Low} (raw readings,
+            # no errors-in-variables bias, §8.4); the slope fits keep only the split inside
+            # each pair (Dry/Wet through saturation §8.3, Low/Very Low through the ratios).
+            pair = (np.array([0, 1]), np.array([2, 3]))
+            for idx in pair:
+                ll[idx] -= ll[idx].max()
+            ll = ll + bank
 
         # -- saturation check (§8.3, §8.5): per-wheel force vs μ0 Q --------------------------
         if cfg.saturation_check:
@@ -735,7 +781,54 @@ class Detector:
         st = AdhesionState(stamp, "track", x1, x0, cls, probs, True, excitation, float(ry),
                            float(rx), probs[cls], bool(flange))
         ratios = [r for r in (ry, rx) if math.isfinite(r)]
-        return _WindowResult(st, start, end, cls in _LOW_CODES, min(ratios))
+        return _WindowResult(st, start, end, cls in _LOW_CODES,
+                             min(ratios) if ratios else math.nan)
+
+    def _response_stats(self, arr: Mapping[str, np.ndarray]
+                        ) -> tuple[np.ndarray, np.ndarray] | None:
+        """(summed log-likelihood, mean NIS) per hypothesis over the window's bank samples, or
+        None when the bank is off or covers less than ``response_min_coverage``."""
+        cfg = self.config
+        if cfg.response_weight <= 0.0:
+            return None
+        n_bank = float(arr["n_bank"].sum())
+        if n_bank <= 0 or n_bank < cfg.response_min_coverage * float(arr["n"].sum()):
+            return None
+        ll = np.array([float(arr[k].sum()) for k in _LL])
+        return ll, np.array([float(arr[k].sum()) for k in _NIS]) / n_bank
+
+    def _response_misfit(self, arr: Mapping[str, np.ndarray]) -> bool:
+        """True when the bank covers the window and even its best hypothesis misfits (mean
+        NIS above ``response_max_nis_ratio`` × 5 dof): no linear creep law explains the
+        motion — flange contact (§4.2), the case the bank is not built for, or a sensor fault.
+        The threshold is ``response_flange_nis_ratio`` × 5 dof, above the usability limit: the
+        bank's noise model is the estimator's, and noisier sensors alone raise the NIS."""
+        stats = self._response_stats(arr)
+        return stats is not None and float(stats[1].min()) > (
+            self.config.response_flange_nis_ratio * BANK_DOF)
+
+    def _response_evidence(self, arr: Mapping[str, np.ndarray]) -> np.ndarray | None:
+        """Tempered log-likelihoods of the response bank over the window (§8.4 alternative to
+        the slope fits; :mod:`rail_adhesion.response_bank`), or None when it cannot be used.
+
+        Usable when ≥ ``response_min_coverage`` of the window's samples carry bank outputs and
+        the best hypothesis is consistent (mean NIS ≤ ``response_max_nis_ratio`` × 5 dof; in
+        flange contact every hypothesis misfits by orders of magnitude). The bank separates
+        Dry/Wet from Low/Very Low (its hypotheses differ in the creep slope); Dry vs Wet have the
+        same slope (§8.3) and Low vs Very Low are both saturated in the irregularity response,
+        where a linear creep model cannot rank them (measured), so each pair gets the better of
+        its two log-likelihoods and the split inside a pair is left to the other evidence.
+        ``response_weight`` tempers the per-sample log-likelihoods, which treat every sample
+        as independent although model errors are correlated over the window."""
+        cfg = self.config
+        stats = self._response_stats(arr)
+        if stats is None or float(stats[1].min()) > cfg.response_max_nis_ratio * BANK_DOF:
+            return None
+        ll = stats[0]
+        normal = max(ll[0], ll[1])
+        low = max(ll[2], ll[3])
+        out = np.array([normal, normal, low, low]) - max(normal, low)
+        return cfg.response_weight * out
 
     # -- events -------------------------------------------------------------------------------
     def _events(self, res: _WindowResult) -> list[AdhesionEvent]:
@@ -815,6 +908,9 @@ class Detector:
             return mid
         half = cfg.window_bins // 2
         arr = self._bin_arrays(win.start_bin - half, win.end_bin + half)
+        bank = self._localise_response(arr, win, edge)
+        if bank is not None:
+            return bank
         ok = np.isfinite(arr["s_y"]) & np.isfinite(arr["f_y"]) & np.isfinite(arr["m_z"]) \
             & np.isfinite(arr["s_x"])
         idx = arr["index"][ok]
@@ -849,6 +945,27 @@ class Detector:
         return float(idx[best] * bl) if best < idx.size else float((idx[-1] + 1) * bl)
 
 
+    def _localise_response(self, arr: Mapping[str, np.ndarray], win: _WindowResult,
+                           edge: str) -> float | None:
+        """Change point of the response-bank evidence (maximum-likelihood split): with d_i =
+        the bin's log-likelihood of {Low, Very Low} over {Dry, Wet}, the start of a patch is
+        the split k maximising Σ_{i≥k} d_i − Σ_{i<k} d_i over the window's bins ± half a
+        window (the end: the mirror). None when the bins do not carry usable bank outputs
+        (then the slope fits localise)."""
+        cfg = self.config
+        if arr["n"].size < 2 or self._response_evidence(arr) is None:
+            return None
+        d = np.maximum(arr["ll_2"], arr["ll_3"]) - np.maximum(arr["ll_0"], arr["ll_1"])
+        sign = 1.0 if edge == "start" else -1.0
+        # score(k) = Σ_{i≥k} d_i − Σ_{i<k} d_i = total − 2 prefix_k (start edge)
+        prefix = np.concatenate([[0.0], np.cumsum(d)])
+        score = sign * (prefix[-1] - 2.0 * prefix)
+        idx = arr["index"]
+        best = int(np.argmax(score))  # over the window ± half a window (the first/last low
+        bl = cfg.bin_length_m          # window may start up to a hop after the true edge)
+        return float(idx[best] * bl) if best < idx.size else float((idx[-1] + 1) * bl)
+
+
 def _prefix_sse(f: np.ndarray, s: np.ndarray, intercept: bool) -> np.ndarray:
     """SSE of the best fit f ≈ b s (+ c) over the first k points, k = 0..n (0 for k < 2)."""
     z = np.zeros(1)
@@ -874,7 +991,8 @@ def _log_norm_cdf(z: float) -> float:
     return max(math.log(max(0.5 * math.erfc(-z / math.sqrt(2.0)), 1e-300)), math.log(1e-12))
 
 
-def _add_sample(b: _Bin, t, x, f_y, m_z, s_y, s_x, var_f, var_m, hint) -> None:
+def _add_sample(b: _Bin, t, x, f_y, m_z, s_y, s_x, var_f, var_m, hint, ll=None,
+                nis=None) -> None:
     if b.n == 0:
         b.t_first, b.x_first = t, x
     b.n += 1
@@ -890,6 +1008,19 @@ def _add_sample(b: _Bin, t, x, f_y, m_z, s_y, s_x, var_f, var_m, hint) -> None:
     if hint is not None:
         b.n_hint += 1
         b.n_hint_true += int(bool(hint))
+    if ll is not None and nis is not None:
+        l0, l1, l2, l3 = (float(v) for v in ll)
+        q0, q1, q2, q3 = (float(v) for v in nis)
+        if all(math.isfinite(v) for v in (l0, l1, l2, l3, q0, q1, q2, q3)):
+            b.n_bank += 1
+            b.ll_0 += l0
+            b.ll_1 += l1
+            b.ll_2 += l2
+            b.ll_3 += l3
+            b.nis_0 += q0
+            b.nis_1 += q1
+            b.nis_2 += q2
+            b.nis_3 += q3
 
 
 def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
@@ -897,10 +1028,13 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
                  creepage_y: ArrayLike, creepage_x_left: ArrayLike,
                  covariance: ArrayLike | None = None, flange_hint: ArrayLike | None = None,
                  presets: Mapping[str, AdhesionPreset] | None = None,
+                 response_log_likelihood: ArrayLike | None = None,
+                 response_nis: ArrayLike | None = None,
                  ) -> list[AdhesionState | AdhesionEvent]:
     """Whole-run detection over arrays; identical to streaming + ``finish()``.
 
-    ``covariance``: (n, 2, 2) array or None; ``flange_hint``: (n,) bool array or None. The bins
+    ``covariance``: (n, 2, 2) array or None; ``flange_hint``: (n,) bool array or None;
+    ``response_log_likelihood``, ``response_nis``: (n, 4) arrays or None. The bins
     are accumulated vectorised (sequential ``np.bincount`` sums, the same additions in the same
     order as the streaming path) and fed through the same window and event logic.
     """
@@ -941,11 +1075,21 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
     n_hint = np.bincount(inv, weights=hint_known[sel].astype(float), minlength=uniq.size)
     n_true = np.bincount(inv, weights=hint_true[sel].astype(float), minlength=uniq.size)
     sf, sm, sy, sx = sums(f_y), sums(m_z), sums(s_y), sums(s_x)
+    if response_log_likelihood is None or response_nis is None:
+        ll = nis = np.full((n, 4), np.nan)
+    else:
+        ll = np.asarray(response_log_likelihood, float).reshape(n, 4)
+        nis = np.asarray(response_nis, float).reshape(n, 4)
+    good_bank = (np.isfinite(ll) & np.isfinite(nis)).all(axis=1)[sel]
+    n_bank = np.bincount(inv, weights=good_bank.astype(float), minlength=uniq.size)
+    bank_sums = [np.bincount(inv, weights=np.where(good_bank, a[sel, j], 0.0),
+                             minlength=uniq.size) for a in (ll, nis) for j in range(4)]
     ts, xs = t[sel], x[sel]
     bins = []
     for i, k in enumerate(uniq):
         bins.append(_Bin(int(k), int(counts[i]), float(ts[first[i]]), float(ts[last[i]]),
                          float(xs[first[i]]), float(xs[last[i]]), float(sf[i]), float(sm[i]),
                          float(sy[i]), float(sx[i]), float(s_var_f[i]), float(s_var_m[i]),
-                         int(n_var[i]), int(n_hint[i]), int(n_true[i])))
+                         int(n_var[i]), int(n_hint[i]), int(n_true[i]), int(n_bank[i]),
+                         *(float(b[i]) for b in bank_sums)))
     return det._add_bins(bins)

@@ -88,6 +88,8 @@ class EstimateRecord:
     state_variance: np.ndarray  # (n, 8)
     nis: np.ndarray
     nis_dof: np.ndarray
+    response_log_likelihood: np.ndarray  # (n, 4), NaN where the bank gave none
+    response_nis: np.ndarray  # (n, 4)
     estimates: list = field(default_factory=list, repr=False)
 
     @classmethod
@@ -103,7 +105,11 @@ class EstimateRecord:
             creepage_longitudinal_left=col("creepage_longitudinal_left"),
             state=np.array([e.state for e in estimates]).reshape(-1, 8),
             state_variance=np.array([e.state_variance for e in estimates]).reshape(-1, 8),
-            nis=col("nis"), nis_dof=col("nis_dof"), estimates=list(estimates))
+            nis=col("nis"), nis_dof=col("nis_dof"),
+            response_log_likelihood=np.array(
+                [e.response_log_likelihood for e in estimates], float).reshape(-1, 4),
+            response_nis=np.array([e.response_nis for e in estimates], float).reshape(-1, 4),
+            estimates=list(estimates))
 
 
 def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None
@@ -139,7 +145,8 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
         cov = ((float(cov[0, 0]), float(cov[0, 1])), (float(cov[1, 0]), float(cov[1, 1])))
         outputs += stage.feed(t_ns * 1e-9, float(e.chainage_m), float(e.lateral_force_n),
                               float(e.yaw_moment_nm), float(e.creepage_lateral),
-                              float(e.creepage_longitudinal_left), cov)
+                              float(e.creepage_longitudinal_left), cov,
+                              e.response_log_likelihood, e.response_nis)
     outputs += stage.finish()
     return outputs
 

@@ -54,6 +54,7 @@ from rail_adhesion.estimator_model import (
     discretise,
     observability_report,
 )
+from rail_adhesion.response_bank import BANK_SENSORS, ResponseBank, ResponseBankConfig
 from rail_adhesion.vehicle import ConfigError, default_config_dir, load_yaml
 
 __all__ = [
@@ -151,6 +152,7 @@ class EstimatorConfig:
     calibration: CalibrationConfig = field(default_factory=CalibrationConfig)
     force_model: ForceModelConfig = field(default_factory=ForceModelConfig)
     gating: GatingConfig = field(default_factory=GatingConfig)
+    response_bank: ResponseBankConfig = field(default_factory=ResponseBankConfig)
     source: str = SOURCE
 
     @property
@@ -175,7 +177,7 @@ class EstimatorConfig:
         for key in ("process_noise", "initial_std"):
             if key in changes:
                 changes[key] = {**getattr(self, key), **changes[key]}
-        for key in ("calibration", "force_model", "gating"):
+        for key in ("calibration", "force_model", "gating", "response_bank"):
             if isinstance(changes.get(key), Mapping):
                 changes[key] = dataclasses.replace(getattr(self, key), **changes[key])
         return dataclasses.replace(self, sensors=sensors, **changes)
@@ -194,8 +196,11 @@ _TOP_KEYS = {
     "mode", "backend", "use_curve_inputs", "accel_roll_term", "bias_robust_observability",
     "dt_relative_tolerance", "dt_cache_size", "max_predict_step_s", "min_speed_mps",
     "covariance_check_interval", "process_noise", "initial_std", "sensors", "calibration",
-    "force_model", "gating",
+    "force_model", "gating", "response_bank",
 }
+_RESPONSE_BANK_KEYS = {"enabled", "irregularity_level", "lateral_accel_m2ps3",
+                       "yaw_accel_rad2ps3", "residual_force_n2ps", "residual_moment_n2m2ps",
+                       "settle_s", "speed_relative_tolerance", "operating_creepage"}
 _FORCE_MODEL_KEYS = {"lateral_force", "yaw_moment", "lateral_rate_decay_per_s",
                      "yaw_rate_decay_per_s"}
 _GATING_KEYS = {"enabled", "nis_threshold", "max_consecutive_rejections",
@@ -342,6 +347,28 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
         max_gap_s=ck.number(cal["max_gap_s"], key("calibration.max_gap_s"), gt=0.0),
         sensors=tuple(str(n) for n in cal_sensors),
     )
+    rb = ck.mapping(top["response_bank"], key("response_bank"), _RESPONSE_BANK_KEYS)
+
+    def rbk(k: str) -> str:
+        return key(f"response_bank.{k}")
+
+    response_bank = ResponseBankConfig(
+        enabled=ck.boolean(rb["enabled"], rbk("enabled")),
+        irregularity_level=ck.choice(rb["irregularity_level"], rbk("irregularity_level"),
+                                     ("low", "high")),
+        lateral_accel_m2ps3=ck.number(rb["lateral_accel_m2ps3"], rbk("lateral_accel_m2ps3"),
+                                      gt=0.0),
+        yaw_accel_rad2ps3=ck.number(rb["yaw_accel_rad2ps3"], rbk("yaw_accel_rad2ps3"), gt=0.0),
+        residual_force_n2ps=ck.number(rb["residual_force_n2ps"], rbk("residual_force_n2ps"),
+                                      gt=0.0),
+        residual_moment_n2m2ps=ck.number(rb["residual_moment_n2m2ps"],
+                                         rbk("residual_moment_n2m2ps"), gt=0.0),
+        settle_s=ck.number(rb["settle_s"], rbk("settle_s"), ge=0.0),
+        speed_relative_tolerance=ck.number(rb["speed_relative_tolerance"],
+                                           rbk("speed_relative_tolerance"), gt=0.0),
+        operating_creepage=ck.number(rb["operating_creepage"], rbk("operating_creepage"),
+                                     ge=0.0),
+    )
     return EstimatorConfig(
         mode=ck.choice(top["mode"], key("mode"), MODES),
         backend=ck.choice(top["backend"], key("backend"), BACKENDS),
@@ -363,6 +390,7 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
         calibration=calibration,
         force_model=force_model,
         gating=gating,
+        response_bank=response_bank,
         source=source,
     )
 
@@ -420,6 +448,9 @@ class TrackInputs(NamedTuple):
                          self.track_yaw_accel_radps2])
 
 
+_NAN4 = (math.nan, math.nan, math.nan, math.nan)
+
+
 @dataclass(frozen=True)
 class CreepForceEstimate:
     """Filter output after one measurement update (physical units, track frame, §1).
@@ -465,6 +496,8 @@ class CreepForceEstimate:
     resets: int = 0
     reset: bool = False
     force_rate: tuple[float, float] = (0.0, 0.0)
+    response_log_likelihood: tuple[float, float, float, float] = _NAN4
+    response_nis: tuple[float, float, float, float] = _NAN4
 
     @property
     def lateral_force_std_n(self) -> float:
@@ -656,7 +689,21 @@ class CreepForceEstimator:
         self._ss_s: dict[str, float] = {}
         if cfg.mode == "steady_state":
             self._setup_steady_state()
+        self.response_bank = self._make_response_bank(vehicle)
+        self._bank_t: float | None = None
+        self._bank_z: dict[str, float] = {}
         self.reset()
+
+    def _make_response_bank(self, vehicle) -> ResponseBank | None:
+        """The dynamic-response bank (:mod:`rail_adhesion.response_bank`) when enabled and
+        its five blocks are enabled at one rate; its noise is the filter's R_d per block."""
+        rb = self.config.response_bank
+        if not rb.enabled or any(s not in self.sensors for s in BANK_SENSORS):
+            return None
+        rates = {self._rate[s] for s in BANK_SENSORS}
+        if len(rates) != 1:
+            return None
+        return ResponseBank(vehicle, rb, {s: self._rd[s] for s in BANK_SENSORS}, rates.pop())
 
     # -- set-up ----------------------------------------------------------------------------
     def _setup_steady_state(self) -> None:
@@ -738,6 +785,9 @@ class CreepForceEstimator:
         self.covariance_repairs = 0
         self.late_measurements = 0
         self.calibration.reset()
+        if getattr(self, "response_bank", None) is not None:
+            self.response_bank.reset()
+            self._bank_t, self._bank_z = None, {}
 
     # -- discretisation cache ----------------------------------------------------------------
     def discrete(self, dt_s: float) -> _Discrete:
@@ -1069,6 +1119,9 @@ class CreepForceEstimator:
         apply = self._apply
         innovations = []
         nis_sum, dof_sum = 0, 0
+        bank = self.response_bank
+        if bank is not None and self._bank_t != t_s:
+            self._bank_t, self._bank_z = t_s, {}
         for name, z in readings.items():
             z = float(z)
             if math.isfinite(z):
@@ -1077,8 +1130,14 @@ class CreepForceEstimator:
             innovations.append(nu)
             nis_sum += nis
             dof_sum += dof
+            if bank is not None:
+                self._bank_z[name] = z
+        response = None
+        if bank is not None and len(self._bank_z) == len(BANK_SENSORS):
+            response = bank.update(t_s, [self._bank_z[s] for s in BANK_SENSORS], inputs_eff)
+            self._bank_z = {}
         return self._output("+".join(readings), np.array(innovations), nis_sum, dof_sum,
-                            inputs_eff, t_s, chainage_m)
+                            inputs_eff, t_s, chainage_m, response)
 
     # -- batch steady-state path (offline) -----------------------------------------------------
     def run_steady_state_batch(self, t_s, chainage_m, speed_mps,
@@ -1288,7 +1347,7 @@ class CreepForceEstimator:
         return k * self._scales
 
     def _output(self, sensor: str, nu: NDArray, nis: float, dof: int, inputs: TrackInputs,
-                t_s: float, chainage_m: float) -> CreepForceEstimate:
+                t_s: float, chainage_m: float, response=None) -> CreepForceEstimate:
         if self._ss_p is not None:
             p = self._ss_p
         else:
@@ -1313,4 +1372,5 @@ class CreepForceEstimator:
         return CreepForceEstimate(
             t_s, chainage_m, sensor, xs[FY], xs[MZ], fc, x, var, s_y, s_xl, nu, float(nis), dof,
             self.covariance_repairs, cal.calibrated, dict(cal.offsets), self.rejected_updates,
-            self.nonfinite_readings, self.resets, reset, rate)
+            self.nonfinite_readings, self.resets, reset, rate,
+            *(response if response is not None else (_NAN4, _NAN4)))

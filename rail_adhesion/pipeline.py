@@ -238,10 +238,13 @@ class DetectorStage:
         self.received = 0
 
     def feed(self, t_s: float, chainage_m: float, lateral_force_n: float, yaw_moment_nm: float,
-             creepage_y: float, creepage_x_left: float, covariance=None) -> list:
+             creepage_y: float, creepage_x_left: float, covariance=None,
+             response_log_likelihood=None, response_nis=None) -> list:
         self.received += 1
         return self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
-                                    creepage_y, creepage_x_left, covariance)
+                                    creepage_y, creepage_x_left, covariance,
+                                    response_log_likelihood=response_log_likelihood,
+                                    response_nis=response_nis)
 
     def finish(self) -> list:
         return self.detector.finish()

@@ -116,6 +116,8 @@ def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
         "creepage_x_left": estimates.creepage_longitudinal_left,
         "state": estimates.state, "state_variance": estimates.state_variance,
         "nis": nis, "nis_dof": estimates.nis_dof.astype(np.uint32),
+        "response_log_likelihood": estimates.response_log_likelihood,
+        "response_nis": estimates.response_nis,
     }
     sensors = np.array([e.sensor for e in estimates.estimates], dtype=object)
     blobs: list[bytes] = [b""] * n

@@ -151,6 +151,8 @@ def estimate_message(out, t_ns: int):
     msg.state_variance = [float(v) for v in out.state_variance]
     msg.nis = float(out.nis) if math.isfinite(out.nis) else 0.0
     msg.nis_dof = int(out.nis_dof)
+    msg.response_log_likelihood = [float(v) for v in out.response_log_likelihood]
+    msg.response_nis = [float(v) for v in out.response_nis]
     msg.last_sensor = out.sensor
     msg.healthy = True
     return msg
@@ -203,4 +205,6 @@ def estimate_fields(msg) -> tuple:
         msg.creepage_y,
         msg.creepage_x_left,
         ((msg.covariance[0], msg.covariance[1]), (msg.covariance[2], msg.covariance[3])),
+        tuple(msg.response_log_likelihood),
+        tuple(msg.response_nis),
     )

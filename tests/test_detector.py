@@ -309,9 +309,11 @@ def test_hysteresis_prevents_chattering(vehicle):
     """A patch broken by short dry gaps (windows flip between LOW and normal) is one event."""
     track = curve_track()
 
+    gap_m = 0.4 * load_detector_config().window_length_m  # short against a window
+
     def cond(x):
         inside = (x >= 350) & (x < 750)
-        gap = ((x - 350) % 45.0) > 33.0  # 12 m dry gaps every 45 m
+        gap = ((x - 350) % 45.0) > 45.0 - gap_m  # dry gaps every 45 m
         return np.where(inside & ~gap, "low", "dry")
 
     data = synthetic(vehicle, track, cond)
@@ -520,3 +522,41 @@ def test_creepage_noise_correction_undoes_errors_in_variables_attenuation(vehicl
     assert medians[False] == pytest.approx(1.0 / (1.0 + 0.5 / (1.0 + 0.25**2 / 2.0)) * 0.999,
                                            abs=0.08)
     assert medians[True] == pytest.approx(0.999, abs=0.1)
+
+
+def _bank_columns(x, low_inside, ll_gap=2.0, nis=5.0):
+    """Response-bank outputs per sample: log-likelihoods favouring {Low, Very Low} by ll_gap
+    per sample where ``low_inside`` (else {Dry, Wet}), NIS ``nis`` for every hypothesis."""
+    ll = np.where(low_inside[:, None], [[0.0, 0.0, ll_gap, ll_gap]],
+                  [[ll_gap, ll_gap, 0.0, 0.0]])
+    return ll, np.full((x.size, 4), float(nis))
+
+
+def test_response_bank_decides_normal_against_low(vehicle):
+    """The slope fits see Dry everywhere (Dry forces), the bank's raw-reading likelihood says
+    Low over 300-400 m: the window classes and the event follow the bank (between the pairs),
+    and the bank is ignored when its NIS says no hypothesis fits (flange, faults)."""
+    track = curve_track()
+    t, x, f_y, m_z, s_y, s_x, cov = synthetic(vehicle, track, lambda x: np.full(x.shape, "dry"))
+    inside = (x >= 300) & (x < 400)
+    ll, nis = _bank_columns(x, inside)
+    out = detect_batch(vehicle, track, None, t, x, f_y, m_z, s_y, s_x, cov,
+                       response_log_likelihood=ll, response_nis=nis)
+    closed = [e for e in events(out) if e.status == EVENT_CLOSED]
+    assert len(closed) == 1
+    assert abs(closed[0].start_chainage_m - 300) <= 10 and abs(closed[0].end_chainage_m - 400) <= 10
+    assert closed[0].condition in (LOW, VERY_LOW)
+    # without the bank: nothing; with a bank whose every hypothesis misfits: nothing either
+    assert not events(detect_batch(vehicle, track, None, t, x, f_y, m_z, s_y, s_x, cov))
+    cfg = load_detector_config()
+    _, bad_nis = _bank_columns(x, inside, nis=cfg.response_max_nis_ratio * 5 * 1.5)
+    assert not events(detect_batch(vehicle, track, None, t, x, f_y, m_z, s_y, s_x, cov,
+                                   response_log_likelihood=ll, response_nis=bad_nis))
+    # streaming and batch agree with the bank inputs too
+    det = Detector(vehicle, track)
+    stream = []
+    for k in range(x.size):
+        stream += det.update(t[k], x[k], f_y[k], m_z[k], s_y[k], s_x[k], cov[k],
+                             response_log_likelihood=ll[k], response_nis=nis[k])
+    stream += det.finish()
+    assert stream == out

@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 38330000000
   starting_time:
     nanoseconds_since_epoch: 0
-  message_count: 46236
+  message_count: 46228
   topics_with_message_count:
   - topic_metadata:
       name: /wheelset/imu
@@ -137,7 +137,7 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_0dbd74c81a783772031a5cfec0cbd3b477dd3e6cf00d577e945b01b0a4d46fc6
+      type_description_hash: RIHS01_260f55469872278c4f844867d5135d70bacf06df283923393631a5cdf11821cf
     message_count: 7667
   - topic_metadata:
       name: /adhesion/state
@@ -160,7 +160,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5c4bb883d82d070b3e381fcc4986caceebdadb552a55ef23b3f2ca54d48552f2
-    message_count: 224
+    message_count: 226
   - topic_metadata:
       name: /adhesion/events
       type: rail_adhesion_msgs/msg/AdhesionEvent
@@ -182,7 +182,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_ad436a5aec00d396cd2268dcca7fb7f385cb34ad1abd05c29470b1bc7ae66b6c
-    message_count: 10
+    message_count: 0
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -193,7 +193,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 0
     duration:
       nanoseconds: 38330000000
-    message_count: 46236
+    message_count: 46228
   custom_data:
     scenario_name: dry_curve
   ros_distro: kilted

@@ -17,5 +17,12 @@ float64[8] state_variance       # diagonal of the state covariance (units square
 
 float64 nis                     # normalised innovation squared of the last measurement block [-]
 uint32 nis_dof                  # degrees of freedom of nis (size of the block)
+
+# Dynamic-response likelihood bank (rail_adhesion.response_bank), per adhesion condition in the
+# order DRY, WET, LOW, VERY_LOW: innovation log-likelihood of this sample under that condition's
+# creep slope [-] and its NIS (chi-square, 5 dof) [-]. NaN while the bank settles, below its
+# minimum speed, or when this stamp did not bring every one of its five sensor blocks.
+float64[4] response_log_likelihood
+float64[4] response_nis
 string last_sensor              # name of the last measurement block applied
 bool healthy                    # false after a divergence reset or while no sensor is arriving

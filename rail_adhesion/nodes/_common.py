@@ -297,7 +297,7 @@ class StreamMonitor:
 #: Fields whose message definition gives NaN a meaning ("not fitted", "no geographic origin").
 DOCUMENTED_NAN = frozenset({"slope_ratio_lateral", "slope_ratio_longitudinal", "min_slope_ratio",
                             "latitude_deg", "longitude_deg", "end_latitude_deg",
-                            "end_longitude_deg"})
+                            "end_longitude_deg", "response_log_likelihood", "response_nis"})
 
 
 def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:

@@ -84,12 +84,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.received[topics.CREEP_FORCES.name] += 1
             t_ns = rm.stamp_ns(msg.header)
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
-            t_s, x, f, m, s_y, s_x, cov = rm.estimate_fields(msg)
+            t_s, x, f, m, s_y, s_x, cov, ll, nis = rm.estimate_fields(msg)
             if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
                 self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
                 self._publish([], t_ns)
             else:
-                self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov), t_ns)
+                self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov, ll, nis), t_ns)
             self.diagnostics.tick(time.monotonic() - arrival)
             self.reporter.progress()
 

@@ -1,0 +1,126 @@
+"""Dynamic-response likelihood bank (rail_adhesion.response_bank): model against §4.3 and
+§5.3 closed forms, and discrimination on simulated runs whose true adhesion is known."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_continuous_lyapunov
+
+from rail_adhesion.contact import preset_family
+from rail_adhesion.dynamics import linear_input_matrix, linear_state_matrix
+from rail_adhesion.engine import simulate
+from rail_adhesion.estimator import TrackInputs
+from rail_adhesion.estimator_model import augmented_model
+from rail_adhesion.response_bank import (
+    BANK_SENSORS,
+    QT,
+    YT,
+    ResponseBank,
+    ResponseBankConfig,
+    bank_model,
+    tangent_slope_ratio,
+)
+from rail_adhesion.scenario import scenario_from_dict
+from rail_adhesion.track import GERMAN_SPECTRUM
+from rail_adhesion.vehicle import load_vehicle
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return load_vehicle()
+
+
+def test_creep_terms_are_the_linearised_model_of_section_4_3(vehicle):
+    """Without the irregularity and residual states, A and B are §4.3 (dynamics.linear_*),
+    apart from the roll-rate factor (1 + r0 dφ/dy) of s_y (§3.2 eq 8')."""
+    v, r = 30.0, 0.4
+    a, b, *_ = bank_model(vehicle, v, r, ResponseBankConfig())
+    ref_a = linear_state_matrix(vehicle, v, r)
+    rho = augmented_model(vehicle).roll_per_m
+    f22 = r * vehicle.patch.f22_n
+    ref_a[1, 1] -= 2.0 * f22 * vehicle.rolling_radius_m * rho / (v * vehicle.wheelset_mass_kg)
+    np.testing.assert_allclose(a[:6, :6], ref_a, rtol=1e-12, atol=1e-9)
+    # inputs: §4.3 has u = [a_nc, κ, d(Vκ)/dt]; the bank takes Vκ in the middle column
+    ref_b = linear_input_matrix(vehicle, r)
+    np.testing.assert_allclose(b[:6, 0], ref_b[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(b[:6, 1] * v, ref_b[:, 1], rtol=1e-12)
+    np.testing.assert_allclose(b[:6, 2], ref_b[:, 2], rtol=1e-12)
+
+
+def test_irregularity_state_has_the_german_spectrum_variance(vehicle):
+    """Stationary var(y_t) of the shaping filter = ∫₀^∞ S_a dΩ = A Ω_c π / (2 Ω_r (Ω_r + Ω_c))
+    (§5.3, partial fractions), at any speed."""
+    oc, orr = GERMAN_SPECTRUM["omega_c"], GERMAN_SPECTRUM["omega_r"]
+    for level in ("low", "high"):
+        amp = GERMAN_SPECTRUM["A_alignment"][level]
+        expected = amp * oc * math.pi / (2.0 * orr * (orr + oc))
+        for v in (15.0, 40.0):
+            a, _, gqg, *_ = bank_model(vehicle, v, 1.0, ResponseBankConfig(
+                irregularity_level=level))
+            idx = [YT, QT]
+            p = solve_continuous_lyapunov(a[np.ix_(idx, idx)], -gqg[np.ix_(idx, idx)])
+            assert p[0, 0] == pytest.approx(expected, rel=1e-9)
+
+
+def test_tangent_ratio_limits(vehicle):
+    """(k_A + k_S)/2 at zero creepage (§2.3); falls as the preset saturates, faster for
+    lower friction (Low below Dry at every creepage)."""
+    fam = preset_family("paper")
+    for name, preset in fam.items():
+        assert tangent_slope_ratio(preset, vehicle, 0.0) == preset.kalker_slope_ratio
+        assert tangent_slope_ratio(preset, vehicle, 1e-6) == pytest.approx(
+            preset.kalker_slope_ratio, rel=2e-3), name
+    for s in (2e-4, 5e-4, 1e-3):
+        r = {c: tangent_slope_ratio(fam[c], vehicle, s) for c in fam}
+        assert r["very_low"] < r["low"] < r["wet"] <= r["dry"] < 1.0
+
+
+def _scenario(condition: str, seed: int = 7) -> dict:
+    return {
+        "name": f"bank_{condition}", "seed": seed, "speed_mps": 30.0,
+        "track": {"sections": [{"kind": "straight", "length_m": 240.0}],
+                  "irregularity": {"kind": "psd", "level": "low"}},
+        "adhesion": {"default": condition},
+        "sensors": {"rate_hz": 500, "noise_scale": 1.0},
+    }
+
+
+@pytest.mark.parametrize("condition", ["dry", "wet", "low", "very_low"])
+def test_bank_tells_normal_from_low_adhesion_on_straight_track(vehicle, condition):
+    """On straight track with irregularity only, the summed log-likelihood favours the pair
+    the simulator's true adhesion belongs to ({Dry, Wet} vs {Low, Very Low})."""
+    run = simulate(scenario_from_dict(_scenario(condition), "."))
+    sc = run.scenario
+    bank = ResponseBank(sc.vehicle, ResponseBankConfig(), run.sensor_variances,
+                        sc.sensors.rate_hz)
+    from rail_adhesion.sensors import SensorSuite
+
+    biases = SensorSuite.from_scenario(sc).biases  # the estimator's auto-zero removes these
+    z = np.array([run.readings[s] - biases[s] for s in BANK_SENSORS]).T
+    total = np.zeros(4)
+    n = 0
+    for k, t in enumerate(run.truth.t_s.tolist()):
+        out = bank.update(t, z[k].tolist(), TrackInputs.straight(30.0))
+        if out is not None:
+            total += out[0]
+            n += 1
+    assert n > 0.9 * len(z)
+    normal, low = max(total[0], total[1]), max(total[2], total[3])
+    if condition in ("dry", "wet"):
+        assert normal > low
+    else:
+        assert low > normal
+
+
+def test_bank_restarts_after_a_gap_and_refuses_non_finite(vehicle):
+    bank = ResponseBank(vehicle, ResponseBankConfig(settle_s=0.01), dict.fromkeys(
+        BANK_SENSORS, 1e-6), 500.0)
+    inp = TrackInputs.straight(30.0)
+    outs = [bank.update(k / 500.0, [0.0] * 5, inp) for k in range(20)]
+    assert outs[0] is None and outs[-1] is not None  # settles, then reports
+    assert all(np.isfinite(v).all() for v in outs[-1])
+    assert bank.update(1.0, [0.0] * 5, inp) is None  # gap: restart and settle again
+    assert bank.update(1.002, [math.nan] + [0.0] * 4, inp) is None
