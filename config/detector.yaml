@@ -81,13 +81,26 @@ detector:
                                   #   per-wheel force from M_z/(2a) and F_y/2 (§8.3, §8.5): a force
                                   #   above a preset's friction limit excludes it, whatever the creepage
     saturation_margin: 0.1        # [-] allowance above mu0 Q (linear spin is not friction-bounded, §2.5)
+    saturation_quantile: 0.9      # [-] the window's force statistic compared with each mu0 Q: this
+                                  #   quantile of the 1 m bin wheel forces. A saturated contact under
+                                  #   irregularity swings between 0 and mu0 Q, so its mean (0.5 would be
+                                  #   ~the median) understates mu0; 0.9 keeps one noisy bin from deciding
 
     # -- dynamic-response evidence (rail_adhesion.response_bank, published with each estimate) -------
-    response_weight: 0.1          # [-] tempering of the bank's summed per-sample log-likelihoods
-                                  #   (they count every 2 ms sample as independent; model errors are
-                                  #   correlated over ~0.1 s, hence ~1/50 would be the strict value,
-                                  #   0.1 keeps a 30 m Low patch decisive). 0 switches the bank off
+    use_response_bank: true       # use the bank's log-likelihoods (false: slope fits and friction limit
+                                  #   only, the detector without the bank)
+    response_correlation_time_s: 0.1  # [s] the bank's per-sample log-likelihoods count every sample as
+                                  #   independent; its model errors are correlated over about the
+                                  #   wheelset modes' time constant (0.1-0.35 s, §4.4), so a window is
+                                  #   weighted by sample interval / this (0.02 at 500 Hz). Measured on
+                                  #   the 5-seed suite: weights 0.01-0.03 all meet the targets (Low vs
+                                  #   Very Low 82.5-83.8 %), 0.1 lets the bank's Low/Very Low bias win
+                                  #   (77.8 %), 0.2 75 %
     response_min_coverage: 0.8    # [-] share of a window's samples that must carry bank outputs
+    response_split_low: true      # true: the bank also ranks Low against Very Low (their tangent
+                                  #   slopes differ by 2x); false: it only separates {Dry, Wet} from
+                                  #   {Low, Very Low} and the split is left to the slope fits and the
+                                  #   saturation check
     response_max_nis_ratio: 6.0   # [-] the bank is used only if its best hypothesis has a window
                                   #   mean NIS <= this x 5 dof: in flange contact, or with a sensor
                                   #   fault, every linear creep model misfits and the bank says nothing.
@@ -112,9 +125,15 @@ detector:
     close_after_windows: 3        # [-] consecutive not-low windows (incl. UNKNOWN) that close it (M,
                                   #   hysteresis); with the 5 m hop = 15 m of contrary evidence
     min_event_length_m: 20.0      # [m] an event opens only once its localised extent reaches this
-    worst_condition_min_probability: 0.5  # [-] an event is VERY_LOW only if some window classified
+    worst_condition_min_probability: 0.5  # [-] an event is VERY_LOW only if
+                                  #   worst_condition_min_windows consecutive windows classified
                                   #   VERY_LOW with at least this probability (edge windows, which mix
                                   #   dry and very-low data, look LOW and do not downgrade it)
+    worst_condition_min_windows: 3  # [windows] ... that many in a row (as open_after_windows: one
+                                  #   window at the Low/Very Low boundary does not make the event Very
+                                  #   Low). Measured on the 5-seed suite: "any one window" called 13 of
+                                  #   44 Low patches Very Low; the mean log-odds of all the event's
+                                  #   windows called 19 of 37 Very Low patches Low (edge windows)
     localise_change_point: true   # refine event start/end by a two-slope change point over the bins of
                                   #   the first/last low window; false -> window midpoint
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point

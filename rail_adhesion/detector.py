@@ -180,8 +180,11 @@ class DetectorConfig:
     prior_probabilities: tuple[float, float, float, float] = (0.25, 0.25, 0.25, 0.25)
     saturation_check: bool = True
     saturation_margin: float = 0.1
-    response_weight: float = 0.1
+    saturation_quantile: float = 0.9
+    use_response_bank: bool = True
+    response_correlation_time_s: float = 0.1
     response_min_coverage: float = 0.8
+    response_split_low: bool = True
     response_max_nis_ratio: float = 6.0
     response_flange_nis_ratio: float = 10.0
     flange_window_fraction: float = 0.3
@@ -191,6 +194,7 @@ class DetectorConfig:
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
     worst_condition_min_probability: float = 0.5
+    worst_condition_min_windows: int = 3
     localise_change_point: bool = True
     change_point_min_bins: int = 3
     change_point_min_gain: float = 9.0
@@ -221,7 +225,8 @@ _NUMBER_RULES: dict[str, dict[str, float]] = {
     "slope_ratio_model_std_longitudinal": {"gt": 0.0},
     "max_model_distance_sigma": {"gt": 0.0},
     "saturation_margin": {"ge": 0.0},
-    "response_weight": {"ge": 0.0},
+    "saturation_quantile": {"ge": 0.0, "le": 1.0},
+    "response_correlation_time_s": {"gt": 0.0},
     "response_min_coverage": {"gt": 0.0, "le": 1.0},
     "response_max_nis_ratio": {"gt": 0.0},
     "response_flange_nis_ratio": {"gt": 0.0},
@@ -233,9 +238,10 @@ _NUMBER_RULES: dict[str, dict[str, float]] = {
     "change_point_min_gain": {"ge": 0.0},
 }
 _INT_RULES = {"min_bins_per_fit": 2, "open_after_windows": 1, "close_after_windows": 1,
+              "worst_condition_min_windows": 1,
               "change_point_min_bins": 1}
-_BOOL_KEYS = {"fit_intercept", "saturation_check", "localise_change_point",
-              "creepage_noise_correction"}
+_BOOL_KEYS = {"fit_intercept", "saturation_check", "use_response_bank", "response_split_low",
+              "localise_change_point", "creepage_noise_correction"}
 _ALL_KEYS = set(_NUMBER_RULES) | set(_INT_RULES) | _BOOL_KEYS | {"preset_family",
                                                                    "prior_probabilities"}
 
@@ -757,16 +763,25 @@ class Detector:
 
         # -- saturation check (§8.3, §8.5): per-wheel force vs μ0 Q --------------------------
         if cfg.saturation_check:
+            # |F_wheel| <= mu0 Q whatever the creepage (§2.1): a high quantile of the per-bin
+            # wheel force above a preset's friction limit excludes that preset. A quantile, not
+            # the mean: under irregularity the force of a saturated contact swings between 0
+            # and mu0 Q, so its mean says little about mu0 (Low vs Very Low). sigma = the bin
+            # force noise from the estimate covariance (or the bin spread without it)
             wheel_x = mz / (2.0 * a)
             wheel = np.abs(wheel_x) if flange else np.hypot(wheel_x, 0.5 * fy)
-            f_mean = float(wheel.mean())
-            n_eff = max(wheel.size * n_eff_scale, 1.0)
-            spread = float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0
-            sig = math.sqrt(spread**2 / n_eff + 1e-6 * f_mean**2) + 1e-9
+            f_stat = float(np.quantile(wheel, cfg.saturation_quantile))
+            var_m = arr["var_m"]
+            if np.isfinite(var_m).any():
+                noise = math.sqrt(float(np.nanmean(var_m)) * cov_scale) / (2.0 * a)
+            else:
+                n_eff = max(wheel.size * n_eff_scale, 1.0)
+                noise = (float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0) / math.sqrt(n_eff)
+            sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
             q = veh.wheel_load_n
             for i, c in enumerate(CONDITIONS):
                 cap = self.presets[c].mu0 * q * (1.0 + cfg.saturation_margin)
-                ll[i] += _log_norm_cdf((cap - f_mean) / sig)
+                ll[i] += _log_norm_cdf((cap - f_stat) / sig)
         if flange:
             can_creep = limits >= abs(a_nc)
             if can_creep.any() and not can_creep.all():
@@ -785,17 +800,25 @@ class Detector:
                              min(ratios) if ratios else math.nan)
 
     def _response_stats(self, arr: Mapping[str, np.ndarray]
-                        ) -> tuple[np.ndarray, np.ndarray] | None:
-        """(summed log-likelihood, mean NIS) per hypothesis over the window's bank samples, or
-        None when the bank is off or covers less than ``response_min_coverage``."""
+                        ) -> tuple[np.ndarray, np.ndarray, float] | None:
+        """(summed log-likelihood, mean NIS, tempering weight) per hypothesis over the
+        window's bank samples, or None when the bank is off or covers less than
+        ``response_min_coverage``. The weight = sample interval / ``response_correlation_time_s``
+        (≤ 1): the per-sample log-likelihoods count every sample as independent, but the model
+        errors behind them are correlated over ~τ, so a window carries ≈ T/τ independent
+        pieces of evidence, not T/Δt."""
         cfg = self.config
-        if cfg.response_weight <= 0.0:
+        if not cfg.use_response_bank:
             return None
+        n = float(arr["n"].sum())
         n_bank = float(arr["n_bank"].sum())
-        if n_bank <= 0 or n_bank < cfg.response_min_coverage * float(arr["n"].sum()):
+        if n_bank <= 0 or n_bank < cfg.response_min_coverage * n:
             return None
+        span = float(np.max(arr["t_last"]) - np.min(arr["t_first"]))
+        dt = span / (n - 1.0) if n > 1 and span > 0 else 0.0
+        weight = min(1.0, dt / cfg.response_correlation_time_s)
         ll = np.array([float(arr[k].sum()) for k in _LL])
-        return ll, np.array([float(arr[k].sum()) for k in _NIS]) / n_bank
+        return ll, np.array([float(arr[k].sum()) for k in _NIS]) / n_bank, weight
 
     def _response_misfit(self, arr: Mapping[str, np.ndarray]) -> bool:
         """True when the bank covers the window and even its best hypothesis misfits (mean
@@ -818,17 +841,19 @@ class Detector:
         same slope (§8.3) and Low vs Very Low are both saturated in the irregularity response,
         where a linear creep model cannot rank them (measured), so each pair gets the better of
         its two log-likelihoods and the split inside a pair is left to the other evidence.
-        ``response_weight`` tempers the per-sample log-likelihoods, which treat every sample
-        as independent although model errors are correlated over the window."""
+        The log-likelihoods are tempered by the weight of :meth:`_response_stats`."""
         cfg = self.config
         stats = self._response_stats(arr)
         if stats is None or float(stats[1].min()) > cfg.response_max_nis_ratio * BANK_DOF:
             return None
-        ll = stats[0]
+        ll, _, weight = stats
         normal = max(ll[0], ll[1])
-        low = max(ll[2], ll[3])
-        out = np.array([normal, normal, low, low]) - max(normal, low)
-        return cfg.response_weight * out
+        if cfg.response_split_low:
+            out = np.array([normal, normal, ll[2], ll[3]])
+        else:
+            low = max(ll[2], ll[3])
+            out = np.array([normal, normal, low, low])
+        return weight * (out - out.max())
 
     # -- events -------------------------------------------------------------------------------
     def _events(self, res: _WindowResult) -> list[AdhesionEvent]:
@@ -881,8 +906,17 @@ class Detector:
         assert ev is not None
         wins: list[_WindowResult] = ev["windows"]
         vl = CONDITION_CODES["very_low"]
-        worst = vl if any(w.state.probabilities[vl] >= cfg.worst_condition_min_probability
-                          and w.state.condition == vl for w in wins) else CONDITION_CODES["low"]
+        # the worst condition *sustained*: VERY_LOW only if worst_condition_min_windows
+        # consecutive windows said so, each with at least worst_condition_min_probability (a
+        # window at the Low/Very Low boundary does not make the event Very Low, as one low
+        # window does not make an event)
+        run = longest = 0
+        for w in wins:
+            hit = (w.state.condition == vl
+                   and w.state.probabilities[vl] >= cfg.worst_condition_min_probability)
+            run = run + 1 if hit else 0
+            longest = max(longest, run)
+        worst = vl if longest >= cfg.worst_condition_min_windows else CONDITION_CODES["low"]
         same = [w.state.probabilities[worst] for w in wins if w.state.condition == worst]
         low_p = [w.state.probabilities[2] + w.state.probabilities[3] for w in wins]
         conf = float(np.mean(same)) if same else float(np.mean(low_p))

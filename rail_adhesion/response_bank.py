@@ -202,6 +202,30 @@ class _Hypotheses:
             self.w[xl, xl] = (evec / np.sqrt(ev)) @ evec.T
             self.log_det[i] = float(np.sum(np.log(ev)))
         self.n_hyp, self.m = h, m
+        # One product per sample (the hot path): with v = [x; a_nc, Vκ, d(Vκ)/dt, cosθ_c Vκ; z],
+        #   ν      = T z − D′u′ − C(Φx + Γ′u′)         (T stacks z once per hypothesis)
+        #   x_new  = Φx + Γ′u′ + K ν,   W ν            (the same equations, multiplied out)
+        # D′ moves the gyro's −cos θ_c Vκ term into the fourth input; Γ′ = [Γ, 0].
+        nx = h * n
+        d4 = np.zeros((h * m, 4))
+        d4[:, :3] = self.d
+        d4[0::m, 1] = 0.0
+        d4[0::m, 3] = -1.0
+        g4 = np.zeros((nx, 4))
+        g4[:, :3] = self.gamma
+        tile = np.tile(np.eye(m), (h, 1))
+        nu_x = -self.c @ self.phi
+        nu_u = -(self.c @ g4 + d4)
+        fused = np.zeros((nx + h * m, nx + 4 + m))
+        fused[:nx, :nx] = self.phi + self.k @ nu_x
+        fused[:nx, nx:nx + 4] = g4 + self.k @ nu_u
+        fused[:nx, nx + 4:] = self.k @ tile
+        fused[nx:, :nx] = self.w @ nu_x
+        fused[nx:, nx:nx + 4] = self.w @ nu_u
+        fused[nx:, nx + 4:] = self.w @ tile
+        self.fused = fused
+        self.n_x = nx
+        self.d4, self.tile = d4, tile
 
 
 class ResponseBank:
@@ -275,17 +299,18 @@ class ResponseBank:
         else:
             predict = True
         self._t = float(t_s)
-        u = np.array([inputs.cant_deficiency_mps2, inputs.track_yaw_rate_radps,
-                      inputs.track_yaw_accel_radps2])
-        x = h.phi @ self._x + h.gamma @ u if predict else self._x
-        du = h.d @ u
-        du[0::h.m] = -math.cos(inputs.cant_rad) * inputs.track_yaw_rate_radps  # gyro D row
-        z = np.tile(np.asarray(readings, float), h.n_hyp)
-        nu = z - du - h.c @ x
-        self._x = x + h.k @ nu
+        vk = inputs.track_yaw_rate_radps
+        u = [inputs.cant_deficiency_mps2, vk, inputs.track_yaw_accel_radps2,
+             math.cos(inputs.cant_rad) * vk]
+        if not predict:  # (re)start: update the zero state, no prediction
+            nu = h.tile @ np.asarray(readings, float) - h.d4 @ np.asarray(u)
+            self._x = h.k @ nu
+            return None
+        out = h.fused @ np.concatenate((self._x, u, readings))
+        self._x = out[:h.n_x]
         if t_s < self._settle_until:
             return None
-        wn = (h.w @ nu).reshape(h.n_hyp, h.m)
+        wn = out[h.n_x:].reshape(h.n_hyp, h.m)
         q = np.einsum("ij,ij->i", wn, wn)
         ll = -0.5 * (q + h.log_det)
         idx = self._of_condition
