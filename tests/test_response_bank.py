@@ -124,3 +124,40 @@ def test_bank_restarts_after_a_gap_and_refuses_non_finite(vehicle):
     assert all(np.isfinite(v).all() for v in outs[-1])
     assert bank.update(1.0, [0.0] * 5, inp) is None  # gap: restart and settle again
     assert bank.update(1.002, [math.nan] + [0.0] * 4, inp) is None
+
+
+def test_fused_update_equals_the_textbook_recursion(vehicle):
+    """The one-product hot path is the filter x⁻ = Φx + Γu, ν = z − Du − Cx⁻, x = x⁻ + Kν,
+    q = νᵀS⁻¹ν, ℓ = −½(q + ln det S) per hypothesis, multiplied out; check it against that
+    recursion written directly from the stacked matrices (incl. the gyro's cos θ_c term)."""
+    rng = np.random.default_rng(3)
+    bank = ResponseBank(vehicle, ResponseBankConfig(settle_s=0.0),
+                        dict.fromkeys(BANK_SENSORS, 1e-6), 500.0)
+    inputs = [TrackInputs.from_track(1 / 800.0, 0.1, 1e-5, 30.0) for _ in range(50)]
+    zs = rng.normal(0.0, 1e-3, (50, 5))
+    outs = [bank.update(k / 500.0, zs[k].tolist(), inputs[k]) for k in range(50)]
+    h = bank._h
+    s_inv = h.w.T @ h.w  # W = S^{-1/2} per block
+    x = None
+    for k in range(50):
+        inp = inputs[k]
+        u = np.array([inp.cant_deficiency_mps2, inp.track_yaw_rate_radps,
+                      inp.track_yaw_accel_radps2])
+        du = h.d @ u
+        du[0::h.m] = -math.cos(inp.cant_rad) * inp.track_yaw_rate_radps
+        z = np.tile(zs[k], h.n_hyp)
+        if x is None:
+            x = h.k @ (z - du)
+            assert outs[k] is None
+            continue
+        x_pred = h.phi @ x + h.gamma @ u
+        nu = z - du - h.c @ x_pred
+        x = x_pred + h.k @ nu
+        q = np.array([nu[i * h.m:(i + 1) * h.m] @ s_inv[i * h.m:(i + 1) * h.m,
+                                                         i * h.m:(i + 1) * h.m]
+                      @ nu[i * h.m:(i + 1) * h.m] for i in range(h.n_hyp)])
+        ll = -0.5 * (q + h.log_det)
+        idx = bank._of_condition
+        np.testing.assert_allclose(outs[k][0], ll[idx], rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(outs[k][1], q[idx], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(bank._x, x, rtol=1e-9, atol=1e-12)
