@@ -123,11 +123,28 @@ def bench_offline(args, work: Path) -> dict:
         t["total"] = sum(t.values())
         if best is None or t["total"] < best["total"]:
             best = t
+    # the same run with the estimator in mode steady_state: the batch path of engine.estimate
+    from rail_adhesion.estimator import load_estimator_config
+
+    steady = load_estimator_config().with_changes(mode="steady_state")
+    ts = {"simulator": best["simulator"]}
+    t0 = time.perf_counter()
+    est = engine.estimate(sim, steady)
+    ts["estimator"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    det = engine.detect(sim, est)
+    ts["detector"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    record_pipeline(work / "bag_steady", engine.PipelineRun(sim, est, det))
+    ts["recording"] = time.perf_counter() - t0
+    ts["total"] = sum(ts.values())
     n = len(sim.truth)
     sim_s = n / scenario.sensors.rate_hz
     return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
             "seconds": best, "rtf": {k: sim_s / v for k, v in best.items()},
-            "us_per_sample": {k: 1e6 * v / n for k, v in best.items()}}
+            "us_per_sample": {k: 1e6 * v / n for k, v in best.items()},
+            "steady_state_batch": {"seconds": ts, "rtf": {k: sim_s / v for k, v in ts.items()},
+                                   "us_per_sample": {k: 1e6 * v / n for k, v in ts.items()}}}
 
 
 def bench_estimator(args, work: Path) -> dict:
@@ -401,6 +418,14 @@ def print_table(res: dict) -> None:
                          f"{_fmt(off['us_per_sample'][stage])} us/sample, "
                          f"{100 * off['seconds'][stage] / off['seconds']['total']:.0f} %"))
         rows.append(("  peak RSS", f"{off['peak_rss_mb']:.0f} MB", ""))
+        ss = off.get("steady_state_batch")
+        if ss:
+            rows.append(("offline, estimator mode steady_state", f"{_fmt(ss['rtf']['total'])}x",
+                         "same run; engine.estimate takes the batch path"))
+            for stage in ("estimator", "detector", "recording"):
+                rows.append((f"  {stage}", f"{_fmt(ss['rtf'][stage])}x",
+                             f"{_fmt(ss['us_per_sample'][stage])} us/sample, "
+                             f"{100 * ss['seconds'][stage] / ss['seconds']['total']:.0f} %"))
     est = res.get("estimator", {})
     if "estimator_us" in est:
         rows.append(("estimator: cost per sample", f"{_fmt(est['estimator_us'])} us",

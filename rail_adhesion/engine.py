@@ -6,6 +6,7 @@ scenario they produce the same numbers.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -112,13 +113,32 @@ class EstimateRecord:
             estimates=list(estimates))
 
 
-def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None
-             ) -> EstimateRecord:
-    """Run the estimator stage over the run's sensor messages (the ROS node's code path)."""
+def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None,
+             batch: bool | None = None) -> EstimateRecord:
+    """Run the estimator stage over the run's sensor messages (the ROS node's code path).
+
+    ``batch`` (default: when the estimator is in ``mode: steady_state`` with the numpy
+    backend) runs the constant-gain filter over the whole run at once
+    (:meth:`~rail_adhesion.estimator.CreepForceEstimator.run_steady_state_batch`) when the run
+    allows it — every message accepted by the fault guard as it is, uniform stamps, no
+    divergence reset — and gives the same estimates as the message-by-message path to
+    rounding (tests/test_engine_batch.py); otherwise it falls back to that path.
+    """
     from rail_adhesion.pipeline import EstimatorStage
 
     scenario = run.scenario
     stage = EstimatorStage(scenario.vehicle, scenario.track, config, scenario.sensors.rate_hz)
+    cfg = stage.estimator.config
+    if batch is None:
+        batch = cfg.mode == "steady_state" and cfg.backend == "numpy"
+    if batch:
+        record = _estimate_batch(run, stage)
+        if record is not None:
+            if progress is not None:
+                progress(1.0)
+            return record
+        stage = EstimatorStage(scenario.vehicle, scenario.track, config,
+                               scenario.sensors.rate_hz)
     stamps, outs = [], []
     n = len(run.truth)
     every = max(1, n // 50)
@@ -130,6 +150,77 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
         if progress is not None and k % every == 0:
             progress(k / n)
     return EstimateRecord.from_estimates(stamps, outs)
+
+
+def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
+    """The batch steady-state path of :func:`estimate`, or None when the run needs the
+    message-by-message path (a fault-guard verdict other than "accept as is", a block the
+    stage would not apply, non-uniform stamps, a divergence reset)."""
+    from rail_adhesion.estimator import CreepForceEstimate, TrackInputs
+
+    est = stage.estimator
+    guard = stage.guard
+    groups = list(sensor_messages(run))
+    for group in groups:
+        for m in group:
+            v = guard.check(m.kind, m.t_ns, m.a, m.b)
+            if v.restart or not v.accept or v.faults or not all(v.valid):
+                return None
+    r = run.readings
+    names = [s for s in est.sensors if s != "lateral_pseudo"]
+    if any(s not in stage.enabled or s not in r for s in names):
+        return None
+    t_ns = [g[0].t_ns for g in groups]
+    t_s = np.array([k * 1e-9 for k in t_ns])
+    try:
+        b = est.run_steady_state_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
+                                       {s: r[s] for s in names})
+    except ValueError:
+        return None
+    n = t_s.size
+    # the message-by-message path keeps the estimate after each stamp's last message: the
+    # deflection message, whose blocks give its innovation, NIS and sensor name
+    last = [s for s in ("suspension_lateral_deflection", "suspension_yaw_deflection")
+            if s in names]
+    cols = [names.index(s) for s in last]
+    sensor = "+".join(last)
+    ll = np.full((n, 4), np.nan)
+    q = np.full((n, 4), np.nan)
+    bank = est.response_bank
+    if bank is not None:
+        from rail_adhesion.response_bank import BANK_SENSORS
+
+        bcols = [names.index(s) for s in BANK_SENSORS]
+        zc = b.corrected[:, bcols].tolist()
+        a_nc, vk, dvk, kappa, cant = (a.tolist() for a in b.inputs_now)
+        speed = np.asarray(r["odometry_speed"], float).tolist()
+        for k, tk in enumerate(t_s.tolist()):
+            inp = TrackInputs(a_nc[k], vk[k], dvk[k], kappa[k], cant[k], speed[k])
+            res = bank.update(tk, zc[k], inp)
+            if res is not None:
+                ll[k], q[k] = res
+    xc = np.asarray(r["odometry_chainage"], float).tolist()
+    fc = b.force_covariance[0]
+    var = b.state_variance[0]
+    innov = b.innovation[:, cols]
+    nis = b.nis[:, cols].sum(axis=1).tolist()
+    fy, mz = b.lateral_force_n.tolist(), b.yaw_moment_nm.tolist()
+    sy, sx = b.creepage_lateral, b.creepage_longitudinal_left
+    sy = np.where(np.isfinite(sy), sy, 0.0).tolist()
+    sx = np.where(np.isfinite(sx), sx, 0.0).tolist()
+    rates = b.force_rate.tolist()
+    cal = b.calibrated.tolist()
+    nan4 = (math.nan,) * 4
+    ll_t = [tuple(row) if math.isfinite(row[0]) else nan4 for row in ll.tolist()]
+    q_t = [tuple(row) if math.isfinite(row[0]) else nan4 for row in q.tolist()]
+    dof = len(cols)
+    ts = t_s.tolist()
+    offsets = b.sensor_offsets
+    outs = [CreepForceEstimate(ts[k], xc[k], sensor, fy[k], mz[k], fc, b.state[k], var, sy[k],
+                               sx[k], innov[k], nis[k], dof, 0, cal[k], offsets[k], 0, 0, 0,
+                               False, (rates[k][0], rates[k][1]), ll_t[k], q_t[k])
+            for k in range(n)]
+    return EstimateRecord.from_estimates(t_ns, outs)
 
 
 def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:

@@ -524,6 +524,14 @@ class BatchEstimate(NamedTuple):
     innovation: NDArray[np.float64]
     nis: NDArray[np.float64]
     sensors: tuple[str, ...]
+    #: per sample: auto-zero calibrated flag, offsets being subtracted, (dF̂_y/dt, dM̂_z/dt)
+    calibrated: NDArray[np.bool_] | None = None
+    sensor_offsets: list | None = None
+    force_rate: NDArray[np.float64] | None = None
+    #: offset-corrected readings (one column per block of ``sensors``) and the effective
+    #: inputs now, (a_nc, Vκ, d(Vκ)/dt, κ, θ_c): what the response bank is fed
+    corrected: NDArray[np.float64] | None = None
+    inputs_now: tuple | None = None
 
 
 @dataclass
@@ -1179,11 +1187,15 @@ class CreepForceEstimator:
             raise ValueError("run_steady_state_batch needs a uniform sample interval")
         # offset-corrected readings: the auto-zero depends on the readings only, not on x̂
         cal = self.calibration
+        cal_flags = np.zeros(n, bool)
+        offsets = []
         for k in range(n):
             zone = cal.in_zone(float(xc[k]))
             for i, s in enumerate(names):
                 z[i, k] = cal.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
                                       float(v[k]), zone)
+            cal_flags[k] = cal.calibrated
+            offsets.append(dict(cal.offsets))
         # inputs now (readings, pseudo) and at the mid-chainage (predict), as inputs_at
         now = self._batch_inputs(xc, v)
         mid = self._batch_inputs(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
@@ -1276,11 +1288,17 @@ class CreepForceEstimator:
         if pseudo:
             self._t_pseudo = float(t[due][-1])
         self._n_updates += int(due.sum()) + n * len(names)
+        rate = np.zeros((n, 2))
+        for j, ri in enumerate(self._out_rate):
+            if ri is not None:
+                rate[:, j] = xs[:, ri] * self._scales[ri]
         return BatchEstimate(t_s=t, lateral_force_n=state[:, FY].copy(),
                              yaw_moment_nm=state[:, MZ].copy(), force_covariance=fc,
                              state=state, state_variance=var, creepage_lateral=s_y,
                              creepage_longitudinal_left=s_xl, innovation=innovation,
-                             nis=nis, sensors=tuple(names))
+                             nis=nis, sensors=tuple(names), calibrated=cal_flags,
+                             sensor_offsets=offsets, force_rate=rate, corrected=z.T.copy(),
+                             inputs_now=now)
 
     def _batch_inputs(self, chainage_m: NDArray, speed_mps: NDArray) -> tuple[NDArray, ...]:
         """(a_nc, Vκ, d(Vκ)/dt, κ, θ_c) over arrays, the arithmetic of TrackInputs.from_track."""

@@ -1,0 +1,95 @@
+"""The offline engine's batch steady-state estimator path gives the numbers of the
+message-by-message path (the ROS node's code path) in ``mode: steady_state``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rail_adhesion import engine
+from rail_adhesion.estimator import load_estimator_config
+from rail_adhesion.scenario import load_scenario
+
+
+@pytest.fixture(scope="module")
+def steady_runs():
+    scenario = load_scenario()  # the default scenario: curve, transitions, a Low patch
+    sim = engine.simulate(scenario)
+    cfg = load_estimator_config().with_changes(mode="steady_state")
+    batch = engine.estimate(sim, cfg)
+    per_sample = engine.estimate(sim, cfg, batch=False)
+    return sim, cfg, batch, per_sample
+
+
+def _close(a, b, scale_floor: float, rel: float = 1e-9) -> None:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    assert a.shape == b.shape
+    both_nan = np.isnan(a) & np.isnan(b)
+    scale = max(float(np.nanmax(np.abs(b))), scale_floor)
+    diff = np.where(both_nan, 0.0, np.abs(a - b))
+    assert float(np.max(diff)) <= rel * scale
+
+
+def test_batch_path_is_used_and_equals_the_message_path(steady_runs):
+    sim, _, batch, per = steady_runs
+    # the batch path builds its estimates in one go: every one has the deflection message's
+    # sensor name, as the message path's last estimate of each stamp has
+    assert len(batch.estimates) == len(per.estimates) == len(sim.truth)
+    np.testing.assert_array_equal(batch.t_ns, per.t_ns)
+    for name, floor in (("chainage_m", 1.0), ("lateral_force_n", 1e3), ("yaw_moment_nm", 1e3),
+                        ("creepage_lateral", 1e-4), ("creepage_longitudinal_left", 1e-4),
+                        ("nis", 1.0)):
+        _close(getattr(batch, name), getattr(per, name), floor)
+    _close(batch.state, per.state, 1e-3)
+    _close(batch.force_covariance, per.force_covariance, 1.0)
+    _close(batch.response_log_likelihood, per.response_log_likelihood, 10.0)
+    _close(batch.response_nis, per.response_nis, 1.0)
+    np.testing.assert_array_equal(batch.nis_dof, per.nis_dof)
+    for eb, ep in zip(batch.estimates, per.estimates, strict=True):
+        assert eb.sensor == ep.sensor and eb.calibrated == ep.calibrated
+        assert eb.sensor_offsets.keys() == ep.sensor_offsets.keys()
+        assert all(math.isclose(eb.sensor_offsets[k], ep.sensor_offsets[k], rel_tol=1e-9,
+                                abs_tol=1e-15) for k in eb.sensor_offsets)
+        assert (eb.rejected_updates, eb.resets, eb.reset) == (ep.rejected_updates, ep.resets,
+                                                              ep.reset)
+        assert np.allclose(eb.innovation, ep.innovation, rtol=1e-7, atol=1e-12)
+
+
+def test_batch_path_gives_the_same_detections(steady_runs):
+    """Same window classes and events (numbers to rounding: the filter outputs differ in the
+    last bits, sums of them by ~1e-13 relative)."""
+    from rail_adhesion.detector import AdhesionEvent, AdhesionState
+
+    sim, _, batch, per = steady_runs
+    out_b, out_p = engine.detect(sim, batch), engine.detect(sim, per)
+    assert [type(o) for o in out_b] == [type(o) for o in out_p]
+    events = 0
+    for ob, op in zip(out_b, out_p, strict=True):
+        if isinstance(ob, AdhesionState):
+            assert (ob.condition, ob.chainage_m, ob.flange_contact) == (
+                op.condition, op.chainage_m, op.flange_contact)
+            assert np.allclose(ob.probabilities, op.probabilities, rtol=1e-6, atol=1e-9)
+        else:
+            assert isinstance(ob, AdhesionEvent)
+            events += 1
+            assert (ob.event_id, ob.status, ob.condition) == (op.event_id, op.status,
+                                                               op.condition)
+            assert math.isclose(ob.start_chainage_m, op.start_chainage_m, abs_tol=1e-6)
+            assert math.isclose(ob.end_chainage_m, op.end_chainage_m, abs_tol=1e-6)
+    assert events > 0  # the default scenario's Low patch is found by both
+
+
+def test_batch_path_falls_back_on_a_faulty_stream(steady_runs):
+    """A reading the fault guard refuses: the batch path declines, the message path runs."""
+    sim, cfg, _, _ = steady_runs
+    readings = dict(sim.readings)
+    bad = readings["wheelset_gyro"].copy()
+    bad[len(bad) // 2] = math.nan
+    readings["wheelset_gyro"] = bad
+    faulty = engine.SimulationRun(sim.scenario, sim.truth, readings, sim.sensor_variances)
+    out = engine.estimate(faulty, cfg)
+    expected = engine.estimate(faulty, cfg, batch=False)
+    np.testing.assert_array_equal(out.lateral_force_n, expected.lateral_force_n)
+    assert len(out.estimates) == len(expected.estimates)
