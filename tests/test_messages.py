@@ -105,3 +105,21 @@ def test_condition_constants_agree_across_messages():
 def test_event_status_constants():
     cls = _message_class("AdhesionEvent")
     assert (cls.OPEN, cls.UPDATE, cls.CLOSED) == (0, 1, 2)
+
+
+def test_nonfinite_fields_finds_scalars_and_arrays_except_documented_nan():
+    from rail_adhesion_msgs.msg import AdhesionState, CreepForceEstimate
+
+    from rail_adhesion.nodes._common import nonfinite_fields
+
+    m = CreepForceEstimate()
+    assert nonfinite_fields(m) == []
+    m.nis = float("nan")
+    m.state[3] = float("inf")
+    m.response_nis[0] = float("nan")  # documented: the bank gave no value
+    assert nonfinite_fields(m) == ["nis", "state"]
+    s = AdhesionState()
+    s.slope_ratio_lateral = float("nan")  # documented: not fitted
+    s.probabilities[2] = float("nan")
+    assert nonfinite_fields(s) == ["probabilities"]
+    assert nonfinite_fields(s, allowed=frozenset()) == ["slope_ratio_lateral", "probabilities"]

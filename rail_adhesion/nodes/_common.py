@@ -300,6 +300,26 @@ DOCUMENTED_NAN = frozenset({"slope_ratio_lateral", "slope_ratio_longitudinal", "
                             "end_longitude_deg", "response_log_likelihood", "response_nis"})
 
 
+_FLOAT_TYPES = ("double", "float")
+_float_field_cache: dict[tuple[type, frozenset], tuple[list[str], list[str]]] = {}
+
+
+def _float_fields(cls, allowed: frozenset) -> tuple[list[str], list[str]]:
+    """(scalar, array) floating-point top-level fields of a message class, from its type map
+    (cached: the check runs on every published estimate)."""
+    key = (cls, allowed)
+    if key not in _float_field_cache:
+        scalars, arrays = [], []
+        for name, typ in cls.get_fields_and_field_types().items():
+            if name in allowed:
+                continue
+            base = typ.split("[")[0].removeprefix("sequence<").rstrip(">").split(",")[0]
+            if base in _FLOAT_TYPES:
+                (arrays if ("[" in typ or typ.startswith("sequence<")) else scalars).append(name)
+        _float_field_cache[key] = (scalars, arrays)
+    return _float_field_cache[key]
+
+
 def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     """Names of the floating-point fields of ``msg`` (scalars and arrays, top level) that hold
     NaN or ±inf, except the ``allowed`` ones whose definition documents NaN."""
@@ -307,19 +327,12 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
 
     import numpy as np
 
-    bad = []
-    for name in msg.get_fields_and_field_types():
-        if name in allowed:
-            continue
-        value = getattr(msg, name)
-        if isinstance(value, float):
-            if not math.isfinite(value):
-                bad.append(name)
-        elif isinstance(value, (list, tuple)) or hasattr(value, "typecode") or isinstance(
-                value, np.ndarray):
-            arr = np.asarray(value)
-            if arr.dtype.kind == "f" and not np.isfinite(arr).all():
-                bad.append(name)
+    scalars, arrays = _float_fields(type(msg), allowed)
+    bad = [n for n in scalars if not math.isfinite(getattr(msg, n))]
+    for n in arrays:
+        value = getattr(msg, n)
+        if len(value) and not np.isfinite(np.asarray(value, float)).all():
+            bad.append(n)
     return bad
 
 
