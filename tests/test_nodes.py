@@ -260,3 +260,28 @@ def test_every_parameter_is_described(ros_graph, tmp_path, name):
     assert len(names) >= 5
     undocumented = [n for n in names if not node.describe_parameter(n).description]
     assert undocumented == []
+
+
+def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
+    """A producer announces more messages than arrive (lost in transport): the recorder
+    closes the bag end_idle_s after the stream went quiet instead of waiting forever."""
+    from rail_adhesion_msgs.msg import TrackPosition
+
+    from rail_adhesion.bag import BagReader
+    from rail_adhesion.nodes import recorder
+    from rail_adhesion.nodes._common import qos_profile
+
+    node = ros_graph.add(recorder.make_node(ros_graph.context, {
+        "output": str(tmp_path / "bag"), "topics": ["/train/position"],
+        "producers": ["simulator"], "end_idle_s": 0.5}))
+    tester = ros_graph.node("recorder_loss_tester")
+    pos = tester.create_publisher(TrackPosition, "/train/position", qos_profile("sensor"))
+    status = _status_publisher(tester)
+    assert ros_graph.wait_for_subscribers(pos)
+    for k in range(10):
+        t_ns = 1_000_000_000 + 10_000_000 * k
+        pos.publish(TrackPosition(header=rm.imu_message(t_ns, "map", 0, 0, 0, 0).header,
+                                  chainage_m=0.3 * k))
+    status.publish(_status("simulator", {"/train/position": 12}, True))  # 2 never arrive
+    assert ros_graph.spin_until(lambda: node.done, timeout_s=30)
+    assert BagReader(tmp_path / "bag").message_counts == {"/train/position": 10}

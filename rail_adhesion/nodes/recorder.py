@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import struct
 import sys
+import time
 
 from rail_adhesion.nodes._common import (
     Diagnostics,
@@ -32,6 +33,10 @@ NODE_PARAMETERS = {
     "flush_period_s": (1.0, "[s] finish the MCAP chunk in progress at least this often (log "
                             "time and wall time): the most a SIGKILL can lose; 0 = only by "
                             "chunk_size"),
+    "end_idle_s": (10.0, "[s] once every producer has finished, close the bag when nothing "
+                         "has arrived for this long even if announced messages are missing "
+                         "(lost in transport), and log the shortfall per topic; 0 = wait "
+                         "for every announced message"),
 }
 _STAMP = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
 
@@ -57,6 +62,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             flush_s = p["flush_period_s"]
             if not (math.isfinite(flush_s) and flush_s >= 0):
                 raise ValueError(f"parameter flush_period_s: must be >= 0 (got {flush_s})")
+            self.end_idle_s = float(p["end_idle_s"])
+            if not (math.isfinite(self.end_idle_s) and self.end_idle_s >= 0):
+                raise ValueError(f"parameter end_idle_s: must be >= 0 (got {p['end_idle_s']})")
             if not p["chunk_size"] > 0:
                 raise ValueError(f"parameter chunk_size: must be > 0 (got {p['chunk_size']})")
             if not p["output"]:
@@ -92,6 +100,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
             self.done = False
+            self._last_arrival = time.monotonic()
             self.create_timer(0.05, self._check_end)
             if flush_s:
                 self.create_timer(flush_s, self._flush)
@@ -102,6 +111,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             write = self.bag.write
 
             def on_message(data: bytes) -> None:
+                self._last_arrival = time.monotonic()
                 t_ns = header_stamp_ns(data)
                 write(topic_name, t_ns, data)
                 self.received[topic_name] += 1
@@ -130,6 +140,18 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self.close()
                 self.get_logger().info(
                     f"bag complete: {self.bag.message_count} messages in {self.bag.directory}")
+            elif (self.end_idle_s > 0 and self.monitor.all_finished(self.producers)
+                  and time.monotonic() - self._last_arrival > self.end_idle_s):
+                missing = {}
+                for producer in self.producers:
+                    for topic, count in self.monitor.counts(producer).items():
+                        if topic in self.received and self.received[topic] < count:
+                            missing[topic] = count - self.received[topic]
+                self.close()
+                self.get_logger().warning(
+                    f"bag closed with messages missing (announced but not received within "
+                    f"{self.end_idle_s:g} s of the producers' end): {missing}; "
+                    f"{self.bag.message_count} messages in {self.bag.directory}")
 
         def close(self) -> None:
             if not self.bag.closed:
