@@ -753,35 +753,11 @@ class Detector:
                 return unknown(excitation, ry, rx, flange)
             ll = np.zeros(len(CONDITIONS))  # the fits are off (estimate error): the bank decides
         if bank is not None:
-            # The bank decides between the pairs {Dry, Wet} and {Low, Very Low} (raw readings,
-            # no errors-in-variables bias, §8.4); the slope fits keep only the split inside
-            # each pair (Dry/Wet through saturation §8.3, Low/Very Low through the ratios).
-            pair = (np.array([0, 1]), np.array([2, 3]))
-            for idx in pair:
-                ll[idx] -= ll[idx].max()
-            ll = ll + bank
+            ll = _with_response_evidence(ll, bank)
 
         # -- saturation check (§8.3, §8.5): per-wheel force vs μ0 Q --------------------------
         if cfg.saturation_check:
-            # |F_wheel| <= mu0 Q whatever the creepage (§2.1): a high quantile of the per-bin
-            # wheel force above a preset's friction limit excludes that preset. A quantile, not
-            # the mean: under irregularity the force of a saturated contact swings between 0
-            # and mu0 Q, so its mean says little about mu0 (Low vs Very Low). sigma = the bin
-            # force noise from the estimate covariance (or the bin spread without it)
-            wheel_x = mz / (2.0 * a)
-            wheel = np.abs(wheel_x) if flange else np.hypot(wheel_x, 0.5 * fy)
-            f_stat = float(np.quantile(wheel, cfg.saturation_quantile))
-            var_m = arr["var_m"]
-            if np.isfinite(var_m).any():
-                noise = math.sqrt(float(np.nanmean(var_m)) * cov_scale) / (2.0 * a)
-            else:
-                n_eff = max(wheel.size * n_eff_scale, 1.0)
-                noise = (float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0) / math.sqrt(n_eff)
-            sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
-            q = veh.wheel_load_n
-            for i, c in enumerate(CONDITIONS):
-                cap = self.presets[c].mu0 * q * (1.0 + cfg.saturation_margin)
-                ll[i] += _log_norm_cdf((cap - f_stat) / sig)
+            ll = ll + self._friction_limit_loglik(arr, mz, fy, flange, cov_scale, n_eff_scale)
         if flange:
             can_creep = limits >= abs(a_nc)
             if can_creep.any() and not can_creep.all():
@@ -798,6 +774,32 @@ class Detector:
         ratios = [r for r in (ry, rx) if math.isfinite(r)]
         return _WindowResult(st, start, end, cls in _LOW_CODES,
                              min(ratios) if ratios else math.nan)
+
+    def _friction_limit_loglik(self, arr, mz, fy, flange: bool, cov_scale: float,
+                               n_eff_scale: float) -> np.ndarray:
+        """log P(force statistic ≤ μ0 Q (1 + margin)) per preset (§8.3, §8.5).
+
+        |F_wheel| ≤ μ0 Q whatever the creepage (§2.1): a high quantile of the per-bin wheel
+        force above a preset's friction limit excludes that preset. A quantile, not the mean:
+        under irregularity the force of a saturated contact swings between 0 and μ0 Q, so its
+        mean says little about μ0 (Low vs Very Low). σ = the bin force noise from the estimate
+        covariance (or the bin spread without it). In flange contact only M̂_z/(2a) is a creep
+        force (the flange force is in F̂_y)."""
+        cfg, veh = self.config, self.vehicle
+        a = veh.half_contact_spacing_m
+        wheel_x = mz / (2.0 * a)
+        wheel = np.abs(wheel_x) if flange else np.hypot(wheel_x, 0.5 * fy)
+        f_stat = float(np.quantile(wheel, cfg.saturation_quantile))
+        var_m = arr["var_m"]
+        if np.isfinite(var_m).any():
+            noise = math.sqrt(float(np.nanmean(var_m)) * cov_scale) / (2.0 * a)
+        else:
+            n_eff = max(wheel.size * n_eff_scale, 1.0)
+            noise = (float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0) / math.sqrt(n_eff)
+        sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
+        q = veh.wheel_load_n
+        return np.array([_log_norm_cdf((self.presets[c].mu0 * q * (1.0 + cfg.saturation_margin)
+                                        - f_stat) / sig) for c in CONDITIONS])
 
     def _response_stats(self, arr: Mapping[str, np.ndarray]
                         ) -> tuple[np.ndarray, np.ndarray, float] | None:
@@ -998,6 +1000,17 @@ class Detector:
         best = int(np.argmax(score))  # over the window ± half a window (the first/last low
         bl = cfg.bin_length_m          # window may start up to a hop after the true edge)
         return float(idx[best] * bl) if best < idx.size else float((idx[-1] + 1) * bl)
+
+
+def _with_response_evidence(ll: np.ndarray, bank: np.ndarray) -> np.ndarray:
+    """Slope-fit log-likelihoods ``ll`` combined with the response bank's ``bank``: the bank
+    decides between the pairs {Dry, Wet} and {Low, Very Low} (raw readings, no
+    errors-in-variables bias, §8.4), the slope fits keep only the split inside each pair
+    (Dry/Wet through saturation §8.3, Low/Very Low through the ratios)."""
+    out = ll.copy()
+    for idx in (np.array([0, 1]), np.array([2, 3])):
+        out[idx] -= out[idx].max()
+    return out + bank
 
 
 def _prefix_sse(f: np.ndarray, s: np.ndarray, intercept: bool) -> np.ndarray:
