@@ -655,7 +655,8 @@ class Detector:
         hint = arr["hint"]
         flange = bool(hint.mean() >= cfg.flange_window_fraction) if hint.size else False
         # (d): every linear creep hypothesis of the response bank misfits (flange impacts)
-        flange = flange or self._response_misfit(arr)
+        response = self._response_stats(arr)
+        flange = flange or self._response_misfit(response)
         use_x = float(np.mean(np.abs(kappa))) >= cfg.longitudinal_min_curvature_per_m
 
         chans: dict[str, dict[str, Any]] = {}
@@ -716,7 +717,7 @@ class Detector:
         # the bank is not skipped on the flange flags above: those come from the estimated
         # creepages, which can be biased (§8.4); true flange contact shows as the bank's own
         # misfit (NIS), which _response_evidence checks
-        bank = self._response_evidence(arr)
+        bank = self._response_evidence(response)
         if not chans and bank is None and not flange:
             return unknown(excitation, ry, rx, flange)
 
@@ -822,30 +823,29 @@ class Detector:
         ll = np.array([float(arr[k].sum()) for k in _LL])
         return ll, np.array([float(arr[k].sum()) for k in _NIS]) / n_bank, weight
 
-    def _response_misfit(self, arr: Mapping[str, np.ndarray]) -> bool:
+    def _response_misfit(self, stats) -> bool:
         """True when the bank covers the window and even its best hypothesis misfits (mean
         NIS above ``response_max_nis_ratio`` × 5 dof): no linear creep law explains the
         motion — flange contact (§4.2), the case the bank is not built for, or a sensor fault.
         The threshold is ``response_flange_nis_ratio`` × 5 dof, above the usability limit: the
         bank's noise model is the estimator's, and noisier sensors alone raise the NIS."""
-        stats = self._response_stats(arr)
         return stats is not None and float(stats[1].min()) > (
             self.config.response_flange_nis_ratio * BANK_DOF)
 
-    def _response_evidence(self, arr: Mapping[str, np.ndarray]) -> np.ndarray | None:
+    def _response_evidence(self, stats) -> np.ndarray | None:
         """Tempered log-likelihoods of the response bank over the window (§8.4 alternative to
-        the slope fits; :mod:`rail_adhesion.response_bank`), or None when it cannot be used.
+        the slope fits; :mod:`rail_adhesion.response_bank`) from :meth:`_response_stats`, or
+        None when it cannot be used.
 
         Usable when ≥ ``response_min_coverage`` of the window's samples carry bank outputs and
         the best hypothesis is consistent (mean NIS ≤ ``response_max_nis_ratio`` × 5 dof; in
-        flange contact every hypothesis misfits by orders of magnitude). The bank separates
-        Dry/Wet from Low/Very Low (its hypotheses differ in the creep slope); Dry vs Wet have the
-        same slope (§8.3) and Low vs Very Low are both saturated in the irregularity response,
-        where a linear creep model cannot rank them (measured), so each pair gets the better of
-        its two log-likelihoods and the split inside a pair is left to the other evidence.
-        The log-likelihoods are tempered by the weight of :meth:`_response_stats`."""
+        flange contact every hypothesis misfits by orders of magnitude). Dry and Wet have
+        nearly the same slope (§8.3), so they share the better of their two log-likelihoods
+        and their split is left to the other evidence; Low and Very Low keep their own with
+        ``response_split_low`` (their tangent slopes differ by 2×; the bank leans toward Very
+        Low in saturated Low contact, which the tempering keeps from dominating), else they
+        share theirs too. The log-likelihoods are tempered by the weight of the stats."""
         cfg = self.config
-        stats = self._response_stats(arr)
         if stats is None or float(stats[1].min()) > cfg.response_max_nis_ratio * BANK_DOF:
             return None
         ll, _, weight = stats
@@ -989,7 +989,7 @@ class Detector:
         window (the end: the mirror). None when the bins do not carry usable bank outputs
         (then the slope fits localise)."""
         cfg = self.config
-        if arr["n"].size < 2 or self._response_evidence(arr) is None:
+        if arr["n"].size < 2 or self._response_evidence(self._response_stats(arr)) is None:
             return None
         d = np.maximum(arr["ll_2"], arr["ll_3"]) - np.maximum(arr["ll_0"], arr["ll_1"])
         sign = 1.0 if edge == "start" else -1.0

@@ -698,7 +698,7 @@ class CreepForceEstimator:
         if cfg.mode == "steady_state":
             self._setup_steady_state()
         self.response_bank = self._make_response_bank(vehicle)
-        self._bank_t: float | None = None
+        self._bank_t: float | None = None  # stamp whose readings _bank_z collects
         self._bank_z: dict[str, float] = {}
         self.reset()
 
@@ -793,9 +793,9 @@ class CreepForceEstimator:
         self.covariance_repairs = 0
         self.late_measurements = 0
         self.calibration.reset()
-        if getattr(self, "response_bank", None) is not None:
+        if self.response_bank is not None:
             self.response_bank.reset()
-            self._bank_t, self._bank_z = None, {}
+        self._bank_t, self._bank_z = None, {}
 
     # -- discretisation cache ----------------------------------------------------------------
     def discrete(self, dt_s: float) -> _Discrete:

@@ -257,7 +257,6 @@ class ResponseBank:
         self._x: NDArray | None = None
         self._t: float | None = None
         self._settle_until = -math.inf
-        self.resets = 0
 
     def _hypotheses(self, speed_mps: float) -> _Hypotheses:
         tol = self.config.speed_relative_tolerance
@@ -277,7 +276,6 @@ class ResponseBank:
     def reset(self) -> None:
         """Forget the state (next sample restarts the settling time)."""
         self._x, self._t = None, None
-        self.resets += 1
 
     def update(self, t_s: float, readings: Sequence[float], inputs
                ) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
@@ -289,15 +287,10 @@ class ResponseBank:
         h = self._hypotheses(v)
         dt_ok = (self._t is not None
                  and abs((t_s - self._t) - self.dt_s) <= 0.05 * self.dt_s)
-        if h is not self._h or self._x is None or not dt_ok:
-            if self._x is not None and h is self._h:
-                self.resets += 1
+        predict = h is self._h and self._x is not None and dt_ok
+        if not predict:  # (re)start: a new speed model, the first sample, or a gap
             self._h = h
-            self._x = np.zeros(h.phi.shape[0])
             self._settle_until = t_s + self.config.settle_s
-            predict = False
-        else:
-            predict = True
         self._t = float(t_s)
         vk = inputs.track_yaw_rate_radps
         u = [inputs.cant_deficiency_mps2, vk, inputs.track_yaw_accel_radps2,
