@@ -56,10 +56,14 @@ estimator:
     force_model:                  # model of each force state (rail_adhesion.estimator_model)
       lateral_force: random_walk  # random_walk: Ḟ = w_F (first order); integrated_random_walk:
                                   #   Ḟ = Ḟ_r + w_F, Ḟ_r = −β Ḟ_r + w_Ḟ (second order: an internal
-                                  #   rate state, not exported in `state`; follows a ramp without lag)
-      yaw_moment: integrated_random_walk  # sweep (docs/estimator.md): curve-body M_z error Dry/Wet
-                                  #   5.4-7.6 % (random walk) → 3.9-6.3 %; F_y kept first order
-                                  #   (already 1.5-3.6 %; a rate state adds noise to small F_y)
+                                  #   rate state, not exported in `state`; follows a ramp without
+                                  #   lag). F_y integrated (q_F 1e4, q_Ḟ 1e11) lowered the Dry/Wet
+                                  #   transition errors 2.0-6.5 % → 1.8-3.5 %, but its step
+                                  #   response overshoots where the adhesion changes: the end of a
+                                  #   Low patch came out 21 m late (noise-free end-to-end detector
+                                  #   test, 360 → 381 m). F_y stays first order
+      yaw_moment: integrated_random_walk  # curve-body M_z error Dry/Wet 5.4-7.6 % (random walk)
+                                  #   → 2.9-4.4 % with the intensities below
       lateral_rate_decay_per_s: 0.0  # [1/s] β of the F_y rate state (0: integrated random walk;
                                   #   > 0: the rate is first-order Gauss–Markov, coloured noise)
       yaw_rate_decay_per_s: 0.0   # [1/s] β of the M_z rate state
@@ -122,28 +126,30 @@ estimator:
       lateral_force_n2ps: 2.3e+6  # q_F [N²/s], random walk of F_y. Method above gives 7.7e+4 for
                                   #   ω ≈ 150 rad/s; first simulator pass (default scenario without
                                   #   the patch, biases removed) favoured ×30 (ω ≈ 800 rad/s):
-                                  #   RMS error 11 % → 1.7 % (straight) / 3.6 % (curve body) of |F_y|
-      yaw_moment_n2m2ps: 1.75e+7  # q_M [N² m²/s], random walk of M_z; method: 5.8e+6 (ω ≈ 150 rad/s);
-                                  #   ×3 (ω ≈ 200 rad/s) gave 9.7 % RMS of |M_z| (×1: 11.6 %,
-                                  #   ×100: 18.6 %, noise-dominated). Sweep on the whole
-                                  #   config/scenarios/estimator set with the auto-zero (never per
-                                  #   scenario; curve-body RMS error / curve-body RMS truth):
-                                  #   q_M 1.75e6 / 5e6 / 1.75e7 / 6e7 / 2e8 → Dry+Wet 9.1-13.2 /
-                                  #   7.2-10.2 / 5.8-7.6 / 5.6-7.9 / 6.8-11.2 %, balanced Low+Very
-                                  #   Low 9.4-19.5 / 9.2-20.1 / 10.2-24 / 13-32 / 19-47 %: kept.
-                                  #   q_F ×0.1 (2.3e5) raised Dry/Wet F_y 1.5-3.6 % → 4.8-10.2 %
-                                  #   (lag): q_F kept. The ≈ 6 % M_z floor is a ≈ 5 ms lag of the
-                                  #   random walk behind the 1-5 Hz irregularity yaw moment
-                                  #   (docs/estimator.md)
+                                  #   RMS error 11 % → 1.7 % (straight) / 3.6 % (curve body) of |F_y|;
+                                  #   ×0.1 (2.3e5) raised Dry/Wet F_y 1.5-3.6 % → 4.8-10.2 % (lag)
+      yaw_moment_n2m2ps: 1.0e+5   # q_M [N² m²/s], white part of Ṁ_z. Error spectra (docs/estimator.md):
+                                  #   with the previous q_M = 1.75e7 (random walk ≈ 1/ω² up to the
+                                  #   gyro's Nyquist) ≈ 215 of the ≈ 240-350 N m RMS M_z error lay
+                                  #   in 30-250 Hz, where the truth has no content: gyro and yaw-
+                                  #   deflection noise let through. q_M 1.75e7 / 1e6 / 1e5 at q_Ṁ 1e11
+                                  #   on four runs (Dry R600 22 m/s, Wet R1200 22, Low R800 25, Dry
+                                  #   R1200 35): Dry/Wet curve body 4.3-6.3 / 3.9-5.0 / 3.8-4.9 %;
+                                  #   1e4 gives the 1e5 figures on the whole set (q_Ṁ 3e10)
       lateral_accel_m2ps3: 0.0    # [(m/s²)²/s] optional model-error noise on ÿ   (row 1)
       yaw_accel_rad2ps3: 0.0      # [(rad/s²)²/s] optional model-error noise on ψ̈ (row 3)
       mass_accel_m2ps3: 0.0       # [(m/s²)²/s] optional model-error noise on ÿ_s (row 5); raise it
                                   #   on real data (car-body roll, §7.3), 0 for the model truth
       lateral_force_rate_n2ps3: 0.0  # q_Ḟ [N²/s³], drives the F_y rate state (used only by an
                                   #   integrated_random_walk lateral_force; must then be > 0)
-      yaw_moment_rate_n2m2ps3: 1.0e+11  # q_Ṁ [N² m²/s³], drives the M_z rate state: ≈ 2σ_Ṁ²ω_b
-                                  #   with σ_Ṁ ≈ 2π·3 Hz·2.9 kN m (irregularity yaw moment) and
-                                  #   ω_b ≈ 20 rad/s; sweep in docs/estimator.md
+      yaw_moment_rate_n2m2ps3: 3.0e+10  # q_Ṁ [N² m²/s³], drives the M_z rate state; start value
+                                  #   ≈ 2σ_Ṁ²ω_b = 1e11 (σ_Ṁ ≈ 2π·3 Hz·2.9 kN m, the irregularity
+                                  #   yaw moment, ω_b ≈ 20 rad/s). Same four runs, q_M 1e5: q_Ṁ 1e12 /
+                                  #   3e11 / 1e11 / 3e10 / 1e10 / 3e9 → worst Dry/Wet curve body
+                                  #   8.6 / 6.4 / 4.9 / 4.4 / 5.3 / 7.1 % (the 35 m/s Dry run lags
+                                  #   below 3e10), Low 20.4 / 15.0 / 11.4 / 8.7 / 7.3 / 6.9 %. Whole
+                                  #   set, q_Ṁ 5e10 / 3e10 / 2e10: worst Dry/Wet 4.5 / 4.4 / 4.6 %,
+                                  #   worst balanced Low/Very Low 22.5 / 21.2 / 20.4 %: 3e10 kept
 
     initial_std:                  # P0 = diag(std²); x̂0 = 0 (§7.4). Large on the forces
       lateral_m: 5.0e-3           # [m]

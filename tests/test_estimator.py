@@ -25,6 +25,7 @@ from rail_adhesion.estimator import (
     load_estimator_config,
 )
 from rail_adhesion.estimator_model import (
+    NOISE_NAMES,
     SENSOR_BLOCKS,
     STATE_NAMES,
     augmented_model,
@@ -371,14 +372,14 @@ def test_noise_only_consistency_nis_within_chi2_bounds(vehicle, config, curve_ru
     two-sided 95 % χ² bounds (noise-only consistency test, Bar-Shalom et al. §5.4).
 
     The truth forces are constant, i.e. a random walk of zero intensity, so the filter is run
-    with q_F, q_M reduced 1e4-fold to match; with the default (tracking) q the predicted
+    with every force intensity (q_F, q_M and their rate noises) reduced 1e4-fold to match; with
+    the default (tracking) q the predicted
     innovation variance is deliberately larger than the constant-force truth produces (gyro
     NIS ≈ 0.9). The χ² gate is off: it truncates the NIS distribution it is judged by.
     """
     q = config.process_noise
-    cfg = config.with_changes(process_noise={"lateral_force": q["lateral_force"] * 1e-4,
-                                             "yaw_moment": q["yaw_moment"] * 1e-4,
-                                              "yaw_moment_rate": q["yaw_moment_rate"] * 1e-4},
+    forces = ("lateral_force", "yaw_moment", "lateral_force_rate", "yaw_moment_rate")
+    cfg = config.with_changes(process_noise={k: q[k] * 1e-4 for k in forces},
                               gating={"enabled": False})
     est = CreepForceEstimator(vehicle, cfg, track=curve_run.track)
     outs = run_filter(est, curve_run)
@@ -494,13 +495,13 @@ def test_without_curve_inputs_the_force_estimate_is_biased_by_m_t_a_nc(vehicle, 
     f, m = _mean_force(outs, 4.0)
     bias_f, bias_m = f - curve_run.force, m - curve_run.moment
 
-    model = augmented_model(vehicle)
+    fm = config.force_model
+    model = augmented_model(vehicle, force_models=fm.kinds, rate_decay_per_s=fm.decays)
     c = np.array([model.blocks[s].c for s in SENSOR_BLOCKS])
     rv = np.diag([config.sensors[s].intensity for s in SENSOR_BLOCKS])
-    q = np.diag([config.process_noise[n] for n in
-                 ("lateral_force", "yaw_moment", "lateral_accel", "yaw_accel", "mass_accel")])
-    sc = np.array([1e-3, 1e-1, 1e-4, 1e-2, 1e-3, 1e-1, 1e3, 1e3])     # for conditioning only
-    a_s, c_s, g_s = model.a * sc / sc[:, None], c * sc, model.g[:, :5] / sc[:, None]
+    q = np.diag([config.process_noise[n] for n in NOISE_NAMES])
+    sc = model.scales                                                  # for conditioning only
+    a_s, c_s, g_s = model.a * sc / sc[:, None], c * sc, model.g / sc[:, None]
     p_care = solve_continuous_are(a_s.T, c_s.T, g_s @ q @ g_s.T, rv)
     k = p_care @ c_s.T @ np.linalg.inv(rv)
     y, _, psi, _, ys, *_ = curve_run.x[-1]

@@ -168,20 +168,20 @@ def test_auto_zero_recovers_injected_offsets(dry_right):
 
 def test_nis_on_a_noise_only_simulator_run():
     """Straight ideal track (no irregularity), white sensor noise only: the truth forces are
-    zero, i.e. a random walk of zero intensity. With q_F, q_M matched to it (×1e-6) and the
-    auto-zero off (no offsets to remove) the time-averaged NIS of every sensor lies in its
-    two-sided 95 % χ² bounds. With the auto-zero on, subtracting the running mean of the noise
-    removes a little low-frequency innovation; with the tracking q of estimator.yaml P
-    over-predicts (accelerometer NIS ≈ 0.36). Neither is ever above the upper bound."""
+    zero, i.e. a random walk of zero intensity. With every force intensity matched to it
+    (×1e-6) and the auto-zero off (no offsets to remove) the time-averaged NIS of every
+    sensor lies in its two-sided 95 % χ² bounds. With the auto-zero on, subtracting the
+    running mean of the noise removes a little low-frequency innovation; with the tracking q
+    of estimator.yaml P over-predicts (accelerometer NIS ≈ 0.36). Neither is ever above the
+    upper bound."""
     d = {"name": "noise_only", "seed": 3, "speed_mps": 30.0,
          "track": {"sections": [{"kind": "straight", "length_m": 300}]},
          "sensors": {"rate_hz": 500, "noise_scale": 1.0}}
     run = with_readings(simulate(scenario_from_dict(d, ".")), biases=False, seed=9)
     cfg = load_estimator_config()
     q = cfg.process_noise
-    matched = cfg.with_changes(process_noise={"lateral_force": q["lateral_force"] * 1e-6,
-                                              "yaw_moment": q["yaw_moment"] * 1e-6,
-                                              "yaw_moment_rate": q["yaw_moment_rate"] * 1e-6})
+    forces = ("lateral_force", "yaw_moment", "lateral_force_rate", "yaw_moment_rate")
+    matched = cfg.with_changes(process_noise={k: q[k] * 1e-6 for k in forces})
     from rail_adhesion.estimator import CreepForceEstimator
 
     cases = ((matched.with_changes(calibration={"enabled": False}), True), (matched, False),
