@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,6 +148,63 @@ class OffsetCalibrator:
         self._length[name] += w
         self.offsets[name] = self._sum[name] / self._weight[name]
         return corrected
+
+    def correct_run(self, names: Sequence[str], z, t_s, chainage_m, speed_mps):
+        """:meth:`correct` of every ``names`` reading at every sample of a whole run, from a
+        reset calibrator, vectorised; ``z`` is (len(names), n). Returns (corrected (m, n),
+        calibrated after each sample (n,), offsets after each sample (m, n)) and leaves the
+        calibrator in the state the per-sample calls would.
+
+        The running sums are cumulative sums (the same additions in the same order, hence
+        the same numbers); with a forgetting length (``memory_length_m`` > 0) or a
+        calibrator that has seen readings it runs :meth:`correct` sample by sample."""
+        z = np.array(z, dtype=np.float64)
+        t = np.asarray(t_s, dtype=np.float64)
+        xc = np.asarray(chainage_m, dtype=np.float64)
+        v = np.asarray(speed_mps, dtype=np.float64)
+        n = t.size
+        offsets = np.zeros_like(z)
+        calibrated = np.zeros(n, dtype=bool)
+        if self._decay_per_m or self._last_t or any(self._weight.values()):
+            for k in range(n):
+                zone = self.in_zone(float(xc[k]))
+                for i, s in enumerate(names):
+                    z[i, k] = self.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
+                                           float(v[k]), zone)
+                    offsets[i, k] = self.offsets.get(s, 0.0)
+                calibrated[k] = self.calibrated
+            return z, calibrated, offsets
+        lo, hi = np.asarray(self._lo), np.asarray(self._hi)
+        zone = np.zeros(n, dtype=bool)
+        if lo.size:
+            j = np.searchsorted(lo, xc, side="right") - 1
+            zone = (j >= 0) & (xc <= hi[np.maximum(j, 0)]) & np.isfinite(xc)
+        dt = np.concatenate([[np.nan], np.diff(t)])
+        use = zone & (dt > 0.0) & (dt <= self.config.max_gap_s)   # NaN (first sample) → False
+        w = np.where(use, np.abs(v) * np.where(use, dt, 0.0), 0.0)
+        lengths = []
+        for i, s in enumerate(names):
+            if s not in self._sum:
+                offsets[i] = 0.0
+                continue
+            raw = z[i].copy()
+            total = np.cumsum(np.where(use, w * raw, 0.0))
+            weight = np.cumsum(w)
+            seen = weight > 0.0
+            after = np.where(seen, total / np.where(seen, weight, 1.0), 0.0)
+            before = np.concatenate([[self.offsets[s]], after[:-1]])
+            z[i] = raw - before
+            offsets[i] = after
+            self._sum[s], self._weight[s], self._length[s] = (
+                float(total[-1]), float(weight[-1]), float(weight[-1]))
+            self.offsets[s] = float(after[-1])
+            self._last_t[s] = float(t[-1])
+            lengths.append(weight)
+        if lengths and self.sensors and all(s in names for s in self.sensors):
+            calibrated = np.min(lengths, axis=0) >= self.config.min_length_m
+        elif self.sensors:  # a zeroed sensor with no reading here never averages
+            calibrated[:] = False
+        return z, calibrated, offsets
 
     @property
     def averaged_length_m(self) -> float:

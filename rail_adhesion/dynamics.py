@@ -39,13 +39,14 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, fields
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from rail_adhesion import rk4_kernel
 from rail_adhesion.contact import CONDITIONS, preset_family, wheel_creep_forces
 from rail_adhesion.geometry import ConicalProfile
 from rail_adhesion.track import AdhesionMap, Track
@@ -472,75 +473,15 @@ class _Core:
             (pr.k_a, pr.k_s, pr.mu0, pr.a_ratio, pr.b_spm) for pr in self.presets
         )
 
-        self.derivatives_only = self._make_fast_rhs() if (
-            self.fast and not self.load_transfer) else self.evaluate
-
-    def _make_fast_rhs(self):
-        """Closure over local constants: the same arithmetic as :meth:`evaluate` (conical,
-        fixed normal loads, fast contact), derivatives only. Saves attribute look-ups in the
-        RK4 stages (the hot loop)."""
-        v, a, r0, lam, d0 = self.speed, self.a, self.r0, self.lam, self.cone_delta
-        m_w, i_w, m_s = self.m_w, self.i_w, self.m_s
-        k_y, c_y, k_psi, c_psi = self.k_y, self.c_y, self.k_psi, self.c_psi
-        y_fl, k_fl = self.y_fl, self.k_fl
-        q = self.normal_ref
-        g_ab, c11, c22, f23 = self.g_ab, self.c11, self.c22, self.f23
-        params = self.preset_params
-        sin_d0_r0 = math.sin(d0) / r0
-        lam_a = lam / a
-        sqrt, exp, atan, cos, sin, pi = math.sqrt, math.exp, math.atan, math.cos, math.sin, math.pi
-
-        def wheel(sx, sy, spin, prm):
-            k_a, k_s, mu0, a_ratio, b_spm = prm
-            s = sqrt(sx * sx + sy * sy)
-            if s == 0.0:
-                fx = fy = 0.0
-            else:
-                mu = mu0 * ((1.0 - a_ratio) * exp(-b_spm * v * s) + a_ratio)
-                cx = c11 * sx
-                cy = c22 * sy
-                c_jj = sqrt(cx * cx + cy * cy) / s
-                eps = pi * g_ab * c_jj * s / (4.0 * q * mu)
-                ke = k_a * eps
-                force = (2.0 * q * mu / pi) * (ke / (1.0 + ke * ke) + atan(k_s * eps))
-                fx = -force * sx / s
-                fy = -force * sy / s
-            return fx, fy - f23 * spin
-
-        def rhs(x, kappa, a_nc, dvk, y_t, y_tp, cond):
-            y, yd, psi, psid, ys, ysd = x
-            y_rel = y - y_t
-            r_l = r0 + lam * y_rel
-            r_r = r0 - lam * y_rel
-            phi = lam * y_rel / a
-            phi_dot = lam_a * (yd - v * y_tp)
-            yaw_term = a * psid / v
-            sxl = 1.0 + a * kappa - r_l / r0 - yaw_term
-            sxr = 1.0 - a * kappa - r_r / r0 + yaw_term
-            syl = (yd + r_l * phi_dot) / v - psi
-            syr = (yd + r_r * phi_dot) / v - psi
-            dlt = d0 + phi
-            drt = d0 - phi
-            cos_l, sin_l = cos(dlt), sin(dlt)
-            cos_r, sin_r = cos(drt), sin(drt)
-            abs_yaw = psid / v - kappa
-            spl = -sin_d0_r0 + abs_yaw * cos_l
-            spr = sin_d0_r0 + abs_yaw * cos_r
-            prm = params[cond]
-            fxl, fyl = wheel(sxl, syl, spl, prm)
-            fxr, fyr = wheel(sxr, syr, spr, prm)
-            mz = f23 * (syl + syr) - self_f33 * (spl + spr)
-            dev = abs(y_rel) - y_fl
-            f_fl = (-k_fl * dev if y_rel > 0.0 else k_fl * dev) if dev > 0.0 else 0.0
-            susp = k_y * (ys - y) + c_y * (ysd - yd)
-            ydd = (fyl * cos_l + fyr * cos_r + (-q * sin_l + q * sin_r) + susp + f_fl) / m_w + a_nc
-            psidd = (a * (fxr - fxl) + mz + a * psi * (q * sin_l + q * sin_r) - k_psi * psi
-                     - c_psi * psid) / i_w + dvk
-            ysdd = -susp / m_s + a_nc
-            return (yd, ydd, psid, psidd, ysd, ysdd)
-
-        self_f33 = self.f33
-        return rhs
+        # Production configuration: the compiled RK4 loop (rail_adhesion.rk4_kernel) applies.
+        self.compiled = self.fast and not self.load_transfer
+        if self.compiled:
+            self.kernel_constants = np.array([
+                self.speed, self.a, self.r0, self.lam, self.cone_delta, self.m_w, self.i_w,
+                self.m_s, self.k_y, self.c_y, self.k_psi, self.c_psi, self.y_fl, self.k_fl,
+                self.normal_ref, self.g_ab, self.c11, self.c22, self.f23, self.f33,
+            ], dtype=np.float64)
+            self.kernel_presets = np.array(self.preset_params, dtype=np.float64)
 
     # -- contact forces ------------------------------------------------------------------------
     def _wheel_fast(self, sx, sy, spin, q, prm):
@@ -842,6 +783,31 @@ def _make_sample(t, x_m, v, x, deriv, cs: ContactState, inp, cant, seg) -> Truth
     )
 
 
+def _record_from_chunks(parts, speed_mps: float) -> TruthRecord:
+    """Stack the compiled path's chunk arrays into a record (the :func:`_make_sample` mapping:
+    detail columns 0–5 are ẋ, 6– the ContactState fields)."""
+    def cat(pick):
+        return (np.concatenate([pick(p) for p in parts]) if parts else np.zeros(0))
+
+    t = cat(lambda p: p[0])
+    states, detail = cat(lambda p: p[1]), cat(lambda p: p[2])
+    if not parts:
+        states, detail = np.zeros((0, N_STATE)), np.zeros((0, 6 + len(ContactState._fields)))
+    inputs = [cat(lambda p, j=j: p[3][j]) for j in range(8)]
+    kappa, a_nc, dvk, y_t, y_tp, cond, cant, seg = inputs
+    data = {"t_s": t, "chainage_m": speed_mps * t, "speed_mps": np.full(t.size, speed_mps)}
+    data.update({name: states[:, j] for j, name in enumerate(STATE)})
+    data.update(lateral_accel_mps2=detail[:, 1], yaw_accel_radps2=detail[:, 3],
+                mass_lateral_accel_mps2=detail[:, 5], curvature_per_m=kappa, cant_rad=cant,
+                cant_deficiency_mps2=a_nc, speed_curvature_rate_radps2=dvk,
+                segment=seg.astype(np.uint8), condition=cond.astype(np.uint8),
+                irregularity_m=y_t, irregularity_slope=y_tp)
+    data.update({name: detail[:, 6 + j] for j, name in enumerate(ContactState._fields)
+                 if name in TruthSample._fields})
+    return TruthRecord(**{name: np.ascontiguousarray(data[name], dtype=np.uint8 if name in (
+        "segment", "condition") else np.float64) for name in TruthSample._fields})
+
+
 # ----------------------------------------------------------------------------------------------
 # Production simulator: fixed-step RK4
 # ----------------------------------------------------------------------------------------------
@@ -896,8 +862,12 @@ class Simulator:
         self._chunk_start = -1
         self._chunk_end = -1
         self._plan: list = []
-        self._sample_inputs: list = []
+        self._sample_inputs: list | None = None
         self._first_sub: list = []
+        self._chunk_columns: tuple = ()
+        self._chunk_arrays: tuple | None = None
+        self._chunk_rows: tuple | None = None
+        self._x_after_chunk = self._x
 
     @classmethod
     def from_scenario(cls, scenario, **kwargs) -> Simulator:
@@ -950,6 +920,16 @@ class Simulator:
         s_dvk, s_cond = self._inputs.piecewise(xs)
         s_seg = np.asarray(self.track.segment(xs)).astype(np.int64)
 
+        self._chunk_start = k0
+        self._chunk_end = k1
+        self._chunk_columns = (kappa[idx], a_nc[idx], s_dvk, y_t[idx], y_tp[idx], s_cond,
+                               cant[idx], s_seg)
+        self._sample_inputs = None       # per-sample tuples, built when step() needs them
+        if self._core.compiled:
+            self._integrate_compiled(k0, m, first, owner, hh, dvk, cond, idx, s_dvk, s_cond,
+                                     (kappa, a_nc, y_t, y_tp))
+            return
+
         def stage(sl) -> list:
             return list(zip(kappa[sl].tolist(), a_nc[sl].tolist(), y_t[sl].tolist(),
                             y_tp[sl].tolist(), strict=True))
@@ -958,13 +938,26 @@ class Simulator:
         self._plan = [owner_l, hh.tolist(), stage(slice(0, m)), stage(slice(m, 2 * m)),
                       stage(slice(1, m)) + stage(slice(2 * m, 2 * m + 1)), dvk.tolist(),
                       cond.tolist()]
-        self._sample_inputs = list(zip(
-            kappa[idx].tolist(), a_nc[idx].tolist(), s_dvk.tolist(), y_t[idx].tolist(),
-            y_tp[idx].tolist(), s_cond.tolist(), cant[idx].tolist(), s_seg.tolist(),
-            strict=True))
         self._first_sub = first.tolist()
-        self._chunk_start = k0
-        self._chunk_end = k1
+
+    def _integrate_compiled(self, k0, m, first, owner, hh, dvk, cond, idx, s_dvk, s_cond,
+                            continuous) -> None:
+        """Integrate the chunk in :func:`rail_adhesion.rk4_kernel.integrate_chunk` (the same
+        substeps and inputs as the Python loop of :meth:`_advance`)."""
+        cols = np.column_stack(continuous)              # κ, a_nc, y_t, y_t′ at pts
+        end = np.concatenate([np.arange(1, m), [2 * m]]) if m else np.zeros(0, int)
+        kappa, a_nc, y_t, y_tp = continuous
+        sample_in = np.column_stack([kappa[idx], a_nc[idx], s_dvk, y_t[idx], y_tp[idx],
+                                     s_cond.astype(np.float64)])
+        core = self._core
+        states, detail, x_next = rk4_kernel.integrate_chunk(
+            np.array(self._x, dtype=np.float64), k0, self.n_samples, sample_in,
+            first.astype(np.int64), owner.astype(np.int64), hh, cols[:m], cols[m:2 * m],
+            cols[end], dvk.astype(np.float64), cond.astype(np.int64), core.kernel_presets,
+            core.kernel_constants)
+        self._chunk_arrays = (states, detail)
+        self._chunk_rows = None          # row lists, built when step() needs them
+        self._x_after_chunk = tuple(x_next.tolist())
 
     # -- stepping ------------------------------------------------------------------------------
     @property
@@ -984,18 +977,32 @@ class Simulator:
         if not self._chunk_start <= k < self._chunk_end:
             self._build_chunk(k)
         core = self._core
-        x = self._x
-        kappa, a_nc, dvk, y_t, y_tp, cond, cant, seg = self._sample_inputs[k - self._chunk_start]
+        i = k - self._chunk_start
+        if self._sample_inputs is None:
+            self._sample_inputs = list(zip(*(c.tolist() for c in self._chunk_columns),
+                                           strict=True))
+            if core.compiled:
+                self._chunk_rows = tuple(a.tolist() for a in self._chunk_arrays)
+        kappa, a_nc, dvk, y_t, y_tp, cond, cant, seg = self._sample_inputs[i]
         inp = (kappa, a_nc, dvk, y_t, y_tp, cond)
-        deriv, cs = core.evaluate(x, *inp, detail=True)
         t_k = float(self._times[k])
+        if core.compiled:
+            states, detail = self._chunk_rows
+            row = detail[i]
+            sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, states[i], row,
+                                  ContactState(*row[6:]), inp, cant, seg)
+            self._k = k + 1
+            self._x = (tuple(states[i + 1]) if i + 1 < len(states) else self._x_after_chunk)
+            return sample
+        x = self._x
+        deriv, cs = core.evaluate(x, *inp, detail=True)
         sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, x, deriv, cs, inp, cant,
                               seg)
         if k + 1 < self.n_samples:
             owner, lengths, p0, pm, p1, dvks, conds = self._plan
             j = self._first_sub[k - self._chunk_start]
             n = len(owner)
-            ev = core.derivatives_only
+            ev = core.evaluate
             first = True
             while j < n and owner[j] == k:
                 h = lengths[j]
@@ -1042,7 +1049,30 @@ class Simulator:
         while self._k < self.n_samples:
             yield self._advance()
 
-    def run(self) -> TruthRecord:
-        """Integrate the remaining samples and return them as a :class:`TruthRecord`."""
-        return TruthRecord.from_samples(list(self))
+    def run(self, progress: Callable[[float], None] | None = None) -> TruthRecord:
+        """Integrate the remaining samples and return them as a :class:`TruthRecord`.
+
+        ``progress`` is called with the fraction done (0..1) after each chunk."""
+        if not self._core.compiled:
+            samples = []
+            every = max(1, self.n_samples // 50)
+            for sample in self:
+                samples.append(sample)
+                if progress is not None and self._k % every == 0:
+                    progress(self._k / self.n_samples)
+            return TruthRecord.from_samples(samples)
+        parts = []
+        while self._k < self.n_samples:
+            k = self._k
+            if not self._chunk_start <= k < self._chunk_end:
+                self._build_chunk(k)
+            i = k - self._chunk_start
+            states, detail = self._chunk_arrays
+            parts.append((self._times[k:self._chunk_end], states[i:], detail[i:],
+                          [c[i:] for c in self._chunk_columns]))
+            self._k = self._chunk_end
+            self._x = self._x_after_chunk
+            if progress is not None:
+                progress(self._k / self.n_samples)
+        return _record_from_chunks(parts, self.speed_mps)
 

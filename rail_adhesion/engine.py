@@ -35,14 +35,7 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     """
     simulator = Simulator.from_scenario(scenario)
     sensors = SensorSuite.from_scenario(scenario)
-    n = simulator.n_samples
-    samples = []
-    every = max(1, n // 50)
-    for k, sample in enumerate(simulator):
-        samples.append(sample)
-        if progress is not None and k % every == 0:
-            progress(k / n)
-    truth = TruthRecord.from_samples(samples)
+    truth = simulator.run(progress)
     readings = sensors.measure(truth)
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
     if progress is not None:
@@ -50,26 +43,26 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     return SimulationRun(scenario, truth, readings, variances)
 
 
-def sensor_messages(run: SimulationRun):
-    """The run's sensor messages in the pipeline's canonical order (time, then kind)."""
-    from rail_adhesion.pipeline import (
-        BOGIE_IMU,
-        DEFLECTION,
-        POSITION,
-        WHEELSET_IMU,
-        SensorMessage,
-    )
-    from rail_adhesion.ros_time import seconds_to_ns
+def _sensor_columns(run: SimulationRun) -> dict:
+    """The two readings of each sensor topic kind, in the pipeline's kind order."""
+    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
 
     r = run.readings
-    columns = (
-        (POSITION, r["odometry_chainage"], r["odometry_speed"]),
-        (WHEELSET_IMU, r["wheelset_gyro"], r["wheelset_accelerometer"]),
-        (BOGIE_IMU, r["bogie_gyro"], r["bogie_accelerometer"]),
-        (DEFLECTION, r["suspension_lateral_deflection"], r["suspension_yaw_deflection"]),
-    )
+    return {
+        POSITION: (r["odometry_chainage"], r["odometry_speed"]),
+        WHEELSET_IMU: (r["wheelset_gyro"], r["wheelset_accelerometer"]),
+        BOGIE_IMU: (r["bogie_gyro"], r["bogie_accelerometer"]),
+        DEFLECTION: (r["suspension_lateral_deflection"], r["suspension_yaw_deflection"]),
+    }
+
+
+def sensor_messages(run: SimulationRun):
+    """The run's sensor messages in the pipeline's canonical order (time, then kind)."""
+    from rail_adhesion.pipeline import SensorMessage
+    from rail_adhesion.ros_time import seconds_to_ns
+
     stamps = [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
-    lists = [(kind, a.tolist(), b.tolist()) for kind, a, b in columns]
+    lists = [(kind, a.tolist(), b.tolist()) for kind, (a, b) in _sensor_columns(run).items()]
     for k, t_ns in enumerate(stamps):
         yield [SensorMessage(kind, t_ns, a[k], b[k]) for kind, a, b in lists]
 
@@ -159,18 +152,15 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     from rail_adhesion.estimator import CreepForceEstimate, TrackInputs
 
     est = stage.estimator
-    guard = stage.guard
-    groups = list(sensor_messages(run))
-    for group in groups:
-        for m in group:
-            v = guard.check(m.kind, m.t_ns, m.a, m.b)
-            if v.restart or not v.accept or v.faults or not all(v.valid):
-                return None
+    from rail_adhesion.ros_time import seconds_to_ns
+
+    t_ns = [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+    if not stage.guard.accepts_unchanged(t_ns, _sensor_columns(run)):
+        return None
     r = run.readings
     names = [s for s in est.sensors if s != "lateral_pseudo"]
     if any(s not in stage.enabled or s not in r for s in names):
         return None
-    t_ns = [g[0].t_ns for g in groups]
     t_s = np.array([k * 1e-9 for k in t_ns])
     try:
         b = est.run_steady_state_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
@@ -191,14 +181,20 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
         from rail_adhesion.response_bank import BANK_SENSORS
 
         bcols = [names.index(s) for s in BANK_SENSORS]
-        zc = b.corrected[:, bcols].tolist()
-        a_nc, vk, dvk, kappa, cant = (a.tolist() for a in b.inputs_now)
-        speed = np.asarray(r["odometry_speed"], float).tolist()
-        for k, tk in enumerate(t_s.tolist()):
-            inp = TrackInputs(a_nc[k], vk[k], dvk[k], kappa[k], cant[k], speed[k])
-            res = bank.update(tk, zc[k], inp)
-            if res is not None:
-                ll[k], q[k] = res
+        a_nc, vk, dvk, kappa, cant = b.inputs_now
+        batch = bank.run_batch(t_s, b.corrected[:, bcols], a_nc, vk, dvk, cant,
+                               r["odometry_speed"])
+        if batch is not None:
+            ll, q = batch
+        else:  # restarts inside the run (speed model, gaps): sample by sample
+            zc = b.corrected[:, bcols].tolist()
+            a_nc, vk, dvk, kappa, cant = (a.tolist() for a in b.inputs_now)
+            speed = np.asarray(r["odometry_speed"], float).tolist()
+            for k, tk in enumerate(t_s.tolist()):
+                inp = TrackInputs(a_nc[k], vk[k], dvk[k], kappa[k], cant[k], speed[k])
+                res = bank.update(tk, zc[k], inp)
+                if res is not None:
+                    ll[k], q[k] = res
     xc = np.asarray(r["odometry_chainage"], float).tolist()
     fc = b.force_covariance[0]
     var = b.state_variance[0]
@@ -220,7 +216,19 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
                                sx[k], innov[k], nis[k], dof, 0, cal[k], offsets[k], 0, 0, 0,
                                False, (rates[k][0], rates[k][1]), ll_t[k], q_t[k])
             for k in range(n)]
-    return EstimateRecord.from_estimates(t_ns, outs)
+    # the record's columns straight from the arrays the estimates were built from
+    return EstimateRecord(
+        t_ns=np.asarray(t_ns, dtype=np.int64), chainage_m=np.asarray(xc, dtype=float),
+        lateral_force_n=np.asarray(fy, dtype=float), yaw_moment_nm=np.asarray(mz, dtype=float),
+        force_covariance=np.broadcast_to(np.asarray(fc, dtype=float).reshape(2, 2),
+                                         (n, 2, 2)).copy(),
+        creepage_lateral=np.asarray(sy, dtype=float),
+        creepage_longitudinal_left=np.asarray(sx, dtype=float),
+        state=np.asarray(b.state, dtype=float).reshape(-1, 8),
+        state_variance=np.broadcast_to(np.asarray(var, dtype=float), (n, 8)).copy(),
+        nis=np.asarray(nis, dtype=float), nis_dof=np.full(n, float(dof)),
+        response_log_likelihood=np.array(ll_t, dtype=float).reshape(-1, 4),
+        response_nis=np.array(q_t, dtype=float).reshape(-1, 4), estimates=outs)
 
 
 def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:

@@ -54,6 +54,7 @@ from rail_adhesion.estimator_model import (
     discretise,
     observability_report,
 )
+from rail_adhesion.recursion import linear_recursion
 from rail_adhesion.response_bank import BANK_SENSORS, ResponseBank, ResponseBankConfig
 from rail_adhesion.vehicle import ConfigError, default_config_dir, load_yaml
 
@@ -1187,15 +1188,10 @@ class CreepForceEstimator:
             raise ValueError("run_steady_state_batch needs a uniform sample interval")
         # offset-corrected readings: the auto-zero depends on the readings only, not on x̂
         cal = self.calibration
-        cal_flags = np.zeros(n, bool)
-        offsets = []
-        for k in range(n):
-            zone = cal.in_zone(float(xc[k]))
-            for i, s in enumerate(names):
-                z[i, k] = cal.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
-                                      float(v[k]), zone)
-            cal_flags[k] = cal.calibrated
-            offsets.append(dict(cal.offsets))
+        z, cal_flags, offset_rows = cal.correct_run(names, z, t, xc, v)
+        zeroed = [names.index(s) for s in cal.sensors]
+        offsets = [dict(zip(cal.sensors, row, strict=True))
+                   for row in offset_rows[zeroed].T.tolist()]
         # inputs now (readings, pseudo) and at the mid-chainage (predict), as inputs_at
         now = self._batch_inputs(xc, v)
         mid = self._batch_inputs(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
@@ -1242,14 +1238,9 @@ class CreepForceEstimator:
         a_np, a_all = m_np @ d.phi, m_all @ d.phi
         drive[1:] += np.where(due[1:, None], u_mid @ (m_all @ d.gamma).T,
                               u_mid @ (m_np @ d.gamma).T)
-        x = self._x.copy()
         xs = np.empty((n, dim))
-        x = (m_all if due[0] else m_np) @ x + drive[0]
-        xs[0] = x
-        dues = due.tolist()
-        for k in range(1, n):
-            x = (a_all if dues[k] else a_np) @ x + drive[k]
-            xs[k] = x
+        xs[0] = (m_all if due[0] else m_np) @ self._x + drive[0]
+        xs[1:] = linear_recursion(np.stack([a_np, a_all]), drive[1:], xs[0], due[1:])
         # innovations and NIS: the per-block sub-steps, vectorised over the samples
         x_sub = np.empty((n, dim))
         x_sub[0] = self._x

@@ -41,9 +41,12 @@ the key).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from rail_adhesion.vehicle import ConfigError
 
@@ -298,6 +301,45 @@ class SensorGuard:
         if not faults and not restart and valid[0] and valid[1]:
             return _CLEAN
         return Verdict(any(valid), (valid[0], valid[1]), restart, tuple(faults))
+
+    def accepts_unchanged(self, t_ns: Sequence[int],
+                          readings: Mapping[int, tuple[Sequence[float], Sequence[float]]]
+                          ) -> bool:
+        """Would this (fresh) guard pass every message of a stream as it is?
+
+        The stream: at each stamp of ``t_ns`` one message of every topic kind in ``readings``
+        (kind → (a, b) reading arrays), the kinds in increasing order (the pipeline's
+        canonical order). True exactly when :meth:`check` would return a clean verdict for
+        every one of them — stamps strictly increasing with no step above the gap timeout,
+        every reading finite and in range, no stuck run — evaluated on whole arrays. A
+        predicate (the guard is not changed); False for a guard that has seen messages."""
+        if not self.config.enabled:
+            return True
+        if self.newest_ns is not None or any(s.last_ns is not None
+                                             for s in self._topics.values()):
+            return False
+        t = np.asarray(t_ns, dtype=np.int64)
+        step = np.diff(t)
+        if (step <= 0).any() or (step > min(self._gap_ns, self._restart_ns)).any():
+            return False
+        for kind, (a, b) in readings.items():
+            values = np.column_stack([np.asarray(a, dtype=np.float64),
+                                      np.asarray(b, dtype=np.float64)])
+            if values.shape != (t.size, 2) or not np.isfinite(values).all():
+                return False
+            for col, (lo, hi) in enumerate(self._ranges[kind]):
+                if ((values[:, col] < lo) | (values[:, col] > hi)).any():
+                    return False
+            if self._stuck_ns > 0 and kind != POSITION and t.size:
+                # runs of bit-identical (a, b): stuck once a run has stuck_min_samples
+                # messages spanning stuck_duration_s (the _is_stuck rule at the run's end)
+                same = (values[1:] == values[:-1]).all(axis=1)
+                starts = np.flatnonzero(np.concatenate([[True], ~same]))
+                ends = np.concatenate([starts[1:] - 1, [t.size - 1]])
+                if ((ends - starts + 1 >= self.config.stuck_min_samples)
+                        & (t[ends] - t[starts] >= self._stuck_ns)).any():
+                    return False
+        return True
 
     def _is_stuck(self, st: _TopicState, kind: int, t_ns: int, values: tuple[float, float],
                   faults: list[str]) -> bool:

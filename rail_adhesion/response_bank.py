@@ -63,6 +63,7 @@ from rail_adhesion.estimator_model import (
     augmented_model,
     discretise,
 )
+from rail_adhesion.recursion import linear_recursion
 from rail_adhesion.track import GERMAN_SPECTRUM
 
 __all__ = ["BANK_SENSORS", "ResponseBank", "ResponseBankConfig", "bank_model"]
@@ -276,6 +277,53 @@ class ResponseBank:
     def reset(self) -> None:
         """Forget the state (next sample restarts the settling time)."""
         self._x, self._t = None, None
+
+    def run_batch(self, t_s, readings, cant_deficiency_mps2, track_yaw_rate_radps,
+                  track_yaw_accel_radps2, cant_rad, speed_mps
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+        """:meth:`update` over a whole record from a fresh start, vectorised: (log-likelihood,
+        NIS), each (n, 4) in :data:`CONDITIONS` order, NaN where :meth:`update` returns None.
+
+        Valid for one run of uniform samples at one speed model with finite readings, i.e.
+        when :meth:`update` would never restart after the first sample; returns None
+        otherwise (then call :meth:`update` per sample). The recursion is the same fused
+        product, split into its state and output rows (:func:`rail_adhesion.recursion.
+        linear_recursion` runs the state rows)."""
+        t = np.asarray(t_s, dtype=np.float64)
+        z = np.asarray(readings, dtype=np.float64)
+        v = np.asarray(speed_mps, dtype=np.float64)
+        n = t.size
+        if n == 0 or not (v > 1.0).all() or not np.isfinite(z).all():
+            return None
+        self.reset()
+        self._h = None
+        h = self._hypotheses(float(v[0]))
+        tol = self.config.speed_relative_tolerance
+        if (np.abs(v - h.speed_mps) > tol * h.speed_mps).any() or (
+                np.abs(np.diff(t) - self.dt_s) > 0.05 * self.dt_s).any():
+            return None
+        vk = np.asarray(track_yaw_rate_radps, dtype=np.float64)
+        u = np.column_stack([np.asarray(cant_deficiency_mps2, dtype=np.float64), vk,
+                             np.asarray(track_yaw_accel_radps2, dtype=np.float64),
+                             np.cos(np.asarray(cant_rad, dtype=np.float64)) * vk])
+        x0 = h.k @ (h.tile @ z[0] - h.d4 @ u[0])       # the (re)start update, no prediction
+        w = np.concatenate([u[1:], z[1:]], axis=1)
+        nx = h.n_x
+        states = linear_recursion(h.fused[:nx, :nx], w @ h.fused[:nx, nx:].T, x0)
+        previous = np.vstack([x0[None, :], states[:-1]]) if n > 1 else np.zeros((0, nx))
+        wn = (previous @ h.fused[nx:, :nx].T + w @ h.fused[nx:, nx:].T).reshape(
+            n - 1, h.n_hyp, h.m)
+        q_h = np.einsum("kij,kij->ki", wn, wn)
+        idx = self._of_condition
+        ll = np.full((n, len(CONDITIONS)), np.nan)
+        q = np.full((n, len(CONDITIONS)), np.nan)
+        settled = t[1:] >= t[0] + self.config.settle_s
+        ll[1:][settled] = (-0.5 * (q_h + h.log_det))[:, idx][settled]
+        q[1:][settled] = q_h[:, idx][settled]
+        self._h, self._t = h, float(t[-1])
+        self._x = states[-1] if n > 1 else x0
+        self._settle_until = float(t[0]) + self.config.settle_s
+        return ll, q
 
     def update(self, t_s: float, readings: Sequence[float], inputs
                ) -> tuple[tuple[float, ...], tuple[float, ...]] | None:

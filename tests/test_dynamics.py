@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from rail_adhesion import rk4_kernel
 from rail_adhesion.contact import ContactPatch
 from rail_adhesion.dynamics import (
     STATE,
@@ -397,12 +398,19 @@ def test_fast_contact_equals_contact_module(vehicle):
                 for name in ca._fields:
                     assert getattr(ca, name) == pytest.approx(getattr(cb, name), rel=1e-10,
                                                               abs=1e-9)
-                # the RK4 stage closure does the same arithmetic
-                inp = (1.0 / R, A_NC_EXAMPLE, 0.01, 0.0, 0.0, 0)
-                if not veh.load_transfer:
-                    np.testing.assert_allclose(fast._core.derivatives_only(tuple(x), *inp),
-                                               fast._core.evaluate(tuple(x), *inp),
-                                               rtol=1e-12, atol=1e-15)
+                # the compiled RK4 kernel does the same arithmetic (derivatives and contact)
+                inp = (1.0 / R, A_NC_EXAMPLE, 0.01, 3e-4, -2e-4, 0)
+                core = fast._core
+                if core.compiled:
+                    out = np.empty(rk4_kernel.N_DETAIL)
+                    rk4_kernel.contact_detail(np.asarray(x, float), *inp[:5],
+                                              core.kernel_presets[inp[5]],
+                                              core.kernel_constants, out)
+                    deriv, cs = core.evaluate(tuple(x), *inp, detail=True)
+                    np.testing.assert_allclose(out[:6], deriv, rtol=1e-13, atol=1e-15)
+                    np.testing.assert_allclose(out[6:], cs, rtol=1e-13, atol=1e-12)
+                else:
+                    assert veh.load_transfer
 
 
 def test_simulator_creepages_equal_creepage_module(vehicle):

@@ -3,6 +3,7 @@ message-by-message path (the ROS node's code path) in ``mode: steady_state``."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -55,6 +56,12 @@ def test_batch_path_is_used_and_equals_the_message_path(steady_runs):
         assert (eb.rejected_updates, eb.resets, eb.reset) == (ep.rejected_updates, ep.resets,
                                                               ep.reset)
         assert np.allclose(eb.innovation, ep.innovation, rtol=1e-7, atol=1e-12)
+    # the batch record's columns are its own estimates' fields
+    rebuilt = engine.EstimateRecord.from_estimates(batch.t_ns.tolist(), batch.estimates)
+    for f in dataclasses.fields(engine.EstimateRecord):
+        if f.name != "estimates":
+            np.testing.assert_array_equal(getattr(batch, f.name), getattr(rebuilt, f.name),
+                                          f.name)
 
 
 def test_batch_path_gives_the_same_detections(steady_runs):

@@ -161,6 +161,74 @@ def test_guard_kinds_one_by_one():
     assert g.counts["time_jump"] == 2 and g.level() >= 1
 
 
+def _stream_columns(groups):
+    """(stamps, kind → (a, b)) of message groups with one message per kind per stamp."""
+    t_ns = [g[0].t_ns for g in groups]
+    cols = {}
+    for m in groups[0]:
+        cols[m.kind] = ([g[m.kind].a for g in groups], [g[m.kind].b for g in groups])
+    return t_ns, cols
+
+
+def _all_clean(cfg, groups) -> bool:
+    g = SensorGuard(cfg)
+    clean_verdicts = True
+    for group in groups:
+        for m in group:
+            v = g.check(m.kind, m.t_ns, m.a, m.b)
+            clean_verdicts &= v.accept and not v.restart and not v.faults and all(v.valid)
+    return clean_verdicts
+
+
+def test_vectorised_predicate_agrees_with_the_per_message_check(clean):
+    """accepts_unchanged (the offline batch path's test) is True exactly when check() gives a
+    clean verdict for every message: on the clean stream and on one fault of each kind."""
+    cfg = FaultConfig(gap_timeout_s=0.25, time_jump_s=0.5, restart_after_gap_s=5.0,
+                      stuck_duration_s=0.1, stuck_min_samples=5,
+                      ranges={"wheelset_gyro_radps": (-5.0, 5.0)})
+    base = [sorted(g, key=lambda m: m.kind) for g in clean]
+
+    def varied(fn):
+        groups = [list(g) for g in base]
+        fn(groups)
+        return groups
+
+    def set_value(k, kind, **kw):
+        return lambda gs: gs[k].__setitem__(kind, _replace(gs[k][kind], **kw))
+
+    def shift_from(k, dt_ns):
+        def fn(gs):
+            for j in range(k, len(gs)):
+                gs[j] = [_replace(m, t_ns=m.t_ns + dt_ns) for m in gs[j]]
+        return fn
+
+    def stuck(k, kind, n):
+        def fn(gs):
+            for j in range(k, k + n):
+                gs[j][kind] = _replace(gs[j][kind], a=0.5, b=0.25)
+        return fn
+
+    cases = {
+        "clean": lambda gs: None,
+        "non_finite": set_value(30, DEFLECTION, b=math.nan),
+        "out_of_range": set_value(40, WHEELSET_IMU, a=9.0),
+        "duplicate stamp": lambda gs: gs.__setitem__(
+            51, [_replace(m, t_ns=gs[50][0].t_ns) for m in gs[51]]),
+        "gap": shift_from(60, 300_000_000),
+        "stuck": stuck(70, BOGIE_IMU, 15),
+        "repeat shorter than stuck": stuck(70, BOGIE_IMU, 4),
+    }
+    for name, fn in cases.items():
+        groups = varied(fn)
+        expected = _all_clean(cfg, groups)
+        t_ns, cols = _stream_columns(groups)
+        assert SensorGuard(cfg).accepts_unchanged(t_ns, cols) is expected, name
+        assert expected == (name in ("clean", "repeat shorter than stuck")), name
+    used = SensorGuard(cfg)
+    used.check(POSITION, 0, 0.0, 20.0)
+    assert not used.accepts_unchanged(*_stream_columns(base))  # only from a fresh guard
+
+
 def test_position_gap_opens_on_the_other_topics():
     g = SensorGuard(FaultConfig(gap_timeout_s=0.25))
     g.check(POSITION, 0, 0.0, 20.0)

@@ -161,3 +161,40 @@ def test_fused_update_equals_the_textbook_recursion(vehicle):
         np.testing.assert_allclose(outs[k][0], ll[idx], rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(outs[k][1], q[idx], rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(bank._x, x, rtol=1e-9, atol=1e-12)
+
+
+def test_batch_run_equals_the_per_sample_update(vehicle):
+    """run_batch over a record (curve inputs, settling) gives update()'s outputs, NaN where
+    update() gives None; it declines a record with a speed step or a gap."""
+    rng = np.random.default_rng(11)
+    n = 400
+    cfg = ResponseBankConfig(settle_s=0.1)
+    var = dict.fromkeys(BANK_SENSORS, 1e-6)
+    t = np.arange(n) / 500.0
+    z = rng.normal(0.0, 1e-3, (n, 5))
+    a_nc = np.linspace(0.0, 0.3, n)
+    vk = np.linspace(0.0, 30.0 / 800.0, n)
+    dvk = np.full(n, 1e-3)
+    cant = np.linspace(0.0, 0.1, n)
+    speed = np.full(n, 30.0)
+    per_sample = ResponseBank(vehicle, cfg, var, 500.0)
+    ll_ref = np.full((n, 4), np.nan)
+    q_ref = np.full((n, 4), np.nan)
+    for k in range(n):
+        inp = TrackInputs(a_nc[k], vk[k], dvk[k], vk[k] / 30.0, cant[k], speed[k])
+        out = per_sample.update(t[k], z[k].tolist(), inp)
+        if out is not None:
+            ll_ref[k], q_ref[k] = out
+    batch = ResponseBank(vehicle, cfg, var, 500.0)
+    ll, q = batch.run_batch(t, z, a_nc, vk, dvk, cant, speed)
+    np.testing.assert_array_equal(np.isnan(ll), np.isnan(ll_ref))
+    assert np.isnan(ll_ref[:50]).all() and np.isfinite(ll_ref[60:]).all()  # 0.1 s settling
+    np.testing.assert_allclose(ll, ll_ref, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(q, q_ref, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(batch._x, per_sample._x, rtol=1e-9, atol=1e-12)
+    stepped = speed.copy()
+    stepped[200:] = 33.0
+    assert batch.run_batch(t, z, a_nc, vk, dvk, cant, stepped) is None
+    gap = t.copy()
+    gap[200:] += 0.5
+    assert batch.run_batch(gap, z, a_nc, vk, dvk, cant, speed) is None
