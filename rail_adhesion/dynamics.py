@@ -4,9 +4,10 @@
   (``derivatives(t, x)``) and its contact state (``contact(t, x)``); reference path, used by
   :func:`simulate_reference` (SciPy Radau, stopped at every track/adhesion breakpoint, §5.1).
 * :class:`Simulator` – the production path: fixed-step explicit RK4 at the sensor rate with a
-  deterministic number of substeps per sample chosen from the fastest linear eigenvalue, a
-  scalar ``math`` hot loop, ``step()`` / iteration for sample-by-sample use and ``run()`` for a
-  whole :class:`TruthRecord` (both produce identical numbers).
+  deterministic number of substeps per sample chosen from the fastest linear eigenvalue, the
+  hot loop compiled for the production configuration (:mod:`rail_adhesion.rk4_kernel`; a
+  scalar Python loop otherwise), ``step()`` / iteration for sample-by-sample use and ``run()``
+  for a whole :class:`TruthRecord` (both produce identical numbers).
 * :func:`linear_state_matrix`, :func:`linear_input_matrix` – the §4.3 linearised model,
   :func:`critical_speed_mps` (eig(A(V)) scan + bisection), :func:`steady_curving` (§4.4).
 
@@ -30,7 +31,8 @@ rule"); with N = W/2 it would be Wλ cos δ_0/a. The normal forces are the Polac
 
 Creep forces per wheel: Polach (§2.1) with linear spin (§2.5) from
 :func:`rail_adhesion.contact.wheel_creep_forces`; the RK4 hot loop evaluates the same law on
-scalars (``math``) for speed, verified against the contact module in the tests.
+scalars (compiled, :mod:`rail_adhesion.rk4_kernel`) for speed, verified against the contact
+module in the tests.
 F_fl (flange spring, §4.2) is logged separately and is not part of the creep-force truth.
 Geometry is evaluated at y − y_t and φ̇ = (dφ/dy)(ẏ − V y_t′) (§3.3).
 """
@@ -46,7 +48,6 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from rail_adhesion import rk4_kernel
 from rail_adhesion.contact import CONDITIONS, preset_family, wheel_creep_forces
 from rail_adhesion.geometry import ConicalProfile
 from rail_adhesion.track import AdhesionMap, Track
@@ -944,6 +945,8 @@ class Simulator:
                             continuous) -> None:
         """Integrate the chunk in :func:`rail_adhesion.rk4_kernel.integrate_chunk` (the same
         substeps and inputs as the Python loop of :meth:`_advance`)."""
+        from rail_adhesion import rk4_kernel  # numba (≈ 100 MB): imported where it is used
+
         cols = np.column_stack(continuous)              # κ, a_nc, y_t, y_t′ at pts
         end = np.concatenate([np.arange(1, m), [2 * m]]) if m else np.zeros(0, int)
         kappa, a_nc, y_t, y_tp = continuous
@@ -960,6 +963,12 @@ class Simulator:
         self._x_after_chunk = tuple(x_next.tolist())
 
     # -- stepping ------------------------------------------------------------------------------
+    def prepare(self) -> None:
+        """Integrate the first chunk now (and load the compiled loop), so that the first
+        :meth:`step` of a real-time run does not stall."""
+        if self._k < self.n_samples and not self._chunk_start <= self._k < self._chunk_end:
+            self._build_chunk(self._k)
+
     @property
     def done(self) -> bool:
         """True once every sample has been returned."""

@@ -54,7 +54,6 @@ from rail_adhesion.estimator_model import (
     discretise,
     observability_report,
 )
-from rail_adhesion.recursion import linear_recursion
 from rail_adhesion.response_bank import BANK_SENSORS, ResponseBank, ResponseBankConfig
 from rail_adhesion.vehicle import ConfigError, default_config_dir, load_yaml
 
@@ -1238,6 +1237,8 @@ class CreepForceEstimator:
         a_np, a_all = m_np @ d.phi, m_all @ d.phi
         drive[1:] += np.where(due[1:, None], u_mid @ (m_all @ d.gamma).T,
                               u_mid @ (m_np @ d.gamma).T)
+        from rail_adhesion.recursion import linear_recursion  # numba: only offline batch runs
+
         xs = np.empty((n, dim))
         xs[0] = (m_all if due[0] else m_np) @ self._x + drive[0]
         xs[1:] = linear_recursion(np.stack([a_np, a_all]), drive[1:], xs[0], due[1:])

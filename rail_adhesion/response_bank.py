@@ -63,7 +63,6 @@ from rail_adhesion.estimator_model import (
     augmented_model,
     discretise,
 )
-from rail_adhesion.recursion import linear_recursion
 from rail_adhesion.track import GERMAN_SPECTRUM
 
 __all__ = ["BANK_SENSORS", "ResponseBank", "ResponseBankConfig", "bank_model"]
@@ -289,6 +288,8 @@ class ResponseBank:
         otherwise (then call :meth:`update` per sample). The recursion is the same fused
         product, split into its state and output rows (:func:`rail_adhesion.recursion.
         linear_recursion` runs the state rows)."""
+        from rail_adhesion.recursion import linear_recursion  # numba: only offline batch runs
+
         t = np.asarray(t_s, dtype=np.float64)
         z = np.asarray(readings, dtype=np.float64)
         v = np.asarray(speed_mps, dtype=np.float64)

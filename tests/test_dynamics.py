@@ -465,3 +465,18 @@ def test_substeps_cover_low_speed(vehicle):
     assert slow.substeps > fast.substeps >= 1
     rec = slow.run()
     assert np.all(np.isfinite(rec.lateral_force_n))
+
+
+def test_prepare_changes_nothing(vehicle):
+    """prepare() only integrates the first chunk early: the samples are the same."""
+    track = _tct()
+    adh = AdhesionMap("dry", [(70.0, 90.0, "low")])
+    ref = Simulator(vehicle, track, adh, V, rate_hz=250.0).run()
+    sim = Simulator(vehicle, track, adh, V, rate_hz=250.0)
+    sim.prepare()
+    sim.prepare()
+    first = sim.step()
+    rest = sim.run()
+    assert first.t_s == ref.t_s[0] and first.lateral_force_n == ref.lateral_force_n[0]
+    np.testing.assert_array_equal(rest.lateral_force_n, ref.lateral_force_n[1:])
+    np.testing.assert_array_equal(rest.states, ref.states[1:])
