@@ -15,7 +15,8 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Iterable, Iterator
+from collections import Counter
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import cache
 from io import StringIO
@@ -150,6 +151,10 @@ class BagWriter:
     progress is finished and handed to the OS once it spans that much log time (and on
     :meth:`flush`), not only when it reaches ``chunk_size``. A bag without its summary is then
     readable up to the last finished chunk (:func:`recover_bag`, ``rail-adhesion reindex``).
+
+    ``bulk=True`` (the offline engine) writes through :class:`rail_adhesion.mcap_bulk.
+    McapBulkWriter`, which lays out whole chunks from message columns
+    (:meth:`write_columns`); the file holds the same topics, messages and metadata.
     """
 
     def __init__(
@@ -159,8 +164,12 @@ class BagWriter:
         chunk_size: int = 256 * 1024,
         compression: str = "zstd",
         flush_period_s: float | None = None,
+        bulk: bool = False,
     ) -> None:
         from mcap.writer import CompressionType, Writer
+
+        if bulk and (compression not in ("zstd", "none") or flush_period_s):
+            raise ValueError("bulk writing supports zstd or no compression, no flush period")
 
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
@@ -174,7 +183,15 @@ class BagWriter:
             "lz4": CompressionType.LZ4,
             "none": CompressionType.NONE,
         }
-        self._writer = Writer(self._file, chunk_size=chunk_size, compression=kinds[compression])
+        if bulk:
+            from rail_adhesion.mcap_bulk import McapBulkWriter
+
+            self._writer = McapBulkWriter(self._file, chunk_size=chunk_size,
+                                          compression="" if compression == "none" else "zstd")
+        else:
+            self._writer = Writer(self._file, chunk_size=chunk_size,
+                                  compression=kinds[compression])
+        self._bulk = bulk
         self._writer.start(profile="ros2", library="rail_adhesion")
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
@@ -291,8 +308,33 @@ class BagWriter:
         self.write(topic_name, t_ns, self._serialize(msg))
 
     def write_many(self, topic_name: str, stamps_ns: Iterable[int], blobs: Iterable[bytes]) -> None:
-        for t_ns, data in zip(stamps_ns, blobs, strict=True):
-            self.write(topic_name, int(t_ns), data)
+        blobs = list(blobs)
+        self.write_columns([topic_name] * len(blobs), stamps_ns, blobs)
+
+    def write_columns(self, topic_names: Sequence[str], stamps_ns: Iterable[int],
+                      blobs: Sequence[bytes]) -> None:
+        """Write message k = (topic_names[k], stamps_ns[k], blobs[k]) for every k, in order:
+        the same as :meth:`write` per message; one call into the MCAP writer when bulk."""
+        stamps = [int(t) for t in stamps_ns]
+        if not len(topic_names) == len(stamps) == len(blobs):
+            raise ValueError("topic_names, stamps_ns and blobs need one length")
+        if not self._bulk or self._flush_ns is not None:
+            for name, t_ns, data in zip(topic_names, stamps, blobs, strict=True):
+                self.write(name, t_ns, data)
+            return
+        if not stamps:
+            return
+        ids = {name: self._channels.get(name) or self.add_topic(name)
+               for name in dict.fromkeys(topic_names)}
+        n = len(stamps)
+        self._writer.add_messages([ids[name] for name in topic_names], stamps, blobs,
+                                  range(self._sequence, self._sequence + n))
+        self._sequence += n
+        for name, count in Counter(topic_names).items():
+            self._counts[name] += count
+        lo, hi = min(stamps), max(stamps)
+        self._first_ns = lo if self._first_ns is None else min(self._first_ns, lo)
+        self._last_ns = hi if self._last_ns is None else max(self._last_ns, hi)
 
     def add_run_info(self, info: dict[str, str]) -> None:
         """Key/value text stored as the MCAP metadata record ``rail_adhesion`` and in

@@ -93,10 +93,9 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     order = [(name, blobs[name]) for name in (
         topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
         topics.POSITION.name, topics.GROUND_TRUTH.name)]
-    write = bag.write
-    for k, t in enumerate(t_ns):
-        for name, column in order:
-            write(name, t, column[k])
+    names = [name for name, _ in order]
+    bag.write_columns(names * len(t_ns), [t for t in t_ns for _ in order],
+                      [blob for row in zip(*(c for _, c in order), strict=True) for blob in row])
     return len(order) * len(t_ns)
 
 
@@ -139,9 +138,7 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
 
     for topic in topics.ESTIMATE_TOPICS:
         bag.add_topic(topic)
-    name = topics.CREEP_FORCES.name
-    for t_ns, blob in zip(estimates.t_ns.tolist(), estimate_blobs(estimates), strict=True):
-        bag.write(name, t_ns, blob)
+    bag.write_many(topics.CREEP_FORCES.name, estimates.t_ns.tolist(), estimate_blobs(estimates))
     for d in detections:
         if isinstance(d, AdhesionEvent):
             msg = rm.adhesion_event_message(d)
@@ -153,14 +150,14 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
 
 
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
-    with BagWriter(out_dir) as bag:
+    with BagWriter(out_dir, bulk=True) as bag:
         write_simulation(bag, run)
     return Path(out_dir)
 
 
 def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
     """The offline engine's bag: the topics the ROS engine's recorder writes."""
-    with BagWriter(out_dir) as bag:
+    with BagWriter(out_dir, bulk=True) as bag:
         write_run_info(bag, result.simulation.scenario)
         write_simulation(bag, result.simulation)
         write_detections(bag, result.estimates, result.detections)

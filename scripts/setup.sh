@@ -35,7 +35,7 @@ needs_build=0
 if [[ ! -f "$STAMPS/build" ]] || [[ ! -f install/setup.bash ]]; then
   needs_build=1
 elif [[ -n "$(find msg_defs rail_adhesion config bags resource setup.py setup.cfg package.xml \
-               -newer "$STAMPS/build" -not -name '*.pyc' -print -quit)" ]]; then
+               -newer "$STAMPS/build" -not -path '*/__pycache__/*' -print -quit)" ]]; then
   needs_build=1
 fi
 if [[ $needs_build == 1 ]]; then
@@ -54,6 +54,19 @@ if [[ $needs_build == 1 ]]; then
     exit 1
   fi
   rm -rf "$ROOT"/rail_adhesion.egg-info
+  # Compile the numba hot loops (rk4_kernel, recursion) into their caches, in the install tree
+  # and the source tree, so that no node or test pays the first-use compile (≈ 5 s).
+  warm='import numpy as np
+from rail_adhesion.dynamics import Simulator
+from rail_adhesion.recursion import linear_recursion
+from rail_adhesion.scenario import load_scenario
+Simulator.from_scenario(load_scenario(None)).prepare()
+linear_recursion(np.eye(2), np.zeros((1, 2)), np.zeros(2))'
+  site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
+  for dir in "$site" "$ROOT"; do
+    (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \
+      || { say "compiling the numba hot loops failed" >&2; exit 1; }
+  done
   touch "$STAMPS/build"
   say "built in $((SECONDS - start)) s"
 fi

@@ -54,7 +54,6 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.p = p
             self.scenario = load_scenario(p["scenario"] or None)
             self.sim = Simulator.from_scenario(self.scenario)
-            self.sim.prepare()  # first chunk (and the compiled loop) before the clock starts
             self.sensors = SensorSuite.from_scenario(self.scenario)
             self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
             self.track = self.scenario.track
@@ -93,6 +92,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if self.done:
                 return
             if not self.running:
+                # the first chunk (and the compiled loop) before the clock starts; here, not in
+                # __init__, so that a SIGTERM meanwhile still ends the node cleanly
+                self.sim.prepare()
                 phase = self.phase.start(self.pub)
                 if phase == ProducerPhase.RUNNING:
                     self.running = True

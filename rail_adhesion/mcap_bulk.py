@@ -1,0 +1,254 @@
+"""MCAP writer for many messages at once (the offline engine's recorder).
+
+:class:`mcap.writer.Writer` spends ≈ 4 µs of Python per message (a record object, its field
+packing, the message-index entry, the statistics). A whole simulated run is known in advance,
+so this writer takes the messages as columns — channel ids, log times, CDR blobs — and lays out
+each chunk's message records and message indexes with numpy (fixed 31-byte record headers,
+then the data), leaving one join per chunk. Every other record (header, schemas, channels,
+chunks, chunk indexes, metadata, statistics, summary offsets, footer) is written with the
+mcap library's own record classes, in the layout its Writer produces: chunked, zstd, message
+indexes, repeated schemas and channels in the summary, statistics, summary offsets, summary
+CRC. Schemas and channels are written to the data section ahead of the chunks. Tests read
+the result with the mcap library and with rosbags.
+
+The interface is the part of :class:`mcap.writer.Writer` that :class:`rail_adhesion.bag.
+BagWriter` uses, plus :meth:`McapBulkWriter.add_messages`.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+from collections import defaultdict
+from collections.abc import Sequence
+from itertools import chain
+from typing import IO
+
+import numpy as np
+import zstandard
+from mcap.data_stream import RecordBuilder
+from mcap.opcode import Opcode
+from mcap.records import (
+    Channel,
+    Chunk,
+    ChunkIndex,
+    DataEnd,
+    Footer,
+    Header,
+    Metadata,
+    MetadataIndex,
+    Schema,
+    Statistics,
+    SummaryOffset,
+)
+
+__all__ = ["McapBulkWriter"]
+
+MAGIC = b"\x89MCAP0\r\n"
+#: Message record header: opcode, record length, channel id, sequence, log time, publish time.
+_MESSAGE_HEADER = np.dtype([("op", "u1"), ("length", "<u8"), ("channel", "<u2"),
+                            ("sequence", "<u4"), ("log", "<u8"), ("publish", "<u8")])
+_HEADER_SIZE = _MESSAGE_HEADER.itemsize  # 31 (packed)
+_COMPRESSIONS = ("zstd", "")
+
+
+class McapBulkWriter:
+    """Chunked MCAP written from message columns (module docstring)."""
+
+    def __init__(self, stream: IO[bytes], chunk_size: int = 256 * 1024,
+                 compression: str = "zstd") -> None:
+        if compression not in _COMPRESSIONS:
+            raise ValueError(f"compression must be one of {_COMPRESSIONS} (got {compression!r})")
+        self._stream = stream
+        self._chunk_size = int(chunk_size)
+        self._compression = compression
+        self._schemas: dict[int, Schema] = {}
+        self._channels: dict[int, Channel] = {}
+        self._chunk_indexes: list[ChunkIndex] = []
+        self._metadata_indexes: list[MetadataIndex] = []
+        self._counts: dict[int, int] = defaultdict(int)
+        self._message_count = 0
+        self._start: int | None = None
+        self._end: int | None = None
+        self._pending: list[tuple[np.ndarray, np.ndarray, np.ndarray, list[bytes]]] = []
+        self._offset = 0
+
+    # -- records written as they come -------------------------------------------------------
+    def _write(self, data: bytes) -> None:
+        self._stream.write(data)
+        self._offset += len(data)
+
+    def _write_record(self, record) -> int:
+        builder = RecordBuilder()
+        record.write(builder)
+        data = builder.end()
+        self._write(data)
+        return len(data)
+
+    def start(self, profile: str = "", library: str = "") -> None:
+        self._write(MAGIC)
+        self._write_record(Header(profile=profile, library=library))
+
+    def register_schema(self, name: str, encoding: str, data: bytes) -> int:
+        schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
+        self._schemas[schema.id] = schema
+        self.flush()
+        self._write_record(schema)
+        return schema.id
+
+    def register_channel(self, topic: str, message_encoding: str, schema_id: int,
+                         metadata: dict[str, str] | None = None) -> int:
+        channel = Channel(id=len(self._channels) + 1, topic=topic,
+                          message_encoding=message_encoding, schema_id=schema_id,
+                          metadata=dict(metadata or {}))
+        self._channels[channel.id] = channel
+        self.flush()
+        self._write_record(channel)
+        return channel.id
+
+    def add_metadata(self, name: str, data: dict[str, str]) -> None:
+        self.flush()
+        offset = self._offset
+        length = self._write_record(Metadata(name=name, metadata=dict(data)))
+        self._metadata_indexes.append(MetadataIndex(offset=offset, length=length, name=name))
+
+    # -- messages -----------------------------------------------------------------------------
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
+                    sequence: int = 0) -> None:
+        if publish_time != log_time:
+            raise ValueError("McapBulkWriter writes publish_time = log_time")
+        self.add_messages([channel_id], [log_time], [data], [sequence])
+
+    def add_messages(self, channel_ids: Sequence[int], log_times: Sequence[int],
+                     blobs: Sequence[bytes], sequences: Sequence[int]) -> None:
+        """Append messages (publish time = log time), in this order, to the data section."""
+        ch = np.asarray(channel_ids, dtype=np.uint16)
+        t = np.asarray(log_times, dtype=np.int64)
+        seq = np.asarray(sequences, dtype=np.uint32)
+        blobs = list(blobs)
+        if not ch.shape == t.shape == seq.shape == (len(blobs),):
+            raise ValueError("channel_ids, log_times, blobs and sequences need one length")
+        if len(blobs) == 0:
+            return
+        unknown = set(np.unique(ch).tolist()) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if (t < 0).any():
+            raise ValueError("log times must be >= 0")
+        self._pending.append((ch, t, seq, blobs))
+        if sum(len(p[3]) for p in self._pending) >= 4096:
+            self._write_chunks(final=False)
+
+    def flush(self) -> None:
+        """Write every pending message (as whole chunks) and flush the stream."""
+        self._write_chunks(final=True)
+        self._stream.flush()
+
+    def _write_chunks(self, final: bool) -> None:
+        if not self._pending:
+            return
+        ch = np.concatenate([p[0] for p in self._pending])
+        t = np.concatenate([p[1] for p in self._pending])
+        seq = np.concatenate([p[2] for p in self._pending])
+        blobs = list(chain.from_iterable(p[3] for p in self._pending))
+        self._pending = []
+        sizes = np.fromiter((len(b) for b in blobs), dtype=np.int64, count=len(blobs))
+        record = sizes + _HEADER_SIZE
+        total = np.cumsum(record)
+        lo = 0
+        n = len(blobs)
+        while lo < n:
+            # as mcap.writer.Writer: a chunk closes after the message that takes it past
+            # chunk_size
+            base = total[lo - 1] if lo else 0
+            hi = int(np.searchsorted(total, base + self._chunk_size, side="right")) + 1
+            hi = min(hi, n)
+            if hi == n and not final and total[-1] - base <= self._chunk_size:
+                self._pending = [(ch[lo:], t[lo:], seq[lo:], blobs[lo:])]   # keep filling
+                return
+            self._write_chunk(ch[lo:hi], t[lo:hi], seq[lo:hi], blobs[lo:hi], sizes[lo:hi])
+            lo = hi
+
+    def _write_chunk(self, ch, t, seq, blobs, sizes) -> None:
+        n = len(blobs)
+        head = np.zeros(n, dtype=_MESSAGE_HEADER)
+        head["op"] = int(Opcode.MESSAGE)
+        head["length"] = sizes + (_HEADER_SIZE - 9)
+        head["channel"] = ch
+        head["sequence"] = seq
+        head["log"] = t
+        head["publish"] = t
+        raw = head.tobytes()
+        parts = [raw[i * _HEADER_SIZE:(i + 1) * _HEADER_SIZE] for i in range(n)]
+        records = b"".join(chain.from_iterable(zip(parts, blobs, strict=True)))
+        offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
+        data = zstandard.compress(records) if self._compression == "zstd" else records
+        t_lo, t_hi = int(t.min()), int(t.max())
+        chunk_start = self._offset
+        chunk_length = self._write_record(Chunk(
+            message_start_time=t_lo, message_end_time=t_hi, uncompressed_size=len(records),
+            uncompressed_crc=zlib.crc32(records), compression=self._compression, data=data))
+        index_offsets: dict[int, int] = {}
+        index_start = self._offset
+        pieces = []
+        at = index_start
+        for channel in dict.fromkeys(ch.tolist()):  # first-appearance order, as the library
+            rows = np.flatnonzero(ch == channel)
+            entries = np.empty((rows.size, 2), dtype="<u8")
+            entries[:, 0] = t[rows]
+            entries[:, 1] = offsets[rows]
+            body = struct.pack("<HI", channel, rows.size * 16) + entries.tobytes()
+            piece = struct.pack("<BQ", int(Opcode.MESSAGE_INDEX), len(body)) + body
+            index_offsets[channel] = at
+            at += len(piece)
+            pieces.append(piece)
+            self._counts[channel] += int(rows.size)
+        self._write(b"".join(pieces))
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=t_lo, message_end_time=t_hi, chunk_start_offset=chunk_start,
+            chunk_length=chunk_length, message_index_offsets=index_offsets,
+            message_index_length=at - index_start, compression=self._compression,
+            compressed_size=len(data), uncompressed_size=len(records)))
+        self._message_count += n
+        self._start = t_lo if self._start is None else min(self._start, t_lo)
+        self._end = t_hi if self._end is None else max(self._end, t_hi)
+
+    # -- summary ------------------------------------------------------------------------------
+    def finish(self) -> None:
+        """Pending chunks, the data end, the summary section and the footer."""
+        self.flush()
+        self._write_record(DataEnd(data_section_crc=0))
+        summary_start = self._offset
+        builder = RecordBuilder()
+        offsets: list[SummaryOffset] = []
+
+        def group(opcode, records) -> None:
+            begin = builder.count
+            for r in records:
+                r.write(builder)
+            offsets.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + begin,
+                                         group_length=builder.count - begin))
+
+        group(Opcode.SCHEMA, self._schemas.values())
+        group(Opcode.CHANNEL, self._channels.values())
+        group(Opcode.STATISTICS, [Statistics(
+            message_count=self._message_count, schema_count=len(self._schemas),
+            channel_count=len(self._channels), attachment_count=0,
+            metadata_count=len(self._metadata_indexes), chunk_count=len(self._chunk_indexes),
+            message_start_time=self._start or 0, message_end_time=self._end or 0,
+            channel_message_counts=dict(self._counts))])
+        group(Opcode.CHUNK_INDEX, self._chunk_indexes)
+        group(Opcode.ATTACHMENT_INDEX, [])
+        group(Opcode.METADATA_INDEX, self._metadata_indexes)
+        summary_offset_start = summary_start + builder.count
+        for o in offsets:
+            o.write(builder)
+        summary = builder.end()
+        crc = zlib.crc32(summary)
+        crc = zlib.crc32(struct.pack("<BQQQ", int(Opcode.FOOTER), 8 + 8 + 4, summary_start,
+                                     summary_offset_start), crc)
+        self._write(summary)
+        self._write_record(Footer(summary_start=summary_start,
+                                  summary_offset_start=summary_offset_start, summary_crc=crc))
+        self._write(MAGIC)
+        self._stream.flush()

@@ -1,0 +1,144 @@
+"""rail_adhesion.mcap_bulk: the column-wise MCAP writer, read back by the mcap library (CRCs
+validated, every record walked) and by rosbags, and against BagWriter's streaming path."""
+
+from __future__ import annotations
+
+import io
+import zlib
+
+import numpy as np
+import pytest
+import zstandard
+from mcap.reader import make_reader
+from mcap.records import Chunk, MessageIndex
+from mcap.stream_reader import StreamReader
+
+from rail_adhesion.mcap_bulk import McapBulkWriter
+
+
+def _write(stream, messages, chunk_size, compression="zstd"):
+    w = McapBulkWriter(stream, chunk_size=chunk_size, compression=compression)
+    w.start(profile="ros2", library="test")
+    s = w.register_schema("pkg/msg/A", "ros2msg", b"float64 x")
+    ids = [w.register_channel(f"/t{i}", "cdr", s, {"k": str(i)}) for i in range(3)]
+    half = len(messages) // 2
+    for part in (messages[:half], messages[half:]):  # two calls: chunks span a call boundary
+        w.add_messages([ids[c] for c, _, _ in part], [t for _, t, _ in part],
+                       [d for _, _, d in part], range(len(part)))
+    w.add_metadata("meta", {"a": "b"})
+    w.add_message(ids[0], 10**9, b"last", 10**9, 7)
+    w.finish()
+    return ids
+
+
+@pytest.mark.parametrize("compression", ["zstd", ""])
+def test_bulk_file_reads_back_with_valid_crcs_and_indexes(compression):
+    rng = np.random.default_rng(1)
+    messages = [(int(rng.integers(0, 3)), int(t), rng.bytes(int(rng.integers(0, 300))))
+                for t in np.sort(rng.integers(0, 10**8, 3000))]
+    buf = io.BytesIO()
+    ids = _write(buf, messages, chunk_size=20_000, compression=compression)
+    expected = [(f"/t{c}", t, d) for c, t, d in messages] + [("/t0", 10**9, b"last")]
+
+    reader = make_reader(io.BytesIO(buf.getvalue()), validate_crcs=True)
+    summary = reader.get_summary()
+    got = [(ch.topic, m.log_time, bytes(m.data)) for _, ch, m in reader.iter_messages(
+        log_time_order=False)]
+    assert got == expected
+    stats = summary.statistics
+    assert stats.message_count == len(expected) and stats.chunk_count == len(
+        summary.chunk_indexes) > 5
+    assert stats.channel_message_counts == {
+        i: sum(1 for c, _, _ in expected if c == f"/t{i - 1}") for i in ids}
+    assert stats.message_start_time == min(t for _, t, _ in expected)
+    assert stats.message_end_time == 10**9 and stats.metadata_count == 1
+    assert [s.name for s in summary.schemas.values()] == ["pkg/msg/A"]
+    assert {c.topic: c.metadata for c in summary.channels.values()} == {
+        f"/t{i}": {"k": str(i)} for i in range(3)}
+    assert [m.metadata for m in reader.iter_metadata()] == [{"a": "b"}]
+
+    # walk every record: each message index entry points at its message in the chunk
+    records = list(StreamReader(io.BytesIO(buf.getvalue()), skip_magic=False,
+                                emit_chunks=True).records)
+    checked = 0
+    for i, rec in enumerate(records):
+        if not isinstance(rec, Chunk):
+            continue
+        raw = zstandard.decompress(rec.data) if rec.compression == "zstd" else rec.data
+        assert len(raw) == rec.uncompressed_size and zlib.crc32(raw) == rec.uncompressed_crc
+        j = i + 1
+        while j < len(records) and isinstance(records[j], MessageIndex):
+            for log_time, offset in records[j].records:
+                assert raw[offset] == 0x05  # a message record starts there
+                channel = int.from_bytes(raw[offset + 9:offset + 11], "little")
+                stamp = int.from_bytes(raw[offset + 15:offset + 23], "little")
+                assert (channel, stamp) == (records[j].channel_id, log_time)
+                checked += 1
+            j += 1
+    assert checked == len(expected)
+
+
+def test_bulk_writer_refuses_bad_input():
+    w = McapBulkWriter(io.BytesIO())
+    w.start()
+    with pytest.raises(ValueError, match="unregistered channel"):
+        w.add_messages([4], [0], [b""], [0])
+    with pytest.raises(ValueError, match="one length"):
+        w.add_messages([1, 1], [0], [b""], [0])
+    with pytest.raises(ValueError, match="compression"):
+        McapBulkWriter(io.BytesIO(), compression="lz4")
+
+
+def test_offline_bag_bulk_equals_streaming(tmp_path):
+    """The offline engine's bag written in bulk holds what BagWriter's per-message path
+    writes: the same topics, counts, metadata.yaml, sequence numbers and stamps, the same
+    bytes for the batch-encoded topics and the same decoded adhesion states and events
+    (rclpy leaves CDR padding bytes of those unset, so their bytes may differ run to run)."""
+    from rosbags.highlevel import AnyReader
+
+    from rail_adhesion import recording
+    from rail_adhesion.bag import BagReader, BagWriter
+    from rail_adhesion.engine import run_offline
+    from rail_adhesion.scenario import scenario_from_dict
+
+    sc = scenario_from_dict({
+        "name": "bulk", "seed": 4, "speed_mps": 25.0,
+        "track": {"sections": [{"kind": "straight", "length_m": 150},
+                               {"kind": "transition", "length_m": 40},
+                               {"kind": "curve", "length_m": 120, "radius_m": 800,
+                                "cant_mm": 100, "direction": "right"}]},
+        "adhesion": {"default": "dry", "patches": [{"start_m": 200, "end_m": 260,
+                                                    "condition": "low"}]},
+        "sensors": {"rate_hz": 200, "noise_scale": 1.0}}, ".")
+    result = run_offline(sc)
+    bags = {}
+    for name, bulk in (("bulk", True), ("stream", False)):
+        with BagWriter(tmp_path / name / "bag", bulk=bulk) as bag:
+            recording.write_run_info(bag, sc)
+            recording.write_simulation(bag, result.simulation)
+            recording.write_detections(bag, result.estimates, result.detections)
+        bags[name] = tmp_path / name / "bag"
+    assert (bags["bulk"] / "metadata.yaml").read_text() == (
+        bags["stream"] / "metadata.yaml").read_text()
+    contents = {}
+    for name, path in bags.items():
+        with open(path / "bag_0.mcap", "rb") as f:
+            reader = make_reader(f, validate_crcs=True)
+            contents[name] = {(ch.topic, m.sequence): (m.log_time, bytes(m.data))
+                              for _, ch, m in reader.iter_messages(log_time_order=False)}
+    bulk, stream = contents["bulk"], contents["stream"]
+    assert bulk.keys() == stream.keys() and len(bulk) > 1000
+    rclpy_topics = {"/adhesion/state", "/adhesion/events"}
+    for key, (t, data) in stream.items():
+        assert bulk[key][0] == t
+        if key[0] not in rclpy_topics:
+            assert bulk[key][1] == data, key
+    decoded = {name: [(topic, t, msg) for topic, t, msg in BagReader(p).messages(rclpy_topics)]
+               for name, p in bags.items()}
+    assert len(decoded["bulk"]) == len(decoded["stream"]) > 0
+    for (ta, sa, ma), (tb, sb, mb) in zip(decoded["bulk"], decoded["stream"], strict=True):
+        assert (ta, sa) == (tb, sb)
+        assert repr(ma) == repr(mb)  # every field, nested ones and arrays included (nan = nan)
+    with AnyReader([bags["bulk"]]) as reader:  # the independent reader decodes every message
+        n = sum(1 for c, _, raw in reader.messages() if reader.deserialize(raw, c.msgtype))
+    assert n == len(bulk)
