@@ -32,6 +32,7 @@ __all__ = [
     "kalker_spin_coefficient",
     "open_rails_preset",
     "polach_force",
+    "polach_wheel",
     "preset_family",
     "wheel_creep_forces",
 ]
@@ -402,6 +403,35 @@ def _polach_1999(creepage_x, creepage_y, spin_per_m, normal_load_n, speed_mps, p
     force_x = -q_mu_f * (creepage_x / s_cmb_safe)
     force_y = -(q_mu_f * (creepage_y / s_cmb_safe) + q_f_ys * (spin_per_m / s_cmb_safe))
     return force_x, force_y, mu, q
+
+
+def polach_wheel(sx: float, sy: float, spin: float, q: float, k_a: float, k_s: float,
+                 mu0: float, a_ratio: float, b_spm: float, speed_mps: float, g_ab: float,
+                 c11: float, c22: float, f23: float, f33: float) -> tuple[float, float, float]:
+    """(F_x, F_y, M_z) on one wheel from Polach 2005 (§2.1, squared denominator) with linear spin
+    (§2.5), on floats: creepages s_x, s_y, spin ω [1/m], normal load Q, the preset's k_A, k_S,
+    μ0, A, B [s/m], speed V, G·a·b of the patch and its Kalker c11, c22, f23 [N m], f33 [N m²].
+
+    Plain ``math`` on scalars, the same function for the simulator's Python path and, compiled,
+    for :mod:`rail_adhesion.rk4_kernel`; :func:`wheel_creep_forces` is the vectorised form
+    (tests compare the two)."""
+    s = math.sqrt(sx * sx + sy * sy)
+    if s == 0.0:
+        fx = 0.0   # zero creepage, zero force (the §2.1 expression tends to its linear limit)
+        fy = 0.0
+    else:
+        mu = mu0 * ((1.0 - a_ratio) * math.exp(-b_spm * speed_mps * s) + a_ratio)
+        cx = c11 * sx
+        cy = c22 * sy
+        c_jj = math.sqrt(cx * cx + cy * cy) / s
+        eps = math.pi * g_ab * c_jj * s / (4.0 * q * mu)
+        ke = k_a * eps
+        force = (2.0 * q * mu / math.pi) * (ke / (1.0 + ke * ke) + math.atan(k_s * eps))
+        fx = -force * sx / s
+        fy = -force * sy / s
+    fy -= f23 * spin
+    mz = f23 * sy - f33 * spin
+    return fx, fy, mz
 
 
 def wheel_creep_forces(creepage_x: ArrayLike, creepage_y: ArrayLike, spin_per_m: ArrayLike,

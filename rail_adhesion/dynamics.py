@@ -48,7 +48,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from rail_adhesion.contact import CONDITIONS, preset_family, wheel_creep_forces
+from rail_adhesion.contact import CONDITIONS, polach_wheel, preset_family, wheel_creep_forces
 from rail_adhesion.geometry import ConicalProfile
 from rail_adhesion.track import AdhesionMap, Track
 from rail_adhesion.vehicle import Vehicle
@@ -496,23 +496,8 @@ class _Core:
             f33 = self.f33 * hz * hz
         else:
             g_ab, f23, f33 = self.g_ab, self.f23, self.f33
-        s = math.sqrt(sx * sx + sy * sy)
-        if s == 0.0:
-            # Zero creepage, zero force (the §2.1 expression tends to its linear limit).
-            fx = fy = 0.0
-        else:
-            mu = mu0 * ((1.0 - a_ratio) * math.exp(-b_spm * self.speed * s) + a_ratio)
-            cx = self.c11 * sx
-            cy = self.c22 * sy
-            c_jj = math.sqrt(cx * cx + cy * cy) / s
-            eps = math.pi * g_ab * c_jj * s / (4.0 * q * mu)
-            ke = k_a * eps
-            force = (2.0 * q * mu / math.pi) * (ke / (1.0 + ke * ke) + math.atan(k_s * eps))
-            fx = -force * sx / s
-            fy = -force * sy / s
-        fy -= f23 * spin
-        mz = f23 * sy - f33 * spin
-        return fx, fy, mz
+        return polach_wheel(sx, sy, spin, q, k_a, k_s, mu0, a_ratio, b_spm, self.speed, g_ab,
+                            self.c11, self.c22, f23, f33)
 
     def _wheels_reference(self, sxl, syl, spl, sxr, syr, spr, ql, qr, cond):
         preset = self.presets[cond]

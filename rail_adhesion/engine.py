@@ -31,7 +31,7 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
              ) -> SimulationRun:
     """Integrate the scenario's route and read every sensor at every sample.
 
-    ``progress`` is called with the fraction done (0..1) every ~2 % of the route.
+    ``progress`` is called with the fraction done (0..1) as the simulator finishes each chunk.
     """
     simulator = Simulator.from_scenario(scenario)
     sensors = SensorSuite.from_scenario(scenario)

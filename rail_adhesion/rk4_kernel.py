@@ -22,6 +22,8 @@ import math
 import numba
 import numpy as np
 
+from rail_adhesion.contact import polach_wheel
+
 __all__ = ["CONSTANT_NAMES", "N_DETAIL", "contact_detail", "integrate_chunk"]
 
 #: Order of the ``consts`` array.
@@ -38,26 +40,8 @@ N_DETAIL = 30
 _jit = numba.njit(cache=True, nogil=True)
 
 
-@_jit
-def _wheel(sx, sy, spin, q, k_a, k_s, mu0, a_ratio, b_spm, v, g_ab, c11, c22, f23, f33):
-    """Polach 2005 (§2.1) + linear spin (§2.5) on one wheel: (F_x, F_y, M_z)."""
-    s = math.sqrt(sx * sx + sy * sy)
-    if s == 0.0:
-        fx = 0.0   # zero creepage, zero force (the §2.1 expression tends to its linear limit)
-        fy = 0.0
-    else:
-        mu = mu0 * ((1.0 - a_ratio) * math.exp(-b_spm * v * s) + a_ratio)
-        cx = c11 * sx
-        cy = c22 * sy
-        c_jj = math.sqrt(cx * cx + cy * cy) / s
-        eps = math.pi * g_ab * c_jj * s / (4.0 * q * mu)
-        ke = k_a * eps
-        force = (2.0 * q * mu / math.pi) * (ke / (1.0 + ke * ke) + math.atan(k_s * eps))
-        fx = -force * sx / s
-        fy = -force * sy / s
-    fy -= f23 * spin
-    mz = f23 * sy - f33 * spin
-    return fx, fy, mz
+#: Polach 2005 (§2.1) + linear spin (§2.5) on one wheel: the function the Python path calls.
+_wheel = _jit(polach_wheel)
 
 
 @_jit
