@@ -311,6 +311,29 @@ class BagWriter:
         blobs = list(blobs)
         self.write_columns([topic_name] * len(blobs), stamps_ns, blobs)
 
+    def write_rows(self, topic_names: Sequence[str], stamps_ns: Sequence[int],
+                   rows: Sequence) -> None:
+        """For every stamp k, one message per topic j (in ``topic_names`` order) with CDR
+        ``rows[j][k]`` ((n, size) uint8 arrays, a message per row): the same as
+        :meth:`write` per message in that order; laid out in whole chunks when bulk."""
+        stamps = [int(t) for t in stamps_ns]
+        c, n = len(topic_names), len(stamps)
+        if len(rows) != c or any(len(r) != n for r in rows):
+            raise ValueError("rows need one array of len(stamps_ns) messages per topic")
+        if not self._bulk or self._flush_ns is not None or n == 0:
+            blobs = [[bytes(r[k]) for r in rows] for k in range(n)]
+            self.write_columns(list(topic_names) * n, [t for t in stamps for _ in range(c)],
+                               [b for group in blobs for b in group])
+            return
+        ids = [self._channels.get(name) or self.add_topic(name) for name in topic_names]
+        self._writer.add_rows(ids, stamps, rows, self._sequence)
+        self._sequence += n * c
+        for name in topic_names:
+            self._counts[name] += n
+        lo, hi = min(stamps), max(stamps)
+        self._first_ns = lo if self._first_ns is None else min(self._first_ns, lo)
+        self._last_ns = hi if self._last_ns is None else max(self._last_ns, hi)
+
     def write_columns(self, topic_names: Sequence[str], stamps_ns: Iterable[int],
                       blobs: Sequence[bytes]) -> None:
         """Write message k = (topic_names[k], stamps_ns[k], blobs[k]) for every k, in order:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CdrLayout", "encode_batch", "split_blobs", "stamp_columns"]
+__all__ = ["CdrLayout", "encode_batch", "encode_rows", "split_blobs", "stamp_columns"]
 
 ENCAPSULATION_CDR_LE = b"\x00\x01\x00\x00"
 
@@ -136,6 +136,13 @@ def split_blobs(encoded: np.ndarray) -> list[bytes]:
 def encode_batch(template, columns: Mapping[str, object], n: int) -> list[bytes]:
     """Encode ``n`` messages of ``template``'s type (see :class:`CdrLayout`)."""
     return split_blobs(CdrLayout(template).encode(columns, n))
+
+
+def encode_rows(template, columns: Mapping[str, object], n: int) -> np.ndarray:
+    """The ``n`` messages of :func:`encode_batch` as an (n, size) uint8 array, one CDR message
+    per row (fixed-layout types only: every message has the same size)."""
+    encoded = CdrLayout(template).encode(columns, n)
+    return encoded.view(np.uint8).reshape(n, encoded.dtype.itemsize)
 
 
 def stamp_columns(t_ns, prefix: str = "header.stamp") -> dict[str, np.ndarray]:

@@ -52,6 +52,18 @@ _HEADER_SIZE = _MESSAGE_HEADER.itemsize  # 31 (packed)
 _COMPRESSIONS = ("zstd", "")
 
 
+def _headers(ch, t, seq, sizes) -> np.ndarray:
+    """Message record headers (opcode, length, channel, sequence, log = publish time)."""
+    head = np.zeros(sizes.size, dtype=_MESSAGE_HEADER)
+    head["op"] = int(Opcode.MESSAGE)
+    head["length"] = sizes + (_HEADER_SIZE - 9)
+    head["channel"] = ch
+    head["sequence"] = seq
+    head["log"] = t
+    head["publish"] = t
+    return head
+
+
 class McapBulkWriter:
     """Chunked MCAP written from message columns (module docstring)."""
 
@@ -71,6 +83,7 @@ class McapBulkWriter:
         self._start: int | None = None
         self._end: int | None = None
         self._pending: list[tuple[np.ndarray, np.ndarray, np.ndarray, list[bytes]]] = []
+        self._n_pending = 0
         self._offset = 0
 
     # -- records written as they come -------------------------------------------------------
@@ -136,7 +149,8 @@ class McapBulkWriter:
         if (t < 0).any():
             raise ValueError("log times must be >= 0")
         self._pending.append((ch, t, seq, blobs))
-        if sum(len(p[3]) for p in self._pending) >= 4096:
+        self._n_pending += len(blobs)
+        if self._n_pending >= 4096:
             self._write_chunks(final=False)
 
     def flush(self) -> None:
@@ -152,35 +166,71 @@ class McapBulkWriter:
         seq = np.concatenate([p[2] for p in self._pending])
         blobs = list(chain.from_iterable(p[3] for p in self._pending))
         self._pending = []
+        self._n_pending = 0
         sizes = np.fromiter((len(b) for b in blobs), dtype=np.int64, count=len(blobs))
-        record = sizes + _HEADER_SIZE
-        total = np.cumsum(record)
-        lo = 0
         n = len(blobs)
-        while lo < n:
-            # as mcap.writer.Writer: a chunk closes after the message that takes it past
-            # chunk_size
-            base = total[lo - 1] if lo else 0
-            hi = int(np.searchsorted(total, base + self._chunk_size, side="right")) + 1
-            hi = min(hi, n)
-            if hi == n and not final and total[-1] - base <= self._chunk_size:
+        for lo, hi in self._chunk_bounds(sizes):
+            if hi == n and not final and int(np.sum(sizes[lo:] + _HEADER_SIZE)) <= (
+                    self._chunk_size):
                 self._pending = [(ch[lo:], t[lo:], seq[lo:], blobs[lo:])]   # keep filling
+                self._n_pending = n - lo
                 return
-            self._write_chunk(ch[lo:hi], t[lo:hi], seq[lo:hi], blobs[lo:hi], sizes[lo:hi])
-            lo = hi
+            head = _headers(ch[lo:hi], t[lo:hi], seq[lo:hi], sizes[lo:hi]).tobytes()
+            parts = [head[i * _HEADER_SIZE:(i + 1) * _HEADER_SIZE] for i in range(hi - lo)]
+            records = b"".join(chain.from_iterable(zip(parts, blobs[lo:hi], strict=True)))
+            self._write_chunk(ch[lo:hi], t[lo:hi], records, sizes[lo:hi])
 
-    def _write_chunk(self, ch, t, seq, blobs, sizes) -> None:
-        n = len(blobs)
-        head = np.zeros(n, dtype=_MESSAGE_HEADER)
-        head["op"] = int(Opcode.MESSAGE)
-        head["length"] = sizes + (_HEADER_SIZE - 9)
-        head["channel"] = ch
-        head["sequence"] = seq
-        head["log"] = t
-        head["publish"] = t
-        raw = head.tobytes()
-        parts = [raw[i * _HEADER_SIZE:(i + 1) * _HEADER_SIZE] for i in range(n)]
-        records = b"".join(chain.from_iterable(zip(parts, blobs, strict=True)))
+    def _chunk_bounds(self, sizes: np.ndarray) -> list[tuple[int, int]]:
+        """[lo, hi) of each chunk: as mcap.writer.Writer, a chunk closes after the message that
+        takes it past chunk_size."""
+        total = np.cumsum(sizes + _HEADER_SIZE)
+        bounds, lo, n = [], 0, sizes.size
+        while lo < n:
+            base = total[lo - 1] if lo else 0
+            hi = min(int(np.searchsorted(total, base + self._chunk_size, side="right")) + 1, n)
+            bounds.append((lo, hi))
+            lo = hi
+        return bounds
+
+    def add_rows(self, channel_ids: Sequence[int], log_times: Sequence[int],
+                 payloads: Sequence[np.ndarray], first_sequence: int) -> None:
+        """Fixed-size messages in rows: for sample k and channel j (in ``channel_ids`` order)
+        the message (channel_ids[j], log_times[k], payloads[j][k]) with sequence
+        first_sequence + k·len(channel_ids) + j; ``payloads[j]`` is an (n, size_j) uint8
+        array. Writes the same records, in the same order, as :meth:`add_messages` with those
+        messages followed by :meth:`flush`, without a bytes object per message."""
+        self._write_chunks(final=True)
+        t = np.asarray(log_times, dtype=np.int64)
+        n, c = t.size, len(channel_ids)
+        payloads = [np.ascontiguousarray(p, dtype=np.uint8) for p in payloads]
+        if len(payloads) != c or any(p.ndim != 2 or p.shape[0] != n for p in payloads):
+            raise ValueError("payloads need one (n, size) uint8 array per channel")
+        unknown = set(int(i) for i in channel_ids) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if n == 0:
+            return
+        widths = [_HEADER_SIZE + p.shape[1] for p in payloads]
+        rows = np.zeros((n, sum(widths)), dtype=np.uint8)  # one sample's records per row
+        ch = np.tile(np.asarray(channel_ids, dtype=np.uint16), n)
+        tt = np.repeat(t, c)
+        seq = (first_sequence + np.arange(n * c)).astype(np.uint32)
+        sizes = np.tile([p.shape[1] for p in payloads], n).astype(np.int64)
+        head = _headers(ch, tt, seq, sizes).view(np.uint8).reshape(n, c, _HEADER_SIZE)
+        at = 0
+        for j, p in enumerate(payloads):
+            rows[:, at:at + _HEADER_SIZE] = head[:, j]
+            rows[:, at + _HEADER_SIZE:at + widths[j]] = p
+            at += widths[j]
+        flat = rows.reshape(-1)
+        starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
+        for lo, hi in self._chunk_bounds(sizes):
+            self._write_chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
+                              sizes[lo:hi])
+
+    def _write_chunk(self, ch, t, records: bytes, sizes) -> None:
+        """One chunk of message records (``sizes``: their data lengths) and its indexes."""
+        n = sizes.size
         offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
         data = zstandard.compress(records) if self._compression == "zstd" else records
         t_lo, t_hi = int(t.min()), int(t.max())

@@ -49,6 +49,16 @@ def sample_stamps_ns(run: SimulationRun) -> list[int]:
 def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
                      ) -> dict[str, list[bytes]]:
     """CDR of every sample's sensor, position and ground-truth message, per topic."""
+    out = {}
+    for topic, rows in simulation_rows(run, stamps_ns).items():
+        buf, size = rows.tobytes(), rows.shape[1]
+        out[topic] = [buf[i:i + size] for i in range(0, len(buf), size)] if size else []
+    return out
+
+
+def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None
+                    ) -> dict[str, np.ndarray]:
+    """:func:`simulation_blobs` as one (n, size) uint8 array per topic (a message per row)."""
     truth, r, var = run.truth, run.readings, run.sensor_variances
     track = run.scenario.track
     t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
@@ -59,11 +69,11 @@ def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
             (topics.WHEELSET_IMU, rm.FRAME_WHEELSET, "wheelset_gyro", "wheelset_accelerometer"),
             (topics.BOGIE_IMU, rm.FRAME_BOGIE, "bogie_gyro", "bogie_accelerometer")):
         template = rm.imu_message(0, frame, 0.0, 0.0, var[gyro], var[accel])
-        out[topic.name] = cdr.encode_batch(template, {
+        out[topic.name] = cdr.encode_rows(template, {
             **stamp, "angular_velocity.z": r[gyro], "linear_acceleration.y": r[accel]}, n)
     template = rm.deflection_message(0, 0.0, 0.0, var["suspension_lateral_deflection"],
                                      var["suspension_yaw_deflection"])
-    out[topics.SUSPENSION.name] = cdr.encode_batch(template, {
+    out[topics.SUSPENSION.name] = cdr.encode_rows(template, {
         **stamp, "lateral_m": r["suspension_lateral_deflection"],
         "yaw_rad": r["suspension_yaw_deflection"]}, n)
     x = np.asarray(r["odometry_chainage"], dtype=float)
@@ -71,7 +81,7 @@ def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
     heading = np.where(np.isfinite(lat), np.asarray(track.heading_deg(x), dtype=float), np.nan)
     template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
                                    var["odometry_speed"])
-    out[topics.POSITION.name] = cdr.encode_batch(template, {
+    out[topics.POSITION.name] = cdr.encode_rows(template, {
         **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
         "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": track.curvature(x),
         "cant_rad": track.cant_rad(x)}, n)
@@ -80,7 +90,8 @@ def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
         for f, c in _WHEEL_FIELDS.items():
             columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))
     template = rm.truth_message(0, truth.sample(0)) if n else None
-    out[topics.GROUND_TRUTH.name] = cdr.encode_batch(template, columns, n) if n else []
+    out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n
+                                      else np.zeros((0, 0), dtype=np.uint8))
     return out
 
 
@@ -89,14 +100,11 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     for topic in topics.SIMULATOR_TOPICS:
         bag.add_topic(topic)
     t_ns = sample_stamps_ns(run)
-    blobs = simulation_blobs(run, t_ns)
-    order = [(name, blobs[name]) for name in (
-        topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-        topics.POSITION.name, topics.GROUND_TRUTH.name)]
-    names = [name for name, _ in order]
-    bag.write_columns(names * len(t_ns), [t for t in t_ns for _ in order],
-                      [blob for row in zip(*(c for _, c in order), strict=True) for blob in row])
-    return len(order) * len(t_ns)
+    rows = simulation_rows(run, t_ns)
+    names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
+             topics.POSITION.name, topics.GROUND_TRUTH.name]
+    bag.write_rows(names, t_ns, [rows[name] for name in names])
+    return len(names) * len(t_ns)
 
 
 def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:

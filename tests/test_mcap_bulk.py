@@ -142,3 +142,33 @@ def test_offline_bag_bulk_equals_streaming(tmp_path):
     with AnyReader([bags["bulk"]]) as reader:  # the independent reader decodes every message
         n = sum(1 for c, _, raw in reader.messages() if reader.deserialize(raw, c.msgtype))
     assert n == len(bulk)
+
+
+def test_rows_write_the_same_file_as_messages():
+    """add_rows (fixed-size messages, a sample per row) writes byte for byte what add_messages
+    followed by flush writes for the same messages in the same order."""
+    rng = np.random.default_rng(2)
+    n = 1500
+    payloads = [rng.integers(0, 256, (n, w), dtype=np.uint8) for w in (40, 97, 300)]
+    t = np.sort(rng.integers(0, 10**9, n))
+    files = []
+    for rows in (True, False):
+        buf = io.BytesIO()
+        w = McapBulkWriter(buf, chunk_size=30_000)
+        w.start(profile="ros2", library="test")
+        s = w.register_schema("pkg/msg/A", "ros2msg", b"")
+        ids = [w.register_channel(f"/t{i}", "cdr", s, {}) for i in range(3)]
+        if rows:
+            w.add_rows(ids, t, payloads, first_sequence=5)
+        else:
+            w.add_messages([ids[j] for _ in range(n) for j in range(3)], np.repeat(t, 3),
+                           [payloads[j][k].tobytes() for k in range(n) for j in range(3)],
+                           range(5, 5 + 3 * n))
+            w.flush()
+        w.finish()
+        files.append(buf.getvalue())
+    assert files[0] == files[1]
+    reader = make_reader(io.BytesIO(files[0]), validate_crcs=True)
+    assert reader.get_summary().statistics.message_count == 3 * n
+    first = next(iter(reader.iter_messages(log_time_order=False)))
+    assert first[2].sequence == 5 and bytes(first[2].data) == payloads[0][0].tobytes()
