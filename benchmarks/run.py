@@ -300,19 +300,22 @@ def bench_ros_engine(args, work: Path) -> dict:
 def bench_live(args, work: Path) -> dict:
     """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (a probe
     subscriber's receive time of /adhesion/creep_forces minus that of /train/position with the
-    same stamp) and lost samples; once with the estimator's default reorder window and once
-    with the window at 0."""
+    same stamp) and lost samples; once with the estimator's default reorder window, once with
+    the window at 0, and once with the window at 0 and without the simulator's ground-truth
+    topic (the topic set of an on-board unit, which has no truth)."""
     from rail_adhesion.nodes._common import ros_environment
 
     ros_environment()
     scenario = short_scenario(args.live_seconds, 1000.0, work / "live.yaml")
     n_expected = 1 + round(args.live_seconds * 1000.0)
-    return {label: _live_once(args, work, scenario, n_expected, label, window)
-            for label, window in (("default_window", None), ("window_0", 0.0))}
+    return {label: _live_once(args, work, scenario, n_expected, label, window, truth)
+            for label, window, truth in (("default_window", None, True),
+                                         ("window_0", 0.0, True),
+                                         ("window_0_no_truth", 0.0, False))}
 
 
 def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
-               window: float | None) -> dict:
+               window: float | None, truth: bool = True) -> dict:
     """One live run (see :func:`bench_live`)."""
     import numpy as np
     import rclpy
@@ -356,7 +359,8 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
         "recorder": ["-p", f"output:={bag}", "-p", f"scenario:={scenario}"],
         "estimator": est_args,
         "detector": ["-p", f"scenario:={scenario}"],
-        "simulator": ["-p", f"scenario:={scenario}", "-p", "pace:=realtime"],
+        "simulator": ["-p", f"scenario:={scenario}", "-p", "pace:=realtime",
+                      "-p", f"publish_truth:={'true' if truth else 'false'}"],
     }
     procs = {name: subprocess.Popen([str(lib / name), "--ros-args", *p],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -454,7 +458,7 @@ def print_table(res: dict) -> None:
                          f"{_fmt(ratio, '.2f')} of ceiling; largest process "
                          f"{eng['peak_rss_children_mb']:.0f} MB"))
     live = res.get("live", {})
-    for label in ("default_window", "window_0"):
+    for label in ("default_window", "window_0", "window_0_no_truth"):
         if label in live:
             lv = live[label]
             rows.append((f"live 1 kHz ({label.replace('_', ' ')}): latency p50/p99",
