@@ -262,6 +262,62 @@ def test_every_parameter_is_described(ros_graph, tmp_path, name):
     assert undocumented == []
 
 
+def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, offline):
+    """Producers announce more messages than arrive (lost at real-time pace): the estimator
+    and the detector end end_idle_s after the stream went quiet — estimating what did arrive —
+    instead of waiting forever (the recorder downstream would wait for them, too)."""
+    from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion.engine import sensor_messages
+    from rail_adhesion.nodes import detector, estimator
+    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
+
+    est = ros_graph.add(estimator.make_node(ros_graph.context, {
+        "scenario": str(scenario.source_path), "end_idle_s": 0.5}, name="estimator_loss"))
+    det = ros_graph.add(detector.make_node(ros_graph.context, {
+        "scenario": str(scenario.source_path), "end_idle_s": 0.5,
+        "producers": ["estimator_feed"]}, name="detector_loss"))
+    tester = ros_graph.node("loss_tester")
+    qos = qos_profile("sensor")
+    pubs = {POSITION: tester.create_publisher(TrackPosition, "/train/position", qos),
+            WHEELSET_IMU: tester.create_publisher(Imu, "/wheelset/imu", qos),
+            BOGIE_IMU: tester.create_publisher(Imu, "/bogie/imu", qos),
+            DEFLECTION: tester.create_publisher(SuspensionDeflection, "/suspension/deflection",
+                                                qos)}
+    status = _status_publisher(tester)
+    for pub in pubs.values():
+        assert ros_graph.wait_for_subscribers(pub)
+    track = scenario.track
+    n = 0
+    for group in list(sensor_messages(offline.simulation))[:60]:
+        for m in group:
+            if m.kind == POSITION:
+                msg = rm.position_message(m.t_ns, m.a, m.b, track)
+            elif m.kind == DEFLECTION:
+                msg = rm.deflection_message(m.t_ns, m.a, m.b, 0.0, 0.0)
+            else:
+                msg = rm.imu_message(m.t_ns, "x", m.a, m.b, 0.0, 0.0)
+            pubs[m.kind].publish(msg)
+        n += 1
+    counts = {t: n + 5 for t in ("/train/position", "/wheelset/imu", "/bogie/imu",
+                                 "/suspension/deflection")}   # 5 per topic never arrive
+    status.publish(_status("simulator", counts, finished=True))
+    assert ros_graph.spin_until(lambda: est.finished, timeout_s=30)
+    assert est.received["/train/position"] == n
+    # the detector: an upstream that announced estimates it never sent
+    feed = tester.create_publisher(CreepForceEstimate, "/adhesion/creep_forces",
+                                   qos_profile("stream"))
+    assert ros_graph.wait_for_subscribers(feed)
+    for k, e in enumerate(offline.estimates.estimates[:40]):
+        feed.publish(rm.estimate_message(e, int(offline.estimates.t_ns[k])))
+    # (the detector also hears estimator_loss's estimates on the same topic)
+    status.publish(_status("estimator_feed", {"/adhesion/creep_forces": 1000}, finished=True))
+    assert ros_graph.spin_until(lambda: det.finished, timeout_s=30)
+    assert 40 <= det.received["/adhesion/creep_forces"] < 1000
+
+
 def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
     """A producer announces more messages than arrive (lost in transport): the recorder
     closes the bag end_idle_s after the stream went quiet instead of waiting forever."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import signal
@@ -283,13 +284,50 @@ class StreamMonitor:
     def complete(self, producers: Iterable[str], received: dict[str, int]) -> bool:
         """True when every producer has finished and every message it announced on a topic
         in ``received`` has arrived."""
+        producers = list(producers)
+        return self.all_finished(producers) and not self.shortfall(producers, received)
+
+    def shortfall(self, producers: Iterable[str], received: dict[str, int]) -> dict[str, int]:
+        """Messages the producers announced on the topics in ``received`` that have not
+        arrived, per topic."""
+        missing: dict[str, int] = {}
         for name in producers:
-            if not self.finished(name):
-                return False
             for topic, count in self.counts(name).items():
                 if topic in received and received[topic] < count:
-                    return False
-        return True
+                    missing[topic] = max(missing.get(topic, 0), count - received[topic])
+        return missing
+
+    def ended(self, producers: Iterable[str], received: dict[str, int], idle_s: float,
+              last_arrival_s: float) -> dict[str, int] | None:
+        """End of this node's input: ``{}`` when :meth:`complete`; the shortfall per topic
+        when every producer has finished but announced messages are missing and nothing has
+        arrived for ``idle_s`` (> 0) since ``last_arrival_s`` (monotonic) — lost in
+        transport, which at real-time pace can happen (producers do not wait for a consumer
+        more than the queue depth behind); None while the stream goes on."""
+        producers = list(producers)
+        if not self.all_finished(producers):
+            return None
+        missing = self.shortfall(producers, received)
+        if not missing:
+            return {}
+        if idle_s > 0 and time.monotonic() - last_arrival_s > idle_s:
+            return missing
+        return None
+
+
+#: The ``end_idle_s`` parameter of every node that ends with its producers' stream.
+END_IDLE_PARAMETER = (10.0, "[s] once every producer has finished, end when nothing has arrived "
+                            "for this long even if announced messages are missing (lost in "
+                            "transport), and log the shortfall per topic; 0 = wait for every "
+                            "announced message")
+
+
+def end_idle_s(value) -> float:
+    """The validated ``end_idle_s`` parameter (finite, >= 0)."""
+    v = float(value)
+    if not (math.isfinite(v) and v >= 0):
+        raise ValueError(f"parameter end_idle_s: must be >= 0 (got {value})")
+    return v
 
 
 # -- output guard -----------------------------------------------------------------------------

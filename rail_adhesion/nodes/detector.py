@@ -17,10 +17,12 @@ import sys
 import time
 
 from rail_adhesion.nodes._common import (
+    END_IDLE_PARAMETER,
     Diagnostics,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
+    end_idle_s,
     nonfinite_fields,
     qos_profile,
     spin_node,
@@ -31,6 +33,7 @@ NODE_PARAMETERS = {
     "scenario": ("", "scenario YAML giving the vehicle and the track database "
                      "(\"\" = the packaged default)"),
     "producers": (["estimator"], "nodes whose end of stream ends this node's input"),
+    "end_idle_s": END_IDLE_PARAMETER,
 }
 
 
@@ -58,6 +61,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.scenario = load_scenario(node_p["scenario"] or None)
             self.stage = DetectorStage(self.scenario.vehicle, self.scenario.track, config)
             self.producers = [x for x in node_p["producers"] if x]
+            self.end_idle_s = end_idle_s(node_p["end_idle_s"])
+            self._arrival = time.monotonic()
             self.states = self.create_publisher(AdhesionState, topics.ADHESION_STATE.name,
                                                 qos_profile("stream"))
             self.events = self.create_publisher(AdhesionEvent, topics.ADHESION_EVENTS.name,
@@ -80,7 +85,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.reporter.publish()
 
         def _on_estimate(self, msg) -> None:
-            arrival = time.monotonic()
+            arrival = self._arrival = time.monotonic()
             self.received[topics.CREEP_FORCES.name] += 1
             t_ns = rm.stamp_ns(msg.header)
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
@@ -137,8 +142,15 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.reporter.heartbeat()
             if self.finished or not self.producers:
                 return
-            if self.monitor.complete(self.producers, self.received):
-                self._end()
+            missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
+                                         self._arrival)
+            if missing is None:
+                return
+            if missing:
+                self.get_logger().warning(
+                    f"end of stream with estimates missing (announced but not received within "
+                    f"{self.end_idle_s:g} s of the producers' end): {missing}")
+            self._end()
 
         def _end(self) -> None:
             self._publish(self.stage.finish(), self.reporter.stamp_ns)

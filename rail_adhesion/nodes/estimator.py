@@ -19,10 +19,12 @@ import sys
 import time
 
 from rail_adhesion.nodes._common import (
+    END_IDLE_PARAMETER,
     Diagnostics,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
+    end_idle_s,
     nonfinite_fields,
     qos_profile,
     spin_node,
@@ -35,6 +37,7 @@ NODE_PARAMETERS = {
     "reorder_window_s": (0.02, "[s] hold sensor messages this long to apply them in stamp "
                                "order (topics arrive independently)"),
     "producers": (["simulator"], "nodes whose end of stream ends this node's input"),
+    "end_idle_s": END_IDLE_PARAMETER,
 }
 
 
@@ -85,6 +88,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.late = 0  # late messages of earlier buffers (before a time-jump restart)
             self.withheld = 0
             self.producers = [x for x in node_p["producers"] if x]
+            self.end_idle_s = end_idle_s(node_p["end_idle_s"])
             self.group: list = []
             self._arrival = time.monotonic()
             self.publisher = self.create_publisher(
@@ -210,14 +214,23 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.reporter.heartbeat()
             if self.finished or not self.producers:
                 return
-            if self.monitor.complete(self.producers, self.received):
-                for message in self.buffer.flush():
-                    self._apply(message)
-                if self.group:
-                    self._flush_group()
-                self.finished = True
-                self.reporter.publish(finished=True)
-                self._diagnose(self.reporter.stamp_ns, force=True)
+            missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
+                                         self._arrival)
+            if missing is None:
+                return
+            for message in self.buffer.flush():
+                self._apply(message)
+            if self.group:
+                self._flush_group()
+            self.finished = True
+            self.reporter.publish(finished=True)
+            self._diagnose(self.reporter.stamp_ns, force=True)
+            if missing:
+                self.get_logger().warning(
+                    f"end of stream with sensor messages missing (announced but not received "
+                    f"within {self.end_idle_s:g} s of the producers' end): {missing}; "
+                    f"received {self.received}")
+            else:
                 self.get_logger().info(f"end of stream: received {self.received}")
 
         def close(self) -> None:

@@ -20,10 +20,12 @@ import sys
 import time
 
 from rail_adhesion.nodes._common import (
+    END_IDLE_PARAMETER,
     Diagnostics,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
+    end_idle_s,
     qos_profile,
     spin_node,
 )
@@ -33,10 +35,7 @@ NODE_PARAMETERS = {
     "flush_period_s": (1.0, "[s] finish the MCAP chunk in progress at least this often (log "
                             "time and wall time): the most a SIGKILL can lose; 0 = only by "
                             "chunk_size"),
-    "end_idle_s": (10.0, "[s] once every producer has finished, close the bag when nothing "
-                         "has arrived for this long even if announced messages are missing "
-                         "(lost in transport), and log the shortfall per topic; 0 = wait "
-                         "for every announced message"),
+    "end_idle_s": END_IDLE_PARAMETER,
 }
 _STAMP = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
 
@@ -62,9 +61,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             flush_s = p["flush_period_s"]
             if not (math.isfinite(flush_s) and flush_s >= 0):
                 raise ValueError(f"parameter flush_period_s: must be >= 0 (got {flush_s})")
-            self.end_idle_s = float(p["end_idle_s"])
-            if not (math.isfinite(self.end_idle_s) and self.end_idle_s >= 0):
-                raise ValueError(f"parameter end_idle_s: must be >= 0 (got {p['end_idle_s']})")
+            self.end_idle_s = end_idle_s(p["end_idle_s"])
             if not p["chunk_size"] > 0:
                 raise ValueError(f"parameter chunk_size: must be > 0 (got {p['chunk_size']})")
             if not p["output"]:
@@ -136,17 +133,13 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     "bag": str(self.bag.directory)})
             if self.done or not self.producers:
                 return
-            if self.monitor.complete(self.producers, self.received):
+            missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
+                                         self._last_arrival)
+            if missing == {}:
                 self.close()
                 self.get_logger().info(
                     f"bag complete: {self.bag.message_count} messages in {self.bag.directory}")
-            elif (self.end_idle_s > 0 and self.monitor.all_finished(self.producers)
-                  and time.monotonic() - self._last_arrival > self.end_idle_s):
-                missing = {}
-                for producer in self.producers:
-                    for topic, count in self.monitor.counts(producer).items():
-                        if topic in self.received and self.received[topic] < count:
-                            missing[topic] = count - self.received[topic]
+            elif missing:
                 self.close()
                 self.get_logger().warning(
                     f"bag closed with messages missing (announced but not received within "
