@@ -141,3 +141,33 @@ def node_process() -> Iterator[Callable[..., NodeProcess]]:
     finally:
         for proc in started:
             proc.stop()
+
+
+# -- sensor streams on the graph ---------------------------------------------------------------
+
+def sensor_publishers(node) -> dict:
+    """One publisher per sensor topic kind (rail_adhesion.pipeline kinds), sensor QoS."""
+    from rail_adhesion_msgs.msg import SuspensionDeflection, TrackPosition
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
+
+    qos = qos_profile("sensor")
+    return {POSITION: node.create_publisher(TrackPosition, "/train/position", qos),
+            WHEELSET_IMU: node.create_publisher(Imu, "/wheelset/imu", qos),
+            BOGIE_IMU: node.create_publisher(Imu, "/bogie/imu", qos),
+            DEFLECTION: node.create_publisher(SuspensionDeflection, "/suspension/deflection",
+                                              qos)}
+
+
+def sensor_ros_message(m, track):
+    """The ROS message of a pipeline SensorMessage (zero variances, frame "x" for the IMUs)."""
+    from rail_adhesion import ros_messages as rm
+    from rail_adhesion.pipeline import DEFLECTION, POSITION
+
+    if m.kind == POSITION:
+        return rm.position_message(m.t_ns, m.a, m.b, track)
+    if m.kind == DEFLECTION:
+        return rm.deflection_message(m.t_ns, m.a, m.b, 0.0, 0.0)
+    return rm.imu_message(m.t_ns, "x", m.a, m.b, 0.0, 0.0)

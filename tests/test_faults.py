@@ -13,6 +13,7 @@ import textwrap
 
 import numpy as np
 import pytest
+from conftest import sensor_publishers, sensor_ros_message
 
 from rail_adhesion.faults import (
     BOGIE_IMU,
@@ -411,12 +412,8 @@ def test_estimator_node_under_faults(ros_graph, scenario, clean, fault):
     from rail_adhesion_msgs.msg import (
         CreepForceEstimate,
         StreamStatus,
-        SuspensionDeflection,
-        TrackPosition,
     )
-    from sensor_msgs.msg import Imu
 
-    from rail_adhesion import ros_messages as rm
     from rail_adhesion.nodes import estimator
     from rail_adhesion.nodes._common import qos_profile
 
@@ -425,12 +422,7 @@ def test_estimator_node_under_faults(ros_graph, scenario, clean, fault):
     node = ros_graph.add(estimator.make_node(ros_graph.context, {
         "scenario": str(scenario.source_path), "reorder_window_s": 0.5}))
     tester = ros_graph.node("fault_tester")
-    qos = qos_profile("sensor")
-    pubs = {POSITION: tester.create_publisher(TrackPosition, "/train/position", qos),
-            WHEELSET_IMU: tester.create_publisher(Imu, "/wheelset/imu", qos),
-            BOGIE_IMU: tester.create_publisher(Imu, "/bogie/imu", qos),
-            DEFLECTION: tester.create_publisher(SuspensionDeflection, "/suspension/deflection",
-                                                qos)}
+    pubs = sensor_publishers(tester)
     status = tester.create_publisher(StreamStatus, "/pipeline/status", qos_profile("status"))
     got, diags = [], []
     tester.create_subscription(CreepForceEstimate, "/adhesion/creep_forces", got.append,
@@ -455,13 +447,7 @@ def test_estimator_node_under_faults(ros_graph, scenario, clean, fault):
     sent = dict.fromkeys(pubs, 0)
     for i, g in enumerate(groups):
         for m in g:
-            if m.kind == POSITION:
-                msg = rm.position_message(m.t_ns, m.a, m.b, scenario.track)
-            elif m.kind == DEFLECTION:
-                msg = rm.deflection_message(m.t_ns, m.a, m.b, 0.0, 0.0)
-            else:
-                msg = rm.imu_message(m.t_ns, "x", m.a, m.b, 0.0, 0.0)
-            pubs[m.kind].publish(msg)
+            pubs[m.kind].publish(sensor_ros_message(m, scenario.track))
             sent[m.kind] += 1
         if i % 20 == 0:
             ros_graph.spin_until(lambda: False, timeout_s=0.05)

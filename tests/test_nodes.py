@@ -10,6 +10,7 @@ import textwrap
 
 import numpy as np
 import pytest
+from conftest import sensor_publishers, sensor_ros_message
 
 from rail_adhesion import ros_messages as rm
 
@@ -65,23 +66,16 @@ def _status_publisher(node):
 
 
 def test_estimator_node_alone(ros_graph, scenario, offline):
-    from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
-    from sensor_msgs.msg import Imu
+    from rail_adhesion_msgs.msg import CreepForceEstimate
 
     from rail_adhesion.engine import sensor_messages
     from rail_adhesion.nodes import estimator
     from rail_adhesion.nodes._common import qos_profile
-    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
 
     node = ros_graph.add(estimator.make_node(ros_graph.context,
                                              {"scenario": str(scenario.source_path)}))
     tester = ros_graph.node("estimator_tester")
-    qos = qos_profile("sensor")
-    pubs = {POSITION: tester.create_publisher(TrackPosition, "/train/position", qos),
-            WHEELSET_IMU: tester.create_publisher(Imu, "/wheelset/imu", qos),
-            BOGIE_IMU: tester.create_publisher(Imu, "/bogie/imu", qos),
-            DEFLECTION: tester.create_publisher(SuspensionDeflection, "/suspension/deflection",
-                                                qos)}
+    pubs = sensor_publishers(tester)
     status = _status_publisher(tester)
     got = []
     tester.create_subscription(CreepForceEstimate, "/adhesion/creep_forces", got.append,
@@ -99,13 +93,7 @@ def test_estimator_node_alone(ros_graph, scenario, offline):
     n = 0
     for group in sensor_messages(offline.simulation):
         for m in group:
-            if m.kind == POSITION:
-                msg = rm.position_message(m.t_ns, m.a, m.b, track)
-            elif m.kind == DEFLECTION:
-                msg = rm.deflection_message(m.t_ns, m.a, m.b, 0.0, 0.0)
-            else:
-                msg = rm.imu_message(m.t_ns, "x", m.a, m.b, 0.0, 0.0)
-            pubs[m.kind].publish(msg)
+            pubs[m.kind].publish(sensor_ros_message(m, track))
         n += 1
         if n % 20 == 0:
             ros_graph.spin_until(lambda: False, timeout_s=0.05)  # let the node drain
@@ -266,13 +254,11 @@ def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, off
     """Producers announce more messages than arrive (lost at real-time pace): the estimator
     and the detector end end_idle_s after the stream went quiet — estimating what did arrive —
     instead of waiting forever (the recorder downstream would wait for them, too)."""
-    from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
-    from sensor_msgs.msg import Imu
+    from rail_adhesion_msgs.msg import CreepForceEstimate
 
     from rail_adhesion.engine import sensor_messages
     from rail_adhesion.nodes import detector, estimator
     from rail_adhesion.nodes._common import qos_profile
-    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
 
     est = ros_graph.add(estimator.make_node(ros_graph.context, {
         "scenario": str(scenario.source_path), "end_idle_s": 0.5}, name="estimator_loss"))
@@ -280,12 +266,7 @@ def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, off
         "scenario": str(scenario.source_path), "end_idle_s": 0.5,
         "producers": ["estimator_feed"]}, name="detector_loss"))
     tester = ros_graph.node("loss_tester")
-    qos = qos_profile("sensor")
-    pubs = {POSITION: tester.create_publisher(TrackPosition, "/train/position", qos),
-            WHEELSET_IMU: tester.create_publisher(Imu, "/wheelset/imu", qos),
-            BOGIE_IMU: tester.create_publisher(Imu, "/bogie/imu", qos),
-            DEFLECTION: tester.create_publisher(SuspensionDeflection, "/suspension/deflection",
-                                                qos)}
+    pubs = sensor_publishers(tester)
     status = _status_publisher(tester)
     for pub in pubs.values():
         assert ros_graph.wait_for_subscribers(pub)
@@ -293,13 +274,7 @@ def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, off
     n = 0
     for group in list(sensor_messages(offline.simulation))[:60]:
         for m in group:
-            if m.kind == POSITION:
-                msg = rm.position_message(m.t_ns, m.a, m.b, track)
-            elif m.kind == DEFLECTION:
-                msg = rm.deflection_message(m.t_ns, m.a, m.b, 0.0, 0.0)
-            else:
-                msg = rm.imu_message(m.t_ns, "x", m.a, m.b, 0.0, 0.0)
-            pubs[m.kind].publish(msg)
+            pubs[m.kind].publish(sensor_ros_message(m, track))
         n += 1
     counts = {t: n + 5 for t in ("/train/position", "/wheelset/imu", "/bogie/imu",
                                  "/suspension/deflection")}   # 5 per topic never arrive
