@@ -369,6 +369,7 @@ class Track:
         self._k0, self._dk = k0, (k1 - k0) / lengths
         self._t0, self._dt = t0, (t1 - t0) / lengths
         self._codes = np.array([_SEGMENT_CODES[s.kind] for s in sections], dtype=np.uint8)
+        self._heading_before: np.ndarray | None = None
         self._build_geo()
 
     # -- piecewise-linear evaluation -----------------------------------------------------------
@@ -436,9 +437,11 @@ class Track:
     def _heading_change(self, x: np.ndarray) -> np.ndarray:
         """∫_0^x κ dx' [rad], exact for the piecewise-linear κ."""
         idx, s, _, _ = self._locate(x)
-        seg_int = self._k0 * np.diff(self.breakpoints_m) + 0.5 * self._dk * np.diff(
-            self.breakpoints_m) ** 2
-        before = np.concatenate([[0.0], np.cumsum(seg_int)])
+        before = self._heading_before
+        if before is None:  # ∫κ up to each section start, once (the same arithmetic each call)
+            seg_int = self._k0 * np.diff(self.breakpoints_m) + 0.5 * self._dk * np.diff(
+                self.breakpoints_m) ** 2
+            before = self._heading_before = np.concatenate([[0.0], np.cumsum(seg_int)])
         return before[idx] + self._k0[idx] * s + 0.5 * self._dk[idx] * s**2
 
     def _build_geo(self) -> None:
