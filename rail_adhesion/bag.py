@@ -16,7 +16,7 @@ import json
 import os
 import re
 from collections import Counter
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
 from io import StringIO
@@ -327,12 +327,7 @@ class BagWriter:
             return
         ids = [self._channels.get(name) or self.add_topic(name) for name in topic_names]
         self._writer.add_rows(ids, stamps, rows, self._sequence)
-        self._sequence += n * c
-        for name in topic_names:
-            self._counts[name] += n
-        lo, hi = min(stamps), max(stamps)
-        self._first_ns = lo if self._first_ns is None else min(self._first_ns, lo)
-        self._last_ns = hi if self._last_ns is None else max(self._last_ns, hi)
+        self._account(dict.fromkeys(topic_names, n), stamps)
 
     def write_columns(self, topic_names: Sequence[str], stamps_ns: Iterable[int],
                       blobs: Sequence[bytes]) -> None:
@@ -349,11 +344,15 @@ class BagWriter:
             return
         ids = {name: self._channels.get(name) or self.add_topic(name)
                for name in dict.fromkeys(topic_names)}
-        n = len(stamps)
         self._writer.add_messages([ids[name] for name in topic_names], stamps, blobs,
-                                  range(self._sequence, self._sequence + n))
-        self._sequence += n
-        for name, count in Counter(topic_names).items():
+                                  range(self._sequence, self._sequence + len(stamps)))
+        self._account(Counter(topic_names), stamps)
+
+    def _account(self, counts: Mapping[str, int], stamps: Sequence[int]) -> None:
+        """Sequence numbers, per-topic counts and the time span of a bulk write (what
+        :meth:`write` keeps per message)."""
+        self._sequence += sum(counts.values())
+        for name, count in counts.items():
             self._counts[name] += count
         lo, hi = min(stamps), max(stamps)
         self._first_ns = lo if self._first_ns is None else min(self._first_ns, lo)

@@ -127,8 +127,11 @@ class CdrLayout:
 
 
 def split_blobs(encoded: np.ndarray) -> list[bytes]:
-    """One ``bytes`` per message of a structured array from :meth:`CdrLayout.encode`."""
-    size = encoded.dtype.itemsize
+    """One ``bytes`` per message: per element of a structured array from
+    :meth:`CdrLayout.encode`, or per row of :func:`encode_rows`."""
+    if encoded.shape[0] == 0:
+        return []
+    size = encoded.nbytes // encoded.shape[0]
     buf = encoded.tobytes()
     return [buf[i:i + size] for i in range(0, len(buf), size)]
 

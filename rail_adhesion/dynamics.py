@@ -912,7 +912,7 @@ class Simulator:
                                cant[idx], s_seg)
         self._sample_inputs = None       # per-sample tuples, built when step() needs them
         if self._core.compiled:
-            self._integrate_compiled(k0, m, first, owner, hh, dvk, cond, idx, s_dvk, s_cond,
+            self._integrate_compiled(k0, m, first, owner, hh, dvk, cond,
                                      (kappa, a_nc, y_t, y_tp))
             return
 
@@ -926,17 +926,15 @@ class Simulator:
                       cond.tolist()]
         self._first_sub = first.tolist()
 
-    def _integrate_compiled(self, k0, m, first, owner, hh, dvk, cond, idx, s_dvk, s_cond,
-                            continuous) -> None:
+    def _integrate_compiled(self, k0, m, first, owner, hh, dvk, cond, continuous) -> None:
         """Integrate the chunk in :func:`rail_adhesion.rk4_kernel.integrate_chunk` (the same
-        substeps and inputs as the Python loop of :meth:`_advance`)."""
+        substeps and inputs as the Python loop of :meth:`_advance`; the per-sample inputs are
+        the first six of ``_chunk_columns``)."""
         from rail_adhesion import rk4_kernel  # numba (≈ 100 MB): imported where it is used
 
         cols = np.column_stack(continuous)              # κ, a_nc, y_t, y_t′ at pts
         end = np.concatenate([np.arange(1, m), [2 * m]]) if m else np.zeros(0, int)
-        kappa, a_nc, y_t, y_tp = continuous
-        sample_in = np.column_stack([kappa[idx], a_nc[idx], s_dvk, y_t[idx], y_tp[idx],
-                                     s_cond.astype(np.float64)])
+        sample_in = np.column_stack(self._chunk_columns[:6]).astype(np.float64)
         core = self._core
         states, detail, x_next = rk4_kernel.integrate_chunk(
             np.array(self._x, dtype=np.float64), k0, self.n_samples, sample_in,

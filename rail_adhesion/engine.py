@@ -43,6 +43,13 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     return SimulationRun(scenario, truth, readings, variances)
 
 
+def sample_stamps_ns(run: SimulationRun) -> list[int]:
+    """Header stamps of the run's samples [ns] (the nodes' rounding rule)."""
+    from rail_adhesion.ros_time import seconds_to_ns
+
+    return [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+
+
 def _sensor_columns(run: SimulationRun) -> dict:
     """The two readings of each sensor topic kind, in the pipeline's kind order."""
     from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
@@ -59,9 +66,8 @@ def _sensor_columns(run: SimulationRun) -> dict:
 def sensor_messages(run: SimulationRun):
     """The run's sensor messages in the pipeline's canonical order (time, then kind)."""
     from rail_adhesion.pipeline import SensorMessage
-    from rail_adhesion.ros_time import seconds_to_ns
 
-    stamps = [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+    stamps = sample_stamps_ns(run)
     lists = [(kind, a.tolist(), b.tolist()) for kind, (a, b) in _sensor_columns(run).items()]
     for k, t_ns in enumerate(stamps):
         yield [SensorMessage(kind, t_ns, a[k], b[k]) for kind, a, b in lists]
@@ -152,9 +158,7 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     from rail_adhesion.estimator import CreepForceEstimate, TrackInputs
 
     est = stage.estimator
-    from rail_adhesion.ros_time import seconds_to_ns
-
-    t_ns = [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+    t_ns = sample_stamps_ns(run)
     if not stage.guard.accepts_unchanged(t_ns, _sensor_columns(run)):
         return None
     r = run.readings

@@ -17,7 +17,7 @@ import numpy as np
 from rail_adhesion import cdr, topics
 from rail_adhesion import ros_messages as rm
 from rail_adhesion.bag import BagWriter, write_run_info
-from rail_adhesion.engine import EstimateRecord, PipelineRun, SimulationRun
+from rail_adhesion.engine import EstimateRecord, PipelineRun, SimulationRun, sample_stamps_ns
 
 #: GroundTruth field ← TruthRecord column (the mapping of ros_messages.truth_message).
 _TRUTH_FIELDS = {
@@ -41,19 +41,11 @@ _WHEEL_FIELDS = {
 }
 
 
-def sample_stamps_ns(run: SimulationRun) -> list[int]:
-    """Header stamps of the run's samples (the nodes' rounding rule)."""
-    return [rm.seconds_to_ns(t) for t in run.truth.t_s.tolist()]
-
-
 def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
                      ) -> dict[str, list[bytes]]:
     """CDR of every sample's sensor, position and ground-truth message, per topic."""
-    out = {}
-    for topic, rows in simulation_rows(run, stamps_ns).items():
-        buf, size = rows.tobytes(), rows.shape[1]
-        out[topic] = [buf[i:i + size] for i in range(0, len(buf), size)] if size else []
-    return out
+    return {topic: cdr.split_blobs(rows)
+            for topic, rows in simulation_rows(run, stamps_ns).items()}
 
 
 def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None
