@@ -6,7 +6,6 @@ scenario they produce the same numbers.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -75,7 +74,12 @@ def sensor_messages(run: SimulationRun):
 
 @dataclass
 class EstimateRecord:
-    """One creep-force estimate per sample time (after all of its sensor messages)."""
+    """One creep-force estimate per sample time (after all of its sensor messages), as columns.
+
+    ``estimates`` gives the same values as :class:`~rail_adhesion.estimator.CreepForceEstimate`
+    objects (the message path keeps them; the batch path builds them only when asked, since
+    nothing on the offline path needs them: the detector and the recorder read the columns).
+    """
 
     t_ns: np.ndarray
     chainage_m: np.ndarray
@@ -90,7 +94,27 @@ class EstimateRecord:
     nis_dof: np.ndarray
     response_log_likelihood: np.ndarray  # (n, 4), NaN where the bank gave none
     response_nis: np.ndarray  # (n, 4)
-    estimates: list = field(default_factory=list, repr=False)
+    calibrated: np.ndarray  # (n,) bool
+    sensor: list[str]  # the last message's sensor name(s) of each estimate
+    _estimates: list | None = field(default=None, repr=False, compare=False)
+    _build: Callable[[int, int], list] | None = field(default=None, repr=False,
+                                                       compare=False)
+
+    def __len__(self) -> int:
+        return int(self.t_ns.size)
+
+    @property
+    def estimates(self) -> list:
+        """Every estimate as a ``CreepForceEstimate`` (built on first use by a batch record)."""
+        if self._estimates is None:
+            self._estimates = self._build(0, len(self)) if self._build is not None else []
+        return self._estimates
+
+    def estimate_at(self, k: int):
+        """Estimate ``k`` as a ``CreepForceEstimate``, without building the others."""
+        if self._estimates is not None or self._build is None:
+            return self.estimates[k]
+        return self._build(k, k + 1)[0]
 
     @classmethod
     def from_estimates(cls, t_ns: list[int], estimates: list) -> EstimateRecord:
@@ -109,7 +133,8 @@ class EstimateRecord:
             response_log_likelihood=np.array(
                 [e.response_log_likelihood for e in estimates], float).reshape(-1, 4),
             response_nis=np.array([e.response_nis for e in estimates], float).reshape(-1, 4),
-            estimates=list(estimates))
+            calibrated=np.array([bool(e.calibrated) for e in estimates], dtype=bool),
+            sensor=[e.sensor for e in estimates], _estimates=list(estimates))
 
 
 def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None,
@@ -199,57 +224,79 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
                 res = bank.update(tk, zc[k], inp)
                 if res is not None:
                     ll[k], q[k] = res
-    xc = np.asarray(r["odometry_chainage"], float).tolist()
+    xc = np.asarray(r["odometry_chainage"], dtype=float)
     fc = b.force_covariance[0]
     var = b.state_variance[0]
     innov = b.innovation[:, cols]
-    nis = b.nis[:, cols].sum(axis=1).tolist()
-    fy, mz = b.lateral_force_n.tolist(), b.yaw_moment_nm.tolist()
-    sy, sx = b.creepage_lateral, b.creepage_longitudinal_left
-    sy = np.where(np.isfinite(sy), sy, 0.0).tolist()
-    sx = np.where(np.isfinite(sx), sx, 0.0).tolist()
-    rates = b.force_rate.tolist()
-    cal = b.calibrated.tolist()
-    nan4 = (math.nan,) * 4
-    ll_t = [tuple(row) if math.isfinite(row[0]) else nan4 for row in ll.tolist()]
-    q_t = [tuple(row) if math.isfinite(row[0]) else nan4 for row in q.tolist()]
+    nis = b.nis[:, cols].sum(axis=1)
+    sy = np.where(np.isfinite(b.creepage_lateral), b.creepage_lateral, 0.0)
+    sx = np.where(np.isfinite(b.creepage_longitudinal_left), b.creepage_longitudinal_left, 0.0)
+    # the message path reports a bank output only when all four are finite, else NaN
+    ll[~np.isfinite(ll[:, 0])] = np.nan
+    q[~np.isfinite(q[:, 0])] = np.nan
     dof = len(cols)
-    ts = t_s.tolist()
-    offsets = b.sensor_offsets
-    outs = [CreepForceEstimate(ts[k], xc[k], sensor, fy[k], mz[k], fc, b.state[k], var, sy[k],
-                               sx[k], innov[k], nis[k], dof, 0, cal[k], offsets[k], 0, 0, 0,
-                               False, (rates[k][0], rates[k][1]), ll_t[k], q_t[k])
-            for k in range(n)]
-    # the record's columns straight from the arrays the estimates were built from
+    cal = np.asarray(b.calibrated, dtype=bool)
+
+    def build(lo: int, hi: int) -> list:
+        """CreepForceEstimate objects lo..hi-1, as the message path would have made them."""
+        ts, xk, fy = t_s[lo:hi].tolist(), xc[lo:hi].tolist(), b.lateral_force_n[lo:hi].tolist()
+        mz, nk = b.yaw_moment_nm[lo:hi].tolist(), nis[lo:hi].tolist()
+        syk, sxk, calk = sy[lo:hi].tolist(), sx[lo:hi].tolist(), cal[lo:hi].tolist()
+        rates = b.force_rate[lo:hi].tolist()
+        llk = [tuple(row) for row in ll[lo:hi].tolist()]
+        qk = [tuple(row) for row in q[lo:hi].tolist()]
+        return [CreepForceEstimate(ts[i], xk[i], sensor, fy[i], mz[i], fc, b.state[lo + i],
+                                   var, syk[i], sxk[i], innov[lo + i], nk[i], dof, 0, calk[i],
+                                   b.sensor_offsets(lo + i), 0, 0, 0, False,
+                                   (rates[i][0], rates[i][1]), llk[i], qk[i])
+                for i in range(hi - lo)]
+
     return EstimateRecord(
-        t_ns=np.asarray(t_ns, dtype=np.int64), chainage_m=np.asarray(xc, dtype=float),
-        lateral_force_n=np.asarray(fy, dtype=float), yaw_moment_nm=np.asarray(mz, dtype=float),
+        t_ns=np.asarray(t_ns, dtype=np.int64), chainage_m=xc,
+        lateral_force_n=np.asarray(b.lateral_force_n, dtype=float),
+        yaw_moment_nm=np.asarray(b.yaw_moment_nm, dtype=float),
         force_covariance=np.broadcast_to(np.asarray(fc, dtype=float).reshape(2, 2),
                                          (n, 2, 2)).copy(),
-        creepage_lateral=np.asarray(sy, dtype=float),
-        creepage_longitudinal_left=np.asarray(sx, dtype=float),
+        creepage_lateral=sy, creepage_longitudinal_left=sx,
         state=np.asarray(b.state, dtype=float).reshape(-1, 8),
         state_variance=np.broadcast_to(np.asarray(var, dtype=float), (n, 8)).copy(),
-        nis=np.asarray(nis, dtype=float), nis_dof=np.full(n, float(dof)),
-        response_log_likelihood=np.array(ll_t, dtype=float).reshape(-1, 4),
-        response_nis=np.array(q_t, dtype=float).reshape(-1, 4), estimates=outs)
+        nis=nis, nis_dof=np.full(n, float(dof)),
+        response_log_likelihood=ll, response_nis=q, calibrated=cal, sensor=[sensor] * n,
+        _build=build)
 
 
 def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
-    """Run the detector stage over the estimates (the ROS node's code path); the outputs
-    (AdhesionState and AdhesionEvent, in publication order) with the stamp they follow."""
+    """Run the detector over the estimates; the outputs (AdhesionState and AdhesionEvent, in
+    publication order). The whole record at once (:func:`~rail_adhesion.detector.detect_batch`
+    — the same additions in the same order as the detector node's message-by-message
+    ``DetectorStage.feed``, so the same outputs; tests/test_engine_batch.py)."""
+    from rail_adhesion.detector import detect_batch
+
+    scenario = run.scenario
+    return detect_batch(scenario.vehicle, scenario.track, config, estimates.t_ns * 1e-9,
+                        estimates.chainage_m, estimates.lateral_force_n,
+                        estimates.yaw_moment_nm, estimates.creepage_lateral,
+                        estimates.creepage_longitudinal_left, estimates.force_covariance,
+                        response_log_likelihood=estimates.response_log_likelihood,
+                        response_nis=estimates.response_nis)
+
+
+def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
+    """:func:`detect` one estimate at a time through the detector node's ``DetectorStage``."""
     from rail_adhesion.pipeline import DetectorStage
 
     scenario = run.scenario
     stage = DetectorStage(scenario.vehicle, scenario.track, config)
     outputs = []
-    for t_ns, e in zip(estimates.t_ns.tolist(), estimates.estimates, strict=True):
-        cov = e.force_covariance
-        cov = ((float(cov[0, 0]), float(cov[0, 1])), (float(cov[1, 0]), float(cov[1, 1])))
-        outputs += stage.feed(t_ns * 1e-9, float(e.chainage_m), float(e.lateral_force_n),
-                              float(e.yaw_moment_nm), float(e.creepage_lateral),
-                              float(e.creepage_longitudinal_left), cov,
-                              e.response_log_likelihood, e.response_nis)
+    cov = estimates.force_covariance.tolist()
+    ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]
+    q = [tuple(row) for row in estimates.response_nis.tolist()]
+    for k, (t_ns, x, fy, mz, sy, sx) in enumerate(zip(
+            estimates.t_ns.tolist(), estimates.chainage_m.tolist(),
+            estimates.lateral_force_n.tolist(), estimates.yaw_moment_nm.tolist(),
+            estimates.creepage_lateral.tolist(), estimates.creepage_longitudinal_left.tolist(),
+            strict=True)):
+        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k])
     outputs += stage.finish()
     return outputs
 

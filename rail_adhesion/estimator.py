@@ -524,14 +524,20 @@ class BatchEstimate(NamedTuple):
     innovation: NDArray[np.float64]
     nis: NDArray[np.float64]
     sensors: tuple[str, ...]
-    #: per sample: auto-zero calibrated flag, offsets being subtracted, (dF̂_y/dt, dM̂_z/dt)
+    #: per sample: auto-zero calibrated flag, offsets being subtracted (one column per sensor
+    #: of ``offset_sensors``, the auto-zeroed ones), (dF̂_y/dt, dM̂_z/dt)
     calibrated: NDArray[np.bool_] | None = None
-    sensor_offsets: list | None = None
+    offsets: NDArray[np.float64] | None = None
+    offset_sensors: tuple[str, ...] = ()
     force_rate: NDArray[np.float64] | None = None
     #: offset-corrected readings (one column per block of ``sensors``) and the effective
     #: inputs now, (a_nc, Vκ, d(Vκ)/dt, κ, θ_c): what the response bank is fed
     corrected: NDArray[np.float64] | None = None
     inputs_now: tuple | None = None
+
+    def sensor_offsets(self, k: int) -> dict[str, float]:
+        """``CreepForceEstimate.sensor_offsets`` of sample ``k``."""
+        return dict(zip(self.offset_sensors, self.offsets[k].tolist(), strict=True))
 
 
 @dataclass
@@ -1189,8 +1195,7 @@ class CreepForceEstimator:
         cal = self.calibration
         z, cal_flags, offset_rows = cal.correct_run(names, z, t, xc, v)
         zeroed = [names.index(s) for s in cal.sensors]
-        offsets = [dict(zip(cal.sensors, row, strict=True))
-                   for row in offset_rows[zeroed].T.tolist()]
+        offsets = offset_rows[zeroed].T
         # inputs now (readings, pseudo) and at the mid-chainage (predict), as inputs_at
         now = self._batch_inputs(xc, v)
         mid = self._batch_inputs(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
@@ -1289,7 +1294,8 @@ class CreepForceEstimator:
                              state=state, state_variance=var, creepage_lateral=s_y,
                              creepage_longitudinal_left=s_xl, innovation=innovation,
                              nis=nis, sensors=tuple(names), calibrated=cal_flags,
-                             sensor_offsets=offsets, force_rate=rate, corrected=z.T.copy(),
+                             offsets=offsets, offset_sensors=tuple(cal.sensors),
+                             force_rate=rate, corrected=z.T.copy(),
                              inputs_now=now)
 
     def _batch_inputs(self, chainage_m: NDArray, speed_mps: NDArray) -> tuple[NDArray, ...]:

@@ -102,7 +102,7 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
 def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
     """CDR of the CreepForceEstimate messages (``ros_messages.estimate_message`` contents),
     encoded per distinct ``last_sensor`` (the only field of variable length)."""
-    n = len(estimates.estimates)
+    n = len(estimates)
     if n == 0:
         return []
     t_ns = estimates.t_ns
@@ -118,11 +118,11 @@ def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
         "response_log_likelihood": estimates.response_log_likelihood,
         "response_nis": estimates.response_nis,
     }
-    sensors = np.array([e.sensor for e in estimates.estimates], dtype=object)
+    sensors = np.array(estimates.sensor, dtype=object)
     blobs: list[bytes] = [b""] * n
     for name in dict.fromkeys(sensors.tolist()):
         rows = np.flatnonzero(sensors == name)
-        first = estimates.estimates[int(rows[0])]
+        first = estimates.estimate_at(int(rows[0]))
         template = rm.estimate_message(first, int(t_ns[rows[0]]))
         part = cdr.encode_batch(template, {k: np.asarray(v)[rows] for k, v in columns.items()},
                                 rows.size)
@@ -146,7 +146,7 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
         else:
             msg = rm.adhesion_state_message(d)
             bag.write_message(topics.ADHESION_STATE.name, rm.stamp_ns(msg.header), msg)
-    return len(estimates.estimates) + len(detections)
+    return len(estimates) + len(detections)
 
 
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:

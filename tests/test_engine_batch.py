@@ -59,9 +59,41 @@ def test_batch_path_is_used_and_equals_the_message_path(steady_runs):
     # the batch record's columns are its own estimates' fields
     rebuilt = engine.EstimateRecord.from_estimates(batch.t_ns.tolist(), batch.estimates)
     for f in dataclasses.fields(engine.EstimateRecord):
-        if f.name != "estimates":
+        if not f.name.startswith("_"):
             np.testing.assert_array_equal(getattr(batch, f.name), getattr(rebuilt, f.name),
                                           f.name)
+
+
+def test_batch_record_builds_single_estimates_as_the_whole_list(steady_runs):
+    """``estimate_at`` (one object, the others never built) gives the object ``estimates``
+    holds at that index."""
+    sim, cfg, _, _ = steady_runs
+    fresh = engine.estimate(sim, cfg)
+    picks = [0, 1, len(fresh) // 2, len(fresh) - 1]
+    singles = [fresh.estimate_at(k) for k in picks]
+    assert fresh._estimates is None  # nothing else was built
+    for k, one in zip(picks, singles, strict=True):
+        whole = fresh.estimates[k]
+        for f in dataclasses.fields(one):
+            a, b = getattr(one, f.name), getattr(whole, f.name)
+            if isinstance(a, np.ndarray):
+                np.testing.assert_array_equal(a, b, f.name)
+            else:
+                assert repr(a) == repr(b), f.name
+
+
+@pytest.mark.parametrize("which", ["batch", "per_sample"])
+def test_whole_record_detection_equals_the_node_path(steady_runs, which):
+    """``engine.detect`` (the record at once) gives exactly what the detector node's stage
+    gives one estimate at a time — same outputs, same floats, same order."""
+    sim, _, batch, per = steady_runs
+    record = batch if which == "batch" else per
+    whole = engine.detect(sim, record)
+    streamed = engine.detect_per_estimate(sim, record)
+    assert len(whole) == len(streamed) > 10
+    for a, b in zip(whole, streamed, strict=True):
+        assert type(a) is type(b)
+        assert repr(a) == repr(b)  # floats bit for bit (repr also matches NaN fields)
 
 
 def test_batch_path_gives_the_same_detections(steady_runs):

@@ -123,7 +123,7 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     track, adhesion = scenario.track, scenario.adhesion
     truth = sim.truth
     est = result.estimates
-    calibrated = np.array([bool(getattr(e, "calibrated", True)) for e in est.estimates])
+    calibrated = est.calibrated
     # a route too short to calibrate (unit-test routes) is scored whole, and says so
     scored_from = float(est.chainage_m[calibrated][0]) if calibrated.any() else 0.0
     length = float(track.length_m)

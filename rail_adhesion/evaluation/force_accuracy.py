@@ -161,13 +161,13 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
     em = record.yaw_moment_nm - mz_true
     sy_true = 0.5 * (tr.creepage_y_left[idx] + tr.creepage_y_right[idx])
     sxl_true = tr.creepage_x_left[idx]
-    esy = np.array([e.creepage_lateral for e in record.estimates]) - sy_true
-    esx = np.array([e.creepage_longitudinal_left for e in record.estimates]) - sxl_true
+    esy = record.creepage_lateral - sy_true
+    esx = record.creepage_longitudinal_left - sxl_true
     # distance since the last segment change (the start of the route counts as one)
     change = np.flatnonzero(np.diff(tr.segment.astype(int)) != 0) + 1
     starts = np.concatenate([[0.0], tr.chainage_m[change]])
     since = x - starts[np.searchsorted(starts, x, side="right") - 1]
-    calibrated = np.array([e.calibrated for e in record.estimates], dtype=bool)
+    calibrated = record.calibrated
     settling = (since < settle_m) & (np.arange(x.size) > 0)
     settling |= ~calibrated
     in_flange = np.abs(flange) > 0.0
@@ -200,7 +200,7 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
     # calibration: subtracted offset − true per-run bias (the bias is the first draw of each
     # sensor's stream, reproduced here from the scenario seed)
     biases = SensorSuite.from_scenario(run.scenario).biases
-    last = record.estimates[-1]
+    last = record.estimate_at(len(record) - 1)
     residual = {k: float(v - biases[k]) for k, v in last.sensor_offsets.items()}
     cal_x = x[calibrated]
     nis = record.nis[calibrated] / np.maximum(record.nis_dof[calibrated], 1)
