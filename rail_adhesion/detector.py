@@ -338,10 +338,13 @@ def _wheelset_forces(creepage_y, creepage_x_left, load_n, speed_mps, preset, pat
 
     Left wheel at (ŝ_xL, ŝ_y), right at (−ŝ_xL, ŝ_y) (conical, §8.2). Returns (F_y, F_xR − F_xL).
     """
-    fxl, fyl = polach_force(creepage_x_left, creepage_y, load_n, speed_mps, preset, patch)
-    fxr, fyr = polach_force(-np.asarray(creepage_x_left), creepage_y, load_n, speed_mps,
-                            preset, patch)
-    return fyl + fyr, fxr - fxl
+    sx = np.asarray(creepage_x_left, float)
+    sy = np.broadcast_to(np.asarray(creepage_y, float), sx.shape)
+    # both wheels in one evaluation (element by element the same arithmetic as two)
+    fx, fy = polach_force(np.concatenate([sx, -sx]), np.concatenate([sy, sy]), load_n,
+                          speed_mps, preset, patch)
+    m = sx.shape[0]
+    return fy[:m] + fy[m:], fx[m:] - fx[:m]
 
 
 def _fit(force, creep, intercept: bool):
@@ -489,6 +492,11 @@ class Detector:
         self._limit_cache: dict[float, np.ndarray] = {}
         self.rejected_samples = 0
         self._bins: dict[int, _Bin] = {}
+        # batch path: every bin as columns (_FIELDS + "index"); the stream's view of them is
+        # the bins finalised so far (up to position _col_final) and not yet dropped
+        self._columns: dict[str, np.ndarray] | None = None
+        self._col_final = -1
+        self._kept_from = -math.inf
         self._cur: _Bin | None = None
         self._first_bin: int | None = None
         self._next_end: int | None = None
@@ -561,19 +569,25 @@ class Detector:
     def _finalise_bin(self, b: _Bin) -> None:
         self._bins[b.index] = b
 
-    def _add_bins(self, bins: list[_Bin]) -> list[AdhesionState | AdhesionEvent]:
-        """Batch path: bins computed at once, fed through the same window/event machine."""
+    def _add_bin_columns(self, columns: dict[str, np.ndarray]
+                         ) -> list[AdhesionState | AdhesionEvent]:
+        """Batch path: every bin at once (columns of :data:`_FIELDS` and ``index``, bins in
+        increasing order, none empty), fed through the same window/event machine as the
+        stream: bin i becomes final, then the windows due before bin i + 1 are completed."""
         out: list[AdhesionState | AdhesionEvent] = []
-        for i, b in enumerate(bins):
+        self._columns = columns
+        index = columns["index"].tolist()
+        for i, k in enumerate(index):
             if self._first_bin is None:
-                self._first_bin = b.index
-                self._init_grid(b.index)
-            self._finalise_bin(b)
-            nxt = bins[i + 1].index if i + 1 < len(bins) else None
-            if nxt is not None:
-                out += self._complete_windows(upto_bin=nxt)
-        if bins:
-            out += self._complete_windows(upto_bin=bins[-1].index + 1)
+                self._first_bin = k
+                self._init_grid(k)
+            self._col_final = i
+            if i + 1 < len(index) and self._next_end <= index[i + 1]:
+                out += self._complete_windows(upto_bin=index[i + 1])
+            elif i + 1 < len(index):
+                self._kept_from = max(self._kept_from, index[i + 1] - self._keep_bins)
+        if index:
+            out += self._complete_windows(upto_bin=index[-1] + 1)
         if self._open is not None:
             out.append(self._close_event())
         return out
@@ -590,8 +604,10 @@ class Detector:
             out += self._events(res)
             self._next_end = end + cfg.hop_bins
         lo = upto_bin - self._keep_bins
-        for k in [k for k in self._bins if k < lo]:
-            del self._bins[k]
+        self._kept_from = max(self._kept_from, lo)
+        if self._columns is None:
+            for k in [k for k in self._bins if k < lo]:
+                del self._bins[k]
         return out
 
     def _limits(self, speed_mps: float) -> np.ndarray:
@@ -603,10 +619,19 @@ class Detector:
         return self._limit_cache[key]
 
     def _bin_arrays(self, start: int, end: int) -> dict[str, np.ndarray]:
-        bins = [self._bins[k] for k in range(start, end) if k in self._bins
-                and self._bins[k].n > 0]
-        arr = {f: np.array([getattr(b, f) for b in bins], float) for f in _FIELDS}
-        arr["index"] = np.array([b.index for b in bins], int)
+        """The non-empty final bins start..end-1 still kept, as arrays (sums → means)."""
+        if self._columns is not None:
+            cols = self._columns
+            index = cols["index"][:self._col_final + 1]
+            lo = int(np.searchsorted(index, max(start, self._kept_from), side="left"))
+            hi = int(np.searchsorted(index, end, side="left"))
+            arr = {f: cols[f][lo:hi] for f in _FIELDS}
+            arr["index"] = index[lo:hi]
+        else:
+            bins = [self._bins[k] for k in range(start, end) if k in self._bins
+                    and self._bins[k].n > 0]
+            arr = {f: np.array([getattr(b, f) for b in bins], float) for f in _FIELDS}
+            arr["index"] = np.array([b.index for b in bins], int)
         n = np.maximum(arr["n"], 1.0)
         for f in ("f_y", "m_z", "s_y", "s_x"):
             arr[f] = arr[f] / n
@@ -790,7 +815,7 @@ class Detector:
         a = veh.half_contact_spacing_m
         wheel_x = mz / (2.0 * a)
         wheel = np.abs(wheel_x) if flange else np.hypot(wheel_x, 0.5 * fy)
-        f_stat = float(np.quantile(wheel, cfg.saturation_quantile))
+        f_stat = _quantile_linear(wheel, cfg.saturation_quantile)
         var_m = arr["var_m"]
         if np.isfinite(var_m).any():
             noise = math.sqrt(float(np.nanmean(var_m)) * cov_scale) / (2.0 * a)
@@ -1033,6 +1058,20 @@ def _prefix_sse(f: np.ndarray, s: np.ndarray, intercept: bool) -> np.ndarray:
     return np.maximum(sse, 0.0)
 
 
+def _quantile_linear(values: np.ndarray, q: float) -> float:
+    """``np.quantile(values, q)`` (its default 'linear' method) of a 1-D array of finite
+    values, operation for operation (numpy's ``_lerp``), without its per-call overhead: the
+    detector asks for one quantile of ~20 values per window."""
+    v = sorted(values.tolist())
+    n = len(v)
+    virtual = (n - 1) * q
+    lo = min(max(math.floor(virtual), 0), n - 1)
+    a, b = v[lo], v[min(lo + 1, n - 1)]
+    gamma = virtual - lo if virtual < n - 1 else 0.0
+    diff = b - a
+    return b - diff * (1.0 - gamma) if gamma >= 0.5 else a + diff * gamma
+
+
 def _log_norm_cdf(z: float) -> float:
     """log Φ(z), floored at log(1e-12) so one check never dominates absolutely."""
     return max(math.log(max(0.5 * math.erfc(-z / math.sqrt(2.0)), 1e-300)), math.log(1e-12))
@@ -1132,11 +1171,9 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
     bank_sums = [np.bincount(inv, weights=np.where(good_bank, a[sel, j], 0.0),
                              minlength=uniq.size) for a in (ll, nis) for j in range(4)]
     ts, xs = t[sel], x[sel]
-    bins = []
-    for i, k in enumerate(uniq):
-        bins.append(_Bin(int(k), int(counts[i]), float(ts[first[i]]), float(ts[last[i]]),
-                         float(xs[first[i]]), float(xs[last[i]]), float(sf[i]), float(sm[i]),
-                         float(sy[i]), float(sx[i]), float(s_var_f[i]), float(s_var_m[i]),
-                         int(n_var[i]), int(n_hint[i]), int(n_true[i]), int(n_bank[i]),
-                         *(float(b[i]) for b in bank_sums)))
-    return det._add_bins(bins)
+    columns = {"n": counts.astype(float), "t_first": ts[first], "t_last": ts[last],
+               "x_first": xs[first], "x_last": xs[last], "f_y": sf, "m_z": sm, "s_y": sy,
+               "s_x": sx, "var_f": s_var_f, "var_m": s_var_m, "n_var": n_var,
+               "n_hint": n_hint, "n_hint_true": n_true, "n_bank": n_bank,
+               **dict(zip(_LL + _NIS, bank_sums, strict=True)), "index": uniq.astype(int)}
+    return det._add_bin_columns(columns)

@@ -74,6 +74,8 @@ class McapBulkWriter:
         self._stream = stream
         self._chunk_size = int(chunk_size)
         self._compression = compression
+        # one compressor for every chunk (the library's default level, as mcap.writer)
+        self._zstd = zstandard.ZstdCompressor() if compression == "zstd" else None
         self._schemas: dict[int, Schema] = {}
         self._channels: dict[int, Channel] = {}
         self._chunk_indexes: list[ChunkIndex] = []
@@ -232,7 +234,7 @@ class McapBulkWriter:
         """One chunk of message records (``sizes``: their data lengths) and its indexes."""
         n = sizes.size
         offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
-        data = zstandard.compress(records) if self._compression == "zstd" else records
+        data = self._zstd.compress(records) if self._zstd is not None else records
         t_lo, t_hi = int(t.min()), int(t.max())
         chunk_start = self._offset
         chunk_length = self._write_record(Chunk(

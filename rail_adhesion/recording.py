@@ -48,14 +48,17 @@ def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
             for topic, rows in simulation_rows(run, stamps_ns).items()}
 
 
-def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None
-                    ) -> dict[str, np.ndarray]:
-    """:func:`simulation_blobs` as one (n, size) uint8 array per topic (a message per row)."""
-    truth, r, var = run.truth, run.readings, run.sensor_variances
+def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
+                    lo: int = 0, hi: int | None = None) -> dict[str, np.ndarray]:
+    """:func:`simulation_blobs` as one (m, size) uint8 array per topic (a message per row),
+    for samples ``lo``..``hi``-1 (default: all)."""
+    truth, var = run.truth, run.sensor_variances
     track = run.scenario.track
     t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
-    n = len(t_ns)
-    stamp = cdr.stamp_columns(t_ns)
+    hi = len(t_ns) if hi is None else hi
+    n = hi - lo
+    r = {k: v[lo:hi] for k, v in run.readings.items()}
+    stamp = cdr.stamp_columns(t_ns[lo:hi])
     out = {}
     for topic, frame, gyro, accel in (
             (topics.WHEELSET_IMU, rm.FRAME_WHEELSET, "wheelset_gyro", "wheelset_accelerometer"),
@@ -77,14 +80,19 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None
         **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
         "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": track.curvature(x),
         "cant_rad": track.cant_rad(x)}, n)
-    columns = {**stamp, **{f: getattr(truth, c) for f, c in _TRUTH_FIELDS.items()}}
+    columns = {**stamp, **{f: getattr(truth, c)[lo:hi] for f, c in _TRUTH_FIELDS.items()}}
     for side in ("left", "right"):
         for f, c in _WHEEL_FIELDS.items():
-            columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))
-    template = rm.truth_message(0, truth.sample(0)) if n else None
-    out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n
+            columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))[lo:hi]
+    template = rm.truth_message(0, truth.sample(lo)) if n > 0 else None
+    out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n > 0
                                       else np.zeros((0, 0), dtype=np.uint8))
     return out
+
+
+#: samples encoded and written at a time: the rows of a block (≈ 1.1 kB a sample) stay small
+#: enough to be reused from the heap instead of mapped fresh (cold memory doubled the cost)
+WRITE_BLOCK_SAMPLES = 8192
 
 
 def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
@@ -92,16 +100,19 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     for topic in topics.SIMULATOR_TOPICS:
         bag.add_topic(topic)
     t_ns = sample_stamps_ns(run)
-    rows = simulation_rows(run, t_ns)
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
              topics.POSITION.name, topics.GROUND_TRUTH.name]
-    bag.write_rows(names, t_ns, [rows[name] for name in names])
+    for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
+        hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
+        rows = simulation_rows(run, t_ns, lo, hi)
+        bag.write_rows(names, t_ns[lo:hi], [rows[name] for name in names])
     return len(names) * len(t_ns)
 
 
-def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
+def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.ndarray]]:
     """CDR of the CreepForceEstimate messages (``ros_messages.estimate_message`` contents),
-    encoded per distinct ``last_sensor`` (the only field of variable length)."""
+    encoded per distinct ``last_sensor`` (the only field of variable length): (indexes of the
+    estimates, their messages as (m, size) uint8 rows) per sensor name."""
     n = len(estimates)
     if n == 0:
         return []
@@ -118,15 +129,24 @@ def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
         "response_log_likelihood": estimates.response_log_likelihood,
         "response_nis": estimates.response_nis,
     }
-    sensors = np.array(estimates.sensor, dtype=object)
-    blobs: list[bytes] = [b""] * n
-    for name in dict.fromkeys(sensors.tolist()):
-        rows = np.flatnonzero(sensors == name)
-        first = estimates.estimate_at(int(rows[0]))
-        template = rm.estimate_message(first, int(t_ns[rows[0]]))
-        part = cdr.encode_batch(template, {k: np.asarray(v)[rows] for k, v in columns.items()},
-                                rows.size)
-        for i, blob in zip(rows.tolist(), part, strict=True):
+    sensors = estimates.sensor
+    names = list(dict.fromkeys(sensors))
+    groups = []
+    for name in names:
+        rows = (np.arange(n) if len(names) == 1
+                else np.flatnonzero(np.array(sensors, dtype=object) == name))
+        template = rm.estimate_message(estimates.estimate_at(int(rows[0])), int(t_ns[rows[0]]))
+        part = {k: np.asarray(v) if len(names) == 1 else np.asarray(v)[rows]
+                for k, v in columns.items()}
+        groups.append((rows, cdr.encode_rows(template, part, rows.size)))
+    return groups
+
+
+def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
+    """CDR of each CreepForceEstimate message, in the record's order."""
+    blobs: list[bytes] = [b""] * len(estimates)
+    for rows, encoded in _estimate_groups(estimates):
+        for i, blob in zip(rows.tolist(), cdr.split_blobs(encoded), strict=True):
             blobs[i] = blob
     return blobs
 
@@ -138,7 +158,12 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
 
     for topic in topics.ESTIMATE_TOPICS:
         bag.add_topic(topic)
-    bag.write_many(topics.CREEP_FORCES.name, estimates.t_ns.tolist(), estimate_blobs(estimates))
+    groups = _estimate_groups(estimates)
+    if len(groups) == 1:  # one sensor name (the batch path): fixed-size rows
+        bag.write_rows([topics.CREEP_FORCES.name], estimates.t_ns.tolist(), [groups[0][1]])
+    else:
+        bag.write_many(topics.CREEP_FORCES.name, estimates.t_ns.tolist(),
+                       estimate_blobs(estimates))
     for d in detections:
         if isinstance(d, AdhesionEvent):
             msg = rm.adhesion_event_message(d)

@@ -4,6 +4,7 @@ bytes, padding is undefined in rclpy's output."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -148,3 +149,13 @@ def test_recorded_offline_messages_decode_to_the_node_conversions(pipeline_run):
     for k, blob in enumerate(estimate_blobs(est)):
         expected = rm.estimate_message(est.estimates[k], int(est.t_ns[k]))
         _same(deserialize_message(blob, CreepForceEstimate), expected)
+    # estimates after different last messages (a stream with a dropped sensor): one encoding
+    # per sensor name, each message still in its place
+    names = ["wheelset_gyro" if k % 3 == 0 else e.sensor for k, e in enumerate(est.estimates)]
+    mixed = dataclasses.replace(
+        est, sensor=names, _estimates=[dataclasses.replace(e, sensor=names[k])
+                                       for k, e in enumerate(est.estimates)])
+    for k, blob in enumerate(estimate_blobs(mixed)):
+        msg = deserialize_message(blob, CreepForceEstimate)
+        _same(msg, rm.estimate_message(mixed.estimates[k], int(est.t_ns[k])))
+        assert msg.last_sensor == names[k]

@@ -560,3 +560,17 @@ def test_response_bank_decides_normal_against_low(vehicle):
                              response_log_likelihood=ll[k], response_nis=nis[k])
     stream += det.finish()
     assert stream == out
+
+
+def test_quantile_matches_numpy_bit_for_bit():
+    """The window's force quantile (a sort and numpy's lerp) equals np.quantile exactly."""
+    from rail_adhesion.detector import _quantile_linear
+
+    rng = np.random.default_rng(8)
+    for n in range(1, 41):
+        for q in (0.0, 0.1, 0.5, 0.75, 0.9, 0.95, 1.0):
+            for scale in (1.0, 1e4):
+                v = np.abs(rng.normal(0.0, scale, n))
+                assert _quantile_linear(v, q) == float(np.quantile(v, q)), (n, q)
+    ties = np.array([3.0, 1.0, 3.0, 3.0, 2.0])
+    assert _quantile_linear(ties, 0.9) == float(np.quantile(ties, 0.9))
