@@ -24,6 +24,7 @@ class SimulationRun:
     truth: TruthRecord
     readings: dict[str, np.ndarray]
     sensor_variances: dict[str, float] = field(default_factory=dict)
+    _stamps_ns: list[int] | None = field(default=None, init=False, repr=False, compare=False)
 
 
 def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
@@ -43,10 +44,12 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
 
 
 def sample_stamps_ns(run: SimulationRun) -> list[int]:
-    """Header stamps of the run's samples [ns] (the nodes' rounding rule)."""
-    from rail_adhesion.ros_time import seconds_to_ns
+    """Header stamps of the run's samples [ns] (the nodes' rounding rule), computed once."""
+    from rail_adhesion.ros_time import seconds_to_ns_array
 
-    return [seconds_to_ns(t) for t in run.truth.t_s.tolist()]
+    if run._stamps_ns is None or len(run._stamps_ns) != len(run.truth.t_s):
+        run._stamps_ns = seconds_to_ns_array(run.truth.t_s).tolist()
+    return run._stamps_ns
 
 
 def _sensor_columns(run: SimulationRun) -> dict:

@@ -64,6 +64,11 @@ def _headers(ch, t, seq, sizes) -> np.ndarray:
     return head
 
 
+#: zstd level of the chunks. Level 1, not the library's 3: on a run's chunks (sensor, position,
+#: ground-truth and estimate messages) both compress 3.3:1, level 1 ≈ 13 % faster.
+ZSTD_LEVEL = 1
+
+
 class McapBulkWriter:
     """Chunked MCAP written from message columns (module docstring)."""
 
@@ -74,8 +79,8 @@ class McapBulkWriter:
         self._stream = stream
         self._chunk_size = int(chunk_size)
         self._compression = compression
-        # one compressor for every chunk (the library's default level, as mcap.writer)
-        self._zstd = zstandard.ZstdCompressor() if compression == "zstd" else None
+        # one compressor for every chunk, at ZSTD_LEVEL
+        self._zstd = zstandard.ZstdCompressor(level=ZSTD_LEVEL) if compression == "zstd" else None
         self._schemas: dict[int, Schema] = {}
         self._channels: dict[int, Channel] = {}
         self._chunk_indexes: list[ChunkIndex] = []
