@@ -12,8 +12,10 @@ Python loops, so they can sit in the simulator's right-hand side.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -34,6 +36,7 @@ __all__ = [
     "polach_force",
     "polach_wheel",
     "preset_family",
+    "stacked_presets",
     "wheel_creep_forces",
 ]
 
@@ -139,12 +142,38 @@ def open_rails_preset(mu0: float) -> AdhesionPreset:
     )
 
 
+class StackedPresets(NamedTuple):
+    """Several presets' parameters as (k, 1) columns: :func:`polach_force` then broadcasts over
+    presets (rows) and creepages (columns), element by element the arithmetic of one preset."""
+
+    names: tuple[str, ...]
+    k_a: np.ndarray
+    k_s: np.ndarray
+    mu0: np.ndarray
+    a_ratio: np.ndarray
+    b_spm: np.ndarray
+
+
+def stacked_presets(presets: Mapping[str, AdhesionPreset]) -> StackedPresets:
+    """:class:`StackedPresets` of ``presets`` in their order."""
+    def col(key):
+        return np.array([[getattr(p, key)] for p in presets.values()], dtype=float)
+
+    return StackedPresets(tuple(presets), col("k_a"), col("k_s"), col("mu0"), col("a_ratio"),
+                          col("b_spm"))
+
+
 def friction_coefficient(preset: AdhesionPreset, slip_velocity_mps: ArrayLike) -> np.ndarray:
     """Friction coefficient μ(w) = μ0 [(1 − A) exp(−B w) + A], domain.md §2.1 eq 6.
 
     ``slip_velocity_mps`` is the slip (creep) velocity magnitude w = V·s [m/s]; its sign is ignored.
     """
     w = np.abs(slip_velocity_mps)
+    if np.ndim(preset.b_spm) > 0:  # stacked presets (column arrays): both cases element-wise
+        with np.errstate(invalid="ignore"):
+            mu = preset.mu0 * ((1.0 - preset.a_ratio) * np.exp(-preset.b_spm * w)
+                               + preset.a_ratio)
+        return np.where(preset.b_spm == 0.0, preset.mu0, mu)
     if preset.b_spm == 0.0:  # constant μ; also avoids 0·∞ for an overflowing w
         return np.full_like(w, preset.mu0, dtype=float)[()]
     return preset.mu0 * ((1.0 - preset.a_ratio) * np.exp(-preset.b_spm * w) + preset.a_ratio)

@@ -79,6 +79,7 @@ from rail_adhesion.contact import (
     AdhesionPreset,
     polach_force,
     preset_family,
+    stacked_presets,
 )
 from rail_adhesion.vehicle import ConfigError, default_config_dir, load_yaml
 
@@ -333,18 +334,21 @@ def load_detector_config(path: str | Path | None = None) -> DetectorConfig:
 # Preset-derived quantities
 
 
-def _wheelset_forces(creepage_y, creepage_x_left, load_n, speed_mps, preset, patch):
+def _wheelset_forces(creepage_y, creepage_x_left, load_n, speed_mps, presets, patch):
     """Total F_y = F_yL + F_yR and M_z = a-free couple (F_xR − F_xL) from the Polach law.
 
-    Left wheel at (ŝ_xL, ŝ_y), right at (−ŝ_xL, ŝ_y) (conical, §8.2). Returns (F_y, F_xR − F_xL).
+    Left wheel at (ŝ_xL, ŝ_y), right at (−ŝ_xL, ŝ_y) (conical, §8.2). ``presets``: one
+    :class:`~rail_adhesion.contact.AdhesionPreset` (rows of (n,) results) or
+    :class:`~rail_adhesion.contact.StackedPresets` (one row per preset, (k, n)); both wheels
+    and all presets in one evaluation, element by element the arithmetic of one at a time.
+    Returns (F_y, F_xR − F_xL).
     """
     sx = np.asarray(creepage_x_left, float)
     sy = np.broadcast_to(np.asarray(creepage_y, float), sx.shape)
-    # both wheels in one evaluation (element by element the same arithmetic as two)
     fx, fy = polach_force(np.concatenate([sx, -sx]), np.concatenate([sy, sy]), load_n,
-                          speed_mps, preset, patch)
+                          speed_mps, presets, patch)
     m = sx.shape[0]
-    return fy[:m] + fy[m:], fx[m:] - fx[:m]
+    return fy[..., :m] + fy[..., m:], fx[..., m:] - fx[..., :m]
 
 
 def _fit(force, creep, intercept: bool):
@@ -377,11 +381,11 @@ def predicted_slope_ratios(creepage_y: ArrayLike, creepage_x_left: ArrayLike, ve
     sx = np.atleast_1d(np.asarray(creepage_x_left, float))
     q = vehicle.wheel_load_n
     patch = vehicle.patch
+    fy, couple = _wheelset_forces(sy, sx, q, speed_mps, stacked_presets(presets), patch)
     out = {}
-    for name, preset in presets.items():
-        fy, couple = _wheelset_forces(sy, sx, q, speed_mps, preset, patch)
-        by = _fit(fy, sy, intercept)[0]
-        bx = _fit(couple, sx, intercept)[0]
+    for i, name in enumerate(presets):
+        by = _fit(np.ascontiguousarray(fy[i]), sy, intercept)[0]
+        bx = _fit(np.ascontiguousarray(couple[i]), sx, intercept)[0]
         out[name] = (-by / (2.0 * patch.f22_n), bx / (2.0 * patch.f11_n))
     return out
 
@@ -669,8 +673,8 @@ class Detector:
             return unknown()
         centres = (arr["index"] + 0.5) * bl
         kappa = np.asarray(self.track.curvature(centres), float)
-        a_nc = float(np.mean(self.track.cant_deficiency_mps2(centres, speed,
-                                                            veh.gravity_mps2)))
+        a_nc = _mean(np.asarray(self.track.cant_deficiency_mps2(centres, speed,
+                                                                veh.gravity_mps2), float))
         limits = self._limits(speed)
         fy, mz, sy, sx = arr["f_y"], arr["m_z"], arr["s_y"], arr["s_x"]
         n_eff_scale = min(1.0, cfg.residual_correlation_length_m / bl)
@@ -682,7 +686,7 @@ class Detector:
         # (d): every linear creep hypothesis of the response bank misfits (flange impacts)
         response = self._response_stats(arr)
         flange = flange or self._response_misfit(response)
-        use_x = float(np.mean(np.abs(kappa))) >= cfg.longitudinal_min_curvature_per_m
+        use_x = _mean(np.abs(kappa)) >= cfg.longitudinal_min_curvature_per_m
 
         chans: dict[str, dict[str, Any]] = {}
 
@@ -690,7 +694,7 @@ class Detector:
             if mask.sum() < cfg.min_bins_per_fit:
                 return None
             f, s = force[mask], creep[mask]
-            ms = float(np.mean(s * s))
+            ms = _mean(s * s)
             if math.sqrt(ms) < cfg.min_rms_creepage:
                 return {"ms": ms, "ok": False}
             b, resid, sxx, r2 = _fit(f, s, cfg.fit_intercept)
@@ -698,7 +702,7 @@ class Detector:
             dof = max(n - (2 if cfg.fit_intercept else 1), 1)
             res_var = float(resid @ resid) / dof
             v = var[mask]
-            cov_var = float(np.nanmean(v)) * cov_scale if np.isfinite(v).any() else 0.0
+            cov_var = _nanmean(v) * cov_scale if np.isfinite(v).any() else 0.0
             n_eff = max(n * n_eff_scale, 1.0)
             se_force = math.sqrt(max(res_var, cov_var) * n / n_eff / sxx) if sxx > 0 else math.inf
             gain = 1.0
@@ -726,7 +730,7 @@ class Detector:
         cx = channel("x", mz, sx, 2.0 * a * patch.f11_n, arr["var_m"],
                      cfg.slope_ratio_model_std_longitudinal, all_bins) if use_x else None
         if cx is not None and cx["ok"]:
-            y_qs = veh.rolling_radius_m * (a * float(np.mean(kappa)) - float(np.mean(sx))) \
+            y_qs = veh.rolling_radius_m * (a * _mean(kappa) - _mean(sx)) \
                 / veh.conicity
             if abs(y_qs) >= cfg.flange_clearance_fraction * veh.flange_clearance_m:
                 flange = True
@@ -736,7 +740,7 @@ class Detector:
                                          cfg.slope_ratio_model_std_lateral, lat_mask)
         if cy is not None and cy["ok"]:
             chans["y"] = cy
-        excitation = float(np.mean(sy * sy) + (np.mean(sx * sx) if use_x else 0.0))
+        excitation = _mean(sy * sy) + (_mean(sx * sx) if use_x else 0.0)
         ry = chans["y"]["ratio"] if "y" in chans else math.nan
         rx = chans["x"]["ratio"] if "x" in chans else math.nan
         # the bank is not skipped on the flange flags above: those come from the estimated
@@ -818,7 +822,7 @@ class Detector:
         f_stat = _quantile_linear(wheel, cfg.saturation_quantile)
         var_m = arr["var_m"]
         if np.isfinite(var_m).any():
-            noise = math.sqrt(float(np.nanmean(var_m)) * cov_scale) / (2.0 * a)
+            noise = math.sqrt(_nanmean(var_m) * cov_scale) / (2.0 * a)
         else:
             n_eff = max(wheel.size * n_eff_scale, 1.0)
             noise = (float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0) / math.sqrt(n_eff)
@@ -984,7 +988,7 @@ class Detector:
         total = np.zeros(idx.size + 1)
         base = 0.0
         for f, s in pairs:
-            if float(np.sqrt(np.mean(s * s))) < cfg.min_rms_creepage:
+            if math.sqrt(_mean(s * s)) < cfg.min_rms_creepage:
                 continue
             sse_l = _prefix_sse(f, s, cfg.fit_intercept)
             sse_r = _prefix_sse(f[::-1], s[::-1], cfg.fit_intercept)[::-1]
@@ -1056,6 +1060,19 @@ def _prefix_sse(f: np.ndarray, s: np.ndarray, intercept: bool) -> np.ndarray:
         sse = np.where(css > 0, cff - cfs * cfs / np.where(css > 0, css, 1.0), cff)
     sse[:2] = 0.0
     return np.maximum(sse, 0.0)
+
+
+def _mean(values: np.ndarray) -> float:
+    """``np.mean`` of a non-empty float array — the same pairwise sum, the same division — as
+    a Python float, without its per-call overhead (a few dozen means per window)."""
+    return float(np.add.reduce(values)) / values.size
+
+
+def _nanmean(values: np.ndarray) -> float:
+    """``np.nanmean`` of a float array with at least one non-NaN value, as :func:`_mean`
+    (NaNs replaced by 0 in the sum and left out of the count, as numpy does)."""
+    nan = np.isnan(values)
+    return float(np.add.reduce(np.where(nan, 0.0, values))) / (values.size - int(nan.sum()))
 
 
 def _quantile_linear(values: np.ndarray, q: float) -> float:

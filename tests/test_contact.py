@@ -524,3 +524,27 @@ def test_force_antiparallel_to_creepage(sx, sy, q, v, preset):
     # Unit force direction equals minus the unit creepage direction.
     assert fx / f == pytest.approx(-ux, abs=1e-12)
     assert fy / f == pytest.approx(-uy, abs=1e-12)
+
+
+def test_stacked_presets_give_each_presets_forces_exactly():
+    """polach_force over StackedPresets (rows) = polach_force per preset, bit for bit —
+    including a constant-μ preset (B = 0) at an overflowing slip velocity."""
+    from rail_adhesion.contact import (
+        PAPER_PRESETS,
+        AdhesionPreset,
+        ContactPatch,
+        polach_force,
+        stacked_presets,
+    )
+
+    presets = dict(PAPER_PRESETS)
+    presets["constant"] = AdhesionPreset("constant", 1.0, 0.4, 0.3, 0.5, 0.0)
+    patch = ContactPatch(6e-3, 5e-3, 8.2e10, 0.28)
+    rng = np.random.default_rng(5)
+    sx = np.concatenate([rng.normal(0.0, 3e-3, 50), [0.0, 1e-300, 1e250]])
+    sy = np.concatenate([rng.normal(0.0, 3e-3, 50), [0.0, 0.0, 1e250]])
+    fx, fy = polach_force(sx[None, :], sy[None, :], 60e3, 30.0, stacked_presets(presets), patch)
+    assert fx.shape == (len(presets), sx.size)
+    for i, preset in enumerate(presets.values()):
+        ex, ey = polach_force(sx, sy, 60e3, 30.0, preset, patch)
+        assert np.array_equal(fx[i], ex) and np.array_equal(fy[i], ey), preset.name

@@ -574,3 +574,19 @@ def test_quantile_matches_numpy_bit_for_bit():
                 assert _quantile_linear(v, q) == float(np.quantile(v, q)), (n, q)
     ties = np.array([3.0, 1.0, 3.0, 3.0, 2.0])
     assert _quantile_linear(ties, 0.9) == float(np.quantile(ties, 0.9))
+
+
+def test_window_means_match_numpy_bit_for_bit():
+    """The detector's mean helpers equal np.mean / np.nanmean exactly (sizes of a window and
+    beyond the pairwise-summation block)."""
+    from rail_adhesion.detector import _mean, _nanmean
+
+    rng = np.random.default_rng(9)
+    for n in (1, 2, 7, 8, 9, 20, 41, 128, 129, 1000):
+        v = rng.normal(0.0, 1e3, n) * rng.uniform(0.0, 1.0, n) ** 3
+        assert _mean(v) == float(np.mean(v)), n
+        assert _mean(v[::2]) == float(np.mean(v[::2])), n
+        w = v.copy()
+        w[rng.uniform(size=n) < 0.3] = np.nan
+        w[0] = 1.5
+        assert _nanmean(w) == float(np.nanmean(w)), n
