@@ -24,7 +24,7 @@ import threading
 import time
 from pathlib import Path
 
-SECTIONS = ("offline", "estimator", "ros_ceiling", "ros_engine", "live")
+SECTIONS = ("offline", "offline_steady", "estimator", "ros_ceiling", "ros_engine", "live")
 
 _ROUTE_SECTIONS = """\
     - {kind: straight, length_m: 600}
@@ -98,53 +98,64 @@ def _peak_rss_mb() -> dict:
 
 # -- sections (each runs in its own interpreter) -----------------------------------------------
 
-def bench_offline(args, work: Path) -> dict:
-    """Offline engine on the route at 500 Hz with the full bag: RTF and per-stage breakdown."""
+def _offline_pass(scenario, work: Path, estimator_config, tag: str):
+    """One offline run with the full bag: (stage → seconds, the PipelineRun's parts)."""
     from rail_adhesion import engine
     from rail_adhesion.recording import record_pipeline
+
+    t = {}
+    t0 = time.perf_counter()
+    sim = engine.simulate(scenario)
+    t["simulator"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    est = engine.estimate(sim, estimator_config)
+    t["estimator"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    det = engine.detect(sim, est)
+    t["detector"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    record_pipeline(work / f"bag_{tag}", engine.PipelineRun(sim, est, det))
+    t["recording"] = time.perf_counter() - t0
+    t["total"] = sum(t.values())
+    return t, len(sim.truth)
+
+
+def _rates(t: dict, n: int, sim_s: float) -> dict:
+    return {"seconds": t, "rtf": {k: sim_s / v for k, v in t.items()},
+            "us_per_sample": {k: 1e6 * v / n for k, v in t.items()}}
+
+
+def bench_offline(args, work: Path) -> dict:
+    """Offline engine on the route at 500 Hz with the full bag (default estimator config):
+    RTF and per-stage breakdown, best of ``--repeats``."""
     from rail_adhesion.scenario import load_scenario
 
     scenario = load_scenario(route_scenario(args.route_km, 500.0, work / "route.yaml"))
-    best = None
+    best, n = None, 0
     for rep in range(args.repeats):
-        t = {}
-        t0 = time.perf_counter()
-        sim = engine.simulate(scenario)
-        t["simulator"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        est = engine.estimate(sim)
-        t["estimator"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        det = engine.detect(sim, est)
-        t["detector"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        record_pipeline(work / f"bag{rep}", engine.PipelineRun(sim, est, det))
-        t["recording"] = time.perf_counter() - t0
-        t["total"] = sum(t.values())
+        t, n = _offline_pass(scenario, work, None, f"default{rep}")
         if best is None or t["total"] < best["total"]:
             best = t
-    # the same run with the estimator in mode steady_state: the batch path of engine.estimate
-    from rail_adhesion.estimator import load_estimator_config
-
-    steady = load_estimator_config().with_changes(mode="steady_state")
-    ts = {"simulator": best["simulator"]}
-    t0 = time.perf_counter()
-    est = engine.estimate(sim, steady)
-    ts["estimator"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    det = engine.detect(sim, est)
-    ts["detector"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    record_pipeline(work / "bag_steady", engine.PipelineRun(sim, est, det))
-    ts["recording"] = time.perf_counter() - t0
-    ts["total"] = sum(ts.values())
-    n = len(sim.truth)
     sim_s = n / scenario.sensors.rate_hz
     return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
-            "seconds": best, "rtf": {k: sim_s / v for k, v in best.items()},
-            "us_per_sample": {k: 1e6 * v / n for k, v in best.items()},
-            "steady_state_batch": {"seconds": ts, "rtf": {k: sim_s / v for k, v in ts.items()},
-                                   "us_per_sample": {k: 1e6 * v / n for k, v in ts.items()}}}
+            **_rates(best, n, sim_s)}
+
+
+def bench_offline_steady(args, work: Path) -> dict:
+    """The same run with the estimator in ``mode: steady_state`` (engine.estimate takes the
+    batch path), in a fresh interpreter: the first run ("cold": it loads numba's compiled
+    loops, rclpy's serialisation and the configs) and a second one in the same process
+    ("warm": what every further scenario of an evaluation costs)."""
+    from rail_adhesion.estimator import load_estimator_config
+    from rail_adhesion.scenario import load_scenario
+
+    scenario = load_scenario(route_scenario(args.route_km, 500.0, work / "route.yaml"))
+    steady = load_estimator_config().with_changes(mode="steady_state")
+    cold, n = _offline_pass(scenario, work, steady, "cold")
+    warm, _ = _offline_pass(scenario, work, steady, "warm")
+    sim_s = n / scenario.sensors.rate_hz
+    return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
+            "cold": _rates(cold, n, sim_s), "warm": _rates(warm, n, sim_s)}
 
 
 def bench_estimator(args, work: Path) -> dict:
@@ -422,14 +433,21 @@ def print_table(res: dict) -> None:
                          f"{_fmt(off['us_per_sample'][stage])} us/sample, "
                          f"{100 * off['seconds'][stage] / off['seconds']['total']:.0f} %"))
         rows.append(("  peak RSS", f"{off['peak_rss_mb']:.0f} MB", ""))
-        ss = off.get("steady_state_batch")
-        if ss:
-            rows.append(("offline, estimator mode steady_state", f"{_fmt(ss['rtf']['total'])}x",
-                         "same run; engine.estimate takes the batch path"))
-            for stage in ("estimator", "detector", "recording"):
-                rows.append((f"  {stage}", f"{_fmt(ss['rtf'][stage])}x",
-                             f"{_fmt(ss['us_per_sample'][stage])} us/sample, "
-                             f"{100 * ss['seconds'][stage] / ss['seconds']['total']:.0f} %"))
+    ss = res.get("offline_steady", {})
+    for key, label in (("cold", "first run in a fresh process"),
+                       ("warm", "second run, same process")):
+        if key in ss:
+            r = ss[key]
+            rows.append((f"offline, estimator steady_state ({key})",
+                         f"{_fmt(r['rtf']['total'])}x",
+                         f"{label}; {_fmt(r['seconds']['total'], '.2f')} s, "
+                         "engine.estimate takes the batch path"))
+            for stage in ("simulator", "estimator", "detector", "recording"):
+                rows.append((f"  {stage}", f"{_fmt(r['rtf'][stage])}x",
+                             f"{_fmt(r['us_per_sample'][stage])} us/sample, "
+                             f"{100 * r['seconds'][stage] / r['seconds']['total']:.0f} %"))
+    if "peak_rss_mb" in ss:
+        rows.append(("  peak RSS (both runs)", f"{ss['peak_rss_mb']:.0f} MB", ""))
     est = res.get("estimator", {})
     if "estimator_us" in est:
         rows.append(("estimator: cost per sample", f"{_fmt(est['estimator_us'])} us",
@@ -495,7 +513,7 @@ def main(argv=None) -> int:
     args.live_seconds = 5.0 if args.quick else 10.0
     if args.section:
         if args.repeats is None:
-            args.repeats = 1 if args.section == "offline" else 3
+            args.repeats = 1 if args.section.startswith("offline") else 3
         with tempfile.TemporaryDirectory(prefix="rail_bench_") as tmp:
             result = globals()[f"bench_{args.section}"](args, Path(tmp))
         result.update(_peak_rss_mb())

@@ -64,9 +64,11 @@ def _headers(ch, t, seq, sizes) -> np.ndarray:
     return head
 
 
-#: zstd level of the chunks. Level 1, not the library's 3: on a run's chunks (sensor, position,
-#: ground-truth and estimate messages) both compress 3.3:1, level 1 ≈ 13 % faster.
-ZSTD_LEVEL = 1
+#: zstd level of the chunks: zstd's fast mode (-1), not the mcap library's 3. Measured on a
+#: 10 km run's bag (sensor, position, ground-truth and estimate messages): 103.0 MB against
+#: 101.6 MB (level 3) and 101.3 MB (level 1), for 1.6 µs of compression per sample against 2.6
+#: (level 1) and 3.1 (level 3); uncompressed, the bag is 295 MB.
+ZSTD_LEVEL = -1
 
 
 class McapBulkWriter:
