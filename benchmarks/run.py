@@ -24,7 +24,8 @@ import threading
 import time
 from pathlib import Path
 
-SECTIONS = ("offline", "offline_steady", "estimator", "ros_ceiling", "ros_engine", "live")
+SECTIONS = ("offline", "offline_steady", "estimator", "ros_ceiling", "ros_fanout",
+            "ros_engine", "live")
 
 _ROUTE_SECTIONS = """\
     - {kind: straight, length_m: 600}
@@ -274,6 +275,68 @@ def bench_ros_ceiling(args, work: Path) -> dict:
     return {"messages": n, "messages_per_s": best}
 
 
+def bench_ros_fanout(args, work: Path) -> dict:
+    """The ROS engine's topic graph with no work in it: per sample one message on each of the
+    five simulator topics and the creep-force topic, taken as the nodes take them — a raw
+    recorder subscription on all six, the estimator's four sensor subscriptions, the detector's
+    one — in one process, with the project's executor and QoS. Recorded messages per second:
+    what any rclpy implementation of this graph can reach on this machine."""
+    from rail_adhesion import topics
+    from rail_adhesion.bag import message_class
+    from rail_adhesion.nodes._common import make_executor, qos_profile, ros_environment
+
+    ros_environment()
+    import rclpy
+
+    recorded = [*topics.SIMULATOR_TOPICS, topics.CREEP_FORCES]
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("bench_fanout", context=context)
+    got = [0]
+
+    def take(_msg) -> None:
+        got[0] += 1
+
+    pubs, msgs = [], []
+    for t in recorded:
+        cls = message_class(t.type_name)
+        node.create_subscription(cls, t.name, take, qos_profile(t.qos), raw=True)
+        if t in topics.SENSOR_TOPICS or t is topics.CREEP_FORCES:
+            node.create_subscription(cls, t.name, lambda _m: None, qos_profile(t.qos))
+        pubs.append(node.create_publisher(cls, t.name, qos_profile(t.qos)))
+        msgs.append(cls())
+    executor = make_executor(context)
+    executor.add_node(node)
+    deadline = time.monotonic() + 10
+    while (any(p.get_subscription_count() < 1 for p in pubs)
+           and time.monotonic() < deadline):
+        executor.spin_once(timeout_sec=0.05)
+    n_samples = max(args.ceiling_messages // len(pubs), 100)
+    burst = 20
+    best = 0.0
+    for _ in range(args.repeats):
+        got[0] = 0
+        t0 = time.perf_counter()
+        sent = 0
+        for k in range(n_samples):
+            for pub, msg in zip(pubs, msgs, strict=True):
+                msg.header.stamp.nanosec = k
+                pub.publish(msg)
+                sent += 1
+            if k % burst == burst - 1:
+                while got[0] < sent - burst * len(pubs) // 2:
+                    executor.spin_once(timeout_sec=0.1)
+        while got[0] < sent and time.perf_counter() - t0 < 60:
+            executor.spin_once(timeout_sec=0.1)
+        best = max(best, got[0] / (time.perf_counter() - t0))
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+    return {"samples": n_samples, "recorded_per_sample": len(pubs),
+            "deliveries_per_sample": len(pubs) + len(topics.SENSOR_TOPICS) + 1,
+            "messages_per_s": best}
+
+
 def bench_ros_engine(args, work: Path) -> dict:
     """The ROS engine (four nodes in one process, then as processes) at max pace: recorded
     messages per second, after start-up (discovery)."""
@@ -462,6 +525,13 @@ def print_table(res: dict) -> None:
     if "messages_per_s" in ceil:
         rows.append(("ROS: raw rclpy ceiling (1 pub, 1 sub, Imu)",
                      f"{ceil['messages_per_s']:.0f}/s", f"peak RSS {ceil['peak_rss_mb']:.0f} MB"))
+    fan = res.get("ros_fanout", {})
+    if "messages_per_s" in fan:
+        ratio = (fan["messages_per_s"] / ceil["messages_per_s"] if "messages_per_s" in ceil
+                 else None)
+        rows.append(("ROS: the engine's topic graph, no work", f"{fan['messages_per_s']:.0f}/s",
+                     f"{_fmt(ratio, '.2f')} of ceiling: {fan['recorded_per_sample']} recorded, "
+                     f"{fan['deliveries_per_sample']} deliveries per sample (upper bound)"))
     if "in_process" in eng:
         ip = eng["in_process"]
         ratio = ip["messages_per_s"] / ceil["messages_per_s"] if "messages_per_s" in ceil else None
