@@ -266,13 +266,24 @@ def bench_ros_ceiling(args, work: Path) -> dict:
                 sent += 1
             while got[0] < sent - burst // 2:
                 executor.spin_once(timeout_sec=0.1)
-        while got[0] < sent and time.perf_counter() - t0 < 60:
-            executor.spin_once(timeout_sec=0.1)
-        best = max(best, got[0] / (time.perf_counter() - t0))
+        best = max(best, _drain(executor, got, sent, t0))
+    _close(executor, node, context)
+    return {"messages": n, "messages_per_s": best}
+
+
+def _drain(executor, got: list[int], sent: int, t0: float) -> float:
+    """Spin until the ``sent`` messages are in (or 60 s passed); messages taken per second."""
+    while got[0] < sent and time.perf_counter() - t0 < 60:
+        executor.spin_once(timeout_sec=0.1)
+    return got[0] / (time.perf_counter() - t0)
+
+
+def _close(executor, node, context) -> None:
+    import rclpy
+
     executor.shutdown()
     node.destroy_node()
     rclpy.shutdown(context=context)
-    return {"messages": n, "messages_per_s": best}
 
 
 def bench_ros_fanout(args, work: Path) -> dict:
@@ -326,12 +337,8 @@ def bench_ros_fanout(args, work: Path) -> dict:
             if k % burst == burst - 1:
                 while got[0] < sent - burst * len(pubs) // 2:
                     executor.spin_once(timeout_sec=0.1)
-        while got[0] < sent and time.perf_counter() - t0 < 60:
-            executor.spin_once(timeout_sec=0.1)
-        best = max(best, got[0] / (time.perf_counter() - t0))
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=context)
+        best = max(best, _drain(executor, got, sent, t0))
+    _close(executor, node, context)
     return {"samples": n_samples, "recorded_per_sample": len(pubs),
             "deliveries_per_sample": len(pubs) + len(topics.SENSOR_TOPICS) + 1,
             "messages_per_s": best}
