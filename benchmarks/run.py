@@ -379,11 +379,12 @@ def bench_ros_engine(args, work: Path) -> dict:
 
 
 def bench_live(args, work: Path) -> dict:
-    """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (a probe
-    subscriber's receive time of /adhesion/creep_forces minus that of /train/position with the
-    same stamp) and lost samples; once with the estimator's default reorder window, once with
-    the window at 0, and once with the window at 0 and without the simulator's ground-truth
-    topic (the topic set of an on-board unit, which has no truth)."""
+    """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (the time a
+    probe subscriber received /adhesion/creep_forces minus the time the simulator published
+    /train/position with the same stamp, both from the middleware) and lost samples; once
+    with the estimator's default reorder window, once with the window at 0, and once with the
+    window at 0 and without the simulator's ground-truth topic (the topic set of an on-board
+    unit, which has no truth)."""
     from rail_adhesion.nodes._common import ros_environment
 
     ros_environment()
@@ -401,9 +402,10 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     import numpy as np
     import rclpy
     from rail_adhesion_msgs.msg import CreepForceEstimate, TrackPosition
+    from rclpy.executors import SingleThreadedExecutor
 
     from rail_adhesion.bag import BagReader
-    from rail_adhesion.nodes._common import make_executor, qos_profile
+    from rail_adhesion.nodes._common import qos_profile
     from rail_adhesion.ros_engine import install_lib
 
     context = rclpy.Context()
@@ -415,13 +417,18 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     def stamp(m):
         return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
 
-    node.create_subscription(TrackPosition, "/train/position",
-                             lambda m: sensor_t.setdefault(stamp(m), time.monotonic()),
-                             qos_profile("sensor"))
-    node.create_subscription(CreepForceEstimate, "/adhesion/creep_forces",
-                             lambda m: est_t.setdefault(stamp(m), time.monotonic()),
-                             qos_profile("stream"))
-    executor = make_executor(context)
+    # the middleware's own time stamps (system clock, one machine): when the simulator
+    # published the sample's position, when the estimate reached this subscriber — so the
+    # probe's own queueing does not count (MessageInfo needs the single-threaded executor)
+    node.create_subscription(
+        TrackPosition, "/train/position",
+        lambda m, info: sensor_t.setdefault(stamp(m), info["source_timestamp"]),
+        qos_profile("sensor"))
+    node.create_subscription(
+        CreepForceEstimate, "/adhesion/creep_forces",
+        lambda m, info: est_t.setdefault(stamp(m), info["received_timestamp"]),
+        qos_profile("stream"))
+    executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     stop = threading.Event()
 
@@ -462,11 +469,12 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
-    lat = np.array([est_t[k] - sensor_t[k] for k in est_t if k in sensor_t]) * 1e3
+    lat = np.array([est_t[k] - sensor_t[k] for k in est_t if k in sensor_t]) * 1e-6
     counts = BagReader(bag).message_counts if (bag / "metadata.yaml").exists() else {}
     recorded_estimates = counts.get("/adhesion/creep_forces", 0)
     return {
         "samples": n_expected,
+        "latency_samples": int(lat.size),
         "latency_ms_p50": float(np.percentile(lat, 50)) if lat.size else math.nan,
         "latency_ms_p99": float(np.percentile(lat, 99)) if lat.size else math.nan,
         "latency_ms_max": float(lat.max()) if lat.size else math.nan,

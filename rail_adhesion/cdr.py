@@ -20,12 +20,14 @@ them undefined), so encoded messages are checked by decoding them
 from __future__ import annotations
 
 import importlib
-from collections.abc import Mapping
+import struct
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CdrLayout", "encode_batch", "encode_rows", "split_blobs", "stamp_columns"]
+__all__ = ["CdrLayout", "MessageCodec", "encode_batch", "encode_rows", "split_blobs",
+           "stamp_columns"]
 
 ENCAPSULATION_CDR_LE = b"\x00\x01\x00\x00"
 
@@ -124,6 +126,81 @@ class CdrLayout:
             else:
                 out[f.path] = f.value
         return out
+
+
+_STRUCT_CODES = {"<f8": "d", "<f4": "f", "<i8": "q", "<u8": "Q", "<i4": "i", "<u4": "I",
+                 "<i2": "h", "<u2": "H", "i1": "b", "u1": "B"}
+STAMP_FIELDS = ("header.stamp.sec", "header.stamp.nanosec")
+
+
+class MessageCodec:
+    """One message at a time, for the nodes' hot paths: ``encode`` writes the given fields
+    into the template's bytes (``struct.pack_into`` at their offsets; ≈ 1 µs for an ``Imu``
+    against ≈ 14 µs to build the rosidl object and serialise it), ``decode`` reads them from
+    received CDR (≈ 0.5 µs against ≈ 18 µs for ``deserialize_message``).
+
+    ``fields`` are dotted paths as in :class:`CdrLayout` (:data:`STAMP_FIELDS` for the
+    stamp); values are given and returned in that order, arrays as sequences. ``decode``
+    returns None for bytes whose layout up to the last of the fields differs from the
+    template's — another encapsulation, string length or sequence count before it (e.g.
+    another frame id), or too few bytes — so callers fall back to ``deserialize_message``;
+    what follows the fields (e.g. a trailing string) may differ. Every other field of an
+    encoded message is the template's.
+    """
+
+    def __init__(self, template, fields: Sequence[str]) -> None:
+        layout = CdrLayout(template)
+        self.size = layout.size
+        self.template = layout.encode({}, 1).tobytes()
+        self.fields = tuple(fields)
+        by_path = {f.path: f for f in layout.fields}
+        unknown = [path for path in self.fields if path not in by_path]
+        if unknown:
+            raise KeyError(f"no such field(s): {', '.join(unknown)}")
+        self._packs = []
+        for path in self.fields:
+            f = by_path[path]
+            count = int(np.prod(f.shape)) if f.shape else 1
+            if f.dtype not in _STRUCT_CODES:
+                raise TypeError(f"{path}: {f.dtype} fields cannot be encoded one by one")
+            integer = f.dtype[-2] in "iu"
+            self._packs.append((f.offset, struct.Struct("<" + _STRUCT_CODES[f.dtype] * count),
+                                count, integer))
+        # where the fields end, and the bytes before that which fix the layout:
+        # encapsulation, string lengths and sequence counts
+        self._end = max(offset + packer.size for offset, packer, _, _ in self._packs)
+        self._layout_bytes = [(0, 4, self.template[:4])] + [
+            (f.offset, f.offset + 4, self.template[f.offset:f.offset + 4])
+            for f in layout.fields
+            if f.path.endswith(("#length", "#count")) and f.offset < self._end]
+
+    def encode(self, *values) -> bytes:
+        """The template with ``values`` (one per field) in place, as CDR bytes."""
+        buf = bytearray(self.template)
+        for (offset, packer, count, integer), value in zip(self._packs, values, strict=True):
+            if count == 1:
+                packer.pack_into(buf, offset, int(value) if integer else value)
+            else:
+                packer.pack_into(buf, offset, *value)
+        return bytes(buf)
+
+    def decode(self, data: bytes) -> tuple | None:
+        """The fields' values from CDR bytes of the template's layout, else None."""
+        if len(data) < self._end:
+            return None
+        for lo, hi, expected in self._layout_bytes:
+            if data[lo:hi] != expected:
+                return None
+        out = []
+        for offset, packer, count, _ in self._packs:
+            v = packer.unpack_from(data, offset)
+            out.append(v[0] if count == 1 else v)
+        return tuple(out)
+
+
+def stamp_values(t_ns: int) -> tuple[int, int]:
+    """(sec, nanosec) of a stamp in integer nanoseconds (:data:`STAMP_FIELDS`)."""
+    return divmod(int(t_ns), 1_000_000_000)
 
 
 def split_blobs(encoded: np.ndarray) -> list[bytes]:

@@ -803,6 +803,15 @@ class CreepForceEstimator:
             self.response_bank.reset()
         self._bank_t, self._bank_z = None, {}
 
+    def prepare(self, speed_mps: float) -> None:
+        """Fill the caches the first samples would fill — Φ̃, Γ̃, Q̃_d at the fastest sensor's
+        interval, the response bank's models at ``speed_mps`` — without touching the state."""
+        rates = [r for name, r in self._rate.items() if name != "lateral_pseudo"]
+        if rates:
+            self.discrete(1.0 / max(rates))
+        if self.response_bank is not None and speed_mps > 1.0:
+            self.response_bank.prepare(speed_mps)
+
     # -- discretisation cache ----------------------------------------------------------------
     def discrete(self, dt_s: float) -> _Discrete:
         """Scaled Φ̃, Γ̃, Q̃_d for Δt, cached; a cached entry is reused while Δt stays within

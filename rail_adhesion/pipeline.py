@@ -75,6 +75,12 @@ class EstimatorStage:
         self.errors = 0  # filter exceptions on a reading (the reading is dropped, counted)
         self.last_error = ""
 
+    def prepare(self, speed_mps: float) -> None:
+        """Compute ahead what the first sample would (the discretisation at the sensor rate,
+        the response bank's models at ``speed_mps``): caches only, no filter state changes —
+        so that a live stream's first samples are not late."""
+        self.estimator.prepare(speed_mps)
+
     def _readings(self, message: SensorMessage, valid=(True, True)) -> dict[str, float]:
         if message.kind == WHEELSET_IMU:
             names = ("wheelset_gyro", "wheelset_accelerometer")

@@ -19,26 +19,8 @@ from rail_adhesion import ros_messages as rm
 from rail_adhesion.bag import BagWriter, write_run_info
 from rail_adhesion.engine import EstimateRecord, PipelineRun, SimulationRun, sample_stamps_ns
 
-#: GroundTruth field ← TruthRecord column (the mapping of ros_messages.truth_message).
-_TRUTH_FIELDS = {
-    "chainage_m": "chainage_m", "condition": "condition", "segment": "segment",
-    "lateral_force_n": "lateral_force_n", "yaw_moment_nm": "yaw_moment_nm",
-    "flange_force_n": "flange_force_n", "curvature_per_m": "curvature_per_m",
-    "cant_rad": "cant_rad", "cant_deficiency_mps2": "cant_deficiency_mps2",
-    "curvature_rate_per_ms": "speed_curvature_rate_radps2",
-    "irregularity_m": "irregularity_m", "lateral_m": "lateral_m",
-    "lateral_rate_mps": "lateral_rate_mps", "lateral_accel_mps2": "lateral_accel_mps2",
-    "yaw_rad": "yaw_rad", "yaw_rate_radps": "yaw_rate_radps", "roll_rad": "roll_rad",
-    "mass_lateral_m": "mass_lateral_m", "mass_lateral_rate_mps": "mass_lateral_rate_mps",
-}
-#: WheelContact field ← TruthRecord column pattern ({side} = left/right).
-_WHEEL_FIELDS = {
-    "creepage_x": "creepage_x_{side}", "creepage_y": "creepage_y_{side}",
-    "spin_per_m": "spin_{side}_per_m", "force_x_n": "force_x_{side}_n",
-    "force_y_n": "force_y_{side}_n", "yaw_moment_nm": "moment_z_{side}_nm",
-    "normal_load_n": "normal_{side}_n", "rolling_radius_m": "radius_{side}_m",
-    "contact_angle_rad": "angle_{side}_rad",
-}
+_TRUTH_FIELDS = rm.TRUTH_FIELDS  # GroundTruth field ← TruthRecord column
+_WHEEL_FIELDS = rm.WHEEL_FIELDS
 
 
 def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None

@@ -273,6 +273,10 @@ class ResponseBank:
                                             self._rd, self.config)
         return self._models[key]
 
+    def prepare(self, speed_mps: float) -> None:
+        """Build the hypotheses' models for ``speed_mps`` now (a cache: the state is kept)."""
+        self._hypotheses(float(speed_mps))
+
     def reset(self) -> None:
         """Forget the state (next sample restarts the settling time)."""
         self._x, self._t = None, None

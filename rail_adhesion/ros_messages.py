@@ -26,6 +26,7 @@ from rail_adhesion_msgs.msg import (
 )
 from sensor_msgs.msg import Imu
 
+from rail_adhesion.cdr import STAMP_FIELDS, MessageCodec
 from rail_adhesion.ros_time import seconds_to_ns
 
 UNMEASURED_VARIANCE = 1.0e9
@@ -82,29 +83,47 @@ def position_message(t_ns: int, chainage_m: float, speed_mps: float, track,
     msg.header.frame_id = FRAME_MAP
     msg.chainage_m = chainage_m
     msg.speed_mps = speed_mps
-    lat, lon = track.latlon(chainage_m)
-    msg.latitude_deg = float(lat)
-    msg.longitude_deg = float(lon)
-    msg.heading_deg = float(track.heading_deg(chainage_m)) if math.isfinite(lat) else math.nan
-    msg.curvature_per_m = float(track.curvature(chainage_m))
-    msg.cant_rad = float(track.cant_rad(chainage_m))
+    (msg.latitude_deg, msg.longitude_deg, msg.heading_deg, msg.curvature_per_m,
+     msg.cant_rad) = position_track_values(chainage_m, track)
     msg.chainage_variance_m2 = chainage_variance
     msg.speed_variance_m2ps2 = speed_variance
     return msg
 
 
-def _wheel(sample, side: str) -> WheelContact:
-    w = WheelContact()
-    w.creepage_x = getattr(sample, f"creepage_x_{side}")
-    w.creepage_y = getattr(sample, f"creepage_y_{side}")
-    w.spin_per_m = getattr(sample, f"spin_{side}_per_m")
-    w.force_x_n = getattr(sample, f"force_x_{side}_n")
-    w.force_y_n = getattr(sample, f"force_y_{side}_n")
-    w.yaw_moment_nm = getattr(sample, f"moment_z_{side}_nm")
-    w.normal_load_n = getattr(sample, f"normal_{side}_n")
-    w.rolling_radius_m = getattr(sample, f"radius_{side}_m")
-    w.contact_angle_rad = getattr(sample, f"angle_{side}_rad")
-    return w
+def position_track_values(chainage_m: float, track) -> tuple[float, float, float, float, float]:
+    """(latitude, longitude, heading [deg], curvature [1/m], cant [rad]) the track database
+    gives at a chainage: the track part of a TrackPosition (heading NaN without a position)."""
+    lat, lon = track.latlon(chainage_m)
+    heading = float(track.heading_deg(chainage_m)) if math.isfinite(lat) else math.nan
+    return (float(lat), float(lon), heading, float(track.curvature(chainage_m)),
+            float(track.cant_rad(chainage_m)))
+
+
+#: GroundTruth field ← TruthSample attribute (also the TruthRecord column).
+TRUTH_FIELDS = {
+    "chainage_m": "chainage_m", "condition": "condition", "segment": "segment",
+    "lateral_force_n": "lateral_force_n", "yaw_moment_nm": "yaw_moment_nm",
+    "flange_force_n": "flange_force_n", "curvature_per_m": "curvature_per_m",
+    "cant_rad": "cant_rad", "cant_deficiency_mps2": "cant_deficiency_mps2",
+    "curvature_rate_per_ms": "speed_curvature_rate_radps2",
+    "irregularity_m": "irregularity_m", "lateral_m": "lateral_m",
+    "lateral_rate_mps": "lateral_rate_mps", "lateral_accel_mps2": "lateral_accel_mps2",
+    "yaw_rad": "yaw_rad", "yaw_rate_radps": "yaw_rate_radps", "roll_rad": "roll_rad",
+    "mass_lateral_m": "mass_lateral_m", "mass_lateral_rate_mps": "mass_lateral_rate_mps",
+}
+#: WheelContact field ← TruthSample attribute pattern ({side} = left/right).
+WHEEL_FIELDS = {
+    "creepage_x": "creepage_x_{side}", "creepage_y": "creepage_y_{side}",
+    "spin_per_m": "spin_{side}_per_m", "force_x_n": "force_x_{side}_n",
+    "force_y_n": "force_y_{side}_n", "yaw_moment_nm": "moment_z_{side}_nm",
+    "normal_load_n": "normal_{side}_n", "rolling_radius_m": "radius_{side}_m",
+    "contact_angle_rad": "angle_{side}_rad",
+}
+_INTEGER_TRUTH = frozenset(("condition", "segment"))
+#: every GroundTruth field set from a sample, as (message path, sample attribute)
+_TRUTH_PATHS = tuple(TRUTH_FIELDS.items()) + tuple(
+    (f"{side}.{f}", a.format(side=side)) for side in ("left", "right")
+    for f, a in WHEEL_FIELDS.items())
 
 
 def truth_message(t_ns: int, sample) -> GroundTruth:
@@ -112,28 +131,17 @@ def truth_message(t_ns: int, sample) -> GroundTruth:
     msg = GroundTruth()
     msg.header.stamp = stamp(t_ns)
     msg.header.frame_id = FRAME_TRACK
-    msg.chainage_m = sample.chainage_m
-    msg.condition = int(sample.condition)
-    msg.segment = int(sample.segment)
-    msg.lateral_force_n = sample.lateral_force_n
-    msg.yaw_moment_nm = sample.yaw_moment_nm
-    msg.flange_force_n = sample.flange_force_n
-    msg.curvature_per_m = sample.curvature_per_m
-    msg.cant_rad = sample.cant_rad
-    msg.cant_deficiency_mps2 = sample.cant_deficiency_mps2
-    msg.curvature_rate_per_ms = sample.speed_curvature_rate_radps2
-    msg.irregularity_m = sample.irregularity_m
-    msg.lateral_m = sample.lateral_m
-    msg.lateral_rate_mps = sample.lateral_rate_mps
-    msg.lateral_accel_mps2 = sample.lateral_accel_mps2
-    msg.yaw_rad = sample.yaw_rad
-    msg.yaw_rate_radps = sample.yaw_rate_radps
-    msg.roll_rad = sample.roll_rad
-    msg.mass_lateral_m = sample.mass_lateral_m
-    msg.mass_lateral_rate_mps = sample.mass_lateral_rate_mps
-    msg.left = _wheel(sample, "left")
-    msg.right = _wheel(sample, "right")
+    msg.left, msg.right = WheelContact(), WheelContact()
+    for (path, _), value in zip(_TRUTH_PATHS, truth_values(sample), strict=True):
+        target, _, name = path.rpartition(".")
+        setattr(getattr(msg, target) if target else msg, name, value)
     return msg
+
+
+def truth_values(sample) -> tuple:
+    """The GroundTruth fields of a sample, in :func:`truth_codec`'s order (after the stamp)."""
+    return tuple(int(getattr(sample, a)) if path in _INTEGER_TRUTH else getattr(sample, a)
+                 for path, a in _TRUTH_PATHS)
 
 
 def estimate_message(out, t_ns: int):
@@ -141,21 +149,32 @@ def estimate_message(out, t_ns: int):
     msg = CreepForceEstimate()
     msg.header.stamp = stamp(t_ns)
     msg.header.frame_id = FRAME_TRACK
-    msg.chainage_m = float(out.chainage_m)
-    msg.lateral_force_n = float(out.lateral_force_n)
-    msg.yaw_moment_nm = float(out.yaw_moment_nm)
-    msg.covariance = [float(v) for v in out.force_covariance.ravel()]
-    msg.creepage_y = float(out.creepage_lateral)
-    msg.creepage_x_left = float(out.creepage_longitudinal_left)
-    msg.state = [float(v) for v in out.state]
-    msg.state_variance = [float(v) for v in out.state_variance]
-    msg.nis = float(out.nis) if math.isfinite(out.nis) else 0.0
-    msg.nis_dof = int(out.nis_dof)
-    msg.response_log_likelihood = [float(v) for v in out.response_log_likelihood]
-    msg.response_nis = [float(v) for v in out.response_nis]
+    for name, value in zip(ESTIMATE_FIELDS[2:], estimate_values(out), strict=True):
+        setattr(msg, name, value)
     msg.last_sensor = out.sensor
-    msg.healthy = True
     return msg
+
+
+#: the CreepForceEstimate fields :func:`estimate_values` gives (after the stamp)
+ESTIMATE_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm", "covariance",
+                   "creepage_y", "creepage_x_left", "state", "state_variance", "nis", "nis_dof",
+                   "response_log_likelihood", "response_nis", "healthy")
+#: the fields the detector reads (:func:`estimate_fields`)
+ESTIMATE_INPUT_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm",
+                         "creepage_y", "creepage_x_left", "covariance",
+                         "response_log_likelihood", "response_nis")
+
+
+def estimate_values(out, healthy: bool = True) -> tuple:
+    """The CreepForceEstimate fields of a core estimate, in :data:`ESTIMATE_FIELDS` order after
+    the stamp (NIS 0 where undefined)."""
+    return (float(out.chainage_m), float(out.lateral_force_n), float(out.yaw_moment_nm),
+            [float(v) for v in out.force_covariance.ravel()], float(out.creepage_lateral),
+            float(out.creepage_longitudinal_left), [float(v) for v in out.state],
+            [float(v) for v in out.state_variance],
+            float(out.nis) if math.isfinite(out.nis) else 0.0, int(out.nis_dof),
+            [float(v) for v in out.response_log_likelihood],
+            [float(v) for v in out.response_nis], bool(healthy))
 
 
 def adhesion_state_message(state) -> AdhesionState:
@@ -197,14 +216,93 @@ def adhesion_event_message(event) -> AdhesionEvent:
 
 def estimate_fields(msg) -> tuple:
     """The detector's inputs from a CreepForceEstimate message."""
-    return (
-        msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
-        msg.chainage_m,
-        msg.lateral_force_n,
-        msg.yaw_moment_nm,
-        msg.creepage_y,
-        msg.creepage_x_left,
-        ((msg.covariance[0], msg.covariance[1]), (msg.covariance[2], msg.covariance[3])),
-        tuple(msg.response_log_likelihood),
-        tuple(msg.response_nis),
-    )
+    return estimate_inputs((msg.header.stamp.sec, msg.header.stamp.nanosec, msg.chainage_m,
+                            msg.lateral_force_n, msg.yaw_moment_nm, msg.creepage_y,
+                            msg.creepage_x_left, msg.covariance, msg.response_log_likelihood,
+                            msg.response_nis))
+
+
+def estimate_inputs(values) -> tuple:
+    """The detector's inputs (t_s, x, F_y, M_z, s_y, s_xL, 2×2 covariance, bank
+    log-likelihoods, bank NIS) from the :data:`ESTIMATE_INPUT_FIELDS` values."""
+    sec, nanosec, x, f_y, m_z, s_y, s_x, cov, ll, nis = values
+    return (sec + 1e-9 * nanosec, x, f_y, m_z, s_y, s_x,
+            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis))
+
+
+# -- codecs of the hot paths (cdr.MessageCodec: the same contents as the builders above) -------
+
+IMU_FIELDS = (*STAMP_FIELDS, "angular_velocity.z", "linear_acceleration.y")
+DEFLECTION_FIELDS = (*STAMP_FIELDS, "lateral_m", "yaw_rad")
+POSITION_FIELDS = (*STAMP_FIELDS, "chainage_m", "speed_mps", "latitude_deg", "longitude_deg",
+                   "heading_deg", "curvature_per_m", "cant_rad")
+
+
+#: the estimator's two readings of each sensor topic (TrackPosition: odometry)
+READING_FIELDS = {
+    "/train/position": ("chainage_m", "speed_mps"),
+    "/wheelset/imu": ("angular_velocity.z", "linear_acceleration.y"),
+    "/bogie/imu": ("angular_velocity.z", "linear_acceleration.y"),
+    "/suspension/deflection": ("lateral_m", "yaw_rad"),
+}
+
+
+def reading_codec(topic_name: str) -> MessageCodec:
+    """Reads (stamp sec, nanosec, reading a, reading b) of :data:`READING_FIELDS` from a sensor
+    topic's message in the frame the simulator uses for it."""
+    templates = {
+        "/train/position": lambda: TrackPosition(header=_header(FRAME_MAP)),
+        "/wheelset/imu": lambda: Imu(header=_header(FRAME_WHEELSET)),
+        "/bogie/imu": lambda: Imu(header=_header(FRAME_BOGIE)),
+        "/suspension/deflection": lambda: SuspensionDeflection(header=_header(FRAME_WHEELSET)),
+    }
+    return MessageCodec(templates[topic_name](), (*STAMP_FIELDS, *READING_FIELDS[topic_name]))
+
+
+def _header(frame: str):
+    from std_msgs.msg import Header
+
+    return Header(frame_id=frame)
+
+
+def imu_codec(frame: str, gyro_variance: float = 0.0, accel_variance: float = 0.0
+              ) -> MessageCodec:
+    """:func:`imu_message` one field set at a time: (stamp, yaw rate, lateral accel)."""
+    return MessageCodec(imu_message(0, frame, 0.0, 0.0, gyro_variance, accel_variance),
+                        IMU_FIELDS)
+
+
+def deflection_codec(lateral_variance: float = 0.0, yaw_variance: float = 0.0) -> MessageCodec:
+    """:func:`deflection_message`: (stamp, lateral, yaw)."""
+    return MessageCodec(deflection_message(0, 0.0, 0.0, lateral_variance, yaw_variance),
+                        DEFLECTION_FIELDS)
+
+
+def position_codec(track, chainage_variance: float = 0.0, speed_variance: float = 0.0
+                   ) -> MessageCodec:
+    """:func:`position_message`: (stamp, chainage, speed, *:func:`position_track_values`)."""
+    return MessageCodec(position_message(0, 0.0, 0.0, track, chainage_variance,
+                                         speed_variance), POSITION_FIELDS)
+
+
+def truth_codec(sample) -> MessageCodec:
+    """:func:`truth_message`: (stamp, *:func:`truth_values`); ``sample`` only fixes the type."""
+    return MessageCodec(truth_message(0, sample),
+                        (*STAMP_FIELDS, *(path for path, _ in _TRUTH_PATHS)))
+
+
+def estimate_codec(sensor: str) -> MessageCodec:
+    """:func:`estimate_message` for estimates whose last block is ``sensor``: (stamp,
+    *:func:`estimate_values`)."""
+    template = CreepForceEstimate()
+    template.header.frame_id = FRAME_TRACK
+    template.last_sensor = sensor
+    return MessageCodec(template, ESTIMATE_FIELDS)
+
+
+def estimate_input_codec() -> MessageCodec:
+    """Reads :data:`ESTIMATE_INPUT_FIELDS` from any CreepForceEstimate in the ``track`` frame
+    (the fields precede ``last_sensor``, whatever its length)."""
+    template = CreepForceEstimate()
+    template.header.frame_id = FRAME_TRACK
+    return MessageCodec(template, ESTIMATE_INPUT_FIELDS)

@@ -159,3 +159,82 @@ def test_recorded_offline_messages_decode_to_the_node_conversions(pipeline_run):
         msg = deserialize_message(blob, CreepForceEstimate)
         _same(msg, rm.estimate_message(mixed.estimates[k], int(est.t_ns[k])))
         assert msg.last_sensor == names[k]
+
+
+def test_message_codecs_encode_and_decode_the_node_conversions(pipeline_run):
+    """Every hot-path codec: its bytes decode (rclpy) to the message the builder makes, and it
+    reads the builder's fields back from rclpy's own bytes, exactly."""
+    from rail_adhesion_msgs.msg import (
+        CreepForceEstimate,
+        GroundTruth,
+        SuspensionDeflection,
+        TrackPosition,
+    )
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import Imu
+
+    from rail_adhesion import ros_messages as rm
+    from rail_adhesion.cdr import stamp_values
+
+    sim = pipeline_run.simulation
+    track = sim.scenario.track
+    est = pipeline_run.estimates
+    for k in (0, len(sim.truth) // 2, len(sim.truth) - 1):
+        t_ns = 1_700_000_000_123_456_789 + k
+        st = stamp_values(t_ns)
+        sample = sim.truth.sample(k)
+        x, v = 12.5 + k, 30.25
+        cases = [
+            (Imu, rm.imu_codec(rm.FRAME_WHEELSET, 1e-6, 2e-3), (0.01 * k, -0.3),
+             rm.imu_message(t_ns, rm.FRAME_WHEELSET, 0.01 * k, -0.3, 1e-6, 2e-3)),
+            (Imu, rm.imu_codec(rm.FRAME_BOGIE, 3e-6, 4e-3), (-0.02, 0.5 * k),
+             rm.imu_message(t_ns, rm.FRAME_BOGIE, -0.02, 0.5 * k, 3e-6, 4e-3)),
+            (SuspensionDeflection, rm.deflection_codec(1e-8, 2e-8), (1e-3, -2e-4),
+             rm.deflection_message(t_ns, 1e-3, -2e-4, 1e-8, 2e-8)),
+            (TrackPosition, rm.position_codec(track, 0.01, 0.02),
+             (x, v, *rm.position_track_values(x, track)),
+             rm.position_message(t_ns, x, v, track, 0.01, 0.02)),
+            (GroundTruth, rm.truth_codec(sample), rm.truth_values(sample),
+             rm.truth_message(t_ns, sample)),
+            (CreepForceEstimate, rm.estimate_codec(est.estimates[k].sensor),
+             rm.estimate_values(est.estimates[k]), rm.estimate_message(est.estimates[k], t_ns)),
+        ]
+        for cls, codec, values, expected in cases:
+            _same(deserialize_message(codec.encode(*st, *values), cls), expected)
+            decoded = codec.decode(serialize_message(expected))
+            assert decoded is not None, cls
+            for got, want in zip(decoded, (*st, *values), strict=True):
+                assert np.array_equal(np.asarray(got, float), np.asarray(want, float),
+                                      equal_nan=True), (cls, got, want)
+        # the detector's reader: the same inputs as from the deserialised message
+        blob = serialize_message(rm.estimate_message(est.estimates[k], t_ns))
+        got = rm.estimate_inputs(rm.estimate_input_codec().decode(blob))
+        want = rm.estimate_fields(deserialize_message(blob, CreepForceEstimate))
+
+        def flat(t):
+            return np.array([*t[:6], *np.ravel(t[6]), *t[7], *t[8]], dtype=float)
+
+        assert np.array_equal(flat(got), flat(want), equal_nan=True)
+
+
+def test_message_codec_refuses_another_layout():
+    """Bytes of another layout before the fields (a longer frame id) are not decoded; a
+    different trailing string (after the fields) is."""
+    from rclpy.serialization import serialize_message
+
+    from rail_adhesion import ros_messages as rm
+    from rail_adhesion.estimator import CreepForceEstimate as CoreEstimate
+
+    codec = rm.imu_codec(rm.FRAME_WHEELSET)
+    other = rm.imu_message(5, "wheelset_front", 0.1, 0.2, 1.0, 1.0)
+    assert codec.decode(serialize_message(other)) is None
+    assert codec.decode(b"\x00\x01\x00\x00") is None
+    big_endian = bytearray(serialize_message(rm.imu_message(5, rm.FRAME_WHEELSET, 0, 0, 1, 1)))
+    big_endian[1] = 0
+    assert codec.decode(bytes(big_endian)) is None
+    out = CoreEstimate(1.0, 2.0, "a_much_longer_sensor_name", 3.0, 4.0, np.eye(2), np.ones(8),
+                       np.ones(8), 0.1, 0.2, np.zeros(1), 1.5, 1)
+    values = rm.estimate_input_codec().decode(serialize_message(rm.estimate_message(out, 7)))
+    assert values is not None and values[2:5] == (2.0, 3.0, 4.0)
+    with pytest.raises(KeyError):
+        rm.MessageCodec(other, ("no_such.field",))

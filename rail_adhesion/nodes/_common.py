@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 import re
@@ -374,6 +375,23 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     return bad
 
 
+def nonfinite_values(names, values, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
+    """:func:`nonfinite_fields` on field values (``names[i]`` ↔ ``values[i]``, floats or
+    sequences of floats) before they are encoded; integers and flags are skipped."""
+    import math
+
+    bad = []
+    for name, value in zip(names, values, strict=True):
+        if name in allowed or isinstance(value, bool | int):
+            continue
+        if isinstance(value, float):
+            if not math.isfinite(value):
+                bad.append(name)
+        elif not all(math.isfinite(v) for v in value):
+            bad.append(name)
+    return bad
+
+
 class ProducerPhase:
     """Start and end of a producer node (simulator, replay): it starts once its consumers are
     up and every link of the graph is matched, and after its last message waits for them to
@@ -550,6 +568,11 @@ def spin_node(make_node: Callable, args: Sequence[str] | None = None) -> int:
         except ValueError as exc:  # invalid parameter or configuration: say why, exit 2
             print(f"{Path(argv[0]).name}: {exc}", file=sys.stderr)
             return 2
+        # what the set-up allocated (configs, tracks, models, imports) will live as long as
+        # the node: keep it out of the cyclic collector, whose full passes over it would
+        # otherwise pause the stream now and then
+        gc.collect()
+        gc.freeze()
         spin_nodes(context, [node])
     except KeyboardInterrupt:
         pass

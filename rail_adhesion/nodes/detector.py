@@ -41,6 +41,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
     from rclpy.node import Node
     from rclpy.parameter import Parameter
+    from rclpy.serialization import deserialize_message
 
     from rail_adhesion import ros_messages as rm
     from rail_adhesion import topics
@@ -68,8 +69,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.events = self.create_publisher(AdhesionEvent, topics.ADHESION_EVENTS.name,
                                                 qos_profile("events"))
             self.received = {topics.CREEP_FORCES.name: 0}
+            # raw: the inputs are read from the CDR (cdr.MessageCodec), else deserialised
+            self._codec = rm.estimate_input_codec()
             self.create_subscription(CreepForceEstimate, topics.CREEP_FORCES.name,
-                                     self._on_estimate, qos_profile("stream"))
+                                     self._on_estimate, qos_profile("stream"), raw=True)
             self.reporter = StreamReporter(
                 self, name, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,
                              topics.ADHESION_EVENTS.name], every=100,
@@ -84,12 +87,19 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.create_timer(0.05, self._check_end)
             self.reporter.publish()
 
-        def _on_estimate(self, msg) -> None:
+        def _on_estimate(self, data) -> None:
             arrival = self._arrival = time.monotonic()
             self.received[topics.CREEP_FORCES.name] += 1
-            t_ns = rm.stamp_ns(msg.header)
+            values = self._codec.decode(data)
+            if values is None:
+                msg = deserialize_message(data, CreepForceEstimate)
+                t_ns = rm.stamp_ns(msg.header)
+                fields = rm.estimate_fields(msg)
+            else:
+                t_ns = values[0] * 1_000_000_000 + values[1]
+                fields = rm.estimate_inputs(values)
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
-            t_s, x, f, m, s_y, s_x, cov, ll, nis = rm.estimate_fields(msg)
+            t_s, x, f, m, s_y, s_x, cov, ll, nis = fields
             if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
                 self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
                 self._publish([], t_ns)

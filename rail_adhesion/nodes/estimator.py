@@ -25,7 +25,7 @@ from rail_adhesion.nodes._common import (
     StreamReporter,
     declare_from_file,
     end_idle_s,
-    nonfinite_fields,
+    nonfinite_values,
     qos_profile,
     spin_node,
 )
@@ -45,10 +45,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
     from rclpy.node import Node
     from rclpy.parameter import Parameter
+    from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import Imu
 
     from rail_adhesion import ros_messages as rm
     from rail_adhesion import topics
+    from rail_adhesion.cdr import stamp_values
     from rail_adhesion.estimator import estimator_config_from_dict
     from rail_adhesion.faults import SECTION, fault_config_from_dict
     from rail_adhesion.pipeline import (
@@ -82,6 +84,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.scenario = load_scenario(node_p["scenario"] or None)
             self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.track, config,
                                         self.scenario.sensors.rate_hz, faults=faults)
+            self.stage.prepare(self.scenario.speed_mps)  # the first samples' set-up, now
             # a stamp goes to the filter as soon as its four messages are in (no added latency)
             self.buffer = ReorderBuffer(int(window * 1e9), complete_kinds=ALL_KINDS)
             self._jump_ns = int(faults.time_jump_s * 1e9) if faults.enabled else None
@@ -107,8 +110,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.received = {}
             for topic, cls, kind, fields in subs:
                 self.received[topic] = 0
-                self.create_subscription(cls, topic, self._callback(topic, kind, fields),
-                                         sensor_qos)
+                # raw: the two readings are read from the CDR (cdr.MessageCodec); a message of
+                # another layout (another frame id) is deserialised instead
+                self.create_subscription(
+                    cls, topic, self._callback(topic, kind, fields, cls, rm.reading_codec(topic)),
+                    sensor_qos, raw=True)
+            self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
             self.reporter = StreamReporter(
                 self, name, [*self.received, topics.CREEP_FORCES.name], every=100,
                 publishers={topics.CREEP_FORCES.name: self.publisher})
@@ -120,11 +127,17 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.create_timer(0.05, self._check_end)
             self.reporter.publish()
 
-        def _callback(self, topic, kind, fields):
-            def on_message(msg):
+        def _callback(self, topic, kind, fields, cls, codec):
+            def on_message(data):
                 self._arrival = time.monotonic()
-                t_ns = rm.stamp_ns(msg.header)
-                a, b = fields(msg)
+                values = codec.decode(data)
+                if values is None:
+                    msg = deserialize_message(data, cls)
+                    t_ns = rm.stamp_ns(msg.header)
+                    a, b = fields(msg)
+                else:
+                    sec, nanosec, a, b = values
+                    t_ns = sec * 1_000_000_000 + nanosec
                 self.received[topic] += 1
                 self.reporter.count(topic)
                 if (self._jump_ns is not None
@@ -157,13 +170,17 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             t_ns = group[0].t_ns
             msg = None
             if out is not None:
-                msg = rm.estimate_message(out, t_ns)
-                msg.healthy = not guard.silent_topics() and not guard.stuck_topics()
-                bad = nonfinite_fields(msg)
+                values = rm.estimate_values(
+                    out, healthy=not guard.silent_topics() and not guard.stuck_topics())
+                bad = nonfinite_values(rm.ESTIMATE_FIELDS[2:], values)
                 if bad:  # never publish a non-finite number (final guard)
                     self.withheld += 1
                     self.get_logger().error(f"estimate at {t_ns} ns withheld: non-finite {bad}")
-                    msg = None
+                else:
+                    codec = self._estimate_codecs.get(out.sensor)
+                    if codec is None:
+                        codec = self._estimate_codecs[out.sensor] = rm.estimate_codec(out.sensor)
+                    msg = codec.encode(*stamp_values(t_ns), *values)
             if msg is not None:
                 self.publisher.publish(msg)
                 self.reporter.count(topics.CREEP_FORCES.name, t_ns)

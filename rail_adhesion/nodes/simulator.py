@@ -35,6 +35,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
     from rail_adhesion import ros_messages as rm
     from rail_adhesion import topics
+    from rail_adhesion.cdr import stamp_values
     from rail_adhesion.dynamics import Simulator
     from rail_adhesion.scenario import load_scenario
     from rail_adhesion.sensors import SensorSuite
@@ -71,6 +72,20 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if p["publish_truth"]:
                 self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
                     GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
+            # each sample's messages are encoded field by field into fixed templates
+            # (cdr.MessageCodec; ros_messages' builders give the same contents)
+            var = self.var
+            self.codecs = {
+                topics.POSITION.name: rm.position_codec(
+                    self.track, var["odometry_chainage"], var["odometry_speed"]),
+                topics.WHEELSET_IMU.name: rm.imu_codec(
+                    rm.FRAME_WHEELSET, var["wheelset_gyro"], var["wheelset_accelerometer"]),
+                topics.BOGIE_IMU.name: rm.imu_codec(
+                    rm.FRAME_BOGIE, var["bogie_gyro"], var["bogie_accelerometer"]),
+                topics.SUSPENSION.name: rm.deflection_codec(
+                    var["suspension_lateral_deflection"], var["suspension_yaw_deflection"]),
+            }
+            self.truth_codec = None  # built from the first sample
             self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
             self.clock_every = (max(1, round(p["clock_period_s"] * self.sim.rate_hz))
                                 if p["clock_period_s"] > 0 else 0)
@@ -134,25 +149,26 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
         def _publish_one(self) -> None:
             sample = self.sim.step()
             r = self.sensors.sample(sample)
-            var = self.var
             t_ns = rm.seconds_to_ns(sample.t_s)
-            self.pub[topics.POSITION.name].publish(rm.position_message(
-                t_ns, r["odometry_chainage"], r["odometry_speed"], self.track,
-                var["odometry_chainage"], var["odometry_speed"]))
-            self.pub[topics.WHEELSET_IMU.name].publish(rm.imu_message(
-                t_ns, rm.FRAME_WHEELSET, r["wheelset_gyro"], r["wheelset_accelerometer"],
-                var["wheelset_gyro"], var["wheelset_accelerometer"]))
-            self.pub[topics.BOGIE_IMU.name].publish(rm.imu_message(
-                t_ns, rm.FRAME_BOGIE, r["bogie_gyro"], r["bogie_accelerometer"],
-                var["bogie_gyro"], var["bogie_accelerometer"]))
-            self.pub[topics.SUSPENSION.name].publish(rm.deflection_message(
-                t_ns, r["suspension_lateral_deflection"], r["suspension_yaw_deflection"],
-                var["suspension_lateral_deflection"], var["suspension_yaw_deflection"]))
+            st = stamp_values(t_ns)
+            pub, codecs = self.pub, self.codecs
+            x = r["odometry_chainage"]
+            pub[topics.POSITION.name].publish(codecs[topics.POSITION.name].encode(
+                *st, x, r["odometry_speed"], *rm.position_track_values(x, self.track)))
+            pub[topics.WHEELSET_IMU.name].publish(codecs[topics.WHEELSET_IMU.name].encode(
+                *st, r["wheelset_gyro"], r["wheelset_accelerometer"]))
+            pub[topics.BOGIE_IMU.name].publish(codecs[topics.BOGIE_IMU.name].encode(
+                *st, r["bogie_gyro"], r["bogie_accelerometer"]))
+            pub[topics.SUSPENSION.name].publish(codecs[topics.SUSPENSION.name].encode(
+                *st, r["suspension_lateral_deflection"], r["suspension_yaw_deflection"]))
             for topic in (topics.POSITION, topics.WHEELSET_IMU, topics.BOGIE_IMU,
                           topics.SUSPENSION):
                 self.reporter.count(topic.name, t_ns)
-            if topics.GROUND_TRUTH.name in self.pub:
-                self.pub[topics.GROUND_TRUTH.name].publish(rm.truth_message(t_ns, sample))
+            if topics.GROUND_TRUTH.name in pub:
+                if self.truth_codec is None:
+                    self.truth_codec = rm.truth_codec(sample)
+                pub[topics.GROUND_TRUTH.name].publish(
+                    self.truth_codec.encode(*st, *rm.truth_values(sample)))
                 self.reporter.count(topics.GROUND_TRUTH.name, t_ns)
             if self.clock_every and self.published % self.clock_every == 0:
                 self.clock.publish(Clock(clock=rm.stamp(t_ns)))
