@@ -172,3 +172,41 @@ def test_rows_write_the_same_file_as_messages():
     assert reader.get_summary().statistics.message_count == 3 * n
     first = next(iter(reader.iter_messages(log_time_order=False)))
     assert first[2].sequence == 5 and bytes(first[2].data) == payloads[0][0].tobytes()
+
+
+def test_bulk_bag_written_message_by_message_with_flushes(tmp_path):
+    """The recorder node's path: one message at a time with a flush period, bulk. The bag
+    holds what the streaming writer's holds (same metadata.yaml, sequences, stamps, bytes), and
+    a copy taken right after a flush — a recorder killed there — recovers every message
+    written before it."""
+    from rail_adhesion import topics
+    from rail_adhesion.bag import BULK_BATCH, BagReader, BagWriter, recover_bag
+
+    rng = np.random.default_rng(2)
+    names = [topics.WHEELSET_IMU.name, topics.POSITION.name, topics.CREEP_FORCES.name]
+    n = 3 * BULK_BATCH + 17  # batches, a partial batch, flushes in between
+    messages = [(names[k % 3], 1_000_000 * k, rng.bytes(int(rng.integers(8, 200))))
+                for k in range(n)]
+    cut = 2 * BULK_BATCH + 5
+    snapshot = tmp_path / "killed"
+    for name, bulk in (("bulk", True), ("stream", False)):
+        with BagWriter(tmp_path / name / "bag", bulk=bulk, flush_period_s=0.25) as bag:
+            for k, (topic, t_ns, data) in enumerate(messages):
+                bag.write(topic, t_ns, data)
+                if bulk and k == cut - 1:
+                    bag.flush()
+                    snapshot.mkdir()
+                    (snapshot / "killed_0.mcap").write_bytes(bag.path.read_bytes())
+    assert (tmp_path / "bulk/bag/metadata.yaml").read_text() == (
+        tmp_path / "stream/bag/metadata.yaml").read_text()
+    contents = {}
+    for name in ("bulk", "stream"):
+        with open(tmp_path / name / "bag" / "bag_0.mcap", "rb") as f:
+            contents[name] = [(ch.topic, m.sequence, m.log_time, bytes(m.data)) for _, ch, m
+                              in make_reader(f, validate_crcs=True).iter_messages(
+                                  log_time_order=False)]
+    assert contents["bulk"] == contents["stream"] and len(contents["bulk"]) == n
+    recovered = tmp_path / "recovered"
+    recover_bag(snapshot / "killed_0.mcap", recovered)
+    got = sorted((t, bytes(d)) for _, t, d in BagReader(recovered).raw(names))
+    assert got == sorted((t, d) for _, t, d in messages[:cut])

@@ -73,9 +73,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if unknown:
                 raise ValueError(f"parameter topics: unknown topic(s) {unknown}")
             try:
+                # zstd / none: chunks laid out in bulk (mcap_bulk), lz4: the mcap library's
                 self.bag = BagWriter(p["output"], chunk_size=int(p["chunk_size"]),
                                      compression=p["compression"],
-                                     flush_period_s=flush_s or None)
+                                     flush_period_s=flush_s or None,
+                                     bulk=p["compression"] in ("zstd", "none"))
             except OSError as exc:
                 raise ValueError(f"parameter output: cannot create {p['output']!r} "
                                  f"({exc.strerror})") from None
