@@ -379,9 +379,9 @@ def bench_ros_engine(args, work: Path) -> dict:
 
 
 def bench_live(args, work: Path) -> dict:
-    """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (the time a
-    probe subscriber received /adhesion/creep_forces minus the time the simulator published
-    /train/position with the same stamp, both from the middleware) and lost samples; once
+    """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (the time the
+    estimator published /adhesion/creep_forces minus the time the simulator published
+    /train/position with the same stamp, both stamped by the middleware) and lost samples; once
     with the estimator's default reorder window, once with the window at 0, and once with the
     window at 0 and without the simulator's ground-truth topic (the topic set of an on-board
     unit, which has no truth)."""
@@ -406,6 +406,7 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
 
     from rail_adhesion.bag import BagReader
     from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.nodes.recorder import header_stamp_ns
     from rail_adhesion.ros_engine import install_lib
 
     context = rclpy.Context()
@@ -414,20 +415,18 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     sensor_t: dict[int, float] = {}
     est_t: dict[int, float] = {}
 
-    def stamp(m):
-        return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
-
-    # the middleware's own time stamps (system clock, one machine): when the simulator
-    # published the sample's position, when the estimate reached this subscriber — so the
-    # probe's own queueing does not count (MessageInfo needs the single-threaded executor)
+    # the middleware's publication stamps (system clock, one machine): when the simulator
+    # published the sample's position, when the estimator published its estimate — so neither
+    # the probe's own queueing nor its reception counts (MessageInfo needs the single-threaded
+    # executor; raw subscriptions keep the probe cheap)
     node.create_subscription(
         TrackPosition, "/train/position",
-        lambda m, info: sensor_t.setdefault(stamp(m), info["source_timestamp"]),
-        qos_profile("sensor"))
+        lambda data, info: sensor_t.setdefault(header_stamp_ns(data), info["source_timestamp"]),
+        qos_profile("sensor"), raw=True)
     node.create_subscription(
         CreepForceEstimate, "/adhesion/creep_forces",
-        lambda m, info: est_t.setdefault(stamp(m), info["received_timestamp"]),
-        qos_profile("stream"))
+        lambda data, info: est_t.setdefault(header_stamp_ns(data), info["source_timestamp"]),
+        qos_profile("stream"), raw=True)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     stop = threading.Event()

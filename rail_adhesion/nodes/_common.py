@@ -570,8 +570,8 @@ def spin_node(make_node: Callable, args: Sequence[str] | None = None) -> int:
             return 2
         # what the set-up allocated (configs, tracks, models, imports) will live as long as
         # the node: keep it out of the cyclic collector, whose full passes over it would
-        # otherwise pause the stream now and then
-        gc.collect()
+        # otherwise pause the stream now and then (no collection first: the producers may
+        # already be sending)
         gc.freeze()
         spin_nodes(context, [node])
     except KeyboardInterrupt:

@@ -100,7 +100,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.done = False
             self.lead_ns = int(p["lead_s"] * 1e9)
             self.reporter.publish()
-            period = 0.001 if p["pace"] == "max" else 0.005
+            # realtime: one tick per sample (at most 1 kHz), so that the sensors arrive as a
+            # real sensor's do, evenly, not a few samples at a time
+            period = 0.001 if p["pace"] == "max" else max(1.0 / self.sim.rate_hz, 0.001)
             self.timer = self.create_timer(period, self._tick)
 
         def _tick(self) -> None:
