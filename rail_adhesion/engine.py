@@ -144,12 +144,13 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
              batch: bool | None = None) -> EstimateRecord:
     """Run the estimator stage over the run's sensor messages (the ROS node's code path).
 
-    ``batch`` (default: when the estimator is in ``mode: steady_state`` with the numpy
-    backend) runs the constant-gain filter over the whole run at once
-    (:meth:`~rail_adhesion.estimator.CreepForceEstimator.run_steady_state_batch`) when the run
-    allows it — every message accepted by the fault guard as it is, uniform stamps, no
-    divergence reset — and gives the same estimates as the message-by-message path to
-    rounding (tests/test_engine_batch.py); otherwise it falls back to that path.
+    ``batch`` (default: with the numpy backend) runs the filter over the whole run at once —
+    :meth:`~rail_adhesion.estimator.CreepForceEstimator.run_sampled_data_batch` (compiled) in
+    ``mode: sampled_data``, :meth:`~rail_adhesion.estimator.CreepForceEstimator.
+    run_steady_state_batch` in ``mode: steady_state`` — when the run allows it: every message
+    accepted by the fault guard as it is, uniform stamps (steady_state: no divergence reset).
+    It gives the estimates of the message-by-message path to rounding, the same counters
+    (tests/test_engine_batch.py); otherwise that path runs.
     """
     from rail_adhesion.pipeline import EstimatorStage
 
@@ -157,7 +158,7 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
     stage = EstimatorStage(scenario.vehicle, scenario.track, config, scenario.sensors.rate_hz)
     cfg = stage.estimator.config
     if batch is None:
-        batch = cfg.mode == "steady_state" and cfg.backend == "numpy"
+        batch = cfg.backend == "numpy"
     if batch:
         record = _estimate_batch(run, stage)
         if record is not None:
@@ -180,9 +181,9 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
 
 
 def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
-    """The batch steady-state path of :func:`estimate`, or None when the run needs the
-    message-by-message path (a fault-guard verdict other than "accept as is", a block the
-    stage would not apply, non-uniform stamps, a divergence reset)."""
+    """The batch path of :func:`estimate`, or None when the run needs the message-by-message
+    path (a fault-guard verdict other than "accept as is", a block the stage would not apply,
+    non-uniform stamps; steady_state: a divergence reset)."""
     from rail_adhesion.estimator import CreepForceEstimate, TrackInputs
 
     est = stage.estimator
@@ -194,11 +195,15 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     if any(s not in stage.enabled or s not in r for s in names):
         return None
     t_s = np.array([k * 1e-9 for k in t_ns])
+    run_batch = (est.run_steady_state_batch if est.config.mode == "steady_state"
+                 else est.run_sampled_data_batch)
     try:
-        b = est.run_steady_state_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
-                                       {s: r[s] for s in names})
+        b = run_batch(t_s, r["odometry_chainage"], r["odometry_speed"], {s: r[s] for s in names})
     except ValueError:
         return None
+    if not (np.isfinite(b.state).all() and np.isfinite(b.force_covariance).all()
+            and np.isfinite(b.state_variance).all()):
+        return None  # the stage would restart the filter there: the message path handles it
     n = t_s.size
     # the message-by-message path keeps the estimate after each stamp's last message: the
     # deflection message, whose blocks give its innovation, NIS and sensor name
@@ -228,8 +233,8 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
                 if res is not None:
                     ll[k], q[k] = res
     xc = np.asarray(r["odometry_chainage"], dtype=float)
-    fc = b.force_covariance[0]
-    var = b.state_variance[0]
+    fc = np.asarray(b.force_covariance, dtype=float).reshape(n, 2, 2)
+    var = np.asarray(b.state_variance, dtype=float).reshape(n, 8)
     innov = b.innovation[:, cols]
     nis = b.nis[:, cols].sum(axis=1)
     sy = np.where(np.isfinite(b.creepage_lateral), b.creepage_lateral, 0.0)
@@ -237,7 +242,14 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     # the message path reports a bank output only when all four are finite, else NaN
     ll[~np.isfinite(ll[:, 0])] = np.nan
     q[~np.isfinite(q[:, 0])] = np.nan
-    dof = len(cols)
+    # the output's degrees of freedom: the deflection blocks applied (all, without a gate)
+    dof = (b.applied[:, cols].sum(axis=1) if b.applied is not None
+           else np.full(n, len(cols))).astype(np.int64)
+    zeros = np.zeros(n, dtype=np.int64)
+    rejected = b.rejected_updates if b.rejected_updates is not None else zeros
+    repairs = b.covariance_repairs if b.covariance_repairs is not None else zeros
+    resets = b.resets if b.resets is not None else zeros
+    reset = b.reset if b.reset is not None else np.zeros(n, dtype=bool)
     cal = np.asarray(b.calibrated, dtype=bool)
 
     def build(lo: int, hi: int) -> list:
@@ -245,25 +257,25 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
         ts, xk, fy = t_s[lo:hi].tolist(), xc[lo:hi].tolist(), b.lateral_force_n[lo:hi].tolist()
         mz, nk = b.yaw_moment_nm[lo:hi].tolist(), nis[lo:hi].tolist()
         syk, sxk, calk = sy[lo:hi].tolist(), sx[lo:hi].tolist(), cal[lo:hi].tolist()
+        dofk, rejk = dof[lo:hi].tolist(), rejected[lo:hi].tolist()
+        repk, resk, rk = repairs[lo:hi].tolist(), resets[lo:hi].tolist(), reset[lo:hi].tolist()
         rates = b.force_rate[lo:hi].tolist()
         llk = [tuple(row) for row in ll[lo:hi].tolist()]
         qk = [tuple(row) for row in q[lo:hi].tolist()]
-        return [CreepForceEstimate(ts[i], xk[i], sensor, fy[i], mz[i], fc, b.state[lo + i],
-                                   var, syk[i], sxk[i], innov[lo + i], nk[i], dof, 0, calk[i],
-                                   b.sensor_offsets(lo + i), 0, 0, 0, False,
-                                   (rates[i][0], rates[i][1]), llk[i], qk[i])
+        return [CreepForceEstimate(ts[i], xk[i], sensor, fy[i], mz[i], fc[lo + i],
+                                   b.state[lo + i], var[lo + i], syk[i], sxk[i], innov[lo + i],
+                                   nk[i], dofk[i], repk[i], calk[i], b.sensor_offsets(lo + i),
+                                   rejk[i], 0, resk[i], rk[i], (rates[i][0], rates[i][1]),
+                                   llk[i], qk[i])
                 for i in range(hi - lo)]
 
     return EstimateRecord(
         t_ns=np.asarray(t_ns, dtype=np.int64), chainage_m=xc,
         lateral_force_n=np.asarray(b.lateral_force_n, dtype=float),
         yaw_moment_nm=np.asarray(b.yaw_moment_nm, dtype=float),
-        force_covariance=np.broadcast_to(np.asarray(fc, dtype=float).reshape(2, 2),
-                                         (n, 2, 2)).copy(),
-        creepage_lateral=sy, creepage_longitudinal_left=sx,
-        state=np.asarray(b.state, dtype=float).reshape(-1, 8),
-        state_variance=np.broadcast_to(np.asarray(var, dtype=float), (n, 8)).copy(),
-        nis=nis, nis_dof=np.full(n, float(dof)),
+        force_covariance=fc.copy(), creepage_lateral=sy, creepage_longitudinal_left=sx,
+        state=np.asarray(b.state, dtype=float).reshape(-1, 8), state_variance=var.copy(),
+        nis=nis, nis_dof=dof.astype(float),
         response_log_likelihood=ll, response_nis=q, calibrated=cal, sensor=[sensor] * n,
         _build=build)
 

@@ -534,6 +534,13 @@ class BatchEstimate(NamedTuple):
     #: inputs now, (a_nc, Vκ, d(Vκ)/dt, κ, θ_c): what the response bank is fed
     corrected: NDArray[np.float64] | None = None
     inputs_now: tuple | None = None
+    #: sampled-data batch only (None: every update applied, no counters): which reading
+    #: blocks were applied per sample, and the cumulative counters / reset flag of the outputs
+    applied: NDArray[np.bool_] | None = None
+    rejected_updates: NDArray[np.int64] | None = None
+    covariance_repairs: NDArray[np.int64] | None = None
+    resets: NDArray[np.int64] | None = None
+    reset: NDArray[np.bool_] | None = None
 
     def sensor_offsets(self, k: int) -> dict[str, float]:
         """``CreepForceEstimate.sensor_offsets`` of sample ``k``."""
@@ -1180,53 +1187,12 @@ class CreepForceEstimator:
         """
         if self.config.mode != "steady_state" or self._kf is not None:
             raise ValueError("run_steady_state_batch needs mode steady_state, backend numpy")
-        if self.t_s is not None:
-            raise ValueError("run_steady_state_batch needs a freshly reset filter")
-        t = np.asarray(t_s, float)
-        xc = np.asarray(chainage_m, float)
-        v = np.asarray(speed_mps, float)
-        names = [s for s in self.sensors if s != "lateral_pseudo"]
-        if set(readings) != set(names):
-            raise ValueError(f"readings must hold exactly {', '.join(names)}")
-        z = np.array([np.asarray(readings[s], float) for s in names])  # (m, n)
+        run = self._batch_run(t_s, chainage_m, speed_mps, readings)
+        t, xc, v, names, z, cal_flags, offsets, now, u_mid, z_eff, due, z_p, d = run
         n = t.size
-        if n < 2 or not all(a.shape == (n,) for a in (xc, v)) or z.shape != (len(names), n):
-            raise ValueError("t_s, chainage_m, speed_mps and every reading need one length")
-        if not (np.isfinite(t).all() and np.isfinite(xc).all() and np.isfinite(v).all()
-                and np.isfinite(z).all()):
-            raise ValueError("run_steady_state_batch needs finite stamps and readings")
-        dt = np.diff(t)
-        d = self.discrete(float(dt[0]))
-        tol = self.config.dt_relative_tolerance
-        if (np.abs(dt - d.dt_s) > tol * d.dt_s).any() or d.dt_s > self.config.max_predict_step_s:
-            raise ValueError("run_steady_state_batch needs a uniform sample interval")
-        # offset-corrected readings: the auto-zero depends on the readings only, not on x̂
-        cal = self.calibration
-        z, cal_flags, offset_rows = cal.correct_run(names, z, t, xc, v)
-        zeroed = [names.index(s) for s in cal.sensors]
-        offsets = offset_rows[zeroed].T
-        # inputs now (readings, pseudo) and at the mid-chainage (predict), as inputs_at
-        now = self._batch_inputs(xc, v)
-        mid = self._batch_inputs(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
-        u_mid = np.stack(mid[:3], axis=1)
-        a_nc, vk, dvk, kappa, cant = now
-        z_eff = z.copy()
-        for i, s in enumerate(names):
-            blk = self.model.blocks[s]
-            if blk.cos_cant_input:
-                z_eff[i] -= -np.cos(cant) * vk
-            elif blk.d.any():
-                z_eff[i] -= blk.d[0] * a_nc + blk.d[1] * vk + blk.d[2] * dvk
-        # the pseudo-measurement schedule of _advance
         pseudo = "lateral_pseudo" in self._c_s
-        due = np.zeros(n, bool)
-        if pseudo:
-            period = (1.0 / self._rate["lateral_pseudo"]) * (1.0 - 1e-6)
-            last = None
-            for k, tk in enumerate(t.tolist()):
-                if last is None or tk - last >= period:
-                    due[k], last = True, tk
-            z_p = self.model.pseudo_lateral_m(1.0) * kappa
+        cal = self.calibration
+        kappa = now[3]
         # composed updates: x ← (I − k c) x + k z̃ per block, in order
         dim = self._n
         eye = np.eye(dim)
@@ -1306,6 +1272,138 @@ class CreepForceEstimator:
                              offsets=offsets, offset_sensors=tuple(cal.sensors),
                              force_rate=rate, corrected=z.T.copy(),
                              inputs_now=now)
+
+    def _batch_run(self, t_s, chainage_m, speed_mps, readings: Mapping[str, Any]) -> tuple:
+        """What both batch paths need, formed over the run as the per-sample path forms it per
+        sample: stamps, chainage, speed, the enabled reading blocks, the auto-zeroed readings
+        (m, n), calibrated flags and offsets, the inputs now and at each predict's
+        mid-chainage, z − D u, the pseudo-measurement's schedule and value, Φ̃/Γ̃/Q̃_d."""
+        if self.t_s is not None:
+            raise ValueError("a batch run needs a freshly reset filter")
+        t = np.asarray(t_s, float)
+        xc = np.asarray(chainage_m, float)
+        v = np.asarray(speed_mps, float)
+        names = [s for s in self.sensors if s != "lateral_pseudo"]
+        if set(readings) != set(names):
+            raise ValueError(f"readings must hold exactly {', '.join(names)}")
+        z = np.array([np.asarray(readings[s], float) for s in names])  # (m, n)
+        n = t.size
+        if n < 2 or not all(a.shape == (n,) for a in (xc, v)) or z.shape != (len(names), n):
+            raise ValueError("t_s, chainage_m, speed_mps and every reading need one length")
+        if not (np.isfinite(t).all() and np.isfinite(xc).all() and np.isfinite(v).all()
+                and np.isfinite(z).all()):
+            raise ValueError("a batch run needs finite stamps and readings")
+        dt = np.diff(t)
+        d = self.discrete(float(dt[0]))
+        tol = self.config.dt_relative_tolerance
+        if (np.abs(dt - d.dt_s) > tol * d.dt_s).any() or d.dt_s > self.config.max_predict_step_s:
+            raise ValueError("a batch run needs a uniform sample interval")
+        # offset-corrected readings: the auto-zero depends on the readings only, not on x̂
+        cal = self.calibration
+        z, cal_flags, offset_rows = cal.correct_run(names, z, t, xc, v)
+        zeroed = [names.index(s) for s in cal.sensors]
+        offsets = offset_rows[zeroed].T
+        # inputs now (readings, pseudo) and at the mid-chainage (predict), as inputs_at
+        now = self._batch_inputs(xc, v)
+        mid = self._batch_inputs(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
+        u_mid = np.stack(mid[:3], axis=1)
+        a_nc, vk, dvk, kappa, cant = now
+        z_eff = z.copy()
+        for i, s in enumerate(names):
+            blk = self.model.blocks[s]
+            if blk.cos_cant_input:
+                z_eff[i] -= -np.cos(cant) * vk
+            elif blk.d.any():
+                z_eff[i] -= blk.d[0] * a_nc + blk.d[1] * vk + blk.d[2] * dvk
+        # the pseudo-measurement schedule of _advance
+        due = np.zeros(n, bool)
+        z_p = None
+        if "lateral_pseudo" in self._c_s:
+            period = (1.0 / self._rate["lateral_pseudo"]) * (1.0 - 1e-6)
+            last = None
+            for k, tk in enumerate(t.tolist()):
+                if last is None or tk - last >= period:
+                    due[k], last = True, tk
+            z_p = self.model.pseudo_lateral_m(kappa)
+        return t, xc, v, names, z, cal_flags, offsets, now, u_mid, z_eff, due, z_p, d
+
+    def run_sampled_data_batch(self, t_s, chainage_m, speed_mps,
+                               readings: Mapping[str, Any]) -> BatchEstimate:
+        """The whole run at once in ``mode: sampled_data`` (numpy backend): the per-sample
+        sequence of :meth:`process_many` for the wheelset IMU, suspended-mass IMU and
+        deflection messages of each stamp — predict, the pseudo-measurement when due, the
+        gated scalar updates with their book-keeping — compiled
+        (:func:`rail_adhesion.kalman_kernel.sampled_data_run`) on inputs and auto-zeroed
+        readings formed over the run. The same numbers as the message path to rounding, the
+        same counters (tests/test_engine_batch.py). Needs a freshly reset filter, a uniform
+        sample interval, every enabled block in ``readings``, finite values, and the blocks
+        in message order (raises ValueError otherwise)."""
+        if self.config.mode != "sampled_data" or self._kf is not None:
+            raise ValueError("run_sampled_data_batch needs mode sampled_data, backend numpy")
+        groups = {"wheelset_gyro": 0, "wheelset_accelerometer": 0, "bogie_accelerometer": 1,
+                  "suspension_lateral_deflection": 2, "suspension_yaw_deflection": 2}
+        names = [s for s in self.sensors if s != "lateral_pseudo"]
+        group = [groups[s] for s in names]
+        if group != sorted(group):
+            raise ValueError("run_sampled_data_batch needs the blocks in message order")
+        run = self._batch_run(t_s, chainage_m, speed_mps, readings)
+        t, xc, v, names, z, cal_flags, offsets, now, u_mid, z_eff, due, z_p, d = run
+        n = t.size
+        kappa = now[3]
+        from rail_adhesion.kalman_kernel import sampled_data_run  # numba: offline batch only
+
+        pseudo = z_p is not None
+        rows = [self._c_s[s] for s in names] + ([self._c_s["lateral_pseudo"]] if pseudo else [])
+        r = [self._rd[s] for s in names] + ([self._rd["lateral_pseudo"]] if pseudo else [])
+        gate = self.config.gating
+        p_init = self._initial_p()
+        (xs, pdiag, pforce, innovation, nis, applied, rejected, repairs, resets, reset_flag,
+         x_end, p_end, n_updates) = sampled_data_run(
+            *(np.ascontiguousarray(a, dtype=np.float64) for a in (
+                self._x, self._p, p_init, d.phi, d.gamma, d.qd, u_mid, rows, r, z_eff.T)),
+            np.array(group, dtype=np.int64), len(names) if pseudo else -1,
+            np.ascontiguousarray(due, dtype=np.bool_),
+            np.ascontiguousarray(z_p if pseudo else np.zeros(n), dtype=np.float64),
+            bool(gate.enabled), float(gate.nis_threshold),
+            int(gate.max_consecutive_rejections), int(gate.divergence_window_updates),
+            float(gate.divergence_nis_ratio),
+            np.ascontiguousarray(gate.divergence_std_factor**2 * self._p0_force_var),
+            int(self.config.covariance_check_interval), FY, MZ)
+        s_all = self._scales
+        state = xs[:, :N_STATE] * s_all[:N_STATE]
+        var = pdiag[:, :N_STATE] * self._scales_sq
+        fc = pforce * self._force_scale_sq
+        m = self.model
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_y = (state[:, YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - state[:, PSI]
+            s_xl = (m.half_spacing_m * kappa - m.conicity * state[:, Y] / m.rolling_radius_m
+                    - m.half_spacing_m * state[:, PSID] / v)
+        slow = v < self.config.min_speed_mps
+        s_y[slow] = s_xl[slow] = math.nan
+        # leave the filter where the per-sample path would be
+        self._x, self._p = x_end, p_end
+        self.t_s = float(t[-1])
+        self._chainage_m, self._speed_mps = float(xc[-1]), float(v[-1])
+        self._inputs = TrackInputs(*(float(a[-1]) for a in now), float(v[-1]))
+        if pseudo:
+            self._t_pseudo = float(t[due][-1])
+        self._n_updates = int(n_updates)
+        self.rejected_updates = int(rejected[-1])
+        self.covariance_repairs = int(repairs[-1])
+        self.resets = int(resets[-1])
+        rate = np.zeros((n, 2))
+        for j, ri in enumerate(self._out_rate):
+            if ri is not None:
+                rate[:, j] = xs[:, ri] * self._scales[ri]
+        return BatchEstimate(t_s=t, lateral_force_n=state[:, FY].copy(),
+                             yaw_moment_nm=state[:, MZ].copy(), force_covariance=fc,
+                             state=state, state_variance=var, creepage_lateral=s_y,
+                             creepage_longitudinal_left=s_xl, innovation=innovation,
+                             nis=nis, sensors=tuple(names), calibrated=cal_flags,
+                             offsets=offsets, offset_sensors=tuple(self.calibration.sensors),
+                             force_rate=rate, corrected=z.T.copy(), inputs_now=now,
+                             applied=applied, rejected_updates=rejected,
+                             covariance_repairs=repairs, resets=resets, reset=reset_flag)
 
     def _batch_inputs(self, chainage_m: NDArray, speed_mps: NDArray) -> tuple[NDArray, ...]:
         """(a_nc, Vκ, d(Vκ)/dt, κ, θ_c) over arrays, the arithmetic of TrackInputs.from_track."""

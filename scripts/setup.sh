@@ -54,14 +54,18 @@ if [[ $needs_build == 1 ]]; then
     exit 1
   fi
   rm -rf "$ROOT"/rail_adhesion.egg-info
-  # Compile the numba hot loops (rk4_kernel, recursion) into their caches, in the install tree
-  # and the source tree, so that no node or test pays the first-use compile (≈ 5 s).
+  # Compile the numba hot loops (rk4_kernel, recursion, kalman_kernel) into their caches, in
+  # the install tree and the source tree, so that no node or test pays the first-use compile.
   warm='import numpy as np
+from rail_adhesion import engine
 from rail_adhesion.dynamics import Simulator
 from rail_adhesion.recursion import linear_recursion
-from rail_adhesion.scenario import load_scenario
+from rail_adhesion.scenario import load_scenario, scenario_from_dict
 Simulator.from_scenario(load_scenario(None)).prepare()
-linear_recursion(np.eye(2), np.zeros((1, 2)), np.zeros(2))'
+linear_recursion(np.eye(2), np.zeros((1, 2)), np.zeros(2))
+short = scenario_from_dict({"name": "warm_up", "speed_mps": 25.0,
+                            "track": {"sections": [{"kind": "straight", "length_m": 20}]}}, ".")
+engine.estimate(engine.simulate(short))'
   site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
   for dir in "$site" "$ROOT"; do
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \

@@ -132,3 +132,71 @@ def test_batch_path_falls_back_on_a_faulty_stream(steady_runs):
     expected = engine.estimate(faulty, cfg, batch=False)
     np.testing.assert_array_equal(out.lateral_force_n, expected.lateral_force_n)
     assert len(out.estimates) == len(expected.estimates)
+
+
+# -- sampled_data (the default mode): the compiled whole-run filter ---------------------------
+
+@pytest.fixture(scope="module")
+def sampled_runs(steady_runs):
+    sim = steady_runs[0]
+    cfg = load_estimator_config()
+    assert cfg.mode == "sampled_data"
+    return sim, cfg, engine.estimate(sim, cfg), engine.estimate(sim, cfg, batch=False)
+
+
+def _same_run(batch, per, rel=1e-9):
+    """Batch record = message-path record: every counter of every estimate equal, the
+    numbers to rounding (relative to each column's scale)."""
+    assert batch._build is not None and per._build is None  # the batch path did run
+    np.testing.assert_array_equal(batch.t_ns, per.t_ns)
+    np.testing.assert_array_equal(batch.nis_dof, per.nis_dof)
+    for name, floor in (("chainage_m", 1.0), ("lateral_force_n", 1e3), ("yaw_moment_nm", 1e3),
+                        ("creepage_lateral", 1e-4), ("creepage_longitudinal_left", 1e-4),
+                        ("nis", 1.0)):
+        _close(getattr(batch, name), getattr(per, name), floor, rel)
+    _close(batch.state, per.state, 1e-3, rel)
+    _close(batch.state_variance, per.state_variance, 1e-12, rel)
+    _close(batch.force_covariance, per.force_covariance, 1.0, rel)
+    _close(batch.response_log_likelihood, per.response_log_likelihood, 10.0, rel)
+    for eb, ep in zip(batch.estimates, per.estimates, strict=True):
+        assert (eb.sensor, eb.calibrated, eb.nis_dof, eb.rejected_updates, eb.resets, eb.reset,
+                eb.covariance_repairs, eb.nonfinite_readings) == (
+            ep.sensor, ep.calibrated, ep.nis_dof, ep.rejected_updates, ep.resets, ep.reset,
+            ep.covariance_repairs, ep.nonfinite_readings)
+        assert np.allclose(eb.innovation, ep.innovation, rtol=1e-7, atol=1e-12)
+
+
+def test_sampled_data_batch_equals_the_message_path(sampled_runs):
+    """The default scenario's flange transient makes the gate refuse and release updates:
+    the compiled run refuses the same ones (every counter equal) and agrees to rounding."""
+    _, _, batch, per = sampled_runs
+    _same_run(batch, per)
+    assert per.estimates[-1].rejected_updates > 100  # the gate did work here
+
+
+def test_sampled_data_batch_through_divergence_resets(steady_runs):
+    """A divergence test tuned to fire (short window, low NIS ratio): the same resets at the
+    same samples, the same reset flags on the kept outputs, the same numbers afterwards."""
+    import dataclasses
+
+    sim = steady_runs[0]
+    base = load_estimator_config()
+    cfg = base.with_changes(gating=dataclasses.replace(
+        base.gating, divergence_window_updates=40, divergence_nis_ratio=1.2))
+    batch, per = engine.estimate(sim, cfg), engine.estimate(sim, cfg, batch=False)
+    _same_run(batch, per)
+    assert per.estimates[-1].resets >= 3
+    assert any(e.reset for e in per.estimates)
+
+
+def test_sampled_data_batch_falls_back_on_a_faulty_stream(sampled_runs):
+    sim, cfg, _, _ = sampled_runs
+    readings = dict(sim.readings)
+    bad = readings["suspension_yaw_deflection"].copy()
+    bad[len(bad) // 3] = math.inf
+    readings["suspension_yaw_deflection"] = bad
+    faulty = engine.SimulationRun(sim.scenario, sim.truth, readings, sim.sensor_variances)
+    out = engine.estimate(faulty, cfg)
+    assert out._build is None  # the message path ran
+    np.testing.assert_array_equal(
+        out.lateral_force_n, engine.estimate(faulty, cfg, batch=False).lateral_force_n)

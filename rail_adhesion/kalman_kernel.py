@@ -1,0 +1,239 @@
+"""Compiled sampled-data Kalman filter over a whole recorded run (domain.md §7.5b).
+
+The offline engine's batch path for ``mode: sampled_data``: for a clean, uniformly sampled
+stream the per-message path (:meth:`CreepForceEstimator.process_many` for the wheelset IMU,
+suspended-mass IMU and deflection messages of each stamp) reduces to a fixed sequence per
+sample — predict, the 50 Hz pseudo-measurement when due, five scalar updates behind the gate —
+whose inputs (auto-zeroed readings, track inputs, z − D u) are formed for the whole run with
+numpy beforehand. That sequence is compiled here. It restates, operation for operation, the
+numpy path's arithmetic (:meth:`~CreepForceEstimator.predict`,
+:meth:`~CreepForceEstimator._apply_lean`) and its book-keeping (``_accepted``, ``_refuse``,
+``_check_divergence``, ``_diverged``, ``_guard_covariance``): the same gate, release after
+consecutive refusals, divergence window and reset, periodic PSD repair. Products are written
+as loops instead of BLAS calls, so the results agree with the numpy path to rounding
+(tests/test_engine_batch.py), not bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["sampled_data_run"]
+
+# counters: indexes into the int64 state vector
+_N_UPDATES, _REJECTED, _RESETS, _REPAIRS, _WINDOW_N, _RESET_PENDING = range(6)
+
+
+@numba.njit(cache=True, nogil=True)
+def _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis):
+    """``_diverged``: force (and rate) states to 0, non-finite states to 0, P to P0."""
+    for i in range(x.size):
+        if not math.isfinite(x[i]) or i >= fy:
+            x[i] = 0.0
+    p[:, :] = p_init
+    consecutive[:] = 0
+    released[:] = False
+    window_nis[0] = 0.0
+    counters[_WINDOW_N] = 0
+    counters[_RESETS] += 1
+    counters[_RESET_PENDING] = 1
+
+
+@numba.njit(cache=True, nogil=True)
+def _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit, consecutive,
+                      released, counters, window_nis):
+    """``_check_divergence``: mean clipped NIS over the window, force variance blow-up."""
+    if not gate_on or counters[_WINDOW_N] < window:
+        return
+    mean = window_nis[0] / counters[_WINDOW_N]
+    window_nis[0] = 0.0
+    counters[_WINDOW_N] = 0
+    if mean > ratio or p[fy, fy] > var_limit[0] or p[mz, mz] > var_limit[1]:
+        _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis)
+
+
+@numba.njit(cache=True, nogil=True)
+def _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_nis):
+    """``_guard_covariance`` at a check: symmetrise, non-finite → reset, clip eigenvalues."""
+    n = p.shape[0]
+    q = 0.5 * (p + p.T)
+    finite = True
+    for i in range(n):
+        for j in range(n):
+            if not math.isfinite(q[i, j]):
+                finite = False
+    if not finite:
+        _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis)
+        return
+    w, v = np.linalg.eigh(q)
+    floor = 1e-12 * max(w[-1], 1.0)
+    if w[0] < floor * 1e-3:
+        counters[_REPAIRS] += 1
+        q = (v * np.maximum(w, floor)) @ v.T
+    p[:, :] = q
+
+
+@numba.njit(cache=True, nogil=True)
+def _update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutive, window,
+            ratio, var_limit, check_interval, consecutive, released, counters, window_nis,
+            ph, x_new):
+    """One scalar block (``_apply_lean`` and its book-keeping); returns (ν, NIS, applied)."""
+    n = x.size
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += p[i, j] * h[j]
+        ph[i] = acc
+    hx = 0.0
+    hph = 0.0
+    for i in range(n):
+        hph += h[i] * ph[i]
+        hx += h[i] * x[i]
+    s = hph + r
+    nu = z - hx
+    applied = False
+    nis = 0.0
+    if s > 0.0:
+        nis = nu * nu / s
+        if math.isfinite(nis) and not (gate_on and not released[b] and nis > threshold):
+            finite = True
+            for i in range(n):
+                x_new[i] = x[i] + (ph[i] / s) * nu
+                if not math.isfinite(x_new[i]):
+                    finite = False
+            applied = finite
+    if applied:
+        inv = 1.0 / math.sqrt(s)
+        for i in range(n):
+            x[i] = x_new[i]
+            ph[i] = ph[i] * inv
+        for i in range(n):
+            for j in range(n):
+                p[i, j] = p[i, j] - ph[i] * ph[j]
+        consecutive[b] = 0
+        released[b] = False
+        counters[_N_UPDATES] += 1
+        if counters[_N_UPDATES] % check_interval == 0:
+            _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_nis)
+        window_nis[0] += min(nis, threshold)
+        counters[_WINDOW_N] += 1
+        if gate_on and counters[_WINDOW_N] >= window:
+            _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit,
+                              consecutive, released, counters, window_nis)
+        return nu, nis, True
+    counters[_REJECTED] += 1
+    consecutive[b] += 1
+    if gate_on and consecutive[b] >= max_consecutive:
+        released[b] = True
+    if gate_on:
+        window_nis[0] += threshold
+        counters[_WINDOW_N] += 1
+        _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit, consecutive,
+                          released, counters, window_nis)
+    return (nu if math.isfinite(nu) else 0.0), 0.0, False
+
+
+@numba.njit(cache=True, nogil=True)
+def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, group, pseudo_row,
+                     due, z_pseudo, gate_on, threshold, max_consecutive, window, ratio,
+                     var_limit, check_interval, fy, mz):
+    """The filter over n samples from (x0, P0), scaled units.
+
+    ``u_mid`` (n−1, 3): inputs of the predict to each sample; ``c``, ``r``: the blocks' C̃
+    rows and R_d (the readings' blocks in message order, then the pseudo block at
+    ``pseudo_row`` or −1 without one); ``z_eff`` (n, m): readings minus D u; ``group`` (m,):
+    the message (0, 1, …) each reading arrives with; ``due``/``z_pseudo`` (n,): the
+    pseudo-measurement's schedule and value, applied before the first message's readings.
+
+    Returns per sample, after its last message: x (n, dim), diag P (n, dim), P's force block
+    (n, 2, 2), and per reading block ν, NIS, applied (n, m); the cumulative refused updates,
+    PSD repairs and resets (n,) and whether the last message's output reports a reset; then
+    the final x, P.
+    """
+    n, m = z_eff.shape
+    dim = x0.size
+    x = x0.copy()
+    p = p0.copy()
+    xs = np.empty((n, dim))
+    pdiag = np.empty((n, dim))
+    pforce = np.empty((n, 2, 2))
+    innov = np.zeros((n, m))
+    nis = np.zeros((n, m))
+    applied = np.zeros((n, m), dtype=np.bool_)
+    rejected = np.empty(n, dtype=np.int64)
+    repairs = np.empty(n, dtype=np.int64)
+    resets = np.empty(n, dtype=np.int64)
+    reset_flag = np.zeros(n, dtype=np.bool_)
+    n_blocks = c.shape[0]
+    consecutive = np.zeros(n_blocks, dtype=np.int64)
+    released = np.zeros(n_blocks, dtype=np.bool_)
+    counters = np.zeros(6, dtype=np.int64)
+    window_nis = np.zeros(1)
+    ph = np.empty(dim)
+    x_new = np.empty(dim)
+    xp = np.empty(dim)
+    tmp = np.empty((dim, dim))
+    for k in range(n):
+        if k > 0:  # predict: x ← Φx + Γu, P ← ΦPΦᵀ + Q_d, symmetrised
+            for i in range(dim):
+                gu = 0.0
+                for j in range(gamma.shape[1]):
+                    gu += gamma[i, j] * u_mid[k - 1, j]
+                acc = 0.0
+                for j in range(dim):
+                    acc += phi[i, j] * x[j]
+                xp[i] = acc + gu
+            for i in range(dim):
+                x[i] = xp[i]
+                for j in range(dim):
+                    acc = 0.0
+                    for q in range(dim):
+                        acc += phi[i, q] * p[q, j]
+                    tmp[i, j] = acc
+            for i in range(dim):
+                for j in range(dim):
+                    acc = 0.0
+                    for q in range(dim):
+                        acc += tmp[i, q] * phi[j, q]
+                    p[i, j] = acc + qd[i, j]
+            for i in range(dim):
+                for j in range(i + 1, dim):
+                    avg = 0.5 * (p[i, j] + p[j, i])
+                    p[i, j] = avg
+                    p[j, i] = avg
+        g_prev = -1
+        for b in range(m):
+            g = group[b]
+            if g != g_prev:
+                if g_prev >= 0:  # the previous message's output reported any pending reset
+                    counters[_RESET_PENDING] = 0
+                if g_prev < 0 and pseudo_row >= 0 and due[k]:
+                    _update(x, p, c[pseudo_row], r[pseudo_row], z_pseudo[k], pseudo_row,
+                            p_init, fy, mz, gate_on, threshold, max_consecutive, window, ratio,
+                            var_limit, check_interval, consecutive, released, counters,
+                            window_nis, ph, x_new)
+                g_prev = g
+            nu, q, ok = _update(x, p, c[b], r[b], z_eff[k, b], b, p_init, fy, mz, gate_on,
+                                threshold, max_consecutive, window, ratio, var_limit,
+                                check_interval, consecutive, released, counters, window_nis,
+                                ph, x_new)
+            innov[k, b] = nu
+            nis[k, b] = q
+            applied[k, b] = ok
+        reset_flag[k] = counters[_RESET_PENDING] != 0  # reported by the last message's output
+        counters[_RESET_PENDING] = 0
+        for i in range(dim):
+            xs[k, i] = x[i]
+            pdiag[k, i] = p[i, i]
+        pforce[k, 0, 0] = p[fy, fy]
+        pforce[k, 0, 1] = p[fy, mz]
+        pforce[k, 1, 0] = p[mz, fy]
+        pforce[k, 1, 1] = p[mz, mz]
+        rejected[k] = counters[_REJECTED]
+        repairs[k] = counters[_REPAIRS]
+        resets[k] = counters[_RESETS]
+    return (xs, pdiag, pforce, innov, nis, applied, rejected, repairs, resets, reset_flag, x,
+            p, counters[_N_UPDATES])
