@@ -127,33 +127,27 @@ def _rates(t: dict, n: int, sim_s: float) -> dict:
 
 
 def bench_offline(args, work: Path) -> dict:
-    """Offline engine on the route at 500 Hz with the full bag (default estimator config):
-    RTF and per-stage breakdown, best of ``--repeats``."""
-    from rail_adhesion.scenario import load_scenario
-
-    scenario = load_scenario(route_scenario(args.route_km, 500.0, work / "route.yaml"))
-    best, n = None, 0
-    for rep in range(args.repeats):
-        t, n = _offline_pass(scenario, work, None, f"default{rep}")
-        if best is None or t["total"] < best["total"]:
-            best = t
-    sim_s = n / scenario.sensors.rate_hz
-    return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
-            **_rates(best, n, sim_s)}
+    """Offline engine on the route at 500 Hz with the full bag, default estimator config
+    (sampled_data: engine.estimate takes the compiled batch path), in a fresh interpreter:
+    the first run ("cold": it loads numba's compiled loops, rclpy's serialisation and the
+    configs) and a second one in the same process ("warm")."""
+    return _offline_cold_warm(args, work, None)
 
 
 def bench_offline_steady(args, work: Path) -> dict:
-    """The same run with the estimator in ``mode: steady_state`` (engine.estimate takes the
-    batch path), in a fresh interpreter: the first run ("cold": it loads numba's compiled
-    loops, rclpy's serialisation and the configs) and a second one in the same process
-    ("warm": what every further scenario of an evaluation costs)."""
+    """The same with the estimator in ``mode: steady_state`` (its constant-gain batch path)."""
     from rail_adhesion.estimator import load_estimator_config
+
+    return _offline_cold_warm(args, work, load_estimator_config().with_changes(
+        mode="steady_state"))
+
+
+def _offline_cold_warm(args, work: Path, estimator_config) -> dict:
     from rail_adhesion.scenario import load_scenario
 
     scenario = load_scenario(route_scenario(args.route_km, 500.0, work / "route.yaml"))
-    steady = load_estimator_config().with_changes(mode="steady_state")
-    cold, n = _offline_pass(scenario, work, steady, "cold")
-    warm, _ = _offline_pass(scenario, work, steady, "warm")
+    cold, n = _offline_pass(scenario, work, estimator_config, "cold")
+    warm, _ = _offline_pass(scenario, work, estimator_config, "warm")
     sim_s = n / scenario.sensors.rate_hz
     return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
             "cold": _rates(cold, n, sim_s), "warm": _rates(warm, n, sim_s)}
@@ -499,32 +493,23 @@ def _fmt(v, spec=".1f") -> str:
 
 def print_table(res: dict) -> None:
     rows = []
-    off = res.get("offline", {})
-    if "seconds" in off:
-        rows.append(("offline: real-time factor, full bag",
-                     f"{_fmt(off['rtf']['total'])}x",
-                     f"{off['route_km']:.0f} km at 500 Hz, {off['samples']} samples, "
-                     f"{_fmt(off['seconds']['total'], '.1f')} s"))
-        for stage in ("simulator", "estimator", "detector", "recording"):
-            rows.append((f"  {stage}", f"{_fmt(off['rtf'][stage])}x",
-                         f"{_fmt(off['us_per_sample'][stage])} us/sample, "
-                         f"{100 * off['seconds'][stage] / off['seconds']['total']:.0f} %"))
-        rows.append(("  peak RSS", f"{off['peak_rss_mb']:.0f} MB", ""))
-    ss = res.get("offline_steady", {})
-    for key, label in (("cold", "first run in a fresh process"),
-                       ("warm", "second run, same process")):
-        if key in ss:
-            r = ss[key]
-            rows.append((f"offline, estimator steady_state ({key})",
-                         f"{_fmt(r['rtf']['total'])}x",
-                         f"{label}; {_fmt(r['seconds']['total'], '.2f')} s, "
-                         "engine.estimate takes the batch path"))
+    for section, mode in (("offline", "sampled_data, the default"),
+                          ("offline_steady", "steady_state")):
+        off = res.get(section, {})
+        for key, label in (("cold", "first run in a fresh process"),
+                           ("warm", "second run, same process")):
+            if key not in off:
+                continue
+            r = off[key]
+            rows.append((f"offline ({mode}), {key}", f"{_fmt(r['rtf']['total'])}x",
+                         f"{label}; {off['route_km']:.0f} km at 500 Hz, {off['samples']} "
+                         f"samples, full bag, {_fmt(r['seconds']['total'], '.2f')} s"))
             for stage in ("simulator", "estimator", "detector", "recording"):
                 rows.append((f"  {stage}", f"{_fmt(r['rtf'][stage])}x",
                              f"{_fmt(r['us_per_sample'][stage])} us/sample, "
                              f"{100 * r['seconds'][stage] / r['seconds']['total']:.0f} %"))
-    if "peak_rss_mb" in ss:
-        rows.append(("  peak RSS (both runs)", f"{ss['peak_rss_mb']:.0f} MB", ""))
+        if "peak_rss_mb" in off:
+            rows.append(("  peak RSS (both runs)", f"{off['peak_rss_mb']:.0f} MB", ""))
     est = res.get("estimator", {})
     if "estimator_us" in est:
         rows.append(("estimator: cost per sample", f"{_fmt(est['estimator_us'])} us",
@@ -584,7 +569,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--only", nargs="+", choices=SECTIONS, default=list(SECTIONS))
     p.add_argument("--quick", action="store_true", help="shorter routes and runs")
-    p.add_argument("--repeats", type=int, default=None, help="best of N (default 3; offline 1)")
+    p.add_argument("--repeats", type=int, default=None,
+                   help="best of N (default 3; the offline sections run cold and warm)")
     p.add_argument("--route-km", type=float, default=None, help="offline route (default 10)")
     p.add_argument("--json", type=Path, default=None, help="also write the results here")
     p.add_argument("--no-processes", action="store_true", help="skip the multi-process run")
