@@ -154,7 +154,8 @@ def _offline_cold_warm(args, work: Path, estimator_config) -> dict:
 
 
 def bench_estimator(args, work: Path) -> dict:
-    """Estimator stage cost per sample against filterpy predict/update on the same model."""
+    """Estimator stage cost per sample (message path; the offline batch path too) against
+    filterpy predict/update on the same model."""
     import numpy as np
     from filterpy.kalman import KalmanFilter
 
@@ -167,11 +168,16 @@ def bench_estimator(args, work: Path) -> dict:
     n = min(len(sim.truth), args.estimator_samples)
     sim.truth = sim.truth.__class__(**{k: v[:n] for k, v in vars(sim.truth).items()})
     sim.readings = {k: v[:n] for k, v in sim.readings.items()}
-    best_est = math.inf
+    # the message path (what the estimator node does per sample) and the offline engine's
+    # compiled batch path, same run
+    best_est = best_batch = math.inf
     for _ in range(args.repeats):
         t0 = time.perf_counter()
-        engine.estimate(sim)
+        engine.estimate(sim, batch=False)
         best_est = min(best_est, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        engine.estimate(sim)
+        best_batch = min(best_batch, time.perf_counter() - t0)
     # The same model through filterpy: one predict (Φ, Γ, Q_d of the filter's own sample
     # interval) and one scalar update per measurement block the stage applies per sample.
     est = EstimatorStage(scenario.vehicle, scenario.track, None, scenario.sensors.rate_hz
@@ -212,7 +218,8 @@ def bench_estimator(args, work: Path) -> dict:
             x = a_mat @ x + drive[k]
         best_ss = min(best_ss, time.perf_counter() - t0)
     return {"samples": n, "updates_per_sample": len(rows),
-            "estimator_us": 1e6 * best_est / n, "filterpy_us": 1e6 * best_fp / n,
+            "estimator_us": 1e6 * best_est / n, "estimator_batch_us": 1e6 * best_batch / n,
+            "filterpy_us": 1e6 * best_fp / n,
             "steady_state_recursion_us": 1e6 * best_ss / n,
             "ratio_estimator_to_filterpy": best_est / best_fp}
 
@@ -513,7 +520,11 @@ def print_table(res: dict) -> None:
     est = res.get("estimator", {})
     if "estimator_us" in est:
         rows.append(("estimator: cost per sample", f"{_fmt(est['estimator_us'])} us",
-                     f"{est['updates_per_sample']} scalar updates + 1 predict per sample"))
+                     f"message path (the node's): {est['updates_per_sample']} scalar updates "
+                     "+ 1 predict per sample"))
+        if "estimator_batch_us" in est:
+            rows.append(("  offline batch path (compiled)",
+                         f"{_fmt(est['estimator_batch_us'], '.2f')} us", "same run"))
         rows.append(("  filterpy predict/update, same model", f"{_fmt(est['filterpy_us'])} us",
                      f"estimator / filterpy = {_fmt(est['ratio_estimator_to_filterpy'], '.2f')}"))
         ss = _fmt(est["steady_state_recursion_us"], ".2f")
