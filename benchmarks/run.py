@@ -403,7 +403,6 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     import numpy as np
     import rclpy
     from rail_adhesion_msgs.msg import CreepForceEstimate, TrackPosition
-    from rclpy.executors import SingleThreadedExecutor
 
     from rail_adhesion.bag import BagReader
     from rail_adhesion.nodes._common import qos_profile
@@ -418,23 +417,25 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
 
     # the middleware's publication stamps (system clock, one machine): when the simulator
     # published the sample's position, when the estimator published its estimate — so neither
-    # the probe's own queueing nor its reception counts (MessageInfo needs the single-threaded
-    # executor; raw subscriptions keep the probe cheap)
-    node.create_subscription(
-        TrackPosition, "/train/position",
-        lambda data, info: sensor_t.setdefault(header_stamp_ns(data), info["source_timestamp"]),
-        qos_profile("sensor"), raw=True)
-    node.create_subscription(
-        CreepForceEstimate, "/adhesion/creep_forces",
-        lambda data, info: est_t.setdefault(header_stamp_ns(data), info["source_timestamp"]),
-        qos_profile("stream"), raw=True)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
+    # the probe's own queueing nor its reception counts. The probe takes the messages itself
+    # (raw, with their MessageInfo) every 0.5 ms instead of running an executor: it stays a
+    # small load next to the graph it measures.
+    subs = [(node.create_subscription(TrackPosition, "/train/position", lambda _m: None,
+                                      qos_profile("sensor"), raw=True), sensor_t),
+            (node.create_subscription(CreepForceEstimate, "/adhesion/creep_forces",
+                                      lambda _m: None, qos_profile("stream"), raw=True), est_t)]
     stop = threading.Event()
 
     def spin():
         while not stop.is_set():
-            executor.spin_once(timeout_sec=0.02)
+            for sub, into in subs:
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, True)
+                    while taken is not None:
+                        data, info = taken
+                        into.setdefault(header_stamp_ns(data), info["source_timestamp"])
+                        taken = sub.handle.take_message(sub.msg_type, True)
+            time.sleep(0.0005)
 
     thread = threading.Thread(target=spin, daemon=True)
     thread.start()
@@ -466,7 +467,6 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
                 proc.kill()
         stop.set()
         thread.join()
-        executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
     lat = np.array([est_t[k] - sensor_t[k] for k in est_t if k in sensor_t]) * 1e-6
