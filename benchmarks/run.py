@@ -130,7 +130,8 @@ def bench_offline(args, work: Path) -> dict:
     """Offline engine on the route at 500 Hz with the full bag, default estimator config
     (sampled_data: engine.estimate takes the compiled batch path), in a fresh interpreter:
     the first run ("cold": it loads numba's compiled loops, rclpy's serialisation and the
-    configs) and a second one in the same process ("warm")."""
+    configs) and a second one in the same process, on the scenario loaded afresh ("warm":
+    what each further scenario of an evaluation costs)."""
     return _offline_cold_warm(args, work, None)
 
 
@@ -145,9 +146,11 @@ def bench_offline_steady(args, work: Path) -> dict:
 def _offline_cold_warm(args, work: Path, estimator_config) -> dict:
     from rail_adhesion.scenario import load_scenario
 
-    scenario = load_scenario(route_scenario(args.route_km, 500.0, work / "route.yaml"))
+    path = route_scenario(args.route_km, 500.0, work / "route.yaml")
+    scenario = load_scenario(path)
     cold, n = _offline_pass(scenario, work, estimator_config, "cold")
-    warm, _ = _offline_pass(scenario, work, estimator_config, "warm")
+    # a scenario loaded afresh: its track builds its tables again, as a new scenario's would
+    warm, _ = _offline_pass(load_scenario(path), work, estimator_config, "warm")
     sim_s = n / scenario.sensors.rate_hz
     return {"route_km": scenario.track.length_m / 1000.0, "samples": n, "sim_seconds": sim_s,
             "cold": _rates(cold, n, sim_s), "warm": _rates(warm, n, sim_s)}
