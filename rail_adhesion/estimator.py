@@ -1192,7 +1192,6 @@ class CreepForceEstimator:
         n = t.size
         pseudo = "lateral_pseudo" in self._c_s
         cal = self.calibration
-        kappa = now[3]
         # composed updates: x ← (I − k c) x + k z̃ per block, in order
         dim = self._n
         eye = np.eye(dim)
@@ -1239,31 +1238,11 @@ class CreepForceEstimator:
             x_sub += nu[:, None] * self._ss_gain[s]
         nis = np.array(nis_blocks).T  # (n, m)
         self._batch_divergence_check(nis, nis_p if pseudo else None, due)
-        # outputs in physical units, as _output
-        s_all = self._scales
-        state = xs[:, :N_STATE] * s_all[:N_STATE]
         p = self._ss_p
         var = np.broadcast_to(p.diagonal()[:N_STATE] * self._scales_sq, (n, N_STATE)).copy()
         fc = np.broadcast_to(p[FY:MZ + 1, FY:MZ + 1] * self._force_scale_sq, (n, 2, 2)).copy()
-        m = self.model
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s_y = (state[:, YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - state[:, PSI]
-            s_xl = (m.half_spacing_m * kappa - m.conicity * state[:, Y] / m.rolling_radius_m
-                    - m.half_spacing_m * state[:, PSID] / v)
-        slow = v < self.config.min_speed_mps
-        s_y[slow] = s_xl[slow] = math.nan
-        # leave the filter where the per-sample path would be
-        self._x = xs[-1].copy()
-        self.t_s = float(t[-1])
-        self._chainage_m, self._speed_mps = float(xc[-1]), float(v[-1])
-        self._inputs = TrackInputs(*(float(a[-1]) for a in now), float(v[-1]))
-        if pseudo:
-            self._t_pseudo = float(t[due][-1])
+        state, s_y, s_xl, rate = self._batch_finish(t, xc, v, now, due, xs)
         self._n_updates += int(due.sum()) + n * len(names)
-        rate = np.zeros((n, 2))
-        for j, ri in enumerate(self._out_rate):
-            if ri is not None:
-                rate[:, j] = xs[:, ri] * self._scales[ri]
         return BatchEstimate(t_s=t, lateral_force_n=state[:, FY].copy(),
                              yaw_moment_nm=state[:, MZ].copy(), force_covariance=fc,
                              state=state, state_variance=var, creepage_lateral=s_y,
@@ -1349,7 +1328,6 @@ class CreepForceEstimator:
         run = self._batch_run(t_s, chainage_m, speed_mps, readings)
         t, xc, v, names, z, cal_flags, offsets, now, u_mid, z_eff, due, z_p, d = run
         n = t.size
-        kappa = now[3]
         from rail_adhesion.kalman_kernel import sampled_data_run  # numba: offline batch only
 
         pseudo = z_p is not None
@@ -1358,7 +1336,7 @@ class CreepForceEstimator:
         gate = self.config.gating
         p_init = self._initial_p()
         (xs, pdiag, pforce, innovation, nis, applied, rejected, repairs, resets, reset_flag,
-         x_end, p_end, n_updates) = sampled_data_run(
+         _, p_end, n_updates) = sampled_data_run(
             *(np.ascontiguousarray(a, dtype=np.float64) for a in (
                 self._x, self._p, p_init, d.phi, d.gamma, d.qd, u_mid, rows, r, z_eff.T)),
             np.array(group, dtype=np.int64), len(names) if pseudo else -1,
@@ -1369,32 +1347,14 @@ class CreepForceEstimator:
             float(gate.divergence_nis_ratio),
             np.ascontiguousarray(gate.divergence_std_factor**2 * self._p0_force_var),
             int(self.config.covariance_check_interval), FY, MZ)
-        s_all = self._scales
-        state = xs[:, :N_STATE] * s_all[:N_STATE]
         var = pdiag[:, :N_STATE] * self._scales_sq
         fc = pforce * self._force_scale_sq
-        m = self.model
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s_y = (state[:, YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - state[:, PSI]
-            s_xl = (m.half_spacing_m * kappa - m.conicity * state[:, Y] / m.rolling_radius_m
-                    - m.half_spacing_m * state[:, PSID] / v)
-        slow = v < self.config.min_speed_mps
-        s_y[slow] = s_xl[slow] = math.nan
-        # leave the filter where the per-sample path would be
-        self._x, self._p = x_end, p_end
-        self.t_s = float(t[-1])
-        self._chainage_m, self._speed_mps = float(xc[-1]), float(v[-1])
-        self._inputs = TrackInputs(*(float(a[-1]) for a in now), float(v[-1]))
-        if pseudo:
-            self._t_pseudo = float(t[due][-1])
+        state, s_y, s_xl, rate = self._batch_finish(t, xc, v, now, due, xs)
+        self._p = p_end
         self._n_updates = int(n_updates)
         self.rejected_updates = int(rejected[-1])
         self.covariance_repairs = int(repairs[-1])
         self.resets = int(resets[-1])
-        rate = np.zeros((n, 2))
-        for j, ri in enumerate(self._out_rate):
-            if ri is not None:
-                rate[:, j] = xs[:, ri] * self._scales[ri]
         return BatchEstimate(t_s=t, lateral_force_n=state[:, FY].copy(),
                              yaw_moment_nm=state[:, MZ].copy(), force_covariance=fc,
                              state=state, state_variance=var, creepage_lateral=s_y,
@@ -1404,6 +1364,30 @@ class CreepForceEstimator:
                              force_rate=rate, corrected=z.T.copy(), inputs_now=now,
                              applied=applied, rejected_updates=rejected,
                              covariance_repairs=repairs, resets=resets, reset=reset_flag)
+
+    def _batch_finish(self, t, xc, v, now, due, xs) -> tuple:
+        """A batch run's outputs in physical units, as :meth:`_output` forms them (state,
+        creepages, force rates), and the filter left where the per-sample path would be."""
+        state = xs[:, :N_STATE] * self._scales[:N_STATE]
+        m = self.model
+        kappa = now[3]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_y = (state[:, YD] * (1.0 + m.rolling_radius_m * m.roll_per_m)) / v - state[:, PSI]
+            s_xl = (m.half_spacing_m * kappa - m.conicity * state[:, Y] / m.rolling_radius_m
+                    - m.half_spacing_m * state[:, PSID] / v)
+        slow = v < self.config.min_speed_mps
+        s_y[slow] = s_xl[slow] = math.nan
+        self._x = xs[-1].copy()
+        self.t_s = float(t[-1])
+        self._chainage_m, self._speed_mps = float(xc[-1]), float(v[-1])
+        self._inputs = TrackInputs(*(float(a[-1]) for a in now), float(v[-1]))
+        if due.any():
+            self._t_pseudo = float(t[due][-1])
+        rate = np.zeros((xs.shape[0], 2))
+        for j, ri in enumerate(self._out_rate):
+            if ri is not None:
+                rate[:, j] = xs[:, ri] * self._scales[ri]
+        return state, s_y, s_xl, rate
 
     def _batch_inputs(self, chainage_m: NDArray, speed_mps: NDArray) -> tuple[NDArray, ...]:
         """(a_nc, Vκ, d(Vκ)/dt, κ, θ_c) over arrays, the arithmetic of TrackInputs.from_track."""

@@ -120,15 +120,20 @@ def test_batch_path_gives_the_same_detections(steady_runs):
     assert events > 0  # the default scenario's Low patch is found by both
 
 
-def test_batch_path_falls_back_on_a_faulty_stream(steady_runs):
+@pytest.mark.parametrize("mode, sensor, value", [
+    ("steady_state", "wheelset_gyro", math.nan),
+    ("sampled_data", "suspension_yaw_deflection", math.inf)])
+def test_batch_path_falls_back_on_a_faulty_stream(steady_runs, mode, sensor, value):
     """A reading the fault guard refuses: the batch path declines, the message path runs."""
-    sim, cfg, _, _ = steady_runs
+    sim = steady_runs[0]
+    cfg = load_estimator_config().with_changes(mode=mode)
     readings = dict(sim.readings)
-    bad = readings["wheelset_gyro"].copy()
-    bad[len(bad) // 2] = math.nan
-    readings["wheelset_gyro"] = bad
+    bad = readings[sensor].copy()
+    bad[len(bad) // 2] = value
+    readings[sensor] = bad
     faulty = engine.SimulationRun(sim.scenario, sim.truth, readings, sim.sensor_variances)
     out = engine.estimate(faulty, cfg)
+    assert out._build is None  # the message path ran
     expected = engine.estimate(faulty, cfg, batch=False)
     np.testing.assert_array_equal(out.lateral_force_n, expected.lateral_force_n)
     assert len(out.estimates) == len(expected.estimates)
@@ -187,16 +192,3 @@ def test_sampled_data_batch_through_divergence_resets(steady_runs):
     _same_run(batch, per)
     assert per.estimates[-1].resets >= 3
     assert any(e.reset for e in per.estimates)
-
-
-def test_sampled_data_batch_falls_back_on_a_faulty_stream(sampled_runs):
-    sim, cfg, _, _ = sampled_runs
-    readings = dict(sim.readings)
-    bad = readings["suspension_yaw_deflection"].copy()
-    bad[len(bad) // 3] = math.inf
-    readings["suspension_yaw_deflection"] = bad
-    faulty = engine.SimulationRun(sim.scenario, sim.truth, readings, sim.sensor_variances)
-    out = engine.estimate(faulty, cfg)
-    assert out._build is None  # the message path ran
-    np.testing.assert_array_equal(
-        out.lateral_force_n, engine.estimate(faulty, cfg, batch=False).lateral_force_n)
