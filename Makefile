@@ -1,7 +1,7 @@
 # Two commands do everything on a fresh clone:
 #   make run    set up (first time: about 2 minutes), then run the default scenario
 #   make test   set up, then lint and run the test suite
-#   make bench  set up, then run the performance benchmarks (about 4 minutes; docs/performance.md)
+#   make bench  set up, then run the performance benchmarks (about 2 minutes; docs/performance.md)
 .PHONY: setup run test lint bench clean
 
 setup:
