@@ -556,6 +556,9 @@ class _Discrete:
     phi_t: NDArray[np.float64] = field(init=False)
 
     def __post_init__(self) -> None:
+        # C-contiguous float64 throughout: the compiled predict takes them as they are
+        for name in ("phi", "gamma", "qd"):
+            setattr(self, name, np.ascontiguousarray(getattr(self, name), dtype=np.float64))
         self.phi_t = np.ascontiguousarray(self.phi.T)
 
 
@@ -704,6 +707,13 @@ class CreepForceEstimator:
         # the lean path (numpy backend, sampled_data): P stays exactly symmetric through the
         # rank-one updates, so it is symmetrised once per predict instead of once per update
         self._lean = self._kf is None and cfg.mode == "sampled_data"
+        self._kernel = None
+        if self._lean:
+            from rail_adhesion import kalman_kernel  # numba: the lean path's predict/update
+
+            self._kernel = kalman_kernel
+            n = self._n
+            self._work = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
         self._out_rate = tuple(self._rate_index.get(n) for n in RATE_STATE_NAMES)
         self._ss_p: NDArray[np.float64] | None = None
         self._ss_gain: dict[str, NDArray[np.float64]] = {}
@@ -765,8 +775,8 @@ class CreepForceEstimator:
 
     def _set(self, x: NDArray, p: NDArray) -> None:
         """Install a scaled state and covariance (P symmetrised; the CARE P in steady_state)."""
-        self._x = x
-        self._p = 0.5 * (p + p.T)
+        self._x = np.ascontiguousarray(x, dtype=np.float64)
+        self._p = np.ascontiguousarray(0.5 * (p + p.T))
         if self._ss_p is not None:
             self._p = self._ss_p.copy()
         if self._kf is not None:
@@ -872,14 +882,10 @@ class CreepForceEstimator:
         n = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
         d = self.discrete(dt_s / n)
         steady = self._ss_p is not None
-        if self._lean:
-            x, p, phi, phi_t, qd = self._x, self._p, d.phi, d.phi_t, d.qd
-            gu = d.gamma @ u
+        if self._lean:  # compiled, the arithmetic of the offline batch run (kalman_kernel)
+            kernel, (xp, tmp, _, _) = self._kernel, self._work
             for _ in range(n):
-                x = phi @ x + gu
-                p = phi @ p @ phi_t + qd
-                p = 0.5 * (p + p.T)
-            self._x, self._p = x, p
+                kernel.predict(self._x, self._p, d.phi, d.gamma, u, d.qd, xp, tmp)
             return
         for _ in range(n):
             if self._kf is not None:
@@ -976,23 +982,13 @@ class CreepForceEstimator:
         Joseph form (I − Kc̃)P̃(I − Kc̃)ᵀ + R_d KKᵀ equals P̃ − ph phᵀ/s (it expands to
         P̃ − K phᵀ − ph Kᵀ + s KKᵀ); it is applied as P̃ − g gᵀ with g = ph/√s, which keeps P̃
         exactly symmetric (g_i g_j = g_j g_i in floating point)."""
-        x, p = self._x, self._p
-        ph = p @ h
-        s = float(h @ ph) + r
-        nu = z_eff - float(h @ x)
         gate = self.config.gating
-        if not s > 0.0:
+        _, _, ph, x_new = self._work
+        applied, nu, nis = self._kernel.scalar_update(
+            self._x, self._p, h, r, z_eff, gate.enabled and not self._released[sensor],
+            gate.nis_threshold, ph, x_new)
+        if not applied:  # s ≤ 0, NIS not finite or gated, or a non-finite state: refuse
             return self._refuse(sensor, nu)
-        nis = nu * nu / s
-        if not math.isfinite(nis) or (gate.enabled and not self._released[sensor]
-                                      and nis > gate.nis_threshold):
-            return self._refuse(sensor, nu)
-        x_new = x + (ph / s) * nu
-        if not math.isfinite(x_new.sum()) and not np.isfinite(x_new).all():
-            return self._refuse(sensor, nu)  # overflow of a huge finite reading: refuse
-        g = ph * (1.0 / math.sqrt(s))
-        self._x = x_new
-        self._p = p - g[:, None] * g
         self._accepted(sensor, nis)
         return nu, nis, 1
 
@@ -1077,7 +1073,7 @@ class CreepForceEstimator:
         if kf is not None:
             kf.P = p
         else:
-            self._p = p
+            self._p = np.ascontiguousarray(p)
 
     # -- timestamped interface ------------------------------------------------------------------
     def _advance(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float

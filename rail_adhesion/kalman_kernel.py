@@ -5,13 +5,12 @@ stream the per-message path (:meth:`CreepForceEstimator.process_many` for the wh
 suspended-mass IMU and deflection messages of each stamp) reduces to a fixed sequence per
 sample — predict, the 50 Hz pseudo-measurement when due, five scalar updates behind the gate —
 whose inputs (auto-zeroed readings, track inputs, z − D u) are formed for the whole run with
-numpy beforehand. That sequence is compiled here. It restates, operation for operation, the
-numpy path's arithmetic (:meth:`~CreepForceEstimator.predict`,
-:meth:`~CreepForceEstimator._apply_lean`) and its book-keeping (``_accepted``, ``_refuse``,
+numpy beforehand. That sequence is compiled here. Its arithmetic — :func:`predict` and
+:func:`scalar_update` — is the message path's own (the estimator's lean path calls the same
+two functions), and it restates that path's book-keeping (``_accepted``, ``_refuse``,
 ``_check_divergence``, ``_diverged``, ``_guard_covariance``): the same gate, release after
-consecutive refusals, divergence window and reset, periodic PSD repair. Products are written
-as loops instead of BLAS calls, so the results agree with the numpy path to rounding
-(tests/test_engine_batch.py), not bit for bit.
+consecutive refusals, divergence window and reset, periodic PSD repair. So both paths give the
+same numbers bit for bit and the same counters (tests/test_engine_batch.py).
 """
 
 from __future__ import annotations
@@ -21,7 +20,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["sampled_data_run"]
+__all__ = ["predict", "sampled_data_run", "scalar_update"]
 
 # counters: indexes into the int64 state vector
 _N_UPDATES, _REJECTED, _RESETS, _REPAIRS, _WINDOW_N, _RESET_PENDING = range(6)
@@ -77,10 +76,13 @@ def _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_
 
 
 @numba.njit(cache=True, nogil=True)
-def _update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutive, window,
-            ratio, var_limit, check_interval, consecutive, released, counters, window_nis,
-            ph, x_new):
-    """One scalar block (``_apply_lean`` and its book-keeping); returns (ν, NIS, applied)."""
+def scalar_update(x, p, h, r, z, gated, threshold, ph, x_new):
+    """The numbers of one scalar block (``_apply_lean``): with ph = P̃c̃ᵀ, s = c̃ph + R_d,
+    ν = z − c̃x̃, NIS = ν²/s, the update x̃ += (ph/s)ν, P̃ −= g gᵀ with g = ph/√s (the Joseph form
+    for the optimal gain, exactly symmetric), unless s ≤ 0, the NIS is not finite, the gate
+    (``gated``) refuses it (NIS > ``threshold``) or the new state would not be finite. Returns
+    (applied, ν, NIS); ``ph`` and ``x_new`` are work arrays. The estimator's message path and
+    :func:`sampled_data_run` both use it, so their numbers are the same."""
     n = x.size
     for i in range(n):
         acc = 0.0
@@ -94,25 +96,67 @@ def _update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutiv
         hx += h[i] * x[i]
     s = hph + r
     nu = z - hx
-    applied = False
-    nis = 0.0
-    if s > 0.0:
-        nis = nu * nu / s
-        if math.isfinite(nis) and not (gate_on and not released[b] and nis > threshold):
-            finite = True
-            for i in range(n):
-                x_new[i] = x[i] + (ph[i] / s) * nu
-                if not math.isfinite(x_new[i]):
-                    finite = False
-            applied = finite
+    if not s > 0.0:
+        return False, nu, 0.0
+    nis = nu * nu / s
+    if not math.isfinite(nis) or (gated and nis > threshold):
+        return False, nu, nis
+    for i in range(n):
+        x_new[i] = x[i] + (ph[i] / s) * nu
+        if not math.isfinite(x_new[i]):
+            return False, nu, nis
+    inv = 1.0 / math.sqrt(s)
+    for i in range(n):
+        x[i] = x_new[i]
+        ph[i] = ph[i] * inv
+    for i in range(n):
+        for j in range(n):
+            p[i, j] = p[i, j] - ph[i] * ph[j]
+    return True, nu, nis
+
+
+@numba.njit(cache=True, nogil=True)
+def predict(x, p, phi, gamma, u, qd, xp, tmp):
+    """x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d, then P̃ symmetrised (``predict``); ``xp``, ``tmp`` are
+    work arrays. Shared by the message path and :func:`sampled_data_run`."""
+    dim = x.size
+    for i in range(dim):
+        gu = 0.0
+        for j in range(gamma.shape[1]):
+            gu += gamma[i, j] * u[j]
+        acc = 0.0
+        for j in range(dim):
+            acc += phi[i, j] * x[j]
+        xp[i] = acc + gu
+    for i in range(dim):
+        x[i] = xp[i]
+        for j in range(dim):
+            acc = 0.0
+            for q in range(dim):
+                acc += phi[i, q] * p[q, j]
+            tmp[i, j] = acc
+    for i in range(dim):
+        for j in range(dim):
+            acc = 0.0
+            for q in range(dim):
+                acc += tmp[i, q] * phi[j, q]
+            p[i, j] = acc + qd[i, j]
+    for i in range(dim):
+        for j in range(i + 1, dim):
+            avg = 0.5 * (p[i, j] + p[j, i])
+            p[i, j] = avg
+            p[j, i] = avg
+
+
+@numba.njit(cache=True, nogil=True)
+def _update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutive, window,
+            ratio, var_limit, check_interval, consecutive, released, counters, window_nis,
+            ph, x_new):
+    """One scalar block with the book-keeping of ``_accepted`` / ``_refuse``; returns
+    (ν, NIS, applied) as ``_apply_lean``."""
+    applied, nu, nis = scalar_update(x, p, h, r, z, gate_on and not released[b], threshold,
+                                     ph, x_new)
     if applied:
-        inv = 1.0 / math.sqrt(s)
-        for i in range(n):
-            x[i] = x_new[i]
-            ph[i] = ph[i] * inv
-        for i in range(n):
-            for j in range(n):
-                p[i, j] = p[i, j] - ph[i] * ph[j]
         consecutive[b] = 0
         released[b] = False
         counters[_N_UPDATES] += 1
@@ -177,33 +221,8 @@ def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, group, 
     xp = np.empty(dim)
     tmp = np.empty((dim, dim))
     for k in range(n):
-        if k > 0:  # predict: x ← Φx + Γu, P ← ΦPΦᵀ + Q_d, symmetrised
-            for i in range(dim):
-                gu = 0.0
-                for j in range(gamma.shape[1]):
-                    gu += gamma[i, j] * u_mid[k - 1, j]
-                acc = 0.0
-                for j in range(dim):
-                    acc += phi[i, j] * x[j]
-                xp[i] = acc + gu
-            for i in range(dim):
-                x[i] = xp[i]
-                for j in range(dim):
-                    acc = 0.0
-                    for q in range(dim):
-                        acc += phi[i, q] * p[q, j]
-                    tmp[i, j] = acc
-            for i in range(dim):
-                for j in range(dim):
-                    acc = 0.0
-                    for q in range(dim):
-                        acc += tmp[i, q] * phi[j, q]
-                    p[i, j] = acc + qd[i, j]
-            for i in range(dim):
-                for j in range(i + 1, dim):
-                    avg = 0.5 * (p[i, j] + p[j, i])
-                    p[i, j] = avg
-                    p[j, i] = avg
+        if k > 0:
+            predict(x, p, phi, gamma, u_mid[k - 1], qd, xp, tmp)
         g_prev = -1
         for b in range(m):
             g = group[b]

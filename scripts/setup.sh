@@ -65,7 +65,9 @@ Simulator.from_scenario(load_scenario(None)).prepare()
 linear_recursion(np.eye(2), np.zeros((1, 2)), np.zeros(2))
 short = scenario_from_dict({"name": "warm_up", "speed_mps": 25.0,
                             "track": {"sections": [{"kind": "straight", "length_m": 20}]}}, ".")
-engine.estimate(engine.simulate(short))'
+run = engine.simulate(short)
+engine.estimate(run)
+engine.estimate(run, batch=False)'
   site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
   for dir in "$site" "$ROOT"; do
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \

@@ -149,31 +149,29 @@ def sampled_runs(steady_runs):
     return sim, cfg, engine.estimate(sim, cfg), engine.estimate(sim, cfg, batch=False)
 
 
-def _same_run(batch, per, rel=1e-9):
-    """Batch record = message-path record: every counter of every estimate equal, the
-    numbers to rounding (relative to each column's scale)."""
+def _same_run(batch, per):
+    """Batch record = message-path record: every counter of every estimate equal, and the
+    filter's numbers bit for bit (both paths run kalman_kernel's predict and scalar update);
+    the response bank's outputs, batched on their own, to rounding."""
     assert batch._build is not None and per._build is None  # the batch path did run
-    np.testing.assert_array_equal(batch.t_ns, per.t_ns)
-    np.testing.assert_array_equal(batch.nis_dof, per.nis_dof)
-    for name, floor in (("chainage_m", 1.0), ("lateral_force_n", 1e3), ("yaw_moment_nm", 1e3),
-                        ("creepage_lateral", 1e-4), ("creepage_longitudinal_left", 1e-4),
-                        ("nis", 1.0)):
-        _close(getattr(batch, name), getattr(per, name), floor, rel)
-    _close(batch.state, per.state, 1e-3, rel)
-    _close(batch.state_variance, per.state_variance, 1e-12, rel)
-    _close(batch.force_covariance, per.force_covariance, 1.0, rel)
-    _close(batch.response_log_likelihood, per.response_log_likelihood, 10.0, rel)
+    for name in ("t_ns", "nis_dof", "chainage_m", "lateral_force_n", "yaw_moment_nm",
+                 "creepage_lateral", "creepage_longitudinal_left", "nis", "state",
+                 "state_variance", "force_covariance", "calibrated"):
+        np.testing.assert_array_equal(getattr(batch, name), getattr(per, name), name)
+    _close(batch.response_log_likelihood, per.response_log_likelihood, 10.0)
+    _close(batch.response_nis, per.response_nis, 1.0)
     for eb, ep in zip(batch.estimates, per.estimates, strict=True):
         assert (eb.sensor, eb.calibrated, eb.nis_dof, eb.rejected_updates, eb.resets, eb.reset,
                 eb.covariance_repairs, eb.nonfinite_readings) == (
             ep.sensor, ep.calibrated, ep.nis_dof, ep.rejected_updates, ep.resets, ep.reset,
             ep.covariance_repairs, ep.nonfinite_readings)
-        assert np.allclose(eb.innovation, ep.innovation, rtol=1e-7, atol=1e-12)
+        np.testing.assert_array_equal(eb.innovation, ep.innovation)
+        assert eb.sensor_offsets == ep.sensor_offsets
 
 
 def test_sampled_data_batch_equals_the_message_path(sampled_runs):
     """The default scenario's flange transient makes the gate refuse and release updates:
-    the compiled run refuses the same ones (every counter equal) and agrees to rounding."""
+    the compiled run refuses the same ones and gives the same numbers."""
     _, _, batch, per = sampled_runs
     _same_run(batch, per)
     assert per.estimates[-1].rejected_updates > 100  # the gate did work here

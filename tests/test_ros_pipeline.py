@@ -95,9 +95,9 @@ def test_no_sample_lost_and_every_sample_reaches_the_estimator(ros_bag):
 def test_ros_and_offline_engines_agree(ros_bag, offline_bag):
     ros, offline = _estimates(ros_bag), _estimates(offline_bag)
     assert ros.shape == offline.shape == (N_SAMPLES, 10)
-    np.testing.assert_array_equal(ros[:, 0], offline[:, 0])  # same stamps
-    scale = np.abs(offline).max(axis=0) + 1e-300
-    assert np.max(np.abs(ros - offline) / scale) <= 1e-6
+    # the same filter arithmetic on both (the node's message path, the offline engine's
+    # compiled whole-run path: kalman_kernel), so the same estimates bit for bit
+    np.testing.assert_array_equal(ros, offline)
     (ros_states, ros_events), (off_states, off_events) = _detections(ros_bag), _detections(
         offline_bag)
     assert len(off_states) > 10
@@ -123,9 +123,7 @@ def test_replay_reproduces_estimates_and_detections(tmp_path, offline_bag, form)
     for topic in SENSOR_TOPICS:
         assert counts[topic] == N_SAMPLES
     replayed, recorded = _estimates(out), _estimates(offline_bag)
-    assert replayed.shape == recorded.shape
-    scale = np.abs(recorded).max(axis=0) + 1e-300
-    assert np.max(np.abs(replayed - recorded) / scale) <= 1e-9
+    np.testing.assert_array_equal(replayed, recorded)
     (states, events), (ref_states, ref_events) = _detections(out), _detections(offline_bag)
     np.testing.assert_allclose(states, ref_states, rtol=1e-9, atol=1e-9)
     assert events == ref_events
