@@ -825,7 +825,15 @@ class CreepForceEstimator:
         interval, the response bank's models at ``speed_mps`` — without touching the state."""
         rates = [r for name, r in self._rate.items() if name != "lateral_pseudo"]
         if rates:
-            self.discrete(1.0 / max(rates))
+            d = self.discrete(1.0 / max(rates))
+            if self._lean:  # load the compiled predict / update (on scratch copies)
+                xp, tmp, ph, x_new = self._work
+                x, p = self._x.copy(), self._p.copy()
+                self._kernel.predict(x, p, d.phi, d.gamma, np.zeros(d.gamma.shape[1]), d.qd,
+                                     xp, tmp)
+                name = next(iter(self._c_s))
+                self._kernel.scalar_update(x, p, self._c_s[name], self._rd[name], 0.0, True,
+                                           self.config.gating.nis_threshold, ph, x_new)
         if self.response_bank is not None and speed_mps > 1.0:
             self.response_bank.prepare(speed_mps)
 
