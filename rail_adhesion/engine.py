@@ -149,8 +149,9 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
     ``mode: sampled_data``, :meth:`~rail_adhesion.estimator.CreepForceEstimator.
     run_steady_state_batch` in ``mode: steady_state`` — when the run allows it: every message
     accepted by the fault guard as it is, uniform stamps (steady_state: no divergence reset).
-    It gives the estimates of the message-by-message path to rounding, the same counters
-    (tests/test_engine_batch.py); otherwise that path runs.
+    It gives the estimates of the message-by-message path — sampled_data bit for bit,
+    steady_state to rounding — and the same counters (tests/test_engine_batch.py); otherwise
+    that path runs.
     """
     from rail_adhesion.pipeline import EstimatorStage
 

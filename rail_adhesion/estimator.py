@@ -1317,8 +1317,9 @@ class CreepForceEstimator:
         deflection messages of each stamp — predict, the pseudo-measurement when due, the
         gated scalar updates with their book-keeping — compiled
         (:func:`rail_adhesion.kalman_kernel.sampled_data_run`) on inputs and auto-zeroed
-        readings formed over the run. The same numbers as the message path to rounding, the
-        same counters (tests/test_engine_batch.py). Needs a freshly reset filter, a uniform
+        readings formed over the run. The same numbers as the message path bit for bit (both
+        run the kernel's predict and scalar update) and the same counters
+        (tests/test_engine_batch.py). Needs a freshly reset filter, a uniform
         sample interval, every enabled block in ``readings``, finite values, and the blocks
         in message order (raises ValueError otherwise)."""
         if self.config.mode != "sampled_data" or self._kf is not None:
