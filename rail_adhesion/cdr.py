@@ -184,6 +184,17 @@ class MessageCodec:
                 packer.pack_into(buf, offset, *value)
         return bytes(buf)
 
+    def values_of(self, msg) -> tuple:
+        """The fields' values from a rosidl message object, as :meth:`decode` gives them from
+        its bytes (what a caller falls back to when ``decode`` refuses the layout)."""
+        out = []
+        for path in self.fields:
+            value = msg
+            for name in path.split("."):
+                value = getattr(value, name)
+            out.append(value if np.ndim(value) == 0 else tuple(value))
+        return tuple(out)
+
     def decode(self, data: bytes) -> tuple | None:
         """The fields' values from CDR bytes of the template's layout, else None."""
         if len(data) < self._end:

@@ -159,7 +159,7 @@ def estimate_message(out, t_ns: int):
 ESTIMATE_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm", "covariance",
                    "creepage_y", "creepage_x_left", "state", "state_variance", "nis", "nis_dof",
                    "response_log_likelihood", "response_nis", "healthy")
-#: the fields the detector reads (:func:`estimate_fields`)
+#: the fields the detector reads (:func:`estimate_inputs`)
 ESTIMATE_INPUT_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm",
                          "creepage_y", "creepage_x_left", "covariance",
                          "response_log_likelihood", "response_nis")
@@ -212,14 +212,6 @@ def adhesion_event_message(event) -> AdhesionEvent:
     msg.confidence = float(event.confidence)
     msg.min_slope_ratio = float(event.min_slope_ratio)
     return msg
-
-
-def estimate_fields(msg) -> tuple:
-    """The detector's inputs from a CreepForceEstimate message."""
-    return estimate_inputs((msg.header.stamp.sec, msg.header.stamp.nanosec, msg.chainage_m,
-                            msg.lateral_force_n, msg.yaw_moment_nm, msg.creepage_y,
-                            msg.creepage_x_left, msg.covariance, msg.response_log_likelihood,
-                            msg.response_nis))
 
 
 def estimate_inputs(values) -> tuple:

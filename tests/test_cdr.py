@@ -203,13 +203,21 @@ def test_message_codecs_encode_and_decode_the_node_conversions(pipeline_run):
             _same(deserialize_message(codec.encode(*st, *values), cls), expected)
             decoded = codec.decode(serialize_message(expected))
             assert decoded is not None, cls
+            # the fallback for another layout reads the same fields from the rosidl object
+            for got, want in zip(codec.values_of(expected), (*st, *values), strict=True):
+                assert np.array_equal(np.asarray(got, float), np.asarray(want, float),
+                                      equal_nan=True), (cls, got, want)
             for got, want in zip(decoded, (*st, *values), strict=True):
                 assert np.array_equal(np.asarray(got, float), np.asarray(want, float),
                                       equal_nan=True), (cls, got, want)
         # the detector's reader: the same inputs as from the deserialised message
         blob = serialize_message(rm.estimate_message(est.estimates[k], t_ns))
         got = rm.estimate_inputs(rm.estimate_input_codec().decode(blob))
-        want = rm.estimate_fields(deserialize_message(blob, CreepForceEstimate))
+        msg = deserialize_message(blob, CreepForceEstimate)
+        want = (msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, msg.chainage_m,
+                msg.lateral_force_n, msg.yaw_moment_nm, msg.creepage_y, msg.creepage_x_left,
+                ((msg.covariance[0], msg.covariance[1]), (msg.covariance[2], msg.covariance[3])),
+                tuple(msg.response_log_likelihood), tuple(msg.response_nis))
 
         def flat(t):
             return np.array([*t[:6], *np.ravel(t[6]), *t[7], *t[8]], dtype=float)

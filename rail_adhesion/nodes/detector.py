@@ -92,14 +92,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.received[topics.CREEP_FORCES.name] += 1
             values = self._codec.decode(data)
             if values is None:
-                msg = deserialize_message(data, CreepForceEstimate)
-                t_ns = rm.stamp_ns(msg.header)
-                fields = rm.estimate_fields(msg)
-            else:
-                t_ns = values[0] * 1_000_000_000 + values[1]
-                fields = rm.estimate_inputs(values)
+                values = self._codec.values_of(deserialize_message(data, CreepForceEstimate))
+            t_ns = values[0] * 1_000_000_000 + values[1]
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
-            t_s, x, f, m, s_y, s_x, cov, ll, nis = fields
+            t_s, x, f, m, s_y, s_x, cov, ll, nis = rm.estimate_inputs(values)
             if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
                 self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
                 self._publish([], t_ns)

@@ -97,23 +97,17 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.publisher = self.create_publisher(
                 CreepForceEstimate, topics.CREEP_FORCES.name, qos_profile("stream"))
             sensor_qos = qos_profile("sensor")
-            subs = (
-                (topics.POSITION.name, TrackPosition, POSITION,
-                 lambda m: (m.chainage_m, m.speed_mps)),
-                (topics.WHEELSET_IMU.name, Imu, WHEELSET_IMU,
-                 lambda m: (m.angular_velocity.z, m.linear_acceleration.y)),
-                (topics.BOGIE_IMU.name, Imu, BOGIE_IMU,
-                 lambda m: (m.angular_velocity.z, m.linear_acceleration.y)),
-                (topics.SUSPENSION.name, SuspensionDeflection, DEFLECTION,
-                 lambda m: (m.lateral_m, m.yaw_rad)),
-            )
+            subs = ((topics.POSITION.name, TrackPosition, POSITION),
+                    (topics.WHEELSET_IMU.name, Imu, WHEELSET_IMU),
+                    (topics.BOGIE_IMU.name, Imu, BOGIE_IMU),
+                    (topics.SUSPENSION.name, SuspensionDeflection, DEFLECTION))
             self.received = {}
-            for topic, cls, kind, fields in subs:
+            for topic, cls, kind in subs:
                 self.received[topic] = 0
-                # raw: the two readings are read from the CDR (cdr.MessageCodec); a message of
-                # another layout (another frame id) is deserialised instead
+                # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
+                # message of another layout (another frame id) is deserialised instead
                 self.create_subscription(
-                    cls, topic, self._callback(topic, kind, fields, cls, rm.reading_codec(topic)),
+                    cls, topic, self._callback(topic, kind, cls, rm.reading_codec(topic)),
                     sensor_qos, raw=True)
             self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
             self.reporter = StreamReporter(
@@ -127,17 +121,14 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.create_timer(0.05, self._check_end)
             self.reporter.publish()
 
-        def _callback(self, topic, kind, fields, cls, codec):
+        def _callback(self, topic, kind, cls, codec):
             def on_message(data):
                 self._arrival = time.monotonic()
                 values = codec.decode(data)
                 if values is None:
-                    msg = deserialize_message(data, cls)
-                    t_ns = rm.stamp_ns(msg.header)
-                    a, b = fields(msg)
-                else:
-                    sec, nanosec, a, b = values
-                    t_ns = sec * 1_000_000_000 + nanosec
+                    values = codec.values_of(deserialize_message(data, cls))
+                sec, nanosec, a, b = values
+                t_ns = sec * 1_000_000_000 + nanosec
                 self.received[topic] += 1
                 self.reporter.count(topic)
                 if (self._jump_ns is not None
