@@ -19,9 +19,6 @@ from rail_adhesion import ros_messages as rm
 from rail_adhesion.bag import BagWriter, write_run_info
 from rail_adhesion.engine import EstimateRecord, PipelineRun, SimulationRun, sample_stamps_ns
 
-_TRUTH_FIELDS = rm.TRUTH_FIELDS  # GroundTruth field ← TruthRecord column
-_WHEEL_FIELDS = rm.WHEEL_FIELDS
-
 
 def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
                      ) -> dict[str, list[bytes]]:
@@ -62,9 +59,9 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
         **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
         "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": track.curvature(x),
         "cant_rad": track.cant_rad(x)}, n)
-    columns = {**stamp, **{f: getattr(truth, c)[lo:hi] for f, c in _TRUTH_FIELDS.items()}}
+    columns = {**stamp, **{f: getattr(truth, c)[lo:hi] for f, c in rm.TRUTH_FIELDS.items()}}
     for side in ("left", "right"):
-        for f, c in _WHEEL_FIELDS.items():
+        for f, c in rm.WHEEL_FIELDS.items():
             columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))[lo:hi]
     template = rm.truth_message(0, truth.sample(lo)) if n > 0 else None
     out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n > 0
