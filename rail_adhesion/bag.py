@@ -141,10 +141,6 @@ class _TopicInfo(NamedTuple):
     type_hash: str
 
 
-#: messages written one by one that a bulk BagWriter collects before handing them over
-BULK_BATCH = 1024
-
-
 class BagWriter:
     """Write a rosbag2 directory ``DIR/metadata.yaml`` + ``DIR/<name>_0.mcap``.
 
@@ -158,9 +154,8 @@ class BagWriter:
 
     ``bulk=True`` writes through :class:`rail_adhesion.mcap_bulk.McapBulkWriter`, which lays
     out whole chunks from message columns (:meth:`write_columns`, :meth:`write_rows`: the
-    offline engine); messages written one by one (:meth:`write`: the recorder node) are
-    collected and handed over :data:`BULK_BATCH` at a time, at a flush and at close. The file
-    holds the same topics, messages and metadata either way.
+    offline engine) and from messages written one by one (:meth:`write`: the recorder node).
+    The file holds the same topics, messages and metadata either way.
     """
 
     def __init__(
@@ -210,7 +205,6 @@ class BagWriter:
         self._run_info: dict[str, str] = {}
         self._run_info_written: dict[str, str] = {}
         self._flush_ns = None if not flush_period_s else round(flush_period_s * 1e9)
-        self._batch: tuple[list, list, list, list] = ([], [], [], [])  # bulk: ch, t, seq, data
         self._chunk_first_ns: int | None = None
         self.flushes = 0
         self.closed = False
@@ -272,22 +266,13 @@ class BagWriter:
         channel_id = self._channels.get(topic_name)
         if channel_id is None:
             channel_id = self.add_topic(topic_name)
-        if self._bulk:
-            ch, t, seq, blobs = self._batch
-            ch.append(channel_id)
-            t.append(t_ns)
-            seq.append(self._sequence)
-            blobs.append(data)
-            if len(blobs) >= BULK_BATCH:
-                self._hand_over()
-        else:
-            self._writer.add_message(
-                channel_id=channel_id,
-                log_time=t_ns,
-                publish_time=t_ns,
-                data=data,
-                sequence=self._sequence,
-            )
+        self._writer.add_message(
+            channel_id=channel_id,
+            log_time=t_ns,
+            publish_time=t_ns,
+            data=data,
+            sequence=self._sequence,
+        )
         self._sequence += 1
         self._counts[topic_name] += 1
         if self._first_ns is None or t_ns < self._first_ns:
@@ -305,17 +290,9 @@ class BagWriter:
         process killed after this loses none of it)."""
         if self.closed:
             return
-        self._hand_over()
         self._writer.flush()  # mcap >= 1.2: finishes the open chunk, flushes the stream
         self._chunk_first_ns = None
         self.flushes += 1
-
-    def _hand_over(self) -> None:
-        """Bulk: the messages written one by one so far, to the MCAP writer (in order)."""
-        ch, t, seq, blobs = self._batch
-        if blobs:
-            self._writer.add_messages(ch, t, blobs, seq)
-            self._batch = ([], [], [], [])
 
     def commit_run_info(self) -> None:
         """Write the run information now (not only at close), so that a bag whose recorder
@@ -340,7 +317,6 @@ class BagWriter:
         """For every stamp k, one message per topic j (in ``topic_names`` order) with CDR
         ``rows[j][k]`` ((n, size) uint8 arrays, a message per row): the same as
         :meth:`write` per message in that order; laid out in whole chunks when bulk."""
-        self._hand_over()
         stamps = [int(t) for t in stamps_ns]
         c, n = len(topic_names), len(stamps)
         if len(rows) != c or any(len(r) != n for r in rows):
@@ -358,7 +334,6 @@ class BagWriter:
                       blobs: Sequence[bytes]) -> None:
         """Write message k = (topic_names[k], stamps_ns[k], blobs[k]) for every k, in order:
         the same as :meth:`write` per message; one call into the MCAP writer when bulk."""
-        self._hand_over()
         stamps = [int(t) for t in stamps_ns]
         if not len(topic_names) == len(stamps) == len(blobs):
             raise ValueError("topic_names, stamps_ns and blobs need one length")
@@ -437,7 +412,6 @@ class BagWriter:
     def close(self) -> None:
         if self.closed:
             return
-        self._hand_over()
         self.closed = True
         text = yaml.safe_dump(self.metadata(), sort_keys=False)
         self._writer.add_metadata("rosbag2", {"serialized_metadata": text})

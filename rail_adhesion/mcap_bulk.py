@@ -71,6 +71,10 @@ def _headers(ch, t, seq, sizes) -> np.ndarray:
 ZSTD_LEVEL = -1
 
 
+#: messages of single add_message calls taken into the pending columns at a time
+SINGLES_BATCH = 1024
+
+
 class McapBulkWriter:
     """Chunked MCAP written from message columns (module docstring)."""
 
@@ -93,6 +97,7 @@ class McapBulkWriter:
         self._end: int | None = None
         self._pending: list[tuple[np.ndarray, np.ndarray, np.ndarray, list[bytes]]] = []
         self._n_pending = 0
+        self._singles: tuple[list, list, list, list] = ([], [], [], [])  # add_message's
         self._offset = 0
 
     # -- records written as they come -------------------------------------------------------
@@ -137,13 +142,38 @@ class McapBulkWriter:
     # -- messages -----------------------------------------------------------------------------
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
                     sequence: int = 0) -> None:
+        """One message (the recorder node's case): collected in lists, taken into the pending
+        columns :data:`SINGLES_BATCH` at a time and whenever anything else is written, so a
+        message costs a few list appends."""
         if publish_time != log_time:
             raise ValueError("McapBulkWriter writes publish_time = log_time")
-        self.add_messages([channel_id], [log_time], [data], [sequence])
+        if channel_id not in self._channels:
+            raise ValueError(f"unregistered channel id(s) [{channel_id}]")
+        if log_time < 0:
+            raise ValueError("log times must be >= 0")
+        ch, t, seq, blobs = self._singles
+        ch.append(channel_id)
+        t.append(log_time)
+        seq.append(sequence)
+        blobs.append(data)
+        if len(blobs) >= SINGLES_BATCH:
+            self._take_singles()
+            if self._n_pending >= 4096:
+                self._write_chunks(final=False)
+
+    def _take_singles(self) -> None:
+        """The messages of :meth:`add_message` so far, into the pending columns, in order."""
+        ch, t, seq, blobs = self._singles
+        if blobs:
+            self._singles = ([], [], [], [])
+            self._pending.append((np.asarray(ch, dtype=np.uint16), np.asarray(t, dtype=np.int64),
+                                  np.asarray(seq, dtype=np.uint32), blobs))
+            self._n_pending += len(blobs)
 
     def add_messages(self, channel_ids: Sequence[int], log_times: Sequence[int],
                      blobs: Sequence[bytes], sequences: Sequence[int]) -> None:
         """Append messages (publish time = log time), in this order, to the data section."""
+        self._take_singles()
         ch = np.asarray(channel_ids, dtype=np.uint16)
         t = np.asarray(log_times, dtype=np.int64)
         seq = np.asarray(sequences, dtype=np.uint32)
@@ -168,6 +198,7 @@ class McapBulkWriter:
         self._stream.flush()
 
     def _write_chunks(self, final: bool) -> None:
+        self._take_singles()
         if not self._pending:
             return
         ch = np.concatenate([p[0] for p in self._pending])

@@ -180,7 +180,8 @@ def test_bulk_bag_written_message_by_message_with_flushes(tmp_path):
     a copy taken right after a flush — a recorder killed there — recovers every message
     written before it."""
     from rail_adhesion import topics
-    from rail_adhesion.bag import BULK_BATCH, BagReader, BagWriter, recover_bag
+    from rail_adhesion.bag import BagReader, BagWriter, recover_bag
+    from rail_adhesion.mcap_bulk import SINGLES_BATCH as BULK_BATCH
 
     rng = np.random.default_rng(2)
     names = [topics.WHEELSET_IMU.name, topics.POSITION.name, topics.CREEP_FORCES.name]
