@@ -1045,25 +1045,33 @@ class Simulator:
         """Integrate the remaining samples and return them as a :class:`TruthRecord`.
 
         ``progress`` is called with the fraction done (0..1) after each chunk."""
+        return self.take(self.n_samples - self._k, progress)
+
+    def take(self, n: int, progress: Callable[[float], None] | None = None) -> TruthRecord:
+        """The next ``n`` samples (fewer at the end of the run) as a :class:`TruthRecord`:
+        what :meth:`step` would return one by one, as columns (the compiled path slices its
+        chunk arrays, with no per-sample objects)."""
+        end = min(self._k + max(int(n), 0), self.n_samples)
         if not self._core.compiled:
             samples = []
             every = max(1, self.n_samples // 50)
-            for sample in self:
-                samples.append(sample)
+            while self._k < end:
+                samples.append(self._advance())
                 if progress is not None and self._k % every == 0:
                     progress(self._k / self.n_samples)
             return TruthRecord.from_samples(samples)
         parts = []
-        while self._k < self.n_samples:
+        while self._k < end:
             k = self._k
             if not self._chunk_start <= k < self._chunk_end:
                 self._build_chunk(k)
-            i = k - self._chunk_start
+            i, j = k - self._chunk_start, min(end, self._chunk_end) - self._chunk_start
             states, detail = self._chunk_arrays
-            parts.append((self._times[k:self._chunk_end], states[i:], detail[i:],
-                          [c[i:] for c in self._chunk_columns]))
-            self._k = self._chunk_end
-            self._x = self._x_after_chunk
+            parts.append((self._times[k:k + j - i], states[i:j], detail[i:j],
+                          [c[i:j] for c in self._chunk_columns]))
+            self._k = self._chunk_start + j
+            self._x = (self._x_after_chunk if self._k == self._chunk_end
+                       else tuple(states[j].tolist()))
             if progress is not None:
                 progress(self._k / self.n_samples)
         return _record_from_chunks(parts, self.speed_mps)

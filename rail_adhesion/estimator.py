@@ -25,7 +25,7 @@ import itertools
 import math
 from bisect import bisect_right
 from collections import OrderedDict
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -1142,35 +1142,49 @@ class CreepForceEstimator:
         """Several blocks with one time stamp (e.g. one IMU message): sequential scalar
         updates, which equal the joint update for independent noise. The returned NIS is the
         sum (= the joint NIS) with dof = number of readings; ``sensor`` joins the names."""
+        return self.process_stamp((readings,), t_s, chainage_m, speed_mps, accel_mps2)
+
+    def process_stamp(self, messages: Sequence[Mapping[str, float]], t_s: float,
+                      chainage_m: float, speed_mps: float, accel_mps2: float = 0.0
+                      ) -> CreepForceEstimate | None:
+        """The readings of every message of one time stamp, message by message in order:
+        the numbers of :meth:`process_many` on each message in turn (one predict, the
+        pseudo-measurement when due, the blocks' updates in order), with one output — the
+        last message's innovations, NIS (its sum) and names — instead of one per message.
+        A reset anywhere in the stamp is reported on that output."""
         if not self._finite_stamp(t_s, chainage_m, speed_mps, accel_mps2):
             return None
         inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
-        if inputs is None or not readings:
+        if inputs is None:
+            return None
+        messages = [m for m in messages if m]
+        if not messages:
             return None
         cal = self.calibration
         zone = cal.in_zone(chainage_m)
         inputs_eff = self._effective(inputs)
         apply = self._apply
-        innovations = []
-        nis_sum, dof_sum = 0, 0
         bank = self.response_bank
         if bank is not None and self._bank_t != t_s:
             self._bank_t, self._bank_z = t_s, {}
-        for name, z in readings.items():
-            z = float(z)
-            if math.isfinite(z):
-                z = cal.correct(name, z, t_s, chainage_m, speed_mps, zone)
-            nu, nis, dof = apply(name, z, inputs_eff)
-            innovations.append(nu)
-            nis_sum += nis
-            dof_sum += dof
-            if bank is not None:
-                self._bank_z[name] = z
+        for readings in messages:
+            innovations = []
+            nis_sum, dof_sum = 0, 0
+            for name, z in readings.items():
+                z = float(z)
+                if math.isfinite(z):
+                    z = cal.correct(name, z, t_s, chainage_m, speed_mps, zone)
+                nu, nis, dof = apply(name, z, inputs_eff)
+                innovations.append(nu)
+                nis_sum += nis
+                dof_sum += dof
+                if bank is not None:
+                    self._bank_z[name] = z
         response = None
         if bank is not None and len(self._bank_z) == len(BANK_SENSORS):
             response = bank.update(t_s, [self._bank_z[s] for s in BANK_SENSORS], inputs_eff)
             self._bank_z = {}
-        return self._output("+".join(readings), np.array(innovations), nis_sum, dof_sum,
+        return self._output("+".join(messages[-1]), np.array(innovations), nis_sum, dof_sum,
                             inputs_eff, t_s, chainage_m, response)
 
     # -- batch steady-state path (offline) -----------------------------------------------------
@@ -1313,7 +1327,7 @@ class CreepForceEstimator:
     def run_sampled_data_batch(self, t_s, chainage_m, speed_mps,
                                readings: Mapping[str, Any]) -> BatchEstimate:
         """The whole run at once in ``mode: sampled_data`` (numpy backend): the per-sample
-        sequence of :meth:`process_many` for the wheelset IMU, suspended-mass IMU and
+        sequence of :meth:`process_stamp` for the wheelset IMU, suspended-mass IMU and
         deflection messages of each stamp — predict, the pseudo-measurement when due, the
         gated scalar updates with their book-keeping — compiled
         (:func:`rail_adhesion.kalman_kernel.sampled_data_run`) on inputs and auto-zeroed
@@ -1344,7 +1358,7 @@ class CreepForceEstimator:
          _, p_end, n_updates) = sampled_data_run(
             *(np.ascontiguousarray(a, dtype=np.float64) for a in (
                 self._x, self._p, p_init, d.phi, d.gamma, d.qd, u_mid, rows, r, z_eff.T)),
-            np.array(group, dtype=np.int64), len(names) if pseudo else -1,
+            len(names) if pseudo else -1,
             np.ascontiguousarray(due, dtype=np.bool_),
             np.ascontiguousarray(z_p if pseudo else np.zeros(n), dtype=np.float64),
             bool(gate.enabled), float(gate.nis_threshold),

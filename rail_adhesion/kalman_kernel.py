@@ -1,7 +1,7 @@
 """Compiled sampled-data Kalman filter over a whole recorded run (domain.md §7.5b).
 
 The offline engine's batch path for ``mode: sampled_data``: for a clean, uniformly sampled
-stream the per-message path (:meth:`CreepForceEstimator.process_many` for the wheelset IMU,
+stream the per-message path (:meth:`CreepForceEstimator.process_stamp` on the wheelset IMU,
 suspended-mass IMU and deflection messages of each stamp) reduces to a fixed sequence per
 sample — predict, the 50 Hz pseudo-measurement when due, five scalar updates behind the gate —
 whose inputs (auto-zeroed readings, track inputs, z − D u) are formed for the whole run with
@@ -181,20 +181,20 @@ def _update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutiv
 
 
 @numba.njit(cache=True, nogil=True)
-def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, group, pseudo_row,
-                     due, z_pseudo, gate_on, threshold, max_consecutive, window, ratio,
+def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, pseudo_row, due,
+                     z_pseudo, gate_on, threshold, max_consecutive, window, ratio,
                      var_limit, check_interval, fy, mz):
     """The filter over n samples from (x0, P0), scaled units.
 
     ``u_mid`` (n−1, 3): inputs of the predict to each sample; ``c``, ``r``: the blocks' C̃
     rows and R_d (the readings' blocks in message order, then the pseudo block at
-    ``pseudo_row`` or −1 without one); ``z_eff`` (n, m): readings minus D u; ``group`` (m,):
-    the message (0, 1, …) each reading arrives with; ``due``/``z_pseudo`` (n,): the
-    pseudo-measurement's schedule and value, applied before the first message's readings.
+    ``pseudo_row`` or −1 without one); ``z_eff`` (n, m): readings minus D u; ``due``/
+    ``z_pseudo`` (n,): the pseudo-measurement's schedule and value, applied before the
+    stamp's first reading.
 
     Returns per sample, after its last message: x (n, dim), diag P (n, dim), P's force block
     (n, 2, 2), and per reading block ν, NIS, applied (n, m); the cumulative refused updates,
-    PSD repairs and resets (n,) and whether the last message's output reports a reset; then
+    PSD repairs and resets (n,) and whether the stamp's output reports a reset; then
     the final x, P.
     """
     n, m = z_eff.shape
@@ -223,18 +223,11 @@ def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, group, 
     for k in range(n):
         if k > 0:
             predict(x, p, phi, gamma, u_mid[k - 1], qd, xp, tmp)
-        g_prev = -1
+        if pseudo_row >= 0 and due[k]:  # before the stamp's first reading (_advance)
+            _update(x, p, c[pseudo_row], r[pseudo_row], z_pseudo[k], pseudo_row, p_init, fy,
+                    mz, gate_on, threshold, max_consecutive, window, ratio, var_limit,
+                    check_interval, consecutive, released, counters, window_nis, ph, x_new)
         for b in range(m):
-            g = group[b]
-            if g != g_prev:
-                if g_prev >= 0:  # the previous message's output reported any pending reset
-                    counters[_RESET_PENDING] = 0
-                if g_prev < 0 and pseudo_row >= 0 and due[k]:
-                    _update(x, p, c[pseudo_row], r[pseudo_row], z_pseudo[k], pseudo_row,
-                            p_init, fy, mz, gate_on, threshold, max_consecutive, window, ratio,
-                            var_limit, check_interval, consecutive, released, counters,
-                            window_nis, ph, x_new)
-                g_prev = g
             nu, q, ok = _update(x, p, c[b], r[b], z_eff[k, b], b, p_init, fy, mz, gate_on,
                                 threshold, max_consecutive, window, ratio, var_limit,
                                 check_interval, consecutive, released, counters, window_nis,
@@ -242,7 +235,7 @@ def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, group, 
             innov[k, b] = nu
             nis[k, b] = q
             applied[k, b] = ok
-        reset_flag[k] = counters[_RESET_PENDING] != 0  # reported by the last message's output
+        reset_flag[k] = counters[_RESET_PENDING] != 0  # reported on the stamp's output
         counters[_RESET_PENDING] = 0
         for i in range(dim):
             xs[k, i] = x[i]

@@ -101,34 +101,68 @@ class EstimatorStage:
         self.restarts += 1
 
     def feed(self, message: SensorMessage) -> CreepForceEstimate | None:
-        self.received[message.kind] += 1
-        verdict = self.guard.check(message.kind, message.t_ns, message.a, message.b)
-        if verdict.restart:
-            self.reset()
-        if not verdict.accept:
-            self.rejected[message.kind] += 1
+        """One message; the estimate after it (see :meth:`feed_group`)."""
+        return self.feed_group((message,))
+
+    def feed_group(self, messages) -> CreepForceEstimate | None:
+        """All messages of one time stamp, in order; the estimate after the last of them.
+
+        The guard checks each message; the readings it lets through go to the filter
+        together (:meth:`CreepForceEstimator.process_stamp`: the numbers of applying them
+        message by message, one output). A restart, a position message or a change of the
+        chainage they are taken at applies what was collected before it first."""
+        estimate = None
+        stamp: list[tuple[int, dict[str, float]]] = []  # (kind, readings) to apply together
+        at = (math.nan, math.nan, 0)  # the chainage, speed and stamp they are taken at
+        for message in messages:
+            kind = message.kind
+            self.received[kind] += 1
+            verdict = self.guard.check(kind, message.t_ns, message.a, message.b)
+            if verdict.restart:
+                estimate = self._apply(stamp, *at) or estimate
+                self.reset()
+            if not verdict.accept:
+                self.rejected[kind] += 1
+                continue
+            if kind == POSITION:
+                estimate = self._apply(stamp, *at) or estimate
+                self.chainage_m, self.speed_mps = message.a, message.b
+                self._position_ns = message.t_ns
+                self.applied[POSITION] += 1
+                continue
+            if math.isnan(self.chainage_m):
+                continue  # no position yet: the track inputs are unknown
+            readings = self._readings(message, verdict.valid)
+            if not readings:
+                if verdict.faults:
+                    self.rejected[kind] += 1
+                continue
+            chainage_m = self.chainage_m
+            if self.guard.position_stale(message.t_ns) is not None:
+                # odometry in a gap: dead-reckon from the last speed (clean streams never get
+                # here)
+                chainage_m += self.speed_mps * (message.t_ns - self._position_ns) * 1e-9
+            where = (chainage_m, self.speed_mps, message.t_ns)
+            if stamp and where != at:
+                estimate = self._apply(stamp, *at) or estimate
+            at = where
+            stamp.append((kind, readings))
+        return self._apply(stamp, *at) or estimate
+
+    def _apply(self, stamp: list, chainage_m: float, speed_mps: float, t_ns: int
+               ) -> CreepForceEstimate | None:
+        """Give the collected readings of one stamp to the filter (and empty ``stamp``)."""
+        if not stamp:
             return None
-        if message.kind == POSITION:
-            self.chainage_m, self.speed_mps = message.a, message.b
-            self._position_ns = message.t_ns
-            self.applied[POSITION] += 1
-            return None
-        if math.isnan(self.chainage_m):
-            return None  # no position yet: the track inputs are unknown
-        readings = self._readings(message, verdict.valid)
-        if not readings:
-            if verdict.faults:
-                self.rejected[message.kind] += 1
-            return None
-        chainage_m = self.chainage_m
-        if self.guard.position_stale(message.t_ns) is not None:
-            # odometry in a gap: dead-reckon from the last speed (clean streams never get here)
-            chainage_m += self.speed_mps * (message.t_ns - self._position_ns) * 1e-9
+        kinds = [kind for kind, _ in stamp]
+        messages = [readings for _, readings in stamp]
+        stamp.clear()
         try:
-            estimate = self.estimator.process_many(readings, message.t_ns * 1e-9, chainage_m,
-                                                   self.speed_mps)
+            estimate = self.estimator.process_stamp(messages, t_ns * 1e-9, chainage_m,
+                                                    speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            # a reading the filter could not use: drop it and restart cleanly, never crash
+            # a reading the filter could not use: drop the stamp's readings and restart
+            # cleanly, never crash
             self.errors += 1
             self.last_error = f"{type(exc).__name__}: {exc}"
             self.reset()
@@ -137,7 +171,8 @@ class EstimatorStage:
             return None
         estimate = self._finite(estimate)
         if estimate is not None:
-            self.applied[message.kind] += 1
+            for kind in kinds:
+                self.applied[kind] += 1
         return estimate
 
     def _finite(self, e: CreepForceEstimate) -> CreepForceEstimate | None:
@@ -155,15 +190,6 @@ class EstimatorStage:
             e, creepage_lateral=e.creepage_lateral if math.isfinite(e.creepage_lateral) else 0.0,
             creepage_longitudinal_left=(e.creepage_longitudinal_left
                                         if math.isfinite(e.creepage_longitudinal_left) else 0.0))
-
-    def feed_group(self, messages) -> CreepForceEstimate | None:
-        """All messages of one time stamp, in order; the estimate after the last of them."""
-        estimate = None
-        for message in messages:
-            out = self.feed(message)
-            if out is not None:
-                estimate = out
-        return estimate
 
 
 def stamp_groups(messages) -> Iterator[list[SensorMessage]]:

@@ -28,10 +28,12 @@ def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
 
 
 def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
-                    lo: int = 0, hi: int | None = None) -> dict[str, np.ndarray]:
+                    lo: int = 0, hi: int | None = None, with_truth: bool = True
+                    ) -> dict[str, np.ndarray]:
     """:func:`simulation_blobs` as one (m, size) uint8 array per topic (a message per row),
-    for samples ``lo``..``hi``-1 (default: all)."""
-    truth, var = run.truth, run.sensor_variances
+    for samples ``lo``..``hi``-1 (default: all); without the ground truth if not ``with_truth``.
+    The simulator node publishes these rows too."""
+    var = run.sensor_variances
     track = run.scenario.track
     t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
     hi = len(t_ns) if hi is None else hi
@@ -59,6 +61,9 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
         **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
         "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": track.curvature(x),
         "cant_rad": track.cant_rad(x)}, n)
+    if not with_truth:
+        return out
+    truth = run.truth
     columns = {**stamp, **{f: getattr(truth, c)[lo:hi] for f, c in rm.TRUTH_FIELDS.items()}}
     for side in ("left", "right"):
         for f, c in rm.WHEEL_FIELDS.items():

@@ -56,29 +56,31 @@ class _Graph:
     def spin(self, producer, recorder, total: int, timeout_s: float, progress) -> float:
         """Spin until the recorder has closed its bag; progress = producer.published / total.
         Returns the seconds it took."""
-        from rail_adhesion.nodes._common import make_executor
+        from rail_adhesion.nodes._common import make_executor, spin_until
 
         executor = make_executor(self.context)
         for node in self.nodes:
             executor.add_node(node)
         start = time.monotonic()
-        deadline = start + timeout_s
-        last = -1.0
+        last = [-1.0]
+
+        def finished() -> bool:
+            if progress is not None and total:
+                fraction = producer.published / total
+                if fraction - last[0] >= 0.02:
+                    last[0] = fraction
+                    progress(min(fraction, 0.999))
+            return recorder.done or (producer.done and not producer.running)
+
         try:
-            while not recorder.done and time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=0.05)
-                if producer.done and not producer.running:
-                    raise RuntimeError(f"{producer.get_name()} gave up waiting for its consumers")
-                if progress is not None and total:
-                    fraction = producer.published / total
-                    if fraction - last >= 0.02:
-                        last = fraction
-                        progress(min(fraction, 0.999))
+            spin_until(executor, recorder, finished, timeout_s)
         finally:
             for node in self.nodes:
                 executor.remove_node(node)
             executor.shutdown()
         if not recorder.done:
+            if producer.done and not producer.running:
+                raise RuntimeError(f"{producer.get_name()} gave up waiting for its consumers")
             raise TimeoutError(f"the run did not finish within {timeout_s:.0f} s")
         if progress is not None:
             progress(1.0)

@@ -168,6 +168,14 @@ class ReferenceEstimator(CreepForceEstimator):
             innovation=np.concatenate([o.innovation for o in outs]),
             reset=any(o.reset for o in outs))
 
+    def process_stamp(self, messages, t_s, chainage_m, speed_mps, accel_mps2=0.0):
+        """process_many on each message in turn; the last output, any reset reported."""
+        outs = [self.process_many(m, t_s, chainage_m, speed_mps, accel_mps2) for m in messages]
+        outs = [o for o in outs if o is not None]
+        if not outs:
+            return None
+        return dataclasses.replace(outs[-1], reset=any(o.reset for o in outs))
+
     def _ref_output(self, sensor, nu, nis, dof, inputs, t_s, chainage_m):
         s = self._scales
         p = self._p

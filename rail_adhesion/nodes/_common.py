@@ -516,6 +516,39 @@ def make_executor(context):
         return SingleThreadedExecutor(context=context)
 
 
+def spin_until(executor, node, done: Callable[[], bool], timeout_s: float | None = None,
+               period_s: float = 0.05) -> bool:
+    """Spin ``executor`` in its own loop until ``done()`` (checked by a timer on ``node`` every
+    ``period_s``) or the timeout; True if ``done()`` was met.
+
+    The executor's own loop, not ``spin_once`` calls from Python: the EventsExecutor then
+    dispatches every message in C++, which leaves only the callbacks themselves in Python (a
+    ``spin_once`` round trip costs a few µs per message, at eleven deliveries per sample).
+    ``done()`` must not raise; Python signal handlers run at the latest at its next check.
+    """
+    from rclpy.task import Future
+
+    finished = Future()
+    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+
+    def check() -> None:
+        if finished.done():
+            return
+        if done():
+            finished.set_result(True)
+        elif deadline is not None and time.monotonic() > deadline:
+            finished.set_result(False)
+
+    timer = node.create_timer(period_s, check)
+    try:
+        check()
+        while not finished.done() and node.context.ok():
+            executor.spin_until_future_complete(finished, timeout_sec=period_s * 4)
+    finally:
+        node.destroy_timer(timer)
+    return bool(finished.done() and finished.result())
+
+
 def spin_nodes(context, nodes: Sequence, until: Callable[[], bool] | None = None,
                timeout_s: float | None = None) -> bool:
     """Spin ``nodes`` on one executor until ``until()`` (or every node's ``done``), a signal,
@@ -531,24 +564,24 @@ def spin_nodes(context, nodes: Sequence, until: Callable[[], bool] | None = None
         stop["signal"] = True
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+    reached = {"done": False}
     done = until or (lambda: all(getattr(n, "done", False) for n in nodes))
-    reached = False
+
+    def finished() -> bool:
+        if stop["signal"] or not rclpy.ok(context=context):
+            return True
+        reached["done"] = bool(done())
+        return reached["done"]
+
     try:
-        while rclpy.ok(context=context) and not stop["signal"]:
-            if done():
-                reached = True
-                break
-            if deadline is not None and time.monotonic() > deadline:
-                break
-            executor.spin_once(timeout_sec=0.05)
+        spin_until(executor, nodes[0], finished, timeout_s)
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
         for node in nodes:
             executor.remove_node(node)
         executor.shutdown()
-    return reached
+    return reached["done"]
 
 
 def spin_node(make_node: Callable, args: Sequence[str] | None = None) -> int:

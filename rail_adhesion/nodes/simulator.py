@@ -24,6 +24,11 @@ from rail_adhesion.nodes._common import (
 )
 
 NODE_NAME = "simulator"
+#: samples integrated and encoded at a time: at max pace a block long enough to amortise the
+#: vectorised work; at real-time pace a short one (≈ 1 ms of work), so the sensors still go
+#: out evenly
+BLOCK_MAX = 1024
+BLOCK_REALTIME = 16
 
 
 def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
@@ -35,10 +40,17 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
     from rail_adhesion import ros_messages as rm
     from rail_adhesion import topics
-    from rail_adhesion.cdr import stamp_values
+    from rail_adhesion.cdr import split_blobs
     from rail_adhesion.dynamics import Simulator
+    from rail_adhesion.engine import SimulationRun
+    from rail_adhesion.recording import simulation_rows
+    from rail_adhesion.ros_time import seconds_to_ns_array
     from rail_adhesion.scenario import load_scenario
     from rail_adhesion.sensors import SensorSuite
+
+    # published per sample in this order (the truth last, when it is published)
+    ORDER = (topics.POSITION.name, topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name,
+             topics.SUSPENSION.name, topics.GROUND_TRUTH.name)
 
     class SimulatorNode(Node):
         def __init__(self):
@@ -72,20 +84,13 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if p["publish_truth"]:
                 self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
                     GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
-            # each sample's messages are encoded field by field into fixed templates
-            # (cdr.MessageCodec; ros_messages' builders give the same contents)
-            var = self.var
-            self.codecs = {
-                topics.POSITION.name: rm.position_codec(
-                    self.track, var["odometry_chainage"], var["odometry_speed"]),
-                topics.WHEELSET_IMU.name: rm.imu_codec(
-                    rm.FRAME_WHEELSET, var["wheelset_gyro"], var["wheelset_accelerometer"]),
-                topics.BOGIE_IMU.name: rm.imu_codec(
-                    rm.FRAME_BOGIE, var["bogie_gyro"], var["bogie_accelerometer"]),
-                topics.SUSPENSION.name: rm.deflection_codec(
-                    var["suspension_lateral_deflection"], var["suspension_yaw_deflection"]),
-            }
-            self.truth_codec = None  # built from the first sample
+            # samples are integrated, read and encoded a block at a time — the offline
+            # recorder's arrays and rows (recording.simulation_rows), so both engines send the
+            # same bytes — and published one sample at a time
+            self.block = BLOCK_MAX if p["pace"] == "max" else BLOCK_REALTIME
+            self._order = [name for name in ORDER if name in self.pub]
+            self._pending: list = []  # (t_ns, blobs in _order) of the block not yet published
+            self._next = 0
             self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
             self.clock_every = (max(1, round(p["clock_period_s"] * self.sim.rate_hz))
                                 if p["clock_period_s"] > 0 else 0)
@@ -109,9 +114,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if self.done:
                 return
             if not self.running:
-                # the first chunk (and the compiled loop) before the clock starts; here, not in
+                # the first block (and the compiled loop) before the clock starts; here, not in
                 # __init__, so that a SIGTERM meanwhile still ends the node cleanly
-                self.sim.prepare()
+                if not self._pending:
+                    self._fill()
                 phase = self.phase.start(self.pub)
                 if phase == ProducerPhase.RUNNING:
                     self.running = True
@@ -124,7 +130,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                         f"{self.p['start_timeout_s']} s; giving up")
                     self.done = True
                 return
-            if self.sim.done:
+            if self.published >= self.sim.n_samples:
                 self._linger()
                 return
             # Both paces keep within lead_s of the slowest consumer (nothing is ever dropped
@@ -133,7 +139,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if self.p["pace"] == "realtime":
                 sim_time = (time.monotonic() - self.phase.started) * self.p["real_time_factor"]
             for _ in range(self.p["batch"]):
-                if (self.sim.done or self._next_time() > sim_time
+                if (self.published >= self.sim.n_samples or self._next_time() > sim_time
                         or not self._may_publish()):
                     break
                 self._publish_one()
@@ -148,30 +154,25 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             t_ns = rm.seconds_to_ns(self._next_time())
             return not self.monitor.behind(self.consumers, t_ns, self.lead_ns)
 
+        def _fill(self) -> None:
+            """The next block: integrate, read the sensors, encode every topic's messages."""
+            truth = self.sim.take(self.block)
+            run = SimulationRun(self.scenario, truth, self.sensors.measure(truth), self.var)
+            t_ns = seconds_to_ns_array(truth.t_s).tolist()
+            rows = simulation_rows(run, t_ns, with_truth=topics.GROUND_TRUTH.name in self.pub)
+            blobs = [split_blobs(rows[name]) for name in self._order]
+            self._pending = list(zip(t_ns, zip(*blobs, strict=True), strict=True))
+            self._next = 0
+
         def _publish_one(self) -> None:
-            sample = self.sim.step()
-            r = self.sensors.sample(sample)
-            t_ns = rm.seconds_to_ns(sample.t_s)
-            st = stamp_values(t_ns)
-            pub, codecs = self.pub, self.codecs
-            x = r["odometry_chainage"]
-            pub[topics.POSITION.name].publish(codecs[topics.POSITION.name].encode(
-                *st, x, r["odometry_speed"], *rm.position_track_values(x, self.track)))
-            pub[topics.WHEELSET_IMU.name].publish(codecs[topics.WHEELSET_IMU.name].encode(
-                *st, r["wheelset_gyro"], r["wheelset_accelerometer"]))
-            pub[topics.BOGIE_IMU.name].publish(codecs[topics.BOGIE_IMU.name].encode(
-                *st, r["bogie_gyro"], r["bogie_accelerometer"]))
-            pub[topics.SUSPENSION.name].publish(codecs[topics.SUSPENSION.name].encode(
-                *st, r["suspension_lateral_deflection"], r["suspension_yaw_deflection"]))
-            for topic in (topics.POSITION, topics.WHEELSET_IMU, topics.BOGIE_IMU,
-                          topics.SUSPENSION):
-                self.reporter.count(topic.name, t_ns)
-            if topics.GROUND_TRUTH.name in pub:
-                if self.truth_codec is None:
-                    self.truth_codec = rm.truth_codec(sample)
-                pub[topics.GROUND_TRUTH.name].publish(
-                    self.truth_codec.encode(*st, *rm.truth_values(sample)))
-                self.reporter.count(topics.GROUND_TRUTH.name, t_ns)
+            if self._next >= len(self._pending):
+                self._fill()
+            t_ns, blobs = self._pending[self._next]
+            self._next += 1
+            pub, count = self.pub, self.reporter.count
+            for name, data in zip(self._order, blobs, strict=True):
+                pub[name].publish(data)
+                count(name, t_ns)
             if self.clock_every and self.published % self.clock_every == 0:
                 self.clock.publish(Clock(clock=rm.stamp(t_ns)))
             self.published += 1
