@@ -452,6 +452,23 @@ def test_batch_equals_step_by_step(vehicle):
     np.testing.assert_allclose(np.diff(batch.t_s), 1 / 250.0, rtol=1e-9)
 
 
+def test_take_in_blocks_equals_the_whole_run(vehicle):
+    """take(n) in blocks of any length (across chunk boundaries, mixed with step()) returns
+    the samples of one run()."""
+    track = _tct()
+    adh = AdhesionMap("dry", [(70.0, 90.0, "low")])
+    whole = Simulator(vehicle, track, adh, V, rate_hz=250.0).run()
+    sim = Simulator(vehicle, track, adh, V, rate_hz=250.0, chunk_samples=97)
+    parts, sizes = [], iter([1, 13, 200, 96, 97, 0, 5])
+    while not sim.done:
+        size = next(sizes, 150)
+        parts.append(TruthRecord.from_samples([sim.step()]) if size == 5 else sim.take(size))
+    assert sim.take(10).t_s.size == 0  # nothing left
+    for f in fields(TruthRecord):
+        np.testing.assert_array_equal(
+            np.concatenate([getattr(p, f.name) for p in parts]), getattr(whole, f.name), f.name)
+
+
 def test_record_fields_match_sample_fields():
     assert tuple(f.name for f in fields(TruthRecord)) == TruthSample._fields
 

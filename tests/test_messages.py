@@ -123,3 +123,18 @@ def test_nonfinite_fields_finds_scalars_and_arrays_except_documented_nan():
     s.probabilities[2] = float("nan")
     assert nonfinite_fields(s) == ["probabilities"]
     assert nonfinite_fields(s, allowed=frozenset()) == ["slope_ratio_lateral", "probabilities"]
+
+
+def test_nonfinite_values_screens_and_names_the_bad_fields():
+    from rail_adhesion.nodes._common import nonfinite_values
+
+    nan, inf = float("nan"), float("inf")
+    names = ("chainage_m", "state", "nis_dof", "response_nis", "healthy")
+    assert nonfinite_values(names, (1.0, [1.0, 2.0], 3, [nan], True)) == []
+    assert nonfinite_values(names, (nan, [1.0, 2.0], 3, [nan], True)) == ["chainage_m"]
+    assert nonfinite_values(names, (1.0, [1.0, -inf], 3, [0.0], True)) == ["state"]
+    assert nonfinite_values(names, (inf, [nan, 2.0], 3, [0.0], False)) == ["chainage_m", "state"]
+    # finite numbers whose sum overflows are still finite
+    assert nonfinite_values(names, (1.7e308, [1.7e308, 1.7e308], 3, [0.0], True)) == []
+    assert nonfinite_values(names, (1.0, [nan], 3, [nan], True),
+                            allowed=frozenset()) == ["state", "response_nis"]

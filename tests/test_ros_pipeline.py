@@ -105,6 +105,20 @@ def test_ros_and_offline_engines_agree(ros_bag, offline_bag):
     assert ros_events == off_events
 
 
+def test_simulator_node_sends_the_offline_recorders_bytes(ros_bag, offline_bag):
+    """Both engines encode the simulation topics with recording.simulation_rows: every sensor,
+    position and ground-truth message is the same bytes, sample for sample."""
+    names = [*SENSOR_TOPICS, "/sim/ground_truth"]
+    ros = {t: [] for t in names}
+    offline = {t: [] for t in names}
+    for path, out in ((ros_bag, ros), (offline_bag, offline)):
+        for topic, t_ns, data in BagReader(path).raw(names):
+            out[topic].append((t_ns, bytes(data)))
+    for topic in names:
+        assert len(ros[topic]) == N_SAMPLES, topic
+        assert sorted(ros[topic]) == sorted(offline[topic]), topic
+
+
 def test_bag_carries_its_scenario(ros_bag, offline_bag):
     for bag in (ros_bag, offline_bag):
         info = read_run_info(bag)

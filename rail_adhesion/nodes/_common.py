@@ -375,11 +375,33 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     return bad
 
 
+_checked_cache: dict[tuple, tuple[tuple[int, ...], tuple[int, ...]]] = {}
+
+
 def nonfinite_values(names, values, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     """:func:`nonfinite_fields` on field values (``names[i]`` ↔ ``values[i]``, floats or
-    sequences of floats) before they are encoded; integers and flags are skipped."""
+    sequences of floats) before they are encoded; integers and flags are skipped.
+
+    Screened first by one sum of the checked numbers (finite unless one of them is NaN/±inf
+    or the sum overflows); only then field by field."""
     import math
 
+    key = (tuple(names), allowed)
+    checked = _checked_cache.get(key)
+    if checked is None:
+        kinds = [(i, isinstance(v, float)) for i, (n, v) in enumerate(zip(names, values,
+                                                                           strict=True))
+                 if n not in allowed and not isinstance(v, bool | int)]
+        checked = _checked_cache[key] = (tuple(i for i, f in kinds if f),
+                                         tuple(i for i, f in kinds if not f))
+    scalars, sequences = checked
+    total = 0.0
+    for i in scalars:
+        total += values[i]
+    for i in sequences:
+        total += sum(values[i])
+    if math.isfinite(total):
+        return []
     bad = []
     for name, value in zip(names, values, strict=True):
         if name in allowed or isinstance(value, bool | int):
