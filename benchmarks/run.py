@@ -236,69 +236,105 @@ def _imu():
 
 
 def bench_ros_ceiling(args, work: Path) -> dict:
-    """Raw rclpy: one publisher, one subscriber of sensor_msgs/Imu, one process, the project's
-    executor and sensor QoS; messages delivered per second."""
-    from rail_adhesion.nodes._common import make_executor, qos_profile, ros_environment
+    """Raw rclpy: one publisher, one subscriber of sensor_msgs/Imu (message objects, the usual
+    rclpy way), one process, the project's executor and sensor QoS, spun in the executor's
+    own loop as the engine is (bursts of 100, sent from the callback); messages delivered per
+    second. Also the same with serialised messages on both ends (what the nodes send and
+    take), for reference."""
+    from rail_adhesion.nodes._common import qos_profile, ros_environment
 
     ros_environment()
     import rclpy
+    from rclpy.serialization import serialize_message
 
     imu_cls, msg = _imu()
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node("bench_ceiling", context=context)
-    got = [0]
-    node.create_subscription(imu_cls, "/bench/imu", lambda m: got.__setitem__(0, got[0] + 1),
-                             qos_profile("sensor"))
-    pub = node.create_publisher(imu_cls, "/bench/imu", qos_profile("sensor"))
+    out = {"messages": args.ceiling_messages}
+    for key, raw in (("messages_per_s", False), ("raw_messages_per_s", True)):
+        context = rclpy.Context()
+        rclpy.init(context=context)
+        node = rclpy.create_node("bench_ceiling", context=context)
+        pub = node.create_publisher(imu_cls, "/bench/imu", qos_profile("sensor"))
+        data = serialize_message(msg)
+
+        def publish(k: int, pub=pub, raw=raw, data=data) -> None:
+            if raw:
+                pub.publish(data)
+            else:
+                msg.header.stamp.nanosec = k
+                pub.publish(msg)
+
+        bursts = _Bursts(publish, args.ceiling_messages, 100)
+        node.create_subscription(imu_cls, "/bench/imu", bursts.taken, qos_profile("sensor"),
+                                 raw=raw)
+        out[key] = _timed_bursts(node, context, [pub], bursts, args.repeats)
+    return out
+
+
+class _Bursts:
+    """Publishes ``n`` samples (``publish(k)``, k = 0 … n−1, each giving ``per_sample``
+    messages) in bursts, from the subscription callbacks themselves: the next burst goes out
+    once half of the previous one has been taken (no queue can overflow, no timer paces it)."""
+
+    def __init__(self, publish, n: int, burst: int, per_sample: int = 1) -> None:
+        self.publish, self.n, self.burst, self.per_sample = publish, n, burst, per_sample
+        self.got = self.sent = 0
+
+    @property
+    def done(self) -> bool:
+        return self.got >= self.n * self.per_sample
+
+    def start(self) -> None:
+        self.got = self.sent = 0
+        self._send()
+
+    def taken(self, _msg=None) -> None:
+        self.got += 1
+        if self.sent < self.n and self.got >= (self.sent - self.burst // 2) * self.per_sample:
+            self._send()
+
+    def _send(self) -> None:
+        k, self.sent = self.sent, min(self.sent + self.burst, self.n)
+        for j in range(k, self.sent):
+            self.publish(j)
+
+
+def _timed_bursts(node, context, pubs, bursts: _Bursts, repeats: int) -> float:
+    """Best rate over ``repeats`` runs of ``bursts`` while the executor spins in its own loop
+    until every message is in: messages taken per second."""
+    import rclpy
+
+    from rail_adhesion.nodes._common import make_executor, spin_until
+
     executor = make_executor(context)
     executor.add_node(node)
     deadline = time.monotonic() + 10
-    while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
+    while (any(p.get_subscription_count() < 1 for p in pubs)
+           and time.monotonic() < deadline):
         executor.spin_once(timeout_sec=0.05)
     best = 0.0
-    n = args.ceiling_messages
-    burst = 100
-    for _ in range(args.repeats):
-        got[0] = 0
+    for _ in range(repeats):
         t0 = time.perf_counter()
-        sent = 0
-        while sent < n:
-            for _ in range(burst):
-                msg.header.stamp.nanosec = sent % 1_000_000_000
-                pub.publish(msg)
-                sent += 1
-            while got[0] < sent - burst // 2:
-                executor.spin_once(timeout_sec=0.1)
-        best = max(best, _drain(executor, got, sent, t0))
-    _close(executor, node, context)
-    return {"messages": n, "messages_per_s": best}
-
-
-def _drain(executor, got: list[int], sent: int, t0: float) -> float:
-    """Spin until the ``sent`` messages are in (or 60 s passed); messages taken per second."""
-    while got[0] < sent and time.perf_counter() - t0 < 60:
-        executor.spin_once(timeout_sec=0.1)
-    return got[0] / (time.perf_counter() - t0)
-
-
-def _close(executor, node, context) -> None:
-    import rclpy
-
+        bursts.start()
+        spin_until(executor, node, lambda: bursts.done, timeout_s=60, period_s=0.002)
+        best = max(best, bursts.got / (time.perf_counter() - t0))
     executor.shutdown()
     node.destroy_node()
     rclpy.shutdown(context=context)
+    return best
 
 
 def bench_ros_fanout(args, work: Path) -> dict:
-    """The ROS engine's topic graph with no work in it: per sample one message on each of the
-    five simulator topics and the creep-force topic, taken as the nodes take them — a raw
-    recorder subscription on all six, the estimator's four sensor subscriptions, the detector's
-    one — in one process, with the project's executor and QoS. Recorded messages per second:
-    what any rclpy implementation of this graph can reach on this machine."""
+    """The ROS engine's topic graph with no work in it, taken as the nodes take it: per
+    sample one serialised message on each of the five simulator topics and the creep-force
+    topic; raw subscriptions: the recorder's on all six, the estimator's four sensor topics,
+    the detector's one; one process, the project's executor and QoS, the executor's own loop.
+    Recorded messages per second: what any rclpy implementation of this graph can reach on
+    this machine (the rest of the engine's time is the nodes' Python)."""
+    from rclpy.serialization import serialize_message
+
     from rail_adhesion import topics
     from rail_adhesion.bag import message_class
-    from rail_adhesion.nodes._common import make_executor, qos_profile, ros_environment
+    from rail_adhesion.nodes._common import qos_profile, ros_environment
 
     ros_environment()
     import rclpy
@@ -307,45 +343,26 @@ def bench_ros_fanout(args, work: Path) -> dict:
     context = rclpy.Context()
     rclpy.init(context=context)
     node = rclpy.create_node("bench_fanout", context=context)
-    got = [0]
+    n_samples = max(args.ceiling_messages // len(recorded), 100)
+    pairs = []
 
-    def take(_msg) -> None:
-        got[0] += 1
+    def publish(_k: int) -> None:
+        for pub, data in pairs:
+            pub.publish(data)
 
-    pubs, msgs = [], []
+    bursts = _Bursts(publish, n_samples, 20, per_sample=len(recorded))
     for t in recorded:
         cls = message_class(t.type_name)
-        node.create_subscription(cls, t.name, take, qos_profile(t.qos), raw=True)
+        node.create_subscription(cls, t.name, bursts.taken, qos_profile(t.qos), raw=True)
         if t in topics.SENSOR_TOPICS or t is topics.CREEP_FORCES:
-            node.create_subscription(cls, t.name, lambda _m: None, qos_profile(t.qos))
-        pubs.append(node.create_publisher(cls, t.name, qos_profile(t.qos)))
-        msgs.append(cls())
-    executor = make_executor(context)
-    executor.add_node(node)
-    deadline = time.monotonic() + 10
-    while (any(p.get_subscription_count() < 1 for p in pubs)
-           and time.monotonic() < deadline):
-        executor.spin_once(timeout_sec=0.05)
-    n_samples = max(args.ceiling_messages // len(pubs), 100)
-    burst = 20
-    best = 0.0
-    for _ in range(args.repeats):
-        got[0] = 0
-        t0 = time.perf_counter()
-        sent = 0
-        for k in range(n_samples):
-            for pub, msg in zip(pubs, msgs, strict=True):
-                msg.header.stamp.nanosec = k
-                pub.publish(msg)
-                sent += 1
-            if k % burst == burst - 1:
-                while got[0] < sent - burst * len(pubs) // 2:
-                    executor.spin_once(timeout_sec=0.1)
-        best = max(best, _drain(executor, got, sent, t0))
-    _close(executor, node, context)
-    return {"samples": n_samples, "recorded_per_sample": len(pubs),
+            node.create_subscription(cls, t.name, lambda _m: None, qos_profile(t.qos), raw=True)
+        pairs.append((node.create_publisher(cls, t.name, qos_profile(t.qos)),
+                      serialize_message(cls())))
+    pubs = [pub for pub, _ in pairs]
+    rate = _timed_bursts(node, context, pubs, bursts, args.repeats)
+    return {"samples": n_samples, "recorded_per_sample": len(recorded),
             "deliveries_per_sample": len(pubs) + len(topics.SENSOR_TOPICS) + 1,
-            "messages_per_s": best}
+            "messages_per_s": rate}
 
 
 def bench_ros_engine(args, work: Path) -> dict:

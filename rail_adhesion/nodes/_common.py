@@ -565,7 +565,9 @@ def spin_until(executor, node, done: Callable[[], bool], timeout_s: float | None
     try:
         check()
         while not finished.done() and node.context.ok():
-            executor.spin_until_future_complete(finished, timeout_sec=period_s * 4)
+            # returns as soon as the check completes the future (the experimental
+            # EventsExecutor does not return without a timeout, so a finite one, re-entered)
+            executor.spin_until_future_complete(finished, timeout_sec=1.0)
     finally:
         node.destroy_timer(timer)
     return bool(finished.done() and finished.result())
