@@ -555,6 +555,11 @@ def print_table(res: dict) -> None:
     if "messages_per_s" in ceil:
         rows.append(("ROS: raw rclpy ceiling (1 pub, 1 sub, Imu)",
                      f"{ceil['messages_per_s']:.0f}/s", f"peak RSS {ceil['peak_rss_mb']:.0f} MB"))
+        if "raw_messages_per_s" in ceil:
+            rows.append(("  the same with serialised messages",
+                         f"{ceil['raw_messages_per_s']:.0f}/s",
+                         "what the nodes send and take (for reference; the ratios use the row "
+                         "above)"))
     fan = res.get("ros_fanout", {})
     if "messages_per_s" in fan:
         ratio = (fan["messages_per_s"] / ceil["messages_per_s"] if "messages_per_s" in ceil

@@ -14,3 +14,7 @@ uint64[] counts                 # messages published (producer) or received (con
 string[] published_topics       # the topics among `topics` that this node publishes
 uint32[] subscriptions          # matched subscriptions of each published topic (a producer starts
                                 #   only once every downstream link of the graph is matched)
+uint32[] publishers             # matched publishers of each of `topics` that the node consumes
+                                #   (0 for its published ones): a consumer's reader must have
+                                #   matched every producer too, or it would miss their first
+                                #   messages (volatile topics)

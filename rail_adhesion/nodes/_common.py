@@ -171,6 +171,7 @@ class StreamReporter:
         self.counts = dict.fromkeys(topics, 0)
         self.publishers = dict(publishers or {})  # published topic → rclpy publisher
         self._matched: list[int] = []
+        self._readers: list[int] = []
         self.every = max(1, int(every))
         self.stamp_ns = 0
         self.finished = False
@@ -193,11 +194,20 @@ class StreamReporter:
     def _subscriptions(self) -> list[int]:
         return [p.get_subscription_count() for p in self.publishers.values()]
 
+    def _publishers(self) -> list[int]:
+        """Matched publishers (reader side) of each consumed topic, 0 for published ones."""
+        matched = dict.fromkeys(self.counts, 0)
+        for sub in self.node.subscriptions:
+            if sub.topic_name in matched and sub.topic_name not in self.publishers:
+                matched[sub.topic_name] += sub.get_publisher_count()
+        return list(matched.values())
+
     def heartbeat(self) -> None:
-        """Publish if anything was counted, or a downstream subscription matched, since the last
-        report (call from a timer): progress is seen even when fewer than ``every`` messages
-        arrive (flow control), and producers learn when the graph is fully connected."""
-        if self._since > 0 or self._subscriptions() != self._matched:
+        """Publish if anything was counted, or a link matched, since the last report (call
+        from a timer): progress is seen even when fewer than ``every`` messages arrive (flow
+        control), and producers learn when the graph is fully connected."""
+        if (self._since > 0 or self._subscriptions() != self._matched
+                or self._publishers() != self._readers):
             self.publish()
 
     def publish(self, finished: bool = False) -> None:
@@ -212,8 +222,10 @@ class StreamReporter:
         msg.topics = list(self.counts)
         msg.counts = [int(c) for c in self.counts.values()]
         self._matched = self._subscriptions()
+        self._readers = self._publishers()
         msg.published_topics = list(self.publishers)
         msg.subscriptions = self._matched
+        msg.publishers = self._readers
         self.publisher.publish(msg)
         self._since = 0
 
@@ -251,9 +263,11 @@ class StreamMonitor:
         return {} if msg is None else dict(zip(msg.topics, msg.counts, strict=False))
 
     def ready(self, consumers: Iterable[str], publishers: dict) -> bool:
-        """A producer may start: every consumer has reported, and each of the producer's
+        """A producer may start: every consumer has reported, each of the producer's
         ``publishers`` (topic → rclpy publisher) is matched by as many subscriptions as
-        consumers that listed the topic in their status."""
+        consumers that listed the topic in their status, each consumer's own published topics
+        likewise, and every consumer's readers have matched every node that publishes what
+        they read."""
         consumers = list(consumers)
         if not all(self.seen(c) for c in consumers):
             return False
@@ -271,6 +285,17 @@ class StreamMonitor:
             msg = self.latest[consumer]
             for topic, matched in zip(msg.published_topics, msg.subscriptions, strict=False):
                 if matched < wanted.get(topic, 0):
+                    return False
+        # and the reader side of every link: matching is not symmetric, and a reader that has
+        # not matched a writer yet drops what it sends (volatile: lost for good)
+        writers: dict[str, int] = dict.fromkeys(publishers, 1)  # topic → publishing nodes
+        for consumer in consumers:
+            for topic in self.latest[consumer].published_topics:
+                writers[topic] = writers.get(topic, 0) + 1
+        for consumer in consumers:
+            msg = self.latest[consumer]
+            for topic, matched in zip(msg.topics, msg.publishers, strict=False):
+                if matched < writers.get(topic, 0) and topic not in msg.published_topics:
                     return False
         return True
 
@@ -566,8 +591,8 @@ def spin_until(executor, node, done: Callable[[], bool], timeout_s: float | None
         check()
         while not finished.done() and node.context.ok():
             # returns as soon as the check completes the future (the experimental
-            # EventsExecutor does not return without a timeout, so a finite one, re-entered)
-            executor.spin_until_future_complete(finished, timeout_sec=1.0)
+            # EventsExecutor never returns without a timeout, so a long finite one)
+            executor.spin_until_future_complete(finished, timeout_sec=3600.0)
     finally:
         node.destroy_timer(timer)
     return bool(finished.done() and finished.result())
