@@ -3,9 +3,9 @@
 A thin adapter: :class:`rail_adhesion.dynamics.Simulator` and
 :class:`rail_adhesion.sensors.SensorSuite` compute a block of samples at a time, which
 :func:`rail_adhesion.recording.simulation_rows` (the offline recorder's encoding) turns into
-messages; this node publishes them one sample at a time. In ``max`` pace it runs ahead of its slowest
-consumer by at most ``lead_s`` of sensor time (their progress arrives on /pipeline/status), so
-no sample is ever dropped from a queue.
+messages; this node publishes them one sample at a time. In ``max`` pace it runs ahead of its
+slowest consumer by at most ``lead_s`` of sensor time (their progress arrives on
+/pipeline/status), so no sample is ever dropped from a queue.
 """
 
 from __future__ import annotations
