@@ -400,7 +400,7 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     return bad
 
 
-_checked_cache: dict[tuple, tuple[tuple[int, ...], tuple[int, ...]]] = {}
+_checked_cache: dict[tuple, tuple[int, ...]] = {}
 
 
 def nonfinite_values(names, values, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
@@ -409,22 +409,14 @@ def nonfinite_values(names, values, allowed: frozenset = DOCUMENTED_NAN) -> list
 
     Screened first by one sum of the checked numbers (finite unless one of them is NaN/±inf
     or the sum overflows); only then field by field."""
-    import math
-
     key = (tuple(names), allowed)
     checked = _checked_cache.get(key)
     if checked is None:
-        kinds = [(i, isinstance(v, float)) for i, (n, v) in enumerate(zip(names, values,
-                                                                           strict=True))
-                 if n not in allowed and not isinstance(v, bool | int)]
-        checked = _checked_cache[key] = (tuple(i for i, f in kinds if f),
-                                         tuple(i for i, f in kinds if not f))
-    scalars, sequences = checked
+        checked = _checked_cache[key] = tuple(i for i, n in enumerate(key[0]) if n not in allowed)
     total = 0.0
-    for i in scalars:
-        total += values[i]
-    for i in sequences:
-        total += sum(values[i])
+    for i in checked:
+        value = values[i]
+        total += value if isinstance(value, int | float) else sum(value)
     if math.isfinite(total):
         return []
     bad = []
