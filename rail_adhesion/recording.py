@@ -53,14 +53,13 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
         **stamp, "lateral_m": r["suspension_lateral_deflection"],
         "yaw_rad": r["suspension_yaw_deflection"]}, n)
     x = np.asarray(r["odometry_chainage"], dtype=float)
-    lat, lon = (np.asarray(v, dtype=float) for v in track.latlon(x))
-    heading = np.where(np.isfinite(lat), np.asarray(track.heading_deg(x), dtype=float), np.nan)
+    lat, lon, heading, kappa, cant = rm.position_track_values(x, track)
     template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
                                    var["odometry_speed"])
     out[topics.POSITION.name] = cdr.encode_rows(template, {
         **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
-        "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": track.curvature(x),
-        "cant_rad": track.cant_rad(x)}, n)
+        "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": kappa,
+        "cant_rad": cant}, n)
     if not with_truth:
         return out
     truth = run.truth

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from builtin_interfaces.msg import Time
 from rail_adhesion_msgs.msg import (
     AdhesionEvent,
@@ -84,19 +85,21 @@ def position_message(t_ns: int, chainage_m: float, speed_mps: float, track,
     msg.chainage_m = chainage_m
     msg.speed_mps = speed_mps
     (msg.latitude_deg, msg.longitude_deg, msg.heading_deg, msg.curvature_per_m,
-     msg.cant_rad) = position_track_values(chainage_m, track)
+     msg.cant_rad) = (float(v) for v in position_track_values(chainage_m, track))
     msg.chainage_variance_m2 = chainage_variance
     msg.speed_variance_m2ps2 = speed_variance
     return msg
 
 
-def position_track_values(chainage_m: float, track) -> tuple[float, float, float, float, float]:
+def position_track_values(chainage_m, track) -> tuple[np.ndarray, ...]:
     """(latitude, longitude, heading [deg], curvature [1/m], cant [rad]) the track database
-    gives at a chainage: the track part of a TrackPosition (heading NaN without a position)."""
-    lat, lon = track.latlon(chainage_m)
-    heading = float(track.heading_deg(chainage_m)) if math.isfinite(lat) else math.nan
-    return (float(lat), float(lon), heading, float(track.curvature(chainage_m)),
-            float(track.cant_rad(chainage_m)))
+    gives at a chainage or an array of them: the track part of a TrackPosition (heading NaN
+    without a position). Float arrays (0-d for one chainage)."""
+    lat, lon = (np.asarray(v, dtype=float) for v in track.latlon(chainage_m))
+    heading = np.where(np.isfinite(lat), np.asarray(track.heading_deg(chainage_m), dtype=float),
+                       np.nan)
+    return (lat, lon, heading, np.asarray(track.curvature(chainage_m), dtype=float),
+            np.asarray(track.cant_rad(chainage_m), dtype=float))
 
 
 #: GroundTruth field ← TruthSample attribute (also the TruthRecord column).
@@ -139,7 +142,7 @@ def truth_message(t_ns: int, sample) -> GroundTruth:
 
 
 def truth_values(sample) -> tuple:
-    """The GroundTruth fields of a sample, in :func:`truth_codec`'s order (after the stamp)."""
+    """The GroundTruth fields of a sample, in ``_TRUTH_PATHS`` order."""
     return tuple(int(getattr(sample, a)) if path in _INTEGER_TRUTH else getattr(sample, a)
                  for path, a in _TRUTH_PATHS)
 
@@ -224,12 +227,6 @@ def estimate_inputs(values) -> tuple:
 
 # -- codecs of the hot paths (cdr.MessageCodec: the same contents as the builders above) -------
 
-IMU_FIELDS = (*STAMP_FIELDS, "angular_velocity.z", "linear_acceleration.y")
-DEFLECTION_FIELDS = (*STAMP_FIELDS, "lateral_m", "yaw_rad")
-POSITION_FIELDS = (*STAMP_FIELDS, "chainage_m", "speed_mps", "latitude_deg", "longitude_deg",
-                   "heading_deg", "curvature_per_m", "cant_rad")
-
-
 #: the estimator's two readings of each sensor topic (TrackPosition: odometry)
 READING_FIELDS = {
     "/train/position": ("chainage_m", "speed_mps"),
@@ -255,32 +252,6 @@ def _header(frame: str):
     from std_msgs.msg import Header
 
     return Header(frame_id=frame)
-
-
-def imu_codec(frame: str, gyro_variance: float = 0.0, accel_variance: float = 0.0
-              ) -> MessageCodec:
-    """:func:`imu_message` one field set at a time: (stamp, yaw rate, lateral accel)."""
-    return MessageCodec(imu_message(0, frame, 0.0, 0.0, gyro_variance, accel_variance),
-                        IMU_FIELDS)
-
-
-def deflection_codec(lateral_variance: float = 0.0, yaw_variance: float = 0.0) -> MessageCodec:
-    """:func:`deflection_message`: (stamp, lateral, yaw)."""
-    return MessageCodec(deflection_message(0, 0.0, 0.0, lateral_variance, yaw_variance),
-                        DEFLECTION_FIELDS)
-
-
-def position_codec(track, chainage_variance: float = 0.0, speed_variance: float = 0.0
-                   ) -> MessageCodec:
-    """:func:`position_message`: (stamp, chainage, speed, *:func:`position_track_values`)."""
-    return MessageCodec(position_message(0, 0.0, 0.0, track, chainage_variance,
-                                         speed_variance), POSITION_FIELDS)
-
-
-def truth_codec(sample) -> MessageCodec:
-    """:func:`truth_message`: (stamp, *:func:`truth_values`); ``sample`` only fixes the type."""
-    return MessageCodec(truth_message(0, sample),
-                        (*STAMP_FIELDS, *(path for path, _ in _TRUTH_PATHS)))
 
 
 def estimate_codec(sensor: str) -> MessageCodec:

@@ -162,16 +162,11 @@ def test_recorded_offline_messages_decode_to_the_node_conversions(pipeline_run):
 
 
 def test_message_codecs_encode_and_decode_the_node_conversions(pipeline_run):
-    """Every hot-path codec: its bytes decode (rclpy) to the message the builder makes, and it
-    reads the builder's fields back from rclpy's own bytes, exactly."""
-    from rail_adhesion_msgs.msg import (
-        CreepForceEstimate,
-        GroundTruth,
-        SuspensionDeflection,
-        TrackPosition,
-    )
+    """Every hot-path codec: the estimator's readers of the sensor topics read the builders'
+    readings back from rclpy's bytes; the estimate codec's bytes decode (rclpy) to the message
+    the builder makes, and it reads the builder's fields back from rclpy's own bytes, exactly."""
+    from rail_adhesion_msgs.msg import CreepForceEstimate
     from rclpy.serialization import deserialize_message, serialize_message
-    from sensor_msgs.msg import Imu
 
     from rail_adhesion import ros_messages as rm
     from rail_adhesion.cdr import stamp_values
@@ -182,20 +177,23 @@ def test_message_codecs_encode_and_decode_the_node_conversions(pipeline_run):
     for k in (0, len(sim.truth) // 2, len(sim.truth) - 1):
         t_ns = 1_700_000_000_123_456_789 + k
         st = stamp_values(t_ns)
-        sample = sim.truth.sample(k)
         x, v = 12.5 + k, 30.25
-        cases = [
-            (Imu, rm.imu_codec(rm.FRAME_WHEELSET, 1e-6, 2e-3), (0.01 * k, -0.3),
+        # the estimator's readers of the sensor topics: the two readings of the builders'
+        # messages from rclpy's bytes and from the objects
+        readers = [
+            ("/wheelset/imu", (0.01 * k, -0.3),
              rm.imu_message(t_ns, rm.FRAME_WHEELSET, 0.01 * k, -0.3, 1e-6, 2e-3)),
-            (Imu, rm.imu_codec(rm.FRAME_BOGIE, 3e-6, 4e-3), (-0.02, 0.5 * k),
+            ("/bogie/imu", (-0.02, 0.5 * k),
              rm.imu_message(t_ns, rm.FRAME_BOGIE, -0.02, 0.5 * k, 3e-6, 4e-3)),
-            (SuspensionDeflection, rm.deflection_codec(1e-8, 2e-8), (1e-3, -2e-4),
+            ("/suspension/deflection", (1e-3, -2e-4),
              rm.deflection_message(t_ns, 1e-3, -2e-4, 1e-8, 2e-8)),
-            (TrackPosition, rm.position_codec(track, 0.01, 0.02),
-             (x, v, *rm.position_track_values(x, track)),
-             rm.position_message(t_ns, x, v, track, 0.01, 0.02)),
-            (GroundTruth, rm.truth_codec(sample), rm.truth_values(sample),
-             rm.truth_message(t_ns, sample)),
+            ("/train/position", (x, v), rm.position_message(t_ns, x, v, track, 0.01, 0.02)),
+        ]
+        for topic, readings, msg in readers:
+            codec = rm.reading_codec(topic)
+            assert codec.decode(serialize_message(msg)) == (*st, *readings), topic
+            assert codec.values_of(msg) == (*st, *readings), topic
+        cases = [
             (CreepForceEstimate, rm.estimate_codec(est.estimates[k].sensor),
              rm.estimate_values(est.estimates[k]), rm.estimate_message(est.estimates[k], t_ns)),
         ]
@@ -233,7 +231,7 @@ def test_message_codec_refuses_another_layout():
     from rail_adhesion import ros_messages as rm
     from rail_adhesion.estimator import CreepForceEstimate as CoreEstimate
 
-    codec = rm.imu_codec(rm.FRAME_WHEELSET)
+    codec = rm.reading_codec("/wheelset/imu")
     other = rm.imu_message(5, "wheelset_front", 0.1, 0.2, 1.0, 1.0)
     assert codec.decode(serialize_message(other)) is None
     assert codec.decode(b"\x00\x01\x00\x00") is None

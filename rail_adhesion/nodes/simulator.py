@@ -43,9 +43,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
     from rail_adhesion import topics
     from rail_adhesion.cdr import split_blobs
     from rail_adhesion.dynamics import Simulator
-    from rail_adhesion.engine import SimulationRun
+    from rail_adhesion.engine import SimulationRun, sample_stamps_ns
     from rail_adhesion.recording import simulation_rows
-    from rail_adhesion.ros_time import seconds_to_ns_array
     from rail_adhesion.scenario import load_scenario
     from rail_adhesion.sensors import SensorSuite
 
@@ -70,7 +69,6 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.sim = Simulator.from_scenario(self.scenario)
             self.sensors = SensorSuite.from_scenario(self.scenario)
             self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
-            self.track = self.scenario.track
             sensor_qos = qos_profile("sensor")
             self.pub = {
                 topics.WHEELSET_IMU.name: self.create_publisher(
@@ -159,7 +157,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             """The next block: integrate, read the sensors, encode every topic's messages."""
             truth = self.sim.take(self.block)
             run = SimulationRun(self.scenario, truth, self.sensors.measure(truth), self.var)
-            t_ns = seconds_to_ns_array(truth.t_s).tolist()
+            t_ns = sample_stamps_ns(run)
             rows = simulation_rows(run, t_ns, with_truth=topics.GROUND_TRUTH.name in self.pub)
             blobs = [split_blobs(rows[name]) for name in self._order]
             self._pending = list(zip(t_ns, zip(*blobs, strict=True), strict=True))
