@@ -615,6 +615,17 @@ class _TrackTable:
 # The filter
 
 
+def _minus_d_u(z: float, cos_cant: bool, d_row: tuple | None, inputs: TrackInputs) -> float:
+    """z − D(θ_c) u of one block, written out: D has at most one non-zero entry per block
+    (the gyro's −cos θ_c on the track yaw rate, or a constant row)."""
+    if cos_cant:
+        return z - (-math.cos(inputs.cant_rad)) * inputs.track_yaw_rate_radps
+    if d_row is not None:
+        return z - (d_row[0] * inputs.cant_deficiency_mps2 + d_row[1] * inputs.track_yaw_rate_radps
+                    + d_row[2] * inputs.track_yaw_accel_radps2)
+    return z
+
+
 class CreepForceEstimator:
     """Sampled-data Kalman–Bucy filter with F_y, M_z as augmented random-walk states (§7).
 
@@ -705,15 +716,26 @@ class CreepForceEstimator:
             self._block[name] = (self._c_s[name], self._rd[name], b.pseudo, b.cos_cant_input,
                                  d if any(d) else None)
         # the lean path (numpy backend, sampled_data): P stays exactly symmetric through the
-        # rank-one updates, so it is symmetrised once per predict instead of once per update
+        # rank-one updates, so it is symmetrised once per predict instead of once per update;
+        # each stamp is one compiled call (kalman_kernel.stamp_step)
         self._lean = self._kf is None and cfg.mode == "sampled_data"
-        self._kernel = None
-        if self._lean:
-            from rail_adhesion import kalman_kernel  # numba: the lean path's predict/update
+        from rail_adhesion import kalman_kernel  # numba: imported with the first filter
 
-            self._kernel = kalman_kernel
-            n = self._n
-            self._work = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
+        self._kernel = kalman_kernel
+        n = self._n
+        self._work = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
+        # the blocks by index: the book-keeping arrays (reset()) and the kernel's C̃ rows, R_d
+        self._index = {name: i for i, name in enumerate(self.sensors)}
+        self._c_rows = np.array([self._c_s[name] for name in self.sensors])
+        self._r_rows = np.array([self._rd[name] for name in self.sensors])
+        self._pseudo_row = self._index.get("lateral_pseudo", -1)
+        # Φ̃, Γ̃, u, Q̃_d placeholders for a stamp without a predict (the first, a repeated one)
+        nb, nu_ = self._b_s.shape
+        self._no_predict = (np.zeros((nb, nb)), np.zeros((nb, nu_)), np.zeros(nu_),
+                            np.zeros((nb, nb)))
+        self._gate_args = None  # the kernel's gate arguments, formed at the first reset
+        self._out = (np.empty(len(self.sensors) * 4), np.empty(len(self.sensors) * 4),
+                     np.empty(len(self.sensors) * 4, dtype=np.bool_))
         self._out_rate = tuple(self._rate_index.get(n) for n in RATE_STATE_NAMES)
         self._ss_p: NDArray[np.float64] | None = None
         self._ss_gain: dict[str, NDArray[np.float64]] = {}
@@ -799,26 +821,50 @@ class CreepForceEstimator:
             k = p0.shape[0]
             p[:k, :k] = p0 / np.outer(s[:k], s[:k])
         self._set(x / s, p)
-        self._consecutive = dict.fromkeys(self.sensors, 0)
-        self._released = dict.fromkeys(self.sensors, False)
-        self._window_nis = 0.0
-        self._window_n = 0
-        self._reset_pending = False
-        self.rejected_updates = 0
+        # book-keeping of the gate and of divergence, in the compiled kernel's layout:
+        # refusals in a row and release per block; counters (kalman_kernel.N_UPDATES …); the
+        # divergence window's clipped-NIS sum
+        self._consecutive = np.zeros(len(self.sensors), dtype=np.int64)
+        self._released = np.zeros(len(self.sensors), dtype=np.bool_)
+        self._counters = np.zeros(self._kernel.N_COUNTERS, dtype=np.int64)
+        self._window = np.zeros(1)
         self.nonfinite_readings = 0
-        self.resets = 0
         self.t_s = t_s
         self._chainage_m: float | None = None
         self._speed_mps: float | None = None
         self._t_pseudo: float | None = None
         self._inputs: TrackInputs | None = None
-        self._n_updates = 0
-        self.covariance_repairs = 0
         self.late_measurements = 0
         self.calibration.reset()
         if self.response_bank is not None:
             self.response_bank.reset()
         self._bank_t, self._bank_z = None, {}
+
+    def _counter(name: str, doc: str, kind=int):  # a property factory in the class body
+        def get(self) -> int:
+            return kind(self._counters[getattr(self._kernel, name)])
+
+        def set(self, value: int) -> None:
+            self._counters[getattr(self._kernel, name)] = value
+
+        return property(get, set, doc=doc)
+
+    # views of the counters vector (kalman_kernel's layout)
+    rejected_updates = _counter("REJECTED", "updates refused by the gate since the reset")
+    resets = _counter("RESETS", "divergence resets since the reset")
+    covariance_repairs = _counter("REPAIRS", "PSD repairs of P since the reset")
+    _n_updates = _counter("N_UPDATES", "updates applied since the reset")
+    _window_n = _counter("WINDOW_N", "updates in the current divergence window")
+    _reset_pending = _counter("RESET_PENDING", "a divergence reset not yet reported", bool)
+    del _counter
+
+    @property
+    def _window_nis(self) -> float:
+        return float(self._window[0])
+
+    @_window_nis.setter
+    def _window_nis(self, value: float) -> None:
+        self._window[0] = value
 
     def prepare(self, speed_mps: float) -> None:
         """Fill the caches the first samples would fill — Φ̃, Γ̃, Q̃_d at the fastest sensor's
@@ -826,14 +872,18 @@ class CreepForceEstimator:
         rates = [r for name, r in self._rate.items() if name != "lateral_pseudo"]
         if rates:
             d = self.discrete(1.0 / max(rates))
-            if self._lean:  # load the compiled predict / update (on scratch copies)
+            if self._lean:  # load the compiled stamp and update (on scratch copies)
                 xp, tmp, ph, x_new = self._work
                 x, p = self._x.copy(), self._p.copy()
-                self._kernel.predict(x, p, d.phi, d.gamma, np.zeros(d.gamma.shape[1]), d.qd,
-                                     xp, tmp)
-                name = next(iter(self._c_s))
-                self._kernel.scalar_update(x, p, self._c_s[name], self._rd[name], 0.0, True,
-                                           self.config.gating.nis_threshold, ph, x_new)
+                book = (self._consecutive.copy(), self._released.copy(),
+                        self._counters.copy(), self._window.copy())
+                nu_out, nis_out, ok_out = (a.copy() for a in self._out)
+                self._kernel.stamp_step(
+                    x, p, d.phi, d.gamma, np.zeros(d.gamma.shape[1]), d.qd, 1, -1, 0.0,
+                    np.zeros(1, dtype=np.int64), np.zeros(1), nu_out, nis_out, ok_out,
+                    self._c_rows, self._r_rows, *self._gates(), *book, xp, tmp, ph, x_new)
+                self._kernel.gated_update(x, p, self._c_rows[0], self._r_rows[0], 0.0, 0,
+                                          *self._gates(), *book, ph, x_new)
         if self.response_bank is not None and speed_mps > 1.0:
             self.response_bank.prepare(speed_mps)
 
@@ -937,17 +987,9 @@ class CreepForceEstimator:
         if not math.isfinite(z):
             self.nonfinite_readings += 1
             return 0.0, 0.0, 0
-        # z − D(θ_c) u, written out: D has at most one non-zero entry per block
-        if cos_cant:
-            z_eff = z - (-math.cos(inputs.cant_rad)) * inputs.track_yaw_rate_radps
-        elif d_row is not None:
-            z_eff = z - (d_row[0] * inputs.cant_deficiency_mps2
-                         + d_row[1] * inputs.track_yaw_rate_radps
-                         + d_row[2] * inputs.track_yaw_accel_radps2)
-        else:
-            z_eff = z
+        z_eff = _minus_d_u(z, cos_cant, d_row, inputs)
         if self._lean:
-            return self._apply_lean(sensor, h, r, z_eff)
+            return self._apply_lean(sensor, z_eff)
         kf = self._kf
         x = kf.x[:, 0] if kf is not None else self._x
         if self._ss_p is not None:
@@ -962,7 +1004,8 @@ class CreepForceEstimator:
         gate = self.config.gating
         # steady_state has no covariance that could grow while updates are refused, so a gate
         # would lock it out after any transient: there only non-finite updates are refused
-        gated = gate.enabled and self._ss_p is None and not self._released[sensor]
+        gated = (gate.enabled and self._ss_p is None
+                 and not self._released[self._index[sensor]])
         if not (math.isfinite(nis) and s > 0.0) or (gated and nis > gate.nis_threshold):
             return self._refuse(sensor, nu)
         x_prior = x.copy()
@@ -984,34 +1027,42 @@ class CreepForceEstimator:
         self._accepted(sensor, nis)
         return nu, nis, 1
 
-    def _apply_lean(self, sensor: str, h: NDArray, r: float, z_eff: float
-                    ) -> tuple[float, float, int]:
-        """The numpy sampled-data update. With ph = P̃c̃ᵀ, s = c̃ph + R_d and K = ph/s the
-        Joseph form (I − Kc̃)P̃(I − Kc̃)ᵀ + R_d KKᵀ equals P̃ − ph phᵀ/s (it expands to
-        P̃ − K phᵀ − ph Kᵀ + s KKᵀ); it is applied as P̃ − g gᵀ with g = ph/√s, which keeps P̃
-        exactly symmetric (g_i g_j = g_j g_i in floating point)."""
-        gate = self.config.gating
+    def _apply_lean(self, sensor: str, z_eff: float) -> tuple[float, float, int]:
+        """The compiled sampled-data update with its book-keeping
+        (:func:`rail_adhesion.kalman_kernel.gated_update`). With ph = P̃c̃ᵀ, s = c̃ph + R_d and
+        K = ph/s the Joseph form (I − Kc̃)P̃(I − Kc̃)ᵀ + R_d KKᵀ equals P̃ − ph phᵀ/s (it expands
+        to P̃ − K phᵀ − ph Kᵀ + s KKᵀ); it is applied as P̃ − g gᵀ with g = ph/√s, which keeps
+        P̃ exactly symmetric (g_i g_j = g_j g_i in floating point)."""
+        b = self._index[sensor]
         _, _, ph, x_new = self._work
-        applied, nu, nis = self._kernel.scalar_update(
-            self._x, self._p, h, r, z_eff, gate.enabled and not self._released[sensor],
-            gate.nis_threshold, ph, x_new)
-        if not applied:  # s ≤ 0, NIS not finite or gated, or a non-finite state: refuse
-            return self._refuse(sensor, nu)
-        self._accepted(sensor, nis)
-        return nu, nis, 1
+        nu, nis, applied = self._kernel.gated_update(
+            self._x, self._p, self._c_rows[b], self._r_rows[b], z_eff, b, *self._gates(),
+            self._consecutive, self._released, self._counters, self._window, ph, x_new)
+        return nu, nis, int(applied)
+
+    def _gates(self) -> tuple:
+        """The kernel's gate and divergence arguments (P0, F_y/M_z indexes, gate, window,
+        variance limits, PSD check interval)."""
+        if self._gate_args is None:
+            gate = self.config.gating
+            self._gate_args = (
+                self._initial_p(), FY, MZ, bool(gate.enabled), float(gate.nis_threshold),
+                int(gate.max_consecutive_rejections), int(gate.divergence_window_updates),
+                float(gate.divergence_nis_ratio),
+                np.ascontiguousarray(gate.divergence_std_factor**2 * self._p0_force_var),
+                int(self.config.covariance_check_interval))
+        return self._gate_args
 
     def _accepted(self, sensor: str, nis: float) -> None:
-        """Book-keeping of an applied update: gate counters, PSD guard, divergence window."""
-        self._consecutive[sensor] = 0
-        self._released[sensor] = False
+        """Book-keeping of an applied update (filterpy backend, steady_state; the lean path's
+        is compiled): gate counters, PSD guard, divergence window."""
+        b = self._index[sensor]
+        self._consecutive[b] = 0
+        self._released[b] = False
         self._n_updates += 1
         gate = self.config.gating
         if self._ss_p is None:
-            if self._lean:
-                if self._n_updates % self.config.covariance_check_interval == 0:
-                    self._guard_covariance()
-            else:
-                self._guard_covariance()
+            self._guard_covariance()
         self._window_nis += min(nis, gate.nis_threshold)
         self._window_n += 1
         if gate.enabled and self._window_n >= gate.divergence_window_updates:
@@ -1023,10 +1074,11 @@ class CreepForceEstimator:
         genuine jump of the forces (e.g. flange contact, which the F_y state absorbs, §7.2).
         A refused update enters the divergence window at the gate value."""
         gate = self.config.gating
+        b = self._index[sensor]
         self.rejected_updates += 1
-        self._consecutive[sensor] += 1
-        if gate.enabled and self._consecutive[sensor] >= gate.max_consecutive_rejections:
-            self._released[sensor] = True
+        self._consecutive[b] += 1
+        if gate.enabled and self._consecutive[b] >= gate.max_consecutive_rejections:
+            self._released[b] = True
         if gate.enabled:
             self._window_nis += gate.nis_threshold
             self._window_n += 1
@@ -1057,8 +1109,8 @@ class CreepForceEstimator:
         x[~np.isfinite(x)] = 0.0
         x[FY:] = 0.0
         self._set(x, self._initial_p())
-        self._consecutive = dict.fromkeys(self.sensors, 0)
-        self._released = dict.fromkeys(self.sensors, False)
+        self._consecutive[:] = 0
+        self._released[:] = False
         self._window_nis, self._window_n = 0.0, 0
         self.resets += 1
         self._reset_pending = True
@@ -1084,10 +1136,11 @@ class CreepForceEstimator:
             self._p = np.ascontiguousarray(p)
 
     # -- timestamped interface ------------------------------------------------------------------
-    def _advance(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
-                 ) -> TrackInputs | None:
-        """Predict from the last time to t with inputs at the mid-chainage (second-order in
-        the input ramp of a transition). Returns the inputs at t, or None if t is in the past."""
+    def _schedule(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
+                  ) -> tuple[TrackInputs, TrackInputs | None, float, bool] | None:
+        """Move the filter's clock to t: (inputs at t, inputs of the predict to t — at the
+        mid-chainage, second-order in the input ramp of a transition — or None, its Δt,
+        whether the pseudo-measurement is due). None if t is in the past."""
         if self.t_s is not None and t_s < self.t_s - 1e-9:
             self.late_measurements += 1
             return None
@@ -1096,22 +1149,37 @@ class CreepForceEstimator:
             now = self._inputs  # same instant (several sensors of one message): no re-lookup
         else:
             now = self.inputs_at(chainage_m, speed_mps, accel_mps2)
+        mid, dt_s = None, 0.0
         if self.t_s is not None and t_s > self.t_s:
             if self._chainage_m is not None:
                 mid = self.inputs_at(0.5 * (chainage_m + self._chainage_m),
                                      0.5 * (speed_mps + self._speed_mps), accel_mps2)
             else:
                 mid = now
-            self.predict(t_s - self.t_s, mid)
+            dt_s = t_s - self.t_s
         self.t_s = float(t_s)
         self._chainage_m, self._speed_mps = float(chainage_m), float(speed_mps)
         self._inputs = now
-        if "lateral_pseudo" in self._c_s:
+        due = False
+        if self._pseudo_row >= 0:
             period = 1.0 / self._rate["lateral_pseudo"]
             if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
                 self._t_pseudo = self.t_s
-                # a reset it triggers stays pending and is reported on the returned output
-                self._apply("lateral_pseudo", None, self._effective(now))
+                due = True
+        return now, mid, dt_s, due
+
+    def _advance(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
+                 ) -> TrackInputs | None:
+        """Predict from the last time to t (:meth:`_schedule`), then the pseudo-measurement
+        when due. Returns the inputs at t, or None if t is in the past."""
+        schedule = self._schedule(t_s, chainage_m, speed_mps, accel_mps2)
+        if schedule is None:
+            return None
+        now, mid, dt_s, due = schedule
+        if mid is not None:
+            self.predict(dt_s, mid)
+        if due:  # a reset it triggers stays pending and is reported on the returned output
+            self._apply("lateral_pseudo", None, self._effective(now))
         return now
 
     def process(self, sensor: str, z: float, t_s: float, chainage_m: float, speed_mps: float,
@@ -1151,41 +1219,110 @@ class CreepForceEstimator:
         the numbers of :meth:`process_many` on each message in turn (one predict, the
         pseudo-measurement when due, the blocks' updates in order), with one output — the
         last message's innovations, NIS (its sum) and names — instead of one per message.
-        A reset anywhere in the stamp is reported on that output."""
+        A reset anywhere in the stamp is reported on that output. On the lean path the
+        predict and the updates are one compiled call (:meth:`_lean_stamp`)."""
         if not self._finite_stamp(t_s, chainage_m, speed_mps, accel_mps2):
             return None
-        inputs = self._advance(t_s, chainage_m, speed_mps, accel_mps2)
-        if inputs is None:
+        schedule = self._schedule(t_s, chainage_m, speed_mps, accel_mps2)
+        if schedule is None:
             return None
-        messages = [m for m in messages if m]
-        if not messages:
-            return None
+        now, mid, dt_s, due = schedule
+        inputs_eff = self._effective(now)
+        # offset-corrected readings, in order (the auto-zero depends on the readings only)
         cal = self.calibration
         zone = cal.in_zone(chainage_m)
-        inputs_eff = self._effective(inputs)
-        apply = self._apply
-        bank = self.response_bank
-        if bank is not None and self._bank_t != t_s:
-            self._bank_t, self._bank_z = t_s, {}
+        names: list[str] = []
+        zs: list[float] = []
         for readings in messages:
-            innovations = []
-            nis_sum, dof_sum = 0, 0
             for name, z in readings.items():
                 z = float(z)
                 if math.isfinite(z):
                     z = cal.correct(name, z, t_s, chainage_m, speed_mps, zone)
-                nu, nis, dof = apply(name, z, inputs_eff)
-                innovations.append(nu)
-                nis_sum += nis
-                dof_sum += dof
-                if bank is not None:
-                    self._bank_z[name] = z
+                names.append(name)
+                zs.append(z)
+        if self._lean:
+            results = self._lean_stamp(mid, dt_s, due, inputs_eff, names, zs)
+        else:
+            if mid is not None:
+                self.predict(dt_s, mid)
+            if due:
+                self._apply("lateral_pseudo", None, inputs_eff)
+            apply = self._apply
+            results = [apply(name, z, inputs_eff) for name, z in zip(names, zs, strict=True)]
+        last = next((m for m in reversed(messages) if m), None)
+        if last is None:
+            return None
+        bank = self.response_bank
         response = None
-        if bank is not None and len(self._bank_z) == len(BANK_SENSORS):
-            response = bank.update(t_s, [self._bank_z[s] for s in BANK_SENSORS], inputs_eff)
-            self._bank_z = {}
-        return self._output("+".join(messages[-1]), np.array(innovations), nis_sum, dof_sum,
-                            inputs_eff, t_s, chainage_m, response)
+        if bank is not None:
+            if self._bank_t != t_s:
+                self._bank_t, self._bank_z = t_s, {}
+            self._bank_z.update(zip(names, zs, strict=True))
+            if len(self._bank_z) == len(BANK_SENSORS):
+                response = bank.update(t_s, [self._bank_z[s] for s in BANK_SENSORS],
+                                       inputs_eff)
+                self._bank_z = {}
+        tail = results[len(results) - len(last):]
+        return self._output("+".join(last), np.array([r[0] for r in tail]),
+                            sum(r[1] for r in tail), sum(r[2] for r in tail), inputs_eff, t_s,
+                            chainage_m, response)
+
+    def _lean_stamp(self, mid: TrackInputs | None, dt_s: float, due: bool,
+                    inputs: TrackInputs, names: list[str], zs: list[float]
+                    ) -> list[tuple[float, float, int]]:
+        """One stamp of the lean path as one compiled call
+        (:func:`rail_adhesion.kalman_kernel.stamp_step`): the predict over Δt with ``mid``
+        (split as :meth:`predict` splits it), the pseudo-measurement when ``due``, then the
+        readings z − D u in order. Returns (ν, NIS, dof) per reading (0, 0, 0 for a
+        non-finite one, which is counted and not applied)."""
+        block, index = self._block, self._index
+        rows, z_eff, finite = [], [], []
+        for name, z in zip(names, zs, strict=True):
+            blk = block.get(name)
+            if blk is None:
+                raise KeyError(f"sensor {name!r} is not enabled "
+                               f"(enabled: {', '.join(self.sensors)})")
+            ok = math.isfinite(z)
+            finite.append(ok)
+            if ok:
+                rows.append(index[name])
+                z_eff.append(_minus_d_u(z, blk[3], blk[4], inputs))
+            else:
+                self.nonfinite_readings += 1
+        pseudo_row, z_pseudo = -1, 0.0
+        if due:
+            blk = block["lateral_pseudo"]
+            z_pseudo = self.model.pseudo_lateral_m(inputs.curvature_per_m)
+            if math.isfinite(z_pseudo):
+                pseudo_row = self._pseudo_row
+                z_pseudo = _minus_d_u(z_pseudo, blk[3], blk[4], inputs)
+            else:
+                self.nonfinite_readings += 1
+        if mid is not None and dt_s > 0.0:
+            u = self._effective(mid).vector()
+            h_max = self.config.max_predict_step_s
+            n_predict = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
+            d = self.discrete(dt_s / n_predict)
+            phi, gamma, qd = d.phi, d.gamma, d.qd
+        else:
+            n_predict, (phi, gamma, u, qd) = 0, self._no_predict
+        nu_out, nis_out, ok_out = self._out
+        if len(rows) > nu_out.size:
+            self._out = nu_out, nis_out, ok_out = (np.empty(len(rows)), np.empty(len(rows)),
+                                                   np.empty(len(rows), dtype=np.bool_))
+        xp, tmp, ph, x_new = self._work
+        self._kernel.stamp_step(
+            self._x, self._p, phi, gamma, u, qd, n_predict, pseudo_row, z_pseudo,
+            np.array(rows, dtype=np.int64), np.array(z_eff, dtype=np.float64), nu_out, nis_out,
+            ok_out, self._c_rows, self._r_rows, *self._gates(), self._consecutive,
+            self._released, self._counters, self._window, xp, tmp, ph, x_new)
+        k = len(rows)
+        applied = [(nu, nis, int(ok)) for nu, nis, ok in zip(
+            nu_out[:k].tolist(), nis_out[:k].tolist(), ok_out[:k].tolist(), strict=True)]
+        if k == len(zs):
+            return applied
+        kernel = iter(applied)
+        return [next(kernel) if ok else (0.0, 0.0, 0) for ok in finite]
 
     # -- batch steady-state path (offline) -----------------------------------------------------
     def run_steady_state_batch(self, t_s, chainage_m, speed_mps,
@@ -1350,30 +1487,26 @@ class CreepForceEstimator:
         from rail_adhesion.kalman_kernel import sampled_data_run  # numba: offline batch only
 
         pseudo = z_p is not None
-        rows = [self._c_s[s] for s in names] + ([self._c_s["lateral_pseudo"]] if pseudo else [])
-        r = [self._rd[s] for s in names] + ([self._rd["lateral_pseudo"]] if pseudo else [])
-        gate = self.config.gating
-        p_init = self._initial_p()
+        # the kernel's blocks: the readings' in message order, then the pseudo block; the
+        # book-keeping arrays follow that order and are mapped back to self.sensors after
+        order = names + (["lateral_pseudo"] if pseudo else [])
+        at = [self._index[s] for s in order]
+        book = (self._consecutive[at], self._released[at], self._counters, self._window)
+        p_init, _, _, *gates, check_interval = self._gates()
         (xs, pdiag, pforce, innovation, nis, applied, rejected, repairs, resets, reset_flag,
-         _, p_end, n_updates) = sampled_data_run(
+         _, p_end) = sampled_data_run(
             *(np.ascontiguousarray(a, dtype=np.float64) for a in (
-                self._x, self._p, p_init, d.phi, d.gamma, d.qd, u_mid, rows, r, z_eff.T)),
+                self._x, self._p, p_init, d.phi, d.gamma, d.qd, u_mid, self._c_rows[at],
+                self._r_rows[at], z_eff.T)),
             len(names) if pseudo else -1,
             np.ascontiguousarray(due, dtype=np.bool_),
             np.ascontiguousarray(z_p if pseudo else np.zeros(n), dtype=np.float64),
-            bool(gate.enabled), float(gate.nis_threshold),
-            int(gate.max_consecutive_rejections), int(gate.divergence_window_updates),
-            float(gate.divergence_nis_ratio),
-            np.ascontiguousarray(gate.divergence_std_factor**2 * self._p0_force_var),
-            int(self.config.covariance_check_interval), FY, MZ)
+            *gates, check_interval, FY, MZ, *book)
+        self._consecutive[at], self._released[at] = book[0], book[1]
         var = pdiag[:, :N_STATE] * self._scales_sq
         fc = pforce * self._force_scale_sq
         state, s_y, s_xl, rate = self._batch_finish(t, xc, v, now, due, xs)
         self._p = p_end
-        self._n_updates = int(n_updates)
-        self.rejected_updates = int(rejected[-1])
-        self.covariance_repairs = int(repairs[-1])
-        self.resets = int(resets[-1])
         return BatchEstimate(t_s=t, lateral_force_n=state[:, FY].copy(),
                              yaw_moment_nm=state[:, MZ].copy(), force_covariance=fc,
                              state=state, state_variance=var, creepage_lateral=s_y,

@@ -1,16 +1,15 @@
-"""Compiled sampled-data Kalman filter over a whole recorded run (domain.md §7.5b).
+"""Compiled sampled-data Kalman filter: one time stamp, and a whole recorded run (§7.5b).
 
-The offline engine's batch path for ``mode: sampled_data``: for a clean, uniformly sampled
-stream the per-message path (:meth:`CreepForceEstimator.process_stamp` on the wheelset IMU,
-suspended-mass IMU and deflection messages of each stamp) reduces to a fixed sequence per
-sample — predict, the 50 Hz pseudo-measurement when due, five scalar updates behind the gate —
-whose inputs (auto-zeroed readings, track inputs, z − D u) are formed for the whole run with
-numpy beforehand. That sequence is compiled here. Its arithmetic — :func:`predict` and
-:func:`scalar_update` — is the message path's own (the estimator's lean path calls the same
-two functions), and it restates that path's book-keeping (``_accepted``, ``_refuse``,
-``_check_divergence``, ``_diverged``, ``_guard_covariance``): the same gate, release after
-consecutive refusals, divergence window and reset, periodic PSD repair. So both paths give the
-same numbers bit for bit and the same counters (tests/test_engine_batch.py).
+The estimator's lean path (``mode: sampled_data``, numpy backend) runs every time stamp as one
+call of :func:`stamp_step` — the predict to the stamp, the 50 Hz pseudo-measurement when due,
+the stamp's scalar updates behind the gate — and the offline engine's batch path
+(:func:`sampled_data_run`) runs the same function once per sample on inputs formed for the whole
+run with numpy beforehand. The book-keeping of the gate and of divergence lives here too, in
+arrays the estimator owns: consecutive refusals and release per block, the counters
+(:data:`N_UPDATES` …), the divergence window's clipped-NIS sum. So the message path and the
+batch path are one code, with the same numbers bit for bit and the same counters
+(tests/test_engine_batch.py). The estimator's other paths (filterpy backend, steady_state)
+restate the same rules in Python (``CreepForceEstimator._accepted`` and its neighbours).
 """
 
 from __future__ import annotations
@@ -20,10 +19,13 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["predict", "sampled_data_run", "scalar_update"]
+__all__ = ["N_COUNTERS", "gated_update", "predict", "sampled_data_run", "scalar_update",
+           "stamp_step"]
 
-# counters: indexes into the int64 state vector
-_N_UPDATES, _REJECTED, _RESETS, _REPAIRS, _WINDOW_N, _RESET_PENDING = range(6)
+#: indexes into the int64 counters vector: applied updates, refused updates, divergence
+#: resets, PSD repairs, updates in the current divergence window, a reset not yet reported
+N_UPDATES, REJECTED, RESETS, REPAIRS, WINDOW_N, RESET_PENDING = range(6)
+N_COUNTERS = 6
 
 
 @numba.njit(cache=True, nogil=True)
@@ -36,20 +38,20 @@ def _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis):
     consecutive[:] = 0
     released[:] = False
     window_nis[0] = 0.0
-    counters[_WINDOW_N] = 0
-    counters[_RESETS] += 1
-    counters[_RESET_PENDING] = 1
+    counters[WINDOW_N] = 0
+    counters[RESETS] += 1
+    counters[RESET_PENDING] = 1
 
 
 @numba.njit(cache=True, nogil=True)
 def _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit, consecutive,
                       released, counters, window_nis):
     """``_check_divergence``: mean clipped NIS over the window, force variance blow-up."""
-    if not gate_on or counters[_WINDOW_N] < window:
+    if not gate_on or counters[WINDOW_N] < window:
         return
-    mean = window_nis[0] / counters[_WINDOW_N]
+    mean = window_nis[0] / counters[WINDOW_N]
     window_nis[0] = 0.0
-    counters[_WINDOW_N] = 0
+    counters[WINDOW_N] = 0
     if mean > ratio or p[fy, fy] > var_limit[0] or p[mz, mz] > var_limit[1]:
         _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis)
 
@@ -70,7 +72,7 @@ def _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_
     w, v = np.linalg.eigh(q)
     floor = 1e-12 * max(w[-1], 1.0)
     if w[0] < floor * 1e-3:
-        counters[_REPAIRS] += 1
+        counters[REPAIRS] += 1
         q = (v * np.maximum(w, floor)) @ v.T
     p[:, :] = q
 
@@ -149,48 +151,81 @@ def predict(x, p, phi, gamma, u, qd, xp, tmp):
 
 
 @numba.njit(cache=True, nogil=True)
-def _update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutive, window,
-            ratio, var_limit, check_interval, consecutive, released, counters, window_nis,
-            ph, x_new):
-    """One scalar block with the book-keeping of ``_accepted`` / ``_refuse``; returns
-    (ν, NIS, applied) as ``_apply_lean``."""
+def gated_update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutive,
+                 window, ratio, var_limit, check_interval, consecutive, released, counters,
+                 window_nis, ph, x_new):
+    """One scalar block ``b`` (C̃ row ``h``, R_d ``r``, reading z − D u) with the book-keeping
+    of an applied update (reset of the block's refusals, PSD check every ``check_interval``
+    updates, divergence window) or of a refused one (counted; after ``max_consecutive``
+    refusals in a row the block's next update is not gated; the gate value enters the
+    window). Returns (ν, NIS, applied); a refused update returns NIS 0 (and ν 0 if not
+    finite)."""
     applied, nu, nis = scalar_update(x, p, h, r, z, gate_on and not released[b], threshold,
                                      ph, x_new)
     if applied:
         consecutive[b] = 0
         released[b] = False
-        counters[_N_UPDATES] += 1
-        if counters[_N_UPDATES] % check_interval == 0:
+        counters[N_UPDATES] += 1
+        if counters[N_UPDATES] % check_interval == 0:
             _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_nis)
         window_nis[0] += min(nis, threshold)
-        counters[_WINDOW_N] += 1
-        if gate_on and counters[_WINDOW_N] >= window:
+        counters[WINDOW_N] += 1
+        if gate_on and counters[WINDOW_N] >= window:
             _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit,
                               consecutive, released, counters, window_nis)
         return nu, nis, True
-    counters[_REJECTED] += 1
+    counters[REJECTED] += 1
     consecutive[b] += 1
     if gate_on and consecutive[b] >= max_consecutive:
         released[b] = True
     if gate_on:
         window_nis[0] += threshold
-        counters[_WINDOW_N] += 1
+        counters[WINDOW_N] += 1
         _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit, consecutive,
                           released, counters, window_nis)
     return (nu if math.isfinite(nu) else 0.0), 0.0, False
 
 
 @numba.njit(cache=True, nogil=True)
+def stamp_step(x, p, phi, gamma, u, qd, n_predict, pseudo_row, z_pseudo, rows, z, nu_out,
+               nis_out, applied_out, c, r, p_init, fy, mz, gate_on, threshold,
+               max_consecutive, window, ratio, var_limit, check_interval, consecutive,
+               released, counters, window_nis, xp, tmp, ph, x_new):
+    """One time stamp: ``n_predict`` predicts over equal steps (Φ̃, Γ̃, Q̃_d of one step, inputs
+    ``u`` held), the pseudo-measurement (block ``pseudo_row``, reading ``z_pseudo``) when
+    ``pseudo_row`` ≥ 0, then the readings ``z[j]`` of blocks ``rows[j]`` in order, each through
+    :func:`gated_update`; ν, NIS and applied of each reading go to the ``*_out`` arrays. The
+    C̃ rows and R_d of every block are ``c`` and ``r``; ``xp``, ``tmp``, ``ph``, ``x_new`` are
+    work arrays."""
+    for _ in range(n_predict):
+        predict(x, p, phi, gamma, u, qd, xp, tmp)
+    if pseudo_row >= 0:
+        gated_update(x, p, c[pseudo_row], r[pseudo_row], z_pseudo, pseudo_row, p_init, fy, mz,
+                     gate_on, threshold, max_consecutive, window, ratio, var_limit,
+                     check_interval, consecutive, released, counters, window_nis, ph, x_new)
+    for j in range(rows.size):
+        b = rows[j]
+        nu, q, ok = gated_update(x, p, c[b], r[b], z[j], b, p_init, fy, mz, gate_on, threshold,
+                                 max_consecutive, window, ratio, var_limit, check_interval,
+                                 consecutive, released, counters, window_nis, ph, x_new)
+        nu_out[j] = nu
+        nis_out[j] = q
+        applied_out[j] = ok
+
+
+@numba.njit(cache=True, nogil=True)
 def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, pseudo_row, due,
                      z_pseudo, gate_on, threshold, max_consecutive, window, ratio,
-                     var_limit, check_interval, fy, mz):
-    """The filter over n samples from (x0, P0), scaled units.
+                     var_limit, check_interval, fy, mz, consecutive, released, counters,
+                     window_nis):
+    """The filter over n samples from (x0, P0), scaled units: :func:`stamp_step` per sample.
 
     ``u_mid`` (n−1, 3): inputs of the predict to each sample; ``c``, ``r``: the blocks' C̃
     rows and R_d (the readings' blocks in message order, then the pseudo block at
     ``pseudo_row`` or −1 without one); ``z_eff`` (n, m): readings minus D u; ``due``/
     ``z_pseudo`` (n,): the pseudo-measurement's schedule and value, applied before the
-    stamp's first reading.
+    stamp's first reading. The book-keeping arrays (``consecutive``, ``released``,
+    ``counters``, ``window_nis``) are the estimator's and are left as the run ends.
 
     Returns per sample, after its last message: x (n, dim), diag P (n, dim), P's force block
     (n, 2, 2), and per reading block ν, NIS, applied (n, m); the cumulative refused updates,
@@ -211,32 +246,20 @@ def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, pseudo_
     repairs = np.empty(n, dtype=np.int64)
     resets = np.empty(n, dtype=np.int64)
     reset_flag = np.zeros(n, dtype=np.bool_)
-    n_blocks = c.shape[0]
-    consecutive = np.zeros(n_blocks, dtype=np.int64)
-    released = np.zeros(n_blocks, dtype=np.bool_)
-    counters = np.zeros(6, dtype=np.int64)
-    window_nis = np.zeros(1)
+    rows = np.arange(m)
     ph = np.empty(dim)
     x_new = np.empty(dim)
     xp = np.empty(dim)
     tmp = np.empty((dim, dim))
     for k in range(n):
-        if k > 0:
-            predict(x, p, phi, gamma, u_mid[k - 1], qd, xp, tmp)
-        if pseudo_row >= 0 and due[k]:  # before the stamp's first reading (_advance)
-            _update(x, p, c[pseudo_row], r[pseudo_row], z_pseudo[k], pseudo_row, p_init, fy,
-                    mz, gate_on, threshold, max_consecutive, window, ratio, var_limit,
-                    check_interval, consecutive, released, counters, window_nis, ph, x_new)
-        for b in range(m):
-            nu, q, ok = _update(x, p, c[b], r[b], z_eff[k, b], b, p_init, fy, mz, gate_on,
-                                threshold, max_consecutive, window, ratio, var_limit,
-                                check_interval, consecutive, released, counters, window_nis,
-                                ph, x_new)
-            innov[k, b] = nu
-            nis[k, b] = q
-            applied[k, b] = ok
-        reset_flag[k] = counters[_RESET_PENDING] != 0  # reported on the stamp's output
-        counters[_RESET_PENDING] = 0
+        n_predict = min(k, 1)  # none to the first sample
+        row = pseudo_row if due[k] else -1
+        stamp_step(x, p, phi, gamma, u_mid[max(k - 1, 0)], qd, n_predict, row, z_pseudo[k],
+                   rows, z_eff[k], innov[k], nis[k], applied[k], c, r, p_init, fy, mz, gate_on,
+                   threshold, max_consecutive, window, ratio, var_limit, check_interval,
+                   consecutive, released, counters, window_nis, xp, tmp, ph, x_new)
+        reset_flag[k] = counters[RESET_PENDING] != 0  # reported on the stamp's output
+        counters[RESET_PENDING] = 0
         for i in range(dim):
             xs[k, i] = x[i]
             pdiag[k, i] = p[i, i]
@@ -244,8 +267,8 @@ def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, pseudo_
         pforce[k, 0, 1] = p[fy, mz]
         pforce[k, 1, 0] = p[mz, fy]
         pforce[k, 1, 1] = p[mz, mz]
-        rejected[k] = counters[_REJECTED]
-        repairs[k] = counters[_REPAIRS]
-        resets[k] = counters[_RESETS]
+        rejected[k] = counters[REJECTED]
+        repairs[k] = counters[REPAIRS]
+        resets[k] = counters[RESETS]
     return (xs, pdiag, pforce, innov, nis, applied, rejected, repairs, resets, reset_flag, x,
-            p, counters[_N_UPDATES])
+            p)

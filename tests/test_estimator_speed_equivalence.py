@@ -73,7 +73,7 @@ class ReferenceEstimator(CreepForceEstimator):
         with np.errstate(over="ignore", invalid="ignore"):
             nis = nu * nu / s
         gate = self.config.gating
-        gated = gate.enabled and not self._released[sensor]
+        gated = gate.enabled and not self._released[self._index[sensor]]
         if not (math.isfinite(nis) and s > 0.0) or (gated and nis > gate.nis_threshold):
             return self._ref_refuse(sensor, nu, inputs_eff, t_s, chainage_m)
         x_prior = x.copy()
@@ -85,8 +85,8 @@ class ReferenceEstimator(CreepForceEstimator):
         if not np.all(np.isfinite(x)):
             self._set(x_prior, p)
             return self._ref_refuse(sensor, nu, inputs_eff, t_s, chainage_m)
-        self._consecutive[sensor] = 0
-        self._released[sensor] = False
+        self._consecutive[self._index[sensor]] = 0
+        self._released[self._index[sensor]] = False
         self._n_updates += 1
         self._ref_guard_covariance()
         self._window_nis += min(nis, gate.nis_threshold)
@@ -97,9 +97,10 @@ class ReferenceEstimator(CreepForceEstimator):
     def _ref_refuse(self, sensor, nu, inputs, t_s, chainage_m):
         gate = self.config.gating
         self.rejected_updates += 1
-        self._consecutive[sensor] += 1
-        if gate.enabled and self._consecutive[sensor] >= gate.max_consecutive_rejections:
-            self._released[sensor] = True
+        b = self._index[sensor]
+        self._consecutive[b] += 1
+        if gate.enabled and self._consecutive[b] >= gate.max_consecutive_rejections:
+            self._released[b] = True
         if gate.enabled:
             self._window_nis += gate.nis_threshold
             self._window_n += 1
@@ -337,7 +338,7 @@ def test_rank_one_update_equals_joseph_form():
         p = a @ a.T + 0.1 * np.eye(n)
         est.reset()
         est._x, est._p = np.zeros(n), p.copy()
-        est._released[sensor] = True  # ungated: the value of the reading does not matter
+        est._released[est._index[sensor]] = True  # ungated: the reading's value does not matter
         h, r = est._c_s[sensor], est._rd[sensor]
         est._apply(sensor, 1e-3, est.inputs_at(0.0, 30.0))
         k = p @ h / (h @ p @ h + r)
