@@ -25,8 +25,6 @@ sensor has been averaged over ``min_length_m``.
 
 from __future__ import annotations
 
-import math
-from bisect import bisect_right
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -95,59 +93,55 @@ class OffsetCalibrator:
         self.sensors = tuple(s for s in sensors if s in wanted) if config.enabled else ()
         self.zones = (calibration_zones(track, config.margin_m) if config.enabled
                       else np.zeros((0, 2)))
-        # zone bounds as Python floats: in_zone runs once per reading group (scalar bisect)
-        self._lo = self.zones[:, 0].tolist()
-        self._hi = self.zones[:, 1].tolist()
+        self._lo = np.ascontiguousarray(self.zones[:, 0], dtype=np.float64)
+        self._hi = np.ascontiguousarray(self.zones[:, 1], dtype=np.float64)
         self._decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
+        self.index = {name: i for i, name in enumerate(self.sensors)}  # sensor → state index
+        from rail_adhesion import stamp_kernel  # numba: imported with the first calibrator
+
+        self._kernel = stamp_kernel
         self.reset()
 
     def reset(self) -> None:
-        self._sum = dict.fromkeys(self.sensors, 0.0)
-        self._weight = dict.fromkeys(self.sensors, 0.0)
-        self._length = dict.fromkeys(self.sensors, 0.0)
-        self._last_t: dict[str, float] = {}
-        self.offsets: dict[str, float] = dict.fromkeys(self.sensors, 0.0)
-        self._zone_hint = 0
+        # per zeroed sensor (self.sensors order), shared with the compiled clean stamp
+        # (rail_adhesion.stamp_kernel): running weighted sum, weight, averaged length, time of
+        # the last reading (NaN: none yet), offset
+        n = len(self.sensors)
+        self._sum = np.zeros(n)
+        self._weight = np.zeros(n)
+        self._length = np.zeros(n)
+        self._last_t = np.full(n, np.nan)
+        self._offsets = np.zeros(n)
+        self._zone_hint = np.zeros(1, dtype=np.int64)
+
+    @property
+    def offsets(self) -> dict[str, float]:
+        """Current offset of each zeroed sensor (sensor units)."""
+        return dict(zip(self.sensors, self._offsets.tolist(), strict=True))
+
+    def state(self) -> tuple:
+        """The arrays the compiled clean stamp works on (stamp_kernel.clean_stamp)."""
+        return (self._lo, self._hi, self._zone_hint, float(self.config.max_gap_s),
+                self._decay_per_m, self._sum, self._weight, self._length, self._last_t,
+                self._offsets)
 
     def in_zone(self, chainage_m: float) -> bool:
         """Whether the chainage lies in a calibration zone."""
-        lo, hi = self._lo, self._hi
-        if not lo or not math.isfinite(chainage_m):
-            return False
-        i = self._zone_hint
-        if lo[i] <= chainage_m <= hi[i]:
-            return True
-        j = bisect_right(lo, chainage_m) - 1
-        if j >= 0 and chainage_m <= hi[j]:
-            self._zone_hint = j
-            return True
-        return False
+        return self._kernel.in_zone(self._lo, self._hi, self._zone_hint, float(chainage_m))
 
     def correct(self, name: str, z: float, t_s: float, chainage_m: float,
                 speed_mps: float, in_zone: bool | None = None) -> float:
-        """Offset-corrected reading (offset from the readings before this one)."""
-        if name not in self._sum:
+        """Offset-corrected reading (offset from the readings before this one)
+        (:func:`rail_adhesion.stamp_kernel.auto_zero`)."""
+        i = self.index.get(name)
+        if i is None:
             return z
-        corrected = z - self.offsets[name]
         if in_zone is None:
             in_zone = self.in_zone(chainage_m)
-        last = self._last_t.get(name)
-        self._last_t[name] = t_s
-        if not in_zone or last is None:
-            return corrected
-        dt = t_s - last
-        if not 0.0 < dt <= self.config.max_gap_s:
-            return corrected
-        w = abs(speed_mps) * dt
-        if self._decay_per_m:
-            f = math.exp(-w * self._decay_per_m)
-            self._sum[name] *= f
-            self._weight[name] *= f
-        self._sum[name] += w * z
-        self._weight[name] += w
-        self._length[name] += w
-        self.offsets[name] = self._sum[name] / self._weight[name]
-        return corrected
+        return self._kernel.auto_zero(i, float(z), float(t_s), float(speed_mps), bool(in_zone),
+                                      float(self.config.max_gap_s), self._decay_per_m,
+                                      self._sum, self._weight, self._length, self._last_t,
+                                      self._offsets)
 
     def correct_run(self, names: Sequence[str], z, t_s, chainage_m, speed_mps):
         """:meth:`correct` of every ``names`` reading at every sample of a whole run, from a
@@ -165,16 +159,17 @@ class OffsetCalibrator:
         n = t.size
         offsets = np.zeros_like(z)
         calibrated = np.zeros(n, dtype=bool)
-        if self._decay_per_m or self._last_t or any(self._weight.values()):
+        if self._decay_per_m or not np.isnan(self._last_t).all() or self._weight.any():
             for k in range(n):
                 zone = self.in_zone(float(xc[k]))
                 for i, s in enumerate(names):
                     z[i, k] = self.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
                                            float(v[k]), zone)
-                    offsets[i, k] = self.offsets.get(s, 0.0)
+                    j = self.index.get(s)
+                    offsets[i, k] = self._offsets[j] if j is not None else 0.0
                 calibrated[k] = self.calibrated
             return z, calibrated, offsets
-        lo, hi = np.asarray(self._lo), np.asarray(self._hi)
+        lo, hi = self._lo, self._hi
         zone = np.zeros(n, dtype=bool)
         if lo.size:
             j = np.searchsorted(lo, xc, side="right") - 1
@@ -184,7 +179,8 @@ class OffsetCalibrator:
         w = np.where(use, np.abs(v) * np.where(use, dt, 0.0), 0.0)
         lengths = []
         for i, s in enumerate(names):
-            if s not in self._sum:
+            j = self.index.get(s)
+            if j is None:
                 offsets[i] = 0.0
                 continue
             raw = z[i].copy()
@@ -192,13 +188,12 @@ class OffsetCalibrator:
             weight = np.cumsum(w)
             seen = weight > 0.0
             after = np.where(seen, total / np.where(seen, weight, 1.0), 0.0)
-            before = np.concatenate([[self.offsets[s]], after[:-1]])
+            before = np.concatenate([[self._offsets[j]], after[:-1]])
             z[i] = raw - before
             offsets[i] = after
-            self._sum[s], self._weight[s], self._length[s] = (
-                float(total[-1]), float(weight[-1]), float(weight[-1]))
-            self.offsets[s] = float(after[-1])
-            self._last_t[s] = float(t[-1])
+            self._sum[j], self._weight[j], self._length[j] = total[-1], weight[-1], weight[-1]
+            self._offsets[j] = after[-1]
+            self._last_t[j] = t[-1]
             lengths.append(weight)
         if lengths and self.sensors and all(s in names for s in self.sensors):
             calibrated = np.min(lengths, axis=0) >= self.config.min_length_m
@@ -209,7 +204,7 @@ class OffsetCalibrator:
     @property
     def averaged_length_m(self) -> float:
         """Shortest averaging length over the zeroed sensors [m] (0 without any)."""
-        return min(self._length.values()) if self._length else 0.0
+        return float(self._length.min()) if self._length.size else 0.0
 
     @property
     def calibrated(self) -> bool:

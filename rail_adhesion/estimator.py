@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from bisect import bisect_right
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -564,16 +563,19 @@ class _Discrete:
 
 class _TrackTable:
     """Scalar look-up of a piecewise-linear track (:class:`rail_adhesion.track.Track`): κ, θ_c
-    and dκ/dx at one chainage with ``bisect`` on Python floats instead of the array API (the
-    estimator asks for one chainage at a time, twice per sample). Same arithmetic as
-    ``Track`` (clip to the route, section by breakpoint, value = start + slope × distance), so
-    the same numbers; :meth:`of` checks that on the breakpoints and mid-points."""
+    and dκ/dx at one chainage, compiled (:func:`rail_adhesion.stamp_kernel.track_at`), instead
+    of the array API (the estimator asks for one chainage at a time, twice per sample). Same
+    arithmetic as ``Track`` (clip to the route, section by breakpoint, value = start + slope ×
+    distance), so the same numbers; :meth:`of` checks that on the breakpoints and mid-points."""
 
     def __init__(self, breakpoints_m, k0, dk, t0, dt) -> None:
-        self.bp = [float(b) for b in breakpoints_m]
-        self.inner = self.bp[1:-1]
-        self.length_m = self.bp[-1]
-        self.k0, self.dk, self.t0, self.dt = k0, dk, t0, dt
+        from rail_adhesion.stamp_kernel import track_at  # numba: with the first table
+
+        self._track_at = track_at
+        # (breakpoints, κ at each section start, dκ/dx, θ_c at each start, dθ_c/dx), as the
+        # compiled clean stamp takes them
+        self.arrays = tuple(np.ascontiguousarray(a, dtype=np.float64)
+                            for a in (breakpoints_m, k0, dk, t0, dt))
 
     @classmethod
     def of(cls, track) -> _TrackTable | None:
@@ -602,13 +604,9 @@ class _TrackTable:
         return table
 
     def lookup(self, x: float) -> tuple[float, float, float]:
-        """(κ [1/m], θ_c [rad], dκ/dx [1/m²]) at chainage x (dκ/dx = 0 off the route)."""
-        xc = 0.0 if x < 0.0 else (self.length_m if x > self.length_m else x)
-        i = bisect_right(self.inner, xc)
-        d = xc - self.bp[i]
-        dk = self.dk[i]
-        grad = dk if 0.0 <= x <= self.length_m else 0.0
-        return self.k0[i] + dk * d, self.t0[i] + self.dt[i] * d, grad
+        """(κ [1/m], θ_c [rad], dκ/dx [1/m²]) at chainage x (dκ/dx = 0 off the route):
+        :func:`rail_adhesion.stamp_kernel.track_at`."""
+        return self._track_at(*self.arrays, float(x))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -720,8 +718,10 @@ class CreepForceEstimator:
         # each stamp is one compiled call (kalman_kernel.stamp_step)
         self._lean = self._kf is None and cfg.mode == "sampled_data"
         from rail_adhesion import kalman_kernel  # numba: imported with the first filter
+        from rail_adhesion.stamp_kernel import clean_stamp
 
         self._kernel = kalman_kernel
+        self._kernel_clean = clean_stamp
         n = self._n
         self._work = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
         # the blocks by index: the book-keeping arrays (reset()) and the kernel's C̃ rows, R_d
@@ -743,6 +743,7 @@ class CreepForceEstimator:
         if cfg.mode == "steady_state":
             self._setup_steady_state()
         self.response_bank = self._make_response_bank(vehicle)
+        self._clean = self._clean_stamp_setup()
         self._bank_t: float | None = None  # stamp whose readings _bank_z collects
         self._bank_z: dict[str, float] = {}
         self.reset()
@@ -1212,6 +1213,102 @@ class CreepForceEstimator:
         sum (= the joint NIS) with dof = number of readings; ``sensor`` joins the names."""
         return self.process_stamp((readings,), t_s, chainage_m, speed_mps, accel_mps2)
 
+    #: the readings of a clean stamp (:meth:`process_clean_stamp`), grouped by message
+    CLEAN_STAMP = (("wheelset_gyro", "wheelset_accelerometer"), ("bogie_accelerometer",),
+                   ("suspension_lateral_deflection", "suspension_yaw_deflection"))
+
+    def _clean_stamp_setup(self) -> tuple | None:
+        """The constant arguments of the compiled clean stamp, or None where it does not apply
+        (not the lean path; the enabled reading blocks are not exactly :data:`CLEAN_STAMP`; a
+        track without a piecewise-linear table; a pseudo block with a D row)."""
+        names = [s for group in self.CLEAN_STAMP for s in group]
+        if not self._lean or [s for s in self.sensors if s != "lateral_pseudo"] != names:
+            return None
+        track = self.track is not None and self.config.use_curve_inputs
+        if track and self._track_table is None:
+            return None
+        if self._pseudo_row >= 0 and (self._block["lateral_pseudo"][3]
+                                      or self._block["lateral_pseudo"][4] is not None):
+            return None
+        table = self._track_table.arrays if track else (np.zeros(2),) + (np.zeros(1),) * 4
+        d_kind = np.array([1 if self._block[s][3] else (2 if self._block[s][4] else 0)
+                           for s in names], dtype=np.int64)
+        d_rows = np.array([self._block[s][4] or (0.0, 0.0, 0.0) for s in names])
+        zeroed = np.array([self.calibration.index.get(s, -1) for s in names], dtype=np.int64)
+        rows = np.array([self._index[s] for s in names], dtype=np.int64)
+        m = self.model
+        bank = [names.index(s) for s in BANK_SENSORS] if self.response_bank is not None else None
+        work = (np.empty(5), np.empty(5), np.empty(len(names)), np.empty(len(names)),
+                np.empty(len(names)), np.empty(len(names)), np.empty(len(names), dtype=np.bool_))
+        return (track, table, self._gravity, zeroed, d_kind, d_rows, rows,
+                m.half_spacing_m * m.rolling_radius_m, m.conicity, "+".join(self.CLEAN_STAMP[-1]),
+                bank, work)
+
+    @property
+    def clean_stamp_applies(self) -> bool:
+        """Whether :meth:`process_clean_stamp` runs compiled (else it falls back)."""
+        return self._clean is not None
+
+    def process_clean_stamp(self, t_s: float, chainage_m: float, speed_mps: float,
+                            z: Sequence[float]) -> CreepForceEstimate | None:
+        """:meth:`process_stamp` of one stamp's three reading messages (:data:`CLEAN_STAMP`:
+        wheelset IMU, suspended-mass IMU, deflection) carrying every enabled block, finite,
+        ``z`` in that order — the common case of a healthy stream — as one compiled call
+        (:func:`rail_adhesion.stamp_kernel.clean_stamp`): the same numbers and counters.
+        Falls back to :meth:`process_stamp` where the clean stamp does not apply."""
+        clean = self._clean
+        if clean is None or not all(math.isfinite(v) for v in z):
+            names = iter(s for group in self.CLEAN_STAMP for s in group)
+            zs = iter(z)
+            return self.process_stamp([{next(names): next(zs) for _ in g}
+                                       for g in self.CLEAN_STAMP], t_s, chainage_m, speed_mps)
+        if not self._finite_stamp(t_s, chainage_m, speed_mps):
+            return None
+        if self.t_s is not None and t_s < self.t_s - 1e-9:
+            self.late_measurements += 1
+            return None
+        track, table, gravity, zeroed, d_kind, d_rows, rows, pseudo_ar, conicity, sensor, \
+            bank_cols, (now, mid, corrected, z_eff, nu_out, nis_out, ok_out) = clean
+        n_predict, x_mid, v_mid = 0, chainage_m, speed_mps
+        phi, gamma, _, qd = self._no_predict
+        if self.t_s is not None and t_s > self.t_s:
+            dt_s = t_s - self.t_s
+            h_max = self.config.max_predict_step_s
+            n_predict = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
+            d = self.discrete(dt_s / n_predict)
+            phi, gamma, qd = d.phi, d.gamma, d.qd
+            if self._chainage_m is not None:
+                x_mid = 0.5 * (chainage_m + self._chainage_m)
+                v_mid = 0.5 * (speed_mps + self._speed_mps)
+        self.t_s = float(t_s)
+        self._chainage_m, self._speed_mps = float(chainage_m), float(speed_mps)
+        self._inputs = None  # the next process_stamp looks the inputs up again
+        pseudo_row = -1
+        if self._pseudo_row >= 0:
+            period = 1.0 / self._rate["lateral_pseudo"]
+            if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
+                self._t_pseudo = self.t_s
+                pseudo_row = self._pseudo_row
+        xp, tmp, ph, x_new = self._work
+        self._kernel_clean(
+            self._x, self._p, phi, gamma, qd, n_predict, track, *table, gravity, float(t_s),
+            float(chainage_m), float(speed_mps), x_mid, v_mid, np.array(z, dtype=np.float64),
+            zeroed, *self.calibration.state(), d_kind, d_rows, rows, pseudo_row, pseudo_ar,
+            conicity, self._c_rows, self._r_rows, *self._gates(), self._consecutive,
+            self._released, self._counters, self._window, now, mid, corrected, z_eff, nu_out,
+            nis_out, ok_out, xp, tmp, ph, x_new)
+        inputs = TrackInputs(*now.tolist(), float(speed_mps))
+        response = None
+        bank = self.response_bank
+        if bank is not None:
+            zc = corrected.tolist()
+            response = bank.update(t_s, [zc[i] for i in bank_cols], inputs)
+            self._bank_t, self._bank_z = t_s, {}
+        k = len(self.CLEAN_STAMP[-1])
+        ok = ok_out[-k:]
+        return self._output(sensor, nu_out[-k:].copy(), float(nis_out[-k:].sum()),
+                            int(ok.sum()), inputs, t_s, chainage_m, response)
+
     def process_stamp(self, messages: Sequence[Mapping[str, float]], t_s: float,
                       chainage_m: float, speed_mps: float, accel_mps2: float = 0.0
                       ) -> CreepForceEstimate | None:
@@ -1630,6 +1727,6 @@ class CreepForceEstimator:
         cal = self.calibration
         return CreepForceEstimate(
             t_s, chainage_m, sensor, xs[FY], xs[MZ], fc, x, var, s_y, s_xl, nu, float(nis), dof,
-            self.covariance_repairs, cal.calibrated, dict(cal.offsets), self.rejected_updates,
+            self.covariance_repairs, cal.calibrated, cal.offsets, self.rejected_updates,
             self.nonfinite_readings, self.resets, reset, rate,
             *(response if response is not None else (_NAN4, _NAN4)))

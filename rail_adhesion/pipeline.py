@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rail_adhesion.estimator import CreepForceEstimate, CreepForceEstimator, EstimatorConfig
-from rail_adhesion.faults import FaultConfig, SensorGuard
+from rail_adhesion.faults import CLEAN, FaultConfig, SensorGuard
 
 POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
 KIND_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bogie_imu",
@@ -64,6 +64,7 @@ class EstimatorStage:
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
+        self._clean = self.estimator.clean_stamp_applies
         self.chainage_m = math.nan
         self.speed_mps = math.nan
         self._position_ns = 0
@@ -110,14 +111,55 @@ class EstimatorStage:
         The guard checks each message; the readings it lets through go to the filter
         together (:meth:`CreepForceEstimator.process_stamp`: the numbers of applying them
         message by message, one output). A restart, a position message or a change of the
-        chainage they are taken at applies what was collected before it first."""
+        chainage they are taken at applies what was collected before it first. A clean
+        stamp — the four topics in canonical order, every message passed as it is — goes to
+        the filter as one compiled call (:meth:`CreepForceEstimator.process_clean_stamp`)."""
+        verdicts = []
+        if self._clean and len(messages) == 4:
+            check = self.guard.check
+            for kind, message in enumerate(messages):  # POSITION … DEFLECTION
+                if message.kind != kind or message.t_ns != messages[0].t_ns:
+                    break
+                verdict = check(kind, message.t_ns, message.a, message.b)
+                verdicts.append(verdict)
+                if verdict is not CLEAN:
+                    break
+            else:
+                return self._feed_clean(*messages)
+        return self._feed(messages, verdicts)
+
+    def _feed_clean(self, position, wheelset, bogie, deflection) -> CreepForceEstimate | None:
+        """A clean stamp (:meth:`feed_group`): what :meth:`_feed` does with it, in one call."""
+        for kind in KIND_NAMES:
+            self.received[kind] += 1
+        self.chainage_m, self.speed_mps = position.a, position.b
+        self._position_ns = position.t_ns
+        self.applied[POSITION] += 1
+        try:
+            estimate = self.estimator.process_clean_stamp(
+                position.t_ns * 1e-9, position.a, position.b,
+                (wheelset.a, wheelset.b, bogie.b, deflection.a, deflection.b))
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            return self._failed(exc)
+        if estimate is None:
+            return None
+        estimate = self._finite(estimate)
+        if estimate is not None:
+            for kind in (WHEELSET_IMU, BOGIE_IMU, DEFLECTION):
+                self.applied[kind] += 1
+        return estimate
+
+    def _feed(self, messages, verdicts) -> CreepForceEstimate | None:
+        """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
+        first messages, already asked for."""
         estimate = None
         stamp: list[tuple[int, dict[str, float]]] = []  # (kind, readings) to apply together
         at = (math.nan, math.nan, 0)  # the chainage, speed and stamp they are taken at
-        for message in messages:
+        for i, message in enumerate(messages):
             kind = message.kind
             self.received[kind] += 1
-            verdict = self.guard.check(kind, message.t_ns, message.a, message.b)
+            verdict = (verdicts[i] if i < len(verdicts)
+                       else self.guard.check(kind, message.t_ns, message.a, message.b))
             if verdict.restart:
                 estimate = self._apply(stamp, *at) or estimate
                 self.reset()
@@ -161,12 +203,7 @@ class EstimatorStage:
             estimate = self.estimator.process_stamp(messages, t_ns * 1e-9, chainage_m,
                                                     speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            # a reading the filter could not use: drop the stamp's readings and restart
-            # cleanly, never crash
-            self.errors += 1
-            self.last_error = f"{type(exc).__name__}: {exc}"
-            self.reset()
-            return None
+            return self._failed(exc)
         if estimate is None:
             return None
         estimate = self._finite(estimate)
@@ -174,6 +211,13 @@ class EstimatorStage:
             for kind in kinds:
                 self.applied[kind] += 1
         return estimate
+
+    def _failed(self, exc: Exception) -> None:
+        """A reading the filter could not use: drop the stamp's readings and restart cleanly,
+        never crash (counted)."""
+        self.errors += 1
+        self.last_error = f"{type(exc).__name__}: {exc}"
+        self.reset()
 
     def _finite(self, e: CreepForceEstimate) -> CreepForceEstimate | None:
         """The estimate if every published number is finite (creepages: 0 where undefined),

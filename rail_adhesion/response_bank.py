@@ -257,6 +257,11 @@ class ResponseBank:
         self._x: NDArray | None = None
         self._t: float | None = None
         self._settle_until = -math.inf
+        from rail_adhesion.stamp_kernel import bank_step  # numba: with the first bank
+
+        self._step = bank_step
+        self._ll = np.empty(len(self.ratios))
+        self._q = np.empty(len(self.ratios))
 
     def _hypotheses(self, speed_mps: float) -> _Hypotheses:
         tol = self.config.speed_relative_tolerance
@@ -326,7 +331,7 @@ class ResponseBank:
         ll[1:][settled] = (-0.5 * (q_h + h.log_det))[:, idx][settled]
         q[1:][settled] = q_h[:, idx][settled]
         self._h, self._t = h, float(t[-1])
-        self._x = states[-1] if n > 1 else x0
+        self._x = (states[-1] if n > 1 else x0).copy()
         self._settle_until = float(t[0]) + self.config.settle_s
         return ll, q
 
@@ -352,12 +357,11 @@ class ResponseBank:
             nu = h.tile @ np.asarray(readings, float) - h.d4 @ np.asarray(u)
             self._x = h.k @ nu
             return None
-        out = h.fused @ np.concatenate((self._x, u, readings))
-        self._x = out[:h.n_x]
+        # the fused product, x in place (stamp_kernel.bank_step)
+        self._step(h.fused, self._x, np.array(u), np.array(readings, dtype=np.float64),
+                   h.n_hyp, h.m, h.log_det, self._ll, self._q)
         if t_s < self._settle_until:
             return None
-        wn = out[h.n_x:].reshape(h.n_hyp, h.m)
-        q = np.einsum("ij,ij->i", wn, wn)
-        ll = -0.5 * (q + h.log_det)
+        ll, q = self._ll.tolist(), self._q.tolist()
         idx = self._of_condition
-        return (tuple(float(ll[i]) for i in idx), tuple(float(q[i]) for i in idx))
+        return tuple(ll[i] for i in idx), tuple(q[i] for i in idx)

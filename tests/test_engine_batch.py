@@ -190,3 +190,39 @@ def test_sampled_data_batch_through_divergence_resets(steady_runs):
     _same_run(batch, per)
     assert per.estimates[-1].resets >= 3
     assert any(e.reset for e in per.estimates)
+
+
+def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
+    """The stage runs a clean stamp as one compiled call (process_clean_stamp) and any other
+    message by message (process_stamp). On a stream with faults every so often — a NaN gyro
+    reading, a missing suspended-mass IMU message — and divergence resets, so that both
+    routes take turns on one filter, calibrator and bank, it gives exactly the estimates
+    (bit for bit) and counters of taking every stamp message by message."""
+    from rail_adhesion.pipeline import EstimatorStage
+
+    sim = steady_runs[0]
+    scenario = load_scenario()
+    base = load_estimator_config()
+    cfg = base.with_changes(gating=dataclasses.replace(
+        base.gating, divergence_window_updates=40, divergence_nis_ratio=1.2))
+    stream = []
+    for k, group in enumerate(engine.sensor_messages(sim)):
+        if k % 97 == 50:
+            group = [group[0], dataclasses.replace(group[1], a=math.nan), *group[2:]]
+        elif k % 211 == 100:
+            group = [group[0], group[1], group[3]]
+        stream.append(group)
+    compiled, plain = (EstimatorStage(scenario.vehicle, scenario.track, cfg,
+                                      scenario.sensors.rate_hz) for _ in range(2))
+    plain._clean = False
+    calls = []
+    run_clean = compiled.estimator.process_clean_stamp
+    compiled.estimator.process_clean_stamp = lambda *a: calls.append(1) or run_clean(*a)
+    for group in stream:
+        a, b = compiled.feed_group(group), plain.feed_group(group)
+        assert repr(a) == repr(b)  # floats bit for bit (repr also matches NaN fields)
+    assert len(stream) - 100 > len(calls) > 0.9 * len(stream)  # both routes were taken
+    assert b.resets >= 3 and b.nonfinite_readings == 0  # the guard dropped the NaN reading
+    for name in ("received", "applied", "rejected", "restarts", "errors"):
+        assert getattr(compiled, name) == getattr(plain, name), name
+    assert compiled.guard.counts == plain.guard.counts
