@@ -200,7 +200,8 @@ class Verdict:
     faults: tuple[str, ...] = ()
 
 
-_CLEAN = Verdict(True)
+#: the verdict on a message passed as it is (the same object every time)
+CLEAN = Verdict(True)
 
 
 class SensorGuard:
@@ -255,7 +256,40 @@ class SensorGuard:
     def check(self, kind: int, t_ns: int, a: float, b: float) -> Verdict:
         """Decide on one message (kind, stamp [ns], readings a and b)."""
         if not self.config.enabled:
-            return _CLEAN
+            return CLEAN
+        st = self._topics[kind]
+        last, newest = st.last_ns, self.newest_ns
+        (lo_a, hi_a), (lo_b, hi_b) = self._ranges[kind]
+        if (last is not None and newest is not None and not st.in_gap
+                and last < t_ns <= last + self._gap_ns
+                and newest - self._jump_ns <= t_ns <= newest + self._restart_ns
+                and lo_a <= a <= hi_a and lo_b <= b <= hi_b and math.isfinite(a + b)
+                and not self._gap_opens(kind, t_ns)):
+            # the common case, decided at once: no time jump, in topic order with no gap,
+            # both readings finite and in range, no other topic falling silent — what the
+            # checks below conclude for it (the stuck test still runs)
+            st.last_ns = t_ns
+            if t_ns > newest:
+                self.newest_ns = t_ns
+            if self._stuck_ns > 0 and kind != POSITION:
+                faults: list[str] = []
+                if self._is_stuck(st, kind, t_ns, (a, b), faults) or faults:
+                    return Verdict(False, (False, False), False, tuple(faults))
+            return CLEAN
+        return self._check(kind, t_ns, a, b)
+
+    def _gap_opens(self, kind: int, t_ns: int) -> bool:
+        """Whether another topic has been silent longer than the timeout at ``t_ns`` and is
+        not yet counted in a gap (:meth:`_scan_gaps` would open one)."""
+        gap = self._gap_ns
+        for other, s in self._topics.items():
+            if (other != kind and s.last_ns is not None and not s.in_gap
+                    and t_ns - s.last_ns > gap):
+                return True
+        return False
+
+    def _check(self, kind: int, t_ns: int, a: float, b: float) -> Verdict:
+        """:meth:`check`, every rule in turn."""
         faults: list[str] = []
         restart = False
         if self.newest_ns is not None and (t_ns < self.newest_ns - self._jump_ns
@@ -299,7 +333,7 @@ class SensorGuard:
         if kind == POSITION and not (valid[0] and valid[1]):
             valid = [False, False]  # chainage and speed are used together (track look-up)
         if not faults and not restart and valid[0] and valid[1]:
-            return _CLEAN
+            return CLEAN
         return Verdict(any(valid), (valid[0], valid[1]), restart, tuple(faults))
 
     def accepts_unchanged(self, t_ns: Sequence[int],
