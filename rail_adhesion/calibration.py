@@ -93,9 +93,9 @@ class OffsetCalibrator:
         self.sensors = tuple(s for s in sensors if s in wanted) if config.enabled else ()
         self.zones = (calibration_zones(track, config.margin_m) if config.enabled
                       else np.zeros((0, 2)))
-        self._lo = np.ascontiguousarray(self.zones[:, 0], dtype=np.float64)
-        self._hi = np.ascontiguousarray(self.zones[:, 1], dtype=np.float64)
-        self._decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
+        self.zones_lo = np.ascontiguousarray(self.zones[:, 0], dtype=np.float64)
+        self.zones_hi = np.ascontiguousarray(self.zones[:, 1], dtype=np.float64)
+        self.decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
         self.index = {name: i for i, name in enumerate(self.sensors)}  # sensor → state index
         from rail_adhesion import stamp_kernel  # numba: imported with the first calibrator
 
@@ -103,31 +103,23 @@ class OffsetCalibrator:
         self.reset()
 
     def reset(self) -> None:
-        # per zeroed sensor (self.sensors order), shared with the compiled clean stamp
-        # (rail_adhesion.stamp_kernel): running weighted sum, weight, averaged length, time of
-        # the last reading (NaN: none yet), offset
-        n = len(self.sensors)
-        self._sum = np.zeros(n)
-        self._weight = np.zeros(n)
-        self._length = np.zeros(n)
-        self._last_t = np.full(n, np.nan)
-        self._offsets = np.zeros(n)
-        self._zone_hint = np.zeros(1, dtype=np.int64)
+        # per zeroed sensor (self.sensors order), one table shared with the compiled clean
+        # stamp (rail_adhesion.stamp_kernel): running weighted sum, weight, averaged length,
+        # time of the last reading (NaN: none yet), offset
+        self.table = np.zeros((5, len(self.sensors)))
+        self._sum, self._weight, self._length, self._last_t, self._offsets = self.table
+        self._last_t[:] = np.nan
+        self.zone_hint = np.zeros(1, dtype=np.int64)  # the zone found last, tried first
 
     @property
     def offsets(self) -> dict[str, float]:
         """Current offset of each zeroed sensor (sensor units)."""
         return dict(zip(self.sensors, self._offsets.tolist(), strict=True))
 
-    def state(self) -> tuple:
-        """The arrays the compiled clean stamp works on (stamp_kernel.clean_stamp)."""
-        return (self._lo, self._hi, self._zone_hint, float(self.config.max_gap_s),
-                self._decay_per_m, self._sum, self._weight, self._length, self._last_t,
-                self._offsets)
-
     def in_zone(self, chainage_m: float) -> bool:
         """Whether the chainage lies in a calibration zone."""
-        return self._kernel.in_zone(self._lo, self._hi, self._zone_hint, float(chainage_m))
+        return self._kernel.in_zone(self.zones_lo, self.zones_hi, self.zone_hint,
+                                    float(chainage_m))
 
     def correct(self, name: str, z: float, t_s: float, chainage_m: float,
                 speed_mps: float, in_zone: bool | None = None) -> float:
@@ -139,7 +131,7 @@ class OffsetCalibrator:
         if in_zone is None:
             in_zone = self.in_zone(chainage_m)
         return self._kernel.auto_zero(i, float(z), float(t_s), float(speed_mps), bool(in_zone),
-                                      float(self.config.max_gap_s), self._decay_per_m,
+                                      float(self.config.max_gap_s), self.decay_per_m,
                                       self._sum, self._weight, self._length, self._last_t,
                                       self._offsets)
 
@@ -159,7 +151,7 @@ class OffsetCalibrator:
         n = t.size
         offsets = np.zeros_like(z)
         calibrated = np.zeros(n, dtype=bool)
-        if self._decay_per_m or not np.isnan(self._last_t).all() or self._weight.any():
+        if self.decay_per_m or not np.isnan(self._last_t).all() or self._weight.any():
             for k in range(n):
                 zone = self.in_zone(float(xc[k]))
                 for i, s in enumerate(names):
@@ -169,7 +161,7 @@ class OffsetCalibrator:
                     offsets[i, k] = self._offsets[j] if j is not None else 0.0
                 calibrated[k] = self.calibrated
             return z, calibrated, offsets
-        lo, hi = self._lo, self._hi
+        lo, hi = self.zones_lo, self.zones_hi
         zone = np.zeros(n, dtype=bool)
         if lo.size:
             j = np.searchsorted(lo, xc, side="right") - 1

@@ -733,6 +733,7 @@ class CreepForceEstimator:
         nb, nu_ = self._b_s.shape
         self._no_predict = (np.zeros((nb, nb)), np.zeros((nb, nu_)), np.zeros(nu_),
                             np.zeros((nb, nb)))
+        self._no_bank = (np.zeros((1, 1)), np.zeros(1), np.zeros(1))  # fused, log det, x
         self._gate_args = None  # the kernel's gate arguments, formed at the first reset
         self._out = (np.empty(len(self.sensors) * 4), np.empty(len(self.sensors) * 4),
                      np.empty(len(self.sensors) * 4, dtype=np.bool_))
@@ -1221,6 +1222,8 @@ class CreepForceEstimator:
         """The constant arguments of the compiled clean stamp, or None where it does not apply
         (not the lean path; the enabled reading blocks are not exactly :data:`CLEAN_STAMP`; a
         track without a piecewise-linear table; a pseudo block with a D row)."""
+        from rail_adhesion import stamp_kernel as sk
+
         names = [s for group in self.CLEAN_STAMP for s in group]
         if not self._lean or [s for s in self.sensors if s != "lateral_pseudo"] != names:
             return None
@@ -1230,19 +1233,46 @@ class CreepForceEstimator:
         if self._pseudo_row >= 0 and (self._block["lateral_pseudo"][3]
                                       or self._block["lateral_pseudo"][4] is not None):
             return None
-        table = self._track_table.arrays if track else (np.zeros(2),) + (np.zeros(1),) * 4
-        d_kind = np.array([1 if self._block[s][3] else (2 if self._block[s][4] else 0)
-                           for s in names], dtype=np.int64)
+        if self.response_bank is not None and tuple(names) != BANK_SENSORS:
+            return None
+        table = np.zeros((5, 2))
+        if track:
+            bp, *rows = self._track_table.arrays
+            table = np.zeros((5, bp.size))
+            table[0] = bp
+            for i, row in enumerate(rows, start=1):
+                table[i, :-1] = row
+        blocks = np.array([[self.calibration.index.get(s, -1) for s in names],
+                           [1 if self._block[s][3] else (2 if self._block[s][4] else 0)
+                            for s in names],
+                           [self._index[s] for s in names]], dtype=np.int64)
         d_rows = np.array([self._block[s][4] or (0.0, 0.0, 0.0) for s in names])
-        zeroed = np.array([self.calibration.index.get(s, -1) for s in names], dtype=np.int64)
-        rows = np.array([self._index[s] for s in names], dtype=np.int64)
+        p_init, fy, mz, gate_on, threshold, max_consecutive, window, ratio, var_limit, \
+            check_interval = self._gates()
         m = self.model
-        bank = [names.index(s) for s in BANK_SENSORS] if self.response_bank is not None else None
-        work = (np.empty(5), np.empty(5), np.empty(len(names)), np.empty(len(names)),
-                np.empty(len(names)), np.empty(len(names)), np.empty(len(names), dtype=np.bool_))
-        return (track, table, self._gravity, zeroed, d_kind, d_rows, rows,
-                m.half_spacing_m * m.rolling_radius_m, m.conicity, "+".join(self.CLEAN_STAMP[-1]),
-                bank, work)
+        cal = self.calibration
+        floats = np.zeros(sk.N_FLOATS)
+        floats[[sk.C_GRAVITY, sk.C_MAX_GAP, sk.C_DECAY, sk.C_PSEUDO_AR, sk.C_CONICITY,
+                sk.C_THRESHOLD, sk.C_RATIO, sk.C_ROLL_FACTOR, sk.C_HALF_SPACING,
+                sk.C_ROLLING_RADIUS, sk.C_MIN_SPEED]] = (
+            self._gravity, cal.config.max_gap_s, cal.decay_per_m,
+            m.half_spacing_m * m.rolling_radius_m, m.conicity, threshold, ratio,
+            1.0 + m.rolling_radius_m * m.roll_per_m, m.half_spacing_m, m.rolling_radius_m,
+            self.config.min_speed_mps)
+        ints = np.zeros(sk.I_CONDITIONS + 4, dtype=np.int64)
+        ri_f, ri_m = (-1 if i is None else i for i in self._out_rate)
+        ints[:sk.I_CONDITIONS] = (fy, mz, gate_on, max_consecutive, window, check_interval,
+                                  track, ri_f, ri_m, Y, YD, PSI, PSID, N_STATE,
+                                  len(self.CLEAN_STAMP[-1]))
+        if self.response_bank is not None:
+            ints[sk.I_CONDITIONS:] = self.response_bank.condition_index
+        n = self._n
+        work = (np.empty(sk.OUT_SIZE), np.empty(10 + 3 * len(names) + 3 * n),
+                np.empty((n, n)), np.empty(len(names), dtype=np.bool_))
+        constants = (table, blocks, d_rows, self._c_rows, self._r_rows, p_init, var_limit,
+                     np.ascontiguousarray(self._scales), np.ascontiguousarray(
+                         self._force_scale_sq), floats, ints)
+        return sk, constants, work, "+".join(self.CLEAN_STAMP[-1])
 
     @property
     def clean_stamp_applies(self) -> bool:
@@ -1250,25 +1280,29 @@ class CreepForceEstimator:
         return self._clean is not None
 
     def process_clean_stamp(self, t_s: float, chainage_m: float, speed_mps: float,
-                            z: Sequence[float]) -> CreepForceEstimate | None:
+                            z: Sequence[float]) -> tuple[CreepForceEstimate | None, bool]:
         """:meth:`process_stamp` of one stamp's three reading messages (:data:`CLEAN_STAMP`:
         wheelset IMU, suspended-mass IMU, deflection) carrying every enabled block, finite,
         ``z`` in that order — the common case of a healthy stream — as one compiled call
-        (:func:`rail_adhesion.stamp_kernel.clean_stamp`): the same numbers and counters.
-        Falls back to :meth:`process_stamp` where the clean stamp does not apply."""
+        (:func:`rail_adhesion.stamp_kernel.clean_stamp`, with the response bank's step and the
+        output's numbers): the same numbers and counters. Returns the estimate and whether
+        its chainage, forces, covariance, state and variances are known to be finite (False:
+        not checked). Falls back to :meth:`process_stamp` where the clean stamp does not
+        apply."""
         clean = self._clean
-        if clean is None or not all(math.isfinite(v) for v in z):
+        if clean is None or not math.isfinite(sum(z)):  # sum: NaN/inf if any is, or overflow
             names = iter(s for group in self.CLEAN_STAMP for s in group)
             zs = iter(z)
             return self.process_stamp([{next(names): next(zs) for _ in g}
-                                       for g in self.CLEAN_STAMP], t_s, chainage_m, speed_mps)
-        if not self._finite_stamp(t_s, chainage_m, speed_mps):
-            return None
+                                       for g in self.CLEAN_STAMP], t_s, chainage_m,
+                                      speed_mps), False
+        if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)):
+            self.nonfinite_readings += 1  # as _finite_stamp
+            return None, False
         if self.t_s is not None and t_s < self.t_s - 1e-9:
             self.late_measurements += 1
-            return None
-        track, table, gravity, zeroed, d_kind, d_rows, rows, pseudo_ar, conicity, sensor, \
-            bank_cols, (now, mid, corrected, z_eff, nu_out, nis_out, ok_out) = clean
+            return None, False
+        sk, constants, (out, work, tmp, applied), sensor = clean
         n_predict, x_mid, v_mid = 0, chainage_m, speed_mps
         phi, gamma, _, qd = self._no_predict
         if self.t_s is not None and t_s > self.t_s:
@@ -1289,25 +1323,44 @@ class CreepForceEstimator:
             if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
                 self._t_pseudo = self.t_s
                 pseudo_row = self._pseudo_row
-        xp, tmp, ph, x_new = self._work
-        self._kernel_clean(
-            self._x, self._p, phi, gamma, qd, n_predict, track, *table, gravity, float(t_s),
-            float(chainage_m), float(speed_mps), x_mid, v_mid, np.array(z, dtype=np.float64),
-            zeroed, *self.calibration.state(), d_kind, d_rows, rows, pseudo_row, pseudo_ar,
-            conicity, self._c_rows, self._r_rows, *self._gates(), self._consecutive,
-            self._released, self._counters, self._window, now, mid, corrected, z_eff, nu_out,
-            nis_out, ok_out, xp, tmp, ph, x_new)
-        inputs = TrackInputs(*now.tolist(), float(speed_mps))
-        response = None
         bank = self.response_bank
+        stepping = bank.stepping(t_s, speed_mps) if bank is not None else None
+        fused, log_det, bank_x = ((stepping.fused, stepping.log_det, bank.state)
+                                  if stepping is not None else self._no_bank)
+        cal = self.calibration
+        sk.clean_stamp(
+            self._x, self._p, self._consecutive, self._released, self._counters, self._window,
+            phi, gamma, qd, *constants, cal.zones_lo, cal.zones_hi, cal.zone_hint, cal.table,
+            fused, log_det, bank_x, np.array(z, dtype=np.float64), float(t_s),
+            float(chainage_m), float(speed_mps), x_mid, v_mid, n_predict, pseudo_row,
+            stepping is not None, out, work, tmp, applied)
+        o = out.copy()
+        values = o.tolist()
+        now = values[sk.OUT_NOW:sk.OUT_NOW + 5]
+        inputs = TrackInputs(*now, float(speed_mps))
+        response = None
+        if stepping is not None:
+            if bank.stepped(t_s):
+                response = (tuple(values[sk.OUT_LL:sk.OUT_LL + 4]),
+                            tuple(values[sk.OUT_Q:sk.OUT_Q + 4]))
+        elif bank is not None:  # (re)start or reset: as update() does it
+            bank.update(t_s, values[sk.OUT_CORRECTED:sk.OUT_CORRECTED + 5], inputs)
         if bank is not None:
-            zc = corrected.tolist()
-            response = bank.update(t_s, [zc[i] for i in bank_cols], inputs)
             self._bank_t, self._bank_z = t_s, {}
-        k = len(self.CLEAN_STAMP[-1])
-        ok = ok_out[-k:]
-        return self._output(sensor, nu_out[-k:].copy(), float(nis_out[-k:].sum()),
-                            int(ok.sum()), inputs, t_s, chainage_m, response)
+        counters = self._counters.tolist()
+        k = self._kernel
+        reset = bool(counters[k.RESET_PENDING])
+        self._counters[k.RESET_PENDING] = 0
+        fy, mz = values[sk.OUT_STATE + FY], values[sk.OUT_STATE + MZ]
+        calibrated = bool(cal.sensors) and values[sk.OUT_AVERAGED] >= cal.config.min_length_m
+        return CreepForceEstimate(
+            t_s, chainage_m, sensor, fy, mz, o[sk.OUT_FC:sk.OUT_FC + 4].reshape(2, 2),
+            o[sk.OUT_STATE:sk.OUT_STATE + N_STATE], o[sk.OUT_VAR:sk.OUT_VAR + N_STATE],
+            values[sk.OUT_SY], values[sk.OUT_SXL], o[sk.OUT_NU:sk.OUT_NU + 2],
+            values[sk.OUT_NIS], int(values[sk.OUT_DOF]), counters[k.REPAIRS], calibrated,
+            cal.offsets, counters[k.REJECTED], self.nonfinite_readings, counters[k.RESETS],
+            reset, (values[sk.OUT_RATE], values[sk.OUT_RATE + 1]),
+            *(response if response is not None else (_NAN4, _NAN4))), values[sk.OUT_FINITE] == 1.0
 
     def process_stamp(self, messages: Sequence[Mapping[str, float]], t_s: float,
                       chainage_m: float, speed_mps: float, accel_mps2: float = 0.0

@@ -242,6 +242,10 @@ class SensorGuard:
         """Topics in a gap now (seen before, silent for longer than the timeout)."""
         return [TOPIC_NAMES[k] for k, s in self._topics.items() if s.in_gap]
 
+    def healthy(self) -> bool:
+        """No topic is silent or stuck now."""
+        return not any(s.in_gap or s.stuck for s in self._topics.values())
+
     def stuck_topics(self) -> list[str]:
         return [TOPIC_NAMES[k] for k, s in self._topics.items() if s.stuck]
 
@@ -414,6 +418,6 @@ class SensorGuard:
     def level(self) -> int:
         """Diagnostic level: 0 OK (no fault ever), 1 WARN (faults were seen, the data in use is
         good), 2 ERROR (a sensor is stuck or silent now)."""
-        if self.stuck_topics() or self.silent_topics():
+        if not self.healthy():
             return 2
         return 1 if self.total else 0

@@ -16,7 +16,7 @@ import heapq
 import itertools
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -28,8 +28,7 @@ KIND_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bo
               DEFLECTION: "deflection"}
 
 
-@dataclass(frozen=True)
-class SensorMessage:
+class SensorMessage(NamedTuple):
     """The contents of one sensor message: its kind, stamp and readings (SI units)."""
 
     kind: int
@@ -136,14 +135,14 @@ class EstimatorStage:
         self._position_ns = position.t_ns
         self.applied[POSITION] += 1
         try:
-            estimate = self.estimator.process_clean_stamp(
+            estimate, finite = self.estimator.process_clean_stamp(
                 position.t_ns * 1e-9, position.a, position.b,
                 (wheelset.a, wheelset.b, bogie.b, deflection.a, deflection.b))
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
         if estimate is None:
             return None
-        estimate = self._finite(estimate)
+        estimate = self._finite(estimate, checked=finite)
         if estimate is not None:
             for kind in (WHEELSET_IMU, BOGIE_IMU, DEFLECTION):
                 self.applied[kind] += 1
@@ -219,11 +218,14 @@ class EstimatorStage:
         self.last_error = f"{type(exc).__name__}: {exc}"
         self.reset()
 
-    def _finite(self, e: CreepForceEstimate) -> CreepForceEstimate | None:
+    def _finite(self, e: CreepForceEstimate, checked: bool = False
+                ) -> CreepForceEstimate | None:
         """The estimate if every published number is finite (creepages: 0 where undefined),
-        else None; a non-finite filter state is restarted."""
+        else None; a non-finite filter state is restarted. ``checked``: chainage, forces,
+        covariance, state and variances are known to be finite."""
         core = (e.chainage_m, e.lateral_force_n, e.yaw_moment_nm)
-        if not (all(math.isfinite(v) for v in core) and np.isfinite(e.force_covariance).all()
+        if not checked and not (
+                all(math.isfinite(v) for v in core) and np.isfinite(e.force_covariance).all()
                 and np.isfinite(e.state).all() and np.isfinite(e.state_variance).all()):
             self.nonfinite_outputs += 1
             self.reset()
@@ -256,6 +258,9 @@ class ReorderBuffer:
     older stamps are out (each topic is delivered in order, so nothing older can still come),
     and otherwise once it is older than the newest stamp by ``window_ns`` (a sensor that has
     dropped out delays the others by at most the window).
+
+    The usual stream — one stamp at a time, its messages in any order — is held in a plain
+    list until complete; a message of another stamp before that moves it to the heap.
     """
 
     def __init__(self, window_ns: int, complete_kinds=None) -> None:
@@ -264,44 +269,80 @@ class ReorderBuffer:
         self._heap: list[tuple[int, int, int, SensorMessage]] = []
         self._kinds: dict[int, set[int]] = {}
         self._counter = itertools.count()
+        self._current: list[SensorMessage] = []  # the one stamp held, while the heap is empty
+        self._fast = self.complete_kinds is not None and self.window_ns > 0
         self._newest = -(2**63)
         self.released_until = -(2**63)
         self.late = 0
 
-    def push(self, message: SensorMessage) -> Iterator[SensorMessage]:
-        """Add a message; yield every message that is now due."""
-        if message.t_ns < self.released_until:
+    def push(self, message: SensorMessage) -> list[SensorMessage]:
+        """Add a message; the messages that are now due, in order."""
+        t_ns = message.t_ns
+        if t_ns < self.released_until:
             self.late += 1  # older than what was already released: would go back in time
-            return
-        heapq.heappush(self._heap, (message.t_ns, message.kind, next(self._counter), message))
-        self._kinds.setdefault(message.t_ns, set()).add(message.kind)
-        self._newest = max(self._newest, message.t_ns)
+            return []
+        if self._fast and not self._heap:
+            current = self._current
+            if not current or current[0].t_ns == t_ns:
+                current.append(message)
+                if t_ns > self._newest:
+                    self._newest = t_ns
+                if (len(current) >= len(self.complete_kinds)
+                        and {m.kind for m in current} >= self.complete_kinds):
+                    # complete, nothing older held: released (the window releases nothing,
+                    # the stamp being the newest)
+                    self._current = []
+                    self.released_until = t_ns
+                    return sorted(current, key=_kind)  # stable: arrival order within a kind
+                return []
+            self._spill()
+        heapq.heappush(self._heap, (t_ns, message.kind, next(self._counter), message))
+        self._kinds.setdefault(t_ns, set()).add(message.kind)
+        self._newest = max(self._newest, t_ns)
+        out = []
         if self.complete_kinds is not None:
             while self._heap and self._kinds[self._heap[0][0]] >= self.complete_kinds:
-                yield from self._release(self._heap[0][0])
-        yield from self._release(self._newest - self.window_ns)
+                out += self._release(self._heap[0][0])
+        out += self._release(self._newest - self.window_ns)
+        return out
 
-    def flush(self) -> Iterator[SensorMessage]:
-        yield from self._release(2**63 - 1)
+    def _spill(self) -> None:
+        """Move the held stamp to the heap (they arrived before anything in it)."""
+        for message in self._current:
+            heapq.heappush(self._heap, (message.t_ns, message.kind, next(self._counter),
+                                        message))
+            self._kinds.setdefault(message.t_ns, set()).add(message.kind)
+        self._current = []
 
-    def restart(self) -> Iterator[SensorMessage]:
+    def flush(self) -> list[SensorMessage]:
+        self._spill()
+        return self._release(2**63 - 1)
+
+    def restart(self) -> list[SensorMessage]:
         """Release everything held, then accept any stamp again (after a backward time jump,
         e.g. a bag loop: without this every later message would count as late)."""
-        yield from self.flush()
+        out = self.flush()
         self._newest = -(2**63)
         self.released_until = -(2**63)
+        return out
 
-    def _release(self, until_ns: int) -> Iterator[SensorMessage]:
+    def _release(self, until_ns: int) -> list[SensorMessage]:
         heap = self._heap
+        out = []
         while heap and heap[0][0] <= until_ns:
             t_ns, _, _, message = heapq.heappop(heap)
             self.released_until = t_ns
             if not heap or heap[0][0] != t_ns:
                 self._kinds.pop(t_ns, None)
-            yield message
+            out.append(message)
+        return out
 
     def __len__(self) -> int:
-        return len(self._heap)
+        return len(self._heap) + len(self._current)
+
+
+def _kind(message: SensorMessage) -> int:
+    return message.kind
 
 
 class DetectorStage:

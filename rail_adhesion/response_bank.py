@@ -250,6 +250,7 @@ class ResponseBank:
                   for c in CONDITIONS]
         self.ratios = tuple(sorted(set(ratios), reverse=True))
         self._of_condition = [self.ratios.index(r) for r in ratios]
+        self.condition_index = tuple(self._of_condition)  # condition → hypothesis
         self._rd = np.diag([float(noise_variance[s]) for s in BANK_SENSORS])
         self.dt_s = 1.0 / float(rate_hz)
         self._models: dict[float, _Hypotheses] = {}
@@ -335,6 +336,30 @@ class ResponseBank:
         self._settle_until = float(t[0]) + self.config.settle_s
         return ll, q
 
+    @property
+    def state(self) -> NDArray | None:
+        """The stacked filters' state (stepped in place by ``stamp_kernel.bank_step``)."""
+        return self._x
+
+    def stepping(self, t_s: float, speed_mps: float) -> _Hypotheses | None:
+        """The hypotheses :meth:`update` steps at (t_s, speed): the current ones when the
+        speed model is unchanged and t_s follows the last sample by one interval; None when
+        it would restart (the first sample, a new speed model, a gap) or reset (V ≤ 1 m/s).
+        A predicate: only the models' cache may grow."""
+        v = float(speed_mps)
+        if not v > 1.0:
+            return None
+        h = self._hypotheses(v)
+        if (h is self._h and self._x is not None and self._t is not None
+                and abs((t_s - self._t) - self.dt_s) <= 0.05 * self.dt_s):
+            return h
+        return None
+
+    def stepped(self, t_s: float) -> bool:
+        """Record a step at t_s (:meth:`stepping`); whether its outputs count (settled)."""
+        self._t = float(t_s)
+        return t_s >= self._settle_until
+
     def update(self, t_s: float, readings: Sequence[float], inputs
                ) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
         """One complete sample (module and class docstrings)."""
@@ -342,25 +367,22 @@ class ResponseBank:
         if not v > 1.0 or not all(math.isfinite(z) for z in readings):
             self.reset()
             return None
-        h = self._hypotheses(v)
-        dt_ok = (self._t is not None
-                 and abs((t_s - self._t) - self.dt_s) <= 0.05 * self.dt_s)
-        predict = h is self._h and self._x is not None and dt_ok
-        if not predict:  # (re)start: a new speed model, the first sample, or a gap
-            self._h = h
-            self._settle_until = t_s + self.config.settle_s
-        self._t = float(t_s)
         vk = inputs.track_yaw_rate_radps
         u = [inputs.cant_deficiency_mps2, vk, inputs.track_yaw_accel_radps2,
              math.cos(inputs.cant_rad) * vk]
-        if not predict:  # (re)start: update the zero state, no prediction
+        h = self.stepping(t_s, v)
+        if h is None:  # (re)start: a new speed model, the first sample, or a gap
+            h = self._h = self._hypotheses(v)
+            self._settle_until = t_s + self.config.settle_s
+            self._t = float(t_s)
+            # update the zero state, no prediction
             nu = h.tile @ np.asarray(readings, float) - h.d4 @ np.asarray(u)
             self._x = h.k @ nu
             return None
         # the fused product, x in place (stamp_kernel.bank_step)
         self._step(h.fused, self._x, np.array(u), np.array(readings, dtype=np.float64),
                    h.n_hyp, h.m, h.log_det, self._ll, self._q)
-        if t_s < self._settle_until:
+        if not self.stepped(t_s):
             return None
         ll, q = self._ll.tolist(), self._q.tolist()
         idx = self._of_condition

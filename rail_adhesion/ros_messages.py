@@ -172,9 +172,10 @@ def estimate_values(out, healthy: bool = True) -> tuple:
     """The CreepForceEstimate fields of a core estimate, in :data:`ESTIMATE_FIELDS` order after
     the stamp (NIS 0 where undefined)."""
     return (float(out.chainage_m), float(out.lateral_force_n), float(out.yaw_moment_nm),
-            [float(v) for v in out.force_covariance.ravel()], float(out.creepage_lateral),
-            float(out.creepage_longitudinal_left), [float(v) for v in out.state],
-            [float(v) for v in out.state_variance],
+            np.asarray(out.force_covariance, dtype=np.float64).ravel().tolist(),
+            float(out.creepage_lateral), float(out.creepage_longitudinal_left),
+            np.asarray(out.state, dtype=np.float64).tolist(),
+            np.asarray(out.state_variance, dtype=np.float64).tolist(),
             float(out.nis) if math.isfinite(out.nis) else 0.0, int(out.nis_dof),
             [float(v) for v in out.response_log_likelihood],
             [float(v) for v in out.response_nis], bool(healthy))

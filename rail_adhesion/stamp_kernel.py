@@ -92,42 +92,130 @@ def _inputs(track, bp, k0, dk, t0, dt, g, x, v, out):
     out[4] = cant
 
 
-@numba.njit(cache=True, nogil=True)
-def clean_stamp(x, p, phi, gamma, qd, n_predict, track, bp, k0, dk, t0, dt, g, t_s, chainage,
-                speed, chainage_mid, speed_mid, z, zeroed, lo, hi, hint, max_gap, decay_per_m,
-                sums, weights, lengths, last_t, offsets, d_kind, d_rows, rows, pseudo_row,
-                pseudo_ar, conicity, c, r, p_init, fy, mz, gate_on, threshold,
-                max_consecutive, window, ratio, var_limit, check_interval, consecutive,
-                released, counters, window_nis, now, mid, corrected, z_eff, nu_out, nis_out,
-                applied_out, xp, tmp, ph, x_new):
-    """One clean stamp, in the order of ``CreepForceEstimator.process_stamp``.
+#: layout of :func:`clean_stamp`'s output vector: the public state (8), its variances (8),
+#: the force covariance (2 × 2, row-major), creepages s_y and s_x,left, the force rates (2),
+#: the last message's innovations (2), their NIS sum and applied count, the bank's
+#: log-likelihoods and NIS per condition (4 each), the track inputs now (a_nc, Vκ, d(Vκ)/dt,
+#: κ, θ_c), whether every published number is finite, the auto-zeroed readings (5), the
+#: shortest averaged length of the zeroed sensors
+OUT_STATE, OUT_VAR, OUT_FC, OUT_SY, OUT_SXL, OUT_RATE, OUT_NU, OUT_NIS, OUT_DOF = (
+    0, 8, 16, 20, 21, 22, 24, 26, 27)
+OUT_LL, OUT_Q, OUT_NOW, OUT_FINITE, OUT_CORRECTED, OUT_AVERAGED, OUT_SIZE = (
+    28, 32, 36, 41, 42, 47, 48)
 
-    Track inputs ``now`` at (chainage, speed) and ``mid`` at the predict's mid-point; each
-    reading ``z[j]`` auto-zeroed when ``zeroed[j]`` ≥ 0 (its calibrator index) → ``corrected``,
-    then z − D u → ``z_eff`` (``d_kind[j]``: 0 none, 1 the gyro's −cos θ_c Vκ, 2 the constant
-    row ``d_rows[j]``); the pseudo-reading a r0 κ/λ (``pseudo_ar`` = a r0) when ``pseudo_row``
-    ≥ 0 (its D is zero); then the filter's stamp (``n_predict`` steps on the mid inputs, the
-    pseudo-measurement, the readings of blocks ``rows``)."""
+#: layout of the constants: floats, ints (index names as in the estimator)
+(C_GRAVITY, C_MAX_GAP, C_DECAY, C_PSEUDO_AR, C_CONICITY, C_THRESHOLD, C_RATIO, C_ROLL_FACTOR,
+ C_HALF_SPACING, C_ROLLING_RADIUS, C_MIN_SPEED, N_FLOATS) = range(12)
+(I_FY, I_MZ, I_GATE_ON, I_MAX_CONSECUTIVE, I_WINDOW, I_CHECK_INTERVAL, I_TRACK, I_RATE_F,
+ I_RATE_M, I_Y, I_YD, I_PSI, I_PSID, I_N_PUBLIC, I_LAST, I_CONDITIONS, N_INTS) = range(17)
+
+
+@numba.njit(cache=True, nogil=True)
+def clean_stamp(x, p, consecutive, released, counters, window_nis, phi, gamma, qd, table,
+                blocks, d_rows, c, r, p_init, var_limit, scales, fscale, floats, ints, lo, hi,
+                hint, cal, fused, log_det, bank_x, z, t_s, chainage, speed, chainage_mid,
+                speed_mid, n_predict, pseudo_row, bank_step_due, out, work, tmp, applied):
+    """One clean stamp, in the order of ``CreepForceEstimator.process_stamp``, and its output.
+
+    Track inputs now at (chainage, speed) and at the predict's mid-point (``table``: rows
+    breakpoints, κ₀, dκ/dx, θ₀, dθ/dx); each reading ``z[j]`` auto-zeroed when
+    ``blocks[0, j]`` ≥ 0 (its calibrator index; ``cal`` rows: sum, weight, length, last time,
+    offset), then z − D u (``blocks[1, j]``: 0 none, 1 the gyro's −cos θ_c Vκ, 2 the constant
+    row ``d_rows[j]``); the pseudo-reading a r0 κ/λ when ``pseudo_row`` ≥ 0 (its D is zero);
+    the filter's stamp (``n_predict`` steps on the mid inputs, the pseudo-measurement, the
+    readings of blocks ``blocks[2]``); when ``bank_step_due``, one response-bank step on the
+    auto-zeroed readings (``bank_step``). The published numbers go to ``out`` (OUT_*)."""
+    n = x.size
+    m = z.size
+    now = work[0:5]
+    mid = work[5:10]
+    z_eff = work[10:10 + m]
+    nu_out = work[10 + m:10 + 2 * m]
+    nis_out = work[10 + 2 * m:10 + 3 * m]
+    xp = work[10 + 3 * m:10 + 3 * m + n]
+    ph = work[10 + 3 * m + n:10 + 3 * m + 2 * n]
+    x_new = work[10 + 3 * m + 2 * n:10 + 3 * m + 3 * n]
+    corrected = out[OUT_CORRECTED:OUT_CORRECTED + m]
+    track = ints[I_TRACK] != 0
+    bp, k0, dk, t0, dt = table[0], table[1, :-1], table[2, :-1], table[3, :-1], table[4, :-1]
+    g = floats[C_GRAVITY]
     _inputs(track, bp, k0, dk, t0, dt, g, chainage, speed, now)
     if n_predict > 0:
         _inputs(track, bp, k0, dk, t0, dt, g, chainage_mid, speed_mid, mid)
     zone = in_zone(lo, hi, hint, chainage)
-    for j in range(z.size):
+    for j in range(m):
         zj = z[j]
-        if zeroed[j] >= 0:
-            zj = auto_zero(zeroed[j], zj, t_s, speed, zone, max_gap, decay_per_m, sums,
-                           weights, lengths, last_t, offsets)
+        if blocks[0, j] >= 0:
+            zj = auto_zero(blocks[0, j], zj, t_s, speed, zone, floats[C_MAX_GAP],
+                           floats[C_DECAY], cal[0], cal[1], cal[2], cal[3], cal[4])
         corrected[j] = zj
-        if d_kind[j] == 1:
+        if blocks[1, j] == 1:
             zj = zj - (-math.cos(now[4])) * now[1]
-        elif d_kind[j] == 2:
+        elif blocks[1, j] == 2:
             zj = zj - (d_rows[j, 0] * now[0] + d_rows[j, 1] * now[1] + d_rows[j, 2] * now[2])
         z_eff[j] = zj
-    z_pseudo = pseudo_ar * now[3] / conicity if pseudo_row >= 0 else 0.0
-    stamp_step(x, p, phi, gamma, mid[:3], qd, n_predict, pseudo_row, z_pseudo, rows, z_eff,
-               nu_out, nis_out, applied_out, c, r, p_init, fy, mz, gate_on, threshold,
-               max_consecutive, window, ratio, var_limit, check_interval, consecutive,
-               released, counters, window_nis, xp, tmp, ph, x_new)
+    z_pseudo = floats[C_PSEUDO_AR] * now[3] / floats[C_CONICITY] if pseudo_row >= 0 else 0.0
+    fy, mz = ints[I_FY], ints[I_MZ]
+    stamp_step(x, p, phi, gamma, mid[:3], qd, n_predict, pseudo_row, z_pseudo, blocks[2],
+               z_eff, nu_out, nis_out, applied, c, r, p_init, fy, mz, ints[I_GATE_ON] != 0,
+               floats[C_THRESHOLD], ints[I_MAX_CONSECUTIVE], ints[I_WINDOW], floats[C_RATIO],
+               var_limit, ints[I_CHECK_INTERVAL], consecutive, released, counters, window_nis,
+               xp, tmp, ph, x_new)
+    # the output (CreepForceEstimator._output): the state in physical units, …
+    n_public = ints[I_N_PUBLIC]
+    finite = math.isfinite(chainage)
+    for i in range(n_public):
+        out[OUT_STATE + i] = x[i] * scales[i]
+        out[OUT_VAR + i] = p[i, i] * (scales[i] * scales[i])
+        finite = finite and math.isfinite(out[OUT_STATE + i]) and math.isfinite(out[OUT_VAR + i])
+    for i in range(2):
+        for j in range(2):
+            v = p[fy + i, fy + j] * fscale[i, j]
+            out[OUT_FC + 2 * i + j] = v
+            finite = finite and math.isfinite(v)
+    for k, ri in enumerate((ints[I_RATE_F], ints[I_RATE_M])):
+        out[OUT_RATE + k] = x[ri] * scales[ri] if ri >= 0 else 0.0
+    # … the creepages (undefined below the minimum speed), …
+    if speed >= floats[C_MIN_SPEED]:
+        yd = x[ints[I_YD]] * scales[ints[I_YD]]
+        psi = x[ints[I_PSI]] * scales[ints[I_PSI]]
+        y = x[ints[I_Y]] * scales[ints[I_Y]]
+        psid = x[ints[I_PSID]] * scales[ints[I_PSID]]
+        a = floats[C_HALF_SPACING]
+        out[OUT_SY] = (yd * floats[C_ROLL_FACTOR]) / speed - psi
+        out[OUT_SXL] = (a * now[3] - floats[C_CONICITY] * y / floats[C_ROLLING_RADIUS]
+                        - a * psid / speed)
+    else:
+        out[OUT_SY] = math.nan
+        out[OUT_SXL] = math.nan
+    # … the last message's innovations and NIS, …
+    last = ints[I_LAST]
+    nis = 0.0
+    dof = 0
+    for k in range(last):
+        j = m - last + k
+        out[OUT_NU + k] = nu_out[j]
+        nis += nis_out[j]
+        dof += 1 if applied[j] else 0
+    out[OUT_NIS] = nis
+    out[OUT_DOF] = dof
+    for k in range(5):
+        out[OUT_NOW + k] = now[k]
+    averaged = cal[2].min() if cal.shape[1] else 0.0  # OffsetCalibrator.averaged_length_m
+    out[OUT_AVERAGED] = averaged
+    out[OUT_FINITE] = 1.0 if finite else 0.0
+    # … and the response bank's step
+    out[OUT_LL:OUT_Q + 4] = math.nan
+    if bank_step_due:
+        n_hyp = log_det.size
+        ll = np.empty(n_hyp)
+        q = np.empty(n_hyp)
+        u = np.array([now[0], now[1], now[2], math.cos(now[4]) * now[1]])
+        bank_step(fused, bank_x, u, corrected, n_hyp, m, log_det, ll, q)
+        for k in range(4):
+            h = ints[I_CONDITIONS + k]
+            out[OUT_LL + k] = ll[h]
+            out[OUT_Q + k] = q[h]
 
 
 @numba.njit(cache=True, nogil=True)

@@ -208,7 +208,7 @@ def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
     stream = []
     for k, group in enumerate(engine.sensor_messages(sim)):
         if k % 97 == 50:
-            group = [group[0], dataclasses.replace(group[1], a=math.nan), *group[2:]]
+            group = [group[0], group[1]._replace(a=math.nan), *group[2:]]
         elif k % 211 == 100:
             group = [group[0], group[1], group[3]]
         stream.append(group)

@@ -161,8 +161,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             t_ns = group[0].t_ns
             msg = None
             if out is not None:
-                values = rm.estimate_values(
-                    out, healthy=not guard.silent_topics() and not guard.stuck_topics())
+                values = rm.estimate_values(out, healthy=guard.healthy())
                 bad = nonfinite_values(rm.ESTIMATE_FIELDS[2:], values)
                 if bad:  # never publish a non-finite number (final guard)
                     self.withheld += 1
