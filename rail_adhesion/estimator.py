@@ -870,7 +870,8 @@ class CreepForceEstimator:
 
     def prepare(self, speed_mps: float) -> None:
         """Fill the caches the first samples would fill — Φ̃, Γ̃, Q̃_d at the fastest sensor's
-        interval, the response bank's models at ``speed_mps`` — without touching the state."""
+        interval, the response bank's models at ``speed_mps``, the compiled code — without
+        changing the state (a fresh filter stays fresh)."""
         rates = [r for name, r in self._rate.items() if name != "lateral_pseudo"]
         if rates:
             d = self.discrete(1.0 / max(rates))
@@ -888,6 +889,12 @@ class CreepForceEstimator:
                                           *self._gates(), *book, ph, x_new)
         if self.response_bank is not None and speed_mps > 1.0:
             self.response_bank.prepare(speed_mps)
+        if self._clean is not None and rates and self.t_s is None:
+            # load the compiled clean stamp (its first call costs tens of ms): two stamps on
+            # the fresh filter, then back to the fresh state
+            for k in range(2):
+                self.process_clean_stamp(k / max(rates), 0.0, speed_mps, (0.0,) * 5)
+            self.reset()
 
     # -- discretisation cache ----------------------------------------------------------------
     def discrete(self, dt_s: float) -> _Discrete:

@@ -221,6 +221,7 @@ class SensorGuard:
         self.newest_ns: int | None = None
         self.last_fault = ""
         self._topics = {kind: _TopicState() for kind in TOPIC_NAMES}
+        self._quiet_since_ns = -(2**63)  # no seen topic outside a gap is silent since before
 
     # -- bookkeeping ---------------------------------------------------------------------
     def _count(self, kind: int, fault: str, faults: list[str]) -> None:
@@ -233,6 +234,7 @@ class SensorGuard:
         """Forget every topic's history (after a time jump); the counts are kept."""
         self._topics = {kind: _TopicState() for kind in TOPIC_NAMES}
         self.newest_ns = None
+        self._quiet_since_ns = -(2**63)
 
     @property
     def total(self) -> int:
@@ -284,12 +286,22 @@ class SensorGuard:
 
     def _gap_opens(self, kind: int, t_ns: int) -> bool:
         """Whether another topic has been silent longer than the timeout at ``t_ns`` and is
-        not yet counted in a gap (:meth:`_scan_gaps` would open one)."""
+        not yet counted in a gap (:meth:`_scan_gaps` would open one). Topics' last stamps
+        only grow, so the oldest one found at a scan stays a lower bound: until ``t_ns`` is
+        a timeout past it no topic can be in a new gap and nothing is scanned."""
         gap = self._gap_ns
+        if t_ns - self._quiet_since_ns <= gap:
+            return False
+        oldest = None
         for other, s in self._topics.items():
-            if (other != kind and s.last_ns is not None and not s.in_gap
-                    and t_ns - s.last_ns > gap):
+            if s.last_ns is None or s.in_gap:
+                continue
+            if other != kind and t_ns - s.last_ns > gap:
                 return True
+            if oldest is None or s.last_ns < oldest:
+                oldest = s.last_ns
+        if oldest is not None:
+            self._quiet_since_ns = oldest
         return False
 
     def _check(self, kind: int, t_ns: int, a: float, b: float) -> Verdict:
@@ -314,6 +326,8 @@ class SensorGuard:
         st.in_gap = False
         self._scan_gaps(kind, t_ns, faults)
         st.last_ns = t_ns
+        if t_ns < self._quiet_since_ns:  # a first or resumed topic: keep the bound (_gap_opens)
+            self._quiet_since_ns = t_ns
         if self.newest_ns is None or t_ns > self.newest_ns:
             self.newest_ns = t_ns
         valid = [True, True]

@@ -67,7 +67,14 @@ short = scenario_from_dict({"name": "warm_up", "speed_mps": 25.0,
                             "track": {"sections": [{"kind": "straight", "length_m": 20}]}}, ".")
 run = engine.simulate(short)
 engine.estimate(run)
-engine.estimate(run, batch=False)'
+engine.estimate(run, batch=False)
+from rail_adhesion.pipeline import EstimatorStage
+stage = EstimatorStage(short.vehicle, short.track, None, short.sensors.rate_hz)
+stage.prepare(short.speed_mps)
+for k, group in enumerate(engine.sensor_messages(run)):  # clean stamps, then a faulty one
+    if k == 5:
+        group = [group[0], group[1]._replace(a=float("nan")), *group[2:]]
+    stage.feed_group(group)'
   site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
   for dir in "$site" "$ROOT"; do
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \

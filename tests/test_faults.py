@@ -230,6 +230,51 @@ def test_vectorised_predicate_agrees_with_the_per_message_check(clean):
     assert not used.accepts_unchanged(*_stream_columns(base))  # only from a fresh guard
 
 
+class _RuleByRule(SensorGuard):
+    """The guard without its shortcut for the common case: every rule in turn."""
+
+    def check(self, kind, t_ns, a, b):
+        return self._check(kind, t_ns, a, b) if self.config.enabled else super().check(
+            kind, t_ns, a, b)
+
+
+def test_the_common_case_shortcut_decides_as_the_rules_do():
+    """check() decides the common case at once (and skips the silent-topic scan while no
+    topic can be in a new gap); on random streams of every fault kind — topics starting
+    late with older stamps, falling silent and resuming, duplicates, reordering, time jumps,
+    NaN, out-of-range and repeated values — it gives the verdicts, counts and silent/stuck
+    topics of taking every rule in turn."""
+    cfg = FaultConfig(gap_timeout_s=0.05, time_jump_s=0.2, restart_after_gap_s=1.0,
+                      stuck_duration_s=0.03, stuck_min_samples=4,
+                      ranges={"wheelset_gyro_radps": (-5.0, 5.0)})
+    step = 10_000_000
+    for seed in range(40):
+        rng = random.Random(seed)
+        fast, rules = SensorGuard(cfg), _RuleByRule(cfg)
+        t = {k: rng.randrange(0, 5) * step for k in (POSITION, WHEELSET_IMU, BOGIE_IMU,
+                                                      DEFLECTION)}
+        silent = set()
+        for _ in range(400):
+            kind = rng.choice(list(t))
+            r = rng.random()
+            if r < 0.02:
+                t[kind] += rng.choice((-1, 1)) * rng.randrange(20, 120) * step  # jump
+            elif r < 0.05:
+                silent ^= {kind}  # falls silent / resumes
+            elif r >= 0.08:
+                t[kind] += rng.choice((step, step, step, 0, 2 * step, -step))
+            if kind in silent:
+                continue
+            a = rng.choice((0.1, 0.1, 0.2, 7.0, math.nan, math.inf)) if rng.random() < 0.1 \
+                else (0.5 if rng.random() < 0.3 else rng.random())
+            b = 0.25 if a == 0.5 else rng.random()
+            assert fast.check(kind, t[kind], a, b) == rules.check(kind, t[kind], a, b), seed
+            assert fast.counts == rules.counts, seed
+            assert fast.silent_topics() == rules.silent_topics(), seed
+            assert fast.stuck_topics() == rules.stuck_topics(), seed
+        assert sum(fast.counts.values()) > 10
+
+
 def test_position_gap_opens_on_the_other_topics():
     g = SensorGuard(FaultConfig(gap_timeout_s=0.25))
     g.check(POSITION, 0, 0.0, 20.0)
