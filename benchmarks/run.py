@@ -417,6 +417,10 @@ def bench_live(args, work: Path) -> dict:
                                          ("window_0_no_truth", 0.0, False))}
 
 
+#: the live benchmark's probe node (a consumer of the simulator's stream)
+PROBE = "bench_probe"
+
+
 def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
                window: float | None, truth: bool = True) -> dict:
     """One live run (see :func:`bench_live`)."""
@@ -425,13 +429,13 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     from rail_adhesion_msgs.msg import CreepForceEstimate, TrackPosition
 
     from rail_adhesion.bag import BagReader
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.nodes._common import StreamReporter, qos_profile
     from rail_adhesion.nodes.recorder import header_stamp_ns
     from rail_adhesion.ros_engine import install_lib
 
     context = rclpy.Context()
     rclpy.init(context=context)
-    node = rclpy.create_node("bench_probe", context=context)
+    node = rclpy.create_node(PROBE, context=context)
     sensor_t: dict[int, float] = {}
     est_t: dict[int, float] = {}
 
@@ -439,22 +443,34 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     # published the sample's position, when the estimator published its estimate — so neither
     # the probe's own queueing nor its reception counts. The probe takes the messages itself
     # (raw, with their MessageInfo) every 0.5 ms instead of running an executor: it stays a
-    # small load next to the graph it measures.
-    subs = [(node.create_subscription(TrackPosition, "/train/position", lambda _m: None,
-                                      qos_profile("sensor"), raw=True), sensor_t),
-            (node.create_subscription(CreepForceEstimate, "/adhesion/creep_forces",
-                                      lambda _m: None, qos_profile("stream"), raw=True), est_t)]
+    # small load next to the graph it measures. It reports like a consumer (StreamStatus:
+    # topics, counts, matched publishers), and the simulator counts it among its consumers:
+    # the stream starts only once the probe's readers have matched, so no participant joins
+    # the running graph (which disturbs its reliable links for a few hundred ms).
+    topics = ("/train/position", "/adhesion/creep_forces")
+    subs = [(node.create_subscription(TrackPosition, topics[0], lambda _m: None,
+                                      qos_profile("sensor"), raw=True), sensor_t, topics[0]),
+            (node.create_subscription(CreepForceEstimate, topics[1], lambda _m: None,
+                                      qos_profile("stream"), raw=True), est_t, topics[1])]
+    reporter = StreamReporter(node, PROBE, topics, every=100)
+    reporter.publish()
     stop = threading.Event()
 
     def spin():
+        last_report = time.monotonic()
         while not stop.is_set():
-            for sub, into in subs:
+            for sub, into, topic in subs:
                 with sub.handle:
                     taken = sub.handle.take_message(sub.msg_type, True)
                     while taken is not None:
                         data, info = taken
-                        into.setdefault(header_stamp_ns(data), info["source_timestamp"])
+                        t_ns = header_stamp_ns(data)
+                        into.setdefault(t_ns, info["source_timestamp"])
+                        reporter.count(topic, t_ns)
                         taken = sub.handle.take_message(sub.msg_type, True)
+            if time.monotonic() - last_report > 0.02:  # progress and links, for the pacing
+                reporter.heartbeat()
+                last_report = time.monotonic()
             time.sleep(0.0005)
 
     thread = threading.Thread(target=spin, daemon=True)
@@ -469,7 +485,8 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
         "estimator": est_args,
         "detector": ["-p", f"scenario:={scenario}"],
         "simulator": ["-p", f"scenario:={scenario}", "-p", "pace:=realtime",
-                      "-p", f"publish_truth:={'true' if truth else 'false'}"],
+                      "-p", f"publish_truth:={'true' if truth else 'false'}",
+                      "-p", f"consumers:=[estimator,detector,recorder,{PROBE}]"],
     }
     procs = {name: subprocess.Popen([str(lib / name), "--ros-args", *p],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

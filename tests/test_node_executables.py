@@ -58,6 +58,7 @@ def test_node_joins_graph_and_stops_cleanly(ros_graph, node_process, tmp_path, s
         ("simulator", ["-p", "scenario:=/nonexistent.yaml"], "nonexistent"),
         ("estimator", ["-p", "mode:=fastest"], "mode"),
         ("detector", ["-p", "window_length_m:=-3.0"], "window_length_m"),
+        ("detector", ["-p", "niceness:=25"], "niceness"),
     ],
 )
 def test_invalid_parameters_refused_with_reason(name, args, needle):
@@ -66,3 +67,28 @@ def test_invalid_parameters_refused_with_reason(name, args, needle):
     assert result.returncode == 2, result.stderr
     assert needle in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def _nice(pid: int) -> int:
+    """The nice value of a running process (field 19 of /proc/<pid>/stat)."""
+    stat = open(f"/proc/{pid}/stat").read()
+    return int(stat[stat.rindex(")") + 2:].split()[16])
+
+
+@pytest.mark.parametrize("name, niceness", [("detector", None), ("recorder", 3),
+                                            ("estimator", None)])
+def test_nodes_off_the_latency_path_lower_their_priority(ros_graph, node_process, tmp_path,
+                                                        small_bag, name, niceness):
+    """The recorder and the detector run at their ``niceness`` parameter (default 10) above
+    the nice value they were started with; the estimator keeps it."""
+    args = _args(name, tmp_path, small_bag) or ["--ros-args"]
+    if niceness is not None:
+        args += ["-p", f"niceness:={niceness}"]
+    observer = ros_graph.node(f"observer_nice_{name}")
+    proc = node_process(name, *args)
+    joined = ros_graph.wait_for_node(observer, name, timeout_s=30.0)
+    nice = _nice(proc.process.pid) if proc.process.poll() is None else None
+    code, output = proc.stop()
+    assert joined and code == 0, output
+    expected = {"detector": 10, "recorder": niceness, "estimator": 0}[name]
+    assert nice == _nice(os.getpid()) + expected

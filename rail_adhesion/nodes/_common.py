@@ -348,6 +348,27 @@ END_IDLE_PARAMETER = (10.0, "[s] once every producer has finished, end when noth
                             "announced message")
 
 
+#: The ``niceness`` parameter of the nodes off the sensor-to-estimate path (recorder, detector).
+NICENESS_PARAMETER = (10, "[-] added to the nice value of this node's process when it runs as "
+                          "its own executable (a node sharing a process leaves the process "
+                          "alone): off the sensor-to-estimate path, it yields the CPU to the "
+                          "simulator and the estimator under contention (live 1 kHz on two "
+                          "cores: p99 latency ≈ 2 ms instead of ≈ 5 ms, docs/performance.md); "
+                          "0..19, 0 = unchanged")
+
+
+def apply_niceness(node) -> None:
+    """Lower this process's priority by the node's ``niceness`` parameter, if it has one
+    (:data:`NICENESS_PARAMETER`); raises ValueError outside 0..19."""
+    if not node.has_parameter("niceness"):
+        return
+    value = node.get_parameter("niceness").value
+    if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value <= 19:
+        raise ValueError(f"parameter niceness: an integer in 0..19 (got {value!r})")
+    if value:
+        os.nice(value)
+
+
 def end_idle_s(value) -> float:
     """The validated ``end_idle_s`` parameter (finite, >= 0)."""
     v = float(value)
@@ -639,6 +660,7 @@ def spin_node(make_node: Callable, args: Sequence[str] | None = None) -> int:
     try:
         try:
             node = make_node(context)
+            apply_niceness(node)  # the node's own process only
         except ValueError as exc:  # invalid parameter or configuration: say why, exit 2
             print(f"{Path(argv[0]).name}: {exc}", file=sys.stderr)
             return 2

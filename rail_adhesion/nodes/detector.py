@@ -18,6 +18,7 @@ import time
 
 from rail_adhesion.nodes._common import (
     END_IDLE_PARAMETER,
+    NICENESS_PARAMETER,
     Diagnostics,
     StreamMonitor,
     StreamReporter,
@@ -34,6 +35,7 @@ NODE_PARAMETERS = {
                      "(\"\" = the packaged default)"),
     "producers": (["estimator"], "nodes whose end of stream ends this node's input"),
     "end_idle_s": END_IDLE_PARAMETER,
+    "niceness": NICENESS_PARAMETER,
 }
 
 

@@ -21,6 +21,7 @@ import time
 
 from rail_adhesion.nodes._common import (
     END_IDLE_PARAMETER,
+    NICENESS_PARAMETER,
     Diagnostics,
     StreamMonitor,
     StreamReporter,
@@ -36,6 +37,7 @@ NODE_PARAMETERS = {
                             "time and wall time): the most a SIGKILL can lose; 0 = only by "
                             "chunk_size"),
     "end_idle_s": END_IDLE_PARAMETER,
+    "niceness": NICENESS_PARAMETER,
 }
 _STAMP = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
 
