@@ -45,6 +45,7 @@ setup(
             "detector = rail_adhesion.nodes.detector:main",
             "recorder = rail_adhesion.nodes.recorder:main",
             "replay = rail_adhesion.nodes.replay:main",
+            "container = rail_adhesion.nodes.container:main",
         ],
     },
 )

@@ -399,22 +399,33 @@ def bench_ros_engine(args, work: Path) -> dict:
     return out
 
 
+#: the live runs: label → (estimator's reorder window (None: default), ground truth
+#: published, layout: "processes" = a process per node, "composed" = the simulator in its own
+#: process, the estimator, detector and recorder in one node container)
+LIVE_RUNS = {
+    "default_window": (None, True, "processes"),
+    "window_0": (0.0, True, "processes"),
+    "window_0_no_truth": (0.0, False, "processes"),
+    "composed": (None, True, "composed"),
+    "composed_window_0_no_truth": (0.0, False, "composed"),
+}
+
+
 def bench_live(args, work: Path) -> dict:
-    """Live real time at 1 kHz, nodes as processes: sensor-to-estimate latency (the time the
-    estimator published /adhesion/creep_forces minus the time the simulator published
-    /train/position with the same stamp, both stamped by the middleware) and lost samples; once
-    with the estimator's default reorder window, once with the window at 0, and once with the
-    window at 0 and without the simulator's ground-truth topic (the topic set of an on-board
-    unit, which has no truth)."""
+    """Live real time at 1 kHz: sensor-to-estimate latency (the time the estimator published
+    /adhesion/creep_forces minus the time the simulator published /train/position with the
+    same stamp, both stamped by the middleware) and lost samples, for each of
+    :data:`LIVE_RUNS`: the estimator's default reorder window or 0; with the simulator's
+    ground-truth topic or without (the topic set of an on-board unit, which has no truth); a
+    process per node, or the simulator (standing in for the sensors) alone and the rest in one
+    node container (``container``)."""
     from rail_adhesion.nodes._common import ros_environment
 
     ros_environment()
     scenario = short_scenario(args.live_seconds, 1000.0, work / "live.yaml")
     n_expected = 1 + round(args.live_seconds * 1000.0)
-    return {label: _live_once(args, work, scenario, n_expected, label, window, truth)
-            for label, window, truth in (("default_window", None, True),
-                                         ("window_0", 0.0, True),
-                                         ("window_0_no_truth", 0.0, False))}
+    return {label: _live_once(args, work, scenario, n_expected, label, *run)
+            for label, run in LIVE_RUNS.items()}
 
 
 #: the live benchmark's probe node (a consumer of the simulator's stream)
@@ -422,7 +433,7 @@ PROBE = "bench_probe"
 
 
 def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
-               window: float | None, truth: bool = True) -> dict:
+               window: float | None, truth: bool = True, layout: str = "processes") -> dict:
     """One live run (see :func:`bench_live`)."""
     import numpy as np
     import rclpy
@@ -488,11 +499,15 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
                       "-p", f"publish_truth:={'true' if truth else 'false'}",
                       "-p", f"consumers:=[estimator,detector,recorder,{PROBE}]"],
     }
+    if layout == "composed":  # one process for the three, -p applies to each of them
+        commands = {"container": [*commands["recorder"], *est_args],
+                    "simulator": commands["simulator"]}
     procs = {name: subprocess.Popen([str(lib / name), "--ros-args", *p],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
              for name, p in commands.items()}
     try:
-        procs["recorder"].wait(timeout=120 + 3 * args.live_seconds)
+        procs["recorder" if "recorder" in procs else "container"].wait(
+            timeout=120 + 3 * args.live_seconds)
     finally:
         for proc in procs.values():
             if proc.poll() is None:
@@ -598,7 +613,7 @@ def print_table(res: dict) -> None:
                          f"{_fmt(ratio, '.2f')} of ceiling; largest process "
                          f"{eng['peak_rss_children_mb']:.0f} MB"))
     live = res.get("live", {})
-    for label in ("default_window", "window_0", "window_0_no_truth"):
+    for label in LIVE_RUNS:
         if label in live:
             lv = live[label]
             rows.append((f"live 1 kHz ({label.replace('_', ' ')}): latency p50/p99",

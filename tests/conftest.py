@@ -33,7 +33,7 @@ except ImportError:  # pragma: no cover - hypothesis is in requirements/tools.tx
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 INSTALL_LIB = REPO_ROOT / "install" / "rail_adhesion" / "lib" / "rail_adhesion"
-NODE_EXECUTABLES = ("simulator", "estimator", "detector", "recorder", "replay")
+NODE_EXECUTABLES = ("simulator", "estimator", "detector", "recorder", "replay", "container")
 
 
 def spin_until(executor, predicate: Callable[[], bool], timeout_s: float = 15.0) -> bool:

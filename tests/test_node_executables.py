@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import time
 
 import pytest
 from conftest import INSTALL_LIB, NODE_EXECUTABLES
@@ -32,7 +33,7 @@ def small_bag(tmp_path):
 
 
 def _args(name, tmp_path, small_bag):
-    if name == "recorder":
+    if name in ("recorder", "container"):  # the container hosts a recorder by default
         return ["--ros-args", "-p", f"output:={tmp_path / 'rec'}"]
     if name == "replay":
         return ["--ros-args", "-p", f"bag:={small_bag}"]
@@ -59,6 +60,7 @@ def test_node_joins_graph_and_stops_cleanly(ros_graph, node_process, tmp_path, s
         ("estimator", ["-p", "mode:=fastest"], "mode"),
         ("detector", ["-p", "window_length_m:=-3.0"], "window_length_m"),
         ("detector", ["-p", "niceness:=25"], "niceness"),
+        ("container", ["-p", "nodes:=[estimator,planner]"], "nodes"),
     ],
 )
 def test_invalid_parameters_refused_with_reason(name, args, needle):
@@ -87,8 +89,15 @@ def test_nodes_off_the_latency_path_lower_their_priority(ros_graph, node_process
     observer = ros_graph.node(f"observer_nice_{name}")
     proc = node_process(name, *args)
     joined = ros_graph.wait_for_node(observer, name, timeout_s=30.0)
-    nice = _nice(proc.process.pid) if proc.process.poll() is None else None
+    expected = _nice(os.getpid()) + {"detector": 10, "recorder": niceness, "estimator": 0}[name]
+    # the priority changes once the node is set up (it joins the graph before): wait for it
+    deadline = time.monotonic() + (10.0 if expected != _nice(os.getpid()) else 2.0)
+    nice = None
+    while time.monotonic() < deadline and proc.process.poll() is None:
+        nice = _nice(proc.process.pid)
+        if nice != _nice(os.getpid()):
+            break
+        time.sleep(0.1)
     code, output = proc.stop()
     assert joined and code == 0, output
-    expected = {"detector": 10, "recorder": niceness, "estimator": 0}[name]
-    assert nice == _nice(os.getpid()) + expected
+    assert nice == expected

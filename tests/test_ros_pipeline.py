@@ -154,6 +154,33 @@ def test_nodes_as_separate_processes(tmp_path, scenario_path):
         assert counts[topic] == N_SAMPLES, topic
 
 
+def test_simulator_process_and_the_other_nodes_composed(tmp_path, scenario_path, offline_bag):
+    """The simulator in its own process, the estimator, detector and recorder in one node
+    container (``container``): a complete bag with the offline engine's estimates bit for
+    bit (the same code, whatever the layout)."""
+    out = tmp_path / "bag"
+    container = subprocess.Popen(
+        [str(INSTALL_LIB / "container"), "--ros-args", "-p", f"output:={out}",
+         "-p", f"scenario:={scenario_path}"], stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT, text=True)
+    simulator = subprocess.Popen(
+        [str(INSTALL_LIB / "simulator"), "--ros-args", "-p", f"scenario:={scenario_path}"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        output, _ = container.communicate(timeout=300)
+        assert container.returncode == 0, output[-3000:]
+        assert simulator.wait(timeout=60) == 0
+    finally:
+        for proc in (container, simulator):
+            if proc.poll() is None:
+                proc.kill()
+                proc.communicate()
+    counts = BagReader(out).message_counts
+    for topic in (*SENSOR_TOPICS, "/sim/ground_truth", "/adhesion/creep_forces"):
+        assert counts[topic] == N_SAMPLES, topic
+    np.testing.assert_array_equal(_estimates(out), _estimates(offline_bag))
+
+
 def test_replay_of_a_bag_without_scenario_is_refused(tmp_path):
     from rail_adhesion.bag import BagWriter
 

@@ -649,35 +649,60 @@ def spin_nodes(context, nodes: Sequence, until: Callable[[], bool] | None = None
 def spin_node(make_node: Callable, args: Sequence[str] | None = None) -> int:
     """Entry point of a node executable: init, build the node, spin until SIGINT/SIGTERM or
     until the node sets ``done``; ``node.close()`` runs on every exit path."""
+
+    def build(context, nodes: list) -> None:
+        nodes.append(make_node(context))
+        apply_niceness(nodes[0])  # the node's own process only
+
+    return run_nodes(build, args)
+
+
+def run_nodes(build: Callable, args: Sequence[str] | None = None) -> int:
+    """Init rclpy with ``args`` (default ``sys.argv``); ``build(context, nodes)`` appends the
+    nodes it makes to ``nodes`` and returns the stop condition (None: every node's
+    ``done``); spin them on one executor until it holds or SIGINT/SIGTERM. Each node's
+    ``close()`` runs on every exit path, in reverse order. A ValueError from ``build``
+    (invalid parameter or configuration) is reported in one line, exit code 2."""
     ros_environment()
     import rclpy
 
     argv = list(sys.argv if args is None else args)
     context = rclpy.Context()
     rclpy.init(args=argv, context=context)
-    node = None
-    code = 0
+    nodes: list = []
+    # a signal during the set-up is noted and acted on once it is done: raised as
+    # KeyboardInterrupt it could land in a ctypes callback (numba loading compiled code),
+    # which swallows it, and the node would then run on
+    stopped = {"signal": False}
+
+    def on_signal(signum, frame):
+        stopped["signal"] = True
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         try:
-            node = make_node(context)
-            apply_niceness(node)  # the node's own process only
+            until = build(context, nodes)
         except ValueError as exc:  # invalid parameter or configuration: say why, exit 2
             print(f"{Path(argv[0]).name}: {exc}", file=sys.stderr)
             return 2
         # what the set-up allocated (configs, tracks, models, imports) will live as long as
-        # the node: keep it out of the cyclic collector, whose full passes over it would
+        # the nodes: keep it out of the cyclic collector, whose full passes over it would
         # otherwise pause the stream now and then (no collection first: the producers may
         # already be sending)
         gc.freeze()
-        spin_nodes(context, [node])
+        if not stopped["signal"]:
+            done = until or (lambda: all(getattr(n, "done", False) for n in nodes))
+            spin_nodes(context, nodes, lambda: stopped["signal"] or done())
     except KeyboardInterrupt:
         pass
     finally:
-        if node is not None:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        for node in reversed(nodes):
             close = getattr(node, "close", None)
             if close is not None:
                 close()
             node.destroy_node()
         if context.ok():
             rclpy.shutdown(context=context)
-    return code
+    return 0

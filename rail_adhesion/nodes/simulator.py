@@ -26,10 +26,10 @@ from rail_adhesion.nodes._common import (
 
 NODE_NAME = "simulator"
 #: samples integrated and encoded at a time: at max pace a block long enough to amortise the
-#: vectorised work; at real-time pace a short one (≈ 1 ms of work), so the sensors still go
-#: out evenly
+#: vectorised work; at real-time pace a short one, so the sensors still go out evenly — a block
+#: costs ≈ 0.9 ms of fixed overhead up to ≈ 64 samples (16: 57 µs a sample, 64: 14 µs), so 64
 BLOCK_MAX = 1024
-BLOCK_REALTIME = 16
+BLOCK_REALTIME = 64
 
 
 def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
