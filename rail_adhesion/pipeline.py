@@ -113,31 +113,38 @@ class EstimatorStage:
         chainage they are taken at applies what was collected before it first. A clean
         stamp — the four topics in canonical order, every message passed as it is — goes to
         the filter as one compiled call (:meth:`CreepForceEstimator.process_clean_stamp`)."""
+        if (len(messages) == 4 and all(m.kind == k for k, m in enumerate(messages))
+                and all(m.t_ns == messages[0].t_ns for m in messages)):
+            return self.feed_stamp(messages[0].t_ns, [(m.a, m.b) for m in messages])
+        return self._feed(messages, [])
+
+    def feed_stamp(self, t_ns: int, readings) -> CreepForceEstimate | None:
+        """:meth:`feed_group` of one stamp's four messages in canonical order (POSITION …
+        DEFLECTION), given as their (a, b) readings."""
         verdicts = []
-        if self._clean and len(messages) == 4:
+        if self._clean:
             check = self.guard.check
-            for kind, message in enumerate(messages):  # POSITION … DEFLECTION
-                if message.kind != kind or message.t_ns != messages[0].t_ns:
-                    break
-                verdict = check(kind, message.t_ns, message.a, message.b)
+            for kind, (a, b) in enumerate(readings):
+                verdict = check(kind, t_ns, a, b)
                 verdicts.append(verdict)
                 if verdict is not CLEAN:
                     break
             else:
-                return self._feed_clean(*messages)
-        return self._feed(messages, verdicts)
+                return self._feed_clean(t_ns, *readings)
+        return self._feed([SensorMessage(kind, t_ns, a, b)
+                           for kind, (a, b) in enumerate(readings)], verdicts)
 
-    def _feed_clean(self, position, wheelset, bogie, deflection) -> CreepForceEstimate | None:
+    def _feed_clean(self, t_ns: int, position, wheelset, bogie, deflection
+                    ) -> CreepForceEstimate | None:
         """A clean stamp (:meth:`feed_group`): what :meth:`_feed` does with it, in one call."""
         for kind in KIND_NAMES:
             self.received[kind] += 1
-        self.chainage_m, self.speed_mps = position.a, position.b
-        self._position_ns = position.t_ns
+        self.chainage_m, self.speed_mps = position
+        self._position_ns = t_ns
         self.applied[POSITION] += 1
         try:
             estimate, finite = self.estimator.process_clean_stamp(
-                position.t_ns * 1e-9, position.a, position.b,
-                (wheelset.a, wheelset.b, bogie.b, deflection.a, deflection.b))
+                t_ns * 1e-9, *position, (*wheelset, bogie[1], *deflection))
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
         if estimate is None:

@@ -65,7 +65,13 @@ def _status_publisher(node):
     return node.create_publisher(StreamStatus, "/pipeline/status", qos_profile("status"))
 
 
-def test_estimator_node_alone(ros_graph, scenario, offline):
+@pytest.mark.parametrize("order", ["canonical", "shuffled"])
+def test_estimator_node_alone(ros_graph, scenario, offline, order):
+    """The estimates of the offline engine, whether each stamp's topics arrive in canonical
+    order (the node's in-order path) or shuffled, now and then interleaved with the next
+    stamp's (the reorder buffer)."""
+    import random
+
     from rail_adhesion_msgs.msg import CreepForceEstimate
 
     from rail_adhesion.engine import sensor_messages
@@ -90,13 +96,28 @@ def test_estimator_node_alone(ros_graph, scenario, offline):
     assert ros_graph.spin_until(lambda: node.publisher.get_subscription_count() > 0)
 
     track = scenario.track
+    rng = random.Random(3)
     n = 0
+    held = None  # shuffled: a stamp's last message, sent after the next stamp's first one
     for group in sensor_messages(offline.simulation):
-        for m in group:
+        if order == "shuffled":
+            group = rng.sample(group, len(group))
+        defer = order == "shuffled" and n % 7 == 3
+        for m in group[:-1] if defer else group:
+            if held is not None and held.kind == m.kind:  # each topic stays in order
+                pubs[held.kind].publish(sensor_ros_message(held, track))
+                held = None
             pubs[m.kind].publish(sensor_ros_message(m, track))
+            if held is not None:
+                pubs[held.kind].publish(sensor_ros_message(held, track))
+                held = None
+        if defer:
+            held = group[-1]
         n += 1
         if n % 20 == 0:
             ros_graph.spin_until(lambda: False, timeout_s=0.05)  # let the node drain
+    if held is not None:
+        pubs[held.kind].publish(sensor_ros_message(held, track))
     counts = {t: n for t in ("/train/position", "/wheelset/imu", "/bogie/imu",
                              "/suspension/deflection")}
     status.publish(_status("simulator", counts, finished=True))

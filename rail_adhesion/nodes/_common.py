@@ -184,6 +184,15 @@ class StreamReporter:
             self.stamp_ns = stamp_ns
         self._since += n
 
+    def count_each(self, topics: Iterable[str], stamp_ns: int) -> None:
+        """One message of stamp ``stamp_ns`` on each of ``topics`` (already in ``counts``)."""
+        counts = self.counts
+        for topic in topics:
+            counts[topic] += 1
+            self._since += 1
+        if stamp_ns > self.stamp_ns:
+            self.stamp_ns = stamp_ns
+
     def progress(self, stamp_ns: int | None = None) -> None:
         """Publish when ``every`` messages have been counted since the last report."""
         if stamp_ns is not None and stamp_ns > self.stamp_ns:
@@ -302,7 +311,12 @@ class StreamMonitor:
     def behind(self, consumers: Iterable[str], t_ns: int, lead_ns: int) -> bool:
         """True if some consumer has not processed up to ``t_ns − lead_ns`` yet (flow
         control: the producer must wait before publishing stamp ``t_ns``)."""
-        return any(self.stamp_ns(c) < t_ns - lead_ns for c in consumers)
+        return t_ns > self.horizon(consumers, lead_ns)
+
+    def horizon(self, consumers: Iterable[str], lead_ns: int) -> float:
+        """The last stamp a producer may publish now: ``lead_ns`` past the slowest consumer
+        (:meth:`behind`); infinite without consumers."""
+        return min((self.stamp_ns(c) for c in consumers), default=math.inf) + lead_ns
 
     def all_finished(self, names: Iterable[str]) -> bool:
         return all(self.finished(n) for n in names)
@@ -540,11 +554,13 @@ class Diagnostics:
         self._delay_sum = self._delay_max = 0.0
         return out
 
+    def due(self) -> bool:
+        """Whether a status is due (one per ``period_s``): build it only then."""
+        return time.monotonic() - self._last >= self.period_s
+
     def maybe_publish(self, stamp_ns: int, level: int, message: str, values: dict) -> None:
-        now = time.monotonic()
-        if now - self._last < self.period_s:
-            return
-        self.publish(stamp_ns, level, message, values)
+        if self.due():
+            self.publish(stamp_ns, level, message, values)
 
     def publish(self, stamp_ns: int, level: int, message: str, values: dict) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue

@@ -120,11 +120,13 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 else:
                     self.states.publish(msg)
                     self.reporter.count(topics.ADHESION_STATE.name)
+            if not self.diagnostics.due():
+                return
             bad = self.nonfinite_inputs + self.withheld
             level = 2 if bad else 0
             text = (f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
                     "non-finite output(s) withheld") if bad else "ok"
-            self.diagnostics.maybe_publish(t_ns, level, text, {
+            self.diagnostics.publish(t_ns, level, text, {
                 "estimates": self.stage.received,
                 "rejected": self.stage.detector.rejected_samples,
                 "nonfinite_inputs": self.nonfinite_inputs,

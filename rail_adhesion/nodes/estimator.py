@@ -93,6 +93,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.producers = [x for x in node_p["producers"] if x]
             self.end_idle_s = end_idle_s(node_p["end_idle_s"])
             self.group: list = []
+            # the usual arrival: one stamp's four topics in canonical order, nothing held —
+            # its readings are collected here and go to the stage at once (feed_stamp)
+            self._stamp: list = []
+            self._stamp_ns = 0
             self._arrival = time.monotonic()
             self.publisher = self.create_publisher(
                 CreepForceEstimate, topics.CREEP_FORCES.name, qos_profile("stream"))
@@ -131,21 +135,43 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 t_ns = sec * 1_000_000_000 + nanosec
                 self.received[topic] += 1
                 self.reporter.count(topic)
+                buffer = self.buffer
                 if (self._jump_ns is not None
-                        and t_ns < self.buffer.released_until - self._jump_ns):
+                        and t_ns < buffer.released_until - self._jump_ns):
                     # backward time jump (bag loop): apply what the old timeline left, then
                     # take the new one from its start (the stage resets the filter)
-                    self.late += self.buffer.late
-                    for message in self.buffer.restart():
+                    self._spill_stamp()
+                    self.late += buffer.late
+                    for message in buffer.restart():
                         self._apply(message)
                     if self.group:
                         self._flush_group()
-                    self.buffer.late = 0
-                for message in self.buffer.push(SensorMessage(kind, t_ns, a, b)):
-                    self._apply(message)
+                    buffer.late = 0
+                stamp = self._stamp
+                if (kind == len(stamp) and not self.group and not len(buffer)
+                        and (t_ns == self._stamp_ns if kind else t_ns > buffer.released_until)):
+                    # in order: what the reorder buffer would release is this stamp, whole
+                    self._stamp_ns = t_ns
+                    stamp.append((a, b))
+                    if kind == DEFLECTION:
+                        self._stamp = []
+                        buffer.released_until = t_ns
+                        self._emit(t_ns, self.stage.feed_stamp(t_ns, stamp))
+                else:
+                    self._spill_stamp()
+                    for message in buffer.push(SensorMessage(kind, t_ns, a, b)):
+                        self._apply(message)
                 self.reporter.progress()
 
             return on_message
+
+        def _spill_stamp(self) -> None:
+            """The in-order stamp collected so far into the reorder buffer (it arrived before
+            anything the buffer will get next)."""
+            stamp, self._stamp = self._stamp, []
+            for kind, (a, b) in enumerate(stamp):
+                for message in self.buffer.push(SensorMessage(kind, self._stamp_ns, a, b)):
+                    self._apply(message)
 
         def _apply(self, message) -> None:
             if self.group and message.t_ns != self.group[0].t_ns:
@@ -156,9 +182,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
         def _flush_group(self) -> None:
             group, self.group = self.group, []
-            out = self.stage.feed_group(group)
+            self._emit(group[0].t_ns, self.stage.feed_group(group))
+
+        def _emit(self, t_ns: int, out) -> None:
+            """Publish the estimate of stamp ``t_ns`` (None: nothing to publish)."""
             guard = self.stage.guard
-            t_ns = group[0].t_ns
             msg = None
             if out is not None:
                 values = rm.estimate_values(out, healthy=guard.healthy())
@@ -225,6 +253,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                                          self._arrival)
             if missing is None:
                 return
+            self._spill_stamp()
             for message in self.buffer.flush():
                 self._apply(message)
             if self.group:

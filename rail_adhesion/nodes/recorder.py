@@ -89,19 +89,20 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
                 write_run_info(self.bag, load_scenario(p["scenario"]))
             self.producers = [x for x in p["producers"] if x]
-            self.received = {}
+            # messages received per topic: the reporter's counts (published in the status)
+            self.reporter = StreamReporter(self, name, p["topics"], every=250)
+            self.received = self.reporter.counts
             for topic_name in p["topics"]:
                 topic = topics.BY_NAME[topic_name]
                 self.bag.add_topic(topic)
-                self.received[topic_name] = 0
                 self.create_subscription(message_class(topic.type_name), topic_name,
                                          self._callback(topic_name), qos_profile(topic.qos),
                                          raw=True)
-            self.reporter = StreamReporter(self, name, self.received, every=250)
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
             self.done = False
             self._last_arrival = time.monotonic()
+            self._seen = 0  # messages written at the last timer tick
             self.create_timer(0.05, self._check_end)
             if flush_s:
                 self.create_timer(flush_s, self._flush)
@@ -109,16 +110,14 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.reporter.publish()
 
         def _callback(self, topic_name):
-            write = self.bag.write
+            write, reporter = self.bag.write, self.reporter
 
             def on_message(data: bytes) -> None:
-                self._last_arrival = time.monotonic()
+                # the least per message: the arrival time and the rate are taken in the timer
                 t_ns = header_stamp_ns(data)
                 write(topic_name, t_ns, data)
-                self.received[topic_name] += 1
-                self.diagnostics.tick()
-                self.reporter.count(topic_name, t_ns)
-                self.reporter.progress()
+                reporter.count(topic_name, t_ns)
+                reporter.progress()
 
             return on_message
 
@@ -130,6 +129,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self._written_at_flush = count
 
         def _check_end(self) -> None:
+            written = self.bag.message_count
+            if written != self._seen:  # arrivals since the last tick: their time and rate
+                self.diagnostics.tick(n=written - self._seen)
+                self._seen = written
+                self._last_arrival = time.monotonic()
             self.reporter.heartbeat()
             if not self.done:
                 self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "recording", {

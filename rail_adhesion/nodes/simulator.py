@@ -88,6 +88,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             # same bytes — and published one sample at a time
             self.block = BLOCK_MAX if p["pace"] == "max" else BLOCK_REALTIME
             self._order = [name for name in ORDER if name in self.pub]
+            self._publish = [self.pub[name].publish for name in self._order]
             self._pending: list = []  # (t_ns, blobs in _order) of the block not yet published
             self._next = 0
             self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
@@ -137,9 +138,11 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             sim_time = math.inf
             if self.p["pace"] == "realtime":
                 sim_time = (time.monotonic() - self.phase.started) * self.p["real_time_factor"]
+            # the consumers' progress does not change within the tick (no callback runs)
+            horizon_ns = self.monitor.horizon(self.consumers, self.lead_ns)
             for _ in range(self.p["batch"]):
                 if (self.published >= self.sim.n_samples or self._next_time() > sim_time
-                        or not self._may_publish()):
+                        or rm.seconds_to_ns(self._next_time()) > horizon_ns):
                     break
                 self._publish_one()
             self.reporter.progress()
@@ -148,10 +151,6 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
         def _next_time(self) -> float:
             return self.published / self.sim.rate_hz
-
-        def _may_publish(self) -> bool:
-            t_ns = rm.seconds_to_ns(self._next_time())
-            return not self.monitor.behind(self.consumers, t_ns, self.lead_ns)
 
         def _fill(self) -> None:
             """The next block: integrate, read the sensors, encode every topic's messages."""
@@ -168,10 +167,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self._fill()
             t_ns, blobs = self._pending[self._next]
             self._next += 1
-            pub, count = self.pub, self.reporter.count
-            for name, data in zip(self._order, blobs, strict=True):
-                pub[name].publish(data)
-                count(name, t_ns)
+            for publish, data in zip(self._publish, blobs, strict=True):
+                publish(data)
+            self.reporter.count_each(self._order, t_ns)
             if self.clock_every and self.published % self.clock_every == 0:
                 self.clock.publish(Clock(clock=rm.stamp(t_ns)))
             self.published += 1
