@@ -1145,36 +1145,47 @@ class CreepForceEstimator:
             self._p = np.ascontiguousarray(p)
 
     # -- timestamped interface ------------------------------------------------------------------
-    def _schedule(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
-                  ) -> tuple[TrackInputs, TrackInputs | None, float, bool] | None:
-        """Move the filter's clock to t: (inputs at t, inputs of the predict to t — at the
-        mid-chainage, second-order in the input ramp of a transition — or None, its Δt,
-        whether the pseudo-measurement is due). None if t is in the past."""
+    def _clock(self, t_s: float, chainage_m: float, speed_mps: float
+               ) -> tuple[float, float | None, float, bool] | None:
+        """Move the filter's clock, chainage and speed to t: (Δt of the predict to t, 0 for
+        none; the chainage and speed midway from the last ones — the predict's inputs are
+        taken there, second-order in the input ramp of a transition — chainage None without
+        a last one; whether the pseudo-measurement is due). None if t is in the past."""
         if self.t_s is not None and t_s < self.t_s - 1e-9:
             self.late_measurements += 1
             return None
-        if (self._inputs is not None and chainage_m == self._chainage_m
-                and speed_mps == self._speed_mps):
-            now = self._inputs  # same instant (several sensors of one message): no re-lookup
-        else:
-            now = self.inputs_at(chainage_m, speed_mps, accel_mps2)
-        mid, dt_s = None, 0.0
+        dt_s, x_mid, v_mid = 0.0, None, speed_mps
         if self.t_s is not None and t_s > self.t_s:
-            if self._chainage_m is not None:
-                mid = self.inputs_at(0.5 * (chainage_m + self._chainage_m),
-                                     0.5 * (speed_mps + self._speed_mps), accel_mps2)
-            else:
-                mid = now
             dt_s = t_s - self.t_s
+            if self._chainage_m is not None:
+                x_mid = 0.5 * (chainage_m + self._chainage_m)
+                v_mid = 0.5 * (speed_mps + self._speed_mps)
         self.t_s = float(t_s)
         self._chainage_m, self._speed_mps = float(chainage_m), float(speed_mps)
-        self._inputs = now
         due = False
         if self._pseudo_row >= 0:
             period = 1.0 / self._rate["lateral_pseudo"]
             if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
                 self._t_pseudo = self.t_s
                 due = True
+        return dt_s, x_mid, v_mid, due
+
+    def _schedule(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
+                  ) -> tuple[TrackInputs, TrackInputs | None, float, bool] | None:
+        """:meth:`_clock`, with the track inputs: (inputs at t, inputs of the predict to t or
+        None, its Δt, whether the pseudo-measurement is due). None if t is in the past."""
+        same = (self._inputs is not None and chainage_m == self._chainage_m
+                and speed_mps == self._speed_mps)  # several sensors of one message
+        last_inputs = self._inputs
+        clock = self._clock(t_s, chainage_m, speed_mps)
+        if clock is None:
+            return None
+        dt_s, x_mid, v_mid, due = clock
+        now = last_inputs if same else self.inputs_at(chainage_m, speed_mps, accel_mps2)
+        mid = None
+        if dt_s > 0.0:
+            mid = now if x_mid is None else self.inputs_at(x_mid, v_mid, accel_mps2)
+        self._inputs = now
         return now, mid, dt_s, due
 
     def _advance(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
@@ -1306,30 +1317,22 @@ class CreepForceEstimator:
         if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)):
             self.nonfinite_readings += 1  # as _finite_stamp
             return None, False
-        if self.t_s is not None and t_s < self.t_s - 1e-9:
-            self.late_measurements += 1
-            return None, False
         sk, constants, (out, work, tmp, applied), sensor = clean
-        n_predict, x_mid, v_mid = 0, chainage_m, speed_mps
+        clock = self._clock(t_s, chainage_m, speed_mps)
+        if clock is None:  # late
+            return None, False
+        self._inputs = None  # the next process_stamp looks the inputs up again
+        dt_s, x_mid, v_mid, due = clock
+        if x_mid is None:  # no last chainage: the predict's inputs are the ones at t
+            x_mid, v_mid = chainage_m, speed_mps
+        n_predict = 0
         phi, gamma, _, qd = self._no_predict
-        if self.t_s is not None and t_s > self.t_s:
-            dt_s = t_s - self.t_s
+        if dt_s > 0.0:
             h_max = self.config.max_predict_step_s
             n_predict = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
             d = self.discrete(dt_s / n_predict)
             phi, gamma, qd = d.phi, d.gamma, d.qd
-            if self._chainage_m is not None:
-                x_mid = 0.5 * (chainage_m + self._chainage_m)
-                v_mid = 0.5 * (speed_mps + self._speed_mps)
-        self.t_s = float(t_s)
-        self._chainage_m, self._speed_mps = float(chainage_m), float(speed_mps)
-        self._inputs = None  # the next process_stamp looks the inputs up again
-        pseudo_row = -1
-        if self._pseudo_row >= 0:
-            period = 1.0 / self._rate["lateral_pseudo"]
-            if self._t_pseudo is None or t_s - self._t_pseudo >= period * (1.0 - 1e-6):
-                self._t_pseudo = self.t_s
-                pseudo_row = self._pseudo_row
+        pseudo_row = self._pseudo_row if due else -1
         bank = self.response_bank
         stepping = bank.stepping(t_s, speed_mps) if bank is not None else None
         fused, log_det, bank_x = ((stepping.fused, stepping.log_det, bank.state)
