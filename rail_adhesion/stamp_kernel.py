@@ -3,10 +3,13 @@
 A clean stamp — the wheelset-IMU, suspended-mass-IMU and deflection messages of one time stamp
 with every enabled reading block, all passed by the fault guard — goes through
 :func:`clean_stamp`: the track inputs now and at the predict's mid-chainage, the straight-track
-auto-zero of the readings (:mod:`rail_adhesion.calibration`), z − D u, the pseudo-reading, and
-the filter's stamp (:func:`rail_adhesion.kalman_kernel.stamp_step`). The Python classes call
-the same functions one at a time (:func:`track_at` from the estimator's track table,
-:func:`in_zone` and :func:`auto_zero` from the calibrator), so both routes are one arithmetic.
+auto-zero of the readings (:mod:`rail_adhesion.calibration`), z − D u, the pseudo-reading, the
+filter's stamp (:func:`rail_adhesion.kalman_kernel.stamp_step`), the response bank's step and
+the output's numbers. The Python classes call the same functions one at a time
+(:func:`track_at` from the estimator's track table, :func:`in_zone` and :func:`auto_zero` from
+the calibrator, :func:`bank_step` from the response bank), so both routes are one arithmetic;
+what the output's numbers and z − D u restate of ``CreepForceEstimator._output`` and
+``_minus_d_u`` is held to them bit for bit by tests/test_engine_batch.py.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ import numpy as np
 
 from rail_adhesion.kalman_kernel import stamp_step
 
-__all__ = ["auto_zero", "clean_stamp", "in_zone", "track_at"]
+__all__ = ["auto_zero", "bank_step", "clean_stamp", "in_zone", "track_at"]
 
 
 @numba.njit(cache=True, nogil=True)
