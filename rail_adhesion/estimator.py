@@ -718,10 +718,8 @@ class CreepForceEstimator:
         # each stamp is one compiled call (kalman_kernel.stamp_step)
         self._lean = self._kf is None and cfg.mode == "sampled_data"
         from rail_adhesion import kalman_kernel  # numba: imported with the first filter
-        from rail_adhesion.stamp_kernel import clean_stamp
 
         self._kernel = kalman_kernel
-        self._kernel_clean = clean_stamp
         n = self._n
         self._work = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
         # the blocks by index: the book-keeping arrays (reset()) and the kernel's C̃ rows, R_d
@@ -939,15 +937,20 @@ class CreepForceEstimator:
         return TrackInputs.straight(inputs.speed_mps)
 
     # -- low-level cycle ---------------------------------------------------------------------
+    def _steps(self, dt_s: float) -> tuple[int, _Discrete]:
+        """A predict over Δt as n equal steps of at most ``max_predict_step_s``, and the
+        discretisation of one."""
+        h_max = self.config.max_predict_step_s
+        n = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
+        return n, self.discrete(dt_s / n)
+
     def predict(self, dt_s: float, inputs: TrackInputs) -> None:
         """Propagate over Δt with inputs held (ZOH): x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d.
         Gaps longer than ``max_predict_step_s`` are split (same inputs)."""
         if dt_s <= 0.0:
             return
         u = self._effective(inputs).vector()
-        h_max = self.config.max_predict_step_s
-        n = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
-        d = self.discrete(dt_s / n)
+        n, d = self._steps(dt_s)
         steady = self._ss_p is not None
         if self._lean:  # compiled, the arithmetic of the offline batch run (kalman_kernel)
             kernel, (xp, tmp, _, _) = self._kernel, self._work
@@ -1309,11 +1312,9 @@ class CreepForceEstimator:
         apply."""
         clean = self._clean
         if clean is None or not math.isfinite(sum(z)):  # sum: NaN/inf if any is, or overflow
-            names = iter(s for group in self.CLEAN_STAMP for s in group)
-            zs = iter(z)
-            return self.process_stamp([{next(names): next(zs) for _ in g}
-                                       for g in self.CLEAN_STAMP], t_s, chainage_m,
-                                      speed_mps), False
+            readings = iter(z)
+            messages = [{name: next(readings) for name in group} for group in self.CLEAN_STAMP]
+            return self.process_stamp(messages, t_s, chainage_m, speed_mps), False
         if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)):
             self.nonfinite_readings += 1  # as _finite_stamp
             return None, False
@@ -1328,9 +1329,7 @@ class CreepForceEstimator:
         n_predict = 0
         phi, gamma, _, qd = self._no_predict
         if dt_s > 0.0:
-            h_max = self.config.max_predict_step_s
-            n_predict = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
-            d = self.discrete(dt_s / n_predict)
+            n_predict, d = self._steps(dt_s)
             phi, gamma, qd = d.phi, d.gamma, d.qd
         pseudo_row = self._pseudo_row if due else -1
         bank = self.response_bank
@@ -1362,12 +1361,11 @@ class CreepForceEstimator:
         reset = bool(counters[k.RESET_PENDING])
         self._counters[k.RESET_PENDING] = 0
         fy, mz = values[sk.OUT_STATE + FY], values[sk.OUT_STATE + MZ]
-        calibrated = bool(cal.sensors) and values[sk.OUT_AVERAGED] >= cal.config.min_length_m
         return CreepForceEstimate(
             t_s, chainage_m, sensor, fy, mz, o[sk.OUT_FC:sk.OUT_FC + 4].reshape(2, 2),
             o[sk.OUT_STATE:sk.OUT_STATE + N_STATE], o[sk.OUT_VAR:sk.OUT_VAR + N_STATE],
             values[sk.OUT_SY], values[sk.OUT_SXL], o[sk.OUT_NU:sk.OUT_NU + 2],
-            values[sk.OUT_NIS], int(values[sk.OUT_DOF]), counters[k.REPAIRS], calibrated,
+            values[sk.OUT_NIS], int(values[sk.OUT_DOF]), counters[k.REPAIRS], cal.calibrated,
             cal.offsets, counters[k.REJECTED], self.nonfinite_readings, counters[k.RESETS],
             reset, (values[sk.OUT_RATE], values[sk.OUT_RATE + 1]),
             *(response if response is not None else (_NAN4, _NAN4))), values[sk.OUT_FINITE] == 1.0
@@ -1460,9 +1458,7 @@ class CreepForceEstimator:
                 self.nonfinite_readings += 1
         if mid is not None and dt_s > 0.0:
             u = self._effective(mid).vector()
-            h_max = self.config.max_predict_step_s
-            n_predict = 1 if dt_s <= h_max else math.ceil(dt_s / h_max)
-            d = self.discrete(dt_s / n_predict)
+            n_predict, d = self._steps(dt_s)
             phi, gamma, qd = d.phi, d.gamma, d.qd
         else:
             n_predict, (phi, gamma, u, qd) = 0, self._no_predict

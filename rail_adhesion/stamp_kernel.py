@@ -99,18 +99,17 @@ def _inputs(track, bp, k0, dk, t0, dt, g, x, v, out):
 #: the force covariance (2 × 2, row-major), creepages s_y and s_x,left, the force rates (2),
 #: the last message's innovations (2), their NIS sum and applied count, the bank's
 #: log-likelihoods and NIS per condition (4 each), the track inputs now (a_nc, Vκ, d(Vκ)/dt,
-#: κ, θ_c), whether every published number is finite, the auto-zeroed readings (5), the
-#: shortest averaged length of the zeroed sensors
+#: κ, θ_c), whether every published number is finite, the auto-zeroed readings (5)
 OUT_STATE, OUT_VAR, OUT_FC, OUT_SY, OUT_SXL, OUT_RATE, OUT_NU, OUT_NIS, OUT_DOF = (
     0, 8, 16, 20, 21, 22, 24, 26, 27)
-OUT_LL, OUT_Q, OUT_NOW, OUT_FINITE, OUT_CORRECTED, OUT_AVERAGED, OUT_SIZE = (
-    28, 32, 36, 41, 42, 47, 48)
+OUT_LL, OUT_Q, OUT_NOW, OUT_FINITE, OUT_CORRECTED, OUT_SIZE = 28, 32, 36, 41, 42, 47
 
-#: layout of the constants: floats, ints (index names as in the estimator)
+#: layout of the constants: floats; ints (index names as in the estimator), the last four
+#: from I_CONDITIONS on the bank's hypothesis of each condition
 (C_GRAVITY, C_MAX_GAP, C_DECAY, C_PSEUDO_AR, C_CONICITY, C_THRESHOLD, C_RATIO, C_ROLL_FACTOR,
  C_HALF_SPACING, C_ROLLING_RADIUS, C_MIN_SPEED, N_FLOATS) = range(12)
 (I_FY, I_MZ, I_GATE_ON, I_MAX_CONSECUTIVE, I_WINDOW, I_CHECK_INTERVAL, I_TRACK, I_RATE_F,
- I_RATE_M, I_Y, I_YD, I_PSI, I_PSID, I_N_PUBLIC, I_LAST, I_CONDITIONS, N_INTS) = range(17)
+ I_RATE_M, I_Y, I_YD, I_PSI, I_PSID, I_N_PUBLIC, I_LAST, I_CONDITIONS) = range(16)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -204,8 +203,6 @@ def clean_stamp(x, p, consecutive, released, counters, window_nis, phi, gamma, q
     out[OUT_DOF] = dof
     for k in range(5):
         out[OUT_NOW + k] = now[k]
-    averaged = cal[2].min() if cal.shape[1] else 0.0  # OffsetCalibrator.averaged_length_m
-    out[OUT_AVERAGED] = averaged
     out[OUT_FINITE] = 1.0 if finite else 0.0
     # … and the response bank's step
     out[OUT_LL:OUT_Q + 4] = math.nan
