@@ -239,8 +239,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             guard = self.stage.guard
             level = 2 if (self.withheld or self.stage.nonfinite_outputs or self.stage.errors
                           ) else guard.level()
-            due = time.monotonic() - self.diagnostics._last >= self.diagnostics.period_s
-            if force or level != self._last_level or due:
+            if force or level != self._last_level or self.diagnostics.due():
                 level, message, values = self.health(out)
                 self.diagnostics.publish(t_ns, level, message, values)
             self._last_level = level
