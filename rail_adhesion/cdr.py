@@ -173,17 +173,17 @@ class MessageCodec:
             (f.offset, f.offset + 4, self.template[f.offset:f.offset + 4])
             for f in layout.fields
             if f.path.endswith(("#length", "#count")) and f.offset < self._end]
-        # decode: every field with one unpack (pad bytes between them), then regrouped
-        fmt, at = "<", 0
-        for offset, packer, _, _ in sorted(self._packs, key=lambda pack: pack[0]):
-            if offset < at:  # overlapping fields: no single format
-                fmt = None
-                break
-            fmt += f"{offset - at}x" + packer.format.lstrip("<")
-            at = offset + packer.size
-        order = sorted(range(len(self._packs)), key=lambda i: self._packs[i][0])
-        self._unpack = struct.Struct(fmt) if fmt is not None else None
-        self._scalar = all(count == 1 for _, _, count, _ in self._packs) and order == sorted(order)
+        # decode: scalar fields in layout order are read by one unpack (pad bytes between)
+        self._unpack = None
+        if all(count == 1 for _, _, count, _ in self._packs):
+            fmt, at = "<", 0
+            for offset, packer, _, _ in self._packs:
+                if offset < at:  # not in layout order (or overlapping): field by field
+                    break
+                fmt += f"{offset - at}x" + packer.format.lstrip("<")
+                at = offset + packer.size
+            else:
+                self._unpack = struct.Struct(fmt)
 
     def encode(self, *values) -> bytes:
         """The template with ``values`` (one per field) in place, as CDR bytes."""
@@ -213,7 +213,7 @@ class MessageCodec:
         for lo, hi, expected in self._layout_bytes:
             if data[lo:hi] != expected:
                 return None
-        if self._scalar and self._unpack is not None:
+        if self._unpack is not None:
             return self._unpack.unpack_from(data)  # scalar fields in layout order
         out = []
         for offset, packer, count, _ in self._packs:
