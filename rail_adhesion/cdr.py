@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CdrLayout", "MessageCodec", "encode_batch", "encode_rows", "split_blobs",
+__all__ = ["CdrLayout", "CdrReader", "MessageCodec", "encode_batch", "encode_rows", "split_blobs",
            "stamp_columns"]
 
 ENCAPSULATION_CDR_LE = b"\x00\x01\x00\x00"
@@ -157,7 +157,7 @@ class MessageCodec:
         unknown = [path for path in self.fields if path not in by_path]
         if unknown:
             raise KeyError(f"no such field(s): {', '.join(unknown)}")
-        self._packs = []
+        self._packs = []  # per field: (offset, struct, element count, integer)
         for path in self.fields:
             f = by_path[path]
             count = int(np.prod(f.shape)) if f.shape else 1
@@ -173,6 +173,26 @@ class MessageCodec:
             (f.offset, f.offset + 4, self.template[f.offset:f.offset + 4])
             for f in layout.fields
             if f.path.endswith(("#length", "#count")) and f.offset < self._end]
+        self.sizes = tuple(count for _, _, count, _ in self._packs)
+        # encode: fields in layout order whose gaps hold only zeros in the template (alignment
+        # padding, or fields left at their zero default — not a string or count) are written
+        # by one pack, its pad bytes ("x", written as zeros) across the gaps: (offset, struct,
+        # first and end index of its numbers)
+        self._runs: list[tuple[int, struct.Struct, int, int]] = []
+        fmt, start, at, first, n = "", 0, -1, 0, 0
+        for offset, packer, count, _ in self._packs:
+            gap = self.template[at:offset] if 0 <= at <= offset else b"\x01"
+            if any(gap):  # a new run
+                if fmt:
+                    self._runs.append((start, struct.Struct("<" + fmt), first, n))
+                fmt, start, first = "", offset, n
+            else:
+                fmt += f"{offset - at}x"
+            fmt += packer.format.lstrip("<")
+            at, n = offset + packer.size, n + count
+        if fmt:
+            self._runs.append((start, struct.Struct("<" + fmt), first, n))
+        self._n_numbers = n
         # decode: scalar fields in layout order are read by one unpack (pad bytes between)
         self._unpack = None
         if all(count == 1 for _, _, count, _ in self._packs):
@@ -187,12 +207,25 @@ class MessageCodec:
 
     def encode(self, *values) -> bytes:
         """The template with ``values`` (one per field) in place, as CDR bytes."""
-        buf = bytearray(self.template)
-        for (offset, packer, count, integer), value in zip(self._packs, values, strict=True):
+        if len(values) != len(self._packs):
+            raise ValueError(f"{len(values)} values for {len(self._packs)} fields")
+        numbers: list = []
+        for (_, _, count, integer), value in zip(self._packs, values, strict=True):
             if count == 1:
-                packer.pack_into(buf, offset, int(value) if integer else value)
+                numbers.append(int(value) if integer else value)
             else:
-                packer.pack_into(buf, offset, *value)
+                numbers.extend(value)
+        return self.encode_flat(*numbers)
+
+    def encode_flat(self, *numbers) -> bytes:
+        """:meth:`encode` of the fields' numbers given flat (each array field element by
+        element, :attr:`sizes` numbers a field; integer fields as ints): one pack per run of
+        fields in place — the hot path's form."""
+        if len(numbers) != self._n_numbers:
+            raise ValueError(f"{len(numbers)} numbers for {self._n_numbers}")
+        buf = bytearray(self.template)
+        for offset, packer, lo, hi in self._runs:
+            packer.pack_into(buf, offset, *numbers[lo:hi])
         return bytes(buf)
 
     def values_of(self, msg) -> tuple:
@@ -220,6 +253,81 @@ class MessageCodec:
             v = packer.unpack_from(data, offset)
             out.append(v[0] if count == 1 else v)
         return tuple(out)
+
+
+class CdrReader:
+    """Reads a message of variable layout (strings, sequences) field by field from its CDR
+    bytes, in declaration order — for small control messages, where ``deserialize_message``'s
+    build of the rosidl object costs several times the reading (≈ 12 µs for a StreamStatus).
+    Raises ValueError for another encapsulation, a malformed string or too few bytes."""
+
+    __slots__ = ("data", "pos")
+
+    def __init__(self, data: bytes) -> None:
+        if data[:4] != ENCAPSULATION_CDR_LE:
+            raise ValueError("not little-endian CDR")
+        self.data = data
+        self.pos = 4
+
+    # alignment is relative to the end of the 4-byte encapsulation header: for 1, 2 and 4
+    # bytes the same as from the buffer's start, for 8 bytes shifted by 4
+    def _unpack(self, unpack, pos: int, size: int):
+        try:
+            values = unpack(self.data, pos)
+        except struct.error as exc:
+            raise ValueError(f"CDR ends within a field at byte {pos}") from exc
+        self.pos = pos + size
+        return values
+
+    def int32(self) -> int:
+        return self._unpack(_I4, (self.pos + 3) & ~3, 4)[0]
+
+    def uint32(self) -> int:
+        return self._unpack(_U4, (self.pos + 3) & ~3, 4)[0]
+
+    def boolean(self) -> bool:
+        return self._unpack(_U1, self.pos, 1)[0] != 0
+
+    def string(self) -> str:
+        return self.strings(1)[0]
+
+    def strings(self, n: int | None = None) -> list[str]:
+        """A string sequence (count first), or ``n`` strings in a row."""
+        if n is None:
+            n = self.uint32()
+        data, pos, out = self.data, self.pos, []
+        for _ in range(n):
+            pos = (pos + 3) & ~3
+            if pos + 4 > len(data):
+                raise ValueError(f"CDR ends within a string length at byte {pos}")
+            (size,) = _U4(data, pos)
+            pos += 4
+            end = pos + size
+            if size < 1 or end > len(data):
+                raise ValueError(f"CDR string of {size} bytes at byte {pos}")
+            out.append(data[pos:end - 1].decode("utf-8"))
+            pos = end
+        self.pos = pos
+        return out
+
+    def uint32s(self) -> list[int]:
+        return self._array("I", 4)
+
+    def uint64s(self) -> list[int]:
+        return self._array("Q", 8)
+
+    def _array(self, code: str, size: int) -> list:
+        n = self.uint32()
+        if not n:
+            return []
+        pos = self.pos + (4 - self.pos) % size
+        if pos + n * size > len(self.data):
+            raise ValueError(f"CDR sequence of {n} elements at byte {self.pos}")
+        self.pos = pos + n * size
+        return list(struct.unpack_from(f"<{n}{code}", self.data, pos))  # format cached
+
+
+_I4, _U4, _U1 = (struct.Struct(f).unpack_from for f in ("<i", "<I", "<B"))
 
 
 def stamp_values(t_ns: int) -> tuple[int, int]:

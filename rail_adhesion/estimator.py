@@ -450,9 +450,14 @@ class TrackInputs(NamedTuple):
 _NAN4 = (math.nan, math.nan, math.nan, math.nan)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class CreepForceEstimate:
     """Filter output after one measurement update (physical units, track frame, §1).
+
+    A plain record (slots, not frozen: a frozen dataclass sets each of its 23 fields through
+    ``object.__setattr__``, ten times the cost of the record itself, once per stamp); nothing
+    in the package changes one after it is returned — :func:`dataclasses.replace` makes a
+    changed copy.
 
     ``force_covariance`` is the 2×2 covariance of (F_y, M_z) [N², N² m, N² m²]; ``state`` and
     ``state_variance`` follow :data:`rail_adhesion.estimator_model.STATE_NAMES`.

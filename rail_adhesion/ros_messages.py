@@ -162,23 +162,42 @@ def estimate_message(out, t_ns: int):
 ESTIMATE_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm", "covariance",
                    "creepage_y", "creepage_x_left", "state", "state_variance", "nis", "nis_dof",
                    "response_log_likelihood", "response_nis", "healthy")
+#: numbers per field of :data:`ESTIMATE_FIELDS` after the stamp (the message's array sizes)
+ESTIMATE_SIZES = tuple(int(np.size(getattr(CreepForceEstimate(), name)))
+                       for name in ESTIMATE_FIELDS[2:])
 #: the fields the detector reads (:func:`estimate_inputs`)
 ESTIMATE_INPUT_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm",
                          "creepage_y", "creepage_x_left", "covariance",
                          "response_log_likelihood", "response_nis")
 
 
+def estimate_numbers(out, healthy: bool = True) -> list:
+    """The CreepForceEstimate fields of a core estimate after the stamp, flat: in
+    :data:`ESTIMATE_FIELDS` order, each array field element by element (what
+    :meth:`MessageCodec.encode_flat` takes after the stamp; NIS 0 where undefined)."""
+    numbers = [float(out.chainage_m), float(out.lateral_force_n), float(out.yaw_moment_nm),
+               *np.asarray(out.force_covariance, dtype=np.float64).ravel().tolist(),
+               float(out.creepage_lateral), float(out.creepage_longitudinal_left),
+               *np.asarray(out.state, dtype=np.float64).tolist(),
+               *np.asarray(out.state_variance, dtype=np.float64).tolist(),
+               float(out.nis) if math.isfinite(out.nis) else 0.0, int(out.nis_dof)]
+    numbers += map(float, out.response_log_likelihood)
+    numbers += map(float, out.response_nis)
+    numbers.append(bool(healthy))
+    return numbers
+
+
 def estimate_values(out, healthy: bool = True) -> tuple:
     """The CreepForceEstimate fields of a core estimate, in :data:`ESTIMATE_FIELDS` order after
-    the stamp (NIS 0 where undefined)."""
-    return (float(out.chainage_m), float(out.lateral_force_n), float(out.yaw_moment_nm),
-            np.asarray(out.force_covariance, dtype=np.float64).ravel().tolist(),
-            float(out.creepage_lateral), float(out.creepage_longitudinal_left),
-            np.asarray(out.state, dtype=np.float64).tolist(),
-            np.asarray(out.state_variance, dtype=np.float64).tolist(),
-            float(out.nis) if math.isfinite(out.nis) else 0.0, int(out.nis_dof),
-            [float(v) for v in out.response_log_likelihood],
-            [float(v) for v in out.response_nis], bool(healthy))
+    the stamp (:func:`estimate_numbers`, each array field as a list)."""
+    numbers = estimate_numbers(out, healthy)
+    values, at = [], 0
+    for size in ESTIMATE_SIZES:
+        values.append(numbers[at] if size == 1 else numbers[at:at + size])
+        at += size
+    if at != len(numbers):
+        raise ValueError(f"estimate of {len(numbers)} numbers for {at} in the message")
+    return tuple(values)
 
 
 def adhesion_state_message(state) -> AdhesionState:

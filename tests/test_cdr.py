@@ -199,6 +199,13 @@ def test_message_codecs_encode_and_decode_the_node_conversions(pipeline_run):
         ]
         for cls, codec, values, expected in cases:
             _same(deserialize_message(codec.encode(*st, *values), cls), expected)
+            # the node's form: the numbers flat, one pack per run of fields
+            flat = codec.encode_flat(*st, *rm.estimate_numbers(est.estimates[k]))
+            _same(deserialize_message(flat, cls), expected)
+            assert flat == codec.encode(*st, *values)
+            assert len(codec.sizes) == len(codec.fields)
+            with pytest.raises(ValueError):
+                codec.encode_flat(*st, *rm.estimate_numbers(est.estimates[k])[:-1])
             decoded = codec.decode(serialize_message(expected))
             assert decoded is not None, cls
             # the fallback for another layout reads the same fields from the rosidl object
@@ -244,3 +251,37 @@ def test_message_codec_refuses_another_layout():
     assert values is not None and values[2:5] == (2.0, 3.0, 4.0)
     with pytest.raises(KeyError):
         rm.MessageCodec(other, ("no_such.field",))
+
+
+def test_status_reader_reads_what_rclpy_serialises():
+    """read_status (CdrReader, field by field) gives every StreamStatus field rclpy wrote, for
+    strings and sequences of every length around the alignment boundaries; its own node's
+    status is skipped; truncated or foreign bytes are refused (ValueError), not misread."""
+    from rail_adhesion_msgs.msg import StreamStatus
+    from rclpy.serialization import serialize_message
+
+    from rail_adhesion.cdr import CdrReader
+    from rail_adhesion.nodes._common import StatusView, read_status
+
+    rng = np.random.default_rng(7)
+    for case in range(200):
+        n_topics = int(rng.integers(0, 7))
+        name = "n" * int(rng.integers(1, 12))
+        topics = ["/" + "t" * int(rng.integers(0, 9)) for _ in range(n_topics)]
+        n_pub = int(rng.integers(0, n_topics + 1))
+        msg = StreamStatus(node=name, finished=bool(case % 2), topics=topics,
+                           counts=[int(c) for c in rng.integers(0, 2**63, n_topics)],
+                           published_topics=topics[:n_pub],
+                           subscriptions=[int(c) for c in rng.integers(0, 2**32, n_pub)],
+                           publishers=[int(c) for c in rng.integers(0, 2**32, n_topics)])
+        msg.header.stamp.sec = int(rng.integers(0, 2**31))
+        msg.header.stamp.nanosec = int(rng.integers(0, 10**9))
+        msg.header.frame_id = "f" * int(rng.integers(0, 6))
+        data = serialize_message(msg)
+        assert read_status(data) == StatusView.of_message(msg), case
+        assert read_status(data, skip_node=name) is None
+        with pytest.raises(ValueError):
+            read_status(data[:len(data) - 1 - int(rng.integers(0, len(data) - 5))]
+                        if n_topics or case % 3 else data[:20])
+    with pytest.raises(ValueError, match="little-endian"):
+        CdrReader(b"\x00\x00\x00\x00" + data[4:])

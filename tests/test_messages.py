@@ -125,16 +125,22 @@ def test_nonfinite_fields_finds_scalars_and_arrays_except_documented_nan():
     assert nonfinite_fields(s, allowed=frozenset()) == ["slope_ratio_lateral", "probabilities"]
 
 
-def test_nonfinite_values_screens_and_names_the_bad_fields():
-    from rail_adhesion.nodes._common import nonfinite_values
+def test_nonfinite_screen_names_the_bad_fields_of_flat_numbers():
+    from rail_adhesion.nodes._common import NonfiniteScreen
 
     nan, inf = float("nan"), float("inf")
     names = ("chainage_m", "state", "nis_dof", "response_nis", "healthy")
-    assert nonfinite_values(names, (1.0, [1.0, 2.0], 3, [nan], True)) == []
-    assert nonfinite_values(names, (nan, [1.0, 2.0], 3, [nan], True)) == ["chainage_m"]
-    assert nonfinite_values(names, (1.0, [1.0, -inf], 3, [0.0], True)) == ["state"]
-    assert nonfinite_values(names, (inf, [nan, 2.0], 3, [0.0], False)) == ["chainage_m", "state"]
+    screen = NonfiniteScreen(names, (1, 2, 1, 1, 1))
+    assert screen.size == 6
+    assert screen([1.0, 1.0, 2.0, 3, nan, True]) == []  # response_nis: NaN documented
+    assert screen([nan, 1.0, 2.0, 3, nan, True]) == ["chainage_m"]
+    assert screen([1.0, 1.0, -inf, 3, 0.0, True]) == ["state"]
+    assert screen([inf, nan, 2.0, 3, 0.0, False]) == ["chainage_m", "state"]
     # finite numbers whose sum overflows are still finite
-    assert nonfinite_values(names, (1.7e308, [1.7e308, 1.7e308], 3, [0.0], True)) == []
-    assert nonfinite_values(names, (1.0, [nan], 3, [nan], True),
-                            allowed=frozenset()) == ["state", "response_nis"]
+    assert screen([1.7e308, 1.7e308, 1.7e308, 3, 0.0, True]) == []
+    # a checked field after an allowed one (a second run of checked numbers)
+    assert screen([1.0, 1.0, 2.0, 3, nan, inf]) == ["healthy"]
+    strict = NonfiniteScreen(names, (1, 2, 1, 1, 1), allowed=frozenset())
+    assert strict([1.0, nan, 0.0, 3, nan, True]) == ["state", "response_nis"]
+    with pytest.raises(ValueError, match="names"):
+        NonfiniteScreen(names, (1, 2))

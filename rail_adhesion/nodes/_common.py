@@ -11,7 +11,9 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
+from rail_adhesion.cdr import CdrReader
 from rail_adhesion.topics import QOS, STATUS
 
 
@@ -239,20 +241,69 @@ class StreamReporter:
         self._since = 0
 
 
+class StatusView(NamedTuple):
+    """The StreamStatus fields a :class:`StreamMonitor` keeps (stamp in integer ns)."""
+
+    node: str
+    stamp_ns: int
+    finished: bool
+    topics: list[str]
+    counts: list[int]
+    published_topics: list[str]
+    subscriptions: list[int]
+    publishers: list[int]
+
+    @classmethod
+    def of_message(cls, msg) -> StatusView:
+        """From a rosidl StreamStatus."""
+        stamp = msg.header.stamp
+        return cls(msg.node, stamp.sec * 1_000_000_000 + stamp.nanosec, bool(msg.finished),
+                   list(msg.topics), [int(c) for c in msg.counts], list(msg.published_topics),
+                   [int(c) for c in msg.subscriptions], [int(c) for c in msg.publishers])
+
+
+def read_status(data: bytes, skip_node: str | None = None) -> StatusView | None:
+    """A StreamStatus from its CDR bytes, field by field (:class:`rail_adhesion.cdr.CdrReader`,
+    in the order of msg_defs/msg/StreamStatus.msg); None if it comes from ``skip_node`` (read
+    no further). Raises ValueError for bytes it cannot read."""
+    r = CdrReader(data)
+    sec, nanosec = r.int32(), r.uint32()
+    r.string()  # header.frame_id
+    node = r.string()
+    if node == skip_node:
+        return None
+    return StatusView(node, sec * 1_000_000_000 + nanosec, r.boolean(), r.strings(),
+                      r.uint64s(), r.strings(), r.uint32s(), r.uint32s())
+
+
 class StreamMonitor:
-    """Latest status of every other node: who is up, who has finished, how far they are."""
+    """Latest status of every other node: who is up, who has finished, how far they are.
+
+    Statuses are taken raw and read field by field (:func:`read_status`; its own, a quarter
+    of them in a four-node graph, no further than the node name): they arrive tens of times a
+    second from every node, and building each as a rosidl object cost more than the rest of
+    their handling."""
 
     def __init__(self, node, own_name: str) -> None:
         from rail_adhesion_msgs.msg import StreamStatus
 
+        self._cls = StreamStatus
         self.own_name = own_name
-        self.latest: dict = {}
+        self.latest: dict[str, StatusView] = {}
         node.create_subscription(StreamStatus, STATUS.name, self._on_status,
-                                 qos_profile("status"))
+                                 qos_profile("status"), raw=True)
 
-    def _on_status(self, msg) -> None:
-        if msg.node != self.own_name:
-            self.latest[msg.node] = msg
+    def _on_status(self, data: bytes) -> None:
+        try:
+            status = read_status(data, skip_node=self.own_name)
+        except ValueError:  # not the layout read_status knows (another encapsulation)
+            from rclpy.serialization import deserialize_message
+
+            status = StatusView.of_message(deserialize_message(data, self._cls))
+            if status.node == self.own_name:
+                status = None
+        if status is not None:
+            self.latest[status.node] = status
 
     def seen(self, name: str) -> bool:
         return name in self.latest
@@ -263,9 +314,7 @@ class StreamMonitor:
 
     def stamp_ns(self, name: str) -> int:
         msg = self.latest.get(name)
-        if msg is None:
-            return -1
-        return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        return -1 if msg is None else msg.stamp_ns
 
     def counts(self, name: str) -> dict[str, int]:
         msg = self.latest.get(name)
@@ -435,35 +484,39 @@ def nonfinite_fields(msg, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
     return bad
 
 
-_checked_cache: dict[tuple, tuple[int, ...]] = {}
+class NonfiniteScreen:
+    """:func:`nonfinite_fields` on a message's numbers before they are encoded, flat as
+    :meth:`rail_adhesion.cdr.MessageCodec.encode_flat` takes them: ``names[i]`` has
+    ``sizes[i]`` numbers; integers and flags count as finite.
 
+    Screened first by one sum of the checked numbers per run of checked fields (finite
+    unless one of them is NaN/±inf or the sum overflows); only then field by field."""
 
-def nonfinite_values(names, values, allowed: frozenset = DOCUMENTED_NAN) -> list[str]:
-    """:func:`nonfinite_fields` on field values (``names[i]`` ↔ ``values[i]``, floats or
-    sequences of floats) before they are encoded; integers and flags are skipped.
+    def __init__(self, names, sizes, allowed: frozenset = DOCUMENTED_NAN) -> None:
+        if len(names) != len(sizes):
+            raise ValueError(f"{len(names)} names for {len(sizes)} sizes")
+        self._fields: list[tuple[str, int, int]] = []  # checked: (name, first, end)
+        self._runs: list[list[int]] = []  # [first, end) of consecutive checked fields
+        at = 0
+        for name, size in zip(names, sizes, strict=True):
+            if name not in allowed:
+                self._fields.append((name, at, at + size))
+                if self._runs and self._runs[-1][1] == at:
+                    self._runs[-1][1] = at + size
+                else:
+                    self._runs.append([at, at + size])
+            at += size
+        self.size = at
 
-    Screened first by one sum of the checked numbers (finite unless one of them is NaN/±inf
-    or the sum overflows); only then field by field."""
-    key = (tuple(names), allowed)
-    checked = _checked_cache.get(key)
-    if checked is None:
-        checked = _checked_cache[key] = tuple(i for i, n in enumerate(key[0]) if n not in allowed)
-    total = 0.0
-    for i in checked:
-        value = values[i]
-        total += value if isinstance(value, int | float) else sum(value)
-    if math.isfinite(total):
-        return []
-    bad = []
-    for name, value in zip(names, values, strict=True):
-        if name in allowed or isinstance(value, bool | int):
-            continue
-        if isinstance(value, float):
-            if not math.isfinite(value):
-                bad.append(name)
-        elif not all(math.isfinite(v) for v in value):
-            bad.append(name)
-    return bad
+    def __call__(self, numbers) -> list[str]:
+        """Names of the checked fields holding NaN or ±inf ([] if none)."""
+        total = 0.0
+        for lo, hi in self._runs:
+            total += sum(numbers[lo:hi])
+        if math.isfinite(total):
+            return []
+        return [name for name, lo, hi in self._fields
+                if not all(map(math.isfinite, numbers[lo:hi]))]
 
 
 class ProducerPhase:

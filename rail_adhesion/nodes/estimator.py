@@ -21,11 +21,11 @@ import time
 from rail_adhesion.nodes._common import (
     END_IDLE_PARAMETER,
     Diagnostics,
+    NonfiniteScreen,
     StreamMonitor,
     StreamReporter,
     declare_from_file,
     end_idle_s,
-    nonfinite_values,
     qos_profile,
     spin_node,
 )
@@ -114,8 +114,9 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     cls, topic, self._callback(topic, kind, cls, rm.reading_codec(topic)),
                     sensor_qos, raw=True)
             self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
+            self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
             self.reporter = StreamReporter(
-                self, name, [*self.received, topics.CREEP_FORCES.name], every=100,
+                self, name, [*self.received, topics.CREEP_FORCES.name], every=250,
                 publishers={topics.CREEP_FORCES.name: self.publisher})
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
@@ -189,8 +190,8 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             guard = self.stage.guard
             msg = None
             if out is not None:
-                values = rm.estimate_values(out, healthy=guard.healthy())
-                bad = nonfinite_values(rm.ESTIMATE_FIELDS[2:], values)
+                numbers = rm.estimate_numbers(out, healthy=guard.healthy())
+                bad = self._screen(numbers)
                 if bad:  # never publish a non-finite number (final guard)
                     self.withheld += 1
                     self.get_logger().error(f"estimate at {t_ns} ns withheld: non-finite {bad}")
@@ -198,7 +199,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                     codec = self._estimate_codecs.get(out.sensor)
                     if codec is None:
                         codec = self._estimate_codecs[out.sensor] = rm.estimate_codec(out.sensor)
-                    msg = codec.encode(*stamp_values(t_ns), *values)
+                    msg = codec.encode_flat(*stamp_values(t_ns), *numbers)
             if msg is not None:
                 self.publisher.publish(msg)
                 self.reporter.count(topics.CREEP_FORCES.name, t_ns)

@@ -95,7 +95,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.clock_every = (max(1, round(p["clock_period_s"] * self.sim.rate_hz))
                                 if p["clock_period_s"] > 0 else 0)
             self.consumers = [c for c in p["consumers"] if c]
-            self.reporter = StreamReporter(self, name, self.pub, every=200, publishers=self.pub)
+            self.reporter = StreamReporter(self, name, self.pub, every=500, publishers=self.pub)
             self.monitor = StreamMonitor(self, name)
             self.diagnostics = Diagnostics(self, name)
             self.published = 0
