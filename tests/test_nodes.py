@@ -173,6 +173,35 @@ def test_detector_node_alone(ros_graph, scenario, offline):
         (d.event_id, d.status, d.condition) for d in expected_events]
 
 
+def test_consumer_ends_at_the_finished_status_not_at_a_tick(ros_graph, tmp_path):
+    """The end of stream goes down the chain of consumers as the finished statuses arrive:
+    with its timers cancelled (no periodic end check), the recorder still closes its bag when
+    the producer's finished status comes in — and not at an unfinished one."""
+    from rail_adhesion.bag import BagReader
+    from rail_adhesion.nodes import recorder
+    from rail_adhesion.nodes._common import qos_profile
+
+    node = ros_graph.add(recorder.make_node(ros_graph.context, {
+        "output": str(tmp_path / "bag"), "topics": ["/wheelset/imu"],
+        "producers": ["simulator"]}))
+    for timer in list(node.timers):
+        timer.cancel()
+    tester = ros_graph.node("recorder_end_tester")
+    from sensor_msgs.msg import Imu
+
+    imu = tester.create_publisher(Imu, "/wheelset/imu", qos_profile("sensor"))
+    status = _status_publisher(tester)
+    assert ros_graph.wait_for_subscribers(imu)
+    for k in range(10):
+        imu.publish(rm.imu_message(1_000_000_000 + k, "wheelset", 0.0, 0.0, 1e-6, 1e-4))
+    assert ros_graph.spin_until(lambda: node.bag.message_count == 10)
+    status.publish(_status("simulator", {"/wheelset/imu": 10}, finished=False))
+    assert not ros_graph.spin_until(lambda: node.done, timeout_s=0.3)
+    status.publish(_status("simulator", {"/wheelset/imu": 10}, finished=True))
+    assert ros_graph.spin_until(lambda: node.done, timeout_s=10)
+    assert BagReader(tmp_path / "bag").message_counts == {"/wheelset/imu": 10}
+
+
 def test_recorder_node_alone(ros_graph, tmp_path):
     from rail_adhesion.bag import BagReader
     from rail_adhesion.nodes import recorder

@@ -284,11 +284,16 @@ class StreamMonitor:
     second from every node, and building each as a rosidl object cost more than the rest of
     their handling."""
 
-    def __init__(self, node, own_name: str) -> None:
+    def __init__(self, node, own_name: str, on_finished: Callable[[], None] | None = None
+                 ) -> None:
+        """``on_finished``: called when a node's first finished status arrives — a consumer
+        checks for its end of stream then rather than at its next timer tick (the end goes
+        down a chain of nodes, a tick each)."""
         from rail_adhesion_msgs.msg import StreamStatus
 
         self._cls = StreamStatus
         self.own_name = own_name
+        self.on_finished = on_finished
         self.latest: dict[str, StatusView] = {}
         node.create_subscription(StreamStatus, STATUS.name, self._on_status,
                                  qos_profile("status"), raw=True)
@@ -302,8 +307,13 @@ class StreamMonitor:
             status = StatusView.of_message(deserialize_message(data, self._cls))
             if status.node == self.own_name:
                 status = None
-        if status is not None:
-            self.latest[status.node] = status
+        if status is None:
+            return
+        before = self.latest.get(status.node)
+        self.latest[status.node] = status
+        if (status.finished and self.on_finished is not None
+                and (before is None or not before.finished)):
+            self.on_finished()
 
     def seen(self, name: str) -> bool:
         return name in self.latest

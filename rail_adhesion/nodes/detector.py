@@ -80,7 +80,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                              topics.ADHESION_EVENTS.name], every=100,
                 publishers={topics.ADHESION_STATE.name: self.states,
                             topics.ADHESION_EVENTS.name: self.events})
-            self.monitor = StreamMonitor(self, name)
+            self.monitor = StreamMonitor(self, name, on_finished=self._check_end)
             self.diagnostics = Diagnostics(self, name)
             self.finished = False
             self.open_events = 0

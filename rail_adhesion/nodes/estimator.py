@@ -118,7 +118,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.reporter = StreamReporter(
                 self, name, [*self.received, topics.CREEP_FORCES.name], every=250,
                 publishers={topics.CREEP_FORCES.name: self.publisher})
-            self.monitor = StreamMonitor(self, name)
+            self.monitor = StreamMonitor(self, name, on_finished=self._check_end)
             self.diagnostics = Diagnostics(self, name)
             self._last_level = 0
             self.done = False

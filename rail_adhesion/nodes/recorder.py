@@ -98,7 +98,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 self.create_subscription(message_class(topic.type_name), topic_name,
                                          self._callback(topic_name), qos_profile(topic.qos),
                                          raw=True)
-            self.monitor = StreamMonitor(self, name)
+            self.monitor = StreamMonitor(self, name, on_finished=self._check_end)
             self.diagnostics = Diagnostics(self, name)
             self.done = False
             self._last_arrival = time.monotonic()
