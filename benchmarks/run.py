@@ -367,27 +367,31 @@ def bench_ros_fanout(args, work: Path) -> dict:
 
 def bench_ros_engine(args, work: Path) -> dict:
     """The ROS engine (four nodes in one process, then as processes) at max pace: recorded
-    messages per second, after start-up (discovery)."""
+    messages per second, after start-up (discovery) — in one process the best of
+    ``--repeats`` runs, as its ceiling is (the machine's load moves single runs by ±20 %)."""
     from rail_adhesion.bag import BagReader
     from rail_adhesion.ros_engine import run_pipeline
 
     scenario = short_scenario(args.ros_seconds, 500.0, work / "short.yaml")
     out = {}
-    marks: list[tuple[float, float]] = []
+    runs = []
+    for k in range(max(args.repeats, 1)):
+        marks: list[tuple[float, float]] = []
 
-    def progress(f):
-        marks.append((time.monotonic(), f))
+        def progress(f, marks=marks):
+            marks.append((time.monotonic(), f))
 
-    t0 = time.monotonic()
-    summary = run_pipeline(str(scenario), work / "inproc", progress=progress)
-    t1 = time.monotonic()
-    started = next((t for t, f in marks if f > 0.0), t0)
-    first_f = next((f for _, f in marks if f > 0.0), 0.0)
-    recorded = summary["recorded"]
-    out["in_process"] = {"samples": summary["samples"], "recorded": recorded,
-                         "wall_s": t1 - t0,
-                         "messages_per_s": recorded * (1.0 - first_f) / max(t1 - started, 1e-9),
-                         "messages_per_s_incl_startup": recorded / (t1 - t0)}
+        t0 = time.monotonic()
+        summary = run_pipeline(str(scenario), work / f"inproc_{k}", progress=progress)
+        t1 = time.monotonic()
+        started = next((t for t, f in marks if f > 0.0), t0)
+        first_f = next((f for _, f in marks if f > 0.0), 0.0)
+        recorded = summary["recorded"]
+        runs.append({"samples": summary["samples"], "recorded": recorded, "wall_s": t1 - t0,
+                     "messages_per_s": recorded * (1.0 - first_f) / max(t1 - started, 1e-9),
+                     "messages_per_s_incl_startup": recorded / (t1 - t0)})
+    out["in_process"] = max(runs, key=lambda r: r["messages_per_s"])
+    out["in_process"]["runs_messages_per_s"] = [r["messages_per_s"] for r in runs]
     if not args.no_processes:
         t0 = time.monotonic()
         run_pipeline(str(scenario), work / "procs", processes=True)
@@ -453,7 +457,7 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     # the middleware's publication stamps (system clock, one machine): when the simulator
     # published the sample's position, when the estimator published its estimate — so neither
     # the probe's own queueing nor its reception counts. The probe takes the messages itself
-    # (raw, with their MessageInfo) every 0.5 ms instead of running an executor: it stays a
+    # (raw, with their MessageInfo) every 2 ms instead of running an executor: it stays a
     # small load next to the graph it measures. It reports like a consumer (StreamStatus:
     # topics, counts, matched publishers), and the simulator counts it among its consumers:
     # the stream starts only once the probe's readers have matched, so no participant joins
@@ -482,7 +486,7 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
             if time.monotonic() - last_report > 0.02:  # progress and links, for the pacing
                 reporter.heartbeat()
                 last_report = time.monotonic()
-            time.sleep(0.0005)
+            time.sleep(0.002)  # the stamps are the publishers': the probe may take late
 
     thread = threading.Thread(target=spin, daemon=True)
     thread.start()
@@ -602,8 +606,12 @@ def print_table(res: dict) -> None:
     if "in_process" in eng:
         ip = eng["in_process"]
         ratio = ip["messages_per_s"] / ceil["messages_per_s"] if "messages_per_s" in ceil else None
+        spread = ip.get("runs_messages_per_s", [])
+        runs = (f" (best of {len(spread)}: {min(spread):.0f}–{max(spread):.0f}/s)"
+                if len(spread) > 1 else "")
         rows.append(("ROS engine, one process: recorded msgs", f"{ip['messages_per_s']:.0f}/s",
-                     f"{_fmt(ratio, '.2f')} of ceiling; peak RSS {eng['peak_rss_mb']:.0f} MB"))
+                     f"{_fmt(ratio, '.2f')} of ceiling{runs}; peak RSS "
+                     f"{eng['peak_rss_mb']:.0f} MB"))
         if "processes" in eng:
             pr = eng["processes"]
             ratio = (pr["messages_per_s_incl_startup"] / ceil["messages_per_s"]
