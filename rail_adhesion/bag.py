@@ -155,7 +155,9 @@ class BagWriter:
     ``bulk=True`` writes through :class:`rail_adhesion.mcap_bulk.McapBulkWriter`, which lays
     out whole chunks from message columns (:meth:`write_columns`, :meth:`write_rows`: the
     offline engine) and from messages written one by one (:meth:`write`: the recorder node).
-    The file holds the same topics, messages and metadata either way.
+    The file holds the same topics, messages and metadata either way. ``background`` (bulk
+    only): full chunks are compressed and written by a worker thread (the recorder node, which
+    must not stall a live stream; :meth:`flush` still waits for them).
     """
 
     def __init__(
@@ -166,11 +168,14 @@ class BagWriter:
         compression: str = "zstd",
         flush_period_s: float | None = None,
         bulk: bool = False,
+        background: bool = False,
     ) -> None:
         from mcap.writer import CompressionType, Writer
 
         if bulk and compression not in ("zstd", "none"):
             raise ValueError("bulk writing supports zstd or no compression")
+        if background and not bulk:
+            raise ValueError("background chunk writing needs bulk=True")
 
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
@@ -188,7 +193,8 @@ class BagWriter:
             from rail_adhesion.mcap_bulk import McapBulkWriter
 
             self._writer = McapBulkWriter(self._file, chunk_size=chunk_size,
-                                          compression="" if compression == "none" else "zstd")
+                                          compression="" if compression == "none" else "zstd",
+                                          background=background)
         else:
             self._writer = Writer(self._file, chunk_size=chunk_size,
                                   compression=kinds[compression])

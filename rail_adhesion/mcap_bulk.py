@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import struct
 import zlib
-from collections import defaultdict
+from collections import defaultdict, deque
 from collections.abc import Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from itertools import chain
 from typing import IO
 
@@ -79,7 +80,11 @@ class McapBulkWriter:
     """Chunked MCAP written from message columns (module docstring)."""
 
     def __init__(self, stream: IO[bytes], chunk_size: int = 256 * 1024,
-                 compression: str = "zstd") -> None:
+                 compression: str = "zstd", background: bool = False) -> None:
+        """``background``: chunks that fill up while messages come in are compressed and
+        written by one worker thread, in order (zstd and the file write release the GIL):
+        a live recorder does not stall for them; :meth:`flush`, :meth:`finish` and every
+        other record wait for the chunks before them. The file's bytes are the same."""
         if compression not in _COMPRESSIONS:
             raise ValueError(f"compression must be one of {_COMPRESSIONS} (got {compression!r})")
         self._stream = stream
@@ -99,6 +104,11 @@ class McapBulkWriter:
         self._n_pending = 0
         self._singles: tuple[list, list, list, list] = ([], [], [], [])  # add_message's
         self._offset = 0
+        # background: the worker owns the stream, the offset and the indexes while chunks are
+        # in flight; the caller's thread touches them only after _drain()
+        self._worker = (ThreadPoolExecutor(1, thread_name_prefix="mcap_chunks")
+                        if background else None)
+        self._in_flight: deque[Future] = deque()
 
     # -- records written as they come -------------------------------------------------------
     def _write(self, data: bytes) -> None:
@@ -195,7 +205,22 @@ class McapBulkWriter:
     def flush(self) -> None:
         """Write every pending message (as whole chunks) and flush the stream."""
         self._write_chunks(final=True)
+        self._drain()
         self._stream.flush()
+
+    def _chunk(self, ch, t, records: bytes, sizes) -> None:
+        """:meth:`_write_chunk` now, or queued for the worker (at most a few in flight)."""
+        if self._worker is None:
+            self._write_chunk(ch, t, records, sizes)
+            return
+        while self._in_flight and (self._in_flight[0].done() or len(self._in_flight) >= 4):
+            self._in_flight.popleft().result()  # raises what the worker raised
+        self._in_flight.append(self._worker.submit(self._write_chunk, ch, t, records, sizes))
+
+    def _drain(self) -> None:
+        """Wait for the chunks in flight (their errors are raised here)."""
+        while self._in_flight:
+            self._in_flight.popleft().result()
 
     def _write_chunks(self, final: bool) -> None:
         self._take_singles()
@@ -218,7 +243,7 @@ class McapBulkWriter:
             head = _headers(ch[lo:hi], t[lo:hi], seq[lo:hi], sizes[lo:hi]).tobytes()
             parts = [head[i * _HEADER_SIZE:(i + 1) * _HEADER_SIZE] for i in range(hi - lo)]
             records = b"".join(chain.from_iterable(zip(parts, blobs[lo:hi], strict=True)))
-            self._write_chunk(ch[lo:hi], t[lo:hi], records, sizes[lo:hi])
+            self._chunk(ch[lo:hi], t[lo:hi], records, sizes[lo:hi])
 
     def _chunk_bounds(self, sizes: np.ndarray) -> list[tuple[int, int]]:
         """[lo, hi) of each chunk: as mcap.writer.Writer, a chunk closes after the message that
@@ -265,8 +290,8 @@ class McapBulkWriter:
         flat = rows.reshape(-1)
         starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
         for lo, hi in self._chunk_bounds(sizes):
-            self._write_chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
-                              sizes[lo:hi])
+            self._chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
+                        sizes[lo:hi])
 
     def _write_chunk(self, ch, t, records: bytes, sizes) -> None:
         """One chunk of message records (``sizes``: their data lengths) and its indexes."""
@@ -342,3 +367,5 @@ class McapBulkWriter:
                                   summary_offset_start=summary_offset_start, summary_crc=crc))
         self._write(MAGIC)
         self._stream.flush()
+        if self._worker is not None:
+            self._worker.shutdown()

@@ -146,15 +146,16 @@ def test_offline_bag_bulk_equals_streaming(tmp_path):
 
 def test_rows_write_the_same_file_as_messages():
     """add_rows (fixed-size messages, a sample per row) writes byte for byte what add_messages
-    followed by flush writes for the same messages in the same order."""
+    followed by flush writes for the same messages in the same order — and so does each with
+    the chunks compressed and written by the worker thread (background)."""
     rng = np.random.default_rng(2)
     n = 1500
     payloads = [rng.integers(0, 256, (n, w), dtype=np.uint8) for w in (40, 97, 300)]
     t = np.sort(rng.integers(0, 10**9, n))
     files = []
-    for rows in (True, False):
+    for rows, background in ((True, False), (False, False), (True, True), (False, True)):
         buf = io.BytesIO()
-        w = McapBulkWriter(buf, chunk_size=30_000)
+        w = McapBulkWriter(buf, chunk_size=30_000, background=background)
         w.start(profile="ros2", library="test")
         s = w.register_schema("pkg/msg/A", "ros2msg", b"")
         ids = [w.register_channel(f"/t{i}", "cdr", s, {}) for i in range(3)]
@@ -167,7 +168,7 @@ def test_rows_write_the_same_file_as_messages():
             w.flush()
         w.finish()
         files.append(buf.getvalue())
-    assert files[0] == files[1]
+    assert files[0] == files[1] == files[2] == files[3]
     reader = make_reader(io.BytesIO(files[0]), validate_crcs=True)
     assert reader.get_summary().statistics.message_count == 3 * n
     first = next(iter(reader.iter_messages(log_time_order=False)))
@@ -189,17 +190,24 @@ def test_bulk_bag_written_message_by_message_with_flushes(tmp_path):
     messages = [(names[k % 3], 1_000_000 * k, rng.bytes(int(rng.integers(8, 200))))
                 for k in range(n)]
     cut = 2 * BULK_BATCH + 5
-    snapshot = tmp_path / "killed"
-    for name, bulk in (("bulk", True), ("stream", False)):
-        with BagWriter(tmp_path / name / "bag", bulk=bulk, flush_period_s=0.25) as bag:
+    # bulk with the chunks compressed and written by a worker thread (the recorder node's
+    # writer), bulk in the caller's thread, the mcap library's streaming writer
+    for name, bulk, background in (("background", True, True), ("bulk", True, False),
+                                   ("stream", False, False)):
+        with BagWriter(tmp_path / name / "bag", bulk=bulk, flush_period_s=0.25,
+                       chunk_size=4096, background=background) as bag:
             for k, (topic, t_ns, data) in enumerate(messages):
                 bag.write(topic, t_ns, data)
                 if bulk and k == cut - 1:
                     bag.flush()
+                    snapshot = tmp_path / f"killed_{name}"
                     snapshot.mkdir()
                     (snapshot / "killed_0.mcap").write_bytes(bag.path.read_bytes())
     assert (tmp_path / "bulk/bag/metadata.yaml").read_text() == (
         tmp_path / "stream/bag/metadata.yaml").read_text()
+    # the worker writes the very bytes the caller's thread writes
+    assert (tmp_path / "background/bag/bag_0.mcap").read_bytes() == (
+        tmp_path / "bulk/bag/bag_0.mcap").read_bytes()
     contents = {}
     for name in ("bulk", "stream"):
         with open(tmp_path / name / "bag" / "bag_0.mcap", "rb") as f:
@@ -207,7 +215,29 @@ def test_bulk_bag_written_message_by_message_with_flushes(tmp_path):
                               in make_reader(f, validate_crcs=True).iter_messages(
                                   log_time_order=False)]
     assert contents["bulk"] == contents["stream"] and len(contents["bulk"]) == n
-    recovered = tmp_path / "recovered"
-    recover_bag(snapshot / "killed_0.mcap", recovered)
-    got = sorted((t, bytes(d)) for _, t, d in BagReader(recovered).raw(names))
-    assert got == sorted((t, d) for _, t, d in messages[:cut])
+    for name in ("background", "bulk"):
+        recovered = tmp_path / f"recovered_{name}"
+        recover_bag(tmp_path / f"killed_{name}" / "killed_0.mcap", recovered)
+        got = sorted((t, bytes(d)) for _, t, d in BagReader(recovered).raw(names))
+        assert got == sorted((t, d) for _, t, d in messages[:cut]), name
+
+
+def test_background_chunk_errors_reach_the_caller():
+    """A chunk the worker thread fails to write (disk full) raises in the caller at the next
+    flush, not lost in the thread."""
+
+    class Full(io.BytesIO):
+        def write(self, data):
+            if self.tell() > 20_000:
+                raise OSError(28, "No space left on device")
+            return super().write(data)
+
+    rng = np.random.default_rng(5)
+    w = McapBulkWriter(Full(), chunk_size=4096, background=True)
+    w.start(profile="ros2", library="test")
+    s = w.register_schema("pkg/msg/A", "ros2msg", b"")
+    c = w.register_channel("/t", "cdr", s, {})
+    with pytest.raises(OSError, match="No space"):
+        for k in range(20_000):
+            w.add_message(c, k, rng.bytes(50), k)
+        w.flush()

@@ -173,6 +173,33 @@ def test_detector_node_alone(ros_graph, scenario, offline):
         (d.event_id, d.status, d.condition) for d in expected_events]
 
 
+@pytest.mark.parametrize("kind", ["estimator", "detector", "recorder"])
+def test_consumer_announces_itself_only_once_it_is_spun(ros_graph, scenario, tmp_path, kind):
+    """A consumer publishes no status while it is built but not spun: producers start on the
+    consumers' statuses, and messages that reach a subscription before its executor takes
+    them come out a burst per topic (in a process per node, ≈ 100 stamps of one topic ahead of
+    the others: past the estimator's reorder window, lost as late). Its first status comes
+    from its timer once it spins."""
+    from rail_adhesion_msgs.msg import StreamStatus
+
+    from rail_adhesion.nodes import detector, estimator, recorder
+    from rail_adhesion.nodes._common import qos_profile
+
+    overrides = {"scenario": str(scenario.source_path)}
+    if kind == "recorder":
+        overrides = {"output": str(tmp_path / "bag")}
+    make = {"estimator": estimator, "detector": detector, "recorder": recorder}[kind].make_node
+    node = make(ros_graph.context, overrides)
+    tester = ros_graph.node(f"{kind}_status_tester")
+    seen = []
+    sub = tester.create_subscription(StreamStatus, "/pipeline/status", seen.append,
+                                     qos_profile("status"))
+    assert ros_graph.wait_for_publishers(sub)
+    assert not ros_graph.spin_until(lambda: any(m.node == kind for m in seen), timeout_s=0.5)
+    ros_graph.add(node)
+    assert ros_graph.spin_until(lambda: any(m.node == kind for m in seen), timeout_s=10)
+
+
 def test_consumer_ends_at_the_finished_status_not_at_a_tick(ros_graph, tmp_path):
     """The end of stream goes down the chain of consumers as the finished statuses arrive:
     with its timers cancelled (no periodic end check), the recorder still closes its bag when

@@ -178,6 +178,7 @@ class StreamReporter:
         self.stamp_ns = 0
         self.finished = False
         self._since = 0
+        self._announced = False  # no status yet: the first heartbeat publishes one
         self.publisher = node.create_publisher(StreamStatus, STATUS.name, qos_profile("status"))
 
     def count(self, topic: str, stamp_ns: int | None = None, n: int = 1) -> None:
@@ -217,7 +218,7 @@ class StreamReporter:
         """Publish if anything was counted, or a link matched, since the last report (call
         from a timer): progress is seen even when fewer than ``every`` messages arrive (flow
         control), and producers learn when the graph is fully connected."""
-        if (self._since > 0 or self._subscriptions() != self._matched
+        if (not self._announced or self._since > 0 or self._subscriptions() != self._matched
                 or self._publishers() != self._readers):
             self.publish()
 
@@ -239,6 +240,7 @@ class StreamReporter:
         msg.publishers = self._readers
         self.publisher.publish(msg)
         self._since = 0
+        self._announced = True
 
 
 class StatusView(NamedTuple):
@@ -769,6 +771,10 @@ def run_nodes(build: Callable, args: Sequence[str] | None = None) -> int:
         # otherwise pause the stream now and then (no collection first: the producers may
         # already be sending)
         gc.freeze()
+        # "ready" per node: for the operator, and the process's first log line costs ≈ 10 ms
+        # (the logging's own set-up) — here, not at a node's first event mid-stream
+        for node in nodes:
+            node.get_logger().info("ready")
         if not stopped["signal"]:
             done = until or (lambda: all(getattr(n, "done", False) for n in nodes))
             spin_nodes(context, nodes, lambda: stopped["signal"] or done())

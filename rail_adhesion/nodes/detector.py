@@ -47,8 +47,15 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
 
     from rail_adhesion import ros_messages as rm
     from rail_adhesion import topics
+    from rail_adhesion.detector import (
+        EVENT_CLOSED,
+        EVENT_OPEN,
+        EVENT_UPDATE,
+        detector_config_from_dict,
+    )
     from rail_adhesion.detector import AdhesionEvent as CoreEvent
-    from rail_adhesion.detector import detector_config_from_dict
+
+    _STATUS_NAMES = {EVENT_OPEN: "opened", EVENT_UPDATE: "updated", EVENT_CLOSED: "closed"}
     from rail_adhesion.pipeline import DetectorStage
     from rail_adhesion.scenario import load_scenario
 
@@ -87,7 +94,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.nonfinite_inputs = 0
             self.withheld = 0
             self.create_timer(0.05, self._check_end)
-            self.reporter.publish()
+            # no status yet: the first comes from the timer, once the executor takes this
+            # node's messages — what reaches a subscription before that comes out topic by
+            # topic, a burst each, and would overflow a reorder window (producers start on
+            # the consumers' statuses)
 
         def _on_estimate(self, data) -> None:
             arrival = self._arrival = time.monotonic()
@@ -114,9 +124,12 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
                 if isinstance(out, CoreEvent):
                     self.events.publish(msg)
                     self.reporter.count(topics.ADHESION_EVENTS.name)
-                    self.get_logger().info(
-                        f"event {out.event_id} status {out.status} condition {out.condition} "
-                        f"{out.start_chainage_m:.0f}-{out.end_chainage_m:.0f} m")
+                    # opened and closed at info, each update (every bin) at debug: rclpy's
+                    # logger looks its caller up in the source (≈ 1 ms a line, ≈ 15 ms the first)
+                    log = (self.get_logger().debug if out.status == EVENT_UPDATE
+                           else self.get_logger().info)
+                    log(f"event {out.event_id} {_STATUS_NAMES[out.status]} condition "
+                        f"{out.condition} {out.start_chainage_m:.0f}-{out.end_chainage_m:.0f} m")
                 else:
                     self.states.publish(msg)
                     self.reporter.count(topics.ADHESION_STATE.name)

@@ -124,7 +124,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.done = False
             self.finished = False
             self.create_timer(0.05, self._check_end)
-            self.reporter.publish()
+            # no status yet: the first comes from the timer, once the executor takes this
+            # node's messages — what reaches a subscription before that comes out topic by
+            # topic, a burst each, and would overflow a reorder window (producers start on
+            # the consumers' statuses)
 
         def _callback(self, topic, kind, cls, codec):
             def on_message(data):

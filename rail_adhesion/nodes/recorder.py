@@ -75,11 +75,13 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if unknown:
                 raise ValueError(f"parameter topics: unknown topic(s) {unknown}")
             try:
-                # zstd / none: chunks laid out in bulk (mcap_bulk), lz4: the mcap library's
+                # zstd / none: chunks laid out in bulk (mcap_bulk), full ones compressed and
+                # written off the executor's thread; lz4: the mcap library's
                 self.bag = BagWriter(p["output"], chunk_size=int(p["chunk_size"]),
                                      compression=p["compression"],
                                      flush_period_s=flush_s or None,
-                                     bulk=p["compression"] in ("zstd", "none"))
+                                     bulk=p["compression"] in ("zstd", "none"),
+                                     background=p["compression"] in ("zstd", "none"))
             except OSError as exc:
                 raise ValueError(f"parameter output: cannot create {p['output']!r} "
                                  f"({exc.strerror})") from None
@@ -107,7 +109,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if flush_s:
                 self.create_timer(flush_s, self._flush)
             self._written_at_flush = 0
-            self.reporter.publish()
+            # no status yet: the first comes from the timer, once the executor takes this
+            # node's messages — what reaches a subscription before that comes out topic by
+            # topic, a burst each, and would overflow a reorder window (producers start on
+            # the consumers' statuses)
 
         def _callback(self, topic_name):
             write, reporter = self.bag.write, self.reporter
