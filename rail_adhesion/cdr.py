@@ -269,9 +269,13 @@ class CdrReader:
         self.data = data
         self.pos = 4
 
-    # alignment is relative to the end of the 4-byte encapsulation header: for 1, 2 and 4
-    # bytes the same as from the buffer's start, for 8 bytes shifted by 4
-    def _unpack(self, unpack, pos: int, size: int):
+    def _aligned(self, pos: int, size: int) -> int:
+        """``pos`` aligned for a primitive of ``size`` bytes (relative to the end of the
+        encapsulation header, as :class:`CdrLayout`)."""
+        return 4 + _align(pos - 4, size)
+
+    def _unpack(self, unpack, size: int):
+        pos = self._aligned(self.pos, size)
         try:
             values = unpack(self.data, pos)
         except struct.error as exc:
@@ -280,13 +284,13 @@ class CdrReader:
         return values
 
     def int32(self) -> int:
-        return self._unpack(_I4, (self.pos + 3) & ~3, 4)[0]
+        return self._unpack(_I4, 4)[0]
 
     def uint32(self) -> int:
-        return self._unpack(_U4, (self.pos + 3) & ~3, 4)[0]
+        return self._unpack(_U4, 4)[0]
 
     def boolean(self) -> bool:
-        return self._unpack(_U1, self.pos, 1)[0] != 0
+        return self._unpack(_U1, 1)[0] != 0
 
     def string(self) -> str:
         return self.strings(1)[0]
@@ -297,7 +301,7 @@ class CdrReader:
             n = self.uint32()
         data, pos, out = self.data, self.pos, []
         for _ in range(n):
-            pos = (pos + 3) & ~3
+            pos = self._aligned(pos, 4)
             if pos + 4 > len(data):
                 raise ValueError(f"CDR ends within a string length at byte {pos}")
             (size,) = _U4(data, pos)
@@ -320,7 +324,7 @@ class CdrReader:
         n = self.uint32()
         if not n:
             return []
-        pos = self.pos + (4 - self.pos) % size
+        pos = self._aligned(self.pos, size)
         if pos + n * size > len(self.data):
             raise ValueError(f"CDR sequence of {n} elements at byte {self.pos}")
         self.pos = pos + n * size
