@@ -161,7 +161,12 @@ def share_config(name: str) -> Path:
 # -- stream status (flow control and end of stream) -------------------------------------------
 
 class StreamReporter:
-    """Publishes this node's :data:`STATUS` (counts per topic, newest stamp, finished)."""
+    """Publishes this node's :data:`STATUS` (counts per topic, newest stamp, finished).
+
+    A consumer announces itself only from its timer (the first :meth:`heartbeat`), once its
+    executor takes its messages: producers start on the consumers' statuses, and what reaches
+    a subscription before its executor does comes out topic by topic, a burst each, which
+    overflows the estimator's reorder window (the late messages are lost)."""
 
     def __init__(self, node, name: str, topics: Iterable[str], every: int = 25,
                  publishers: dict | None = None) -> None:

@@ -54,10 +54,10 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
         detector_config_from_dict,
     )
     from rail_adhesion.detector import AdhesionEvent as CoreEvent
-
-    _STATUS_NAMES = {EVENT_OPEN: "opened", EVENT_UPDATE: "updated", EVENT_CLOSED: "closed"}
     from rail_adhesion.pipeline import DetectorStage
     from rail_adhesion.scenario import load_scenario
+
+    _STATUS_NAMES = {EVENT_OPEN: "opened", EVENT_UPDATE: "updated", EVENT_CLOSED: "closed"}
 
 
     class DetectorNode(Node):
@@ -94,10 +94,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.nonfinite_inputs = 0
             self.withheld = 0
             self.create_timer(0.05, self._check_end)
-            # no status yet: the first comes from the timer, once the executor takes this
-            # node's messages — what reaches a subscription before that comes out topic by
-            # topic, a burst each, and would overflow a reorder window (producers start on
-            # the consumers' statuses)
+            # no status here: the timer's first heartbeat announces the node once it spins
 
         def _on_estimate(self, data) -> None:
             arrival = self._arrival = time.monotonic()

@@ -124,10 +124,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             self.done = False
             self.finished = False
             self.create_timer(0.05, self._check_end)
-            # no status yet: the first comes from the timer, once the executor takes this
-            # node's messages — what reaches a subscription before that comes out topic by
-            # topic, a burst each, and would overflow a reorder window (producers start on
-            # the consumers' statuses)
+            # no status here: the timer's first heartbeat announces the node once it spins
 
         def _callback(self, topic, kind, cls, codec):
             def on_message(data):

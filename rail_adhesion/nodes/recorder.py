@@ -109,10 +109,7 @@ def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
             if flush_s:
                 self.create_timer(flush_s, self._flush)
             self._written_at_flush = 0
-            # no status yet: the first comes from the timer, once the executor takes this
-            # node's messages — what reaches a subscription before that comes out topic by
-            # topic, a burst each, and would overflow a reorder window (producers start on
-            # the consumers' statuses)
+            # no status here: the timer's first heartbeat announces the node once it spins
 
         def _callback(self, topic_name):
             write, reporter = self.bag.write, self.reporter
