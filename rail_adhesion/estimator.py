@@ -1350,14 +1350,13 @@ class CreepForceEstimator:
             stepping is not None, out, work, tmp, applied)
         o = out.copy()
         values = o.tolist()
-        now = values[sk.OUT_NOW:sk.OUT_NOW + 5]
-        inputs = TrackInputs(*now, float(speed_mps))
         response = None
         if stepping is not None:
             if bank.stepped(t_s):
                 response = (tuple(values[sk.OUT_LL:sk.OUT_LL + 4]),
                             tuple(values[sk.OUT_Q:sk.OUT_Q + 4]))
         elif bank is not None:  # (re)start or reset: as update() does it
+            inputs = TrackInputs(*values[sk.OUT_NOW:sk.OUT_NOW + 5], float(speed_mps))
             bank.update(t_s, values[sk.OUT_CORRECTED:sk.OUT_CORRECTED + 5], inputs)
         if bank is not None:
             self._bank_t, self._bank_z = t_s, {}

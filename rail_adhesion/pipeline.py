@@ -303,8 +303,7 @@ class ReorderBuffer:
                     return sorted(current, key=_kind)  # stable: arrival order within a kind
                 return []
             self._spill()
-        heapq.heappush(self._heap, (t_ns, message.kind, next(self._counter), message))
-        self._kinds.setdefault(t_ns, set()).add(message.kind)
+        self._hold(message)
         self._newest = max(self._newest, t_ns)
         out = []
         if self.complete_kinds is not None:
@@ -313,12 +312,15 @@ class ReorderBuffer:
         out += self._release(self._newest - self.window_ns)
         return out
 
+    def _hold(self, message: SensorMessage) -> None:
+        """Into the heap, with its kind noted for its stamp."""
+        heapq.heappush(self._heap, (message.t_ns, message.kind, next(self._counter), message))
+        self._kinds.setdefault(message.t_ns, set()).add(message.kind)
+
     def _spill(self) -> None:
         """Move the held stamp to the heap (they arrived before anything in it)."""
         for message in self._current:
-            heapq.heappush(self._heap, (message.t_ns, message.kind, next(self._counter),
-                                        message))
-            self._kinds.setdefault(message.t_ns, set()).add(message.kind)
+            self._hold(message)
         self._current = []
 
     def flush(self) -> list[SensorMessage]:
