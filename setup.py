@@ -39,13 +39,13 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "rail-adhesion = rail_adhesion.cli:main",
-            "simulator = rail_adhesion.nodes.simulator:main",
-            "estimator = rail_adhesion.nodes.estimator:main",
-            "detector = rail_adhesion.nodes.detector:main",
-            "recorder = rail_adhesion.nodes.recorder:main",
-            "replay = rail_adhesion.nodes.replay:main",
-            "container = rail_adhesion.nodes.container:main",
+            "rail-adhesion = rail_adhesion.cli.main:main",
+            "simulator = rail_adhesion.ros.nodes.simulator:main",
+            "estimator = rail_adhesion.ros.nodes.estimator:main",
+            "detector = rail_adhesion.ros.nodes.detector:main",
+            "recorder = rail_adhesion.ros.nodes.recorder:main",
+            "replay = rail_adhesion.ros.nodes.replay:main",
+            "container = rail_adhesion.ros.nodes.container:main",
         ],
     },
 )

@@ -101,8 +101,8 @@ def _peak_rss_mb() -> dict:
 
 def _offline_pass(scenario, work: Path, estimator_config, tag: str):
     """One offline run with the full bag: (stage → seconds, the PipelineRun's parts)."""
-    from rail_adhesion import engine
-    from rail_adhesion.recording import record_pipeline
+    from rail_adhesion.pipeline import engine
+    from rail_adhesion.pipeline.recording import record_pipeline
 
     t = {}
     t0 = time.perf_counter()
@@ -137,14 +137,14 @@ def bench_offline(args, work: Path) -> dict:
 
 def bench_offline_steady(args, work: Path) -> dict:
     """The same with the estimator in ``mode: steady_state`` (its constant-gain batch path)."""
-    from rail_adhesion.estimator import load_estimator_config
+    from rail_adhesion.estimation.estimator import load_estimator_config
 
     return _offline_cold_warm(args, work, load_estimator_config().with_changes(
         mode="steady_state"))
 
 
 def _offline_cold_warm(args, work: Path, estimator_config) -> dict:
-    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.scenario.loader import load_scenario
 
     path = route_scenario(args.route_km, 500.0, work / "route.yaml")
     scenario = load_scenario(path)
@@ -162,9 +162,9 @@ def bench_estimator(args, work: Path) -> dict:
     import numpy as np
     from filterpy.kalman import KalmanFilter
 
-    from rail_adhesion import engine
-    from rail_adhesion.pipeline import EstimatorStage
-    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.pipeline import engine
+    from rail_adhesion.pipeline.stages import EstimatorStage
+    from rail_adhesion.scenario.loader import load_scenario
 
     scenario = load_scenario(route_scenario(2.0, 500.0, work / "route.yaml"))
     sim = engine.simulate(scenario)
@@ -230,8 +230,7 @@ def bench_estimator(args, work: Path) -> dict:
 def _imu():
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion import ros_messages as rm
-
+    from rail_adhesion.io import messages as rm
     return Imu, rm.imu_message(0, rm.FRAME_WHEELSET, 0.01, 0.2, 1e-6, 1e-3)
 
 
@@ -241,7 +240,7 @@ def bench_ros_ceiling(args, work: Path) -> dict:
     own loop as the engine is (bursts of 100, sent from the callback); messages delivered per
     second. Also the same with serialised messages on both ends (what the nodes send and
     take), for reference."""
-    from rail_adhesion.nodes._common import qos_profile, ros_environment
+    from rail_adhesion.ros.nodes._common import qos_profile, ros_environment
 
     ros_environment()
     import rclpy
@@ -303,7 +302,7 @@ def _timed_bursts(node, context, pubs, bursts: _Bursts, repeats: int) -> float:
     until every message is in: messages taken per second."""
     import rclpy
 
-    from rail_adhesion.nodes._common import make_executor, spin_until
+    from rail_adhesion.ros.nodes._common import make_executor, spin_until
 
     executor = make_executor(context)
     executor.add_node(node)
@@ -332,9 +331,9 @@ def bench_ros_fanout(args, work: Path) -> dict:
     this machine (the rest of the engine's time is the nodes' Python)."""
     from rclpy.serialization import serialize_message
 
-    from rail_adhesion import topics
-    from rail_adhesion.bag import message_class
-    from rail_adhesion.nodes._common import qos_profile, ros_environment
+    from rail_adhesion.io import topics
+    from rail_adhesion.io.bag import message_class
+    from rail_adhesion.ros.nodes._common import qos_profile, ros_environment
 
     ros_environment()
     import rclpy
@@ -369,8 +368,8 @@ def bench_ros_engine(args, work: Path) -> dict:
     """The ROS engine (four nodes in one process, then as processes) at max pace: recorded
     messages per second, after start-up (discovery) — in one process the best of
     ``--repeats`` runs, as its ceiling is (the machine's load moves single runs by ±20 %)."""
-    from rail_adhesion.bag import BagReader
-    from rail_adhesion.ros_engine import run_pipeline
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.ros.engine import run_pipeline
 
     scenario = short_scenario(args.ros_seconds, 500.0, work / "short.yaml")
     out = {}
@@ -423,7 +422,7 @@ def bench_live(args, work: Path) -> dict:
     ground-truth topic or without (the topic set of an on-board unit, which has no truth); a
     process per node, or the simulator (standing in for the sensors) alone and the rest in one
     node container (``container``)."""
-    from rail_adhesion.nodes._common import ros_environment
+    from rail_adhesion.ros.nodes._common import ros_environment
 
     ros_environment()
     scenario = short_scenario(args.live_seconds, 1000.0, work / "live.yaml")
@@ -443,10 +442,10 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
     import rclpy
     from rail_adhesion_msgs.msg import CreepForceEstimate, TrackPosition
 
-    from rail_adhesion.bag import BagReader
-    from rail_adhesion.nodes._common import StreamReporter, qos_profile
-    from rail_adhesion.nodes.recorder import header_stamp_ns
-    from rail_adhesion.ros_engine import install_lib
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.ros.engine import install_lib
+    from rail_adhesion.ros.nodes._common import StreamReporter, qos_profile
+    from rail_adhesion.ros.nodes.recorder import header_stamp_ns
 
     context = rclpy.Context()
     rclpy.init(context=context)

@@ -1,8 +1,8 @@
-# Low-adhesion detector (rail_adhesion.detector, domain.md §8, §9.2): creep-force estimates ->
+# Low-adhesion detector (rail_adhesion.detection.detector, domain.md §8, §9.2): creep-force estimates ->
 # adhesion class per distance window -> low-adhesion events.
-# ROS 2 parameter-file layout (node "detector"); rail_adhesion.detector.load_detector_config()
+# ROS 2 parameter-file layout (node "detector"); rail_adhesion.detection.detector.load_detector_config()
 # reads the same file. Every key is required; unknown keys and bad values are rejected with the
-# key named (rail_adhesion.vehicle.ConfigError). The paper's post-processing is not available
+# key named (rail_adhesion.config.ConfigError). The paper's post-processing is not available
 # (§8.1): every number here is our default, with the reason next to it.
 #
 # NO CLASS THRESHOLD APPEARS HERE. The classes are scored against the slope ratios that the
@@ -86,7 +86,7 @@ detector:
                                   #   irregularity swings between 0 and mu0 Q, so its mean (0.5 would be
                                   #   ~the median) understates mu0; 0.9 keeps one noisy bin from deciding
 
-    # -- dynamic-response evidence (rail_adhesion.response_bank, published with each estimate) -------
+    # -- dynamic-response evidence (rail_adhesion.estimation.response_bank, published with each estimate) -------
     use_response_bank: true       # use the bank's log-likelihoods (false: slope fits and friction limit
                                   #   only, the detector without the bank)
     response_correlation_time_s: 0.1  # [s] the bank's per-sample log-likelihoods count every sample as

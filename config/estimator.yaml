@@ -1,6 +1,6 @@
-# Creep-force estimator (rail_adhesion.estimator, domain.md §7): sampled-data Kalman–Bucy filter
+# Creep-force estimator (rail_adhesion.estimation.estimator, domain.md §7): sampled-data Kalman–Bucy filter
 # on the §7.2 augmented model x = [y, ẏ, ψ, ψ̇, y_s, ẏ_s, F_y, M_z], u = [a_nc, Vκ, d(Vκ)/dt].
-# ROS 2 parameter-file layout (node "estimator"); rail_adhesion.estimator.load_estimator_config()
+# ROS 2 parameter-file layout (node "estimator"); rail_adhesion.estimation.estimator.load_estimator_config()
 # reads the same file. Every key is required; unknown keys are rejected (the key is named).
 # The paper's estimator settings are not available (domain.md §6.1, §7.5): every number here is
 # our default, with the reasoning given next to it. SI units.
@@ -53,7 +53,7 @@ estimator:
     covariance_check_interval: 256  # [updates] P is symmetrised every update; every N updates its
                                   #   eigenvalues are checked and negative ones clipped (PSD guard)
 
-    force_model:                  # model of each force state (rail_adhesion.estimator_model)
+    force_model:                  # model of each force state (rail_adhesion.estimation.model)
       lateral_force: random_walk  # random_walk: Ḟ = w_F (first order); integrated_random_walk:
                                   #   Ḟ = Ḟ_r + w_F, Ḟ_r = −β Ḟ_r + w_Ḟ (second order: an internal
                                   #   rate state, not exported in `state`; follows a ramp without
@@ -87,7 +87,7 @@ estimator:
       divergence_std_factor: 20.0  # [-] reset when a force std exceeds this × its initial_std
                                   #   (covariance blow-up; a 20 s sensor dropout stays below)
 
-    response_bank:                # dynamic-response likelihood bank (rail_adhesion.response_bank):
+    response_bank:                # dynamic-response likelihood bank (rail_adhesion.estimation.response_bank):
                                   #   one steady-state Kalman filter per distinct preset slope ratio
                                   #   (k_A + k_S)/2 on the §4.3 linear model with linear creep; its
                                   #   per-sample innovation log-likelihoods are published with every
@@ -199,7 +199,7 @@ estimator:
         noise_intensity: 0.0
 
     calibration:                  # straight-track auto-zero of sensor offsets
-                                  #   (rail_adhesion.calibration). On straight track away from
+                                  #   (rail_adhesion.estimation.calibration). On straight track away from
                                   #   curves/transitions the true means of the zeroed readings are
                                   #   ≈ 0 (a_nc = 0, zero-mean irregularity response): each offset is
                                   #   the running distance-weighted mean there, subtracted from every

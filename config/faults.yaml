@@ -1,4 +1,4 @@
-# Sensor fault detection in front of the creep-force estimator (rail_adhesion/faults.py,
+# Sensor fault detection in front of the creep-force estimator (rail_adhesion/estimation/faults.py,
 # docs/reliability.md). The estimator node declares these as its fault_detection.* parameters;
 # the offline engine reads the same file, so both treat a faulty stream alike. Every key is
 # required; unknown keys are rejected (the key is named). SI units.

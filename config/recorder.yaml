@@ -1,4 +1,4 @@
-# Parameters of the recorder node (rail_adhesion/nodes/recorder.py).
+# Parameters of the recorder node (rail_adhesion/ros/nodes/recorder.py).
 recorder:
   ros__parameters:
     output: ""                # rosbag2 directory to create (required); refused if it holds a bag

@@ -1,4 +1,4 @@
-# Parameters of the replay node (rail_adhesion/nodes/replay.py).
+# Parameters of the replay node (rail_adhesion/ros/nodes/replay.py).
 replay:
   ros__parameters:
     bag: ""                   # rosbag2 directory or .mcap file to replay (required)

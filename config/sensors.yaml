@@ -1,5 +1,5 @@
 # Base sensor noise (before the scenario's sensors.noise_scale). Loaded by
-# rail_adhesion.vehicle.load_sensor_noise(). white_std is the per-sample standard deviation at
+# rail_adhesion.physics.vehicle.load_sensor_noise(). white_std is the per-sample standard deviation at
 # reference_rate_hz (scale by sqrt(rate/reference) at other rates, i.e. a constant noise
 # density); bias_std is the standard deviation of a constant bias drawn once per run.
 #

@@ -1,4 +1,4 @@
-# Parameters of the simulator node (rail_adhesion/nodes/simulator.py).
+# Parameters of the simulator node (rail_adhesion/ros/nodes/simulator.py).
 # Use with: simulator --ros-args --params-file config/simulator.yaml [-p name:=value]
 simulator:
   ros__parameters:

@@ -57,10 +57,10 @@ if [[ $needs_build == 1 ]]; then
   # Compile the numba hot loops (rk4_kernel, recursion, kalman_kernel) into their caches, in
   # the install tree and the source tree, so that no node or test pays the first-use compile.
   warm='import numpy as np
-from rail_adhesion import engine
-from rail_adhesion.dynamics import Simulator
-from rail_adhesion.recursion import linear_recursion
-from rail_adhesion.scenario import load_scenario, scenario_from_dict
+from rail_adhesion.pipeline import engine
+from rail_adhesion.sim.dynamics import Simulator
+from rail_adhesion.estimation.recursion import linear_recursion
+from rail_adhesion.scenario.loader import load_scenario, scenario_from_dict
 Simulator.from_scenario(load_scenario(None)).prepare()
 linear_recursion(np.eye(2), np.zeros((1, 2)), np.zeros(2))
 short = scenario_from_dict({"name": "warm_up", "speed_mps": 25.0,
@@ -68,7 +68,7 @@ short = scenario_from_dict({"name": "warm_up", "speed_mps": 25.0,
 run = engine.simulate(short)
 engine.estimate(run)
 engine.estimate(run, batch=False)
-from rail_adhesion.pipeline import EstimatorStage
+from rail_adhesion.pipeline.stages import EstimatorStage
 stage = EstimatorStage(short.vehicle, short.track, None, short.sensors.rate_hz)
 stage.prepare(short.speed_mps)
 for k, group in enumerate(engine.sensor_messages(run)):  # clean stamps, then a faulty one

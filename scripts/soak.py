@@ -101,8 +101,8 @@ def main(argv=None) -> int:
     ap.add_argument("--json", default=None, help="write the results as JSON here")
     args = ap.parse_args(argv)
 
-    from rail_adhesion.bag import BagReader
-    from rail_adhesion.ros_engine import run_pipeline
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.ros.engine import run_pipeline
 
     work = Path(tempfile.mkdtemp(prefix="rail_adhesion_soak_"))
     scenario = work / "soak.yaml"

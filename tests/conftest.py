@@ -146,12 +146,12 @@ def node_process() -> Iterator[Callable[..., NodeProcess]]:
 # -- sensor streams on the graph ---------------------------------------------------------------
 
 def sensor_publishers(node) -> dict:
-    """One publisher per sensor topic kind (rail_adhesion.pipeline kinds), sensor QoS."""
+    """One publisher per sensor topic kind (rail_adhesion.pipeline.stages kinds), sensor QoS."""
     from rail_adhesion_msgs.msg import SuspensionDeflection, TrackPosition
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.nodes._common import qos_profile
-    from rail_adhesion.pipeline import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
+    from rail_adhesion.pipeline.stages import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     qos = qos_profile("sensor")
     return {POSITION: node.create_publisher(TrackPosition, "/train/position", qos),
@@ -163,8 +163,8 @@ def sensor_publishers(node) -> dict:
 
 def sensor_ros_message(m, track):
     """The ROS message of a pipeline SensorMessage (zero variances, frame "x" for the IMUs)."""
-    from rail_adhesion import ros_messages as rm
-    from rail_adhesion.pipeline import DEFLECTION, POSITION
+    from rail_adhesion.io import messages as rm
+    from rail_adhesion.pipeline.stages import DEFLECTION, POSITION
 
     if m.kind == POSITION:
         return rm.position_message(m.t_ns, m.a, m.b, track)

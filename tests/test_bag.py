@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from rail_adhesion import topics
-from rail_adhesion.bag import BagError, BagReader, BagWriter, full_msg_definition
+from rail_adhesion.io import topics
+from rail_adhesion.io.bag import BagError, BagReader, BagWriter, full_msg_definition
 
 pytestmark = pytest.mark.ros
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from conftest import INSTALL_LIB, REPO_ROOT
 
-from rail_adhesion.bag import BagReader, read_run_info
+from rail_adhesion.io.bag import BagReader, read_run_info
 
 pytestmark = pytest.mark.ros
 

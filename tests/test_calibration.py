@@ -1,12 +1,16 @@
-"""rail_adhesion.calibration: the whole-run auto-zero against the per-reading one."""
+"""rail_adhesion.estimation.calibration: the whole-run auto-zero against the per-reading one."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from rail_adhesion.calibration import CALIBRATABLE_SENSORS, CalibrationConfig, OffsetCalibrator
-from rail_adhesion.track import Section, Track
+from rail_adhesion.estimation.calibration import (
+    CALIBRATABLE_SENSORS,
+    CalibrationConfig,
+    OffsetCalibrator,
+)
+from rail_adhesion.physics.track import Section, Track
 
 NAMES = ("wheelset_gyro", "wheelset_accelerometer", "bogie_accelerometer",
          "suspension_lateral_deflection", "suspension_yaw_deflection")

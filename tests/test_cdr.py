@@ -1,4 +1,4 @@
-"""Batch CDR encoding (rail_adhesion.cdr): every encoded message decodes with rclpy to the
+"""Batch CDR encoding (rail_adhesion.io.cdr): every encoded message decodes with rclpy to the
 message the per-message conversions (rosidl objects, ros_messages) build — never compared as
 bytes, padding is undefined in rclpy's output."""
 
@@ -31,9 +31,8 @@ def test_imu_batch_decodes_to_the_per_message_conversion():
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion import cdr
-    from rail_adhesion import ros_messages as rm
-
+    from rail_adhesion.io import cdr
+    from rail_adhesion.io import messages as rm
     t_ns = [0, 2_000_000, 1_999_999_999, 3_000_000_001]
     gyro = [0.0, -1.5e-3, 2.0, math.pi]
     accel = [0.25, -9.81, 1e-300, -0.0]
@@ -51,8 +50,7 @@ def test_nested_message_and_fixed_arrays_round_trip():
     from rail_adhesion_msgs.msg import GroundTruth, WheelContact
     from rclpy.serialization import deserialize_message
 
-    from rail_adhesion import cdr
-
+    from rail_adhesion.io import cdr
     template = GroundTruth()
     template.header.frame_id = "track"
     template.left = WheelContact(creepage_x=1.0)
@@ -71,32 +69,30 @@ def test_nested_message_and_fixed_arrays_round_trip():
 def test_layout_size_matches_rclpy_serialisation():
     from rclpy.serialization import serialize_message
 
-    from rail_adhesion import cdr
-    from rail_adhesion import ros_messages as rm
-
+    from rail_adhesion.io import cdr
+    from rail_adhesion.io import messages as rm
     template = rm.imu_message(0, rm.FRAME_BOGIE, 0.0, 0.0, 1.0, 1.0)
     assert cdr.CdrLayout(template).size == len(serialize_message(template))
 
 
 def test_unknown_column_is_refused():
-    from rail_adhesion import cdr
-    from rail_adhesion import ros_messages as rm
-
+    from rail_adhesion.io import cdr
+    from rail_adhesion.io import messages as rm
     with pytest.raises(KeyError):
         cdr.encode_batch(rm.deflection_message(0, 0.0, 0.0, 1.0, 1.0), {"lateral": [1.0]}, 1)
 
 
 @pytest.fixture(scope="module")
 def pipeline_run():
-    from rail_adhesion.engine import run_offline
-    from rail_adhesion.scenario import Scenario, load_scenario
+    from rail_adhesion.pipeline.engine import run_offline
+    from rail_adhesion.scenario.loader import Scenario, load_scenario
 
     scenario = load_scenario(None)
     assert isinstance(scenario, Scenario)
     import dataclasses
 
     track = scenario.track
-    from rail_adhesion.track import Section, Track
+    from rail_adhesion.physics.track import Section, Track
 
     short = Track([Section("straight", 30.0)], track.rail_spacing_m, track.geo_origin,
                   track.irregularity_model)
@@ -115,9 +111,9 @@ def test_recorded_offline_messages_decode_to_the_node_conversions(pipeline_run):
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion import ros_messages as rm
-    from rail_adhesion import topics
-    from rail_adhesion.recording import estimate_blobs, sample_stamps_ns, simulation_blobs
+    from rail_adhesion.io import messages as rm
+    from rail_adhesion.io import topics
+    from rail_adhesion.pipeline.recording import estimate_blobs, sample_stamps_ns, simulation_blobs
 
     sim = pipeline_run.simulation
     r, var, track = sim.readings, sim.sensor_variances, sim.scenario.track
@@ -168,8 +164,8 @@ def test_message_codecs_encode_and_decode_the_node_conversions(pipeline_run):
     from rail_adhesion_msgs.msg import CreepForceEstimate
     from rclpy.serialization import deserialize_message, serialize_message
 
-    from rail_adhesion import ros_messages as rm
-    from rail_adhesion.cdr import stamp_values
+    from rail_adhesion.io import messages as rm
+    from rail_adhesion.io.cdr import stamp_values
 
     sim = pipeline_run.simulation
     track = sim.scenario.track
@@ -235,8 +231,8 @@ def test_message_codec_refuses_another_layout():
     different trailing string (after the fields) is."""
     from rclpy.serialization import serialize_message
 
-    from rail_adhesion import ros_messages as rm
-    from rail_adhesion.estimator import CreepForceEstimate as CoreEstimate
+    from rail_adhesion.estimation.estimator import CreepForceEstimate as CoreEstimate
+    from rail_adhesion.io import messages as rm
 
     codec = rm.reading_codec("/wheelset/imu")
     other = rm.imu_message(5, "wheelset_front", 0.1, 0.2, 1.0, 1.0)
@@ -260,8 +256,8 @@ def test_status_reader_reads_what_rclpy_serialises():
     from rail_adhesion_msgs.msg import StreamStatus
     from rclpy.serialization import serialize_message
 
-    from rail_adhesion.cdr import CdrReader
-    from rail_adhesion.nodes._common import StatusView, read_status
+    from rail_adhesion.io.cdr import CdrReader
+    from rail_adhesion.ros.nodes._common import StatusView, read_status
 
     rng = np.random.default_rng(7)
     for case in range(200):

@@ -1,4 +1,5 @@
-"""Contact mechanics (rail_adhesion.contact) against domain.md §2 and the §10 validation values.
+"""Contact mechanics (rail_adhesion.physics.contact) against domain.md §2 and the §10 validation
+values.
 
 Expected values come from the §2.4 table by hand, closed forms, limits, or a plain scalar
 transcription of the domain formulas written here (``_reference_*``), never from the module's own
@@ -15,7 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rail_adhesion.contact import (
+from rail_adhesion.physics.contact import (
     CONDITION_CODES,
     CONDITIONS,
     PAPER_PRESETS,
@@ -529,7 +530,7 @@ def test_force_antiparallel_to_creepage(sx, sy, q, v, preset):
 def test_stacked_presets_give_each_presets_forces_exactly():
     """polach_force over StackedPresets (rows) = polach_force per preset, bit for bit —
     including a constant-μ preset (B = 0) at an overflowing slip velocity."""
-    from rail_adhesion.contact import (
+    from rail_adhesion.physics.contact import (
         PAPER_PRESETS,
         AdhesionPreset,
         ContactPatch,

@@ -9,8 +9,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rail_adhesion.creepage import roll_rate_radps, wheel_creepages, wheel_creepages_on_track
-from rail_adhesion.geometry import ConicalProfile
+from rail_adhesion.physics.creepage import (
+    roll_rate_radps,
+    wheel_creepages,
+    wheel_creepages_on_track,
+)
+from rail_adhesion.physics.geometry import ConicalProfile
 
 R0, A, LAM = 0.45, 0.75, 0.15
 CONE = ConicalProfile(R0, LAM, LAM, A)

@@ -1,4 +1,4 @@
-"""Creep-curve table and files (rail_adhesion.curves), domain.md §2.1–§2.3."""
+"""Creep-curve table and files (rail_adhesion.physics.curves), domain.md §2.1–§2.3."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from rail_adhesion.contact import CONDITIONS, ContactPatch
-from rail_adhesion.curves import (
+from rail_adhesion.physics.contact import CONDITIONS, ContactPatch
+from rail_adhesion.physics.curves import (
     creep_curve_table,
     default_creepages,
     write_creep_curves,

@@ -15,14 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from rail_adhesion.contact import (
-    CONDITION_CODES,
-    PAPER_PRESETS,
-    UNKNOWN_CODE,
-    AdhesionPreset,
-    polach_force,
-)
-from rail_adhesion.detector import (
+from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
+from rail_adhesion.detection.detector import (
     EVENT_CLOSED,
     EVENT_OPEN,
     EVENT_UPDATE,
@@ -35,8 +29,15 @@ from rail_adhesion.detector import (
     load_detector_config,
     predicted_slope_ratios,
 )
-from rail_adhesion.track import GeoOrigin, Section, Track
-from rail_adhesion.vehicle import ConfigError, default_config_dir, load_vehicle, load_yaml
+from rail_adhesion.physics.contact import (
+    CONDITION_CODES,
+    PAPER_PRESETS,
+    UNKNOWN_CODE,
+    AdhesionPreset,
+    polach_force,
+)
+from rail_adhesion.physics.track import GeoOrigin, Section, Track
+from rail_adhesion.physics.vehicle import load_vehicle
 
 SPEED = 30.0
 DRY, WET, LOW, VERY_LOW = (CONDITION_CODES[c] for c in ("dry", "wet", "low", "very_low"))
@@ -456,11 +457,11 @@ def test_end_to_end_low_patch_near_balanced_speed():
     """§5.2: at 26 m/s in the R = 800 m, 120 mm curve |a_nc| = 0.06 m/s² < 0.072 (Low's
     creep-only limit, §4.4), so a Low patch stays on the tread. Noise-free sensors (the sensor
     biases are the estimator's business, not the detector's)."""
-    pytest.importorskip("rail_adhesion.estimator")
-    from rail_adhesion.dynamics import Simulator
-    from rail_adhesion.estimator import CreepForceEstimator
-    from rail_adhesion.scenario import scenario_from_dict
-    from rail_adhesion.sensors import SensorSuite
+    pytest.importorskip("rail_adhesion.estimation.estimator")
+    from rail_adhesion.estimation.estimator import CreepForceEstimator
+    from rail_adhesion.scenario.loader import scenario_from_dict
+    from rail_adhesion.sim.dynamics import Simulator
+    from rail_adhesion.sim.sensors import SensorSuite
 
     sc = scenario_from_dict({
         "name": "e2e", "seed": 3, "speed_mps": 26.0,
@@ -564,7 +565,7 @@ def test_response_bank_decides_normal_against_low(vehicle):
 
 def test_quantile_matches_numpy_bit_for_bit():
     """The window's force quantile (a sort and numpy's lerp) equals np.quantile exactly."""
-    from rail_adhesion.detector import _quantile_linear
+    from rail_adhesion.detection.detector import _quantile_linear
 
     rng = np.random.default_rng(8)
     for n in range(1, 41):
@@ -579,7 +580,7 @@ def test_quantile_matches_numpy_bit_for_bit():
 def test_window_means_match_numpy_bit_for_bit():
     """The detector's mean helpers equal np.mean / np.nanmean exactly (sizes of a window and
     beyond the pairwise-summation block)."""
-    from rail_adhesion.detector import _mean, _nanmean
+    from rail_adhesion.detection.detector import _mean, _nanmean
 
     rng = np.random.default_rng(9)
     for n in (1, 2, 7, 8, 9, 20, 41, 128, 129, 1000):

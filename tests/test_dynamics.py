@@ -9,9 +9,19 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from rail_adhesion import rk4_kernel
-from rail_adhesion.contact import ContactPatch
-from rail_adhesion.dynamics import (
+from rail_adhesion.physics.contact import ContactPatch
+from rail_adhesion.physics.track import (
+    SEGMENT_CURVE,
+    SEGMENT_STRAIGHT,
+    SEGMENT_TRANSITION,
+    AdhesionMap,
+    AlignmentIrregularity,
+    Section,
+    Track,
+)
+from rail_adhesion.physics.vehicle import load_vehicle
+from rail_adhesion.sim import rk4_kernel
+from rail_adhesion.sim.dynamics import (
     STATE,
     Simulator,
     TruthRecord,
@@ -23,16 +33,6 @@ from rail_adhesion.dynamics import (
     simulate_reference,
     steady_curving,
 )
-from rail_adhesion.track import (
-    SEGMENT_CURVE,
-    SEGMENT_STRAIGHT,
-    SEGMENT_TRANSITION,
-    AdhesionMap,
-    AlignmentIrregularity,
-    Section,
-    Track,
-)
-from rail_adhesion.vehicle import load_vehicle
 
 V = 30.0
 R = 800.0
@@ -383,7 +383,7 @@ def test_rk4_matches_radau_reference(vehicle):
 
 
 def test_fast_contact_equals_contact_module(vehicle):
-    # The scalar hot-loop Polach law must equal rail_adhesion.contact.wheel_creep_forces.
+    # The scalar hot-loop Polach law must equal rail_adhesion.physics.contact.wheel_creep_forces.
     rng = np.random.default_rng(2)
     for veh in (vehicle, vehicle.with_changes(load_transfer=True)):
         for cond in ("dry", "wet", "low", "very_low"):
@@ -416,7 +416,7 @@ def test_fast_contact_equals_contact_module(vehicle):
 def test_simulator_creepages_equal_creepage_module(vehicle):
     # The scalar creepages of the §4.2 core equal the vectorised eqs 7–12 of creepage.py,
     # with the §3.3 irregularity rule (geometry at y − y_t, φ̇ = dφ/dy (ẏ − V y_t′)).
-    from rail_adhesion.creepage import wheel_creepages_on_track
+    from rail_adhesion.physics.creepage import wheel_creepages_on_track
 
     track = Track([Section("curve", 200.0, radius_m=R, cant_mm=CANT_MM, direction="right")],
                   irregularity=_SineAlignment())

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from rail_adhesion import engine
-from rail_adhesion.estimator import load_estimator_config
-from rail_adhesion.scenario import load_scenario
+from rail_adhesion.estimation.estimator import load_estimator_config
+from rail_adhesion.pipeline import engine
+from rail_adhesion.scenario.loader import load_scenario
 
 
 @pytest.fixture(scope="module")
@@ -99,7 +99,7 @@ def test_whole_record_detection_equals_the_node_path(steady_runs, which):
 def test_batch_path_gives_the_same_detections(steady_runs):
     """Same window classes and events (numbers to rounding: the filter outputs differ in the
     last bits, sums of them by ~1e-13 relative)."""
-    from rail_adhesion.detector import AdhesionEvent, AdhesionState
+    from rail_adhesion.detection.detector import AdhesionEvent, AdhesionState
 
     sim, _, batch, per = steady_runs
     out_b, out_p = engine.detect(sim, batch), engine.detect(sim, per)
@@ -198,7 +198,7 @@ def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
     reading, a missing suspended-mass IMU message — and divergence resets, so that both
     routes take turns on one filter, calibrator and bank, it gives exactly the estimates
     (bit for bit) and counters of taking every stamp message by message."""
-    from rail_adhesion.pipeline import EstimatorStage
+    from rail_adhesion.pipeline.stages import EstimatorStage
 
     sim = steady_runs[0]
     scenario = load_scenario()

@@ -17,14 +17,15 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.stats import chi2
 
-from rail_adhesion.estimator import (
+from rail_adhesion.config import ConfigError
+from rail_adhesion.estimation.estimator import (
     CreepForceEstimator,
     TrackInputs,
     UnobservableSensorSetError,
     estimator_config_from_dict,
     load_estimator_config,
 )
-from rail_adhesion.estimator_model import (
+from rail_adhesion.estimation.model import (
     NOISE_NAMES,
     SENSOR_BLOCKS,
     STATE_NAMES,
@@ -33,7 +34,7 @@ from rail_adhesion.estimator_model import (
     observability_report,
     van_loan,
 )
-from rail_adhesion.vehicle import ConfigError, load_vehicle
+from rail_adhesion.physics.vehicle import load_vehicle
 
 GYRO, ACC, BOGIE_ACC, DEFL_Y, DEFL_PSI, PSEUDO = SENSOR_BLOCKS
 REAL_SENSORS = (GYRO, ACC, BOGIE_ACC, DEFL_Y, DEFL_PSI)
@@ -538,9 +539,9 @@ def test_pseudo_measurement_error_enters_only_through_k_gy(vehicle, config):
 def test_load_transfer_terms_match_the_simulators_normal_force_linearisation(vehicle):
     """The estimator's B[1,0] and K_gy split must be the linearisation of the truth simulator's
     lateral normal-force resultant (finite differences of WheelsetDynamics.contact)."""
-    from rail_adhesion.contact import CONDITIONS  # noqa: F401 - adhesion map needs contact
-    from rail_adhesion.dynamics import WheelsetDynamics
-    from rail_adhesion.track import AdhesionMap, Section, Track
+    from rail_adhesion.physics.contact import CONDITIONS  # noqa: F401 - adhesion map needs contact
+    from rail_adhesion.physics.track import AdhesionMap, Section, Track
+    from rail_adhesion.sim.dynamics import WheelsetDynamics
 
     veh = vehicle.with_changes(load_transfer=True)
     model = augmented_model(veh)
@@ -578,7 +579,7 @@ def test_packaged_config_loads_and_documents_defaults(config):
 def _raw():
     import yaml
 
-    from rail_adhesion.vehicle import default_config_dir
+    from rail_adhesion.config import default_config_dir
 
     return yaml.safe_load((default_config_dir() / "estimator.yaml").read_text())
 
@@ -607,12 +608,12 @@ def test_config_errors_name_the_key(mutate, key):
 
 
 # ---------------------------------------------------------------------------------------------
-# Straight-track auto-zero (rail_adhesion.calibration)
+# Straight-track auto-zero (rail_adhesion.estimation.calibration)
 
 
 def test_calibration_zones_keep_the_margin_from_curves_and_the_route_start():
-    from rail_adhesion.calibration import calibration_zones
-    from rail_adhesion.track import Section, Track
+    from rail_adhesion.estimation.calibration import calibration_zones
+    from rail_adhesion.physics.track import Section, Track
 
     track = Track([Section("straight", 300.0), Section("transition", 60.0),
                    Section("curve", 200.0, radius_m=800.0, cant_mm=120.0, direction="right"),
@@ -623,8 +624,8 @@ def test_calibration_zones_keep_the_margin_from_curves_and_the_route_start():
 
 
 def test_offset_calibrator_is_the_distance_weighted_mean_and_freezes_outside_zones():
-    from rail_adhesion.calibration import CalibrationConfig, OffsetCalibrator
-    from rail_adhesion.track import Section, Track
+    from rail_adhesion.estimation.calibration import CalibrationConfig, OffsetCalibrator
+    from rail_adhesion.physics.track import Section, Track
 
     track = Track([Section("straight", 200.0), Section("transition", 60.0),
                    Section("curve", 100.0, radius_m=800.0, cant_mm=120.0, direction="right")])

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-from rail_adhesion.engine import SimulationRun, estimate, simulate
-from rail_adhesion.estimator import load_estimator_config
+from rail_adhesion.estimation.estimator import load_estimator_config
 from rail_adhesion.evaluation.force_accuracy import TARGETS, evaluate
-from rail_adhesion.scenario import scenario_from_dict
-from rail_adhesion.sensors import SensorSuite
-from rail_adhesion.vehicle import load_sensor_noise
+from rail_adhesion.physics.vehicle import load_sensor_noise
+from rail_adhesion.pipeline.engine import SimulationRun, estimate, simulate
+from rail_adhesion.scenario.loader import scenario_from_dict
+from rail_adhesion.sim.sensors import SensorSuite
 
 REAL = ("wheelset_gyro", "wheelset_accelerometer", "bogie_accelerometer",
         "suspension_lateral_deflection", "suspension_yaw_deflection")
@@ -182,7 +182,7 @@ def test_nis_on_a_noise_only_simulator_run():
     q = cfg.process_noise
     forces = ("lateral_force", "yaw_moment", "lateral_force_rate", "yaw_moment_rate")
     matched = cfg.with_changes(process_noise={k: q[k] * 1e-6 for k in forces})
-    from rail_adhesion.estimator import CreepForceEstimator
+    from rail_adhesion.estimation.estimator import CreepForceEstimator
 
     cases = ((matched.with_changes(calibration={"enabled": False}), True), (matched, False),
              (cfg, False))

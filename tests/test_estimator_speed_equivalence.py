@@ -16,12 +16,12 @@ import math
 import numpy as np
 import pytest
 
-from rail_adhesion import engine
-from rail_adhesion.estimator import CreepForceEstimate, CreepForceEstimator, _TrackTable
-from rail_adhesion.estimator_model import FY, MZ, N_STATE, PSI, PSID, RATE_STATE_NAMES, YD, Y
-from rail_adhesion.pipeline import EstimatorStage
-from rail_adhesion.scenario import load_scenario
-from rail_adhesion.vehicle import default_config_dir
+from rail_adhesion.config import default_config_dir
+from rail_adhesion.estimation.estimator import CreepForceEstimate, CreepForceEstimator, _TrackTable
+from rail_adhesion.estimation.model import FY, MZ, N_STATE, PSI, PSID, RATE_STATE_NAMES, YD, Y
+from rail_adhesion.pipeline import engine
+from rail_adhesion.pipeline.stages import EstimatorStage
+from rail_adhesion.scenario.loader import load_scenario
 
 REL_TOL = 1e-9
 #: With divergence resets the filter restarts from P0 several times; in those transients the
@@ -34,7 +34,7 @@ class ReferenceEstimator(CreepForceEstimator):
     """The per-sample path before the lean rewrite (numpy backend, sampled_data mode)."""
 
     def inputs_at(self, chainage_m, speed_mps, accel_mps2=0.0):
-        from rail_adhesion.estimator import TrackInputs
+        from rail_adhesion.estimation.estimator import TrackInputs
 
         if self.track is None or not self.config.use_curve_inputs:
             return TrackInputs.straight(speed_mps)
@@ -326,7 +326,7 @@ def test_lean_path_matches_reference_through_refusals_and_resets(default_run):
 def test_rank_one_update_equals_joseph_form():
     """P − g gᵀ (g = Pcᵀ/√s) against (I − Kc)P(I − Kc)ᵀ + R KKᵀ, K = Pcᵀ/s, on random
     well-scaled covariances; and the update leaves P exactly symmetric."""
-    from rail_adhesion.vehicle import load_vehicle
+    from rail_adhesion.physics.vehicle import load_vehicle
 
     rng = np.random.default_rng(11)
     est = CreepForceEstimator(load_vehicle())

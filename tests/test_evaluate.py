@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from rail_adhesion.cli import main
+from rail_adhesion.cli.main import main
 from rail_adhesion.evaluation.batch import make_tasks, run_batch, scenario_with_seed
 from rail_adhesion.evaluation.detection import (
     _union_length,

@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 from conftest import sensor_publishers, sensor_ros_message
 
-from rail_adhesion.faults import (
+from rail_adhesion.config import ConfigError
+from rail_adhesion.estimation.faults import (
     BOGIE_IMU,
     DEFLECTION,
     POSITION,
@@ -25,8 +26,7 @@ from rail_adhesion.faults import (
     fault_config_from_dict,
     load_fault_config,
 )
-from rail_adhesion.pipeline import EstimatorStage, SensorMessage
-from rail_adhesion.vehicle import ConfigError
+from rail_adhesion.pipeline.stages import EstimatorStage, SensorMessage
 
 RATE_HZ = 100
 SCENARIO = textwrap.dedent(f"""\
@@ -48,7 +48,7 @@ TALLY = {"cases": 0, "crashes": 0, "nonfinite_outputs": 0}
 
 @pytest.fixture(scope="module")
 def scenario(tmp_path_factory):
-    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.scenario.loader import load_scenario
 
     path = tmp_path_factory.mktemp("faults") / "fault_test.yaml"
     path.write_text(SCENARIO)
@@ -58,7 +58,7 @@ def scenario(tmp_path_factory):
 @pytest.fixture(scope="module")
 def clean(scenario):
     """The scenario's sensor stream as time-ordered message groups."""
-    from rail_adhesion.engine import sensor_messages, simulate
+    from rail_adhesion.pipeline.engine import sensor_messages, simulate
 
     return [list(g) for g in sensor_messages(simulate(scenario))]
 
@@ -108,7 +108,7 @@ def _replace(m, **kw):
 
 def test_clean_stream_is_untouched_bit_for_bit(scenario, clean):
     """Through the stage (with its guard) = the filter fed directly."""
-    from rail_adhesion.estimator import CreepForceEstimator
+    from rail_adhesion.estimation.estimator import CreepForceEstimator
 
     stage = _stage(scenario)
     outs, bad = _run(stage, _flat(clean))
@@ -303,7 +303,7 @@ def test_position_gap_opens_on_the_other_topics():
 def test_bad_fault_config_names_the_key(change, key):
     import yaml
 
-    from rail_adhesion.vehicle import default_config_dir
+    from rail_adhesion.config import default_config_dir
 
     d = yaml.safe_load((default_config_dir() / "faults.yaml").read_text())
     section = d["estimator"]["ros__parameters"]["fault_detection"]
@@ -459,8 +459,8 @@ def test_estimator_node_under_faults(ros_graph, scenario, clean, fault):
         StreamStatus,
     )
 
-    from rail_adhesion.nodes import estimator
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes import estimator
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     # a wide reorder window: under load one topic may be delivered well behind the others,
     # and only the injected faults are to be counted here
@@ -523,7 +523,7 @@ def test_estimator_node_under_faults(ros_graph, scenario, clean, fault):
 
 
 def test_estimator_node_rejects_bad_fault_parameters(ros_graph):
-    from rail_adhesion.nodes import estimator
+    from rail_adhesion.ros.nodes import estimator
 
     TALLY["cases"] += 1
     with pytest.raises(ValueError, match=r"fault_detection\.gap_timeout_s"):
@@ -581,7 +581,7 @@ def _mutations():
 def test_bad_scenario_through_the_cli(tmp_path, capsys, i):
     import yaml
 
-    from rail_adhesion.cli import main
+    from rail_adhesion.cli.main import main
 
     data, key = _mutations()[i]
     path = tmp_path / "bad.yaml"
@@ -599,8 +599,8 @@ def test_bad_scenario_through_the_cli(tmp_path, capsys, i):
 def test_bad_bag_through_the_cli(tmp_path, capsys, kind):
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.bag import BagWriter
-    from rail_adhesion.cli import main
+    from rail_adhesion.cli.main import main
+    from rail_adhesion.io.bag import BagWriter
 
     bag = tmp_path / "bag"
     if kind == "empty":

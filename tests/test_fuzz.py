@@ -11,8 +11,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from rail_adhesion.scenario import ScenarioError, scenario_from_dict
-from rail_adhesion.vehicle import default_config_dir
+from rail_adhesion.config import default_config_dir
+from rail_adhesion.scenario.loader import ScenarioError, scenario_from_dict
 
 BASE = {"name": "fuzz", "seed": 1, "speed_mps": 20.0,
         "track": {"sections": [{"kind": "straight", "length_m": 50},
@@ -58,7 +58,7 @@ def test_scenario_from_dict_never_raises_anything_else(edits):
     try:
         sc = scenario_from_dict(d, base_dir=default_config_dir())
     except ScenarioError as exc:
-        from rail_adhesion.cli import one_line
+        from rail_adhesion.cli.common import one_line
 
         assert "\n" not in one_line(exc) and exc.key is not None
         return
@@ -74,7 +74,7 @@ def test_scenario_from_dict_never_raises_anything_else(edits):
 def test_scenario_from_random_documents(doc):
     """Any document: a Scenario or a ScenarioError, which the CLI prints as one line (a key
     read from the file may itself hold a line break)."""
-    from rail_adhesion.cli import one_line
+    from rail_adhesion.cli.common import one_line
 
     try:
         scenario_from_dict(doc, base_dir=default_config_dir())
@@ -87,7 +87,7 @@ def test_scenario_from_random_documents(doc):
                           st.floats(allow_nan=True), st.floats(allow_nan=True)), max_size=60))
 def test_guard_verdicts_are_consistent(messages):
     """Whatever arrives, an accepted reading is finite and in range."""
-    from rail_adhesion.faults import FIELD_NAMES, SensorGuard, load_fault_config
+    from rail_adhesion.estimation.faults import FIELD_NAMES, SensorGuard, load_fault_config
 
     cfg = load_fault_config()
     g = SensorGuard(cfg)
@@ -108,8 +108,8 @@ FINITE = st.floats(-1e3, 1e3, allow_nan=False)
        st.floats(1e3, 2e5), st.floats(0.1, 120.0),
        st.sampled_from(["dry", "wet", "low", "very_low"]))
 def test_wheel_creep_forces_are_finite(sx, sy, spin, load_n, speed, condition):
-    from rail_adhesion.contact import ContactPatch, preset_family, wheel_creep_forces
-    from rail_adhesion.vehicle import load_vehicle
+    from rail_adhesion.physics.contact import ContactPatch, preset_family, wheel_creep_forces
+    from rail_adhesion.physics.vehicle import load_vehicle
 
     vehicle = load_vehicle()
     preset = preset_family(vehicle.preset_family)[condition]
@@ -122,7 +122,7 @@ def test_wheel_creep_forces_are_finite(sx, sy, spin, load_n, speed, condition):
 @SLOW
 @given(st.floats(-1e4, 1e4))
 def test_track_functions_are_finite(x):
-    from rail_adhesion.scenario import scenario_from_dict
+    from rail_adhesion.scenario.loader import scenario_from_dict
 
     track = _track()
     for f in (track.curvature, track.curvature_gradient, track.cant_rad, track.cant_gradient):
@@ -134,7 +134,7 @@ def test_track_functions_are_finite(x):
 @SLOW
 @given(st.floats(-0.02, 0.02))
 def test_geometry_is_finite(y):
-    from rail_adhesion.vehicle import load_vehicle
+    from rail_adhesion.physics.vehicle import load_vehicle
 
     profile = load_vehicle().profile
     geo = profile.evaluate(y)

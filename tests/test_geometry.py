@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rail_adhesion.geometry import TABLE_COLUMNS, ConicalProfile, TabulatedProfile
+from rail_adhesion.physics.geometry import TABLE_COLUMNS, ConicalProfile, TabulatedProfile
 
 R0, LAM, A = 0.4575, 0.15, 0.7465
 SHIPPED = Path(__file__).resolve().parents[1] / "config" / "profiles" / "synthetic_cone_arc.csv"

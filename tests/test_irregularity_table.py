@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rail_adhesion.track import AlignmentIrregularity
+from rail_adhesion.physics.track import AlignmentIrregularity
 
 
 @pytest.mark.parametrize("level", ["low", "high"])

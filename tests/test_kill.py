@@ -15,7 +15,7 @@ import subprocess
 import pytest
 from conftest import INSTALL_LIB
 
-from rail_adhesion import ros_messages as rm
+from rail_adhesion.io import messages as rm
 
 pytestmark = pytest.mark.ros
 
@@ -30,7 +30,7 @@ TOPIC = "/wheelset/imu"
 def _record_then_signal(ros_graph, tmp_path, sig):
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.nodes._common import StreamMonitor, qos_profile
+    from rail_adhesion.ros.nodes._common import StreamMonitor, qos_profile
 
     out = tmp_path / "bag"
     proc = subprocess.Popen(
@@ -59,7 +59,7 @@ def _record_then_signal(ros_graph, tmp_path, sig):
 
 
 def _stamps(path):
-    from rail_adhesion.bag import BagReader
+    from rail_adhesion.io.bag import BagReader
 
     return [t for _, t, _ in BagReader(path).raw([TOPIC])]
 
@@ -78,7 +78,7 @@ def test_interrupt_finishes_the_bag(ros_graph, tmp_path, sig):
 
 
 def test_sigkill_loses_at_most_one_second(ros_graph, tmp_path):
-    from rail_adhesion.bag import BagError, BagReader
+    from rail_adhesion.io.bag import BagError, BagReader
 
     code, _, out = _record_then_signal(ros_graph, tmp_path, signal.SIGKILL)
     assert code == -signal.SIGKILL
@@ -100,7 +100,7 @@ def test_sigkill_loses_at_most_one_second(ros_graph, tmp_path):
 
 def test_reindex_of_a_truncated_offline_bag(tmp_path):
     """A complete bag cut at several points: reindex recovers a prefix, and says so."""
-    from rail_adhesion.bag import BagReader, BagWriter, recover_bag
+    from rail_adhesion.io.bag import BagReader, BagWriter, recover_bag
 
     src = tmp_path / "src"
     with BagWriter(src, chunk_size=10**9, flush_period_s=0.5) as bag:

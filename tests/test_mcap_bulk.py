@@ -1,4 +1,4 @@
-"""rail_adhesion.mcap_bulk: the column-wise MCAP writer, read back by the mcap library (CRCs
+"""rail_adhesion.io.mcap_writer: the column-wise MCAP writer, read back by the mcap library (CRCs
 validated, every record walked) and by rosbags, and against BagWriter's streaming path."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from mcap.reader import make_reader
 from mcap.records import Chunk, MessageIndex
 from mcap.stream_reader import StreamReader
 
-from rail_adhesion.mcap_bulk import McapBulkWriter
+from rail_adhesion.io.mcap_writer import McapBulkWriter
 
 
 def _write(stream, messages, chunk_size, compression="zstd"):
@@ -96,10 +96,10 @@ def test_offline_bag_bulk_equals_streaming(tmp_path):
     (rclpy leaves CDR padding bytes of those unset, so their bytes may differ run to run)."""
     from rosbags.highlevel import AnyReader
 
-    from rail_adhesion import recording
-    from rail_adhesion.bag import BagReader, BagWriter
-    from rail_adhesion.engine import run_offline
-    from rail_adhesion.scenario import scenario_from_dict
+    from rail_adhesion.io.bag import BagReader, BagWriter
+    from rail_adhesion.pipeline import recording
+    from rail_adhesion.pipeline.engine import run_offline
+    from rail_adhesion.scenario.loader import scenario_from_dict
 
     sc = scenario_from_dict({
         "name": "bulk", "seed": 4, "speed_mps": 25.0,
@@ -180,9 +180,9 @@ def test_bulk_bag_written_message_by_message_with_flushes(tmp_path):
     holds what the streaming writer's holds (same metadata.yaml, sequences, stamps, bytes), and
     a copy taken right after a flush — a recorder killed there — recovers every message
     written before it."""
-    from rail_adhesion import topics
-    from rail_adhesion.bag import BagReader, BagWriter, recover_bag
-    from rail_adhesion.mcap_bulk import SINGLES_BATCH as BULK_BATCH
+    from rail_adhesion.io import topics
+    from rail_adhesion.io.bag import BagReader, BagWriter, recover_bag
+    from rail_adhesion.io.mcap_writer import SINGLES_BATCH as BULK_BATCH
 
     rng = np.random.default_rng(2)
     names = [topics.WHEELSET_IMU.name, topics.POSITION.name, topics.CREEP_FORCES.name]

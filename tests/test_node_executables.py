@@ -25,7 +25,7 @@ def test_executable_installed(name):
 def small_bag(tmp_path):
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.bag import BagWriter
+    from rail_adhesion.io.bag import BagWriter
 
     with BagWriter(tmp_path / "small") as bag:
         bag.write_message("/wheelset/imu", 1_000_000, Imu())

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from conftest import sensor_publishers, sensor_ros_message
 
-from rail_adhesion import ros_messages as rm
+from rail_adhesion.io import messages as rm
 
 pytestmark = pytest.mark.ros
 
@@ -33,7 +33,7 @@ SCENARIO = textwrap.dedent("""\
 
 @pytest.fixture(scope="module")
 def scenario(tmp_path_factory):
-    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.scenario.loader import load_scenario
 
     path = tmp_path_factory.mktemp("nodes") / "node_test.yaml"
     path.write_text(SCENARIO)
@@ -42,7 +42,7 @@ def scenario(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def offline(scenario):
-    from rail_adhesion.engine import run_offline
+    from rail_adhesion.pipeline.engine import run_offline
 
     return run_offline(scenario)
 
@@ -60,7 +60,7 @@ def _status(name, counts, finished, stamp_ns=0):
 def _status_publisher(node):
     from rail_adhesion_msgs.msg import StreamStatus
 
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     return node.create_publisher(StreamStatus, "/pipeline/status", qos_profile("status"))
 
@@ -74,9 +74,9 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
 
     from rail_adhesion_msgs.msg import CreepForceEstimate
 
-    from rail_adhesion.engine import sensor_messages
-    from rail_adhesion.nodes import estimator
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.pipeline.engine import sensor_messages
+    from rail_adhesion.ros.nodes import estimator
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     node = ros_graph.add(estimator.make_node(ros_graph.context,
                                              {"scenario": str(scenario.source_path)}))
@@ -139,9 +139,9 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
 def test_detector_node_alone(ros_graph, scenario, offline):
     from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
 
-    from rail_adhesion.detector import AdhesionEvent as CoreEvent
-    from rail_adhesion.nodes import detector
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
+    from rail_adhesion.ros.nodes import detector
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     node = ros_graph.add(detector.make_node(ros_graph.context,
                                             {"scenario": str(scenario.source_path)}))
@@ -182,8 +182,8 @@ def test_consumer_announces_itself_only_once_it_is_spun(ros_graph, scenario, tmp
     from its timer once it spins."""
     from rail_adhesion_msgs.msg import StreamStatus
 
-    from rail_adhesion.nodes import detector, estimator, recorder
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes import detector, estimator, recorder
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     overrides = {"scenario": str(scenario.source_path)}
     if kind == "recorder":
@@ -204,9 +204,9 @@ def test_consumer_ends_at_the_finished_status_not_at_a_tick(ros_graph, tmp_path)
     """The end of stream goes down the chain of consumers as the finished statuses arrive:
     with its timers cancelled (no periodic end check), the recorder still closes its bag when
     the producer's finished status comes in — and not at an unfinished one."""
-    from rail_adhesion.bag import BagReader
-    from rail_adhesion.nodes import recorder
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.ros.nodes import recorder
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     node = ros_graph.add(recorder.make_node(ros_graph.context, {
         "output": str(tmp_path / "bag"), "topics": ["/wheelset/imu"],
@@ -230,9 +230,9 @@ def test_consumer_ends_at_the_finished_status_not_at_a_tick(ros_graph, tmp_path)
 
 
 def test_recorder_node_alone(ros_graph, tmp_path):
-    from rail_adhesion.bag import BagReader
-    from rail_adhesion.nodes import recorder
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.ros.nodes import recorder
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     node = ros_graph.add(recorder.make_node(ros_graph.context, {
         "output": str(tmp_path / "bag"), "topics": ["/wheelset/imu", "/train/position"],
@@ -264,8 +264,8 @@ def test_simulator_node_alone(ros_graph, scenario, offline):
     from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.nodes import simulator
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes import simulator
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     tester = ros_graph.node("tester")
     status = _status_publisher(tester)
@@ -313,13 +313,13 @@ def test_every_parameter_is_described(ros_graph, tmp_path, name):
 
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.bag import BagWriter
+    from rail_adhesion.io.bag import BagWriter
 
     with BagWriter(tmp_path / "b") as bag:
         bag.write_message("/wheelset/imu", 1, Imu())
     overrides = {"recorder": {"output": str(tmp_path / "rec")},
                  "replay": {"bag": str(tmp_path / "b")}}.get(name, {})
-    module = importlib.import_module(f"rail_adhesion.nodes.{name}")
+    module = importlib.import_module(f"rail_adhesion.ros.nodes.{name}")
     node = ros_graph.add(module.make_node(ros_graph.context, overrides))
     names = [n for n in node._parameters if n != "use_sim_time"]
     assert len(names) >= 5
@@ -333,9 +333,9 @@ def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, off
     instead of waiting forever (the recorder downstream would wait for them, too)."""
     from rail_adhesion_msgs.msg import CreepForceEstimate
 
-    from rail_adhesion.engine import sensor_messages
-    from rail_adhesion.nodes import detector, estimator
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.pipeline.engine import sensor_messages
+    from rail_adhesion.ros.nodes import detector, estimator
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     est = ros_graph.add(estimator.make_node(ros_graph.context, {
         "scenario": str(scenario.source_path), "end_idle_s": 0.5}, name="estimator_loss"))
@@ -375,9 +375,9 @@ def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
     closes the bag end_idle_s after the stream went quiet instead of waiting forever."""
     from rail_adhesion_msgs.msg import TrackPosition
 
-    from rail_adhesion.bag import BagReader
-    from rail_adhesion.nodes import recorder
-    from rail_adhesion.nodes._common import qos_profile
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.ros.nodes import recorder
+    from rail_adhesion.ros.nodes._common import qos_profile
 
     node = ros_graph.add(recorder.make_node(ros_graph.context, {
         "output": str(tmp_path / "bag"), "topics": ["/train/position"],

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import random
 
-from rail_adhesion.pipeline import (
+from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
     DEFLECTION,
     POSITION,

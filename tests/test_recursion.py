@@ -1,11 +1,12 @@
-"""rail_adhesion.recursion: the compiled recursion against the loop written out in numpy."""
+"""rail_adhesion.estimation.recursion: the compiled recursion against the loop written out in
+numpy."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from rail_adhesion.recursion import linear_recursion
+from rail_adhesion.estimation.recursion import linear_recursion
 
 
 def test_recursion_equals_the_written_out_loop():

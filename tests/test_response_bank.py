@@ -1,4 +1,4 @@
-"""Dynamic-response likelihood bank (rail_adhesion.response_bank): model against §4.3 and
+"""Dynamic-response likelihood bank (rail_adhesion.estimation.response_bank): model against §4.3 and
 §5.3 closed forms, and discrimination on simulated runs whose true adhesion is known."""
 
 from __future__ import annotations
@@ -9,12 +9,9 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
-from rail_adhesion.contact import preset_family
-from rail_adhesion.dynamics import linear_input_matrix, linear_state_matrix
-from rail_adhesion.engine import simulate
-from rail_adhesion.estimator import TrackInputs
-from rail_adhesion.estimator_model import augmented_model
-from rail_adhesion.response_bank import (
+from rail_adhesion.estimation.estimator import TrackInputs
+from rail_adhesion.estimation.model import augmented_model
+from rail_adhesion.estimation.response_bank import (
     BANK_SENSORS,
     QT,
     YT,
@@ -23,9 +20,12 @@ from rail_adhesion.response_bank import (
     bank_model,
     tangent_slope_ratio,
 )
-from rail_adhesion.scenario import scenario_from_dict
-from rail_adhesion.track import GERMAN_SPECTRUM
-from rail_adhesion.vehicle import load_vehicle
+from rail_adhesion.physics.contact import preset_family
+from rail_adhesion.physics.track import GERMAN_SPECTRUM
+from rail_adhesion.physics.vehicle import load_vehicle
+from rail_adhesion.pipeline.engine import simulate
+from rail_adhesion.scenario.loader import scenario_from_dict
+from rail_adhesion.sim.dynamics import linear_input_matrix, linear_state_matrix
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_bank_tells_normal_from_low_adhesion_on_straight_track(vehicle, conditio
     sc = run.scenario
     bank = ResponseBank(sc.vehicle, ResponseBankConfig(), run.sensor_variances,
                         sc.sensors.rate_hz)
-    from rail_adhesion.sensors import SensorSuite
+    from rail_adhesion.sim.sensors import SensorSuite
 
     biases = SensorSuite.from_scenario(sc).biases  # the estimator's auto-zero removes these
     z = np.array([run.readings[s] - biases[s] for s in BANK_SENSORS]).T

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from conftest import INSTALL_LIB
 
-from rail_adhesion.bag import BagReader, read_run_info
+from rail_adhesion.io.bag import BagReader, read_run_info
 
 pytestmark = pytest.mark.ros
 
@@ -47,9 +47,9 @@ def scenario_path(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def offline_bag(tmp_path_factory, scenario_path):
-    from rail_adhesion.engine import run_offline
-    from rail_adhesion.recording import record_pipeline
-    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.pipeline.engine import run_offline
+    from rail_adhesion.pipeline.recording import record_pipeline
+    from rail_adhesion.scenario.loader import load_scenario
 
     out = tmp_path_factory.mktemp("offline") / "bag"
     record_pipeline(out, run_offline(load_scenario(scenario_path)))
@@ -58,7 +58,7 @@ def offline_bag(tmp_path_factory, scenario_path):
 
 @pytest.fixture(scope="module")
 def ros_bag(tmp_path_factory, scenario_path):
-    from rail_adhesion.ros_engine import run_pipeline
+    from rail_adhesion.ros.engine import run_pipeline
 
     out = tmp_path_factory.mktemp("ros") / "bag"
     summary = run_pipeline(str(scenario_path), out, timeout_s=300)
@@ -182,7 +182,7 @@ def test_simulator_process_and_the_other_nodes_composed(tmp_path, scenario_path,
 
 
 def test_replay_of_a_bag_without_scenario_is_refused(tmp_path):
-    from rail_adhesion.bag import BagWriter
+    from rail_adhesion.io.bag import BagWriter
 
     with BagWriter(tmp_path / "bare") as bag:
         bag.add_topic("/wheelset/imu")
@@ -221,7 +221,7 @@ def test_independent_reader_opens_every_topic_with_type_and_qos(ros_bag):
 
 
 def test_realtime_pace_never_runs_ahead_of_the_clock(tmp_path, scenario_path):
-    from rail_adhesion.ros_engine import run_pipeline
+    from rail_adhesion.ros.engine import run_pipeline
 
     # 6 s of sensor time at 3x real time must take at least 2 s of wall time (a lower bound
     # only: a loaded machine may take longer, never shorter), and still lose nothing.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rail_adhesion.ros_time import seconds_to_ns, seconds_to_ns_array
+from rail_adhesion.io.stamps import seconds_to_ns, seconds_to_ns_array
 
 
 def test_array_stamps_equal_the_scalar_rule():

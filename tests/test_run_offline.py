@@ -38,8 +38,8 @@ def test_offline_run_writes_a_bag_rosbags_reads(tmp_path, short_scenario):
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
-    from rail_adhesion.dynamics import Simulator
-    from rail_adhesion.scenario import load_scenario
+    from rail_adhesion.scenario.loader import load_scenario
+    from rail_adhesion.sim.dynamics import Simulator
 
     out = tmp_path / "bag"
     result = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "run", str(short_scenario),

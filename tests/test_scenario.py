@@ -11,13 +11,13 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rail_adhesion.scenario import (
+from rail_adhesion.config import ConfigError, load_yaml
+from rail_adhesion.scenario.loader import (
     Scenario,
     ScenarioError,
     load_scenario,
     scenario_from_dict,
 )
-from rail_adhesion.vehicle import ConfigError, load_yaml
 
 CONFIG = Path(__file__).resolve().parents[1] / "config"
 SCENARIOS = sorted((CONFIG / "scenarios").glob("*.yaml"))

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from rail_adhesion.dynamics import Simulator, TruthRecord, TruthSample
-from rail_adhesion.sensors import SENSOR_NAMES, SensorSuite, ideal_readings
-from rail_adhesion.track import AdhesionMap, Section, Track
-from rail_adhesion.vehicle import load_sensor_noise, load_vehicle
+from rail_adhesion.physics.track import AdhesionMap, Section, Track
+from rail_adhesion.physics.vehicle import load_sensor_noise, load_vehicle
+from rail_adhesion.sim.dynamics import Simulator, TruthRecord, TruthSample
+from rail_adhesion.sim.sensors import SENSOR_NAMES, SensorSuite, ideal_readings
 
 V = 30.0
 THETA = 0.08

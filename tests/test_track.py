@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from rail_adhesion.track import (
+from rail_adhesion.physics.track import (
     SEGMENT_CURVE,
     SEGMENT_STRAIGHT,
     SEGMENT_TRANSITION,

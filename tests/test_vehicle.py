@@ -7,14 +7,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from rail_adhesion.geometry import ConicalProfile, TabulatedProfile
-from rail_adhesion.vehicle import (
+from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
+from rail_adhesion.physics.geometry import ConicalProfile, TabulatedProfile
+from rail_adhesion.physics.vehicle import (
     SENSOR_NAMES,
-    ConfigError,
-    default_config_dir,
     load_sensor_noise,
     load_vehicle,
-    load_yaml,
     vehicle_from_dict,
 )
 

@@ -2,9 +2,10 @@
 
 Each run (one scenario file, one seed index k) is self-contained: it rebuilds the scenario with
 seed = the file's ``seed`` + k (every random draw — irregularity, sensor noise, sensor biases —
-derives from it), runs :func:`rail_adhesion.engine.run_offline`, writes its bag with
-:func:`rail_adhesion.recording.record_pipeline` and its plots with
-:func:`rail_adhesion.report.write_report` into ``OUT/runs/<name>__seed<seed>/``, and returns the
+derives from it), runs :func:`rail_adhesion.pipeline.engine.run_offline`, writes its bag with
+:func:`rail_adhesion.pipeline.recording.record_pipeline` and its plots with
+:func:`rail_adhesion.reporting.report.write_report` into ``OUT/runs/<name>__seed<seed>/``, and
+returns the
 scores of :mod:`rail_adhesion.evaluation.detection` as plain data. The result of a run depends
 on its inputs only, so the local process pool and a Dask distributed cluster produce the same
 metrics (the aggregation sorts the runs by scenario and seed, not by completion order).
@@ -24,6 +25,13 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+
+from rail_adhesion.config import load_yaml
+from rail_adhesion.evaluation.detection import score_run
+from rail_adhesion.pipeline.engine import run_offline
+from rail_adhesion.pipeline.recording import record_pipeline
+from rail_adhesion.reporting.report import write_report
+from rail_adhesion.scenario.loader import ScenarioError, scenario_from_dict
 
 __all__ = ["RunTask", "make_tasks", "run_batch", "run_one", "scenario_with_seed"]
 
@@ -46,8 +54,6 @@ def scenario_with_seed(path: str | Path, seed_index: int):
     """The scenario of ``path`` with ``seed`` replaced by its own seed + ``seed_index``."""
     import dataclasses
 
-    from rail_adhesion.scenario import ScenarioError, scenario_from_dict
-    from rail_adhesion.vehicle import load_yaml
 
     path = Path(path)
     data = load_yaml(path, ScenarioError)
@@ -66,9 +72,6 @@ def run_one(task: RunTask) -> dict:
     """Simulate, estimate, detect, record and score one run (see module docstring).
 
     Returns ``{"run": <scores>, "seconds": <wall time>}``; the scores are deterministic."""
-    from rail_adhesion.engine import run_offline
-    from rail_adhesion.evaluation.detection import score_run
-    from rail_adhesion.recording import record_pipeline
 
     t0 = time.perf_counter()
     scenario = scenario_with_seed(task.scenario_path, task.seed_index)
@@ -80,7 +83,6 @@ def run_one(task: RunTask) -> dict:
         shutil.rmtree(bag_dir)
     record_pipeline(bag_dir, result)
     if task.plots:
-        from rail_adhesion.report import write_report
 
         with _PLOT_LOCK:
             write_report(bag_dir)

@@ -32,7 +32,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rail_adhesion.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
+from rail_adhesion.detection.detector import EVENT_OPEN, AdhesionEvent, AdhesionState
+from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
 
 __all__ = [
     "DEFAULT_TOLERANCE_M",
@@ -54,7 +55,6 @@ DETECTED_COLUMNS = (*CONDITIONS, "unknown")
 
 def final_events(detections: Sequence) -> list:
     """The last message of every event id (the CLOSED one once the run has finished)."""
-    from rail_adhesion.detector import AdhesionEvent
 
     last: dict[int, object] = {}
     for d in detections:
@@ -64,7 +64,6 @@ def final_events(detections: Sequence) -> list:
 
 
 def _opened_at_s(detections: Sequence) -> dict[int, float]:
-    from rail_adhesion.detector import EVENT_OPEN, AdhesionEvent
 
     out: dict[int, float] = {}
     for d in detections:
@@ -115,8 +114,8 @@ def _segment_of(track, x0: float, x1: float) -> str:
 
 
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
-    """Scores of one :class:`~rail_adhesion.engine.PipelineRun` (plain data, JSON-ready)."""
-    from rail_adhesion.detector import AdhesionState
+    """Scores of one :class:`~rail_adhesion.pipeline.engine.PipelineRun` (plain data,
+    JSON-ready)."""
 
     sim = result.simulation
     scenario = sim.scenario

@@ -1,14 +1,14 @@
 """Segment-wise creep-force estimation accuracy (domain.md §9.2 "Force estimation").
 
 For each scenario: simulate (truth + sensors), run the estimator through the pipeline stage
-(:func:`rail_adhesion.engine.estimate`), and score F̂_y and M̂_z against the creep-only truth
+(:func:`rail_adhesion.pipeline.engine.estimate`), and score F̂_y and M̂_z against the creep-only truth
 (§4.2 "Truth definition") per segment (straight / transition / curve body).
 
 Rules (stated in the report):
 
 * **Settling.** Samples within ``settle_m`` after each segment change (truth segment code) are
   excluded; so are samples before the straight-track auto-zero is flagged calibrated
-  (:mod:`rail_adhesion.calibration`). Both are counted.
+  (:mod:`rail_adhesion.estimation.calibration`). Both are counted.
 * **Flange contact.** Samples with a non-zero flange force (|F_fl| > 0), and the ``settle_m``
   after each flange-contact interval, are excluded from the creep-force scores and counted;
   the model has no flange term, so there F̂_y → F_y + F_fl (§7.2), and the report gives the
@@ -44,6 +44,11 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from rail_adhesion.estimation.estimator import load_estimator_config
+from rail_adhesion.pipeline.engine import estimate, simulate
+from rail_adhesion.scenario.loader import Scenario, load_scenario
+from rail_adhesion.sim.sensors import SensorSuite
 
 __all__ = [
     "SEGMENT_NAMES",
@@ -146,8 +151,7 @@ def _describe(scenario) -> tuple[str, float, str, float, str]:
 
 
 def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccuracy:
-    """Score an :class:`~rail_adhesion.engine.EstimateRecord` against its run's truth."""
-    from rail_adhesion.sensors import SensorSuite
+    """Score an :class:`~rail_adhesion.pipeline.engine.EstimateRecord` against its run's truth."""
 
     tr = run.truth
     t_ns = np.round(tr.t_s * 1e9).astype(np.int64)
@@ -225,8 +229,6 @@ def evaluate_scenario(scenario, config=None, settle_m: float = DEFAULT_SETTLE_M,
     """Simulate, estimate and score one scenario (a :class:`Scenario` or a YAML path).
 
     Returns ``(ScenarioAccuracy, SimulationRun, EstimateRecord)``."""
-    from rail_adhesion.engine import estimate, simulate
-    from rail_adhesion.scenario import Scenario, load_scenario
 
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -364,7 +366,6 @@ def plot_run(run, record, result: ScenarioAccuracy | None, path: str | Path,
 
 
 def _worker(path: str, config_path: str | None, settle_m: float, out: str | None):
-    from rail_adhesion.estimator import load_estimator_config
 
     t0 = time.perf_counter()
     config = load_estimator_config(config_path) if config_path else None

@@ -1,0 +1,31 @@
+"""What every verb shares: exit codes, the input error, one-line messages, output folders."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class InputError(Exception):
+    """Bad input from the user: reported as one line, exit code 2."""
+
+
+class NotAvailable(Exception):
+    """A verb that this version does not provide yet: exit code 1."""
+
+
+def one_line(exc: BaseException) -> str:
+    """The error as one line (a key or value read from a file may hold a line break)."""
+    return str(exc).replace("\r", "\\r").replace("\n", "\\n")
+
+
+def output_dir(path: str, *, must_be_new: bool = False) -> Path:
+    """Create an output directory, refusing to overwrite a bag when ``must_be_new``."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {path}: exists and is not a directory")
+    if must_be_new and out.exists() and any(out.iterdir()):
+        raise InputError(f"--out {path}: directory exists and is not empty")
+    out.mkdir(parents=True, exist_ok=True)
+    return out

@@ -1,0 +1,171 @@
+"""The ``rail-adhesion`` command: run, replay, report, evaluate, curves (contract.md).
+
+Exit codes: 0 success; 2 bad input (one line on stderr naming the problem, no traceback);
+1 anything else.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from rail_adhesion.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILURE,
+    InputError,
+    NotAvailable,
+    one_line,
+)
+from rail_adhesion.cli.curves import run_curves
+from rail_adhesion.cli.evaluate import run_evaluate
+from rail_adhesion.cli.reindex import run_reindex
+from rail_adhesion.cli.replay import run_replay_command
+from rail_adhesion.cli.report import run_report
+from rail_adhesion.cli.run import run_scenario
+from rail_adhesion.config import ConfigError
+from rail_adhesion.io.bag import BagError
+
+
+def _csv_floats(text: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(
+            f"not a comma-separated list of numbers: {text!r}"
+        ) from exc
+    if not values:
+        raise argparse.ArgumentTypeError("empty list")
+    return values
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rail-adhesion",
+        description="On-board low wheel-rail adhesion detection: simulate, estimate, detect.",
+    )
+    sub = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
+
+    run = sub.add_parser("run", help="simulate a scenario, estimate, detect and record a bag")
+    run.add_argument("scenario", nargs="?", help="scenario YAML (default: the built-in one)")
+    run.add_argument("--out", required=True, help="output rosbag2 directory")
+    run.add_argument("--engine", choices=("ros", "offline"), default="ros")
+    run.add_argument("--processes", action="store_true", help="run each node in its own process")
+
+    replay = sub.add_parser("replay", help="feed a recorded bag through estimator and detector")
+    replay.add_argument("bag", help="rosbag2 directory or .mcap file")
+    replay.add_argument("--out", required=True, help="output rosbag2 directory")
+    replay.add_argument("--rate", type=float, default=0.0,
+                        help="0: as fast as the graph allows (default); >0: recorded timing x rate")
+    replay.add_argument("--topics", nargs="+", default=None, metavar="TOPIC",
+                        help="topics to replay (default: the sensor topics and ground truth)")
+    replay.add_argument("--start-offset-s", type=float, default=0.0,
+                        help="skip this much of the bag from its start [s]")
+    replay.add_argument("--scenario", default=None,
+                        help="scenario (track database) to use instead of the one in the bag")
+
+    report = sub.add_parser("report", help="plots and a summary of a recorded run")
+    report.add_argument("dir", help="rosbag2 directory written by run or replay")
+
+    evaluate = sub.add_parser("evaluate", help="batch: scenarios x seeds, metrics and report")
+    evaluate.add_argument("scenarios", nargs="+", help="scenario YAML files")
+    evaluate.add_argument("--out", required=True)
+    evaluate.add_argument("--seeds", type=int, default=1)
+    evaluate.add_argument("--workers", type=int, default=None)
+    evaluate.add_argument(
+        "--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT"
+    )
+
+    reindex = sub.add_parser("reindex", help="recover a bag whose recorder was killed or cut "
+                                             "short (rebuild summary and metadata.yaml)")
+    reindex.add_argument("bag", help="rosbag2 directory or .mcap file")
+    reindex.add_argument("--out", default=None,
+                         help="write the recovered bag here (default: repair the directory "
+                              "in place)")
+
+    curves = sub.add_parser("curves", help="force-creepage curves of the contact law")
+    curves.add_argument("--out", required=True, help="output directory")
+    curves.add_argument(
+        "--condition",
+        nargs="+",
+        default=None,
+        metavar="NAME",
+        help="dry wet low very_low (default: all four)",
+    )
+    curves.add_argument("--family", default=None, help="preset family: paper or polach2005")
+    curves.add_argument("--load-n", type=float, default=None, help="wheel normal load Q [N]")
+    curves.add_argument(
+        "--semi-axes-mm",
+        type=float,
+        nargs=2,
+        default=None,
+        metavar=("A", "B"),
+        help="contact ellipse semi-axes: rolling direction a_e, then lateral b_e [mm]",
+    )
+    curves.add_argument("--shear-modulus-pa", type=float, default=None)
+    curves.add_argument("--poisson", type=float, default=None)
+    curves.add_argument("--speed-mps", type=float, default=None)
+    curves.add_argument("--creepages", type=_csv_floats, default=None, help="comma-separated list")
+    curves.add_argument("--vehicle", default=None, help="vehicle YAML (default: the packaged one)")
+    return parser
+
+
+def _not_yet(verb: str) -> int:
+    raise NotAvailable(f"rail-adhesion {verb}: not available in this version yet")
+
+
+def cmd_curves(args: argparse.Namespace) -> int:
+
+    return run_curves(args)
+
+
+def dispatch(args: argparse.Namespace) -> int:
+    if args.verb == "curves":
+        return cmd_curves(args)
+    if args.verb == "report":
+
+        return run_report(args)
+    if args.verb == "replay":
+
+        return run_replay_command(args)
+    if args.verb == "reindex":
+
+        return run_reindex(args)
+    if args.verb == "run":
+
+        return run_scenario(args)
+    if args.verb == "evaluate":
+
+        return run_evaluate(args)
+    return _not_yet(args.verb)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
+    try:
+        return dispatch(args)
+    except NotAvailable as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_FAILURE
+    except (InputError, FileNotFoundError, IsADirectoryError) as exc:
+        print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as exc:
+        # configuration and bag errors are ValueError subclasses that name the key or file
+
+        if isinstance(exc, ConfigError | BagError):
+            print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        raise
+    except (RuntimeError, TimeoutError) as exc:
+        # a run that could not complete (a node gave up, a timeout): say so in one line
+        print(f"rail-adhesion {args.verb}: failed: {one_line(exc)}", file=sys.stderr)
+        return EXIT_FAILURE
+    except KeyboardInterrupt:
+        print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

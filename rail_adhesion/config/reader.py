@@ -1,0 +1,168 @@
+"""The one configuration reader: YAML loading, typed and bounded fields, one-line errors.
+
+Every configuration file of the project (vehicle, sensor noise, scenario, estimator, detector,
+fault detection) is read through :func:`load_yaml` and :class:`Reader`. A bad value raises
+:class:`ConfigError`, whose one-line message names the file, the dotted key and the problem.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """Bad configuration input; ``str()`` is one line: ``"<source>: <key>: <problem>"``."""
+
+    def __init__(self, source: str, key: str, problem: str) -> None:
+        self.source, self.key, self.problem = source, key, problem
+        super().__init__(f"{source}: {key}: {problem}" if key else f"{source}: {problem}")
+
+    def __reduce__(self):  # keep it picklable (errors cross process boundaries in batch runs)
+        return (type(self), (self.source, self.key, self.problem))
+
+
+# ---------------------------------------------------------------------------------------------
+# Config directory and YAML
+
+
+def default_config_dir() -> Path:
+    """The packaged ``config`` directory.
+
+    Looked up in order: ``$RAIL_ADHESION_CONFIG_DIR``; the source tree (``<repo>/config``);
+    an ament/colcon install (``<prefix>/share/rail_adhesion/config`` above the module);
+    ``sys.prefix/share/rail_adhesion/config``.
+    """
+    env = os.environ.get("RAIL_ADHESION_CONFIG_DIR")
+    candidates = [Path(env)] if env else []
+    here = Path(__file__).resolve().parent
+    source_tree = here.parents[1]  # rail_adhesion/config/reader.py -> the repository
+    candidates.append(source_tree / "config")
+    candidates += [p / "share" / "rail_adhesion" / "config" for p in here.parents]
+    candidates.append(Path(sys.prefix) / "share" / "rail_adhesion" / "config")
+    for c in candidates:
+        if (c / "vehicle.yaml").is_file():
+            return c
+    return source_tree / "config"
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads 1e5 / 7.5e6 as floats (YAML 1.1 wants a dot and a signed
+    exponent, so PyYAML would otherwise return the string "7.5e6") and rejects duplicate keys
+    (PyYAML silently keeps the last one)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if isinstance(key, str) and key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.VERBOSE,
+    ),
+    list("-+0123456789."),
+)
+
+
+def load_yaml(path: str | Path, error: type[ConfigError] = ConfigError) -> Any:
+    """Parse a YAML file; a missing file or a syntax error becomes ``error`` (one line)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise error(path.name, "", f"cannot read file ({exc.strerror or exc})") from None
+    try:
+        return yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise error(path.name, "", f"invalid YAML at {where}: {problem}") from None
+
+
+# ---------------------------------------------------------------------------------------------
+# Typed field readers
+
+
+class Reader:
+    """Pulls typed, checked values out of nested mappings, naming the dotted key on error."""
+
+    def __init__(self, source: str, error: type[ConfigError] = ConfigError) -> None:
+        self.source, self.error = source, error
+
+    def fail(self, key: str, problem: str) -> ConfigError:
+        return self.error(self.source, key, problem)
+
+    def mapping(self, value: Any, key: str, required: set[str], optional: set[str]) -> dict:
+        if not isinstance(value, Mapping):
+            raise self.fail(key or "<top level>", f"must be a mapping (got {_kind(value)})")
+        prefix = f"{key}." if key else ""
+        for k in value:
+            if not isinstance(k, str) or k not in required | optional:
+                allowed = ", ".join(sorted(required | optional))
+                raise self.fail(f"{prefix}{k}", f"unknown key (allowed: {allowed})")
+        for k in sorted(required):
+            if k not in value:
+                raise self.fail(f"{prefix}{k}", "missing required key")
+        return dict(value)
+
+    def number(self, value: Any, key: str, *, gt: float | None = None, ge: float | None = None,
+               le: float | None = None, lt: float | None = None, unit: str = "") -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(key, f"must be a number (got {_kind(value)} {value!r})")
+        v = float(value)
+        u = f" {unit}" if unit else ""
+        if not math.isfinite(v):
+            raise self.fail(key, f"must be finite (got {value})")
+        if gt is not None and not v > gt:
+            raise self.fail(key, f"must be > {gt:g}{u} (got {value:g})")
+        if ge is not None and not v >= ge:
+            raise self.fail(key, f"must be >= {ge:g}{u} (got {value:g})")
+        if le is not None and not v <= le:
+            raise self.fail(key, f"must be <= {le:g}{u} (got {value:g})")
+        if lt is not None and not v < lt:
+            raise self.fail(key, f"must be < {lt:g}{u} (got {value:g})")
+        return v
+
+    def integer(self, value: Any, key: str, *, ge: int | None = None) -> int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self.fail(key, f"must be an integer (got {_kind(value)} {value!r})")
+        if ge is not None and value < ge:
+            raise self.fail(key, f"must be >= {ge} (got {value})")
+        return int(value)
+
+    def string(self, value: Any, key: str, choices: tuple[str, ...] | None = None) -> str:
+        if not isinstance(value, str):
+            raise self.fail(key, f"must be a string (got {_kind(value)} {value!r})")
+        if choices is not None and value not in choices:
+            raise self.fail(key, f"must be one of {', '.join(choices)} (got {value!r})")
+        return value
+
+    def boolean(self, value: Any, key: str) -> bool:
+        if not isinstance(value, bool):
+            raise self.fail(key, f"must be true or false (got {value!r})")
+        return value
+
+
+def _kind(value: Any) -> str:
+    return {dict: "mapping", list: "list", str: "string", type(None): "null"}.get(
+        type(value), type(value).__name__)

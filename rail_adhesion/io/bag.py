@@ -1,0 +1,712 @@
+"""MCAP bags in the rosbag2 layout: schema text, writing and reading (contract.md "Bags").
+
+A bag is a directory with ``metadata.yaml`` and one MCAP file (profile ``ros2``, schema encoding
+``ros2msg`` with full nested definitions, message encoding ``cdr``, ``offered_qos_profiles`` and
+``topic_type_hash`` in the channel metadata). The schema text follows rosbag2_storage_mcap's
+MessageDefinitionCache: the root ``.msg`` verbatim, then every dependency not yet emitted,
+depth first in sorted order, each after a line of 80 ``=`` and ``MSG: pkg/Type``.
+
+This module needs the ament index (AMENT_PREFIX_PATH including the venv and the install tree)
+for schema text, and rclpy only to serialise and deserialise messages.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from collections import Counter
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from functools import cache
+from io import StringIO
+from pathlib import Path
+from typing import NamedTuple
+
+import yaml
+
+from rail_adhesion.config import default_config_dir
+from rail_adhesion.io.mcap_writer import McapBulkWriter
+from rail_adhesion.io.topics import BY_NAME, Topic, qos_profile_dict
+
+ROS_DISTRO = "kilted"
+_FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
+_PRIMITIVES = {
+    "bool",
+    "byte",
+    "char",
+    "float32",
+    "float64",
+    "int8",
+    "uint8",
+    "int16",
+    "uint16",
+    "int32",
+    "uint32",
+    "int64",
+    "uint64",
+    "string",
+    "wstring",
+}
+
+
+class BagError(ValueError):
+    """A bag that cannot be read or written: missing, empty, not MCAP, inconsistent."""
+
+
+def _split(type_name: str) -> tuple[str, str, str]:
+    parts = type_name.split("/")
+    return (parts[0], parts[1], parts[2]) if len(parts) == 3 else (parts[0], "msg", parts[1])
+
+
+def _share(package: str) -> Path:
+    from ament_index_python.packages import get_package_share_directory
+
+    return Path(get_package_share_directory(package))
+
+
+def _msg_text(type_name: str) -> str:
+    pkg, ns, name = _split(type_name)
+    return (_share(pkg) / ns / f"{name}.msg").read_text()
+
+
+def _dependencies(text: str, package: str) -> list[str]:
+    found = set()
+    for field_type in _FIELD_TYPE.findall(_strip_comments(text)):
+        base = re.sub(r"<=\d+$", "", field_type)
+        if base in _PRIMITIVES or base.startswith(("string<", "wstring<")):
+            continue
+        if base == "Header":
+            base = "std_msgs/Header"
+        found.add(base if "/" in base else f"{package}/{base}")
+    return sorted(found)
+
+
+def _strip_comments(text: str) -> str:
+    lines = []
+    for line in text.splitlines():
+        code = line.split("#", 1)[0].strip()
+        if code and "=" not in code.split()[-1] and not _is_constant(code):
+            lines.append(code)
+    return "\n" + "\n".join(lines) + "\n"
+
+
+def _is_constant(code: str) -> bool:
+    parts = code.split(None, 1)
+    return len(parts) == 2 and "=" in parts[1]
+
+
+@cache
+def full_msg_definition(type_name: str) -> str:
+    """The ``ros2msg`` schema text of ``pkg/msg/Type`` with every nested definition."""
+    seen: set[str] = set()
+
+    def rec(name: str) -> str:
+        text = _msg_text(name)
+        out = text
+        for dep in _dependencies(text, _split(name)[0]):
+            if dep not in seen:
+                seen.add(dep)
+                out += "\n" + "=" * 80 + "\nMSG: " + dep + "\n" + rec(dep)
+        return out
+
+    return rec(type_name)
+
+
+@cache
+def type_hash(type_name: str) -> str:
+    """The RIHS01 type hash of ``pkg/msg/Type`` from its installed type description."""
+    pkg, ns, name = _split(type_name)
+    data = json.loads((_share(pkg) / ns / f"{name}.json").read_text())
+    wanted = f"{pkg}/{ns}/{name}"
+    return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == wanted)
+
+
+@cache
+def message_class(type_name: str):
+    """The rosidl Python class of ``pkg/msg/Type`` (rosidl_runtime_py is not in the wheels)."""
+    import importlib
+
+    pkg, ns, name = _split(type_name)
+    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
+
+
+def _qos_yaml(kind: str) -> str:
+    stream = StringIO()
+    yaml.safe_dump([qos_profile_dict(kind)], stream, sort_keys=False)
+    return stream.getvalue().strip()
+
+
+class _TopicInfo(NamedTuple):
+    type_name: str
+    qos: list  # offered QoS profiles (rosbag2 metadata form)
+    type_hash: str
+
+
+class BagWriter:
+    """Write a rosbag2 directory ``DIR/metadata.yaml`` + ``DIR/<name>_0.mcap``.
+
+    Use as a context manager: the MCAP summary and metadata.yaml are written on exit, also when
+    the body raises, so a crash loses nothing already written.
+
+    ``flush_period_s`` bounds what a killed process (SIGKILL, power loss) can lose: the chunk in
+    progress is finished and handed to the OS once it spans that much log time (and on
+    :meth:`flush`), not only when it reaches ``chunk_size``. A bag without its summary is then
+    readable up to the last finished chunk (:func:`recover_bag`, ``rail-adhesion reindex``).
+
+    ``bulk=True`` writes through :class:`rail_adhesion.io.mcap_writer.McapBulkWriter`, which lays
+    out whole chunks from message columns (:meth:`write_columns`, :meth:`write_rows`: the
+    offline engine) and from messages written one by one (:meth:`write`: the recorder node).
+    The file holds the same topics, messages and metadata either way. ``background`` (bulk
+    only): full chunks are compressed and written by a worker thread (the recorder node, which
+    must not stall a live stream; :meth:`flush` still waits for them).
+    """
+
+    def __init__(
+        self,
+        directory: str | os.PathLike,
+        *,
+        chunk_size: int = 256 * 1024,
+        compression: str = "zstd",
+        flush_period_s: float | None = None,
+        bulk: bool = False,
+        background: bool = False,
+    ) -> None:
+        from mcap.writer import CompressionType, Writer
+
+        if bulk and compression not in ("zstd", "none"):
+            raise ValueError("bulk writing supports zstd or no compression")
+        if background and not bulk:
+            raise ValueError("background chunk writing needs bulk=True")
+
+        self.directory = Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        if (self.directory / "metadata.yaml").exists():
+            raise BagError(f"{self.directory}: already holds a bag")
+        self.file_name = f"{self.directory.name or 'bag'}_0.mcap"
+        self.path = self.directory / self.file_name
+        self._file = open(self.path, "wb")
+        kinds = {
+            "zstd": CompressionType.ZSTD,
+            "lz4": CompressionType.LZ4,
+            "none": CompressionType.NONE,
+        }
+        if bulk:
+
+            self._writer = McapBulkWriter(self._file, chunk_size=chunk_size,
+                                          compression="" if compression == "none" else "zstd",
+                                          background=background)
+        else:
+            self._writer = Writer(self._file, chunk_size=chunk_size,
+                                  compression=kinds[compression])
+        self._bulk = bulk
+        self._writer.start(profile="ros2", library="rail_adhesion")
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self._topics: dict[str, _TopicInfo] = {}
+        self._counts: dict[str, int] = {}
+        self._sequence = 0
+        self._first_ns: int | None = None
+        self._last_ns: int | None = None
+        self._serialize = None
+        self._run_info: dict[str, str] = {}
+        self._run_info_written: dict[str, str] = {}
+        self._flush_ns = None if not flush_period_s else round(flush_period_s * 1e9)
+        self._chunk_first_ns: int | None = None
+        self.flushes = 0
+        self.closed = False
+
+    def add_topic(self, topic: Topic | str) -> int:
+        if isinstance(topic, str):
+            topic = BY_NAME[topic]
+        if topic.name in self._channels:
+            return self._channels[topic.name]
+        schema_id = self._schemas.get(topic.type_name)
+        if schema_id is None:
+            schema_id = self._writer.register_schema(
+                name=topic.type_name,
+                encoding="ros2msg",
+                data=full_msg_definition(topic.type_name).encode(),
+            )
+            self._schemas[topic.type_name] = schema_id
+        channel_id = self._writer.register_channel(
+            topic=topic.name,
+            message_encoding="cdr",
+            schema_id=schema_id,
+            metadata={
+                "offered_qos_profiles": _qos_yaml(topic.qos),
+                "topic_type_hash": type_hash(topic.type_name),
+            },
+        )
+        self._channels[topic.name] = channel_id
+        self._topics[topic.name] = _TopicInfo(topic.type_name, [qos_profile_dict(topic.qos)],
+                                              type_hash(topic.type_name))
+        self._counts[topic.name] = 0
+        return channel_id
+
+    def add_channel(self, topic_name: str, type_name: str, schema_data: bytes,
+                    channel_metadata: dict[str, str]) -> int:
+        """Register a topic as another bag stored it (schema text and channel metadata copied
+        verbatim): how :func:`recover_bag` keeps what it recovers."""
+        if topic_name in self._channels:
+            return self._channels[topic_name]
+        schema_id = self._schemas.get(type_name)
+        if schema_id is None:
+            schema_id = self._writer.register_schema(name=type_name, encoding="ros2msg",
+                                                     data=schema_data)
+            self._schemas[type_name] = schema_id
+        channel_id = self._writer.register_channel(topic=topic_name, message_encoding="cdr",
+                                                   schema_id=schema_id,
+                                                   metadata=dict(channel_metadata))
+        try:
+            qos = yaml.safe_load(channel_metadata.get("offered_qos_profiles", "")) or []
+        except yaml.YAMLError:
+            qos = []
+        self._channels[topic_name] = channel_id
+        self._topics[topic_name] = _TopicInfo(type_name, qos if isinstance(qos, list) else [],
+                                              channel_metadata.get("topic_type_hash", ""))
+        self._counts[topic_name] = 0
+        return channel_id
+
+    def write(self, topic_name: str, t_ns: int, data: bytes) -> None:
+        """Write one serialised (CDR) message with log and publish time ``t_ns``."""
+        channel_id = self._channels.get(topic_name)
+        if channel_id is None:
+            channel_id = self.add_topic(topic_name)
+        self._writer.add_message(
+            channel_id=channel_id,
+            log_time=t_ns,
+            publish_time=t_ns,
+            data=data,
+            sequence=self._sequence,
+        )
+        self._sequence += 1
+        self._counts[topic_name] += 1
+        if self._first_ns is None or t_ns < self._first_ns:
+            self._first_ns = t_ns
+        if self._last_ns is None or t_ns > self._last_ns:
+            self._last_ns = t_ns
+        if self._flush_ns is not None:
+            if self._chunk_first_ns is None:
+                self._chunk_first_ns = t_ns
+            elif t_ns - self._chunk_first_ns >= self._flush_ns:
+                self.flush()
+
+    def flush(self) -> None:
+        """Finish the chunk in progress and hand everything written so far to the OS (a
+        process killed after this loses none of it)."""
+        if self.closed:
+            return
+        self._writer.flush()  # mcap >= 1.2: finishes the open chunk, flushes the stream
+        self._chunk_first_ns = None
+        self.flushes += 1
+
+    def commit_run_info(self) -> None:
+        """Write the run information now (not only at close), so that a bag whose recorder
+        was killed still carries its scenario."""
+        if self._run_info and self._run_info != self._run_info_written:
+            self._writer.add_metadata(RUN_INFO, self._run_info)
+            self._run_info_written = dict(self._run_info)
+
+    def write_message(self, topic_name: str, t_ns: int, msg) -> None:
+        if self._serialize is None:
+            from rclpy.serialization import serialize_message
+
+            self._serialize = serialize_message
+        self.write(topic_name, t_ns, self._serialize(msg))
+
+    def write_many(self, topic_name: str, stamps_ns: Iterable[int], blobs: Iterable[bytes]) -> None:
+        blobs = list(blobs)
+        self.write_columns([topic_name] * len(blobs), stamps_ns, blobs)
+
+    def write_rows(self, topic_names: Sequence[str], stamps_ns: Sequence[int],
+                   rows: Sequence) -> None:
+        """For every stamp k, one message per topic j (in ``topic_names`` order) with CDR
+        ``rows[j][k]`` ((n, size) uint8 arrays, a message per row): the same as
+        :meth:`write` per message in that order; laid out in whole chunks when bulk."""
+        stamps = [int(t) for t in stamps_ns]
+        c, n = len(topic_names), len(stamps)
+        if len(rows) != c or any(len(r) != n for r in rows):
+            raise ValueError("rows need one array of len(stamps_ns) messages per topic")
+        if not self._bulk or self._flush_ns is not None or n == 0:
+            blobs = [[bytes(r[k]) for r in rows] for k in range(n)]
+            self.write_columns(list(topic_names) * n, [t for t in stamps for _ in range(c)],
+                               [b for group in blobs for b in group])
+            return
+        ids = [self._channels.get(name) or self.add_topic(name) for name in topic_names]
+        self._writer.add_rows(ids, stamps, rows, self._sequence)
+        self._account(dict.fromkeys(topic_names, n), stamps)
+
+    def write_columns(self, topic_names: Sequence[str], stamps_ns: Iterable[int],
+                      blobs: Sequence[bytes]) -> None:
+        """Write message k = (topic_names[k], stamps_ns[k], blobs[k]) for every k, in order:
+        the same as :meth:`write` per message; one call into the MCAP writer when bulk."""
+        stamps = [int(t) for t in stamps_ns]
+        if not len(topic_names) == len(stamps) == len(blobs):
+            raise ValueError("topic_names, stamps_ns and blobs need one length")
+        if not self._bulk or self._flush_ns is not None:
+            for name, t_ns, data in zip(topic_names, stamps, blobs, strict=True):
+                self.write(name, t_ns, data)
+            return
+        if not stamps:
+            return
+        ids = {name: self._channels.get(name) or self.add_topic(name)
+               for name in dict.fromkeys(topic_names)}
+        self._writer.add_messages([ids[name] for name in topic_names], stamps, blobs,
+                                  range(self._sequence, self._sequence + len(stamps)))
+        self._account(Counter(topic_names), stamps)
+
+    def _account(self, counts: Mapping[str, int], stamps: Sequence[int]) -> None:
+        """Sequence numbers, per-topic counts and the time span of a bulk write (what
+        :meth:`write` keeps per message)."""
+        self._sequence += sum(counts.values())
+        for name, count in counts.items():
+            self._counts[name] += count
+        lo, hi = min(stamps), max(stamps)
+        self._first_ns = lo if self._first_ns is None else min(self._first_ns, lo)
+        self._last_ns = hi if self._last_ns is None else max(self._last_ns, hi)
+
+    def add_run_info(self, info: dict[str, str]) -> None:
+        """Key/value text stored as the MCAP metadata record ``rail_adhesion`` and in
+        metadata.yaml's ``custom_data``."""
+        self._run_info.update({str(k): str(v) for k, v in info.items()})
+
+    @property
+    def message_count(self) -> int:
+        return sum(self._counts.values())
+
+    def metadata(self) -> dict:
+        start = self._first_ns or 0
+        duration = (self._last_ns - self._first_ns) if self._first_ns is not None else 0
+        topics = [
+            {
+                "topic_metadata": {
+                    "name": name,
+                    "type": topic.type_name,
+                    "serialization_format": "cdr",
+                    "offered_qos_profiles": topic.qos,
+                    "type_description_hash": topic.type_hash,
+                },
+                "message_count": self._counts[name],
+            }
+            for name, topic in self._topics.items()
+        ]
+        return {
+            "rosbag2_bagfile_information": {
+                "version": 9,
+                "storage_identifier": "mcap",
+                "duration": {"nanoseconds": duration},
+                "starting_time": {"nanoseconds_since_epoch": start},
+                "message_count": self.message_count,
+                "topics_with_message_count": topics,
+                "compression_format": "",
+                "compression_mode": "",
+                "relative_file_paths": [self.file_name],
+                "files": [
+                    {
+                        "path": self.file_name,
+                        "starting_time": {"nanoseconds_since_epoch": start},
+                        "duration": {"nanoseconds": duration},
+                        "message_count": self.message_count,
+                    }
+                ],
+                "custom_data": {k: v for k, v in self._run_info.items()
+                                if not k.startswith("file:")},
+                "ros_distro": ROS_DISTRO,
+            }
+        }
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        self.closed = True
+        text = yaml.safe_dump(self.metadata(), sort_keys=False)
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+        if self._run_info and self._run_info != self._run_info_written:
+            self._writer.add_metadata(RUN_INFO, self._run_info)
+        self._writer.finish()
+        self._file.close()
+        tmp = self.directory / "metadata.yaml.tmp"
+        tmp.write_text(text)
+        tmp.replace(self.directory / "metadata.yaml")
+
+    def __enter__(self) -> BagWriter:
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        self.close()
+
+
+def resolve_bag(path: str | os.PathLike) -> Path:
+    """The MCAP file of a bag given as a rosbag2 directory or a bare ``.mcap`` file."""
+    p = Path(path)
+    if not p.exists():
+        raise BagError(f"{path}: no such bag (neither a directory nor an .mcap file)")
+    if p.is_file():
+        return p
+    meta = p / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+            files = info["relative_file_paths"]
+        except (yaml.YAMLError, KeyError, TypeError) as exc:
+            reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+            raise BagError(f"{meta}: not a rosbag2 metadata file ({reason}); recover the bag "
+                           f"from its MCAP file with `rail-adhesion reindex "
+                           f"{next(iter(sorted(p.glob('*.mcap'))), p)} --out DIR`") from None
+        if not files:
+            raise BagError(f"{meta}: lists no storage file")
+        candidate = p / files[0]
+        if not candidate.is_file():
+            raise BagError(f"{candidate}: storage file named in metadata.yaml is missing")
+        return candidate
+    mcaps = sorted(p.glob("*.mcap"))
+    if len(mcaps) == 1:
+        return mcaps[0]
+    raise BagError(f"{path}: directory holds no metadata.yaml and {len(mcaps)} .mcap files")
+
+
+class BagReader:
+    """Read the messages of a bag (rosbag2 directory or bare ``.mcap``), in log-time order."""
+
+    def __init__(self, path: str | os.PathLike) -> None:
+        self.path = resolve_bag(path)
+        if self.path.stat().st_size == 0:
+            raise BagError(f"{self.path}: empty file")
+        with open(self.path, "rb") as f:
+            magic = f.read(8)
+        if magic != b"\x89MCAP0\r\n":
+            raise BagError(f"{self.path}: not an MCAP file")
+        self.topics: dict[str, str] = {}
+        self.qos: dict[str, str] = {}
+        from mcap.reader import make_reader
+
+        with open(self.path, "rb") as f:
+            try:
+                summary = make_reader(f).get_summary()
+            except Exception as exc:  # the mcap library raises several types on bad input
+                raise BagError(f"{self.path}: unreadable MCAP summary ({type(exc).__name__}: "
+                               f"{exc}); if the recording was cut short, recover it with "
+                               f"`rail-adhesion reindex {path}`") from None
+        if summary is None:
+            raise BagError(f"{self.path}: MCAP file has no summary (truncated, or its recorder "
+                           f"was killed); recover its messages with `rail-adhesion reindex "
+                           f"{path}`")
+        for channel in summary.channels.values():
+            schema = summary.schemas.get(channel.schema_id)
+            self.topics[channel.topic] = schema.name if schema else ""
+            self.qos[channel.topic] = channel.metadata.get("offered_qos_profiles", "")
+        self.message_counts = (
+            {
+                summary.channels[cid].topic: n
+                for cid, n in summary.statistics.channel_message_counts.items()
+            }
+            if summary.statistics
+            else {}
+        )
+
+    def raw(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
+        """(topic, log_time_ns, CDR bytes) in log-time order."""
+        from mcap.reader import make_reader
+
+        wanted = list(topics) if topics is not None else None
+        with open(self.path, "rb") as f:
+            reader = make_reader(f)
+            for _schema, channel, message in reader.iter_messages(
+                topics=wanted, log_time_order=True
+            ):
+                yield channel.topic, message.log_time, message.data
+
+    def messages(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, object]]:
+        """(topic, log_time_ns, deserialised message) in log-time order."""
+        from rclpy.serialization import deserialize_message
+
+        classes = {name: message_class(t) for name, t in self.topics.items()}
+        for topic, t_ns, data in self.raw(topics):
+            yield topic, t_ns, deserialize_message(data, classes[topic])
+
+
+# -- the scenario travels with the bag ---------------------------------------------------------
+
+RUN_INFO = "rail_adhesion"
+
+
+def scenario_files(scenario) -> dict[str, str]:
+    """The text of a scenario and of the files it names, made self-contained: the scenario's
+    ``vehicle`` (and ``sensors.noise_file``) point at files stored alongside it."""
+    raw = dict(scenario.raw)
+    files = {"vehicle.yaml": Path(scenario.vehicle_path).read_text()}
+    raw["vehicle"] = "vehicle.yaml"
+    sensors = dict(raw.get("sensors") or {})
+    if "noise_file" in sensors:
+        base = Path(scenario.source_path).parent if scenario.source_path else Path.cwd()
+
+        for candidate in (base / sensors["noise_file"], default_config_dir().parent /
+                          sensors["noise_file"], default_config_dir() / sensors["noise_file"]):
+            if candidate.is_file():
+                files["sensors.yaml"] = candidate.read_text()
+                sensors["noise_file"] = "sensors.yaml"
+                raw["sensors"] = sensors
+                break
+    files["scenario.yaml"] = yaml.safe_dump(raw, sort_keys=False)
+    return files
+
+
+def write_run_info(writer: BagWriter, scenario) -> None:
+    """Store the scenario (and its vehicle) in the bag, so a replay has its track database."""
+    files = scenario_files(scenario)
+    writer.add_run_info({"scenario_name": scenario.name,
+                         **{f"file:{name}": text for name, text in files.items()}})
+    writer.commit_run_info()
+
+
+def read_run_info(path: str | os.PathLike) -> dict[str, str]:
+    """The run information stored by :func:`write_run_info` ({} when the bag has none)."""
+    from mcap.reader import make_reader
+
+    mcap_path = resolve_bag(path)
+    with open(mcap_path, "rb") as f:
+        try:
+            for record in make_reader(f).iter_metadata():
+                if record.name == RUN_INFO:
+                    return dict(record.metadata)
+        except Exception as exc:
+            raise BagError(f"{mcap_path}: unreadable metadata ({exc})") from None
+    return {}
+
+
+def extract_scenario(path: str | os.PathLike, directory: str | os.PathLike) -> Path | None:
+    """Write the bag's stored scenario files into ``directory``; the scenario's path, or None
+    if the bag carries no scenario."""
+    info = read_run_info(path)
+    files = {k[5:]: v for k, v in info.items() if k.startswith("file:")}
+    if "scenario.yaml" not in files:
+        return None
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        (out / name).write_text(text)
+    return out / "scenario.yaml"
+
+
+# -- recovery of a bag whose writer did not finish ----------------------------------------------
+
+@dataclass
+class Recovery:
+    """What :func:`recover_bag` read back from a damaged or unfinished MCAP file."""
+
+    source: Path
+    output: Path
+    messages: dict[str, int]
+    first_ns: int | None
+    last_ns: int | None
+    size_bytes: int
+    read_bytes: int  # the file up to the end of the last intact record
+    stopped_by: str  # why reading stopped ("" at a proper end of file)
+    had_summary: bool
+
+    @property
+    def message_count(self) -> int:
+        return sum(self.messages.values())
+
+    @property
+    def lost_bytes(self) -> int:
+        return self.size_bytes - self.read_bytes
+
+    def describe(self) -> str:
+        span = ((self.last_ns - self.first_ns) * 1e-9 if self.first_ns is not None else 0.0)
+        text = (f"recovered {self.message_count} messages ({span:.3f} s of log time) on "
+                f"{len(self.messages)} topics from {self.source}")
+        if self.stopped_by:
+            text += (f"; {self.lost_bytes} of {self.size_bytes} bytes at the end unreadable "
+                     f"({self.stopped_by}) — the unfinished chunk, at most the writer's flush "
+                     "period of log time")
+        return text
+
+
+def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recovery:
+    """Read an MCAP file record by record (mcap's StreamReader, CRCs checked) up to the first
+    damaged or missing record, and write what was intact as a complete bag in ``out_dir``
+    (summary, metadata.yaml; schemas, channel metadata and run information copied).
+
+    Messages of a chunk are kept only if the whole chunk is intact (its CRC matches). Raises
+    :class:`BagError` if the file is not MCAP or holds nothing recoverable.
+    """
+    from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
+    from mcap.stream_reader import StreamReader, breakup_chunk
+
+    src = resolve_bag(source)
+    size = src.stat().st_size
+    if size < 8:
+        raise BagError(f"{src}: empty or too short to be an MCAP file")
+    with open(src, "rb") as f:
+        if f.read(8) != b"\x89MCAP0\r\n":
+            raise BagError(f"{src}: not an MCAP file (nothing to recover)")
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    metadata: list[Metadata] = []
+    messages: list[Message] = []
+    read_bytes, stopped_by, had_summary = 8, "", False
+    with open(src, "rb") as f:
+        reader = StreamReader(f, emit_chunks=True, validate_crcs=True,
+                              record_size_limit=max(size, 1024))
+        records = reader.records
+        while True:
+            try:
+                record = next(records)
+                inner = (breakup_chunk(record, validate_crc=True)
+                         if isinstance(record, Chunk) else [record])
+            except StopIteration:
+                break
+            except Exception as exc:  # truncation, bad CRC, garbage: the damage starts here
+                stopped_by = f"{type(exc).__name__}" + (f": {exc}" if str(exc) else "")
+                break
+            read_bytes = f.tell() if not isinstance(record, Footer) else size
+            for r in inner:
+                if isinstance(r, Schema):
+                    schemas[r.id] = r
+                elif isinstance(r, Channel):
+                    channels[r.id] = r
+                elif isinstance(r, Message):
+                    messages.append(r)
+                elif isinstance(r, Metadata):
+                    metadata.append(r)
+            if isinstance(record, Footer):
+                had_summary = True
+                break
+    if stopped_by:
+        read_bytes = min(read_bytes, size)
+    usable = [m for m in messages if m.channel_id in channels
+              and channels[m.channel_id].schema_id in schemas]
+    if not channels:
+        raise BagError(f"{src}: no intact channel record — nothing recoverable")
+    out = Path(out_dir)
+    counts: dict[str, int] = {}
+    with BagWriter(out) as writer:
+        for channel in channels.values():
+            schema = schemas.get(channel.schema_id)
+            if schema is None:
+                continue
+            writer.add_channel(channel.topic, schema.name, schema.data, dict(channel.metadata))
+            counts[channel.topic] = 0
+        for record in metadata:
+            if record.name == RUN_INFO:
+                writer.add_run_info(dict(record.metadata))
+        for m in sorted(usable, key=lambda m: (m.log_time, m.sequence)):
+            topic = channels[m.channel_id].topic
+            writer.write(topic, m.log_time, m.data)
+            counts[topic] += 1
+        first, last = writer._first_ns, writer._last_ns
+    return Recovery(src, out, counts, first, last, size, read_bytes, stopped_by, had_summary)
+
+
+def bag_is_complete(path: str | os.PathLike) -> bool:
+    """True if the bag has metadata.yaml (directories) and a readable MCAP summary."""
+    p = Path(path)
+    if p.is_dir() and not (p / "metadata.yaml").is_file():
+        return False
+    try:
+        BagReader(p)
+    except BagError:
+        return False
+    return True

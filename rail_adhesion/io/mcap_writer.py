@@ -1,0 +1,371 @@
+"""MCAP writer for many messages at once (the offline engine's recorder).
+
+:class:`mcap.writer.Writer` spends ≈ 4 µs of Python per message (a record object, its field
+packing, the message-index entry, the statistics). A whole simulated run is known in advance,
+so this writer takes the messages as columns — channel ids, log times, CDR blobs — and lays out
+each chunk's message records and message indexes with numpy (fixed 31-byte record headers,
+then the data), leaving one join per chunk. Every other record (header, schemas, channels,
+chunks, chunk indexes, metadata, statistics, summary offsets, footer) is written with the
+mcap library's own record classes, in the layout its Writer produces: chunked, zstd, message
+indexes, repeated schemas and channels in the summary, statistics, summary offsets, summary
+CRC. Schemas and channels are written to the data section ahead of the chunks. Tests read
+the result with the mcap library and with rosbags.
+
+The interface is the part of :class:`mcap.writer.Writer` that :class:`rail_adhesion.io.bag.
+BagWriter` uses, plus :meth:`McapBulkWriter.add_messages`.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+from collections import defaultdict, deque
+from collections.abc import Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from itertools import chain
+from typing import IO
+
+import numpy as np
+import zstandard
+from mcap.data_stream import RecordBuilder
+from mcap.opcode import Opcode
+from mcap.records import (
+    Channel,
+    Chunk,
+    ChunkIndex,
+    DataEnd,
+    Footer,
+    Header,
+    Metadata,
+    MetadataIndex,
+    Schema,
+    Statistics,
+    SummaryOffset,
+)
+
+__all__ = ["McapBulkWriter"]
+
+MAGIC = b"\x89MCAP0\r\n"
+#: Message record header: opcode, record length, channel id, sequence, log time, publish time.
+_MESSAGE_HEADER = np.dtype([("op", "u1"), ("length", "<u8"), ("channel", "<u2"),
+                            ("sequence", "<u4"), ("log", "<u8"), ("publish", "<u8")])
+_HEADER_SIZE = _MESSAGE_HEADER.itemsize  # 31 (packed)
+_COMPRESSIONS = ("zstd", "")
+
+
+def _headers(ch, t, seq, sizes) -> np.ndarray:
+    """Message record headers (opcode, length, channel, sequence, log = publish time)."""
+    head = np.zeros(sizes.size, dtype=_MESSAGE_HEADER)
+    head["op"] = int(Opcode.MESSAGE)
+    head["length"] = sizes + (_HEADER_SIZE - 9)
+    head["channel"] = ch
+    head["sequence"] = seq
+    head["log"] = t
+    head["publish"] = t
+    return head
+
+
+#: zstd level of the chunks: zstd's fast mode (-1), not the mcap library's 3. Measured on a
+#: 10 km run's bag (sensor, position, ground-truth and estimate messages): 103.0 MB against
+#: 101.6 MB (level 3) and 101.3 MB (level 1), for 1.6 µs of compression per sample against 2.6
+#: (level 1) and 3.1 (level 3); uncompressed, the bag is 295 MB.
+ZSTD_LEVEL = -1
+
+
+#: messages of single add_message calls taken into the pending columns at a time
+SINGLES_BATCH = 1024
+
+
+class McapBulkWriter:
+    """Chunked MCAP written from message columns (module docstring)."""
+
+    def __init__(self, stream: IO[bytes], chunk_size: int = 256 * 1024,
+                 compression: str = "zstd", background: bool = False) -> None:
+        """``background``: chunks that fill up while messages come in are compressed and
+        written by one worker thread, in order (zstd and the file write release the GIL):
+        a live recorder does not stall for them; :meth:`flush`, :meth:`finish` and every
+        other record wait for the chunks before them. The file's bytes are the same."""
+        if compression not in _COMPRESSIONS:
+            raise ValueError(f"compression must be one of {_COMPRESSIONS} (got {compression!r})")
+        self._stream = stream
+        self._chunk_size = int(chunk_size)
+        self._compression = compression
+        # one compressor for every chunk, at ZSTD_LEVEL
+        self._zstd = zstandard.ZstdCompressor(level=ZSTD_LEVEL) if compression == "zstd" else None
+        self._schemas: dict[int, Schema] = {}
+        self._channels: dict[int, Channel] = {}
+        self._chunk_indexes: list[ChunkIndex] = []
+        self._metadata_indexes: list[MetadataIndex] = []
+        self._counts: dict[int, int] = defaultdict(int)
+        self._message_count = 0
+        self._start: int | None = None
+        self._end: int | None = None
+        self._pending: list[tuple[np.ndarray, np.ndarray, np.ndarray, list[bytes]]] = []
+        self._n_pending = 0
+        self._singles: tuple[list, list, list, list] = ([], [], [], [])  # add_message's
+        self._offset = 0
+        # background: the worker owns the stream, the offset and the indexes while chunks are
+        # in flight; the caller's thread touches them only after _drain()
+        self._worker = (ThreadPoolExecutor(1, thread_name_prefix="mcap_chunks")
+                        if background else None)
+        self._in_flight: deque[Future] = deque()
+
+    # -- records written as they come -------------------------------------------------------
+    def _write(self, data: bytes) -> None:
+        self._stream.write(data)
+        self._offset += len(data)
+
+    def _write_record(self, record) -> int:
+        builder = RecordBuilder()
+        record.write(builder)
+        data = builder.end()
+        self._write(data)
+        return len(data)
+
+    def start(self, profile: str = "", library: str = "") -> None:
+        self._write(MAGIC)
+        self._write_record(Header(profile=profile, library=library))
+
+    def register_schema(self, name: str, encoding: str, data: bytes) -> int:
+        schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
+        self._schemas[schema.id] = schema
+        self.flush()
+        self._write_record(schema)
+        return schema.id
+
+    def register_channel(self, topic: str, message_encoding: str, schema_id: int,
+                         metadata: dict[str, str] | None = None) -> int:
+        channel = Channel(id=len(self._channels) + 1, topic=topic,
+                          message_encoding=message_encoding, schema_id=schema_id,
+                          metadata=dict(metadata or {}))
+        self._channels[channel.id] = channel
+        self.flush()
+        self._write_record(channel)
+        return channel.id
+
+    def add_metadata(self, name: str, data: dict[str, str]) -> None:
+        self.flush()
+        offset = self._offset
+        length = self._write_record(Metadata(name=name, metadata=dict(data)))
+        self._metadata_indexes.append(MetadataIndex(offset=offset, length=length, name=name))
+
+    # -- messages -----------------------------------------------------------------------------
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
+                    sequence: int = 0) -> None:
+        """One message (the recorder node's case): collected in lists, taken into the pending
+        columns :data:`SINGLES_BATCH` at a time and whenever anything else is written, so a
+        message costs a few list appends."""
+        if publish_time != log_time:
+            raise ValueError("McapBulkWriter writes publish_time = log_time")
+        if channel_id not in self._channels:
+            raise ValueError(f"unregistered channel id(s) [{channel_id}]")
+        if log_time < 0:
+            raise ValueError("log times must be >= 0")
+        ch, t, seq, blobs = self._singles
+        ch.append(channel_id)
+        t.append(log_time)
+        seq.append(sequence)
+        blobs.append(data)
+        if len(blobs) >= SINGLES_BATCH:
+            self._take_singles()
+            if self._n_pending >= 4096:
+                self._write_chunks(final=False)
+
+    def _take_singles(self) -> None:
+        """The messages of :meth:`add_message` so far, into the pending columns, in order."""
+        ch, t, seq, blobs = self._singles
+        if blobs:
+            self._singles = ([], [], [], [])
+            self._pending.append((np.asarray(ch, dtype=np.uint16), np.asarray(t, dtype=np.int64),
+                                  np.asarray(seq, dtype=np.uint32), blobs))
+            self._n_pending += len(blobs)
+
+    def add_messages(self, channel_ids: Sequence[int], log_times: Sequence[int],
+                     blobs: Sequence[bytes], sequences: Sequence[int]) -> None:
+        """Append messages (publish time = log time), in this order, to the data section."""
+        self._take_singles()
+        ch = np.asarray(channel_ids, dtype=np.uint16)
+        t = np.asarray(log_times, dtype=np.int64)
+        seq = np.asarray(sequences, dtype=np.uint32)
+        blobs = list(blobs)
+        if not ch.shape == t.shape == seq.shape == (len(blobs),):
+            raise ValueError("channel_ids, log_times, blobs and sequences need one length")
+        if len(blobs) == 0:
+            return
+        unknown = set(np.unique(ch).tolist()) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if (t < 0).any():
+            raise ValueError("log times must be >= 0")
+        self._pending.append((ch, t, seq, blobs))
+        self._n_pending += len(blobs)
+        if self._n_pending >= 4096:
+            self._write_chunks(final=False)
+
+    def flush(self) -> None:
+        """Write every pending message (as whole chunks) and flush the stream."""
+        self._write_chunks(final=True)
+        self._drain()
+        self._stream.flush()
+
+    def _chunk(self, ch, t, records: bytes, sizes) -> None:
+        """:meth:`_write_chunk` now, or queued for the worker (at most a few in flight)."""
+        if self._worker is None:
+            self._write_chunk(ch, t, records, sizes)
+            return
+        while self._in_flight and (self._in_flight[0].done() or len(self._in_flight) >= 4):
+            self._in_flight.popleft().result()  # raises what the worker raised
+        self._in_flight.append(self._worker.submit(self._write_chunk, ch, t, records, sizes))
+
+    def _drain(self) -> None:
+        """Wait for the chunks in flight (their errors are raised here)."""
+        while self._in_flight:
+            self._in_flight.popleft().result()
+
+    def _write_chunks(self, final: bool) -> None:
+        self._take_singles()
+        if not self._pending:
+            return
+        ch = np.concatenate([p[0] for p in self._pending])
+        t = np.concatenate([p[1] for p in self._pending])
+        seq = np.concatenate([p[2] for p in self._pending])
+        blobs = list(chain.from_iterable(p[3] for p in self._pending))
+        self._pending = []
+        self._n_pending = 0
+        sizes = np.fromiter((len(b) for b in blobs), dtype=np.int64, count=len(blobs))
+        n = len(blobs)
+        for lo, hi in self._chunk_bounds(sizes):
+            if hi == n and not final and int(np.sum(sizes[lo:] + _HEADER_SIZE)) <= (
+                    self._chunk_size):
+                self._pending = [(ch[lo:], t[lo:], seq[lo:], blobs[lo:])]   # keep filling
+                self._n_pending = n - lo
+                return
+            head = _headers(ch[lo:hi], t[lo:hi], seq[lo:hi], sizes[lo:hi]).tobytes()
+            parts = [head[i * _HEADER_SIZE:(i + 1) * _HEADER_SIZE] for i in range(hi - lo)]
+            records = b"".join(chain.from_iterable(zip(parts, blobs[lo:hi], strict=True)))
+            self._chunk(ch[lo:hi], t[lo:hi], records, sizes[lo:hi])
+
+    def _chunk_bounds(self, sizes: np.ndarray) -> list[tuple[int, int]]:
+        """[lo, hi) of each chunk: as mcap.writer.Writer, a chunk closes after the message that
+        takes it past chunk_size."""
+        total = np.cumsum(sizes + _HEADER_SIZE)
+        bounds, lo, n = [], 0, sizes.size
+        while lo < n:
+            base = total[lo - 1] if lo else 0
+            hi = min(int(np.searchsorted(total, base + self._chunk_size, side="right")) + 1, n)
+            bounds.append((lo, hi))
+            lo = hi
+        return bounds
+
+    def add_rows(self, channel_ids: Sequence[int], log_times: Sequence[int],
+                 payloads: Sequence[np.ndarray], first_sequence: int) -> None:
+        """Fixed-size messages in rows: for sample k and channel j (in ``channel_ids`` order)
+        the message (channel_ids[j], log_times[k], payloads[j][k]) with sequence
+        first_sequence + k·len(channel_ids) + j; ``payloads[j]`` is an (n, size_j) uint8
+        array. Writes the same records, in the same order, as :meth:`add_messages` with those
+        messages followed by :meth:`flush`, without a bytes object per message."""
+        self._write_chunks(final=True)
+        t = np.asarray(log_times, dtype=np.int64)
+        n, c = t.size, len(channel_ids)
+        payloads = [np.ascontiguousarray(p, dtype=np.uint8) for p in payloads]
+        if len(payloads) != c or any(p.ndim != 2 or p.shape[0] != n for p in payloads):
+            raise ValueError("payloads need one (n, size) uint8 array per channel")
+        unknown = set(int(i) for i in channel_ids) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if n == 0:
+            return
+        widths = [_HEADER_SIZE + p.shape[1] for p in payloads]
+        rows = np.zeros((n, sum(widths)), dtype=np.uint8)  # one sample's records per row
+        ch = np.tile(np.asarray(channel_ids, dtype=np.uint16), n)
+        tt = np.repeat(t, c)
+        seq = (first_sequence + np.arange(n * c)).astype(np.uint32)
+        sizes = np.tile([p.shape[1] for p in payloads], n).astype(np.int64)
+        head = _headers(ch, tt, seq, sizes).view(np.uint8).reshape(n, c, _HEADER_SIZE)
+        at = 0
+        for j, p in enumerate(payloads):
+            rows[:, at:at + _HEADER_SIZE] = head[:, j]
+            rows[:, at + _HEADER_SIZE:at + widths[j]] = p
+            at += widths[j]
+        flat = rows.reshape(-1)
+        starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
+        for lo, hi in self._chunk_bounds(sizes):
+            self._chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
+                        sizes[lo:hi])
+
+    def _write_chunk(self, ch, t, records: bytes, sizes) -> None:
+        """One chunk of message records (``sizes``: their data lengths) and its indexes."""
+        n = sizes.size
+        offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
+        data = self._zstd.compress(records) if self._zstd is not None else records
+        t_lo, t_hi = int(t.min()), int(t.max())
+        chunk_start = self._offset
+        chunk_length = self._write_record(Chunk(
+            message_start_time=t_lo, message_end_time=t_hi, uncompressed_size=len(records),
+            uncompressed_crc=zlib.crc32(records), compression=self._compression, data=data))
+        index_offsets: dict[int, int] = {}
+        index_start = self._offset
+        pieces = []
+        at = index_start
+        for channel in dict.fromkeys(ch.tolist()):  # first-appearance order, as the library
+            rows = np.flatnonzero(ch == channel)
+            entries = np.empty((rows.size, 2), dtype="<u8")
+            entries[:, 0] = t[rows]
+            entries[:, 1] = offsets[rows]
+            body = struct.pack("<HI", channel, rows.size * 16) + entries.tobytes()
+            piece = struct.pack("<BQ", int(Opcode.MESSAGE_INDEX), len(body)) + body
+            index_offsets[channel] = at
+            at += len(piece)
+            pieces.append(piece)
+            self._counts[channel] += int(rows.size)
+        self._write(b"".join(pieces))
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=t_lo, message_end_time=t_hi, chunk_start_offset=chunk_start,
+            chunk_length=chunk_length, message_index_offsets=index_offsets,
+            message_index_length=at - index_start, compression=self._compression,
+            compressed_size=len(data), uncompressed_size=len(records)))
+        self._message_count += n
+        self._start = t_lo if self._start is None else min(self._start, t_lo)
+        self._end = t_hi if self._end is None else max(self._end, t_hi)
+
+    # -- summary ------------------------------------------------------------------------------
+    def finish(self) -> None:
+        """Pending chunks, the data end, the summary section and the footer."""
+        self.flush()
+        self._write_record(DataEnd(data_section_crc=0))
+        summary_start = self._offset
+        builder = RecordBuilder()
+        offsets: list[SummaryOffset] = []
+
+        def group(opcode, records) -> None:
+            begin = builder.count
+            for r in records:
+                r.write(builder)
+            offsets.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + begin,
+                                         group_length=builder.count - begin))
+
+        group(Opcode.SCHEMA, self._schemas.values())
+        group(Opcode.CHANNEL, self._channels.values())
+        group(Opcode.STATISTICS, [Statistics(
+            message_count=self._message_count, schema_count=len(self._schemas),
+            channel_count=len(self._channels), attachment_count=0,
+            metadata_count=len(self._metadata_indexes), chunk_count=len(self._chunk_indexes),
+            message_start_time=self._start or 0, message_end_time=self._end or 0,
+            channel_message_counts=dict(self._counts))])
+        group(Opcode.CHUNK_INDEX, self._chunk_indexes)
+        group(Opcode.ATTACHMENT_INDEX, [])
+        group(Opcode.METADATA_INDEX, self._metadata_indexes)
+        summary_offset_start = summary_start + builder.count
+        for o in offsets:
+            o.write(builder)
+        summary = builder.end()
+        crc = zlib.crc32(summary)
+        crc = zlib.crc32(struct.pack("<BQQQ", int(Opcode.FOOTER), 8 + 8 + 4, summary_start,
+                                     summary_offset_start), crc)
+        self._write(summary)
+        self._write_record(Footer(summary_start=summary_start,
+                                  summary_offset_start=summary_offset_start, summary_crc=crc))
+        self._write(MAGIC)
+        self._stream.flush()
+        if self._worker is not None:
+            self._worker.shutdown()

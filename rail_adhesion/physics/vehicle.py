@@ -1,0 +1,304 @@
+"""Vehicle and sensor-noise parameters: load, validate, document (domain.md §6).
+
+The paper's parameters are not published (§6.1); the packaged ``config/vehicle.yaml`` holds the
+§6.3 defaults, built on the public set of §6.2, every value with unit and provenance. Loading is
+strict: unknown keys, missing keys and implausible values raise :class:`ConfigError`, whose
+one-line message names the file and the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rail_adhesion.config import Reader, default_config_dir, load_yaml
+from rail_adhesion.physics.contact import SPIN_METHODS, ContactPatch, preset_family
+from rail_adhesion.physics.geometry import ConicalProfile, TabulatedProfile
+
+__all__ = [
+    "SENSOR_NAMES",
+    "SPIN_METHODS",
+    "SensorNoise",
+    "Vehicle",
+    "load_sensor_noise",
+    "load_vehicle",
+    "vehicle_from_dict",
+]
+
+
+# ---------------------------------------------------------------------------------------------
+# Vehicle
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Single wheelset + suspended mass fixed in yaw (§4.1), all SI units.
+
+    Field names follow the symbols of §6.3: m_w, I_w, W, M_s, k_y, c_y, k_x, c_x (per side),
+    b_1, a, r0, λ, δ0, 2b_r, g, h_s, y_fl, k_fl.
+    """
+
+    wheelset_mass_kg: float
+    wheelset_yaw_inertia_kgm2: float
+    axle_load_n: float
+    suspended_mass_kg: float
+    lateral_stiffness_npm: float
+    lateral_damping_nspm: float
+    longitudinal_stiffness_npm: float
+    longitudinal_damping_nspm: float
+    spring_semi_spacing_m: float
+    half_contact_spacing_m: float
+    rolling_radius_m: float
+    conicity: float
+    contact_angle_rad: float
+    profile: ConicalProfile | TabulatedProfile
+    patch: ContactPatch
+    preset_family: str = "paper"
+    spin_method: str = "linear"
+    flange_clearance_m: float = 0.007
+    flange_stiffness_npm: float = 5.0e7
+    load_transfer: bool = False
+    cg_height_m: float = 1.5
+    gravity_mps2: float = 9.81
+    rail_spacing_m: float = 1.50
+    source_path: Path | None = None
+
+    # -- derived (§4.1, §4.3, §6.3) -----------------------------------------------------------
+
+    @property
+    def yaw_stiffness_nmprad(self) -> float:
+        """k_ψ = 2 k_x b_1² [N m/rad] (§4.1)."""
+        return 2.0 * self.longitudinal_stiffness_npm * self.spring_semi_spacing_m**2
+
+    @property
+    def yaw_damping_nmsprad(self) -> float:
+        """c_ψ = 2 c_x b_1² [N m s/rad] (§4.1)."""
+        return 2.0 * self.longitudinal_damping_nspm * self.spring_semi_spacing_m**2
+
+    @property
+    def gravitational_stiffness_npm(self) -> float:
+        """K_gy = Wλ/a with N_L = N_R = W/2; ≈ 2Wλ/a with roll-equilibrium load transfer (§4.3)."""
+        k = self.axle_load_n * self.conicity / self.half_contact_spacing_m
+        return 2.0 * k if self.load_transfer else k
+
+    @property
+    def yaw_gravitational_stiffness_nmprad(self) -> float:
+        """K_gψ = −Wλa [N m/rad], destabilising (§4.3)."""
+        return -self.axle_load_n * self.conicity * self.half_contact_spacing_m
+
+    @property
+    def total_mass_kg(self) -> float:
+        """m_w + M_s [kg]."""
+        return self.wheelset_mass_kg + self.suspended_mass_kg
+
+    @property
+    def wheel_load_n(self) -> float:
+        """Static wheel load Q = W/2 [N]."""
+        return 0.5 * self.axle_load_n
+
+    def with_changes(self, **changes: Any) -> Vehicle:
+        """Copy with fields replaced; a conical profile is rebuilt from r0, λ, δ0, a.
+
+        ``contact_angle_rad=None`` means δ0 = λ.
+        """
+        if "contact_angle_rad" in changes and changes["contact_angle_rad"] is None:
+            changes["contact_angle_rad"] = changes.get("conicity", self.conicity)
+        new = dataclasses.replace(self, **changes)
+        if isinstance(self.profile, ConicalProfile) and "profile" not in changes:
+            new = dataclasses.replace(new, profile=ConicalProfile(
+                new.rolling_radius_m, new.conicity, new.contact_angle_rad,
+                new.half_contact_spacing_m))
+        return new
+
+
+_VEHICLE_SCHEMA: dict[str, tuple[set[str], set[str]]] = {
+    "": ({"wheelset", "suspended_mass", "suspension", "profile", "contact", "flange",
+          "normal_load", "track", "constants"}, set()),
+    "wheelset": ({"mass_kg", "yaw_inertia_kgm2", "axle_load_n", "rolling_radius_m",
+                  "half_contact_spacing_m"}, set()),
+    "suspended_mass": ({"mass_kg"}, set()),
+    "suspension": ({"lateral_stiffness_npm", "lateral_damping_nspm",
+                    "longitudinal_stiffness_npm", "longitudinal_damping_nspm",
+                    "spring_semi_spacing_m"}, set()),
+    "profile": ({"kind", "conicity", "contact_angle_rad"}, {"table"}),
+    "contact": ({"semi_axis_x_m", "semi_axis_y_m", "shear_modulus_pa", "poisson",
+                 "preset_family", "spin_method"}, set()),
+    "flange": ({"clearance_m", "stiffness_npm"}, set()),
+    "normal_load": ({"load_transfer", "cg_height_m"}, set()),
+    "track": ({"rail_spacing_m"}, set()),
+    "constants": ({"gravity_mps2"}, set()),
+}
+
+
+def vehicle_from_dict(
+    d: Any, source: str = "vehicle.yaml", base_dir: str | Path | None = None
+) -> Vehicle:
+    """Build and validate a :class:`Vehicle` from the ``vehicle.yaml`` structure.
+
+    ``base_dir`` resolves a relative ``profile.table`` path (default: the config directory).
+    """
+    rd = Reader(source)
+    sec: dict[str, dict] = {}
+    top = rd.mapping(d, "", *_VEHICLE_SCHEMA[""])
+    for name in sorted(_VEHICLE_SCHEMA[""][0]):
+        sec[name] = rd.mapping(top[name], name, *_VEHICLE_SCHEMA[name])
+
+    ws, sus, prof, con = sec["wheelset"], sec["suspension"], sec["profile"], sec["contact"]
+    g = rd.number(sec["constants"]["gravity_mps2"], "constants.gravity_mps2", gt=0, unit="m/s²")
+    m_w = rd.number(ws["mass_kg"], "wheelset.mass_kg", gt=0, unit="kg")
+    i_w = rd.number(ws["yaw_inertia_kgm2"], "wheelset.yaw_inertia_kgm2", gt=0, unit="kg m²")
+    w = rd.number(ws["axle_load_n"], "wheelset.axle_load_n", gt=0, unit="N")
+    r0 = rd.number(ws["rolling_radius_m"], "wheelset.rolling_radius_m", gt=0, le=1.0, unit="m")
+    a = rd.number(ws["half_contact_spacing_m"], "wheelset.half_contact_spacing_m", gt=0,
+                  le=1.5, unit="m")
+    if w / g <= m_w:
+        raise rd.fail("wheelset.axle_load_n",
+                      f"W/g = {w / g:.0f} kg must exceed the wheelset mass {m_w:g} kg")
+
+    m_s_raw = sec["suspended_mass"]["mass_kg"]
+    m_s = w / g - m_w if m_s_raw is None else rd.number(
+        m_s_raw, "suspended_mass.mass_kg", gt=0, unit="kg")
+
+    k_y = rd.number(sus["lateral_stiffness_npm"], "suspension.lateral_stiffness_npm", gt=0,
+                    unit="N/m")
+    c_y = rd.number(sus["lateral_damping_nspm"], "suspension.lateral_damping_nspm", ge=0,
+                    unit="N s/m")
+    k_x = rd.number(sus["longitudinal_stiffness_npm"], "suspension.longitudinal_stiffness_npm",
+                    gt=0, unit="N/m")
+    c_x = rd.number(sus["longitudinal_damping_nspm"], "suspension.longitudinal_damping_nspm",
+                    ge=0, unit="N s/m")
+    b_1 = rd.number(sus["spring_semi_spacing_m"], "suspension.spring_semi_spacing_m", gt=0,
+                    le=3.0, unit="m")
+
+    kind = rd.string(prof["kind"], "profile.kind", ("conical", "table"))
+    lam_raw, delta_raw = prof["conicity"], prof["contact_angle_rad"]
+    if kind == "conical":
+        if "table" in prof:
+            raise rd.fail("profile.table", "only used with kind: table")
+        lam = rd.number(lam_raw, "profile.conicity", gt=0, le=0.5)
+        delta0 = lam if delta_raw is None else rd.number(
+            delta_raw, "profile.contact_angle_rad", ge=0, le=0.5, unit="rad")
+        profile: ConicalProfile | TabulatedProfile = ConicalProfile(r0, lam, delta0, a)
+    else:
+        if "table" not in prof:
+            raise rd.fail("profile.table", "missing required key (kind: table)")
+        tpath = Path(rd.string(prof["table"], "profile.table"))
+        if not tpath.is_absolute():
+            tpath = Path(base_dir if base_dir is not None else default_config_dir()) / tpath
+        try:
+            profile = TabulatedProfile.from_file(tpath, half_spacing_m=a, nominal_radius_m=r0)
+        except (OSError, ValueError) as exc:
+            raise rd.fail("profile.table", f"cannot load {tpath}: {exc}") from None
+        lam = profile.equivalent_conicity() if lam_raw is None else rd.number(
+            lam_raw, "profile.conicity", gt=0, le=0.5)
+        if not 0 < lam <= 0.5:
+            raise rd.fail("profile.table", f"equivalent conicity {lam:.3g} outside (0, 0.5]")
+        if delta_raw is None:
+            g0 = profile.evaluate(0.0)
+            delta0 = 0.5 * (g0.angle_left_rad + g0.angle_right_rad)
+        else:
+            delta0 = rd.number(delta_raw, "profile.contact_angle_rad", ge=0, le=0.5, unit="rad")
+
+    a_e = rd.number(con["semi_axis_x_m"], "contact.semi_axis_x_m", gt=0, le=0.05, unit="m")
+    b_e = rd.number(con["semi_axis_y_m"], "contact.semi_axis_y_m", gt=0, le=0.05, unit="m")
+    if not 0.1 <= a_e / b_e <= 10.0:
+        raise rd.fail("contact.semi_axis_x_m",
+                      f"a_e/b_e = {a_e / b_e:.3g} outside the Kalker table range [0.1, 10]")
+    shear = rd.number(con["shear_modulus_pa"], "contact.shear_modulus_pa", gt=0, unit="Pa")
+    nu = rd.number(con["poisson"], "contact.poisson", ge=0, le=0.5)
+    family = rd.string(con["preset_family"], "contact.preset_family")
+    try:
+        preset_family(family)
+    except (ValueError, KeyError):
+        raise rd.fail("contact.preset_family", f"unknown preset family {family!r}") from None
+    spin = rd.string(con["spin_method"], "contact.spin_method", SPIN_METHODS)
+    try:
+        patch = ContactPatch(a_e, b_e, shear, nu)
+    except ValueError as exc:
+        raise rd.fail("contact", str(exc)) from None
+
+    fl = sec["flange"]
+    y_fl = rd.number(fl["clearance_m"], "flange.clearance_m", gt=0, le=0.05, unit="m")
+    k_fl = rd.number(fl["stiffness_npm"], "flange.stiffness_npm", gt=0, unit="N/m")
+    nl = sec["normal_load"]
+    transfer = rd.boolean(nl["load_transfer"], "normal_load.load_transfer")
+    h_s = rd.number(nl["cg_height_m"], "normal_load.cg_height_m", gt=0, le=5.0, unit="m")
+    rail = rd.number(sec["track"]["rail_spacing_m"], "track.rail_spacing_m", gt=0.5, le=2.0,
+                     unit="m")
+
+    return Vehicle(
+        wheelset_mass_kg=m_w, wheelset_yaw_inertia_kgm2=i_w, axle_load_n=w,
+        suspended_mass_kg=m_s, lateral_stiffness_npm=k_y, lateral_damping_nspm=c_y,
+        longitudinal_stiffness_npm=k_x, longitudinal_damping_nspm=c_x,
+        spring_semi_spacing_m=b_1, half_contact_spacing_m=a, rolling_radius_m=r0,
+        conicity=float(lam), contact_angle_rad=float(delta0), profile=profile, patch=patch,
+        preset_family=family, spin_method=spin, flange_clearance_m=y_fl,
+        flange_stiffness_npm=k_fl, load_transfer=transfer, cg_height_m=h_s, gravity_mps2=g,
+        rail_spacing_m=rail,
+    )
+
+
+def load_vehicle(path: str | Path | None = None) -> Vehicle:
+    """Load a vehicle file (``None`` → the packaged ``config/vehicle.yaml``)."""
+    path = Path(path) if path is not None else default_config_dir() / "vehicle.yaml"
+    data = load_yaml(path)
+    vehicle = vehicle_from_dict(data, source=path.name, base_dir=path.parent)
+    return dataclasses.replace(vehicle, source_path=path)
+
+
+# ---------------------------------------------------------------------------------------------
+# Sensor noise (config/sensors.yaml)
+
+#: Sensors of §7.3 and their units; every one must appear in sensors.yaml.
+SENSOR_NAMES: dict[str, str] = {
+    "wheelset_gyro": "rad/s",
+    "wheelset_accelerometer": "m/s^2",
+    "bogie_gyro": "rad/s",
+    "bogie_accelerometer": "m/s^2",
+    "suspension_lateral_deflection": "m",
+    "suspension_yaw_deflection": "rad",
+    "odometry_chainage": "m",
+    "odometry_speed": "m/s",
+}
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Base noise of one sensor: white noise std per sample at ``reference_rate_hz`` and the
+    std of a constant per-run bias, both in ``unit``."""
+
+    name: str
+    unit: str
+    white_std: float
+    bias_std: float
+    reference_rate_hz: float
+
+    def white_std_at(self, rate_hz: float) -> float:
+        """Per-sample white std at another rate, keeping the noise density: ∝ sqrt(rate)."""
+        return self.white_std * math.sqrt(rate_hz / self.reference_rate_hz)
+
+
+def load_sensor_noise(path: str | Path | None = None) -> dict[str, SensorNoise]:
+    """Load ``sensors.yaml`` (``None`` → the packaged one); returns {sensor name: SensorNoise}."""
+    path = Path(path) if path is not None else default_config_dir() / "sensors.yaml"
+    rd = Reader(path.name)
+    top = rd.mapping(load_yaml(path), "", {"reference_rate_hz", "sensors"}, set())
+    rate = rd.number(top["reference_rate_hz"], "reference_rate_hz", gt=0, unit="Hz")
+    sensors = rd.mapping(top["sensors"], "sensors", set(SENSOR_NAMES), set())
+    out = {}
+    for name, unit in SENSOR_NAMES.items():
+        key = f"sensors.{name}"
+        s = rd.mapping(sensors[name], key, {"unit", "white_std", "bias_std"}, set())
+        got = rd.string(s["unit"], f"{key}.unit")
+        if got != unit:
+            raise rd.fail(f"{key}.unit", f"must be {unit!r} (got {got!r})")
+        out[name] = SensorNoise(
+            name=name, unit=unit,
+            white_std=rd.number(s["white_std"], f"{key}.white_std", ge=0, unit=unit),
+            bias_std=rd.number(s["bias_std"], f"{key}.bias_std", ge=0, unit=unit),
+            reference_rate_hz=rate,
+        )
+    return out

@@ -1,0 +1,177 @@
+"""Write a run's values to a bag as the pipeline's messages (offline engine's recorder).
+
+The fixed-layout topics (sensors, position, ground truth, creep-force estimates) are encoded in
+batch with :mod:`rail_adhesion.io.cdr` from the run's arrays, using the messages that
+:mod:`rail_adhesion.io.messages` builds — the nodes' conversions — as templates, so the offline
+bag decodes to the same message contents as the ROS engine's. The few adhesion states and events
+go through rclpy one by one. Messages are written in the same order as before: per sample the
+wheelset IMU, suspended-mass IMU, deflection, position and ground truth.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from rail_adhesion.detection.detector import AdhesionEvent
+from rail_adhesion.io import cdr, topics
+from rail_adhesion.io import messages as rm
+from rail_adhesion.io.bag import BagWriter, write_run_info
+from rail_adhesion.pipeline.engine import (
+    EstimateRecord,
+    PipelineRun,
+    SimulationRun,
+    sample_stamps_ns,
+)
+
+
+def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
+                     ) -> dict[str, list[bytes]]:
+    """CDR of every sample's sensor, position and ground-truth message, per topic."""
+    return {topic: cdr.split_blobs(rows)
+            for topic, rows in simulation_rows(run, stamps_ns).items()}
+
+
+def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
+                    lo: int = 0, hi: int | None = None, with_truth: bool = True
+                    ) -> dict[str, np.ndarray]:
+    """:func:`simulation_blobs` as one (m, size) uint8 array per topic (a message per row),
+    for samples ``lo``..``hi``-1 (default: all); without the ground truth if not ``with_truth``.
+    The simulator node publishes these rows too."""
+    var = run.sensor_variances
+    track = run.scenario.track
+    t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
+    hi = len(t_ns) if hi is None else hi
+    n = hi - lo
+    r = {k: v[lo:hi] for k, v in run.readings.items()}
+    stamp = cdr.stamp_columns(t_ns[lo:hi])
+    out = {}
+    for topic, frame, gyro, accel in (
+            (topics.WHEELSET_IMU, rm.FRAME_WHEELSET, "wheelset_gyro", "wheelset_accelerometer"),
+            (topics.BOGIE_IMU, rm.FRAME_BOGIE, "bogie_gyro", "bogie_accelerometer")):
+        template = rm.imu_message(0, frame, 0.0, 0.0, var[gyro], var[accel])
+        out[topic.name] = cdr.encode_rows(template, {
+            **stamp, "angular_velocity.z": r[gyro], "linear_acceleration.y": r[accel]}, n)
+    template = rm.deflection_message(0, 0.0, 0.0, var["suspension_lateral_deflection"],
+                                     var["suspension_yaw_deflection"])
+    out[topics.SUSPENSION.name] = cdr.encode_rows(template, {
+        **stamp, "lateral_m": r["suspension_lateral_deflection"],
+        "yaw_rad": r["suspension_yaw_deflection"]}, n)
+    x = np.asarray(r["odometry_chainage"], dtype=float)
+    lat, lon, heading, kappa, cant = rm.position_track_values(x, track)
+    template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
+                                   var["odometry_speed"])
+    out[topics.POSITION.name] = cdr.encode_rows(template, {
+        **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
+        "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": kappa,
+        "cant_rad": cant}, n)
+    if not with_truth:
+        return out
+    truth = run.truth
+    columns = {**stamp, **{f: getattr(truth, c)[lo:hi] for f, c in rm.TRUTH_FIELDS.items()}}
+    for side in ("left", "right"):
+        for f, c in rm.WHEEL_FIELDS.items():
+            columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))[lo:hi]
+    template = rm.truth_message(0, truth.sample(lo)) if n > 0 else None
+    out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n > 0
+                                      else np.zeros((0, 0), dtype=np.uint8))
+    return out
+
+
+#: samples encoded and written at a time: the rows of a block (≈ 1.1 kB a sample) stay small
+#: enough to be reused from the heap instead of mapped fresh (cold memory doubled the cost)
+WRITE_BLOCK_SAMPLES = 8192
+
+
+def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
+    """Sensor topics, position and ground truth of every sample; returns the message count."""
+    for topic in topics.SIMULATOR_TOPICS:
+        bag.add_topic(topic)
+    t_ns = sample_stamps_ns(run)
+    names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
+             topics.POSITION.name, topics.GROUND_TRUTH.name]
+    for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
+        hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
+        rows = simulation_rows(run, t_ns, lo, hi)
+        bag.write_rows(names, t_ns[lo:hi], [rows[name] for name in names])
+    return len(names) * len(t_ns)
+
+
+def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.ndarray]]:
+    """CDR of the CreepForceEstimate messages (``ros_messages.estimate_message`` contents),
+    encoded per distinct ``last_sensor`` (the only field of variable length): (indexes of the
+    estimates, their messages as (m, size) uint8 rows) per sensor name."""
+    n = len(estimates)
+    if n == 0:
+        return []
+    t_ns = estimates.t_ns
+    nis = np.where(np.isfinite(estimates.nis), estimates.nis, 0.0)
+    columns = {
+        **cdr.stamp_columns(t_ns), "chainage_m": estimates.chainage_m,
+        "lateral_force_n": estimates.lateral_force_n, "yaw_moment_nm": estimates.yaw_moment_nm,
+        "covariance": estimates.force_covariance.reshape(n, 4),
+        "creepage_y": estimates.creepage_lateral,
+        "creepage_x_left": estimates.creepage_longitudinal_left,
+        "state": estimates.state, "state_variance": estimates.state_variance,
+        "nis": nis, "nis_dof": estimates.nis_dof.astype(np.uint32),
+        "response_log_likelihood": estimates.response_log_likelihood,
+        "response_nis": estimates.response_nis,
+    }
+    sensors = estimates.sensor
+    names = list(dict.fromkeys(sensors))
+    groups = []
+    for name in names:
+        rows = (np.arange(n) if len(names) == 1
+                else np.flatnonzero(np.array(sensors, dtype=object) == name))
+        template = rm.estimate_message(estimates.estimate_at(int(rows[0])), int(t_ns[rows[0]]))
+        part = {k: np.asarray(v) if len(names) == 1 else np.asarray(v)[rows]
+                for k, v in columns.items()}
+        groups.append((rows, cdr.encode_rows(template, part, rows.size)))
+    return groups
+
+
+def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
+    """CDR of each CreepForceEstimate message, in the record's order."""
+    blobs: list[bytes] = [b""] * len(estimates)
+    for rows, encoded in _estimate_groups(estimates):
+        for i, blob in zip(rows.tolist(), cdr.split_blobs(encoded), strict=True):
+            blobs[i] = blob
+    return blobs
+
+
+def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list) -> int:
+    """Creep-force estimates, adhesion states and events, as the estimator and detector
+    nodes publish them (ROS engine) — the same conversions, so the same messages."""
+
+    for topic in topics.ESTIMATE_TOPICS:
+        bag.add_topic(topic)
+    groups = _estimate_groups(estimates)
+    if len(groups) == 1:  # one sensor name (the batch path): fixed-size rows
+        bag.write_rows([topics.CREEP_FORCES.name], estimates.t_ns.tolist(), [groups[0][1]])
+    else:
+        bag.write_many(topics.CREEP_FORCES.name, estimates.t_ns.tolist(),
+                       estimate_blobs(estimates))
+    for d in detections:
+        if isinstance(d, AdhesionEvent):
+            msg = rm.adhesion_event_message(d)
+            bag.write_message(topics.ADHESION_EVENTS.name, rm.stamp_ns(msg.header), msg)
+        else:
+            msg = rm.adhesion_state_message(d)
+            bag.write_message(topics.ADHESION_STATE.name, rm.stamp_ns(msg.header), msg)
+    return len(estimates) + len(detections)
+
+
+def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
+    with BagWriter(out_dir, bulk=True) as bag:
+        write_simulation(bag, run)
+    return Path(out_dir)
+
+
+def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
+    """The offline engine's bag: the topics the ROS engine's recorder writes."""
+    with BagWriter(out_dir, bulk=True) as bag:
+        write_run_info(bag, result.simulation.scenario)
+        write_simulation(bag, result.simulation)
+        write_detections(bag, result.estimates, result.detections)
+    return Path(out_dir)

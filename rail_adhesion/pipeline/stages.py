@@ -1,0 +1,381 @@
+"""Message-level stages shared by the offline engine and the ROS nodes (no ROS imports).
+
+A stage receives the contents of one message at a time — what a node's subscription callback
+gets — and calls the core. The ROS estimator node and the offline engine feed the same stage
+in the same order, so they produce the same numbers.
+
+Order within one time stamp (also the reorder buffer's tie-break): position first (it carries
+the chainage and speed the track database is read at), then the wheelset IMU, the suspended-mass
+IMU and the suspension deflection.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import heapq
+import itertools
+import math
+from collections.abc import Iterator
+from typing import NamedTuple
+
+import numpy as np
+
+from rail_adhesion.detection.detector import Detector
+from rail_adhesion.estimation.estimator import (
+    CreepForceEstimate,
+    CreepForceEstimator,
+    EstimatorConfig,
+)
+from rail_adhesion.estimation.faults import CLEAN, FaultConfig, SensorGuard
+from rail_adhesion.estimation.model import SENSOR_BLOCKS
+
+POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
+KIND_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bogie_imu",
+              DEFLECTION: "deflection"}
+
+
+class SensorMessage(NamedTuple):
+    """The contents of one sensor message: its kind, stamp and readings (SI units)."""
+
+    kind: int
+    t_ns: int
+    a: float  # position: chainage [m]; IMU: yaw rate [rad/s]; deflection: lateral [m]
+    b: float  # position: speed [m/s]; IMU: lateral specific force [m/s²]; deflection: yaw [rad]
+
+
+class EstimatorStage:
+    """Feeds sensor messages to the :class:`CreepForceEstimator` (§7), behind a
+    :class:`~rail_adhesion.estimation.faults.SensorGuard`.
+
+    The filter starts at the first position message (it needs chainage and speed to look the
+    track up). Returns an estimate after every applied IMU or deflection message, None for
+    position messages and for messages that could not be applied (counted).
+
+    The guard drops faulty readings (non-finite, out of range, duplicate or out-of-order
+    stamps, stuck sensors) and restarts the filter on a time jump (``restarts``); while the
+    odometry is in a gap the chainage is dead-reckoned from the last speed. An estimate with a
+    non-finite force, covariance or state is never returned (``nonfinite_outputs``); creepages,
+    undefined below the filter's ``min_speed_mps``, come out as 0 there (no excitation). A clean
+    stream goes through unchanged.
+    """
+
+    def __init__(self, vehicle, track, config: EstimatorConfig | None = None,
+                 rate_hz: float | None = None, faults: FaultConfig | None = None) -> None:
+        rates = None
+        if rate_hz is not None:
+
+            rates = {name: float(rate_hz) for name in SENSOR_BLOCKS if name != "lateral_pseudo"}
+        self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
+        self.guard = SensorGuard(faults)
+        self.enabled = set(self.estimator.sensors)
+        self._clean = self.estimator.clean_stamp_applies
+        self.chainage_m = math.nan
+        self.speed_mps = math.nan
+        self._position_ns = 0
+        self.received = dict.fromkeys(KIND_NAMES, 0)
+        self.applied = dict.fromkeys(KIND_NAMES, 0)
+        self.rejected = dict.fromkeys(KIND_NAMES, 0)
+        self.restarts = 0
+        self.nonfinite_outputs = 0
+        self.errors = 0  # filter exceptions on a reading (the reading is dropped, counted)
+        self.last_error = ""
+
+    def prepare(self, speed_mps: float) -> None:
+        """Compute ahead what the first sample would (the discretisation at the sensor rate,
+        the response bank's models at ``speed_mps``): caches only, no filter state changes —
+        so that a live stream's first samples are not late."""
+        self.estimator.prepare(speed_mps)
+
+    def _readings(self, message: SensorMessage, valid=(True, True)) -> dict[str, float]:
+        if message.kind == WHEELSET_IMU:
+            names = ("wheelset_gyro", "wheelset_accelerometer")
+            values = (message.a, message.b)
+        elif message.kind == BOGIE_IMU:
+            names, values, valid = ("bogie_accelerometer",), (message.b,), valid[1:]
+        else:
+            names = ("suspension_lateral_deflection", "suspension_yaw_deflection")
+            values = (message.a, message.b)
+        return {n: v for n, v, ok in zip(names, values, valid, strict=True)
+                if ok and n in self.enabled}
+
+    def reset(self) -> None:
+        """Restart the stream: filter back to its initial state, position unknown."""
+        self.estimator.reset()
+        self.chainage_m = math.nan
+        self.speed_mps = math.nan
+        self.restarts += 1
+
+    def feed(self, message: SensorMessage) -> CreepForceEstimate | None:
+        """One message; the estimate after it (see :meth:`feed_group`)."""
+        return self.feed_group((message,))
+
+    def feed_group(self, messages) -> CreepForceEstimate | None:
+        """All messages of one time stamp, in order; the estimate after the last of them.
+
+        The guard checks each message; the readings it lets through go to the filter
+        together (:meth:`CreepForceEstimator.process_stamp`: the numbers of applying them
+        message by message, one output). A restart, a position message or a change of the
+        chainage they are taken at applies what was collected before it first. A clean
+        stamp — the four topics in canonical order, every message passed as it is — goes to
+        the filter as one compiled call (:meth:`CreepForceEstimator.process_clean_stamp`)."""
+        if (len(messages) == 4 and all(m.kind == k for k, m in enumerate(messages))
+                and all(m.t_ns == messages[0].t_ns for m in messages)):
+            return self.feed_stamp(messages[0].t_ns, [(m.a, m.b) for m in messages])
+        return self._feed(messages, [])
+
+    def feed_stamp(self, t_ns: int, readings) -> CreepForceEstimate | None:
+        """:meth:`feed_group` of one stamp's four messages in canonical order (POSITION …
+        DEFLECTION), given as their (a, b) readings."""
+        verdicts = []
+        if self._clean:
+            check = self.guard.check
+            for kind, (a, b) in enumerate(readings):
+                verdict = check(kind, t_ns, a, b)
+                verdicts.append(verdict)
+                if verdict is not CLEAN:
+                    break
+            else:
+                return self._feed_clean(t_ns, *readings)
+        return self._feed([SensorMessage(kind, t_ns, a, b)
+                           for kind, (a, b) in enumerate(readings)], verdicts)
+
+    def _feed_clean(self, t_ns: int, position, wheelset, bogie, deflection
+                    ) -> CreepForceEstimate | None:
+        """A clean stamp (:meth:`feed_group`): what :meth:`_feed` does with it, in one call."""
+        for kind in KIND_NAMES:
+            self.received[kind] += 1
+        self.chainage_m, self.speed_mps = position
+        self._position_ns = t_ns
+        self.applied[POSITION] += 1
+        try:
+            estimate, finite = self.estimator.process_clean_stamp(
+                t_ns * 1e-9, *position, (*wheelset, bogie[1], *deflection))
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            return self._failed(exc)
+        if estimate is None:
+            return None
+        estimate = self._finite(estimate, checked=finite)
+        if estimate is not None:
+            for kind in (WHEELSET_IMU, BOGIE_IMU, DEFLECTION):
+                self.applied[kind] += 1
+        return estimate
+
+    def _feed(self, messages, verdicts) -> CreepForceEstimate | None:
+        """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
+        first messages, already asked for."""
+        estimate = None
+        stamp: list[tuple[int, dict[str, float]]] = []  # (kind, readings) to apply together
+        at = (math.nan, math.nan, 0)  # the chainage, speed and stamp they are taken at
+        for i, message in enumerate(messages):
+            kind = message.kind
+            self.received[kind] += 1
+            verdict = (verdicts[i] if i < len(verdicts)
+                       else self.guard.check(kind, message.t_ns, message.a, message.b))
+            if verdict.restart:
+                estimate = self._apply(stamp, *at) or estimate
+                self.reset()
+            if not verdict.accept:
+                self.rejected[kind] += 1
+                continue
+            if kind == POSITION:
+                estimate = self._apply(stamp, *at) or estimate
+                self.chainage_m, self.speed_mps = message.a, message.b
+                self._position_ns = message.t_ns
+                self.applied[POSITION] += 1
+                continue
+            if math.isnan(self.chainage_m):
+                continue  # no position yet: the track inputs are unknown
+            readings = self._readings(message, verdict.valid)
+            if not readings:
+                if verdict.faults:
+                    self.rejected[kind] += 1
+                continue
+            chainage_m = self.chainage_m
+            if self.guard.position_stale(message.t_ns) is not None:
+                # odometry in a gap: dead-reckon from the last speed (clean streams never get
+                # here)
+                chainage_m += self.speed_mps * (message.t_ns - self._position_ns) * 1e-9
+            where = (chainage_m, self.speed_mps, message.t_ns)
+            if stamp and where != at:
+                estimate = self._apply(stamp, *at) or estimate
+            at = where
+            stamp.append((kind, readings))
+        return self._apply(stamp, *at) or estimate
+
+    def _apply(self, stamp: list, chainage_m: float, speed_mps: float, t_ns: int
+               ) -> CreepForceEstimate | None:
+        """Give the collected readings of one stamp to the filter (and empty ``stamp``)."""
+        if not stamp:
+            return None
+        kinds = [kind for kind, _ in stamp]
+        messages = [readings for _, readings in stamp]
+        stamp.clear()
+        try:
+            estimate = self.estimator.process_stamp(messages, t_ns * 1e-9, chainage_m,
+                                                    speed_mps)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            return self._failed(exc)
+        if estimate is None:
+            return None
+        estimate = self._finite(estimate)
+        if estimate is not None:
+            for kind in kinds:
+                self.applied[kind] += 1
+        return estimate
+
+    def _failed(self, exc: Exception) -> None:
+        """A reading the filter could not use: drop the stamp's readings and restart cleanly,
+        never crash (counted)."""
+        self.errors += 1
+        self.last_error = f"{type(exc).__name__}: {exc}"
+        self.reset()
+
+    def _finite(self, e: CreepForceEstimate, checked: bool = False
+                ) -> CreepForceEstimate | None:
+        """The estimate if every published number is finite (creepages: 0 where undefined),
+        else None; a non-finite filter state is restarted. ``checked``: chainage, forces,
+        covariance, state and variances are known to be finite."""
+        core = (e.chainage_m, e.lateral_force_n, e.yaw_moment_nm)
+        if not checked and not (
+                all(math.isfinite(v) for v in core) and np.isfinite(e.force_covariance).all()
+                and np.isfinite(e.state).all() and np.isfinite(e.state_variance).all()):
+            self.nonfinite_outputs += 1
+            self.reset()
+            return None
+        if math.isfinite(e.creepage_lateral) and math.isfinite(e.creepage_longitudinal_left):
+            return e
+        return dataclasses.replace(
+            e, creepage_lateral=e.creepage_lateral if math.isfinite(e.creepage_lateral) else 0.0,
+            creepage_longitudinal_left=(e.creepage_longitudinal_left
+                                        if math.isfinite(e.creepage_longitudinal_left) else 0.0))
+
+
+def stamp_groups(messages) -> Iterator[list[SensorMessage]]:
+    """Group a time-ordered message stream into lists of equal stamp."""
+    group: list[SensorMessage] = []
+    for message in messages:
+        if group and message.t_ns != group[0].t_ns:
+            yield group
+            group = []
+        group.append(message)
+    if group:
+        yield group
+
+
+class ReorderBuffer:
+    """Releases messages in (stamp, kind) order: topics arrive independently, the filter must
+    see them in time order.
+
+    A stamp is released as soon as every kind in ``complete_kinds`` has arrived for it and all
+    older stamps are out (each topic is delivered in order, so nothing older can still come),
+    and otherwise once it is older than the newest stamp by ``window_ns`` (a sensor that has
+    dropped out delays the others by at most the window).
+
+    The usual stream — one stamp at a time, its messages in any order — is held in a plain
+    list until complete; a message of another stamp before that moves it to the heap.
+    """
+
+    def __init__(self, window_ns: int, complete_kinds=None) -> None:
+        self.window_ns = int(window_ns)
+        self.complete_kinds = frozenset(complete_kinds) if complete_kinds else None
+        self._heap: list[tuple[int, int, int, SensorMessage]] = []
+        self._kinds: dict[int, set[int]] = {}
+        self._counter = itertools.count()
+        self._current: list[SensorMessage] = []  # the one stamp held, while the heap is empty
+        self._fast = self.complete_kinds is not None and self.window_ns > 0
+        self._newest = -(2**63)
+        self.released_until = -(2**63)
+        self.late = 0
+
+    def push(self, message: SensorMessage) -> list[SensorMessage]:
+        """Add a message; the messages that are now due, in order."""
+        t_ns = message.t_ns
+        if t_ns < self.released_until:
+            self.late += 1  # older than what was already released: would go back in time
+            return []
+        if self._fast and not self._heap:
+            current = self._current
+            if not current or current[0].t_ns == t_ns:
+                current.append(message)
+                if t_ns > self._newest:
+                    self._newest = t_ns
+                if (len(current) >= len(self.complete_kinds)
+                        and {m.kind for m in current} >= self.complete_kinds):
+                    # complete, nothing older held: released (the window releases nothing,
+                    # the stamp being the newest)
+                    self._current = []
+                    self.released_until = t_ns
+                    return sorted(current, key=_kind)  # stable: arrival order within a kind
+                return []
+            self._spill()
+        self._hold(message)
+        self._newest = max(self._newest, t_ns)
+        out = []
+        if self.complete_kinds is not None:
+            while self._heap and self._kinds[self._heap[0][0]] >= self.complete_kinds:
+                out += self._release(self._heap[0][0])
+        out += self._release(self._newest - self.window_ns)
+        return out
+
+    def _hold(self, message: SensorMessage) -> None:
+        """Into the heap, with its kind noted for its stamp."""
+        heapq.heappush(self._heap, (message.t_ns, message.kind, next(self._counter), message))
+        self._kinds.setdefault(message.t_ns, set()).add(message.kind)
+
+    def _spill(self) -> None:
+        """Move the held stamp to the heap (they arrived before anything in it)."""
+        for message in self._current:
+            self._hold(message)
+        self._current = []
+
+    def flush(self) -> list[SensorMessage]:
+        self._spill()
+        return self._release(2**63 - 1)
+
+    def restart(self) -> list[SensorMessage]:
+        """Release everything held, then accept any stamp again (after a backward time jump,
+        e.g. a bag loop: without this every later message would count as late)."""
+        out = self.flush()
+        self._newest = -(2**63)
+        self.released_until = -(2**63)
+        return out
+
+    def _release(self, until_ns: int) -> list[SensorMessage]:
+        heap = self._heap
+        out = []
+        while heap and heap[0][0] <= until_ns:
+            t_ns, _, _, message = heapq.heappop(heap)
+            self.released_until = t_ns
+            if not heap or heap[0][0] != t_ns:
+                self._kinds.pop(t_ns, None)
+            out.append(message)
+        return out
+
+    def __len__(self) -> int:
+        return len(self._heap) + len(self._current)
+
+
+def _kind(message: SensorMessage) -> int:
+    return message.kind
+
+
+class DetectorStage:
+    """Feeds creep-force estimates to the :class:`~rail_adhesion.detection.detector.Detector`
+    (§8)."""
+
+    def __init__(self, vehicle, track, config=None) -> None:
+
+        self.detector = Detector(vehicle, track, config)
+        self.received = 0
+
+    def feed(self, t_s: float, chainage_m: float, lateral_force_n: float, yaw_moment_nm: float,
+             creepage_y: float, creepage_x_left: float, covariance=None,
+             response_log_likelihood=None, response_nis=None) -> list:
+        self.received += 1
+        return self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
+                                    creepage_y, creepage_x_left, covariance,
+                                    response_log_likelihood=response_log_likelihood,
+                                    response_nis=response_nis)
+
+    def finish(self) -> list:
+        return self.detector.finish()

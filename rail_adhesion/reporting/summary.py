@@ -1,0 +1,55 @@
+"""A short text summary of a recorded run: what is in the bag, the events, the estimate error."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from rail_adhesion.io.bag import BagReader
+
+CONDITION_NAMES = {0: "DRY", 1: "WET", 2: "LOW", 3: "VERY_LOW", 255: "UNKNOWN"}
+STATUS_NAMES = {0: "OPEN", 1: "UPDATE", 2: "CLOSED"}
+
+
+def final_events(reader: BagReader) -> list:
+    """The last message of every event id (its final extent and condition)."""
+    last = {}
+    for _, _, msg in reader.messages(["/adhesion/events"]):
+        last[msg.event_id] = msg
+    return [last[k] for k in sorted(last)]
+
+
+def print_summary(path: str | Path) -> None:
+    reader = BagReader(path)
+    counts = reader.message_counts
+    print(f"bag {path}: " + ", ".join(f"{t} {n}" for t, n in sorted(counts.items())))
+    if "/adhesion/events" in reader.topics:
+        events = final_events(reader)
+        print(f"low-adhesion events: {len(events)}")
+        for e in events:
+            where = ("" if math.isnan(e.latitude_deg)
+                     else f"  at {e.latitude_deg:.6f}, {e.longitude_deg:.6f}")
+            print(f"  #{e.event_id} {CONDITION_NAMES.get(e.condition, e.condition):8s} "
+                  f"{e.start_chainage_m:7.1f}-{e.end_chainage_m:7.1f} m  confidence "
+                  f"{e.confidence:.2f}  {STATUS_NAMES.get(e.status, e.status)}{where}")
+    if "/sim/ground_truth" in reader.topics and "/adhesion/creep_forces" in reader.topics:
+        truth = {t: (m.lateral_force_n, m.yaw_moment_nm, m.segment, m.flange_force_n)
+                 for _, t, m in reader.messages(["/sim/ground_truth"])}
+        err = []
+        for _, t, m in reader.messages(["/adhesion/creep_forces"]):
+            if t in truth:
+                f, mz, seg, fl = truth[t]
+                err.append((m.lateral_force_n - f, m.yaw_moment_nm - mz, seg, fl != 0.0))
+        if err:
+            e = np.array(err, dtype=float)
+            ok = e[:, 3] == 0
+            for seg, label in ((0, "straight"), (1, "transition"), (2, "curve")):
+                sel = ok & (e[:, 2] == seg)
+                if sel.any():
+                    print(f"  estimate RMS error on {label:10s}: F_y "
+                          f"{np.sqrt(np.mean(e[sel, 0] ** 2)):7.0f} N, M_z "
+                          f"{np.sqrt(np.mean(e[sel, 1] ** 2)):7.0f} N m")
+            if (~ok).any():
+                print(f"  flange contact: {100 * (~ok).mean():.1f} % of samples (scored apart)")

@@ -1,0 +1,1 @@
+"""scenario: the scenario file (schema, validation, loading)."""
