@@ -149,3 +149,41 @@ def test_function_level_imports_are_deferred_with_a_reason():
                 unmarked.append(f"{module}:{line} imports {target}")
     assert not unmarked, "function-level imports without a start-up reason:\n" + "\n".join(
         unmarked)
+
+
+MAX_FUNCTION_LINES = 80
+MAX_CLASS_LINES = 500
+
+
+def long_definitions(path: Path, label: str | None = None) -> list[str]:
+    """Functions over 80 lines and classes over 500 in ``path``. A compiled kernel (numba
+    ``njit``) may be longer when a ``# long kernel: <reason>`` comment stands just above it."""
+    label = label or path.name
+    text = path.read_text()
+    lines = text.splitlines()
+    found = []
+    for node in ast.walk(ast.parse(text)):
+        if not isinstance(node, ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
+            continue
+        length = node.end_lineno - node.lineno + 1
+        if isinstance(node, ast.ClassDef) and length > MAX_CLASS_LINES:
+            found.append(f"{label}:{node.lineno} class {node.name}: {length} lines")
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) and length > MAX_FUNCTION_LINES:
+            first = min([d.lineno for d in node.decorator_list] + [node.lineno])
+            compiled = any("jit" in ast.unparse(d) for d in node.decorator_list)
+            reason = "# long kernel:" in lines[first - 2] if first >= 2 else False
+            if not (compiled and reason):
+                found.append(f"{label}:{node.lineno} {node.name}: {length} lines")
+    return found
+
+
+def test_functions_and_classes_a_reader_can_hold():
+    found = [f for m, p in MODULES.items() for f in long_definitions(p, m)]
+    assert not found, "too long:\n" + "\n".join(found)
+
+
+def test_the_length_check_catches_a_long_function(tmp_path):
+    body = "".join(f"    x{i} = {i}\n" for i in range(85))
+    src = tmp_path / "long.py"
+    src.write_text(f"def f():\n{body}\n\n# long kernel: a reason\n@njit\ndef g():\n{body}\n")
+    assert long_definitions(src) == ["long.py:1 f: 86 lines"]
