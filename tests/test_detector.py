@@ -29,6 +29,7 @@ from rail_adhesion.detection.detector import (
     load_detector_config,
     predicted_slope_ratios,
 )
+from rail_adhesion.detection.stats import mean, nanmean, quantile_linear
 from rail_adhesion.physics.contact import (
     CONDITION_CODES,
     PAPER_PRESETS,
@@ -565,29 +566,25 @@ def test_response_bank_decides_normal_against_low(vehicle):
 
 def test_quantile_matches_numpy_bit_for_bit():
     """The window's force quantile (a sort and numpy's lerp) equals np.quantile exactly."""
-    from rail_adhesion.detection.detector import _quantile_linear
-
     rng = np.random.default_rng(8)
     for n in range(1, 41):
         for q in (0.0, 0.1, 0.5, 0.75, 0.9, 0.95, 1.0):
             for scale in (1.0, 1e4):
                 v = np.abs(rng.normal(0.0, scale, n))
-                assert _quantile_linear(v, q) == float(np.quantile(v, q)), (n, q)
+                assert quantile_linear(v, q) == float(np.quantile(v, q)), (n, q)
     ties = np.array([3.0, 1.0, 3.0, 3.0, 2.0])
-    assert _quantile_linear(ties, 0.9) == float(np.quantile(ties, 0.9))
+    assert quantile_linear(ties, 0.9) == float(np.quantile(ties, 0.9))
 
 
 def test_window_means_match_numpy_bit_for_bit():
     """The detector's mean helpers equal np.mean / np.nanmean exactly (sizes of a window and
     beyond the pairwise-summation block)."""
-    from rail_adhesion.detection.detector import _mean, _nanmean
-
     rng = np.random.default_rng(9)
     for n in (1, 2, 7, 8, 9, 20, 41, 128, 129, 1000):
         v = rng.normal(0.0, 1e3, n) * rng.uniform(0.0, 1.0, n) ** 3
-        assert _mean(v) == float(np.mean(v)), n
-        assert _mean(v[::2]) == float(np.mean(v[::2])), n
+        assert mean(v) == float(np.mean(v)), n
+        assert mean(v[::2]) == float(np.mean(v[::2])), n
         w = v.copy()
         w[rng.uniform(size=n) < 0.3] = np.nan
         w[0] = 1.5
-        assert _nanmean(w) == float(np.nanmean(w)), n
+        assert nanmean(w) == float(np.nanmean(w)), n

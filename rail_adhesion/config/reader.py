@@ -11,7 +11,8 @@ import math
 import os
 import re
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -126,13 +127,17 @@ class Reader:
         return dict(value)
 
     def number(self, value: Any, key: str, *, gt: float | None = None, ge: float | None = None,
-               le: float | None = None, lt: float | None = None, unit: str = "") -> float:
+               le: float | None = None, lt: float | None = None, unit: str = "",
+               finite: bool = True) -> float:
+        """A number (not a bool) within the bounds given; finite unless ``finite`` is false
+        (then ±inf passes, NaN never does)."""
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.fail(key, f"must be a number (got {_kind(value)} {value!r})")
         v = float(value)
         u = f" {unit}" if unit else ""
-        if not math.isfinite(v):
-            raise self.fail(key, f"must be finite (got {value})")
+        if math.isnan(v) or (finite and not math.isfinite(v)):
+            raise self.fail(key, f"must be finite (got {value})" if finite
+                            else f"must be a number (got {value})")
         if gt is not None and not v > gt:
             raise self.fail(key, f"must be > {gt:g}{u} (got {value:g})")
         if ge is not None and not v >= ge:
@@ -161,6 +166,112 @@ class Reader:
         if not isinstance(value, bool):
             raise self.fail(key, f"must be true or false (got {value!r})")
         return value
+
+    def choice(self, value: Any, key: str, choices: tuple[str, ...]) -> str:
+        """A string out of ``choices``."""
+        return self.string(value, key, choices)
+
+    def numbers(self, value: Any, key: str, *, length: int | None = None,
+                ge: float | None = None, unit: str = "", finite: bool = True
+                ) -> tuple[float, ...]:
+        """A list of numbers (any sequence but a string: a ROS double-array parameter arrives
+        as ``array.array``), of ``length`` items when given, each ``>= ge`` and finite unless
+        ``finite`` is false."""
+        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
+            raise self.fail(key, f"must be a list of numbers (got {_kind(value)} {value!r})")
+        if length is not None and len(value) != length:
+            raise self.fail(key, f"must hold {length} numbers (got {len(value)}: {value!r})")
+        return tuple(self.number(v, f"{key}[{i}]", ge=ge, unit=unit, finite=finite)
+                     for i, v in enumerate(value))
+
+    def section(self, value: Any, key: str, fields: Mapping[str, Field]) -> dict[str, Any]:
+        """A mapping read field by field from a table: every key of ``fields`` without a
+        default is required, no other key is allowed; values are checked in table order and
+        returned (defaults filled in) under the same names."""
+        required = {k for k, f in fields.items() if f.default is _REQUIRED}
+        raw = self.mapping(value, key, required, set(fields) - required)
+        prefix = f"{key}." if key else ""
+        return {k: f.read(self, raw.get(k, f.default), prefix + k) for k, f in fields.items()}
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "<required>"
+
+
+_REQUIRED: Any = _Required()
+
+
+@dataclass(frozen=True)
+class Field:
+    """How one key of a section is read (:meth:`Reader.section`): its kind ("number",
+    "integer", "boolean", "string", "numbers": a list of ``length`` numbers, "mapping": any
+    mapping, left to the caller), bounds, unit,
+    choices, a default (absent: required) and whether null is allowed (read as None)."""
+
+    kind: str = "number"
+    gt: float | None = None
+    ge: float | None = None
+    le: float | None = None
+    lt: float | None = None
+    unit: str = ""
+    choices: tuple[str, ...] | None = None
+    default: Any = _REQUIRED
+    nullable: bool = False
+    length: int | None = None
+
+    def read(self, rd: Reader, value: Any, key: str) -> Any:
+        if value is None and self.nullable:
+            return None
+        if self.kind == "number":
+            return rd.number(value, key, gt=self.gt, ge=self.ge, le=self.le, lt=self.lt,
+                             unit=self.unit)
+        if self.kind == "integer":
+            return rd.integer(value, key, ge=None if self.ge is None else int(self.ge))
+        if self.kind == "boolean":
+            return rd.boolean(value, key)
+        if self.kind == "string":
+            return rd.string(value, key, self.choices)
+        if self.kind == "numbers":
+            return rd.numbers(value, key, length=self.length, ge=self.ge, unit=self.unit)
+        if self.kind == "mapping":  # its keys and values are the caller's to check
+            if not isinstance(value, Mapping):
+                raise rd.fail(key, f"must be a mapping (got {_kind(value)})")
+            return dict(value)
+        raise ValueError(f"unknown field kind {self.kind!r}")
+
+
+def number(*, gt: float | None = None, ge: float | None = None, le: float | None = None,
+           lt: float | None = None, unit: str = "", default: Any = _REQUIRED) -> Field:
+    """A finite number within the bounds given."""
+    return Field("number", gt=gt, ge=ge, le=le, lt=lt, unit=unit, default=default)
+
+
+def integer(*, ge: int | None = None, default: Any = _REQUIRED) -> Field:
+    """An integer (not a bool), ``>= ge`` when given."""
+    return Field("integer", ge=ge, default=default)
+
+
+def boolean(*, default: Any = _REQUIRED) -> Field:
+    """true or false."""
+    return Field("boolean", default=default)
+
+
+def numbers(*, length: int | None = None, ge: float | None = None, unit: str = "",
+            default: Any = _REQUIRED) -> Field:
+    """A list of finite numbers (``length`` of them when given), each ``>= ge``."""
+    return Field("numbers", ge=ge, unit=unit, default=default, length=length)
+
+
+def mapping(*, default: Any = _REQUIRED) -> Field:
+    """A mapping whose keys and values the caller checks."""
+    return Field("mapping", default=default)
+
+
+def string(choices: tuple[str, ...] | None = None, *, default: Any = _REQUIRED,
+           nullable: bool = False) -> Field:
+    """A string (out of ``choices`` when given; None too when ``nullable``)."""
+    return Field("string", choices=choices, default=default, nullable=nullable)
 
 
 def _kind(value: Any) -> str:

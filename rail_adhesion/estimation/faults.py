@@ -48,7 +48,16 @@ from typing import Any
 
 import numpy as np
 
-from rail_adhesion.config import ConfigError, default_config_dir
+from rail_adhesion.config import (
+    Field,
+    Reader,
+    boolean,
+    default_config_dir,
+    integer,
+    load_yaml,
+    mapping,
+    number,
+)
 
 # Topic kinds, as in rail_adhesion.pipeline.stages (kept here so the module stands alone).
 POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
@@ -82,95 +91,55 @@ class FaultConfig:
     source: str = SOURCE
 
 
-def _number(source: str, key: str, value: Any, *, ge: float = 0.0) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(source, key, f"must be a number (got {value!r})")
-    value = float(value)
-    if not (math.isfinite(value) and value >= ge):
-        raise ConfigError(source, key, f"must be a finite number >= {ge:g} (got {value!r})")
-    return value
+_FIELDS: dict[str, Field] = {
+    "enabled": boolean(),
+    "gap_timeout_s": number(gt=0.0, unit="s"),
+    "time_jump_s": number(gt=0.0, unit="s"),
+    "restart_after_gap_s": number(ge=0.0, unit="s"),
+    "stuck_duration_s": number(ge=0.0, unit="s"),
+    "stuck_min_samples": integer(ge=2),
+    "ranges": mapping(),
+}
 
 
 def fault_config_from_dict(d: Any, source: str = SOURCE) -> FaultConfig:
     """Validate a ``fault_detection`` mapping (as written in config/faults.yaml, or the nested
     ``fault_detection.*`` node parameters); unknown or missing keys are errors."""
-    key = SECTION
-    if not isinstance(d, dict):
-        raise ConfigError(source, key, f"must be a mapping (got {type(d).__name__})")
-    required = {"enabled", "gap_timeout_s", "time_jump_s", "restart_after_gap_s",
-                "stuck_duration_s",
-                "stuck_min_samples", "ranges"}
-    unknown = sorted(set(d) - required)
-    if unknown:
-        raise ConfigError(source, f"{key}.{unknown[0]}", "unknown key")
-    missing = sorted(required - set(d))
-    if missing:
-        raise ConfigError(source, f"{key}.{missing[0]}", "missing required key")
-    if not isinstance(d["enabled"], bool):
-        raise ConfigError(source, f"{key}.enabled", f"must be true or false (got "
-                                                   f"{d['enabled']!r})")
-    gap = _number(source, f"{key}.gap_timeout_s", d["gap_timeout_s"])
-    jump = _number(source, f"{key}.time_jump_s", d["time_jump_s"])
-    if not gap > 0:
-        raise ConfigError(source, f"{key}.gap_timeout_s", "must be > 0")
-    if not jump > 0:
-        raise ConfigError(source, f"{key}.time_jump_s", "must be > 0")
-    restart = _number(source, f"{key}.restart_after_gap_s", d["restart_after_gap_s"])
-    if not restart > gap:
-        raise ConfigError(source, f"{key}.restart_after_gap_s",
-                          f"must be > gap_timeout_s ({gap:g})")
-    stuck = _number(source, f"{key}.stuck_duration_s", d["stuck_duration_s"])
-    n = d["stuck_min_samples"]
-    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
-        raise ConfigError(source, f"{key}.stuck_min_samples", f"must be an integer >= 2 "
-                                                             f"(got {n!r})")
-    raw = d["ranges"]
-    if not isinstance(raw, dict):
-        raise ConfigError(source, f"{key}.ranges", "must be a mapping of reading: [min, max]")
+    rd = Reader(source)
+    values = rd.section(d, SECTION, _FIELDS)
+    if not values["restart_after_gap_s"] > values["gap_timeout_s"]:
+        raise rd.fail(f"{SECTION}.restart_after_gap_s",
+                      f"must be > gap_timeout_s ({values['gap_timeout_s']:g})")
+    values["ranges"] = _ranges(rd, values["ranges"], f"{SECTION}.ranges")
+    return FaultConfig(**values, source=source)
+
+
+def _ranges(rd: Reader, raw: Mapping[str, Any], key: str) -> dict[str, tuple[float, float]]:
+    """``reading: [min, max]`` per reading named in :data:`FIELD_NAMES`, min < max."""
     known = {name for names in FIELD_NAMES.values() for name in names}
     ranges = {}
     for name, pair in raw.items():
-        k = f"{key}.ranges.{name}"
+        k = f"{key}.{name}"
         if name not in known:
-            raise ConfigError(source, k, f"unknown reading (known: {', '.join(sorted(known))})")
-        if not isinstance(pair, (list, tuple, str, bytes)) and hasattr(pair, "__len__"):
-            pair = list(pair)  # a ROS double-array parameter (array.array)
-        if not isinstance(pair, (list, tuple)) or len(pair) != 2:
-            raise ConfigError(source, k, f"must be [min, max] (got {pair!r})")
-        lo = pair[0]
-        hi = pair[1]
-        for v in (lo, hi):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
-                raise ConfigError(source, k, f"must be two numbers (got {pair!r})")
-        if not float(lo) < float(hi):
-            raise ConfigError(source, k, f"min must be < max (got {pair!r})")
-        ranges[name] = (float(lo), float(hi))
-    return FaultConfig(enabled=d["enabled"], gap_timeout_s=gap, time_jump_s=jump,
-                       restart_after_gap_s=restart,
-                       stuck_duration_s=stuck, stuck_min_samples=n, ranges=ranges,
-                       source=source)
+            raise rd.fail(k, f"unknown reading (known: {', '.join(sorted(known))})")
+        lo, hi = rd.numbers(pair, k, length=2, finite=False)  # ±inf: unbounded
+        if not lo < hi:
+            raise rd.fail(k, f"min must be < max (got {list(pair)!r})")
+        ranges[name] = (lo, hi)
+    return ranges
 
 
 def load_fault_config(path: str | Path | None = None) -> FaultConfig:
     """The ``estimator: ros__parameters: fault_detection:`` section of a faults file (default:
     the packaged config/faults.yaml)."""
-    import yaml
-
-    if path is None:
-
-        path = default_config_dir() / "faults.yaml"
+    path = Path(path) if path is not None else default_config_dir() / "faults.yaml"
     source = str(path)
-    try:
-        data = yaml.safe_load(Path(path).read_text())
-    except OSError as exc:
-        raise ConfigError(source, "", f"cannot read ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(source, "", f"not valid YAML ({str(exc).splitlines()[0]})") from None
+    data = load_yaml(path)
     try:
         section = data["estimator"]["ros__parameters"][SECTION]
     except (KeyError, TypeError):
-        raise ConfigError(source, f"estimator.ros__parameters.{SECTION}",
-                          "missing section") from None
+        raise Reader(source).fail(f"estimator.ros__parameters.{SECTION}",
+                                  "missing section") from None
     return fault_config_from_dict(section, source)
 
 
