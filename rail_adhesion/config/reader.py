@@ -242,9 +242,11 @@ class Field:
 
 
 def number(*, gt: float | None = None, ge: float | None = None, le: float | None = None,
-           lt: float | None = None, unit: str = "", default: Any = _REQUIRED) -> Field:
-    """A finite number within the bounds given."""
-    return Field("number", gt=gt, ge=ge, le=le, lt=lt, unit=unit, default=default)
+           lt: float | None = None, unit: str = "", default: Any = _REQUIRED,
+           nullable: bool = False) -> Field:
+    """A finite number within the bounds given (None too when ``nullable``)."""
+    return Field("number", gt=gt, ge=ge, le=le, lt=lt, unit=unit, default=default,
+                 nullable=nullable)
 
 
 def integer(*, ge: int | None = None, default: Any = _REQUIRED) -> Field:

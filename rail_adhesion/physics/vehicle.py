@@ -14,7 +14,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from rail_adhesion.config import Reader, default_config_dir, load_yaml
+from rail_adhesion.config import (
+    Field,
+    Reader,
+    boolean,
+    default_config_dir,
+    load_yaml,
+    number,
+    string,
+)
 from rail_adhesion.physics.contact import SPIN_METHODS, ContactPatch, preset_family
 from rail_adhesion.physics.geometry import ConicalProfile, TabulatedProfile
 
@@ -117,19 +125,40 @@ class Vehicle:
 _VEHICLE_SCHEMA: dict[str, tuple[set[str], set[str]]] = {
     "": ({"wheelset", "suspended_mass", "suspension", "profile", "contact", "flange",
           "normal_load", "track", "constants"}, set()),
-    "wheelset": ({"mass_kg", "yaw_inertia_kgm2", "axle_load_n", "rolling_radius_m",
-                  "half_contact_spacing_m"}, set()),
-    "suspended_mass": ({"mass_kg"}, set()),
-    "suspension": ({"lateral_stiffness_npm", "lateral_damping_nspm",
-                    "longitudinal_stiffness_npm", "longitudinal_damping_nspm",
-                    "spring_semi_spacing_m"}, set()),
     "profile": ({"kind", "conicity", "contact_angle_rad"}, {"table"}),
-    "contact": ({"semi_axis_x_m", "semi_axis_y_m", "shear_modulus_pa", "poisson",
-                 "preset_family", "spin_method"}, set()),
-    "flange": ({"clearance_m", "stiffness_npm"}, set()),
-    "normal_load": ({"load_transfer", "cg_height_m"}, set()),
-    "track": ({"rail_spacing_m"}, set()),
-    "constants": ({"gravity_mps2"}, set()),
+}
+
+#: The sections read field by field (the profile's keys depend on its kind: read apart).
+_VEHICLE_FIELDS: dict[str, dict[str, Field]] = {
+    "constants": {"gravity_mps2": number(gt=0, unit="m/s²")},
+    "wheelset": {
+        "mass_kg": number(gt=0, unit="kg"),
+        "yaw_inertia_kgm2": number(gt=0, unit="kg m²"),
+        "axle_load_n": number(gt=0, unit="N"),
+        "rolling_radius_m": number(gt=0, le=1.0, unit="m"),
+        "half_contact_spacing_m": number(gt=0, le=1.5, unit="m"),
+    },
+    "suspended_mass": {"mass_kg": number(gt=0, unit="kg", nullable=True)},  # null: W/g − m_w
+    "suspension": {
+        "lateral_stiffness_npm": number(gt=0, unit="N/m"),
+        "lateral_damping_nspm": number(ge=0, unit="N s/m"),
+        "longitudinal_stiffness_npm": number(gt=0, unit="N/m"),
+        "longitudinal_damping_nspm": number(ge=0, unit="N s/m"),
+        "spring_semi_spacing_m": number(gt=0, le=3.0, unit="m"),
+    },
+    "contact": {
+        "semi_axis_x_m": number(gt=0, le=0.05, unit="m"),
+        "semi_axis_y_m": number(gt=0, le=0.05, unit="m"),
+        "shear_modulus_pa": number(gt=0, unit="Pa"),
+        "poisson": number(ge=0, le=0.5),
+        "preset_family": string(),
+        "spin_method": string(SPIN_METHODS),
+    },
+    "flange": {"clearance_m": number(gt=0, le=0.05, unit="m"),
+               "stiffness_npm": number(gt=0, unit="N/m")},
+    "normal_load": {"load_transfer": boolean(),
+                    "cg_height_m": number(gt=0, le=5.0, unit="m")},
+    "track": {"rail_spacing_m": number(gt=0.5, le=2.0, unit="m")},
 }
 
 
@@ -141,38 +170,47 @@ def vehicle_from_dict(
     ``base_dir`` resolves a relative ``profile.table`` path (default: the config directory).
     """
     rd = Reader(source)
-    sec: dict[str, dict] = {}
     top = rd.mapping(d, "", *_VEHICLE_SCHEMA[""])
-    for name in sorted(_VEHICLE_SCHEMA[""][0]):
-        sec[name] = rd.mapping(top[name], name, *_VEHICLE_SCHEMA[name])
-
-    ws, sus, prof, con = sec["wheelset"], sec["suspension"], sec["profile"], sec["contact"]
-    g = rd.number(sec["constants"]["gravity_mps2"], "constants.gravity_mps2", gt=0, unit="m/s²")
-    m_w = rd.number(ws["mass_kg"], "wheelset.mass_kg", gt=0, unit="kg")
-    i_w = rd.number(ws["yaw_inertia_kgm2"], "wheelset.yaw_inertia_kgm2", gt=0, unit="kg m²")
-    w = rd.number(ws["axle_load_n"], "wheelset.axle_load_n", gt=0, unit="N")
-    r0 = rd.number(ws["rolling_radius_m"], "wheelset.rolling_radius_m", gt=0, le=1.0, unit="m")
-    a = rd.number(ws["half_contact_spacing_m"], "wheelset.half_contact_spacing_m", gt=0,
-                  le=1.5, unit="m")
+    for name in sorted(_VEHICLE_SCHEMA[""][0]):  # every section's shape before any value
+        schema = _VEHICLE_SCHEMA.get(name)
+        if schema is None:
+            fields = _VEHICLE_FIELDS[name]
+            schema = (set(fields), set())
+        rd.mapping(top[name], name, *schema)
+    v = {name: rd.section(top[name], name, fields) for name, fields in _VEHICLE_FIELDS.items()
+         if name != "contact"}
+    ws, g = v["wheelset"], v["constants"]["gravity_mps2"]
+    m_w, w = ws["mass_kg"], ws["axle_load_n"]
     if w / g <= m_w:
         raise rd.fail("wheelset.axle_load_n",
                       f"W/g = {w / g:.0f} kg must exceed the wheelset mass {m_w:g} kg")
+    m_s = v["suspended_mass"]["mass_kg"]
+    r0, a = ws["rolling_radius_m"], ws["half_contact_spacing_m"]
+    profile, lam, delta0 = _profile(rd, top["profile"], r0, a, base_dir)
+    con = rd.section(top["contact"], "contact", _VEHICLE_FIELDS["contact"])
+    patch = _contact_patch(rd, con)
+    sus, fl, nl = v["suspension"], v["flange"], v["normal_load"]
+    return Vehicle(
+        wheelset_mass_kg=m_w, wheelset_yaw_inertia_kgm2=ws["yaw_inertia_kgm2"], axle_load_n=w,
+        suspended_mass_kg=w / g - m_w if m_s is None else m_s,
+        lateral_stiffness_npm=sus["lateral_stiffness_npm"],
+        lateral_damping_nspm=sus["lateral_damping_nspm"],
+        longitudinal_stiffness_npm=sus["longitudinal_stiffness_npm"],
+        longitudinal_damping_nspm=sus["longitudinal_damping_nspm"],
+        spring_semi_spacing_m=sus["spring_semi_spacing_m"], half_contact_spacing_m=a,
+        rolling_radius_m=r0, conicity=float(lam), contact_angle_rad=float(delta0),
+        profile=profile, patch=patch, preset_family=con["preset_family"],
+        spin_method=con["spin_method"], flange_clearance_m=fl["clearance_m"],
+        flange_stiffness_npm=fl["stiffness_npm"], load_transfer=nl["load_transfer"],
+        cg_height_m=nl["cg_height_m"], gravity_mps2=g,
+        rail_spacing_m=v["track"]["rail_spacing_m"],
+    )
 
-    m_s_raw = sec["suspended_mass"]["mass_kg"]
-    m_s = w / g - m_w if m_s_raw is None else rd.number(
-        m_s_raw, "suspended_mass.mass_kg", gt=0, unit="kg")
 
-    k_y = rd.number(sus["lateral_stiffness_npm"], "suspension.lateral_stiffness_npm", gt=0,
-                    unit="N/m")
-    c_y = rd.number(sus["lateral_damping_nspm"], "suspension.lateral_damping_nspm", ge=0,
-                    unit="N s/m")
-    k_x = rd.number(sus["longitudinal_stiffness_npm"], "suspension.longitudinal_stiffness_npm",
-                    gt=0, unit="N/m")
-    c_x = rd.number(sus["longitudinal_damping_nspm"], "suspension.longitudinal_damping_nspm",
-                    ge=0, unit="N s/m")
-    b_1 = rd.number(sus["spring_semi_spacing_m"], "suspension.spring_semi_spacing_m", gt=0,
-                    le=3.0, unit="m")
-
+def _profile(rd: Reader, prof: dict, r0: float, a: float, base_dir: str | Path | None
+             ) -> tuple[ConicalProfile | TabulatedProfile, float, float]:
+    """The wheel profile and its (λ, δ0): conical from the given values, or a table whose
+    equivalent conicity and central contact angle stand in for null values."""
     kind = rd.string(prof["kind"], "profile.kind", ("conical", "table"))
     lam_raw, delta_raw = prof["conicity"], prof["contact_angle_rad"]
     if kind == "conical":
@@ -181,64 +219,43 @@ def vehicle_from_dict(
         lam = rd.number(lam_raw, "profile.conicity", gt=0, le=0.5)
         delta0 = lam if delta_raw is None else rd.number(
             delta_raw, "profile.contact_angle_rad", ge=0, le=0.5, unit="rad")
-        profile: ConicalProfile | TabulatedProfile = ConicalProfile(r0, lam, delta0, a)
+        return ConicalProfile(r0, lam, delta0, a), lam, delta0
+    if "table" not in prof:
+        raise rd.fail("profile.table", "missing required key (kind: table)")
+    tpath = Path(rd.string(prof["table"], "profile.table"))
+    if not tpath.is_absolute():
+        tpath = Path(base_dir if base_dir is not None else default_config_dir()) / tpath
+    try:
+        profile = TabulatedProfile.from_file(tpath, half_spacing_m=a, nominal_radius_m=r0)
+    except (OSError, ValueError) as exc:
+        raise rd.fail("profile.table", f"cannot load {tpath}: {exc}") from None
+    lam = profile.equivalent_conicity() if lam_raw is None else rd.number(
+        lam_raw, "profile.conicity", gt=0, le=0.5)
+    if not 0 < lam <= 0.5:
+        raise rd.fail("profile.table", f"equivalent conicity {lam:.3g} outside (0, 0.5]")
+    if delta_raw is None:
+        g0 = profile.evaluate(0.0)
+        delta0 = 0.5 * (g0.angle_left_rad + g0.angle_right_rad)
     else:
-        if "table" not in prof:
-            raise rd.fail("profile.table", "missing required key (kind: table)")
-        tpath = Path(rd.string(prof["table"], "profile.table"))
-        if not tpath.is_absolute():
-            tpath = Path(base_dir if base_dir is not None else default_config_dir()) / tpath
-        try:
-            profile = TabulatedProfile.from_file(tpath, half_spacing_m=a, nominal_radius_m=r0)
-        except (OSError, ValueError) as exc:
-            raise rd.fail("profile.table", f"cannot load {tpath}: {exc}") from None
-        lam = profile.equivalent_conicity() if lam_raw is None else rd.number(
-            lam_raw, "profile.conicity", gt=0, le=0.5)
-        if not 0 < lam <= 0.5:
-            raise rd.fail("profile.table", f"equivalent conicity {lam:.3g} outside (0, 0.5]")
-        if delta_raw is None:
-            g0 = profile.evaluate(0.0)
-            delta0 = 0.5 * (g0.angle_left_rad + g0.angle_right_rad)
-        else:
-            delta0 = rd.number(delta_raw, "profile.contact_angle_rad", ge=0, le=0.5, unit="rad")
+        delta0 = rd.number(delta_raw, "profile.contact_angle_rad", ge=0, le=0.5, unit="rad")
+    return profile, lam, delta0
 
-    a_e = rd.number(con["semi_axis_x_m"], "contact.semi_axis_x_m", gt=0, le=0.05, unit="m")
-    b_e = rd.number(con["semi_axis_y_m"], "contact.semi_axis_y_m", gt=0, le=0.05, unit="m")
+
+def _contact_patch(rd: Reader, con: dict) -> ContactPatch:
+    """The nominal contact patch; its semi-axes within Kalker's table, a known preset family."""
+    a_e, b_e = con["semi_axis_x_m"], con["semi_axis_y_m"]
     if not 0.1 <= a_e / b_e <= 10.0:
         raise rd.fail("contact.semi_axis_x_m",
                       f"a_e/b_e = {a_e / b_e:.3g} outside the Kalker table range [0.1, 10]")
-    shear = rd.number(con["shear_modulus_pa"], "contact.shear_modulus_pa", gt=0, unit="Pa")
-    nu = rd.number(con["poisson"], "contact.poisson", ge=0, le=0.5)
-    family = rd.string(con["preset_family"], "contact.preset_family")
+    family = con["preset_family"]
     try:
         preset_family(family)
     except (ValueError, KeyError):
         raise rd.fail("contact.preset_family", f"unknown preset family {family!r}") from None
-    spin = rd.string(con["spin_method"], "contact.spin_method", SPIN_METHODS)
     try:
-        patch = ContactPatch(a_e, b_e, shear, nu)
+        return ContactPatch(a_e, b_e, con["shear_modulus_pa"], con["poisson"])
     except ValueError as exc:
         raise rd.fail("contact", str(exc)) from None
-
-    fl = sec["flange"]
-    y_fl = rd.number(fl["clearance_m"], "flange.clearance_m", gt=0, le=0.05, unit="m")
-    k_fl = rd.number(fl["stiffness_npm"], "flange.stiffness_npm", gt=0, unit="N/m")
-    nl = sec["normal_load"]
-    transfer = rd.boolean(nl["load_transfer"], "normal_load.load_transfer")
-    h_s = rd.number(nl["cg_height_m"], "normal_load.cg_height_m", gt=0, le=5.0, unit="m")
-    rail = rd.number(sec["track"]["rail_spacing_m"], "track.rail_spacing_m", gt=0.5, le=2.0,
-                     unit="m")
-
-    return Vehicle(
-        wheelset_mass_kg=m_w, wheelset_yaw_inertia_kgm2=i_w, axle_load_n=w,
-        suspended_mass_kg=m_s, lateral_stiffness_npm=k_y, lateral_damping_nspm=c_y,
-        longitudinal_stiffness_npm=k_x, longitudinal_damping_nspm=c_x,
-        spring_semi_spacing_m=b_1, half_contact_spacing_m=a, rolling_radius_m=r0,
-        conicity=float(lam), contact_angle_rad=float(delta0), profile=profile, patch=patch,
-        preset_family=family, spin_method=spin, flange_clearance_m=y_fl,
-        flange_stiffness_npm=k_fl, load_transfer=transfer, cg_height_m=h_s, gravity_mps2=g,
-        rail_spacing_m=rail,
-    )
 
 
 def load_vehicle(path: str | Path | None = None) -> Vehicle:

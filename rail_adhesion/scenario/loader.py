@@ -150,60 +150,73 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
         raise rd.fail("name", f"must match [a-z0-9_]+ (got {name!r})")
     seed = rd.integer(top.get("seed", 0), "seed", ge=0)
     speed = rd.number(top["speed_mps"], "speed_mps", gt=0, unit="m/s")
-
     if "vehicle" in top:
         vehicle_path = _resolve(rd, top["vehicle"], "vehicle", base_dir)
     else:
         vehicle_path = default_config_dir() / "vehicle.yaml"
     vehicle = load_vehicle(vehicle_path)  # its ConfigError names the vehicle file and key
+    track = _track(rd, top["track"], seed, vehicle)
+    return Scenario(
+        name=name, seed=seed, speed_mps=speed, vehicle=vehicle, vehicle_path=vehicle_path,
+        track=track, adhesion=_adhesion(rd, top.get("adhesion", {}), track.length_m),
+        sensors=_sensor_settings(rd, top.get("sensors", {}), base_dir),
+        source_path=None, raw=dict(top),
+    )
 
-    trk = rd.mapping(top["track"], "track", {"sections"}, {"geo_origin", "irregularity"})
+
+def _track(rd: _Reader, raw: Any, seed: int, vehicle: Vehicle) -> Track:
+    """``track``: its sections, the optional geographic origin and alignment irregularity."""
+    trk = rd.mapping(raw, "track", {"sections"}, {"geo_origin", "irregularity"})
     sections = _sections(rd, trk["sections"])
     length = sum(s.length_m for s in sections)
-
-    geo = None
-    if "geo_origin" in trk:
-        g = rd.mapping(trk["geo_origin"], "track.geo_origin", {"lat_deg", "lon_deg"},
-                       {"heading_deg"})
-        geo = GeoOrigin(
-            lat_deg=rd.number(g["lat_deg"], "track.geo_origin.lat_deg", ge=-90, le=90,
-                              unit="deg"),
-            lon_deg=rd.number(g["lon_deg"], "track.geo_origin.lon_deg", ge=-180, le=180,
-                              unit="deg"),
-            heading_deg=rd.number(g.get("heading_deg", 0.0), "track.geo_origin.heading_deg",
-                                  ge=0, lt=360, unit="deg"),
-        )
-        if abs(geo.lat_deg) > 89.0:
-            raise rd.fail("track.geo_origin.lat_deg", "must be within ±89 deg (local plane)")
-
-    irregularity = None
-    if "irregularity" in trk:
-        key = "track.irregularity"
-        ir = trk["irregularity"]
-        if not isinstance(ir, dict):
-            raise rd.fail(key, f"must be a mapping (got {_describe(ir)})")
-        if "kind" not in ir:
-            raise rd.fail(f"{key}.kind", "missing required key")
-        kind = rd.string(ir["kind"], f"{key}.kind", ("none", "psd"))
-        if kind == "none":
-            rd.mapping(ir, key, {"kind"}, set())
-        else:
-            rd.mapping(ir, key, {"kind", "level"}, {"wavelength_min_m", "wavelength_max_m"})
-            level = rd.string(ir["level"], f"{key}.level", ("low", "high"))
-            lo = rd.number(ir.get("wavelength_min_m", 1.0), f"{key}.wavelength_min_m", gt=0,
-                           unit="m")
-            hi = rd.number(ir.get("wavelength_max_m", 200.0), f"{key}.wavelength_max_m", gt=lo,
-                           unit="m")
-            irregularity = AlignmentIrregularity(level, seed, length_m=length,
-                                                 wavelength_min_m=lo, wavelength_max_m=hi)
-
+    geo = _geo_origin(rd, trk["geo_origin"]) if "geo_origin" in trk else None
+    irregularity = (_irregularity(rd, trk["irregularity"], seed, length)
+                    if "irregularity" in trk else None)
     try:
-        track = Track(sections, rail_spacing_m=vehicle.rail_spacing_m, geo_origin=geo,
-                      irregularity=irregularity)
+        return Track(sections, rail_spacing_m=vehicle.rail_spacing_m, geo_origin=geo,
+                     irregularity=irregularity)
     except ValueError as exc:  # cant vs rail spacing; the checks above catch the rest
         raise rd.fail("track.sections", str(exc)) from None
 
-    adh = rd.mapping(top.get("adhesion", {}), "adhesion", set(), {"default", "patches"})
+
+def _geo_origin(rd: _Reader, raw: Any) -> GeoOrigin:
+    key = "track.geo_origin"
+    g = rd.mapping(raw, key, {"lat_deg", "lon_deg"}, {"heading_deg"})
+    geo = GeoOrigin(
+        lat_deg=rd.number(g["lat_deg"], f"{key}.lat_deg", ge=-90, le=90, unit="deg"),
+        lon_deg=rd.number(g["lon_deg"], f"{key}.lon_deg", ge=-180, le=180, unit="deg"),
+        heading_deg=rd.number(g.get("heading_deg", 0.0), f"{key}.heading_deg", ge=0, lt=360,
+                              unit="deg"),
+    )
+    if abs(geo.lat_deg) > 89.0:
+        raise rd.fail(f"{key}.lat_deg", "must be within ±89 deg (local plane)")
+    return geo
+
+
+def _irregularity(rd: _Reader, ir: Any, seed: int, length_m: float
+                  ) -> AlignmentIrregularity | None:
+    """``track.irregularity``: none, or a PSD of a level over a wavelength band (§5.3)."""
+    key = "track.irregularity"
+    if not isinstance(ir, dict):
+        raise rd.fail(key, f"must be a mapping (got {_describe(ir)})")
+    if "kind" not in ir:
+        raise rd.fail(f"{key}.kind", "missing required key")
+    kind = rd.string(ir["kind"], f"{key}.kind", ("none", "psd"))
+    if kind == "none":
+        rd.mapping(ir, key, {"kind"}, set())
+        return None
+    rd.mapping(ir, key, {"kind", "level"}, {"wavelength_min_m", "wavelength_max_m"})
+    level = rd.string(ir["level"], f"{key}.level", ("low", "high"))
+    lo = rd.number(ir.get("wavelength_min_m", 1.0), f"{key}.wavelength_min_m", gt=0, unit="m")
+    hi = rd.number(ir.get("wavelength_max_m", 200.0), f"{key}.wavelength_max_m", gt=lo,
+                   unit="m")
+    return AlignmentIrregularity(level, seed, length_m=length_m, wavelength_min_m=lo,
+                                 wavelength_max_m=hi)
+
+
+def _adhesion(rd: _Reader, raw: Any, length_m: float) -> AdhesionMap:
+    """``adhesion``: the default condition and patches inside the track, none overlapping."""
+    adh = rd.mapping(raw, "adhesion", set(), {"default", "patches"})
     default = rd.string(adh.get("default", "dry"), "adhesion.default", CONDITIONS)
     raw_patches = adh.get("patches", [])
     if not isinstance(raw_patches, list):
@@ -214,33 +227,29 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
         p = rd.mapping(p, key, {"start_m", "end_m", "condition"}, set())
         start = rd.number(p["start_m"], f"{key}.start_m", ge=0, unit="m")
         end = rd.number(p["end_m"], f"{key}.end_m", gt=start, unit="m")
-        if end > length:
-            raise rd.fail(f"{key}.end_m", f"must be <= the track length {length:g} m (got {end:g})")
+        if end > length_m:
+            raise rd.fail(f"{key}.end_m",
+                          f"must be <= the track length {length_m:g} m (got {end:g})")
         cond = rd.string(p["condition"], f"{key}.condition", CONDITIONS)
         patches.append((start, end, cond, i))
-    ordered = sorted(patches)
-    for (s0, e0, _, i0), (s1, e1, _, i1) in itertools.pairwise(ordered):
+    for (s0, e0, _, i0), (s1, e1, _, i1) in itertools.pairwise(sorted(patches)):
         if s1 < e0:
             j = max(i0, i1)
             raise rd.fail(f"adhesion.patches[{j}]", f"overlaps patches[{min(i0, i1)}] "
                           f"([{s0:g}, {e0:g}) and [{s1:g}, {e1:g}))")
-    adhesion = AdhesionMap(default, [(s, e, c) for s, e, c, _ in patches])
+    return AdhesionMap(default, [(s, e, c) for s, e, c, _ in patches])
 
-    sen = rd.mapping(top.get("sensors", {}), "sensors", set(),
-                     {"rate_hz", "noise_scale", "noise_file"})
+
+def _sensor_settings(rd: _Reader, raw: Any, base_dir: Path) -> SensorSettings:
+    """``sensors``: sample rate, noise scale and the base noise file."""
+    sen = rd.mapping(raw, "sensors", set(), {"rate_hz", "noise_scale", "noise_file"})
     rate = rd.number(sen.get("rate_hz", 500.0), "sensors.rate_hz", gt=0, le=1.0e5, unit="Hz")
     scale = rd.number(sen.get("noise_scale", 1.0), "sensors.noise_scale", ge=0)
     if "noise_file" in sen:
         noise = load_sensor_noise(_resolve(rd, sen["noise_file"], "sensors.noise_file", base_dir))
     else:
         noise = load_sensor_noise()
-
-    return Scenario(
-        name=name, seed=seed, speed_mps=speed, vehicle=vehicle, vehicle_path=vehicle_path,
-        track=track, adhesion=adhesion,
-        sensors=SensorSettings(rate_hz=rate, noise_scale=scale, noise=noise),
-        source_path=None, raw=dict(top),
-    )
+    return SensorSettings(rate_hz=rate, noise_scale=scale, noise=noise)
 
 
 def load_scenario(path: str | Path | None = None) -> Scenario:
