@@ -120,14 +120,12 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     sim = result.simulation
     scenario = sim.scenario
     track, adhesion = scenario.track, scenario.adhesion
-    truth = sim.truth
     est = result.estimates
     calibrated = est.calibrated
     # a route too short to calibrate (unit-test routes) is scored whole, and says so
     scored_from = float(est.chainage_m[calibrated][0]) if calibrated.any() else 0.0
     length = float(track.length_m)
     background = CONDITION_CODES[adhesion.default]
-    opened = _opened_at_s(result.detections)
 
     patches = [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
                if CONDITION_CODES[c] in LOW_CODES and background not in LOW_CODES
@@ -137,12 +135,43 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
               for e in events_all]
     matches, false_idx = match_patches(patches, events, tol_m)
+    patch_rows = _patch_rows(result, patches, matches, events_all, events)
+
+    bands = [(p0 - tol_m, p1 + tol_m) for p0, p1, _ in patches]
+    scored_len = max(length - scored_from, 0.0)
+    free_len = scored_len - _union_length(bands, scored_from, length)
+    false_rows = [{"start_m": events[j][0], "end_m": events[j][1],
+                   "condition": CONDITIONS[events[j][2]],
+                   "segment": _segment_of(track, events[j][0], max(events[j][1],
+                                                                   events[j][0] + 1.0)),
+                   "confidence": float(events_all[j].confidence)} for j in false_idx]
+    confusion, dw_total, dw_right = _window_confusion(result.detections, track, adhesion,
+                                                      scored_from)
+    return {
+        "scenario": scenario.name, "seed": int(scenario.seed), "length_m": length,
+        "background": adhesion.default, "calibrated": bool(calibrated.any()),
+        "scored_from_m": scored_from,
+        "scored_length_m": scored_len, "patch_free_length_m": free_len,
+        "patches": patch_rows, "false_alarms": false_rows,
+        "events": [{"start_m": s, "end_m": e, "condition": CONDITIONS[c]}
+                   for s, e, c in events],
+        "window_confusion": confusion.tolist(),
+        "dry_wet_curve_windows": dw_total, "dry_wet_curve_correct": dw_right,
+    }
+
+
+def _patch_rows(result, patches, matches, events_all, events) -> list[dict]:
+    """One row per scored patch: detected or not, by which class, start/end errors against
+    its first/last matching event, latency to the first opening, confidence."""
+    truth = result.simulation.truth
+    track = result.simulation.scenario.track
+    opened = _opened_at_s(result.detections)
 
     def opened_x(j: int) -> float:
         t = opened.get(events_all[j].event_id, math.nan)
         return float(np.interp(t, truth.t_s, truth.chainage_m)) if math.isfinite(t) else math.nan
 
-    patch_rows = []
+    rows = []
     for (p0, p1, code), m in zip(patches, matches, strict=True):
         row = {"start_m": p0, "end_m": p1, "length_m": p1 - p0, "condition": CONDITIONS[code],
                "segment": _segment_of(track, p0, p1), "detected": bool(m),
@@ -159,20 +188,18 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
                        start_error_m=events[first][0] - p0, end_error_m=events[last][1] - p1,
                        latency_m=x_open - p0, latency_s=t_open - t_start,
                        confidence=float(events_all[best].confidence))
-        patch_rows.append(row)
+        rows.append(row)
+    return rows
 
-    bands = [(p0 - tol_m, p1 + tol_m) for p0, p1, _ in patches]
-    scored_len = max(length - scored_from, 0.0)
-    free_len = scored_len - _union_length(bands, scored_from, length)
-    false_rows = [{"start_m": events[j][0], "end_m": events[j][1],
-                   "condition": CONDITIONS[events[j][2]],
-                   "segment": _segment_of(track, events[j][0], max(events[j][1],
-                                                                   events[j][0] + 1.0)),
-                   "confidence": float(events_all[j].confidence)} for j in false_idx]
 
+def _window_confusion(detections, track, adhesion, scored_from: float
+                      ) -> tuple[np.ndarray, int, int]:
+    """Window states against the true condition of windows lying in one condition (rows:
+    truth, columns: detected class or UNKNOWN), and the Dry/Wet windows in curves: how many,
+    how many right."""
     confusion = np.zeros((len(CONDITIONS), len(DETECTED_COLUMNS)), dtype=int)
     dw_right = dw_total = 0
-    for d in result.detections:
+    for d in detections:
         if not isinstance(d, AdhesionState) or d.window_start_m < scored_from:
             continue
         grid = np.arange(d.window_start_m, d.chainage_m, 1.0) + 0.5
@@ -186,18 +213,7 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
                 _segment_of(track, d.window_start_m, d.chainage_m) == "curve":
             dw_total += 1
             dw_right += int(d.condition == true)
-
-    return {
-        "scenario": scenario.name, "seed": int(scenario.seed), "length_m": length,
-        "background": adhesion.default, "calibrated": bool(calibrated.any()),
-        "scored_from_m": scored_from,
-        "scored_length_m": scored_len, "patch_free_length_m": free_len,
-        "patches": patch_rows, "false_alarms": false_rows,
-        "events": [{"start_m": s, "end_m": e, "condition": CONDITIONS[c]}
-                   for s, e, c in events],
-        "window_confusion": confusion.tolist(),
-        "dry_wet_curve_windows": dw_total, "dry_wet_curve_correct": dw_right,
-    }
+    return confusion, dw_total, dw_right
 
 
 # ---------------------------------------------------------------------------------------------
@@ -235,24 +251,74 @@ def aggregate(runs: Sequence[dict], min_patch_m: float = MIN_SCORED_PATCH_M,
     dw_n = sum(r["dry_wet_curve_windows"] for r in runs)
     dw_ok = sum(r["dry_wet_curve_correct"] for r in runs)
     right_class = [p for p in det if p["detected_condition"] == p["condition"]]
-    patch_conf = {t: {c: 0 for c in ("low", "very_low", "missed")} for t in ("low", "very_low")}
-    for p in big:
-        patch_conf[p["condition"]][p["detected_condition"] if p["detected"] else "missed"] += 1
+    windows_scored = int(conf.sum())
+    return {
+        "tolerance_m": tol_m, "min_patch_length_m": min_patch_m, "runs": len(runs),
+        "patches": len(patches), "patches_ge_min": len(big), "detected_ge_min": len(det),
+        "detection_rate": _ratio(len(det), len(big)),
+        "short_patches": len(patches) - len(big),
+        "short_detected": sum(p["detected"] for p in patches if p["length_m"] < min_patch_m),
+        **_error_stats(det),
+        "false_alarms": fa_all, "patch_free_km": km_all,
+        "false_alarms_per_km": _ratio(fa_all, km_all) if km_all else None,
+        "false_alarms_clean_runs": fa_clean, "clean_runs_km": km_clean,
+        "false_alarms_per_km_clean_runs": fa_clean / km_clean if km_clean else None,
+        "condition_correct": len(right_class),
+        "condition_accuracy": _ratio(len(right_class), len(det)),
+        "patch_confusion": _patch_confusion(big),
+        "by": {key: _detection_by(big, key) for key in ("condition", "segment")},
+        "window_confusion": {"rows": list(CONDITIONS), "columns": list(DETECTED_COLUMNS),
+                             "counts": conf.tolist()},
+        "windows_scored": windows_scored,
+        "unknown_fraction": _ratio(int(conf[:, -1].sum()), windows_scored),
+        "dry_wet_curve_windows": dw_n,
+        "dry_wet_curve_accuracy": _ratio(dw_ok, dw_n),
+        "scenarios": _scenario_rows(runs, min_patch_m),
+        "missed": [{k: p[k] for k in ("scenario", "seed", "condition", "segment", "start_m",
+                                      "end_m")} for p in patches if not p["detected"]],
+        "false_alarm_list": [dict(f, scenario=r["scenario"], seed=r["seed"])
+                             for r in runs for f in r["false_alarms"]],
+    }
 
-    by: dict[str, dict] = {}
-    for key in ("condition", "segment"):
-        groups: dict[str, list] = {}
-        for p in big:
-            groups.setdefault(p[key], []).append(p)
-        by[key] = {g: {"patches": len(v), "detected": sum(p["detected"] for p in v),
-                       "rate": _ratio(sum(p["detected"] for p in v), len(v))}
-                   for g, v in sorted(groups.items())}
-    scenarios = []
+
+def _error_stats(det: list[dict]) -> dict:
+    """Start/end errors (absolute and signed) and latencies over the detected patches."""
+    return {
+        "start_error_abs_m": _stats([abs(p["start_error_m"]) for p in det]),
+        "end_error_abs_m": _stats([abs(p["end_error_m"]) for p in det]),
+        "start_error_signed_m": _stats([p["start_error_m"] for p in det]),
+        "end_error_signed_m": _stats([p["end_error_m"] for p in det]),
+        "latency_m": _stats([p["latency_m"] for p in det]),
+        "latency_s": _stats([p["latency_s"] for p in det]),
+    }
+
+
+def _patch_confusion(big: list[dict]) -> dict:
+    """Per true class (low, very_low): how many patches were called low, very_low, missed."""
+    conf = {t: {c: 0 for c in ("low", "very_low", "missed")} for t in ("low", "very_low")}
+    for p in big:
+        conf[p["condition"]][p["detected_condition"] if p["detected"] else "missed"] += 1
+    return conf
+
+
+def _detection_by(big: list[dict], key: str) -> dict:
+    """Patches, detections and rate per value of ``key`` (condition or segment)."""
+    groups: dict[str, list] = {}
+    for p in big:
+        groups.setdefault(p[key], []).append(p)
+    return {g: {"patches": len(v), "detected": sum(p["detected"] for p in v),
+                "rate": _ratio(sum(p["detected"] for p in v), len(v))}
+            for g, v in sorted(groups.items())}
+
+
+def _scenario_rows(runs: list[dict], min_patch_m: float) -> list[dict]:
+    """One summary row per scenario over its seeds."""
+    rows = []
     for name in sorted({r["scenario"] for r in runs}):
         rs = [r for r in runs if r["scenario"] == name]
         ps = [p for r in rs for p in r["patches"]]
         pb = [p for p in ps if p["length_m"] >= min_patch_m]
-        scenarios.append({
+        rows.append({
             "scenario": name, "runs": len(rs),
             "patches": len(ps), "patches_ge_min": len(pb),
             "detected_ge_min": sum(p["detected"] for p in pb),
@@ -265,39 +331,7 @@ def aggregate(runs: Sequence[dict], min_patch_m: float = MIN_SCORED_PATCH_M,
             "false_alarms": sum(len(r["false_alarms"]) for r in rs),
             "patch_free_km": sum(r["patch_free_length_m"] for r in rs) / 1e3,
         })
-    windows_scored = int(conf.sum())
-    return {
-        "tolerance_m": tol_m, "min_patch_length_m": min_patch_m, "runs": len(runs),
-        "patches": len(patches), "patches_ge_min": len(big), "detected_ge_min": len(det),
-        "detection_rate": _ratio(len(det), len(big)),
-        "short_patches": len(patches) - len(big),
-        "short_detected": sum(p["detected"] for p in patches if p["length_m"] < min_patch_m),
-        "start_error_abs_m": _stats([abs(p["start_error_m"]) for p in det]),
-        "end_error_abs_m": _stats([abs(p["end_error_m"]) for p in det]),
-        "start_error_signed_m": _stats([p["start_error_m"] for p in det]),
-        "end_error_signed_m": _stats([p["end_error_m"] for p in det]),
-        "latency_m": _stats([p["latency_m"] for p in det]),
-        "latency_s": _stats([p["latency_s"] for p in det]),
-        "false_alarms": fa_all, "patch_free_km": km_all,
-        "false_alarms_per_km": _ratio(fa_all, km_all) if km_all else None,
-        "false_alarms_clean_runs": fa_clean, "clean_runs_km": km_clean,
-        "false_alarms_per_km_clean_runs": fa_clean / km_clean if km_clean else None,
-        "condition_correct": len(right_class),
-        "condition_accuracy": _ratio(len(right_class), len(det)),
-        "patch_confusion": patch_conf,
-        "by": by,
-        "window_confusion": {"rows": list(CONDITIONS), "columns": list(DETECTED_COLUMNS),
-                             "counts": conf.tolist()},
-        "windows_scored": windows_scored,
-        "unknown_fraction": _ratio(int(conf[:, -1].sum()), windows_scored),
-        "dry_wet_curve_windows": dw_n,
-        "dry_wet_curve_accuracy": _ratio(dw_ok, dw_n),
-        "scenarios": scenarios,
-        "missed": [{k: p[k] for k in ("scenario", "seed", "condition", "segment", "start_m",
-                                      "end_m")} for p in patches if not p["detected"]],
-        "false_alarm_list": [dict(f, scenario=r["scenario"], seed=r["seed"])
-                             for r in runs for f in r["false_alarms"]],
-    }
+    return rows
 
 
 def _f(v, fmt: str = ".1f", none: str = "–") -> str:

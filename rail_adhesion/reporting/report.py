@@ -81,6 +81,30 @@ def write_report(directory: str | Path) -> dict:
     reader = BagReader(directory)
     have = reader.topics
     summary: dict = {"bag": str(directory), "message_counts": reader.message_counts}
+    truth, est, states = _read_series(reader)
+    events = final_events(reader) if "/adhesion/events" in have else []
+    summary["events"] = [{
+        "event_id": e.event_id, "condition": CONDITION_NAMES.get(e.condition, e.condition),
+        "start_chainage_m": e.start_chainage_m, "end_chainage_m": e.end_chainage_m,
+        "latitude_deg": None if math.isnan(e.latitude_deg) else e.latitude_deg,
+        "longitude_deg": None if math.isnan(e.longitude_deg) else e.longitude_deg,
+        "confidence": e.confidence} for e in events]
+    if truth is not None and est is not None:
+        summary["force_errors"] = _segment_errors(truth, est)
+    if est is not None:
+        _plot_forces(plt, directory, truth, est)
+    if states is not None:
+        _plot_adhesion(plt, directory, truth, states, events)
+    (directory / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    (directory / "summary.txt").write_text("\n".join(_summary_lines(directory, reader,
+                                                                    summary, events)) + "\n")
+    return summary
+
+
+def _read_series(reader: BagReader) -> tuple[dict | None, dict | None, dict | None]:
+    """Ground truth, creep-force estimates (with their 1σ) and window states, each None when
+    the bag does not hold its topic."""
+    have = reader.topics
     truth = est = states = None
     if "/sim/ground_truth" in have:
         truth = _series(reader, "/sim/ground_truth", (
@@ -96,74 +120,72 @@ def write_report(directory: str | Path) -> dict:
     if "/adhesion/state" in have:
         states = _series(reader, "/adhesion/state", ("chainage_m", "window_start_m",
                                                      "condition", "confidence"))
-    events = final_events(reader) if "/adhesion/events" in have else []
-    summary["events"] = [{
-        "event_id": e.event_id, "condition": CONDITION_NAMES.get(e.condition, e.condition),
-        "start_chainage_m": e.start_chainage_m, "end_chainage_m": e.end_chainage_m,
-        "latitude_deg": None if math.isnan(e.latitude_deg) else e.latitude_deg,
-        "longitude_deg": None if math.isnan(e.longitude_deg) else e.longitude_deg,
-        "confidence": e.confidence} for e in events]
-    if truth is not None and est is not None:
-        summary["force_errors"] = _segment_errors(truth, est)
+    return truth, est, states
 
-    if est is not None:
-        fig, axes = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
-        for ax, key, label, std in ((axes[0], "lateral_force_n", "lateral creep force F_y [kN]",
-                                     "std_f"),
-                                    (axes[1], "yaw_moment_nm", "creep yaw moment M_z [kN m]",
-                                     "std_m")):
-            if truth is not None:
-                _shade_segments(ax, truth["chainage_m"], truth["segment"])
-                ax.plot(truth["chainage_m"], truth[key] / 1e3, color="black", lw=1.0,
-                        label="truth (tread creep forces)")
-                flange = truth["flange_force_n"] != 0.0
-                if flange.any():
-                    ax.plot(truth["chainage_m"][flange], truth[key][flange] / 1e3, ".",
-                            color="crimson", ms=2, label="flange contact (scored apart)")
-            ax.plot(est["chainage_m"], est[key] / 1e3, color="tab:blue", lw=0.9,
-                    label="estimate")
-            ax.fill_between(est["chainage_m"], (est[key] - 2 * est[std]) / 1e3,
-                            (est[key] + 2 * est[std]) / 1e3, color="tab:blue", alpha=0.2,
-                            lw=0, label="estimate ± 2σ")
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[0].legend(loc="upper left", fontsize=8, ncol=2)
-        axes[1].set_xlabel("chainage [m]   (shaded: orange transition, blue curve body)")
-        fig.suptitle(f"Creep-force estimate vs truth — {directory.name}")
-        fig.tight_layout()
-        fig.savefig(directory / "report_forces.png", dpi=110)
-        plt.close(fig)
 
-    if states is not None:
-        fig, ax = plt.subplots(figsize=(11, 3.6))
+def _plot_forces(plt, directory: Path, truth: dict | None, est: dict) -> None:
+    """report_forces.png: F_y and M_z estimates (± 2σ) against the truth."""
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
+    for ax, key, label, std in ((axes[0], "lateral_force_n", "lateral creep force F_y [kN]",
+                                 "std_f"),
+                                (axes[1], "yaw_moment_nm", "creep yaw moment M_z [kN m]",
+                                 "std_m")):
         if truth is not None:
             _shade_segments(ax, truth["chainage_m"], truth["segment"])
-            ax.step(truth["chainage_m"], truth["condition"], where="post", color="black",
-                    lw=1.5, label="true condition")
-        known = states["condition"] != 255
-        mid = 0.5 * (states["chainage_m"] + states["window_start_m"])
-        ax.scatter(mid[known], states["condition"][known], c=states["confidence"][known],
-                   cmap="viridis", vmin=0, vmax=1, s=14, zorder=3,
-                   label="window (colour: confidence)")
-        ax.scatter(mid[~known], np.full((~known).sum(), 4.0), marker="|", color="grey", s=20,
-                   label="UNKNOWN (too little excitation)")
-        for e in events:
-            ax.axvspan(e.start_chainage_m, e.end_chainage_m, ymin=0.02, ymax=0.12,
-                       color="crimson", alpha=0.8)
-        if events:
-            ax.plot([], [], color="crimson", lw=6, label="detected low-adhesion event")
-        ax.set_yticks([0, 1, 2, 3, 4], ["DRY", "WET", "LOW", "VERY_LOW", "UNKNOWN"])
-        ax.set_ylim(-0.6, 4.6)
-        ax.invert_yaxis()
-        ax.set_xlabel("chainage [m]")
+            ax.plot(truth["chainage_m"], truth[key] / 1e3, color="black", lw=1.0,
+                    label="truth (tread creep forces)")
+            flange = truth["flange_force_n"] != 0.0
+            if flange.any():
+                ax.plot(truth["chainage_m"][flange], truth[key][flange] / 1e3, ".",
+                        color="crimson", ms=2, label="flange contact (scored apart)")
+        ax.plot(est["chainage_m"], est[key] / 1e3, color="tab:blue", lw=0.9,
+                label="estimate")
+        ax.fill_between(est["chainage_m"], (est[key] - 2 * est[std]) / 1e3,
+                        (est[key] + 2 * est[std]) / 1e3, color="tab:blue", alpha=0.2,
+                        lw=0, label="estimate ± 2σ")
+        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right", fontsize=8)
-        ax.set_title(f"Detected adhesion vs truth — {directory.name}")
-        fig.tight_layout()
-        fig.savefig(directory / "report_adhesion.png", dpi=110)
-        plt.close(fig)
+    axes[0].legend(loc="upper left", fontsize=8, ncol=2)
+    axes[1].set_xlabel("chainage [m]   (shaded: orange transition, blue curve body)")
+    fig.suptitle(f"Creep-force estimate vs truth — {directory.name}")
+    fig.tight_layout()
+    fig.savefig(directory / "report_forces.png", dpi=110)
+    plt.close(fig)
 
-    (directory / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+
+def _plot_adhesion(plt, directory: Path, truth: dict | None, states: dict, events) -> None:
+    """report_adhesion.png: window classes (coloured by confidence) and events vs truth."""
+    fig, ax = plt.subplots(figsize=(11, 3.6))
+    if truth is not None:
+        _shade_segments(ax, truth["chainage_m"], truth["segment"])
+        ax.step(truth["chainage_m"], truth["condition"], where="post", color="black",
+                lw=1.5, label="true condition")
+    known = states["condition"] != 255
+    mid = 0.5 * (states["chainage_m"] + states["window_start_m"])
+    ax.scatter(mid[known], states["condition"][known], c=states["confidence"][known],
+               cmap="viridis", vmin=0, vmax=1, s=14, zorder=3,
+               label="window (colour: confidence)")
+    ax.scatter(mid[~known], np.full((~known).sum(), 4.0), marker="|", color="grey", s=20,
+               label="UNKNOWN (too little excitation)")
+    for e in events:
+        ax.axvspan(e.start_chainage_m, e.end_chainage_m, ymin=0.02, ymax=0.12,
+                   color="crimson", alpha=0.8)
+    if events:
+        ax.plot([], [], color="crimson", lw=6, label="detected low-adhesion event")
+    ax.set_yticks([0, 1, 2, 3, 4], ["DRY", "WET", "LOW", "VERY_LOW", "UNKNOWN"])
+    ax.set_ylim(-0.6, 4.6)
+    ax.invert_yaxis()
+    ax.set_xlabel("chainage [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(f"Detected adhesion vs truth — {directory.name}")
+    fig.tight_layout()
+    fig.savefig(directory / "report_adhesion.png", dpi=110)
+    plt.close(fig)
+
+
+def _summary_lines(directory: Path, reader: BagReader, summary: dict, events) -> list[str]:
+    """summary.txt: message counts, events, RMS force errors per segment kind."""
     lines = [f"bag {directory}"]
     lines += [f"  {t}: {n}" for t, n in sorted(reader.message_counts.items())]
     lines.append(f"low-adhesion events: {len(events)}")
@@ -175,5 +197,4 @@ def write_report(directory: str | Path) -> dict:
         if seg:
             lines.append(f"  RMS error {name}: F_y {seg['rms_lateral_force_error_n']:.0f} N, "
                          f"M_z {seg['rms_yaw_moment_error_nm']:.0f} N m ({seg['samples']} samples)")
-    (directory / "summary.txt").write_text("\n".join(lines) + "\n")
-    return summary
+    return lines
