@@ -1,1 +1,10 @@
-"""Offline evaluation of the estimator against the simulator's truth (domain.md §9.2)."""
+"""evaluation: offline evaluation of the estimator and detector against the simulator's truth
+(domain.md §9.2).
+
+- ``batch``: ``run_batch``, ``run_one``, ``make_tasks``, ``RunTask``, ``scenario_with_seed``
+  (scenarios × seeds through the offline engine).
+- ``detection``: ``score_run``, ``aggregate``, ``markdown_report``, ``match_patches``
+  (event and window metrics).
+- ``force_accuracy``: ``evaluate``, ``evaluate_scenario``, ``markdown_table``, ``plot_run``
+  (creep-force accuracy per segment).
+"""

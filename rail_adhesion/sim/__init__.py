@@ -1,1 +1,8 @@
-"""sim."""
+"""sim: the truth simulator (domain.md §4, §7.3) — the one source of ground truth, imported by
+neither estimation nor detection.
+
+- ``dynamics``: ``Simulator``, ``WheelsetDynamics``, ``TruthRecord``, ``TruthSample``,
+  ``steady_curving``, ``critical_speed_mps``, ``simulate_reference``.
+- ``rk4_kernel``: ``integrate_chunk``, ``contact_detail`` (the compiled RK4 loop).
+- ``sensors``: ``SensorSuite``, ``NoiseSpec``, ``sensor_stream``, ``ideal_readings``.
+"""
