@@ -23,49 +23,15 @@ def _positive(name: str, value: float | None) -> None:
 
 
 def run_curves(args: argparse.Namespace) -> int:
-
     vehicle = load_vehicle(args.vehicle)
     family = args.family or vehicle.preset_family
-    try:
-        presets = preset_family(family)
-    except ValueError as exc:
-        raise InputError(f"--family {family}: {exc}") from None
-    conditions = args.condition or list(presets)
-    unknown = [c for c in conditions if c not in presets]
-    if unknown:
-        raise InputError(
-            f"--condition {' '.join(unknown)}: unknown in family {family!r} "
-            f"(choose from {', '.join(presets)})"
-        )
-
+    conditions = _conditions(family, args.condition)
     _positive("--load-n", args.load_n)
     _positive("--shear-modulus-pa", args.shear_modulus_pa)
     _positive("--speed-mps", args.speed_mps)
     if args.poisson is not None and not (0.0 <= args.poisson <= 0.5):
         raise InputError(f"--poisson: must be within [0, 0.5] (got {args.poisson})")
-    patch = vehicle.patch
-    changes = {}
-    if args.semi_axes_mm is not None:
-        a_mm, b_mm = args.semi_axes_mm
-        _positive("--semi-axes-mm", a_mm)
-        _positive("--semi-axes-mm", b_mm)
-        changes.update(semi_axis_x_m=a_mm * 1e-3, semi_axis_y_m=b_mm * 1e-3)
-    if args.shear_modulus_pa is not None:
-        changes["shear_modulus_pa"] = args.shear_modulus_pa
-    if args.poisson is not None:
-        changes["poisson"] = args.poisson
-    if changes:
-        fields = {
-            f.name: getattr(patch, f.name) for f in dataclasses.fields(ContactPatch) if f.init
-        }
-        fields.update(changes)
-        try:
-            ratio = fields["semi_axis_x_m"] / fields["semi_axis_y_m"]
-            kalker_coefficients(ratio, fields["poisson"])
-        except ValueError as exc:
-            raise InputError(f"--semi-axes-mm: {exc}") from None
-        patch = ContactPatch(**fields)
-
+    patch = _patch(args, vehicle.patch)
     if args.creepages is not None:
         creepages = np.asarray(args.creepages, dtype=float)
         if not np.all(np.isfinite(creepages)) or np.any(creepages <= 0.0):
@@ -93,3 +59,44 @@ def run_curves(args: argparse.Namespace) -> int:
     for condition, (peak, at) in peaks.items():
         print(f"  {condition:9s} peak F/Q on the grid {peak:.4f} at creepage {at:.2e}")
     return 0
+
+
+def _conditions(family: str, asked: list[str] | None) -> list[str]:
+    """The conditions to draw: those asked for (each in the family), else the family's."""
+    try:
+        presets = preset_family(family)
+    except ValueError as exc:
+        raise InputError(f"--family {family}: {exc}") from None
+    conditions = asked or list(presets)
+    unknown = [c for c in conditions if c not in presets]
+    if unknown:
+        raise InputError(
+            f"--condition {' '.join(unknown)}: unknown in family {family!r} "
+            f"(choose from {', '.join(presets)})"
+        )
+    return conditions
+
+
+def _patch(args: argparse.Namespace, patch: ContactPatch) -> ContactPatch:
+    """The vehicle's contact patch with the semi-axes, shear modulus and Poisson's ratio given
+    on the command line (its semi-axis ratio within Kalker's table)."""
+    changes = {}
+    if args.semi_axes_mm is not None:
+        a_mm, b_mm = args.semi_axes_mm
+        _positive("--semi-axes-mm", a_mm)
+        _positive("--semi-axes-mm", b_mm)
+        changes.update(semi_axis_x_m=a_mm * 1e-3, semi_axis_y_m=b_mm * 1e-3)
+    if args.shear_modulus_pa is not None:
+        changes["shear_modulus_pa"] = args.shear_modulus_pa
+    if args.poisson is not None:
+        changes["poisson"] = args.poisson
+    if not changes:
+        return patch
+    fields = {f.name: getattr(patch, f.name) for f in dataclasses.fields(ContactPatch) if f.init}
+    fields.update(changes)
+    try:
+        ratio = fields["semi_axis_x_m"] / fields["semi_axis_y_m"]
+        kalker_coefficients(ratio, fields["poisson"])
+    except ValueError as exc:
+        raise InputError(f"--semi-axes-mm: {exc}") from None
+    return ContactPatch(**fields)

@@ -83,6 +83,12 @@ def build_parser() -> argparse.ArgumentParser:
                          help="write the recovered bag here (default: repair the directory "
                               "in place)")
 
+    _add_curves_parser(sub)
+    return parser
+
+
+def _add_curves_parser(sub) -> None:
+    """The ``curves`` verb's options (every contact parameter can be overridden)."""
     curves = sub.add_parser("curves", help="force-creepage curves of the contact law")
     curves.add_argument("--out", required=True, help="output directory")
     curves.add_argument(
@@ -107,7 +113,6 @@ def build_parser() -> argparse.ArgumentParser:
     curves.add_argument("--speed-mps", type=float, default=None)
     curves.add_argument("--creepages", type=_csv_floats, default=None, help="comma-separated list")
     curves.add_argument("--vehicle", default=None, help="vehicle YAML (default: the packaged one)")
-    return parser
 
 
 def _not_yet(verb: str) -> int:

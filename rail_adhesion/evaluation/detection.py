@@ -340,6 +340,11 @@ def _f(v, fmt: str = ".1f", none: str = "–") -> str:
 
 def markdown_report(m: dict) -> str:
     """The suite table, the targets and every miss / false alarm, as markdown."""
+    return "\n".join(_targets_table(m) + _breakdown_tables(m) + _misses(m)) + "\n"
+
+
+def _targets_table(m: dict) -> list[str]:
+    """The suite metrics against their targets."""
     se, ee, lat = m["start_error_abs_m"], m["end_error_abs_m"], m["latency_m"]
     rate = m["detection_rate"]
     lines = [
@@ -369,9 +374,14 @@ def markdown_report(m: dict) -> str:
         f"{m['dry_wet_curve_windows']} | – (§8.3) |",
         f"| windows UNKNOWN | {_f(m['unknown_fraction'] and 100 * m['unknown_fraction'])} % of "
         f"{m['windows_scored']} | – |",
-        "", "Detection by condition and by segment (patches ≥ the minimum length):", "",
-        "| group | patches | detected | rate |", "|---|---|---|---|",
     ]
+    return lines
+
+
+def _breakdown_tables(m: dict) -> list[str]:
+    """Detection by condition and segment, patch and window confusion, per scenario."""
+    lines = ["", "Detection by condition and by segment (patches ≥ the minimum length):", "",
+             "| group | patches | detected | rate |", "|---|---|---|---|"]
     for key in ("condition", "segment"):
         for g, v in m["by"][key].items():
             lines.append(f"| {key} = {g} | {v['patches']} | {v['detected']} | "
@@ -395,11 +405,16 @@ def markdown_report(m: dict) -> str:
                      f"{s['patches_ge_min']} | {s['short_detected']}/{s['short_patches']} | "
                      f"{_f(s['median_abs_start_error_m'])} | {s['class_correct']} | "
                      f"{s['false_alarms']} | {s['patch_free_km']:.2f} |")
-    lines += ["", f"Missed patches ({len(m['missed'])}):", ""]
+    return lines
+
+
+def _misses(m: dict) -> list[str]:
+    """Every missed patch and every false alarm."""
+    lines = ["", f"Missed patches ({len(m['missed'])}):", ""]
     lines += [f"- {p['scenario']} seed {p['seed']}: {p['condition']} {p['start_m']:g}–"
               f"{p['end_m']:g} m ({p['segment']})" for p in m["missed"]] or ["- none"]
     lines += ["", f"False alarms ({len(m['false_alarm_list'])}):", ""]
     lines += [f"- {f['scenario']} seed {f['seed']}: {f['condition']} {f['start_m']:.0f}–"
               f"{f['end_m']:.0f} m ({f['segment']}, confidence {f['confidence']:.2f})"
               for f in m["false_alarm_list"]] or ["- none"]
-    return "\n".join(lines) + "\n"
+    return lines
