@@ -150,6 +150,25 @@ def _describe(scenario) -> tuple[str, float, str, float, str]:
     return str(scenario.adhesion.default), radius, direction, a_nc, str(level)
 
 
+def _settling(tr, x: np.ndarray, calibrated: np.ndarray, in_flange: np.ndarray,
+              settle_m: float) -> np.ndarray:
+    """Estimates left out of the scores: before calibration, within ``settle_m`` of a segment
+    change (the start of the route counts as one) and of the end of a flange contact."""
+    change = np.flatnonzero(np.diff(tr.segment.astype(int)) != 0) + 1
+    starts = np.concatenate([[0.0], tr.chainage_m[change]])
+    since = x - starts[np.searchsorted(starts, x, side="right") - 1]
+    settling = (since < settle_m) & (np.arange(x.size) > 0)
+    settling |= ~calibrated
+    if in_flange.any():  # the F_y state absorbed F_fl (§7.2): let it settle afterwards too
+        last_fl = np.maximum.accumulate(np.where(in_flange, x, -np.inf))
+        settling |= ~in_flange & (x - last_fl < settle_m)
+    return settling
+
+
+def _mean_or_nan(v: np.ndarray) -> float:
+    return float(np.mean(v)) if v.size else math.nan
+
+
 def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccuracy:
     """Score an :class:`~rail_adhesion.pipeline.engine.EstimateRecord` against its run's truth."""
 
@@ -167,17 +186,9 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
     sxl_true = tr.creepage_x_left[idx]
     esy = record.creepage_lateral - sy_true
     esx = record.creepage_longitudinal_left - sxl_true
-    # distance since the last segment change (the start of the route counts as one)
-    change = np.flatnonzero(np.diff(tr.segment.astype(int)) != 0) + 1
-    starts = np.concatenate([[0.0], tr.chainage_m[change]])
-    since = x - starts[np.searchsorted(starts, x, side="right") - 1]
     calibrated = record.calibrated
-    settling = (since < settle_m) & (np.arange(x.size) > 0)
-    settling |= ~calibrated
     in_flange = np.abs(flange) > 0.0
-    if in_flange.any():  # the F_y state absorbed F_fl (§7.2): let it settle afterwards too
-        last_fl = np.maximum.accumulate(np.where(in_flange, x, -np.inf))
-        settling |= ~in_flange & (x - last_fl < settle_m)
+    settling = _settling(tr, x, calibrated, in_flange, settle_m)
     curve = seg == 2
     rms_fy = _rms(fy_true[curve])
     rms_mz = _rms(mz_true[curve])
@@ -193,13 +204,11 @@ def evaluate(run, record, settle_m: float = DEFAULT_SETTLE_M) -> ScenarioAccurac
             norm_err_fy=_rms(ef[ok]) / rms_fy, norm_err_mz=_rms(em[ok]) / rms_mz,
             peak_err_fy_n=float(np.max(np.abs(ef[ok]))) if ok.any() else math.nan,
             peak_err_mz_nm=float(np.max(np.abs(em[ok]))) if ok.any() else math.nan,
-            bias_fy_n=float(np.mean(ef[ok])) if ok.any() else math.nan,
-            bias_mz_nm=float(np.mean(em[ok])) if ok.any() else math.nan,
+            bias_fy_n=_mean_or_nan(ef[ok]), bias_mz_nm=_mean_or_nan(em[ok]),
             flange_rms_err_fy_n=_rms((record.lateral_force_n - fy_true - flange)[fl]),
-            bias_sy=float(np.mean(esy[ok])) if ok.any() else math.nan,
-            rms_err_sy=_rms(esy[ok]), rms_sy=_rms(sy_true[ok]),
-            bias_sxl=float(np.mean(esx[ok])) if ok.any() else math.nan,
-            rms_err_sxl=_rms(esx[ok]), rms_sxl=_rms(sxl_true[ok]),
+            bias_sy=_mean_or_nan(esy[ok]), rms_err_sy=_rms(esy[ok]), rms_sy=_rms(sy_true[ok]),
+            bias_sxl=_mean_or_nan(esx[ok]), rms_err_sxl=_rms(esx[ok]),
+            rms_sxl=_rms(sxl_true[ok]),
         ))
     # calibration: subtracted offset − true per-run bias (the bias is the first draw of each
     # sensor's stream, reproduced here from the scenario seed)

@@ -17,7 +17,7 @@ import os
 import re
 from collections import Counter
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from io import StringIO
 from pathlib import Path
@@ -632,9 +632,6 @@ def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recove
     Messages of a chunk are kept only if the whole chunk is intact (its CRC matches). Raises
     :class:`BagError` if the file is not MCAP or holds nothing recoverable.
     """
-    from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
-    from mcap.stream_reader import StreamReader, breakup_chunk
-
     src = resolve_bag(source)
     size = src.stat().st_size
     if size < 8:
@@ -642,11 +639,33 @@ def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recove
     with open(src, "rb") as f:
         if f.read(8) != b"\x89MCAP0\r\n":
             raise BagError(f"{src}: not an MCAP file (nothing to recover)")
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    metadata: list[Metadata] = []
-    messages: list[Message] = []
-    read_bytes, stopped_by, had_summary = 8, "", False
+    intact = _read_intact(src, size)
+    if not intact.channels:
+        raise BagError(f"{src}: no intact channel record — nothing recoverable")
+    out = Path(out_dir)
+    counts, first, last = _write_recovered(out, intact)
+    return Recovery(src, out, counts, first, last, size, intact.read_bytes, intact.stopped_by,
+                    intact.had_summary)
+
+
+@dataclass
+class _IntactRecords:
+    """What an MCAP file holds up to its first damaged record."""
+
+    schemas: dict = field(default_factory=dict)
+    channels: dict = field(default_factory=dict)
+    metadata: list = field(default_factory=list)
+    messages: list = field(default_factory=list)
+    read_bytes: int = 8
+    stopped_by: str = ""
+    had_summary: bool = False
+
+
+def _read_intact(src: Path, size: int) -> _IntactRecords:
+    from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
+    from mcap.stream_reader import StreamReader, breakup_chunk
+
+    got = _IntactRecords()
     with open(src, "rb") as f:
         reader = StreamReader(f, emit_chunks=True, validate_crcs=True,
                               record_size_limit=max(size, 1024))
@@ -659,28 +678,33 @@ def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recove
             except StopIteration:
                 break
             except Exception as exc:  # truncation, bad CRC, garbage: the damage starts here
-                stopped_by = f"{type(exc).__name__}" + (f": {exc}" if str(exc) else "")
+                got.stopped_by = f"{type(exc).__name__}" + (f": {exc}" if str(exc) else "")
                 break
-            read_bytes = f.tell() if not isinstance(record, Footer) else size
+            got.read_bytes = f.tell() if not isinstance(record, Footer) else size
             for r in inner:
                 if isinstance(r, Schema):
-                    schemas[r.id] = r
+                    got.schemas[r.id] = r
                 elif isinstance(r, Channel):
-                    channels[r.id] = r
+                    got.channels[r.id] = r
                 elif isinstance(r, Message):
-                    messages.append(r)
+                    got.messages.append(r)
                 elif isinstance(r, Metadata):
-                    metadata.append(r)
+                    got.metadata.append(r)
             if isinstance(record, Footer):
-                had_summary = True
+                got.had_summary = True
                 break
-    if stopped_by:
-        read_bytes = min(read_bytes, size)
-    usable = [m for m in messages if m.channel_id in channels
+    if got.stopped_by:
+        got.read_bytes = min(got.read_bytes, size)
+    return got
+
+
+def _write_recovered(out: Path, intact: _IntactRecords
+                     ) -> tuple[dict[str, int], int | None, int | None]:
+    """Write the intact channels (those with their schema), the run information and their
+    messages in log-time order; returns the messages per topic and the first/last stamps."""
+    schemas, channels = intact.schemas, intact.channels
+    usable = [m for m in intact.messages if m.channel_id in channels
               and channels[m.channel_id].schema_id in schemas]
-    if not channels:
-        raise BagError(f"{src}: no intact channel record — nothing recoverable")
-    out = Path(out_dir)
     counts: dict[str, int] = {}
     with BagWriter(out) as writer:
         for channel in channels.values():
@@ -689,7 +713,7 @@ def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recove
                 continue
             writer.add_channel(channel.topic, schema.name, schema.data, dict(channel.metadata))
             counts[channel.topic] = 0
-        for record in metadata:
+        for record in intact.metadata:
             if record.name == RUN_INFO:
                 writer.add_run_info(dict(record.metadata))
         for m in sorted(usable, key=lambda m: (m.log_time, m.sequence)):
@@ -697,7 +721,7 @@ def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recove
             writer.write(topic, m.log_time, m.data)
             counts[topic] += 1
         first, last = writer._first_ns, writer._last_ns
-    return Recovery(src, out, counts, first, last, size, read_bytes, stopped_by, had_summary)
+    return counts, first, last
 
 
 def bag_is_complete(path: str | os.PathLike) -> bool:
