@@ -529,6 +529,34 @@ class _Core:
                 float(fx[1]), float(fy[1]), float(mz[1]))
 
     # -- right-hand side -----------------------------------------------------------------------
+    def _rolling_geometry(self, y_rel: float, y_rel_rate: float):
+        """(r_L, r_R, δ_L, δ_R, φ, φ̇) at the displacement relative to the track centre line
+        ``y_rel`` and its rate ẏ − V y_t' (§2.7): the cone, or the tabulated profile."""
+        a, r0 = self.a, self.r0
+        if self.conical:
+            lam = self.lam
+            d = self.cone_delta
+            return (r0 + lam * y_rel, r0 - lam * y_rel, d, d, lam * y_rel / a,
+                    (lam / a) * y_rel_rate)
+        geo = self.profile.evaluate(y_rel)
+        return (float(geo.radius_left_m), float(geo.radius_right_m),
+                float(geo.angle_left_rad), float(geo.angle_right_rad), float(geo.roll_rad),
+                float(geo.roll_per_m) * y_rel_rate)
+
+    def _normal_loads(self, y_rel: float, ys_rel: float, a_nc: float) -> tuple[float, float]:
+        """Normal forces (module docstring "Normal-load rule"), optional quasi-static transfer;
+        ``ys_rel`` = the suspended mass's displacement relative to the track."""
+        if not self.load_transfer:
+            return self.normal_ref, self.normal_ref
+        dn = (
+            self.m_w * self.g * y_rel
+            + self.m_s * self.g * ys_rel
+            + (self.m_w * self.r0 + self.m_s * self.h_s) * a_nc
+        ) / (2.0 * self.a)
+        p_min = _MIN_LOAD_FRACTION * self.w_half
+        return (max(self.w_half + dn, p_min) * self.normal_factor,
+                max(self.w_half - dn, p_min) * self.normal_factor)
+
     def evaluate(self, x, kappa, a_nc, dvk, y_t, y_tp, cond, detail=False):
         """§4.2 right-hand side at one instant; x = 6 floats; track inputs as floats.
 
@@ -539,19 +567,7 @@ class _Core:
         a = self.a
         r0 = self.r0
         y_rel = y - y_t
-        if self.conical:
-            lam = self.lam
-            r_l = r0 + lam * y_rel
-            r_r = r0 - lam * y_rel
-            d_l = d_r = self.cone_delta
-            phi = lam * y_rel / a
-            phi_dot = (lam / a) * (yd - v * y_tp)
-        else:
-            geo = self.profile.evaluate(y_rel)
-            r_l, r_r = float(geo.radius_left_m), float(geo.radius_right_m)
-            d_l, d_r = float(geo.angle_left_rad), float(geo.angle_right_rad)
-            phi = float(geo.roll_rad)
-            phi_dot = float(geo.roll_per_m) * (yd - v * y_tp)
+        r_l, r_r, d_l, d_r, phi, phi_dot = self._rolling_geometry(y_rel, yd - v * y_tp)
         # Creepages, eqs 7–12 corrected (§3.2) with the §3.3 rule (ẏ, ψ not shifted).
         yaw_term = a * psid / v
         sxl = 1.0 + a * kappa - r_l / r0 - yaw_term
@@ -565,18 +581,7 @@ class _Core:
         abs_yaw = psid / v - kappa
         spl = -math.sin(d_l) / r0 + abs_yaw * cos_l
         spr = math.sin(d_r) / r0 + abs_yaw * cos_r
-        # Normal forces (module docstring "Normal-load rule"), optional quasi-static transfer.
-        if self.load_transfer:
-            dn = (
-                self.m_w * self.g * y_rel
-                + self.m_s * self.g * (ys - y_t)
-                + (self.m_w * r0 + self.m_s * self.h_s) * a_nc
-            ) / (2.0 * a)
-            p_min = _MIN_LOAD_FRACTION * self.w_half
-            ql = max(self.w_half + dn, p_min) * self.normal_factor
-            qr = max(self.w_half - dn, p_min) * self.normal_factor
-        else:
-            ql = qr = self.normal_ref
+        ql, qr = self._normal_loads(y_rel, ys - y_t, a_nc)
         if self.fast:
             prm = self.preset_params[cond]
             fxl, fyl, mzl = self._wheel_fast(sxl, syl, spl, ql, prm)
