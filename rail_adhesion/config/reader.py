@@ -3,6 +3,9 @@
 Every configuration file of the project (vehicle, sensor noise, scenario, estimator, detector,
 fault detection) is read through :func:`load_yaml` and :class:`Reader`. A bad value raises
 :class:`ConfigError`, whose one-line message names the file, the dotted key and the problem.
+A section whose keys are fixed is described as a table of :class:`Field` (built with
+:func:`number`, :func:`numbers`, :func:`integer`, :func:`boolean`, :func:`string`,
+:func:`mapping`) and read by :meth:`Reader.section`; checks between fields stay with the caller.
 """
 
 from __future__ import annotations
