@@ -888,18 +888,7 @@ class Simulator:
         if st.size:
             en[:-1] = st[1:]
             en[n_sub - 1::n_sub] = t1
-        owner = np.repeat(ks, n_sub)
-        # Split every substep that contains a breakpoint strictly inside it.
-        bp = self._bp_t
-        if st.size:
-            bp = bp[(bp > st[0]) & (bp < en[-1])]
-        for b in bp:
-            i = int(np.searchsorted(st, b, side="right")) - 1
-            tol = 1e-12 * max(1.0, en[i])
-            if st[i] + tol < b < en[i] - tol:
-                st = np.insert(st, i + 1, b)
-                en = np.insert(en, i, b)
-                owner = np.insert(owner, i + 1, owner[i])
+        st, en, owner = self._split_at_breakpoints(st, en, np.repeat(ks, n_sub))
         hh = en - st
         m = st.size
         # Continuous inputs at substep starts and midpoints; a substep's end is the next one's
@@ -935,6 +924,22 @@ class Simulator:
                       stage(slice(1, m)) + stage(slice(2 * m, 2 * m + 1)), dvk.tolist(),
                       cond.tolist()]
         self._first_sub = first.tolist()
+
+    def _split_at_breakpoints(self, st: np.ndarray, en: np.ndarray, owner: np.ndarray
+                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Split every substep [st, en) that contains a track breakpoint strictly inside it
+        (the inputs are smooth within a substep); ``owner`` = the sample of each substep."""
+        bp = self._bp_t
+        if st.size:
+            bp = bp[(bp > st[0]) & (bp < en[-1])]
+        for b in bp:
+            i = int(np.searchsorted(st, b, side="right")) - 1
+            tol = 1e-12 * max(1.0, en[i])
+            if st[i] + tol < b < en[i] - tol:
+                st = np.insert(st, i + 1, b)
+                en = np.insert(en, i, b)
+                owner = np.insert(owner, i + 1, owner[i])
+        return st, en, owner
 
     def _integrate_compiled(self, k0, m, first, owner, hh, dvk, cond, continuous) -> None:
         """Integrate the chunk in :func:`rail_adhesion.sim.rk4_kernel.integrate_chunk` (the same
@@ -1001,44 +1006,51 @@ class Simulator:
         sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, x, deriv, cs, inp, cant,
                               seg)
         if k + 1 < self.n_samples:
-            owner, lengths, p0, pm, p1, dvks, conds = self._plan
-            j = self._first_sub[k - self._chunk_start]
-            n = len(owner)
-            ev = core.evaluate
-            first = True
-            while j < n and owner[j] == k:
-                h = lengths[j]
-                dv = dvks[j]
-                c = conds[j]
-                if first and dv == dvk and c == cond and p0[j][0] == kappa:
-                    k1 = deriv
-                else:
-                    ka, an, yt, ytp = p0[j]
-                    k1 = ev(x, ka, an, dv, yt, ytp, c)
-                first = False
-                ka, an, yt, ytp = pm[j]
-                hh = 0.5 * h
-                x2 = (x[0] + hh * k1[0], x[1] + hh * k1[1], x[2] + hh * k1[2],
-                      x[3] + hh * k1[3], x[4] + hh * k1[4], x[5] + hh * k1[5])
-                k2 = ev(x2, ka, an, dv, yt, ytp, c)
-                x3 = (x[0] + hh * k2[0], x[1] + hh * k2[1], x[2] + hh * k2[2],
-                      x[3] + hh * k2[3], x[4] + hh * k2[4], x[5] + hh * k2[5])
-                k3 = ev(x3, ka, an, dv, yt, ytp, c)
-                ka, an, yt, ytp = p1[j]
-                x4 = (x[0] + h * k3[0], x[1] + h * k3[1], x[2] + h * k3[2],
-                      x[3] + h * k3[3], x[4] + h * k3[4], x[5] + h * k3[5])
-                k4 = ev(x4, ka, an, dv, yt, ytp, c)
-                h6 = h / 6.0
-                x = (x[0] + h6 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
-                     x[1] + h6 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
-                     x[2] + h6 * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
-                     x[3] + h6 * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
-                     x[4] + h6 * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
-                     x[5] + h6 * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]))
-                j += 1
-            self._x = x
+            self._x = self._rk4_interval(k, x, deriv, kappa, dvk, cond)
         self._k = k + 1
         return sample
+
+    def _rk4_interval(self, k: int, x: tuple, deriv: tuple, kappa: float, dvk: float,
+                      cond: int) -> tuple:
+        """The state at sample k + 1: classical RK4 over the substeps of [t_k, t_k+1] (the
+        chunk's plan); the first stage reuses the sample's derivative when its inputs match."""
+        core = self._core
+        owner, lengths, p0, pm, p1, dvks, conds = self._plan
+        j = self._first_sub[k - self._chunk_start]
+        n = len(owner)
+        ev = core.evaluate
+        first = True
+        while j < n and owner[j] == k:
+            h = lengths[j]
+            dv = dvks[j]
+            c = conds[j]
+            if first and dv == dvk and c == cond and p0[j][0] == kappa:
+                k1 = deriv
+            else:
+                ka, an, yt, ytp = p0[j]
+                k1 = ev(x, ka, an, dv, yt, ytp, c)
+            first = False
+            ka, an, yt, ytp = pm[j]
+            hh = 0.5 * h
+            x2 = (x[0] + hh * k1[0], x[1] + hh * k1[1], x[2] + hh * k1[2],
+                  x[3] + hh * k1[3], x[4] + hh * k1[4], x[5] + hh * k1[5])
+            k2 = ev(x2, ka, an, dv, yt, ytp, c)
+            x3 = (x[0] + hh * k2[0], x[1] + hh * k2[1], x[2] + hh * k2[2],
+                  x[3] + hh * k2[3], x[4] + hh * k2[4], x[5] + hh * k2[5])
+            k3 = ev(x3, ka, an, dv, yt, ytp, c)
+            ka, an, yt, ytp = p1[j]
+            x4 = (x[0] + h * k3[0], x[1] + h * k3[1], x[2] + h * k3[2],
+                  x[3] + h * k3[3], x[4] + h * k3[4], x[5] + h * k3[5])
+            k4 = ev(x4, ka, an, dv, yt, ytp, c)
+            h6 = h / 6.0
+            x = (x[0] + h6 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+                 x[1] + h6 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+                 x[2] + h6 * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
+                 x[3] + h6 * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
+                 x[4] + h6 * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
+                 x[5] + h6 * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]))
+            j += 1
+        return x
 
     def step(self) -> TruthSample:
         """Return the current sample and advance the state to the next sample time.
