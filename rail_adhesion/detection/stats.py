@@ -1,4 +1,4 @@
-"""Small numeric helpers of the detector: numpy's mean, nanmean and linear quantile without
+"""Small numeric functions of the detector: numpy's mean, nanmean and linear quantile without
 their per-call overhead (the same operations, hence the same bits), log Φ, and the prefix SSE of
 an origin (or intercept) fit used by the change-point localisation."""
 
