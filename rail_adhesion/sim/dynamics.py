@@ -529,6 +529,34 @@ class _Core:
                 float(fx[1]), float(fy[1]), float(mz[1]))
 
     # -- right-hand side -----------------------------------------------------------------------
+    def _rolling_geometry(self, y_rel: float, y_rel_rate: float):
+        """(r_L, r_R, δ_L, δ_R, φ, φ̇) at the displacement relative to the track centre line
+        ``y_rel`` and its rate ẏ − V y_t' (§2.7): the cone, or the tabulated profile."""
+        a, r0 = self.a, self.r0
+        if self.conical:
+            lam = self.lam
+            d = self.cone_delta
+            return (r0 + lam * y_rel, r0 - lam * y_rel, d, d, lam * y_rel / a,
+                    (lam / a) * y_rel_rate)
+        geo = self.profile.evaluate(y_rel)
+        return (float(geo.radius_left_m), float(geo.radius_right_m),
+                float(geo.angle_left_rad), float(geo.angle_right_rad), float(geo.roll_rad),
+                float(geo.roll_per_m) * y_rel_rate)
+
+    def _normal_loads(self, y_rel: float, ys_rel: float, a_nc: float) -> tuple[float, float]:
+        """Normal forces (module docstring "Normal-load rule"), optional quasi-static transfer;
+        ``ys_rel`` = the suspended mass's displacement relative to the track."""
+        if not self.load_transfer:
+            return self.normal_ref, self.normal_ref
+        dn = (
+            self.m_w * self.g * y_rel
+            + self.m_s * self.g * ys_rel
+            + (self.m_w * self.r0 + self.m_s * self.h_s) * a_nc
+        ) / (2.0 * self.a)
+        p_min = _MIN_LOAD_FRACTION * self.w_half
+        return (max(self.w_half + dn, p_min) * self.normal_factor,
+                max(self.w_half - dn, p_min) * self.normal_factor)
+
     def evaluate(self, x, kappa, a_nc, dvk, y_t, y_tp, cond, detail=False):
         """§4.2 right-hand side at one instant; x = 6 floats; track inputs as floats.
 
@@ -539,19 +567,7 @@ class _Core:
         a = self.a
         r0 = self.r0
         y_rel = y - y_t
-        if self.conical:
-            lam = self.lam
-            r_l = r0 + lam * y_rel
-            r_r = r0 - lam * y_rel
-            d_l = d_r = self.cone_delta
-            phi = lam * y_rel / a
-            phi_dot = (lam / a) * (yd - v * y_tp)
-        else:
-            geo = self.profile.evaluate(y_rel)
-            r_l, r_r = float(geo.radius_left_m), float(geo.radius_right_m)
-            d_l, d_r = float(geo.angle_left_rad), float(geo.angle_right_rad)
-            phi = float(geo.roll_rad)
-            phi_dot = float(geo.roll_per_m) * (yd - v * y_tp)
+        r_l, r_r, d_l, d_r, phi, phi_dot = self._rolling_geometry(y_rel, yd - v * y_tp)
         # Creepages, eqs 7–12 corrected (§3.2) with the §3.3 rule (ẏ, ψ not shifted).
         yaw_term = a * psid / v
         sxl = 1.0 + a * kappa - r_l / r0 - yaw_term
@@ -565,18 +581,7 @@ class _Core:
         abs_yaw = psid / v - kappa
         spl = -math.sin(d_l) / r0 + abs_yaw * cos_l
         spr = math.sin(d_r) / r0 + abs_yaw * cos_r
-        # Normal forces (module docstring "Normal-load rule"), optional quasi-static transfer.
-        if self.load_transfer:
-            dn = (
-                self.m_w * self.g * y_rel
-                + self.m_s * self.g * (ys - y_t)
-                + (self.m_w * r0 + self.m_s * self.h_s) * a_nc
-            ) / (2.0 * a)
-            p_min = _MIN_LOAD_FRACTION * self.w_half
-            ql = max(self.w_half + dn, p_min) * self.normal_factor
-            qr = max(self.w_half - dn, p_min) * self.normal_factor
-        else:
-            ql = qr = self.normal_ref
+        ql, qr = self._normal_loads(y_rel, ys - y_t, a_nc)
         if self.fast:
             prm = self.preset_params[cond]
             fxl, fyl, mzl = self._wheel_fast(sxl, syl, spl, ql, prm)
@@ -883,18 +888,7 @@ class Simulator:
         if st.size:
             en[:-1] = st[1:]
             en[n_sub - 1::n_sub] = t1
-        owner = np.repeat(ks, n_sub)
-        # Split every substep that contains a breakpoint strictly inside it.
-        bp = self._bp_t
-        if st.size:
-            bp = bp[(bp > st[0]) & (bp < en[-1])]
-        for b in bp:
-            i = int(np.searchsorted(st, b, side="right")) - 1
-            tol = 1e-12 * max(1.0, en[i])
-            if st[i] + tol < b < en[i] - tol:
-                st = np.insert(st, i + 1, b)
-                en = np.insert(en, i, b)
-                owner = np.insert(owner, i + 1, owner[i])
+        st, en, owner = self._split_at_breakpoints(st, en, np.repeat(ks, n_sub))
         hh = en - st
         m = st.size
         # Continuous inputs at substep starts and midpoints; a substep's end is the next one's
@@ -930,6 +924,22 @@ class Simulator:
                       stage(slice(1, m)) + stage(slice(2 * m, 2 * m + 1)), dvk.tolist(),
                       cond.tolist()]
         self._first_sub = first.tolist()
+
+    def _split_at_breakpoints(self, st: np.ndarray, en: np.ndarray, owner: np.ndarray
+                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Split every substep [st, en) that contains a track breakpoint strictly inside it
+        (the inputs are smooth within a substep); ``owner`` = the sample of each substep."""
+        bp = self._bp_t
+        if st.size:
+            bp = bp[(bp > st[0]) & (bp < en[-1])]
+        for b in bp:
+            i = int(np.searchsorted(st, b, side="right")) - 1
+            tol = 1e-12 * max(1.0, en[i])
+            if st[i] + tol < b < en[i] - tol:
+                st = np.insert(st, i + 1, b)
+                en = np.insert(en, i, b)
+                owner = np.insert(owner, i + 1, owner[i])
+        return st, en, owner
 
     def _integrate_compiled(self, k0, m, first, owner, hh, dvk, cond, continuous) -> None:
         """Integrate the chunk in :func:`rail_adhesion.sim.rk4_kernel.integrate_chunk` (the same
@@ -996,44 +1006,51 @@ class Simulator:
         sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, x, deriv, cs, inp, cant,
                               seg)
         if k + 1 < self.n_samples:
-            owner, lengths, p0, pm, p1, dvks, conds = self._plan
-            j = self._first_sub[k - self._chunk_start]
-            n = len(owner)
-            ev = core.evaluate
-            first = True
-            while j < n and owner[j] == k:
-                h = lengths[j]
-                dv = dvks[j]
-                c = conds[j]
-                if first and dv == dvk and c == cond and p0[j][0] == kappa:
-                    k1 = deriv
-                else:
-                    ka, an, yt, ytp = p0[j]
-                    k1 = ev(x, ka, an, dv, yt, ytp, c)
-                first = False
-                ka, an, yt, ytp = pm[j]
-                hh = 0.5 * h
-                x2 = (x[0] + hh * k1[0], x[1] + hh * k1[1], x[2] + hh * k1[2],
-                      x[3] + hh * k1[3], x[4] + hh * k1[4], x[5] + hh * k1[5])
-                k2 = ev(x2, ka, an, dv, yt, ytp, c)
-                x3 = (x[0] + hh * k2[0], x[1] + hh * k2[1], x[2] + hh * k2[2],
-                      x[3] + hh * k2[3], x[4] + hh * k2[4], x[5] + hh * k2[5])
-                k3 = ev(x3, ka, an, dv, yt, ytp, c)
-                ka, an, yt, ytp = p1[j]
-                x4 = (x[0] + h * k3[0], x[1] + h * k3[1], x[2] + h * k3[2],
-                      x[3] + h * k3[3], x[4] + h * k3[4], x[5] + h * k3[5])
-                k4 = ev(x4, ka, an, dv, yt, ytp, c)
-                h6 = h / 6.0
-                x = (x[0] + h6 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
-                     x[1] + h6 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
-                     x[2] + h6 * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
-                     x[3] + h6 * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
-                     x[4] + h6 * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
-                     x[5] + h6 * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]))
-                j += 1
-            self._x = x
+            self._x = self._rk4_interval(k, x, deriv, kappa, dvk, cond)
         self._k = k + 1
         return sample
+
+    def _rk4_interval(self, k: int, x: tuple, deriv: tuple, kappa: float, dvk: float,
+                      cond: int) -> tuple:
+        """The state at sample k + 1: classical RK4 over the substeps of [t_k, t_k+1] (the
+        chunk's plan); the first stage reuses the sample's derivative when its inputs match."""
+        core = self._core
+        owner, lengths, p0, pm, p1, dvks, conds = self._plan
+        j = self._first_sub[k - self._chunk_start]
+        n = len(owner)
+        ev = core.evaluate
+        first = True
+        while j < n and owner[j] == k:
+            h = lengths[j]
+            dv = dvks[j]
+            c = conds[j]
+            if first and dv == dvk and c == cond and p0[j][0] == kappa:
+                k1 = deriv
+            else:
+                ka, an, yt, ytp = p0[j]
+                k1 = ev(x, ka, an, dv, yt, ytp, c)
+            first = False
+            ka, an, yt, ytp = pm[j]
+            hh = 0.5 * h
+            x2 = (x[0] + hh * k1[0], x[1] + hh * k1[1], x[2] + hh * k1[2],
+                  x[3] + hh * k1[3], x[4] + hh * k1[4], x[5] + hh * k1[5])
+            k2 = ev(x2, ka, an, dv, yt, ytp, c)
+            x3 = (x[0] + hh * k2[0], x[1] + hh * k2[1], x[2] + hh * k2[2],
+                  x[3] + hh * k2[3], x[4] + hh * k2[4], x[5] + hh * k2[5])
+            k3 = ev(x3, ka, an, dv, yt, ytp, c)
+            ka, an, yt, ytp = p1[j]
+            x4 = (x[0] + h * k3[0], x[1] + h * k3[1], x[2] + h * k3[2],
+                  x[3] + h * k3[3], x[4] + h * k3[4], x[5] + h * k3[5])
+            k4 = ev(x4, ka, an, dv, yt, ytp, c)
+            h6 = h / 6.0
+            x = (x[0] + h6 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+                 x[1] + h6 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+                 x[2] + h6 * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
+                 x[3] + h6 * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
+                 x[4] + h6 * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
+                 x[5] + h6 * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]))
+            j += 1
+        return x
 
     def step(self) -> TruthSample:
         """Return the current sample and advance the state to the next sample time.
