@@ -240,7 +240,8 @@ def bench_ros_ceiling(args, work: Path) -> dict:
     own loop as the engine is (bursts of 100, sent from the callback); messages delivered per
     second. Also the same with serialised messages on both ends (what the nodes send and
     take), for reference."""
-    from rail_adhesion.ros.nodes._common import qos_profile, ros_environment
+    from rail_adhesion.ros.qos import qos_profile
+    from rail_adhesion.ros.spin import ros_environment
 
     ros_environment()
     import rclpy
@@ -302,7 +303,7 @@ def _timed_bursts(node, context, pubs, bursts: _Bursts, repeats: int) -> float:
     until every message is in: messages taken per second."""
     import rclpy
 
-    from rail_adhesion.ros.nodes._common import make_executor, spin_until
+    from rail_adhesion.ros.spin import make_executor, spin_until
 
     executor = make_executor(context)
     executor.add_node(node)
@@ -333,7 +334,8 @@ def bench_ros_fanout(args, work: Path) -> dict:
 
     from rail_adhesion.io import topics
     from rail_adhesion.io.bag import message_class
-    from rail_adhesion.ros.nodes._common import qos_profile, ros_environment
+    from rail_adhesion.ros.qos import qos_profile
+    from rail_adhesion.ros.spin import ros_environment
 
     ros_environment()
     import rclpy
@@ -422,7 +424,7 @@ def bench_live(args, work: Path) -> dict:
     ground-truth topic or without (the topic set of an on-board unit, which has no truth); a
     process per node, or the simulator (standing in for the sensors) alone and the rest in one
     node container (``container``)."""
-    from rail_adhesion.ros.nodes._common import ros_environment
+    from rail_adhesion.ros.spin import ros_environment
 
     ros_environment()
     scenario = short_scenario(args.live_seconds, 1000.0, work / "live.yaml")
@@ -444,8 +446,9 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
 
     from rail_adhesion.io.bag import BagReader
     from rail_adhesion.ros.engine import install_lib
-    from rail_adhesion.ros.nodes._common import StreamReporter, qos_profile
     from rail_adhesion.ros.nodes.recorder import header_stamp_ns
+    from rail_adhesion.ros.qos import qos_profile
+    from rail_adhesion.ros.stream import StreamReporter
 
     context = rclpy.Context()
     rclpy.init(context=context)

@@ -151,7 +151,7 @@ def sensor_publishers(node) -> dict:
     from sensor_msgs.msg import Imu
 
     from rail_adhesion.pipeline.stages import BOGIE_IMU, DEFLECTION, POSITION, WHEELSET_IMU
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.qos import qos_profile
 
     qos = qos_profile("sensor")
     return {POSITION: node.create_publisher(TrackPosition, "/train/position", qos),

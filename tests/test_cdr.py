@@ -257,7 +257,7 @@ def test_status_reader_reads_what_rclpy_serialises():
     from rclpy.serialization import serialize_message
 
     from rail_adhesion.io.cdr import CdrReader
-    from rail_adhesion.ros.nodes._common import StatusView, read_status
+    from rail_adhesion.ros.stream import StatusView, read_status
 
     rng = np.random.default_rng(7)
     for case in range(200):

@@ -460,11 +460,11 @@ def test_estimator_node_under_faults(ros_graph, scenario, clean, fault):
     )
 
     from rail_adhesion.ros.nodes import estimator
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.qos import qos_profile
 
     # a wide reorder window: under load one topic may be delivered well behind the others,
     # and only the injected faults are to be counted here
-    node = ros_graph.add(estimator.make_node(ros_graph.context, {
+    node = ros_graph.add(estimator.EstimatorNode(ros_graph.context, {
         "scenario": str(scenario.source_path), "reorder_window_s": 0.5}))
     tester = ros_graph.node("fault_tester")
     pubs = sensor_publishers(tester)
@@ -527,8 +527,8 @@ def test_estimator_node_rejects_bad_fault_parameters(ros_graph):
 
     TALLY["cases"] += 1
     with pytest.raises(ValueError, match=r"fault_detection\.gap_timeout_s"):
-        estimator.make_node(ros_graph.context, {"fault_detection.gap_timeout_s": -1.0},
-                            name="bad_estimator")
+        estimator.EstimatorNode(ros_graph.context, {"fault_detection.gap_timeout_s": -1.0},
+                                name="bad_estimator")
 
 
 # -- bad configurations and bags through the CLI ------------------------------------------------

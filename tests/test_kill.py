@@ -30,7 +30,8 @@ TOPIC = "/wheelset/imu"
 def _record_then_signal(ros_graph, tmp_path, sig):
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.ros.nodes._common import StreamMonitor, qos_profile
+    from rail_adhesion.ros.qos import qos_profile
+    from rail_adhesion.ros.stream import StreamMonitor
 
     out = tmp_path / "bag"
     proc = subprocess.Popen(

@@ -110,7 +110,7 @@ def test_event_status_constants():
 def test_nonfinite_fields_finds_scalars_and_arrays_except_documented_nan():
     from rail_adhesion_msgs.msg import AdhesionState, CreepForceEstimate
 
-    from rail_adhesion.ros.nodes._common import nonfinite_fields
+    from rail_adhesion.ros.nonfinite import nonfinite_fields
 
     m = CreepForceEstimate()
     assert nonfinite_fields(m) == []
@@ -126,7 +126,7 @@ def test_nonfinite_fields_finds_scalars_and_arrays_except_documented_nan():
 
 
 def test_nonfinite_screen_names_the_bad_fields_of_flat_numbers():
-    from rail_adhesion.ros.nodes._common import NonfiniteScreen
+    from rail_adhesion.ros.nonfinite import NonfiniteScreen
 
     nan, inf = float("nan"), float("inf")
     names = ("chainage_m", "state", "nis_dof", "response_nis", "healthy")

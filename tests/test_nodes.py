@@ -60,7 +60,7 @@ def _status(name, counts, finished, stamp_ns=0):
 def _status_publisher(node):
     from rail_adhesion_msgs.msg import StreamStatus
 
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.qos import qos_profile
 
     return node.create_publisher(StreamStatus, "/pipeline/status", qos_profile("status"))
 
@@ -75,11 +75,10 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
     from rail_adhesion_msgs.msg import CreepForceEstimate
 
     from rail_adhesion.pipeline.engine import sensor_messages
-    from rail_adhesion.ros.nodes import estimator
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.estimator import EstimatorNode
+    from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(estimator.make_node(ros_graph.context,
-                                             {"scenario": str(scenario.source_path)}))
+    node = ros_graph.add(EstimatorNode(ros_graph.context, {"scenario": str(scenario.source_path)}))
     tester = ros_graph.node("estimator_tester")
     pubs = sensor_publishers(tester)
     status = _status_publisher(tester)
@@ -140,11 +139,10 @@ def test_detector_node_alone(ros_graph, scenario, offline):
     from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
 
     from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
-    from rail_adhesion.ros.nodes import detector
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.detector import DetectorNode
+    from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(detector.make_node(ros_graph.context,
-                                            {"scenario": str(scenario.source_path)}))
+    node = ros_graph.add(DetectorNode(ros_graph.context, {"scenario": str(scenario.source_path)}))
     tester = ros_graph.node("detector_tester")
     pub = tester.create_publisher(CreepForceEstimate, "/adhesion/creep_forces",
                                   qos_profile("stream"))
@@ -182,14 +180,13 @@ def test_consumer_announces_itself_only_once_it_is_spun(ros_graph, scenario, tmp
     from its timer once it spins."""
     from rail_adhesion_msgs.msg import StreamStatus
 
-    from rail_adhesion.ros.nodes import detector, estimator, recorder
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.container import NODE_CLASSES
+    from rail_adhesion.ros.qos import qos_profile
 
     overrides = {"scenario": str(scenario.source_path)}
     if kind == "recorder":
         overrides = {"output": str(tmp_path / "bag")}
-    make = {"estimator": estimator, "detector": detector, "recorder": recorder}[kind].make_node
-    node = make(ros_graph.context, overrides)
+    node = NODE_CLASSES[kind](ros_graph.context, overrides)
     tester = ros_graph.node(f"{kind}_status_tester")
     seen = []
     sub = tester.create_subscription(StreamStatus, "/pipeline/status", seen.append,
@@ -205,10 +202,10 @@ def test_consumer_ends_at_the_finished_status_not_at_a_tick(ros_graph, tmp_path)
     with its timers cancelled (no periodic end check), the recorder still closes its bag when
     the producer's finished status comes in — and not at an unfinished one."""
     from rail_adhesion.io.bag import BagReader
-    from rail_adhesion.ros.nodes import recorder
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.recorder import RecorderNode
+    from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(recorder.make_node(ros_graph.context, {
+    node = ros_graph.add(RecorderNode(ros_graph.context, {
         "output": str(tmp_path / "bag"), "topics": ["/wheelset/imu"],
         "producers": ["simulator"]}))
     for timer in list(node.timers):
@@ -231,10 +228,10 @@ def test_consumer_ends_at_the_finished_status_not_at_a_tick(ros_graph, tmp_path)
 
 def test_recorder_node_alone(ros_graph, tmp_path):
     from rail_adhesion.io.bag import BagReader
-    from rail_adhesion.ros.nodes import recorder
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.recorder import RecorderNode
+    from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(recorder.make_node(ros_graph.context, {
+    node = ros_graph.add(RecorderNode(ros_graph.context, {
         "output": str(tmp_path / "bag"), "topics": ["/wheelset/imu", "/train/position"],
         "producers": ["simulator"]}))
     tester = ros_graph.node("recorder_tester")
@@ -264,8 +261,8 @@ def test_simulator_node_alone(ros_graph, scenario, offline):
     from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
     from sensor_msgs.msg import Imu
 
-    from rail_adhesion.ros.nodes import simulator
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.simulator import SimulatorNode
+    from rail_adhesion.ros.qos import qos_profile
 
     tester = ros_graph.node("tester")
     status = _status_publisher(tester)
@@ -283,7 +280,7 @@ def test_simulator_node_alone(ros_graph, scenario, offline):
 
     for topic, cls in topics.items():
         tester.create_subscription(cls, topic, on(topic), qos_profile("sensor"))
-    node = ros_graph.add(simulator.make_node(ros_graph.context, {
+    node = ros_graph.add(SimulatorNode(ros_graph.context, {
         "scenario": str(scenario.source_path), "consumers": ["tester"], "lead_s": 0.2}))
     n = len(offline.simulation.truth)
 
@@ -309,18 +306,16 @@ def test_simulator_node_alone(ros_graph, scenario, offline):
 
 @pytest.mark.parametrize("name", ["simulator", "estimator", "detector", "recorder", "replay"])
 def test_every_parameter_is_described(ros_graph, tmp_path, name):
-    import importlib
-
     from sensor_msgs.msg import Imu
 
     from rail_adhesion.io.bag import BagWriter
+    from rail_adhesion.ros.nodes.container import NODE_CLASSES
 
     with BagWriter(tmp_path / "b") as bag:
         bag.write_message("/wheelset/imu", 1, Imu())
     overrides = {"recorder": {"output": str(tmp_path / "rec")},
                  "replay": {"bag": str(tmp_path / "b")}}.get(name, {})
-    module = importlib.import_module(f"rail_adhesion.ros.nodes.{name}")
-    node = ros_graph.add(module.make_node(ros_graph.context, overrides))
+    node = ros_graph.add(NODE_CLASSES[name](ros_graph.context, overrides))
     names = [n for n in node._parameters if n != "use_sim_time"]
     assert len(names) >= 5
     undocumented = [n for n in names if not node.describe_parameter(n).description]
@@ -334,12 +329,13 @@ def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, off
     from rail_adhesion_msgs.msg import CreepForceEstimate
 
     from rail_adhesion.pipeline.engine import sensor_messages
-    from rail_adhesion.ros.nodes import detector, estimator
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.detector import DetectorNode
+    from rail_adhesion.ros.nodes.estimator import EstimatorNode
+    from rail_adhesion.ros.qos import qos_profile
 
-    est = ros_graph.add(estimator.make_node(ros_graph.context, {
+    est = ros_graph.add(EstimatorNode(ros_graph.context, {
         "scenario": str(scenario.source_path), "end_idle_s": 0.5}, name="estimator_loss"))
-    det = ros_graph.add(detector.make_node(ros_graph.context, {
+    det = ros_graph.add(DetectorNode(ros_graph.context, {
         "scenario": str(scenario.source_path), "end_idle_s": 0.5,
         "producers": ["estimator_feed"]}, name="detector_loss"))
     tester = ros_graph.node("loss_tester")
@@ -376,10 +372,10 @@ def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
     from rail_adhesion_msgs.msg import TrackPosition
 
     from rail_adhesion.io.bag import BagReader
-    from rail_adhesion.ros.nodes import recorder
-    from rail_adhesion.ros.nodes._common import qos_profile
+    from rail_adhesion.ros.nodes.recorder import RecorderNode
+    from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(recorder.make_node(ros_graph.context, {
+    node = ros_graph.add(RecorderNode(ros_graph.context, {
         "output": str(tmp_path / "bag"), "topics": ["/train/position"],
         "producers": ["simulator"], "end_idle_s": 0.5}))
     tester = ros_graph.node("recorder_loss_tester")

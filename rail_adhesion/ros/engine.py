@@ -18,8 +18,7 @@ from pathlib import Path
 from rail_adhesion.config import default_config_dir
 from rail_adhesion.io import topics as t
 from rail_adhesion.io.bag import BagError, BagReader
-from rail_adhesion.ros.nodes import detector, estimator, recorder, replay, simulator
-from rail_adhesion.ros.nodes._common import make_executor, ros_environment, spin_until
+from rail_adhesion.ros.spin import make_executor, ros_environment, spin_until
 
 
 def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = "max",
@@ -28,7 +27,6 @@ def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = 
                  progress: Callable[[float], None] | None = None) -> dict:
     """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary."""
     if not scenario_path:
-
         scenario_path = default_config_dir() / "scenarios" / "default.yaml"
     scenario = str(Path(scenario_path).resolve())
     out = str(Path(out_dir).resolve())
@@ -100,14 +98,18 @@ class _Graph:
 
 def _run_in_process(scenario: str, out: str, pace: str, real_time_factor: float,
                     timeout_s: float, progress) -> dict:
+    from rail_adhesion.ros.nodes.detector import DetectorNode  # deferred: rclpy
+    from rail_adhesion.ros.nodes.estimator import EstimatorNode  # deferred: rclpy
+    from rail_adhesion.ros.nodes.recorder import RecorderNode  # deferred: rclpy
+    from rail_adhesion.ros.nodes.simulator import SimulatorNode  # deferred: rclpy
 
     with _Graph() as graph:
         ctx = graph.context
-        sim = graph.add(simulator.make_node(ctx, {"scenario": scenario, "pace": pace,
-                                                  "real_time_factor": float(real_time_factor)}))
-        est = graph.add(estimator.make_node(ctx, {"scenario": scenario}))
-        graph.add(detector.make_node(ctx, {"scenario": scenario}))
-        rec = graph.add(recorder.make_node(ctx, {"output": out, "scenario": scenario}))
+        sim = graph.add(SimulatorNode(ctx, {"scenario": scenario, "pace": pace,
+                                            "real_time_factor": float(real_time_factor)}))
+        est = graph.add(EstimatorNode(ctx, {"scenario": scenario}))
+        graph.add(DetectorNode(ctx, {"scenario": scenario}))
+        rec = graph.add(RecorderNode(ctx, {"output": out, "scenario": scenario}))
         seconds = graph.spin(sim, rec, sim.sim.n_samples, timeout_s, progress)
         return {"samples": sim.published,
                 "estimates": est.reporter.counts.get("/adhesion/creep_forces", 0),
@@ -182,24 +184,27 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
                start_offset_s: float = 0.0, timeout_s: float = 3600.0,
                progress: Callable[[float], None] | None = None) -> dict:
     """Replay a bag's sensor topics through estimator and detector into a new bag."""
+    from rail_adhesion.ros.nodes.detector import DetectorNode  # deferred: rclpy
+    from rail_adhesion.ros.nodes.estimator import EstimatorNode  # deferred: rclpy
+    from rail_adhesion.ros.nodes.recorder import RecorderNode  # deferred: rclpy
+    from rail_adhesion.ros.nodes.replay import ReplayNode  # deferred: rclpy
 
     reader = BagReader(bag)
     wanted = topics or [x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)]
     missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
     if missing:
-
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")
     recorded = [x for x in wanted if x in reader.topics]
     total = sum(reader.message_counts.get(x, 0) for x in recorded)
     scenario = str(Path(scenario_path).resolve())
     with _Graph() as graph:
         ctx = graph.context
-        player = graph.add(replay.make_node(ctx, {
+        player = graph.add(ReplayNode(ctx, {
             "bag": str(Path(bag).resolve()), "rate": float(rate), "topics": recorded,
             "start_offset_s": float(start_offset_s)}))
-        graph.add(estimator.make_node(ctx, {"scenario": scenario, "producers": ["replay"]}))
-        graph.add(detector.make_node(ctx, {"scenario": scenario}))
-        rec = graph.add(recorder.make_node(ctx, {
+        graph.add(EstimatorNode(ctx, {"scenario": scenario, "producers": ["replay"]}))
+        graph.add(DetectorNode(ctx, {"scenario": scenario}))
+        rec = graph.add(RecorderNode(ctx, {
             "output": str(Path(out_dir).resolve()), "scenario": scenario,
             "topics": [*recorded, *(x.name for x in t.ESTIMATE_TOPICS)],
             "producers": ["replay", "estimator", "detector"]}))

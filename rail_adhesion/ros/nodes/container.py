@@ -16,7 +16,15 @@ from __future__ import annotations
 
 import sys
 
-from rail_adhesion.ros.nodes._common import declare_tree, run_nodes
+from rclpy.node import Node
+
+from rail_adhesion.ros.nodes.detector import DetectorNode
+from rail_adhesion.ros.nodes.estimator import EstimatorNode
+from rail_adhesion.ros.nodes.recorder import RecorderNode
+from rail_adhesion.ros.nodes.replay import ReplayNode
+from rail_adhesion.ros.nodes.simulator import SimulatorNode
+from rail_adhesion.ros.params import declare_tree
+from rail_adhesion.ros.spin import run_nodes
 
 NODE_NAME = "container"
 NODE_PARAMETERS = {
@@ -24,33 +32,37 @@ NODE_PARAMETERS = {
               "pipeline nodes to host in this process, in this order (simulator, estimator, "
               "detector, recorder, replay)"),
 }
+#: the nodes a container can host, by name
+NODE_CLASSES = {"simulator": SimulatorNode, "estimator": EstimatorNode,
+                "detector": DetectorNode, "recorder": RecorderNode, "replay": ReplayNode}
 
 
-def _factories() -> dict:
-    from rail_adhesion.ros.nodes import detector, estimator, recorder, replay, simulator
+class ContainerNode(Node):
+    """The container's own node: its parameters (:data:`NODE_PARAMETERS`)."""
 
-    return {"simulator": simulator.make_node, "estimator": estimator.make_node,
-            "detector": detector.make_node, "recorder": recorder.make_node,
-            "replay": replay.make_node}
+    def __init__(self, context=None) -> None:
+        super().__init__(NODE_NAME, context=context)
+
+    def hosted_names(self) -> list[str]:
+        """The ``nodes`` parameter, validated: distinct names of :data:`NODE_CLASSES`."""
+        wanted = declare_tree(self, {k: v for k, (v, _) in NODE_PARAMETERS.items()},
+                              {k: doc for k, (_, doc) in NODE_PARAMETERS.items()})["nodes"]
+        unknown = [n for n in wanted if n not in NODE_CLASSES]
+        if unknown or not wanted or len(set(wanted)) != len(wanted):
+            raise ValueError(f"parameter nodes: distinct names among {', '.join(NODE_CLASSES)} "
+                             f"(got {list(wanted)})")
+        return list(wanted)
 
 
 def build(context, nodes: list):
-    """Make the container's own node (its parameters), then the hosted nodes in order;
-    returns the stop condition (the recorder's bag closed, or never)."""
-    from rclpy.node import Node
-
-    own = Node(NODE_NAME, context=context)
+    """Make the container's own node, then the hosted nodes in order (each appended to
+    ``nodes`` as soon as it exists, so that it is closed whatever follows); returns the stop
+    condition (the recorder's bag closed, or never)."""
+    own = ContainerNode(context)
     nodes.append(own)
-    wanted = declare_tree(own, {k: v for k, (v, _) in NODE_PARAMETERS.items()},
-                          {k: doc for k, (_, doc) in NODE_PARAMETERS.items()})["nodes"]
-    factories = _factories()
-    unknown = [n for n in wanted if n not in factories]
-    if unknown or not wanted or len(set(wanted)) != len(wanted):
-        raise ValueError(f"parameter nodes: distinct names among {', '.join(factories)} "
-                         f"(got {list(wanted)})")
     hosted = {}
-    for name in wanted:
-        hosted[name] = factories[name](context)
+    for name in own.hosted_names():
+        hosted[name] = NODE_CLASSES[name](context)
         nodes.append(hosted[name])
     recorder = hosted.get("recorder")
     if recorder is None:

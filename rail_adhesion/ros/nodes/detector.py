@@ -16,18 +16,33 @@ import math
 import sys
 import time
 
-from rail_adhesion.ros.nodes._common import (
+from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
+from rclpy.node import Node
+from rclpy.serialization import deserialize_message
+
+from rail_adhesion.detection.detector import (
+    EVENT_CLOSED,
+    EVENT_OPEN,
+    EVENT_UPDATE,
+    detector_config_from_dict,
+)
+from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
+from rail_adhesion.io import messages as rm
+from rail_adhesion.io import topics
+from rail_adhesion.pipeline.stages import DetectorStage
+from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.nonfinite import nonfinite_fields
+from rail_adhesion.ros.params import (
     END_IDLE_PARAMETER,
     NICENESS_PARAMETER,
-    Diagnostics,
-    StreamMonitor,
-    StreamReporter,
     declare_from_file,
     end_idle_s,
-    nonfinite_fields,
-    qos_profile,
-    spin_node,
+    parameter_overrides,
 )
+from rail_adhesion.ros.qos import qos_profile
+from rail_adhesion.ros.spin import spin_node
+from rail_adhesion.ros.stream import ConsumerStream
+from rail_adhesion.scenario.loader import load_scenario
 
 NODE_NAME = "detector"
 NODE_PARAMETERS = {
@@ -38,154 +53,132 @@ NODE_PARAMETERS = {
     "niceness": NICENESS_PARAMETER,
 }
 
-
-def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
-    from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
-    from rclpy.node import Node
-    from rclpy.parameter import Parameter
-    from rclpy.serialization import deserialize_message
-
-    from rail_adhesion.detection.detector import (
-        EVENT_CLOSED,
-        EVENT_OPEN,
-        EVENT_UPDATE,
-        detector_config_from_dict,
-    )
-    from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
-    from rail_adhesion.io import messages as rm
-    from rail_adhesion.io import topics
-    from rail_adhesion.pipeline.stages import DetectorStage
-    from rail_adhesion.scenario.loader import load_scenario
-
-    _STATUS_NAMES = {EVENT_OPEN: "opened", EVENT_UPDATE: "updated", EVENT_CLOSED: "closed"}
+_STATUS_NAMES = {EVENT_OPEN: "opened", EVENT_UPDATE: "updated", EVENT_CLOSED: "closed"}
 
 
-    class DetectorNode(Node):
-        def __init__(self):
-            params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
-            super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_from_file(self, "detector.yaml", NODE_NAME, NODE_PARAMETERS)
-            node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
-            config = detector_config_from_dict({NODE_NAME: {"ros__parameters": p}},
-                                               source=f"{name} parameters")
-            self.scenario = load_scenario(node_p["scenario"] or None)
-            self.stage = DetectorStage(self.scenario.vehicle, self.scenario.track, config)
-            self.producers = [x for x in node_p["producers"] if x]
-            self.end_idle_s = end_idle_s(node_p["end_idle_s"])
-            self._arrival = time.monotonic()
-            self.states = self.create_publisher(AdhesionState, topics.ADHESION_STATE.name,
-                                                qos_profile("stream"))
-            self.events = self.create_publisher(AdhesionEvent, topics.ADHESION_EVENTS.name,
-                                                qos_profile("events"))
-            self.received = {topics.CREEP_FORCES.name: 0}
-            # raw: the inputs are read from the CDR (cdr.MessageCodec), else deserialised
-            self._codec = rm.estimate_input_codec()
-            self.create_subscription(CreepForceEstimate, topics.CREEP_FORCES.name,
-                                     self._on_estimate, qos_profile("stream"), raw=True)
-            self.reporter = StreamReporter(
-                self, name, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,
-                             topics.ADHESION_EVENTS.name], every=100,
-                publishers={topics.ADHESION_STATE.name: self.states,
-                            topics.ADHESION_EVENTS.name: self.events})
-            self.monitor = StreamMonitor(self, name, on_finished=self._check_end)
-            self.diagnostics = Diagnostics(self, name)
-            self.finished = False
-            self.open_events = 0
-            self.nonfinite_inputs = 0
-            self.withheld = 0
-            self.create_timer(0.05, self._check_end)
-            # no status here: the timer's first heartbeat announces the node once it spins
+class DetectorNode(Node):
+    """The detector stage between /adhesion/creep_forces and /adhesion/state, /adhesion/events
+    (parameters: config/detector.yaml and :data:`NODE_PARAMETERS`)."""
 
-        def _on_estimate(self, data) -> None:
-            arrival = self._arrival = time.monotonic()
-            self.received[topics.CREEP_FORCES.name] += 1
-            values = self._codec.decode(data)
-            if values is None:
-                values = self._codec.values_of(deserialize_message(data, CreepForceEstimate))
-            t_ns = values[0] * 1_000_000_000 + values[1]
-            self.reporter.count(topics.CREEP_FORCES.name, t_ns)
-            t_s, x, f, m, s_y, s_x, cov, ll, nis = rm.estimate_inputs(values)
-            if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
-                self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
-                self._publish([], t_ns)
+    def __init__(self, context=None, overrides: dict | None = None, name: str = NODE_NAME):
+        super().__init__(name, context=context,
+                         parameter_overrides=parameter_overrides(overrides))
+        p = declare_from_file(self, "detector.yaml", NODE_NAME, NODE_PARAMETERS)
+        node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
+        config = detector_config_from_dict({NODE_NAME: {"ros__parameters": p}},
+                                           source=f"{name} parameters")
+        self.scenario = load_scenario(node_p["scenario"] or None)
+        self.stage = DetectorStage(self.scenario.vehicle, self.scenario.track, config)
+        self.end_idle_s = end_idle_s(node_p["end_idle_s"])
+        self._arrival = time.monotonic()
+        self.states = self.create_publisher(AdhesionState, topics.ADHESION_STATE.name,
+                                            qos_profile("stream"))
+        self.events = self.create_publisher(AdhesionEvent, topics.ADHESION_EVENTS.name,
+                                            qos_profile("events"))
+        self.received = {topics.CREEP_FORCES.name: 0}
+        # raw: the inputs are read from the CDR (cdr.MessageCodec), else deserialised
+        self._codec = rm.estimate_input_codec()
+        self.create_subscription(CreepForceEstimate, topics.CREEP_FORCES.name,
+                                 self._on_estimate, qos_profile("stream"), raw=True)
+        self.stream = ConsumerStream(
+            self, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,
+                   topics.ADHESION_EVENTS.name], every=100,
+            publishers={topics.ADHESION_STATE.name: self.states,
+                        topics.ADHESION_EVENTS.name: self.events},
+            producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
+            last_arrival_s=lambda: self._arrival, on_end=self._end_of_stream)
+        self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
+        self.diagnostics = Diagnostics(self, name)
+        self.open_events = 0
+        self.nonfinite_inputs = 0
+        self.withheld = 0
+
+    @property
+    def finished(self) -> bool:
+        """This node has announced the end of its output."""
+        return self.stream.finished
+
+    def _on_estimate(self, data) -> None:
+        arrival = self._arrival = time.monotonic()
+        self.received[topics.CREEP_FORCES.name] += 1
+        values = self._codec.decode(data)
+        if values is None:
+            values = self._codec.values_of(deserialize_message(data, CreepForceEstimate))
+        t_ns = values[0] * 1_000_000_000 + values[1]
+        self.reporter.count(topics.CREEP_FORCES.name, t_ns)
+        t_s, x, f, m, s_y, s_x, cov, ll, nis = rm.estimate_inputs(values)
+        if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
+            self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
+            self._publish([], t_ns)
+        else:
+            self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov, ll, nis), t_ns)
+        self.diagnostics.tick(time.monotonic() - arrival)
+        self.reporter.progress()
+
+    def _publish(self, outputs, t_ns: int) -> None:
+        for out in outputs:
+            msg = self._message(out)
+            if msg is None:
+                continue
+            if isinstance(out, CoreEvent):
+                self.events.publish(msg)
+                self.reporter.count(topics.ADHESION_EVENTS.name)
+                # opened and closed at info, each update (every bin) at debug: rclpy's
+                # logger looks its caller up in the source (≈ 1 ms a line, ≈ 15 ms the first)
+                log = (self.get_logger().debug if out.status == EVENT_UPDATE
+                       else self.get_logger().info)
+                log(f"event {out.event_id} {_STATUS_NAMES[out.status]} condition "
+                    f"{out.condition} {out.start_chainage_m:.0f}-{out.end_chainage_m:.0f} m")
             else:
-                self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov, ll, nis), t_ns)
-            self.diagnostics.tick(time.monotonic() - arrival)
-            self.reporter.progress()
+                self.states.publish(msg)
+                self.reporter.count(topics.ADHESION_STATE.name)
+        if not self.diagnostics.due():
+            return
+        bad = self.nonfinite_inputs + self.withheld
+        level = 2 if bad else 0
+        text = (f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
+                "non-finite output(s) withheld") if bad else "ok"
+        self.diagnostics.publish(t_ns, level, text, {
+            "estimates": self.stage.received,
+            "rejected": self.stage.detector.rejected_samples,
+            "nonfinite_inputs": self.nonfinite_inputs,
+            "nonfinite_withheld": self.withheld})
 
-        def _publish(self, outputs, t_ns: int) -> None:
-            for out in outputs:
-                msg = self._message(out)
-                if msg is None:
-                    continue
-                if isinstance(out, CoreEvent):
-                    self.events.publish(msg)
-                    self.reporter.count(topics.ADHESION_EVENTS.name)
-                    # opened and closed at info, each update (every bin) at debug: rclpy's
-                    # logger looks its caller up in the source (≈ 1 ms a line, ≈ 15 ms the first)
-                    log = (self.get_logger().debug if out.status == EVENT_UPDATE
-                           else self.get_logger().info)
-                    log(f"event {out.event_id} {_STATUS_NAMES[out.status]} condition "
-                        f"{out.condition} {out.start_chainage_m:.0f}-{out.end_chainage_m:.0f} m")
-                else:
-                    self.states.publish(msg)
-                    self.reporter.count(topics.ADHESION_STATE.name)
-            if not self.diagnostics.due():
-                return
-            bad = self.nonfinite_inputs + self.withheld
-            level = 2 if bad else 0
-            text = (f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
-                    "non-finite output(s) withheld") if bad else "ok"
-            self.diagnostics.publish(t_ns, level, text, {
-                "estimates": self.stage.received,
-                "rejected": self.stage.detector.rejected_samples,
-                "nonfinite_inputs": self.nonfinite_inputs,
-                "nonfinite_withheld": self.withheld})
+    def _message(self, out):
+        """The ROS message of a detector output, or None (withheld, counted) if it holds a
+        non-finite number that its definition does not allow."""
+        try:
+            msg = (rm.adhesion_event_message(out) if isinstance(out, CoreEvent)
+                   else rm.adhesion_state_message(out))
+        except (ValueError, OverflowError):  # e.g. a NaN stamp
+            msg, bad = None, ["header.stamp"]
+        else:
+            bad = nonfinite_fields(msg)
+        if bad:
+            self.withheld += 1
+            self.get_logger().error(f"{type(out).__name__} withheld: non-finite {bad}")
+            return None
+        return msg
 
-        def _message(self, out):
-            """The ROS message of a detector output, or None (withheld, counted) if it holds a
-            non-finite number that its definition does not allow."""
-            try:
-                msg = (rm.adhesion_event_message(out) if isinstance(out, CoreEvent)
-                       else rm.adhesion_state_message(out))
-            except (ValueError, OverflowError):  # e.g. a NaN stamp
-                msg, bad = None, ["header.stamp"]
-            else:
-                bad = nonfinite_fields(msg)
-            if bad:
-                self.withheld += 1
-                self.get_logger().error(f"{type(out).__name__} withheld: non-finite {bad}")
-                return None
-            return msg
+    def _end_of_stream(self, missing: dict) -> None:
+        if missing:
+            self.get_logger().warning(
+                f"end of stream with estimates missing (announced but not received within "
+                f"{self.end_idle_s:g} s of the producers' end): {missing}")
+        self._end()
 
-        def _check_end(self) -> None:
-            self.reporter.heartbeat()
-            if self.finished or not self.producers:
-                return
-            missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
-                                         self._arrival)
-            if missing is None:
-                return
-            if missing:
-                self.get_logger().warning(
-                    f"end of stream with estimates missing (announced but not received within "
-                    f"{self.end_idle_s:g} s of the producers' end): {missing}")
+    def _end(self) -> None:
+        """The detector's last outputs (open windows, open events), then the end announced."""
+        self._publish(self.stage.finish(), self.reporter.stamp_ns)
+        self.stream.finish()
+
+    def close(self) -> None:
+        if not self.finished:
             self._end()
-
-        def _end(self) -> None:
-            self._publish(self.stage.finish(), self.reporter.stamp_ns)
-            self.finished = True
-            self.reporter.publish(finished=True)
-
-        def close(self) -> None:
-            if not self.finished:
-                self._end()
-
-    return DetectorNode()
 
 
 def main(args=None) -> int:
-    return spin_node(make_node, args)
+    return spin_node(DetectorNode, args)
 
 
 if __name__ == "__main__":

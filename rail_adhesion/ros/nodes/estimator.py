@@ -19,17 +19,37 @@ import math
 import sys
 import time
 
-from rail_adhesion.ros.nodes._common import (
+from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
+from rclpy.node import Node
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import Imu
+
+from rail_adhesion.estimation.estimator import estimator_config_from_dict
+from rail_adhesion.estimation.faults import SECTION, fault_config_from_dict
+from rail_adhesion.io import messages as rm
+from rail_adhesion.io import topics
+from rail_adhesion.io.cdr import stamp_values
+from rail_adhesion.pipeline.stages import (
+    BOGIE_IMU,
+    DEFLECTION,
+    POSITION,
+    WHEELSET_IMU,
+    EstimatorStage,
+    ReorderBuffer,
+    SensorMessage,
+)
+from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.nonfinite import NonfiniteScreen
+from rail_adhesion.ros.params import (
     END_IDLE_PARAMETER,
-    Diagnostics,
-    NonfiniteScreen,
-    StreamMonitor,
-    StreamReporter,
     declare_from_file,
     end_idle_s,
-    qos_profile,
-    spin_node,
+    parameter_overrides,
 )
+from rail_adhesion.ros.qos import qos_profile
+from rail_adhesion.ros.spin import spin_node
+from rail_adhesion.ros.stream import ConsumerStream
+from rail_adhesion.scenario.loader import load_scenario
 
 NODE_NAME = "estimator"
 NODE_PARAMETERS = {
@@ -41,244 +61,225 @@ NODE_PARAMETERS = {
     "end_idle_s": END_IDLE_PARAMETER,
 }
 
-
-def make_node(context, overrides: dict | None = None, name: str = NODE_NAME):
-    from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
-    from rclpy.node import Node
-    from rclpy.parameter import Parameter
-    from rclpy.serialization import deserialize_message
-    from sensor_msgs.msg import Imu
-
-    from rail_adhesion.estimation.estimator import estimator_config_from_dict
-    from rail_adhesion.estimation.faults import SECTION, fault_config_from_dict
-    from rail_adhesion.io import messages as rm
-    from rail_adhesion.io import topics
-    from rail_adhesion.io.cdr import stamp_values
-    from rail_adhesion.pipeline.stages import (
-        BOGIE_IMU,
-        DEFLECTION,
-        POSITION,
-        WHEELSET_IMU,
-        EstimatorStage,
-        ReorderBuffer,
-        SensorMessage,
-    )
-    from rail_adhesion.scenario.loader import load_scenario
-
-    ALL_KINDS = frozenset((POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION))
+ALL_KINDS = frozenset((POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION))
+#: the sensor subscriptions: topic, message type, stage kind
+SENSORS = ((topics.POSITION.name, TrackPosition, POSITION),
+           (topics.WHEELSET_IMU.name, Imu, WHEELSET_IMU),
+           (topics.BOGIE_IMU.name, Imu, BOGIE_IMU),
+           (topics.SUSPENSION.name, SuspensionDeflection, DEFLECTION))
 
 
-    class EstimatorNode(Node):
-        def __init__(self):
-            params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
-            super().__init__(name, context=context, parameter_overrides=params)
-            p = declare_from_file(self, "estimator.yaml", NODE_NAME, NODE_PARAMETERS)
-            node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
-            window = node_p["reorder_window_s"]
-            if not (math.isfinite(window) and 0 <= window <= 10.0):
-                raise ValueError(f"parameter reorder_window_s: must be within [0, 10] s "
-                                 f"(got {window})")
-            fd = declare_from_file(self, "faults.yaml", NODE_NAME)[SECTION]
-            faults = fault_config_from_dict(fd, source=f"{name} parameters")
-            config = estimator_config_from_dict({NODE_NAME: {"ros__parameters": p}},
-                                                source=f"{name} parameters")
-            self.scenario = load_scenario(node_p["scenario"] or None)
-            self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.track, config,
-                                        self.scenario.sensors.rate_hz, faults=faults)
-            self.stage.prepare(self.scenario.speed_mps)  # the first samples' set-up, now
-            # a stamp goes to the filter as soon as its four messages are in (no added latency)
-            self.buffer = ReorderBuffer(int(window * 1e9), complete_kinds=ALL_KINDS)
-            self._jump_ns = int(faults.time_jump_s * 1e9) if faults.enabled else None
-            self.late = 0  # late messages of earlier buffers (before a time-jump restart)
-            self.withheld = 0
-            self.producers = [x for x in node_p["producers"] if x]
-            self.end_idle_s = end_idle_s(node_p["end_idle_s"])
-            self.group: list = []
-            # the usual arrival: one stamp's four topics in canonical order, nothing held —
-            # its readings are collected here and go to the stage at once (feed_stamp)
-            self._stamp: list = []
-            self._stamp_ns = 0
+class EstimatorNode(Node):
+    """The estimator stage between the sensor topics and /adhesion/creep_forces (parameters:
+    config/estimator.yaml, config/faults.yaml and :data:`NODE_PARAMETERS`)."""
+
+    def __init__(self, context=None, overrides: dict | None = None, name: str = NODE_NAME):
+        super().__init__(name, context=context,
+                         parameter_overrides=parameter_overrides(overrides))
+        node_p, config, faults = self._declare_parameters()
+        self.scenario = load_scenario(node_p["scenario"] or None)
+        self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.track, config,
+                                    self.scenario.sensors.rate_hz, faults=faults)
+        self.stage.prepare(self.scenario.speed_mps)  # the first samples' set-up, now
+        # a stamp goes to the filter as soon as its four messages are in (no added latency)
+        self.buffer = ReorderBuffer(int(node_p["reorder_window_s"] * 1e9),
+                                    complete_kinds=ALL_KINDS)
+        self._jump_ns = int(faults.time_jump_s * 1e9) if faults.enabled else None
+        self.late = 0  # late messages of earlier buffers (before a time-jump restart)
+        self.withheld = 0
+        self.group: list = []
+        # the usual arrival: one stamp's four topics in canonical order, nothing held —
+        # its readings are collected here and go to the stage at once (feed_stamp)
+        self._stamp: list = []
+        self._stamp_ns = 0
+        self._arrival = time.monotonic()
+        self.publisher = self.create_publisher(
+            CreepForceEstimate, topics.CREEP_FORCES.name, qos_profile("stream"))
+        sensor_qos = qos_profile("sensor")
+        self.received = {}
+        for topic, cls, kind in SENSORS:
+            self.received[topic] = 0
+            # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
+            # message of another layout (another frame id) is deserialised instead
+            self.create_subscription(
+                cls, topic, self._callback(topic, kind, cls, rm.reading_codec(topic)),
+                sensor_qos, raw=True)
+        self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
+        self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
+        self.end_idle_s = end_idle_s(node_p["end_idle_s"])
+        self.stream = ConsumerStream(
+            self, [*self.received, topics.CREEP_FORCES.name], every=250,
+            publishers={topics.CREEP_FORCES.name: self.publisher},
+            producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
+            last_arrival_s=lambda: self._arrival, on_end=self._end_of_stream)
+        self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
+        self.diagnostics = Diagnostics(self, name)
+        self._last_level = 0
+        self.done = False
+
+    def _declare_parameters(self) -> tuple:
+        """(this node's own parameters, the estimator's configuration, the fault guard's)."""
+        name = self.get_name()
+        p = declare_from_file(self, "estimator.yaml", NODE_NAME, NODE_PARAMETERS)
+        node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
+        window = node_p["reorder_window_s"]
+        if not (math.isfinite(window) and 0 <= window <= 10.0):
+            raise ValueError(f"parameter reorder_window_s: must be within [0, 10] s "
+                             f"(got {window})")
+        fd = declare_from_file(self, "faults.yaml", NODE_NAME)[SECTION]
+        faults = fault_config_from_dict(fd, source=f"{name} parameters")
+        config = estimator_config_from_dict({NODE_NAME: {"ros__parameters": p}},
+                                            source=f"{name} parameters")
+        return node_p, config, faults
+
+    @property
+    def finished(self) -> bool:
+        """This node has announced the end of its output."""
+        return self.stream.finished
+
+    def _callback(self, topic, kind, cls, codec):
+        def on_message(data):
             self._arrival = time.monotonic()
-            self.publisher = self.create_publisher(
-                CreepForceEstimate, topics.CREEP_FORCES.name, qos_profile("stream"))
-            sensor_qos = qos_profile("sensor")
-            subs = ((topics.POSITION.name, TrackPosition, POSITION),
-                    (topics.WHEELSET_IMU.name, Imu, WHEELSET_IMU),
-                    (topics.BOGIE_IMU.name, Imu, BOGIE_IMU),
-                    (topics.SUSPENSION.name, SuspensionDeflection, DEFLECTION))
-            self.received = {}
-            for topic, cls, kind in subs:
-                self.received[topic] = 0
-                # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
-                # message of another layout (another frame id) is deserialised instead
-                self.create_subscription(
-                    cls, topic, self._callback(topic, kind, cls, rm.reading_codec(topic)),
-                    sensor_qos, raw=True)
-            self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
-            self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
-            self.reporter = StreamReporter(
-                self, name, [*self.received, topics.CREEP_FORCES.name], every=250,
-                publishers={topics.CREEP_FORCES.name: self.publisher})
-            self.monitor = StreamMonitor(self, name, on_finished=self._check_end)
-            self.diagnostics = Diagnostics(self, name)
-            self._last_level = 0
-            self.done = False
-            self.finished = False
-            self.create_timer(0.05, self._check_end)
-            # no status here: the timer's first heartbeat announces the node once it spins
-
-        def _callback(self, topic, kind, cls, codec):
-            def on_message(data):
-                self._arrival = time.monotonic()
-                values = codec.decode(data)
-                if values is None:
-                    values = codec.values_of(deserialize_message(data, cls))
-                sec, nanosec, a, b = values
-                t_ns = sec * 1_000_000_000 + nanosec
-                self.received[topic] += 1
-                self.reporter.count(topic)
-                buffer = self.buffer
-                if (self._jump_ns is not None
-                        and t_ns < buffer.released_until - self._jump_ns):
-                    # backward time jump (bag loop): apply what the old timeline left, then
-                    # take the new one from its start (the stage resets the filter)
-                    self._spill_stamp()
-                    self.late += buffer.late
-                    for message in buffer.restart():
-                        self._apply(message)
-                    if self.group:
-                        self._flush_group()
-                    buffer.late = 0
-                stamp = self._stamp
-                if (kind == len(stamp) and not self.group and not len(buffer)
-                        and (t_ns == self._stamp_ns if kind else t_ns > buffer.released_until)):
-                    # in order: what the reorder buffer would release is this stamp, whole
-                    self._stamp_ns = t_ns
-                    stamp.append((a, b))
-                    if kind == DEFLECTION:
-                        self._stamp = []
-                        buffer.released_until = t_ns
-                        self._emit(t_ns, self.stage.feed_stamp(t_ns, stamp))
-                else:
-                    self._spill_stamp()
-                    for message in buffer.push(SensorMessage(kind, t_ns, a, b)):
-                        self._apply(message)
-                self.reporter.progress()
-
-            return on_message
-
-        def _spill_stamp(self) -> None:
-            """The in-order stamp collected so far into the reorder buffer (it arrived before
-            anything the buffer will get next)."""
-            stamp, self._stamp = self._stamp, []
-            for kind, (a, b) in enumerate(stamp):
-                for message in self.buffer.push(SensorMessage(kind, self._stamp_ns, a, b)):
+            values = codec.decode(data)
+            if values is None:
+                values = codec.values_of(deserialize_message(data, cls))
+            sec, nanosec, a, b = values
+            t_ns = sec * 1_000_000_000 + nanosec
+            self.received[topic] += 1
+            self.reporter.count(topic)
+            buffer = self.buffer
+            if (self._jump_ns is not None
+                    and t_ns < buffer.released_until - self._jump_ns):
+                # backward time jump (bag loop): apply what the old timeline left, then
+                # take the new one from its start (the stage resets the filter)
+                self._spill_stamp()
+                self.late += buffer.late
+                for message in buffer.restart():
                     self._apply(message)
-
-        def _apply(self, message) -> None:
-            if self.group and message.t_ns != self.group[0].t_ns:
-                self._flush_group()
-            self.group.append(message)
-            if len(self.group) == len(ALL_KINDS) and {m.kind for m in self.group} == ALL_KINDS:
-                self._flush_group()  # complete: publish now rather than at the next stamp
-
-        def _flush_group(self) -> None:
-            group, self.group = self.group, []
-            self._emit(group[0].t_ns, self.stage.feed_group(group))
-
-        def _emit(self, t_ns: int, out) -> None:
-            """Publish the estimate of stamp ``t_ns`` (None: nothing to publish)."""
-            guard = self.stage.guard
-            msg = None
-            if out is not None:
-                numbers = rm.estimate_numbers(out, healthy=guard.healthy())
-                bad = self._screen(numbers)
-                if bad:  # never publish a non-finite number (final guard)
-                    self.withheld += 1
-                    self.get_logger().error(f"estimate at {t_ns} ns withheld: non-finite {bad}")
-                else:
-                    codec = self._estimate_codecs.get(out.sensor)
-                    if codec is None:
-                        codec = self._estimate_codecs[out.sensor] = rm.estimate_codec(out.sensor)
-                    msg = codec.encode_flat(*stamp_values(t_ns), *numbers)
-            if msg is not None:
-                self.publisher.publish(msg)
-                self.reporter.count(topics.CREEP_FORCES.name, t_ns)
+                if self.group:
+                    self._flush_group()
+                buffer.late = 0
+            stamp = self._stamp
+            if (kind == len(stamp) and not self.group and not len(buffer)
+                    and (t_ns == self._stamp_ns if kind else t_ns > buffer.released_until)):
+                # in order: what the reorder buffer would release is this stamp, whole
+                self._stamp_ns = t_ns
+                stamp.append((a, b))
+                if kind == DEFLECTION:
+                    self._stamp = []
+                    buffer.released_until = t_ns
+                    self._emit(t_ns, self.stage.feed_stamp(t_ns, stamp))
             else:
-                self.reporter.stamp_ns = max(self.reporter.stamp_ns, t_ns)
-            # delay: from the arrival of the stamp's last message to the estimate's publication
-            self.diagnostics.tick(time.monotonic() - self._arrival)
-            self._diagnose(t_ns, out)
+                self._spill_stamp()
+                for message in buffer.push(SensorMessage(kind, t_ns, a, b)):
+                    self._apply(message)
+            self.reporter.progress()
 
-        def health(self, out=None) -> tuple[int, str, dict]:
-            """(level, message, values) of this node's DiagnosticStatus."""
-            stage, guard = self.stage, self.stage.guard
-            level = guard.level()
-            if self.withheld or stage.nonfinite_outputs or stage.errors:
-                level = 2
-            problems = []
-            if guard.stuck_topics():
-                problems.append(f"stuck: {','.join(guard.stuck_topics())}")
-            if guard.silent_topics():
-                problems.append(f"silent: {','.join(guard.silent_topics())}")
-            if stage.restarts:
-                problems.append(f"{stage.restarts} filter restart(s)")
-            if self.withheld or stage.nonfinite_outputs:
-                problems.append(f"{self.withheld + stage.nonfinite_outputs} non-finite "
-                                "estimate(s) withheld")
-            if guard.total:
-                problems.append(f"{guard.total} sensor fault(s), last {guard.last_fault}")
-            message = "; ".join(problems) if problems else "ok"
-            values = {"applied": stage.applied, "rejected": stage.rejected,
-                      "late": self.late + self.buffer.late, "restarts": stage.restarts,
-                      "nonfinite_withheld": self.withheld + stage.nonfinite_outputs,
-                      "filter_errors": stage.errors, "last_filter_error": stage.last_error,
-                      "nis": getattr(out, "nis", 0.0), **guard.summary()}
-            return level, message, values
+        return on_message
 
-        def _diagnose(self, t_ns: int, out=None, force: bool = False) -> None:
-            # the cheap level every stamp; the full status only when it is to be published
-            guard = self.stage.guard
-            level = 2 if (self.withheld or self.stage.nonfinite_outputs or self.stage.errors
-                          ) else guard.level()
-            if force or level != self._last_level or self.diagnostics.due():
-                level, message, values = self.health(out)
-                self.diagnostics.publish(t_ns, level, message, values)
-            self._last_level = level
-
-        def _check_end(self) -> None:
-            self.reporter.heartbeat()
-            if self.finished or not self.producers:
-                return
-            missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
-                                         self._arrival)
-            if missing is None:
-                return
-            self._spill_stamp()
-            for message in self.buffer.flush():
+    def _spill_stamp(self) -> None:
+        """The in-order stamp collected so far into the reorder buffer (it arrived before
+        anything the buffer will get next)."""
+        stamp, self._stamp = self._stamp, []
+        for kind, (a, b) in enumerate(stamp):
+            for message in self.buffer.push(SensorMessage(kind, self._stamp_ns, a, b)):
                 self._apply(message)
-            if self.group:
-                self._flush_group()
-            self.finished = True
-            self.reporter.publish(finished=True)
-            self._diagnose(self.reporter.stamp_ns, force=True)
-            if missing:
-                self.get_logger().warning(
-                    f"end of stream with sensor messages missing (announced but not received "
-                    f"within {self.end_idle_s:g} s of the producers' end): {missing}; "
-                    f"received {self.received}")
+
+    def _apply(self, message) -> None:
+        if self.group and message.t_ns != self.group[0].t_ns:
+            self._flush_group()
+        self.group.append(message)
+        if len(self.group) == len(ALL_KINDS) and {m.kind for m in self.group} == ALL_KINDS:
+            self._flush_group()  # complete: publish now rather than at the next stamp
+
+    def _flush_group(self) -> None:
+        group, self.group = self.group, []
+        self._emit(group[0].t_ns, self.stage.feed_group(group))
+
+    def _emit(self, t_ns: int, out) -> None:
+        """Publish the estimate of stamp ``t_ns`` (None: nothing to publish)."""
+        guard = self.stage.guard
+        msg = None
+        if out is not None:
+            numbers = rm.estimate_numbers(out, healthy=guard.healthy())
+            bad = self._screen(numbers)
+            if bad:  # never publish a non-finite number (final guard)
+                self.withheld += 1
+                self.get_logger().error(f"estimate at {t_ns} ns withheld: non-finite {bad}")
             else:
-                self.get_logger().info(f"end of stream: received {self.received}")
+                codec = self._estimate_codecs.get(out.sensor)
+                if codec is None:
+                    codec = self._estimate_codecs[out.sensor] = rm.estimate_codec(out.sensor)
+                msg = codec.encode_flat(*stamp_values(t_ns), *numbers)
+        if msg is not None:
+            self.publisher.publish(msg)
+            self.reporter.count(topics.CREEP_FORCES.name, t_ns)
+        else:
+            self.reporter.stamp_ns = max(self.reporter.stamp_ns, t_ns)
+        # delay: from the arrival of the stamp's last message to the estimate's publication
+        self.diagnostics.tick(time.monotonic() - self._arrival)
+        self._diagnose(t_ns, out)
 
-        def close(self) -> None:
-            if not self.finished:
-                self.reporter.publish(finished=True)
+    def health(self, out=None) -> tuple[int, str, dict]:
+        """(level, message, values) of this node's DiagnosticStatus."""
+        stage, guard = self.stage, self.stage.guard
+        level = guard.level()
+        if self.withheld or stage.nonfinite_outputs or stage.errors:
+            level = 2
+        problems = []
+        if guard.stuck_topics():
+            problems.append(f"stuck: {','.join(guard.stuck_topics())}")
+        if guard.silent_topics():
+            problems.append(f"silent: {','.join(guard.silent_topics())}")
+        if stage.restarts:
+            problems.append(f"{stage.restarts} filter restart(s)")
+        if self.withheld or stage.nonfinite_outputs:
+            problems.append(f"{self.withheld + stage.nonfinite_outputs} non-finite "
+                            "estimate(s) withheld")
+        if guard.total:
+            problems.append(f"{guard.total} sensor fault(s), last {guard.last_fault}")
+        message = "; ".join(problems) if problems else "ok"
+        values = {"applied": stage.applied, "rejected": stage.rejected,
+                  "late": self.late + self.buffer.late, "restarts": stage.restarts,
+                  "nonfinite_withheld": self.withheld + stage.nonfinite_outputs,
+                  "filter_errors": stage.errors, "last_filter_error": stage.last_error,
+                  "nis": getattr(out, "nis", 0.0), **guard.summary()}
+        return level, message, values
 
-    return EstimatorNode()
+    def _diagnose(self, t_ns: int, out=None, force: bool = False) -> None:
+        # the cheap level every stamp; the full status only when it is to be published
+        guard = self.stage.guard
+        level = 2 if (self.withheld or self.stage.nonfinite_outputs or self.stage.errors
+                      ) else guard.level()
+        if force or level != self._last_level or self.diagnostics.due():
+            level, message, values = self.health(out)
+            self.diagnostics.publish(t_ns, level, message, values)
+        self._last_level = level
+
+    def _end_of_stream(self, missing: dict) -> None:
+        """The producers' stream is over: apply what is held, publish the last estimates,
+        announce the end."""
+        self._spill_stamp()
+        for message in self.buffer.flush():
+            self._apply(message)
+        if self.group:
+            self._flush_group()
+        self.stream.finish()
+        self._diagnose(self.reporter.stamp_ns, force=True)
+        if missing:
+            self.get_logger().warning(
+                f"end of stream with sensor messages missing (announced but not received "
+                f"within {self.end_idle_s:g} s of the producers' end): {missing}; "
+                f"received {self.received}")
+        else:
+            self.get_logger().info(f"end of stream: received {self.received}")
+
+    def close(self) -> None:
+        self.stream.finish()
 
 
 def main(args=None) -> int:
-    return spin_node(make_node, args)
+    return spin_node(EstimatorNode, args)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,370 @@
+"""The stream between the nodes, on /pipeline/status: each node's status (counts per topic,
+newest stamp, finished), the other nodes' as read by a node, a producer's start and end, and a
+consumer's end of input.
+
+Flow control and end of stream rest on these statuses alone: a producer starts once every
+consumer has reported and every link is matched, runs at most ``lead_s`` ahead of its slowest
+consumer, and a consumer's input ends when its producers have finished and what they announced
+has arrived (or, after ``end_idle_s`` of silence, with the shortfall logged).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable
+from typing import NamedTuple
+
+from rail_adhesion_msgs.msg import StreamStatus
+from rclpy.serialization import deserialize_message
+
+from rail_adhesion.io.cdr import CdrReader
+from rail_adhesion.io.messages import stamp
+from rail_adhesion.io.topics import STATUS
+from rail_adhesion.ros.qos import qos_profile
+
+
+class StreamReporter:
+    """Publishes this node's :data:`STATUS` (counts per topic, newest stamp, finished).
+
+    A consumer announces itself only from its timer (the first :meth:`heartbeat`), once its
+    executor takes its messages: producers start on the consumers' statuses, and what reaches
+    a subscription before its executor does comes out topic by topic, a burst each, which
+    overflows the estimator's reorder window (the late messages are lost)."""
+
+    def __init__(self, node, name: str, topics: Iterable[str], every: int = 25,
+                 publishers: dict | None = None) -> None:
+        self.node = node
+        self.name = name
+        self.counts = dict.fromkeys(topics, 0)
+        self.publishers = dict(publishers or {})  # published topic → rclpy publisher
+        self._matched: list[int] = []
+        self._readers: list[int] = []
+        self.every = max(1, int(every))
+        self.stamp_ns = 0
+        self.finished = False
+        self._since = 0
+        self._announced = False  # no status yet: the first heartbeat publishes one
+        self.publisher = node.create_publisher(StreamStatus, STATUS.name, qos_profile("status"))
+
+    def count(self, topic: str, stamp_ns: int | None = None, n: int = 1) -> None:
+        self.counts[topic] = self.counts.get(topic, 0) + n
+        if stamp_ns is not None and stamp_ns > self.stamp_ns:
+            self.stamp_ns = stamp_ns
+        self._since += n
+
+    def count_each(self, topics: Iterable[str], stamp_ns: int) -> None:
+        """One message of stamp ``stamp_ns`` on each of ``topics`` (already in ``counts``)."""
+        counts = self.counts
+        for topic in topics:
+            counts[topic] += 1
+            self._since += 1
+        if stamp_ns > self.stamp_ns:
+            self.stamp_ns = stamp_ns
+
+    def progress(self, stamp_ns: int | None = None) -> None:
+        """Publish when ``every`` messages have been counted since the last report."""
+        if stamp_ns is not None and stamp_ns > self.stamp_ns:
+            self.stamp_ns = stamp_ns
+        if self._since >= self.every:
+            self.publish()
+
+    def _subscriptions(self) -> list[int]:
+        return [p.get_subscription_count() for p in self.publishers.values()]
+
+    def _publishers(self) -> list[int]:
+        """Matched publishers (reader side) of each consumed topic, 0 for published ones."""
+        matched = dict.fromkeys(self.counts, 0)
+        for sub in self.node.subscriptions:
+            if sub.topic_name in matched and sub.topic_name not in self.publishers:
+                matched[sub.topic_name] += sub.get_publisher_count()
+        return list(matched.values())
+
+    def heartbeat(self) -> None:
+        """Publish if anything was counted, or a link matched, since the last report (call
+        from a timer): progress is seen even when fewer than ``every`` messages arrive (flow
+        control), and producers learn when the graph is fully connected."""
+        if (not self._announced or self._since > 0 or self._subscriptions() != self._matched
+                or self._publishers() != self._readers):
+            self.publish()
+
+    def publish(self, finished: bool = False) -> None:
+        self.finished = self.finished or finished
+        msg = StreamStatus()
+        msg.header.stamp = stamp(self.stamp_ns)
+        msg.header.frame_id = self.name
+        msg.node = self.name
+        msg.finished = self.finished
+        msg.topics = list(self.counts)
+        msg.counts = [int(c) for c in self.counts.values()]
+        self._matched = self._subscriptions()
+        self._readers = self._publishers()
+        msg.published_topics = list(self.publishers)
+        msg.subscriptions = self._matched
+        msg.publishers = self._readers
+        self.publisher.publish(msg)
+        self._since = 0
+        self._announced = True
+
+
+class StatusView(NamedTuple):
+    """The StreamStatus fields a :class:`StreamMonitor` keeps (stamp in integer ns)."""
+
+    node: str
+    stamp_ns: int
+    finished: bool
+    topics: list[str]
+    counts: list[int]
+    published_topics: list[str]
+    subscriptions: list[int]
+    publishers: list[int]
+
+    @classmethod
+    def of_message(cls, msg) -> StatusView:
+        """From a rosidl StreamStatus."""
+        stamp = msg.header.stamp
+        return cls(msg.node, stamp.sec * 1_000_000_000 + stamp.nanosec, bool(msg.finished),
+                   list(msg.topics), [int(c) for c in msg.counts], list(msg.published_topics),
+                   [int(c) for c in msg.subscriptions], [int(c) for c in msg.publishers])
+
+
+def read_status(data: bytes, skip_node: str | None = None) -> StatusView | None:
+    """A StreamStatus from its CDR bytes, field by field (:class:`rail_adhesion.io.cdr.CdrReader`,
+    in the order of msg_defs/msg/StreamStatus.msg); None if it comes from ``skip_node`` (read
+    no further). Raises ValueError for bytes it cannot read."""
+    r = CdrReader(data)
+    sec, nanosec = r.int32(), r.uint32()
+    r.string()  # header.frame_id
+    node = r.string()
+    if node == skip_node:
+        return None
+    return StatusView(node, sec * 1_000_000_000 + nanosec, r.boolean(), r.strings(),
+                      r.uint64s(), r.strings(), r.uint32s(), r.uint32s())
+
+
+class StreamMonitor:
+    """Latest status of every other node: who is up, who has finished, how far they are.
+
+    Statuses are taken raw and read field by field (:func:`read_status`; its own, a quarter
+    of them in a four-node graph, no further than the node name): they arrive tens of times a
+    second from every node, and building each as a rosidl object cost more than the rest of
+    their handling."""
+
+    def __init__(self, node, own_name: str, on_finished: Callable[[], None] | None = None
+                 ) -> None:
+        """``on_finished``: called when a node's first finished status arrives — a consumer
+        checks for its end of stream then rather than at its next timer tick (the end goes
+        down a chain of nodes, a tick each)."""
+        self.own_name = own_name
+        self.on_finished = on_finished
+        self.latest: dict[str, StatusView] = {}
+        node.create_subscription(StreamStatus, STATUS.name, self._on_status,
+                                 qos_profile("status"), raw=True)
+
+    def _on_status(self, data: bytes) -> None:
+        try:
+            status = read_status(data, skip_node=self.own_name)
+        except ValueError:  # not the layout read_status knows (another encapsulation)
+            status = StatusView.of_message(deserialize_message(data, StreamStatus))
+            if status.node == self.own_name:
+                status = None
+        if status is None:
+            return
+        before = self.latest.get(status.node)
+        self.latest[status.node] = status
+        if (status.finished and self.on_finished is not None
+                and (before is None or not before.finished)):
+            self.on_finished()
+
+    def seen(self, name: str) -> bool:
+        return name in self.latest
+
+    def finished(self, name: str) -> bool:
+        msg = self.latest.get(name)
+        return bool(msg and msg.finished)
+
+    def stamp_ns(self, name: str) -> int:
+        msg = self.latest.get(name)
+        return -1 if msg is None else msg.stamp_ns
+
+    def counts(self, name: str) -> dict[str, int]:
+        msg = self.latest.get(name)
+        return {} if msg is None else dict(zip(msg.topics, msg.counts, strict=False))
+
+    def ready(self, consumers: Iterable[str], publishers: dict) -> bool:
+        """A producer may start: every consumer has reported, each of the producer's
+        ``publishers`` (topic → rclpy publisher) is matched by as many subscriptions as
+        consumers that listed the topic in their status, each consumer's own published topics
+        likewise, and every consumer's readers have matched every node that publishes what
+        they read."""
+        consumers = list(consumers)
+        if not all(self.seen(c) for c in consumers):
+            return False
+        wanted: dict[str, int] = {}  # consumed topic → number of consumers reading it
+        for consumer in consumers:
+            published = set(self.latest[consumer].published_topics)
+            for topic in self.counts(consumer):
+                if topic not in published:
+                    wanted[topic] = wanted.get(topic, 0) + 1
+        if not all(publishers[t].get_subscription_count() >= n
+                   for t, n in wanted.items() if t in publishers):
+            return False
+        # downstream links too: each consumer's own outputs must reach the consumers of them
+        for consumer in consumers:
+            msg = self.latest[consumer]
+            for topic, matched in zip(msg.published_topics, msg.subscriptions, strict=False):
+                if matched < wanted.get(topic, 0):
+                    return False
+        # and the reader side of every link: matching is not symmetric, and a reader that has
+        # not matched a writer yet drops what it sends (volatile: lost for good)
+        writers: dict[str, int] = dict.fromkeys(publishers, 1)  # topic → publishing nodes
+        for consumer in consumers:
+            for topic in self.latest[consumer].published_topics:
+                writers[topic] = writers.get(topic, 0) + 1
+        for consumer in consumers:
+            msg = self.latest[consumer]
+            for topic, matched in zip(msg.topics, msg.publishers, strict=False):
+                if matched < writers.get(topic, 0) and topic not in msg.published_topics:
+                    return False
+        return True
+
+    def behind(self, consumers: Iterable[str], t_ns: int, lead_ns: int) -> bool:
+        """True if some consumer has not processed up to ``t_ns − lead_ns`` yet (flow
+        control: the producer must wait before publishing stamp ``t_ns``)."""
+        return t_ns > self.horizon(consumers, lead_ns)
+
+    def horizon(self, consumers: Iterable[str], lead_ns: int) -> float:
+        """The last stamp a producer may publish now: ``lead_ns`` past the slowest consumer
+        (:meth:`behind`); infinite without consumers."""
+        return min((self.stamp_ns(c) for c in consumers), default=math.inf) + lead_ns
+
+    def all_finished(self, names: Iterable[str]) -> bool:
+        return all(self.finished(n) for n in names)
+
+    def complete(self, producers: Iterable[str], received: dict[str, int]) -> bool:
+        """True when every producer has finished and every message it announced on a topic
+        in ``received`` has arrived."""
+        producers = list(producers)
+        return self.all_finished(producers) and not self.shortfall(producers, received)
+
+    def shortfall(self, producers: Iterable[str], received: dict[str, int]) -> dict[str, int]:
+        """Messages the producers announced on the topics in ``received`` that have not
+        arrived, per topic."""
+        missing: dict[str, int] = {}
+        for name in producers:
+            for topic, count in self.counts(name).items():
+                if topic in received and received[topic] < count:
+                    missing[topic] = max(missing.get(topic, 0), count - received[topic])
+        return missing
+
+    def ended(self, producers: Iterable[str], received: dict[str, int], idle_s: float,
+              last_arrival_s: float) -> dict[str, int] | None:
+        """End of this node's input: ``{}`` when :meth:`complete`; the shortfall per topic
+        when every producer has finished but announced messages are missing and nothing has
+        arrived for ``idle_s`` (> 0) since ``last_arrival_s`` (monotonic) — lost in
+        transport, which at real-time pace can happen (producers do not wait for a consumer
+        more than the queue depth behind); None while the stream goes on."""
+        producers = list(producers)
+        if not self.all_finished(producers):
+            return None
+        missing = self.shortfall(producers, received)
+        if not missing:
+            return {}
+        if idle_s > 0 and time.monotonic() - last_arrival_s > idle_s:
+            return missing
+        return None
+
+
+class ProducerPhase:
+    """Start and end of a producer node (simulator, replay): it starts once its consumers are
+    up and every link of the graph is matched, and after its last message waits for them to
+    report that they have finished — or gives up after the configured timeouts."""
+
+    WAITING, RUNNING, GAVE_UP = "waiting", "running", "gave up"
+
+    def __init__(self, monitor: StreamMonitor, consumers: Iterable[str], start_timeout_s: float,
+                 linger_s: float) -> None:
+        self.monitor = monitor
+        self.consumers = list(consumers)
+        self.start_timeout_s = start_timeout_s
+        self.linger_s = linger_s
+        self.created = time.monotonic()
+        self.started: float | None = None
+        self.finished_at: float | None = None
+
+    def start(self, publishers: dict) -> str:
+        """WAITING, RUNNING (from now on) or GAVE_UP (the consumers never appeared)."""
+        if self.started is not None:
+            return self.RUNNING
+        if self.monitor.ready(self.consumers, publishers):
+            self.started = time.monotonic()
+            return self.RUNNING
+        if time.monotonic() - self.created > self.start_timeout_s:
+            return self.GAVE_UP
+        return self.WAITING
+
+    def end(self) -> bool | None:
+        """Call after the last message, repeatedly: None while waiting for the consumers, True
+        once they have all finished, False when they did not within ``linger_s``."""
+        if self.finished_at is None:
+            self.finished_at = time.monotonic()
+        if self.monitor.all_finished(self.consumers):
+            return True
+        if time.monotonic() - self.finished_at > self.linger_s:
+            return False
+        return None
+
+
+class ConsumerStream:
+    """The stream side of a consumer node (estimator, detector, recorder): its status, the
+    other nodes' statuses, and the end of its input — checked in one place for all of them.
+
+    The end is checked every :attr:`CHECK_PERIOD_S` and as soon as a producer's first finished
+    status arrives (the end goes down a chain of nodes: at a tick each it would take a tick per
+    node). Once :meth:`StreamMonitor.ended` says the input is over, ``on_end(missing)`` is
+    called, once: ``missing`` is ``{}`` when every announced message arrived, else the shortfall
+    per topic. The node then announces its own end with :meth:`finish`.
+
+    The first status goes out from the timer too (see :class:`StreamReporter`), once the
+    node spins."""
+
+    CHECK_PERIOD_S = 0.05
+
+    def __init__(self, node, topics: Iterable[str], *, every: int, producers: Iterable[str],
+                 received: dict[str, int] | None, end_idle_s: float,
+                 last_arrival_s: Callable[[], float], on_end: Callable[[dict], None],
+                 publishers: dict | None = None,
+                 on_check: Callable[[], None] | None = None) -> None:
+        """``received``: messages received per consumed topic (None: the reporter's counts);
+        ``last_arrival_s``: the monotonic time of the newest arrival, read at each check only
+        (the callbacks keep it, nothing is added per message); ``on_check``: the node's own
+        periodic work, run first at each check."""
+        name = node.get_name()
+        self.reporter = StreamReporter(node, name, topics, every=every, publishers=publishers)
+        self.monitor = StreamMonitor(node, name, on_finished=self.check)
+        self.producers = [p for p in producers if p]
+        self.received = self.reporter.counts if received is None else received
+        self.end_idle_s = end_idle_s
+        self.last_arrival_s = last_arrival_s
+        self.on_end = on_end
+        self.on_check = on_check
+        self.finished = False
+        node.create_timer(self.CHECK_PERIOD_S, self.check)
+
+    def check(self) -> None:
+        if self.on_check is not None:
+            self.on_check()
+        self.reporter.heartbeat()
+        if self.finished or not self.producers:
+            return
+        missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
+                                     self.last_arrival_s())
+        if missing is not None:
+            self.on_end(missing)
+            self.finish()  # the node's on_end normally did; never check again either way
+
+    def finish(self) -> None:
+        """Publish this node's finished status (once)."""
+        if not self.finished:
+            self.finished = True
+            self.reporter.publish(finished=True)
