@@ -7,7 +7,7 @@ Public names:
   imported on the offline path too, so it imports rclpy only when a graph runs;
 - :mod:`rail_adhesion.ros.nodes`: the node classes and executables;
 - :mod:`rail_adhesion.ros.stream`: ``StreamReporter``, ``StreamMonitor``, ``read_status``,
-  ``ProducerPhase``, ``ConsumerStream`` (announce, flow control, end of stream);
+  ``ProducerStream``, ``ConsumerStream`` (announce, start, flow control, end of stream);
 - :mod:`rail_adhesion.ros.params`: ``declare_from_file``, ``declare_tree``, the shared
   parameters; :mod:`rail_adhesion.ros.qos`: ``qos_profile``;
   :mod:`rail_adhesion.ros.diagnostics`: ``Diagnostics``; :mod:`rail_adhesion.ros.nonfinite`:

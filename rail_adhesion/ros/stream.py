@@ -275,28 +275,41 @@ class StreamMonitor:
         return None
 
 
-class ProducerPhase:
-    """Start and end of a producer node (simulator, replay): it starts once its consumers are
-    up and every link of the graph is matched, and after its last message waits for them to
-    report that they have finished — or gives up after the configured timeouts."""
+class ProducerStream:
+    """The stream side of a producer node (simulator, replay): its status, the other nodes'
+    statuses, its start and its end.
+
+    A producer announces itself at once (consumers wait for no one; it waits for them), starts
+    once its consumers are up and every link of the graph is matched (:meth:`start`), keeps
+    within a lead of its slowest consumer (:meth:`StreamMonitor.horizon`,
+    :meth:`StreamMonitor.behind`), and after its last message announces its end and waits for
+    the consumers to report that they have finished (:meth:`end`) — or gives up after the
+    configured timeouts."""
 
     WAITING, RUNNING, GAVE_UP = "waiting", "running", "gave up"
 
-    def __init__(self, monitor: StreamMonitor, consumers: Iterable[str], start_timeout_s: float,
-                 linger_s: float) -> None:
-        self.monitor = monitor
-        self.consumers = list(consumers)
+    def __init__(self, node, publishers: dict, consumers: Iterable[str], *,
+                 start_timeout_s: float, linger_s: float, every: int = 500) -> None:
+        """``publishers``: published topic → rclpy publisher, the topics counted in the
+        status."""
+        name = node.get_name()
+        self.publishers = publishers
+        self.reporter = StreamReporter(node, name, publishers, every=every,
+                                       publishers=publishers)
+        self.monitor = StreamMonitor(node, name)
+        self.consumers = [c for c in consumers if c]
         self.start_timeout_s = start_timeout_s
         self.linger_s = linger_s
         self.created = time.monotonic()
         self.started: float | None = None
         self.finished_at: float | None = None
+        self.reporter.publish()
 
-    def start(self, publishers: dict) -> str:
+    def start(self) -> str:
         """WAITING, RUNNING (from now on) or GAVE_UP (the consumers never appeared)."""
         if self.started is not None:
             return self.RUNNING
-        if self.monitor.ready(self.consumers, publishers):
+        if self.monitor.ready(self.consumers, self.publishers):
             self.started = time.monotonic()
             return self.RUNNING
         if time.monotonic() - self.created > self.start_timeout_s:
@@ -304,10 +317,12 @@ class ProducerPhase:
         return self.WAITING
 
     def end(self) -> bool | None:
-        """Call after the last message, repeatedly: None while waiting for the consumers, True
-        once they have all finished, False when they did not within ``linger_s``."""
+        """Call after the last message, repeatedly (the first call announces the end): None
+        while waiting for the consumers, True once they have all finished, False when they
+        did not within ``linger_s``."""
         if self.finished_at is None:
             self.finished_at = time.monotonic()
+            self.reporter.publish(finished=True)
         if self.monitor.all_finished(self.consumers):
             return True
         if time.monotonic() - self.finished_at > self.linger_s:

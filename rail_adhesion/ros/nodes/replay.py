@@ -18,7 +18,7 @@ from rail_adhesion.ros.diagnostics import Diagnostics
 from rail_adhesion.ros.params import declare_from_file, parameter_overrides
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
-from rail_adhesion.ros.stream import ProducerPhase, StreamMonitor, StreamReporter
+from rail_adhesion.ros.stream import ProducerStream
 
 NODE_NAME = "replay"
 
@@ -47,19 +47,17 @@ class ReplayNode(Node):
         self.first_ns = None if self.pending is None else self.pending[1]
         self.skip_until = (None if self.first_ns is None
                            else self.first_ns + int(p["start_offset_s"] * 1e9))
-        self.consumers = [c for c in p["consumers"] if c]
-        self.reporter = StreamReporter(self, name, self.pub, every=500, publishers=self.pub)
-        self.monitor = StreamMonitor(self, name)
+        self.stream = ProducerStream(self, self.pub, p["consumers"],
+                                     start_timeout_s=p["start_timeout_s"], linger_s=p["linger_s"])
+        self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
+        self.consumers = self.stream.consumers
         self.diagnostics = Diagnostics(self, name)
         self.lead_ns = int(p["lead_s"] * 1e9)
         self.clock_ns = int(p["clock_period_s"] * 1e9)
         self.next_clock = 0
         self.running = False
         self.done = False
-        self.phase = ProducerPhase(self.monitor, self.consumers, p["start_timeout_s"],
-                                   p["linger_s"])
         self.published = 0
-        self.reporter.publish()
         self.create_timer(0.001 if p["rate"] == 0 else 0.005, self._tick)
 
     def _declare_parameters(self) -> dict:
@@ -75,10 +73,10 @@ class ReplayNode(Node):
         if self.done:
             return
         if not self.running:
-            phase = self.phase.start(self.pub)
-            if phase == ProducerPhase.RUNNING:
+            phase = self.stream.start()
+            if phase == ProducerStream.RUNNING:
                 self.running = True
-            elif phase == ProducerPhase.GAVE_UP:
+            elif phase == ProducerStream.GAVE_UP:
                 self.get_logger().error("consumers did not appear; giving up")
                 self.done = True
             return
@@ -92,7 +90,7 @@ class ReplayNode(Node):
                 self.pending = next(self.messages, None)
                 continue
             if self.p["rate"] > 0:
-                due = (time.monotonic() - self.phase.started) * self.p["rate"]
+                due = (time.monotonic() - self.stream.started) * self.p["rate"]
                 if (t_ns - self.skip_until) * 1e-9 > due:
                     break
             elif self.monitor.behind(self.consumers, t_ns, self.lead_ns):
@@ -111,10 +109,11 @@ class ReplayNode(Node):
             "messages published": self.published})
 
     def _linger(self) -> None:
-        if self.phase.finished_at is None:
-            self.reporter.publish(finished=True)
+        first = self.stream.finished_at is None
+        outcome = self.stream.end()  # the first call announces the end
+        if first:
             self.get_logger().info(f"replayed {self.published} messages")
-        self.done = self.phase.end() is not None
+        self.done = outcome is not None
 
 
 def main(args=None) -> int:

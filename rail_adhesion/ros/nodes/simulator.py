@@ -29,7 +29,7 @@ from rail_adhesion.ros.diagnostics import Diagnostics
 from rail_adhesion.ros.params import declare_from_file, parameter_overrides
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
-from rail_adhesion.ros.stream import ProducerPhase, StreamMonitor, StreamReporter
+from rail_adhesion.ros.stream import ProducerStream
 from rail_adhesion.scenario.loader import load_scenario
 from rail_adhesion.sim.dynamics import Simulator
 from rail_adhesion.sim.sensors import SensorSuite
@@ -76,17 +76,15 @@ class SimulatorNode(Node):
         self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
         self.clock_every = (max(1, round(p["clock_period_s"] * self.sim.rate_hz))
                             if p["clock_period_s"] > 0 else 0)
-        self.consumers = [c for c in p["consumers"] if c]
-        self.reporter = StreamReporter(self, name, self.pub, every=500, publishers=self.pub)
-        self.monitor = StreamMonitor(self, name)
+        self.stream = ProducerStream(self, self.pub, p["consumers"],
+                                     start_timeout_s=p["start_timeout_s"], linger_s=p["linger_s"])
+        self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
+        self.consumers = self.stream.consumers
         self.diagnostics = Diagnostics(self, name)
         self.published = 0
         self.running = False
-        self.phase = ProducerPhase(self.monitor, self.consumers, p["start_timeout_s"],
-                                   p["linger_s"])
         self.done = False
         self.lead_ns = int(p["lead_s"] * 1e9)
-        self.reporter.publish()
         # realtime: one tick per sample (at most 1 kHz), so that the sensors arrive as a
         # real sensor's do, evenly, not a few samples at a time
         period = 0.001 if p["pace"] == "max" else max(1.0 / self.sim.rate_hz, 0.001)
@@ -112,13 +110,13 @@ class SimulatorNode(Node):
             # __init__, so that a SIGTERM meanwhile still ends the node cleanly
             if not self._pending:
                 self._fill()
-            phase = self.phase.start(self.pub)
-            if phase == ProducerPhase.RUNNING:
+            phase = self.stream.start()
+            if phase == ProducerStream.RUNNING:
                 self.running = True
                 self.get_logger().info(
                     f"scenario {self.scenario.name}: {self.sim.n_samples} samples at "
                     f"{self.sim.rate_hz:g} Hz, pace {self.p['pace']}")
-            elif phase == ProducerPhase.GAVE_UP:
+            elif phase == ProducerStream.GAVE_UP:
                 self.get_logger().error(
                     f"consumers {self.consumers} did not appear within "
                     f"{self.p['start_timeout_s']} s; giving up")
@@ -131,7 +129,7 @@ class SimulatorNode(Node):
         # from a queue); realtime additionally waits for the scaled wall clock.
         sim_time = math.inf
         if self.p["pace"] == "realtime":
-            sim_time = (time.monotonic() - self.phase.started) * self.p["real_time_factor"]
+            sim_time = (time.monotonic() - self.stream.started) * self.p["real_time_factor"]
         # the consumers' progress does not change within the tick (no callback runs)
         horizon_ns = self.monitor.horizon(self.consumers, self.lead_ns)
         for _ in range(self.p["batch"]):
@@ -170,16 +168,16 @@ class SimulatorNode(Node):
         self.diagnostics.tick()
 
     def _linger(self) -> None:
-        if self.phase.finished_at is None:
-            self.reporter.publish(finished=True)
-            elapsed = time.monotonic() - self.phase.started
+        first = self.stream.finished_at is None
+        outcome = self.stream.end()  # the first call announces the end
+        if first:
+            elapsed = time.monotonic() - self.stream.started
             self.get_logger().info(
                 f"published {self.published} samples in {elapsed:.1f} s "
                 f"({self.sim.n_samples / self.sim.rate_hz / max(elapsed, 1e-9):.1f}x real "
                 "time)")
             self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
                                      {"samples published": self.published})
-        outcome = self.phase.end()
         if outcome is False:
             self.get_logger().warning("consumers did not finish; stopping anyway")
         self.done = outcome is not None
