@@ -130,7 +130,6 @@ def parameter_overrides(overrides: dict | None) -> list[Parameter]:
     return [Parameter(k, value=v) for k, v in (overrides or {}).items()]
 
 
-
 #: The ``end_idle_s`` parameter of every node that ends with its producers' stream.
 END_IDLE_PARAMETER = (10.0, "[s] once every producer has finished, end when nothing has arrived "
                             "for this long even if announced messages are missing (lost in "

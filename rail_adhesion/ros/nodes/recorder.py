@@ -53,7 +53,6 @@ def header_stamp_ns(data: bytes) -> int:
     return sec * 1_000_000_000 + nanosec
 
 
-
 class RecorderNode(Node):
     """The pipeline's topics into an MCAP bag (parameters: config/recorder.yaml and
     :data:`NODE_PARAMETERS`)."""
