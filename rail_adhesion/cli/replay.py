@@ -15,7 +15,6 @@ from rail_adhesion.scenario.loader import load_scenario
 
 
 def run_replay_command(args: argparse.Namespace) -> int:
-
     BagReader(args.bag)  # missing, empty, not MCAP: BagError (exit 2) before anything starts
     if args.rate < 0:
         raise InputError(f"--rate: must be >= 0 (got {args.rate})")

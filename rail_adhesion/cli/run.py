@@ -35,7 +35,6 @@ class Progress:
 
 
 def run_scenario(args: argparse.Namespace) -> int:
-
     scenario = load_scenario(args.scenario)  # validates before anything runs
     out = output_dir(args.out, must_be_new=True)
     if args.processes and args.engine != "ros":
@@ -43,10 +42,8 @@ def run_scenario(args: argparse.Namespace) -> int:
     progress = Progress(f"{scenario.name} ({args.engine})")
     started = time.monotonic()
     if args.engine == "offline":
-
         record_pipeline(out, run_offline(scenario, progress=progress))
     else:
-
         run_pipeline(args.scenario, out, processes=args.processes,
                      progress=None if args.processes else progress)
     elapsed = time.monotonic() - started
