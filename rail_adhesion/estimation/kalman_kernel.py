@@ -1,126 +1,205 @@
-"""Compiled sampled-data Kalman filter: one time stamp, and a whole recorded run (§7.5b).
+"""The fast filter: one compiled time stamp of the sampled-data Kalman filter (§7.5b).
 
-The estimator's lean path (``mode: sampled_data``, numpy backend) runs every time stamp as one
-call of :func:`stamp_step` — the predict to the stamp, the 50 Hz pseudo-measurement when due,
-the stamp's scalar updates behind the gate — and the offline engine's batch path
-(:func:`sampled_data_run`) runs the same function once per sample on inputs formed for the whole
-run with numpy beforehand. The book-keeping of the gate and of divergence lives here too, in
-arrays the estimator owns: consecutive refusals and release per block, the counters
-(:data:`N_UPDATES` …), the divergence window's clipped-NIS sum. So the message path and the
-batch path are one code, with the same numbers bit for bit and the same counters
-(tests/test_engine_batch.py). The estimator's other paths (filterpy backend, steady_state)
-restate the same rules in Python (``CreepForceEstimator._accepted`` and its neighbours).
+:func:`filter_stamp` is the estimator's arithmetic for one time stamp — the predict to the stamp,
+the pseudo-measurement when due, the stamp's scalar updates behind the gate, and the
+book-keeping of the gate, of divergence and of the covariance guard. The estimator calls it once
+per stamp (the ROS node's path, through ``pipeline.stages.EstimatorStage``) and the offline batch
+calls it once per sample from :func:`run_stamps`, so both give the same numbers bit for bit. The
+reference filter (:mod:`rail_adhesion.estimation.filter`) runs the textbook equations on
+filterpy and books its updates through :func:`book_applied` / :func:`book_refused`, the one
+statement of the health rules. ``mode: steady_state`` is the same step with the CARE gain per
+block and the covariance held.
+
+Arguments travel as a few named records: the filter's :class:`Gate` settings and measurement
+:class:`Blocks`, one :class:`Predict`, the stamp's :class:`Readings`, the :data:`TALLY` counters,
+and :class:`Work` arrays.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
 
-__all__ = ["N_COUNTERS", "gated_update", "predict", "sampled_data_run", "scalar_update",
-           "stamp_step"]
+__all__ = ["TALLY", "Blocks", "Gate", "Predict", "Readings", "Work", "book_applied",
+           "book_refused", "filter_stamp", "new_tally", "run_stamps"]
 
-#: indexes into the int64 counters vector: applied updates, refused updates, divergence
-#: resets, PSD repairs, updates in the current divergence window, a reset not yet reported
-N_UPDATES, REJECTED, RESETS, REPAIRS, WINDOW_N, RESET_PENDING = range(6)
-N_COUNTERS = 6
+#: the health counters (one record): applied updates, refused updates, divergence resets, PSD
+#: repairs, updates and clipped-NIS sum of the current divergence window, a reset not yet
+#: reported on an output
+TALLY = np.dtype([("n_updates", np.int64), ("rejected", np.int64), ("resets", np.int64),
+                  ("repairs", np.int64), ("window_n", np.int64), ("window_nis", np.float64),
+                  ("reset_pending", np.bool_)])
+
+
+def new_tally() -> np.ndarray:
+    """A zeroed :data:`TALLY` record (a one-element array, changed in place by the kernel)."""
+    return np.zeros(1, dtype=TALLY)
+
+
+class Gate(NamedTuple):
+    """The χ² gate, the divergence test and the covariance guard (``gating`` in
+    estimator.yaml); ``p_reset`` is the covariance a divergence reset installs (P0, or the CARE
+    P in steady_state, ``steady``)."""
+
+    p_reset: np.ndarray  # (n, n) scaled
+    var_limit: np.ndarray  # (2,) scaled force variances that count as a blow-up
+    fy: int  # index of F_y; M_z follows, rate states after it
+    mz: int
+    gate_on: bool
+    threshold: float  # NIS gate
+    max_consecutive: int  # refusals in a row that release a block's next update
+    window: int  # updates per divergence test
+    ratio: float  # mean clipped NIS that counts as divergence
+    check_interval: int  # applied updates between PSD checks
+    steady: bool  # constant gain, covariance held (mode steady_state)
+
+
+class Blocks(NamedTuple):
+    """Every enabled measurement block by row: C̃ rows (nb, n), R_d (nb,), and for steady_state
+    the constant gains (nb, n) and innovation variances (nb,)."""
+
+    c: np.ndarray
+    r: np.ndarray
+    gain: np.ndarray
+    s: np.ndarray
+
+
+class Predict(NamedTuple):
+    """``steps`` equal predicts with Φ̃, Γ̃, Q̃_d of one step and the inputs ``u`` held."""
+
+    phi: np.ndarray
+    gamma: np.ndarray
+    qd: np.ndarray
+    u: np.ndarray
+    steps: int
+
+
+class Readings(NamedTuple):
+    """One stamp's readings z − D u (``z``) of block rows ``rows``, applied after the
+    pseudo-measurement (row ``pseudo_row`` ≥ 0, reading ``z_pseudo``); ν, NIS and whether each
+    was applied come back in ``nu``, ``nis``, ``applied``."""
+
+    rows: np.ndarray
+    z: np.ndarray
+    pseudo_row: int
+    z_pseudo: float
+    nu: np.ndarray
+    nis: np.ndarray
+    applied: np.ndarray
+
+
+class Work(NamedTuple):
+    """Scratch arrays of one filter (sizes n, (n, n), n, n)."""
+
+    xp: np.ndarray
+    tmp: np.ndarray
+    ph: np.ndarray
+    x_new: np.ndarray
+
+
+def new_work(n: int) -> Work:
+    return Work(np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
+
+
+# ---------------------------------------------------------------------------------------------
+# Health: written once, for the fast step and the reference filter
 
 
 @numba.njit(cache=True, nogil=True)
-def _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis):
-    """``_diverged``: force (and rate) states to 0, non-finite states to 0, P to P0."""
+def _diverge(x, p, tally, gate, consecutive, released):
+    """Divergence reset: force (and rate) states and non-finite states to 0, P to the reset
+    covariance, gate and window cleared; counted, and reported on the next output."""
     for i in range(x.size):
-        if not math.isfinite(x[i]) or i >= fy:
+        if not math.isfinite(x[i]) or i >= gate.fy:
             x[i] = 0.0
-    p[:, :] = p_init
+    p[:, :] = gate.p_reset
     consecutive[:] = 0
     released[:] = False
-    window_nis[0] = 0.0
-    counters[WINDOW_N] = 0
-    counters[RESETS] += 1
-    counters[RESET_PENDING] = 1
+    t = tally[0]
+    t.window_nis = 0.0
+    t.window_n = 0
+    t.resets += 1
+    t.reset_pending = True
 
 
 @numba.njit(cache=True, nogil=True)
-def _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit, consecutive,
-                      released, counters, window_nis):
-    """``_check_divergence``: mean clipped NIS over the window, force variance blow-up."""
-    if not gate_on or counters[WINDOW_N] < window:
+def _check_divergence(x, p, tally, gate, consecutive, released):
+    """Over a full window: the mean of the NIS clipped at the gate (a refused update counts as
+    the gate value; clipping keeps a single outlier such as a flange impact from resetting)
+    above ``ratio``, or a force variance above its limit (covariance blow-up), resets."""
+    t = tally[0]
+    if not gate.gate_on or t.window_n < gate.window:
         return
-    mean = window_nis[0] / counters[WINDOW_N]
-    window_nis[0] = 0.0
-    counters[WINDOW_N] = 0
-    if mean > ratio or p[fy, fy] > var_limit[0] or p[mz, mz] > var_limit[1]:
-        _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis)
+    mean = t.window_nis / t.window_n
+    t.window_nis = 0.0
+    t.window_n = 0
+    fy, mz = gate.fy, gate.mz
+    if mean > gate.ratio or p[fy, fy] > gate.var_limit[0] or p[mz, mz] > gate.var_limit[1]:
+        _diverge(x, p, tally, gate, consecutive, released)
 
 
 @numba.njit(cache=True, nogil=True)
-def _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_nis):
-    """``_guard_covariance`` at a check: symmetrise, non-finite → reset, clip eigenvalues."""
+def _guard_covariance(x, p, tally, gate, consecutive, released):
+    """PSD check: P symmetrised; non-finite → divergence reset; eigenvalues below a floor
+    clipped (counted in ``repairs``)."""
     n = p.shape[0]
     q = 0.5 * (p + p.T)
-    finite = True
     for i in range(n):
         for j in range(n):
             if not math.isfinite(q[i, j]):
-                finite = False
-    if not finite:
-        _diverge(x, p, p_init, fy, consecutive, released, counters, window_nis)
-        return
+                _diverge(x, p, tally, gate, consecutive, released)
+                return
     w, v = np.linalg.eigh(q)
     floor = 1e-12 * max(w[-1], 1.0)
     if w[0] < floor * 1e-3:
-        counters[REPAIRS] += 1
+        tally[0].repairs += 1
         q = (v * np.maximum(w, floor)) @ v.T
     p[:, :] = q
 
 
 @numba.njit(cache=True, nogil=True)
-def scalar_update(x, p, h, r, z, gated, threshold, ph, x_new):
-    """The numbers of one scalar block (``_apply_lean``): with ph = P̃c̃ᵀ, s = c̃ph + R_d,
-    ν = z − c̃x̃, NIS = ν²/s, the update x̃ += (ph/s)ν, P̃ −= g gᵀ with g = ph/√s (the Joseph form
-    for the optimal gain, exactly symmetric), unless s ≤ 0, the NIS is not finite, the gate
-    (``gated``) refuses it (NIS > ``threshold``) or the new state would not be finite. Returns
-    (applied, ν, NIS); ``ph`` and ``x_new`` are work arrays. The estimator's message path and
-    :func:`sampled_data_run` both use it, so their numbers are the same."""
-    n = x.size
-    for i in range(n):
-        acc = 0.0
-        for j in range(n):
-            acc += p[i, j] * h[j]
-        ph[i] = acc
-    hx = 0.0
-    hph = 0.0
-    for i in range(n):
-        hph += h[i] * ph[i]
-        hx += h[i] * x[i]
-    s = hph + r
-    nu = z - hx
-    if not s > 0.0:
-        return False, nu, 0.0
-    nis = nu * nu / s
-    if not math.isfinite(nis) or (gated and nis > threshold):
-        return False, nu, nis
-    for i in range(n):
-        x_new[i] = x[i] + (ph[i] / s) * nu
-        if not math.isfinite(x_new[i]):
-            return False, nu, nis
-    inv = 1.0 / math.sqrt(s)
-    for i in range(n):
-        x[i] = x_new[i]
-        ph[i] = ph[i] * inv
-    for i in range(n):
-        for j in range(n):
-            p[i, j] = p[i, j] - ph[i] * ph[j]
-    return True, nu, nis
+def book_applied(x, p, tally, gate, consecutive, released, b, nis):
+    """An applied update of block ``b``: its refusals cleared, the PSD check every
+    ``check_interval`` updates (not in steady_state), the divergence window."""
+    consecutive[b] = 0
+    released[b] = False
+    t = tally[0]
+    t.n_updates += 1
+    if not gate.steady and t.n_updates % gate.check_interval == 0:
+        _guard_covariance(x, p, tally, gate, consecutive, released)
+    t.window_nis += min(nis, gate.threshold)
+    t.window_n += 1
+    if gate.gate_on and t.window_n >= gate.window:
+        _check_divergence(x, p, tally, gate, consecutive, released)
 
 
 @numba.njit(cache=True, nogil=True)
-def predict(x, p, phi, gamma, u, qd, xp, tmp):
-    """x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d, then P̃ symmetrised (``predict``); ``xp``, ``tmp`` are
-    work arrays. Shared by the message path and :func:`sampled_data_run`."""
+def book_refused(x, p, tally, gate, consecutive, released, b):
+    """A refused update of block ``b``: counted; after ``max_consecutive`` refusals in a row the
+    block's next update is applied ungated (the gate must not lock the filter out after a
+    genuine jump of the forces, §7.2); the gate value enters the divergence window."""
+    t = tally[0]
+    t.rejected += 1
+    consecutive[b] += 1
+    if gate.gate_on and consecutive[b] >= gate.max_consecutive:
+        released[b] = True
+    if gate.gate_on:
+        t.window_nis += gate.threshold
+        t.window_n += 1
+        _check_divergence(x, p, tally, gate, consecutive, released)
+
+
+# ---------------------------------------------------------------------------------------------
+# The step
+
+
+@numba.njit(cache=True, nogil=True)
+def _predict(x, p, step, steady, work):
+    """x̃ ← Φ̃x̃ + Γ̃u; P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d, symmetrised (not in steady_state)."""
+    phi, gamma, u, xp, tmp = step.phi, step.gamma, step.u, work.xp, work.tmp
     dim = x.size
     for i in range(dim):
         gu = 0.0
@@ -132,6 +211,9 @@ def predict(x, p, phi, gamma, u, qd, xp, tmp):
         xp[i] = acc + gu
     for i in range(dim):
         x[i] = xp[i]
+    if steady:
+        return
+    for i in range(dim):
         for j in range(dim):
             acc = 0.0
             for q in range(dim):
@@ -142,7 +224,7 @@ def predict(x, p, phi, gamma, u, qd, xp, tmp):
             acc = 0.0
             for q in range(dim):
                 acc += tmp[i, q] * phi[j, q]
-            p[i, j] = acc + qd[i, j]
+            p[i, j] = acc + step.qd[i, j]
     for i in range(dim):
         for j in range(i + 1, dim):
             avg = 0.5 * (p[i, j] + p[j, i])
@@ -151,124 +233,192 @@ def predict(x, p, phi, gamma, u, qd, xp, tmp):
 
 
 @numba.njit(cache=True, nogil=True)
-def gated_update(x, p, h, r, z, b, p_init, fy, mz, gate_on, threshold, max_consecutive,
-                 window, ratio, var_limit, check_interval, consecutive, released, counters,
-                 window_nis, ph, x_new):
-    """One scalar block ``b`` (C̃ row ``h``, R_d ``r``, reading z − D u) with the book-keeping
-    of an applied update (reset of the block's refusals, PSD check every ``check_interval``
-    updates, divergence window) or of a refused one (counted; after ``max_consecutive``
-    refusals in a row the block's next update is not gated; the gate value enters the
-    window). Returns (ν, NIS, applied); a refused update returns NIS 0 (and ν 0 if not
-    finite)."""
-    applied, nu, nis = scalar_update(x, p, h, r, z, gate_on and not released[b], threshold,
-                                     ph, x_new)
+def _scalar_update(x, p, blocks, b, z, gated, gate, work):
+    """Block ``b``: with ph = P̃c̃ᵀ, s = c̃ph + R_d, ν = z − c̃x̃, NIS = ν²/s, the update
+    x̃ += (ph/s)ν, P̃ −= g gᵀ with g = ph/√s (the Joseph form for the optimal gain, exactly
+    symmetric); steady_state: the constant gain and s. Not applied if s ≤ 0, the NIS is not
+    finite, the gate refuses it or the new state would not be finite. Returns (applied, ν,
+    NIS)."""
+    n = x.size
+    h, ph, x_new = blocks.c[b], work.ph, work.x_new
+    hx = 0.0
+    for i in range(n):
+        hx += h[i] * x[i]
+    if gate.steady:
+        s = blocks.s[b]
+    else:
+        for i in range(n):
+            acc = 0.0
+            for j in range(n):
+                acc += p[i, j] * h[j]
+            ph[i] = acc
+        hph = 0.0
+        for i in range(n):
+            hph += h[i] * ph[i]
+        s = hph + blocks.r[b]
+    nu = z - hx
+    if not s > 0.0:
+        return False, nu, 0.0
+    nis = nu * nu / s
+    if not math.isfinite(nis) or (gated and nis > gate.threshold):
+        return False, nu, nis
+    for i in range(n):
+        k = blocks.gain[b, i] if gate.steady else ph[i] / s
+        x_new[i] = x[i] + k * nu
+        if not math.isfinite(x_new[i]):
+            return False, nu, nis
+    for i in range(n):
+        x[i] = x_new[i]
+    if gate.steady:
+        return True, nu, nis
+    inv = 1.0 / math.sqrt(s)
+    for i in range(n):
+        ph[i] = ph[i] * inv
+    for i in range(n):
+        for j in range(n):
+            p[i, j] = p[i, j] - ph[i] * ph[j]
+    return True, nu, nis
+
+
+@numba.njit(cache=True, nogil=True)
+def _gated_update(x, p, tally, gate, consecutive, released, blocks, b, z, work):
+    """One block behind the gate (never gated in steady_state, whose covariance cannot grow
+    while updates are refused), booked. Returns (ν, NIS, applied); a refused update has NIS
+    0 (and ν 0 if not finite)."""
+    gated = gate.gate_on and not gate.steady and not released[b]
+    applied, nu, nis = _scalar_update(x, p, blocks, b, z, gated, gate, work)
     if applied:
-        consecutive[b] = 0
-        released[b] = False
-        counters[N_UPDATES] += 1
-        if counters[N_UPDATES] % check_interval == 0:
-            _guard_covariance(x, p, p_init, fy, consecutive, released, counters, window_nis)
-        window_nis[0] += min(nis, threshold)
-        counters[WINDOW_N] += 1
-        if gate_on and counters[WINDOW_N] >= window:
-            _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit,
-                              consecutive, released, counters, window_nis)
+        book_applied(x, p, tally, gate, consecutive, released, b, nis)
         return nu, nis, True
-    counters[REJECTED] += 1
-    consecutive[b] += 1
-    if gate_on and consecutive[b] >= max_consecutive:
-        released[b] = True
-    if gate_on:
-        window_nis[0] += threshold
-        counters[WINDOW_N] += 1
-        _check_divergence(x, p, p_init, fy, mz, gate_on, window, ratio, var_limit, consecutive,
-                          released, counters, window_nis)
+    book_refused(x, p, tally, gate, consecutive, released, b)
     return (nu if math.isfinite(nu) else 0.0), 0.0, False
 
 
 @numba.njit(cache=True, nogil=True)
-def stamp_step(x, p, phi, gamma, u, qd, n_predict, pseudo_row, z_pseudo, rows, z, nu_out,
-               nis_out, applied_out, c, r, p_init, fy, mz, gate_on, threshold,
-               max_consecutive, window, ratio, var_limit, check_interval, consecutive,
-               released, counters, window_nis, xp, tmp, ph, x_new):
-    """One time stamp: ``n_predict`` predicts over equal steps (Φ̃, Γ̃, Q̃_d of one step, inputs
-    ``u`` held), the pseudo-measurement (block ``pseudo_row``, reading ``z_pseudo``) when
-    ``pseudo_row`` ≥ 0, then the readings ``z[j]`` of blocks ``rows[j]`` in order, each through
-    :func:`gated_update`; ν, NIS and applied of each reading go to the ``*_out`` arrays. The
-    C̃ rows and R_d of every block are ``c`` and ``r``; ``xp``, ``tmp``, ``ph``, ``x_new`` are
-    work arrays."""
-    for _ in range(n_predict):
-        predict(x, p, phi, gamma, u, qd, xp, tmp)
-    if pseudo_row >= 0:
-        gated_update(x, p, c[pseudo_row], r[pseudo_row], z_pseudo, pseudo_row, p_init, fy, mz,
-                     gate_on, threshold, max_consecutive, window, ratio, var_limit,
-                     check_interval, consecutive, released, counters, window_nis, ph, x_new)
-    for j in range(rows.size):
-        b = rows[j]
-        nu, q, ok = gated_update(x, p, c[b], r[b], z[j], b, p_init, fy, mz, gate_on, threshold,
-                                 max_consecutive, window, ratio, var_limit, check_interval,
-                                 consecutive, released, counters, window_nis, ph, x_new)
-        nu_out[j] = nu
-        nis_out[j] = q
-        applied_out[j] = ok
+def filter_stamp(x, p, tally, consecutive, released, gate, blocks, step, readings, work):
+    """One time stamp: ``step.steps`` predicts, the pseudo-measurement when
+    ``readings.pseudo_row`` ≥ 0, then each reading in order, behind the gate; ν, NIS and applied
+    of each reading go to ``readings``."""
+    for _ in range(step.steps):
+        _predict(x, p, step, gate.steady, work)
+    if readings.pseudo_row >= 0:
+        _gated_update(x, p, tally, gate, consecutive, released, blocks, readings.pseudo_row,
+                      readings.z_pseudo, work)
+    for j in range(readings.rows.size):
+        nu, q, ok = _gated_update(x, p, tally, gate, consecutive, released, blocks,
+                                  readings.rows[j], readings.z[j], work)
+        readings.nu[j] = nu
+        readings.nis[j] = q
+        readings.applied[j] = ok
+
+
+class RunOutputs(NamedTuple):
+    """Per sample of :func:`run_stamps`, after its last reading: x (n, dim), diag P (n, dim),
+    P's force block (n, 2, 2); per reading block ν, NIS, applied (n, m); cumulative refusals,
+    repairs and resets (n,) and whether the sample's output reports a reset."""
+
+    x: np.ndarray
+    p_diag: np.ndarray
+    p_force: np.ndarray
+    nu: np.ndarray
+    nis: np.ndarray
+    applied: np.ndarray
+    rejected: np.ndarray
+    repairs: np.ndarray
+    resets: np.ndarray
+    reset: np.ndarray
+
+
+def new_run_outputs(n: int, dim: int, m: int) -> RunOutputs:
+    return RunOutputs(np.empty((n, dim)), np.empty((n, dim)), np.empty((n, 2, 2)),
+                      np.zeros((n, m)), np.zeros((n, m)), np.zeros((n, m), dtype=np.bool_),
+                      np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64),
+                      np.empty(n, dtype=np.int64), np.zeros(n, dtype=np.bool_))
 
 
 @numba.njit(cache=True, nogil=True)
-def sampled_data_run(x0, p0, p_init, phi, gamma, qd, u_mid, c, r, z_eff, pseudo_row, due,
-                     z_pseudo, gate_on, threshold, max_consecutive, window, ratio,
-                     var_limit, check_interval, fy, mz, consecutive, released, counters,
-                     window_nis):
-    """The filter over n samples from (x0, P0), scaled units: :func:`stamp_step` per sample.
-
-    ``u_mid`` (n−1, 3): inputs of the predict to each sample; ``c``, ``r``: the blocks' C̃
-    rows and R_d (the readings' blocks in message order, then the pseudo block at
-    ``pseudo_row`` or −1 without one); ``z_eff`` (n, m): readings minus D u; ``due``/
-    ``z_pseudo`` (n,): the pseudo-measurement's schedule and value, applied before the
-    stamp's first reading. The book-keeping arrays (``consecutive``, ``released``,
-    ``counters``, ``window_nis``) are the estimator's and are left as the run ends.
-
-    Returns per sample, after its last message: x (n, dim), diag P (n, dim), P's force block
-    (n, 2, 2), and per reading block ν, NIS, applied (n, m); the cumulative refused updates,
-    PSD repairs and resets (n,) and whether the stamp's output reports a reset; then
-    the final x, P.
-    """
-    n, m = z_eff.shape
-    dim = x0.size
-    x = x0.copy()
-    p = p0.copy()
-    xs = np.empty((n, dim))
-    pdiag = np.empty((n, dim))
-    pforce = np.empty((n, 2, 2))
-    innov = np.zeros((n, m))
-    nis = np.zeros((n, m))
-    applied = np.zeros((n, m), dtype=np.bool_)
-    rejected = np.empty(n, dtype=np.int64)
-    repairs = np.empty(n, dtype=np.int64)
-    resets = np.empty(n, dtype=np.int64)
-    reset_flag = np.zeros(n, dtype=np.bool_)
-    rows = np.arange(m)
-    ph = np.empty(dim)
-    x_new = np.empty(dim)
-    xp = np.empty(dim)
-    tmp = np.empty((dim, dim))
+def run_stamps(x, p, tally, consecutive, released, gate, blocks, step, u_mid, rows, z_eff, due,
+               z_pseudo, pseudo_row, work, out):
+    """:func:`filter_stamp` over n samples of a uniform run (no predict to the first one):
+    ``u_mid`` (n−1, nu) the inputs of each predict, ``z_eff`` (n, m) the readings z − D u of
+    block rows ``rows`` (m,), ``due``/``z_pseudo`` (n,) the pseudo-measurement's schedule and
+    reading. Fills ``out`` (:class:`RunOutputs`); x, P and the book-keeping end as the run."""
+    n = z_eff.shape[0]
+    dim = x.size
+    fy, mz = gate.fy, gate.mz
     for k in range(n):
-        n_predict = min(k, 1)  # none to the first sample
+        stamp = Predict(step.phi, step.gamma, step.qd, u_mid[max(k - 1, 0)], min(k, 1))
         row = pseudo_row if due[k] else -1
-        stamp_step(x, p, phi, gamma, u_mid[max(k - 1, 0)], qd, n_predict, row, z_pseudo[k],
-                   rows, z_eff[k], innov[k], nis[k], applied[k], c, r, p_init, fy, mz, gate_on,
-                   threshold, max_consecutive, window, ratio, var_limit, check_interval,
-                   consecutive, released, counters, window_nis, xp, tmp, ph, x_new)
-        reset_flag[k] = counters[RESET_PENDING] != 0  # reported on the stamp's output
-        counters[RESET_PENDING] = 0
+        readings = Readings(rows, z_eff[k], row, z_pseudo[k], out.nu[k], out.nis[k],
+                            out.applied[k])
+        filter_stamp(x, p, tally, consecutive, released, gate, blocks, stamp, readings, work)
+        t = tally[0]
+        out.reset[k] = t.reset_pending  # reported on the sample's output
+        t.reset_pending = False
         for i in range(dim):
-            xs[k, i] = x[i]
-            pdiag[k, i] = p[i, i]
-        pforce[k, 0, 0] = p[fy, fy]
-        pforce[k, 0, 1] = p[fy, mz]
-        pforce[k, 1, 0] = p[mz, fy]
-        pforce[k, 1, 1] = p[mz, mz]
-        rejected[k] = counters[REJECTED]
-        repairs[k] = counters[REPAIRS]
-        resets[k] = counters[RESETS]
-    return (xs, pdiag, pforce, innov, nis, applied, rejected, repairs, resets, reset_flag, x,
-            p)
+            out.x[k, i] = x[i]
+            out.p_diag[k, i] = p[i, i]
+        out.p_force[k, 0, 0] = p[fy, fy]
+        out.p_force[k, 0, 1] = p[fy, mz]
+        out.p_force[k, 1, 0] = p[mz, fy]
+        out.p_force[k, 1, 1] = p[mz, mz]
+        out.rejected[k] = t.rejected
+        out.repairs[k] = t.repairs
+        out.resets[k] = t.resets
+
+
+# ---------------------------------------------------------------------------------------------
+# The filter objects the estimator holds
+
+
+class FilterState:
+    """What a filter carries between stamps: scaled x̃, P̃, and the health book-keeping (the
+    :data:`TALLY` counters, refusals in a row and release per block)."""
+
+    def __init__(self, n: int, gate: Gate, blocks: Blocks) -> None:
+        self.gate, self.blocks = gate, blocks
+        self.x = np.zeros(n)
+        self.p = np.zeros((n, n))
+        self.work = new_work(n)
+        self.clear()
+
+    def clear(self) -> None:
+        """Health back to zero (counters, refusals, release)."""
+        nb = self.blocks.r.size
+        self.tally = new_tally()
+        self.consecutive = np.zeros(nb, dtype=np.int64)
+        self.released = np.zeros(nb, dtype=np.bool_)
+
+    def install(self, x: np.ndarray, p: np.ndarray) -> None:
+        """Set x̃ and P̃ (P̃ symmetrised; the CARE P̃ in steady_state)."""
+        self.x = np.ascontiguousarray(x, dtype=np.float64).copy()
+        p = self.gate.p_reset if self.gate.steady else 0.5 * (p + p.T)
+        self.p = np.ascontiguousarray(p, dtype=np.float64).copy()
+
+    def count(self, name: str):
+        """One :data:`TALLY` counter."""
+        return self.tally[name][0].item()
+
+    def set_count(self, name: str, value) -> None:
+        self.tally[name][0] = value
+
+
+class FastFilter(FilterState):
+    """The compiled filter: each stamp is one :func:`filter_stamp` call."""
+
+    def stamp(self, step: Predict, readings: Readings) -> None:
+        filter_stamp(self.x, self.p, self.tally, self.consecutive, self.released, self.gate,
+                     self.blocks, step, readings, self.work)
+
+    def run(self, step: Predict, u_mid, rows, z_eff, due, z_pseudo, pseudo_row: int
+            ) -> RunOutputs:
+        """:func:`run_stamps` from the current state (the offline batch)."""
+        n, m = z_eff.shape
+        out = new_run_outputs(n, self.x.size, m)
+        run_stamps(self.x, self.p, self.tally, self.consecutive, self.released, self.gate,
+                   self.blocks, step, np.ascontiguousarray(u_mid, dtype=np.float64),
+                   np.ascontiguousarray(rows, dtype=np.int64),
+                   np.ascontiguousarray(z_eff, dtype=np.float64),
+                   np.ascontiguousarray(due, dtype=np.bool_),
+                   np.ascontiguousarray(z_pseudo, dtype=np.float64), pseudo_row, self.work, out)
+        return out

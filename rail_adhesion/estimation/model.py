@@ -59,6 +59,7 @@ __all__ = [
     "ObservabilityReport",
     "UnobservableMode",
     "augmented_model",
+    "creepages",
     "discretise",
     "observability_report",
     "van_loan",
@@ -482,3 +483,13 @@ def observability_report(
             ))
     return ObservabilityReport(sensors=sensors, min_singular=min_sv, modes=tuple(modes),
                                tolerance=tolerance, bias_robust=bias_robust)
+
+
+def creepages(model: AugmentedModel, y, yd, psi, psid, speed, kappa):
+    """ŝ_y = (ẏ̂ + r0 (dφ/dy) ẏ̂)/V − ψ̂ and ŝ_xL = aκ − λŷ/r0 − aψ̂̇/V (§8.2), on floats or
+    arrays alike."""
+    m = model
+    s_y = (yd * (1.0 + m.rolling_radius_m * m.roll_per_m)) / speed - psi
+    s_xl = (m.half_spacing_m * kappa - m.conicity * y / m.rolling_radius_m
+            - m.half_spacing_m * psid / speed)
+    return s_y, s_xl

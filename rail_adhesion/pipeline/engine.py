@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rail_adhesion.detection.detector import AdhesionEvent, detect_batch
-from rail_adhesion.estimation.estimator import CreepForceEstimate, TrackInputs
+from rail_adhesion.estimation.estimator import TrackInputs
+from rail_adhesion.estimation.records import Health, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
 from rail_adhesion.io.stamps import seconds_to_ns_array
 from rail_adhesion.pipeline.stages import (
@@ -156,14 +157,11 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
     """Run the estimator stage over the run's sensor messages (the ROS node's code path).
 
     ``batch`` (default: with the numpy backend) runs the filter over the whole run at once —
-    :meth:`~rail_adhesion.estimation.estimator.CreepForceEstimator.run_sampled_data_batch`
-    (compiled) in
-    ``mode: sampled_data``, :meth:`~rail_adhesion.estimation.estimator.CreepForceEstimator.
-    run_steady_state_batch` in ``mode: steady_state`` — when the run allows it: every message
-    accepted by the fault guard as it is, uniform stamps (steady_state: no divergence reset).
-    It gives the estimates of the message-by-message path — sampled_data bit for bit,
-    steady_state to rounding — and the same counters (tests/test_engine_batch.py); otherwise
-    that path runs.
+    :meth:`~rail_adhesion.estimation.estimator.CreepForceEstimator.run_batch`, the compiled
+    step of the message path over the run — when the run allows it: every message accepted by
+    the fault guard as it is, uniform stamps. It gives the estimates and counters of the
+    message-by-message path bit for bit (tests/test_engine_batch.py); otherwise that path
+    runs.
     """
 
     scenario = run.scenario
@@ -195,7 +193,7 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
 def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     """The batch path of :func:`estimate`, or None when the run needs the message-by-message
     path (a fault-guard verdict other than "accept as is", a block the stage would not apply,
-    non-uniform stamps; steady_state: a divergence reset)."""
+    non-uniform stamps, a non-finite estimate)."""
 
     est = stage.estimator
     t_ns = sample_stamps_ns(run)
@@ -206,81 +204,82 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     if any(s not in stage.enabled or s not in r for s in names):
         return None
     t_s = np.array([k * 1e-9 for k in t_ns])
-    run_batch = (est.run_steady_state_batch if est.config.mode == "steady_state"
-                 else est.run_sampled_data_batch)
     try:
-        b = run_batch(t_s, r["odometry_chainage"], r["odometry_speed"], {s: r[s] for s in names})
+        b = est.run_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
+                          {s: r[s] for s in names})
     except ValueError:
         return None
     if not (np.isfinite(b.state).all() and np.isfinite(b.force_covariance).all()
             and np.isfinite(b.state_variance).all()):
         return None  # the stage would restart the filter there: the message path handles it
+    ll, q = _batch_response(est, b, t_s, np.asarray(r["odometry_speed"], float))
+    return _batch_record(b, np.asarray(t_ns, dtype=np.int64),
+                         np.asarray(r["odometry_chainage"], dtype=float), ll, q)
+
+
+def _batch_response(est, b, t_s, speed) -> tuple[np.ndarray, np.ndarray]:
+    """The response bank's log-likelihoods and NIS per sample (NaN where it gives none, or
+    where not all four are finite, as the message path reports them)."""
     n = t_s.size
-    # the message-by-message path keeps the estimate after each stamp's last message: the
-    # deflection message, whose blocks give its innovation, NIS and sensor name
-    last = [s for s in ("suspension_lateral_deflection", "suspension_yaw_deflection")
-            if s in names]
-    cols = [names.index(s) for s in last]
-    sensor = "+".join(last)
     ll = np.full((n, 4), np.nan)
     q = np.full((n, 4), np.nan)
     bank = est.response_bank
     if bank is not None:
-
-        bcols = [names.index(s) for s in BANK_SENSORS]
-        a_nc, vk, dvk, kappa, cant = b.inputs_now
-        batch = bank.run_batch(t_s, b.corrected[:, bcols], a_nc, vk, dvk, cant,
-                               r["odometry_speed"])
-        if batch is not None:
-            ll, q = batch
+        zc = b.corrected[:, [list(b.sensors).index(s) for s in BANK_SENSORS]]
+        a_nc, vk, dvk, _, cant = b.inputs_now
+        whole = bank.run_batch(t_s, zc, a_nc, vk, dvk, cant, speed)
+        if whole is not None:
+            ll, q = whole
         else:  # restarts inside the run (speed model, gaps): sample by sample
-            zc = b.corrected[:, bcols].tolist()
-            a_nc, vk, dvk, kappa, cant = (a.tolist() for a in b.inputs_now)
-            speed = np.asarray(r["odometry_speed"], float).tolist()
-            for k, tk in enumerate(t_s.tolist()):
-                inp = TrackInputs(a_nc[k], vk[k], dvk[k], kappa[k], cant[k], speed[k])
-                res = bank.update(tk, zc[k], inp)
+            rows, inputs = zc.tolist(), zip(*(a.tolist() for a in b.inputs_now),
+                                            speed.tolist(), strict=True)
+            for k, (tk, inp) in enumerate(zip(t_s.tolist(), inputs, strict=True)):
+                res = bank.update(tk, rows[k], TrackInputs(*inp))
                 if res is not None:
                     ll[k], q[k] = res
-    xc = np.asarray(r["odometry_chainage"], dtype=float)
+    ll[~np.isfinite(ll[:, 0])] = np.nan
+    q[~np.isfinite(q[:, 0])] = np.nan
+    return ll, q
+
+
+def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.ndarray
+                  ) -> EstimateRecord:
+    """The record of a batch run; the message-by-message path keeps the estimate after each
+    stamp's last message, the deflection message, whose blocks give its innovation, NIS,
+    degrees of freedom (the blocks applied) and sensor name."""
+    n = t_ns.size
+    last = [s for s in ("suspension_lateral_deflection", "suspension_yaw_deflection")
+            if s in b.sensors]
+    cols = [b.sensors.index(s) for s in last]
+    sensor = "+".join(last)
     fc = np.asarray(b.force_covariance, dtype=float).reshape(n, 2, 2)
     var = np.asarray(b.state_variance, dtype=float).reshape(n, 8)
     innov = b.innovation[:, cols]
     nis = b.nis[:, cols].sum(axis=1)
     sy = np.where(np.isfinite(b.creepage_lateral), b.creepage_lateral, 0.0)
     sx = np.where(np.isfinite(b.creepage_longitudinal_left), b.creepage_longitudinal_left, 0.0)
-    # the message path reports a bank output only when all four are finite, else NaN
-    ll[~np.isfinite(ll[:, 0])] = np.nan
-    q[~np.isfinite(q[:, 0])] = np.nan
-    # the output's degrees of freedom: the deflection blocks applied (all, without a gate)
-    dof = (b.applied[:, cols].sum(axis=1) if b.applied is not None
-           else np.full(n, len(cols))).astype(np.int64)
-    zeros = np.zeros(n, dtype=np.int64)
-    rejected = b.rejected_updates if b.rejected_updates is not None else zeros
-    repairs = b.covariance_repairs if b.covariance_repairs is not None else zeros
-    resets = b.resets if b.resets is not None else zeros
-    reset = b.reset if b.reset is not None else np.zeros(n, dtype=bool)
+    dof = b.applied[:, cols].sum(axis=1).astype(np.int64)
     cal = np.asarray(b.calibrated, dtype=bool)
 
     def build(lo: int, hi: int) -> list:
         """CreepForceEstimate objects lo..hi-1, as the message path would have made them."""
-        ts, xk, fy = t_s[lo:hi].tolist(), xc[lo:hi].tolist(), b.lateral_force_n[lo:hi].tolist()
-        mz, nk = b.yaw_moment_nm[lo:hi].tolist(), nis[lo:hi].tolist()
-        syk, sxk, calk = sy[lo:hi].tolist(), sx[lo:hi].tolist(), cal[lo:hi].tolist()
-        dofk, rejk = dof[lo:hi].tolist(), rejected[lo:hi].tolist()
-        repk, resk, rk = repairs[lo:hi].tolist(), resets[lo:hi].tolist(), reset[lo:hi].tolist()
+        cols = [a[lo:hi].tolist() for a in (
+            b.t_s, xc, nis, sy, sx, cal, dof, b.rejected_updates, b.covariance_repairs,
+            b.resets, b.reset)]
         rates = b.force_rate[lo:hi].tolist()
-        llk = [tuple(row) for row in ll[lo:hi].tolist()]
-        qk = [tuple(row) for row in q[lo:hi].tolist()]
-        return [CreepForceEstimate(ts[i], xk[i], sensor, fy[i], mz[i], fc[lo + i],
-                                   b.state[lo + i], var[lo + i], syk[i], sxk[i], innov[lo + i],
-                                   nk[i], dofk[i], repk[i], calk[i], b.sensor_offsets(lo + i),
-                                   rejk[i], 0, resk[i], rk[i], (rates[i][0], rates[i][1]),
-                                   llk[i], qk[i])
-                for i in range(hi - lo)]
+        llk, qk = ll[lo:hi].tolist(), q[lo:hi].tolist()
+        out = []
+        for i, (ts, xk, nk, syk, sxk, calk, dofk, rejk, repk, resk, rk) in enumerate(
+                zip(*cols, strict=True)):
+            k = lo + i
+            health = Health(repk, rejk, 0, resk, rk)
+            out.append(make_estimate(ts, xk, sensor, b.state[k], var[k], fc[k], (syk, sxk),
+                                     (rates[i][0], rates[i][1]), innov[k], nk, dofk, health,
+                                     calk, b.sensor_offsets(k), (tuple(llk[i]), tuple(qk[i]))))
+        return out
 
     return EstimateRecord(
-        t_ns=np.asarray(t_ns, dtype=np.int64), chainage_m=xc,
+        t_ns=t_ns, chainage_m=xc,
         lateral_force_n=np.asarray(b.lateral_force_n, dtype=float),
         yaw_moment_nm=np.asarray(b.yaw_moment_nm, dtype=float),
         force_covariance=fc.copy(), creepage_lateral=sy, creepage_longitudinal_left=sx,

@@ -26,7 +26,7 @@ from rail_adhesion.estimation.estimator import (
     CreepForceEstimator,
     EstimatorConfig,
 )
-from rail_adhesion.estimation.faults import CLEAN, FaultConfig, SensorGuard
+from rail_adhesion.estimation.faults import FaultConfig, SensorGuard
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
 
 POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
@@ -68,7 +68,6 @@ class EstimatorStage:
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
-        self._clean = self.estimator.clean_stamp_applies
         self.chainage_m = math.nan
         self.speed_mps = math.nan
         self._position_ns = 0
@@ -114,63 +113,27 @@ class EstimatorStage:
 
         The guard checks each message; the readings it lets through go to the filter
         together (:meth:`CreepForceEstimator.process_stamp`: the numbers of applying them
-        message by message, one output). A restart, a position message or a change of the
-        chainage they are taken at applies what was collected before it first. A clean
-        stamp — the four topics in canonical order, every message passed as it is — goes to
-        the filter as one compiled call (:meth:`CreepForceEstimator.process_clean_stamp`)."""
-        if (len(messages) == 4 and all(m.kind == k for k, m in enumerate(messages))
-                and all(m.t_ns == messages[0].t_ns for m in messages)):
-            return self.feed_stamp(messages[0].t_ns, [(m.a, m.b) for m in messages])
-        return self._feed(messages, [])
+        message by message, one output, one call of the filter's step). A restart, a
+        position message or a change of the chainage they are taken at applies what was
+        collected before it first."""
+        return self._feed(messages)
 
     def feed_stamp(self, t_ns: int, readings) -> CreepForceEstimate | None:
         """:meth:`feed_group` of one stamp's four messages in canonical order (POSITION …
         DEFLECTION), given as their (a, b) readings."""
-        verdicts = []
-        if self._clean:
-            check = self.guard.check
-            for kind, (a, b) in enumerate(readings):
-                verdict = check(kind, t_ns, a, b)
-                verdicts.append(verdict)
-                if verdict is not CLEAN:
-                    break
-            else:
-                return self._feed_clean(t_ns, *readings)
         return self._feed([SensorMessage(kind, t_ns, a, b)
-                           for kind, (a, b) in enumerate(readings)], verdicts)
+                           for kind, (a, b) in enumerate(readings)])
 
-    def _feed_clean(self, t_ns: int, position, wheelset, bogie, deflection
-                    ) -> CreepForceEstimate | None:
-        """A clean stamp (:meth:`feed_group`): what :meth:`_feed` does with it, in one call."""
-        for kind in KIND_NAMES:
-            self.received[kind] += 1
-        self.chainage_m, self.speed_mps = position
-        self._position_ns = t_ns
-        self.applied[POSITION] += 1
-        try:
-            estimate, finite = self.estimator.process_clean_stamp(
-                t_ns * 1e-9, *position, (*wheelset, bogie[1], *deflection))
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            return self._failed(exc)
-        if estimate is None:
-            return None
-        estimate = self._finite(estimate, checked=finite)
-        if estimate is not None:
-            for kind in (WHEELSET_IMU, BOGIE_IMU, DEFLECTION):
-                self.applied[kind] += 1
-        return estimate
-
-    def _feed(self, messages, verdicts) -> CreepForceEstimate | None:
-        """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
-        first messages, already asked for."""
+    def _feed(self, messages) -> CreepForceEstimate | None:
+        """:meth:`feed_group` message by message."""
         estimate = None
         stamp: list[tuple[int, dict[str, float]]] = []  # (kind, readings) to apply together
         at = (math.nan, math.nan, 0)  # the chainage, speed and stamp they are taken at
-        for i, message in enumerate(messages):
+        check = self.guard.check
+        for message in messages:
             kind = message.kind
             self.received[kind] += 1
-            verdict = (verdicts[i] if i < len(verdicts)
-                       else self.guard.check(kind, message.t_ns, message.a, message.b))
+            verdict = check(kind, message.t_ns, message.a, message.b)
             if verdict.restart:
                 estimate = self._apply(stamp, *at) or estimate
                 self.reset()
@@ -230,13 +193,11 @@ class EstimatorStage:
         self.last_error = f"{type(exc).__name__}: {exc}"
         self.reset()
 
-    def _finite(self, e: CreepForceEstimate, checked: bool = False
-                ) -> CreepForceEstimate | None:
+    def _finite(self, e: CreepForceEstimate) -> CreepForceEstimate | None:
         """The estimate if every published number is finite (creepages: 0 where undefined),
-        else None; a non-finite filter state is restarted. ``checked``: chainage, forces,
-        covariance, state and variances are known to be finite."""
+        else None; a non-finite filter state is restarted."""
         core = (e.chainage_m, e.lateral_force_n, e.yaw_moment_nm)
-        if not checked and not (
+        if not (
                 all(math.isfinite(v) for v in core) and np.isfinite(e.force_covariance).all()
                 and np.isfinite(e.state).all() and np.isfinite(e.state_variance).all()):
             self.nonfinite_outputs += 1
