@@ -192,12 +192,11 @@ def test_sampled_data_batch_through_divergence_resets(steady_runs):
     assert any(e.reset for e in per.estimates)
 
 
-def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
-    """The stage runs a clean stamp as one compiled call (process_clean_stamp) and any other
-    message by message (process_stamp). On a stream with faults every so often — a NaN gyro
-    reading, a missing suspended-mass IMU message — and divergence resets, so that both
-    routes take turns on one filter, calibrator and bank, it gives exactly the estimates
-    (bit for bit) and counters of taking every stamp message by message."""
+def test_a_stamp_as_one_step_equals_its_messages_one_by_one(steady_runs):
+    """The node hands the stage a stamp's messages together (feed_stamp / feed_group: one call
+    of the filter's step); on a stream with faults every so often — a NaN gyro reading, a
+    missing suspended-mass IMU message — and divergence resets, that gives exactly the numbers
+    (bit for bit) and counters of feeding the same messages one at a time."""
     from rail_adhesion.pipeline.stages import EstimatorStage
 
     sim = steady_runs[0]
@@ -212,17 +211,24 @@ def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
         elif k % 211 == 100:
             group = [group[0], group[1], group[3]]
         stream.append(group)
-    compiled, plain = (EstimatorStage(scenario.vehicle, scenario.track, cfg,
+    together, alone = (EstimatorStage(scenario.vehicle, scenario.track, cfg,
                                       scenario.sensors.rate_hz) for _ in range(2))
-    plain._clean = False
-    calls = []
-    run_clean = compiled.estimator.process_clean_stamp
-    compiled.estimator.process_clean_stamp = lambda *a: calls.append(1) or run_clean(*a)
+    flags = [0, 0]
     for group in stream:
-        a, b = compiled.feed_group(group), plain.feed_group(group)
-        assert repr(a) == repr(b)  # floats bit for bit (repr also matches NaN fields)
-    assert len(stream) - 100 > len(calls) > 0.9 * len(stream)  # both routes were taken
-    assert b.resets >= 3 and b.nonfinite_readings == 0  # the guard dropped the NaN reading
+        if len(group) == 4:
+            a = together.feed_stamp(group[0].t_ns, [(m.a, m.b) for m in group])
+        else:
+            a = together.feed_group(group)
+        outs = [alone.feed(m) for m in group]
+        b = outs[-1]
+        flags[0] += a.reset
+        flags[1] += sum(o.reset for o in outs if o is not None)
+        # floats bit for bit (repr also matches NaN fields); a reset is reported on the
+        # stamp's one output or on the output of the message that caused it
+        assert repr(dataclasses.replace(a, reset=False)) == repr(
+            dataclasses.replace(b, reset=False))
+    assert b.resets >= 3 and flags[0] == flags[1] == b.resets
+    assert b.nonfinite_readings == 0  # the guard dropped the NaN reading
     for name in ("received", "applied", "rejected", "restarts", "errors"):
-        assert getattr(compiled, name) == getattr(plain, name), name
-    assert compiled.guard.counts == plain.guard.counts
+        assert getattr(together, name) == getattr(alone, name), name
+    assert together.guard.counts == alone.guard.counts
