@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from rail_adhesion.config import ConfigError
-from rail_adhesion.estimation import batch
+from rail_adhesion.estimation.batch import run as run_batch
 from rail_adhesion.estimation.calibration import OffsetCalibrator
 from rail_adhesion.estimation.discrete import Discrete, Discretisation, steady_state_gains
 from rail_adhesion.estimation.model import (
@@ -544,7 +544,7 @@ class CreepForceEstimator:
         Needs a freshly reset filter, a uniform sample interval, every enabled block in
         ``readings``, finite values, and the blocks in message order (raises ValueError
         otherwise)."""
-        return batch.run(self, t_s, chainage_m, speed_mps, readings)
+        return run_batch(self, t_s, chainage_m, speed_mps, readings)
 
     # -- state access and output -------------------------------------------------------------
     @property

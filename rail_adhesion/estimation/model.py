@@ -204,29 +204,10 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
     ``accel_roll_term`` adds g dφ/dy to C of z2 (the accelerometer rolls with the wheelset,
     §7.3); dφ/dy comes from the profile at y = 0 (λ/a for a cone).
     """
-    m_w = float(vehicle.wheelset_mass_kg)
-    i_w = float(vehicle.wheelset_yaw_inertia_kgm2)
-    m_s = float(vehicle.suspended_mass_kg)
-    k_y, c_y = float(vehicle.lateral_stiffness_npm), float(vehicle.lateral_damping_nspm)
-    k_psi = float(vehicle.yaw_stiffness_nmprad) + float(vehicle.yaw_gravitational_stiffness_nmprad)
-    c_psi = float(vehicle.yaw_damping_nmsprad)
-    a_half = float(vehicle.half_contact_spacing_m)
-    r0 = float(vehicle.rolling_radius_m)
-    g = float(vehicle.gravity_mps2)
     lam = float(vehicle.conicity)
-    load_transfer = bool(getattr(vehicle, "load_transfer", False))
-
-    b_anc = 1.0
-    if load_transfer:
-        tan_d0 = math.tan(float(vehicle.contact_angle_rad))
-        w = float(vehicle.axle_load_n)
-        k_gy_y = w * lam / a_half + m_w * g * tan_d0 / a_half
-        k_gy_ys = m_s * g * tan_d0 / a_half
-        b_anc = 1.0 - tan_d0 * (m_w * r0 + m_s * float(vehicle.cg_height_m)) / (a_half * m_w)
-    else:
-        k_gy_y = float(vehicle.gravitational_stiffness_npm)
-        k_gy_ys = 0.0
-
+    a_half = float(vehicle.half_contact_spacing_m)
+    g = float(vehicle.gravity_mps2)
+    k_gy_y, k_gy_ys, b_anc = _weight_stiffness(vehicle)
     force_models = tuple(force_models)
     if len(force_models) != 2 or any(m not in FORCE_MODELS for m in force_models):
         raise ValueError(f"force_models must be two of {FORCE_MODELS} (got {force_models!r})")
@@ -234,10 +215,63 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
         f for f, m in zip((FY, MZ), force_models, strict=True) if m == "integrated_random_walk")}
     names = STATE_NAMES + tuple(RATE_STATE_NAMES[(FY, MZ).index(f)] for f in rate_of)
     n = len(names)
-    a = np.zeros((n, n))
+    a = _state_matrix(vehicle, n, k_gy_y, k_gy_ys)
     for f, r in rate_of.items():
         a[f, r] = 1.0
         a[r, r] = -float(rate_decay_per_s[(FY, MZ).index(f)])
+    b = np.zeros((n, 3))
+    b[YD, 0] = b_anc
+    b[YSD, 0] = 1.0
+    b[PSID, 2] = 1.0
+    gm = np.zeros((n, len(NOISE_NAMES)))
+    for j, row in enumerate(_NOISE_ROWS):
+        gm[row, j] = 1.0
+    for f, r in rate_of.items():
+        gm[r, len(_NOISE_ROWS) + (FY, MZ).index(f)] = 1.0
+    scales = np.concatenate([STATE_SCALES, np.full(n - N_STATE, RATE_SCALE)])
+    profile = getattr(vehicle, "profile", None)
+    roll_per_m = float(profile.evaluate(0.0).roll_per_m) if profile is not None else lam / a_half
+    c_accel = a[YD].copy()
+    if accel_roll_term:
+        c_accel[Y] += g * roll_per_m
+    blocks = _measurement_blocks(n, c_accel, a[YSD].copy(), b_anc)
+    r0 = float(vehicle.rolling_radius_m)
+    k_psi = float(vehicle.yaw_stiffness_nmprad) + float(vehicle.yaw_gravitational_stiffness_nmprad)
+    load_transfer = bool(getattr(vehicle, "load_transfer", False))
+    return AugmentedModel(
+        a=a, b=b, g=gm, blocks=blocks, half_spacing_m=a_half, rolling_radius_m=r0,
+        conicity=lam, gravity_mps2=g, lateral_stiffness_total_npm=k_gy_y + k_gy_ys,
+        yaw_stiffness_total_nmprad=k_psi, load_transfer=load_transfer,
+        accel_roll_per_m=roll_per_m if accel_roll_term else 0.0, roll_per_m=roll_per_m,
+        scales=scales, state_names=names, force_models=force_models,
+    )
+
+
+def _weight_stiffness(vehicle) -> tuple[float, float, float]:
+    """(K_gy on y, K_gy on y_s, B[1,0]) of :func:`augmented_model`'s load-transfer rule."""
+    if not bool(getattr(vehicle, "load_transfer", False)):
+        return float(vehicle.gravitational_stiffness_npm), 0.0, 1.0
+    m_w, m_s = float(vehicle.wheelset_mass_kg), float(vehicle.suspended_mass_kg)
+    a_half, g = float(vehicle.half_contact_spacing_m), float(vehicle.gravity_mps2)
+    tan_d0 = math.tan(float(vehicle.contact_angle_rad))
+    k_gy_y = float(vehicle.axle_load_n) * float(vehicle.conicity) / a_half \
+        + m_w * g * tan_d0 / a_half
+    k_gy_ys = m_s * g * tan_d0 / a_half
+    b_anc = 1.0 - tan_d0 * (m_w * float(vehicle.rolling_radius_m)
+                            + m_s * float(vehicle.cg_height_m)) / (a_half * m_w)
+    return k_gy_y, k_gy_ys, b_anc
+
+
+def _state_matrix(vehicle, n: int, k_gy_y: float, k_gy_ys: float) -> NDArray[np.float64]:
+    """The §7.2 A (n × n) of the wheelset, suspended mass and force states (rate states' rows
+    and columns left zero)."""
+    m_w = float(vehicle.wheelset_mass_kg)
+    i_w = float(vehicle.wheelset_yaw_inertia_kgm2)
+    m_s = float(vehicle.suspended_mass_kg)
+    k_y, c_y = float(vehicle.lateral_stiffness_npm), float(vehicle.lateral_damping_nspm)
+    k_psi = float(vehicle.yaw_stiffness_nmprad) + float(vehicle.yaw_gravitational_stiffness_nmprad)
+    c_psi = float(vehicle.yaw_damping_nmsprad)
+    a = np.zeros((n, n))
     a[Y, YD] = 1.0
     a[YD, Y] = -(k_gy_y + k_y) / m_w
     a[YD, YD] = -c_y / m_w
@@ -253,21 +287,11 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
     a[YSD, YD] = c_y / m_s
     a[YSD, YS] = -k_y / m_s
     a[YSD, YSD] = -c_y / m_s
+    return a
 
-    b = np.zeros((n, 3))
-    b[YD, 0] = b_anc
-    b[YSD, 0] = 1.0
-    b[PSID, 2] = 1.0
 
-    gm = np.zeros((n, len(NOISE_NAMES)))
-    for j, row in enumerate(_NOISE_ROWS):
-        gm[row, j] = 1.0
-    for f, r in rate_of.items():
-        gm[r, len(_NOISE_ROWS) + (FY, MZ).index(f)] = 1.0
-    scales = np.concatenate([STATE_SCALES, np.full(n - N_STATE, RATE_SCALE)])
-
-    profile = getattr(vehicle, "profile", None)
-    roll_per_m = float(profile.evaluate(0.0).roll_per_m) if profile is not None else lam / a_half
+def _measurement_blocks(n: int, c_accel, c_bogie, b_anc: float) -> dict[str, MeasurementBlock]:
+    """The §7.3 blocks z1–z5 and the lateral pseudo-measurement."""
 
     def unit_row(i: int) -> NDArray[np.float64]:
         r = np.zeros(n)
@@ -275,17 +299,14 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
         return r
 
     zero_d = np.zeros(3)
-    c_accel = a[YD].copy()
-    if accel_roll_term:
-        c_accel[Y] += g * roll_per_m
     lateral_defl = unit_row(Y)
     lateral_defl[YS] = -1.0
-    blocks = {
+    return {
         "wheelset_gyro": MeasurementBlock("wheelset_gyro", "rad/s", unit_row(PSID), zero_d,
                                           cos_cant_input=True),
         "wheelset_accelerometer": MeasurementBlock(
             "wheelset_accelerometer", "m/s^2", c_accel, np.array([b_anc - 1.0, 0.0, 0.0])),
-        "bogie_accelerometer": MeasurementBlock("bogie_accelerometer", "m/s^2", a[YSD].copy(),
+        "bogie_accelerometer": MeasurementBlock("bogie_accelerometer", "m/s^2", c_bogie,
                                                 zero_d),
         "suspension_lateral_deflection": MeasurementBlock(
             "suspension_lateral_deflection", "m", lateral_defl, zero_d),
@@ -294,13 +315,6 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
         "lateral_pseudo": MeasurementBlock("lateral_pseudo", "m", unit_row(Y), zero_d,
                                            pseudo=True),
     }
-    return AugmentedModel(
-        a=a, b=b, g=gm, blocks=blocks, half_spacing_m=a_half, rolling_radius_m=r0,
-        conicity=lam, gravity_mps2=g, lateral_stiffness_total_npm=k_gy_y + k_gy_ys,
-        yaw_stiffness_total_nmprad=k_psi, load_transfer=load_transfer,
-        accel_roll_per_m=roll_per_m if accel_roll_term else 0.0, roll_per_m=roll_per_m,
-        scales=scales, state_names=names, force_models=force_models,
-    )
 
 
 # ---------------------------------------------------------------------------------------------
