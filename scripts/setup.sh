@@ -54,8 +54,9 @@ if [[ $needs_build == 1 ]]; then
     exit 1
   fi
   rm -rf "$ROOT"/rail_adhesion.egg-info
-  # Compile the numba hot loops (rk4_kernel, recursion, kalman_kernel) into their caches, in
-  # the install tree and the source tree, so that no node or test pays the first-use compile.
+  # Compile the numba hot loops (rk4_kernel, recursion, kalman_kernel: the per-stamp step, the
+  # batch run and the health rules the reference filter calls; stamp_kernel) into their caches,
+  # in the install tree and the source tree, so that no node or test pays the first-use compile.
   warm='import numpy as np
 from rail_adhesion.pipeline import engine
 from rail_adhesion.sim.dynamics import Simulator
@@ -71,10 +72,16 @@ engine.estimate(run, batch=False)
 from rail_adhesion.pipeline.stages import EstimatorStage
 stage = EstimatorStage(short.vehicle, short.track, None, short.sensors.rate_hz)
 stage.prepare(short.speed_mps)
-for k, group in enumerate(engine.sensor_messages(run)):  # clean stamps, then a faulty one
+for k, group in enumerate(engine.sensor_messages(run)):  # whole stamps, then a faulty one
     if k == 5:
         group = [group[0], group[1]._replace(a=float("nan")), *group[2:]]
-    stage.feed_group(group)'
+    stage.feed_group(group)
+from rail_adhesion.estimation.estimator import CreepForceEstimator, load_estimator_config
+reference = CreepForceEstimator(short.vehicle, load_estimator_config().with_changes(
+    backend="filterpy"), short.track)
+for k in range(3):
+    reference.process_many({"wheelset_gyro": 0.0, "wheelset_accelerometer": 1e3 * k}, 2e-3 * k,
+                           0.05 * k, 25.0)'
   site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
   for dir in "$site" "$ROOT"; do
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \
