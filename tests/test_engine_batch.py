@@ -1,5 +1,6 @@
-"""The offline engine's batch steady-state estimator path gives the numbers of the
-message-by-message path (the ROS node's code path) in ``mode: steady_state``."""
+"""The offline engine's batch estimator path gives the numbers of the message-by-message path
+(the ROS node's code path), bit for bit, in ``mode: steady_state`` and ``mode: sampled_data``:
+both run the one compiled per-stamp step."""
 
 from __future__ import annotations
 
@@ -38,24 +39,7 @@ def test_batch_path_is_used_and_equals_the_message_path(steady_runs):
     # the batch path builds its estimates in one go: every one has the deflection message's
     # sensor name, as the message path's last estimate of each stamp has
     assert len(batch.estimates) == len(per.estimates) == len(sim.truth)
-    np.testing.assert_array_equal(batch.t_ns, per.t_ns)
-    for name, floor in (("chainage_m", 1.0), ("lateral_force_n", 1e3), ("yaw_moment_nm", 1e3),
-                        ("creepage_lateral", 1e-4), ("creepage_longitudinal_left", 1e-4),
-                        ("nis", 1.0)):
-        _close(getattr(batch, name), getattr(per, name), floor)
-    _close(batch.state, per.state, 1e-3)
-    _close(batch.force_covariance, per.force_covariance, 1.0)
-    _close(batch.response_log_likelihood, per.response_log_likelihood, 10.0)
-    _close(batch.response_nis, per.response_nis, 1.0)
-    np.testing.assert_array_equal(batch.nis_dof, per.nis_dof)
-    for eb, ep in zip(batch.estimates, per.estimates, strict=True):
-        assert eb.sensor == ep.sensor and eb.calibrated == ep.calibrated
-        assert eb.sensor_offsets.keys() == ep.sensor_offsets.keys()
-        assert all(math.isclose(eb.sensor_offsets[k], ep.sensor_offsets[k], rel_tol=1e-9,
-                                abs_tol=1e-15) for k in eb.sensor_offsets)
-        assert (eb.rejected_updates, eb.resets, eb.reset) == (ep.rejected_updates, ep.resets,
-                                                              ep.reset)
-        assert np.allclose(eb.innovation, ep.innovation, rtol=1e-7, atol=1e-12)
+    _same_run(batch, per)
     # the batch record's columns are its own estimates' fields
     rebuilt = engine.EstimateRecord.from_estimates(batch.t_ns.tolist(), batch.estimates)
     for f in dataclasses.fields(engine.EstimateRecord):
@@ -151,7 +135,7 @@ def sampled_runs(steady_runs):
 
 def _same_run(batch, per):
     """Batch record = message-path record: every counter of every estimate equal, and the
-    filter's numbers bit for bit (both paths run kalman_kernel's predict and scalar update);
+    filter's numbers bit for bit (both paths run the compiled step, kalman_kernel.filter_stamp);
     the response bank's outputs, batched on their own, to rounding."""
     assert batch._build is not None and per._build is None  # the batch path did run
     for name in ("t_ns", "nis_dof", "chainage_m", "lateral_force_n", "yaw_moment_nm",

@@ -105,10 +105,9 @@ class OffsetCalibrator:
         self.reset()
 
     def reset(self) -> None:
-        # per zeroed sensor (self.sensors order), one table shared with the compiled clean
-        # stamp (rail_adhesion.estimation.stamp_kernel): running weighted sum, weight, averaged
-        # length,
-        # time of the last reading (NaN: none yet), offset
+        # per zeroed sensor (self.sensors order), one table that the compiled auto-zero
+        # (rail_adhesion.estimation.stamp_kernel.auto_zero) updates in place: running weighted
+        # sum, weight, averaged length, time of the last reading (NaN: none yet), offset
         self.table = np.zeros((5, len(self.sensors)))
         self._sum, self._weight, self._length, self._last_t, self._offsets = self.table
         self._last_t[:] = np.nan

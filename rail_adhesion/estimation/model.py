@@ -445,22 +445,8 @@ def observability_report(
     unknown = [s for s in sensors if s not in model.blocks]
     if unknown:
         raise ValueError(f"unknown sensor block(s): {', '.join(unknown)}")
-    a_s, _, _ = model.scaled()
-    biased = [s for s in sensors if bias_robust and s in ACCELEROMETER_BLOCKS]
-    nm = model.n_state
-    n = nm + len(biased)
-    a_aug = np.zeros((n, n))
-    a_aug[:nm, :nm] = a_s
-    rows = []
-    for name in sensors:
-        r = np.zeros(n)
-        r[:nm] = model.blocks[name].c * model.scales
-        if name in biased:
-            r[nm + biased.index(name)] = np.linalg.norm(r[:nm]) or 1.0
-        norm = np.linalg.norm(r)
-        rows.append(r / norm if norm > 0 else r)
-    c_aug = np.array(rows) if rows else np.zeros((0, n))
-
+    a_aug, c_aug = _pbh_pair(model, sensors, bias_robust)
+    n = a_aug.shape[0]
     eig = np.linalg.eigvals(a_aug)
     distinct: list[complex] = [0.0 + 0.0j]
     for s in eig:
@@ -479,24 +465,48 @@ def observability_report(
         if null.size == 0:
             continue
         basis = _pivoted_basis(vh[null].conj().T, model)
-        for v_s in basis.T:
-            v = v_s[:nm] * model.scales
-            v = np.real(v) if np.allclose(np.imag(v), 0.0) else np.abs(v)
-            norm = np.max(np.abs(v))
-            if norm == 0:
-                continue  # a pure accelerometer-bias direction
-            vs = np.abs(v) / model.scales
-            kin = [i for i in (PSI, Y, YS) if vs[i] > 1e-6 * vs.max()]
-            if kin:
-                v = v / v[kin[0]]
-            force_part = (np.abs(v_s[list(model.force_indices)]).max()
-                          / np.abs(v_s[:nm]).max())
-            modes.append(UnobservableMode(
-                eigenvalue=s, direction=np.asarray(v, float), moves_forces=bool(force_part > 1e-6),
-                description=f"s = {s.real:.4g}{s.imag:+.4g}j: " + _describe(v, model),
-            ))
+        modes += [m for m in (_unobservable_mode(v_s, s, model) for v_s in basis.T)
+                  if m is not None]
     return ObservabilityReport(sensors=sensors, min_singular=min_sv, modes=tuple(modes),
                                tolerance=tolerance, bias_robust=bias_robust)
+
+
+def _pbh_pair(model: AugmentedModel, sensors: Sequence[str], bias_robust: bool):
+    """Scaled A and row-normalised C of the PBH test, with a constant bias state per
+    accelerometer block when ``bias_robust``."""
+    a_s, _, _ = model.scaled()
+    biased = [s for s in sensors if bias_robust and s in ACCELEROMETER_BLOCKS]
+    nm = model.n_state
+    n = nm + len(biased)
+    a_aug = np.zeros((n, n))
+    a_aug[:nm, :nm] = a_s
+    rows = []
+    for name in sensors:
+        r = np.zeros(n)
+        r[:nm] = model.blocks[name].c * model.scales
+        if name in biased:
+            r[nm + biased.index(name)] = np.linalg.norm(r[:nm]) or 1.0
+        norm = np.linalg.norm(r)
+        rows.append(r / norm if norm > 0 else r)
+    return a_aug, (np.array(rows) if rows else np.zeros((0, n)))
+
+
+def _unobservable_mode(v_s, s: complex, model: AugmentedModel) -> UnobservableMode | None:
+    """The mode of one null direction (scaled, with any bias states) at eigenvalue s, in
+    physical units; None for a pure accelerometer-bias direction."""
+    nm = model.n_state
+    v = v_s[:nm] * model.scales
+    v = np.real(v) if np.allclose(np.imag(v), 0.0) else np.abs(v)
+    if np.max(np.abs(v)) == 0:
+        return None
+    vs = np.abs(v) / model.scales
+    kin = [i for i in (PSI, Y, YS) if vs[i] > 1e-6 * vs.max()]
+    if kin:
+        v = v / v[kin[0]]
+    force_part = np.abs(v_s[list(model.force_indices)]).max() / np.abs(v_s[:nm]).max()
+    return UnobservableMode(
+        eigenvalue=s, direction=np.asarray(v, float), moves_forces=bool(force_part > 1e-6),
+        description=f"s = {s.real:.4g}{s.imag:+.4g}j: " + _describe(v, model))
 
 
 def creepages(model: AugmentedModel, y, yd, psi, psid, speed, kappa):
