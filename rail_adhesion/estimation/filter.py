@@ -87,9 +87,9 @@ class ReferenceFilter(FilterState):
         if not np.all(np.isfinite(self.x)):  # a huge finite reading overflowed: undo, refuse
             self.x, self.p = x_prior, p_prior
             return self._refuse(b, nu)
-        book_applied(self.x, self.p, self.tally, gate, self.consecutive, self.released, b, nis)
+        book_applied(self.state(), gate, b, nis)
         return nu, nis, True
 
     def _refuse(self, b: int, nu: float) -> tuple[float, float, bool]:
-        book_refused(self.x, self.p, self.tally, self.gate, self.consecutive, self.released, b)
+        book_refused(self.state(), self.gate, b)
         return (nu if math.isfinite(nu) else 0.0), 0.0, False

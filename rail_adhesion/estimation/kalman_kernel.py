@@ -11,8 +11,9 @@ statement of the health rules. ``mode: steady_state`` is the same step with the 
 block and the covariance held.
 
 Arguments travel as a few named records: the filter's :class:`Gate` settings and measurement
-:class:`Blocks`, one :class:`Predict`, the stamp's :class:`Readings`, the :data:`TALLY` counters,
-and :class:`Work` arrays.
+:class:`Blocks`, the filter's :class:`State` (x̃, P̃, the :data:`TALLY` counters, the gate's
+per-block book-keeping), one :class:`Predict`, the stamp's :class:`Readings` (a run's
+:class:`RunInputs` and :class:`RunOutputs`) and :class:`Work` arrays.
 """
 
 from __future__ import annotations
@@ -23,8 +24,9 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-__all__ = ["TALLY", "Blocks", "Gate", "Predict", "Readings", "Work", "book_applied",
-           "book_refused", "filter_stamp", "new_tally", "run_stamps"]
+__all__ = ["TALLY", "Blocks", "FastFilter", "FilterState", "Gate", "Predict", "Readings",
+           "RunInputs", "RunOutputs", "State", "Work", "book_applied", "book_refused",
+           "filter_stamp", "new_tally", "run_stamps"]
 
 #: the health counters (one record): applied updates, refused updates, divergence resets, PSD
 #: repairs, updates and clipped-NIS sum of the current divergence window, a reset not yet
@@ -37,6 +39,18 @@ TALLY = np.dtype([("n_updates", np.int64), ("rejected", np.int64), ("resets", np
 def new_tally() -> np.ndarray:
     """A zeroed :data:`TALLY` record (a one-element array, changed in place by the kernel)."""
     return np.zeros(1, dtype=TALLY)
+
+
+class State(NamedTuple):
+    """What the step changes in place: scaled x̃ (n,), P̃ (n, n), the :data:`TALLY` counters,
+    and per block the refusals in a row and whether its next update is released from the
+    gate."""
+
+    x: np.ndarray
+    p: np.ndarray
+    tally: np.ndarray
+    consecutive: np.ndarray
+    released: np.ndarray
 
 
 class Gate(NamedTuple):
@@ -109,16 +123,17 @@ def new_work(n: int) -> Work:
 
 
 @numba.njit(cache=True, nogil=True)
-def _diverge(x, p, tally, gate, consecutive, released):
+def _diverge(st, gate):
     """Divergence reset: force (and rate) states and non-finite states to 0, P to the reset
     covariance, gate and window cleared; counted, and reported on the next output."""
+    x = st.x
     for i in range(x.size):
         if not math.isfinite(x[i]) or i >= gate.fy:
             x[i] = 0.0
-    p[:, :] = gate.p_reset
-    consecutive[:] = 0
-    released[:] = False
-    t = tally[0]
+    st.p[:, :] = gate.p_reset
+    st.consecutive[:] = 0
+    st.released[:] = False
+    t = st.tally[0]
     t.window_nis = 0.0
     t.window_n = 0
     t.resets += 1
@@ -126,70 +141,71 @@ def _diverge(x, p, tally, gate, consecutive, released):
 
 
 @numba.njit(cache=True, nogil=True)
-def _check_divergence(x, p, tally, gate, consecutive, released):
+def _check_divergence(st, gate):
     """Over a full window: the mean of the NIS clipped at the gate (a refused update counts as
     the gate value; clipping keeps a single outlier such as a flange impact from resetting)
     above ``ratio``, or a force variance above its limit (covariance blow-up), resets."""
-    t = tally[0]
+    t = st.tally[0]
     if not gate.gate_on or t.window_n < gate.window:
         return
     mean = t.window_nis / t.window_n
     t.window_nis = 0.0
     t.window_n = 0
-    fy, mz = gate.fy, gate.mz
+    fy, mz, p = gate.fy, gate.mz, st.p
     if mean > gate.ratio or p[fy, fy] > gate.var_limit[0] or p[mz, mz] > gate.var_limit[1]:
-        _diverge(x, p, tally, gate, consecutive, released)
+        _diverge(st, gate)
 
 
 @numba.njit(cache=True, nogil=True)
-def _guard_covariance(x, p, tally, gate, consecutive, released):
+def _guard_covariance(st, gate):
     """PSD check: P symmetrised; non-finite → divergence reset; eigenvalues below a floor
     clipped (counted in ``repairs``)."""
+    p = st.p
     n = p.shape[0]
     q = 0.5 * (p + p.T)
     for i in range(n):
         for j in range(n):
             if not math.isfinite(q[i, j]):
-                _diverge(x, p, tally, gate, consecutive, released)
+                _diverge(st, gate)
                 return
     w, v = np.linalg.eigh(q)
     floor = 1e-12 * max(w[-1], 1.0)
     if w[0] < floor * 1e-3:
-        tally[0].repairs += 1
+        st.tally[0].repairs += 1
         q = (v * np.maximum(w, floor)) @ v.T
     p[:, :] = q
 
 
 @numba.njit(cache=True, nogil=True)
-def book_applied(x, p, tally, gate, consecutive, released, b, nis):
+def book_applied(st, gate, b, nis):
     """An applied update of block ``b``: its refusals cleared, the PSD check every
     ``check_interval`` updates (not in steady_state), the divergence window."""
-    consecutive[b] = 0
-    released[b] = False
-    t = tally[0]
+    st.consecutive[b] = 0
+    st.released[b] = False
+    t = st.tally[0]
     t.n_updates += 1
     if not gate.steady and t.n_updates % gate.check_interval == 0:
-        _guard_covariance(x, p, tally, gate, consecutive, released)
+        _guard_covariance(st, gate)
     t.window_nis += min(nis, gate.threshold)
     t.window_n += 1
     if gate.gate_on and t.window_n >= gate.window:
-        _check_divergence(x, p, tally, gate, consecutive, released)
+        _check_divergence(st, gate)
 
 
 @numba.njit(cache=True, nogil=True)
-def book_refused(x, p, tally, gate, consecutive, released, b):
+def book_refused(st, gate, b):
     """A refused update of block ``b``: counted; after ``max_consecutive`` refusals in a row the
     block's next update is applied ungated (the gate must not lock the filter out after a
     genuine jump of the forces, §7.2); the gate value enters the divergence window."""
-    t = tally[0]
+    t = st.tally[0]
     t.rejected += 1
-    consecutive[b] += 1
-    if gate.gate_on and consecutive[b] >= gate.max_consecutive:
-        released[b] = True
+    st.consecutive[b] += 1
+    if gate.gate_on and st.consecutive[b] >= gate.max_consecutive:
+        st.released[b] = True
     if gate.gate_on:
         t.window_nis += gate.threshold
         t.window_n += 1
-        _check_divergence(x, p, tally, gate, consecutive, released)
+        _check_divergence(st, gate)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -281,32 +297,30 @@ def _scalar_update(x, p, blocks, b, z, gated, gate, work):
 
 
 @numba.njit(cache=True, nogil=True)
-def _gated_update(x, p, tally, gate, consecutive, released, blocks, b, z, work):
+def _gated_update(st, gate, blocks, b, z, work):
     """One block behind the gate (never gated in steady_state, whose covariance cannot grow
     while updates are refused), booked. Returns (ν, NIS, applied); a refused update has NIS
     0 (and ν 0 if not finite)."""
-    gated = gate.gate_on and not gate.steady and not released[b]
-    applied, nu, nis = _scalar_update(x, p, blocks, b, z, gated, gate, work)
+    gated = gate.gate_on and not gate.steady and not st.released[b]
+    applied, nu, nis = _scalar_update(st.x, st.p, blocks, b, z, gated, gate, work)
     if applied:
-        book_applied(x, p, tally, gate, consecutive, released, b, nis)
+        book_applied(st, gate, b, nis)
         return nu, nis, True
-    book_refused(x, p, tally, gate, consecutive, released, b)
+    book_refused(st, gate, b)
     return (nu if math.isfinite(nu) else 0.0), 0.0, False
 
 
 @numba.njit(cache=True, nogil=True)
-def filter_stamp(x, p, tally, consecutive, released, gate, blocks, step, readings, work):
+def filter_stamp(st, gate, blocks, step, readings, work):
     """One time stamp: ``step.steps`` predicts, the pseudo-measurement when
     ``readings.pseudo_row`` ≥ 0, then each reading in order, behind the gate; ν, NIS and applied
     of each reading go to ``readings``."""
     for _ in range(step.steps):
-        _predict(x, p, step, gate.steady, work)
+        _predict(st.x, st.p, step, gate.steady, work)
     if readings.pseudo_row >= 0:
-        _gated_update(x, p, tally, gate, consecutive, released, blocks, readings.pseudo_row,
-                      readings.z_pseudo, work)
+        _gated_update(st, gate, blocks, readings.pseudo_row, readings.z_pseudo, work)
     for j in range(readings.rows.size):
-        nu, q, ok = _gated_update(x, p, tally, gate, consecutive, released, blocks,
-                                  readings.rows[j], readings.z[j], work)
+        nu, q, ok = _gated_update(st, gate, blocks, readings.rows[j], readings.z[j], work)
         readings.nu[j] = nu
         readings.nis[j] = q
         readings.applied[j] = ok
@@ -336,23 +350,34 @@ def new_run_outputs(n: int, dim: int, m: int) -> RunOutputs:
                       np.empty(n, dtype=np.int64), np.zeros(n, dtype=np.bool_))
 
 
+class RunInputs(NamedTuple):
+    """The readings of a uniform run of n samples (no predict to the first one): the inputs
+    of each predict (n−1, nu), the block row of each reading column (m,), the readings z − D u
+    (n, m), the pseudo-measurement's schedule and reading (n,) and its block row (−1: none)."""
+
+    u_mid: np.ndarray
+    rows: np.ndarray
+    z: np.ndarray
+    due: np.ndarray
+    z_pseudo: np.ndarray
+    pseudo_row: int
+
+
 @numba.njit(cache=True, nogil=True)
-def run_stamps(x, p, tally, consecutive, released, gate, blocks, step, u_mid, rows, z_eff, due,
-               z_pseudo, pseudo_row, work, out):
-    """:func:`filter_stamp` over n samples of a uniform run (no predict to the first one):
-    ``u_mid`` (n−1, nu) the inputs of each predict, ``z_eff`` (n, m) the readings z − D u of
-    block rows ``rows`` (m,), ``due``/``z_pseudo`` (n,) the pseudo-measurement's schedule and
-    reading. Fills ``out`` (:class:`RunOutputs`); x, P and the book-keeping end as the run."""
-    n = z_eff.shape[0]
-    dim = x.size
+def run_stamps(st, gate, blocks, step, run, work, out):
+    """:func:`filter_stamp` over the n samples of ``run`` (:class:`RunInputs`), the predict of
+    ``step`` with each sample's inputs. Fills ``out`` (:class:`RunOutputs`); the state and the
+    book-keeping end as the run."""
+    n = run.z.shape[0]
+    x, p, dim = st.x, st.p, st.x.size
     fy, mz = gate.fy, gate.mz
     for k in range(n):
-        stamp = Predict(step.phi, step.gamma, step.qd, u_mid[max(k - 1, 0)], min(k, 1))
-        row = pseudo_row if due[k] else -1
-        readings = Readings(rows, z_eff[k], row, z_pseudo[k], out.nu[k], out.nis[k],
+        stamp = Predict(step.phi, step.gamma, step.qd, run.u_mid[max(k - 1, 0)], min(k, 1))
+        row = run.pseudo_row if run.due[k] else -1
+        readings = Readings(run.rows, run.z[k], row, run.z_pseudo[k], out.nu[k], out.nis[k],
                             out.applied[k])
-        filter_stamp(x, p, tally, consecutive, released, gate, blocks, stamp, readings, work)
-        t = tally[0]
+        filter_stamp(st, gate, blocks, stamp, readings, work)
+        t = st.tally[0]
         out.reset[k] = t.reset_pending  # reported on the sample's output
         t.reset_pending = False
         for i in range(dim):
@@ -395,6 +420,10 @@ class FilterState:
         p = self.gate.p_reset if self.gate.steady else 0.5 * (p + p.T)
         self.p = np.ascontiguousarray(p, dtype=np.float64).copy()
 
+    def state(self) -> State:
+        """The arrays the step changes, as one record."""
+        return State(self.x, self.p, self.tally, self.consecutive, self.released)
+
     def count(self, name: str):
         """One :data:`TALLY` counter."""
         return self.tally[name][0].item()
@@ -407,18 +436,15 @@ class FastFilter(FilterState):
     """The compiled filter: each stamp is one :func:`filter_stamp` call."""
 
     def stamp(self, step: Predict, readings: Readings) -> None:
-        filter_stamp(self.x, self.p, self.tally, self.consecutive, self.released, self.gate,
-                     self.blocks, step, readings, self.work)
+        filter_stamp(self.state(), self.gate, self.blocks, step, readings, self.work)
 
     def run(self, step: Predict, u_mid, rows, z_eff, due, z_pseudo, pseudo_row: int
             ) -> RunOutputs:
         """:func:`run_stamps` from the current state (the offline batch)."""
         n, m = z_eff.shape
         out = new_run_outputs(n, self.x.size, m)
-        run_stamps(self.x, self.p, self.tally, self.consecutive, self.released, self.gate,
-                   self.blocks, step, np.ascontiguousarray(u_mid, dtype=np.float64),
-                   np.ascontiguousarray(rows, dtype=np.int64),
-                   np.ascontiguousarray(z_eff, dtype=np.float64),
-                   np.ascontiguousarray(due, dtype=np.bool_),
-                   np.ascontiguousarray(z_pseudo, dtype=np.float64), pseudo_row, self.work, out)
+        run = RunInputs(*(np.ascontiguousarray(a, dtype=t) for a, t in (
+            (u_mid, np.float64), (rows, np.int64), (z_eff, np.float64), (due, np.bool_),
+            (z_pseudo, np.float64))), int(pseudo_row))
+        run_stamps(self.state(), self.gate, self.blocks, step, run, self.work, out)
         return out
