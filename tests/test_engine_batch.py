@@ -1,5 +1,6 @@
-"""The offline engine's batch steady-state estimator path gives the numbers of the
-message-by-message path (the ROS node's code path) in ``mode: steady_state``."""
+"""The offline engine's batch estimator path gives the numbers of the message-by-message path
+(the ROS node's code path), bit for bit, in ``mode: steady_state`` and ``mode: sampled_data``:
+both run the one compiled per-stamp step."""
 
 from __future__ import annotations
 
@@ -38,24 +39,7 @@ def test_batch_path_is_used_and_equals_the_message_path(steady_runs):
     # the batch path builds its estimates in one go: every one has the deflection message's
     # sensor name, as the message path's last estimate of each stamp has
     assert len(batch.estimates) == len(per.estimates) == len(sim.truth)
-    np.testing.assert_array_equal(batch.t_ns, per.t_ns)
-    for name, floor in (("chainage_m", 1.0), ("lateral_force_n", 1e3), ("yaw_moment_nm", 1e3),
-                        ("creepage_lateral", 1e-4), ("creepage_longitudinal_left", 1e-4),
-                        ("nis", 1.0)):
-        _close(getattr(batch, name), getattr(per, name), floor)
-    _close(batch.state, per.state, 1e-3)
-    _close(batch.force_covariance, per.force_covariance, 1.0)
-    _close(batch.response_log_likelihood, per.response_log_likelihood, 10.0)
-    _close(batch.response_nis, per.response_nis, 1.0)
-    np.testing.assert_array_equal(batch.nis_dof, per.nis_dof)
-    for eb, ep in zip(batch.estimates, per.estimates, strict=True):
-        assert eb.sensor == ep.sensor and eb.calibrated == ep.calibrated
-        assert eb.sensor_offsets.keys() == ep.sensor_offsets.keys()
-        assert all(math.isclose(eb.sensor_offsets[k], ep.sensor_offsets[k], rel_tol=1e-9,
-                                abs_tol=1e-15) for k in eb.sensor_offsets)
-        assert (eb.rejected_updates, eb.resets, eb.reset) == (ep.rejected_updates, ep.resets,
-                                                              ep.reset)
-        assert np.allclose(eb.innovation, ep.innovation, rtol=1e-7, atol=1e-12)
+    _same_run(batch, per)
     # the batch record's columns are its own estimates' fields
     rebuilt = engine.EstimateRecord.from_estimates(batch.t_ns.tolist(), batch.estimates)
     for f in dataclasses.fields(engine.EstimateRecord):
@@ -151,7 +135,7 @@ def sampled_runs(steady_runs):
 
 def _same_run(batch, per):
     """Batch record = message-path record: every counter of every estimate equal, and the
-    filter's numbers bit for bit (both paths run kalman_kernel's predict and scalar update);
+    filter's numbers bit for bit (both paths run the compiled step, kalman_kernel.filter_stamp);
     the response bank's outputs, batched on their own, to rounding."""
     assert batch._build is not None and per._build is None  # the batch path did run
     for name in ("t_ns", "nis_dof", "chainage_m", "lateral_force_n", "yaw_moment_nm",
@@ -192,12 +176,11 @@ def test_sampled_data_batch_through_divergence_resets(steady_runs):
     assert any(e.reset for e in per.estimates)
 
 
-def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
-    """The stage runs a clean stamp as one compiled call (process_clean_stamp) and any other
-    message by message (process_stamp). On a stream with faults every so often — a NaN gyro
-    reading, a missing suspended-mass IMU message — and divergence resets, so that both
-    routes take turns on one filter, calibrator and bank, it gives exactly the estimates
-    (bit for bit) and counters of taking every stamp message by message."""
+def test_a_stamp_as_one_step_equals_its_messages_one_by_one(steady_runs):
+    """The node hands the stage a stamp's messages together (feed_stamp / feed_group: one call
+    of the filter's step); on a stream with faults every so often — a NaN gyro reading, a
+    missing suspended-mass IMU message — and divergence resets, that gives exactly the numbers
+    (bit for bit) and counters of feeding the same messages one at a time."""
     from rail_adhesion.pipeline.stages import EstimatorStage
 
     sim = steady_runs[0]
@@ -212,17 +195,24 @@ def test_clean_stamps_compiled_equal_the_message_by_message_path(steady_runs):
         elif k % 211 == 100:
             group = [group[0], group[1], group[3]]
         stream.append(group)
-    compiled, plain = (EstimatorStage(scenario.vehicle, scenario.track, cfg,
+    together, alone = (EstimatorStage(scenario.vehicle, scenario.track, cfg,
                                       scenario.sensors.rate_hz) for _ in range(2))
-    plain._clean = False
-    calls = []
-    run_clean = compiled.estimator.process_clean_stamp
-    compiled.estimator.process_clean_stamp = lambda *a: calls.append(1) or run_clean(*a)
+    flags = [0, 0]
     for group in stream:
-        a, b = compiled.feed_group(group), plain.feed_group(group)
-        assert repr(a) == repr(b)  # floats bit for bit (repr also matches NaN fields)
-    assert len(stream) - 100 > len(calls) > 0.9 * len(stream)  # both routes were taken
-    assert b.resets >= 3 and b.nonfinite_readings == 0  # the guard dropped the NaN reading
+        if len(group) == 4:
+            a = together.feed_stamp(group[0].t_ns, [(m.a, m.b) for m in group])
+        else:
+            a = together.feed_group(group)
+        outs = [alone.feed(m) for m in group]
+        b = outs[-1]
+        flags[0] += a.reset
+        flags[1] += sum(o.reset for o in outs if o is not None)
+        # floats bit for bit (repr also matches NaN fields); a reset is reported on the
+        # stamp's one output or on the output of the message that caused it
+        assert repr(dataclasses.replace(a, reset=False)) == repr(
+            dataclasses.replace(b, reset=False))
+    assert b.resets >= 3 and flags[0] == flags[1] == b.resets
+    assert b.nonfinite_readings == 0  # the guard dropped the NaN reading
     for name in ("received", "applied", "rejected", "restarts", "errors"):
-        assert getattr(compiled, name) == getattr(plain, name), name
-    assert compiled.guard.counts == plain.guard.counts
+        assert getattr(together, name) == getattr(alone, name), name
+    assert together.guard.counts == alone.guard.counts
