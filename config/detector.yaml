@@ -1,4 +1,4 @@
-# Low-adhesion detector (rail_adhesion.detection.detector, domain.md §8, §9.2): creep-force estimates ->
+# Low-adhesion detector (rail_adhesion.detection.detector, docs/detection.md §8, §9.2): creep-force estimates ->
 # adhesion class per distance window -> low-adhesion events.
 # ROS 2 parameter-file layout (node "detector"); rail_adhesion.detection.detector.load_detector_config()
 # reads the same file. Every key is required; unknown keys and bad values are rejected with the

@@ -1,8 +1,8 @@
-# Creep-force estimator (rail_adhesion.estimation.estimator, domain.md §7): sampled-data Kalman–Bucy filter
+# Creep-force estimator (rail_adhesion.estimation.estimator, docs/estimator.md §7): sampled-data Kalman–Bucy filter
 # on the §7.2 augmented model x = [y, ẏ, ψ, ψ̇, y_s, ẏ_s, F_y, M_z], u = [a_nc, Vκ, d(Vκ)/dt].
 # ROS 2 parameter-file layout (node "estimator"); rail_adhesion.estimation.estimator.load_estimator_config()
 # reads the same file. Every key is required; unknown keys are rejected (the key is named).
-# The paper's estimator settings are not available (domain.md §6.1, §7.5): every number here is
+# The paper's estimator settings are not available (docs/physics.md §6.1, docs/estimator.md §7.5): every number here is
 # our default, with the reasoning given next to it. SI units.
 #
 # TUNING METHOD (§7.5 bandwidth reasoning)

@@ -7,7 +7,7 @@
 # accelerometer ~100-200 ug/sqrt(Hz)), over a 250 Hz bandwidth at 500 Hz sampling, with biases as
 # left after a standstill calibration; displacement transducers (LVDT/laser) of ~10 um resolution;
 # tacho/GNSS odometry. These are our defaults, not the paper's (its estimator settings are not
-# available, domain.md §6.1). Real axle-box accelerometers also see large high-frequency vibration
+# available, docs/physics.md §6.1). Real axle-box accelerometers also see large high-frequency vibration
 # from wheel/rail roughness, which is not modelled here: raise noise_scale for that.
 
 reference_rate_hz: 500.0

@@ -2,7 +2,7 @@
 # Use with: simulator --ros-args --params-file config/simulator.yaml [-p name:=value]
 simulator:
   ros__parameters:
-    scenario: ""              # scenario YAML (contract.md); "" = the packaged default scenario
+    scenario: ""              # scenario YAML (docs/interface.md); "" = the packaged default scenario
     pace: max                 # max: as fast as the graph allows without losing a message (paced
                               #   by the consumers' progress); realtime: sensor time follows the
                               #   wall clock scaled by real_time_factor

@@ -1,6 +1,6 @@
 # Vehicle parameters: one wheelset, linear primary suspension, suspended mass fixed in yaw.
-# SI units throughout. The paper's own parameters are NOT published (domain.md §6.1), so these
-# are the defaults of domain.md §6.3, built on the nearest public set of §6.2 ("a public code
+# SI units throughout. The paper's own parameters are NOT published (docs/physics.md §6.1), so these
+# are the defaults of docs/physics.md §6.3, built on the nearest public set of §6.2 ("a public code
 # source": a MATLAB parameter file for a high-speed bogie vehicle, origin not stated) plus
 # placeholders marked as such. Every key is required; null is allowed only where stated.
 

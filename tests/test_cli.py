@@ -34,7 +34,7 @@ def test_curves_writes_csv_and_png(tmp_path):
 
 def test_curves_small_creepage_matches_linear_kalker(tmp_path):
     # Independent value: with a_e = b_e = 5 mm, G = 8e10 Pa, nu = 0.25 (C11 = 4.12, table),
-    # Q = 50 kN, the Dry slope is Kalker's f11 = G a b C11 = 8.24e6 N (domain.md §10).
+    # Q = 50 kN, the Dry slope is Kalker's f11 = G a b C11 = 8.24e6 N (docs/physics.md §10).
     result = run_cli("curves", "--out", str(tmp_path), "--condition", "dry", "--creepages",
                      "1e-6", "--load-n", "50000", "--semi-axes-mm", "5", "5",
                      "--shear-modulus-pa", "8e10", "--poisson", "0.25")

@@ -1,4 +1,5 @@
-"""Contact mechanics (rail_adhesion.physics.contact) against domain.md §2 and the §10 validation
+"""Contact mechanics (rail_adhesion.physics.contact) against docs/physics.md §2 and the §10
+validation
 values.
 
 Expected values come from the §2.4 table by hand, closed forms, limits, or a plain scalar
@@ -54,7 +55,8 @@ def _mu(preset: AdhesionPreset, w: float) -> float:
 
 
 def _reference_polach(sx, sy, q, v, preset, a_e, b_e, c11, c22):
-    """Domain §2.1 'correct form', scalar: C = (3/8)(G/a_e)c_jj, ε = (2/3)Cπa_e²b_e s/(Qμ)."""
+    """docs/physics.md §2.1 'correct form', scalar: C = (3/8)(G/a_e)c_jj, ε = (2/3)Cπa_e²b_e
+    s/(Qμ)."""
     s = math.hypot(sx, sy)
     if s == 0.0:
         return 0.0, 0.0
@@ -68,7 +70,7 @@ def _reference_polach(sx, sy, q, v, preset, a_e, b_e, c11, c22):
 
 
 def _reference_polach1999(sx, sy, phi, q, v, preset, a_e, b_e, c11, c22, c23):
-    """Domain §2.5 Polach 1999 method transcribed literally (bracket as written there)."""
+    """docs/physics.md §2.5 Polach 1999 method transcribed literally (bracket as written there)."""
     s_y_spin = sy + phi * a_e
     s_yc = s_y_spin if abs(s_y_spin) > abs(sy) else sy
     s_c = math.hypot(sx, s_yc)

@@ -1,4 +1,4 @@
-"""Creepages, eqs 7–12 corrected (domain §3.2) and the irregularity rule (§3.3)."""
+"""Creepages, eqs 7–12 corrected (docs/physics.md §3.2) and the irregularity rule (§3.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Creep-curve table and files (rail_adhesion.physics.curves), domain.md §2.1–§2.3."""
+"""Creep-curve table and files (rail_adhesion.physics.curves), docs/physics.md §2.1–§2.3."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from rail_adhesion.physics.curves import (
 )
 
 Q_N = 50_000.0
-PATCH = ContactPatch(5e-3, 5e-3, 8.0e10, 0.25)  # domain.md §10 inputs (c11 = 4.12)
+PATCH = ContactPatch(5e-3, 5e-3, 8.0e10, 0.25)  # docs/physics.md §10 inputs (c11 = 4.12)
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
@@ -57,7 +57,7 @@ def test_dry_above_low_everywhere():
 
 def test_saturation_below_mu0():
     rows = creep_curve_table(CONDITIONS, default_creepages(), Q_N, PATCH, 30.0)
-    mu0 = {"dry": 0.55, "wet": 0.30, "low": 0.06, "very_low": 0.03}  # domain.md §2.2 Table 2
+    mu0 = {"dry": 0.55, "wet": 0.30, "low": 0.06, "very_low": 0.03}  # docs/physics.md §2.2 Table 2
     assert all(r.force_over_load <= mu0[r.condition] for r in rows)
 
 

@@ -1,4 +1,4 @@
-"""Detector (domain.md §8, §9.2) on synthetic creep-force estimate streams.
+"""Detector (docs/detection.md §8, §9.2) on synthetic creep-force estimate streams.
 
 The streams are made from the contact law itself (Polach 2005 forces of a known preset at a
 prescribed creepage trajectory, plus Gaussian estimate noise): the law is the independent

@@ -1,4 +1,4 @@
-"""Truth simulator (domain §4): closed forms, limits, symmetry, integrator cross-checks."""
+"""Truth simulator (docs/physics.md §4): closed forms, limits, symmetry, integrator cross-checks."""
 
 from __future__ import annotations
 
@@ -244,7 +244,7 @@ def test_wheelset_follows_long_alignment_wave(vehicle):
     assert abs(np.mean(rec.lateral_force_n[late])) < 0.1 * np.max(np.abs(rec.lateral_force_n))
 
 
-# -- transition term (§4.2, #18) -----------------------------------------------------------------
+# -- transition term (§4.2, §10 #18) -------------------------------------------------------------
 def test_transition_term_only_in_transitions(vehicle):
     rec = Simulator(vehicle, _tct(), DRY, V, rate_hz=100.0).run()
     dvk = rec.speed_curvature_rate_radps2

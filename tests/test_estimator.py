@@ -1,4 +1,5 @@
-"""Creep-force estimator (domain.md §7): model, discretisation, observability, filter behaviour.
+"""Creep-force estimator (docs/estimator.md §7): model, discretisation, observability, filter
+behaviour.
 
 References are independent of the code under test: filterpy's Van Loan and worked example,
 closed forms, SciPy fine-step integration of the §7.2 equations written out here, data generated

@@ -1,4 +1,4 @@
-"""Creep-force estimator against the truth simulator (domain.md §7, §9.2).
+"""Creep-force estimator against the truth simulator (docs/estimator.md §7, docs/detection.md §9.2).
 
 Short scenarios (≤ 0.8 km, 500 Hz). References: the simulator's creep-only truth (§4.2), the
 §7.3 closed forms for the effect of a yaw offset ((k_ψ + K_gψ)·δψ) and of the missing curve

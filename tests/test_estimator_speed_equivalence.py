@@ -1,7 +1,7 @@
 """The fast filter (the compiled per-stamp step) gives the numbers of the reference filter.
 
 The reference (``backend: filterpy``, :mod:`rail_adhesion.estimation.filter`) runs the textbook
-cycle on filterpy's KalmanFilter (domain.md §7.5b: predict x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d;
+cycle on filterpy's KalmanFilter (docs/estimator.md §7.5b: predict x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d;
 scalar Joseph-form updates (I − Kc̃)P̃(I − Kc̃)ᵀ + R_d KKᵀ with P̃ symmetrised after each). Both
 run the same pipeline stage on a simulator run of the default scenario, and on streams with
 outliers, NaN readings, dropouts, late readings and divergence resets, and must agree to 1e-9

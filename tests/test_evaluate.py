@@ -1,4 +1,5 @@
-"""Detection metrics (domain.md §9.2) and the ``evaluate`` batch: local processes vs Dask."""
+"""Detection metrics (docs/detection.md §9.2) and the ``evaluate`` batch: local processes vs
+Dask."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Contact geometry (domain.md §2.7): conical default, tabulated profiles, shipped table."""
+"""Contact geometry (docs/physics.md §2.7): conical default, tabulated profiles, shipped table."""
 
 from pathlib import Path
 

@@ -1,4 +1,4 @@
-"""Scenario files (contract.md "Scenario file"): loading, defaults, validation messages."""
+"""Scenario files (docs/interface.md "Scenario file"): loading, defaults, validation messages."""
 
 import copy
 import math
@@ -96,7 +96,7 @@ def test_vehicle_path_relative_to_scenario_then_package(tmp_path):
     d = copy.deepcopy(BASE)
     d["vehicle"] = "mine.yaml"
     assert build(d, tmp_path).vehicle.conicity == 0.05
-    d["vehicle"] = "config/vehicle.yaml"  # as in contract.md: relative to the package share
+    d["vehicle"] = "config/vehicle.yaml"  # as in docs/interface.md: relative to the package share
     assert build(d, tmp_path).vehicle.conicity == 0.15
 
 

@@ -1,4 +1,4 @@
-"""Sensor models (domain §7.3) and seeded noise."""
+"""Sensor models (docs/estimator.md §7.3) and seeded noise."""
 
 from __future__ import annotations
 

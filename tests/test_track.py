@@ -1,4 +1,4 @@
-"""Track geometry (domain.md §5): curvature and cant ramps, curving formulae, position,
+"""Track geometry (docs/physics.md §5): curvature and cant ramps, curving formulae, position,
 irregularity spectrum, adhesion patches."""
 
 import math

@@ -1,4 +1,4 @@
-"""Vehicle and sensor-noise configuration (domain.md §6.3): packaged values, validation."""
+"""Vehicle and sensor-noise configuration (docs/physics.md §6.3): packaged values, validation."""
 
 import copy
 import math

@@ -17,7 +17,8 @@ Model (documented, analytic; NOT a measured profile pair):
   qualitatively as on a worn wheel.
 * r_L(y) = r0 + h(y), r_R(y) = r0 + h(−y) (mirror-symmetric pair).
 * Contact angles (wheelset frame, positive magnitudes): δ_L = arctan h′(y), δ_R = arctan h′(−y).
-* Roll φ = (r_L − r_R)/(2a): the same small-angle rule as the conical default of domain.md §2.7
+* Roll φ = (r_L − r_R)/(2a): the same small-angle rule as the conical default of docs/physics.md
+§2.7
   (φ = λy/a for a cone), so that a cone table reproduces ConicalProfile exactly.
 
 Run: python make_profile_table.py [--out synthetic_cone_arc.csv]
@@ -31,8 +32,8 @@ from pathlib import Path
 import numpy as np
 
 # Parameters of the shipped table.
-NOMINAL_RADIUS_M = 0.4575  # r0, domain.md §6.2 public set
-HALF_SPACING_M = 0.7465  # a, domain.md §6.2 public set
+NOMINAL_RADIUS_M = 0.4575  # r0, docs/physics.md §6.2 public set
+HALF_SPACING_M = 0.7465  # a, docs/physics.md §6.2 public set
 TREAD_SLOPE = 0.12  # γ0, tread cone slope (about 1:8)
 ARC_START_M = 0.0005  # u0, start of the flange-root arc, toward the flange
 ARC_RADIUS_M = 0.020  # ρ, radius of the flange-root arc (in the u–r plane)

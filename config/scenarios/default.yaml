@@ -1,4 +1,4 @@
-# Built-in default scenario: the curving example of domain.md §5.2 (R = 800 m, cant 120 mm,
+# Built-in default scenario: the curving example of docs/physics.md §5.2 (R = 800 m, cant 120 mm,
 # V = 30 m/s, a_nc = 0.34 m/s^2) with 80 m transitions, low-level German irregularity and a
 # Low-adhesion patch in the curve body (chainage 380-780 m). At this cant deficiency Low has no
 # creep-only equilibrium, so the patch drives the wheelset toward flange contact (§4.4, §5.2).

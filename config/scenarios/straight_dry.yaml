@@ -1,5 +1,5 @@
 # Straight dry track with high-level irregularity: the irregularity is the only excitation
-# (domain.md §5.3, §8.4). No geo origin, so latitude/longitude are NaN.
+# (docs/physics.md §5.3, docs/detection.md §8.4). No geo origin, so latitude/longitude are NaN.
 name: straight_dry
 seed: 3
 speed_mps: 40.0

@@ -1,4 +1,5 @@
-"""``rail-adhesion curves``: force-creepage curves of the contact law (domain.md §2.1-§2.3)."""
+"""``rail-adhesion curves``: force-creepage curves of the contact law (docs/physics.md
+§2.1-§2.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""One window's adhesion class (domain.md §8): the window's bins → slope fits and flange flags
+"""One window's adhesion class (docs/detection.md §8): the window's bins → slope fits and flange
+flags
 → per-preset log-likelihoods (slope ratios, response bank, friction limit, flange evidence) →
 posterior over Dry, Wet, Low, Very Low (the module docstring of
 :mod:`rail_adhesion.detection.detector` walks through the steps)."""

@@ -1,6 +1,6 @@
 """Low-adhesion detector: creep-force estimates → adhesion class per distance window → events.
 
-Domain.md §8 (slope-ratio rule, Dry/Wet only through saturation, excitation and irregularity
+docs/detection.md §8 (slope-ratio rule, Dry/Wet only through saturation, excitation and irregularity
 caveats, detector design) and §9.2 (event metrics). Pure core, no ROS; the outputs
 :class:`AdhesionState` and :class:`AdhesionEvent` carry the fields of
 ``msg_defs/msg/AdhesionState.msg`` / ``AdhesionEvent.msg`` (the ROS header as ``stamp_s`` and

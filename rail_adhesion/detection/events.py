@@ -1,4 +1,5 @@
-"""Low-adhesion events from the window results (domain.md §8.5, §9.2): ``open_after_windows``
+"""Low-adhesion events from the window results (docs/detection.md §8.5, §9.2):
+``open_after_windows``
 consecutive low windows open an event (if it is at least ``min_event_length_m`` long), each
 further low window updates it, ``close_after_windows`` consecutive windows that are not low
 close it (hysteresis); start and end are localised inside the first and last low window."""

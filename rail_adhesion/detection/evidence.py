@@ -1,4 +1,4 @@
-"""The evidence a window gives about the adhesion class (domain.md §8): slope fits of the
+"""The evidence a window gives about the adhesion class (docs/detection.md §8): slope fits of the
 estimated forces on the creepages and the ratios each preset predicts for them (§8.2), the
 creep-only curving limit per preset (§4.4), the friction limit (§8.3, §8.5), and the response
 bank's tempered log-likelihoods (§8.4, :mod:`rail_adhesion.estimation.response_bank`)."""
@@ -92,7 +92,7 @@ def predicted_slope_ratios(creepage_y: ArrayLike, creepage_x_left: ArrayLike, ve
 
 def creep_only_cant_deficiency_limit_mps2(vehicle, preset: AdhesionPreset,
                                           speed_mps: float) -> float:
-    """Largest |a_nc| with a creep-only steady curving state, domain.md §4.4.
+    """Largest |a_nc| with a creep-only steady curving state, docs/physics.md §4.4.
 
     min( 4a max_s[F(s)²/s] / ((k_ψ + K_gψ) m_t),  2 F_max / m_t ) with F(s) the one-wheel Polach
     curve at Q = W/2, pure longitudinal creepage (c_jj = c11), the given speed. K ≤ 0 drops the

@@ -1,4 +1,5 @@
-"""Where inside a window adhesion changes (domain.md §9.2 localisation): the start and end of
+"""Where inside a window adhesion changes (docs/detection.md §9.2 localisation): the start and end
+of
 an event, from the response bank's evidence per bin or, without it, a two-slope change point
 of the slope fits; the window midpoint when neither finds a significant change."""
 

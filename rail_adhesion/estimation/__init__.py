@@ -1,4 +1,4 @@
-"""estimation: the creep-force estimator (domain.md §7) and what it needs, without ROS.
+"""estimation: the creep-force estimator (docs/estimator.md §7) and what it needs, without ROS.
 
 Public names, by module:
 

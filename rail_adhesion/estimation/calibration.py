@@ -1,4 +1,5 @@
-"""Straight-track auto-zero of sensor offsets (domain.md §7.3 mode (i), §5.3, §4.2).
+"""Straight-track auto-zero of sensor offsets (docs/estimator.md §7.3 mode (i), docs/physics.md
+§5.3, docs/physics.md §4.2).
 
 A constant offset δψ on the yaw deflection is unobservable in the §7.2 model: M_z ≈ (k_ψ+K_gψ)ψ,
 so it reads directly as δM_z = (k_ψ + K_gψ)·δψ (mode (i) of §7.3; 1.45e7 N m/rad, i.e. a 5 % error

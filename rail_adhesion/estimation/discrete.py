@@ -1,6 +1,7 @@
 """The filter's constant matrices: Φ̃, Γ̃, Q̃_d per sample interval (cached), and the CARE gains.
 
-Domain.md §7.5: :class:`Discretisation` holds the exact zero-order-hold discretisation of the
+docs/estimator.md §7.5: :class:`Discretisation` holds the exact zero-order-hold discretisation of
+the
 scaled model for each interval met (Van Loan Q̃_d), reused while Δt stays within
 ``dt_relative_tolerance`` of a cached one (A does not depend on V, so Δt is the only key);
 :func:`steady_state_gains` solves the CARE for ``mode: steady_state`` (§7.5a).

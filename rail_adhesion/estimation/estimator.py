@@ -1,6 +1,6 @@
 """Creep-force estimator: sampled-data Kalman–Bucy filter on the §7.2 augmented model.
 
-Domain.md §7. The continuous filter of §7.4 (x̂̇ = A x̂ + B u + K(z − C x̂ − D u)) is run as its
+docs/estimator.md §7. The continuous filter of §7.4 (x̂̇ = A x̂ + B u + K(z − C x̂ − D u)) is run as its
 exact sampled-data equivalent (§7.5b): between measurements the state and covariance are
 propagated with Φ = expm(AΔt), Γ (zero-order-hold input) and the Van Loan Q_d; each sensor block
 is applied on its own at its own time stamp with R_d = R_v/Δt_s, so asynchronous, multi-rate

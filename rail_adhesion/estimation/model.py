@@ -1,4 +1,4 @@
-"""Augmented linear model of the creep-force estimator (domain.md §7.2, §7.3, §7.5).
+"""Augmented linear model of the creep-force estimator (docs/estimator.md §7.2, §7.3, §7.5).
 
 The §4.3 linearised wheelset + yaw-fixed suspended mass with every creep term replaced by two
 unknown force states, the total lateral creep force F_y and the creep yaw moment M_z (§7.2)::

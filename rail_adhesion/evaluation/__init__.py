@@ -1,5 +1,5 @@
 """evaluation: offline evaluation of the estimator and detector against the simulator's truth
-(domain.md §9.2).
+(docs/detection.md §9.2).
 
 - ``batch``: ``run_batch``, ``run_one``, ``make_tasks``, ``RunTask``, ``scenario_with_seed``
   (scenarios × seeds through the offline engine).

@@ -1,4 +1,4 @@
-"""Detection metrics of domain.md §9.2 ("Classification", "Events") over offline runs.
+"""Detection metrics of docs/detection.md §9.2 ("Classification", "Events") over offline runs.
 
 Definitions (tolerance ``tol_m``, default :data:`DEFAULT_TOLERANCE_M`):
 

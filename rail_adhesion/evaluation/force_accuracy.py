@@ -1,4 +1,4 @@
-"""Segment-wise creep-force estimation accuracy (domain.md §9.2 "Force estimation").
+"""Segment-wise creep-force estimation accuracy (docs/detection.md §9.2 "Force estimation").
 
 For each scenario: simulate (truth + sensors), run the estimator through the pipeline stage
 (:func:`rail_adhesion.pipeline.engine.estimate`), and score F̂_y and M̂_z against the creep-only truth

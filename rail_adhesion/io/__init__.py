@@ -1,4 +1,4 @@
-"""io: messages, topics and bags (contract.md "Topics", "Bags"); rclpy only to (de)serialise.
+"""io: messages, topics and bags (docs/interface.md "Topics", "Bags"); rclpy only to (de)serialise.
 
 - ``bag``: ``BagWriter``, ``BagReader``, ``BagError``, ``recover_bag``, ``bag_is_complete``,
   ``write_run_info``, ``read_run_info``, ``extract_scenario``.

@@ -1,4 +1,4 @@
-"""MCAP bags in the rosbag2 layout: schema text, writing and reading (contract.md "Bags").
+"""MCAP bags in the rosbag2 layout: schema text, writing and reading (docs/interface.md "Bags").
 
 A bag is a directory with ``metadata.yaml`` and one MCAP file (profile ``ros2``, schema encoding
 ``ros2msg`` with full nested definitions, message encoding ``cdr``, ``offered_qos_profiles`` and

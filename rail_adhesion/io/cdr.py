@@ -1,8 +1,9 @@
 """Batch CDR encoding of fixed-layout ROS 2 messages with numpy structured arrays.
 
 ``rclpy.serialization.serialize_message`` costs ≈ 11 µs per message and building the rosidl
-Python object about as much again (ros2_from_pypi.md §11); the offline engine writes ≈ 6
-messages per sample, so per-message encoding dominated its recording. Here a message type whose
+Python object about as much again (docs/performance.md "Per-message costs that shape the
+design"); the offline engine writes ≈ 6 messages per sample, so per-message encoding dominated
+its recording. Here a message type whose
 layout does not change within a batch (every string and sequence has the same length in every
 message: the frame ids and sensor names are constant) is encoded for all rows at once.
 

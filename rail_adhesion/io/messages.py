@@ -3,7 +3,8 @@
 The only place that knows both sides: the nodes, the offline engine's recorder and the replay
 use these functions, so every path writes and reads the same message contents.
 
-Conventions (contract.md): header stamps are simulation (sensor) time; frames are ``wheelset``,
+Conventions (docs/interface.md): header stamps are simulation (sensor) time; frames are
+``wheelset``,
 ``bogie``, ``track`` and ``map``; the IMU messages fill the measured axes (yaw rate about z,
 lateral specific force along y) and mark the rest as unmeasured: orientation_covariance[0] = -1
 (no orientation estimate, as sensor_msgs/Imu asks) and a variance of ``UNMEASURED_VARIANCE`` on

@@ -1,4 +1,4 @@
-"""The pipeline's topics, their types and QoS (contract.md), as plain data.
+"""The pipeline's topics, their types and QoS (docs/interface.md), as plain data.
 
 The ROS nodes build rclpy QoS profiles from these tables and the recorder writes them into the
 bag's ``offered_qos_profiles``, so a bag states the QoS its topics were offered with.

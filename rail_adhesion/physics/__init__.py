@@ -1,4 +1,4 @@
-"""physics: the wheel–rail contact, the track and the vehicle (domain.md §2–§6); no ROS.
+"""physics: the wheel–rail contact, the track and the vehicle (docs/physics.md §2–§6); no ROS.
 
 Modules and their main public names:
 

@@ -1,9 +1,11 @@
-"""Wheel–rail creep forces: Polach 2005 law, linear Kalker coefficients and spin (domain.md §2).
+"""Wheel–rail creep forces: Polach 2005 law, linear Kalker coefficients and spin (docs/physics.md
+§2).
 
-Conventions (domain.md §1): creepage is the rigid slip velocity of the wheel relative to the rail
+Conventions (docs/physics.md §1): creepage is the rigid slip velocity of the wheel relative to the
+rail
 divided by V; forces and the yaw moment act from the rail ON THE WHEEL and oppose the creepage
 (linear limit F = −f·s).  Semi-axes are a_e (rolling direction, x) and b_e (lateral, y); the name
-``a`` is reserved for the half contact-point spacing (domain.md §0.3).
+``a`` is reserved for the half contact-point spacing (docs/physics.md §0.3).
 
 All force functions broadcast over every array argument (floats in → numpy floats out) and use no
 Python loops, so they can sit in the simulator's right-hand side.
@@ -55,11 +57,11 @@ _FLOAT_MAX = float(np.finfo(float).max)
 
 
 # --------------------------------------------------------------------------------------------
-# Adhesion presets, domain.md §2.2
+# Adhesion presets, docs/physics.md §2.2
 # --------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class AdhesionPreset:
-    """Polach 2005 curve parameters for one adhesion condition (domain.md §2.1, §2.2).
+    """Polach 2005 curve parameters for one adhesion condition (docs/physics.md §2.1, §2.2).
 
     ``k_a``, ``k_s``: reduction factors in the areas of adhesion and slip; ``mu0``: limiting
     (maximum) friction coefficient; ``a_ratio``: A = μ∞/μ0; ``b_spm``: B [s/m], with the slip
@@ -86,12 +88,12 @@ class AdhesionPreset:
 
     @property
     def kalker_slope_ratio(self) -> float:
-        """Initial creep slope relative to linear Kalker, (k_A + k_S)/2 (domain.md §2.3)."""
+        """Initial creep slope relative to linear Kalker, (k_A + k_S)/2 (docs/physics.md §2.3)."""
         return 0.5 * (self.k_a + self.k_s)
 
 
 PAPER_PRESETS: dict[str, AdhesionPreset] = {
-    # The paper's Table 2 (Charles et al. 2008), domain.md §2.2.
+    # The paper's Table 2 (Charles et al. 2008), docs/physics.md §2.2.
     "dry": AdhesionPreset("paper_dry", k_a=1.00, k_s=1.00, mu0=0.55, a_ratio=0.40, b_spm=0.60),
     "wet": AdhesionPreset("paper_wet", k_a=1.00, k_s=1.00, mu0=0.30, a_ratio=0.40, b_spm=0.20),
     "low": AdhesionPreset("paper_low", k_a=0.60, k_s=0.20, mu0=0.06, a_ratio=0.40, b_spm=0.20),
@@ -100,7 +102,7 @@ PAPER_PRESETS: dict[str, AdhesionPreset] = {
 }
 
 POLACH_2005_PRESETS: dict[str, AdhesionPreset] = {
-    # Polach 2005 recommended sets; μ0 from the Open Rails interpolation (domain.md §2.2).
+    # Polach 2005 recommended sets; μ0 from the Open Rails interpolation (docs/physics.md §2.2).
     "dry": AdhesionPreset("polach2005_dry", k_a=1.00, k_s=0.40, mu0=0.55, a_ratio=0.40,
                           b_spm=0.60),
     "wet": AdhesionPreset("polach2005_wet", k_a=0.30, k_s=0.10, mu0=0.30, a_ratio=0.40,
@@ -123,7 +125,7 @@ def preset_family(name: str) -> dict[str, AdhesionPreset]:
 
 
 def open_rails_preset(mu0: float) -> AdhesionPreset:
-    """Continuous preset family of the older Open Rails ``PolachCalculator`` (domain.md §2.2).
+    """Continuous preset family of the older Open Rails ``PolachCalculator`` (docs/physics.md §2.2).
 
     B = 1.6μ0 − 0.28 (floor 0.2), k_A = 2.8μ0 − 0.54 (floor 0.3), k_S = 1.2μ0 − 0.26 (floor 0.1),
     A = 0.4.  Reproduces the Polach 2005 dry set at μ0 = 0.55 and the wet set at μ0 = 0.30.  No
@@ -164,7 +166,7 @@ def stacked_presets(presets: Mapping[str, AdhesionPreset]) -> StackedPresets:
 
 
 def friction_coefficient(preset: AdhesionPreset, slip_velocity_mps: ArrayLike) -> np.ndarray:
-    """Friction coefficient μ(w) = μ0 [(1 − A) exp(−B w) + A], domain.md §2.1 eq 6.
+    """Friction coefficient μ(w) = μ0 [(1 − A) exp(−B w) + A], docs/physics.md §2.1 eq 6.
 
     ``slip_velocity_mps`` is the slip (creep) velocity magnitude w = V·s [m/s]; its sign is ignored.
     """
@@ -180,12 +182,12 @@ def friction_coefficient(preset: AdhesionPreset, slip_velocity_mps: ArrayLike) -
 
 
 # --------------------------------------------------------------------------------------------
-# Linear Kalker coefficients, domain.md §2.4
+# Linear Kalker coefficients, docs/physics.md §2.4
 # --------------------------------------------------------------------------------------------
 # Abscissa a_e/b_e: 0.1 … 1.0, then 1/0.9 … 1/0.1 (the table's 1.11, 1.25, … are these reciprocals).
 _AB_NODES = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
                      + [1.0 / g for g in (0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1)])
-# Rows ν = 0, 0.25, 0.5 (domain.md §2.4 table; ORVD KALKER_COEFFICIENTS.en.md).
+# Rows ν = 0, 0.25, 0.5 (docs/physics.md §2.4 table; ORVD KALKER_COEFFICIENTS.en.md).
 _C11 = np.array([
     [2.51, 2.59, 2.68, 2.78, 2.88, 2.98, 3.09, 3.19, 3.29, 3.40,
      3.51, 3.65, 3.82, 4.06, 4.37, 4.84, 5.57, 6.96, 10.7],
@@ -226,10 +228,11 @@ _NU_NODES = (0.0, 0.25, 0.5)
 
 def _check_table_domain(ae_over_be: np.ndarray, poisson: np.ndarray) -> None:
     if np.any(~np.isfinite(ae_over_be)) or np.any(ae_over_be < 0.1) or np.any(ae_over_be > 10.0):
-        raise ValueError(f"a_e/b_e must lie in [0.1, 10] (Kalker table, domain.md §2.4); "
+        raise ValueError(f"a_e/b_e must lie in [0.1, 10] (Kalker table, docs/physics.md §2.4); "
                          f"got {ae_over_be}")
     if np.any(~np.isfinite(poisson)) or np.any(poisson < 0.0) or np.any(poisson > 0.5):
-        raise ValueError(f"Poisson's ratio must lie in [0, 0.5] (domain.md §2.4); got {poisson}")
+        raise ValueError("Poisson's ratio must lie in [0, 0.5] (docs/physics.md §2.4); "
+                         f"got {poisson}")
 
 
 def _table_lookup(table: np.ndarray, ae_over_be: np.ndarray, poisson: np.ndarray) -> np.ndarray:
@@ -248,7 +251,7 @@ def _as_output(x: np.ndarray) -> float | np.ndarray:
 
 def kalker_coefficients(ae_over_be: ArrayLike, poisson: ArrayLike
                         ) -> tuple[float | np.ndarray, float | np.ndarray, float | np.ndarray]:
-    """Kalker's linear creep coefficients (C11, C22, C23) from the table of domain.md §2.4.
+    """Kalker's linear creep coefficients (C11, C22, C23) from the table of docs/physics.md §2.4.
 
     ``ae_over_be`` is a_e/b_e (rolling over lateral semi-axis), valid in [0.1, 10]; ``poisson`` ν in
     [0, 0.5].  Interpolation as ORVD: piecewise-linear in a_e/b_e, quadratic Lagrange in ν.  Values
@@ -263,7 +266,8 @@ def kalker_coefficients(ae_over_be: ArrayLike, poisson: ArrayLike
 def kalker_spin_coefficient(ae_over_be: ArrayLike, poisson: ArrayLike) -> float | np.ndarray:
     """Kalker's spin-moment coefficient C33, same interpolation as :func:`kalker_coefficients`.
 
-    Textbook values, [not found -> default: not verified against a primary source] (domain.md §2.4).
+    Textbook values, [not found -> default: not verified against a primary source] (docs/physics.md
+    §2.4).
     """
     ab = np.asarray(ae_over_be, dtype=float)
     nu = np.asarray(poisson, dtype=float)
@@ -278,11 +282,11 @@ def _coefficients_cached(ae_over_be: float, poisson: float) -> tuple[float, floa
 
 
 # --------------------------------------------------------------------------------------------
-# Contact patch, domain.md §2.4, §2.6
+# Contact patch, docs/physics.md §2.4, §2.6
 # --------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class ContactPatch:
-    """Elliptical contact patch and its linear Kalker coefficients (domain.md §2.4, §2.6).
+    """Elliptical contact patch and its linear Kalker coefficients (docs/physics.md §2.4, §2.6).
 
     ``semi_axis_x_m`` = a_e (rolling direction), ``semi_axis_y_m`` = b_e (lateral),
     ``shear_modulus_pa`` = G, ``poisson`` = ν.  Derived at construction:
@@ -331,7 +335,7 @@ class ContactPatch:
             object.__setattr__(self, key, value)
 
     def scaled(self, load_ratio: float) -> ContactPatch:
-        """Patch under a load N = load_ratio·N_ref: Hertz a_e, b_e ∝ N^(1/3) (domain.md §2.6).
+        """Patch under a load N = load_ratio·N_ref: Hertz a_e, b_e ∝ N^(1/3) (docs/physics.md §2.6).
 
         Hence f11, f22 ∝ N^(2/3), f23 ∝ N, f33 ∝ N^(4/3); a_e/b_e and the C's are unchanged.
         """
@@ -350,7 +354,7 @@ class ContactPatch:
 
 
 # --------------------------------------------------------------------------------------------
-# Polach 2005, domain.md §2.1
+# Polach 2005, docs/physics.md §2.1
 # --------------------------------------------------------------------------------------------
 def _direction(creepage_x: ArrayLike, creepage_y: ArrayLike):
     """Total creepage s (eq 3) and unit vector (s_x/s, s_y/s); (0, 0) at s = 0, never 0/0."""
@@ -370,7 +374,7 @@ def _polach_magnitude(s, u_x, u_y, normal_load_n, speed_mps, preset, patch):
     q_mu = q * mu
     eps = np.minimum(patch._eps_factor * c_jj * s_c / (q_mu + (q_mu == 0.0)), _EPS_CAP)
     x_a = preset.k_a * eps
-    # Corrected eq 1 (squared denominator, domain.md §0.3, §2.1).
+    # Corrected eq 1 (squared denominator, docs/physics.md §0.3, §2.1).
     g = x_a / (1.0 + x_a * x_a) + np.arctan(preset.k_s * eps)
     return (2.0 / math.pi) * q_mu * g, mu, q
 
@@ -378,7 +382,7 @@ def _polach_magnitude(s, u_x, u_y, normal_load_n, speed_mps, preset, patch):
 def polach_force(creepage_x: ArrayLike, creepage_y: ArrayLike, normal_load_n: ArrayLike,
                  speed_mps: ArrayLike, preset: AdhesionPreset, patch: ContactPatch
                  ) -> tuple[np.ndarray, np.ndarray]:
-    """Polach 2005 creep forces on the wheel, corrected form of domain.md §2.1 (eqs 1–6).
+    """Polach 2005 creep forces on the wheel, corrected form of docs/physics.md §2.1 (eqs 1–6).
 
     F = (2Qμ/π)[k_A ε/(1 + (k_A ε)²) + arctan(k_S ε)],  ε = π G a_e b_e c_jj s/(4 Q μ),
     c_jj = sqrt((c11 s_x/s)² + (c22 s_y/s)²),  μ = μ(w) (eq 6) with w = |V| s,
@@ -395,7 +399,7 @@ def polach_force(creepage_x: ArrayLike, creepage_y: ArrayLike, normal_load_n: Ar
 
 
 def _polach_1999(creepage_x, creepage_y, spin_per_m, normal_load_n, speed_mps, preset, patch):
-    """Polach 1999 spin method with the Polach 2005 curve (domain.md §2.5).
+    """Polach 1999 spin method with the Polach 2005 curve (docs/physics.md §2.5).
 
     s_yC = s_y + φ_s a_e if |s_y + φ_s a_e| > |s_y| else s_y (the rule as usually quoted; see the
     §2.5 branch note), s_C = sqrt(s_x² + s_yC²), ε = π G a_e b_e c_jj s_C/(4Qμ) with c_jj from the
@@ -468,7 +472,7 @@ def wheel_creep_forces(creepage_x: ArrayLike, creepage_y: ArrayLike, spin_per_m:
                        patch: ContactPatch, spin_method: str = "linear",
                        limit_to_friction: bool = False
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Creep forces and yaw moment on one wheel, Polach 2005 plus spin (domain.md §2.1, §2.5).
+    """Creep forces and yaw moment on one wheel, Polach 2005 plus spin (docs/physics.md §2.1, §2.5).
 
     ``spin_method``:
 

@@ -1,6 +1,8 @@
-"""Wheel–rail creepages of a wheelset on curved track (domain §3.2, eqs 7–12 corrected; §3.3).
+"""Wheel–rail creepages of a wheelset on curved track (docs/physics.md §3.2, eqs 7–12 corrected;
+§3.3).
 
-Conventions (domain §1): track frame x forward, y left, z up; curvature κ > 0 for a right-hand
+Conventions (docs/physics.md §1): track frame x forward, y left, z up; curvature κ > 0 for a
+right-hand
 curve; yaw ψ and lateral displacement y relative to the design track frame; left contact at
 y = +a, right at y = −a.  Creepage = rigid slip velocity of the wheel over the rail at the
 contact divided by V.

@@ -1,4 +1,4 @@
-"""Force–creepage curves of the contact law for the adhesion conditions (domain.md §2.1–§2.3).
+"""Force–creepage curves of the contact law for the adhesion conditions (docs/physics.md §2.1–§2.3).
 
 Pure longitudinal creepage s_x = s, s_y = 0: the curve is the Polach 2005 force magnitude |F_x(s)|
 (corrected eq 1 with μ(w), w = V s, eq 6).  Output files: ``creep_curves.csv`` and
@@ -51,7 +51,8 @@ def creep_curve_table(conditions: Iterable[str], creepages: ArrayLike, load_n: f
     """Rows (condition, creepage, force_n, force_over_load) for pure longitudinal creepage.
 
     One row per (condition, creepage), conditions in the given order.  ``force_n`` is the force
-    magnitude |F_x| of :func:`rail_adhesion.physics.contact.polach_force` (domain.md §2.1) at wheel
+    magnitude |F_x| of :func:`rail_adhesion.physics.contact.polach_force` (docs/physics.md §2.1) at
+    wheel
     load
     ``load_n`` = Q and speed V; ``force_over_load`` = force_n / Q.  Conditions not in the preset
     ``family`` (``"paper"`` or ``"polach2005"``, §2.2) raise ValueError.

@@ -1,4 +1,4 @@
-"""Wheel–rail contact geometry r(y), δ(y), φ(y) (domain.md §2.7).
+"""Wheel–rail contact geometry r(y), δ(y), φ(y) (docs/physics.md §2.7).
 
 Two profile models share one interface, ``evaluate(y_rel_m) -> ContactGeometry``:
 

@@ -1,6 +1,6 @@
 """Track geometry along the chainage: curvature, cant, position, irregularity, adhesion (§5).
 
-Conventions (domain.md §1): signed curvature κ > 0 for a right-hand curve (track turns toward
+Conventions (docs/physics.md §1): signed curvature κ > 0 for a right-hand curve (track turns toward
 −y, left rail high); signed cant θ_c > 0 with the left rail raised, sign θ_c = sign κ on designed
 track. Every evaluation method accepts a float or an array of chainages x [m] and returns the
 same shape; chainage outside [0, length_m] is clamped to the track ends.

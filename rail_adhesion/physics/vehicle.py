@@ -1,4 +1,4 @@
-"""Vehicle and sensor-noise parameters: load, validate, document (domain.md §6).
+"""Vehicle and sensor-noise parameters: load, validate, document (docs/physics.md §6).
 
 The paper's parameters are not published (§6.1); the packaged ``config/vehicle.yaml`` holds the
 §6.3 defaults, built on the public set of §6.2, every value with unit and provenance. Loading is

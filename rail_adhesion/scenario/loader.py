@@ -1,4 +1,4 @@
-"""The scenario file: schema, validation, loading (contract.md "Scenario file").
+"""The scenario file: schema, validation, loading (docs/interface.md "Scenario file").
 
 Everything is checked before anything runs; a bad file raises :class:`ScenarioError` with one
 line naming the file and the dotted key, e.g.
@@ -12,7 +12,7 @@ A curve's ``cant_mm`` defaults to 0. Irregularity with ``kind: psd`` also accept
 ``wavelength_min_m`` / ``wavelength_max_m`` (band, default 1–200 m, §5.3).
 
 Paths (``vehicle``, ``sensors.noise_file``) are tried relative to the scenario file, then to the
-package share root (so contract.md's ``config/vehicle.yaml`` works), then to the config
+package share root (so docs/interface.md's ``config/vehicle.yaml`` works), then to the config
 directory. A bad vehicle file raises :class:`ConfigError` naming that file and key. The
 irregularity is seeded from ``seed`` (its own stream, independent of the sensor noise).
 """

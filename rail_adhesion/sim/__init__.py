@@ -1,4 +1,5 @@
-"""sim: the truth simulator (domain.md §4, §7.3) — the one source of ground truth, imported by
+"""sim: the truth simulator (docs/physics.md §4, docs/estimator.md §7.3) — the one source of ground
+truth, imported by
 neither estimation nor detection.
 
 - ``dynamics``: ``Simulator``, ``WheelsetDynamics``, ``TruthRecord``, ``TruthSample``,

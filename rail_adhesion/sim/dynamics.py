@@ -1,4 +1,4 @@
-"""Wheelset + yaw-fixed suspended mass on curved track: truth simulator (domain §4).
+"""Wheelset + yaw-fixed suspended mass on curved track: truth simulator (docs/physics.md §4).
 
 * :class:`WheelsetDynamics` – the §4.2 nonlinear model as an ODE right-hand side
   (``derivatives(t, x)``) and its contact state (``contact(t, x)``); reference path, used by

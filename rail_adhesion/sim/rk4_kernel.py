@@ -1,4 +1,5 @@
-"""Compiled hot loop of the production simulator: RK4 over a chunk of samples (domain §4.2).
+"""Compiled hot loop of the production simulator: RK4 over a chunk of samples (docs/physics.md
+§4.2).
 
 The production configuration — conical profile, fixed normal loads (no load transfer), Polach
 2005 law (§2.1, squared denominator) with linear spin (§2.5) or none, no friction limiting —

@@ -1,4 +1,4 @@
-"""What the body-mounted sensors see (domain §7.3 "Sensor models"), plus seeded noise.
+"""What the body-mounted sensors see (docs/estimator.md §7.3 "Sensor models"), plus seeded noise.
 
 Ideal readings from the truth (§7.3, z1–z5 and odometry)::
 

@@ -1,7 +1,7 @@
 # Recorded as bags/low_patch: a left-hand curve (R = 800 m, cant 100 mm) near its balancing
 # speed (22.9 m/s) with a 60 m Low-adhesion patch ("leaves on the line") in the curve body and a
 # 40 m Very Low patch on the exit straight. Near balance Low stays in creep-only curving
-# (domain.md §4.4), so the patch shows in the creep forces rather than as flange contact.
+# (docs/physics.md §4.4), so the patch shows in the creep forces rather than as flange contact.
 name: low_patch
 seed: 22
 speed_mps: 23.0
