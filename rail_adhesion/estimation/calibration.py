@@ -97,6 +97,7 @@ class OffsetCalibrator:
         self.zones_lo = np.ascontiguousarray(self.zones[:, 0], dtype=np.float64)
         self.zones_hi = np.ascontiguousarray(self.zones[:, 1], dtype=np.float64)
         self.decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
+        self.max_gap_s = float(config.max_gap_s)
         self.index = {name: i for i, name in enumerate(self.sensors)}  # sensor → state index
         from rail_adhesion.estimation import (  # deferred: numba
             stamp_kernel,  # numba: imported with the first calibrator
@@ -134,7 +135,7 @@ class OffsetCalibrator:
         if in_zone is None:
             in_zone = self.in_zone(chainage_m)
         return self._kernel.auto_zero(i, float(z), float(t_s), float(speed_mps), bool(in_zone),
-                                      float(self.config.max_gap_s), self.decay_per_m,
+                                      self.max_gap_s, self.decay_per_m,
                                       self._sum, self._weight, self._length, self._last_t,
                                       self._offsets)
 

@@ -242,10 +242,14 @@ class CreepForceEstimator:
                                       np.zeros(nu), 0)
         self._kk = kk
         self._out = (np.empty(2 * nb), np.empty(2 * nb), np.empty(2 * nb, dtype=np.bool_))
+        self._compiled = None
         if cfg.backend == "filterpy":
             from rail_adhesion.estimation import filter as reference  # deferred: filterpy ≈ 2.2 s
 
             return reference.ReferenceFilter(n, settings, blocks)
+        from rail_adhesion.estimation.compiled_stamp import CompiledStamp  # deferred: numba
+
+        self._compiled = CompiledStamp(self)
         return kk.FastFilter(n, settings, blocks)
 
     def _make_response_bank(self, vehicle) -> ResponseBank | None:
@@ -307,11 +311,12 @@ class CreepForceEstimator:
         if rates:
             d = self.discrete(1.0 / max(rates))
             kk, f = self._kk, self.filter
-            if isinstance(f, kk.FastFilter):  # load the compiled step, on a scratch copy
+            if self._compiled is not None:  # load the compiled steps, on scratch copies
+                step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1)
                 scratch = kk.FastFilter(self._n, f.gate, f.blocks)
                 scratch.install(f.x, f.p)
-                step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1)
                 scratch.stamp(step, self._readings([0], [0.0], -1, 0.0))
+                self._compiled.warm(step, TrackInputs.straight(speed_mps))
         if self.response_bank is not None and speed_mps > 1.0:
             self.response_bank.prepare(speed_mps)
 
@@ -356,11 +361,23 @@ class CreepForceEstimator:
         steps, d = self.discretisation.steps(dt_s)
         return self._kk.Predict(d.phi, d.gamma, d.qd, self._effective(inputs).vector(), steps)
 
-    def _stamp(self, step, due: bool, inputs: TrackInputs, names: Sequence[str],
+    def _pseudo(self, due: bool, inputs: TrackInputs) -> tuple[int, float]:
+        """The pseudo-measurement's (block row, reading z − D u) when ``due``, else (−1, 0); a
+        non-finite reading is counted and not applied."""
+        if not due:
+            return -1, 0.0
+        z_pseudo = self.model.pseudo_lateral_m(inputs.curvature_per_m)
+        if not math.isfinite(z_pseudo):
+            self.nonfinite_readings += 1
+            return -1, 0.0
+        _, cos_cant, d_row = self._block["lateral_pseudo"]
+        return self._pseudo_row, float(_minus_d_u(z_pseudo, cos_cant, d_row, inputs))
+
+    def _stamp(self, step, pseudo: tuple[int, float], inputs: TrackInputs, names: Sequence[str],
                zs: Sequence[float]) -> list[tuple[float, float, int]]:
-        """One stamp through the filter: the predict ``step``, the pseudo-measurement when
-        ``due``, then the readings z − D u in order. Returns (ν, NIS, dof) per reading (0, 0, 0
-        for a non-finite one, which is counted and not applied)."""
+        """One stamp through the filter: the predict ``step``, the pseudo-measurement
+        (:meth:`_pseudo`), then the readings z − D u in order. Returns (ν, NIS, dof) per reading
+        (0, 0, 0 for a non-finite one, which is counted and not applied)."""
         block, index = self._block, self._index
         rows, z_eff, finite = [], [], []
         for name, z in zip(names, zs, strict=True):
@@ -375,16 +392,7 @@ class CreepForceEstimator:
                 z_eff.append(_minus_d_u(z, blk[1], blk[2], inputs))
             else:
                 self.nonfinite_readings += 1
-        pseudo_row, z_pseudo = -1, 0.0
-        if due:
-            z_pseudo = self.model.pseudo_lateral_m(inputs.curvature_per_m)
-            if math.isfinite(z_pseudo):
-                pseudo_row = self._pseudo_row
-                _, cos_cant, d_row = block["lateral_pseudo"]
-                z_pseudo = _minus_d_u(z_pseudo, cos_cant, d_row, inputs)
-            else:
-                self.nonfinite_readings += 1
-        readings = self._readings(rows, z_eff, pseudo_row, z_pseudo)
+        readings = self._readings(rows, z_eff, *pseudo)
         self.filter.stamp(step, readings)
         applied = [(nu, nis, int(ok)) for nu, nis, ok in zip(
             readings.nu.tolist(), readings.nis.tolist(), readings.applied.tolist(), strict=True)]
@@ -396,7 +404,7 @@ class CreepForceEstimator:
     def predict(self, dt_s: float, inputs: TrackInputs) -> None:
         """Propagate over Δt with inputs held (ZOH): x̃ ← Φ̃x̃ + Γ̃u, P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d.
         Gaps longer than ``max_predict_step_s`` are split (same inputs)."""
-        self._stamp(self._predict_step(dt_s, inputs), False, inputs, (), ())
+        self._stamp(self._predict_step(dt_s, inputs), (-1, 0.0), inputs, (), ())
 
     def update(self, sensor: str, z: float | None, inputs: TrackInputs,
                t_s: float = math.nan, chainage_m: float = math.nan) -> CreepForceEstimate:
@@ -410,7 +418,7 @@ class CreepForceEstimator:
             z = self.model.pseudo_lateral_m(inputs_eff.curvature_per_m)
         elif z is None:
             raise ValueError(f"{sensor}: a reading is required")
-        ((nu, nis, dof),) = self._stamp(self._no_predict, False, inputs_eff, (sensor,),
+        ((nu, nis, dof),) = self._stamp(self._no_predict, (-1, 0.0), inputs_eff, (sensor,),
                                         (float(z),))
         return self._output(sensor, np.array([nu]), nis, dof, inputs_eff, t_s, chainage_m)
 
@@ -487,7 +495,8 @@ class CreepForceEstimator:
         return self._process(messages, t_s, chainage_m, speed_mps, accel_mps2, True)
 
     def _process(self, messages, t_s, chainage_m, speed_mps, accel_mps2, bank: bool):
-        if not all(math.isfinite(float(v)) for v in (t_s, chainage_m, speed_mps, accel_mps2)):
+        if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)
+                and math.isfinite(accel_mps2)):
             self.nonfinite_readings += 1
             return None
         schedule = self._schedule(t_s, chainage_m, speed_mps, accel_mps2)
@@ -495,6 +504,10 @@ class CreepForceEstimator:
             return None
         now, mid, dt_s, due = schedule
         inputs_eff = self._effective(now)
+        step, pseudo = self._predict_step(dt_s, mid), self._pseudo(due, inputs_eff)
+        if self._compiled is not None:  # the fast backend: one compiled call
+            return self._compiled.run(messages, t_s, chainage_m, speed_mps, inputs_eff, step,
+                                      pseudo, bank)
         # offset-corrected readings, in order (the auto-zero depends on the readings only)
         cal = self.calibration
         zone = cal.in_zone(chainage_m)
@@ -507,7 +520,7 @@ class CreepForceEstimator:
                     z = cal.correct(name, z, t_s, chainage_m, speed_mps, zone)
                 names.append(name)
                 zs.append(z)
-        results = self._stamp(self._predict_step(dt_s, mid), due, inputs_eff, names, zs)
+        results = self._stamp(step, pseudo, inputs_eff, names, zs)
         last = next((m for m in reversed(messages) if m), None)
         if last is None:
             return None

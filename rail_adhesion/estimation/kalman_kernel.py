@@ -26,7 +26,7 @@ import numpy as np
 
 __all__ = ["TALLY", "Blocks", "FastFilter", "FilterState", "Gate", "Predict", "Readings",
            "RunInputs", "RunOutputs", "State", "Work", "book_applied", "book_refused",
-           "filter_stamp", "new_tally", "run_stamps"]
+           "filter_stamp", "gate_arrays", "new_tally", "records", "run_stamps"]
 
 #: the health counters (one record): applied updates, refused updates, divergence resets, PSD
 #: repairs, updates and clipped-NIS sum of the current divergence window, a reset not yet
@@ -116,6 +116,27 @@ class Work(NamedTuple):
 
 def new_work(n: int) -> Work:
     return Work(np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
+
+
+def gate_arrays(gate: Gate) -> tuple[np.ndarray, np.ndarray]:
+    """The scalar :class:`Gate` settings as (int64, float64) arrays, for :func:`records`."""
+    ints = np.array([gate.fy, gate.mz, gate.gate_on, gate.max_consecutive, gate.window,
+                     gate.check_interval, gate.steady], dtype=np.int64)
+    return ints, np.array([gate.threshold, gate.ratio], dtype=np.float64)
+
+
+@numba.njit(cache=True, nogil=True)
+def records(x, p, tally, consecutive, released, p_reset, var_limit, gate_ints, gate_floats,
+            c, r, gain, s, xp, tmp, ph, x_new):
+    """The :class:`State`, :class:`Gate`, :class:`Blocks` and :class:`Work` records of a filter
+    from its arrays (:meth:`FastFilter.arrays`). A compiled caller per stamp takes plain
+    arrays: the dispatcher types a record argument field by field on every call, which costs
+    more than the stamp's arithmetic."""
+    gate = Gate(p_reset, var_limit, gate_ints[0], gate_ints[1], gate_ints[2] != 0,
+                gate_floats[0], gate_ints[3], gate_ints[4], gate_floats[1], gate_ints[5],
+                gate_ints[6] != 0)
+    return (State(x, p, tally, consecutive, released), gate, Blocks(c, r, gain, s),
+            Work(xp, tmp, ph, x_new))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -434,6 +455,18 @@ class FilterState:
 
 class FastFilter(FilterState):
     """The compiled filter: each stamp is one :func:`filter_stamp` call."""
+
+    def __init__(self, n: int, gate: Gate, blocks: Blocks) -> None:
+        super().__init__(n, gate, blocks)
+        self._gate_arrays = gate_arrays(gate)
+
+    def arrays(self) -> tuple:
+        """The filter's State, Gate, Blocks and Work as plain arrays, in :func:`records`'
+        order (the state's arrays as they are now: :meth:`install` and :meth:`clear` replace
+        them)."""
+        g, b = self.gate, self.blocks
+        return (self.x, self.p, self.tally, self.consecutive, self.released, g.p_reset,
+                g.var_limit, *self._gate_arrays, b.c, b.r, b.gain, b.s, *self.work)
 
     def stamp(self, step: Predict, readings: Readings) -> None:
         filter_stamp(self.state(), self.gate, self.blocks, step, readings, self.work)

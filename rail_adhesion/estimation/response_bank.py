@@ -384,6 +384,17 @@ class ResponseBank:
         # the fused product, x in place (stamp_kernel.bank_step)
         self._step(h.fused, self._x, np.array(u), np.array(readings, dtype=np.float64),
                    h.n_hyp, h.m, h.log_det, self._ll, self._q)
+        return self.outputs(t_s)
+
+    @property
+    def step_arrays(self) -> tuple[NDArray, NDArray]:
+        """Where a step writes its log-likelihood and NIS per hypothesis (``stamp_kernel.
+        bank_step``; :meth:`outputs` reads them)."""
+        return self._ll, self._q
+
+    def outputs(self, t_s: float) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+        """After a step at t_s (:meth:`stepping`): the step recorded (:meth:`stepped`), and its
+        (log-likelihood, NIS) per condition, or None while settling."""
         if not self.stepped(t_s):
             return None
         ll, q = self._ll.tolist(), self._q.tolist()

@@ -1,9 +1,17 @@
-"""Compiled per-sample pieces of the auto-zero and of the response bank.
+"""Compiled per-sample pieces of the auto-zero and of the response bank, and a whole stamp.
 
 :func:`in_zone` and :func:`auto_zero` are the straight-track auto-zero of one reading
 (:class:`rail_adhesion.estimation.calibration.OffsetCalibrator`), :func:`bank_step` one sample of
-the response bank (:class:`rail_adhesion.estimation.response_bank.ResponseBank`); called once per
-reading and per stamp, where numpy's per-call overhead would dominate.
+the response bank (:class:`rail_adhesion.estimation.response_bank.ResponseBank`).
+
+:func:`stamp` is one time stamp of the estimator's fast backend as one call: the auto-zero of
+each reading, z − D u, the filter's step (:func:`rail_adhesion.estimation.kalman_kernel.
+filter_stamp`, the one compiled filter arithmetic, which the offline batch loops too), the
+response bank's step and the numbers of the estimate, in a preallocated array (``OUT_*``).
+The estimator converts a stamp's messages to arrays and builds the estimate from the numbers
+(``CreepForceEstimator._process``). Its arguments are plain arrays and numbers: the
+dispatcher types a record argument field by field on every call, which would cost more than
+the stamp itself.
 """
 
 from __future__ import annotations
@@ -13,7 +21,29 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["auto_zero", "bank_step", "in_zone"]
+from rail_adhesion.estimation.kalman_kernel import Predict, Readings, filter_stamp, records
+
+__all__ = ["auto_zero", "bank_step", "in_zone", "stamp"]
+
+#: rows of a stamp's ``layout`` (int64, (4, m), one column per reading in stamp order): the
+#: filter's block row, the calibrator's index (−1: not auto-zeroed), the D term of z − D u
+#: (D_NONE, D_GYRO: the gyro's −cos θ_c Vκ, D_ROW: the constant row ``d_rows[j]``), the column
+#: of the reading among the response bank's blocks (−1: none)
+L_ROW, L_ZEROED, L_D, L_BANK = range(4)
+D_NONE, D_GYRO, D_ROW = range(3)
+
+#: a stamp's output numbers: the public state (8) and its variances (8), the force covariance
+#: (2 × 2 row-major), the force rates (2), the counters (repairs, rejected, resets, whether a
+#: reset is reported), the non-finite readings of the stamp, the last message's NIS sum and
+#: applied count, the bank's step (1 stepped, −1 refused on a non-finite reading, 0 none), then
+#: per reading (m each) the innovations and the auto-zeroed readings
+OUT_STATE, OUT_VAR, OUT_FORCE_COV, OUT_RATE, OUT_COUNTS = 0, 8, 16, 20, 22
+OUT_NONFINITE, OUT_NIS, OUT_DOF, OUT_BANK, OUT_READINGS = 26, 27, 28, 29, 30
+
+
+def out_size(m: int) -> int:
+    """Length of :func:`stamp`'s output array for ``m`` readings."""
+    return OUT_READINGS + 2 * m
 
 
 @numba.njit(cache=True, nogil=True)
@@ -91,3 +121,108 @@ def bank_step(fused, x, u, z, n_hyp, m, log_det, ll_out, q_out):
             q += acc * acc
         q_out[h] = q
         ll_out[h] = -0.5 * (q + log_det[h])
+
+
+@numba.njit(cache=True, nogil=True)
+def _minus_d_u(z, kind, d_row, now):
+    """z − D(θ_c) u of one block (``now``: a_nc, Vκ, d(Vκ)/dt, κ, θ_c), as
+    ``estimator._minus_d_u`` writes it."""
+    if kind == D_GYRO:
+        return z - (-math.cos(now[4])) * now[1]
+    if kind == D_ROW:
+        return z - (d_row[0] * now[0] + d_row[1] * now[1] + d_row[2] * now[2])
+    return z
+
+
+@numba.njit(cache=True, nogil=True)
+def _bank(fused, bank_x, log_det, ll, q, layout, corrected, now):
+    """The response bank's step on the stamp's auto-zeroed readings (``ResponseBank.update``
+    once it is stepping): 1, or −1 without a step if a reading is not finite."""
+    m = 0
+    for j in range(layout.shape[1]):
+        m += 1 if layout[L_BANK, j] >= 0 else 0
+    z = np.empty(m)
+    for j in range(layout.shape[1]):
+        col = layout[L_BANK, j]
+        if col >= 0:
+            if not math.isfinite(corrected[j]):
+                return -1.0
+            z[col] = corrected[j]
+    u = np.array([now[0], now[1], now[2], math.cos(now[4]) * now[1]])
+    bank_step(fused, bank_x, u, z, log_det.size, m, log_det, ll, q)
+    return 1.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _output(st, fy, mz, scales, force_scale_sq, rate_rows, out):
+    """The state, variances, force covariance, force rates and counters of the estimate
+    (``CreepForceEstimator._output``); the reported reset is taken."""
+    x, p = st.x, st.p
+    for i in range(OUT_VAR - OUT_STATE):
+        out[OUT_STATE + i] = x[i] * scales[i]
+        out[OUT_VAR + i] = p[i, i] * (scales[i] * scales[i])
+    for i in range(2):
+        for j in range(2):
+            out[OUT_FORCE_COV + 2 * i + j] = p[fy + i, fy + j] * force_scale_sq[i, j]
+    for k in range(2):
+        ri = rate_rows[k]
+        out[OUT_RATE + k] = x[ri] * scales[ri] if ri >= 0 else 0.0
+    t = st.tally[0]
+    out[OUT_COUNTS] = t.repairs
+    out[OUT_COUNTS + 1] = t.rejected
+    out[OUT_COUNTS + 2] = t.resets
+    out[OUT_COUNTS + 3] = 1.0 if t.reset_pending else 0.0
+    t.reset_pending = False
+
+
+@numba.njit(cache=True, nogil=True)
+def stamp(x, p, tally, consecutive, released, p_reset, var_limit, gate_ints, gate_floats, c, r,
+          gain, s, xp, tmp, ph, x_new, phi, gamma, qd, u_mid, steps, layout, d_rows, last,
+          zones_lo, zones_hi, zone_hint, cal, max_gap_s, decay_per_m, z, now, t_s, chainage_m,
+          speed_mps, pseudo_row, z_pseudo, bank_on, fused, bank_x, log_det, ll, q, scales,
+          force_scale_sq, rate_rows, rows, z_eff, nu, nis, applied, out):
+    """One stamp (module docstring): the filter's arrays (:func:`~rail_adhesion.estimation.
+    kalman_kernel.records`), the predict (Φ̃, Γ̃, Q̃_d, mid inputs, steps), the stamp's
+    ``layout`` and D rows (``L_*``; the ``last`` readings are the last message's), the
+    calibrator's zones, hint and table (rows: sum, weight, length, last time, offset), the raw
+    readings ``z`` at ``t_s``, ``chainage_m``, ``speed_mps`` with the effective inputs ``now``,
+    the pseudo-reading (row −1: not due), the bank's fused model, state and output arrays when
+    ``bank_on``; the output's scales; scratch arrays of the filter's readings (m each). A
+    non-finite reading is neither auto-zeroed nor applied (innovation 0)."""
+    st, gate, blocks, work = records(x, p, tally, consecutive, released, p_reset, var_limit,
+                                     gate_ints, gate_floats, c, r, gain, s, xp, tmp, ph, x_new)
+    m = z.size
+    innovation = out[OUT_READINGS:OUT_READINGS + m]
+    corrected = out[OUT_READINGS + m:OUT_READINGS + 2 * m]
+    zone = in_zone(zones_lo, zones_hi, zone_hint, chainage_m)
+    k = 0
+    for j in range(m):
+        zj = z[j]
+        if math.isfinite(zj):
+            i = layout[L_ZEROED, j]
+            if i >= 0:
+                zj = auto_zero(i, zj, t_s, speed_mps, zone, max_gap_s, decay_per_m, cal[0],
+                               cal[1], cal[2], cal[3], cal[4])
+            rows[k] = layout[L_ROW, j]
+            z_eff[k] = _minus_d_u(zj, layout[L_D, j], d_rows[j], now)
+            k += 1
+        corrected[j] = zj
+    readings = Readings(rows[:k], z_eff[:k], pseudo_row, z_pseudo, nu[:k], nis[:k],
+                        applied[:k])
+    filter_stamp(st, gate, blocks, Predict(phi, gamma, qd, u_mid, steps), readings, work)
+    out[OUT_NONFINITE] = m - k
+    total, dof, k = 0.0, 0, 0
+    for j in range(m):
+        if math.isfinite(z[j]):
+            innovation[j] = nu[k]
+            if j >= m - last:
+                total += nis[k]
+                dof += 1 if applied[k] else 0
+            k += 1
+        else:
+            innovation[j] = 0.0
+    out[OUT_NIS] = total
+    out[OUT_DOF] = dof
+    _output(st, gate.fy, gate.mz, scales, force_scale_sq, rate_rows, out)
+    out[OUT_BANK] = (_bank(fused, bank_x, log_det, ll, q, layout, corrected, now) if bank_on
+                     else 0.0)

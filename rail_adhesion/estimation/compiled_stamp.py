@@ -1,0 +1,182 @@
+"""The estimator's stamp on the fast backend: one compiled call per time stamp.
+
+:class:`CompiledStamp` turns one stamp's messages into arrays — the readings in message order
+and a :class:`StampLayout` of what each is (filter row, auto-zero index, D term, response-bank
+column), made once per set of blocks — runs :func:`rail_adhesion.estimation.stamp_kernel.stamp`
+(auto-zero, z − D u, the filter's step, the response bank's step, the estimate's numbers) and
+builds the :class:`~rail_adhesion.estimation.records.CreepForceEstimate` from the numbers
+(:func:`~rail_adhesion.estimation.records.make_estimate`). The clock, the track inputs and the
+pseudo-reading stay with :class:`~rail_adhesion.estimation.estimator.CreepForceEstimator`,
+which calls :meth:`CompiledStamp.run` from ``_process``; the reference backend (filterpy) runs
+the same stamp through the estimator's Python path.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from rail_adhesion.estimation import stamp_kernel as sk
+from rail_adhesion.estimation.model import N_STATE, PSI, PSID, YD, Y, creepages
+from rail_adhesion.estimation.records import CreepForceEstimate, Health, TrackInputs, make_estimate
+from rail_adhesion.estimation.response_bank import BANK_SENSORS
+
+__all__ = ["CompiledStamp", "StampLayout"]
+
+_MAX_LAYOUTS = 64  # distinct message shapes kept (a stream has a handful)
+
+
+class StampLayout(NamedTuple):
+    """What the readings of one message shape are: their names in order, the estimate's
+    ``sensor`` (the last non-empty message's names joined, None without any reading) and
+    that message's reading count, whether the readings are exactly the response bank's blocks;
+    the kernel's ``layout`` and D rows, its scratch arrays and output array."""
+
+    names: tuple[str, ...]
+    sensor: str | None
+    last: int
+    bank: bool
+    layout: np.ndarray
+    d_rows: np.ndarray
+    scratch: tuple
+    out: np.ndarray
+
+
+class CompiledStamp:
+    """The compiled stamp of one :class:`~rail_adhesion.estimation.estimator.
+    CreepForceEstimator` (``backend: numpy``)."""
+
+    def __init__(self, est) -> None:
+        if sk.OUT_VAR - sk.OUT_STATE != N_STATE:
+            raise ValueError("stamp_kernel's output holds the public state of N_STATE")
+        self.est = est
+        self._layouts: dict[tuple, StampLayout] = {}
+        self._rate_rows = np.array([-1 if i is None else i for i in est._out_rate],
+                                   dtype=np.int64)
+        self._scales = np.ascontiguousarray(est._scales, dtype=np.float64)
+        self._force_scale_sq = np.ascontiguousarray(est._force_scale_sq, dtype=np.float64)
+        self._no_bank = (np.zeros((1, 1)), np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
+
+    def layout(self, messages: Sequence[Mapping[str, float]]) -> StampLayout:
+        """The :class:`StampLayout` of a stamp's messages (cached by their names)."""
+        key = tuple(tuple(m) for m in messages)
+        lay = self._layouts.get(key)
+        if lay is None:
+            if len(self._layouts) >= _MAX_LAYOUTS:
+                self._layouts.pop(next(iter(self._layouts)))
+            lay = self._layouts[key] = self._new_layout(key)
+        return lay
+
+    def _new_layout(self, key: tuple) -> StampLayout:
+        est = self.est
+        names = tuple(name for message in key for name in message)
+        for name in names:
+            if name not in est._block:
+                raise KeyError(f"sensor {name!r} is not enabled "
+                               f"(enabled: {', '.join(est.sensors)})")
+        last = next((m for m in reversed(key) if m), None)
+        bank = len(set(names)) == len(names) and set(BANK_SENSORS) <= set(names)
+        zeroed = est.calibration.index
+        layout = np.array([
+            [est._index[s] for s in names], [zeroed.get(s, -1) for s in names],
+            [sk.D_GYRO if est._block[s][1] else (sk.D_ROW if est._block[s][2] else sk.D_NONE)
+             for s in names],
+            [BANK_SENSORS.index(s) if bank and s in BANK_SENSORS else -1 for s in names]],
+            dtype=np.int64).reshape(4, len(names))
+        d_rows = np.array([est._block[s][2] or (0.0, 0.0, 0.0) for s in names],
+                          dtype=np.float64).reshape(len(names), 3)
+        m = len(names)
+        scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m),
+                   np.empty(m, dtype=np.bool_))
+        return StampLayout(names, "+".join(last) if last else None, len(last or ()), bank,
+                           layout, d_rows, scratch, np.empty(sk.out_size(m)))
+
+    def _kernel(self, filt, table, hint, lay: StampLayout, z, inputs: TrackInputs, step,
+                pseudo: tuple[int, float], t_s: float, chainage_m: float, speed_mps: float,
+                stepping) -> None:
+        """One call of :func:`~rail_adhesion.estimation.stamp_kernel.stamp`."""
+        cal = self.est.calibration
+        if stepping is not None:
+            bank = self.est.response_bank
+            fused, bank_x, log_det = stepping.fused, bank.state, stepping.log_det
+            ll, q = bank.step_arrays
+        else:
+            fused, bank_x, log_det, ll, q = self._no_bank
+        sk.stamp(*filt.arrays(), step.phi, step.gamma, step.qd, step.u, step.steps, lay.layout,
+                 lay.d_rows, lay.last, cal.zones_lo, cal.zones_hi, hint, table,
+                 cal.max_gap_s, cal.decay_per_m, z, np.array(inputs[:5]), t_s, chainage_m,
+                 speed_mps, pseudo[0], pseudo[1], stepping is not None, fused, bank_x, log_det,
+                 ll, q, self._scales, self._force_scale_sq, self._rate_rows, *lay.scratch,
+                 lay.out)
+
+    def warm(self, step, inputs: TrackInputs) -> None:
+        """Load the compiled stamp, on scratch copies of the filter and the auto-zero (the
+        state is not changed)."""
+        est = self.est
+        f = est.filter
+        scratch = type(f)(f.x.size, f.gate, f.blocks)
+        scratch.install(f.x, f.p)
+        cal = est.calibration
+        names = [s for s in est.sensors if s != "lateral_pseudo"]
+        lay = self.layout([dict.fromkeys(names, 0.0)])
+        self._kernel(scratch, cal.table.copy(), cal.zone_hint.copy(), lay,
+                     np.zeros(len(names)), inputs, step, (-1, 0.0), 0.0, 0.0, inputs.speed_mps,
+                     None)
+
+    def run(self, messages: Sequence[Mapping[str, float]], t_s: float, chainage_m: float,
+            speed_mps: float, inputs: TrackInputs, step, pseudo: tuple[int, float],
+            bank: bool) -> CreepForceEstimate | None:
+        """The stamp (``CreepForceEstimator._process`` after the clock): ``inputs`` the
+        effective inputs now, ``step`` the predict, ``pseudo`` (row, reading) of the
+        pseudo-measurement (row −1: none); the response bank steps when ``bank``."""
+        est = self.est
+        lay = self.layout(messages)
+        z = np.array([v for m in messages for v in m.values()], dtype=np.float64)
+        rb = est.response_bank if bank else None
+        stepping = None
+        if rb is not None and lay.bank and (est._bank_t != t_s or not est._bank_z):
+            stepping = rb.stepping(t_s, inputs.speed_mps)
+        cal = est.calibration
+        self._kernel(est.filter, cal.table, cal.zone_hint, lay, z, inputs, step, pseudo,
+                     float(t_s), float(chainage_m), float(speed_mps), stepping)
+        o = lay.out.copy()
+        v = o.tolist()
+        m = len(lay.names)
+        est.nonfinite_readings += int(v[sk.OUT_NONFINITE])
+        if lay.sensor is None:
+            return None
+        response = None
+        if stepping is not None:
+            est._bank_t, est._bank_z = t_s, {}
+            if v[sk.OUT_BANK] > 0.0:
+                response = rb.outputs(t_s)
+            else:  # a non-finite reading: the bank restarts (ResponseBank.update)
+                rb.reset()
+        elif rb is not None:
+            corrected = v[sk.OUT_READINGS + m:sk.OUT_READINGS + 2 * m]
+            response = est._bank_step(t_s, lay.names, corrected, inputs)
+        return self._estimate(o, v, lay, t_s, chainage_m, inputs, response)
+
+    def _estimate(self, o, v, lay: StampLayout, t_s, chainage_m, inputs: TrackInputs,
+                  response) -> CreepForceEstimate:
+        """The estimate from the kernel's numbers (``o`` and its list ``v``)."""
+        est = self.est
+        speed = inputs.speed_mps
+        s = (math.nan, math.nan)
+        if speed >= est.config.min_speed_mps:
+            s = creepages(est.model, v[Y], v[YD], v[PSI], v[PSID], speed,
+                          inputs.curvature_per_m)
+        c = sk.OUT_COUNTS
+        health = Health(int(v[c]), int(v[c + 1]), est.nonfinite_readings, int(v[c + 2]),
+                        v[c + 3] > 0.0)
+        m = len(lay.names)
+        nu = o[sk.OUT_READINGS + m - lay.last:sk.OUT_READINGS + m]
+        cal = est.calibration
+        return make_estimate(t_s, chainage_m, lay.sensor, o[sk.OUT_STATE:sk.OUT_VAR],
+                             o[sk.OUT_VAR:sk.OUT_FORCE_COV],
+                             o[sk.OUT_FORCE_COV:sk.OUT_RATE].reshape(2, 2), s,
+                             (v[sk.OUT_RATE], v[sk.OUT_RATE + 1]), nu, v[sk.OUT_NIS],
+                             int(v[sk.OUT_DOF]), health, cal.calibrated, cal.offsets, response)
