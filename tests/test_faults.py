@@ -275,6 +275,42 @@ def test_the_common_case_shortcut_decides_as_the_rules_do():
         assert sum(fast.counts.values()) > 10
 
 
+def test_whole_stamp_check_decides_as_four_checks():
+    """check_whole() decides a whole stamp (four topics, one stamp) at once or leaves the
+    guard untouched; on random streams of whole stamps with gaps, time jumps, duplicates,
+    NaN, out-of-range and repeated values, its verdicts (or, where it declines, check() on
+    each message) give the verdicts, counts and topic states of check() message by
+    message, and it decides most stamps itself."""
+    cfg = FaultConfig(gap_timeout_s=0.05, time_jump_s=0.2, restart_after_gap_s=1.0,
+                      stuck_duration_s=0.03, stuck_min_samples=4,
+                      ranges={"wheelset_gyro_radps": (-5.0, 5.0)})
+    step = 10_000_000
+    decided = 0
+    for seed in range(20):
+        rng = random.Random(seed)
+        whole, single = SensorGuard(cfg), SensorGuard(cfg)
+        t = 0
+        for _ in range(300):
+            r = rng.random()
+            t += (rng.randrange(6, 120) * step * rng.choice((-1, 1)) if r < 0.03
+                  else 0 if r < 0.06 else step)
+            group = []
+            for kind in (POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION):
+                a = (rng.choice((7.0, math.nan, math.inf)) if rng.random() < 0.03
+                     else 0.5 if rng.random() < 0.3 else rng.random())
+                group.append(SensorMessage(kind, t, a, 0.25 if a == 0.5 else rng.random()))
+            verdicts = whole.check_whole(group)
+            if verdicts is None:
+                verdicts = [whole.check(m.kind, m.t_ns, m.a, m.b) for m in group]
+            else:
+                decided += 1
+            assert verdicts == [single.check(m.kind, m.t_ns, m.a, m.b) for m in group], seed
+            assert whole.counts == single.counts, seed
+            assert whole.newest_ns == single.newest_ns, seed
+            assert whole._topics == single._topics, seed
+    assert decided > 3000
+
+
 def test_position_gap_opens_on_the_other_topics():
     g = SensorGuard(FaultConfig(gap_timeout_s=0.25))
     g.check(POSITION, 0, 0.0, 20.0)

@@ -94,8 +94,9 @@ class OffsetCalibrator:
         self.sensors = tuple(s for s in sensors if s in wanted) if config.enabled else ()
         self.zones = (calibration_zones(track, config.margin_m) if config.enabled
                       else np.zeros((0, 2)))
-        self.zones_lo = np.ascontiguousarray(self.zones[:, 0], dtype=np.float64)
-        self.zones_hi = np.ascontiguousarray(self.zones[:, 1], dtype=np.float64)
+        # the zones' (lower, upper) bounds as contiguous rows
+        self.zone_bounds = np.ascontiguousarray(self.zones.T, dtype=np.float64)
+        self.zones_lo, self.zones_hi = self.zone_bounds
         self.decay_per_m = 1.0 / config.memory_length_m if config.memory_length_m > 0 else 0.0
         self.max_gap_s = float(config.max_gap_s)
         self.index = {name: i for i, name in enumerate(self.sensors)}  # sensor → state index
@@ -205,4 +206,9 @@ class OffsetCalibrator:
     @property
     def calibrated(self) -> bool:
         """Every zeroed sensor averaged over at least ``min_length_m``."""
-        return bool(self.sensors) and self.averaged_length_m >= self.config.min_length_m
+        return self.calibrated_at(self.averaged_length_m)
+
+    def calibrated_at(self, averaged_length_m: float) -> bool:
+        """:attr:`calibrated` for a given :attr:`averaged_length_m` (the compiled stamp
+        reports it)."""
+        return bool(self.sensors) and averaged_length_m >= self.config.min_length_m

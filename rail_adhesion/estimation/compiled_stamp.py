@@ -27,13 +27,14 @@ from rail_adhesion.estimation.response_bank import BANK_SENSORS
 __all__ = ["CompiledStamp", "StampLayout"]
 
 _MAX_LAYOUTS = 64  # distinct message shapes kept (a stream has a handful)
+_NO_INPUTS = (0.0, 0.0, 0.0)  # the inputs of no predict
 
 
 class StampLayout(NamedTuple):
     """What the readings of one message shape are: their names in order, the estimate's
     ``sensor`` (the last non-empty message's names joined, None without any reading) and
     that message's reading count, whether the readings are exactly the response bank's blocks;
-    the kernel's ``layout`` and D rows, its scratch arrays and output array."""
+    the kernel's ``layout``, D rows and output array."""
 
     names: tuple[str, ...]
     sensor: str | None
@@ -41,7 +42,6 @@ class StampLayout(NamedTuple):
     bank: bool
     layout: np.ndarray
     d_rows: np.ndarray
-    scratch: tuple
     out: np.ndarray
 
 
@@ -56,9 +56,13 @@ class CompiledStamp:
         self._layouts: dict[tuple, StampLayout] = {}
         self._rate_rows = np.array([-1 if i is None else i for i in est._out_rate],
                                    dtype=np.int64)
-        self._scales = np.ascontiguousarray(est._scales, dtype=np.float64)
-        self._force_scale_sq = np.ascontiguousarray(est._force_scale_sq, dtype=np.float64)
-        self._no_bank = (np.zeros((1, 1)), np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
+        cal = est.calibration
+        self._constants = np.concatenate([est._scales, np.ravel(est._force_scale_sq),
+                                          (cal.max_gap_s, cal.decay_per_m)]).astype(np.float64)
+        self._no_bank = (np.zeros((1, 1)), np.zeros(1), np.zeros(1), np.zeros((2, 1)))
+        bank = est.response_bank
+        self._indices = np.array([*self._rate_rows, *(bank.condition_index if bank is not None
+                                                      else (0, 0, 0, 0))], dtype=np.int64)
 
     def layout(self, messages: Sequence[Mapping[str, float]]) -> StampLayout:
         """The :class:`StampLayout` of a stamp's messages (cached by their names)."""
@@ -89,32 +93,27 @@ class CompiledStamp:
         d_rows = np.array([est._block[s][2] or (0.0, 0.0, 0.0) for s in names],
                           dtype=np.float64).reshape(len(names), 3)
         m = len(names)
-        scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m),
-                   np.empty(m, dtype=np.bool_))
         return StampLayout(names, "+".join(last) if last else None, len(last or ()), bank,
-                           layout, d_rows, scratch, np.empty(sk.out_size(m)))
+                           layout, d_rows, np.empty(sk.out_size(m)))
 
-    def _kernel(self, filt, table, hint, lay: StampLayout, z, inputs: TrackInputs, step,
-                pseudo: tuple[int, float], t_s: float, chainage_m: float, speed_mps: float,
-                stepping) -> None:
-        """One call of :func:`~rail_adhesion.estimation.stamp_kernel.stamp`."""
-        cal = self.est.calibration
+    def _kernel(self, filt, table, hint, lay: StampLayout, z, values, steps: int, d,
+                pseudo_row: int, stepping) -> None:
+        """One call of :func:`~rail_adhesion.estimation.stamp_kernel.stamp` (``d``: Φ̃, Γ̃, Q̃_d
+        of a predict step)."""
         if stepping is not None:
             bank = self.est.response_bank
-            fused, bank_x, log_det = stepping.fused, bank.state, stepping.log_det
-            ll, q = bank.step_arrays
+            fused, bank_x, log_det, llq = (stepping.fused, bank.state, stepping.log_det,
+                                           bank.step_arrays)
         else:
-            fused, bank_x, log_det, ll, q = self._no_bank
-        sk.stamp(*filt.arrays(), step.phi, step.gamma, step.qd, step.u, step.steps, lay.layout,
-                 lay.d_rows, lay.last, cal.zones_lo, cal.zones_hi, hint, table,
-                 cal.max_gap_s, cal.decay_per_m, z, np.array(inputs[:5]), t_s, chainage_m,
-                 speed_mps, pseudo[0], pseudo[1], stepping is not None, fused, bank_x, log_det,
-                 ll, q, self._scales, self._force_scale_sq, self._rate_rows, *lay.scratch,
-                 lay.out)
+            fused, bank_x, log_det, llq = self._no_bank
+        sk.stamp(*filt.arrays(), d.phi, d.gamma, d.qd, steps, lay.layout, lay.d_rows, lay.last,
+                 self.est.calibration.zone_bounds, hint, table, z, values, pseudo_row,
+                 stepping is not None, fused, bank_x, log_det, llq, self._constants,
+                 self._indices, lay.out)
 
-    def warm(self, step, inputs: TrackInputs) -> None:
-        """Load the compiled stamp, on scratch copies of the filter and the auto-zero (the
-        state is not changed)."""
+    def warm(self, d, inputs: TrackInputs) -> None:
+        """Load the compiled stamp (a predict step with Φ̃, Γ̃, Q̃_d of ``d`` at ``inputs``), on
+        scratch copies of the filter and the auto-zero (the state is not changed)."""
         est = self.est
         f = est.filter
         scratch = type(f)(f.x.size, f.gate, f.blocks)
@@ -122,40 +121,48 @@ class CompiledStamp:
         cal = est.calibration
         names = [s for s in est.sensors if s != "lateral_pseudo"]
         lay = self.layout([dict.fromkeys(names, 0.0)])
+        values = np.array((0.0, 0.0, inputs.speed_mps, *inputs[:5], 0.0, *inputs[:3]))
         self._kernel(scratch, cal.table.copy(), cal.zone_hint.copy(), lay,
-                     np.zeros(len(names)), inputs, step, (-1, 0.0), 0.0, 0.0, inputs.speed_mps,
-                     None)
+                     np.zeros(len(names)), values, 1, d, -1, None)
 
     def run(self, messages: Sequence[Mapping[str, float]], t_s: float, chainage_m: float,
-            speed_mps: float, inputs: TrackInputs, step, pseudo: tuple[int, float],
-            bank: bool) -> CreepForceEstimate | None:
+            speed_mps: float, inputs: TrackInputs, dt_s: float, mid: TrackInputs | None,
+            pseudo: tuple[int, float], bank: bool) -> CreepForceEstimate | None:
         """The stamp (``CreepForceEstimator._process`` after the clock): ``inputs`` the
-        effective inputs now, ``step`` the predict, ``pseudo`` (row, reading) of the
-        pseudo-measurement (row −1: none); the response bank steps when ``bank``."""
+        effective inputs now, a predict over ``dt_s`` at ``mid`` (none for Δt ≤ 0 or no
+        inputs), ``pseudo`` (row, reading) of the pseudo-measurement (row −1: none); the
+        response bank steps when ``bank``."""
         est = self.est
-        lay = self.layout(messages)
+        lay = self._layouts.get(tuple([tuple(m) for m in messages])) or self.layout(messages)
         z = np.array([v for m in messages for v in m.values()], dtype=np.float64)
+        steps, d, u = 0, est._no_predict, _NO_INPUTS
+        if mid is not None and dt_s > 0.0:
+            steps, d = est.discretisation.steps(dt_s)
+            u = est._effective(mid)[:3]
         rb = est.response_bank if bank else None
         stepping = None
         if rb is not None and lay.bank and (est._bank_t != t_s or not est._bank_z):
             stepping = rb.stepping(t_s, inputs.speed_mps)
         cal = est.calibration
-        self._kernel(est.filter, cal.table, cal.zone_hint, lay, z, inputs, step, pseudo,
-                     float(t_s), float(chainage_m), float(speed_mps), stepping)
+        values = np.array((t_s, chainage_m, speed_mps, *inputs[:5], pseudo[1], *u),
+                          dtype=np.float64)
+        self._kernel(est.filter, cal.table, cal.zone_hint, lay, z, values, steps, d, pseudo[0],
+                     stepping)
         o = lay.out.copy()
         v = o.tolist()
-        m = len(lay.names)
         est.nonfinite_readings += int(v[sk.OUT_NONFINITE])
         if lay.sensor is None:
             return None
+        est.published_finite = v[sk.OUT_FINITE] == 1.0
         response = None
         if stepping is not None:
             est._bank_t, est._bank_z = t_s, {}
-            if v[sk.OUT_BANK] > 0.0:
-                response = rb.outputs(t_s)
-            else:  # a non-finite reading: the bank restarts (ResponseBank.update)
+            if v[sk.OUT_BANK] < 0.0:  # a non-finite reading: the bank restarts (its update)
                 rb.reset()
+            elif rb.stepped(t_s):
+                response = (tuple(v[sk.OUT_LL:sk.OUT_Q]), tuple(v[sk.OUT_Q:sk.OUT_READINGS]))
         elif rb is not None:
+            m = len(lay.names)
             corrected = v[sk.OUT_READINGS + m:sk.OUT_READINGS + 2 * m]
             response = est._bank_step(t_s, lay.names, corrected, inputs)
         return self._estimate(o, v, lay, t_s, chainage_m, inputs, response)
@@ -179,4 +186,5 @@ class CompiledStamp:
                              o[sk.OUT_VAR:sk.OUT_FORCE_COV],
                              o[sk.OUT_FORCE_COV:sk.OUT_RATE].reshape(2, 2), s,
                              (v[sk.OUT_RATE], v[sk.OUT_RATE + 1]), nu, v[sk.OUT_NIS],
-                             int(v[sk.OUT_DOF]), health, cal.calibrated, cal.offsets, response)
+                             int(v[sk.OUT_DOF]), health,
+                             cal.calibrated_at(v[sk.OUT_CAL_LENGTH]), cal.offsets, response)

@@ -181,6 +181,11 @@ class CreepForceEstimator:
         self.filter = self._make_filter()
         self.calibration = OffsetCalibrator(cfg.calibration, track, self.sensors)
         self.response_bank = self._make_response_bank(vehicle)
+        self._compiled = None  # the fast backend's stamp as one compiled call
+        if isinstance(self.filter, self._kk.FastFilter):
+            from rail_adhesion.estimation.compiled_stamp import CompiledStamp  # deferred: numba
+
+            self._compiled = CompiledStamp(self)
         self.reset()
 
     # -- set-up ----------------------------------------------------------------------------
@@ -242,14 +247,10 @@ class CreepForceEstimator:
                                       np.zeros(nu), 0)
         self._kk = kk
         self._out = (np.empty(2 * nb), np.empty(2 * nb), np.empty(2 * nb, dtype=np.bool_))
-        self._compiled = None
         if cfg.backend == "filterpy":
             from rail_adhesion.estimation import filter as reference  # deferred: filterpy ≈ 2.2 s
 
             return reference.ReferenceFilter(n, settings, blocks)
-        from rail_adhesion.estimation.compiled_stamp import CompiledStamp  # deferred: numba
-
-        self._compiled = CompiledStamp(self)
         return kk.FastFilter(n, settings, blocks)
 
     def _make_response_bank(self, vehicle) -> ResponseBank | None:
@@ -296,6 +297,9 @@ class CreepForceEstimator:
         self.calibration.reset()
         if self.response_bank is not None:
             self.response_bank.reset()
+        #: whether the last stamp's estimate is known to have a finite chainage, state,
+        #: variances and force covariance (False: not checked)
+        self.published_finite = False
         self._bank_t: float | None = None  # stamp whose readings _bank_z collects
         self._bank_z: dict[str, float] = {}
 
@@ -316,7 +320,7 @@ class CreepForceEstimator:
                 scratch = kk.FastFilter(self._n, f.gate, f.blocks)
                 scratch.install(f.x, f.p)
                 scratch.stamp(step, self._readings([0], [0.0], -1, 0.0))
-                self._compiled.warm(step, TrackInputs.straight(speed_mps))
+                self._compiled.warm(d, TrackInputs.straight(speed_mps))
         if self.response_bank is not None and speed_mps > 1.0:
             self.response_bank.prepare(speed_mps)
 
@@ -495,6 +499,7 @@ class CreepForceEstimator:
         return self._process(messages, t_s, chainage_m, speed_mps, accel_mps2, True)
 
     def _process(self, messages, t_s, chainage_m, speed_mps, accel_mps2, bank: bool):
+        self.published_finite = False
         if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)
                 and math.isfinite(accel_mps2)):
             self.nonfinite_readings += 1
@@ -504,10 +509,11 @@ class CreepForceEstimator:
             return None
         now, mid, dt_s, due = schedule
         inputs_eff = self._effective(now)
-        step, pseudo = self._predict_step(dt_s, mid), self._pseudo(due, inputs_eff)
+        pseudo = self._pseudo(due, inputs_eff)
         if self._compiled is not None:  # the fast backend: one compiled call
-            return self._compiled.run(messages, t_s, chainage_m, speed_mps, inputs_eff, step,
-                                      pseudo, bank)
+            return self._compiled.run(messages, t_s, chainage_m, speed_mps, inputs_eff, dt_s,
+                                      mid, pseudo, bank)
+        step = self._predict_step(dt_s, mid)
         # offset-corrected readings, in order (the auto-zero depends on the readings only)
         cal = self.calibration
         zone = cal.in_zone(chainage_m)

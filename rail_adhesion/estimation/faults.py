@@ -252,6 +252,42 @@ class SensorGuard:
             return CLEAN
         return self._check(kind, t_ns, a, b)
 
+    def check_whole(self, messages: Sequence) -> list[Verdict] | None:
+        """:meth:`check` of each message of a whole stamp (one message per topic, one stamp,
+        canonical order; ``kind``, ``t_ns``, ``a``, ``b`` each) when it would take the common
+        case on every one — decided for all four at once: the stamp follows the newest by no
+        time jump and opens no gap, each topic follows its last message by at most the gap
+        timeout, every reading is finite and in range (the stuck test still runs) — else None,
+        with nothing changed."""
+        if not self.config.enabled:
+            return [CLEAN] * len(messages)
+        t_ns, newest, gap = messages[0].t_ns, self.newest_ns, self._gap_ns
+        if (newest is None or not newest - self._jump_ns <= t_ns <= newest + self._restart_ns
+                or t_ns - self._quiet_since_ns > gap):
+            return None
+        topics, ranges = self._topics, self._ranges
+        for m in messages:
+            st = topics[m.kind]
+            last = st.last_ns
+            (lo_a, hi_a), (lo_b, hi_b) = ranges[m.kind]
+            a, b = m.a, m.b
+            if (last is None or st.in_gap or not last < t_ns <= last + gap
+                    or not (lo_a <= a <= hi_a and lo_b <= b <= hi_b and math.isfinite(a + b))):
+                return None
+        if t_ns > newest:
+            self.newest_ns = t_ns
+        verdicts = []
+        for m in messages:
+            st = topics[m.kind]
+            st.last_ns = t_ns
+            verdict = CLEAN
+            if self._stuck_ns > 0 and m.kind != POSITION:
+                faults: list[str] = []
+                if self._is_stuck(st, m.kind, t_ns, (m.a, m.b), faults) or faults:
+                    verdict = Verdict(False, (False, False), False, tuple(faults))
+            verdicts.append(verdict)
+        return verdicts
+
     def _gap_opens(self, kind: int, t_ns: int) -> bool:
         """Whether another topic has been silent longer than the timeout at ``t_ns`` and is
         not yet counted in a gap (:meth:`_scan_gaps` would open one). Topics' last stamps

@@ -261,8 +261,8 @@ class ResponseBank:
         from rail_adhesion.estimation.stamp_kernel import bank_step  # deferred: numba
 
         self._step = bank_step
-        self._ll = np.empty(len(self.ratios))
-        self._q = np.empty(len(self.ratios))
+        self._llq = np.empty((2, len(self.ratios)))  # a step's log-likelihoods and NIS
+        self._ll, self._q = self._llq
 
     def _hypotheses(self, speed_mps: float) -> _Hypotheses:
         tol = self.config.speed_relative_tolerance
@@ -387,10 +387,10 @@ class ResponseBank:
         return self.outputs(t_s)
 
     @property
-    def step_arrays(self) -> tuple[NDArray, NDArray]:
-        """Where a step writes its log-likelihood and NIS per hypothesis (``stamp_kernel.
-        bank_step``; :meth:`outputs` reads them)."""
-        return self._ll, self._q
+    def step_arrays(self) -> NDArray:
+        """Where a step writes its log-likelihood and NIS per hypothesis, as rows
+        (``stamp_kernel.bank_step``; :meth:`outputs` reads them)."""
+        return self._llq
 
     def outputs(self, t_s: float) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
         """After a step at t_s (:meth:`stepping`): the step recorded (:meth:`stepped`), and its

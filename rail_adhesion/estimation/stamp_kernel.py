@@ -35,10 +35,14 @@ D_NONE, D_GYRO, D_ROW = range(3)
 #: a stamp's output numbers: the public state (8) and its variances (8), the force covariance
 #: (2 × 2 row-major), the force rates (2), the counters (repairs, rejected, resets, whether a
 #: reset is reported), the non-finite readings of the stamp, the last message's NIS sum and
-#: applied count, the bank's step (1 stepped, −1 refused on a non-finite reading, 0 none), then
-#: per reading (m each) the innovations and the auto-zeroed readings
+#: applied count, the bank's step (1 stepped, −1 refused on a non-finite reading, 0 none),
+#: whether the chainage, state, variances and force covariance are finite (1/0), the
+#: auto-zero's shortest averaged length [m], the bank's log-likelihood and NIS per condition
+#: (4 each, after a step), then per reading (m each) the innovations and the auto-zeroed
+#: readings
 OUT_STATE, OUT_VAR, OUT_FORCE_COV, OUT_RATE, OUT_COUNTS = 0, 8, 16, 20, 22
-OUT_NONFINITE, OUT_NIS, OUT_DOF, OUT_BANK, OUT_READINGS = 26, 27, 28, 29, 30
+OUT_NONFINITE, OUT_NIS, OUT_DOF, OUT_BANK, OUT_FINITE, OUT_CAL_LENGTH = 26, 27, 28, 29, 30, 31
+OUT_LL, OUT_Q, OUT_READINGS = 32, 36, 40
 
 
 def out_size(m: int) -> int:
@@ -135,7 +139,7 @@ def _minus_d_u(z, kind, d_row, now):
 
 
 @numba.njit(cache=True, nogil=True)
-def _bank(fused, bank_x, log_det, ll, q, layout, corrected, now):
+def _bank(fused, bank_x, log_det, llq, layout, corrected, now):
     """The response bank's step on the stamp's auto-zeroed readings (``ResponseBank.update``
     once it is stepping): 1, or −1 without a step if a reading is not finite."""
     m = 0
@@ -149,23 +153,27 @@ def _bank(fused, bank_x, log_det, ll, q, layout, corrected, now):
                 return -1.0
             z[col] = corrected[j]
     u = np.array([now[0], now[1], now[2], math.cos(now[4]) * now[1]])
-    bank_step(fused, bank_x, u, z, log_det.size, m, log_det, ll, q)
+    bank_step(fused, bank_x, u, z, log_det.size, m, log_det, llq[0], llq[1])
     return 1.0
 
 
 @numba.njit(cache=True, nogil=True)
-def _output(st, fy, mz, scales, force_scale_sq, rate_rows, out):
+def _output(st, fy, mz, scales, force_scale_sq, indices, out):
     """The state, variances, force covariance, force rates and counters of the estimate
-    (``CreepForceEstimator._output``); the reported reset is taken."""
+    (``CreepForceEstimator._output``); the reported reset is taken. Returns whether the
+    state, variances and force covariance are finite."""
     x, p = st.x, st.p
+    finite = True
     for i in range(OUT_VAR - OUT_STATE):
         out[OUT_STATE + i] = x[i] * scales[i]
         out[OUT_VAR + i] = p[i, i] * (scales[i] * scales[i])
+        finite = finite and math.isfinite(out[OUT_STATE + i]) and math.isfinite(out[OUT_VAR + i])
     for i in range(2):
         for j in range(2):
-            out[OUT_FORCE_COV + 2 * i + j] = p[fy + i, fy + j] * force_scale_sq[i, j]
+            out[OUT_FORCE_COV + 2 * i + j] = p[fy + i, fy + j] * force_scale_sq[2 * i + j]
+            finite = finite and math.isfinite(out[OUT_FORCE_COV + 2 * i + j])
     for k in range(2):
-        ri = rate_rows[k]
+        ri = indices[k]
         out[OUT_RATE + k] = x[ri] * scales[ri] if ri >= 0 else 0.0
     t = st.tally[0]
     out[OUT_COUNTS] = t.repairs
@@ -173,30 +181,19 @@ def _output(st, fy, mz, scales, force_scale_sq, rate_rows, out):
     out[OUT_COUNTS + 2] = t.resets
     out[OUT_COUNTS + 3] = 1.0 if t.reset_pending else 0.0
     t.reset_pending = False
+    return finite
 
 
 @numba.njit(cache=True, nogil=True)
-def stamp(x, p, tally, consecutive, released, p_reset, var_limit, gate_ints, gate_floats, c, r,
-          gain, s, xp, tmp, ph, x_new, phi, gamma, qd, u_mid, steps, layout, d_rows, last,
-          zones_lo, zones_hi, zone_hint, cal, max_gap_s, decay_per_m, z, now, t_s, chainage_m,
-          speed_mps, pseudo_row, z_pseudo, bank_on, fused, bank_x, log_det, ll, q, scales,
-          force_scale_sq, rate_rows, rows, z_eff, nu, nis, applied, out):
-    """One stamp (module docstring): the filter's arrays (:func:`~rail_adhesion.estimation.
-    kalman_kernel.records`), the predict (Φ̃, Γ̃, Q̃_d, mid inputs, steps), the stamp's
-    ``layout`` and D rows (``L_*``; the ``last`` readings are the last message's), the
-    calibrator's zones, hint and table (rows: sum, weight, length, last time, offset), the raw
-    readings ``z`` at ``t_s``, ``chainage_m``, ``speed_mps`` with the effective inputs ``now``,
-    the pseudo-reading (row −1: not due), the bank's fused model, state and output arrays when
-    ``bank_on``; the output's scales; scratch arrays of the filter's readings (m each). A
-    non-finite reading is neither auto-zeroed nor applied (innovation 0)."""
-    st, gate, blocks, work = records(x, p, tally, consecutive, released, p_reset, var_limit,
-                                     gate_ints, gate_floats, c, r, gain, s, xp, tmp, ph, x_new)
-    m = z.size
-    innovation = out[OUT_READINGS:OUT_READINGS + m]
-    corrected = out[OUT_READINGS + m:OUT_READINGS + 2 * m]
-    zone = in_zone(zones_lo, zones_hi, zone_hint, chainage_m)
+def _readings(z, layout, d_rows, zones, zone_hint, cal, max_gap_s, decay_per_m, values,
+              corrected, rows, z_eff):
+    """Each finite reading auto-zeroed (into ``corrected``; a non-finite one as it is) and
+    z − D u with its block row, compacted into ``rows``, ``z_eff``; returns their count."""
+    t_s, chainage_m, speed_mps = values[V_T], values[V_CHAINAGE], values[V_SPEED]
+    now = values[V_NOW:V_NOW + 5]
+    zone = in_zone(zones[0], zones[1], zone_hint, chainage_m)
     k = 0
-    for j in range(m):
+    for j in range(z.size):
         zj = z[j]
         if math.isfinite(zj):
             i = layout[L_ZEROED, j]
@@ -207,9 +204,41 @@ def stamp(x, p, tally, consecutive, released, p_reset, var_limit, gate_ints, gat
             z_eff[k] = _minus_d_u(zj, layout[L_D, j], d_rows[j], now)
             k += 1
         corrected[j] = zj
-    readings = Readings(rows[:k], z_eff[:k], pseudo_row, z_pseudo, nu[:k], nis[:k],
+    return k
+
+
+#: a stamp's ``values``: its time, chainage and speed, the effective inputs now (a_nc, Vκ,
+#: d(Vκ)/dt, κ, θ_c), the pseudo-reading and the predict's inputs (a_nc, Vκ, d(Vκ)/dt)
+V_T, V_CHAINAGE, V_SPEED, V_NOW, V_PSEUDO, V_MID, N_VALUES = 0, 1, 2, 3, 8, 9, 12
+
+
+@numba.njit(cache=True, nogil=True)
+def stamp(x, p, tally, consecutive, released, filter_floats, filter_ints, work, phi, gamma, qd,
+          steps, layout, d_rows, last, zones, zone_hint, cal, z, values, pseudo_row, bank_on,
+          fused, bank_x, log_det, llq, constants, indices, out):
+    """One stamp (module docstring): the filter's arrays (:func:`~rail_adhesion.estimation.
+    kalman_kernel.records`), the predict (Φ̃, Γ̃, Q̃_d of a step, steps), the stamp's
+    ``layout`` and D rows (``L_*``; the ``last`` readings are the last message's), the
+    calibrator's zones (2, k), hint and table (rows: sum, weight, length, last time, offset),
+    the raw readings ``z`` with the stamp's ``values`` (``V_*``), the pseudo-measurement's row
+    (−1: not due), the bank's fused model, state, log det S and (log-likelihood, NIS) rows when
+    ``bank_on``; ``constants``: the states' scales, the force covariance's (2 × 2), the
+    auto-zero's maximum gap and forgetting rate; ``indices``: the force-rate states (2, −1:
+    none) and the bank's hypothesis of each condition (4). A non-finite reading is neither
+    auto-zeroed nor applied (innovation 0)."""
+    st, gate, blocks, scratch = records(x, p, tally, consecutive, released, filter_floats,
+                                        filter_ints, work)
+    m, n = z.size, x.size
+    innovation = out[OUT_READINGS:OUT_READINGS + m]
+    corrected = out[OUT_READINGS + m:OUT_READINGS + 2 * m]
+    rows, z_eff = np.empty(m, dtype=np.int64), np.empty(m)
+    nu, nis, applied = np.empty(m), np.empty(m), np.empty(m, dtype=np.bool_)
+    k = _readings(z, layout, d_rows, zones, zone_hint, cal, constants[n + 4], constants[n + 5],
+                  values, corrected, rows, z_eff)
+    readings = Readings(rows[:k], z_eff[:k], pseudo_row, values[V_PSEUDO], nu[:k], nis[:k],
                         applied[:k])
-    filter_stamp(st, gate, blocks, Predict(phi, gamma, qd, u_mid, steps), readings, work)
+    filter_stamp(st, gate, blocks, Predict(phi, gamma, qd, values[V_MID:N_VALUES].copy(), steps),
+                 readings, scratch)
     out[OUT_NONFINITE] = m - k
     total, dof, k = 0.0, 0, 0
     for j in range(m):
@@ -223,6 +252,13 @@ def stamp(x, p, tally, consecutive, released, p_reset, var_limit, gate_ints, gat
             innovation[j] = 0.0
     out[OUT_NIS] = total
     out[OUT_DOF] = dof
-    _output(st, gate.fy, gate.mz, scales, force_scale_sq, rate_rows, out)
-    out[OUT_BANK] = (_bank(fused, bank_x, log_det, ll, q, layout, corrected, now) if bank_on
-                     else 0.0)
+    finite = _output(st, gate.fy, gate.mz, constants[:n], constants[n:n + 4], indices, out)
+    out[OUT_FINITE] = 1.0 if finite and math.isfinite(values[V_CHAINAGE]) else 0.0
+    lengths = cal[2]
+    out[OUT_CAL_LENGTH] = lengths.min() if lengths.size else 0.0
+    out[OUT_BANK] = 0.0
+    if bank_on:
+        out[OUT_BANK] = _bank(fused, bank_x, log_det, llq, layout, corrected, values[V_NOW:])
+        for k in range(4):  # per condition (ResponseBank.outputs)
+            out[OUT_LL + k] = llq[0, indices[2 + k]]
+            out[OUT_Q + k] = llq[1, indices[2 + k]]

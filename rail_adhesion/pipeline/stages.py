@@ -26,12 +26,13 @@ from rail_adhesion.estimation.estimator import (
     CreepForceEstimator,
     EstimatorConfig,
 )
-from rail_adhesion.estimation.faults import FaultConfig, SensorGuard
+from rail_adhesion.estimation.faults import CLEAN, FaultConfig, SensorGuard
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
 
 POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
 KIND_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bogie_imu",
               DEFLECTION: "deflection"}
+_READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
 
 
 class SensorMessage(NamedTuple):
@@ -68,6 +69,10 @@ class EstimatorStage:
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
+        # every reading of the four messages is an enabled block (_feed_whole applies)
+        self._whole = self.enabled >= {"wheelset_gyro", "wheelset_accelerometer",
+                                       "bogie_accelerometer", "suspension_lateral_deflection",
+                                       "suspension_yaw_deflection"}
         self.chainage_m = math.nan
         self.speed_mps = math.nan
         self._position_ns = 0
@@ -115,25 +120,61 @@ class EstimatorStage:
         together (:meth:`CreepForceEstimator.process_stamp`: the numbers of applying them
         message by message, one output, one call of the filter's step). A restart, a
         position message or a change of the chainage they are taken at applies what was
-        collected before it first."""
+        collected before it first. A whole stamp — the four topics in canonical order, each
+        message passed as it is — takes a shorter way to the same call (:meth:`_feed_whole`)."""
+        if len(messages) == 4 and self._whole:
+            position, wheelset, bogie, deflection = messages
+            t_ns = position.t_ns
+            if (position.kind == POSITION and wheelset.kind == WHEELSET_IMU
+                    and bogie.kind == BOGIE_IMU and deflection.kind == DEFLECTION
+                    and wheelset.t_ns == t_ns and bogie.t_ns == t_ns
+                    and deflection.t_ns == t_ns):
+                return self._feed_whole(messages)
         return self._feed(messages)
 
     def feed_stamp(self, t_ns: int, readings) -> CreepForceEstimate | None:
         """:meth:`feed_group` of one stamp's four messages in canonical order (POSITION …
         DEFLECTION), given as their (a, b) readings."""
-        return self._feed([SensorMessage(kind, t_ns, a, b)
-                           for kind, (a, b) in enumerate(readings)])
+        return self.feed_group([SensorMessage(kind, t_ns, a, b)
+                                for kind, (a, b) in enumerate(readings)])
 
-    def _feed(self, messages) -> CreepForceEstimate | None:
-        """:meth:`feed_group` message by message."""
+    def _feed_whole(self, messages) -> CreepForceEstimate | None:
+        """A whole stamp (:meth:`feed_group`): what :meth:`_feed` does with it when the guard
+        passes every message as it is and the position is known — the position taken, the
+        three reading messages applied together — else :meth:`_feed` on the guard's
+        verdicts."""
+        verdicts = self.guard.check_whole(messages)
+        if verdicts is None:
+            check = self.guard.check
+            verdicts = [check(m.kind, m.t_ns, m.a, m.b) for m in messages]
+        position, wheelset, bogie, deflection = messages
+        if (verdicts[0] is not CLEAN or verdicts[1] is not CLEAN or verdicts[2] is not CLEAN
+                or verdicts[3] is not CLEAN or math.isnan(position.a)):
+            return self._feed(messages, verdicts)
+        received = self.received
+        for kind in KIND_NAMES:
+            received[kind] += 1
+        self.chainage_m, self.speed_mps = position.a, position.b
+        self._position_ns = t_ns = position.t_ns
+        self.applied[POSITION] += 1
+        readings = ({"wheelset_gyro": wheelset.a, "wheelset_accelerometer": wheelset.b},
+                    {"bogie_accelerometer": bogie.b},
+                    {"suspension_lateral_deflection": deflection.a,
+                     "suspension_yaw_deflection": deflection.b})
+        return self._apply_readings(_READING_KINDS, readings, position.a, position.b, t_ns)
+
+    def _feed(self, messages, verdicts=()) -> CreepForceEstimate | None:
+        """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
+        first messages, already asked for."""
         estimate = None
         stamp: list[tuple[int, dict[str, float]]] = []  # (kind, readings) to apply together
         at = (math.nan, math.nan, 0)  # the chainage, speed and stamp they are taken at
         check = self.guard.check
-        for message in messages:
+        for i, message in enumerate(messages):
             kind = message.kind
             self.received[kind] += 1
-            verdict = check(kind, message.t_ns, message.a, message.b)
+            verdict = (verdicts[i] if i < len(verdicts)
+                       else check(kind, message.t_ns, message.a, message.b))
             if verdict.restart:
                 estimate = self._apply(stamp, *at) or estimate
                 self.reset()
@@ -173,6 +214,11 @@ class EstimatorStage:
         kinds = [kind for kind, _ in stamp]
         messages = [readings for _, readings in stamp]
         stamp.clear()
+        return self._apply_readings(kinds, messages, chainage_m, speed_mps, t_ns)
+
+    def _apply_readings(self, kinds, messages, chainage_m: float, speed_mps: float, t_ns: int
+                        ) -> CreepForceEstimate | None:
+        """:meth:`_apply` of the readings of messages of ``kinds``."""
         try:
             estimate = self.estimator.process_stamp(messages, t_ns * 1e-9, chainage_m,
                                                     speed_mps)
@@ -180,7 +226,7 @@ class EstimatorStage:
             return self._failed(exc)
         if estimate is None:
             return None
-        estimate = self._finite(estimate)
+        estimate = self._finite(estimate, self.estimator.published_finite)
         if estimate is not None:
             for kind in kinds:
                 self.applied[kind] += 1
@@ -193,11 +239,13 @@ class EstimatorStage:
         self.last_error = f"{type(exc).__name__}: {exc}"
         self.reset()
 
-    def _finite(self, e: CreepForceEstimate) -> CreepForceEstimate | None:
+    def _finite(self, e: CreepForceEstimate, checked: bool = False
+                ) -> CreepForceEstimate | None:
         """The estimate if every published number is finite (creepages: 0 where undefined),
-        else None; a non-finite filter state is restarted."""
+        else None; a non-finite filter state is restarted. ``checked``: the chainage, state,
+        variances and covariance are known to be finite (the compiled stamp checks them)."""
         core = (e.chainage_m, e.lateral_force_n, e.yaw_moment_nm)
-        if not (
+        if not checked and not (
                 all(math.isfinite(v) for v in core) and np.isfinite(e.force_covariance).all()
                 and np.isfinite(e.state).all() and np.isfinite(e.state_variance).all()):
             self.nonfinite_outputs += 1
