@@ -476,16 +476,19 @@ class FastFilter(FilterState):
     def __init__(self, n: int, gate: Gate, blocks: Blocks) -> None:
         super().__init__(n, gate, blocks)
         self._constants = filter_constants(gate, blocks)
+        self._arrays: tuple | None = None
         buf = self._work = np.empty(3 * n + n * n)  # the Work arrays, as one buffer
         self.work = Work(buf[:n], buf[n:n + n * n].reshape(n, n), buf[n + n * n:2 * n + n * n],
                          buf[2 * n + n * n:])
 
     def arrays(self) -> tuple:
         """The filter's State, Gate, Blocks and Work as plain arrays, in :func:`records`'
-        order (the state's arrays as they are now: :meth:`install` and :meth:`clear` replace
-        them)."""
-        return (self.x, self.p, self.tally, self.consecutive, self.released, *self._constants,
-                self._work)
+        order (kept while :meth:`install` and :meth:`clear` do not replace the state's)."""
+        a = self._arrays
+        if a is None or a[0] is not self.x or a[1] is not self.p or a[2] is not self.tally:
+            a = self._arrays = (self.x, self.p, self.tally, self.consecutive, self.released,
+                                *self._constants, self._work)
+        return a
 
     def stamp(self, step: Predict, readings: Readings) -> None:
         filter_stamp(self.state(), self.gate, self.blocks, step, readings, self.work)

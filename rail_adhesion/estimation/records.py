@@ -171,13 +171,9 @@ def make_estimate(t_s: float, chainage_m: float, sensor: str, state: NDArray, va
     units, :data:`~rail_adhesion.estimation.model.STATE_NAMES` order),
     ``response`` the response bank's (log-likelihoods, NIS) or None."""
     ll, q = response if response is not None else (_NAN4, _NAN4)
+    # positional, in field order (once per stamp: keywords cost a third more)
     return CreepForceEstimate(
-        t_s=t_s, chainage_m=chainage_m, sensor=sensor, lateral_force_n=float(state[FY]),
-        yaw_moment_nm=float(state[MZ]), force_covariance=force_covariance, state=state,
-        state_variance=variance, creepage_lateral=creepages[0],
-        creepage_longitudinal_left=creepages[1], innovation=innovation, nis=nis,
-        nis_dof=nis_dof, covariance_repairs=health.covariance_repairs, calibrated=calibrated,
-        sensor_offsets=sensor_offsets, rejected_updates=health.rejected_updates,
-        nonfinite_readings=health.nonfinite_readings, resets=health.resets,
-        reset=health.reset, force_rate=force_rate, response_log_likelihood=ll,
-        response_nis=q)
+        t_s, chainage_m, sensor, float(state[FY]), float(state[MZ]), force_covariance, state,
+        variance, creepages[0], creepages[1], innovation, nis, nis_dof,
+        health.covariance_repairs, calibrated, sensor_offsets, health.rejected_updates,
+        health.nonfinite_readings, health.resets, health.reset, force_rate, ll, q)
