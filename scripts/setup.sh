@@ -55,8 +55,9 @@ if [[ $needs_build == 1 ]]; then
   fi
   rm -rf "$ROOT"/rail_adhesion.egg-info
   # Compile the numba hot loops (rk4_kernel, recursion, kalman_kernel: the per-stamp step, the
-  # batch run and the health rules the reference filter calls; stamp_kernel) into their caches,
-  # in the install tree and the source tree, so that no node or test pays the first-use compile.
+  # batch run and the health rules the reference filter calls; stamp_kernel: the node path's
+  # whole stamp, fed whole and faulty stamps below) into their caches, in the install tree and
+  # the source tree, so that no node or test pays the first-use compile.
   warm='import numpy as np
 from rail_adhesion.pipeline import engine
 from rail_adhesion.sim.dynamics import Simulator

@@ -9,7 +9,10 @@ Public names, by module:
 - ``records``: ``TrackInputs``, ``CreepForceEstimate`` (built by ``make_estimate`` only),
   ``BatchEstimate``.
 - ``kalman_kernel``: the fast filter, the compiled per-stamp step (numba: imported with the
-  first filter, not with this package); ``filter``: the textbook reference on filterpy.
+  first filter, not with this package); ``filter``: the textbook reference on filterpy;
+  ``stamp_kernel``, ``compiled_stamp``: the fast backend's whole stamp as one compiled call
+  (auto-zero, z − D u, the step, the response bank, the estimate's numbers) and its Python
+  side.
 - ``batch``, ``track_inputs``, ``discrete``, ``model``, ``calibration``, ``response_bank``,
   ``faults``: a run at once, the track look-up, Φ/Γ/Q_d and CARE gains, the §7.2 model, the
   auto-zero, the response bank, the sensor fault guard.
@@ -17,6 +20,6 @@ Public names, by module:
 The package imports none of them itself (a module's import costs only what it uses).
 """
 
-__all__ = ["batch", "calibration", "discrete", "estimator", "faults", "filter",
-           "kalman_kernel", "model", "records", "response_bank", "settings", "stamp_kernel",
-           "track_inputs"]
+__all__ = ["batch", "calibration", "compiled_stamp", "discrete", "estimator", "faults",
+           "filter", "kalman_kernel", "model", "records", "response_bank", "settings",
+           "stamp_kernel", "track_inputs"]
