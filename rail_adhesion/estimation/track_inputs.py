@@ -97,12 +97,10 @@ class TrackInputSource:
         """Inputs at one chainage (:meth:`TrackInputs.from_track`)."""
         if self.track is None:
             return TrackInputs.straight(speed_mps)
-        if self.table is not None:  # the per-stamp path: from_track written out, floats given
+        if self.table is not None:
             kappa, cant, grad = self.table.lookup(float(chainage_m))
-            v = float(speed_mps)
-            return TrackInputs(v * v * kappa - self.gravity_mps2 * cant, v * kappa,
-                               v * v * grad + float(accel_mps2) * kappa, kappa, cant, v)
-        kappa, cant, grad = self._geometry(chainage_m)
+        else:
+            kappa, cant, grad = self._geometry(chainage_m)
         return TrackInputs.from_track(kappa, cant, grad, speed_mps, accel_mps2,
                                       self.gravity_mps2)
 
