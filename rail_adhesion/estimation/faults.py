@@ -59,7 +59,7 @@ from rail_adhesion.config import (
     number,
 )
 
-# Topic kinds, as in rail_adhesion.pipeline.stages (kept here so the module stands alone).
+# Topic kinds of the sensor stream (the pipeline's stages use these too).
 POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
 TOPIC_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bogie_imu",
                DEFLECTION: "deflection"}

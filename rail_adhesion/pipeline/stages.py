@@ -26,12 +26,18 @@ from rail_adhesion.estimation.estimator import (
     CreepForceEstimator,
     EstimatorConfig,
 )
-from rail_adhesion.estimation.faults import CLEAN, FaultConfig, SensorGuard
+from rail_adhesion.estimation.faults import (
+    BOGIE_IMU,
+    CLEAN,
+    DEFLECTION,
+    POSITION,
+    TOPIC_NAMES,
+    WHEELSET_IMU,
+    FaultConfig,
+    SensorGuard,
+)
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
 
-POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION = 0, 1, 2, 3
-KIND_NAMES = {POSITION: "position", WHEELSET_IMU: "wheelset_imu", BOGIE_IMU: "bogie_imu",
-              DEFLECTION: "deflection"}
 _READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
 
 
@@ -76,9 +82,9 @@ class EstimatorStage:
         self.chainage_m = math.nan
         self.speed_mps = math.nan
         self._position_ns = 0
-        self.received = dict.fromkeys(KIND_NAMES, 0)
-        self.applied = dict.fromkeys(KIND_NAMES, 0)
-        self.rejected = dict.fromkeys(KIND_NAMES, 0)
+        self.received = dict.fromkeys(TOPIC_NAMES, 0)
+        self.applied = dict.fromkeys(TOPIC_NAMES, 0)
+        self.rejected = dict.fromkeys(TOPIC_NAMES, 0)
         self.restarts = 0
         self.nonfinite_outputs = 0
         self.errors = 0  # filter exceptions on a reading (the reading is dropped, counted)
@@ -152,7 +158,7 @@ class EstimatorStage:
                 or verdicts[3] is not CLEAN or math.isnan(position.a)):
             return self._feed(messages, verdicts)
         received = self.received
-        for kind in KIND_NAMES:
+        for kind in TOPIC_NAMES:
             received[kind] += 1
         self.chainage_m, self.speed_mps = position.a, position.b
         self._position_ns = t_ns = position.t_ns
