@@ -3,9 +3,9 @@
 ``rclpy.serialization.serialize_message`` costs ≈ 11 µs per message and building the rosidl
 Python object about as much again (docs/performance.md "Per-message costs that shape the
 design"); the offline engine writes ≈ 6 messages per sample, so per-message encoding dominated
-its recording. Here a message type whose
-layout does not change within a batch (every string and sequence has the same length in every
-message: the frame ids and sensor names are constant) is encoded for all rows at once.
+its recording. Here a message type whose layout does not change within a batch (every
+string and sequence has the same length in every message: the frame ids and sensor names are
+constant) is encoded for all rows at once.
 
 Layout (XCDR1, little endian, what rmw_fastrtps writes): a 4-byte encapsulation header
 ``00 01 00 00`` (CDR_LE), then the fields in declaration order, each primitive aligned to its
