@@ -10,5 +10,7 @@ Modules and their main public names:
 - ``track``: ``Track``, ``Section``, ``GeoOrigin``, ``AdhesionMap``, ``AlignmentIrregularity``.
 - ``vehicle``: ``Vehicle``, ``load_vehicle``, ``vehicle_from_dict``, ``SensorNoise``,
   ``load_sensor_noise`` (read through :mod:`rail_adhesion.config`).
+- ``speed_profile``: ``SpeedProfile``, ``ProfilePoint`` (the driver's demand along the route,
+  v² linear in chainage between points, stops with a dwell; §5.4).
 - ``curves``: ``creep_curve_table``, ``write_creep_curves`` (force–creepage curves).
 """
