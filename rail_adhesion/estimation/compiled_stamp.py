@@ -3,8 +3,10 @@
 :class:`CompiledStamp` turns one stamp's messages into arrays — the readings in message order
 and a :class:`StampLayout` of what each is (filter row, auto-zero index, D term, response-bank
 column), made once per set of blocks — runs :func:`rail_adhesion.estimation.stamp_kernel.stamp`
-(auto-zero, z − D u, the filter's step, the response bank's step, the estimate's numbers) and
-builds the :class:`~rail_adhesion.estimation.records.CreepForceEstimate` from the numbers
+(auto-zero, z − D u, the filter's step, the response bank's step, the estimate's numbers) on
+named records whose arrays are made once and filled in place, called through
+:class:`~rail_adhesion.estimation.direct_call.DirectCall`, and builds the
+:class:`~rail_adhesion.estimation.records.CreepForceEstimate` from the numbers
 (:func:`~rail_adhesion.estimation.records.make_estimate`). The clock, the track inputs and the
 pseudo-reading stay with :class:`~rail_adhesion.estimation.estimator.CreepForceEstimator`,
 which calls :meth:`CompiledStamp.run` from ``_process``; the reference backend (filterpy) runs
@@ -20,6 +22,7 @@ from typing import NamedTuple
 import numpy as np
 
 from rail_adhesion.estimation import stamp_kernel as sk
+from rail_adhesion.estimation.direct_call import DirectCall
 from rail_adhesion.estimation.model import N_STATE, PSI, PSID, YD, Y, creepages
 from rail_adhesion.estimation.records import CreepForceEstimate, Health, TrackInputs, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
@@ -34,15 +37,13 @@ class StampLayout(NamedTuple):
     """What the readings of one message shape are: their names in order, the estimate's
     ``sensor`` (the last non-empty message's names joined, None without any reading) and
     that message's reading count, whether the readings are exactly the response bank's blocks;
-    the kernel's ``layout``, D rows and output array."""
+    the kernel's :class:`~rail_adhesion.estimation.stamp_kernel.StampReadings`."""
 
     names: tuple[str, ...]
     sensor: str | None
     last: int
     bank: bool
-    layout: np.ndarray
-    d_rows: np.ndarray
-    out: np.ndarray
+    readings: sk.StampReadings
 
 
 class CompiledStamp:
@@ -53,16 +54,22 @@ class CompiledStamp:
         if sk.OUT_VAR - sk.OUT_STATE != N_STATE:
             raise ValueError("stamp_kernel's output holds the public state of N_STATE")
         self.est = est
+        self._call = DirectCall(sk.stamp)
         self._layouts: dict[tuple, StampLayout] = {}
-        self._rate_rows = np.array([-1 if i is None else i for i in est._out_rate],
-                                   dtype=np.int64)
-        cal = est.calibration
-        self._constants = np.concatenate([est._scales, np.ravel(est._force_scale_sq),
-                                          (cal.max_gap_s, cal.decay_per_m)]).astype(np.float64)
-        self._no_bank = (np.zeros((1, 1)), np.zeros(1), np.zeros(1), np.zeros((2, 1)))
+        self._steps: dict[int, tuple[object, sk.Step]] = {}
+        rate_rows = np.array([-1 if i is None else i for i in est._out_rate], dtype=np.int64)
+        self._scales = sk.OutputScales(np.array(est._scales, dtype=np.float64),
+                                       np.array(np.ravel(est._force_scale_sq), dtype=np.float64),
+                                       rate_rows)
         bank = est.response_bank
-        self._indices = np.array([*self._rate_rows, *(bank.condition_index if bank is not None
-                                                      else (0, 0, 0, 0))], dtype=np.int64)
+        self._conditions = np.array(bank.condition_index if bank is not None else (0, 0, 0, 0),
+                                    dtype=np.int64)
+        self._no_bank = sk.BankStep(np.zeros((1, 1)), np.zeros(1), np.zeros(1), np.zeros((2, 1)),
+                                    self._conditions)
+        self._bank: sk.BankStep = self._no_bank
+        self._zero: sk.AutoZero | None = None
+        self._values = np.zeros(sk.N_VALUES)
+        self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
 
     def layout(self, messages: Sequence[Mapping[str, float]]) -> StampLayout:
         """The :class:`StampLayout` of a stamp's messages (cached by their names)."""
@@ -93,23 +100,36 @@ class CompiledStamp:
         d_rows = np.array([est._block[s][2] or (0.0, 0.0, 0.0) for s in names],
                           dtype=np.float64).reshape(len(names), 3)
         m = len(names)
+        readings = sk.StampReadings(layout, d_rows, np.zeros(m), np.empty(sk.out_size(m)))
         return StampLayout(names, "+".join(last) if last else None, len(last or ()), bank,
-                           layout, d_rows, np.empty(sk.out_size(m)))
+                           readings)
 
-    def _kernel(self, filt, table, hint, lay: StampLayout, z, values, steps: int, d,
-                pseudo_row: int, stepping) -> None:
-        """One call of :func:`~rail_adhesion.estimation.stamp_kernel.stamp` (``d``: Φ̃, Γ̃, Q̃_d
-        of a predict step)."""
-        if stepping is not None:
-            bank = self.est.response_bank
-            fused, bank_x, log_det, llq = (stepping.fused, bank.state, stepping.log_det,
-                                           bank.step_arrays)
-        else:
-            fused, bank_x, log_det, llq = self._no_bank
-        sk.stamp(*filt.arrays(), d.phi, d.gamma, d.qd, steps, lay.layout, lay.d_rows, lay.last,
-                 self.est.calibration.zone_bounds, hint, table, z, values, pseudo_row,
-                 stepping is not None, fused, bank_x, log_det, llq, self._constants,
-                 self._indices, lay.out)
+    # -- the kernel's records (made when their arrays are replaced, else the same objects) ---
+    def _step(self, d) -> sk.Step:
+        """The :class:`~rail_adhesion.estimation.stamp_kernel.Step` of a discretisation."""
+        held = self._steps.get(id(d))
+        if held is None or held[0] is not d:
+            if len(self._steps) >= _MAX_LAYOUTS:
+                self._steps.clear()
+            held = self._steps[id(d)] = (d, sk.Step(d.phi, d.gamma, d.qd))
+        return held[1]
+
+    def _auto_zero(self) -> sk.AutoZero:
+        cal, rec = self.est.calibration, self._zero
+        if rec is None or rec.table is not cal.table or rec.hint is not cal.zone_hint:
+            rec = self._zero = sk.AutoZero(cal.zone_bounds, cal.zone_hint, cal.table,
+                                           np.array((cal.max_gap_s, cal.decay_per_m)))
+        return rec
+
+    def _bank_step(self, stepping) -> sk.BankStep:
+        if stepping is None:
+            return self._no_bank
+        bank, rec = self.est.response_bank, self._bank
+        if (rec.fused is not stepping.fused or rec.x is not bank.state
+                or rec.log_det is not stepping.log_det or rec.llq is not bank.step_arrays):
+            rec = self._bank = sk.BankStep(stepping.fused, bank.state, stepping.log_det,
+                                           bank.step_arrays, self._conditions)
+        return rec
 
     def warm(self, d, inputs: TrackInputs) -> None:
         """Load the compiled stamp (a predict step with Φ̃, Γ̃, Q̃_d of ``d`` at ``inputs``), on
@@ -118,12 +138,14 @@ class CompiledStamp:
         f = est.filter
         scratch = type(f)(f.x.size, f.gate, f.blocks)
         scratch.install(f.x, f.p)
-        cal = est.calibration
+        zero = self._auto_zero()
+        zero = sk.AutoZero(zero.zones, zero.hint.copy(), zero.table.copy(), zero.limits)
         names = [s for s in est.sensors if s != "lateral_pseudo"]
         lay = self.layout([dict.fromkeys(names, 0.0)])
         values = np.array((0.0, 0.0, inputs.speed_mps, *inputs[:5], 0.0, *inputs[:3]))
-        self._kernel(scratch, cal.table.copy(), cal.zone_hint.copy(), lay,
-                     np.zeros(len(names)), values, 1, d, -1, None)
+        counts = np.array((1, -1, 0, lay.last), dtype=np.int64)
+        self._call(scratch.state(), f.gate, f.blocks, scratch.work, self._step(d),
+                   lay.readings, zero, self._no_bank, self._scales, values, counts)
 
     def run(self, messages: Sequence[Mapping[str, float]], t_s: float, chainage_m: float,
             speed_mps: float, inputs: TrackInputs, dt_s: float, mid: TrackInputs | None,
@@ -134,7 +156,8 @@ class CompiledStamp:
         response bank steps when ``bank``."""
         est = self.est
         lay = self._layouts.get(tuple([tuple(m) for m in messages])) or self.layout(messages)
-        z = np.array([v for m in messages for v in m.values()], dtype=np.float64)
+        rd = lay.readings
+        rd.z[:] = [v for m in messages for v in m.values()]
         steps, d, u = 0, est._no_predict, _NO_INPUTS
         if mid is not None and dt_s > 0.0:
             steps, d = est.discretisation.steps(dt_s)
@@ -143,12 +166,12 @@ class CompiledStamp:
         stepping = None
         if rb is not None and lay.bank and (est._bank_t != t_s or not est._bank_z):
             stepping = rb.stepping(t_s, inputs.speed_mps)
-        cal = est.calibration
-        values = np.array((t_s, chainage_m, speed_mps, *inputs[:5], pseudo[1], *u),
-                          dtype=np.float64)
-        self._kernel(est.filter, cal.table, cal.zone_hint, lay, z, values, steps, d, pseudo[0],
-                     stepping)
-        o = lay.out.copy()
+        self._values[:] = (t_s, chainage_m, speed_mps, *inputs[:5], pseudo[1], *u)
+        self._counts[:] = (steps, pseudo[0], stepping is not None, lay.last)
+        f = est.filter
+        self._call(f.state(), f.gate, f.blocks, f.work, self._step(d), rd, self._auto_zero(),
+                   self._bank_step(stepping), self._scales, self._values, self._counts)
+        o = rd.out.copy()
         v = o.tolist()
         est.nonfinite_readings += int(v[sk.OUT_NONFINITE])
         if lay.sensor is None:

@@ -26,7 +26,7 @@ import numpy as np
 
 __all__ = ["TALLY", "Blocks", "FastFilter", "FilterState", "Gate", "Predict", "Readings",
            "RunInputs", "RunOutputs", "State", "Work", "book_applied", "book_refused",
-           "filter_constants", "filter_stamp", "new_tally", "records", "run_stamps"]
+           "filter_stamp", "new_tally", "run_stamps"]
 
 #: the health counters (one record): applied updates, refused updates, divergence resets, PSD
 #: repairs, updates and clipped-NIS sum of the current divergence window, a reset not yet
@@ -116,44 +116,6 @@ class Work(NamedTuple):
 
 def new_work(n: int) -> Work:
     return Work(np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n))
-
-
-def filter_constants(gate: Gate, blocks: Blocks) -> tuple[np.ndarray, np.ndarray]:
-    """A filter's :class:`Gate` and :class:`Blocks` as one float64 and one int64 array, for
-    :func:`records`: (P_reset, var_limit, C̃, R_d, gains, s, threshold, ratio) flattened;
-    (n, nb, fy, mz, gate_on, max_consecutive, window, check_interval, steady)."""
-    floats = np.concatenate([np.ravel(a) for a in (
-        gate.p_reset, gate.var_limit, blocks.c, blocks.r, blocks.gain, blocks.s,
-        (gate.threshold, gate.ratio))]).astype(np.float64)
-    ints = np.array([gate.p_reset.shape[0], blocks.r.size, gate.fy, gate.mz, gate.gate_on,
-                     gate.max_consecutive, gate.window, gate.check_interval, gate.steady],
-                    dtype=np.int64)
-    return floats, ints
-
-
-@numba.njit(cache=True, nogil=True)
-def records(x, p, tally, consecutive, released, floats, ints, work):
-    """The :class:`State`, :class:`Gate`, :class:`Blocks` and :class:`Work` records of a filter
-    from its arrays (:meth:`FastFilter.arrays`; ``floats``, ``ints``: :func:`filter_constants`,
-    ``work``: one buffer of 3n + n² floats). A compiled caller per stamp takes few plain
-    arrays: the dispatcher types a record argument field by field on every call, and each
-    argument costs, more than the stamp's arithmetic all told."""
-    n, nb = ints[0], ints[1]
-    o = n * n
-    p_reset = floats[:o].reshape((n, n))
-    var_limit = floats[o:o + 2]
-    o += 2
-    c = floats[o:o + nb * n].reshape((nb, n))
-    r = floats[o + nb * n:o + nb * n + nb]
-    o += nb * n + nb
-    gain = floats[o:o + nb * n].reshape((nb, n))
-    s = floats[o + nb * n:o + nb * n + nb]
-    o += nb * n + nb
-    gate = Gate(p_reset, var_limit, ints[2], ints[3], ints[4] != 0, floats[o], ints[5],
-                ints[6], floats[o + 1], ints[7], ints[8] != 0)
-    scratch = Work(work[:n], work[n:n + n * n].reshape((n, n)), work[n + n * n:2 * n + n * n],
-                   work[2 * n + n * n:3 * n + n * n])
-    return State(x, p, tally, consecutive, released), gate, Blocks(c, r, gain, s), scratch
 
 
 # ---------------------------------------------------------------------------------------------
@@ -443,6 +405,7 @@ class FilterState:
         self.x = np.zeros(n)
         self.p = np.zeros((n, n))
         self.work = new_work(n)
+        self._state: State | None = None
         self.clear()
 
     def clear(self) -> None:
@@ -459,8 +422,13 @@ class FilterState:
         self.p = np.ascontiguousarray(p, dtype=np.float64).copy()
 
     def state(self) -> State:
-        """The arrays the step changes, as one record."""
-        return State(self.x, self.p, self.tally, self.consecutive, self.released)
+        """The arrays the step changes, as one record (the same record while :meth:`install`
+        and :meth:`clear` do not replace them)."""
+        s = self._state
+        if (s is None or s.x is not self.x or s.p is not self.p or s.tally is not self.tally
+                or s.consecutive is not self.consecutive or s.released is not self.released):
+            s = self._state = State(self.x, self.p, self.tally, self.consecutive, self.released)
+        return s
 
     def count(self, name: str):
         """One :data:`TALLY` counter."""
@@ -472,23 +440,6 @@ class FilterState:
 
 class FastFilter(FilterState):
     """The compiled filter: each stamp is one :func:`filter_stamp` call."""
-
-    def __init__(self, n: int, gate: Gate, blocks: Blocks) -> None:
-        super().__init__(n, gate, blocks)
-        self._constants = filter_constants(gate, blocks)
-        self._arrays: tuple | None = None
-        buf = self._work = np.empty(3 * n + n * n)  # the Work arrays, as one buffer
-        self.work = Work(buf[:n], buf[n:n + n * n].reshape(n, n), buf[n + n * n:2 * n + n * n],
-                         buf[2 * n + n * n:])
-
-    def arrays(self) -> tuple:
-        """The filter's State, Gate, Blocks and Work as plain arrays, in :func:`records`'
-        order (kept while :meth:`install` and :meth:`clear` do not replace the state's)."""
-        a = self._arrays
-        if a is None or a[0] is not self.x or a[1] is not self.p or a[2] is not self.tally:
-            a = self._arrays = (self.x, self.p, self.tally, self.consecutive, self.released,
-                                *self._constants, self._work)
-        return a
 
     def stamp(self, step: Predict, readings: Readings) -> None:
         filter_stamp(self.state(), self.gate, self.blocks, step, readings, self.work)

@@ -9,21 +9,24 @@ each reading, z − D u, the filter's step (:func:`rail_adhesion.estimation.kalm
 filter_stamp`, the one compiled filter arithmetic, which the offline batch loops too), the
 response bank's step and the numbers of the estimate, in a preallocated array (``OUT_*``).
 The estimator converts a stamp's messages to arrays and builds the estimate from the numbers
-(``CreepForceEstimator._process``). Its arguments are plain arrays and numbers: the
-dispatcher types a record argument field by field on every call, which would cost more than
-the stamp itself.
+(``CreepForceEstimator._process``). Its arguments are named records whose arrays are made
+once and filled in place per stamp; the estimator calls the compiled code through
+:class:`~rail_adhesion.estimation.direct_call.DirectCall`, which types each record once
+instead of on every call.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
 
-from rail_adhesion.estimation.kalman_kernel import Predict, Readings, filter_stamp, records
+from rail_adhesion.estimation.kalman_kernel import Predict, Readings, filter_stamp
 
-__all__ = ["auto_zero", "bank_step", "in_zone", "stamp"]
+__all__ = ["AutoZero", "BankStep", "OutputScales", "StampReadings", "Step", "auto_zero",
+           "bank_step", "in_zone", "stamp"]
 
 #: rows of a stamp's ``layout`` (int64, (4, m), one column per reading in stamp order): the
 #: filter's block row, the calibrator's index (−1: not auto-zeroed), the D term of z − D u
@@ -158,7 +161,7 @@ def _bank(fused, bank_x, log_det, llq, layout, corrected, now):
 
 
 @numba.njit(cache=True, nogil=True)
-def _output(st, fy, mz, scales, force_scale_sq, indices, out):
+def _output(st, fy, mz, scales, force_scale_sq, rate_rows, out):
     """The state, variances, force covariance, force rates and counters of the estimate
     (``CreepForceEstimator._output``); the reported reset is taken. Returns whether the
     state, variances and force covariance are finite."""
@@ -173,7 +176,7 @@ def _output(st, fy, mz, scales, force_scale_sq, indices, out):
             out[OUT_FORCE_COV + 2 * i + j] = p[fy + i, fy + j] * force_scale_sq[2 * i + j]
             finite = finite and math.isfinite(out[OUT_FORCE_COV + 2 * i + j])
     for k in range(2):
-        ri = indices[k]
+        ri = rate_rows[k]
         out[OUT_RATE + k] = x[ri] * scales[ri] if ri >= 0 else 0.0
     t = st.tally[0]
     out[OUT_COUNTS] = t.repairs
@@ -210,35 +213,81 @@ def _readings(z, layout, d_rows, zones, zone_hint, cal, max_gap_s, decay_per_m, 
 #: a stamp's ``values``: its time, chainage and speed, the effective inputs now (a_nc, Vκ,
 #: d(Vκ)/dt, κ, θ_c), the pseudo-reading and the predict's inputs (a_nc, Vκ, d(Vκ)/dt)
 V_T, V_CHAINAGE, V_SPEED, V_NOW, V_PSEUDO, V_MID, N_VALUES = 0, 1, 2, 3, 8, 9, 12
+#: a stamp's ``counts``: predict steps (0: none), the pseudo-measurement's block row (−1: not
+#: due), whether the response bank steps (1/0), how many readings are the last message's
+C_STEPS, C_PSEUDO_ROW, C_BANK_ON, C_LAST, N_COUNTS = 0, 1, 2, 3, 4
+
+
+class Step(NamedTuple):
+    """Φ̃, Γ̃, Q̃_d of one predict step (the step count is in ``counts``)."""
+
+    phi: np.ndarray
+    gamma: np.ndarray
+    qd: np.ndarray
+
+
+class StampReadings(NamedTuple):
+    """One message shape's readings: ``layout`` (int64, (4, m), ``L_*`` rows), the D rows
+    (m, 3), the raw readings ``z`` (m,, filled per stamp) and the output (:func:`out_size`)."""
+
+    layout: np.ndarray
+    d_rows: np.ndarray
+    z: np.ndarray
+    out: np.ndarray
+
+
+class AutoZero(NamedTuple):
+    """The straight-track auto-zero: zones (2, k: starts, ends), the zone found last (int64
+    (1,)), the table (rows: sum, weight, length, last time, offset) and ``limits`` (maximum
+    gap [s], forgetting rate [1/m])."""
+
+    zones: np.ndarray
+    hint: np.ndarray
+    table: np.ndarray
+    limits: np.ndarray
+
+
+class BankStep(NamedTuple):
+    """The response bank's fused model, state, log det S per hypothesis, (log-likelihood,
+    NIS) rows, and the hypothesis of each condition (int64 (4,))."""
+
+    fused: np.ndarray
+    x: np.ndarray
+    log_det: np.ndarray
+    llq: np.ndarray
+    conditions: np.ndarray
+
+
+class OutputScales(NamedTuple):
+    """The states' scales (n,), the force covariance's (2 × 2 row-major) and the force-rate
+    states (int64 (2,), −1: none)."""
+
+    states: np.ndarray
+    force_cov: np.ndarray
+    rate_rows: np.ndarray
 
 
 @numba.njit(cache=True, nogil=True)
-def stamp(x, p, tally, consecutive, released, filter_floats, filter_ints, work, phi, gamma, qd,
-          steps, layout, d_rows, last, zones, zone_hint, cal, z, values, pseudo_row, bank_on,
-          fused, bank_x, log_det, llq, constants, indices, out):
-    """One stamp (module docstring): the filter's arrays (:func:`~rail_adhesion.estimation.
-    kalman_kernel.records`), the predict (Φ̃, Γ̃, Q̃_d of a step, steps), the stamp's
-    ``layout`` and D rows (``L_*``; the ``last`` readings are the last message's), the
-    calibrator's zones (2, k), hint and table (rows: sum, weight, length, last time, offset),
-    the raw readings ``z`` with the stamp's ``values`` (``V_*``), the pseudo-measurement's row
-    (−1: not due), the bank's fused model, state, log det S and (log-likelihood, NIS) rows when
-    ``bank_on``; ``constants``: the states' scales, the force covariance's (2 × 2), the
-    auto-zero's maximum gap and forgetting rate; ``indices``: the force-rate states (2, −1:
-    none) and the bank's hypothesis of each condition (4). A non-finite reading is neither
-    auto-zeroed nor applied (innovation 0)."""
-    st, gate, blocks, scratch = records(x, p, tally, consecutive, released, filter_floats,
-                                        filter_ints, work)
-    m, n = z.size, x.size
+def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, values, counts):
+    """One stamp (module docstring): the filter's :class:`~rail_adhesion.estimation.
+    kalman_kernel.State`, ``Gate``, ``Blocks`` and ``Work``, the predict's :class:`Step`, the
+    stamp's :class:`StampReadings`, the :class:`AutoZero`, the :class:`BankStep` (used when
+    ``counts[C_BANK_ON]``), the :class:`OutputScales`, and the stamp's ``values`` (``V_*``)
+    and ``counts`` (``C_*``). A non-finite reading is neither auto-zeroed nor applied
+    (innovation 0)."""
+    z, out, last = rd.z, rd.out, counts[C_LAST]
+    m = z.size
     innovation = out[OUT_READINGS:OUT_READINGS + m]
     corrected = out[OUT_READINGS + m:OUT_READINGS + 2 * m]
     rows, z_eff = np.empty(m, dtype=np.int64), np.empty(m)
     nu, nis, applied = np.empty(m), np.empty(m), np.empty(m, dtype=np.bool_)
-    k = _readings(z, layout, d_rows, zones, zone_hint, cal, constants[n + 4], constants[n + 5],
-                  values, corrected, rows, z_eff)
-    readings = Readings(rows[:k], z_eff[:k], pseudo_row, values[V_PSEUDO], nu[:k], nis[:k],
-                        applied[:k])
-    filter_stamp(st, gate, blocks, Predict(phi, gamma, qd, values[V_MID:N_VALUES].copy(), steps),
-                 readings, scratch)
+    k = _readings(z, rd.layout, rd.d_rows, zero.zones, zero.hint, zero.table, zero.limits[0],
+                  zero.limits[1], values, corrected, rows, z_eff)
+    readings = Readings(rows[:k], z_eff[:k], counts[C_PSEUDO_ROW], values[V_PSEUDO], nu[:k],
+                        nis[:k], applied[:k])
+    predict = Predict(step.phi, step.gamma, step.qd, values[V_MID:N_VALUES].copy(),
+                      counts[C_STEPS])
+    filter_stamp(st, gate, blocks, predict, readings, work)
     out[OUT_NONFINITE] = m - k
     total, dof, k = 0.0, 0, 0
     for j in range(m):
@@ -252,13 +301,16 @@ def stamp(x, p, tally, consecutive, released, filter_floats, filter_ints, work, 
             innovation[j] = 0.0
     out[OUT_NIS] = total
     out[OUT_DOF] = dof
-    finite = _output(st, gate.fy, gate.mz, constants[:n], constants[n:n + 4], indices, out)
+    finite = _output(st, gate.fy, gate.mz, scales.states, scales.force_cov, scales.rate_rows,
+                     out)
     out[OUT_FINITE] = 1.0 if finite and math.isfinite(values[V_CHAINAGE]) else 0.0
-    lengths = cal[2]
+    lengths = zero.table[2]
     out[OUT_CAL_LENGTH] = lengths.min() if lengths.size else 0.0
     out[OUT_BANK] = 0.0
-    if bank_on:
-        out[OUT_BANK] = _bank(fused, bank_x, log_det, llq, layout, corrected, values[V_NOW:])
+    if counts[C_BANK_ON] != 0:
+        llq = bank.llq
+        out[OUT_BANK] = _bank(bank.fused, bank.x, bank.log_det, llq, rd.layout, corrected,
+                              values[V_NOW:])
         for k in range(4):  # per condition (ResponseBank.outputs)
-            out[OUT_LL + k] = llq[0, indices[2 + k]]
-            out[OUT_Q + k] = llq[1, indices[2 + k]]
+            out[OUT_LL + k] = llq[0, bank.conditions[k]]
+            out[OUT_Q + k] = llq[1, bank.conditions[k]]
