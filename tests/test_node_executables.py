@@ -89,7 +89,9 @@ def test_nodes_off_the_latency_path_lower_their_priority(ros_graph, node_process
     observer = ros_graph.node(f"observer_nice_{name}")
     proc = node_process(name, *args)
     joined = ros_graph.wait_for_node(observer, name, timeout_s=30.0)
-    expected = _nice(os.getpid()) + {"detector": 10, "recorder": niceness, "estimator": 0}[name]
+    # nice values saturate at 19 (a suite run under nice already has some)
+    expected = min(19, _nice(os.getpid()) + {"detector": 10, "recorder": niceness,
+                                             "estimator": 0}[name])
     # the priority changes once the node is set up (it joins the graph before): wait for it
     deadline = time.monotonic() + (10.0 if expected != _nice(os.getpid()) else 2.0)
     nice = None
