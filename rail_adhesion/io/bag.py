@@ -537,6 +537,10 @@ def scenario_files(scenario) -> dict[str, str]:
     raw = dict(scenario.raw)
     files = {"vehicle.yaml": Path(scenario.vehicle_path).read_text()}
     raw["vehicle"] = "vehicle.yaml"
+    truth_path = getattr(scenario, "truth_vehicle_path", None)
+    if truth_path is not None:  # the simulated vehicle travels too (replay needs it to load)
+        files["truth_vehicle.yaml"] = Path(truth_path).read_text()
+        raw["truth"] = {**raw["truth"], "vehicle": "truth_vehicle.yaml"}
     sensors = dict(raw.get("sensors") or {})
     if "noise_file" in sensors:
         base = Path(scenario.source_path).parent if scenario.source_path else Path.cwd()

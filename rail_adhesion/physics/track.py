@@ -471,8 +471,10 @@ class Track:
         north = np.interp(xa, self._geo_grid, self._north)
         return _out(east, scalar), _out(north, scalar)
 
-    def latlon(self, x: ArrayLike):
-        """(lat_deg, lon_deg) of the centre line; NaN without a geo origin.
+    def latlon(self, x: ArrayLike, east_offset_m: ArrayLike = 0.0,
+               north_offset_m: ArrayLike = 0.0):
+        """(lat_deg, lon_deg) of the centre line, moved by the given east/north offsets [m]
+        (a GNSS fix's error); NaN without a geo origin.
 
         The local east/north displacement is mapped with the WGS84 meridian radius M and
         prime-vertical radius N at the origin (local tangent plane; adequate for tracks of
@@ -483,6 +485,8 @@ class Track:
             nan = np.full_like(xa, np.nan)
             return _out(nan, scalar), _out(nan.copy(), scalar)
         east, north = self.local_en_m(xa)
+        east = np.asarray(east) + east_offset_m
+        north = np.asarray(north) + north_offset_m
         lat0 = math.radians(self.geo_origin.lat_deg)
         w = 1.0 - _WGS84_E2 * math.sin(lat0) ** 2
         meridian = _WGS84_A_M * (1.0 - _WGS84_E2) / w**1.5

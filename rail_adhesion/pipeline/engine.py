@@ -165,7 +165,9 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
     """
 
     scenario = run.scenario
-    stage = EstimatorStage(scenario.vehicle, scenario.track, config, scenario.sensors.rate_hz)
+    # the nominal vehicle and the database track: what the train knows (never the truth)
+    stage = EstimatorStage(scenario.vehicle, scenario.database_track, config,
+                           scenario.sensors.rate_hz)
     cfg = stage.estimator.config
     if batch is None:
         batch = cfg.backend == "numpy"
@@ -175,7 +177,7 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
             if progress is not None:
                 progress(1.0)
             return record
-        stage = EstimatorStage(scenario.vehicle, scenario.track, config,
+        stage = EstimatorStage(scenario.vehicle, scenario.database_track, config,
                                scenario.sensors.rate_hz)
     stamps, outs = [], []
     n = len(run.truth)
@@ -297,7 +299,8 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     ``DetectorStage.feed``, so the same outputs; tests/test_engine_batch.py)."""
 
     scenario = run.scenario
-    return detect_batch(scenario.vehicle, scenario.track, config, estimates.t_ns * 1e-9,
+    return detect_batch(scenario.vehicle, scenario.database_track, config,
+                        estimates.t_ns * 1e-9,
                         estimates.chainage_m, estimates.lateral_force_n,
                         estimates.yaw_moment_nm, estimates.creepage_lateral,
                         estimates.creepage_longitudinal_left, estimates.force_covariance,
@@ -309,7 +312,7 @@ def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=No
     """:func:`detect` one estimate at a time through the detector node's ``DetectorStage``."""
 
     scenario = run.scenario
-    stage = DetectorStage(scenario.vehicle, scenario.track, config)
+    stage = DetectorStage(scenario.vehicle, scenario.database_track, config)
     outputs = []
     cov = estimates.force_covariance.tolist()
     ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]

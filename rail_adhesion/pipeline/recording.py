@@ -24,6 +24,7 @@ from rail_adhesion.pipeline.engine import (
     SimulationRun,
     sample_stamps_ns,
 )
+from rail_adhesion.sim.sensors import GNSS_ERRORS
 
 
 def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
@@ -40,7 +41,7 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
     for samples ``lo``..``hi``-1 (default: all); without the ground truth if not ``with_truth``.
     The simulator node publishes these rows too."""
     var = run.sensor_variances
-    track = run.scenario.track
+    track = run.scenario.database_track  # what the train's database says
     t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
     hi = len(t_ns) if hi is None else hi
     n = hi - lo
@@ -58,14 +59,10 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
     out[topics.SUSPENSION.name] = cdr.encode_rows(template, {
         **stamp, "lateral_m": r["suspension_lateral_deflection"],
         "yaw_rad": r["suspension_yaw_deflection"]}, n)
-    x = np.asarray(r["odometry_chainage"], dtype=float)
-    lat, lon, heading, kappa, cant = rm.position_track_values(x, track)
     template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
                                    var["odometry_speed"])
-    out[topics.POSITION.name] = cdr.encode_rows(template, {
-        **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
-        "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": kappa,
-        "cant_rad": cant}, n)
+    out[topics.POSITION.name] = cdr.encode_rows(
+        template, {**stamp, **position_columns(run, lo, hi)}, n)
     if not with_truth:
         return out
     truth = run.truth
@@ -77,6 +74,23 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
     out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n > 0
                                       else np.zeros((0, 0), dtype=np.uint8))
     return out
+
+
+def position_columns(run: SimulationRun, lo: int = 0, hi: int | None = None
+                     ) -> dict[str, np.ndarray]:
+    """/train/position fields of samples ``lo``..``hi``-1: the odometry, what the track
+    database says at the odometry chainage, and the fix — with a scenario ``positioning``
+    block the GNSS one (true position + the receiver's error), else the database's."""
+    r = run.readings
+    hi = len(r["odometry_chainage"]) if hi is None else hi
+    x = np.asarray(r["odometry_chainage"][lo:hi], dtype=float)
+    lat, lon, heading, kappa, cant = rm.position_track_values(x, run.scenario.database_track)
+    if GNSS_ERRORS[0] in r:
+        lat, lon = run.scenario.track.latlon(run.truth.chainage_m[lo:hi],
+                                             r[GNSS_ERRORS[0]][lo:hi], r[GNSS_ERRORS[1]][lo:hi])
+    return {"chainage_m": x, "speed_mps": r["odometry_speed"][lo:hi], "latitude_deg": lat,
+            "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": kappa,
+            "cant_rad": cant}
 
 
 #: samples encoded and written at a time: the rows of a block (≈ 1.1 kB a sample) stay small

@@ -37,6 +37,15 @@ from rail_adhesion.physics.track import (
     Track,
 )
 from rail_adhesion.physics.vehicle import SensorNoise, Vehicle, load_sensor_noise, load_vehicle
+from rail_adhesion.scenario.mismatch import (
+    Positioning,
+    TrackDatabaseError,
+    database_track,
+    read_creep_scale,
+    read_positioning,
+    read_track_database,
+    scaled_contact,
+)
 
 __all__ = [
     "MIN_RADIUS_M",
@@ -77,6 +86,19 @@ class Scenario:
     sensors: SensorSettings
     source_path: Path | None
     raw: dict
+    #: the simulated vehicle and contact (``truth``); None: the nominal ``vehicle``
+    truth_vehicle: Vehicle | None = None
+    truth_vehicle_path: Path | None = None
+    #: what the on-board database says (``track_database``); None: the true ``track``
+    database_track: Track | None = None
+    positioning: Positioning = field(default_factory=Positioning)
+
+    def __post_init__(self) -> None:
+        # Absent keys: the model is the truth (the very same objects, so nothing changes).
+        if self.truth_vehicle is None:
+            object.__setattr__(self, "truth_vehicle", self.vehicle)
+        if self.database_track is None:
+            object.__setattr__(self, "database_track", self.track)
 
     @property
     def duration_s(self) -> float:
@@ -144,7 +166,8 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
     base_dir = Path(base_dir)
     rd = _Reader(source, ScenarioError)
     top = rd.mapping(d, "", {"name", "speed_mps", "track"},
-                     {"seed", "vehicle", "adhesion", "sensors"})
+                     {"seed", "vehicle", "adhesion", "sensors", "truth", "track_database",
+                      "positioning"})
     name = rd.string(top["name"], "name")
     if not _NAME.fullmatch(name):
         raise rd.fail("name", f"must match [a-z0-9_]+ (got {name!r})")
@@ -156,12 +179,44 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
         vehicle_path = default_config_dir() / "vehicle.yaml"
     vehicle = load_vehicle(vehicle_path)  # its ConfigError names the vehicle file and key
     track = _track(rd, top["track"], seed, vehicle)
+    truth_vehicle, truth_path = _truth(rd, top.get("truth"), vehicle, base_dir)
     return Scenario(
         name=name, seed=seed, speed_mps=speed, vehicle=vehicle, vehicle_path=vehicle_path,
         track=track, adhesion=_adhesion(rd, top.get("adhesion", {}), track.length_m),
         sensors=_sensor_settings(rd, top.get("sensors", {}), base_dir),
-        source_path=None, raw=dict(top),
+        source_path=None, raw=dict(top), truth_vehicle=truth_vehicle,
+        truth_vehicle_path=truth_path,
+        database_track=_database(rd, top.get("track_database"), track),
+        positioning=(read_positioning(rd, top["positioning"]) if "positioning" in top
+                     else Positioning()),
     )
+
+
+def _truth(rd: _Reader, raw: Any, vehicle: Vehicle, base_dir: Path
+           ) -> tuple[Vehicle | None, Path | None]:
+    """``truth``: the simulated vehicle file and the real contact's Kalker scale."""
+    if raw is None:
+        return None, None
+    t = rd.mapping(raw, "truth", set(), {"vehicle", "creep_coefficient_scale"})
+    path = _resolve(rd, t["vehicle"], "truth.vehicle", base_dir) if "vehicle" in t else None
+    truth = load_vehicle(path) if path is not None else vehicle
+    if truth.rail_spacing_m != vehicle.rail_spacing_m:
+        raise rd.fail("truth.vehicle", "must have the nominal vehicle's rail spacing "
+                      f"({vehicle.rail_spacing_m:g} m, got {truth.rail_spacing_m:g})")
+    scale = read_creep_scale(rd, t.get("creep_coefficient_scale", 1.0))
+    return scaled_contact(truth, scale), path
+
+
+def _database(rd: _Reader, raw: Any, track: Track) -> Track | None:
+    if raw is None:
+        return None
+    db = read_track_database(rd, raw)
+    try:
+        return database_track(track, db)
+    except TrackDatabaseError as exc:
+        raise rd.fail("track_database.chainage_offset_m", str(exc)) from None
+    except ValueError as exc:  # cant vs rail spacing
+        raise rd.fail("track_database.cant_offset_mm", str(exc)) from None
 
 
 def _track(rd: _Reader, raw: Any, seed: int, vehicle: Vehicle) -> Track:

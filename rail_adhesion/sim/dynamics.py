@@ -867,8 +867,9 @@ class Simulator:
 
     @classmethod
     def from_scenario(cls, scenario, **kwargs) -> Simulator:
-        """Simulator for a :class:`rail_adhesion.scenario.loader.Scenario` (speed, track, rate)."""
-        return cls(scenario.vehicle, scenario.track, scenario.adhesion, scenario.speed_mps,
+        """Simulator for a :class:`rail_adhesion.scenario.loader.Scenario`: the true vehicle
+        and contact, the true track, speed and rate."""
+        return cls(scenario.truth_vehicle, scenario.track, scenario.adhesion, scenario.speed_mps,
                    rate_hz=scenario.sensors.rate_hz, **kwargs)
 
     # -- chunk precomputation ------------------------------------------------------------------

@@ -9,6 +9,10 @@ Ideal readings from the truth (§7.3, z1–z5 and odometry)::
     suspension_lateral_deflection = y − y_s             (z4)
     suspension_yaw_deflection     = ψ                   relative to the yaw-fixed mass (z5)
     odometry_chainage             = x,   odometry_speed = V
+                                  (× (1 + e) with the scenario's positioning.odometry_scale_error e)
+
+With a scenario ``positioning`` block the GNSS fix's east and north errors (white, 1 sigma
+``gnss_noise_m``) are drawn too, from a stream of their own.
 
 Noise: reading = ideal + bias + white, with bias ~ N(0, (s·bias_std)²) drawn once per run and
 white ~ N(0, (s·white_std)²) per sample, s = the scenario's ``noise_scale``. ``white_std`` is
@@ -32,6 +36,7 @@ from rail_adhesion.physics.vehicle import load_sensor_noise
 from rail_adhesion.sim.dynamics import TruthRecord, TruthSample
 
 __all__ = [
+    "GNSS_ERRORS",
     "SENSOR_NAMES",
     "NoiseSpec",
     "SensorSuite",
@@ -50,6 +55,10 @@ SENSOR_NAMES: tuple[str, ...] = (
     "odometry_chainage",
     "odometry_speed",
 )
+
+#: the GNSS receiver's stream name, and its two readings: east and north error [m]
+GNSS_FIX = "gnss_fix"
+GNSS_ERRORS = ("gnss_east_error_m", "gnss_north_error_m")
 
 _STREAM_TAG = 0x73656E73  # "sens": keeps these streams apart from other users of the seed
 
@@ -125,6 +134,7 @@ class SensorSuite:
         noise_scale: float = 1.0,
         seed: int = 0,
         gravity_mps2: float = 9.81,
+        positioning=None,
     ) -> None:
         if rate_hz <= 0:
             raise ValueError(f"rate_hz must be > 0 (got {rate_hz})")
@@ -149,6 +159,12 @@ class SensorSuite:
             name: self.specs[name].bias_std * float(self._rngs[name].standard_normal())
             for name in SENSOR_NAMES
         }
+        # Positioning errors (scenario ``positioning``): the odometry's scale error, and the
+        # GNSS fix's east/north noise from a stream of its own (the sensors' never shift).
+        self.odometry_scale = 1.0 + float(getattr(positioning, "odometry_scale_error", 0.0))
+        self.gnss = bool(getattr(positioning, "gnss", False))
+        self.gnss_noise_m = float(getattr(positioning, "gnss_noise_m", 0.0))
+        self._gnss_rng = sensor_stream(self.seed, GNSS_FIX)
 
     @classmethod
     def from_scenario(cls, scenario, noise: Mapping[str, object] | None = None) -> SensorSuite:
@@ -161,23 +177,37 @@ class SensorSuite:
 
             noise = load_sensor_noise()
         return cls(noise, scenario.sensors.rate_hz, scenario.sensors.noise_scale, scenario.seed,
-                   scenario.vehicle.gravity_mps2)
+                   scenario.vehicle.gravity_mps2, getattr(scenario, "positioning", None))
+
+    def _ideal(self, truth):
+        ideal = ideal_readings(truth, self.gravity_mps2)
+        if self.odometry_scale != 1.0:  # the tachometer's wheel radius is off
+            for name in ("odometry_chainage", "odometry_speed"):
+                ideal[name] = ideal[name] * self.odometry_scale
+        return ideal
 
     def measure(self, truth: TruthRecord) -> dict[str, NDArray[np.float64]]:
-        """Noisy readings for every sample of ``truth`` (vectorised), one array per sensor."""
-        ideal = ideal_readings(truth, self.gravity_mps2)
+        """Noisy readings for every sample of ``truth`` (vectorised), one array per sensor;
+        with a GNSS fix also its east and north errors [m] (:data:`GNSS_ERRORS`)."""
+        ideal = self._ideal(truth)
         n = len(truth)
         out = {}
         for name in SENSOR_NAMES:
             white = self._rngs[name].standard_normal(n)
             out[name] = ideal[name] + self.biases[name] + self.specs[name].white_std * white
+        if self.gnss:
+            en = self.gnss_noise_m * self._gnss_rng.standard_normal((n, 2))
+            out[GNSS_ERRORS[0]], out[GNSS_ERRORS[1]] = en[:, 0].copy(), en[:, 1].copy()
         return out
 
     def sample(self, truth: TruthSample) -> dict[str, float]:
         """Noisy readings for one truth sample (continues the same random streams)."""
-        ideal = ideal_readings(truth, self.gravity_mps2)
+        ideal = self._ideal(truth)
         out = {}
         for name in SENSOR_NAMES:
             white = float(self._rngs[name].standard_normal())
             out[name] = ideal[name] + self.biases[name] + self.specs[name].white_std * white
+        if self.gnss:
+            east, north = (self.gnss_noise_m * self._gnss_rng.standard_normal(2)).tolist()
+            out[GNSS_ERRORS[0]], out[GNSS_ERRORS[1]] = east, north
         return out

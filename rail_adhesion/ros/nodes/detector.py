@@ -68,7 +68,7 @@ class DetectorNode(Node):
         config = detector_config_from_dict({NODE_NAME: {"ros__parameters": p}},
                                            source=f"{name} parameters")
         self.scenario = load_scenario(node_p["scenario"] or None)
-        self.stage = DetectorStage(self.scenario.vehicle, self.scenario.track, config)
+        self.stage = DetectorStage(self.scenario.vehicle, self.scenario.database_track, config)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
         self._arrival = time.monotonic()
         self.states = self.create_publisher(AdhesionState, topics.ADHESION_STATE.name,

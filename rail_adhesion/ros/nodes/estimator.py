@@ -78,7 +78,7 @@ class EstimatorNode(Node):
                          parameter_overrides=parameter_overrides(overrides))
         node_p, config, faults = self._declare_parameters()
         self.scenario = load_scenario(node_p["scenario"] or None)
-        self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.track, config,
+        self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.database_track, config,
                                     self.scenario.sensors.rate_hz, faults=faults)
         self.stage.prepare(self.scenario.speed_mps)  # the first samples' set-up, now
         # a stamp goes to the filter as soon as its four messages are in (no added latency)
