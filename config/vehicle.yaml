@@ -39,10 +39,14 @@ contact:
   poisson: 0.25                   # nu [-]; public code sources (0.3 in one) (§6.3)
   preset_family: paper            # Polach parameter family: paper (Table 2, §2.2) | polach2005
   spin_method: linear             # none | linear (the paper's "linear, Kalker approach") | polach1999 (§2.5)
+  limit_to_friction: true         # optional (true): each wheel's combined tangential force, spin included, is scaled back to |F| <= mu Q (§2.5)
 
 flange:
   clearance_m: 0.007              # y_fl [m], tread-to-flange clearance of the minimum flange model (§4.2)
   stiffness_npm: 5.0e7            # k_fl [N/m], one-sided flange spring (§4.2); our default
+  angle_rad: 1.1345               # optional (65 deg): flange angle gamma to the horizontal, 60-70 deg in service profiles (§4.5)
+  friction_coefficient: 0.3       # optional (0.3): mu_f at the flange / gauge face, dry unlubricated; 0 = the frictionless spring (§4.5)
+  radius_offset_m: 0.02           # optional (0.02): flange contact radius minus r0 [m], 15-25 mm (§4.5)
 
 normal_load:
   load_transfer: false            # false: N_L = N_R = W/2 (default, consistent with K_gy = W lambda/a, §4.3)

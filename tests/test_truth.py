@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
+from rail_adhesion.physics.track import Track
 from rail_adhesion.pipeline.engine import SimulationRun, detect, estimate, simulate
 from rail_adhesion.pipeline.recording import position_columns
 from rail_adhesion.scenario.loader import ScenarioError, scenario_from_dict
@@ -68,14 +69,15 @@ def test_bad_mismatch_values_name_the_key(extra, key):
     assert "\n" not in str(exc.value)
 
 
-def test_bad_mismatch_value_exits_2_from_the_cli(tmp_path):
+def test_bad_mismatch_value_exits_2_from_the_cli(tmp_path, capsys):
     from rail_adhesion.cli.main import main
 
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(with_keys(truth={"creep_coefficient_scale": 2.0})))
-    with pytest.raises(SystemExit) as exc:
-        main(["run", str(path), "--out", str(tmp_path / "out"), "--engine", "offline"])
-    assert exc.value.code == 2
+    code = main(["run", str(path), "--out", str(tmp_path / "out"), "--engine", "offline"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert len(err) == 1 and "truth.creep_coefficient_scale" in err[0]
 
 
 def test_absent_keys_mean_the_model_is_the_truth():
@@ -169,12 +171,9 @@ def _poisoned(s):
     """The scenario with its truth replaced by nonsense: nothing the train knows changes."""
     heavy = dataclasses.replace(s.truth_vehicle, axle_load_n=9.9e9, wheelset_mass_kg=1.0,
                                 lateral_stiffness_npm=1.0)
-    track = dataclasses.replace(s.adhesion)  # same adhesion object contents
-    return dataclasses.replace(s, truth_vehicle=heavy, adhesion=track,
-                               track=s.database_track.__class__(
-                                   [dataclasses.replace(sec, radius_m=100.0, cant_mm=0.0)
-                                    if sec.kind == "curve" else sec
-                                    for sec in s.track.sections]))
+    track = Track([dataclasses.replace(sec, radius_m=100.0, cant_mm=0.0)
+                   if sec.kind == "curve" else sec for sec in s.track.sections])
+    return dataclasses.replace(s, truth_vehicle=heavy, track=track)
 
 
 def test_estimation_and_detection_never_read_the_truth():

@@ -223,6 +223,11 @@ class Field:
     nullable: bool = False
     length: int | None = None
 
+    @property
+    def required(self) -> bool:
+        """True when the key has no default."""
+        return self.default is _REQUIRED
+
     def read(self, rd: Reader, value: Any, key: str) -> Any:
         if value is None and self.nullable:
             return None

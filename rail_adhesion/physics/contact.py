@@ -31,6 +31,7 @@ __all__ = [
     "UNKNOWN_CODE",
     "AdhesionPreset",
     "ContactPatch",
+    "flange_contact",
     "friction_coefficient",
     "kalker_coefficients",
     "kalker_spin_coefficient",
@@ -54,6 +55,8 @@ SPIN_METHODS: tuple[str, ...] = ("none", "linear", "polach1999")
 _S_CAP = 1e200
 _EPS_CAP = 1e100
 _FLOAT_MAX = float(np.finfo(float).max)
+#: flange slip below which friction builds up linearly (full sliding above, §4.5)
+_FLANGE_SLIP_REG = 1e-3
 
 
 # --------------------------------------------------------------------------------------------
@@ -440,15 +443,19 @@ def _polach_1999(creepage_x, creepage_y, spin_per_m, normal_load_n, speed_mps, p
 
 def polach_wheel(sx: float, sy: float, spin: float, q: float, k_a: float, k_s: float,
                  mu0: float, a_ratio: float, b_spm: float, speed_mps: float, g_ab: float,
-                 c11: float, c22: float, f23: float, f33: float) -> tuple[float, float, float]:
+                 c11: float, c22: float, f23: float, f33: float, limit: float = 0.0
+                 ) -> tuple[float, float, float]:
     """(F_x, F_y, M_z) on one wheel from Polach 2005 (§2.1, squared denominator) with linear spin
     (§2.5), on floats: creepages s_x, s_y, spin ω [1/m], normal load Q, the preset's k_A, k_S,
     μ0, A, B [s/m], speed V, G·a·b of the patch and its Kalker c11, c22, f23 [N m], f33 [N m²].
+    With ``limit`` ≠ 0 the combined (F_x, F_y), spin included, is scaled back to |F| ≤ μ(w)Q
+    (§2.5 "Friction limit"; ``wheel_creep_forces(..., limit_to_friction=True)``).
 
     Plain ``math`` on scalars, the same function for the simulator's Python path and, compiled,
     for :mod:`rail_adhesion.sim.rk4_kernel`; :func:`wheel_creep_forces` is the vectorised form
     (tests compare the two)."""
     s = math.sqrt(sx * sx + sy * sy)
+    mu = mu0
     if s == 0.0:
         fx = 0.0   # zero creepage, zero force (the §2.1 expression tends to its linear limit)
         fy = 0.0
@@ -464,7 +471,49 @@ def polach_wheel(sx: float, sy: float, spin: float, q: float, k_a: float, k_s: f
         fy = -force * sy / s
     fy -= f23 * spin
     mz = f23 * sy - f33 * spin
+    if limit != 0.0:
+        magnitude = math.sqrt(fx * fx + fy * fy)
+        bound = mu * max(q, 0.0)
+        if magnitude > bound:   # spin pushed the wheel past Coulomb: full sliding
+            ratio = bound / magnitude
+            fx *= ratio
+            fy *= ratio
     return fx, fy, mz
+
+
+def flange_contact(y_rel_m: float, lateral_rate_mps: float, yaw_rad: float,
+                   yaw_rate_radps: float, kappa_per_m: float, speed_mps: float,
+                   half_spacing_m: float, rolling_radius_m: float, clearance_m: float,
+                   stiffness_npm: float, angle_rad: float, friction: float,
+                   radius_offset_m: float) -> tuple[float, float, float, float]:
+    """Flange contact of the wheel on the side the wheelset has moved to (docs/physics.md
+    §4.5): (lateral force on the wheelset F_fl [N], the flange's longitudinal creep force
+    F_xf [N], its yaw moment M_f [N m], the flange normal force N_f [N]); all 0 on the tread.
+
+    Beyond the clearance y_fl the flange face (angle γ to the horizontal) is pressed with
+    N_f = k_fl (|y_rel| − y_fl)/sin γ, so that its lateral part is the spring k_fl·d of the
+    minimum model. The contact slides: longitudinally by s_xf = ±aκ − Δr_f/r0 ∓ a ψ̇/V (the
+    flange radius r0 + Δr_f turns faster than the rail passes) and across the face by
+    s_tf = (ẏ/V − ψ) cos γ; the friction μ_f N_f opposes that slip (regularised below
+    s_reg = 1e-3). F_fl = −sign(y_rel)·N_f sin γ + F_tf cos γ, M_f = ∓a F_xf (left wheel:
+    lateral position +a)."""
+    d = abs(y_rel_m) - clearance_m
+    if d <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    side = 1.0 if y_rel_m > 0.0 else -1.0           # +1: the left wheel's flange
+    sin_g = math.sin(angle_rad)
+    cos_g = math.cos(angle_rad)
+    normal = stiffness_npm * d / sin_g
+    a = half_spacing_m
+    s_x = side * a * kappa_per_m - radius_offset_m / rolling_radius_m \
+        - side * a * yaw_rate_radps / speed_mps
+    s_t = (lateral_rate_mps / speed_mps - yaw_rad) * cos_g
+    s = math.sqrt(s_x * s_x + s_t * s_t)
+    scale = friction * normal / math.sqrt(s * s + _FLANGE_SLIP_REG * _FLANGE_SLIP_REG)
+    f_x = -scale * s_x
+    f_t = -scale * s_t
+    f_lat = -side * normal * sin_g + f_t * cos_g
+    return f_lat, f_x, -side * a * f_x, normal
 
 
 def wheel_creep_forces(creepage_x: ArrayLike, creepage_y: ArrayLike, spin_per_m: ArrayLike,

@@ -37,6 +37,13 @@ __all__ = [
 ]
 
 
+#: flange contact defaults (docs/physics.md §4.5): flange angle γ = 65° (60–70° in service
+#: profiles), gauge-face friction μ_f = 0.3 (dry, unlubricated), flange contact radius
+#: r0 + 20 mm (the flange root lies 15–25 mm above the tread's nominal radius)
+FLANGE_ANGLE_RAD = math.radians(65.0)
+FLANGE_FRICTION = 0.3
+FLANGE_RADIUS_OFFSET_M = 0.02
+
 # ---------------------------------------------------------------------------------------------
 # Vehicle
 
@@ -68,6 +75,10 @@ class Vehicle:
     spin_method: str = "linear"
     flange_clearance_m: float = 0.007
     flange_stiffness_npm: float = 5.0e7
+    flange_angle_rad: float = FLANGE_ANGLE_RAD
+    flange_friction: float = FLANGE_FRICTION
+    flange_radius_offset_m: float = FLANGE_RADIUS_OFFSET_M
+    limit_to_friction: bool = True
     load_transfer: bool = False
     cg_height_m: float = 1.5
     gravity_mps2: float = 9.81
@@ -153,9 +164,14 @@ _VEHICLE_FIELDS: dict[str, dict[str, Field]] = {
         "poisson": number(ge=0, le=0.5),
         "preset_family": string(),
         "spin_method": string(SPIN_METHODS),
+        "limit_to_friction": boolean(default=True),
     },
     "flange": {"clearance_m": number(gt=0, le=0.05, unit="m"),
-               "stiffness_npm": number(gt=0, unit="N/m")},
+               "stiffness_npm": number(gt=0, unit="N/m"),
+               "angle_rad": number(gt=0.5, lt=1.5, unit="rad", default=FLANGE_ANGLE_RAD),
+               "friction_coefficient": number(ge=0, le=1.0, default=FLANGE_FRICTION),
+               "radius_offset_m": number(ge=0, le=0.05, unit="m",
+                                         default=FLANGE_RADIUS_OFFSET_M)},
     "normal_load": {"load_transfer": boolean(),
                     "cg_height_m": number(gt=0, le=5.0, unit="m")},
     "track": {"rail_spacing_m": number(gt=0.5, le=2.0, unit="m")},
@@ -175,7 +191,8 @@ def vehicle_from_dict(
         schema = _VEHICLE_SCHEMA.get(name)
         if schema is None:
             fields = _VEHICLE_FIELDS[name]
-            schema = (set(fields), set())
+            required = {k for k, f in fields.items() if f.required}
+            schema = (required, set(fields) - required)
         rd.mapping(top[name], name, *schema)
     v = {name: rd.section(top[name], name, fields) for name, fields in _VEHICLE_FIELDS.items()
          if name != "contact"}
@@ -201,7 +218,9 @@ def vehicle_from_dict(
         rolling_radius_m=r0, conicity=float(lam), contact_angle_rad=float(delta0),
         profile=profile, patch=patch, preset_family=con["preset_family"],
         spin_method=con["spin_method"], flange_clearance_m=fl["clearance_m"],
-        flange_stiffness_npm=fl["stiffness_npm"], load_transfer=nl["load_transfer"],
+        flange_stiffness_npm=fl["stiffness_npm"], flange_angle_rad=fl["angle_rad"],
+        flange_friction=fl["friction_coefficient"], flange_radius_offset_m=fl["radius_offset_m"],
+        limit_to_friction=con["limit_to_friction"], load_transfer=nl["load_transfer"],
         cg_height_m=nl["cg_height_m"], gravity_mps2=g,
         rail_spacing_m=v["track"]["rail_spacing_m"],
     )

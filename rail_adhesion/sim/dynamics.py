@@ -50,6 +50,7 @@ from numpy.typing import NDArray
 
 from rail_adhesion.physics.contact import (
     CONDITIONS,
+    flange_contact,
     polach_wheel,
     preset_family,
     wheel_creep_forces,
@@ -461,14 +462,16 @@ class _Core:
             self.cone_delta = self.profile.contact_angle_rad
         self.patch = v.patch
         self.spin_method = v.spin_method
-        self.limit_to_friction = bool(getattr(v, "limit_to_friction", False))
+        self.limit_to_friction = bool(v.limit_to_friction)
+        self.limit = 1.0 if self.limit_to_friction else 0.0
+        # flange contact with friction (§4.5): γ, μ_f, Δr_f
+        self.flange = (v.flange_angle_rad, v.flange_friction, v.flange_radius_offset_m)
         family = preset_family(v.preset_family)
         self.presets = tuple(family[name] for name in CONDITIONS)
         self.fast = (
             backend == "fast"
             and self.conical
             and self.spin_method in ("none", "linear")
-            and not self.limit_to_friction
         )
         p = self.patch
         self.g_ab = p.shear_modulus_pa * p.semi_axis_x_m * p.semi_axis_y_m
@@ -486,6 +489,7 @@ class _Core:
                 self.speed, self.a, self.r0, self.lam, self.cone_delta, self.m_w, self.i_w,
                 self.m_s, self.k_y, self.c_y, self.k_psi, self.c_psi, self.y_fl, self.k_fl,
                 self.normal_ref, self.g_ab, self.c11, self.c22, self.f23, self.f33,
+                self.limit, *self.flange,
             ], dtype=np.float64)
             self.kernel_presets = np.array(self.preset_params, dtype=np.float64)
 
@@ -502,7 +506,7 @@ class _Core:
         else:
             g_ab, f23, f33 = self.g_ab, self.f23, self.f33
         return polach_wheel(sx, sy, spin, q, k_a, k_s, mu0, a_ratio, b_spm, self.speed, g_ab,
-                            self.c11, self.c22, f23, f33)
+                            self.c11, self.c22, f23, f33, self.limit)
 
     def _wheels_reference(self, sxl, syl, spl, sxr, syr, spr, ql, qr, cond):
         preset = self.presets[cond]
@@ -593,12 +597,13 @@ class _Core:
         f_lat = fyl * cos_l + fyr * cos_r
         n_lat = -ql * sin_l + qr * sin_r
         m_yaw = a * (fxr - fxl) + mzl + mzr
-        dev = abs(y_rel) - self.y_fl
-        f_fl = (-self.k_fl * dev if y_rel > 0.0 else self.k_fl * dev) if dev > 0.0 else 0.0
+        f_fl, _, m_fl, _ = flange_contact(y_rel, yd, psi, psid, kappa, v, a, r0, self.y_fl,
+                                          self.k_fl, *self.flange)
         susp = self.k_y * (ys - y) + self.c_y * (ysd - yd)
         ydd = (f_lat + n_lat + susp + f_fl) / self.m_w + a_nc
         psidd = (
-            m_yaw + a * psi * (ql * sin_l + qr * sin_r) - self.k_psi * psi - self.c_psi * psid
+            m_yaw + m_fl + a * psi * (ql * sin_l + qr * sin_r) - self.k_psi * psi
+            - self.c_psi * psid
         ) / self.i_w + dvk
         ysdd = -susp / self.m_s + a_nc
         deriv = (yd, ydd, psid, psidd, ysd, ysdd)

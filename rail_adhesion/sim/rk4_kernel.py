@@ -2,7 +2,8 @@
 §4.2).
 
 The production configuration — conical profile, fixed normal loads (no load transfer), Polach
-2005 law (§2.1, squared denominator) with linear spin (§2.5) or none, no friction limiting —
+2005 law (§2.1, squared denominator) with linear spin (§2.5) or none, each wheel's force
+limited to μQ or not, flange contact with friction (§4.5) —
 is integrated here with numba: :func:`integrate_chunk` advances the state through the
 precomputed substeps of :class:`rail_adhesion.sim.dynamics.Simulator` and returns, per sample, the
 state, its derivatives and the contact quantities of
@@ -23,7 +24,7 @@ import math
 import numba
 import numpy as np
 
-from rail_adhesion.physics.contact import polach_wheel
+from rail_adhesion.physics.contact import flange_contact, polach_wheel
 
 __all__ = ["CONSTANT_NAMES", "N_DETAIL", "contact_detail", "integrate_chunk"]
 
@@ -33,7 +34,8 @@ CONSTANT_NAMES = (
     "wheelset_mass_kg", "wheelset_yaw_inertia_kgm2", "suspended_mass_kg",
     "lateral_stiffness_npm", "lateral_damping_nspm", "yaw_stiffness_nmprad",
     "yaw_damping_nmsprad", "flange_clearance_m", "flange_stiffness_npm", "normal_load_n",
-    "shear_ab_n", "c11", "c22", "f23_nm", "f33_nm2",
+    "shear_ab_n", "c11", "c22", "f23_nm", "f33_nm2", "limit_to_friction", "flange_angle_rad",
+    "flange_friction", "flange_radius_offset_m",
 )
 #: Length of a detail row: 6 derivatives, then the 24 ContactState fields in their order.
 N_DETAIL = 30
@@ -43,6 +45,8 @@ _jit = numba.njit(cache=True, nogil=True)
 
 #: Polach 2005 (§2.1) + linear spin (§2.5) on one wheel: the function the Python path calls.
 _wheel = _jit(polach_wheel)
+#: flange contact with friction (§4.5): the function the Python path calls.
+_flange = _jit(flange_contact)
 
 
 @_jit
@@ -54,6 +58,7 @@ def contact_detail(x, kappa, a_nc, dvk, y_t, y_tp, prm, c, out):
     m_w, i_w, m_s = c[5], c[6], c[7]
     k_y, c_y, k_psi, c_psi, y_fl, k_fl = c[8], c[9], c[10], c[11], c[12], c[13]
     q, g_ab, c11, c22, f23, f33 = c[14], c[15], c[16], c[17], c[18], c[19]
+    limit, gamma, mu_f, dr_f = c[20], c[21], c[22], c[23]
     k_a, k_s, mu0, a_ratio, b_spm = prm[0], prm[1], prm[2], prm[3], prm[4]
     y, yd, psi, psid, ys, ysd = x[0], x[1], x[2], x[3], x[4], x[5]
     y_rel = y - y_t
@@ -77,21 +82,20 @@ def contact_detail(x, kappa, a_nc, dvk, y_t, y_tp, prm, c, out):
     spl = -math.sin(d0) / r0 + abs_yaw * cos_l
     spr = math.sin(d0) / r0 + abs_yaw * cos_r
     fxl, fyl, mzl = _wheel(sxl, syl, spl, q, k_a, k_s, mu0, a_ratio, b_spm, v, g_ab, c11, c22,
-                           f23, f33)
+                           f23, f33, limit)
     fxr, fyr, mzr = _wheel(sxr, syr, spr, q, k_a, k_s, mu0, a_ratio, b_spm, v, g_ab, c11, c22,
-                           f23, f33)
+                           f23, f33, limit)
     f_lat = fyl * cos_l + fyr * cos_r
     n_lat = -q * sin_l + q * sin_r
     m_yaw = a * (fxr - fxl) + mzl + mzr
-    dev = abs(y_rel) - y_fl
-    f_fl = 0.0
-    if dev > 0.0:
-        f_fl = -k_fl * dev if y_rel > 0.0 else k_fl * dev
+    f_fl, _, m_fl, _ = _flange(y_rel, yd, psi, psid, kappa, v, a, r0, y_fl, k_fl, gamma, mu_f,
+                               dr_f)
     susp = k_y * (ys - y) + c_y * (ysd - yd)
     out[0] = yd
     out[1] = (f_lat + n_lat + susp + f_fl) / m_w + a_nc
     out[2] = psid
-    out[3] = (m_yaw + a * psi * (q * sin_l + q * sin_r) - k_psi * psi - c_psi * psid) / i_w + dvk
+    out[3] = (m_yaw + m_fl + a * psi * (q * sin_l + q * sin_r) - k_psi * psi
+              - c_psi * psid) / i_w + dvk
     out[4] = ysd
     out[5] = -susp / m_s + a_nc
     out[6] = r_l
