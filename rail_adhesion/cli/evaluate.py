@@ -5,7 +5,8 @@ Output directory::
     DIR/runs/<scenario>__seed<seed>/   one bag per run, with report_forces.png (force estimate
                                        vs truth, segments shaded), report_adhesion.png (detected
                                        windows and events vs the true condition), summary.*
-    DIR/metrics.json                   suite metrics (evaluation.detection.aggregate) and the
+    DIR/metrics.json                   suite metrics (evaluation.detection.aggregate, with the
+                                       per-segment force accuracy under "force_accuracy") and the
                                        per-run scores; depends on the inputs only
     DIR/report.md                      the metrics table, misses and false alarms
     DIR/confusion.png                  window and patch confusion matrices
@@ -25,6 +26,7 @@ from pathlib import Path
 from rail_adhesion.cli.common import InputError, output_dir
 from rail_adhesion.evaluation.batch import make_tasks, run_batch, scenario_with_seed
 from rail_adhesion.evaluation.detection import aggregate, markdown_report
+from rail_adhesion.evaluation.force_summary import aggregate_forces, force_markdown
 
 _ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx)://\S+$")
 
@@ -148,13 +150,14 @@ def run_evaluate(args: argparse.Namespace) -> int:
                         progress=progress)
     runs = sorted((o["run"] for o in outputs), key=lambda r: (r["scenario"], r["seed"]))
     metrics = aggregate(runs)
+    metrics["force_accuracy"] = aggregate_forces(runs)
     (out / "metrics.json").write_text(json.dumps({"suite": metrics, "runs": runs}, indent=1,
                                                  sort_keys=True))
     (out / "timing.json").write_text(json.dumps(
         {"wall_s": time.monotonic() - started, "executor": where,
          "runs": {f"{o['run']['scenario']}__seed{o['run']['seed']}": o["seconds"]
                   for o in outputs}}, indent=1))
-    text = markdown_report(metrics)
+    text = markdown_report(metrics) + force_markdown(metrics["force_accuracy"])
     (out / "report.md").write_text("# Detection evaluation\n\n" + text)
     plot_confusion(metrics, out / "confusion.png")
     plot_events(runs, out / "events.png")

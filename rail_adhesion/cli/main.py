@@ -19,6 +19,8 @@ from rail_adhesion.cli.common import (
 )
 from rail_adhesion.cli.curves import run_curves
 from rail_adhesion.cli.evaluate import run_evaluate
+from rail_adhesion.cli.generate_suite import add_parser as add_generate_suite_parser
+from rail_adhesion.cli.generate_suite import run_generate_suite
 from rail_adhesion.cli.reindex import run_reindex
 from rail_adhesion.cli.replay import run_replay_command
 from rail_adhesion.cli.report import run_report
@@ -84,6 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
                               "in place)")
 
     _add_curves_parser(sub)
+    add_generate_suite_parser(sub)
     return parser
 
 
@@ -142,6 +145,8 @@ def dispatch(args: argparse.Namespace) -> int:
     if args.verb == "evaluate":
 
         return run_evaluate(args)
+    if args.verb == "generate-suite":
+        return run_generate_suite(args)
     return _not_yet(args.verb)
 
 
