@@ -134,7 +134,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
 
     paths = _check(args)
     out = output_dir(args.out)
-    tasks = make_tasks(paths, args.seeds, out)
+    tasks = make_tasks(paths, args.seeds, out, plots=not args.no_plots)
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else \
         f"{args.workers or 'all'} local processes"
     print(f"evaluate: {len(paths)} scenarios x {args.seeds} seeds = {len(tasks)} runs on "

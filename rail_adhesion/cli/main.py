@@ -74,6 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--out", required=True)
     evaluate.add_argument("--seeds", type=int, default=1)
     evaluate.add_argument("--workers", type=int, default=None)
+    evaluate.add_argument("--no-plots", action="store_true",
+                          help="skip the per-run plots (bags and suite report still written)")
     evaluate.add_argument(
         "--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT"
     )
