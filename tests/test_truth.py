@@ -191,3 +191,26 @@ def test_estimation_and_detection_never_read_the_truth():
     np.testing.assert_array_equal(est.lateral_force_n, est2.lateral_force_n)
     np.testing.assert_array_equal(est.yaw_moment_nm, est2.yaw_moment_nm)
     assert [repr(d) for d in det] == [repr(d) for d in det2]
+
+
+def test_a_bag_carries_the_truth_vehicle_so_the_stored_scenario_loads(tmp_path):
+    from rail_adhesion.io.bag import scenario_files
+    from rail_adhesion.scenario.loader import load_scenario
+
+    heavy = yaml.safe_load((CONFIG / "vehicle.yaml").read_text())
+    heavy["wheelset"]["axle_load_n"] = 1.2e5
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "heavy.yaml").write_text(yaml.safe_dump(heavy))
+    (src / "s.yaml").write_text(yaml.safe_dump(with_keys(
+        truth={"vehicle": "heavy.yaml", "creep_coefficient_scale": 0.9},
+        track_database={"cant_offset_mm": 10})))
+    s = load_scenario(src / "s.yaml")
+    out = tmp_path / "bag_files"
+    out.mkdir()
+    for name, text in scenario_files(s).items():
+        (out / name).write_text(text)
+    restored = load_scenario(out / "scenario.yaml")
+    assert restored.truth_vehicle.axle_load_n == pytest.approx(1.2e5)
+    assert restored.database_track.cant_height_m(270.0) == pytest.approx(0.130)
+    assert restored.vehicle.axle_load_n == pytest.approx(s.vehicle.axle_load_n)
