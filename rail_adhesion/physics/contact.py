@@ -558,7 +558,8 @@ def wheel_creep_forces(creepage_x: ArrayLike, creepage_y: ArrayLike, spin_per_m:
 
     if limit_to_friction:
         magnitude = np.hypot(force_x, force_y)
-        scale = np.minimum(1.0, mu * q / (magnitude + (magnitude == 0.0)))
+        with np.errstate(over="ignore"):  # a subnormal |F|: the ratio is ∞, the scale 1
+            scale = np.minimum(1.0, mu * q / (magnitude + (magnitude == 0.0)))
         force_x = force_x * scale
         force_y = force_y * scale
 
