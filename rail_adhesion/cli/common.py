@@ -15,17 +15,28 @@ class NotAvailable(Exception):
     """A verb that this version does not provide yet: exit code 1."""
 
 
-def one_line(exc: BaseException) -> str:
-    """The error as one line (a key or value read from a file may hold a line break)."""
-    return str(exc).replace("\r", "\\r").replace("\n", "\\n")
+MAX_LINE_CHARS = 270  # of an error's text; with the verb's prefix a line stays within 300
+
+
+def one_line(exc: BaseException | str, limit: int = MAX_LINE_CHARS) -> str:
+    """The error as one line of at most ``limit`` characters (a key or value read from a file
+    may hold a line break, or be megabytes long)."""
+    text = str(exc).replace("\r", "\\r").replace("\n", "\\n")
+    return text if len(text) <= limit else text[:limit - 1] + "…"
 
 
 def output_dir(path: str, *, must_be_new: bool = False) -> Path:
     """Create an output directory, refusing to overwrite a bag when ``must_be_new``."""
     out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {path}: exists and is not a directory")
-    if must_be_new and out.exists() and any(out.iterdir()):
-        raise InputError(f"--out {path}: directory exists and is not empty")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        if out.exists() and not out.is_dir():
+            raise InputError(f"--out {path}: exists and is not a directory")
+        if must_be_new and out.exists() and any(out.iterdir()):
+            raise InputError(f"--out {path}: directory exists and is not empty")
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".rail_adhesion_write_check"
+        probe.touch()  # a read-only place (/sys, /proc) fails here, before any work
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
     return out

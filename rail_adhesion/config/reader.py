@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import stat
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -26,7 +27,10 @@ class ConfigError(ValueError):
     """Bad configuration input; ``str()`` is one line: ``"<source>: <key>: <problem>"``."""
 
     def __init__(self, source: str, key: str, problem: str) -> None:
-        self.source, self.key, self.problem = source, key, problem
+        # cut so that the line stays readable whatever a file holds (a 10 MB key or name)
+        source, key = _clip_text(str(source), 100), _clip_text(str(key), 100)
+        self.source, self.key, self.problem = source, key, _clip_text(str(problem), 240)
+        problem = self.problem
         super().__init__(f"{source}: {key}: {problem}" if key else f"{source}: {problem}")
 
     def __reduce__(self):  # keep it picklable (errors cross process boundaries in batch runs)
@@ -57,10 +61,66 @@ def default_config_dir() -> Path:
     return source_tree / "config"
 
 
+# Bounds of what a configuration file may hold: far above any real file (the largest
+# packaged one is a few kB, a scenario a few hundred nodes), far below what would stall a run.
+MAX_FILE_BYTES = 8 * 1024 * 1024
+MAX_YAML_NODES = 200_000  # after alias expansion ("billion laughs" stop here)
+MAX_YAML_DEPTH = 64
+MAX_VALUE_CHARS = 200  # of an offending value quoted in an error message
+
+
+def clip(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
+    """``repr(value)`` cut to ``limit`` characters (an error message quotes at most that much
+    of an offending value; a 10 MB name must not become a 10 MB line)."""
+    try:
+        text = repr(value)
+    except RecursionError:  # a self-referencing alias
+        text = f"<recursive {type(value).__name__}>"
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}… ({len(text)} chars)"
+
+
+def _clip_text(text: str, limit: int) -> str:
+    return text if len(text) <= limit else f"{text[:limit]}… ({len(text)} chars)"
+
+
 class _Loader(yaml.SafeLoader):
     """SafeLoader that also reads 1e5 / 7.5e6 as floats (YAML 1.1 wants a dot and a signed
-    exponent, so PyYAML would otherwise return the string "7.5e6") and rejects duplicate keys
-    (PyYAML silently keeps the last one)."""
+    exponent, so PyYAML would otherwise return the string "7.5e6"), rejects duplicate keys
+    (PyYAML silently keeps the last one) and bounds the nesting depth and the node count after
+    alias expansion (both checked while composing, before anything is built)."""
+
+    def __init__(self, stream) -> None:
+        super().__init__(stream)
+        self._depth = 0
+        self._expanded: dict[int, int] = {}
+
+    def compose_node(self, parent, index):
+        self._depth += 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nesting deeper than {MAX_YAML_DEPTH} levels",
+                    self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def compose_document(self):
+        node = super().compose_document()
+        if _expanded_size(node, self._expanded, set()) > MAX_YAML_NODES:
+            raise yaml.composer.ComposerError(
+                None, None, f"more than {MAX_YAML_NODES} values once aliases are expanded "
+                "(an alias bomb?)", node.start_mark)
+        return node
+
+    def construct_yaml_int(self, node):
+        if len(node.value) > 400:  # int() of 4300+ digits raises outside the YAML errors
+            raise yaml.constructor.ConstructorError(
+                None, None, f"integer of {len(node.value)} digits is too large",
+                node.start_mark)
+        return super().construct_yaml_int(node)
 
     def construct_mapping(self, node, deep=False):
         seen = set()
@@ -68,9 +128,35 @@ class _Loader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=deep)
             if isinstance(key, str) and key in seen:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}", key_node.start_mark)
+                    None, None, f"duplicate key {clip(key)}", key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+
+_Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
+
+
+def _expanded_size(node, memo: dict[int, int], active: set[int]) -> int:
+    """Values of ``node`` counting every alias as a copy of its anchor (memoised per node, so
+    the walk itself is linear in the composed graph; stops at the first cycle)."""
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    if key in active:  # a recursive alias: infinitely large once expanded
+        return MAX_YAML_NODES + 1
+    if isinstance(node, yaml.ScalarNode):
+        return 1
+    active.add(key)
+    total = 1
+    for item in node.value:
+        parts = item if isinstance(item, tuple) else (item,)
+        for part in parts:
+            total += _expanded_size(part, memo, active)
+            if total > MAX_YAML_NODES:
+                break
+    active.discard(key)
+    memo[key] = total
+    return total
 
 
 _Loader.add_implicit_resolver(
@@ -87,20 +173,81 @@ _Loader.add_implicit_resolver(
 )
 
 
-def load_yaml(path: str | Path, error: type[ConfigError] = ConfigError) -> Any:
-    """Parse a YAML file; a missing file or a syntax error becomes ``error`` (one line)."""
-    path = Path(path)
+def read_text_file(path: str | Path, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of a regular file of at most ``max_bytes``; anything else raises
+    ``ValueError`` with a one-line reason. A FIFO or a device is refused from its ``stat``
+    before it is opened (opening a FIFO blocks until a writer comes), and the file is opened
+    non-blocking in case it changed in between."""
     try:
-        text = path.read_text()
+        st = os.stat(path)
     except OSError as exc:
-        raise error(path.name, "", f"cannot read file ({exc.strerror or exc})") from None
+        raise ValueError(f"cannot read file ({exc.strerror or exc})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"not a regular file ({_file_kind(st.st_mode)})")
+    if st.st_size > max_bytes:
+        raise ValueError(f"file too large ({st.st_size} bytes, limit {max_bytes})")
     try:
-        return yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as exc:
+        raise ValueError(f"cannot read file ({exc.strerror or exc})") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+            raise ValueError("not a regular file")
+        data = f.read(max_bytes + 1)
+    if len(data) > max_bytes:
+        raise ValueError(f"file too large (more than {max_bytes} bytes)")
+    return decode_text(data)
+
+
+def decode_text(data: bytes) -> str:
+    """``data`` as UTF-8 text; UTF-16/32 and binary data raise ``ValueError`` (one line)."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise ValueError("UTF-16/32 text (byte-order mark); save the file as UTF-8")
+    if b"\x00" in data:
+        raise ValueError(f"binary data (NUL byte at offset {data.index(0)}), not UTF-8 text")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"not UTF-8 text (invalid byte at offset {exc.start})") from None
+    return text.removeprefix("\ufeff")
+
+
+def _file_kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a plain file"
+
+
+def parse_yaml(text: str) -> Any:
+    """Parse YAML text with the bounded loader; errors are ``yaml.YAMLError``."""
+    loader = _Loader(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
+def load_yaml(path: str | Path, error: type[ConfigError] = ConfigError) -> Any:
+    """Parse a YAML file; a missing, special, oversized, non-UTF-8 or malformed file, an
+    alias bomb or too deep a nesting becomes ``error`` (one line)."""
+    path = Path(path)
+    name = _clip_text(path.name, 100)
+    try:
+        text = read_text_file(path)
+    except ValueError as exc:
+        raise error(name, "", str(exc)) from None
+    try:
+        return parse_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise error(path.name, "", f"invalid YAML at {where}: {problem}") from None
+        problem = getattr(exc, "problem", None) or (str(exc).splitlines() or ["?"])[0]
+        raise error(name, "", f"invalid YAML at {where}: {_clip_text(problem, 200)}") from None
+    except RecursionError:  # a last guard: the depth bound above should come first
+        raise error(name, "", "invalid YAML: nested too deeply") from None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -135,39 +282,45 @@ class Reader:
         """A number (not a bool) within the bounds given; finite unless ``finite`` is false
         (then ±inf passes, NaN never does)."""
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(key, f"must be a number (got {_kind(value)} {value!r})")
-        v = float(value)
+            raise self.fail(key, f"must be a number (got {_kind(value)} {clip(value)})")
+        try:
+            v = float(value)
+        except OverflowError:
+            raise self.fail(key, f"must be a finite number (got an integer of "
+                                 f"{len(str(value))} digits, too large for a float)") from None
         u = f" {unit}" if unit else ""
         if math.isnan(v) or (finite and not math.isfinite(v)):
             raise self.fail(key, f"must be finite (got {value})" if finite
                             else f"must be a number (got {value})")
         if gt is not None and not v > gt:
-            raise self.fail(key, f"must be > {gt:g}{u} (got {value:g})")
+            raise self.fail(key, f"must be > {gt:g}{u} (got {v:g})")
         if ge is not None and not v >= ge:
-            raise self.fail(key, f"must be >= {ge:g}{u} (got {value:g})")
+            raise self.fail(key, f"must be >= {ge:g}{u} (got {v:g})")
         if le is not None and not v <= le:
-            raise self.fail(key, f"must be <= {le:g}{u} (got {value:g})")
+            raise self.fail(key, f"must be <= {le:g}{u} (got {v:g})")
         if lt is not None and not v < lt:
-            raise self.fail(key, f"must be < {lt:g}{u} (got {value:g})")
+            raise self.fail(key, f"must be < {lt:g}{u} (got {v:g})")
         return v
 
     def integer(self, value: Any, key: str, *, ge: int | None = None) -> int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise self.fail(key, f"must be an integer (got {_kind(value)} {value!r})")
+            raise self.fail(key, f"must be an integer (got {_kind(value)} {clip(value)})")
+        if abs(value) >= 2**63:
+            raise self.fail(key, f"must be an integer below 2**63 (got {clip(value, 40)})")
         if ge is not None and value < ge:
             raise self.fail(key, f"must be >= {ge} (got {value})")
         return int(value)
 
     def string(self, value: Any, key: str, choices: tuple[str, ...] | None = None) -> str:
         if not isinstance(value, str):
-            raise self.fail(key, f"must be a string (got {_kind(value)} {value!r})")
+            raise self.fail(key, f"must be a string (got {_kind(value)} {clip(value)})")
         if choices is not None and value not in choices:
-            raise self.fail(key, f"must be one of {', '.join(choices)} (got {value!r})")
+            raise self.fail(key, f"must be one of {', '.join(choices)} (got {clip(value)})")
         return value
 
     def boolean(self, value: Any, key: str) -> bool:
         if not isinstance(value, bool):
-            raise self.fail(key, f"must be true or false (got {value!r})")
+            raise self.fail(key, f"must be true or false (got {clip(value)})")
         return value
 
     def choice(self, value: Any, key: str, choices: tuple[str, ...]) -> str:
@@ -181,9 +334,9 @@ class Reader:
         as ``array.array``), of ``length`` items when given, each ``>= ge`` and finite unless
         ``finite`` is false."""
         if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-            raise self.fail(key, f"must be a list of numbers (got {_kind(value)} {value!r})")
+            raise self.fail(key, f"must be a list of numbers (got {_kind(value)} {clip(value)})")
         if length is not None and len(value) != length:
-            raise self.fail(key, f"must hold {length} numbers (got {len(value)}: {value!r})")
+            raise self.fail(key, f"must hold {length} numbers (got {len(value)}: {clip(value)})")
         return tuple(self.number(v, f"{key}[{i}]", ge=ge, unit=unit, finite=finite)
                      for i, v in enumerate(value))
 
