@@ -26,6 +26,7 @@ from typing import NamedTuple
 import yaml
 
 from rail_adhesion.config import default_config_dir
+from rail_adhesion.config.reader import parse_yaml, read_text_file
 from rail_adhesion.io.mcap_writer import McapBulkWriter
 from rail_adhesion.io.topics import BY_NAME, Topic, qos_profile_dict
 
@@ -438,32 +439,73 @@ class BagWriter:
 
 
 def resolve_bag(path: str | os.PathLike) -> Path:
-    """The MCAP file of a bag given as a rosbag2 directory or a bare ``.mcap`` file."""
+    """The MCAP file of a bag given as a rosbag2 directory or a bare ``.mcap`` file.
+
+    The storage file named by ``metadata.yaml`` must be a plain relative name inside the bag
+    directory (no absolute path, no ``..``, no link out of it): a bag is input from elsewhere."""
     p = Path(path)
     if not p.exists():
-        raise BagError(f"{path}: no such bag (neither a directory nor an .mcap file)")
+        raise BagError(f"{_short(path)}: no such bag (neither a directory nor an .mcap file)")
     if p.is_file():
         return p
+    if not p.is_dir():
+        raise BagError(f"{_short(path)}: not a bag (neither a directory nor a regular file)")
     meta = p / "metadata.yaml"
-    if meta.is_file():
-        try:
-            info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
-            files = info["relative_file_paths"]
-        except (yaml.YAMLError, KeyError, TypeError) as exc:
-            reason = (str(exc).splitlines() or [type(exc).__name__])[0]
-            raise BagError(f"{meta}: not a rosbag2 metadata file ({reason}); recover the bag "
-                           f"from its MCAP file with `rail-adhesion reindex "
-                           f"{next(iter(sorted(p.glob('*.mcap'))), p)} --out DIR`") from None
-        if not files:
-            raise BagError(f"{meta}: lists no storage file")
-        candidate = p / files[0]
+    if meta.exists() or meta.is_symlink():
+        files = _storage_files(p, meta)
+        candidate = confined_path(p, files[0], f"{meta}: relative_file_paths[0]")
         if not candidate.is_file():
-            raise BagError(f"{candidate}: storage file named in metadata.yaml is missing")
+            raise BagError(f"{_short(candidate)}: storage file named in metadata.yaml is missing")
         return candidate
     mcaps = sorted(p.glob("*.mcap"))
     if len(mcaps) == 1:
         return mcaps[0]
-    raise BagError(f"{path}: directory holds no metadata.yaml and {len(mcaps)} .mcap files")
+    raise BagError(f"{_short(path)}: directory holds no metadata.yaml and {len(mcaps)} .mcap "
+                   "files")
+
+
+def _short(value, limit: int = 200) -> str:
+    text = str(value)
+    return text if len(text) <= limit else f"{text[:limit]}… ({len(text)} chars)"
+
+
+def _storage_files(bag_dir: Path, meta: Path) -> list[str]:
+    """``relative_file_paths`` of a bag's metadata.yaml, read with the bounded loader and
+    checked to be a non-empty list of strings."""
+    hint = (f"recover the bag from its MCAP file with `rail-adhesion reindex "
+            f"{next(iter(sorted(bag_dir.glob('*.mcap'))), bag_dir)} --out DIR`")
+    try:
+        data = parse_yaml(read_text_file(meta))
+        files = data["rosbag2_bagfile_information"]["relative_file_paths"]
+    except (ValueError, yaml.YAMLError, KeyError, TypeError, RecursionError) as exc:
+        reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+        raise BagError(f"{meta}: not a rosbag2 metadata file ({_short(reason, 120)}); "
+                       f"{hint}") from None
+    if not isinstance(files, list) or not files:
+        raise BagError(f"{meta}: relative_file_paths must be a non-empty list of file names "
+                       f"(got {_short(repr(files), 80)})")
+    bad = [f for f in files if not isinstance(f, str)]
+    if bad:
+        raise BagError(f"{meta}: relative_file_paths must hold file names (got "
+                       f"{_short(repr(bad[0]), 80)})")
+    return files
+
+
+def confined_path(base: Path, name: str, what: str) -> Path:
+    """``base / name`` for a relative ``name`` that stays inside ``base`` (links resolved);
+    anything else (absolute, ``..``, a link pointing out) raises :class:`BagError`."""
+    rel = Path(name)
+    if not name or rel.is_absolute() or ".." in rel.parts or "\x00" in name:
+        raise BagError(f"{what}: {_short(repr(name), 120)} is not a file name inside the bag "
+                       "(absolute paths and '..' are refused)")
+    candidate = base / rel
+    try:
+        inside = candidate.resolve().is_relative_to(base.resolve())
+    except (OSError, RuntimeError):
+        inside = False
+    if not inside:
+        raise BagError(f"{what}: {_short(repr(name), 120)} leads out of the bag")
+    return candidate
 
 
 class BagReader:
@@ -488,12 +530,19 @@ class BagReader:
                 raise BagError(f"{self.path}: unreadable MCAP summary ({type(exc).__name__}: "
                                f"{exc}); if the recording was cut short, recover it with "
                                f"`rail-adhesion reindex {path}`") from None
+        _check_summary_crc(self.path, path)
+        self.skipped: list[str] = []
+        self.on_skip = _warn_skipped
+        self._summary = summary
         if summary is None:
             raise BagError(f"{self.path}: MCAP file has no summary (truncated, or its recorder "
                            f"was killed); recover its messages with `rail-adhesion reindex "
                            f"{path}`")
         for channel in summary.channels.values():
             schema = summary.schemas.get(channel.schema_id)
+            if channel.message_encoding != "cdr" or (schema and schema.encoding != "ros2msg"):
+                raise BagError(f"{self.path}: topic {_short(channel.topic, 80)}: not a ROS 2 "
+                               f"channel (encoding {_short(channel.message_encoding, 40)})")
             self.topics[channel.topic] = schema.name if schema else ""
             self.qos[channel.topic] = channel.metadata.get("offered_qos_profiles", "")
         self.message_counts = (
@@ -506,16 +555,18 @@ class BagReader:
         )
 
     def raw(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
-        """(topic, log_time_ns, CDR bytes) in log-time order."""
-        from mcap.reader import make_reader
+        """(topic, log_time_ns, CDR bytes) in log-time order.
 
-        wanted = list(topics) if topics is not None else None
-        with open(self.path, "rb") as f:
-            reader = make_reader(f)
-            for _schema, channel, message in reader.iter_messages(
-                topics=wanted, log_time_order=True
-            ):
-                yield channel.topic, message.log_time, message.data
+        Every chunk is checked as it is read (its CRC, its records, its channels); a damaged
+        chunk is skipped whole and named in :attr:`skipped` and through :attr:`on_skip`
+        (default: a warning line on stderr), so damage never passes silently."""
+        wanted = set(topics) if topics is not None else None
+        yield from _checked_messages(self, wanted)
+
+    def _skip(self, what: str) -> None:
+        self.skipped.append(what)
+        if self.on_skip is not None:
+            self.on_skip(what)
 
     def messages(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, object]]:
         """(topic, log_time_ns, deserialised message) in log-time order."""
@@ -524,6 +575,112 @@ class BagReader:
         classes = {name: message_class(t) for name, t in self.topics.items()}
         for topic, t_ns, data in self.raw(topics):
             yield topic, t_ns, deserialize_message(data, classes[topic])
+
+
+def _warn_skipped(what: str) -> None:
+    import sys
+
+    print(f"warning: {what}", file=sys.stderr, flush=True)
+
+
+def _check_summary_crc(mcap_path: Path, given) -> None:
+    """Refuse a file whose footer's summary CRC does not match its summary section (a
+    damaged channel or chunk index would otherwise misdirect the reader silently)."""
+    import struct
+    import zlib
+
+    size = mcap_path.stat().st_size
+    footer_len = 1 + 8 + 8 + 8 + 4  # opcode, length, summary start, offset start, CRC
+    if size < 8 + footer_len + 8:
+        return
+    with open(mcap_path, "rb") as f:
+        f.seek(size - 8 - footer_len)
+        footer = f.read(footer_len)
+        if footer[0] != 0x02:
+            return
+        summary_start, _, crc = struct.unpack("<QQI", footer[9:])
+        if crc == 0 or summary_start == 0 or summary_start >= size - 8 - footer_len:
+            return
+        f.seek(summary_start)
+        body = f.read(size - 8 - footer_len - summary_start)
+    if zlib.crc32(body + footer[:-4]) != crc:
+        raise BagError(f"{mcap_path}: MCAP summary damaged (CRC mismatch); recover the "
+                       f"messages with `rail-adhesion reindex {_short(given, 120)} --out DIR`")
+
+
+def _checked_messages(reader: BagReader, wanted: set[str] | None
+                      ) -> Iterator[tuple[str, int, bytes]]:
+    """The messages of ``reader``'s chunks in log-time order (ties: file position, as the
+    mcap library orders them), each chunk checked before any of its messages is given out."""
+    import heapq
+
+    summary = reader._summary
+    if not summary.chunk_indexes:
+        yield from _unchunked_messages(reader, wanted)
+        return
+    ids = {cid for cid, c in summary.channels.items() if wanted is None or c.topic in wanted}
+    heap: list = []
+    for index in summary.chunk_indexes:
+        if wanted is None or ids & set(index.message_index_offsets):
+            heap.append((index.message_start_time, index.chunk_start_offset, -1, index))
+    heapq.heapify(heap)
+    with open(reader.path, "rb") as f:
+        while heap:
+            _t, offset, position, item = heapq.heappop(heap)
+            if position >= 0:
+                yield item
+                continue
+            for k, (topic, t_ns, data) in enumerate(_read_chunk(reader, f, item, ids)):
+                heapq.heappush(heap, (t_ns, offset, k, (topic, t_ns, data)))
+
+
+def _read_chunk(reader: BagReader, f, index, ids: set[int]) -> list[tuple[str, int, bytes]]:
+    """The wanted messages of one chunk, or none (and a warning) if the chunk is damaged:
+    a CRC that does not match, a record that does not parse, an unknown channel, a message
+    outside the time span its index gives."""
+    from mcap.data_stream import ReadDataStream
+    from mcap.records import Chunk, Message
+    from mcap.stream_reader import breakup_chunk
+
+    channels = reader._summary.channels
+    try:
+        f.seek(index.chunk_start_offset + 1 + 8)
+        chunk = Chunk.read(ReadDataStream(f))
+        out = []
+        for record in breakup_chunk(chunk, validate_crc=True):
+            if not isinstance(record, Message):
+                continue
+            if record.channel_id not in channels:
+                raise ValueError(f"message on unknown channel {record.channel_id}")
+            if not index.message_start_time <= record.log_time <= index.message_end_time:
+                raise ValueError("message stamp outside the chunk's indexed time span")
+            if record.channel_id in ids:
+                out.append((channels[record.channel_id].topic, record.log_time, record.data))
+        return out
+    except Exception as exc:  # the mcap library raises many types on damaged bytes
+        span = (f"log time {index.message_start_time * 1e-9:.3f}–"
+                f"{index.message_end_time * 1e-9:.3f} s")
+        reason = _short(f"{type(exc).__name__}: {exc}", 100)
+        reader._skip(f"{reader.path}: chunk at byte {index.chunk_start_offset} ({span}) is "
+                     f"damaged ({reason}); its messages are skipped")
+        return []
+
+
+def _unchunked_messages(reader: BagReader, wanted: set[str] | None
+                        ) -> Iterator[tuple[str, int, bytes]]:
+    """Messages of a file without chunk indexes, read linearly with CRCs checked; reading
+    stops (with a warning) at the first damaged record."""
+    from mcap.reader import make_reader
+
+    with open(reader.path, "rb") as f:
+        try:
+            for _s, channel, message in make_reader(f, validate_crcs=True).iter_messages(
+                    topics=None if wanted is None else sorted(wanted), log_time_order=True):
+                yield channel.topic, message.log_time, message.data
+        except Exception as exc:
+            reader._skip(f"{reader.path}: damaged record "
+                         f"({_short(f'{type(exc).__name__}: {exc}', 100)}); the rest of the "
+                         "file is skipped")
 
 
 # -- the scenario travels with the bag ---------------------------------------------------------
@@ -571,22 +728,63 @@ def read_run_info(path: str | os.PathLike) -> dict[str, str]:
                 if record.name == RUN_INFO:
                     return dict(record.metadata)
         except Exception as exc:
-            raise BagError(f"{mcap_path}: unreadable metadata ({exc})") from None
+            raise BagError(f"{mcap_path}: unreadable metadata "
+                           f"({_short(f'{type(exc).__name__}: {exc}', 120)})") from None
     return {}
+
+
+_STORED_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
+MAX_STORED_FILE_CHARS = 8 * 1024 * 1024
 
 
 def extract_scenario(path: str | os.PathLike, directory: str | os.PathLike) -> Path | None:
     """Write the bag's stored scenario files into ``directory``; the scenario's path, or None
-    if the bag carries no scenario."""
+    if the bag carries no scenario.
+
+    What a bag stores is input from elsewhere: each file name must be a plain name (letters,
+    digits, ``_.-``; no directory, no ``..``), each file text a string of bounded size, and the
+    stored scenario's ``vehicle`` and ``sensors.noise_file`` must name files stored beside it
+    (or be absent: the packaged ones). Anything else raises :class:`BagError`; nothing is
+    written outside ``directory`` and no file outside the bag is read."""
     info = read_run_info(path)
-    files = {k[5:]: v for k, v in info.items() if k.startswith("file:")}
+    files = {k[5:]: v for k, v in info.items() if isinstance(k, str) and k.startswith("file:")}
     if "scenario.yaml" not in files:
         return None
+    for name, text in files.items():
+        if not _STORED_NAME.fullmatch(name):
+            raise BagError(f"{_short(path, 120)}: stored file name {_short(repr(name), 80)} is "
+                           "not a plain file name (directories and '..' are refused)")
+        if not isinstance(text, str) or len(text) > MAX_STORED_FILE_CHARS:
+            raise BagError(f"{_short(path, 120)}: stored file {name}: not a text of at most "
+                           f"{MAX_STORED_FILE_CHARS} characters")
+    _check_stored_references(path, files)
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     for name, text in files.items():
-        (out / name).write_text(text)
+        target = confined_path(out, name, f"{_short(path, 120)}: stored file")
+        target.write_text(text)
     return out / "scenario.yaml"
+
+
+def _check_stored_references(path, files: dict[str, str]) -> None:
+    """The stored scenario may name only files stored with it (``vehicle``,
+    ``sensors.noise_file``)."""
+    try:
+        raw = parse_yaml(files["scenario.yaml"])
+    except (yaml.YAMLError, RecursionError):
+        return  # the scenario loader reports the syntax error, naming the line
+    if not isinstance(raw, dict):
+        return
+    sensors = raw.get("sensors")
+    refs = {"vehicle": raw.get("vehicle"),
+            "sensors.noise_file": sensors.get("noise_file") if isinstance(sensors, dict)
+            else None}
+    for key, ref in refs.items():
+        if ref is not None and (not isinstance(ref, str) or ref not in files
+                                or not _STORED_NAME.fullmatch(ref)):
+            raise BagError(f"{_short(path, 120)}: stored scenario: {key}: "
+                           f"{_short(repr(ref), 80)} is not a file stored in the bag (a "
+                           "replayed scenario reads no file outside its bag)")
 
 
 # -- recovery of a bag whose writer did not finish ----------------------------------------------
