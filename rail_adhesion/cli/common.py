@@ -15,7 +15,7 @@ class NotAvailable(Exception):
     """A verb that this version does not provide yet: exit code 1."""
 
 
-MAX_LINE_CHARS = 270  # of an error's text; with the verb's prefix a line stays within 300
+MAX_LINE_CHARS = 260  # of an error's text; with the verb's prefix a line stays within 300
 
 
 def one_line(exc: BaseException | str, limit: int = MAX_LINE_CHARS) -> str:

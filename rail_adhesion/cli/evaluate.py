@@ -22,7 +22,9 @@ import sys
 import time
 from pathlib import Path
 
+from rail_adhesion.cli.checks import check_run_size, check_scheduler
 from rail_adhesion.cli.common import InputError, output_dir
+from rail_adhesion.config.reader import clip
 from rail_adhesion.evaluation.batch import make_tasks, run_batch, scenario_with_seed
 from rail_adhesion.evaluation.detection import aggregate, markdown_report
 
@@ -36,14 +38,16 @@ def _check(args: argparse.Namespace) -> list[str]:
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers {args.workers}: must be an integer >= 1")
     if args.scheduler is not None and not _ADDRESS.match(args.scheduler):
-        raise InputError(f"--scheduler {args.scheduler}: expected an address like "
+        raise InputError(f"--scheduler {clip(args.scheduler, 80)}: expected an address like "
                          "tcp://HOST:PORT")
+    check_scheduler(args.scheduler)  # a refused connection: exit 2 before any run
     paths = []
     names: dict[str, str] = {}
     for p in args.scenarios:
         if not Path(p).is_file():
             raise InputError(f"{p}: no such scenario file")
         sc = scenario_with_seed(p, 0)  # validates; ScenarioError → exit 2 naming the key
+        check_run_size(sc)
         if sc.name in names and names[sc.name] != p:
             raise InputError(f"{p}: scenario name {sc.name!r} also used by {names[sc.name]}")
         names[sc.name] = p

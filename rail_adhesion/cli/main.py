@@ -7,6 +7,7 @@ Exit codes: 0 success; 2 bad input (one line on stderr naming the problem, no tr
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -149,27 +150,47 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
     try:
+        return _dispatch_reporting(args)
+    except KeyboardInterrupt:
+        print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _dispatch_reporting(args: argparse.Namespace) -> int:
+    """Run the verb; every failure becomes one line on stderr and an exit code."""
+    try:
         return dispatch(args)
     except NotAvailable as exc:
-        print(str(exc), file=sys.stderr)
+        print(one_line(exc), file=sys.stderr)
         return EXIT_FAILURE
-    except (InputError, FileNotFoundError, IsADirectoryError) as exc:
+    except (InputError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
+            PermissionError) as exc:
         print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ValueError as exc:
         # configuration and bag errors are ValueError subclasses that name the key or file
-
         if isinstance(exc, ConfigError | BagError):
             print(f"rail-adhesion {args.verb}: {one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
-        raise
-    except (RuntimeError, TimeoutError) as exc:
-        # a run that could not complete (a node gave up, a timeout): say so in one line
+        return _unexpected(args, exc)
+    except (RuntimeError, TimeoutError, OSError) as exc:
+        # a run that could not complete (a node gave up, a timeout, a full disk): one line
         print(f"rail-adhesion {args.verb}: failed: {one_line(exc)}", file=sys.stderr)
         return EXIT_FAILURE
-    except KeyboardInterrupt:
-        print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
-        return 130
+    except (MemoryError, RecursionError, ArithmeticError, LookupError, TypeError,
+            AttributeError, AssertionError) as exc:
+        return _unexpected(args, exc)
+
+
+def _unexpected(args: argparse.Namespace, exc: BaseException) -> int:
+    """A failure nobody foresaw: one line naming it (the traceback only with
+    RAIL_ADHESION_TRACEBACK=1, for a bug report), exit 1."""
+    if os.environ.get("RAIL_ADHESION_TRACEBACK") == "1":
+        raise exc
+    text = one_line(f"{type(exc).__name__}: {exc}", 200)
+    print(f"rail-adhesion {args.verb}: internal error: {text} (RAIL_ADHESION_TRACEBACK=1 "
+          "shows where)", file=sys.stderr)
+    return EXIT_FAILURE
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ import argparse
 import tempfile
 import time
 
+from rail_adhesion.cli.checks import check_replay_options
 from rail_adhesion.cli.common import InputError, output_dir
 from rail_adhesion.cli.run import Progress
 from rail_adhesion.io.bag import BagReader, extract_scenario
@@ -15,11 +16,8 @@ from rail_adhesion.scenario.loader import load_scenario
 
 
 def run_replay_command(args: argparse.Namespace) -> int:
-    BagReader(args.bag)  # missing, empty, not MCAP: BagError (exit 2) before anything starts
-    if args.rate < 0:
-        raise InputError(f"--rate: must be >= 0 (got {args.rate})")
-    if args.start_offset_s < 0:
-        raise InputError(f"--start-offset-s: must be >= 0 (got {args.start_offset_s})")
+    reader = BagReader(args.bag)  # missing, empty, not MCAP: BagError (exit 2) at once
+    check_replay_options(args, reader)  # numbers finite, topics known and complete
     with tempfile.TemporaryDirectory(prefix="rail_adhesion_replay_") as tmp:
         scenario_path = args.scenario or extract_scenario(args.bag, tmp)
         if scenario_path is None:

@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 
+from rail_adhesion.cli.checks import check_run_size
 from rail_adhesion.cli.common import InputError, output_dir
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
@@ -36,6 +37,7 @@ class Progress:
 
 def run_scenario(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)  # validates before anything runs
+    check_run_size(scenario)  # sample count, memory, speed: refused before allocation
     out = output_dir(args.out, must_be_new=True)
     if args.processes and args.engine != "ros":
         raise InputError("--processes: only with --engine ros")

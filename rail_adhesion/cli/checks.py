@@ -1,0 +1,107 @@
+"""Checks of the verbs' options at the boundary, before any work starts (docs/reliability.md).
+
+Every number given on the command line is finite and in its range, every topic is one the
+project knows, an address answers, a scenario fits in the stated resource limits; a failed
+check is an :class:`~rail_adhesion.cli.common.InputError` naming the option (exit 2).
+"""
+
+from __future__ import annotations
+
+import math
+import socket
+from urllib.parse import urlsplit
+
+from rail_adhesion.cli.common import InputError
+from rail_adhesion.config.reader import clip
+from rail_adhesion.io import topics as t
+
+MAX_REPLAY_RATE = 1000.0  # recorded timing × rate: beyond this, "as fast as possible" (0) is meant
+MAX_SAMPLES = 20_000_000  # time stamps of one run: ≈ 11 h at 500 Hz, ≈ 6 GB of columns
+BYTES_PER_SAMPLE = 320  # the offline engine's columns per stamp (truth, sensors, estimate)
+MAX_RUN_BYTES = 8 * 1024**3
+MAX_SPEED_MPS = 100.0  # 360 km/h, above the estimator's tuned range (docs/reliability.md)
+MIN_STAMPS = 20  # a route shorter than this many samples gives no estimate at all
+
+
+def finite_option(name: str, value: float, *, ge: float | None = None,
+                  le: float | None = None) -> float:
+    """``value`` of option ``name``: finite and within [ge, le]."""
+    if not math.isfinite(value):
+        raise InputError(f"{name}: must be a finite number (got {value})")
+    if ge is not None and value < ge:
+        raise InputError(f"{name}: must be >= {ge:g} (got {value:g})")
+    if le is not None and value > le:
+        raise InputError(f"{name}: must be <= {le:g} (got {value:g})")
+    return value
+
+
+def check_replay_options(args, reader) -> None:
+    """``replay``: rate, start offset and topics against the bag (``reader``)."""
+    finite_option("--rate", args.rate, ge=0.0, le=MAX_REPLAY_RATE)
+    finite_option("--start-offset-s", args.start_offset_s, ge=0.0)
+    if args.topics is not None:
+        check_replay_topics(args.topics, reader)
+    for name in (args.topics or [x.name for x in t.SENSOR_TOPICS]):
+        known = t.BY_NAME.get(name)
+        stored = reader.topics.get(name)
+        if known is not None and stored is not None and stored != known.type_name:
+            raise InputError(f"{reader.path}: topic {name} has type {clip(stored, 80)}, "
+                             f"expected {known.type_name}")
+
+
+def check_replay_topics(names: list[str], reader) -> None:
+    """Every topic known and in the bag; all four sensor topics, which the estimator needs for
+    every time stamp (with fewer it would never produce an estimate)."""
+    known = {x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)}
+    for name in names:
+        if name not in known:
+            raise InputError(f"--topics: {clip(name, 80)} is not a replayable topic (one of "
+                             f"{', '.join(sorted(known))})")
+        if name not in reader.topics:
+            raise InputError(f"--topics: {name} is not in the bag {reader.path}")
+    missing = [x.name for x in t.SENSOR_TOPICS if x.name not in names]
+    if missing:
+        raise InputError(f"--topics: the estimator needs every sensor topic; missing "
+                         f"{', '.join(missing)}")
+
+
+def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
+    """A ``tcp://HOST:PORT`` scheduler answers a connection before any run is submitted."""
+    if address is None:
+        return
+    parts = urlsplit(address)
+    if parts.scheme != "tcp":
+        return
+    try:
+        port = parts.port
+        host = parts.hostname
+    except ValueError:
+        port, host = None, None
+    if not host or port is None:
+        raise InputError(f"--scheduler {clip(address, 80)}: expected tcp://HOST:PORT")
+    try:
+        with socket.create_connection((host, port), timeout=timeout_s):
+            pass
+    except OSError as exc:
+        raise InputError(f"--scheduler {clip(address, 80)}: cannot connect "
+                         f"({exc.strerror or type(exc).__name__})") from None
+
+
+def check_run_size(scenario) -> None:
+    """Refuse a run whose sample count or memory would exceed the stated limits, or whose
+    route is too short or speed too high for the estimator to give anything."""
+    samples = scenario.duration_s * scenario.sensors.rate_hz
+    if samples > MAX_SAMPLES or samples * BYTES_PER_SAMPLE > MAX_RUN_BYTES:
+        raise InputError(
+            f"scenario {scenario.name}: {samples:.3g} samples ({scenario.track.length_m:g} m at "
+            f"{scenario.speed_mps:g} m/s, {scenario.sensors.rate_hz:g} Hz) exceed the limit of "
+            f"{MAX_SAMPLES:.3g} samples / {MAX_RUN_BYTES / 1024**3:.0f} GB of one run; split the "
+            "route")
+    if samples < MIN_STAMPS:
+        raise InputError(
+            f"scenario {scenario.name}: only {samples:.3g} samples ({scenario.track.length_m:g} "
+            f"m at {scenario.speed_mps:g} m/s); at least {MIN_STAMPS} are needed")
+    if scenario.speed_mps > MAX_SPEED_MPS:
+        raise InputError(
+            f"scenario {scenario.name}: speed_mps: {scenario.speed_mps:g} m/s is above "
+            f"{MAX_SPEED_MPS:g} m/s, where the estimator gives no estimate")
