@@ -52,7 +52,12 @@ _PRIMITIVES = {
 
 
 class BagError(ValueError):
-    """A bag that cannot be read or written: missing, empty, not MCAP, inconsistent."""
+    """A bag that cannot be read or written: missing, empty, not MCAP, inconsistent. The
+    message is one line of at most 300 characters (paths and values from a bag are cut)."""
+
+    def __init__(self, message: str) -> None:
+        text = str(message).replace("\r", "\\r").replace("\n", "\\n")
+        super().__init__(text if len(text) <= 300 else text[:299] + "…")
 
 
 def _split(type_name: str) -> tuple[str, str, str]:
@@ -472,14 +477,13 @@ def _short(value, limit: int = 200) -> str:
 def _storage_files(bag_dir: Path, meta: Path) -> list[str]:
     """``relative_file_paths`` of a bag's metadata.yaml, read with the bounded loader and
     checked to be a non-empty list of strings."""
-    hint = (f"recover the bag from its MCAP file with `rail-adhesion reindex "
-            f"{next(iter(sorted(bag_dir.glob('*.mcap'))), bag_dir)} --out DIR`")
+    hint = "recover the bag from its MCAP file with `rail-adhesion reindex FILE.mcap --out DIR`"
     try:
         data = parse_yaml(read_text_file(meta))
         files = data["rosbag2_bagfile_information"]["relative_file_paths"]
     except (ValueError, yaml.YAMLError, KeyError, TypeError, RecursionError) as exc:
         reason = (str(exc).splitlines() or [type(exc).__name__])[0]
-        raise BagError(f"{meta}: not a rosbag2 metadata file ({_short(reason, 120)}); "
+        raise BagError(f"{meta}: not a rosbag2 metadata file ({_short(reason, 80)}); "
                        f"{hint}") from None
     if not isinstance(files, list) or not files:
         raise BagError(f"{meta}: relative_file_paths must be a non-empty list of file names "
