@@ -244,7 +244,7 @@ def test_hostile_scenario_value_exit_2_one_line(tmp_path, capsys, case):
     out = tmp_path / "out"
     before = files_below(tmp_path)
     code, _, err = cli(capsys, "run", path, "--out", out, "--engine", "offline")
-    assert code == 2, err
+    assert code == 2, err[-600:]
     assert_one_line(err)
     assert files_below(tmp_path) - before <= {out}  # nothing written (--out may exist)
 
@@ -325,7 +325,7 @@ def test_hostile_option_exit_2_one_line(tmp_path, capsys, case):
     if argv[0] in _HAS_OUT and "--out" not in argv:
         argv += ["--out", str(tmp_path / "out")]
     code, _, err = cli(capsys, *argv)
-    assert code == 2, err
+    assert code == 2, err[-600:]
     if "usage:" not in err:  # argparse's own message is its usage plus one line
         assert_one_line(err)
     else:
@@ -462,7 +462,7 @@ def test_crafted_metadata_is_confined_to_the_bag(tmp_path, capsys, case, verb):
     (bag / "metadata.yaml").write_text(_metadata(CRAFTED_METADATA[case]))
     argv = [verb, bag] + (["--out", tmp_path / "out"] if verb != "report" else [])
     code, _, err = cli(capsys, *argv)
-    assert code == 2, err
+    assert code == 2, err[-600:]
     line = assert_one_line(err)
     assert "metadata.yaml" in line or "relative_file_paths" in line or "bag" in line
 
@@ -520,7 +520,7 @@ def test_crafted_stored_scenario_writes_and_reads_nothing_outside(small_bag, tmp
         extract_scenario(bag, extract_to)
     assert_one_line(str(exc.value))
     code, _, err = cli(capsys, "replay", bag, "--out", work / "out")
-    assert code == 2, err
+    assert code == 2, err[-600:]
     assert_one_line(err)
     assert not any("escaped" in p.name for p in files_below(tmp_path))
     assert files_below(tmp_path) - before <= {extract_to, work / "out"}

@@ -13,13 +13,13 @@ from urllib.parse import urlsplit
 
 from rail_adhesion.cli.common import InputError
 from rail_adhesion.config.reader import clip
+from rail_adhesion.estimation.faults import load_fault_config
 from rail_adhesion.io import topics as t
 
 MAX_REPLAY_RATE = 1000.0  # recorded timing × rate: beyond this, "as fast as possible" (0) is meant
 MAX_SAMPLES = 20_000_000  # time stamps of one run: ≈ 11 h at 500 Hz, ≈ 6 GB of columns
 BYTES_PER_SAMPLE = 320  # the offline engine's columns per stamp (truth, sensors, estimate)
 MAX_RUN_BYTES = 8 * 1024**3
-MAX_SPEED_MPS = 100.0  # 360 km/h, above the estimator's tuned range (docs/reliability.md)
 MIN_STAMPS = 20  # a route shorter than this many samples gives no estimate at all
 
 
@@ -39,6 +39,9 @@ def check_replay_options(args, reader) -> None:
     """``replay``: rate, start offset and topics against the bag (``reader``)."""
     finite_option("--rate", args.rate, ge=0.0, le=MAX_REPLAY_RATE)
     finite_option("--start-offset-s", args.start_offset_s, ge=0.0)
+    if reader.start_ns is not None and args.start_offset_s * 1e9 >= reader.end_ns - reader.start_ns:
+        raise InputError(f"--start-offset-s: {args.start_offset_s:g} s is beyond the bag's end "
+                         f"({(reader.end_ns - reader.start_ns) * 1e-9:.3f} s long)")
     if args.topics is not None:
         check_replay_topics(args.topics, reader)
     for name in (args.topics or [x.name for x in t.SENSOR_TOPICS]):
@@ -89,7 +92,7 @@ def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
 
 def check_run_size(scenario) -> None:
     """Refuse a run whose sample count or memory would exceed the stated limits, or whose
-    route is too short or speed too high for the estimator to give anything."""
+    route is too short or speed out of range for the estimator to give anything."""
     samples = scenario.duration_s * scenario.sensors.rate_hz
     if samples > MAX_SAMPLES or samples * BYTES_PER_SAMPLE > MAX_RUN_BYTES:
         raise InputError(
@@ -101,7 +104,11 @@ def check_run_size(scenario) -> None:
         raise InputError(
             f"scenario {scenario.name}: only {samples:.3g} samples ({scenario.track.length_m:g} "
             f"m at {scenario.speed_mps:g} m/s); at least {MIN_STAMPS} are needed")
-    if scenario.speed_mps > MAX_SPEED_MPS:
+    # the fault guard drops every position outside its speed range, and without positions
+    # the estimator gives nothing: such a run would end "successfully" with no estimate
+    low, high = load_fault_config().ranges.get("speed_mps", (0.0, math.inf))
+    if not low <= scenario.speed_mps <= high:
         raise InputError(
-            f"scenario {scenario.name}: speed_mps: {scenario.speed_mps:g} m/s is above "
-            f"{MAX_SPEED_MPS:g} m/s, where the estimator gives no estimate")
+            f"scenario {scenario.name}: speed_mps: {scenario.speed_mps:g} m/s is outside the "
+            f"range [{low:g}, {high:g}] m/s the estimator accepts (config/faults.yaml "
+            "fault_detection.ranges.speed_mps); it would give no estimate")

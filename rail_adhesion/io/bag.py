@@ -549,6 +549,9 @@ class BagReader:
                                f"channel (encoding {_short(channel.message_encoding, 40)})")
             self.topics[channel.topic] = schema.name if schema else ""
             self.qos[channel.topic] = channel.metadata.get("offered_qos_profiles", "")
+        stats = summary.statistics
+        self.start_ns = stats.message_start_time if stats and stats.message_count else None
+        self.end_ns = stats.message_end_time if stats and stats.message_count else None
         self.message_counts = (
             {
                 summary.channels[cid].topic: n

@@ -49,6 +49,8 @@ __all__ = [
 
 MIN_RADIUS_M = 100.0
 MAX_CANT_MM = 200.0  # above any line's maximum cant (UK 150–180 mm); guards arcsin(h/2b_r)
+MAX_ROUTE_M = 2.0e6  # 2000 km: the track tables (0.25 m steps) stay below ≈ 0.5 GB
+MAX_NAME_CHARS = 100  # the name becomes file and directory names
 _NAME = re.compile(r"[a-z0-9_]+")
 
 
@@ -146,6 +148,8 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
     top = rd.mapping(d, "", {"name", "speed_mps", "track"},
                      {"seed", "vehicle", "adhesion", "sensors"})
     name = rd.string(top["name"], "name")
+    if len(name) > MAX_NAME_CHARS:
+        raise rd.fail("name", f"must be at most {MAX_NAME_CHARS} characters (got {len(name)})")
     if not _NAME.fullmatch(name):
         raise rd.fail("name", f"must match [a-z0-9_]+ (got {name!r})")
     seed = rd.integer(top.get("seed", 0), "seed", ge=0)
@@ -169,6 +173,9 @@ def _track(rd: _Reader, raw: Any, seed: int, vehicle: Vehicle) -> Track:
     trk = rd.mapping(raw, "track", {"sections"}, {"geo_origin", "irregularity"})
     sections = _sections(rd, trk["sections"])
     length = sum(s.length_m for s in sections)
+    if length > MAX_ROUTE_M:  # checked before the track tables are allocated
+        raise rd.fail("track.sections", f"route of {length:g} m is longer than the limit "
+                                        f"{MAX_ROUTE_M:g} m; split it into several scenarios")
     geo = _geo_origin(rd, trk["geo_origin"]) if "geo_origin" in trk else None
     irregularity = (_irregularity(rd, trk["irregularity"], seed, length)
                     if "irregularity" in trk else None)
