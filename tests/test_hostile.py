@@ -418,6 +418,7 @@ def test_damaged_bag_refused_or_read_with_what_was_skipped(small_bag, tmp_path, 
 def test_reindex_of_a_damaged_bag_says_what_it_recovered(small_bag, tmp_path, capsys, case):
     bag = _damaged_copy(small_bag, tmp_path, DAMAGE[case])
     out = tmp_path / "recovered"
+    before = files_below(tmp_path)
     code, stdout, err = cli(capsys, "reindex", bag, "--out", out)
     assert "Traceback" not in err
     if code == 2:
@@ -425,7 +426,7 @@ def test_reindex_of_a_damaged_bag_says_what_it_recovered(small_bag, tmp_path, ca
         return
     assert code == 0, err
     assert "recovered" in stdout
-    assert files_below(tmp_path) - files_below(bag) <= files_below(out) | {out}
+    assert files_below(tmp_path) - before <= files_below(out) | {out}
     BagReader(out)  # a complete bag
 
 

@@ -653,7 +653,12 @@ def _read_chunk(reader: BagReader, f, index, ids: set[int]) -> list[tuple[str, i
     try:
         f.seek(index.chunk_start_offset + 1 + 8)
         chunk = Chunk.read(ReadDataStream(f))
-        out = []
+        header = (chunk.message_start_time, chunk.message_end_time, chunk.compression,
+                  chunk.uncompressed_size, len(chunk.data))
+        if header != (index.message_start_time, index.message_end_time, index.compression,
+                      index.uncompressed_size, index.compressed_size):
+            raise ValueError("chunk header does not match its index")
+        out, found = [], 0
         for record in breakup_chunk(chunk, validate_crc=True):
             if not isinstance(record, Message):
                 continue
@@ -661,8 +666,11 @@ def _read_chunk(reader: BagReader, f, index, ids: set[int]) -> list[tuple[str, i
                 raise ValueError(f"message on unknown channel {record.channel_id}")
             if not index.message_start_time <= record.log_time <= index.message_end_time:
                 raise ValueError("message stamp outside the chunk's indexed time span")
+            found += 1
             if record.channel_id in ids:
                 out.append((channels[record.channel_id].topic, record.log_time, record.data))
+        if index.message_index_offsets and not found:
+            raise ValueError("chunk holds no message, its index lists some")
         return out
     except Exception as exc:  # the mcap library raises many types on damaged bytes
         span = (f"log time {index.message_start_time * 1e-9:.3f}–"
@@ -809,6 +817,8 @@ class Recovery:
     read_bytes: int  # the file up to the end of the last intact record
     stopped_by: str  # why reading stopped ("" at a proper end of file)
     had_summary: bool
+    skipped: list = field(default_factory=list)  # damaged chunks or records read past
+    ends_complete: bool = False  # the file ends with the MCAP magic: damage, not a cut
 
     @property
     def message_count(self) -> int:
@@ -819,13 +829,20 @@ class Recovery:
         return self.size_bytes - self.read_bytes
 
     def describe(self) -> str:
+        """What was recovered and what was lost, and why (one line)."""
         span = ((self.last_ns - self.first_ns) * 1e-9 if self.first_ns is not None else 0.0)
         text = (f"recovered {self.message_count} messages ({span:.3f} s of log time) on "
                 f"{len(self.messages)} topics from {self.source}")
+        if self.skipped:
+            text += (f"; skipped {len(self.skipped)} damaged record(s) (first: "
+                     f"{self.skipped[0]})")
         if self.stopped_by:
-            text += (f"; {self.lost_bytes} of {self.size_bytes} bytes at the end unreadable "
-                     f"({self.stopped_by}) — the unfinished chunk, at most the writer's flush "
+            cause = ("the file is damaged there (it ends as a finished file would), so "
+                     "everything after that point is lost" if self.ends_complete else
+                     "the unfinished end of a recording cut short, at most the writer's flush "
                      "period of log time")
+            text += (f"; the last {self.lost_bytes} of {self.size_bytes} bytes are unreadable "
+                     f"({self.stopped_by}): {cause}")
         return text
 
 
@@ -849,8 +866,11 @@ def recover_bag(source: str | os.PathLike, out_dir: str | os.PathLike) -> Recove
         raise BagError(f"{src}: no intact channel record — nothing recoverable")
     out = Path(out_dir)
     counts, first, last = _write_recovered(out, intact)
+    with open(src, "rb") as f:
+        f.seek(max(size - 8, 0))
+        ends_complete = f.read(8) == b"\x89MCAP0\r\n"
     return Recovery(src, out, counts, first, last, size, intact.read_bytes, intact.stopped_by,
-                    intact.had_summary)
+                    intact.had_summary, intact.skipped, ends_complete)
 
 
 @dataclass
@@ -864,43 +884,76 @@ class _IntactRecords:
     read_bytes: int = 8
     stopped_by: str = ""
     had_summary: bool = False
+    skipped: list = field(default_factory=list)  # damaged records read past
 
 
 def _read_intact(src: Path, size: int) -> _IntactRecords:
-    from mcap.records import Channel, Chunk, Footer, Message, Metadata, Schema
-    from mcap.stream_reader import StreamReader, breakup_chunk
+    """Walk the file record by record on its own framing (opcode, length): a chunk whose CRC
+    or content is bad is skipped (named in ``skipped``) and reading goes on after it; reading
+    stops only where the framing itself is lost (a length past the end of the file, a
+    truncated record) or at the footer."""
+    import struct
+
+    from mcap.opcode import Opcode
 
     got = _IntactRecords()
     with open(src, "rb") as f:
-        reader = StreamReader(f, emit_chunks=True, validate_crcs=True,
-                              record_size_limit=max(size, 1024))
-        records = reader.records
-        while True:
-            try:
-                record = next(records)
-                inner = (breakup_chunk(record, validate_crc=True)
-                         if isinstance(record, Chunk) else [record])
-            except StopIteration:
+        pos = 8
+        while pos < size:
+            f.seek(pos)
+            head = f.read(9)
+            if len(head) < 9:
+                got.stopped_by = f"record header cut short at byte {pos}"
                 break
-            except Exception as exc:  # truncation, bad CRC, garbage: the damage starts here
-                got.stopped_by = f"{type(exc).__name__}" + (f": {exc}" if str(exc) else "")
+            opcode, length = head[0], struct.unpack("<Q", head[1:])[0]
+            if pos + 9 + length > size:
+                got.stopped_by = (f"record at byte {pos} (opcode {opcode:#04x}) runs "
+                                  f"{pos + 9 + length - size} bytes past the end of the file")
                 break
-            got.read_bytes = f.tell() if not isinstance(record, Footer) else size
-            for r in inner:
-                if isinstance(r, Schema):
-                    got.schemas[r.id] = r
-                elif isinstance(r, Channel):
-                    got.channels[r.id] = r
-                elif isinstance(r, Message):
-                    got.messages.append(r)
-                elif isinstance(r, Metadata):
-                    got.metadata.append(r)
-            if isinstance(record, Footer):
+            body = f.read(length)
+            problem = _take_record(got, opcode, body)
+            if problem:
+                got.skipped.append(f"{'chunk' if opcode == Opcode.CHUNK else 'record'} at "
+                                   f"byte {pos}: {problem}")
+            pos += 9 + length
+            got.read_bytes = pos
+            if opcode == Opcode.FOOTER:
                 got.had_summary = True
+                got.read_bytes = size
                 break
-    if got.stopped_by:
-        got.read_bytes = min(got.read_bytes, size)
     return got
+
+
+def _take_record(got: _IntactRecords, opcode: int, body: bytes) -> str:
+    """Keep one record's schemas, channels, messages and metadata; the reason it was
+    refused ("" if kept or not needed)."""
+    from io import BytesIO
+
+    from mcap.data_stream import ReadDataStream
+    from mcap.opcode import Opcode
+    from mcap.records import Channel, Chunk, Message, Metadata, Schema
+    from mcap.stream_reader import breakup_chunk
+
+    readers = {Opcode.SCHEMA: Schema.read, Opcode.CHANNEL: Channel.read,
+               Opcode.METADATA: Metadata.read, Opcode.CHUNK: Chunk.read,
+               Opcode.MESSAGE: lambda s: Message.read(s, len(body))}
+    if opcode not in readers:
+        return ""
+    try:
+        record = readers[opcode](ReadDataStream(BytesIO(body)))
+        inner = breakup_chunk(record, validate_crc=True) if opcode == Opcode.CHUNK else [record]
+    except Exception as exc:  # the mcap library raises many types on damaged bytes
+        return _short(f"{type(exc).__name__}: {exc}", 100)
+    for r in inner:
+        if isinstance(r, Schema):
+            got.schemas[r.id] = r
+        elif isinstance(r, Channel):
+            got.channels[r.id] = r
+        elif isinstance(r, Message):
+            got.messages.append(r)
+        elif isinstance(r, Metadata):
+            got.metadata.append(r)
+    return ""
 
 
 def _write_recovered(out: Path, intact: _IntactRecords
