@@ -6,6 +6,13 @@ Flow control and end of stream rest on these statuses alone: a producer starts o
 consumer has reported and every link is matched, runs at most ``lead_s`` ahead of its slowest
 consumer, and a consumer's input ends when its producers have finished and what they announced
 has arrived (or, after ``end_idle_s`` of silence, with the shortfall logged).
+
+Watchdog (docs/reliability.md "Hangs"): every node sends its status at least every
+:data:`KEEPALIVE_S`, so silence means a node is gone. A consumer that has received everything
+its producers announced is caught up with them and reports their stamp as its progress, even
+when it publishes nothing (an estimator that drops a gap's or a NaN stream's stamps must not
+hold the producer back). A node silent for :data:`LOST_AFTER_S` is lost: a producer stops
+waiting for it, a consumer ends its input without it; both say so in an error line.
 """
 
 from __future__ import annotations
@@ -22,6 +29,11 @@ from rail_adhesion.io.cdr import CdrReader
 from rail_adhesion.io.messages import stamp
 from rail_adhesion.io.topics import STATUS
 from rail_adhesion.ros.qos import qos_profile
+
+KEEPALIVE_S = 1.0  # a status at least this often, changed or not
+LOST_AFTER_S = 10.0  # a node not heard for this long (while this one kept running) is lost
+_PAUSE_S = 2.0  # a gap this long in this node's own checks: its executor was held up, and
+# what it did not hear meanwhile says nothing about the others (their times are reset)
 
 
 class StreamReporter:
@@ -42,8 +54,10 @@ class StreamReporter:
         self._readers: list[int] = []
         self.every = max(1, int(every))
         self.stamp_ns = 0
+        self.caught_up_ns = 0  # the producers' stamp, once everything they sent has arrived
         self.finished = False
         self._since = 0
+        self._sent_at = -math.inf
         self._announced = False  # no status yet: the first heartbeat publishes one
         self.publisher = node.create_publisher(StreamStatus, STATUS.name, qos_profile("status"))
 
@@ -85,13 +99,14 @@ class StreamReporter:
         from a timer): progress is seen even when fewer than ``every`` messages arrive (flow
         control), and producers learn when the graph is fully connected."""
         if (not self._announced or self._since > 0 or self._subscriptions() != self._matched
-                or self._publishers() != self._readers):
+                or self._publishers() != self._readers
+                or time.monotonic() - self._sent_at > KEEPALIVE_S):
             self.publish()
 
     def publish(self, finished: bool = False) -> None:
         self.finished = self.finished or finished
         msg = StreamStatus()
-        msg.header.stamp = stamp(self.stamp_ns)
+        msg.header.stamp = stamp(max(self.stamp_ns, self.caught_up_ns))
         msg.header.frame_id = self.name
         msg.node = self.name
         msg.finished = self.finished
@@ -105,6 +120,7 @@ class StreamReporter:
         self.publisher.publish(msg)
         self._since = 0
         self._announced = True
+        self._sent_at = time.monotonic()
 
 
 class StatusView(NamedTuple):
@@ -158,6 +174,8 @@ class StreamMonitor:
         self.own_name = own_name
         self.on_finished = on_finished
         self.latest: dict[str, StatusView] = {}
+        self.heard: dict[str, float] = {}  # node → monotonic time of its latest status
+        self._awake = time.monotonic()
         node.create_subscription(StreamStatus, STATUS.name, self._on_status,
                                  qos_profile("status"), raw=True)
 
@@ -172,12 +190,40 @@ class StreamMonitor:
             return
         before = self.latest.get(status.node)
         self.latest[status.node] = status
+        self.heard[status.node] = time.monotonic()
         if (status.finished and self.on_finished is not None
                 and (before is None or not before.finished)):
             self.on_finished()
 
     def seen(self, name: str) -> bool:
         return name in self.latest
+
+    def awake(self) -> None:
+        """Call from this node's periodic check: after a pause of its own (a long callback,
+        CPU starvation) the others' silence is not held against them."""
+        now = time.monotonic()
+        if now - self._awake > _PAUSE_S:
+            self.heard = dict.fromkeys(self.heard, now)
+        self._awake = now
+
+    def lost(self, names: Iterable[str]) -> dict[str, float]:
+        """Nodes of ``names`` heard once, not finished, silent for more than LOST_AFTER_S:
+        name → seconds of silence."""
+        now = time.monotonic()
+        return {n: now - self.heard[n] for n in names
+                if n in self.heard and not self.finished(n)
+                and now - self.heard[n] > LOST_AFTER_S}
+
+    def caught_up(self, producers: Iterable[str], received: dict[str, int]) -> int | None:
+        """The slowest producer's stamp if every message they announced on the topics in
+        ``received`` has arrived (nothing is on its way: this node is as far as they are),
+        else None."""
+        producers = list(producers)
+        if not producers or not all(self.seen(p) for p in producers):
+            return None
+        if self.shortfall(producers, received):
+            return None
+        return min(self.stamp_ns(p) for p in producers)
 
     def finished(self, name: str) -> bool:
         msg = self.latest.get(name)
@@ -303,7 +349,22 @@ class ProducerStream:
         self.created = time.monotonic()
         self.started: float | None = None
         self.finished_at: float | None = None
+        self.lost: dict[str, float] = {}
+        self._node = node
         self.reporter.publish()
+        node.create_timer(KEEPALIVE_S / 2, self._watch)
+
+    def _watch(self) -> None:
+        """Keepalive, and stop waiting for a consumer that has gone silent (killed, hung):
+        removed from :attr:`consumers` (the list the node paces itself by), with an error."""
+        self.reporter.heartbeat()
+        self.monitor.awake()
+        for name, silent_s in self.monitor.lost(self.consumers).items():
+            self.consumers.remove(name)
+            self.lost[name] = silent_s
+            self._node.get_logger().error(
+                f"consumer {name} silent for {silent_s:.0f} s (stopped or hung): no longer "
+                f"waiting for it; the other consumers go on")
 
     def start(self) -> str:
         """WAITING, RUNNING (from now on) or GAVE_UP (the consumers never appeared)."""
@@ -364,19 +425,43 @@ class ConsumerStream:
         self.on_end = on_end
         self.on_check = on_check
         self.finished = False
+        self.lost: dict[str, float] = {}
         node.create_timer(self.CHECK_PERIOD_S, self.check)
 
     def check(self) -> None:
         if self.on_check is not None:
             self.on_check()
+        self.monitor.awake()
+        if not self.finished and self.producers:
+            caught_up = self.monitor.caught_up(self.producers, self.received)
+            if caught_up is not None and caught_up > self.reporter.caught_up_ns:
+                self.reporter.caught_up_ns = caught_up
+                self.reporter.publish()
         self.reporter.heartbeat()
         if self.finished or not self.producers:
             return
         missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
                                      self.last_arrival_s())
+        if missing is None:
+            missing = self._without_lost_producers()
         if missing is not None:
             self.on_end(missing)
             self.finish()  # the node's on_end normally did; never check again either way
+
+    def _without_lost_producers(self) -> dict[str, int] | None:
+        """End of input when a producer has gone silent (killed, hung) and nothing has
+        arrived for LOST_AFTER_S: the shortfall of the rest (an error names the lost), or None
+        while the stream goes on."""
+        lost = self.monitor.lost(self.producers)
+        if not lost or time.monotonic() - self.last_arrival_s() <= LOST_AFTER_S:
+            return None
+        self.lost = lost
+        rest = [p for p in self.producers if p not in lost]
+        names = ", ".join(f"{n} ({s:.0f} s)" for n, s in lost.items())
+        self.reporter.node.get_logger().error(
+            f"producer(s) silent, stopped or hung: {names}; ending the input without them "
+            "(what they did not send is lost)")
+        return self.monitor.shortfall(rest, self.received)
 
     def finish(self) -> None:
         """Publish this node's finished status (once)."""
