@@ -254,7 +254,7 @@ def test_hostile_scenario_value_exit_2_one_line(tmp_path, capsys, case):
 
 def _bag_options():
     bag = str(SOURCE_BAG)
-    sensors = ["/train/position", "/wheelset/imu", "/suspended/imu", "/suspension/deflection"]
+    sensors = ["/train/position", "/wheelset/imu", "/bogie/imu", "/suspension/deflection"]
     return {
         "rate_nan": ["replay", bag, "--rate", "nan"],
         "rate_inf": ["replay", bag, "--rate", "inf"],
@@ -525,3 +525,206 @@ def test_crafted_stored_scenario_writes_and_reads_nothing_outside(small_bag, tmp
     assert_one_line(err)
     assert not any("escaped" in p.name for p in files_below(tmp_path))
     assert files_below(tmp_path) - before <= {extract_to, work / "out"}
+
+
+# =============================================================================================
+# Family 4: live sensor faults. The estimator stage (the code both engines run) fed hostile
+# streams: no exception, no non-finite number out, bounded time; then a few through the ROS
+# graph (replay of a hostile bag), which must end.
+
+@pytest.fixture(scope="module")
+def clean_groups():
+    from rail_adhesion.pipeline import engine
+    from rail_adhesion.scenario.loader import scenario_from_dict
+
+    scenario = scenario_from_dict({
+        "name": "hostile", "speed_mps": 20.0, "seed": 3,
+        "track": {"sections": [{"kind": "straight", "length_m": 30},
+                               {"kind": "transition", "length_m": 20},
+                               {"kind": "curve", "length_m": 40, "radius_m": 500,
+                                "cant_mm": 60, "direction": "left"}]},
+        "sensors": {"rate_hz": 200}}, ".")
+    run = engine.simulate(scenario)
+    return scenario, [list(g) for g in engine.sensor_messages(run)]
+
+
+NAN, INF = math.nan, math.inf
+BIG_NS = 2**62
+
+
+def _burst(value, kinds, start, length, field="a"):
+    def fault(k, m):
+        if m.kind in kinds and start <= k < start + length:
+            return m._replace(**{field: value})
+        return m
+    return fault
+
+
+def _shift(offset_ns, start):
+    return lambda k, m: m._replace(t_ns=m.t_ns + offset_ns) if k >= start else m
+
+
+STREAM_FAULTS = {
+    **{f"nan_burst_kind{kind}_{field}": _burst(NAN, {kind}, 100, 50, field)
+       for kind in range(4) for field in ("a", "b")},
+    **{f"inf_burst_kind{kind}_{field}": _burst(INF, {kind}, 100, 50, field)
+       for kind in range(4) for field in ("a", "b")},
+    **{f"neg_inf_burst_kind{kind}": _burst(-INF, {kind}, 60, 400) for kind in range(4)},
+    **{f"huge_kind{kind}": _burst(1e300, {kind}, 80, 30) for kind in range(4)},
+    "nan_gyro_stream": _burst(NAN, {1}, 0, 10**9),
+    "nan_everything": _burst(NAN, {0, 1, 2, 3}, 0, 10**9),
+    "nan_every_b": _burst(NAN, {0, 1, 2, 3}, 0, 10**9, "b"),
+    "speed_zero": _burst(0.0, {0}, 50, 200, "b"),
+    "speed_negative": _burst(-30.0, {0}, 50, 200, "b"),
+    "speed_huge": _burst(1e6, {0}, 50, 200, "b"),
+    "chainage_beyond_track": _burst(1e7, {0}, 50, 200),
+    "chainage_negative": _burst(-1e5, {0}, 50, 200),
+    "stamp_far_future": _shift(BIG_NS, 150),
+    "stamp_jump_back": _shift(-10**9, 150),
+    "stamp_jump_back_far": _shift(-BIG_NS, 150),
+    "stamp_jump_ahead_1h": _shift(3600 * 10**9, 150),
+    "stamp_negative": _shift(-10**12, 0),
+}
+
+
+def _drop(kind_set, start):
+    return lambda k, group: [m for m in group if not (m.kind in kind_set and k >= start)]
+
+
+GROUP_FAULTS = {
+    "all_sensors_stop": lambda k, group: group if k < 120 else [],
+    "position_stops": _drop({0}, 100),
+    "imus_stop": _drop({1, 2}, 100),
+    "only_position": _drop({1, 2, 3}, 0),
+    "no_position": _drop({0}, 0),
+    "reversed_order": lambda k, group: group[::-1],
+    "duplicated": lambda k, group: group + group,
+    "every_other_stamp": lambda k, group: group if k % 2 else [],
+}
+
+
+def _assert_finite_estimate(e) -> None:
+    for name in ("chainage_m", "lateral_force_n", "yaw_moment_nm", "creepage_lateral",
+                 "creepage_longitudinal_left"):
+        assert math.isfinite(getattr(e, name)), name
+    assert np.isfinite(e.force_covariance).all()
+
+
+@pytest.mark.parametrize("case", sorted(STREAM_FAULTS) + sorted(GROUP_FAULTS))
+def test_hostile_sensor_stream_gives_only_finite_estimates(clean_groups, case):
+    from rail_adhesion.pipeline.stages import EstimatorStage
+
+    scenario, groups = clean_groups
+    stage = EstimatorStage(scenario.vehicle, scenario.track, None, scenario.sensors.rate_hz)
+    out = 0
+    with bounded():
+        for k, group in enumerate(groups):
+            if case in STREAM_FAULTS:
+                group = [STREAM_FAULTS[case](k, m) for m in group]
+            else:
+                group = GROUP_FAULTS[case](k, group)
+            if not group:
+                continue
+            e = stage.feed_group(group)
+            if e is not None:
+                _assert_finite_estimate(e)
+                out += 1
+    assert out <= len(groups) * 2
+
+
+def _rewrite(msg, topic: str, t_ns: int, change):
+    """``msg`` (deserialised) changed by ``change(topic, t_s, msg)``; None drops it."""
+    return change(topic, t_ns * 1e-9, msg)
+
+
+def _hostile_bag(small_bag: Path, out: Path, change, shift=lambda t_ns: t_ns) -> Path:
+    """A copy of ``small_bag`` with each message passed through ``change`` and its stamp
+    (header and log time) through ``shift``."""
+    from rclpy.serialization import serialize_message
+
+    from rail_adhesion.io import messages as rm
+    from rail_adhesion.io.bag import read_run_info
+
+    reader = BagReader(small_bag)
+    with BagWriter(out) as writer:
+        writer.add_run_info(read_run_info(small_bag))
+        rows = []
+        for topic, t_ns, msg in reader.messages():
+            msg = change(topic, t_ns * 1e-9, msg)
+            if msg is None:
+                continue
+            new_ns = shift(t_ns)
+            if hasattr(msg, "header"):
+                msg.header.stamp = rm.stamp(new_ns)
+            rows.append((new_ns, topic, serialize_message(msg)))
+        for new_ns, topic, data in sorted(rows, key=lambda r: r[0]):
+            writer.write(topic, new_ns, data)
+    return out
+
+
+def _nan_gyro(topic, t_s, msg):
+    if topic == "/wheelset/imu":
+        msg.angular_velocity.z = math.nan
+    return msg
+
+
+def _burst_readings(value, t0, t1):
+    def change(topic, t_s, msg):
+        if t0 <= t_s - _T0_S < t1:
+            if topic.endswith("/imu"):
+                msg.angular_velocity.z = value
+                msg.linear_acceleration.y = value
+            elif topic == "/train/position":
+                msg.speed_mps = value
+        return msg
+    return change
+
+
+def _cut(t0, t1=math.inf, topics=("/train/position", "/wheelset/imu", "/bogie/imu",
+                                   "/suspension/deflection")):
+    return lambda topic, t_s, msg: None if topic in topics and t0 <= t_s - _T0_S < t1 else msg
+
+
+_T0_S = 0.0  # the source bag's first stamp (set by the fixture below)
+
+
+def _after(t_s, offset_ns):
+    return lambda t_ns: t_ns + offset_ns if t_ns * 1e-9 - _T0_S >= t_s else t_ns
+
+
+LIVE_BAGS = {
+    "nan_gyro_stream": (_nan_gyro, None),
+    "nan_burst": (_burst_readings(math.nan, 0.4, 0.9), None),
+    "inf_burst": (_burst_readings(math.inf, 0.4, 0.9), None),
+    "all_sensors_stop": (_cut(0.5), None),
+    "sensor_gap_0p6s": (_cut(0.4, 1.0), None),
+    "stamps_far_future": (lambda topic, t_s, msg: msg, lambda: _after(0.7, 2**62)),
+    "stamps_jump_back": (lambda topic, t_s, msg: msg, lambda: _after(0.7, -500_000_000)),
+    "stamps_jump_ahead_1h": (lambda topic, t_s, msg: msg, lambda: _after(0.7, 3600 * 10**9)),
+}
+
+
+@pytest.fixture(scope="module")
+def first_stamp(small_bag):
+    global _T0_S
+    _T0_S = next(BagReader(small_bag).raw())[1] * 1e-9
+    return _T0_S
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize("case", sorted(LIVE_BAGS))
+def test_replay_of_a_hostile_stream_ends_with_finite_estimates(small_bag, first_stamp, tmp_path,
+                                                               capsys, case):
+    change, shift = LIVE_BAGS[case]
+    bag = _hostile_bag(small_bag, tmp_path / "hostile", change,
+                       shift() if shift else (lambda t: t))
+    out = tmp_path / "out"
+    with bounded(120):
+        code = main(["replay", str(bag), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert code == 0, err[-2000:]
+    reader = BagReader(out)
+    for _, _, msg in reader.messages(["/adhesion/creep_forces"]):
+        assert math.isfinite(msg.lateral_force_n) and math.isfinite(msg.yaw_moment_nm)
+        assert np.isfinite(np.asarray(msg.covariance)).all()

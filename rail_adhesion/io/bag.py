@@ -51,6 +51,9 @@ _PRIMITIVES = {
 }
 
 
+MAX_STAMP_NS = (2**31 - 1) * 1_000_000_000  # a ROS time stamp's seconds are an int32
+
+
 class BagError(ValueError):
     """A bag that cannot be read or written: missing, empty, not MCAP, inconsistent. The
     message is one line of at most 300 characters (paths and values from a bag are cut)."""
@@ -568,7 +571,16 @@ class BagReader:
         chunk is skipped whole and named in :attr:`skipped` and through :attr:`on_skip`
         (default: a warning line on stderr), so damage never passes silently."""
         wanted = set(topics) if topics is not None else None
-        yield from _checked_messages(self, wanted)
+        beyond = 0
+        for item in _checked_messages(self, wanted):
+            if not 0 <= item[1] <= MAX_STAMP_NS:
+                beyond += 1
+                if beyond == 1:
+                    self._skip(f"{self.path}: message on {item[0]} stamped {item[1]} ns, outside "
+                               "what a ROS time stamp holds (0 to 2**31 s); such messages are "
+                               "skipped")
+                continue
+            yield item
 
     def _skip(self, what: str) -> None:
         self.skipped.append(what)

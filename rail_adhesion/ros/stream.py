@@ -176,6 +176,7 @@ class StreamMonitor:
         self.latest: dict[str, StatusView] = {}
         self.heard: dict[str, float] = {}  # node → monotonic time of its latest status
         self._awake = time.monotonic()
+        self.producer: StreamReporter | None = None  # set by a ProducerStream: its own status
         node.create_subscription(StreamStatus, STATUS.name, self._on_status,
                                  qos_profile("status"), raw=True)
 
@@ -281,7 +282,14 @@ class StreamMonitor:
 
     def horizon(self, consumers: Iterable[str], lead_ns: int) -> float:
         """The last stamp a producer may publish now: ``lead_ns`` past the slowest consumer
-        (:meth:`behind`); infinite without consumers."""
+        (:meth:`behind`); infinite without consumers, and infinite when every consumer has
+        caught up with all this producer has published (nothing in flight: a stamp far ahead,
+        a time jump, must not wait for a progress that only it can bring)."""
+        consumers = list(consumers)
+        own = self.producer
+        if (own is not None and consumers and any(own.counts.values())
+                and all(self.stamp_ns(c) >= own.stamp_ns for c in consumers)):
+            return math.inf
         return min((self.stamp_ns(c) for c in consumers), default=math.inf) + lead_ns
 
     def all_finished(self, names: Iterable[str]) -> bool:
@@ -343,6 +351,7 @@ class ProducerStream:
         self.reporter = StreamReporter(node, name, publishers, every=every,
                                        publishers=publishers)
         self.monitor = StreamMonitor(node, name)
+        self.monitor.producer = self.reporter
         self.consumers = [c for c in consumers if c]
         self.start_timeout_s = start_timeout_s
         self.linger_s = linger_s
