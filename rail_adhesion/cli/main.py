@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -149,11 +150,23 @@ def dispatch(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
+    _terminate_as_interrupt()
     try:
         return _dispatch_reporting(args)
     except KeyboardInterrupt:
         print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
         return 130
+
+
+def _terminate_as_interrupt() -> None:
+    """SIGTERM ends a verb as SIGINT does (KeyboardInterrupt): the bag in progress is closed
+    with its summary and metadata.yaml, where the default action would kill the process
+    mid-write. Only where SIGTERM still has its default action (a caller's own is kept)."""
+    def on_term(signum, frame):
+        raise KeyboardInterrupt
+
+    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+        signal.signal(signal.SIGTERM, on_term)
 
 
 def _dispatch_reporting(args: argparse.Namespace) -> int:

@@ -8,6 +8,7 @@ import time
 
 from rail_adhesion.cli.checks import check_run_size
 from rail_adhesion.cli.common import InputError, output_dir
+from rail_adhesion.io.bag import BagWriter, write_run_info
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
 from rail_adhesion.reporting.summary import print_summary
@@ -35,6 +36,18 @@ class Progress:
               flush=True)
 
 
+def _run_offline(scenario, out, progress) -> None:
+    """The offline engine into ``out``; interrupted before the recording starts, the bag is
+    still written, complete and empty but for the scenario (the interruption goes on)."""
+    try:
+        run = run_offline(scenario, progress=progress)
+    except KeyboardInterrupt:
+        with BagWriter(out) as writer:
+            write_run_info(writer, scenario)
+        raise
+    record_pipeline(out, run)  # its writer closes the bag on any exit
+
+
 def run_scenario(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)  # validates before anything runs
     check_run_size(scenario)  # sample count, memory, speed: refused before allocation
@@ -44,7 +57,7 @@ def run_scenario(args: argparse.Namespace) -> int:
     progress = Progress(f"{scenario.name} ({args.engine})")
     started = time.monotonic()
     if args.engine == "offline":
-        record_pipeline(out, run_offline(scenario, progress=progress))
+        _run_offline(scenario, out, progress)
     else:
         run_pipeline(args.scenario, out, processes=args.processes,
                      progress=None if args.processes else progress)
