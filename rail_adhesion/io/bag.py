@@ -848,6 +848,9 @@ class Recovery:
         if self.skipped:
             text += (f"; skipped {len(self.skipped)} damaged record(s) (first: "
                      f"{self.skipped[0]})")
+        if not self.had_summary and not self.stopped_by:
+            text += ("; the file ends without its summary (its writer did not finish): what "
+                     "it had not flushed yet is lost, at most the writer's flush period")
         if self.stopped_by:
             cause = ("the file is damaged there (it ends as a finished file would), so "
                      "everything after that point is lost" if self.ends_complete else
