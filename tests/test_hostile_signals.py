@@ -87,7 +87,11 @@ def test_interrupt_leaves_a_complete_bag(tmp_path, verb, sig):
         _assert_complete_bag(out)
         return
     assert code == 130, stderr[-2000:]
-    assert stderr.strip().splitlines()[-1].endswith("interrupted")
+    last = stderr.strip().splitlines()[-1]
+    if last.endswith("interrupted while starting (nothing written)"):
+        assert not out.exists()  # before any work: nothing to complete
+        return
+    assert last.endswith("interrupted")
     _assert_complete_bag(out)
 
 

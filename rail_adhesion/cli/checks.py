@@ -12,7 +12,7 @@ import socket
 from urllib.parse import urlsplit
 
 from rail_adhesion.cli.common import InputError
-from rail_adhesion.config.reader import clip
+from rail_adhesion.config import clip
 from rail_adhesion.estimation.faults import load_fault_config
 from rail_adhesion.io import topics as t
 

@@ -24,7 +24,7 @@ from pathlib import Path
 
 from rail_adhesion.cli.checks import check_run_size, check_scheduler
 from rail_adhesion.cli.common import InputError, output_dir
-from rail_adhesion.config.reader import clip
+from rail_adhesion.config import clip
 from rail_adhesion.evaluation.batch import make_tasks, run_batch, scenario_with_seed
 from rail_adhesion.evaluation.detection import aggregate, markdown_report
 

@@ -12,6 +12,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
+from rail_adhesion.cli import _interrupted_while_starting
 from rail_adhesion.cli.common import (
     EXIT_BAD_INPUT,
     EXIT_FAILURE,
@@ -150,23 +151,34 @@ def dispatch(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
-    _terminate_as_interrupt()
+    previous = _terminate_as_interrupt()
     try:
         return _dispatch_reporting(args)
     except KeyboardInterrupt:
         print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
-def _terminate_as_interrupt() -> None:
+def _terminate_as_interrupt() -> dict:
     """SIGTERM ends a verb as SIGINT does (KeyboardInterrupt): the bag in progress is closed
     with its summary and metadata.yaml, where the default action would kill the process
-    mid-write. Only where SIGTERM still has its default action (a caller's own is kept)."""
+    mid-write. Only where a signal has its default action or the start-up one (a caller's own
+    is kept); returns the handlers to restore."""
     def on_term(signum, frame):
         raise KeyboardInterrupt
 
-    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
-        signal.signal(signal.SIGTERM, on_term)
+    previous = {}
+    for sig, handler in ((signal.SIGINT, signal.default_int_handler),
+                         (signal.SIGTERM, on_term)):
+        current = signal.getsignal(sig)
+        if current in (signal.SIG_DFL, signal.default_int_handler,
+                       _interrupted_while_starting):
+            previous[sig] = current
+            signal.signal(sig, handler)
+    return previous
 
 
 def _dispatch_reporting(args: argparse.Namespace) -> int:

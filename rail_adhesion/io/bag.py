@@ -25,8 +25,7 @@ from typing import NamedTuple
 
 import yaml
 
-from rail_adhesion.config import default_config_dir
-from rail_adhesion.config.reader import parse_yaml, read_text_file
+from rail_adhesion.config import default_config_dir, parse_yaml, read_text_file
 from rail_adhesion.io.mcap_writer import McapBulkWriter
 from rail_adhesion.io.topics import BY_NAME, Topic, qos_profile_dict
 
