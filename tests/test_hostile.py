@@ -28,9 +28,9 @@ import yaml
 
 from rail_adhesion.cli.main import main
 from rail_adhesion.config import ConfigError, default_config_dir
+from rail_adhesion.detection.settings import load_detector_config
 from rail_adhesion.estimation.faults import load_fault_config
 from rail_adhesion.estimation.settings import load_estimator_config
-from rail_adhesion.detection.settings import load_detector_config
 from rail_adhesion.io.bag import BagError, BagReader, BagWriter, extract_scenario, resolve_bag
 from rail_adhesion.physics.vehicle import load_sensor_noise, load_vehicle
 from rail_adhesion.scenario.loader import load_scenario
@@ -147,7 +147,7 @@ def hostile_file(tmp_path: Path, kind: str, name: str = "input.yaml") -> Path:
         path.symlink_to(tmp_path / "a_fifo")
     elif kind == "oversize":
         with open(path, "wb") as f:
-            f.write(b"# " + b"x" * (9 * 1024 * 1024) + b"\n")
+            f.write(b"# " + b"x" * (1024 * 1024 + 100) + b"\n")
     elif kind == "symlink_loop":
         path.symlink_to(path)
     # "missing": nothing there

@@ -101,7 +101,8 @@ def _children(pid: int) -> dict[str, int]:
     for task in Path(f"/proc/{pid}/task").iterdir():
         for child in (task / "children").read_text().split():
             cmdline = Path(f"/proc/{child}/cmdline").read_bytes().split(b"\0")
-            found[Path(cmdline[0].decode()).name] = int(child)
+            for arg in cmdline[:2]:  # the interpreter, then the node's script
+                found[Path(arg.decode()).name] = int(child)
     return found
 
 

@@ -63,8 +63,8 @@ def default_config_dir() -> Path:
 
 # Bounds of what a configuration file may hold: far above any real file (the largest
 # packaged one is a few kB, a scenario a few hundred nodes), far below what would stall a run.
-MAX_FILE_BYTES = 8 * 1024 * 1024
-MAX_YAML_NODES = 200_000  # after alias expansion ("billion laughs" stop here)
+MAX_FILE_BYTES = 1024 * 1024
+MAX_YAML_NODES = 50_000  # composed, and after alias expansion ("billion laughs" stop here)
 MAX_YAML_DEPTH = 64
 MAX_VALUE_CHARS = 200  # of an offending value quoted in an error message
 
@@ -94,6 +94,7 @@ class _Loader(yaml.SafeLoader):
     def __init__(self, stream) -> None:
         super().__init__(stream)
         self._depth = 0
+        self._composed = 0
         self._expanded: dict[int, int] = {}
 
     def compose_node(self, parent, index):
@@ -102,6 +103,11 @@ class _Loader(yaml.SafeLoader):
             if self._depth > MAX_YAML_DEPTH:
                 raise yaml.composer.ComposerError(
                     None, None, f"nesting deeper than {MAX_YAML_DEPTH} levels",
+                    self.peek_event().start_mark)
+            self._composed += 1
+            if self._composed > MAX_YAML_NODES:  # stop parsing early, not after the whole file
+                raise yaml.composer.ComposerError(
+                    None, None, f"more than {MAX_YAML_NODES} values",
                     self.peek_event().start_mark)
             return super().compose_node(parent, index)
         finally:

@@ -760,7 +760,7 @@ def read_run_info(path: str | os.PathLike) -> dict[str, str]:
 
 
 _STORED_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
-MAX_STORED_FILE_CHARS = 8 * 1024 * 1024
+MAX_STORED_FILE_CHARS = 1024 * 1024  # as any configuration file (config.reader)
 
 
 def extract_scenario(path: str | os.PathLike, directory: str | os.PathLike) -> Path | None:
