@@ -61,12 +61,21 @@ def bounded(seconds: float = CASE_LIMIT_S):
         signal.signal(signal.SIGALRM, previous)
 
 
-def assert_one_line(text: str) -> str:
+def assert_one_line(text: str, limit: int = MAX_LINE) -> str:
     lines = [line for line in text.splitlines() if line.strip()]
     assert len(lines) == 1, text[:2000]
-    assert len(lines[0]) <= MAX_LINE, lines[0][:400]
+    assert len(lines[0]) <= limit, lines[0][:400]
     assert "Traceback" not in text
     return lines[0]
+
+
+def assert_refusal(exc: BaseException) -> str:
+    """A loader's error: one line, what the CLI prints of it at most 300 characters, and the
+    error itself bounded (a value from the file is quoted cut, never whole)."""
+    from rail_adhesion.cli.common import one_line
+
+    assert_one_line(f"rail-adhesion run: {one_line(exc)}")
+    return assert_one_line(str(exc), limit=1200)
 
 
 def cli(capsys, *argv: str) -> tuple[int, str, str]:
@@ -171,7 +180,7 @@ def test_hostile_config_file_is_refused_in_one_line(tmp_path, loader, kind):
     path = hostile_file(tmp_path, kind)
     with bounded(), pytest.raises(ConfigError) as info:
         LOADERS[loader](path)
-    assert_one_line(str(info.value))
+    assert_refusal(info.value)
     assert path.name in str(info.value)  # the file is named
 
 

@@ -27,9 +27,10 @@ class ConfigError(ValueError):
     """Bad configuration input; ``str()`` is one line: ``"<source>: <key>: <problem>"``."""
 
     def __init__(self, source: str, key: str, problem: str) -> None:
-        # cut so that the line stays readable whatever a file holds (a 10 MB key or name)
+        # cut so that the line stays readable whatever a file holds (a 10 MB key or name); the
+        # CLI cuts its line further (cli/common.py one_line)
         source, key = _clip_text(str(source), 100), _clip_text(str(key), 100)
-        self.source, self.key, self.problem = source, key, _clip_text(str(problem), 240)
+        self.source, self.key, self.problem = source, key, _clip_text(str(problem), 1000)
         problem = self.problem
         super().__init__(f"{source}: {key}: {problem}" if key else f"{source}: {problem}")
 

@@ -533,9 +533,10 @@ class BagReader:
             try:
                 summary = make_reader(f).get_summary()
             except Exception as exc:  # the mcap library raises several types on bad input
-                raise BagError(f"{self.path}: unreadable MCAP summary ({type(exc).__name__}: "
-                               f"{exc}); if the recording was cut short, recover it with "
-                               f"`rail-adhesion reindex {path}`") from None
+                reason = _short(f"{type(exc).__name__}: {exc}", 80)
+                raise BagError(f"{self.path}: unreadable MCAP summary ({reason}); if the "
+                               "recording was cut short, recover it with `rail-adhesion "
+                               f"reindex {_short(path, 80)}`") from None
         _check_summary_crc(self.path, path)
         self.skipped: list[str] = []
         self.on_skip = _warn_skipped
