@@ -103,6 +103,20 @@ class BinStore:
     def set_columns(self, columns: dict[str, np.ndarray]) -> None:
         self._columns = columns
 
+    def extend_columns(self, columns: dict[str, np.ndarray]) -> int:
+        """Append bins (columns, after every bin held) to the batch columns, first dropping the
+        rows before ``kept_from`` (no window reads them again: flat memory for a run fed in
+        parts); returns the position of the first appended bin."""
+        old = self._columns
+        if old is None:
+            self._columns = columns
+            return 0
+        drop = int(np.searchsorted(old["index"], self._kept_from, side="left")) \
+            if math.isfinite(self._kept_from) else 0
+        self._columns = {f: np.concatenate([old[f][drop:], columns[f]]) for f in columns}
+        self.final -= drop
+        return old["index"].size - drop
+
     def drop_before(self, lo: int) -> None:
         self._kept_from = max(self._kept_from, lo)
         if self._columns is None:
@@ -134,11 +148,12 @@ class BinStore:
         return arr
 
 
-def accepted_samples(chainage_m: np.ndarray) -> np.ndarray:
-    """The stream's acceptance rule over a whole run: a sample below the running maximum of
-    the chainage (or NaN) is dropped."""
+def accepted_samples(chainage_m: np.ndarray, before: float = -np.inf) -> np.ndarray:
+    """The stream's acceptance rule over a whole run (or a part of one whose earlier samples'
+    running maximum is ``before``): a sample below the running maximum of the chainage (or
+    NaN) is dropped."""
     x = chainage_m
-    keep = x >= np.maximum.accumulate(np.concatenate([[-np.inf], x[:-1]]))
+    keep = x >= np.maximum.accumulate(np.concatenate([[before], x[:-1]]))
     keep &= ~np.isnan(x)
     return keep
 

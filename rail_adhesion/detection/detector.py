@@ -209,20 +209,28 @@ class Detector:
         and ``index``, bins in increasing order, none empty), fed through the same window and
         event machine as the stream: bin i becomes final, then the windows due before bin
         i + 1 are completed; the end of the run follows the last bin."""
+        return self._add_final_bins(columns, None) + self._events.finish()
+
+    def _add_final_bins(self, columns: dict[str, np.ndarray], next_index: int | None
+                        ) -> Outputs:
+        """:meth:`add_bin_columns` for final bins followed by bin ``next_index`` (None: the end
+        of the run follows them; the events stay as they are)."""
         out: Outputs = []
-        self._store.set_columns(columns)
+        base = self._store.extend_columns(columns)
         index = columns["index"].tolist()
+        following = [*index[1:], next_index]
         for i, k in enumerate(index):
             if self._first_bin is None:
                 self._init_grid(k)
-            self._store.final = i
-            if i + 1 < len(index) and self._next_end <= index[i + 1]:
-                out += self._complete_windows(upto_bin=index[i + 1])
-            elif i + 1 < len(index):
-                self._store.drop_before(index[i + 1] - self._keep_bins)
-        if index:
+            self._store.final = base + i
+            nxt = following[i]
+            if nxt is not None and self._next_end <= nxt:
+                out += self._complete_windows(upto_bin=nxt)
+            elif nxt is not None:
+                self._store.drop_before(nxt - self._keep_bins)
+        if index and next_index is None:
             out += self._complete_windows(upto_bin=index[-1] + 1)
-        return out + self._events.finish()
+        return out
 
     def _complete_windows(self, upto_bin: int) -> Outputs:
         """Evaluate every window whose end bin ≤ ``upto_bin`` (all its bins are final)."""
@@ -238,6 +246,62 @@ class Detector:
             self._next_end = end + cfg.hop_bins
         self._store.drop_before(upto_bin - self._keep_bins)
         return out
+
+
+class PartDetector:
+    """:func:`detect_batch` over a run fed in parts (the offline engine's stream): each part's
+    estimates are binned at once; the bins a later sample may still add to — the last one —
+    wait with their samples for the next part, so every bin sums its samples in one
+    :func:`~rail_adhesion.detection.bins.bin_columns` call, in sample order: the same numbers
+    as the whole run at once. Memory stays flat (the bin store drops what no window reads)."""
+
+    def __init__(self, vehicle, track, config: DetectorConfig | None = None,
+                 presets: Mapping[str, AdhesionPreset] | None = None) -> None:
+        self.detector = Detector(vehicle, track, config, presets)
+        self._max_x = -np.inf       # running maximum of the chainage so far (acceptance rule)
+        self._pending: tuple | None = None  # the last bin's samples, as columns
+
+    def add(self, t_s, chainage_m, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left,
+            covariance, response_log_likelihood, response_nis) -> Outputs:
+        """One part of the estimates (arrays as for :func:`detect_batch`); the outputs due."""
+        det = self.detector
+        x = np.asarray(chainage_m, float)
+        n = x.size
+        if n == 0:
+            return []
+        keep = accepted_samples(x, self._max_x)
+        self._max_x = np.maximum.accumulate(np.concatenate([[self._max_x], x]))[-1]
+        det.rejected_samples += int((~keep).sum())
+        part = tuple(np.asarray(a, float)[keep] for a in (
+            t_s, x, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left,
+            covariance, response_log_likelihood, response_nis))
+        if self._pending is not None:
+            part = tuple(np.concatenate([a, b]) for a, b in zip(self._pending, part,
+                                                                strict=True))
+        if part[0].size == 0:
+            return []
+        bins = np.floor(part[1] / det.config.bin_length_m)
+        cut = int(np.searchsorted(bins, bins[-1], side="left"))
+        self._pending = tuple(a[cut:] for a in part)
+        if cut == 0:
+            return []
+        columns = _bin_part(det.config.bin_length_m, tuple(a[:cut] for a in part))
+        return det._add_final_bins(columns, int(bins[-1]))
+
+    def finish(self) -> Outputs:
+        """The end of the run: the last bin, then the events closed."""
+        det = self.detector
+        out: Outputs = []
+        if self._pending is not None and self._pending[0].size:
+            out = det._add_final_bins(_bin_part(det.config.bin_length_m, self._pending), None)
+        self._pending = None
+        return out + det._events.finish()
+
+
+def _bin_part(bin_length_m: float, part: tuple) -> dict[str, np.ndarray]:
+    t, x, f_y, m_z, s_y, s_x, cov, ll, q = part
+    return bin_columns(bin_length_m, np.ones(x.size, bool), t, x, (f_y, m_z, s_y, s_x), cov,
+                       None, ll, q)
 
 
 def _complete_family(cfg: DetectorConfig, vehicle,

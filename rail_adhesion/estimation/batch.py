@@ -47,10 +47,11 @@ class RunInputs(NamedTuple):
     discrete: Any
 
 
-def _arrays(est, t_s, chainage_m, speed_mps, readings):
+def _arrays(est, t_s, chainage_m, speed_mps, readings, resume: bool = False):
     """The run's stamps, chainage, speed, reading blocks and readings (m, n), checked."""
-    if est.t_s is not None:
-        raise ValueError("a batch run needs a freshly reset filter")
+    if (est.t_s is None) == resume:
+        raise ValueError("a batch run needs a freshly reset filter" if not resume else
+                         "a continued batch run needs a filter that has run")
     t = np.asarray(t_s, float)
     xc = np.asarray(chainage_m, float)
     v = np.asarray(speed_mps, float)
@@ -59,7 +60,8 @@ def _arrays(est, t_s, chainage_m, speed_mps, readings):
         raise ValueError(f"readings must hold exactly {', '.join(names)}")
     z = np.array([np.asarray(readings[s], float) for s in names])
     n = t.size
-    if n < 2 or not all(a.shape == (n,) for a in (xc, v)) or z.shape != (len(names), n):
+    if n < (1 if resume else 2) or not all(a.shape == (n,) for a in (xc, v)) \
+            or z.shape != (len(names), n):
         raise ValueError("t_s, chainage_m, speed_mps and every reading need one length")
     if not (np.isfinite(t).all() and np.isfinite(xc).all() and np.isfinite(v).all()
             and np.isfinite(z).all()):
@@ -67,13 +69,13 @@ def _arrays(est, t_s, chainage_m, speed_mps, readings):
     return t, xc, v, names, z
 
 
-def _pseudo_schedule(est, t: np.ndarray, kappa: np.ndarray):
-    """The pseudo-measurement's schedule (the per-stamp clock's rule) and reading."""
+def _pseudo_schedule(est, t: np.ndarray, kappa: np.ndarray, last: float | None = None):
+    """The pseudo-measurement's schedule (the per-stamp clock's rule, from its last reading
+    ``last``) and reading."""
     due = np.zeros(t.size, bool)
     if est._pseudo_row < 0:
         return due, None
     period = (1.0 / est._rate["lateral_pseudo"]) * (1.0 - 1e-6)
-    last = None
     for k, tk in enumerate(t.tolist()):
         if last is None or tk - last >= period:
             due[k], last = True, tk
@@ -81,11 +83,25 @@ def _pseudo_schedule(est, t: np.ndarray, kappa: np.ndarray):
 
 
 def form_inputs(est, t_s, chainage_m, speed_mps,
-                readings: Mapping[str, Any]) -> RunInputs:
-    """:class:`RunInputs` of a run, formed as the per-stamp path forms them stamp by stamp."""
-    t, xc, v, names, z = _arrays(est, t_s, chainage_m, speed_mps, readings)
-    dt = np.diff(t)
-    d = est.discrete(float(dt[0]))
+                readings: Mapping[str, Any], resume: bool = False) -> RunInputs:
+    """:class:`RunInputs` of a run, formed as the per-stamp path forms them stamp by stamp.
+
+    ``resume``: the samples continue the estimator's previous batch run (one part of a run
+    streamed in parts): the first predict starts from its last sample, the auto-zero and the
+    pseudo-measurement's clock go on from where it left them, and the interval is the one
+    the run started with, so the parts give the whole run's numbers."""
+    t, xc, v, names, z = _arrays(est, t_s, chainage_m, speed_mps, readings, resume)
+    if resume:
+        d = getattr(est, "batch_discrete", None)
+        if d is None:
+            raise ValueError("a continued batch run needs a previous batch run")
+        te = np.concatenate([[est.t_s], t])
+        xe = np.concatenate([[est._chainage_m], xc])
+        ve = np.concatenate([[est._speed_mps], v])
+    else:
+        te, xe, ve = t, xc, v
+        d = est.discrete(float(te[1] - te[0]))
+    dt = np.diff(te)
     tol = est.config.dt_relative_tolerance
     if (np.abs(dt - d.dt_s) > tol * d.dt_s).any() or d.dt_s > est.config.max_predict_step_s:
         raise ValueError("a batch run needs a uniform sample interval")
@@ -93,7 +109,7 @@ def form_inputs(est, t_s, chainage_m, speed_mps,
     z, cal_flags, offset_rows = cal.correct_run(names, z, t, xc, v)
     offsets = offset_rows[[names.index(s) for s in cal.sensors]].T
     now = est.track_inputs.over(xc, v)
-    mid = est.track_inputs.over(0.5 * (xc[1:] + xc[:-1]), 0.5 * (v[1:] + v[:-1]))
+    mid = est.track_inputs.over(0.5 * (xe[1:] + xe[:-1]), 0.5 * (ve[1:] + ve[:-1]))
     a_nc, vk, dvk, kappa, cant = now
     z_eff = z.copy()
     for i, s in enumerate(names):
@@ -102,26 +118,28 @@ def form_inputs(est, t_s, chainage_m, speed_mps,
             z_eff[i] -= -np.cos(cant) * vk
         elif blk.d.any():
             z_eff[i] -= blk.d[0] * a_nc + blk.d[1] * vk + blk.d[2] * dvk
-    due, z_p = _pseudo_schedule(est, t, kappa)
+    due, z_p = _pseudo_schedule(est, t, kappa, est._t_pseudo if resume else None)
     return RunInputs(t, xc, v, names, z, cal_flags, offsets, now, np.stack(mid[:3], axis=1),
                      z_eff, due, z_p, d)
 
 
 def run(est, t_s, chainage_m, speed_mps,
-        readings: Mapping[str, Any]) -> BatchEstimate:
-    """:meth:`CreepForceEstimator.run_batch`."""
+        readings: Mapping[str, Any], resume: bool = False) -> BatchEstimate:
+    """:meth:`CreepForceEstimator.run_batch` (``resume``: :func:`form_inputs`)."""
     if est.config.backend != "numpy":
         raise ValueError("a batch run needs backend numpy (the compiled step)")
     groups = {s: g for g, names in enumerate(est.STAMP_GROUPS) for s in names}
     names = [s for s in est.sensors if s != "lateral_pseudo"]
     if [groups[s] for s in names] != sorted(groups[s] for s in names):
         raise ValueError("a batch run needs the blocks in message order")
-    r = form_inputs(est, t_s, chainage_m, speed_mps, readings)
+    r = form_inputs(est, t_s, chainage_m, speed_mps, readings, resume)
     n = r.t.size
     d, kk = r.discrete, est._kk
     step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1)
     out = est.filter.run(step, r.u_mid, [est._index[s] for s in r.names], r.z_eff.T, r.due,
-                         r.z_pseudo if r.z_pseudo is not None else np.zeros(n), est._pseudo_row)
+                         r.z_pseudo if r.z_pseudo is not None else np.zeros(n), est._pseudo_row,
+                         int(resume))
+    est.batch_discrete = d
     state, s_y, s_xl, rate = _finish(est, r, out.x)
     return BatchEstimate(
         t_s=r.t, lateral_force_n=state[:, FY].copy(), yaw_moment_nm=state[:, MZ].copy(),

@@ -26,6 +26,7 @@ sensor has been averaged over ``min_length_m``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -141,37 +142,35 @@ class OffsetCalibrator:
                                       self._offsets)
 
     def correct_run(self, names: Sequence[str], z, t_s, chainage_m, speed_mps):
-        """:meth:`correct` of every ``names`` reading at every sample of a whole run, from a
-        reset calibrator, vectorised; ``z`` is (len(names), n). Returns (corrected (m, n),
-        calibrated after each sample (n,), offsets after each sample (m, n)) and leaves the
-        calibrator in the state the per-sample calls would.
+        """:meth:`correct` of every ``names`` reading at every sample of a run, vectorised;
+        ``z`` is (len(names), n). Returns (corrected (m, n), calibrated after each sample (n,),
+        offsets after each sample (m, n)) and leaves the calibrator in the state the
+        per-sample calls would.
 
         The running sums are cumulative sums (the same additions in the same order, hence
-        the same numbers); with a forgetting length (``memory_length_m`` > 0) or a
-        calibrator that has seen readings it runs :meth:`correct` sample by sample."""
+        the same numbers), from a reset calibrator or going on from one whose zeroed sensors
+        were all last read at one time (a run in parts); with a forgetting length
+        (``memory_length_m`` > 0) or any other history it runs :meth:`correct` sample by
+        sample."""
         z = np.array(z, dtype=np.float64)
         t = np.asarray(t_s, dtype=np.float64)
         xc = np.asarray(chainage_m, dtype=np.float64)
         v = np.asarray(speed_mps, dtype=np.float64)
         n = t.size
+        fresh = bool(np.isnan(self._last_t).all() and not self._weight.any())
+        t_prev = float(self._last_t[0]) if self._last_t.size else math.nan
+        resume = (not fresh and math.isfinite(t_prev) and bool((self._last_t == t_prev).all())
+                  and all(s in names for s in self.sensors))
+        if self.decay_per_m or not (fresh or resume):
+            return self._correct_each(names, z, t, xc, v)
         offsets = np.zeros_like(z)
         calibrated = np.zeros(n, dtype=bool)
-        if self.decay_per_m or not np.isnan(self._last_t).all() or self._weight.any():
-            for k in range(n):
-                zone = self.in_zone(float(xc[k]))
-                for i, s in enumerate(names):
-                    z[i, k] = self.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
-                                           float(v[k]), zone)
-                    j = self.index.get(s)
-                    offsets[i, k] = self._offsets[j] if j is not None else 0.0
-                calibrated[k] = self.calibrated
-            return z, calibrated, offsets
         lo, hi = self.zones_lo, self.zones_hi
         zone = np.zeros(n, dtype=bool)
         if lo.size:
             j = np.searchsorted(lo, xc, side="right") - 1
             zone = (j >= 0) & (xc <= hi[np.maximum(j, 0)]) & np.isfinite(xc)
-        dt = np.concatenate([[np.nan], np.diff(t)])
+        dt = np.diff(np.concatenate([[t_prev if resume else np.nan], t]))
         use = zone & (dt > 0.0) & (dt <= self.config.max_gap_s)   # NaN (first sample) → False
         w = np.where(use, np.abs(v) * np.where(use, dt, 0.0), 0.0)
         lengths = []
@@ -181,8 +180,12 @@ class OffsetCalibrator:
                 offsets[i] = 0.0
                 continue
             raw = z[i].copy()
-            total = np.cumsum(np.where(use, w * raw, 0.0))
-            weight = np.cumsum(w)
+            terms = np.where(use, w * raw, 0.0)
+            if resume:  # the running sums go on: the same additions in the same order
+                total = np.cumsum(np.concatenate([[self._sum[j]], terms]))[1:]
+                weight = np.cumsum(np.concatenate([[self._weight[j]], w]))[1:]
+            else:
+                total, weight = np.cumsum(terms), np.cumsum(w)
             seen = weight > 0.0
             after = np.where(seen, total / np.where(seen, weight, 1.0), 0.0)
             before = np.concatenate([[self._offsets[j]], after[:-1]])
@@ -196,6 +199,20 @@ class OffsetCalibrator:
             calibrated = np.min(lengths, axis=0) >= self.config.min_length_m
         elif self.sensors:  # a zeroed sensor with no reading here never averages
             calibrated[:] = False
+        return z, calibrated, offsets
+
+    def _correct_each(self, names, z, t, xc, v):
+        """:meth:`correct_run` sample by sample (:meth:`correct`)."""
+        offsets = np.zeros_like(z)
+        calibrated = np.zeros(t.size, dtype=bool)
+        for k in range(t.size):
+            zone = self.in_zone(float(xc[k]))
+            for i, s in enumerate(names):
+                z[i, k] = self.correct(s, float(z[i, k]), float(t[k]), float(xc[k]),
+                                       float(v[k]), zone)
+                j = self.index.get(s)
+                offsets[i, k] = self._offsets[j] if j is not None else 0.0
+            calibrated[k] = self.calibrated
         return z, calibrated, offsets
 
     @property

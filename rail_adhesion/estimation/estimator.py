@@ -292,6 +292,7 @@ class CreepForceEstimator:
         self._chainage_m: float | None = None
         self._speed_mps: float | None = None
         self._t_pseudo: float | None = None
+        self.batch_discrete = None  # the interval's Φ, Γ, Q_d of the batch run in progress
         self._inputs: TrackInputs | None = None
         self.late_measurements = 0
         self.calibration.reset()
@@ -552,8 +553,8 @@ class CreepForceEstimator:
         return response
 
     # -- offline batch ---------------------------------------------------------------------
-    def run_batch(self, t_s, chainage_m, speed_mps, readings: Mapping[str, Any]
-                  ) -> BatchEstimate:
+    def run_batch(self, t_s, chainage_m, speed_mps, readings: Mapping[str, Any],
+                  resume: bool = False) -> BatchEstimate:
         """The whole run at once (numpy backend, either mode): the per-sample sequence of
         :meth:`process_stamp` for the wheelset IMU, suspended-mass IMU and deflection messages
         of each stamp, as the compiled step over the run
@@ -562,8 +563,9 @@ class CreepForceEstimator:
         numbers and counters as the message path bit for bit (tests/test_engine_batch.py).
         Needs a freshly reset filter, a uniform sample interval, every enabled block in
         ``readings``, finite values, and the blocks in message order (raises ValueError
-        otherwise)."""
-        return run_batch(self, t_s, chainage_m, speed_mps, readings)
+        otherwise). ``resume``: the samples continue the previous batch run (a run streamed in
+        parts gives the whole run's numbers; :func:`rail_adhesion.estimation.batch.form_inputs`)."""
+        return run_batch(self, t_s, chainage_m, speed_mps, readings, resume)
 
     # -- state access and output -------------------------------------------------------------
     @property

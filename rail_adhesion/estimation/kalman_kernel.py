@@ -389,9 +389,11 @@ def new_run_outputs(n: int, dim: int, m: int) -> RunOutputs:
 
 
 class RunInputs(NamedTuple):
-    """The readings of a uniform run of n samples (no predict to the first one): the inputs
-    of each predict (n−1, nu), the block row of each reading column (m,), the readings z − D u
-    (n, m), the pseudo-measurement's schedule and reading (n,) and its block row (−1: none)."""
+    """The readings of a uniform run of n samples: the inputs of each predict (n − 1 + lead,
+    nu), the block row of each reading column (m,), the readings z − D u (n, m), the
+    pseudo-measurement's schedule and reading (n,), its block row (−1: none), and ``lead``:
+    0 when the run starts the filter (no predict to its first sample), 1 when it continues a
+    run (a predict from the previous part's last sample)."""
 
     u_mid: np.ndarray
     rows: np.ndarray
@@ -399,6 +401,7 @@ class RunInputs(NamedTuple):
     due: np.ndarray
     z_pseudo: np.ndarray
     pseudo_row: int
+    lead: int
 
 
 @numba.njit(cache=True, nogil=True)
@@ -410,7 +413,8 @@ def run_stamps(st, gate, blocks, step, run, work, out):
     x, p, dim = st.x, st.p, st.x.size
     fy, mz = gate.fy, gate.mz
     for k in range(n):
-        stamp = Predict(step.phi, step.gamma, step.qd, run.u_mid[max(k - 1, 0)], min(k, 1))
+        stamp = Predict(step.phi, step.gamma, step.qd, run.u_mid[max(k - 1 + run.lead, 0)],
+                        min(k + run.lead, 1))
         row = run.pseudo_row if run.due[k] else -1
         readings = Readings(run.rows, run.z[k], row, run.z_pseudo[k], out.nu[k], out.nis[k],
                             out.applied[k])
@@ -493,13 +497,14 @@ class FastFilter(FilterState):
     def stamp(self, step: Predict, readings: Readings) -> None:
         filter_stamp(self.state(), self.gate, self.blocks, step, readings, self.work)
 
-    def run(self, step: Predict, u_mid, rows, z_eff, due, z_pseudo, pseudo_row: int
-            ) -> RunOutputs:
-        """:func:`run_stamps` from the current state (the offline batch)."""
+    def run(self, step: Predict, u_mid, rows, z_eff, due, z_pseudo, pseudo_row: int,
+            lead: int = 0) -> RunOutputs:
+        """:func:`run_stamps` from the current state (the offline batch; ``lead`` 1: the run
+        continues the previous one, :class:`RunInputs`)."""
         n, m = z_eff.shape
         out = new_run_outputs(n, self.x.size, m)
         run = RunInputs(*(np.ascontiguousarray(a, dtype=t) for a, t in (
             (u_mid, np.float64), (rows, np.int64), (z_eff, np.float64), (due, np.bool_),
-            (z_pseudo, np.float64))), int(pseudo_row))
+            (z_pseudo, np.float64))), int(pseudo_row), int(lead))
         run_stamps(self.state(), self.gate, self.blocks, step, run, self.work, out)
         return out

@@ -288,10 +288,12 @@ class ResponseBank:
         self._x, self._t = None, None
 
     def run_batch(self, t_s, readings, cant_deficiency_mps2, track_yaw_rate_radps,
-                  track_yaw_accel_radps2, cant_rad, speed_mps
+                  track_yaw_accel_radps2, cant_rad, speed_mps, resume: bool = False
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
-        """:meth:`update` over a whole record from a fresh start, vectorised: (log-likelihood,
-        NIS), each (n, 4) in :data:`CONDITIONS` order, NaN where :meth:`update` returns None.
+        """:meth:`update` over a record, vectorised: (log-likelihood, NIS), each (n, 4) in
+        :data:`CONDITIONS` order, NaN where :meth:`update` returns None; from a fresh start,
+        or (``resume``) stepping on from the bank's state when the record follows its last
+        sample by one interval (a run in parts).
 
         Valid for one run of uniform samples at one speed model with finite readings, i.e.
         when :meth:`update` would never restart after the first sample; returns None
@@ -308,9 +310,13 @@ class ResponseBank:
         n = t.size
         if n == 0 or not (v > 1.0).all() or not np.isfinite(z).all():
             return None
-        self.reset()
-        self._h = None
-        h = self._hypotheses(float(v[0]))
+        h = self.stepping(float(t[0]), float(v[0])) if resume else None
+        if resume and h is None:
+            return None
+        if h is None:
+            self.reset()
+            self._h = None
+            h = self._hypotheses(float(v[0]))
         tol = self.config.speed_relative_tolerance
         if (np.abs(v - h.speed_mps) > tol * h.speed_mps).any() or (
                 np.abs(np.diff(t) - self.dt_s) > 0.05 * self.dt_s).any():
@@ -319,23 +325,27 @@ class ResponseBank:
         u = np.column_stack([np.asarray(cant_deficiency_mps2, dtype=np.float64), vk,
                              np.asarray(track_yaw_accel_radps2, dtype=np.float64),
                              np.cos(np.asarray(cant_rad, dtype=np.float64)) * vk])
-        x0 = h.k @ (h.tile @ z[0] - h.d4 @ u[0])       # the (re)start update, no prediction
-        w = np.concatenate([u[1:], z[1:]], axis=1)
+        skip = 0 if resume else 1  # a fresh start: the first sample only updates x = 0
+        x0 = self._x if resume else h.k @ (h.tile @ z[0] - h.d4 @ u[0])
+        w = np.concatenate([u[skip:], z[skip:]], axis=1)
         nx = h.n_x
-        states = linear_recursion(h.fused[:nx, :nx], w @ h.fused[:nx, nx:].T, x0)
-        previous = np.vstack([x0[None, :], states[:-1]]) if n > 1 else np.zeros((0, nx))
-        wn = (previous @ h.fused[nx:, :nx].T + w @ h.fused[nx:, nx:].T).reshape(
-            n - 1, h.n_hyp, h.m)
+        # row by row products (einsum, not BLAS, whose sums depend on the number of rows):
+        # a record in parts gives the whole record's numbers
+        states = linear_recursion(h.fused[:nx, :nx], _rows(w, h.fused[:nx, nx:]), x0)
+        previous = np.vstack([x0[None, :], states[:-1]]) if n > skip else np.zeros((0, nx))
+        wn = (_rows(previous, h.fused[nx:, :nx]) + _rows(w, h.fused[nx:, nx:])).reshape(
+            n - skip, h.n_hyp, h.m)
         q_h = np.einsum("kij,kij->ki", wn, wn)
         idx = self._of_condition
         ll = np.full((n, len(CONDITIONS)), np.nan)
         q = np.full((n, len(CONDITIONS)), np.nan)
-        settled = t[1:] >= t[0] + self.config.settle_s
-        ll[1:][settled] = (-0.5 * (q_h + h.log_det))[:, idx][settled]
-        q[1:][settled] = q_h[:, idx][settled]
+        if not resume:
+            self._settle_until = float(t[0]) + self.config.settle_s
+        settled = t[skip:] >= self._settle_until
+        ll[skip:][settled] = (-0.5 * (q_h + h.log_det))[:, idx][settled]
+        q[skip:][settled] = q_h[:, idx][settled]
         self._h, self._t = h, float(t[-1])
-        self._x = (states[-1] if n > 1 else x0).copy()
-        self._settle_until = float(t[0]) + self.config.settle_s
+        self._x = (states[-1] if n > skip else x0).copy()
         return ll, q
 
     @property
@@ -400,3 +410,8 @@ class ResponseBank:
         ll, q = self._ll.tolist(), self._q.tolist()
         idx = self._of_condition
         return tuple(ll[i] for i in idx), tuple(q[i] for i in idx)
+
+
+def _rows(a: NDArray[np.float64], m: NDArray[np.float64]) -> NDArray[np.float64]:
+    """a @ m.T, each row's sums in one fixed order whatever the number of rows."""
+    return np.einsum("kj,ij->ki", a, m)

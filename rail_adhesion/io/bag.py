@@ -375,6 +375,11 @@ class BagWriter:
     def message_count(self) -> int:
         return sum(self._counts.values())
 
+    @property
+    def message_counts(self) -> dict[str, int]:
+        """Messages written so far per topic (what a reader's ``message_counts`` will say)."""
+        return dict(self._counts)
+
     def metadata(self) -> dict:
         start = self._first_ns or 0
         duration = (self._last_ns - self._first_ns) if self._first_ns is not None else 0

@@ -190,14 +190,17 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
     return EstimateRecord.from_estimates(stamps, outs)
 
 
-def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
+def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
+                    checked: bool = False) -> EstimateRecord | None:
     """The batch path of :func:`estimate`, or None when the run needs the message-by-message
     path (a fault-guard verdict other than "accept as is", a block the stage would not apply,
-    non-uniform stamps, a non-finite estimate)."""
+    non-uniform stamps, a non-finite estimate). ``resume``: ``run`` is the next part of the
+    run the stage's estimator has been running on (:mod:`rail_adhesion.pipeline.stream`);
+    ``checked``: the caller has put the samples through the guard's predicate."""
 
     est = stage.estimator
     t_ns = sample_stamps_ns(run)
-    if not stage.guard.accepts_unchanged(t_ns, _sensor_columns(run)):
+    if not checked and not stage.guard.accepts_unchanged(t_ns, _sensor_columns(run)):
         return None
     r = run.readings
     names = [s for s in est.sensors if s != "lateral_pseudo"]
@@ -206,20 +209,22 @@ def _estimate_batch(run: SimulationRun, stage) -> EstimateRecord | None:
     t_s = np.array([k * 1e-9 for k in t_ns])
     try:
         b = est.run_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
-                          {s: r[s] for s in names})
+                          {s: r[s] for s in names}, resume)
     except ValueError:
         return None
     if not (np.isfinite(b.state).all() and np.isfinite(b.force_covariance).all()
             and np.isfinite(b.state_variance).all()):
         return None  # the stage would restart the filter there: the message path handles it
-    ll, q = _batch_response(est, b, t_s, np.asarray(r["odometry_speed"], float))
+    ll, q = _batch_response(est, b, t_s, np.asarray(r["odometry_speed"], float), resume)
     return _batch_record(b, np.asarray(t_ns, dtype=np.int64),
                          np.asarray(r["odometry_chainage"], dtype=float), ll, q)
 
 
-def _batch_response(est, b, t_s, speed) -> tuple[np.ndarray, np.ndarray]:
+def _batch_response(est, b, t_s, speed, resume: bool = False
+                    ) -> tuple[np.ndarray, np.ndarray]:
     """The response bank's log-likelihoods and NIS per sample (NaN where it gives none, or
-    where not all four are finite, as the message path reports them)."""
+    where not all four are finite, as the message path reports them); ``resume``: going on
+    from the bank's state (a run in parts)."""
     n = t_s.size
     ll = np.full((n, 4), np.nan)
     q = np.full((n, 4), np.nan)
@@ -227,7 +232,7 @@ def _batch_response(est, b, t_s, speed) -> tuple[np.ndarray, np.ndarray]:
     if bank is not None:
         zc = b.corrected[:, [list(b.sensors).index(s) for s in BANK_SENSORS]]
         a_nc, vk, dvk, _, cant = b.inputs_now
-        whole = bank.run_batch(t_s, zc, a_nc, vk, dvk, cant, speed)
+        whole = bank.run_batch(t_s, zc, a_nc, vk, dvk, cant, speed, resume)
         if whole is not None:
             ll, q = whole
         else:  # restarts inside the run (speed model, gaps): sample by sample

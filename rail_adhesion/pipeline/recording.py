@@ -146,12 +146,23 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
 
     for topic in topics.ESTIMATE_TOPICS:
         bag.add_topic(topic)
+    write_estimates(bag, estimates)
+    write_outputs(bag, detections)
+    return len(estimates) + len(detections)
+
+
+def write_estimates(bag: BagWriter, estimates: EstimateRecord) -> None:
+    """The creep-force estimate messages of a record (of a whole run or of a part)."""
     groups = _estimate_groups(estimates)
     if len(groups) == 1:  # one sensor name (the batch path): fixed-size rows
         bag.write_rows([topics.CREEP_FORCES.name], estimates.t_ns.tolist(), [groups[0][1]])
-    else:
+    elif groups:
         bag.write_many(topics.CREEP_FORCES.name, estimates.t_ns.tolist(),
                        estimate_blobs(estimates))
+
+
+def write_outputs(bag: BagWriter, detections: list) -> None:
+    """The detector's adhesion states and events, in publication order."""
     for d in detections:
         if isinstance(d, AdhesionEvent):
             msg = rm.adhesion_event_message(d)
@@ -159,7 +170,6 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
         else:
             msg = rm.adhesion_state_message(d)
             bag.write_message(topics.ADHESION_STATE.name, rm.stamp_ns(msg.header), msg)
-    return len(estimates) + len(detections)
 
 
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:

@@ -1,0 +1,280 @@
+"""The offline engine as a stream: simulate → estimate → detect → record, a few seconds of
+samples at a time, so that memory does not grow with the route.
+
+Every stage carries its state from one part to the next and computes each part as the whole
+run would: the simulator integrates on from its state (``Simulator.take``), every sensor's
+noise stream draws on (``SensorSuite.measure``), the estimator's compiled batch goes on from
+its filter, auto-zero, pseudo-measurement clock and response bank (``run_batch(resume=True)``),
+the detector bins each part and keeps the last, unfinished bin for the next
+(:class:`~rail_adhesion.detection.detector.PartDetector`), and the recorder appends each
+part's messages to the open bag. The numbers are the whole-run engine's
+(:func:`rail_adhesion.pipeline.engine.run_offline`) bit for bit (tests/test_stream.py): every
+sum runs in the same order in parts as over the whole run (cumulative sums go on from the
+previous part's totals, the response bank's products are formed row by row). A run whose
+stream the batch path cannot take (a fault-guard verdict, a non-finite estimate) starts again
+on the message-by-message path, itself a stream.
+
+What the summary needs is accumulated on the way (:class:`RunTally`): the estimate errors per
+segment against the truth of the same samples, and the last message of every event.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from rail_adhesion.detection.detector import AdhesionEvent, PartDetector
+from rail_adhesion.io import topics
+from rail_adhesion.io.bag import BagWriter, write_run_info
+from rail_adhesion.pipeline.engine import (
+    EstimateRecord,
+    SimulationRun,
+    _estimate_batch,
+    _sensor_columns,
+    sample_stamps_ns,
+    sensor_messages,
+)
+from rail_adhesion.pipeline.recording import simulation_rows, write_estimates, write_outputs
+from rail_adhesion.pipeline.stages import EstimatorStage
+from rail_adhesion.scenario.loader import Scenario
+from rail_adhesion.sim.dynamics import Simulator
+from rail_adhesion.sim.sensors import SensorSuite
+
+__all__ = ["PART_SAMPLES", "Progress", "RunTally", "StreamResult", "run_stream"]
+
+#: samples per part: ≈ 8 s at 500 Hz, a few MB of arrays, and few enough parts that their
+#: fixed cost (≈ 1 ms each) stays small
+PART_SAMPLES = 4096
+
+SEGMENTS = ((0, "straight"), (1, "transition"), (2, "curve"))
+
+
+class Progress(NamedTuple):
+    """Where a streamed run is: fraction of the samples done, chainage [m], simulated time
+    [s]."""
+
+    fraction: float
+    chainage_m: float
+    simulated_s: float
+
+
+@dataclass
+class RunTally:
+    """The summary's figures, accumulated part by part: squared estimate errors of F_y and
+    M_z per segment (samples without flange contact), the flange samples, and the latest
+    message of each event id."""
+
+    sum_sq: np.ndarray = field(default_factory=lambda: np.zeros((3, 2)))
+    count: np.ndarray = field(default_factory=lambda: np.zeros(3, dtype=np.int64))
+    flange: int = 0
+    scored: int = 0
+    events: dict = field(default_factory=dict)
+
+    def add_errors(self, truth, t_ns: np.ndarray, estimates: EstimateRecord) -> None:
+        """The errors of the part's estimates against the truth at the same stamps."""
+        if len(estimates) == 0:
+            return
+        k = np.searchsorted(t_ns, estimates.t_ns)
+        k = k[(k < t_ns.size)]
+        hit = t_ns[k] == estimates.t_ns[:k.size]
+        k = k[hit]
+        e_f = estimates.lateral_force_n[:hit.size][hit] - truth.lateral_force_n[k]
+        e_m = estimates.yaw_moment_nm[:hit.size][hit] - truth.yaw_moment_nm[k]
+        ok = truth.flange_force_n[k] == 0.0
+        seg = truth.segment[k]
+        for s, _ in SEGMENTS:
+            sel = ok & (seg == s)
+            self.sum_sq[s] += (float(np.sum(e_f[sel] ** 2)), float(np.sum(e_m[sel] ** 2)))
+            self.count[s] += int(sel.sum())
+        self.flange += int((~ok).sum())
+        self.scored += int(k.size)
+
+    def add_outputs(self, outputs: list) -> None:
+        for d in outputs:
+            if isinstance(d, AdhesionEvent):
+                self.events[d.event_id] = d
+
+    def rms_errors(self) -> list[tuple[str, float, float]]:
+        """(segment name, RMS F_y error [N], RMS M_z error [N m]) of every segment scored."""
+        return [(label, math.sqrt(self.sum_sq[s, 0] / self.count[s]),
+                 math.sqrt(self.sum_sq[s, 1] / self.count[s]))
+                for s, label in SEGMENTS if self.count[s] > 0]
+
+    @property
+    def flange_fraction(self) -> float:
+        return self.flange / self.scored if self.scored else 0.0
+
+    def final_events(self) -> list:
+        return [self.events[k] for k in sorted(self.events)]
+
+
+@dataclass
+class StreamResult:
+    """What a streamed run leaves: samples, estimates, the detector's outputs (states and
+    events, in publication order: a few hundred per 10 km), the summary's tally and the bag's
+    message counts."""
+
+    samples: int
+    estimates: int
+    detections: list
+    tally: RunTally
+    message_counts: dict
+    message_path: bool
+
+    @property
+    def events(self) -> list:
+        return [d for d in self.detections if isinstance(d, AdhesionEvent)]
+
+
+class _NeedsMessagePath(Exception):
+    """A part the batch path cannot take: the run starts again message by message."""
+
+
+def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=None,
+               detector_config=None, progress: Callable[[Progress], None] | None = None,
+               part_samples: int = PART_SAMPLES, batch: bool | None = None,
+               on_part: Callable | None = None) -> StreamResult:
+    """Simulate, estimate, detect and record ``scenario`` part by part (module docstring) into
+    the bag ``out_dir`` (None: no bag). ``batch`` as for
+    :func:`rail_adhesion.pipeline.engine.estimate` (None: the compiled batch path when the
+    stream allows it). ``on_part(simulation, estimates)`` sees every part (tests)."""
+    if batch is None or batch:
+        try:
+            return _stream(scenario, out_dir, estimator_config, detector_config, progress,
+                           part_samples, True, on_part)
+        except _NeedsMessagePath:
+            if out_dir is not None:
+                shutil.rmtree(out_dir, ignore_errors=True)
+    return _stream(scenario, out_dir, estimator_config, detector_config, progress,
+                   part_samples, False, on_part)
+
+
+def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
+            batch, on_part) -> StreamResult:
+    simulator = Simulator.from_scenario(scenario)
+    sensors = SensorSuite.from_scenario(scenario)
+    variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
+    stage = EstimatorStage(scenario.vehicle, scenario.track, estimator_config,
+                           scenario.sensors.rate_hz)
+    if stage.estimator.config.backend != "numpy":
+        batch = False
+    detector = PartDetector(scenario.vehicle, scenario.track, detector_config)
+    tally = RunTally()
+    detections: list = []
+    guard = _GuardTail(stage)
+    bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
+    n_total, n_est, part_no = simulator.n_samples, 0, 0
+    try:
+        if bag is not None:
+            write_run_info(bag, scenario)
+            for topic in (*topics.SIMULATOR_TOPICS, *topics.ESTIMATE_TOPICS):
+                bag.add_topic(topic)
+        while not simulator.done:
+            truth = simulator.take(part_samples)
+            part = SimulationRun(scenario, truth, sensors.measure(truth), variances)
+            t_ns = sample_stamps_ns(part)
+            if batch:
+                record = _estimate_part(part, stage, guard, part_no > 0)
+            else:
+                record = _estimate_messages(part, stage)
+            outputs = detector.add(record.t_ns * 1e-9, record.chainage_m,
+                                   record.lateral_force_n, record.yaw_moment_nm,
+                                   record.creepage_lateral, record.creepage_longitudinal_left,
+                                   record.force_covariance, record.response_log_likelihood,
+                                   record.response_nis)
+            if bag is not None:
+                _write_part(bag, part, t_ns, record, outputs)
+            tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
+            tally.add_outputs(outputs)
+            detections += outputs
+            n_est += len(record)
+            part_no += 1
+            if on_part is not None:
+                on_part(part, record)
+            if progress is not None:
+                progress(Progress(simulator._k / max(n_total, 1), float(truth.chainage_m[-1]),
+                                  float(truth.t_s[-1])))
+        outputs = detector.finish()
+        if bag is not None:
+            write_outputs(bag, outputs)
+        tally.add_outputs(outputs)
+        detections += outputs
+        counts = bag.message_counts if bag is not None else {}
+    finally:
+        if bag is not None:
+            bag.close()
+    return StreamResult(n_total, n_est, detections, tally, counts, not batch)
+
+
+def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,
+                outputs: list) -> None:
+    """The part's simulation topics (per sample, in the recorder's topic order), its
+    estimates, then the detector's outputs."""
+    names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
+             topics.POSITION.name, topics.GROUND_TRUTH.name]
+    rows = simulation_rows(part, t_ns)
+    bag.write_rows(names, t_ns, [rows[name] for name in names])
+    write_estimates(bag, record)
+    write_outputs(bag, outputs)
+
+
+class _GuardTail:
+    """The fault guard's predicate on a stream in parts: each part is checked together with
+    enough of the previous one's last samples that a step or a stuck run across the join is
+    seen as in the whole run (a stuck run needs ``stuck_min_samples`` and the stuck
+    duration)."""
+
+    def __init__(self, stage) -> None:
+        self.guard = stage.guard
+        cfg = self.guard.config
+        self.keep = int(cfg.stuck_min_samples) + 2
+        self._stuck_s = float(cfg.stuck_duration_s)
+        self._tail: tuple | None = None
+
+    def accepts(self, t_ns: list, columns: dict) -> bool:
+        if self._tail is not None:
+            tail_t, tail_cols = self._tail
+            t_all = list(tail_t) + list(t_ns)
+            cols = {k: (np.concatenate([tail_cols[k][0], a]), np.concatenate([tail_cols[k][1], b]))
+                    for k, (a, b) in columns.items()}
+        else:
+            t_all, cols = list(t_ns), columns
+        ok = self.guard.accepts_unchanged(t_all, cols)
+        if len(t_all) >= 2:
+            dt_s = (t_all[-1] - t_all[0]) * 1e-9 / (len(t_all) - 1)
+            keep = max(self.keep, math.ceil(self._stuck_s / max(dt_s, 1e-9)) + 2)
+        else:
+            keep = self.keep
+        self._tail = (t_all[-keep:], {k: (np.asarray(a)[-keep:], np.asarray(b)[-keep:])
+                                      for k, (a, b) in cols.items()})
+        return ok
+
+
+def _estimate_part(part: SimulationRun, stage, guard: _GuardTail, resume: bool
+                   ) -> EstimateRecord:
+    """One part on the compiled batch path, going on from the previous part."""
+    if not guard.accepts(sample_stamps_ns(part), _sensor_columns(part)):
+        raise _NeedsMessagePath
+    if len(part.truth) < (1 if resume else 2):
+        raise _NeedsMessagePath
+    record = _estimate_batch(part, stage, resume=resume, checked=True)
+    if record is None:
+        raise _NeedsMessagePath
+    return record
+
+
+def _estimate_messages(part: SimulationRun, stage) -> EstimateRecord:
+    """One part message by message through the estimator node's stage."""
+    stamps, outs = [], []
+    for group in sensor_messages(part):
+        out = stage.feed_group(group)
+        if out is not None:
+            stamps.append(group[0].t_ns)
+            outs.append(out)
+    return EstimateRecord.from_estimates(stamps, outs)
