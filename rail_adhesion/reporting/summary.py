@@ -11,6 +11,7 @@ from rail_adhesion.io.bag import BagReader
 
 CONDITION_NAMES = {0: "DRY", 1: "WET", 2: "LOW", 3: "VERY_LOW", 255: "UNKNOWN"}
 STATUS_NAMES = {0: "OPEN", 1: "UPDATE", 2: "CLOSED"}
+SEGMENTS = ((0, "straight"), (1, "transition"), (2, "curve"))
 
 
 def final_events(reader: BagReader) -> list:
@@ -22,18 +23,10 @@ def final_events(reader: BagReader) -> list:
 
 
 def print_summary(path: str | Path) -> None:
+    """The summary of the bag at ``path``, read back from it."""
     reader = BagReader(path)
-    counts = reader.message_counts
-    print(f"bag {path}: " + ", ".join(f"{t} {n}" for t, n in sorted(counts.items())))
-    if "/adhesion/events" in reader.topics:
-        events = final_events(reader)
-        print(f"low-adhesion events: {len(events)}")
-        for e in events:
-            where = ("" if math.isnan(e.latitude_deg)
-                     else f"  at {e.latitude_deg:.6f}, {e.longitude_deg:.6f}")
-            print(f"  #{e.event_id} {CONDITION_NAMES.get(e.condition, e.condition):8s} "
-                  f"{e.start_chainage_m:7.1f}-{e.end_chainage_m:7.1f} m  confidence "
-                  f"{e.confidence:.2f}  {STATUS_NAMES.get(e.status, e.status)}{where}")
+    events = final_events(reader) if "/adhesion/events" in reader.topics else None
+    rms, flange = None, 0.0
     if "/sim/ground_truth" in reader.topics and "/adhesion/creep_forces" in reader.topics:
         truth = {t: (m.lateral_force_n, m.yaw_moment_nm, m.segment, m.flange_force_n)
                  for _, t, m in reader.messages(["/sim/ground_truth"])}
@@ -45,11 +38,38 @@ def print_summary(path: str | Path) -> None:
         if err:
             e = np.array(err, dtype=float)
             ok = e[:, 3] == 0
-            for seg, label in ((0, "straight"), (1, "transition"), (2, "curve")):
-                sel = ok & (e[:, 2] == seg)
-                if sel.any():
-                    print(f"  estimate RMS error on {label:10s}: F_y "
-                          f"{np.sqrt(np.mean(e[sel, 0] ** 2)):7.0f} N, M_z "
-                          f"{np.sqrt(np.mean(e[sel, 1] ** 2)):7.0f} N m")
-            if (~ok).any():
-                print(f"  flange contact: {100 * (~ok).mean():.1f} % of samples (scored apart)")
+            rms = [(label, float(np.sqrt(np.mean(e[sel, 0] ** 2))),
+                    float(np.sqrt(np.mean(e[sel, 1] ** 2))))
+                   for seg, label in SEGMENTS if (sel := ok & (e[:, 2] == seg)).any()]
+            flange = float((~ok).mean())
+    print_summary_lines(path, reader.message_counts, events, rms, flange)
+
+
+def print_run_summary(path: str | Path, result) -> None:
+    """The same summary from what a streamed offline run accumulated on the way
+    (:class:`rail_adhesion.pipeline.stream.StreamResult`): no read-back of the bag."""
+    tally = result.tally
+    print_summary_lines(path, result.message_counts, tally.final_events(),
+                        tally.rms_errors() if tally.scored else None, tally.flange_fraction)
+
+
+def print_summary_lines(path, counts: dict, events: list | None,
+                        rms: list | None, flange_fraction: float) -> None:
+    """Topics and counts; the events (None: the bag has no event topic); the RMS estimate
+    error per segment, (label, F_y [N], M_z [N m]) rows (None: no estimates or no truth),
+    and the fraction of samples in flange contact."""
+    print(f"bag {path}: " + ", ".join(f"{t} {n}" for t, n in sorted(counts.items())))
+    if events is not None:
+        print(f"low-adhesion events: {len(events)}")
+        for e in events:
+            where = ("" if math.isnan(e.latitude_deg)
+                     else f"  at {e.latitude_deg:.6f}, {e.longitude_deg:.6f}")
+            print(f"  #{e.event_id} {CONDITION_NAMES.get(e.condition, e.condition):8s} "
+                  f"{e.start_chainage_m:7.1f}-{e.end_chainage_m:7.1f} m  confidence "
+                  f"{e.confidence:.2f}  {STATUS_NAMES.get(e.status, e.status)}{where}")
+    if rms is None:
+        return
+    for label, f_y, m_z in rms:
+        print(f"  estimate RMS error on {label:10s}: F_y {f_y:7.0f} N, M_z {m_z:7.0f} N m")
+    if flange_fraction > 0:
+        print(f"  flange contact: {100 * flange_fraction:.1f} % of samples (scored apart)")
