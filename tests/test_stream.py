@@ -1,0 +1,135 @@
+"""The offline engine in parts (pipeline/stream.py) against the whole-run engine: the same
+numbers bit for bit, whatever the part size; the summary from what the run accumulated equals
+the one read back from the bag."""
+
+from __future__ import annotations
+
+import itertools
+import textwrap
+
+import numpy as np
+import pytest
+
+from rail_adhesion.detection.detector import PartDetector, detect_batch
+from rail_adhesion.pipeline.engine import EstimateRecord, detect, estimate, run_offline, simulate
+from rail_adhesion.pipeline.stream import run_stream
+from rail_adhesion.reporting.summary import print_run_summary, print_summary
+from rail_adhesion.scenario.loader import load_scenario
+
+# a curve, its transitions, a low patch and a wet patch: every stage has something to do
+ROUTE = textwrap.dedent("""\
+    name: stream_route
+    seed: 7
+    speed_mps: 30.0
+    track:
+      geo_origin: {lat_deg: 52.7650, lon_deg: -1.2300, heading_deg: 90.0}
+      sections:
+        - {kind: straight, length_m: 650}
+        - {kind: transition, length_m: 80}
+        - {kind: curve, length_m: 300, radius_m: 800, cant_mm: 120, direction: right}
+        - {kind: transition, length_m: 80}
+        - {kind: straight, length_m: 200}
+      irregularity: {kind: psd, level: low}
+    adhesion:
+      default: dry
+      patches:
+        - {start_m: 420, end_m: 520, condition: low}
+        - {start_m: 800, end_m: 900, condition: wet}
+    sensors: {rate_hz: 500, noise_scale: 1.0}
+    """)
+
+COLUMNS = ("t_ns", "chainage_m", "lateral_force_n", "yaw_moment_nm", "force_covariance",
+           "creepage_lateral", "creepage_longitudinal_left", "state", "state_variance", "nis",
+           "nis_dof", "response_log_likelihood", "response_nis", "calibrated")
+
+
+@pytest.fixture(scope="module")
+def route(tmp_path_factory):
+    path = tmp_path_factory.mktemp("stream") / "route.yaml"
+    path.write_text(ROUTE)
+    return path
+
+
+@pytest.fixture(scope="module")
+def whole(route):
+    return run_offline(load_scenario(route))
+
+
+def _stream_parts(route, part_samples, **kwargs):
+    parts = []
+    result = run_stream(load_scenario(route), None, part_samples=part_samples,
+                        on_part=lambda _sim, record: parts.append(record), **kwargs)
+    return result, parts
+
+
+def _assert_same_estimates(reference: EstimateRecord, parts: list) -> None:
+    for name in COLUMNS:
+        a = getattr(reference, name)
+        b = np.concatenate([getattr(p, name) for p in parts])
+        assert a.shape == b.shape, name
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), name
+
+
+@pytest.mark.parametrize("part_samples", [997, 4096])
+def test_a_route_in_parts_equals_the_whole_run(route, whole, part_samples):
+    # 997: parts that split the simulator's chunks, the detector's bins and the auto-zero's
+    # zones anywhere; the whole run is the reference engine (run_offline)
+    result, parts = _stream_parts(route, part_samples)
+    assert not result.message_path
+    assert len(parts) == -(-len(whole.simulation.truth) // part_samples)
+    _assert_same_estimates(whole.estimates, parts)
+    assert repr(result.detections) == repr(whole.detections)
+    assert result.events  # the low patch is found, so the comparison covers events
+    assert result.samples == result.estimates == len(whole.simulation.truth)
+
+
+def test_the_message_path_in_parts_equals_the_whole_run(route):
+    # the estimator node's path over the whole run is the reference here (its response bank
+    # steps sample by sample, the batch path's in vectorised products: ≤ 1e-9 apart)
+    scenario = load_scenario(route)
+    sim = simulate(scenario)
+    reference = estimate(sim, batch=False)
+    result, parts = _stream_parts(route, 1500, batch=False)
+    assert result.message_path
+    _assert_same_estimates(reference, parts)
+    assert repr(result.detections) == repr(detect(sim, reference))
+
+
+def test_summary_from_the_stream_equals_the_one_read_from_the_bag(route, tmp_path, capsys):
+    bag = tmp_path / "bag"
+    result = run_stream(load_scenario(route), bag, part_samples=2500)
+    print_run_summary(bag, result)
+    streamed = capsys.readouterr().out
+    print_summary(bag)
+    assert streamed == capsys.readouterr().out
+    assert "estimate RMS error on curve" in streamed and "low-adhesion events: " in streamed
+
+
+def test_part_detector_keeps_the_stream_rule_for_samples_that_go_back(route):
+    # chainage that steps back now and then (rejected), split at arbitrary points: the
+    # outputs and the rejected count equal the whole record's
+    scenario = load_scenario(route)
+    vehicle, track = scenario.vehicle, scenario.track
+    rng = np.random.default_rng(4)
+    n = 12000
+    x = np.cumsum(np.full(n, 0.03))
+    x[rng.choice(n, 40, replace=False)] -= 0.5
+    t = np.arange(n) / 500.0
+    f_y = rng.normal(0, 2e3, n)
+    m_z = rng.normal(0, 1e3, n)
+    s_y = rng.normal(0, 1e-3, n)
+    s_x = rng.normal(0, 1e-4, n)
+    cov = np.tile(np.diag([1e4, 1e4]), (n, 1, 1))
+    ll = np.full((n, 4), np.nan)
+    q = np.full((n, 4), np.nan)
+    reference = detect_batch(vehicle, track, None, t, x, f_y, m_z, s_y, s_x, cov,
+                             response_log_likelihood=ll, response_nis=q)
+    det = PartDetector(vehicle, track)
+    out = []
+    cuts = [0, 1, 777, 778, 5000, 9001, n]
+    for lo, hi in itertools.pairwise(cuts):
+        out += det.add(*(a[lo:hi] for a in (t, x, f_y, m_z, s_y, s_x, cov, ll, q)))
+    out += det.finish()
+    assert len(reference) > 10
+    assert repr(out) == repr(reference)
+    assert det.detector.rejected_samples == 40
