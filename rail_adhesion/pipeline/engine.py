@@ -32,7 +32,8 @@ from rail_adhesion.sim.sensors import SensorSuite
 
 @dataclass
 class SimulationRun:
-    """Truth and sensor readings of one scenario at the sensor rate."""
+    """Truth and sensor readings of one scenario at the sensor rate (a replayed bag's
+    readings have no truth: their stamps are given)."""
 
     scenario: Scenario
     truth: TruthRecord
@@ -60,7 +61,8 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
 def sample_stamps_ns(run: SimulationRun) -> list[int]:
     """Header stamps of the run's samples [ns] (the nodes' rounding rule), computed once."""
 
-    if run._stamps_ns is None or len(run._stamps_ns) != len(run.truth.t_s):
+    if run._stamps_ns is None or (run.truth is not None
+                                  and len(run._stamps_ns) != len(run.truth.t_s)):
         run._stamps_ns = seconds_to_ns_array(run.truth.t_s).tolist()
     return run._stamps_ns
 

@@ -182,7 +182,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             if batch:
                 record = _estimate_part(part, stage, guard, part_no > 0)
             else:
-                record = _estimate_messages(part, stage)
+                record = _estimate_messages(sensor_messages(part), stage)
             outputs = detector.add(record.t_ns * 1e-9, record.chainage_m,
                                    record.lateral_force_n, record.yaw_moment_nm,
                                    record.creepage_lateral, record.creepage_longitudinal_left,
@@ -261,7 +261,7 @@ def _estimate_part(part: SimulationRun, stage, guard: _GuardTail, resume: bool
     """One part on the compiled batch path, going on from the previous part."""
     if not guard.accepts(sample_stamps_ns(part), _sensor_columns(part)):
         raise _NeedsMessagePath
-    if len(part.truth) < (1 if resume else 2):
+    if len(sample_stamps_ns(part)) < (1 if resume else 2):
         raise _NeedsMessagePath
     record = _estimate_batch(part, stage, resume=resume, checked=True)
     if record is None:
@@ -269,10 +269,11 @@ def _estimate_part(part: SimulationRun, stage, guard: _GuardTail, resume: bool
     return record
 
 
-def _estimate_messages(part: SimulationRun, stage) -> EstimateRecord:
-    """One part message by message through the estimator node's stage."""
+def _estimate_messages(groups, stage) -> EstimateRecord:
+    """One part's stamps (lists of sensor messages) one by one through the estimator node's
+    stage."""
     stamps, outs = [], []
-    for group in sensor_messages(part):
+    for group in groups:
         out = stage.feed_group(group)
         if out is not None:
             stamps.append(group[0].t_ns)

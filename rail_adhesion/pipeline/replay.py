@@ -1,0 +1,214 @@
+"""Offline replay: a recorded bag's sensor messages through the estimator and the detector in
+one process, no DDS, in parts as the offline engine streams (:mod:`rail_adhesion.pipeline.
+stream`).
+
+The ROS replay (``ros/engine.py``) publishes the recorded topics; the estimator node puts each
+stamp's messages in the pipeline's order (position, wheelset IMU, suspended-mass IMU,
+deflection) and runs the stage on them; the detector node takes each estimate; the recorder
+writes the replayed topics, the estimates, the states and the events. Here the same stage
+objects take the same stamps: a part whose stamps are all complete and clean runs on the
+compiled batch path (the message path's numbers; the response bank's within 1e-9, as for a
+simulated run), any other part message by message, and the output bag holds the same topics.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from rail_adhesion.detection.detector import PartDetector
+from rail_adhesion.io import messages as rm
+from rail_adhesion.io import topics as t
+from rail_adhesion.io.bag import BagError, BagReader, BagWriter, message_class, write_run_info
+from rail_adhesion.io.mcap_reader import ordered_messages
+from rail_adhesion.pipeline.engine import EstimateRecord, SimulationRun
+from rail_adhesion.pipeline.recording import write_estimates, write_outputs
+from rail_adhesion.pipeline.stages import EstimatorStage, SensorMessage
+from rail_adhesion.pipeline.stream import (
+    PART_SAMPLES,
+    Progress,
+    RunTally,
+    StreamResult,
+    _estimate_messages,
+    _estimate_part,
+    _GuardTail,
+    _NeedsMessagePath,
+)
+from rail_adhesion.scenario.loader import Scenario
+
+__all__ = ["replay_bag"]
+
+#: the sensor topics in the pipeline's kind order, and the readings each carries
+READINGS = (
+    (t.POSITION.name, ("odometry_chainage", "odometry_speed")),
+    (t.WHEELSET_IMU.name, ("wheelset_gyro", "wheelset_accelerometer")),
+    (t.BOGIE_IMU.name, ("bogie_gyro", "bogie_accelerometer")),
+    (t.SUSPENSION.name, ("suspension_lateral_deflection", "suspension_yaw_deflection")),
+)
+KIND = {topic: kind for kind, (topic, _) in enumerate(READINGS)}
+
+
+def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
+               topics: Sequence[str] | None = None, start_offset_s: float = 0.0,
+               progress: Callable[[Progress], None] | None = None,
+               part_samples: int = PART_SAMPLES, batch: bool | None = None) -> StreamResult:
+    """Replay ``bag`` through the estimator and the detector into the bag ``out_dir`` (None:
+    none), ``scenario`` the track database and vehicle (module docstring). ``topics`` to
+    replay (default: the sensor topics and the ground truth, those the bag has);
+    ``start_offset_s`` skips that much of the bag's start."""
+    reader = BagReader(bag)
+    wanted = list(topics) if topics else [x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)]
+    missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
+    if missing:
+        raise BagError(f"{bag}: no {', '.join(missing)} to replay")
+    recorded = [x for x in wanted if x in reader.topics]
+    if batch is None or batch:
+        try:
+            return _replay(reader, out_dir, scenario, recorded, start_offset_s, progress,
+                           part_samples, True)
+        except _NeedsMessagePath:
+            if out_dir is not None:
+                shutil.rmtree(out_dir, ignore_errors=True)
+    return _replay(reader, out_dir, scenario, recorded, start_offset_s, progress, part_samples,
+                   False)
+
+
+def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, progress,
+            part_samples, batch) -> StreamResult:
+    stage = EstimatorStage(scenario.vehicle, scenario.track, None, scenario.sensors.rate_hz)
+    if stage.estimator.config.backend != "numpy":
+        batch = False
+    detector = PartDetector(scenario.vehicle, scenario.track)
+    guard, tally, detections = _GuardTail(stage), RunTally(), []
+    total = max(1, sum(reader.message_counts.get(x, 0) for x in recorded))
+    bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
+    n_stamps = n_est = part_no = done = 0
+    t0_ns = None
+    try:
+        if bag is not None:
+            write_run_info(bag, scenario)
+            for name in (*recorded, *(x.name for x in t.ESTIMATE_TOPICS)):
+                bag.add_topic(name)
+        for raw, stamps in _parts(reader, recorded, start_offset_s, part_samples):
+            complete = stamps is not None
+            if batch and not complete:
+                raise _NeedsMessagePath
+            if batch:
+                record = _estimate_part(_part_run(scenario, *stamps), stage, guard,
+                                        part_no > 0)
+            else:
+                record = _estimate_messages(_message_groups(raw), stage)
+            outputs = detector.add(record.t_ns * 1e-9, record.chainage_m,
+                                   record.lateral_force_n, record.yaw_moment_nm,
+                                   record.creepage_lateral, record.creepage_longitudinal_left,
+                                   record.force_covariance, record.response_log_likelihood,
+                                   record.response_nis)
+            if bag is not None:
+                _write_part(bag, raw, record, outputs)
+            tally.add_outputs(outputs)
+            detections += outputs
+            n_est += len(record)
+            n_stamps += len(stamps[0]) if complete else 0
+            part_no += 1
+            done += sum(len(v) for v in raw.values())
+            if len(record):
+                t0_ns = int(record.t_ns[0]) if t0_ns is None else t0_ns
+                if progress is not None:
+                    progress(Progress(done / total, float(record.chainage_m[-1]),
+                                      (int(record.t_ns[-1]) - t0_ns) * 1e-9))
+        outputs = detector.finish()
+        if bag is not None:
+            write_outputs(bag, outputs)
+        tally.add_outputs(outputs)
+        detections += outputs
+        counts = bag.message_counts if bag is not None else {}
+    finally:
+        if bag is not None:
+            bag.close()
+    return StreamResult(n_stamps, n_est, detections, tally, counts, not batch)
+
+
+def _parts(reader: BagReader, recorded: list, start_offset_s: float, part_samples: int
+           ) -> Iterator[tuple[dict, tuple | None]]:
+    """The bag in parts of ``part_samples`` stamps (log times; a stamp's messages share one):
+    (raw messages per topic as (log time, CDR) lists, the part's stamps and readings when
+    every stamp is complete, in order and decodable, else None)."""
+    codecs = {topic: rm.reading_codec(topic) for topic, _ in READINGS}
+    raw: dict[str, list] = {x: [] for x in recorded}
+    first_ns = current = None
+    count = 0
+    for topic, log_ns, data in ordered_messages(reader.path, recorded):
+        if first_ns is None:
+            first_ns = log_ns
+        if log_ns - first_ns < start_offset_s * 1e9:
+            continue
+        if log_ns != current:
+            current = log_ns
+            count += 1
+            if count > part_samples:  # a new stamp begins: the part ends before it
+                yield raw, _columns(raw, codecs)
+                raw = {x: [] for x in recorded}
+                count = 1
+        raw[topic].append((log_ns, data))
+    if any(raw.values()):
+        yield raw, _columns(raw, codecs)
+
+
+def _columns(raw: dict, codecs: dict) -> tuple | None:
+    """(stamps [ns], readings) when every sensor topic has one message at each position stamp,
+    in the same order, all decodable by the fixed-layout codecs; else None."""
+    stamps = None
+    readings: dict[str, np.ndarray] = {}
+    for topic, names in READINGS:
+        values = [codecs[topic].decode(data) for _, data in raw.get(topic, [])]
+        if not values or any(v is None for v in values):
+            return None
+        a = np.array(values, dtype=float)
+        t_ns = np.array([v[0] * 1_000_000_000 + v[1] for v in values], dtype=np.int64)
+        if stamps is None:
+            stamps = t_ns
+        elif t_ns.shape != stamps.shape or (t_ns != stamps).any():
+            return None
+        readings[names[0]], readings[names[1]] = a[:, 2], a[:, 3]
+    return stamps.tolist(), readings
+
+
+def _part_run(scenario, stamps: list, readings: dict) -> SimulationRun:
+    run = SimulationRun(scenario, None, readings)
+    run._stamps_ns = stamps
+    return run
+
+
+def _message_groups(raw: dict) -> list[list[SensorMessage]]:
+    """A part's sensor messages as the estimator node orders them: by stamp, then kind."""
+    codecs = {topic: rm.reading_codec(topic) for topic, _ in READINGS}
+    msgs = []
+    for topic, _ in READINGS:
+        cls = None
+        for _, data in raw.get(topic, []):
+            v = codecs[topic].decode(data)
+            if v is None:  # another layout (e.g. another frame id): the full deserialiser
+                from rclpy.serialization import deserialize_message
+
+                cls = cls or message_class(t.BY_NAME[topic].type_name)
+                v = codecs[topic].values_of(deserialize_message(data, cls))
+            msgs.append(SensorMessage(KIND[topic], v[0] * 1_000_000_000 + v[1], v[2], v[3]))
+    msgs.sort(key=lambda m: (m.t_ns, m.kind))
+    groups: list[list[SensorMessage]] = []
+    for m in msgs:
+        if groups and groups[-1][0].t_ns == m.t_ns:
+            groups[-1].append(m)
+        else:
+            groups.append([m])
+    return groups
+
+
+def _write_part(bag: BagWriter, raw: dict, record: EstimateRecord, outputs: list) -> None:
+    for topic, items in raw.items():
+        if items:
+            bag.write_many(topic, [x[0] for x in items], [x[1] for x in items])
+    write_estimates(bag, record)
+    write_outputs(bag, outputs)
