@@ -52,9 +52,19 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--engine", choices=("ros", "offline"), default="ros")
     run.add_argument("--processes", action="store_true", help="run each node in its own process")
 
-    replay = sub.add_parser("replay", help="feed a recorded bag through estimator and detector")
-    replay.add_argument("bag", help="rosbag2 directory or .mcap file")
-    replay.add_argument("--out", required=True, help="output rosbag2 directory")
+    replay = sub.add_parser("replay", help="feed recorded bags through estimator and detector")
+    replay.add_argument("bag", nargs="+", help="rosbag2 directory or .mcap file (several: "
+                                               "--engine offline, one output bag each)")
+    replay.add_argument("--out", required=True,
+                        help="output rosbag2 directory (several bags: a directory that gets "
+                             "one output bag per input, named after it)")
+    replay.add_argument("--engine", choices=("ros", "offline"), default="ros",
+                        help="ros: through the node graph (default); offline: in one process, "
+                             "no DDS")
+    replay.add_argument("--workers", type=int, default=None,
+                        help="offline: local processes for several bags (default: one per core)")
+    replay.add_argument("--scheduler", default=None,
+                        help="offline: Dask scheduler address tcp://HOST:PORT for several bags")
     replay.add_argument("--rate", type=float, default=0.0,
                         help="0: as fast as the graph allows (default); >0: recorded timing x rate")
     replay.add_argument("--topics", nargs="+", default=None, metavar="TOPIC",

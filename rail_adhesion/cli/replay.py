@@ -1,13 +1,17 @@
-"""``rail-adhesion replay BAG --out DIR``: a recorded run through estimator and detector."""
+"""``rail-adhesion replay BAG... --out DIR``: recorded runs through estimator and detector
+(the ROS node graph, or ``--engine offline`` in one process per bag)."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
 import time
+from pathlib import Path
 
-from rail_adhesion.cli.common import InputError, output_dir
+from rail_adhesion.cli.common import EXIT_BAD_INPUT, EXIT_FAILURE, InputError, one_line, output_dir
 from rail_adhesion.cli.run import Progress
+from rail_adhesion.evaluation.batch import ReplayTask, map_tasks, replay_one
 from rail_adhesion.io.bag import BagReader, extract_scenario
 from rail_adhesion.reporting.summary import print_summary
 from rail_adhesion.ros.engine import run_replay
@@ -15,6 +19,13 @@ from rail_adhesion.scenario.loader import load_scenario
 
 
 def run_replay_command(args: argparse.Namespace) -> int:
+    if args.engine == "offline":
+        return run_offline_replay(args)
+    if len(args.bag) != 1:
+        raise InputError("several bags: only with --engine offline")
+    if args.workers is not None or args.scheduler is not None:
+        raise InputError("--workers, --scheduler: only with --engine offline")
+    args.bag = args.bag[0]
     BagReader(args.bag)  # missing, empty, not MCAP: BagError (exit 2) before anything starts
     if args.rate < 0:
         raise InputError(f"--rate: must be >= 0 (got {args.rate})")
@@ -35,3 +46,46 @@ def run_replay_command(args: argparse.Namespace) -> int:
           f"{time.monotonic() - started:.1f} s")
     print_summary(out)
     return 0
+
+
+def run_offline_replay(args: argparse.Namespace) -> int:
+    """``replay --engine offline``: every bag in parts through estimator and detector, without
+    DDS, on local processes or a Dask cluster; a failed bag is reported, the others finish
+    (exit 1 if any failed)."""
+    if args.rate != 0:
+        raise InputError("--rate: only with --engine ros (offline replay runs as fast as it can)")
+    if args.start_offset_s < 0:
+        raise InputError(f"--start-offset-s: must be >= 0 (got {args.start_offset_s})")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers: must be >= 1 (got {args.workers})")
+    if len(args.bag) == 1:
+        BagReader(args.bag[0])  # one bag: its errors are the command's (exit 2)
+    out = output_dir(args.out, must_be_new=True)
+    names = [Path(b).resolve().name for b in args.bag]
+    if len(set(names)) != len(names):
+        raise InputError("several input bags with one name: their outputs would collide")
+    outs = [out] if len(args.bag) == 1 else [out / Path(n).stem for n in names]
+    scenario = str(Path(args.scenario).resolve()) if args.scenario else None
+    tasks = [ReplayTask(str(Path(b).resolve()), str(o), scenario,
+                        tuple(args.topics) if args.topics else None, args.start_offset_s)
+             for b, o in zip(args.bag, outs, strict=True)]
+    started = time.monotonic()
+
+    def report(done: int, total: int, result: dict) -> None:
+        what = (f"failed: {result['error']}" if "error" in result else
+                f"{result['samples']} stamps, {result['events']} events, "
+                f"{result['seconds']:.1f} s")
+        print(f"[{done}/{total}] {result['bag']}: {what}", file=sys.stderr, flush=True)
+
+    results = map_tasks(replay_one, tasks, args.workers, args.scheduler, report)
+    failed = [r for r in results if "error" in r]
+    print(f"replayed {len(results) - len(failed)} of {len(results)} bags offline in "
+          f"{time.monotonic() - started:.1f} s")
+    for r in results:
+        if "error" not in r:
+            print_summary(r["out"])
+    for r in failed:
+        print(f"rail-adhesion replay: {r['bag']}: {one_line(r['error'])}", file=sys.stderr)
+    if failed and len(results) == 1:
+        return EXIT_BAD_INPUT
+    return EXIT_FAILURE if failed else 0

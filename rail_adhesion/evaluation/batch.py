@@ -28,12 +28,15 @@ from pathlib import Path
 
 from rail_adhesion.config import load_yaml
 from rail_adhesion.evaluation.detection import score_run
+from rail_adhesion.io.bag import extract_scenario
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
+from rail_adhesion.pipeline.replay import replay_bag
 from rail_adhesion.reporting.report import write_report
-from rail_adhesion.scenario.loader import ScenarioError, scenario_from_dict
+from rail_adhesion.scenario.loader import ScenarioError, load_scenario, scenario_from_dict
 
-__all__ = ["RunTask", "make_tasks", "run_batch", "run_one", "scenario_with_seed"]
+__all__ = ["ReplayTask", "RunTask", "make_tasks", "map_tasks", "replay_one", "run_batch",
+           "run_one", "scenario_with_seed"]
 
 #: matplotlib's pyplot state is per process: threads of one Dask worker (processes=False)
 #: must not plot at the same time.
@@ -107,34 +110,43 @@ def run_batch(tasks: Sequence[RunTask], workers: int | None = None,
 
     Returns the outputs of :func:`run_one` in task order. ``progress(done, total, output)`` is
     called as runs complete. A failed run raises (its exception, after the others stop)."""
+    return map_tasks(run_one, tasks, workers, scheduler, progress)
+
+
+def map_tasks(fn: Callable, tasks: Sequence, workers: int | None = None,
+              scheduler: str | None = None,
+              progress: Callable[[int, int, object], None] | None = None) -> list:
+    """``fn(task)`` of every task, in task order, on ``workers`` local processes (1: in this
+    process; default: one per core, at most one per task) or on the Dask distributed cluster
+    at ``scheduler`` (tcp://HOST:PORT); ``progress(done, total, output)`` as each completes.
+    ``fn`` must be a module-level function (it is pickled to the workers)."""
     if not tasks:
         return []
     n = len(tasks)
-    outputs: list[dict | None] = [None] * n
+    outputs: list = [None] * n
     if scheduler is not None:
         from dask.distributed import Client, as_completed
 
         with Client(scheduler) as client:
-            futures = client.map(run_one, list(tasks), pure=False)
+            futures = client.map(fn, list(tasks), pure=False)
             index = {f.key: i for i, f in enumerate(futures)}
             for done, fut in enumerate(as_completed(futures), 1):
-                out = fut.result()
-                outputs[index[fut.key]] = out
+                outputs[index[fut.key]] = out = fut.result()
                 if progress is not None:
                     progress(done, n, out)
-        return [o for o in outputs if o is not None]
+        return outputs
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures import as_completed as cf_completed
 
     workers = workers or max(1, min(n, os.cpu_count() or 1))
     if workers == 1:
         for i, t in enumerate(tasks):
-            outputs[i] = run_one(t)
+            outputs[i] = fn(t)
             if progress is not None:
                 progress(i + 1, n, outputs[i])
-        return [o for o in outputs if o is not None]
+        return outputs
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futs = {pool.submit(run_one, t): i for i, t in enumerate(tasks)}
+        futs = {pool.submit(fn, t): i for i, t in enumerate(tasks)}
         try:
             for done, fut in enumerate(cf_completed(futs), 1):
                 outputs[futs[fut]] = fut.result()
@@ -144,4 +156,36 @@ def run_batch(tasks: Sequence[RunTask], workers: int | None = None,
             for f in futs:
                 f.cancel()
             raise
-    return [o for o in outputs if o is not None]
+    return outputs
+
+
+@dataclass(frozen=True)
+class ReplayTask:
+    """One bag to replay offline into ``out_dir``; ``scenario_path`` None: the bag's own."""
+
+    bag: str
+    out_dir: str
+    scenario_path: str | None = None
+    topics: tuple[str, ...] | None = None
+    start_offset_s: float = 0.0
+
+
+def replay_one(task: ReplayTask) -> dict:
+    """Replay one bag (:func:`rail_adhesion.pipeline.replay.replay_bag`); never raises: a
+    failed input comes back as ``{"bag", "error"}`` so that the other inputs finish."""
+    import tempfile
+
+    t0 = time.perf_counter()
+    try:
+        with tempfile.TemporaryDirectory(prefix="rail_adhesion_replay_") as tmp:
+            path = task.scenario_path or extract_scenario(task.bag, tmp)
+            if path is None:
+                raise ValueError("the bag carries no scenario (track database); give one "
+                                 "with --scenario")
+            result = replay_bag(task.bag, task.out_dir, load_scenario(path),
+                                topics=task.topics, start_offset_s=task.start_offset_s)
+    except Exception as exc:  # reported per input: the batch goes on
+        return {"bag": task.bag, "error": f"{type(exc).__name__}: {exc}"}
+    return {"bag": task.bag, "out": task.out_dir, "samples": result.samples,
+            "estimates": result.estimates, "events": len(result.tally.events),
+            "message_path": result.message_path, "seconds": time.perf_counter() - t0}
