@@ -1,0 +1,103 @@
+"""`rail-adhesion replay --engine offline`: the recorded bags of bags/ through estimator and
+detector without DDS give the ROS replay's outputs; a batch of bags on local processes and on
+a Dask LocalCluster (127.0.0.1) gives the same bags, and a failed input leaves the others."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import INSTALL_LIB
+
+from rail_adhesion.cli.main import main
+from rail_adhesion.io.bag import BagReader
+
+BAGS = Path(__file__).resolve().parent.parent / "bags"
+SENSOR_TOPICS = ("/wheelset/imu", "/bogie/imu", "/suspension/deflection", "/train/position")
+
+
+def _estimates(path):
+    rows = [(t, m.chainage_m, m.lateral_force_n, m.yaw_moment_nm, m.creepage_y,
+             m.creepage_x_left, *m.covariance, *m.state, m.nis)
+            for _, t, m in BagReader(path).messages(["/adhesion/creep_forces"])]
+    return np.array(rows, dtype=float)
+
+
+def _bank(path):
+    rows = [(*m.response_log_likelihood, *m.response_nis)
+            for _, _, m in BagReader(path).messages(["/adhesion/creep_forces"])]
+    return np.array(rows, dtype=float)
+
+
+def _detections(path):
+    reader = BagReader(path)
+    states = [(m.chainage_m, m.window_start_m, m.condition, *m.probabilities, m.excitation_ok,
+               m.slope_ratio_lateral, m.slope_ratio_longitudinal, m.flange_contact)
+              for _, _, m in reader.messages(["/adhesion/state"])]
+    events = [(m.event_id, m.status, m.condition, m.start_chainage_m, m.end_chainage_m,
+               m.latitude_deg, m.longitude_deg)
+              for _, _, m in reader.messages(["/adhesion/events"])]
+    return np.array(states, dtype=float), events
+
+
+@pytest.mark.ros
+def test_offline_replay_gives_the_ros_replays_outputs(tmp_path):
+    bag = BAGS / "low_patch"
+    ros, offline = tmp_path / "ros", tmp_path / "offline"
+    for out, extra in ((ros, []), (offline, ["--engine", "offline"])):
+        result = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "replay", str(bag),
+                                 "--out", str(out), *extra],
+                                capture_output=True, text=True, timeout=600)
+        assert result.returncode == 0, result.stderr[-2000:]
+    a, b = BagReader(ros).message_counts, BagReader(offline).message_counts
+    assert a == b
+    assert all(a[topic] == BagReader(bag).message_counts[topic] for topic in SENSOR_TOPICS)
+    # the filter: bit for bit; the response bank steps per sample on the node, in vectorised
+    # products offline (1e-9 apart, docs/performance.md), and so the window probabilities
+    np.testing.assert_array_equal(_estimates(offline), _estimates(ros))
+    np.testing.assert_allclose(_bank(offline), _bank(ros), rtol=1e-9, atol=1e-9)
+    (states, events), (ref_states, ref_events) = _detections(offline), _detections(ros)
+    np.testing.assert_allclose(states, ref_states, rtol=1e-9, atol=1e-9)
+    assert events == ref_events
+    assert events  # the low patch: the comparison covers events
+
+
+def _batch_outputs(out: Path) -> dict:
+    return {p.name: (_estimates(p), _detections(p)[1], BagReader(p).message_counts)
+            for p in sorted(out.iterdir())}
+
+
+def test_replay_batch_on_processes_and_on_a_dask_local_cluster(tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    inputs = [str(BAGS / "dry_curve"), str(BAGS / "low_patch")]
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    (broken / "broken_0.mcap").write_bytes(b"not an mcap file")
+    local = tmp_path / "local"
+    # a failed input is reported (exit 1) and the other bags are replayed
+    assert main(["replay", *inputs, str(broken), "--engine", "offline", "--out", str(local),
+                 "--workers", "2"]) == 1
+    err = capsys.readouterr().err
+    assert "broken_0.mcap" in err and "failed: " in err
+    assert sorted(p.name for p in local.iterdir()) == ["dry_curve", "low_patch"]
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  protocol="tcp://", host="127.0.0.1",
+                                  dashboard_address="127.0.0.1:0") as cluster:
+        remote = tmp_path / "dask"
+        assert main(["replay", *inputs, "--engine", "offline", "--out", str(remote),
+                     "--scheduler", cluster.scheduler_address]) == 0
+    one = tmp_path / "one"
+    assert main(["replay", *inputs, "--engine", "offline", "--out", str(one),
+                 "--workers", "1"]) == 0
+    a, b, c = _batch_outputs(local), _batch_outputs(remote), _batch_outputs(one)
+    assert list(a) == list(b) == list(c) == ["dry_curve", "low_patch"]
+    for name in a:
+        np.testing.assert_array_equal(a[name][0], b[name][0])
+        np.testing.assert_array_equal(a[name][0], c[name][0])
+        assert a[name][1] == b[name][1] == c[name][1]
+        assert a[name][2] == b[name][2] == c[name][2]
+    assert a["low_patch"][1]  # events, so the comparison covers them
+    shutil.rmtree(tmp_path / "local")
