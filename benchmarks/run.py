@@ -1,6 +1,6 @@
 """Performance benchmarks of the offline and ROS engines (docs/performance.md).
 
-    . scripts/env.sh && python -m benchmarks.run            # default: about 4 minutes
+    . scripts/env.sh && python -m benchmarks.run            # default: about 10 minutes
     python -m benchmarks.run --quick                        # shorter routes, about 1.5 minutes
     python -m benchmarks.run --only offline estimator       # some sections
 
@@ -24,8 +24,8 @@ import threading
 import time
 from pathlib import Path
 
-SECTIONS = ("offline", "offline_steady", "estimator", "ros_ceiling", "ros_fanout",
-            "ros_engine", "live")
+SECTIONS = ("stream", "stream_rss", "fleet", "offline", "offline_steady", "estimator",
+            "ros_ceiling", "ros_fanout", "ros_engine", "live")
 
 _ROUTE_SECTIONS = """\
     - {kind: straight, length_m: 600}
@@ -543,6 +543,27 @@ def _live_once(args, work: Path, scenario: Path, n_expected: int, label: str,
 
 # -- driver ------------------------------------------------------------------------------------
 
+def bench_stream(args, work: Path) -> dict:
+    """The streamed offline engine: command, engine, profile, replay (benchmarks/stream.py)."""
+    from benchmarks import stream
+
+    return stream.bench_stream(args, work)
+
+
+def bench_stream_rss(args, work: Path) -> dict:
+    """Peak RSS of the command on a route and on one ten times longer (benchmarks/stream.py)."""
+    from benchmarks import stream
+
+    return stream.bench_stream_rss(args, work)
+
+
+def bench_fleet(args, work: Path) -> dict:
+    """A fleet replay batch on one and two workers (benchmarks/stream.py)."""
+    from benchmarks import stream
+
+    return stream.bench_fleet(args, work)
+
+
 def _run_section(name: str, args) -> dict:
     cmd = [sys.executable, "-m", "benchmarks.run", "--section", name, *args.passthrough]
     proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -557,7 +578,9 @@ def _fmt(v, spec=".1f") -> str:
 
 
 def print_table(res: dict) -> None:
-    rows = []
+    from benchmarks import stream
+
+    rows = stream.stream_rows(res, _fmt)
     for section, mode in (("offline", "sampled_data, the default"),
                           ("offline_steady", "steady_state")):
         off = res.get(section, {})
