@@ -10,10 +10,15 @@ scores of :mod:`rail_adhesion.evaluation.detection` as plain data. The result of
 on its inputs only, so the local process pool and a Dask distributed cluster produce the same
 metrics (the aggregation sorts the runs by scenario and seed, not by completion order).
 
-Executors: local processes (:class:`concurrent.futures.ProcessPoolExecutor`, ``workers``
-processes) by default; with ``scheduler="tcp://HOST:PORT"`` the runs are submitted to that Dask
-distributed scheduler (``dask.distributed.Client``). The workers must import ``rail_adhesion``
-and see ``OUT`` at the same path (one machine, or a shared file system).
+The same executors run the offline replay of many bags (``replay --engine offline``,
+:class:`ReplayTask`, :func:`replay_one`): each bag one task, a failed bag reported as its
+result so that the others finish.
+
+Executors (:func:`map_tasks`): local processes
+(:class:`concurrent.futures.ProcessPoolExecutor`, ``workers`` processes) by default; with
+``scheduler="tcp://HOST:PORT"`` the runs are submitted to that Dask distributed scheduler
+(``dask.distributed.Client``). The workers must import ``rail_adhesion`` and see ``OUT`` at
+the same path (one machine, or a shared file system).
 """
 
 from __future__ import annotations
