@@ -81,10 +81,11 @@ def test_interrupt_leaves_a_complete_bag(tmp_path, verb, sig):
     else:
         _wait_for_recording(proc, out)
     proc.send_signal(sig)
-    code, _, stderr = _finish(proc)
+    code, stdout, stderr = _finish(proc)
     assert "Traceback" not in stderr
-    if code == 0:  # it had just finished on its own
-        _assert_complete_bag(out)
+    finished = "simulated in" in stdout or "replayed" in stdout
+    if code == 0 or (code == -sig and finished):  # it had finished on its own (a signal
+        _assert_complete_bag(out)  # after its work, at exit, takes its default action)
         return
     assert code == 130, stderr[-2000:]
     last = stderr.strip().splitlines()[-1]
