@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "rail_adhesion"
 
 # Lowest first. A module may import from its own layer and from the layers before it.
 LAYERS = ("config", "physics", "scenario", "sim", "estimation", "detection", "io", "pipeline",
-          "ros", "reporting", "evaluation", "cli")
+          "ros", "reporting", "network", "evaluation", "cli")
 FORBIDDEN = {"estimation": {"sim", "scenario"}, "detection": {"sim", "scenario"}}
 DEFERRED_REASONS = ("numba", "rclpy", "matplotlib", "dask", "filterpy")
 

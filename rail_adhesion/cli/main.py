@@ -19,6 +19,7 @@ from rail_adhesion.cli.common import (
 )
 from rail_adhesion.cli.curves import run_curves
 from rail_adhesion.cli.evaluate import run_evaluate
+from rail_adhesion.cli.map import add_map_parser, run_map
 from rail_adhesion.cli.reindex import run_reindex
 from rail_adhesion.cli.replay import run_replay_command
 from rail_adhesion.cli.report import run_report
@@ -84,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
                               "in place)")
 
     _add_curves_parser(sub)
+    add_map_parser(sub)
     return parser
 
 
@@ -142,6 +144,8 @@ def dispatch(args: argparse.Namespace) -> int:
     if args.verb == "evaluate":
 
         return run_evaluate(args)
+    if args.verb == "map":
+        return run_map(args)
     return _not_yet(args.verb)
 
 

@@ -1,0 +1,1 @@
+"""The network map of low adhesion: events of many runs merged into sites (docs/network.md)."""
