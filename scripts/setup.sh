@@ -91,3 +91,15 @@ for k in range(3):
   touch "$STAMPS/build"
   say "built in $((SECONDS - start)) s"
 fi
+
+# 3. a headless browser for the map page's test (Debian's chromium), when we may install it
+if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
+  if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
+    say "installing chromium (the map page is tested in a headless browser)"
+    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends chromium \
+      > "$STAMPS/chromium.log" 2>&1 \
+      || say "could not install chromium (see $STAMPS/chromium.log): its test is skipped" >&2
+  else
+    say "chromium missing and not root: the map page's browser test is skipped" >&2
+  fi
+fi
