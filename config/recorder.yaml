@@ -9,6 +9,7 @@ recorder:
       - /bogie/imu
       - /suspension/deflection
       - /train/position
+      - /train/fix
       - /sim/ground_truth
       - /adhesion/creep_forces
       - /adhesion/state

@@ -26,7 +26,7 @@ from rail_adhesion_msgs.msg import (
     TrackPosition,
     WheelContact,
 )
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, NavSatFix, NavSatStatus
 
 from rail_adhesion.io.cdr import STAMP_FIELDS, MessageCodec
 from rail_adhesion.io.stamps import seconds_to_ns
@@ -89,6 +89,23 @@ def position_message(t_ns: int, chainage_m: float, speed_mps: float, track,
      msg.cant_rad) = (float(v) for v in position_track_values(chainage_m, track))
     msg.chainage_variance_m2 = chainage_variance
     msg.speed_variance_m2ps2 = speed_variance
+    return msg
+
+
+def fix_message(t_ns: int, latitude_deg: float, longitude_deg: float,
+                horizontal_variance_m2: float) -> NavSatFix:
+    """The reported position as a GNSS fix (``/train/fix``): no altitude (NaN, as the message
+    defines it), the chainage variance as the horizontal one (an along-track error moves the
+    point along the track), the vertical one unknown (0, "diagonal known" for the other two)."""
+    msg = NavSatFix()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_MAP
+    msg.status.status = NavSatStatus.STATUS_FIX
+    msg.status.service = NavSatStatus.SERVICE_GPS
+    msg.latitude, msg.longitude, msg.altitude = float(latitude_deg), float(longitude_deg), math.nan
+    v = float(horizontal_variance_m2)
+    msg.position_covariance = [v, 0.0, 0.0, 0.0, v, 0.0, 0.0, 0.0, 0.0]
+    msg.position_covariance_type = NavSatFix.COVARIANCE_TYPE_DIAGONAL_KNOWN
     return msg
 
 

@@ -47,6 +47,8 @@ SUSPENSION = Topic(
     "/suspension/deflection", MSGS + "SuspensionDeflection", "sensor"
 )
 POSITION = Topic("/train/position", MSGS + "TrackPosition", "sensor")
+# the reported position again as a GNSS fix, for map views (Foxglove's Map panel)
+FIX = Topic("/train/fix", "sensor_msgs/msg/NavSatFix", "sensor")
 GROUND_TRUTH = Topic("/sim/ground_truth", MSGS + "GroundTruth", "sensor")
 CREEP_FORCES = Topic(
     "/adhesion/creep_forces", MSGS + "CreepForceEstimate", "stream"
@@ -58,7 +60,7 @@ CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", "clock")
 STATUS = Topic("/pipeline/status", MSGS + "StreamStatus", "status")
 
 SENSOR_TOPICS = (WHEELSET_IMU, BOGIE_IMU, SUSPENSION, POSITION)
-SIMULATOR_TOPICS = (*SENSOR_TOPICS, GROUND_TRUTH)
+SIMULATOR_TOPICS = (*SENSOR_TOPICS, FIX, GROUND_TRUTH)
 ESTIMATE_TOPICS = (CREEP_FORCES, ADHESION_STATE, ADHESION_EVENTS)
 ALL_TOPICS = (*SIMULATOR_TOPICS, *ESTIMATE_TOPICS, DIAGNOSTICS)
 BY_NAME = {t.name: t for t in (*ALL_TOPICS, CLOCK, STATUS)}

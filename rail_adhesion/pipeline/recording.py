@@ -5,7 +5,8 @@ batch with :mod:`rail_adhesion.io.cdr` from the run's arrays, using the messages
 :mod:`rail_adhesion.io.messages` builds — the nodes' conversions — as templates, so the offline
 bag decodes to the same message contents as the ROS engine's. The few adhesion states and events
 go through rclpy one by one. Messages are written in the same order as before: per sample the
-wheelset IMU, suspended-mass IMU, deflection, position and ground truth.
+wheelset IMU, suspended-mass IMU, deflection, position, the position as a GNSS fix and ground
+truth.
 """
 
 from __future__ import annotations
@@ -66,6 +67,9 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
         **stamp, "chainage_m": x, "speed_mps": r["odometry_speed"], "latitude_deg": lat,
         "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": kappa,
         "cant_rad": cant}, n)
+    template = rm.fix_message(0, 0.0, 0.0, var["odometry_chainage"])
+    out[topics.FIX.name] = cdr.encode_rows(template, {**stamp, "latitude": lat,
+                                                      "longitude": lon}, n)
     if not with_truth:
         return out
     truth = run.truth
@@ -90,7 +94,7 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
         bag.add_topic(topic)
     t_ns = sample_stamps_ns(run)
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.GROUND_TRUTH.name]
+             topics.POSITION.name, topics.FIX.name, topics.GROUND_TRUTH.name]
     for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
         hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
         rows = simulation_rows(run, t_ns, lo, hi)

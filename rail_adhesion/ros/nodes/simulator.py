@@ -18,7 +18,7 @@ import time
 from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, NavSatFix
 
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
@@ -44,8 +44,8 @@ BLOCK_REALTIME = 64
 SENSOR_TYPES = {topics.WHEELSET_IMU.name: Imu, topics.BOGIE_IMU.name: Imu,
                 topics.SUSPENSION.name: SuspensionDeflection, topics.POSITION.name: TrackPosition}
 #: published per sample in this order (the truth last, when it is published)
-ORDER = (topics.POSITION.name, topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name,
-         topics.SUSPENSION.name, topics.GROUND_TRUTH.name)
+ORDER = (topics.POSITION.name, topics.FIX.name, topics.WHEELSET_IMU.name,
+         topics.BOGIE_IMU.name, topics.SUSPENSION.name, topics.GROUND_TRUTH.name)
 
 class SimulatorNode(Node):
     """The scenario's truth and sensors, published sample by sample (parameters:
@@ -62,6 +62,7 @@ class SimulatorNode(Node):
         sensor_qos = qos_profile("sensor")
         self.pub = {topic: self.create_publisher(cls, topic, sensor_qos)
                     for topic, cls in SENSOR_TYPES.items()}
+        self.pub[topics.FIX.name] = self.create_publisher(NavSatFix, topics.FIX.name, sensor_qos)
         if p["publish_truth"]:
             self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
                 GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
