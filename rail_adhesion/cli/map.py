@@ -61,12 +61,12 @@ def run_map(args: argparse.Namespace) -> int:
         sites = merge_sites(runs, settings, args.merge_m)
         store.write_sites(sites)
     lines = routes(runs, settings)
-    summary = (f"{len(sites)} sites from {len(runs)} runs on {len(lines)} route(s)"
-               + (f"; store {args.db}" if args.db else ""))
+    title = f"{len(sites)} sites from {len(runs)} runs on {len(lines)} route(s)"
+    summary = title + (f"; store {args.db}" if args.db else "")
     write_geojson(sites, out / "sites.geojson")
     write_csv(sites, out / "sites.csv")
     write_html(sites, lines, out / "map.html", summary)
-    write_png(sites, lines, out / "map.png", summary)
+    write_png(sites, lines, out / "map.png", title)
     print(f"{summary} ({added} new, {len(bags) - added} already known); wrote "
           f"{out}/sites.geojson, sites.csv, map.html, map.png")
     return 0

@@ -170,5 +170,5 @@ def write_png(sites: Sequence[Site], routes: Mapping[str, Sequence[tuple[float, 
     ax.set_title(title, fontsize=10)
     ax.ticklabel_format(useOffset=False)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
