@@ -60,3 +60,22 @@ def test_offline_bag_carries_the_position_as_a_navsatfix(tmp_path):
     assert list(first.position_covariance) == [var, 0, 0, 0, var, 0, 0, 0, 0]
     assert first.position_covariance_type == 2  # COVARIANCE_TYPE_DIAGONAL_KNOWN
     assert first.header.frame_id == "map"
+
+
+def test_two_identical_offline_runs_give_byte_identical_bags(tmp_path):
+    """No unset CDR padding (nor anything else run-dependent) in an offline bag."""
+    from rail_adhesion.pipeline.engine import run_offline
+    from rail_adhesion.pipeline.recording import record_pipeline
+    from rail_adhesion.scenario.loader import load_scenario
+
+    path = tmp_path / "fix.yaml"
+    path.write_text(SHORT.replace("adhesion: {default: dry}", "adhesion: {default: dry, "
+                                  "patches: [{start_m: 60, end_m: 90, condition: low}]}"))
+    bags = []
+    for side in ("a", "b"):
+        out = tmp_path / side / "run"
+        record_pipeline(out, run_offline(load_scenario(path)))
+        bags.append(out)
+    a, b = ((bag / "run_0.mcap").read_bytes() for bag in bags)
+    assert len(a) > 10_000 and a == b
+    assert (bags[0] / "metadata.yaml").read_text() == (bags[1] / "metadata.yaml").read_text()

@@ -101,3 +101,19 @@ def test_nodes_off_the_latency_path_lower_their_priority(ros_graph, node_process
     code, output = proc.stop()
     assert joined and code == 0, output
     assert nice == expected
+
+
+@pytest.mark.parametrize("name", ("simulator", "estimator", "detector", "recorder", "replay"))
+def test_node_starts_with_its_own_params_file(ros_graph, node_process, tmp_path, small_bag,
+                                              name):
+    """`--params-file config/<node>.yaml`: rcl's parser reads the file (null as "null")."""
+    from conftest import REPO_ROOT
+
+    observer = ros_graph.node(f"observer_file_{name}")
+    extra = _args(name, tmp_path, small_bag)[1:]  # the required values the file leaves empty
+    proc = node_process(name, "--ros-args", "--params-file",
+                        str(REPO_ROOT / "config" / f"{name}.yaml"), *extra)
+    joined = ros_graph.wait_for_node(observer, name, timeout_s=30.0)
+    code, output = proc.stop()
+    assert joined, f"{name} never appeared in the graph; output:\n{output}"
+    assert code == 0, f"{name} exited {code}; output:\n{output}"

@@ -4,9 +4,9 @@ The fixed-layout topics (sensors, position, ground truth, creep-force estimates)
 batch with :mod:`rail_adhesion.io.cdr` from the run's arrays, using the messages that
 :mod:`rail_adhesion.io.messages` builds — the nodes' conversions — as templates, so the offline
 bag decodes to the same message contents as the ROS engine's. The few adhesion states and events
-go through rclpy one by one. Messages are written in the same order as before: per sample the
-wheelset IMU, suspended-mass IMU, deflection, position, the position as a GNSS fix and ground
-truth.
+are encoded one by one from their own layout (zeroed padding). Messages are written in the
+same order as before: per sample the wheelset IMU, suspended-mass IMU, deflection, position,
+the position as a GNSS fix and ground truth.
 """
 
 from __future__ import annotations
@@ -158,11 +158,12 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
                        estimate_blobs(estimates))
     for d in detections:
         if isinstance(d, AdhesionEvent):
-            msg = rm.adhesion_event_message(d)
-            bag.write_message(topics.ADHESION_EVENTS.name, rm.stamp_ns(msg.header), msg)
+            msg, topic = rm.adhesion_event_message(d), topics.ADHESION_EVENTS.name
         else:
-            msg = rm.adhesion_state_message(d)
-            bag.write_message(topics.ADHESION_STATE.name, rm.stamp_ns(msg.header), msg)
+            msg, topic = rm.adhesion_state_message(d), topics.ADHESION_STATE.name
+        # encoded from the message's layout, not by rclpy, whose CDR leaves the alignment
+        # padding unset: two identical runs give byte-identical bags
+        bag.write(topic, rm.stamp_ns(msg.header), cdr.CdrLayout(msg).encode({}, 1).tobytes())
     return len(estimates) + len(detections)
 
 

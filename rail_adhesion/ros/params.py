@@ -102,7 +102,8 @@ def declare_tree(node, defaults: dict, descriptions: dict | None = None) -> dict
         elif isinstance(default, list) and not default:
             default = [""]  # an empty list has no type; string list by convention
         value = node.declare_parameter(name, default, descriptor).value
-        values[name] = None if nullable and value == "" else value
+        # rcl's parameter-file parser reads YAML null (and ~) as the string "null" ("~")
+        values[name] = None if nullable and value in ("", "null", "~") else value
     return unflatten(values)
 
 
