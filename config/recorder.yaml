@@ -14,6 +14,7 @@ recorder:
       - /adhesion/creep_forces
       - /adhesion/state
       - /adhesion/events
+      - /diagnostics            # every node's health and fault counters
     producers: [simulator, estimator, detector]  # the bag is complete (and closed) once each of
                               #   these has finished and every message it announced has arrived;
                               #   [""] = record until SIGINT/SIGTERM

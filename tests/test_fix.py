@@ -79,3 +79,27 @@ def test_two_identical_offline_runs_give_byte_identical_bags(tmp_path):
     a, b = ((bag / "run_0.mcap").read_bytes() for bag in bags)
     assert len(a) > 10_000 and a == b
     assert (bags[0] / "metadata.yaml").read_text() == (bags[1] / "metadata.yaml").read_text()
+
+
+def test_imu_marks_what_it_does_not_measure(tmp_path):
+    """REP 145 / sensor_msgs/Imu: no orientation → orientation_covariance[0] = -1; the axes
+    not measured carry a huge variance, the measured ones the sensor's own."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    from rail_adhesion.pipeline.engine import simulate
+    from rail_adhesion.pipeline.recording import record_simulation
+    from rail_adhesion.scenario.loader import load_scenario
+
+    path = tmp_path / "fix.yaml"
+    path.write_text(SHORT)
+    record_simulation(tmp_path / "bag", simulate(load_scenario(path)))
+    with AnyReader([tmp_path / "bag"],
+                   default_typestore=get_typestore(Stores.ROS2_KILTED)) as reader:
+        c = next(c for c in reader.connections if c.topic == "/wheelset/imu")
+        m = reader.deserialize(next(reader.messages([c]))[2], c.msgtype)
+    assert m.orientation_covariance[0] == -1.0
+    gyro, accel = np.reshape(m.angular_velocity_covariance, (3, 3)), np.reshape(
+        m.linear_acceleration_covariance, (3, 3))
+    assert gyro[0, 0] >= 1e6 and gyro[1, 1] >= 1e6 and 0 < gyro[2, 2] < 1.0  # yaw rate only
+    assert accel[0, 0] >= 1e6 and accel[2, 2] >= 1e6 and 0 < accel[1, 1] < 1.0  # lateral only

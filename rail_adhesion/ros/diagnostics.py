@@ -68,6 +68,8 @@ class Diagnostics:
         status = DiagnosticStatus(level=bytes([level]), name=f"rail_adhesion/{self.name}",
                                   message=message, hardware_id=self.name)
         values = {**self._rate_and_delay(), **values}
-        status.values = [KeyValue(key=str(k), value=str(v)) for k, v in values.items()]
+        # keys are identifiers (no spaces): tools that index by key (aggregators, plots) need it
+        status.values = [KeyValue(key=str(k).replace(" ", "_"), value=str(v))
+                         for k, v in values.items()]
         array.status = [status]
         self.publisher.publish(array)

@@ -148,7 +148,7 @@ class RecorderNode(Node):
             self._last_arrival = time.monotonic()
         if not self.done:
             self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "recording", {
-                "messages written": self.bag.message_count, "bag": str(self.bag.directory)})
+                "messages_written": self.bag.message_count, "bag": str(self.bag.directory)})
 
     def _end_of_stream(self, missing: dict) -> None:
         self.close()

@@ -106,7 +106,7 @@ class ReplayNode(Node):
             self.pending = next(self.messages, None)
         self.reporter.progress()
         self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "replaying", {
-            "messages published": self.published})
+            "messages_published": self.published})
 
     def _linger(self) -> None:
         first = self.stream.finished_at is None

@@ -140,7 +140,7 @@ class SimulatorNode(Node):
             self._publish_one()
         self.reporter.progress()
         self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "running", {
-            "samples published": self.published, "of": self.sim.n_samples})
+            "samples_published": self.published, "samples_total": self.sim.n_samples})
 
     def _next_time(self) -> float:
         return self.published / self.sim.rate_hz
@@ -178,7 +178,7 @@ class SimulatorNode(Node):
                 f"({self.sim.n_samples / self.sim.rate_hz / max(elapsed, 1e-9):.1f}x real "
                 "time)")
             self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
-                                     {"samples published": self.published})
+                                     {"samples_published": self.published})
         if outcome is False:
             self.get_logger().warning("consumers did not finish; stopping anyway")
         self.done = outcome is not None
