@@ -8,6 +8,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from rail_adhesion.io.messages import stamp
 from rail_adhesion.io.topics import DIAGNOSTICS
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.qos import qos_profile
 
 
@@ -22,7 +23,7 @@ class Diagnostics:
     def __init__(self, node, name: str, period_s: float = 1.0) -> None:
         self.node = node
         self.name = name
-        self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name,
+        self.publisher = node.create_publisher(DiagnosticArray, relative(DIAGNOSTICS.name),
                                                qos_profile("stream"))
         self.period_s = period_s
         self._last = 0.0

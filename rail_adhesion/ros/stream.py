@@ -21,6 +21,7 @@ from rclpy.serialization import deserialize_message
 from rail_adhesion.io.cdr import CdrReader
 from rail_adhesion.io.messages import stamp
 from rail_adhesion.io.topics import STATUS
+from rail_adhesion.ros.names import local, relative
 from rail_adhesion.ros.qos import qos_profile
 
 
@@ -45,7 +46,8 @@ class StreamReporter:
         self.finished = False
         self._since = 0
         self._announced = False  # no status yet: the first heartbeat publishes one
-        self.publisher = node.create_publisher(StreamStatus, STATUS.name, qos_profile("status"))
+        self.publisher = node.create_publisher(StreamStatus, relative(STATUS.name),
+                                               qos_profile("status"))
 
     def count(self, topic: str, stamp_ns: int | None = None, n: int = 1) -> None:
         self.counts[topic] = self.counts.get(topic, 0) + n
@@ -76,8 +78,9 @@ class StreamReporter:
         """Matched publishers (reader side) of each consumed topic, 0 for published ones."""
         matched = dict.fromkeys(self.counts, 0)
         for sub in self.node.subscriptions:
-            if sub.topic_name in matched and sub.topic_name not in self.publishers:
-                matched[sub.topic_name] += sub.get_publisher_count()
+            name = local(self.node, sub.topic_name)
+            if name in matched and name not in self.publishers:
+                matched[name] += sub.get_publisher_count()
         return list(matched.values())
 
     def heartbeat(self) -> None:
@@ -158,7 +161,7 @@ class StreamMonitor:
         self.own_name = own_name
         self.on_finished = on_finished
         self.latest: dict[str, StatusView] = {}
-        node.create_subscription(StreamStatus, STATUS.name, self._on_status,
+        node.create_subscription(StreamStatus, relative(STATUS.name), self._on_status,
                                  qos_profile("status"), raw=True)
 
     def _on_status(self, data: bytes) -> None:

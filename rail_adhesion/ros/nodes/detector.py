@@ -31,6 +31,7 @@ from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
 from rail_adhesion.pipeline.stages import DetectorStage
 from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.nonfinite import nonfinite_fields
 from rail_adhesion.ros.params import (
     END_IDLE_PARAMETER,
@@ -71,14 +72,14 @@ class DetectorNode(Node):
         self.stage = DetectorStage(self.scenario.vehicle, self.scenario.track, config)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
         self._arrival = time.monotonic()
-        self.states = self.create_publisher(AdhesionState, topics.ADHESION_STATE.name,
+        self.states = self.create_publisher(AdhesionState, relative(topics.ADHESION_STATE.name),
                                             qos_profile("stream"))
-        self.events = self.create_publisher(AdhesionEvent, topics.ADHESION_EVENTS.name,
+        self.events = self.create_publisher(AdhesionEvent, relative(topics.ADHESION_EVENTS.name),
                                             qos_profile("events"))
         self.received = {topics.CREEP_FORCES.name: 0}
         # raw: the inputs are read from the CDR (cdr.MessageCodec), else deserialised
         self._codec = rm.estimate_input_codec()
-        self.create_subscription(CreepForceEstimate, topics.CREEP_FORCES.name,
+        self.create_subscription(CreepForceEstimate, relative(topics.CREEP_FORCES.name),
                                  self._on_estimate, qos_profile("stream"), raw=True)
         self.stream = ConsumerStream(
             self, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,

@@ -39,6 +39,7 @@ from rail_adhesion.pipeline.stages import (
     SensorMessage,
 )
 from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.nonfinite import NonfiniteScreen
 from rail_adhesion.ros.params import (
     END_IDLE_PARAMETER,
@@ -94,7 +95,7 @@ class EstimatorNode(Node):
         self._stamp_ns = 0
         self._arrival = time.monotonic()
         self.publisher = self.create_publisher(
-            CreepForceEstimate, topics.CREEP_FORCES.name, qos_profile("stream"))
+            CreepForceEstimate, relative(topics.CREEP_FORCES.name), qos_profile("stream"))
         sensor_qos = qos_profile("sensor")
         self.received = {}
         for topic, cls, kind in SENSORS:
@@ -102,7 +103,7 @@ class EstimatorNode(Node):
             # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
             # message of another layout (another frame id) is deserialised instead
             self.create_subscription(
-                cls, topic, self._callback(topic, kind, cls, rm.reading_codec(topic)),
+                cls, relative(topic), self._callback(topic, kind, cls, rm.reading_codec(topic)),
                 sensor_qos, raw=True)
         self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
         self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)

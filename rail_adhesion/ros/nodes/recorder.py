@@ -24,6 +24,7 @@ from rclpy.node import Node
 from rail_adhesion.io import topics
 from rail_adhesion.io.bag import BagWriter, message_class, write_run_info
 from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.params import (
     END_IDLE_PARAMETER,
     NICENESS_PARAMETER,
@@ -78,7 +79,7 @@ class RecorderNode(Node):
         for topic_name in p["topics"]:
             topic = topics.BY_NAME[topic_name]
             self.bag.add_topic(topic)
-            self.create_subscription(message_class(topic.type_name), topic_name,
+            self.create_subscription(message_class(topic.type_name), relative(topic_name),
                                      self._callback(topic_name), qos_profile(topic.qos),
                                      raw=True)
         self.diagnostics = Diagnostics(self, name)

@@ -15,6 +15,7 @@ from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
 from rail_adhesion.io.bag import BagReader, message_class
 from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.params import declare_from_file, parameter_overrides
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
@@ -40,7 +41,7 @@ class ReplayNode(Node):
             known = topics.BY_NAME.get(topic_name)
             qos = qos_profile(known.qos if known else "sensor")
             self.pub[topic_name] = self.create_publisher(message_class(type_name),
-                                                         topic_name, qos)
+                                                         relative(topic_name), qos)
         self.clock = self.create_publisher(Clock, topics.CLOCK.name, qos_profile("clock"))
         self.messages = self.reader.raw(wanted)
         self.pending = next(self.messages, None)

@@ -26,6 +26,7 @@ from rail_adhesion.io.cdr import split_blobs
 from rail_adhesion.pipeline.engine import SimulationRun, sample_stamps_ns
 from rail_adhesion.pipeline.recording import simulation_rows
 from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.params import declare_from_file, parameter_overrides
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
@@ -60,12 +61,13 @@ class SimulatorNode(Node):
         self.sensors = SensorSuite.from_scenario(self.scenario)
         self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
         sensor_qos = qos_profile("sensor")
-        self.pub = {topic: self.create_publisher(cls, topic, sensor_qos)
+        self.pub = {topic: self.create_publisher(cls, relative(topic), sensor_qos)
                     for topic, cls in SENSOR_TYPES.items()}
-        self.pub[topics.FIX.name] = self.create_publisher(NavSatFix, topics.FIX.name, sensor_qos)
+        self.pub[topics.FIX.name] = self.create_publisher(NavSatFix, relative(topics.FIX.name),
+                                                          sensor_qos)
         if p["publish_truth"]:
             self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
-                GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
+                GroundTruth, relative(topics.GROUND_TRUTH.name), sensor_qos)
         # samples are integrated, read and encoded a block at a time — the offline
         # recorder's arrays and rows (recording.simulation_rows), so both engines send the
         # same bytes — and published one sample at a time
