@@ -10,6 +10,7 @@ replay:
       - /bogie/imu
       - /suspension/deflection
       - /train/position
+      - /train/fix
       - /sim/ground_truth
     start_offset_s: 0.0       # [s] skip this much of the bag from its first message
     clock_period_s: 0.01      # [s] recorded time between /clock messages; 0 = no /clock

@@ -59,7 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--rate", type=float, default=0.0,
                         help="0: as fast as the graph allows (default); >0: recorded timing x rate")
     replay.add_argument("--topics", nargs="+", default=None, metavar="TOPIC",
-                        help="topics to replay (default: the sensor topics and ground truth)")
+                        help="topics to replay (default: sensors, /train/fix, ground truth)")
     replay.add_argument("--start-offset-s", type=float, default=0.0,
                         help="skip this much of the bag from its start [s]")
     replay.add_argument("--scenario", default=None,
