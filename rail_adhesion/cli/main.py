@@ -1,4 +1,5 @@
-"""The ``rail-adhesion`` command: run, replay, report, evaluate, curves (docs/interface.md).
+"""The ``rail-adhesion`` command: run, replay, report, evaluate, curves, reindex, map
+(docs/interface.md).
 
 Exit codes: 0 success; 2 bad input (one line on stderr naming the problem, no traceback);
 1 anything else.
