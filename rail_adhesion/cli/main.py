@@ -1,4 +1,5 @@
-"""The ``rail-adhesion`` command: run, replay, report, evaluate, curves (docs/interface.md).
+"""The ``rail-adhesion`` command: run, replay, report, evaluate, curves, reindex, map
+(docs/interface.md).
 
 Exit codes: 0 success; 2 bad input (one line on stderr naming the problem, no traceback);
 1 anything else.
@@ -24,6 +25,7 @@ from rail_adhesion.cli.curves import run_curves
 from rail_adhesion.cli.evaluate import run_evaluate
 from rail_adhesion.cli.generate_suite import add_parser as add_generate_suite_parser
 from rail_adhesion.cli.generate_suite import run_generate_suite
+from rail_adhesion.cli.map import add_map_parser, run_map
 from rail_adhesion.cli.reindex import run_reindex
 from rail_adhesion.cli.replay import run_replay_command
 from rail_adhesion.cli.report import run_report
@@ -73,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--rate", type=float, default=0.0,
                         help="0: as fast as the graph allows (default); >0: recorded timing x rate")
     replay.add_argument("--topics", nargs="+", default=None, metavar="TOPIC",
-                        help="topics to replay (default: the sensor topics and ground truth)")
+                        help="topics to replay (default: sensors, /train/fix, ground truth)")
     replay.add_argument("--start-offset-s", type=float, default=0.0,
                         help="skip this much of the bag from its start [s]")
     replay.add_argument("--scenario", default=None,
@@ -102,6 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     _add_curves_parser(sub)
     add_generate_suite_parser(sub)
+    add_map_parser(sub)
     return parser
 
 
@@ -162,6 +165,8 @@ def dispatch(args: argparse.Namespace) -> int:
         return run_evaluate(args)
     if args.verb == "generate-suite":
         return run_generate_suite(args)
+    if args.verb == "map":
+        return run_map(args)
     return _not_yet(args.verb)
 
 

@@ -4,8 +4,9 @@ The fixed-layout topics (sensors, position, ground truth, creep-force estimates)
 batch with :mod:`rail_adhesion.io.cdr` from the run's arrays, using the messages that
 :mod:`rail_adhesion.io.messages` builds — the nodes' conversions — as templates, so the offline
 bag decodes to the same message contents as the ROS engine's. The few adhesion states and events
-go through rclpy one by one. Messages are written in the same order as before: per sample the
-wheelset IMU, suspended-mass IMU, deflection, position and ground truth.
+are encoded one by one from their own layout (zeroed padding). Messages are written in the
+same order as before: per sample the wheelset IMU, suspended-mass IMU, deflection, position,
+the position as a GNSS fix and ground truth.
 """
 
 from __future__ import annotations
@@ -61,8 +62,11 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
         "yaw_rad": r["suspension_yaw_deflection"]}, n)
     template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
                                    var["odometry_speed"])
-    out[topics.POSITION.name] = cdr.encode_rows(
-        template, {**stamp, **position_columns(run, lo, hi)}, n)
+    position = position_columns(run, lo, hi)
+    out[topics.POSITION.name] = cdr.encode_rows(template, {**stamp, **position}, n)
+    template = rm.fix_message(0, 0.0, 0.0, var["odometry_chainage"])
+    out[topics.FIX.name] = cdr.encode_rows(template, {
+        **stamp, "latitude": position["latitude_deg"], "longitude": position["longitude_deg"]}, n)
     if not with_truth:
         return out
     truth = run.truth
@@ -104,7 +108,7 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
         bag.add_topic(topic)
     t_ns = sample_stamps_ns(run)
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.GROUND_TRUTH.name]
+             topics.POSITION.name, topics.FIX.name, topics.GROUND_TRUTH.name]
     for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
         hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
         rows = simulation_rows(run, t_ns, lo, hi)
@@ -179,11 +183,12 @@ def write_outputs(bag: BagWriter, detections: list) -> None:
     """The detector's adhesion states and events, in publication order."""
     for d in detections:
         if isinstance(d, AdhesionEvent):
-            msg = rm.adhesion_event_message(d)
-            bag.write_message(topics.ADHESION_EVENTS.name, rm.stamp_ns(msg.header), msg)
+            msg, topic = rm.adhesion_event_message(d), topics.ADHESION_EVENTS.name
         else:
-            msg = rm.adhesion_state_message(d)
-            bag.write_message(topics.ADHESION_STATE.name, rm.stamp_ns(msg.header), msg)
+            msg, topic = rm.adhesion_state_message(d), topics.ADHESION_STATE.name
+        # encoded from the message's layout, not by rclpy, whose CDR leaves the alignment
+        # padding unset: two identical runs give byte-identical bags
+        bag.write(topic, rm.stamp_ns(msg.header), cdr.CdrLayout(msg).encode({}, 1).tobytes())
 
 
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:

@@ -60,7 +60,8 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
     replay (default: the sensor topics and the ground truth, those the bag has);
     ``start_offset_s`` skips that much of the bag's start."""
     reader = BagReader(bag)
-    wanted = list(topics) if topics else [x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)]
+    wanted = list(topics) if topics else [x.name for x in (*t.SENSOR_TOPICS, t.FIX,
+                                                           t.GROUND_TRUTH)]
     missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
     if missing:
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")

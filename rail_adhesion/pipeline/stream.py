@@ -217,7 +217,7 @@ def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: Estimat
     """The part's simulation topics (per sample, in the recorder's topic order), its
     estimates, then the detector's outputs."""
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.GROUND_TRUTH.name]
+             topics.POSITION.name, topics.FIX.name, topics.GROUND_TRUTH.name]
     rows = simulation_rows(part, t_ns)
     bag.write_rows(names, t_ns, [rows[name] for name in names])
     write_estimates(bag, record)

@@ -8,6 +8,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from rail_adhesion.io.messages import stamp
 from rail_adhesion.io.topics import DIAGNOSTICS
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.qos import qos_profile
 
 
@@ -22,7 +23,7 @@ class Diagnostics:
     def __init__(self, node, name: str, period_s: float = 1.0) -> None:
         self.node = node
         self.name = name
-        self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name,
+        self.publisher = node.create_publisher(DiagnosticArray, relative(DIAGNOSTICS.name),
                                                qos_profile("stream"))
         self.period_s = period_s
         self._last = 0.0
@@ -68,6 +69,8 @@ class Diagnostics:
         status = DiagnosticStatus(level=bytes([level]), name=f"rail_adhesion/{self.name}",
                                   message=message, hardware_id=self.name)
         values = {**self._rate_and_delay(), **values}
-        status.values = [KeyValue(key=str(k), value=str(v)) for k, v in values.items()]
+        # keys are identifiers (no spaces): tools that index by key (aggregators, plots) need it
+        status.values = [KeyValue(key=str(k).replace(" ", "_"), value=str(v))
+                         for k, v in values.items()]
         array.status = [status]
         self.publisher.publish(array)

@@ -190,7 +190,7 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
     from rail_adhesion.ros.nodes.replay import ReplayNode  # deferred: rclpy
 
     reader = BagReader(bag)
-    wanted = topics or [x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)]
+    wanted = topics or [x.name for x in (*t.SENSOR_TOPICS, t.FIX, t.GROUND_TRUTH)]
     missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
     if missing:
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")
@@ -206,7 +206,7 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
         graph.add(DetectorNode(ctx, {"scenario": scenario}))
         rec = graph.add(RecorderNode(ctx, {
             "output": str(Path(out_dir).resolve()), "scenario": scenario,
-            "topics": [*recorded, *(x.name for x in t.ESTIMATE_TOPICS)],
+            "topics": [*recorded, *(x.name for x in (*t.ESTIMATE_TOPICS, t.DIAGNOSTICS))],
             "producers": ["replay", "estimator", "detector"]}))
         seconds = graph.spin(player, rec, total, timeout_s, progress)
         return {"replayed": player.published, "recorded": rec.bag.message_count,

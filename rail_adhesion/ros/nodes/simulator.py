@@ -18,7 +18,7 @@ import time
 from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, NavSatFix
 
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
@@ -26,6 +26,7 @@ from rail_adhesion.io.cdr import split_blobs
 from rail_adhesion.pipeline.engine import SimulationRun, sample_stamps_ns
 from rail_adhesion.pipeline.recording import simulation_rows
 from rail_adhesion.ros.diagnostics import Diagnostics
+from rail_adhesion.ros.names import relative
 from rail_adhesion.ros.params import declare_from_file, parameter_overrides
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
@@ -44,8 +45,8 @@ BLOCK_REALTIME = 64
 SENSOR_TYPES = {topics.WHEELSET_IMU.name: Imu, topics.BOGIE_IMU.name: Imu,
                 topics.SUSPENSION.name: SuspensionDeflection, topics.POSITION.name: TrackPosition}
 #: published per sample in this order (the truth last, when it is published)
-ORDER = (topics.POSITION.name, topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name,
-         topics.SUSPENSION.name, topics.GROUND_TRUTH.name)
+ORDER = (topics.POSITION.name, topics.FIX.name, topics.WHEELSET_IMU.name,
+         topics.BOGIE_IMU.name, topics.SUSPENSION.name, topics.GROUND_TRUTH.name)
 
 class SimulatorNode(Node):
     """The scenario's truth and sensors, published sample by sample (parameters:
@@ -60,11 +61,13 @@ class SimulatorNode(Node):
         self.sensors = SensorSuite.from_scenario(self.scenario)
         self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
         sensor_qos = qos_profile("sensor")
-        self.pub = {topic: self.create_publisher(cls, topic, sensor_qos)
+        self.pub = {topic: self.create_publisher(cls, relative(topic), sensor_qos)
                     for topic, cls in SENSOR_TYPES.items()}
+        self.pub[topics.FIX.name] = self.create_publisher(NavSatFix, relative(topics.FIX.name),
+                                                          sensor_qos)
         if p["publish_truth"]:
             self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
-                GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
+                GroundTruth, relative(topics.GROUND_TRUTH.name), sensor_qos)
         # samples are integrated, read and encoded a block at a time — the offline
         # recorder's arrays and rows (recording.simulation_rows), so both engines send the
         # same bytes — and published one sample at a time
@@ -139,7 +142,7 @@ class SimulatorNode(Node):
             self._publish_one()
         self.reporter.progress()
         self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "running", {
-            "samples published": self.published, "of": self.sim.n_samples})
+            "samples_published": self.published, "samples_total": self.sim.n_samples})
 
     def _next_time(self) -> float:
         return self.published / self.sim.rate_hz
@@ -177,7 +180,7 @@ class SimulatorNode(Node):
                 f"({self.sim.n_samples / self.sim.rate_hz / max(elapsed, 1e-9):.1f}x real "
                 "time)")
             self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
-                                     {"samples published": self.published})
+                                     {"samples_published": self.published})
         if outcome is False:
             self.get_logger().warning("consumers did not finish; stopping anyway")
         self.done = outcome is not None
