@@ -96,7 +96,10 @@ fi
 if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
   if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
     say "installing chromium (the map page is tested in a headless browser)"
-    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends chromium \
+    # a fresh machine may have no package lists yet: update them and try once more
+    { DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends chromium \
+        || { apt-get update && DEBIAN_FRONTEND=noninteractive \
+               apt-get install -y --no-install-recommends chromium; }; } \
       > "$STAMPS/chromium.log" 2>&1 \
       || say "could not install chromium (see $STAMPS/chromium.log): its test is skipped" >&2
   else
