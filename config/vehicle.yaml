@@ -58,3 +58,19 @@ track:
 
 constants:
   gravity_mps2: 9.81              # g [m/s^2]; standard value (§6.3)
+
+longitudinal:                     # optional section, every key optional (defaults below); §4.6
+  spin_inertia_kgm2: 120.0        # I_yy [kg m^2], wheelset with brake discs about its axle; placeholder
+  davis_a_n: 150.0                # Davis A [N] per wheelset (~1.3 N/kN rolling resistance); placeholder
+  davis_b_nspm: 5.0               # Davis B [N s/m] per wheelset; placeholder
+  davis_c_ns2pm2: 0.5             # Davis C [N s^2/m^2] per wheelset (a 16th of a 4-car unit's drag); placeholder
+  max_traction_force_n: 12000.0   # traction force limit at the rail [N] (~1.0 m/s^2 for m_t = 11.4 t)
+  max_brake_force_n: 17000.0      # brake force limit at the rail [N] (~1.5 m/s^2, emergency rate)
+  speed_gain_nspm: 10000.0        # speed-error gain of the profile-following controller [N s/m]
+  wsp_release_creepage: 0.05      # WSP releases the brake (anti-slip the drive) when |xi| exceeds this
+  wsp_readhesion_creepage: 0.02   # ... and re-applies once |xi| is below this (< release)
+  wsp_min_release_s: 0.2          # shortest release [s]
+  wsp_reapply_s: 0.5              # ramp from the cut level back to the full demand [s]
+  wsp_cut_fraction: 0.0           # share of the demand kept during a release [0, 1)
+  min_speed_mps: 0.5              # creepage denominators use max(V, this) near standstill [m/s]
+  stop_speed_mps: 0.1             # the train stands when slower than this at a demanded stop [m/s]

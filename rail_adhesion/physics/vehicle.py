@@ -27,8 +27,10 @@ from rail_adhesion.physics.contact import SPIN_METHODS, ContactPatch, preset_fam
 from rail_adhesion.physics.geometry import ConicalProfile, TabulatedProfile
 
 __all__ = [
+    "LONGITUDINAL_FIELDS",
     "SENSOR_NAMES",
     "SPIN_METHODS",
+    "Longitudinal",
     "SensorNoise",
     "Vehicle",
     "load_sensor_noise",
@@ -46,6 +48,52 @@ FLANGE_RADIUS_OFFSET_M = 0.02
 
 # ---------------------------------------------------------------------------------------------
 # Vehicle
+
+
+@dataclass(frozen=True)
+class Longitudinal:
+    """Traction, braking and running resistance of one wheelset (§4.6), SI units.
+
+    The defaults are placeholders of typical size for a passenger vehicle of the §6.3 axle load
+    (m_t ≈ 11.4 t per wheelset): Davis A + B·V + C·V² ≈ 1.3 N/kN rolling resistance plus a
+    sixteenth of a four-car unit's aerodynamic drag; force limits for ≈ 1.0 m/s² traction and
+    ≈ 1.5 m/s² braking (realistic service and emergency rates); WSP thresholds of the order
+    used by wheel-slide protection (release at 5 % creepage, cycles of 0.2–1 s).
+    """
+
+    spin_inertia_kgm2: float = 120.0        # I_yy, the wheelset (with discs) about its axle
+    davis_a_n: float = 150.0                # A of the running resistance per wheelset
+    davis_b_nspm: float = 5.0               # B [N s/m]
+    davis_c_ns2pm2: float = 0.5             # C [N s²/m²]
+    max_traction_force_n: float = 12000.0   # the drive's force limit at the rail
+    max_brake_force_n: float = 17000.0      # the brake's force limit at the rail
+    speed_gain_nspm: float = 10000.0        # the driver/controller's speed-error gain
+    wsp_release_creepage: float = 0.05      # |ξ| above which WSP releases
+    wsp_readhesion_creepage: float = 0.02   # |ξ| below which it re-applies
+    wsp_min_release_s: float = 0.2          # shortest release
+    wsp_reapply_s: float = 0.5              # ramp from the cut level back to the full demand
+    wsp_cut_fraction: float = 0.0           # share of the demand kept during a release
+    min_speed_mps: float = 0.5              # creepage denominators use max(V, this)
+    stop_speed_mps: float = 0.1             # below this, at a demanded stop, the train stands
+
+
+#: ``longitudinal`` section of vehicle.yaml (optional; every key has its default above).
+LONGITUDINAL_FIELDS: dict[str, Field] = {
+    "spin_inertia_kgm2": number(gt=0, le=2000.0, unit="kg m²", default=120.0),
+    "davis_a_n": number(ge=0, le=1.0e4, unit="N", default=150.0),
+    "davis_b_nspm": number(ge=0, le=1.0e3, unit="N s/m", default=5.0),
+    "davis_c_ns2pm2": number(ge=0, le=100.0, unit="N s²/m²", default=0.5),
+    "max_traction_force_n": number(gt=0, le=1.0e5, unit="N", default=12000.0),
+    "max_brake_force_n": number(gt=0, le=1.0e5, unit="N", default=17000.0),
+    "speed_gain_nspm": number(ge=0, le=1.0e6, unit="N s/m", default=10000.0),
+    "wsp_release_creepage": number(gt=0, le=0.5, default=0.05),
+    "wsp_readhesion_creepage": number(gt=0, le=0.5, default=0.02),
+    "wsp_min_release_s": number(ge=0, le=5.0, unit="s", default=0.2),
+    "wsp_reapply_s": number(gt=0, le=10.0, unit="s", default=0.5),
+    "wsp_cut_fraction": number(ge=0, lt=1.0, default=0.0),
+    "min_speed_mps": number(gt=0, le=5.0, unit="m/s", default=0.5),
+    "stop_speed_mps": number(gt=0, le=1.0, unit="m/s", default=0.1),
+}
 
 
 @dataclass(frozen=True)
@@ -83,6 +131,7 @@ class Vehicle:
     cg_height_m: float = 1.5
     gravity_mps2: float = 9.81
     rail_spacing_m: float = 1.50
+    longitudinal: Longitudinal = dataclasses.field(default_factory=Longitudinal)
     source_path: Path | None = None
 
     # -- derived (§4.1, §4.3, §6.3) -----------------------------------------------------------
@@ -135,7 +184,7 @@ class Vehicle:
 
 _VEHICLE_SCHEMA: dict[str, tuple[set[str], set[str]]] = {
     "": ({"wheelset", "suspended_mass", "suspension", "profile", "contact", "flange",
-          "normal_load", "track", "constants"}, set()),
+          "normal_load", "track", "constants"}, {"longitudinal"}),
     "profile": ({"kind", "conicity", "contact_angle_rad"}, {"table"}),
 }
 
@@ -196,6 +245,7 @@ def vehicle_from_dict(
         rd.mapping(top[name], name, *schema)
     v = {name: rd.section(top[name], name, fields) for name, fields in _VEHICLE_FIELDS.items()
          if name != "contact"}
+    longitudinal = _longitudinal(rd, top.get("longitudinal", {}))
     ws, g = v["wheelset"], v["constants"]["gravity_mps2"]
     m_w, w = ws["mass_kg"], ws["axle_load_n"]
     if w / g <= m_w:
@@ -222,8 +272,20 @@ def vehicle_from_dict(
         flange_friction=fl["friction_coefficient"], flange_radius_offset_m=fl["radius_offset_m"],
         limit_to_friction=con["limit_to_friction"], load_transfer=nl["load_transfer"],
         cg_height_m=nl["cg_height_m"], gravity_mps2=g,
-        rail_spacing_m=v["track"]["rail_spacing_m"],
+        rail_spacing_m=v["track"]["rail_spacing_m"], longitudinal=longitudinal,
     )
+
+
+def _longitudinal(rd: Reader, raw: Any) -> Longitudinal:
+    """The optional ``longitudinal`` section (§4.6); re-adhesion below release."""
+    lon = Longitudinal(**rd.section(raw, "longitudinal", LONGITUDINAL_FIELDS))
+    if not lon.wsp_readhesion_creepage < lon.wsp_release_creepage:
+        raise rd.fail("longitudinal.wsp_readhesion_creepage",
+                      f"must be below wsp_release_creepage ({lon.wsp_release_creepage:g})")
+    if not lon.stop_speed_mps < lon.min_speed_mps:
+        raise rd.fail("longitudinal.stop_speed_mps",
+                      f"must be below min_speed_mps ({lon.min_speed_mps:g})")
+    return lon
 
 
 def _profile(rd: Reader, prof: dict, r0: float, a: float, base_dir: str | Path | None

@@ -8,8 +8,9 @@ Optional keys and their defaults: ``seed`` 0; ``vehicle`` the packaged vehicle.y
 ``track.geo_origin`` none (lat/lon are NaN); ``track.irregularity`` {kind: none};
 ``adhesion.default`` dry, ``adhesion.patches`` none; ``sensors.rate_hz`` 500,
 ``sensors.noise_scale`` 1.0, ``sensors.noise_file`` the packaged sensors.yaml (our addition).
-A curve's ``cant_mm`` defaults to 0. Irregularity with ``kind: psd`` also accepts
-``wavelength_min_m`` / ``wavelength_max_m`` (band, default 1–200 m, §5.3).
+A curve's ``cant_mm`` defaults to 0. Exactly one of ``speed_mps`` (constant speed) and
+``speed_profile`` (the driver's demand along the route, docs/physics.md §5.4) is given.
+Irregularity with ``kind: psd`` also accepts ``wavelength_min_m`` / ``wavelength_max_m`` (band, default 1–200 m, §5.3).
 
 Paths (``vehicle``, ``sensors.noise_file``) are tried relative to the scenario file, then to the
 package share root (so docs/interface.md's ``config/vehicle.yaml`` works), then to the config
@@ -29,6 +30,7 @@ from typing import Any
 from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
 from rail_adhesion.config import Reader as _Reader
 from rail_adhesion.physics.contact import CONDITIONS
+from rail_adhesion.physics.speed_profile import SpeedProfile
 from rail_adhesion.physics.track import (
     AdhesionMap,
     AlignmentIrregularity,
@@ -92,8 +94,13 @@ class Scenario:
     #: what the on-board database says (``track_database``); None: the true ``track``
     database_track: Track | None = None
     positioning: Positioning = field(default_factory=Positioning)
+    #: the driver's speed demand (``speed_profile``); None: constant ``speed_mps``. With a
+    #: profile, ``speed_mps`` is its highest speed (what speed-dependent sizing uses).
+    speed_profile: SpeedProfile | None = None
 
     def __post_init__(self) -> None:
+        if self.speed_profile is None:
+            object.__setattr__(self, "speed_profile", SpeedProfile.constant(self.speed_mps))
         # Absent keys: the model is the truth (the very same objects, so nothing changes).
         if self.truth_vehicle is None:
             object.__setattr__(self, "truth_vehicle", self.vehicle)
@@ -101,8 +108,16 @@ class Scenario:
             object.__setattr__(self, "database_track", self.track)
 
     @property
+    def varying_speed(self) -> bool:
+        """True when the scenario has a speed profile that is not one constant speed."""
+        return not self.speed_profile.is_constant
+
+    @property
     def duration_s(self) -> float:
-        """Time to run the whole track at constant speed [s]."""
+        """Time to run the whole track [s]: at constant speed, or the ideal driver's time over
+        the profile (the simulated train may take longer where adhesion is short)."""
+        if self.varying_speed:
+            return self.speed_profile.duration_s(self.track.length_m)
         return self.track.length_m / self.speed_mps
 
 
@@ -165,14 +180,14 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
     """
     base_dir = Path(base_dir)
     rd = _Reader(source, ScenarioError)
-    top = rd.mapping(d, "", {"name", "speed_mps", "track"},
+    top = rd.mapping(d, "", {"name", "track"},
                      {"seed", "vehicle", "adhesion", "sensors", "truth", "track_database",
-                      "positioning"})
+                      "positioning", "speed_mps", "speed_profile"})
     name = rd.string(top["name"], "name")
     if not _NAME.fullmatch(name):
         raise rd.fail("name", f"must match [a-z0-9_]+ (got {name!r})")
     seed = rd.integer(top.get("seed", 0), "seed", ge=0)
-    speed = rd.number(top["speed_mps"], "speed_mps", gt=0, unit="m/s")
+    speed, profile = _speed(rd, top, source)
     if "vehicle" in top:
         vehicle_path = _resolve(rd, top["vehicle"], "vehicle", base_dir)
     else:
@@ -180,6 +195,9 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
     vehicle = load_vehicle(vehicle_path)  # its ConfigError names the vehicle file and key
     track = _track(rd, top["track"], seed, vehicle)
     truth_vehicle, truth_path = _truth(rd, top.get("truth"), vehicle, base_dir)
+    if profile is not None and profile.duration_s(track.length_m) == float("inf"):
+        raise rd.fail("speed_profile", "the profile stops for good before the track's end "
+                      f"({track.length_m:g} m)")
     return Scenario(
         name=name, seed=seed, speed_mps=speed, vehicle=vehicle, vehicle_path=vehicle_path,
         track=track, adhesion=_adhesion(rd, top.get("adhesion", {}), track.length_m),
@@ -189,7 +207,26 @@ def scenario_from_dict(d: Any, base_dir: str | Path, source: str = "<dict>") -> 
         database_track=_database(rd, top.get("track_database"), track),
         positioning=(read_positioning(rd, top["positioning"]) if "positioning" in top
                      else Positioning()),
+        speed_profile=profile,
     )
+
+
+def _speed(rd: _Reader, top: dict, source: str) -> tuple[float, SpeedProfile | None]:
+    """``speed_mps`` (constant) or ``speed_profile`` (the demand along the route), not both;
+    with a profile, the speed returned is its highest."""
+    if "speed_profile" in top:
+        if "speed_mps" in top:
+            raise rd.fail("speed_profile", "give either speed_mps or speed_profile, not both")
+        try:
+            profile = SpeedProfile.read(top["speed_profile"], source)
+        except ScenarioError:
+            raise
+        except ConfigError as exc:
+            raise ScenarioError(exc.source, exc.key, exc.problem) from None
+        return profile.max_speed_mps, profile
+    if "speed_mps" not in top:
+        raise rd.fail("speed_mps", "missing required key (or give speed_profile)")
+    return rd.number(top["speed_mps"], "speed_mps", gt=0, unit="m/s"), None
 
 
 def _truth(rd: _Reader, raw: Any, vehicle: Vehicle, base_dir: Path
