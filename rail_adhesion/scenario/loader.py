@@ -10,7 +10,8 @@ Optional keys and their defaults: ``seed`` 0; ``vehicle`` the packaged vehicle.y
 ``sensors.noise_scale`` 1.0, ``sensors.noise_file`` the packaged sensors.yaml (our addition).
 A curve's ``cant_mm`` defaults to 0. Exactly one of ``speed_mps`` (constant speed) and
 ``speed_profile`` (the driver's demand along the route, docs/physics.md §5.4) is given.
-Irregularity with ``kind: psd`` also accepts ``wavelength_min_m`` / ``wavelength_max_m`` (band, default 1–200 m, §5.3).
+Irregularity with ``kind: psd`` also accepts ``wavelength_min_m`` / ``wavelength_max_m``
+(band, default 1–200 m, §5.3).
 
 Paths (``vehicle``, ``sensors.noise_file``) are tried relative to the scenario file, then to the
 package share root (so docs/interface.md's ``config/vehicle.yaml`` works), then to the config
