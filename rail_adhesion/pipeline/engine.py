@@ -26,7 +26,8 @@ from rail_adhesion.pipeline.stages import (
     SensorMessage,
 )
 from rail_adhesion.scenario.loader import Scenario
-from rail_adhesion.sim.dynamics import Simulator, TruthRecord
+from rail_adhesion.sim.dynamics import TruthRecord
+from rail_adhesion.sim.longitudinal import simulator_for
 from rail_adhesion.sim.sensors import SensorSuite
 
 
@@ -47,7 +48,7 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
 
     ``progress`` is called with the fraction done (0..1) as the simulator finishes each chunk.
     """
-    simulator = Simulator.from_scenario(scenario)
+    simulator = simulator_for(scenario)
     sensors = SensorSuite.from_scenario(scenario)
     truth = simulator.run(progress)
     readings = sensors.measure(truth)

@@ -333,6 +333,24 @@ class TruthSample(NamedTuple):
     radius_right_m: float
     angle_left_rad: float
     angle_right_rad: float
+    # longitudinal truth (§4.6); at constant speed: rolling ω = V/r0 and zeros
+    angular_velocity_radps: float = math.nan
+    longitudinal_creepage: float = 0.0
+    longitudinal_force_n: float = 0.0
+    longitudinal_accel_mps2: float = 0.0
+    traction_demand_n: float = 0.0
+    drive_torque_nm: float = 0.0
+    wsp_active: int = 0
+    wheel_slide: int = 0
+    demanded_speed_mps: float = math.nan
+
+
+#: TruthRecord's integer code columns (uint8)
+_CODE_FIELDS = ("segment", "condition", "wsp_active", "wheel_slide")
+#: the longitudinal columns (§4.6), filled for constant speed when not given
+_LONGITUDINAL_FIELDS = ("angular_velocity_radps", "longitudinal_creepage",
+                        "longitudinal_force_n", "longitudinal_accel_mps2", "traction_demand_n",
+                        "drive_torque_nm", "wsp_active", "wheel_slide", "demanded_speed_mps")
 
 
 @dataclass
@@ -391,6 +409,28 @@ class TruthRecord:
     radius_right_m: NDArray[np.float64]
     angle_left_rad: NDArray[np.float64]
     angle_right_rad: NDArray[np.float64]
+    #: longitudinal truth (§4.6): ω, ξ = (V − r0 ω)/V, F_xL + F_xR, V̇, the force demand, the
+    #: torque, WSP active, wheel slide (0 none, 1 slide, 2 slip), the demanded speed
+    angular_velocity_radps: NDArray[np.float64] | None = None
+    longitudinal_creepage: NDArray[np.float64] | None = None
+    longitudinal_force_n: NDArray[np.float64] | None = None
+    longitudinal_accel_mps2: NDArray[np.float64] | None = None
+    traction_demand_n: NDArray[np.float64] | None = None
+    drive_torque_nm: NDArray[np.float64] | None = None
+    wsp_active: NDArray[np.uint8] | None = None
+    wheel_slide: NDArray[np.uint8] | None = None
+    demanded_speed_mps: NDArray[np.float64] | None = None
+
+    def __post_init__(self) -> None:
+        # a record built without the longitudinal columns: constant speed (ω unknown: NaN)
+        n = self.t_s.shape
+        for name in _LONGITUDINAL_FIELDS:
+            if getattr(self, name) is None:
+                fill = (np.zeros(n, np.uint8) if name in _CODE_FIELDS else
+                        np.full(n, math.nan) if name == "angular_velocity_radps" else
+                        np.asarray(self.speed_mps, float).copy() if name == "demanded_speed_mps"
+                        else np.zeros(n))
+                setattr(self, name, fill)
 
     @property
     def states(self) -> NDArray[np.float64]:
@@ -407,7 +447,7 @@ class TruthRecord:
         cols = list(zip(*samples, strict=True)) if samples else [()] * len(names)
         data = {}
         for name, col in zip(names, cols, strict=True):
-            dtype = np.uint8 if name in ("segment", "condition") else np.float64
+            dtype = np.uint8 if name in _CODE_FIELDS else np.float64
             data[name] = np.asarray(col, dtype=dtype)
         return cls(**data)
 
@@ -494,7 +534,7 @@ class _Core:
             self.kernel_presets = np.array(self.preset_params, dtype=np.float64)
 
     # -- contact forces ------------------------------------------------------------------------
-    def _wheel_fast(self, sx, sy, spin, q, prm):
+    def _wheel_fast(self, sx, sy, spin, q, prm, v):
         """Polach 2005 (§2.1, squared denominator) + linear spin (§2.5) on one wheel."""
         k_a, k_s, mu0, a_ratio, b_spm = prm
         if self.load_transfer:
@@ -505,10 +545,10 @@ class _Core:
             f33 = self.f33 * hz * hz
         else:
             g_ab, f23, f33 = self.g_ab, self.f23, self.f33
-        return polach_wheel(sx, sy, spin, q, k_a, k_s, mu0, a_ratio, b_spm, self.speed, g_ab,
+        return polach_wheel(sx, sy, spin, q, k_a, k_s, mu0, a_ratio, b_spm, v, g_ab,
                             self.c11, self.c22, f23, f33, self.limit)
 
-    def _wheels_reference(self, sxl, syl, spl, sxr, syr, spr, ql, qr, cond):
+    def _wheels_reference(self, sxl, syl, spl, sxr, syr, spr, ql, qr, cond, speed):
         preset = self.presets[cond]
         v = self.vehicle
         if self.load_transfer:
@@ -517,7 +557,7 @@ class _Core:
                 patch = self.patch.scaled(q / self.normal_ref)
                 out.append(
                     wheel_creep_forces(
-                        sx, sy, sp, q, self.speed, preset, patch,
+                        sx, sy, sp, q, speed, preset, patch,
                         spin_method=v.spin_method, limit_to_friction=self.limit_to_friction,
                     )
                 )
@@ -525,7 +565,7 @@ class _Core:
             return (float(fxl), float(fyl), float(mzl), float(fxr), float(fyr), float(mzr))
         fx, fy, mz = wheel_creep_forces(
             np.array([sxl, sxr]), np.array([syl, syr]), np.array([spl, spr]),
-            np.array([ql, qr]), self.speed, preset, self.patch,
+            np.array([ql, qr]), speed, preset, self.patch,
             spin_method=v.spin_method, limit_to_friction=self.limit_to_friction,
         )
         fx, fy, mz = np.asarray(fx), np.asarray(fy), np.asarray(mz)
@@ -561,21 +601,24 @@ class _Core:
         return (max(self.w_half + dn, p_min) * self.normal_factor,
                 max(self.w_half - dn, p_min) * self.normal_factor)
 
-    def evaluate(self, x, kappa, a_nc, dvk, y_t, y_tp, cond, detail=False):
+    def evaluate(self, x, kappa, a_nc, dvk, y_t, y_tp, cond, detail=False, speed_mps=None,
+                 creepage_x=0.0):
         """§4.2 right-hand side at one instant; x = 6 floats; track inputs as floats.
 
-        Returns the 6 derivatives, or with ``detail`` (derivatives, ContactState).
+        ``speed_mps`` replaces the constant speed and ``creepage_x`` (V − r0 ω)/V is added to
+        both wheels' s_x (§4.6, varying speed). Returns the 6 derivatives, or with ``detail``
+        (derivatives, ContactState).
         """
         y, yd, psi, psid, ys, ysd = x
-        v = self.speed
+        v = self.speed if speed_mps is None else speed_mps
         a = self.a
         r0 = self.r0
         y_rel = y - y_t
         r_l, r_r, d_l, d_r, phi, phi_dot = self._rolling_geometry(y_rel, yd - v * y_tp)
         # Creepages, eqs 7–12 corrected (§3.2) with the §3.3 rule (ẏ, ψ not shifted).
         yaw_term = a * psid / v
-        sxl = 1.0 + a * kappa - r_l / r0 - yaw_term
-        sxr = 1.0 - a * kappa - r_r / r0 + yaw_term
+        sxl = 1.0 + a * kappa - r_l / r0 - yaw_term + creepage_x
+        sxr = 1.0 - a * kappa - r_r / r0 + yaw_term + creepage_x
         syl = (yd + r_l * phi_dot) / v - psi
         syr = (yd + r_r * phi_dot) / v - psi
         dlt = d_l + phi          # δ_L^T
@@ -588,11 +631,11 @@ class _Core:
         ql, qr = self._normal_loads(y_rel, ys - y_t, a_nc)
         if self.fast:
             prm = self.preset_params[cond]
-            fxl, fyl, mzl = self._wheel_fast(sxl, syl, spl, ql, prm)
-            fxr, fyr, mzr = self._wheel_fast(sxr, syr, spr, qr, prm)
+            fxl, fyl, mzl = self._wheel_fast(sxl, syl, spl, ql, prm, v)
+            fxr, fyr, mzr = self._wheel_fast(sxr, syr, spr, qr, prm, v)
         else:
             fxl, fyl, mzl, fxr, fyr, mzr = self._wheels_reference(
-                sxl, syl, spl, sxr, syr, spr, ql, qr, cond
+                sxl, syl, spl, sxr, syr, spr, ql, qr, cond, v
             )
         f_lat = fyl * cos_l + fyr * cos_r
         n_lat = -ql * sin_l + qr * sin_r
@@ -764,11 +807,12 @@ def simulate_reference(
                int(cond[k]))
         deriv, cs = dyn._core.evaluate(tuple(states[k].tolist()), *inp, detail=True)
         samples.append(_make_sample(float(t), float(x_m[k]), v, tuple(states[k].tolist()), deriv,
-                                    cs, inp, float(cant[k]), int(seg[k])))
+                                    cs, inp, float(cant[k]), int(seg[k]),
+                                    vehicle.rolling_radius_m))
     return TruthRecord.from_samples(samples)
 
 
-def _make_sample(t, x_m, v, x, deriv, cs: ContactState, inp, cant, seg) -> TruthSample:
+def _make_sample(t, x_m, v, x, deriv, cs: ContactState, inp, cant, seg, r0) -> TruthSample:
     kappa, a_nc, dvk, y_t, y_tp, cond = inp
     return TruthSample(
         t, x_m, v, x[0], x[1], x[2], x[3], x[4], x[5],
@@ -781,10 +825,11 @@ def _make_sample(t, x_m, v, x, deriv, cs: ContactState, inp, cant, seg) -> Truth
         cs.force_x_left_n, cs.force_x_right_n, cs.force_y_left_n, cs.force_y_right_n,
         cs.moment_z_left_nm, cs.moment_z_right_nm, cs.normal_left_n, cs.normal_right_n,
         cs.radius_left_m, cs.radius_right_m, cs.angle_left_rad, cs.angle_right_rad,
+        v / r0, 0.0, cs.force_x_left_n + cs.force_x_right_n, 0.0, 0.0, 0.0, 0, 0, v,
     )
 
 
-def _record_from_chunks(parts, speed_mps: float) -> TruthRecord:
+def _record_from_chunks(parts, speed_mps: float, r0: float) -> TruthRecord:
     """Stack the compiled path's chunk arrays into a record (the :func:`_make_sample` mapping:
     detail columns 0–5 are ẋ, 6– the ContactState fields)."""
     def cat(pick):
@@ -805,8 +850,11 @@ def _record_from_chunks(parts, speed_mps: float) -> TruthRecord:
                 irregularity_m=y_t, irregularity_slope=y_tp)
     data.update({name: detail[:, 6 + j] for j, name in enumerate(ContactState._fields)
                  if name in TruthSample._fields})
-    return TruthRecord(**{name: np.ascontiguousarray(data[name], dtype=np.uint8 if name in (
-        "segment", "condition") else np.float64) for name in TruthSample._fields})
+    data.update(angular_velocity_radps=data["speed_mps"] / r0,
+                longitudinal_force_n=data["force_x_left_n"] + data["force_x_right_n"])
+    return TruthRecord(**{name: np.ascontiguousarray(data[name], dtype=np.uint8 if name in
+                                                     _CODE_FIELDS else np.float64)
+                          for name in TruthSample._fields if name in data})
 
 
 # ----------------------------------------------------------------------------------------------
@@ -1003,14 +1051,14 @@ class Simulator:
             states, detail = self._chunk_rows
             row = detail[i]
             sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, states[i], row,
-                                  ContactState(*row[6:]), inp, cant, seg)
+                                  ContactState(*row[6:]), inp, cant, seg, self._core.r0)
             self._k = k + 1
             self._x = (tuple(states[i + 1]) if i + 1 < len(states) else self._x_after_chunk)
             return sample
         x = self._x
         deriv, cs = core.evaluate(x, *inp, detail=True)
         sample = _make_sample(t_k, self.speed_mps * t_k, self.speed_mps, x, deriv, cs, inp, cant,
-                              seg)
+                              seg, self._core.r0)
         if k + 1 < self.n_samples:
             self._x = self._rk4_interval(k, x, deriv, kappa, dvk, cond)
         self._k = k + 1
@@ -1102,5 +1150,5 @@ class Simulator:
                        else tuple(states[j].tolist()))
             if progress is not None:
                 progress(self._k / self.n_samples)
-        return _record_from_chunks(parts, self.speed_mps)
+        return _record_from_chunks(parts, self.speed_mps, self._core.r0)
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from rail_adhesion.physics.contact import flange_contact, polach_wheel
 
-__all__ = ["CONSTANT_NAMES", "N_DETAIL", "contact_detail", "integrate_chunk"]
+__all__ = ["CONSTANT_NAMES", "N_DETAIL", "contact_detail", "contact_detail_at", "integrate_chunk"]
 
 #: Order of the ``consts`` array.
 CONSTANT_NAMES = (
@@ -54,7 +54,14 @@ def contact_detail(x, kappa, a_nc, dvk, y_t, y_tp, prm, c, out):
     """§4.2 right-hand side at one instant into ``out`` (:data:`N_DETAIL` floats): ẋ (6), then
     r_L, r_R, δ_L^T, δ_R^T, φ, φ̇, s_xL, s_yL, ω_L, s_xR, s_yR, ω_R, N_L, N_R, F_xL, F_yL, M_zL,
     F_xR, F_yR, M_zR, F_y, M_z, N_lat, F_fl (the ContactState order)."""
-    v, a, r0, lam, d0 = c[0], c[1], c[2], c[3], c[4]
+    contact_detail_at(x, kappa, a_nc, dvk, y_t, y_tp, prm, c, c[0], 0.0, out)
+
+
+@_jit
+def contact_detail_at(x, kappa, a_nc, dvk, y_t, y_tp, prm, c, v, xi, out):
+    """:func:`contact_detail` at the speed ``v`` (instead of the constant ``c[0]``) with the
+    common longitudinal creepage ``xi`` (V − r0 ω)/V added to both wheels' s_x (§4.6)."""
+    a, r0, lam, d0 = c[1], c[2], c[3], c[4]
     m_w, i_w, m_s = c[5], c[6], c[7]
     k_y, c_y, k_psi, c_psi, y_fl, k_fl = c[8], c[9], c[10], c[11], c[12], c[13]
     q, g_ab, c11, c22, f23, f33 = c[14], c[15], c[16], c[17], c[18], c[19]
@@ -68,8 +75,8 @@ def contact_detail(x, kappa, a_nc, dvk, y_t, y_tp, prm, c, out):
     phi_dot = (lam / a) * (yd - v * y_tp)
     # Creepages, eqs 7–12 corrected (§3.2) with the §3.3 rule (ẏ, ψ not shifted).
     yaw_term = a * psid / v
-    sxl = 1.0 + a * kappa - r_l / r0 - yaw_term
-    sxr = 1.0 - a * kappa - r_r / r0 + yaw_term
+    sxl = 1.0 + a * kappa - r_l / r0 - yaw_term + xi
+    sxr = 1.0 - a * kappa - r_r / r0 + yaw_term + xi
     syl = (yd + r_l * phi_dot) / v - psi
     syr = (yd + r_r * phi_dot) / v - psi
     dlt = d0 + phi

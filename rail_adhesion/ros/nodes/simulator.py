@@ -1,6 +1,6 @@
 """Simulator node: integrates the scenario and publishes the sensors, position and truth.
 
-A thin adapter: :class:`rail_adhesion.sim.dynamics.Simulator` and
+A thin adapter: :func:`rail_adhesion.sim.longitudinal.simulator_for` and
 :class:`rail_adhesion.sim.sensors.SensorSuite` compute a block of samples at a time, which
 :func:`rail_adhesion.pipeline.recording.simulation_rows` (the offline recorder's encoding) turns
 into
@@ -31,7 +31,7 @@ from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
 from rail_adhesion.ros.stream import ProducerStream
 from rail_adhesion.scenario.loader import load_scenario
-from rail_adhesion.sim.dynamics import Simulator
+from rail_adhesion.sim.longitudinal import simulator_for
 from rail_adhesion.sim.sensors import SensorSuite
 
 NODE_NAME = "simulator"
@@ -56,7 +56,7 @@ class SimulatorNode(Node):
                          parameter_overrides=parameter_overrides(overrides))
         self.p = p = self._declare_parameters()
         self.scenario = load_scenario(p["scenario"] or None)
-        self.sim = Simulator.from_scenario(self.scenario)
+        self.sim = simulator_for(self.scenario)
         self.sensors = SensorSuite.from_scenario(self.scenario)
         self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
         sensor_qos = qos_profile("sensor")
