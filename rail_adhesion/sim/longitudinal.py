@@ -70,6 +70,7 @@ class VaryingSpeedSimulator:
         self._record: TruthRecord | None = None
         self._extra: dict[str, np.ndarray] = {}
         self._k = 0
+        self._irregularity = track.irregularity
 
     # -- constants and tables -----------------------------------------------------------------
     def _constants(self) -> np.ndarray:
@@ -96,11 +97,13 @@ class VaryingSpeedSimulator:
         x0 = -1.0
         xs = x0 + step_m * np.arange(math.ceil((tr.length_m + 2.0) / step_m) + 2)
         mid = xs + 0.5 * step_m
-        irregularity = tr.irregularity_model
-        if irregularity is not None and hasattr(irregularity, "tabulated"):
-            y_t, y_tp = irregularity.tabulated(x0 - 1.0, xs[-1] + 1.0)(xs)
-        else:
-            y_t, y_tp = tr.irregularity(xs)
+        # the tabulated irregularity, as the constant-speed Simulator uses (its error bound:
+        # TabulatedIrregularity), also for the samples' truth
+        model = tr.irregularity_model
+        self._irregularity = tr.irregularity
+        if model is not None and hasattr(model, "tabulated"):
+            self._irregularity = model.tabulated(x0 - 1.0, xs[-1] + 1.0)
+        y_t, y_tp = self._irregularity(xs)
         table = np.column_stack([
             tr.curvature(xs), tr.cant_rad(xs), tr.curvature_gradient(mid),
             np.broadcast_to(y_t, xs.shape), np.broadcast_to(y_tp, xs.shape),
@@ -210,7 +213,7 @@ def _truth_record(sim: VaryingSpeedSimulator, t: np.ndarray, states: np.ndarray,
     tr, g = sim.track, sim.vehicle.gravity_mps2
     s, v = states[:, 6], states[:, 7]
     kappa, cant = np.asarray(tr.curvature(s), float), np.asarray(tr.cant_rad(s), float)
-    y_t, y_tp = tr.irregularity(s)
+    y_t, y_tp = sim._irregularity(s)
     data = {"t_s": t, "chainage_m": s, "speed_mps": v}
     data.update({name: states[:, j] for j, name in enumerate(STATE)})
     data.update(
@@ -227,7 +230,7 @@ def _truth_record(sim: VaryingSpeedSimulator, t: np.ndarray, states: np.ndarray,
         longitudinal_force_n=detail[:, 20] + detail[:, 23],
         longitudinal_accel_mps2=extra["longitudinal_accel_mps2"],
         traction_demand_n=extra["traction_demand_n"], drive_torque_nm=extra["drive_torque_nm"],
-        wsp_active=extra["wsp_active"], wheel_slide=extra["wheel_slide"],
+        wsp_active=extra["wsp_mode"] != 0.0, wheel_slide=extra["wheel_slide"],
         demanded_speed_mps=extra["demanded_speed_mps"])
     data.update({name: detail[:, 6 + j] for j, name in enumerate(ContactState._fields)
                  if name in TruthSample._fields})

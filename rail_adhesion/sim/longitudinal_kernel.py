@@ -62,7 +62,7 @@ MEMORY_NAMES = ("wsp_mode", "wsp_level", "release_start_s", "stopped", "stop_unt
 #: per-sample outputs beyond the state and the §4.2 detail row
 EXTRA_NAMES = ("longitudinal_accel_mps2", "angular_accel_radps2", "longitudinal_creepage",
                "demanded_speed_mps", "demanded_accel_mps2", "traction_demand_n",
-               "drive_torque_nm", "wsp_active", "wheel_slide", "stopped", "substeps")
+               "drive_torque_nm", "wsp_mode", "wheel_slide", "stopped", "substeps")
 N_EXTRA = len(EXTRA_NAMES)
 #: a stop is taken when the demand there is below this [m/s] (and the train below stop speed)
 _STOP_DEMAND_MPS = 1.0
@@ -146,7 +146,8 @@ def _wsp(t, xi, force, mem, lc):
 def control_step(t, z, pc, pv, pd, lc, mem, out):
     """The controller at one sample: stops and departures, the force demand (feed-forward
     m_t a + R(V) plus the speed-error term, within the force limits), WSP, the torque T.
-    Writes ``out`` = [v_dem, a_dem, F_dem, T, wsp active, stopped]; returns T."""
+    Writes ``out`` = [v_dem, a_dem, F_dem, T, WSP mode (0 off, 1 releasing, 2 re-applying),
+    stopped]; returns T."""
     s, v, omega = z[6], z[7], z[8]
     out[:] = 0.0
     if mem[3] != 0.0:
@@ -171,7 +172,7 @@ def control_step(t, z, pc, pv, pd, lc, mem, out):
     if torque < 0.0 and omega <= 0.0:
         torque = 0.0   # a brake holds, it never drives backwards
     out[0], out[1], out[2], out[3] = v_dem, a_dem, force, torque
-    out[4] = 1.0 if mem[0] != 0.0 else 0.0
+    out[4] = mem[0]
     return torque
 
 

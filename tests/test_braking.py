@@ -1,0 +1,224 @@
+"""Traction, braking and wheel slide (docs/physics.md §4.6): the scenario's speed profile, the
+varying-speed simulator against hand calculations, limits and its interpreted loop."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from rail_adhesion.config import default_config_dir
+from rail_adhesion.physics.speed_profile import ProfilePoint, SpeedProfile
+from rail_adhesion.physics.track import AdhesionMap, Section, Track
+from rail_adhesion.physics.vehicle import load_vehicle
+from rail_adhesion.scenario.loader import ScenarioError, scenario_from_dict
+from rail_adhesion.sim.dynamics import _Core
+from rail_adhesion.sim.longitudinal import VaryingSpeedSimulator, simulator_for
+
+RATE_HZ = 500.0
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return load_vehicle()
+
+
+def _straight(length_m: float) -> Track:
+    return Track([Section("straight", length_m)])
+
+
+def _profile(*points) -> SpeedProfile:
+    return SpeedProfile([ProfilePoint(*p) for p in points])
+
+
+def _run(vehicle, track, condition, profile):
+    sim = VaryingSpeedSimulator(vehicle, track, AdhesionMap(condition), profile,
+                                rate_hz=RATE_HZ)
+    return sim, sim.run()
+
+
+# -- scenario key ----------------------------------------------------------------------------
+def _default_dict() -> dict:
+    d = yaml.safe_load((default_config_dir() / "scenarios" / "default.yaml").read_text())
+    d.pop("speed_mps")
+    return d
+
+
+PROFILE = [{"chainage_m": 0, "speed_mps": 20}, {"chainage_m": 500, "speed_mps": 30},
+           {"chainage_m": 900, "speed_mps": 0, "dwell_s": 10},
+           {"chainage_m": 1100, "speed_mps": 20}]
+
+
+def test_scenario_speed_profile_is_read_and_checked():
+    base = default_config_dir() / "scenarios"
+    sc = scenario_from_dict(dict(_default_dict(), speed_profile=PROFILE), base)
+    assert sc.varying_speed and sc.speed_mps == 30.0
+    assert sc.speed_profile.speed_at(900.0) == 0.0
+    # the ideal driver: 500 m at mean 25 m/s, 400 m at mean 15 m/s, 10 s, 260 m at mean 10...
+    # (the 20 m/s reached at 1100 m holds to the end at 1160 m)
+    expected_s = 500 / 25 + 400 / 15 + 10 + 200 / 10 + 60 / 20
+    assert sc.duration_s == pytest.approx(expected_s)
+    cases = [
+        (dict(_default_dict(), speed_profile=PROFILE, speed_mps=20), "speed_profile:"),
+        (_default_dict(), "speed_mps: missing"),
+        (dict(_default_dict(), speed_profile=[{"chainage_m": 0, "speed_mps": 20},
+                                              {"chainage_m": 0, "speed_mps": 10}]),
+         "speed_profile[1].chainage_m"),
+        (dict(_default_dict(), speed_profile=[{"chainage_m": 0, "speed_mps": 20},
+                                              {"chainage_m": 800, "speed_mps": 0}]),
+         "speed_profile: the profile stops for good"),
+    ]
+    for d, key in cases:
+        with pytest.raises(ScenarioError, match=f"x.yaml: {key}".replace("[", r"\[")):
+            scenario_from_dict(d, base, "x.yaml")
+
+
+def test_constant_speed_scenario_keeps_the_constant_simulator():
+    d = yaml.safe_load((default_config_dir() / "scenarios" / "default.yaml").read_text())
+    sc = scenario_from_dict(d, default_config_dir() / "scenarios")
+    assert not sc.varying_speed
+    assert type(simulator_for(sc)).__name__ == "Simulator"
+
+
+# -- the kernel's parts against independent forms ----------------------------------------------
+def test_kernel_profile_demand_is_the_speed_profile():
+    from rail_adhesion.sim.longitudinal_kernel import profile_demand
+
+    p = _profile((0, 12), (500, 35), (1500, 35), (1900, 0, 30), (2500, 20))
+    pc = np.array([q.chainage_m for q in p.points])
+    pv = np.array([q.speed_mps for q in p.points])
+    for s in np.linspace(0.0, 2600.0, 53):
+        v, a = profile_demand(s, pc, pv)
+        assert v == pytest.approx(p.speed_at(s), abs=1e-9)
+        assert a == pytest.approx(p.acceleration_at(s), abs=1e-12)
+    # contract example: 35 m/s at 1500 m to a stop at 1900 m is a 1.53 m/s² brake
+    assert profile_demand(1700.0, pc, pv)[1] == pytest.approx(-35.0**2 / 800.0)
+
+
+def test_lateral_rhs_at_speed_matches_the_python_core(vehicle):
+    from rail_adhesion.sim.rk4_kernel import N_DETAIL, contact_detail_at
+
+    core = _Core(vehicle, 30.0)
+    rng = np.random.default_rng(3)
+    out = np.empty(N_DETAIL)
+    for _ in range(20):
+        x = rng.normal(0.0, [2e-3, 2e-2, 1e-3, 1e-2, 2e-3, 2e-2])
+        v, xi = rng.uniform(0.5, 40.0), rng.uniform(-0.2, 0.2)
+        kappa, a_nc, dvk, y_t, y_tp = rng.normal(0.0, [1e-3, 0.5, 1e-3, 1e-3, 1e-3])
+        cond = int(rng.integers(0, 4))
+        contact_detail_at(x, kappa, a_nc, dvk, y_t, y_tp, core.kernel_presets[cond],
+                          core.kernel_constants, v, xi, out)
+        deriv, cs = core.evaluate(tuple(x), kappa, a_nc, dvk, y_t, y_tp, cond, detail=True,
+                                  speed_mps=v, creepage_x=xi)
+        np.testing.assert_allclose(out[:6], deriv, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(out[6:], cs, rtol=1e-12, atol=1e-9)
+
+
+def test_compiled_loop_equals_the_interpreted_loop(vehicle):
+    """The first 0.3 s of a brake application on Low (slide and WSP within it), compiled and
+    interpreted: the same numbers to rounding."""
+    from rail_adhesion.sim import longitudinal_kernel as lk
+
+    sim = VaryingSpeedSimulator(vehicle, _straight(600.0), AdhesionMap("low"),
+                                _profile((0, 30), (400, 10)), rate_hz=RATE_HZ)
+    table, x0 = sim._table(lk.TABLE_STEP_M)
+    pts = sim.profile.points
+    pc, pv, pd = (np.array([getattr(q, name) for q in pts], dtype=float)
+                  for name in ("chainage_m", "speed_mps", "dwell_s"))
+    lc = sim._constants()
+    args = (table, x0, pc, pv, pd, sim._core.kernel_presets, sim._core.kernel_constants, lc)
+    runs = []
+    for fn in (lk.integrate_route, lk.integrate_route.py_func):
+        z, mem = sim._initial()
+        runs.append(fn(z, mem, 0.0, 150, *args))
+    for a, b in zip(runs[0][:3], runs[1][:3], strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+    assert runs[0][3] == runs[1][3] == 150
+
+
+# -- physics against hand calculations ----------------------------------------------------------
+def _polach_creepage(force_n, q_n, speed_mps, patch, k_a, k_s, mu0, a_ratio, b_spm):
+    """Pure longitudinal creepage s at which the §2.1 Polach force equals ``force_n``, by
+    bisection on the formula written out here (squared denominator)."""
+    def force(s):
+        mu = mu0 * ((1.0 - a_ratio) * math.exp(-b_spm * speed_mps * s) + a_ratio)
+        eps = math.pi * patch.shear_modulus_pa * patch.semi_axis_x_m * patch.semi_axis_y_m \
+            * patch.c11 * s / (4.0 * q_n * mu)
+        return 2.0 * q_n * mu / math.pi * (k_a * eps / (1.0 + (k_a * eps) ** 2)
+                                          + math.atan(k_s * eps))
+    lo, hi = 0.0, 5e-3
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if force(mid) < force_n else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def test_constant_braking_on_dry_settles_at_the_polach_creepage(vehicle):
+    """1.0 m/s² from 30 to 10 m/s (v² linear over 400 m): the rails must give m_t·a + the Davis
+    resistance, half per wheel, at the creepage the Polach law gives for that force."""
+    sim, rec = _run(vehicle, _straight(600.0), "dry", _profile((0, 30), (400, 10)))
+    lon = vehicle.longitudinal
+    m_t = vehicle.wheelset_mass_kg + vehicle.suspended_mass_kg
+    q = 0.5 * vehicle.axle_load_n / math.cos(vehicle.contact_angle_rad)   # N = (W/2)/cos δ0
+    a_dem = (10.0**2 - 30.0**2) / (2.0 * 400.0)
+    pick = np.flatnonzero((rec.chainage_m > 100.0) & (rec.chainage_m < 350.0))[::250]
+    assert pick.size > 10
+    for k in pick:
+        v = rec.speed_mps[k]
+        resistance = lon.davis_a_n + lon.davis_b_nspm * v + lon.davis_c_ns2pm2 * v * v
+        need = m_t * a_dem + resistance                     # < 0: a braking force
+        assert rec.longitudinal_force_n[k] == pytest.approx(need, rel=0.01)
+        s = _polach_creepage(-0.5 * need, q, v, vehicle.patch, 1.0, 1.0, 0.55, 0.4, 0.6)
+        assert rec.longitudinal_creepage[k] == pytest.approx(s, rel=0.02)
+        assert rec.speed_mps[k] == pytest.approx(sim.profile.speed_at(rec.chainage_m[k]),
+                                                 abs=0.1)
+    assert not rec.wsp_active.any() and not rec.wheel_slide.any()
+
+
+def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle):
+    """Demand 1.0 m/s² (≈ 11.7 kN) on Low (μ0 Q·2 ≈ 6.8 kN): the wheel slides, WSP releases
+    in cycles of 0.2–1 s, and the train decelerates no faster than friction allows."""
+    lon = vehicle.longitudinal
+    sim, rec = _run(vehicle, _straight(900.0), "low", _profile((0, 30), (400, 10)))
+    assert rec.wheel_slide.any()
+    releasing = (sim.extra["wsp_mode"] == 1.0).astype(int)
+    assert np.array_equal(rec.wsp_active != 0, sim.extra["wsp_mode"] != 0.0)
+    starts = np.flatnonzero(np.diff(releasing) == 1) + 1
+    assert starts.size >= 3
+    ends = np.flatnonzero(np.diff(releasing) == -1) + 1
+    release_s = []
+    for k in starts:
+        later = ends[ends > k]
+        if later.size:
+            release_s.append((later[0] - k) / RATE_HZ)
+    assert len(release_s) >= 3
+    assert min(release_s) >= lon.wsp_min_release_s - 1.5 / RATE_HZ
+    assert np.median(release_s) <= 1.0
+    cycle_s = np.median(np.diff(starts)) / RATE_HZ
+    assert 0.2 <= cycle_s <= 1.5
+    braking = (rec.chainage_m > 50.0) & (rec.traction_demand_n < 0.0)
+    m_t = vehicle.wheelset_mass_kg + vehicle.suspended_mass_kg
+    mean_decel = -np.mean(rec.longitudinal_accel_mps2[braking])
+    # friction μ0·(N_L + N_R) plus the largest resistance (at 30 m/s)
+    friction_n = 0.06 * vehicle.axle_load_n / math.cos(vehicle.contact_angle_rad)
+    resistance_n = lon.davis_a_n + 30.0 * lon.davis_b_nspm + 900.0 * lon.davis_c_ns2pm2
+    assert 0.0 < mean_decel < (friction_n + resistance_n) / m_t
+    # demanded 10 m/s at 400 m; on Low the train is still faster there
+    k400 = int(np.searchsorted(rec.chainage_m, 400.0))
+    assert rec.speed_mps[k400] > 12.0
+
+
+def test_stop_and_restart_leaves_no_nan(vehicle):
+    profile = _profile((0, 20), (300, 0, 3.0), (600, 20))
+    _, rec = _run(vehicle, _straight(800.0), "dry", profile)
+    for name in rec.__dataclass_fields__:
+        assert np.isfinite(getattr(rec, name).astype(float)).all(), name
+    standing = rec.speed_mps == 0.0
+    assert standing.sum() >= 3.0 * RATE_HZ
+    where = rec.chainage_m[standing]
+    assert abs(where.mean() - 300.0) < 2.0            # stopped at the stop point
+    assert np.all(np.diff(rec.chainage_m) >= 0.0)
+    assert rec.chainage_m[-1] >= 800.0 - 0.1          # left again and reached the end
+    assert rec.speed_mps[-1] == pytest.approx(20.0, abs=0.5)
