@@ -45,3 +45,13 @@ sensors:
     unit: m/s
     white_std: 0.05
     bias_std: 0.03                # ~0.1 % wheel-diameter error at 30 m/s
+  # Longitudinal sensors, read only in runs with a speed_profile (docs/physics.md §4.6); optional
+  # in a noise file (absent: noise-free).
+  axle_tacho:                     # wheelset angular velocity from a toothed-wheel tachometer
+    unit: rad/s
+    white_std: 0.02               # ~0.03 % of 65 rad/s (30 m/s) per sample
+    bias_std: 0.0                 # counts teeth: no offset
+  reference_speed:                # ground speed from GNSS Doppler or radar, independent of the wheels
+    unit: m/s
+    white_std: 0.05               # 0.05 m/s per sample (GNSS Doppler ~0.03-0.1 m/s)
+    bias_std: 0.02

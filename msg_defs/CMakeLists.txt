@@ -17,6 +17,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AdhesionState.msg"
   "msg/AdhesionEvent.msg"
   "msg/StreamStatus.msg"
+  "msg/AxleSpeed.msg"
+  "msg/ReferenceSpeed.msg"
+  "msg/TractionDemand.msg"
   DEPENDENCIES std_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -222,3 +222,58 @@ def test_stop_and_restart_leaves_no_nan(vehicle):
     assert np.all(np.diff(rec.chainage_m) >= 0.0)
     assert rec.chainage_m[-1] >= 800.0 - 0.1          # left again and reached the end
     assert rec.speed_mps[-1] == pytest.approx(20.0, abs=0.5)
+
+
+# -- the pipeline with a speed profile ------------------------------------------------------------
+STOP_SCENARIO = {
+    "name": "stop_and_go", "seed": 3,
+    "speed_profile": [{"chainage_m": 0, "speed_mps": 25}, {"chainage_m": 300, "speed_mps": 0,
+                                                           "dwell_s": 4},
+                      {"chainage_m": 600, "speed_mps": 20}],
+    "track": {"sections": [{"kind": "straight", "length_m": 750}],
+              "irregularity": {"kind": "psd", "level": "low"}},
+}
+
+
+@pytest.fixture(scope="module")
+def stop_run(tmp_path_factory):
+    from rail_adhesion.pipeline.engine import run_offline
+    from rail_adhesion.pipeline.recording import record_pipeline
+
+    scenario = scenario_from_dict(STOP_SCENARIO, default_config_dir() / "scenarios")
+    result = run_offline(scenario)
+    out = record_pipeline(tmp_path_factory.mktemp("stop") / "bag", result)
+    return result, out
+
+
+def test_stop_and_restart_through_the_pipeline_no_nan_no_false_alarm(stop_run):
+    """Dry, a stop with a dwell and a departure: every estimate finite (held while the train
+    stands), no low-adhesion event."""
+    result, _ = stop_run
+    est = result.estimates
+    assert np.isfinite(est.lateral_force_n).all() and np.isfinite(est.yaw_moment_nm).all()
+    assert np.isfinite(est.state).all()
+    assert result.events == []
+
+
+def test_longitudinal_topics_in_the_bag(stop_run):
+    """/wheelset/tacho, /train/reference_speed, /vehicle/demand: one message per sample, the
+    tachometer within its noise of the true ω, the demand the controller's."""
+    from rail_adhesion.io.bag import BagReader
+
+    result, out = stop_run
+    truth, var = result.simulation.truth, result.simulation.sensor_variances
+    got = {"/wheelset/tacho": [], "/train/reference_speed": [], "/vehicle/demand": []}
+    for topic, _, msg in BagReader(out).messages(list(got)):
+        got[topic].append(msg)
+    assert all(len(v) == len(truth) for v in got.values())
+    tacho = np.array([m.angular_velocity_radps for m in got["/wheelset/tacho"]])
+    sigma = math.sqrt(var["axle_tacho"])
+    assert got["/wheelset/tacho"][0].variance == pytest.approx(sigma**2)
+    assert np.std(tacho - truth.angular_velocity_radps) == pytest.approx(sigma, rel=0.05)
+    speed = np.array([m.speed_mps for m in got["/train/reference_speed"]])
+    assert abs(np.mean(speed - truth.speed_mps)) < 0.1
+    force = np.array([m.force_n for m in got["/vehicle/demand"]])
+    np.testing.assert_array_equal(force, truth.traction_demand_n)
+    assert (force < 0).any() and (force > 0).any()
+    assert not any(m.wsp_active for m in got["/vehicle/demand"])

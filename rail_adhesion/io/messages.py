@@ -20,10 +20,13 @@ from builtin_interfaces.msg import Time
 from rail_adhesion_msgs.msg import (
     AdhesionEvent,
     AdhesionState,
+    AxleSpeed,
     CreepForceEstimate,
     GroundTruth,
+    ReferenceSpeed,
     SuspensionDeflection,
     TrackPosition,
+    TractionDemand,
     WheelContact,
 )
 from sensor_msgs.msg import Imu
@@ -73,6 +76,36 @@ def deflection_message(t_ns: int, lateral_m: float, yaw_rad: float, lateral_vari
     msg.lateral_variance_m2 = lateral_variance
     msg.yaw_rad = yaw_rad
     msg.yaw_variance_rad2 = yaw_variance
+    return msg
+
+
+def axle_speed_message(t_ns: int, angular_velocity_radps: float, variance: float) -> AxleSpeed:
+    """The axle tachometer (physics.md §4.6)."""
+    msg = AxleSpeed()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_WHEELSET
+    msg.angular_velocity_radps = angular_velocity_radps
+    msg.variance = variance
+    return msg
+
+
+def reference_speed_message(t_ns: int, speed_mps: float, variance: float) -> ReferenceSpeed:
+    """The ground speed of a sensor independent of the wheels (physics.md §4.6)."""
+    msg = ReferenceSpeed()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_MAP
+    msg.speed_mps = speed_mps
+    msg.variance = variance
+    return msg
+
+
+def traction_demand_message(t_ns: int, force_n: float, wsp_active: bool) -> TractionDemand:
+    """The control system's force demand and WSP state (physics.md §4.6)."""
+    msg = TractionDemand()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_WHEELSET
+    msg.force_n = force_n
+    msg.wsp_active = bool(wsp_active)
     return msg
 
 

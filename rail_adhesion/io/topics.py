@@ -48,6 +48,11 @@ SUSPENSION = Topic(
 )
 POSITION = Topic("/train/position", MSGS + "TrackPosition", "sensor")
 GROUND_TRUTH = Topic("/sim/ground_truth", MSGS + "GroundTruth", "sensor")
+# the longitudinal sensors, published in runs with a speed profile (physics.md §4.6)
+AXLE_SPEED = Topic("/wheelset/tacho", MSGS + "AxleSpeed", "sensor")
+REFERENCE_SPEED = Topic("/train/reference_speed", MSGS + "ReferenceSpeed", "sensor")
+TRACTION_DEMAND = Topic("/vehicle/demand", MSGS + "TractionDemand", "sensor")
+LONGITUDINAL_TOPICS = (AXLE_SPEED, REFERENCE_SPEED, TRACTION_DEMAND)
 CREEP_FORCES = Topic(
     "/adhesion/creep_forces", MSGS + "CreepForceEstimate", "stream"
 )
@@ -61,7 +66,7 @@ SENSOR_TOPICS = (WHEELSET_IMU, BOGIE_IMU, SUSPENSION, POSITION)
 SIMULATOR_TOPICS = (*SENSOR_TOPICS, GROUND_TRUTH)
 ESTIMATE_TOPICS = (CREEP_FORCES, ADHESION_STATE, ADHESION_EVENTS)
 ALL_TOPICS = (*SIMULATOR_TOPICS, *ESTIMATE_TOPICS, DIAGNOSTICS)
-BY_NAME = {t.name: t for t in (*ALL_TOPICS, CLOCK, STATUS)}
+BY_NAME = {t.name: t for t in (*ALL_TOPICS, *LONGITUDINAL_TOPICS, CLOCK, STATUS)}
 
 _INFINITE = {"sec": 9223372036, "nsec": 854775807}  # rmw's "infinite" duration as rosbag2 writes it
 

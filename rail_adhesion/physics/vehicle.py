@@ -28,6 +28,7 @@ from rail_adhesion.physics.geometry import ConicalProfile, TabulatedProfile
 
 __all__ = [
     "LONGITUDINAL_FIELDS",
+    "LONGITUDINAL_SENSOR_NAMES",
     "SENSOR_NAMES",
     "SPIN_METHODS",
     "Longitudinal",
@@ -361,6 +362,11 @@ SENSOR_NAMES: dict[str, str] = {
     "odometry_chainage": "m",
     "odometry_speed": "m/s",
 }
+#: Longitudinal sensors (§4.6), optional in sensors.yaml (absent: noise-free).
+LONGITUDINAL_SENSOR_NAMES: dict[str, str] = {
+    "axle_tacho": "rad/s",
+    "reference_speed": "m/s",
+}
 
 
 @dataclass(frozen=True)
@@ -385,9 +391,12 @@ def load_sensor_noise(path: str | Path | None = None) -> dict[str, SensorNoise]:
     rd = Reader(path.name)
     top = rd.mapping(load_yaml(path), "", {"reference_rate_hz", "sensors"}, set())
     rate = rd.number(top["reference_rate_hz"], "reference_rate_hz", gt=0, unit="Hz")
-    sensors = rd.mapping(top["sensors"], "sensors", set(SENSOR_NAMES), set())
+    sensors = rd.mapping(top["sensors"], "sensors", set(SENSOR_NAMES),
+                         set(LONGITUDINAL_SENSOR_NAMES))
     out = {}
-    for name, unit in SENSOR_NAMES.items():
+    for name, unit in {**SENSOR_NAMES, **LONGITUDINAL_SENSOR_NAMES}.items():
+        if name not in sensors:
+            continue
         key = f"sensors.{name}"
         s = rd.mapping(sensors[name], key, {"unit", "white_std", "bias_std"}, set())
         got = rd.string(s["unit"], f"{key}.unit")

@@ -53,6 +53,10 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     truth = simulator.run(progress)
     readings = sensors.measure(truth)
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
+    if scenario.varying_speed:  # tachometer and reference speed (physics.md §4.6)
+        readings.update(sensors.measure_longitudinal(truth))
+        variances.update({name: spec.white_std**2
+                          for name, spec in sensors.longitudinal_specs.items()})
     if progress is not None:
         progress(1.0)
     return SimulationRun(scenario, truth, readings, variances)

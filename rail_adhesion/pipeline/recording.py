@@ -63,6 +63,8 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
                                    var["odometry_speed"])
     out[topics.POSITION.name] = cdr.encode_rows(
         template, {**stamp, **position_columns(run, lo, hi)}, n)
+    if "axle_tacho" in r:
+        out.update(longitudinal_rows(run, stamp, r, lo, hi))
     if not with_truth:
         return out
     truth = run.truth
@@ -74,6 +76,25 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
     out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n > 0
                                       else np.zeros((0, 0), dtype=np.uint8))
     return out
+
+
+def longitudinal_rows(run: SimulationRun, stamp: dict, r: dict, lo: int, hi: int
+                      ) -> dict[str, np.ndarray]:
+    """/wheelset/tacho, /train/reference_speed and /vehicle/demand rows of a run with a speed
+    profile (physics.md §4.6): the two sensors' readings and the control system's demand."""
+    var, n, truth = run.sensor_variances, hi - lo, run.truth
+    return {
+        topics.AXLE_SPEED.name: cdr.encode_rows(
+            rm.axle_speed_message(0, 0.0, var["axle_tacho"]),
+            {**stamp, "angular_velocity_radps": r["axle_tacho"]}, n),
+        topics.REFERENCE_SPEED.name: cdr.encode_rows(
+            rm.reference_speed_message(0, 0.0, var["reference_speed"]),
+            {**stamp, "speed_mps": r["reference_speed"]}, n),
+        topics.TRACTION_DEMAND.name: cdr.encode_rows(
+            rm.traction_demand_message(0, 0.0, False),
+            {**stamp, "force_n": truth.traction_demand_n[lo:hi],
+             "wsp_active": truth.wsp_active[lo:hi] != 0}, n),
+    }
 
 
 def position_columns(run: SimulationRun, lo: int = 0, hi: int | None = None
@@ -100,11 +121,12 @@ WRITE_BLOCK_SAMPLES = 8192
 
 def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     """Sensor topics, position and ground truth of every sample; returns the message count."""
-    for topic in topics.SIMULATOR_TOPICS:
+    extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in run.readings else ()
+    for topic in (*topics.SIMULATOR_TOPICS, *extra):
         bag.add_topic(topic)
     t_ns = sample_stamps_ns(run)
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.GROUND_TRUTH.name]
+             topics.POSITION.name, *(t.name for t in extra), topics.GROUND_TRUTH.name]
     for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
         hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
         rows = simulation_rows(run, t_ns, lo, hi)

@@ -5,5 +5,7 @@ neither estimation nor detection.
 - ``dynamics``: ``Simulator``, ``WheelsetDynamics``, ``TruthRecord``, ``TruthSample``,
   ``steady_curving``, ``critical_speed_mps``, ``simulate_reference``.
 - ``rk4_kernel``: ``integrate_chunk``, ``contact_detail`` (the compiled RK4 loop).
+- ``longitudinal``: ``VaryingSpeedSimulator`` (speed profile, traction, braking, WSP; physics.md
+  §4.6), ``simulator_for``; ``longitudinal_kernel``: its compiled loop.
 - ``sensors``: ``SensorSuite``, ``NoiseSpec``, ``sensor_stream``, ``ideal_readings``.
 """

@@ -37,6 +37,7 @@ from rail_adhesion.sim.dynamics import TruthRecord, TruthSample
 
 __all__ = [
     "GNSS_ERRORS",
+    "LONGITUDINAL_SENSORS",
     "SENSOR_NAMES",
     "NoiseSpec",
     "SensorSuite",
@@ -55,6 +56,10 @@ SENSOR_NAMES: tuple[str, ...] = (
     "odometry_chainage",
     "odometry_speed",
 )
+
+#: Longitudinal sensors (docs/physics.md §4.6), read only with a speed profile
+#: (:meth:`SensorSuite.measure_longitudinal`): axle tachometer ω and reference ground speed V.
+LONGITUDINAL_SENSORS: tuple[str, ...] = ("axle_tacho", "reference_speed")
 
 #: the GNSS receiver's stream name, and its two readings: east and north error [m]
 GNSS_FIX = "gnss_fix"
@@ -141,7 +146,7 @@ class SensorSuite:
         if noise_scale < 0:
             raise ValueError(f"noise_scale must be >= 0 (got {noise_scale})")
         noise = dict(noise or {})
-        unknown = set(noise) - set(SENSOR_NAMES)
+        unknown = set(noise) - set(SENSOR_NAMES) - set(LONGITUDINAL_SENSORS)
         if unknown:
             raise ValueError(f"unknown sensor(s): {', '.join(sorted(unknown))}")
         self.rate_hz = float(rate_hz)
@@ -159,6 +164,14 @@ class SensorSuite:
             name: self.specs[name].bias_std * float(self._rngs[name].standard_normal())
             for name in SENSOR_NAMES
         }
+        # the longitudinal sensors: their own streams, so the others never shift
+        self.longitudinal_specs = {
+            name: _spec_from(noise[name], self.rate_hz, self.noise_scale)
+            if name in noise else NoiseSpec(0.0, 0.0) for name in LONGITUDINAL_SENSORS}
+        self._long_rngs = {name: sensor_stream(self.seed, name) for name in LONGITUDINAL_SENSORS}
+        self.longitudinal_biases = {
+            name: spec.bias_std * float(self._long_rngs[name].standard_normal())
+            for name, spec in self.longitudinal_specs.items()}
         # Positioning errors (scenario ``positioning``): the odometry's scale error, and the
         # GNSS fix's east/north noise from a stream of its own (the sensors' never shift).
         self.odometry_scale = 1.0 + float(getattr(positioning, "odometry_scale_error", 0.0))
@@ -199,6 +212,17 @@ class SensorSuite:
             en = self.gnss_noise_m * self._gnss_rng.standard_normal((n, 2))
             out[GNSS_ERRORS[0]], out[GNSS_ERRORS[1]] = en[:, 0].copy(), en[:, 1].copy()
         return out
+
+    def measure_longitudinal(self, truth: TruthRecord) -> dict[str, NDArray[np.float64]]:
+        """Axle tachometer (ω) and reference ground speed (V) of every sample, noisy as the
+        other sensors (the reference speed sees no odometry scale error: it does not come from
+        the wheels). Call once per run, or block by block in order."""
+        ideal = {"axle_tacho": np.asarray(truth.angular_velocity_radps, dtype=float),
+                 "reference_speed": np.asarray(truth.speed_mps, dtype=float)}
+        n = len(truth)
+        return {name: ideal[name] + self.longitudinal_biases[name]
+                + spec.white_std * self._long_rngs[name].standard_normal(n)
+                for name, spec in self.longitudinal_specs.items()}
 
     def sample(self, truth: TruthSample) -> dict[str, float]:
         """Noisy readings for one truth sample (continues the same random streams)."""

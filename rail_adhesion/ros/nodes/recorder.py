@@ -64,7 +64,11 @@ class RecorderNode(Node):
         self.end_idle_s = p["end_idle_s"]
         self.bag = self._open_bag(p)
         if p["scenario"]:
-            write_run_info(self.bag, load_scenario(p["scenario"]))
+            scenario = load_scenario(p["scenario"])
+            write_run_info(self.bag, scenario)
+            if scenario.varying_speed:  # the simulator adds the longitudinal sensors
+                p["topics"] = [*p["topics"], *(t.name for t in topics.LONGITUDINAL_TOPICS
+                                               if t.name not in p["topics"])]
         self.done = False
         self._last_arrival = time.monotonic()
         self._seen = 0  # messages written at the last check

@@ -15,7 +15,14 @@ import math
 import sys
 import time
 
-from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
+from rail_adhesion_msgs.msg import (
+    AxleSpeed,
+    GroundTruth,
+    ReferenceSpeed,
+    SuspensionDeflection,
+    TrackPosition,
+    TractionDemand,
+)
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
@@ -43,9 +50,13 @@ BLOCK_REALTIME = 64
 #: the sensor topics and their message types (the order of the status's counts)
 SENSOR_TYPES = {topics.WHEELSET_IMU.name: Imu, topics.BOGIE_IMU.name: Imu,
                 topics.SUSPENSION.name: SuspensionDeflection, topics.POSITION.name: TrackPosition}
+#: the longitudinal sensor topics, published with a speed profile (physics.md §4.6)
+LONGITUDINAL_TYPES = {topics.AXLE_SPEED.name: AxleSpeed,
+                      topics.REFERENCE_SPEED.name: ReferenceSpeed,
+                      topics.TRACTION_DEMAND.name: TractionDemand}
 #: published per sample in this order (the truth last, when it is published)
 ORDER = (topics.POSITION.name, topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name,
-         topics.SUSPENSION.name, topics.GROUND_TRUTH.name)
+         topics.SUSPENSION.name, *LONGITUDINAL_TYPES, topics.GROUND_TRUTH.name)
 
 class SimulatorNode(Node):
     """The scenario's truth and sensors, published sample by sample (parameters:
@@ -59,9 +70,11 @@ class SimulatorNode(Node):
         self.sim = simulator_for(self.scenario)
         self.sensors = SensorSuite.from_scenario(self.scenario)
         self.var = {n: s.white_std**2 for n, s in self.sensors.specs.items()}
+        self.var.update({n: s.white_std**2 for n, s in self.sensors.longitudinal_specs.items()})
         sensor_qos = qos_profile("sensor")
+        types = {**SENSOR_TYPES, **(LONGITUDINAL_TYPES if self.scenario.varying_speed else {})}
         self.pub = {topic: self.create_publisher(cls, topic, sensor_qos)
-                    for topic, cls in SENSOR_TYPES.items()}
+                    for topic, cls in types.items()}
         if p["publish_truth"]:
             self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
                 GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
@@ -147,7 +160,10 @@ class SimulatorNode(Node):
     def _fill(self) -> None:
         """The next block: integrate, read the sensors, encode every topic's messages."""
         truth = self.sim.take(self.block)
-        run = SimulationRun(self.scenario, truth, self.sensors.measure(truth), self.var)
+        readings = self.sensors.measure(truth)
+        if self.scenario.varying_speed:
+            readings.update(self.sensors.measure_longitudinal(truth))
+        run = SimulationRun(self.scenario, truth, readings, self.var)
         t_ns = sample_stamps_ns(run)
         rows = simulation_rows(run, t_ns, with_truth=topics.GROUND_TRUTH.name in self.pub)
         blobs = [split_blobs(rows[name]) for name in self._order]
