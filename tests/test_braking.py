@@ -277,3 +277,22 @@ def test_longitudinal_topics_in_the_bag(stop_run):
     np.testing.assert_array_equal(force, truth.traction_demand_n)
     assert (force < 0).any() and (force > 0).any()
     assert not any(m.wsp_active for m in got["/vehicle/demand"])
+
+
+@pytest.mark.parametrize("change, needle", [
+    ({"speed_mps": 20}, "speed_profile: give either speed_mps or speed_profile"),
+    ({"speed_profile": [{"chainage_m": 0, "speed_mps": 0}]}, "speed_profile[0].speed_mps"),
+])
+def test_cli_bad_speed_profile_exit_2_one_line(tmp_path, change, needle):
+    import subprocess
+
+    from conftest import INSTALL_LIB
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({**STOP_SCENARIO, **change}))
+    result = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "run", str(path), "--out",
+                             str(tmp_path / "out"), "--engine", "offline"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], result.stderr
