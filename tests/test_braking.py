@@ -296,3 +296,22 @@ def test_cli_bad_speed_profile_exit_2_one_line(tmp_path, change, needle):
     assert result.returncode == 2, (result.stdout, result.stderr)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0], result.stderr
+
+
+def test_fast_filter_matches_the_reference_cycle_at_varying_speed(stop_run):
+    """Braking into a stop, the dwell and the departure (4 s either side): the compiled
+    filter (cached discretisation) gives the numbers of the reference filter, which
+    re-discretises the model at each stamp's speed (estimator.md §7.5b), to 1e-9 of each
+    output's scale."""
+    from test_estimator_speed_equivalence import REL_TOL, _compare, _feed, _stages
+
+    from rail_adhesion.pipeline import engine
+
+    result, _ = stop_run
+    run = result.simulation
+    fast, ref = _stages(run.scenario)
+    standing = np.flatnonzero(run.truth.speed_mps == 0.0)
+    lo, hi = standing[0] - int(4 * RATE_HZ), standing[-1] + int(4 * RATE_HZ)  # ±4 s
+    groups = list(engine.sensor_messages(run))[lo:hi]
+    worst = _compare(_feed(fast, groups), _feed(ref, groups))
+    assert max(worst.values()) <= REL_TOL, worst
