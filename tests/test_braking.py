@@ -315,3 +315,17 @@ def test_fast_filter_matches_the_reference_cycle_at_varying_speed(stop_run):
     groups = list(engine.sensor_messages(run))[lo:hi]
     worst = _compare(_feed(fast, groups), _feed(ref, groups))
     assert max(worst.values()) <= REL_TOL, worst
+
+
+def test_longitudinal_sensors_are_optional_in_a_noise_file(tmp_path):
+    from rail_adhesion.physics.vehicle import load_sensor_noise
+    from rail_adhesion.sim.sensors import SensorSuite
+
+    d = yaml.safe_load((default_config_dir() / "sensors.yaml").read_text())
+    del d["sensors"]["axle_tacho"], d["sensors"]["reference_speed"]
+    path = tmp_path / "old_sensors.yaml"
+    path.write_text(yaml.safe_dump(d))
+    noise = load_sensor_noise(path)
+    assert "axle_tacho" not in noise
+    suite = SensorSuite(noise, 500.0, 1.0, seed=1)
+    assert suite.longitudinal_specs["axle_tacho"].white_std == 0.0

@@ -10,6 +10,7 @@ import yaml
 from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
 from rail_adhesion.physics.geometry import ConicalProfile, TabulatedProfile
 from rail_adhesion.physics.vehicle import (
+    LONGITUDINAL_SENSOR_NAMES,
     SENSOR_NAMES,
     load_sensor_noise,
     load_vehicle,
@@ -168,9 +169,10 @@ def test_missing_vehicle_file(tmp_path):
 
 def test_packaged_sensor_noise():
     noise = load_sensor_noise()
-    assert set(noise) == set(SENSOR_NAMES)
+    units = {**SENSOR_NAMES, **LONGITUDINAL_SENSOR_NAMES}
+    assert set(noise) == set(units)   # the longitudinal ones are optional, packaged too
     for name, n in noise.items():
-        assert n.unit == SENSOR_NAMES[name]
+        assert n.unit == units[name]
         assert n.white_std > 0 and n.bias_std >= 0
         assert n.reference_rate_hz == 500.0
     gyro = noise["wheelset_gyro"]
