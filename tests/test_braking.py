@@ -329,3 +329,30 @@ def test_longitudinal_sensors_are_optional_in_a_noise_file(tmp_path):
     assert "axle_tacho" not in noise
     suite = SensorSuite(noise, 500.0, 1.0, seed=1)
     assert suite.longitudinal_specs["axle_tacho"].white_std == 0.0
+
+
+def test_longitudinal_force_and_creepage_from_tacho_and_reference_speed(vehicle):
+    """Braking at 1.0 m/s² on Dry: F̂_x from the reference speed (m_t â + R) against the
+    simulated rails' force, with the packaged sensor noise; ξ̂ from the tachometer against the
+    true creepage with noise-free sensors (a reference-speed bias of 0.02 m/s alone would be
+    1e-3 of creepage, more than the braking creepage itself)."""
+    from rail_adhesion.estimation.longitudinal import LongitudinalEstimator
+    from rail_adhesion.physics.vehicle import load_sensor_noise
+    from rail_adhesion.sim.sensors import SensorSuite
+
+    _, rec = _run(vehicle, _straight(600.0), "dry", _profile((0, 30), (400, 10)))
+    steady = (rec.chainage_m > 150.0) & (rec.chainage_m < 350.0)
+    for scale in (1.0, 0.0):
+        suite = SensorSuite(load_sensor_noise(), RATE_HZ, scale, seed=5)
+        meas = suite.measure_longitudinal(rec)
+        var = max(suite.longitudinal_specs["reference_speed"].white_std ** 2, 1e-6)
+        est = LongitudinalEstimator(vehicle, var, 1.0 / RATE_HZ)
+        out = [est.update(v, w) for v, w in zip(meas["reference_speed"], meas["axle_tacho"],
+                                                 strict=True)]
+        force = np.array([o.force_n for o in out])[steady]
+        truth = rec.longitudinal_force_n[steady]
+        assert abs(np.mean(force - truth)) < 0.02 * abs(np.mean(truth))
+        assert np.sqrt(np.mean((force - truth) ** 2)) < 0.1 * abs(np.mean(truth))
+        if scale == 0.0:
+            xi = np.array([o.creepage for o in out])[steady]
+            np.testing.assert_allclose(xi, rec.longitudinal_creepage[steady], rtol=0.01)
