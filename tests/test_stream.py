@@ -158,3 +158,20 @@ def test_a_route_with_a_wrong_database_and_positioning_errors_streams_as_the_who
 def _write(path, text):
     path.write_text(text)
     return path
+
+
+def test_a_speed_profile_streams_as_the_whole_run(tmp_path):
+    # braking through a Low patch (wheel slide, WSP) and on: the longitudinal sensors' noise
+    # streams, the estimator and the detector go on across parts as over the whole run
+    text = ROUTE.replace("speed_mps: 30.0\n", textwrap.dedent("""\
+        speed_profile:
+          - {chainage_m: 0, speed_mps: 30}
+          - {chainage_m: 500, speed_mps: 30}
+          - {chainage_m: 900, speed_mps: 18}
+        """))
+    path = _write(tmp_path / "profile.yaml", text)
+    whole = run_offline(load_scenario(path))
+    assert "axle_tacho" in whole.simulation.readings
+    result, parts = _stream_parts(path, 997)
+    _assert_same_estimates(whole.estimates, parts)
+    assert repr(result.detections) == repr(whole.detections)

@@ -26,7 +26,8 @@ from rail_adhesion.pipeline.stages import (
     SensorMessage,
 )
 from rail_adhesion.scenario.loader import Scenario
-from rail_adhesion.sim.dynamics import Simulator, TruthRecord
+from rail_adhesion.sim.dynamics import TruthRecord
+from rail_adhesion.sim.longitudinal import simulator_for
 from rail_adhesion.sim.sensors import SensorSuite
 
 
@@ -48,11 +49,15 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
 
     ``progress`` is called with the fraction done (0..1) as the simulator finishes each chunk.
     """
-    simulator = Simulator.from_scenario(scenario)
+    simulator = simulator_for(scenario)
     sensors = SensorSuite.from_scenario(scenario)
     truth = simulator.run(progress)
     readings = sensors.measure(truth)
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
+    if scenario.varying_speed:  # tachometer and reference speed (physics.md §4.6)
+        readings.update(sensors.measure_longitudinal(truth))
+        variances.update({name: spec.white_std**2
+                          for name, spec in sensors.longitudinal_specs.items()})
     if progress is not None:
         progress(1.0)
     return SimulationRun(scenario, truth, readings, variances)

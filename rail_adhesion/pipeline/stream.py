@@ -2,7 +2,8 @@
 samples at a time, so that memory does not grow with the route.
 
 Every stage carries its state from one part to the next and computes each part as the whole
-run would: the simulator integrates on from its state (``Simulator.take``), every sensor's
+run would: the simulator integrates on from its state (``Simulator.take``; a speed profile's
+simulator integrates the run once and hands it out in parts), every sensor's
 noise stream draws on (``SensorSuite.measure``), the estimator's compiled batch goes on from
 its filter, auto-zero, pseudo-measurement clock and response bank (``run_batch(resume=True)``),
 the detector bins each part and keeps the last, unfinished bin for the next
@@ -43,7 +44,7 @@ from rail_adhesion.pipeline.engine import (
 from rail_adhesion.pipeline.recording import simulation_rows, write_estimates, write_outputs
 from rail_adhesion.pipeline.stages import EstimatorStage
 from rail_adhesion.scenario.loader import Scenario
-from rail_adhesion.sim.dynamics import Simulator
+from rail_adhesion.sim.longitudinal import simulator_for
 from rail_adhesion.sim.sensors import SensorSuite
 
 __all__ = ["PART_SAMPLES", "Progress", "RunTally", "StreamResult", "run_stream"]
@@ -157,9 +158,13 @@ def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=
 
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
             batch, on_part) -> StreamResult:
-    simulator = Simulator.from_scenario(scenario)
+    simulator = simulator_for(scenario)
     sensors = SensorSuite.from_scenario(scenario)
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
+    longitudinal = scenario.varying_speed  # tachometer, reference speed (physics.md §4.6)
+    if longitudinal:
+        variances.update({name: spec.white_std**2
+                          for name, spec in sensors.longitudinal_specs.items()})
     stage = EstimatorStage(scenario.vehicle, scenario.database_track, estimator_config,
                            scenario.sensors.rate_hz)
     if stage.estimator.config.backend != "numpy":
@@ -173,11 +178,15 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     try:
         if bag is not None:
             write_run_info(bag, scenario)
-            for topic in (*topics.SIMULATOR_TOPICS, *topics.ESTIMATE_TOPICS):
+            extra = topics.LONGITUDINAL_TOPICS if longitudinal else ()
+            for topic in (*topics.SIMULATOR_TOPICS, *extra, *topics.ESTIMATE_TOPICS):
                 bag.add_topic(topic)
         while not simulator.done:
             truth = simulator.take(part_samples)
-            part = SimulationRun(scenario, truth, sensors.measure(truth), variances)
+            readings = sensors.measure(truth)
+            if longitudinal:  # the random streams go on from part to part
+                readings.update(sensors.measure_longitudinal(truth))
+            part = SimulationRun(scenario, truth, readings, variances)
             t_ns = sample_stamps_ns(part)
             if batch:
                 record = _estimate_part(part, stage, guard, part_no > 0)
@@ -216,8 +225,10 @@ def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: Estimat
                 outputs: list) -> None:
     """The part's simulation topics (per sample, in the recorder's topic order), its
     estimates, then the detector's outputs."""
+    extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in part.readings else ()
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.FIX.name, topics.GROUND_TRUTH.name]
+             topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
+             topics.GROUND_TRUTH.name]
     rows = simulation_rows(part, t_ns)
     bag.write_rows(names, t_ns, [rows[name] for name in names])
     write_estimates(bag, record)
