@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import textwrap
+from dataclasses import fields
 
 import numpy as np
 import pytest
@@ -62,8 +63,10 @@ def _stream_parts(route, part_samples, **kwargs):
     return result, parts
 
 
-def _assert_same_estimates(reference: EstimateRecord, parts: list) -> None:
+def _assert_same_estimates(reference: EstimateRecord, parts: list, skip=()) -> None:
     for name in COLUMNS:
+        if name in skip:
+            continue
         a = getattr(reference, name)
         b = np.concatenate([getattr(p, name) for p in parts])
         assert a.shape == b.shape, name
@@ -173,5 +176,22 @@ def test_a_speed_profile_streams_as_the_whole_run(tmp_path):
     whole = run_offline(load_scenario(path))
     assert "axle_tacho" in whole.simulation.readings
     result, parts = _stream_parts(path, 997)
-    _assert_same_estimates(whole.estimates, parts)
-    assert repr(result.detections) == repr(whole.detections)
+    # The filter's numbers bit for bit. The response bank steps in vectorised products over a
+    # stretch at one speed model and sample by sample where the speed leaves it: over the whole
+    # run the speed changes, so the whole record goes sample by sample, while the parts at
+    # constant speed go vectorised — the two agree to 1e-9 (as on the message path).
+    bank = ("response_log_likelihood", "response_nis")
+    _assert_same_estimates(whole.estimates, parts, skip=bank)
+    for name in bank:
+        a = getattr(whole.estimates, name)
+        b = np.concatenate([getattr(p, name) for p in parts])
+        np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-9, equal_nan=True)
+    assert len(result.detections) == len(whole.detections)
+    for x, y in zip(result.detections, whole.detections, strict=True):
+        assert type(x) is type(y)
+        for f in fields(x):  # classes, kinds, counts equal; what the bank's numbers give to 1e-9
+            a, b = getattr(x, f.name), getattr(y, f.name)
+            if isinstance(a, str | bool | int) or a is None:
+                assert a == b, f.name
+            else:
+                np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12, err_msg=f.name)
