@@ -10,6 +10,7 @@ recorder:
       - /suspension/deflection
       - /train/position
       - /sim/ground_truth
+      - /vehicle/axle_load
       - /adhesion/creep_forces
       - /adhesion/state
       - /adhesion/events

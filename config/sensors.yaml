@@ -12,6 +12,12 @@
 
 reference_rate_hz: 500.0
 
+load_weigh:                       # /vehicle/axle_load: air-spring pressure → axle load, as trains
+                                  #   measure it for brake control (docs/estimator.md §7.10)
+  relative_std: 0.03              # [-] 1 sigma of its error, drawn once per run (load-weigh
+                                  #   systems are quoted at ±3–5 %)
+  rate_hz: 1.0                    # [Hz] publication rate (the load changes only at stops)
+
 sensors:
   wheelset_gyro:                  # yaw rate about the canted track normal (z1, §7.3)
     unit: rad/s

@@ -17,6 +17,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AdhesionState.msg"
   "msg/AdhesionEvent.msg"
   "msg/StreamStatus.msg"
+  "msg/AxleLoad.msg"
+  "msg/TrackEstimate.msg"
   DEPENDENCIES std_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

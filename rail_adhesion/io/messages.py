@@ -18,6 +18,7 @@ import math
 import numpy as np
 from builtin_interfaces.msg import Time
 from rail_adhesion_msgs.msg import (
+    AxleLoad,
     AdhesionEvent,
     AdhesionState,
     CreepForceEstimate,
@@ -89,6 +90,16 @@ def position_message(t_ns: int, chainage_m: float, speed_mps: float, track,
      msg.cant_rad) = (float(v) for v in position_track_values(chainage_m, track))
     msg.chainage_variance_m2 = chainage_variance
     msg.speed_variance_m2ps2 = speed_variance
+    return msg
+
+
+def axle_load_message(t_ns: int, load_n: float, variance: float) -> AxleLoad:
+    """The load-weigh signal (/vehicle/axle_load)."""
+    msg = AxleLoad()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_WHEELSET
+    msg.load_n = float(load_n)
+    msg.variance = float(variance)
     return msg
 
 

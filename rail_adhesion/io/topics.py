@@ -56,12 +56,15 @@ ADHESION_EVENTS = Topic("/adhesion/events", MSGS + "AdhesionEvent", "events")
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "stream")
 CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", "clock")
 STATUS = Topic("/pipeline/status", MSGS + "StreamStatus", "status")
+# the load-weigh signal: a reading a second from the first stamp (docs/estimator.md §7.10)
+AXLE_LOAD = Topic("/vehicle/axle_load", MSGS + "AxleLoad", "sensor")
+TRACK_ESTIMATE = Topic("/track/estimate", MSGS + "TrackEstimate", "stream")
 
 SENSOR_TOPICS = (WHEELSET_IMU, BOGIE_IMU, SUSPENSION, POSITION)
 SIMULATOR_TOPICS = (*SENSOR_TOPICS, GROUND_TRUTH)
 ESTIMATE_TOPICS = (CREEP_FORCES, ADHESION_STATE, ADHESION_EVENTS)
-ALL_TOPICS = (*SIMULATOR_TOPICS, *ESTIMATE_TOPICS, DIAGNOSTICS)
-BY_NAME = {t.name: t for t in (*ALL_TOPICS, CLOCK, STATUS)}
+ALL_TOPICS = (*SIMULATOR_TOPICS, AXLE_LOAD, *ESTIMATE_TOPICS, DIAGNOSTICS)
+BY_NAME = {t.name: t for t in (*ALL_TOPICS, CLOCK, STATUS, TRACK_ESTIMATE)}
 
 _INFINITE = {"sec": 9223372036, "nsec": 854775807}  # rmw's "infinite" duration as rosbag2 writes it
 

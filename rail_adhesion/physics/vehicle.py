@@ -32,6 +32,7 @@ __all__ = [
     "SensorNoise",
     "Vehicle",
     "load_sensor_noise",
+    "load_weigh_spec",
     "load_vehicle",
     "vehicle_from_dict",
 ]
@@ -321,7 +322,7 @@ def load_sensor_noise(path: str | Path | None = None) -> dict[str, SensorNoise]:
     """Load ``sensors.yaml`` (``None`` → the packaged one); returns {sensor name: SensorNoise}."""
     path = Path(path) if path is not None else default_config_dir() / "sensors.yaml"
     rd = Reader(path.name)
-    top = rd.mapping(load_yaml(path), "", {"reference_rate_hz", "sensors"}, set())
+    top = rd.mapping(load_yaml(path), "", {"reference_rate_hz", "sensors"}, {"load_weigh"})
     rate = rd.number(top["reference_rate_hz"], "reference_rate_hz", gt=0, unit="Hz")
     sensors = rd.mapping(top["sensors"], "sensors", set(SENSOR_NAMES), set())
     out = {}
@@ -338,3 +339,24 @@ def load_sensor_noise(path: str | Path | None = None) -> dict[str, SensorNoise]:
             reference_rate_hz=rate,
         )
     return out
+
+
+@dataclass(frozen=True)
+class LoadWeighSpec:
+    """The load-weigh signal's error (relative 1σ, drawn once per run) and publication rate."""
+
+    relative_std: float
+    rate_hz: float
+
+
+def load_weigh_spec(path: str | Path | None = None) -> LoadWeighSpec:
+    """The ``load_weigh`` section of ``sensors.yaml`` (absent: 3 %, 1 Hz)."""
+    path = Path(path) if path is not None else default_config_dir() / "sensors.yaml"
+    rd = Reader(path.name)
+    top = rd.mapping(load_yaml(path), "", {"reference_rate_hz", "sensors"}, {"load_weigh"})
+    if "load_weigh" not in top:
+        return LoadWeighSpec(0.03, 1.0)
+    lw = rd.mapping(top["load_weigh"], "load_weigh", {"relative_std", "rate_hz"}, set())
+    return LoadWeighSpec(
+        relative_std=rd.number(lw["relative_std"], "load_weigh.relative_std", ge=0, le=0.5),
+        rate_hz=rd.number(lw["rate_hz"], "load_weigh.rate_hz", gt=0, le=1000, unit="Hz"))

@@ -13,6 +13,7 @@ import numpy as np
 
 from rail_adhesion.detection.detector import AdhesionEvent, detect_batch
 from rail_adhesion.estimation.estimator import TrackInputs
+from rail_adhesion.estimation.load_weigh import vehicle_with_load
 from rail_adhesion.estimation.records import Health, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
 from rail_adhesion.io.stamps import seconds_to_ns_array
@@ -27,7 +28,7 @@ from rail_adhesion.pipeline.stages import (
 )
 from rail_adhesion.scenario.loader import Scenario
 from rail_adhesion.sim.dynamics import Simulator, TruthRecord
-from rail_adhesion.sim.sensors import SensorSuite
+from rail_adhesion.sim.sensors import LoadWeigh, SensorSuite, load_weigh
 
 
 @dataclass
@@ -38,6 +39,7 @@ class SimulationRun:
     truth: TruthRecord
     readings: dict[str, np.ndarray]
     sensor_variances: dict[str, float] = field(default_factory=dict)
+    load_weigh: LoadWeigh | None = None  # /vehicle/axle_load (None: the train has none)
     _stamps_ns: list[int] | None = field(default=None, init=False, repr=False, compare=False)
 
 
@@ -54,7 +56,25 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
     if progress is not None:
         progress(1.0)
-    return SimulationRun(scenario, truth, readings, variances)
+    return SimulationRun(scenario, truth, readings, variances, load_weigh(scenario))
+
+
+def measured_vehicle(run: SimulationRun):
+    """The nominal vehicle with the run's load-weigh reading, what the estimator and the
+    detector use (estimation/load_weigh.py)."""
+    lw = run.load_weigh
+    return vehicle_with_load(run.scenario.vehicle, None if lw is None else lw.load_n)
+
+
+def _estimator_stage(run: SimulationRun, config) -> EstimatorStage:
+    """The estimator stage of a run: nominal vehicle, database track, the load-weigh reading
+    published at the first stamp (applied before the first sensor message, as the node does)."""
+    scenario = run.scenario
+    stage = EstimatorStage(scenario.vehicle, scenario.database_track, config,
+                           scenario.sensors.rate_hz)
+    if run.load_weigh is not None:
+        stage.set_axle_load(run.load_weigh.load_n)
+    return stage
 
 
 def sample_stamps_ns(run: SimulationRun) -> list[int]:
@@ -164,10 +184,8 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
     runs.
     """
 
-    scenario = run.scenario
     # the nominal vehicle and the database track: what the train knows (never the truth)
-    stage = EstimatorStage(scenario.vehicle, scenario.database_track, config,
-                           scenario.sensors.rate_hz)
+    stage = _estimator_stage(run, config)
     cfg = stage.estimator.config
     if batch is None:
         batch = cfg.backend == "numpy"
@@ -177,8 +195,7 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
             if progress is not None:
                 progress(1.0)
             return record
-        stage = EstimatorStage(scenario.vehicle, scenario.database_track, config,
-                               scenario.sensors.rate_hz)
+        stage = _estimator_stage(run, config)
     stamps, outs = [], []
     n = len(run.truth)
     every = max(1, n // 50)
@@ -298,8 +315,7 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     — the same additions in the same order as the detector node's message-by-message
     ``DetectorStage.feed``, so the same outputs; tests/test_engine_batch.py)."""
 
-    scenario = run.scenario
-    return detect_batch(scenario.vehicle, scenario.database_track, config,
+    return detect_batch(measured_vehicle(run), run.scenario.database_track, config,
                         estimates.t_ns * 1e-9,
                         estimates.chainage_m, estimates.lateral_force_n,
                         estimates.yaw_moment_nm, estimates.creepage_lateral,
@@ -311,8 +327,7 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
 def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     """:func:`detect` one estimate at a time through the detector node's ``DetectorStage``."""
 
-    scenario = run.scenario
-    stage = DetectorStage(scenario.vehicle, scenario.database_track, config)
+    stage = DetectorStage(measured_vehicle(run), run.scenario.database_track, config)
     outputs = []
     cov = estimates.force_covariance.tolist()
     ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]

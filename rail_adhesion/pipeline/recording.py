@@ -105,11 +105,34 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     t_ns = sample_stamps_ns(run)
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
              topics.POSITION.name, topics.GROUND_TRUTH.name]
+    loads = axle_load_blobs(run, t_ns)
+    if loads:
+        bag.add_topic(topics.AXLE_LOAD)
     for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
         hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
+        # a block's load-weigh messages ahead of its samples: the first precedes every sensor
+        block = [(t, b) for k, t, b in loads if lo <= k < hi]
+        if block:
+            bag.write_many(topics.AXLE_LOAD.name, [t for t, _ in block], [b for _, b in block])
         rows = simulation_rows(run, t_ns, lo, hi)
         bag.write_rows(names, t_ns[lo:hi], [rows[name] for name in names])
-    return len(names) * len(t_ns)
+    return len(names) * len(t_ns) + len(loads)
+
+
+def axle_load_blob(load, t_ns: int) -> bytes:
+    """CDR of one /vehicle/axle_load message of a :class:`~rail_adhesion.sim.sensors.LoadWeigh`
+    (the simulator node publishes these bytes too)."""
+    template = rm.axle_load_message(0, load.load_n, load.variance_n2)
+    return cdr.split_blobs(cdr.encode_rows(template, cdr.stamp_columns([t_ns]), 1))[0]
+
+
+def axle_load_blobs(run: SimulationRun, t_ns: list[int]) -> list[tuple[int, int, bytes]]:
+    """(sample index, stamp, CDR) of each /vehicle/axle_load message of the run (none when
+    the run has no load-weigh signal)."""
+    lw = run.load_weigh
+    if lw is None:
+        return []
+    return [(k, t_ns[k], axle_load_blob(lw, t_ns[k])) for k in lw.sample_indices(len(t_ns))]
 
 
 def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.ndarray]]:

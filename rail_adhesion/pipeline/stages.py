@@ -36,6 +36,7 @@ from rail_adhesion.estimation.faults import (
     FaultConfig,
     SensorGuard,
 )
+from rail_adhesion.estimation.load_weigh import plausible_load, vehicle_with_load
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
 
 _READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
@@ -72,6 +73,9 @@ class EstimatorStage:
         if rate_hz is not None:
 
             rates = {name: float(rate_hz) for name in SENSOR_BLOCKS if name != "lateral_pseudo"}
+        self._build = (vehicle, config, track, rates)
+        self._prepared_mps: float | None = None
+        self.axle_load_n: float | None = None  # the load-weigh reading in use (None: nominal)
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
@@ -94,7 +98,27 @@ class EstimatorStage:
         """Compute ahead what the first sample would (the discretisation at the sensor rate,
         the response bank's models at ``speed_mps``): caches only, no filter state changes —
         so that a live stream's first samples are not late."""
+        self._prepared_mps = speed_mps
         self.estimator.prepare(speed_mps)
+
+    def set_axle_load(self, load_n: float) -> bool:
+        """A load-weigh reading (/vehicle/axle_load, §7.10). Before the filter's first reading
+        the estimator is rebuilt on the measured load; later readings are not used (the load
+        changes only at stops, and a model change mid-run would be a step in the forces).
+        Returns whether the model uses this reading."""
+        vehicle, config, track, rates = self._build
+        if not plausible_load(float(vehicle.axle_load_n), float(load_n)):
+            return False
+        if self.axle_load_n == load_n:
+            return True
+        if any(self.applied.values()):
+            return False
+        self.axle_load_n = float(load_n)
+        self.estimator = CreepForceEstimator(vehicle_with_load(vehicle, load_n), config, track,
+                                             sensor_rates_hz=rates)
+        if self._prepared_mps is not None:
+            self.estimator.prepare(self._prepared_mps)
+        return True
 
     def _readings(self, message: SensorMessage, valid=(True, True)) -> dict[str, float]:
         if message.kind == WHEELSET_IMU:
@@ -380,8 +404,24 @@ class DetectorStage:
 
     def __init__(self, vehicle, track, config=None) -> None:
 
+        self._build = (vehicle, track, config)
+        self.axle_load_n: float | None = None
         self.detector = Detector(vehicle, track, config)
         self.received = 0
+
+    def set_axle_load(self, load_n: float) -> bool:
+        """A load-weigh reading (§7.10): before the first estimate the detector is rebuilt on
+        the measured load (its friction limit μQ and preset slopes); later ones are not used."""
+        vehicle, track, config = self._build
+        if not plausible_load(float(vehicle.axle_load_n), float(load_n)):
+            return False
+        if self.axle_load_n == load_n:
+            return True
+        if self.received:
+            return False
+        self.axle_load_n = float(load_n)
+        self.detector = Detector(vehicle_with_load(vehicle, load_n), track, config)
+        return True
 
     def feed(self, t_s: float, chainage_m: float, lateral_force_n: float, yaw_moment_nm: float,
              creepage_y: float, creepage_x_left: float, covariance=None,

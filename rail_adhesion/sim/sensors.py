@@ -32,10 +32,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from rail_adhesion.physics.vehicle import load_sensor_noise
+from rail_adhesion.physics.vehicle import load_sensor_noise, load_weigh_spec
 from rail_adhesion.sim.dynamics import TruthRecord, TruthSample
 
 __all__ = [
+    "LOAD_WEIGH",
+    "LoadWeigh",
+    "load_weigh",
     "GNSS_ERRORS",
     "SENSOR_NAMES",
     "NoiseSpec",
@@ -58,6 +61,7 @@ SENSOR_NAMES: tuple[str, ...] = (
 
 #: the GNSS receiver's stream name, and its two readings: east and north error [m]
 GNSS_FIX = "gnss_fix"
+LOAD_WEIGH = "load_weigh"  # the stream of the load-weigh error
 GNSS_ERRORS = ("gnss_east_error_m", "gnss_north_error_m")
 
 _STREAM_TAG = 0x73656E73  # "sens": keeps these streams apart from other users of the seed
@@ -211,3 +215,30 @@ class SensorSuite:
             east, north = (self.gnss_noise_m * self._gnss_rng.standard_normal(2)).tolist()
             out[GNSS_ERRORS[0]], out[GNSS_ERRORS[1]] = east, north
         return out
+
+
+@dataclass(frozen=True)
+class LoadWeigh:
+    """The load-weigh signal of a run (/vehicle/axle_load): one reading, published every
+    ``every`` samples from the first."""
+
+    load_n: float
+    variance_n2: float
+    every: int
+
+    def sample_indices(self, n_samples: int) -> range:
+        """The samples at which it is published."""
+        return range(0, n_samples, self.every)
+
+
+def load_weigh(scenario, spec=None) -> LoadWeigh:
+    """The true axle load (the truth vehicle's) with one error drawn per run, N(0, σ W)
+    from the scenario's seed; its variance is (σ W)² of the nominal load (what the system's
+    datasheet states, not the truth)."""
+    spec = spec if spec is not None else load_weigh_spec()
+    w_true = float(scenario.truth_vehicle.axle_load_n)
+    rng = sensor_stream(int(scenario.seed), LOAD_WEIGH)
+    load_n = w_true * (1.0 + spec.relative_std * float(rng.standard_normal()))
+    std_n = spec.relative_std * float(scenario.vehicle.axle_load_n)
+    every = max(1, round(float(scenario.sensors.rate_hz) / spec.rate_hz))
+    return LoadWeigh(load_n, std_n**2, every)

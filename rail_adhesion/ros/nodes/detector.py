@@ -16,7 +16,7 @@ import math
 import sys
 import time
 
-from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
+from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, AxleLoad, CreepForceEstimate
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 
@@ -80,6 +80,10 @@ class DetectorNode(Node):
         self._codec = rm.estimate_input_codec()
         self.create_subscription(CreepForceEstimate, topics.CREEP_FORCES.name,
                                  self._on_estimate, qos_profile("stream"), raw=True)
+        # the load-weigh signal (§7.10), not counted: it comes from the sensors' producer
+        self.create_subscription(AxleLoad, topics.AXLE_LOAD.name,
+                                 lambda msg: self.stage.set_axle_load(msg.load_n),
+                                 qos_profile("sensor"))
         self.stream = ConsumerStream(
             self, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,
                    topics.ADHESION_EVENTS.name], every=100,

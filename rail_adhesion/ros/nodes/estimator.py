@@ -19,7 +19,12 @@ import math
 import sys
 import time
 
-from rail_adhesion_msgs.msg import CreepForceEstimate, SuspensionDeflection, TrackPosition
+from rail_adhesion_msgs.msg import (
+    AxleLoad,
+    CreepForceEstimate,
+    SuspensionDeflection,
+    TrackPosition,
+)
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Imu
@@ -104,6 +109,10 @@ class EstimatorNode(Node):
             self.create_subscription(
                 cls, topic, self._callback(topic, kind, cls, rm.reading_codec(topic)),
                 sensor_qos, raw=True)
+        self.received[topics.AXLE_LOAD.name] = 0
+        self.load_ignored = 0  # load-weigh readings that came after the first sensor reading
+        self.create_subscription(AxleLoad, topics.AXLE_LOAD.name, self._on_axle_load,
+                                 sensor_qos)
         self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
         self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
@@ -177,6 +186,14 @@ class EstimatorNode(Node):
 
         return on_message
 
+    def _on_axle_load(self, msg) -> None:
+        """The load-weigh signal (§7.10): used by the model from the filter's start."""
+        self._arrival = time.monotonic()
+        self.received[topics.AXLE_LOAD.name] += 1
+        self.reporter.count(topics.AXLE_LOAD.name, rm.stamp_ns(msg.header))
+        if not self.stage.set_axle_load(msg.load_n) and self.stage.axle_load_n is None:
+            self.load_ignored += 1
+
     def _spill_stamp(self) -> None:
         """The in-order stamp collected so far into the reorder buffer (it arrived before
         anything the buffer will get next)."""
@@ -241,6 +258,7 @@ class EstimatorNode(Node):
         message = "; ".join(problems) if problems else "ok"
         values = {"applied": stage.applied, "rejected": stage.rejected,
                   "late": self.late + self.buffer.late, "restarts": stage.restarts,
+                  "load_weigh_late": self.load_ignored,
                   "nonfinite_withheld": self.withheld + stage.nonfinite_outputs,
                   "filter_errors": stage.errors, "last_filter_error": stage.last_error,
                   "nis": getattr(out, "nis", 0.0), **guard.summary()}

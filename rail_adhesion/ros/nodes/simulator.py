@@ -15,7 +15,7 @@ import math
 import sys
 import time
 
-from rail_adhesion_msgs.msg import GroundTruth, SuspensionDeflection, TrackPosition
+from rail_adhesion_msgs.msg import AxleLoad, GroundTruth, SuspensionDeflection, TrackPosition
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
@@ -24,7 +24,7 @@ from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
 from rail_adhesion.io.cdr import split_blobs
 from rail_adhesion.pipeline.engine import SimulationRun, sample_stamps_ns
-from rail_adhesion.pipeline.recording import simulation_rows
+from rail_adhesion.pipeline.recording import axle_load_blob, simulation_rows
 from rail_adhesion.ros.diagnostics import Diagnostics
 from rail_adhesion.ros.params import declare_from_file, parameter_overrides
 from rail_adhesion.ros.qos import qos_profile
@@ -32,7 +32,7 @@ from rail_adhesion.ros.spin import spin_node
 from rail_adhesion.ros.stream import ProducerStream
 from rail_adhesion.scenario.loader import load_scenario
 from rail_adhesion.sim.dynamics import Simulator
-from rail_adhesion.sim.sensors import SensorSuite
+from rail_adhesion.sim.sensors import SensorSuite, load_weigh
 
 NODE_NAME = "simulator"
 #: samples integrated and encoded at a time: at max pace a block long enough to amortise the
@@ -62,6 +62,10 @@ class SimulatorNode(Node):
         sensor_qos = qos_profile("sensor")
         self.pub = {topic: self.create_publisher(cls, topic, sensor_qos)
                     for topic, cls in SENSOR_TYPES.items()}
+        # the load-weigh signal: before the sensors of its stamp, a reading a second
+        self.pub[topics.AXLE_LOAD.name] = self.create_publisher(
+            AxleLoad, topics.AXLE_LOAD.name, sensor_qos)
+        self.load_weigh = load_weigh(self.scenario)
         if p["publish_truth"]:
             self.pub[topics.GROUND_TRUTH.name] = self.create_publisher(
                 GroundTruth, topics.GROUND_TRUTH.name, sensor_qos)
@@ -159,6 +163,9 @@ class SimulatorNode(Node):
             self._fill()
         t_ns, blobs = self._pending[self._next]
         self._next += 1
+        if self.published % self.load_weigh.every == 0:
+            self.pub[topics.AXLE_LOAD.name].publish(axle_load_blob(self.load_weigh, t_ns))
+            self.reporter.count(topics.AXLE_LOAD.name, t_ns)
         for publish, data in zip(self._publish, blobs, strict=True):
             publish(data)
         self.reporter.count_each(self._order, t_ns)

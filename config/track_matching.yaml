@@ -1,0 +1,22 @@
+# Track inputs of the estimator and the detector: the database, the database aligned with the
+# on-board estimate (map matching), or the on-board estimate alone (docs/estimator.md §7.11).
+# Read by rail_adhesion.estimation.track_matching.load_track_match_config(); every key required.
+# Values chosen on config/scenarios/suite (the tuning set) and by the reasoning given here.
+track_matching:
+  source: database              # database | matched | on_board (run --no-track-database: on_board)
+  grid_m: 1.0                   # [m] odometry grid of the on-board profile (≈ 17 samples a cell at
+                                #   30 m/s, 500 Hz)
+  filter_length_m: 10.0         # [m] low-pass length of κ̂ and θ̂_c: gyro noise 2e-3 rad/s gives
+                                #   σ(κ̂) ≈ 4e-6 1/m at 30 m/s (1/R = 1e-3 at R = 1000 m); the lag
+                                #   (≈ this length) matters only in transitions
+  min_speed_mps: 2.0            # [m/s] below this κ̂ = −ψ̇/V is not formed (cells keep the last)
+  window_m: 600.0               # [m] stretch of κ̂ compared with the database at each update: a
+                                #   transition and curve body of the generated routes fit in it
+  update_every_m: 25.0          # [m] distance between offset measurements
+  max_offset_m: 60.0            # [m] searched offsets: twice the ±30 m of survey datum errors
+  initial_offset_std_m: 30.0    # [m] prior 1σ of the offset before the first curve
+  offset_drift_m2pm: 0.01       # [m²/m] random walk of the offset (odometry drift 0.5–2 %)
+  min_curvature_per_m: 2.0e-4   # [1/m] a window needs a database curve sharper than R = 5000 m
+  straight_curvature_per_m: 5.0e-5  # [1/m] |κ̂| below this (R > 20 km) counts as straight …
+  straight_cant_rad: 2.0e-3     # [rad] … with |θ̂_c| below this (3 mm of cant)
+  bias_memory_m: 200.0          # [m] memory of the accelerometer offset learnt on straights
