@@ -17,6 +17,9 @@ track_matching:
   initial_offset_std_m: 30.0    # [m] prior 1σ of the offset before the first curve
   offset_drift_m2pm: 0.01       # [m²/m] random walk of the offset (odometry drift 0.5–2 %)
   min_curvature_per_m: 2.0e-4   # [1/m] a window needs a database curve sharper than R = 5000 m
-  straight_curvature_per_m: 5.0e-5  # [1/m] |κ̂| below this (R > 20 km) counts as straight …
-  straight_cant_rad: 2.0e-3     # [rad] … with |θ̂_c| below this (3 mm of cant)
+  straight_curvature_per_m: 5.0e-5  # [1/m] |κ̂| below this (R > 20 km) counts as straight
   bias_memory_m: 200.0          # [m] memory of the accelerometer offset learnt on straights
+  cant_reach_m: 300.0           # [m] a transition's cant ramp belongs to the largest database cant
+                                #   within this distance (longer than any transition of the routes)
+  offset_slew: 0.3              # [m/m] the offset in use follows the tracked one at most this fast
+                                #   (a step would be a spike in dκ/dx, the yaw-moment input)

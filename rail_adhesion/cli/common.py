@@ -29,3 +29,25 @@ def output_dir(path: str, *, must_be_new: bool = False) -> Path:
         raise InputError(f"--out {path}: directory exists and is not empty")
     out.mkdir(parents=True, exist_ok=True)
     return out
+
+
+#: ``--track-source`` choices (estimation/track_matching.py SOURCES)
+TRACK_SOURCES = ("database", "matched", "on_board")
+
+
+def add_track_source_options(parser) -> None:
+    """``--track-source`` and ``--no-track-database`` (= ``--track-source on_board``)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--track-source", choices=TRACK_SOURCES, default=None,
+                       help="where the estimator reads κ and θ_c: the track database, the "
+                            "database map-matched on board, the on-board estimate alone "
+                            "(default: config/track_matching.yaml)")
+    group.add_argument("--no-track-database", action="store_true",
+                       help="run on on-board curvature and cant estimates alone")
+
+
+def track_source(args) -> str | None:
+    """The track source the options ask for (None: the configured one)."""
+    if getattr(args, "no_track_database", False):
+        return "on_board"
+    return getattr(args, "track_source", None)

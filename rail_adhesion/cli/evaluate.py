@@ -23,7 +23,7 @@ import sys
 import time
 from pathlib import Path
 
-from rail_adhesion.cli.common import InputError, output_dir
+from rail_adhesion.cli.common import InputError, output_dir, track_source
 from rail_adhesion.evaluation.batch import make_tasks, run_batch, scenario_with_seed
 from rail_adhesion.evaluation.detection import aggregate, markdown_report
 from rail_adhesion.evaluation.force_summary import aggregate_forces, force_markdown
@@ -134,7 +134,8 @@ def run_evaluate(args: argparse.Namespace) -> int:
 
     paths = _check(args)
     out = output_dir(args.out)
-    tasks = make_tasks(paths, args.seeds, out, plots=not args.no_plots)
+    tasks = make_tasks(paths, args.seeds, out, plots=not args.no_plots,
+                       track_source=track_source(args))
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else \
         f"{args.workers or 'all'} local processes"
     print(f"evaluate: {len(paths)} scenarios x {args.seeds} seeds = {len(tasks)} runs on "

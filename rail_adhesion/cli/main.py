@@ -15,6 +15,7 @@ from rail_adhesion.cli.common import (
     EXIT_FAILURE,
     InputError,
     NotAvailable,
+    add_track_source_options,
     one_line,
 )
 from rail_adhesion.cli.curves import run_curves
@@ -53,6 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", required=True, help="output rosbag2 directory")
     run.add_argument("--engine", choices=("ros", "offline"), default="ros")
     run.add_argument("--processes", action="store_true", help="run each node in its own process")
+    add_track_source_options(run)
 
     replay = sub.add_parser("replay", help="feed a recorded bag through estimator and detector")
     replay.add_argument("bag", help="rosbag2 directory or .mcap file")
@@ -79,6 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument(
         "--scheduler", default=None, help="Dask scheduler address tcp://HOST:PORT"
     )
+    add_track_source_options(evaluate)
 
     reindex = sub.add_parser("reindex", help="recover a bag whose recorder was killed or cut "
                                              "short (rebuild summary and metadata.yaml)")

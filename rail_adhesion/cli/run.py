@@ -6,7 +6,7 @@ import argparse
 import sys
 import time
 
-from rail_adhesion.cli.common import InputError, output_dir
+from rail_adhesion.cli.common import InputError, output_dir, track_source
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
 from rail_adhesion.reporting.summary import print_summary
@@ -39,10 +39,13 @@ def run_scenario(args: argparse.Namespace) -> int:
     out = output_dir(args.out, must_be_new=True)
     if args.processes and args.engine != "ros":
         raise InputError("--processes: only with --engine ros")
+    source = track_source(args)
+    if source not in (None, "database") and args.engine != "offline":
+        raise InputError("--no-track-database / --track-source: only with --engine offline")
     progress = Progress(f"{scenario.name} ({args.engine})")
     started = time.monotonic()
     if args.engine == "offline":
-        record_pipeline(out, run_offline(scenario, progress=progress))
+        record_pipeline(out, run_offline(scenario, progress=progress, track_source=source))
     else:
         run_pipeline(args.scenario, out, processes=args.processes,
                      progress=None if args.processes else progress)

@@ -62,7 +62,8 @@ def calibration_zones(track, margin_m: float) -> np.ndarray:
     ``track.sections`` and ``track.breakpoints_m`` (:class:`rail_adhesion.physics.track.Track`); any
     other track object gives no zone."""
     sections = getattr(track, "sections", None)
-    bp = getattr(track, "breakpoints_m", None)
+    # a gridded track (track_matching.GridTrack) has sections coarser than its grid
+    bp = getattr(track, "section_breakpoints_m", getattr(track, "breakpoints_m", None))
     if sections is None or bp is None:
         return np.zeros((0, 2))
     zones = []

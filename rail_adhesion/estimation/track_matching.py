@@ -29,6 +29,7 @@ from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.ndimage import maximum_filter1d
 from scipy.signal import lfilter
 
 from rail_adhesion.config import Reader, default_config_dir, load_yaml
@@ -64,8 +65,9 @@ class TrackMatchConfig:
     offset_drift_m2pm: float = 0.01
     min_curvature_per_m: float = 2.0e-4
     straight_curvature_per_m: float = 5.0e-5
-    straight_cant_rad: float = 2.0e-3
     bias_memory_m: float = 200.0
+    cant_reach_m: float = 300.0
+    offset_slew: float = 0.3
 
 
 def load_track_match_config(path: str | Path | None = None) -> TrackMatchConfig:
@@ -140,20 +142,18 @@ def onboard_profile(chainage_m, speed_mps, gyro_radps, accel_mps2, config: Track
     v_cell = _fill_forward(_cell_means(cell[sel], v[sel], n))
     k_lp = _lowpass(k_cell, g, config.filter_length_m)
     a_lp = _lowpass(a_cell, g, config.filter_length_m)
-    bias = _straight_bias(k_lp, a_lp, v_cell, config, gravity_mps2)
+    bias = _straight_bias(k_lp, a_lp, config)
     theta = (v_cell**2 * k_lp + (a_lp - bias)) / gravity_mps2
     # causal by one cell: cell k gets the estimate at the end of cell k − 1
     shift = np.concatenate([[0.0], k_lp[:-1]]), np.concatenate([[0.0], theta[:-1]])
     return OnboardProfile(np.arange(n) * g, shift[0], shift[1], v_cell)
 
 
-def _straight_bias(k_lp, a_lp, v_cell, config: TrackMatchConfig, gravity_mps2: float) -> NDArray:
+def _straight_bias(k_lp, a_lp, config: TrackMatchConfig) -> NDArray:
     """The accelerometer offset known at each cell: the running mean of its reading over the
     straight cells before it (forgetting over ``bias_memory_m``)."""
-    theta0 = (v_cell**2 * k_lp + a_lp) / gravity_mps2
-    straight = (np.abs(k_lp) < config.straight_curvature_per_m) & (
-        np.abs(theta0) < config.straight_cant_rad)
-    w = straight.astype(float)
+    # straight by curvature alone: the offset itself would make a straight look canted
+    w = (np.abs(k_lp) < config.straight_curvature_per_m).astype(float)
     decay = math.exp(-config.grid_m / config.bias_memory_m)
     num = lfilter([1.0], [1.0, -decay], w * a_lp)
     den = lfilter([1.0], [1.0, -decay], w)
@@ -237,6 +237,14 @@ def match_database(profile: OnboardProfile, database, config: TrackMatchConfig
     return MatchResult(offset, var, scale, cant, updates)
 
 
+def _ramp_fraction(t_db: NDArray, config: TrackMatchConfig) -> NDArray:
+    """|θ_db| over the largest |θ_db| within ``cant_reach_m``: 1 in a curve body, the ramp's
+    fraction in a transition (the database's own knowledge of the route ahead)."""
+    reach = max(1, round(config.cant_reach_m / config.grid_m))
+    body = maximum_filter1d(np.abs(t_db), size=2 * reach + 1, mode="nearest")
+    return np.where(body > 0, np.abs(t_db) / np.where(body > 0, body, 1.0), 0.0)
+
+
 def _scale_and_cant(profile: OnboardProfile, database, offset: NDArray,
                     config: TrackMatchConfig) -> tuple[NDArray, NDArray]:
     """Running radius scale (Σκ̂κ_db/Σκ_db², curves only) and cant offset (mean of
@@ -245,17 +253,17 @@ def _scale_and_cant(profile: OnboardProfile, database, offset: NDArray,
     x_db = profile.grid_m - 0.5 * g + offset  # where the profile's cell values were measured
     k_db = _lowpass(np.asarray(database.curvature(x_db), float), g, config.filter_length_m)
     t_db = _lowpass(np.asarray(database.cant_rad(x_db), float), g, config.filter_length_m)
-    k_db_raw = np.asarray(database.curvature(x_db), float)
-    body = (np.abs(k_db_raw) >= config.min_curvature_per_m) & (
-        np.abs(k_db - k_db_raw) < 0.05 * np.abs(k_db_raw))  # steady curving
-    w = body.astype(float)
+    # curves and their transitions: κ̂ and the database are low-passed alike, so the ramps
+    # count too (the first curve's entry is where the database's errors would bite first)
+    w = (np.abs(k_db) >= config.min_curvature_per_m).astype(float)
     num = np.cumsum(w * profile.curvature_per_m * k_db)
     den = np.cumsum(w * k_db * k_db)
     scale = np.where(den > 0, num / np.where(den > 0, den, 1.0), 1.0)
-    sign = np.sign(t_db)
-    csum = np.cumsum(w * sign * (t_db - profile.cant_rad))
-    count = np.cumsum(w)
-    cant = np.where(count > 0, csum / np.maximum(count, 1.0), 0.0)
+    # least squares of θ_db − θ̂_c = offset × (the ramp fraction of the database cant)
+    f = w * _ramp_fraction(np.asarray(database.cant_rad(x_db), float), config)
+    csum = np.cumsum(f * np.sign(t_db) * (t_db - profile.cant_rad))
+    ff = np.cumsum(f * f)
+    cant = np.where(ff > 1.0, csum / np.maximum(ff, 1.0), 0.0)
     prev = (np.concatenate([[1.0], scale[:-1]]), np.concatenate([[0.0], cant[:-1]]))
     return np.clip(prev[0], 0.5, 2.0), prev[1]
 
@@ -278,8 +286,14 @@ class GridTrack:
         t_end = np.concatenate([self._t[1:], self._t[-1:]])
         self._dk = (k_end - self._k) / self.step_m
         self._dt = (t_end - self._t) / self.step_m
-        self.sections = tuple(SimpleNamespace(kind="straight" if s else "curve")
-                              for s in np.asarray(straight, bool))
+        # runs of straight or curved cells as sections (the auto-zero's zones, with their
+        # margins: calibration.calibration_zones)
+        flags = np.asarray(straight, bool)
+        starts = np.flatnonzero(np.concatenate([[True], flags[1:] != flags[:-1]]))
+        self.section_breakpoints_m = np.concatenate([self.breakpoints_m[starts],
+                                                     [self.length_m]])
+        self.sections = tuple(SimpleNamespace(kind="straight" if flags[i] else "curve")
+                              for i in starts)
         self.geo = geo
         self._offset = offset_m
         self.rail_spacing_m = rail_spacing_m
@@ -331,25 +345,38 @@ class GridTrack:
         return self.geo.heading_deg(x)
 
 
+def _slewed(target: NDArray, max_step: float) -> NDArray:
+    """``target`` followed with steps of at most ``max_step`` per cell."""
+    out = np.empty_like(target)
+    d = 0.0
+    for k, t in enumerate(target.tolist()):
+        d += min(max(t - d, -max_step), max_step)
+        out[k] = d
+    return out
+
+
 def grid_track(source: str, profile: OnboardProfile, database, config: TrackMatchConfig
                ) -> tuple[GridTrack, MatchResult | None]:
     """The track the estimator and the detector use for ``source`` "matched" (the database
     aligned) or "on_board" (the profile alone, positions unknown)."""
     if source == "on_board":
-        straight = (np.abs(profile.curvature_per_m) < config.straight_curvature_per_m) & (
-            np.abs(profile.cant_rad) < config.straight_cant_rad)
+        straight = np.abs(profile.curvature_per_m) < config.straight_curvature_per_m
         return GridTrack(profile.grid_m, profile.curvature_per_m, profile.cant_rad,
                          straight), None
     if source != "matched":
         raise ValueError(f"source must be one of {SOURCES[1:]} (got {source!r})")
     match = match_database(profile, database, config)
-    x_db = profile.grid_m + match.offset_m
+    # the offset in use follows the tracked one at a bounded rate: a step would put a step
+    # into κ, a spike into dκ/dx and so into the yaw-moment input I_w d(Vκ)/dt
+    x_db = profile.grid_m + _slewed(match.offset_m, config.offset_slew * config.grid_m)
     k_db = np.asarray(database.curvature(x_db), float)
     t_db = np.asarray(database.cant_rad(x_db), float)
     kappa = k_db * match.radius_scale
-    # the offset is on the cant's magnitude; a ramp's first metres stay at ≥ 0
-    theta = np.sign(t_db) * np.maximum(np.abs(t_db) - match.cant_offset_rad, 0.0)
+    # the offset is on a curve's cant; its ramps carry it in proportion (a ramp's fraction:
+    # |θ_db| over the largest |θ_db| within reach of a transition, database knowledge)
+    theta = np.sign(t_db) * np.maximum(
+        np.abs(t_db) - match.cant_offset_rad * _ramp_fraction(t_db, config), 0.0)
     straight = (k_db == 0.0) & (t_db == 0.0)
     return GridTrack(profile.grid_m, kappa, theta, straight, geo=database,
-                     offset_m=match.offset_m,
+                     offset_m=x_db - profile.grid_m,
                      rail_spacing_m=float(getattr(database, "rail_spacing_m", 1.5))), match

@@ -50,6 +50,7 @@ class RunTask:
     seed_index: int
     out_dir: str
     plots: bool = True
+    track_source: str | None = None  # None: config/track_matching.yaml's
 
 
 def scenario_with_seed(path: str | Path, seed_index: int):
@@ -77,7 +78,7 @@ def run_one(task: RunTask) -> dict:
 
     t0 = time.perf_counter()
     scenario = scenario_with_seed(task.scenario_path, task.seed_index)
-    result = run_offline(scenario)
+    result = run_offline(scenario, track_source=task.track_source)
     bag_dir = Path(task.out_dir) / "runs" / run_directory_name(scenario)
     if bag_dir.exists():
         import shutil
@@ -97,9 +98,10 @@ def run_one(task: RunTask) -> dict:
 
 
 def make_tasks(scenario_paths: Sequence[str | Path], seeds: int, out_dir: str | Path,
-               plots: bool = True) -> list[RunTask]:
+               plots: bool = True, track_source: str | None = None) -> list[RunTask]:
     """Every scenario × seed index 0..seeds−1 (scenario-major order)."""
-    return [RunTask(str(Path(p).resolve()), k, str(Path(out_dir).resolve()), plots)
+    return [RunTask(str(Path(p).resolve()), k, str(Path(out_dir).resolve()), plots,
+                    track_source)
             for p in scenario_paths for k in range(seeds)]
 
 

@@ -18,9 +18,9 @@ import math
 import numpy as np
 from builtin_interfaces.msg import Time
 from rail_adhesion_msgs.msg import (
-    AxleLoad,
     AdhesionEvent,
     AdhesionState,
+    AxleLoad,
     CreepForceEstimate,
     GroundTruth,
     SuspensionDeflection,

@@ -32,8 +32,8 @@ __all__ = [
     "SensorNoise",
     "Vehicle",
     "load_sensor_noise",
-    "load_weigh_spec",
     "load_vehicle",
+    "load_weigh_spec",
     "vehicle_from_dict",
 ]
 

@@ -16,6 +16,12 @@ from rail_adhesion.estimation.estimator import TrackInputs
 from rail_adhesion.estimation.load_weigh import vehicle_with_load
 from rail_adhesion.estimation.records import Health, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
+from rail_adhesion.estimation.track_matching import (
+    SOURCES,
+    grid_track,
+    load_track_match_config,
+    onboard_profile,
+)
 from rail_adhesion.io.stamps import seconds_to_ns_array
 from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
@@ -40,6 +46,8 @@ class SimulationRun:
     readings: dict[str, np.ndarray]
     sensor_variances: dict[str, float] = field(default_factory=dict)
     load_weigh: LoadWeigh | None = None  # /vehicle/axle_load (None: the train has none)
+    track_source: str = "database"  # track_matching.SOURCES: where κ, θ_c are read from
+    _track: tuple | None = field(default=None, init=False, repr=False, compare=False)
     _stamps_ns: list[int] | None = field(default=None, init=False, repr=False, compare=False)
 
 
@@ -66,11 +74,31 @@ def measured_vehicle(run: SimulationRun):
     return vehicle_with_load(run.scenario.vehicle, None if lw is None else lw.load_n)
 
 
+def track_in_use(run: SimulationRun):
+    """(track, on-board profile, match) the estimator and detector read κ and θ_c from: the
+    database as stored, the database map-matched to the on-board profile, or the on-board
+    profile alone (estimation/track_matching.py; computed once per run)."""
+    if run._track is None or run._track[0] != run.track_source:
+        if run.track_source not in SOURCES:
+            raise ValueError(f"track source must be one of {SOURCES} (got {run.track_source!r})")
+        if run.track_source == "database":
+            run._track = ("database", run.scenario.database_track, None, None)
+            return run._track[1:]
+        cfg = load_track_match_config()
+        r = run.readings
+        profile = onboard_profile(r["odometry_chainage"], r["odometry_speed"], r["bogie_gyro"],
+                                  r["bogie_accelerometer"], cfg,
+                                  float(run.scenario.vehicle.gravity_mps2))
+        track, match = grid_track(run.track_source, profile, run.scenario.database_track, cfg)
+        run._track = (run.track_source, track, profile, match)
+    return run._track[1:]
+
+
 def _estimator_stage(run: SimulationRun, config) -> EstimatorStage:
     """The estimator stage of a run: nominal vehicle, database track, the load-weigh reading
     published at the first stamp (applied before the first sensor message, as the node does)."""
     scenario = run.scenario
-    stage = EstimatorStage(scenario.vehicle, scenario.database_track, config,
+    stage = EstimatorStage(scenario.vehicle, track_in_use(run)[0], config,
                            scenario.sensors.rate_hz)
     if run.load_weigh is not None:
         stage.set_axle_load(run.load_weigh.load_n)
@@ -315,7 +343,7 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     — the same additions in the same order as the detector node's message-by-message
     ``DetectorStage.feed``, so the same outputs; tests/test_engine_batch.py)."""
 
-    return detect_batch(measured_vehicle(run), run.scenario.database_track, config,
+    return detect_batch(measured_vehicle(run), track_in_use(run)[0], config,
                         estimates.t_ns * 1e-9,
                         estimates.chainage_m, estimates.lateral_force_n,
                         estimates.yaw_moment_nm, estimates.creepage_lateral,
@@ -327,7 +355,7 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
 def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     """:func:`detect` one estimate at a time through the detector node's ``DetectorStage``."""
 
-    stage = DetectorStage(measured_vehicle(run), run.scenario.database_track, config)
+    stage = DetectorStage(measured_vehicle(run), track_in_use(run)[0], config)
     outputs = []
     cov = estimates.force_covariance.tolist()
     ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]
@@ -357,13 +385,17 @@ class PipelineRun:
 
 
 def run_offline(scenario: Scenario, estimator_config=None, detector_config=None,
-                progress: Callable[[float], None] | None = None) -> PipelineRun:
-    """Simulate, estimate and detect in one process (no ROS)."""
+                progress: Callable[[float], None] | None = None,
+                track_source: str | None = None) -> PipelineRun:
+    """Simulate, estimate and detect in one process (no ROS). ``track_source`` (default: that
+    of config/track_matching.yaml) is where the track inputs come from
+    (:func:`track_in_use`)."""
 
     def part(lo, hi):
         return None if progress is None else (lambda f: progress(lo + (hi - lo) * f))
 
     simulation = simulate(scenario, part(0.0, 0.3))
+    simulation.track_source = track_source or load_track_match_config().source
     estimates = estimate(simulation, estimator_config, part(0.3, 0.95))
     detections = detect(simulation, estimates, detector_config)
     if progress is not None:

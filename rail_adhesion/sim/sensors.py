@@ -36,14 +36,14 @@ from rail_adhesion.physics.vehicle import load_sensor_noise, load_weigh_spec
 from rail_adhesion.sim.dynamics import TruthRecord, TruthSample
 
 __all__ = [
-    "LOAD_WEIGH",
-    "LoadWeigh",
-    "load_weigh",
     "GNSS_ERRORS",
+    "LOAD_WEIGH",
     "SENSOR_NAMES",
+    "LoadWeigh",
     "NoiseSpec",
     "SensorSuite",
     "ideal_readings",
+    "load_weigh",
     "sensor_stream",
 ]
 
