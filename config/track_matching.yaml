@@ -23,3 +23,5 @@ track_matching:
                                 #   within this distance (longer than any transition of the routes)
   offset_slew: 0.3              # [m/m] the offset in use follows the tracked one at most this fast
                                 #   (a step would be a spike in dκ/dx, the yaw-moment input)
+  aligned_offset_std_m: 2.0     # [m] radius scale and cant offset are learnt only once the offset's
+                                #   1σ is below this (a ramp compared metres off biases both)

@@ -185,7 +185,8 @@ def test_estimation_and_detection_never_read_the_truth():
     poisoned = _poisoned(s)
     assert poisoned.database_track is s.database_track
     # same sensor readings, the truth swapped for nonsense
-    fake = SimulationRun(poisoned, run.truth, run.readings, run.sensor_variances)
+    fake = SimulationRun(poisoned, run.truth, run.readings, run.sensor_variances,
+                         run.load_weigh)  # the load-weigh signal is a reading
     est2 = estimate(fake)
     det2 = detect(fake, est2)
     np.testing.assert_array_equal(est.lateral_force_n, est2.lateral_force_n)

@@ -1,10 +1,11 @@
 """The load-weigh signal in the estimator's model (docs/estimator.md §7.10).
 
 A train measures its axle loads (air-spring pressure, for brake control). The model's
-load-dependent terms — the gravitational stiffnesses K_gy = Wλ/a and K_gψ = −Wλa (§4.3) and
-the wheel load Q = W/2 of the response bank and the detector's friction limit — take the
-measured W instead of the nominal one. A reading far from the nominal (a failed transducer)
-is not used.
+load-dependent terms — the gravitational stiffnesses K_gy = Wλ/a and K_gψ = −Wλa (§4.3), the
+wheel load Q = W/2 of the response bank and the detector's friction limit, and the suspended
+mass M_s whose inertia m a_nc loads the wheelset in a curve — take the measured W instead of the
+nominal one. The difference is payload: M_s grows by ΔW/g. A reading far from the nominal (a
+failed transducer) is not used.
 """
 
 from __future__ import annotations
@@ -28,4 +29,6 @@ def vehicle_with_load(vehicle, load_n: float | None):
     it is implausible)."""
     if load_n is None or not plausible_load(float(vehicle.axle_load_n), float(load_n)):
         return vehicle
-    return vehicle.with_changes(axle_load_n=float(load_n))
+    payload_kg = (float(load_n) - float(vehicle.axle_load_n)) / float(vehicle.gravity_mps2)
+    return vehicle.with_changes(axle_load_n=float(load_n),
+                                suspended_mass_kg=float(vehicle.suspended_mass_kg) + payload_kg)

@@ -68,6 +68,7 @@ class TrackMatchConfig:
     bias_memory_m: float = 200.0
     cant_reach_m: float = 300.0
     offset_slew: float = 0.3
+    aligned_offset_std_m: float = 2.0
 
 
 def load_track_match_config(path: str | Path | None = None) -> TrackMatchConfig:
@@ -233,7 +234,7 @@ def match_database(profile: OnboardProfile, database, config: TrackMatchConfig
                     d, p = d + gain * (z - d), (1.0 - gain) * p
                     updates += 1
         offset[k], var[k] = d, p
-    scale, cant = _scale_and_cant(profile, database, offset, config)
+    scale, cant = _scale_and_cant(profile, database, offset, var, config)
     return MatchResult(offset, var, scale, cant, updates)
 
 
@@ -245,7 +246,7 @@ def _ramp_fraction(t_db: NDArray, config: TrackMatchConfig) -> NDArray:
     return np.where(body > 0, np.abs(t_db) / np.where(body > 0, body, 1.0), 0.0)
 
 
-def _scale_and_cant(profile: OnboardProfile, database, offset: NDArray,
+def _scale_and_cant(profile: OnboardProfile, database, offset: NDArray, offset_var: NDArray,
                     config: TrackMatchConfig) -> tuple[NDArray, NDArray]:
     """Running radius scale (Σκ̂κ_db/Σκ_db², curves only) and cant offset (mean of
     θ_db − θ̂_c over curves), each known at a cell from the cells before it."""
@@ -255,7 +256,9 @@ def _scale_and_cant(profile: OnboardProfile, database, offset: NDArray,
     t_db = _lowpass(np.asarray(database.cant_rad(x_db), float), g, config.filter_length_m)
     # curves and their transitions: κ̂ and the database are low-passed alike, so the ramps
     # count too (the first curve's entry is where the database's errors would bite first)
-    w = (np.abs(k_db) >= config.min_curvature_per_m).astype(float)
+    # (and only once the offset is known: a ramp compared a few metres off biases both)
+    w = ((np.abs(k_db) >= config.min_curvature_per_m)
+         & (offset_var <= config.aligned_offset_std_m**2)).astype(float)
     num = np.cumsum(w * profile.curvature_per_m * k_db)
     den = np.cumsum(w * k_db * k_db)
     scale = np.where(den > 0, num / np.where(den > 0, den, 1.0), 1.0)
