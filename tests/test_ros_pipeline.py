@@ -117,6 +117,10 @@ def test_simulator_node_sends_the_offline_recorders_bytes(ros_bag, offline_bag):
     for topic in names:
         assert len(ros[topic]) == N_SAMPLES, topic
         assert sorted(ros[topic]) == sorted(offline[topic]), topic
+    # the load-weigh signal: the same readings, one a second from the first stamp
+    loads = [sorted((t, bytes(d)) for _, t, d in BagReader(path).raw(["/vehicle/axle_load"]))
+             for path in (ros_bag, offline_bag)]
+    assert loads[0] == loads[1] and loads[0][0][0] == 0
 
 
 def test_bag_carries_its_scenario(ros_bag, offline_bag):
@@ -203,6 +207,7 @@ def test_independent_reader_opens_every_topic_with_type_and_qos(ros_bag):
         "/suspension/deflection": ("rail_adhesion_msgs/msg/SuspensionDeflection", "VOLATILE"),
         "/train/position": ("rail_adhesion_msgs/msg/TrackPosition", "VOLATILE"),
         "/sim/ground_truth": ("rail_adhesion_msgs/msg/GroundTruth", "VOLATILE"),
+        "/vehicle/axle_load": ("rail_adhesion_msgs/msg/AxleLoad", "VOLATILE"),
         "/adhesion/creep_forces": ("rail_adhesion_msgs/msg/CreepForceEstimate", "VOLATILE"),
         "/adhesion/state": ("rail_adhesion_msgs/msg/AdhesionState", "VOLATILE"),
         "/adhesion/events": ("rail_adhesion_msgs/msg/AdhesionEvent", "TRANSIENT_LOCAL"),
