@@ -120,3 +120,26 @@ def test_no_track_database_needs_the_offline_engine(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert "--engine offline" in proc.stderr.strip().splitlines()[-1]
+
+
+def test_the_bag_carries_the_track_in_use(tmp_path, run):
+    from rail_adhesion.io.bag import BagReader
+    from rail_adhesion.pipeline.engine import PipelineRun, detect
+    from rail_adhesion.pipeline.recording import record_pipeline
+
+    matched = dataclasses.replace(run, track_source="matched")
+    matched._track = None
+    est = estimate(matched)
+    record_pipeline(tmp_path / "bag", PipelineRun(matched, est, detect(matched, est)))
+    reader = BagReader(tmp_path / "bag")
+    assert reader.topics["/track/estimate"] == "rail_adhesion_msgs/msg/TrackEstimate"
+    msgs = [m for _, _, m in reader.messages(["/track/estimate"])]
+    # one a metre of the route the odometry covered
+    assert len(msgs) == pytest.approx(run.scenario.track.length_m, abs=3)
+    last = msgs[-1]
+    assert last.source == last.MATCHED
+    expected = ROUTE["track_database"]["chainage_offset_m"] - _odometry_error_m(run)
+    assert abs(last.chainage_offset_m - expected) <= 3.0 * math.sqrt(
+        last.chainage_offset_variance_m2)
+    body = [m for m in msgs if CURVE_BODY_M[0] < m.chainage_m < CURVE_BODY_M[1]]
+    assert np.mean([m.curvature_per_m for m in body]) == pytest.approx(1 / RADIUS_M, rel=0.02)

@@ -24,6 +24,7 @@ from rail_adhesion_msgs.msg import (
     CreepForceEstimate,
     GroundTruth,
     SuspensionDeflection,
+    TrackEstimate,
     TrackPosition,
     WheelContact,
 )
@@ -100,6 +101,20 @@ def axle_load_message(t_ns: int, load_n: float, variance: float) -> AxleLoad:
     msg.header.frame_id = FRAME_WHEELSET
     msg.load_n = float(load_n)
     msg.variance = float(variance)
+    return msg
+
+
+#: TrackEstimate.source of each track_matching source name
+TRACK_SOURCE_CODES = {"database": TrackEstimate.DATABASE, "matched": TrackEstimate.MATCHED,
+                      "on_board": TrackEstimate.ON_BOARD}
+
+
+def track_estimate_message(t_ns: int, source: str) -> TrackEstimate:
+    """A /track/estimate template (its numbers are filled per grid cell by the recorder)."""
+    msg = TrackEstimate()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_MAP
+    msg.source = TRACK_SOURCE_CODES[source]
     return msg
 
 

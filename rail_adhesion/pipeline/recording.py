@@ -23,6 +23,7 @@ from rail_adhesion.pipeline.engine import (
     PipelineRun,
     SimulationRun,
     sample_stamps_ns,
+    track_in_use,
 )
 from rail_adhesion.sim.sensors import GNSS_ERRORS
 
@@ -199,6 +200,37 @@ def write_detections(bag: BagWriter, estimates: EstimateRecord, detections: list
     return len(estimates) + len(detections)
 
 
+def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
+    """/track/estimate: the curvature and cant the estimator used, one message a grid cell at
+    the first stamp the odometry reached it (only when they are not the database as stored,
+    which /train/position already carries); the message count."""
+    if run.track_source == "database":
+        return 0
+    track, profile, match = track_in_use(run)
+    reached = np.maximum.accumulate(np.asarray(run.readings["odometry_chainage"], float))
+    first = np.searchsorted(reached, profile.grid_m, side="left")
+    cells = np.flatnonzero(first < reached.size)
+    if cells.size == 0:
+        return 0
+    t_ns = np.asarray(sample_stamps_ns(run), dtype=np.int64)[first[cells]]
+    x = profile.grid_m[cells]
+    nan = np.full(cells.size, np.nan)
+    columns = {
+        **cdr.stamp_columns(t_ns.tolist()), "chainage_m": x,
+        "curvature_per_m": np.asarray(track.curvature(x), float),
+        "cant_rad": np.asarray(track.cant_rad(x), float),
+        "onboard_curvature_per_m": profile.curvature_per_m[cells],
+        "onboard_cant_rad": profile.cant_rad[cells],
+        "chainage_offset_m": match.offset_m[cells] if match is not None else nan,
+        "chainage_offset_variance_m2": (match.offset_variance_m2[cells] if match is not None
+                                        else nan)}
+    template = rm.track_estimate_message(0, run.track_source)
+    bag.add_topic(topics.TRACK_ESTIMATE)
+    bag.write_many(topics.TRACK_ESTIMATE.name, t_ns.tolist(),
+                   cdr.split_blobs(cdr.encode_rows(template, columns, cells.size)))
+    return int(cells.size)
+
+
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
     with BagWriter(out_dir, bulk=True) as bag:
         write_simulation(bag, run)
@@ -210,5 +242,6 @@ def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
     with BagWriter(out_dir, bulk=True) as bag:
         write_run_info(bag, result.simulation.scenario)
         write_simulation(bag, result.simulation)
+        write_track_estimate(bag, result.simulation)
         write_detections(bag, result.estimates, result.detections)
     return Path(out_dir)
