@@ -77,6 +77,12 @@ detector:
                                   #   and wet; low and very_low then come from the paper's Table 2)
     prior_probabilities: [0.25, 0.25, 0.25, 0.25]  # [-] prior P(DRY, WET, LOW, VERY_LOW), normalised;
                                   #   uniform = decide on the data alone
+    normal_min_dry_wet_share: 0.8 # [-] a Dry or Wet window is called so only when that class holds
+                                  #   at least this share of P(DRY) + P(WET); else NORMAL (4): Dry or
+                                  #   Wet, undecided (§8.3: their slopes are nearly equal at normal-
+                                  #   running creepage). 0.8 from the reasoning that a coin flip is not
+                                  #   a call (Dry/Wet right in 60-69 % of curve windows of the tuning
+                                  #   suite); 0.5 = always Dry or Wet. Probabilities are kept as they are
     saturation_check: true        # multiply each class likelihood by P(|F_wheel| <= mu0 Q (1+margin)),
                                   #   per-wheel force from M_z/(2a) and F_y/2 (§8.3, §8.5): a force
                                   #   above a preset's friction limit excludes it, whatever the creepage

@@ -29,6 +29,7 @@ from rail_adhesion.detection.detector import (
     load_detector_config,
     predicted_slope_ratios,
 )
+from rail_adhesion.detection.outputs import NORMAL_CODE
 from rail_adhesion.detection.stats import mean, nanmean, quantile_linear
 from rail_adhesion.physics.contact import (
     CONDITION_CODES,
@@ -187,17 +188,18 @@ def test_low_conditions_classified_in_curve(vehicle, condition, code):
 @pytest.mark.parametrize("condition", ["dry", "wet"])
 def test_dry_wet_tied_at_small_creepage(vehicle, condition):
     """§8.3: at curving creepage ~2.5e-4, Dry and Wet share the slope: 'normal' is certain, the
-    Dry/Wet split is not, and the confidence says so."""
+    Dry/Wet split is not: the window is NORMAL, its confidence P(Dry) + P(Wet), and the
+    per-condition probabilities say the split is even."""
     track = curve_track()
     out = detect_batch(vehicle, track, None, *synthetic(vehicle, track, lambda x: np.full(
         x.shape, condition)))
     body = [s for s in states(out) if in_body(s)]
-    assert all(s.excitation_ok and s.condition in (DRY, WET) for s in body)
+    assert all(s.excitation_ok and s.condition == NORMAL_CODE for s in body)
     for s in body:
         p = s.probabilities
         assert p[DRY] + p[WET] > 0.99
         assert abs(p[DRY] - p[WET]) < 0.2
-        assert s.confidence < 0.6
+        assert s.confidence == pytest.approx(p[DRY] + p[WET])
 
 
 @pytest.mark.parametrize("condition,code", [("dry", DRY), ("wet", WET)])
@@ -256,7 +258,7 @@ def test_irregularity_on_straight_does_not_look_low(vehicle):
     assert all(math.isnan(s.slope_ratio_longitudinal) for s in st)
     ok = [s for s in st if s.excitation_ok]
     assert len(ok) > 50  # the lateral channel still works (and says normal)
-    assert all(s.condition in (DRY, WET) for s in ok)
+    assert all(s.condition in (DRY, WET, NORMAL_CODE) for s in ok)
     assert not events(out)
     # Without the curvature gate the same data would indeed look low: the caveat is real.
     cfg = dataclasses.replace(load_detector_config(), longitudinal_min_curvature_per_m=0.0,

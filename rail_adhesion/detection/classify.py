@@ -23,7 +23,7 @@ from rail_adhesion.detection.evidence import (
     response_misfit,
     response_stats,
 )
-from rail_adhesion.detection.outputs import LOW_CODES, AdhesionState, WindowResult
+from rail_adhesion.detection.outputs import LOW_CODES, NORMAL_CODE, AdhesionState, WindowResult
 from rail_adhesion.detection.settings import DetectorConfig
 from rail_adhesion.detection.stats import mean
 from rail_adhesion.physics.contact import CONDITIONS, AdhesionPreset
@@ -219,9 +219,13 @@ class WindowClassifier:
         p /= p.sum()
         cls = int(np.argmax(p))
         probs = tuple(float(v) for v in p)
+        reported, confidence = cls, probs[cls]
+        dry_wet = probs[0] + probs[1]
+        if cls in (0, 1) and probs[cls] < self.config.normal_min_dry_wet_share * dry_wet:
+            reported, confidence = NORMAL_CODE, dry_wet  # Dry or Wet, which one undecided
         ry, rx = w.ratio_y, w.ratio_x
-        st = AdhesionState(stamp, "track", end * bl, start * bl, cls, probs, True, w.excitation,
-                           float(ry), float(rx), probs[cls], bool(w.flange))
+        st = AdhesionState(stamp, "track", end * bl, start * bl, reported, probs, True,
+                           w.excitation, float(ry), float(rx), confidence, bool(w.flange))
         ratios = [r for r in (ry, rx) if math.isfinite(r)]
         return WindowResult(st, start, end, cls in LOW_CODES, min(ratios) if ratios else math.nan)
 

@@ -9,11 +9,14 @@ from dataclasses import dataclass
 
 from rail_adhesion.physics.contact import CONDITION_CODES, UNKNOWN_CODE
 
-__all__ = ["EVENT_CLOSED", "EVENT_OPEN", "EVENT_UPDATE", "LOW_CODES", "AdhesionEvent",
+__all__ = ["EVENT_CLOSED", "EVENT_OPEN", "EVENT_UPDATE", "LOW_CODES", "NORMAL_CODE",
+           "AdhesionEvent",
            "AdhesionState", "WindowResult"]
 
 EVENT_OPEN, EVENT_UPDATE, EVENT_CLOSED = 0, 1, 2
 LOW_CODES = (CONDITION_CODES["low"], CONDITION_CODES["very_low"])
+#: Dry or Wet, not Low or Very Low, where the evidence cannot tell Dry from Wet (§8.3)
+NORMAL_CODE = 4
 
 
 @dataclass(frozen=True)

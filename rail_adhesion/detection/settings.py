@@ -49,6 +49,7 @@ class DetectorConfig:
     max_model_distance_sigma: float = 6.0
     preset_family: str | None = None
     prior_probabilities: tuple[float, float, float, float] = (0.25, 0.25, 0.25, 0.25)
+    normal_min_dry_wet_share: float = 0.8
     saturation_check: bool = True
     saturation_margin: float = 0.1
     saturation_quantile: float = 0.9
@@ -105,6 +106,7 @@ _FIELDS: dict[str, Field] = {
     "max_model_distance_sigma": _POSITIVE,
     "preset_family": string(nullable=True),
     "prior_probabilities": numbers(length=4, ge=0.0),
+    "normal_min_dry_wet_share": number(ge=0.5, le=1.0),
     "saturation_check": boolean(),
     "saturation_margin": number(ge=0.0),
     "saturation_quantile": _UNIT_INTERVAL,

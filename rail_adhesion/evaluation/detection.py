@@ -50,7 +50,7 @@ DEFAULT_TOLERANCE_M = 30.0
 MIN_SCORED_PATCH_M = 30.0
 SEGMENT_NAMES = {0: "straight", 1: "transition", 2: "curve"}
 LOW_CODES = (CONDITION_CODES["low"], CONDITION_CODES["very_low"])
-DETECTED_COLUMNS = (*CONDITIONS, "unknown")
+DETECTED_COLUMNS = (*CONDITIONS, "normal", "unknown")  # "normal" at NORMAL_CODE = 4
 
 
 def final_events(detections: Sequence) -> list:
@@ -207,7 +207,7 @@ def _window_confusion(detections, track, adhesion, scored_from: float
         if codes.size != 1:
             continue
         true = int(codes[0])
-        col = len(CONDITIONS) if d.condition == UNKNOWN_CODE else int(d.condition)
+        col = len(DETECTED_COLUMNS) - 1 if d.condition == UNKNOWN_CODE else int(d.condition)
         confusion[true, col] += 1
         if true in (0, 1) and d.condition in (0, 1) and \
                 _segment_of(track, d.window_start_m, d.chainage_m) == "curve":
@@ -271,6 +271,10 @@ def aggregate(runs: Sequence[dict], min_patch_m: float = MIN_SCORED_PATCH_M,
                              "counts": conf.tolist()},
         "windows_scored": windows_scored,
         "unknown_fraction": _ratio(int(conf[:, -1].sum()), windows_scored),
+        "normal_fraction": _ratio(int(conf[:, -2].sum()), windows_scored),
+        # Dry/Wet windows not called Low or Very Low (§9.2 "normal running")
+        "normal_running_not_low": _ratio(int(conf[:2].sum() - conf[:2, 2:4].sum()),
+                                         int(conf[:2].sum())),
         "dry_wet_curve_windows": dw_n,
         "dry_wet_curve_accuracy": _ratio(dw_ok, dw_n),
         "scenarios": _scenario_rows(runs, min_patch_m),
@@ -374,6 +378,11 @@ def _targets_table(m: dict) -> list[str]:
         f"{m['dry_wet_curve_windows']} | – (§8.3) |",
         f"| windows UNKNOWN | {_f(m['unknown_fraction'] and 100 * m['unknown_fraction'])} % of "
         f"{m['windows_scored']} | – |",
+        f"| windows NORMAL (Dry or Wet, undecided) | "
+        f"{_f(m.get('normal_fraction') and 100 * m['normal_fraction'])} % | – |",
+        f"| normal running (Dry/Wet windows) not called Low/Very Low | "
+        f"{_f(m.get('normal_running_not_low') and 100 * m['normal_running_not_low'])} % | "
+        f"≥ 98 % |",
     ]
     return lines
 
