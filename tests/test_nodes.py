@@ -93,6 +93,14 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
     for pub in pubs.values():
         assert ros_graph.wait_for_subscribers(pub)
     assert ros_graph.spin_until(lambda: node.publisher.get_subscription_count() > 0)
+    # the load-weigh reading first, as the simulator sends it: the model takes it at the start
+    from rail_adhesion_msgs.msg import AxleLoad
+
+    lw = offline.simulation.load_weigh
+    load_pub = tester.create_publisher(AxleLoad, "/vehicle/axle_load", qos_profile("sensor"))
+    assert ros_graph.wait_for_subscribers(load_pub)
+    load_pub.publish(rm.axle_load_message(0, lw.load_n, lw.variance_n2))
+    assert ros_graph.spin_until(lambda: node.stage.axle_load_n == lw.load_n, timeout_s=10)
 
     track = scenario.track
     rng = random.Random(3)
