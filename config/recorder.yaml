@@ -11,6 +11,7 @@ recorder:
       - /train/position
       - /train/fix
       - /sim/ground_truth
+      - /vehicle/axle_load
       - /adhesion/creep_forces
       - /adhesion/state
       - /adhesion/events

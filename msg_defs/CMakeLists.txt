@@ -20,6 +20,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AxleSpeed.msg"
   "msg/ReferenceSpeed.msg"
   "msg/TractionDemand.msg"
+  "msg/AxleLoad.msg"
+  "msg/TrackEstimate.msg"
   DEPENDENCIES std_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -8,7 +8,10 @@ import sys
 import time
 
 from rail_adhesion.cli.checks import check_run_size
-from rail_adhesion.cli.common import InputError, output_dir
+from rail_adhesion.cli.common import InputError, output_dir, track_source
+from rail_adhesion.estimation.track_matching import load_track_match_config
+from rail_adhesion.pipeline.engine import run_offline
+from rail_adhesion.pipeline.recording import record_pipeline
 from rail_adhesion.pipeline.stream import run_stream
 from rail_adhesion.reporting.summary import print_run_summary, print_summary
 from rail_adhesion.ros.engine import run_pipeline
@@ -75,11 +78,19 @@ def run_scenario(args: argparse.Namespace) -> int:
     out = output_dir(args.out, must_be_new=True)
     if args.processes and args.engine != "ros":
         raise InputError("--processes: only with --engine ros")
+    source = track_source(args)
+    if source not in (None, "database") and args.engine != "offline":
+        raise InputError("--no-track-database / --track-source: only with --engine offline")
+    progress = Progress(f"{scenario.name} ({args.engine})")
     started = time.monotonic()
     result = None
     if args.engine == "offline":
-        result = run_stream(scenario, out, progress=StreamProgress(
-            f"{scenario.name} (offline)", scenario.track.length_m))
+        if (source or load_track_match_config().source) == "database":  # streamed (map
+            # matching and the on-board profile need the whole run)
+            result = run_stream(scenario, out, progress=StreamProgress(
+                f"{scenario.name} (offline)", scenario.track.length_m))
+        else:
+            record_pipeline(out, run_offline(scenario, progress=progress, track_source=source))
     else:
         progress = Progress(f"{scenario.name} ({args.engine})")
         run_pipeline(args.scenario, out, processes=args.processes,

@@ -20,11 +20,13 @@ from builtin_interfaces.msg import Time
 from rail_adhesion_msgs.msg import (
     AdhesionEvent,
     AdhesionState,
+    AxleLoad,
     AxleSpeed,
     CreepForceEstimate,
     GroundTruth,
     ReferenceSpeed,
     SuspensionDeflection,
+    TrackEstimate,
     TrackPosition,
     TractionDemand,
     WheelContact,
@@ -139,6 +141,30 @@ def fix_message(t_ns: int, latitude_deg: float, longitude_deg: float,
     v = float(horizontal_variance_m2)
     msg.position_covariance = [v, 0.0, 0.0, 0.0, v, 0.0, 0.0, 0.0, 0.0]
     msg.position_covariance_type = NavSatFix.COVARIANCE_TYPE_DIAGONAL_KNOWN
+    return msg
+
+
+def axle_load_message(t_ns: int, load_n: float, variance: float) -> AxleLoad:
+    """The load-weigh signal (/vehicle/axle_load)."""
+    msg = AxleLoad()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_WHEELSET
+    msg.load_n = float(load_n)
+    msg.variance = float(variance)
+    return msg
+
+
+#: TrackEstimate.source of each track_matching source name
+TRACK_SOURCE_CODES = {"database": TrackEstimate.DATABASE, "matched": TrackEstimate.MATCHED,
+                      "on_board": TrackEstimate.ON_BOARD}
+
+
+def track_estimate_message(t_ns: int, source: str) -> TrackEstimate:
+    """A /track/estimate template (its numbers are filled per grid cell by the recorder)."""
+    msg = TrackEstimate()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_MAP
+    msg.source = TRACK_SOURCE_CODES[source]
     return msg
 
 

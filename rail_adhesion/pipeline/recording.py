@@ -24,6 +24,7 @@ from rail_adhesion.pipeline.engine import (
     PipelineRun,
     SimulationRun,
     sample_stamps_ns,
+    track_in_use,
 )
 from rail_adhesion.sim.sensors import GNSS_ERRORS
 
@@ -132,11 +133,34 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
              topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
              topics.GROUND_TRUTH.name]
+    loads = axle_load_blobs(run, t_ns)
+    if loads:
+        bag.add_topic(topics.AXLE_LOAD)
     for lo in range(0, len(t_ns), WRITE_BLOCK_SAMPLES):
         hi = min(lo + WRITE_BLOCK_SAMPLES, len(t_ns))
+        # a block's load-weigh messages ahead of its samples: the first precedes every sensor
+        block = [(t, b) for k, t, b in loads if lo <= k < hi]
+        if block:
+            bag.write_many(topics.AXLE_LOAD.name, [t for t, _ in block], [b for _, b in block])
         rows = simulation_rows(run, t_ns, lo, hi)
         bag.write_rows(names, t_ns[lo:hi], [rows[name] for name in names])
-    return len(names) * len(t_ns)
+    return len(names) * len(t_ns) + len(loads)
+
+
+def axle_load_blob(load, t_ns: int) -> bytes:
+    """CDR of one /vehicle/axle_load message of a :class:`~rail_adhesion.sim.sensors.LoadWeigh`
+    (the simulator node publishes these bytes too)."""
+    template = rm.axle_load_message(0, load.load_n, load.variance_n2)
+    return cdr.split_blobs(cdr.encode_rows(template, cdr.stamp_columns([t_ns]), 1))[0]
+
+
+def axle_load_blobs(run: SimulationRun, t_ns: list[int]) -> list[tuple[int, int, bytes]]:
+    """(sample index, stamp, CDR) of each /vehicle/axle_load message of the run (none when
+    the run has no load-weigh signal)."""
+    lw = run.load_weigh
+    if lw is None:
+        return []
+    return [(k, t_ns[k], axle_load_blob(lw, t_ns[k])) for k in lw.sample_indices(len(t_ns))]
 
 
 def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -214,6 +238,37 @@ def write_outputs(bag: BagWriter, detections: list) -> None:
         bag.write(topic, rm.stamp_ns(msg.header), cdr.CdrLayout(msg).encode({}, 1).tobytes())
 
 
+def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
+    """/track/estimate: the curvature and cant the estimator used, one message a grid cell at
+    the first stamp the odometry reached it (only when they are not the database as stored,
+    which /train/position already carries); the message count."""
+    if run.track_source == "database":
+        return 0
+    track, profile, match = track_in_use(run)
+    reached = np.maximum.accumulate(np.asarray(run.readings["odometry_chainage"], float))
+    first = np.searchsorted(reached, profile.grid_m, side="left")
+    cells = np.flatnonzero(first < reached.size)
+    if cells.size == 0:
+        return 0
+    t_ns = np.asarray(sample_stamps_ns(run), dtype=np.int64)[first[cells]]
+    x = profile.grid_m[cells]
+    nan = np.full(cells.size, np.nan)
+    columns = {
+        **cdr.stamp_columns(t_ns.tolist()), "chainage_m": x,
+        "curvature_per_m": np.asarray(track.curvature(x), float),
+        "cant_rad": np.asarray(track.cant_rad(x), float),
+        "onboard_curvature_per_m": profile.curvature_per_m[cells],
+        "onboard_cant_rad": profile.cant_rad[cells],
+        "chainage_offset_m": match.offset_m[cells] if match is not None else nan,
+        "chainage_offset_variance_m2": (match.offset_variance_m2[cells] if match is not None
+                                        else nan)}
+    template = rm.track_estimate_message(0, run.track_source)
+    bag.add_topic(topics.TRACK_ESTIMATE)
+    bag.write_many(topics.TRACK_ESTIMATE.name, t_ns.tolist(),
+                   cdr.split_blobs(cdr.encode_rows(template, columns, cells.size)))
+    return int(cells.size)
+
+
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
     with BagWriter(out_dir, bulk=True) as bag:
         write_simulation(bag, run)
@@ -225,5 +280,6 @@ def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
     with BagWriter(out_dir, bulk=True) as bag:
         write_run_info(bag, result.simulation.scenario)
         write_simulation(bag, result.simulation)
+        write_track_estimate(bag, result.simulation)
         write_detections(bag, result.estimates, result.detections)
     return Path(out_dir)

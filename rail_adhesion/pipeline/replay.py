@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from rail_adhesion.detection.detector import PartDetector
+from rail_adhesion.estimation.load_weigh import vehicle_with_load
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics as t
 from rail_adhesion.io.bag import BagError, BagReader, BagWriter, message_class, write_run_info
@@ -61,7 +62,7 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
     ``start_offset_s`` skips that much of the bag's start."""
     reader = BagReader(bag)
     wanted = list(topics) if topics else [x.name for x in (*t.SENSOR_TOPICS, t.FIX,
-                                                           t.GROUND_TRUTH)]
+                                                           t.GROUND_TRUTH, t.AXLE_LOAD)]
     missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
     if missing:
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")
@@ -81,9 +82,12 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
             part_samples, batch) -> StreamResult:
     stage = EstimatorStage(scenario.vehicle, scenario.database_track, None,
                            scenario.sensors.rate_hz)
+    load_n = _first_axle_load(reader) if t.AXLE_LOAD.name in recorded else None
+    if load_n is not None:  # the load-weigh reading, before any sensor (as the nodes take it)
+        stage.set_axle_load(load_n)
     if stage.estimator.config.backend != "numpy":
         batch = False
-    detector = PartDetector(scenario.vehicle, scenario.database_track)
+    detector = PartDetector(vehicle_with_load(scenario.vehicle, load_n), scenario.database_track)
     guard, tally, detections = _GuardTail(stage), RunTally(), []
     total = max(1, sum(reader.message_counts.get(x, 0) for x in recorded))
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
@@ -157,6 +161,15 @@ def _parts(reader: BagReader, recorded: list, start_offset_s: float, part_sample
         raw[topic].append((log_ns, data))
     if any(raw.values()):
         yield raw, _columns(raw, codecs)
+
+
+def _first_axle_load(reader: BagReader) -> float | None:
+    """The bag's first load-weigh reading [N] (/vehicle/axle_load), None without one."""
+    for _topic, _log_ns, data in ordered_messages(reader.path, [t.AXLE_LOAD.name]):
+        from rclpy.serialization import deserialize_message  # deferred: rclpy
+
+        return float(deserialize_message(data, message_class(t.AXLE_LOAD.type_name)).load_n)
+    return None
 
 
 def _columns(raw: dict, codecs: dict) -> tuple | None:

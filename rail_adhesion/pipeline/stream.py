@@ -31,6 +31,7 @@ from typing import NamedTuple
 import numpy as np
 
 from rail_adhesion.detection.detector import AdhesionEvent, PartDetector
+from rail_adhesion.estimation.load_weigh import vehicle_with_load
 from rail_adhesion.io import topics
 from rail_adhesion.io.bag import BagWriter, write_run_info
 from rail_adhesion.pipeline.engine import (
@@ -41,11 +42,16 @@ from rail_adhesion.pipeline.engine import (
     sample_stamps_ns,
     sensor_messages,
 )
-from rail_adhesion.pipeline.recording import simulation_rows, write_estimates, write_outputs
+from rail_adhesion.pipeline.recording import (
+    axle_load_blob,
+    simulation_rows,
+    write_estimates,
+    write_outputs,
+)
 from rail_adhesion.pipeline.stages import EstimatorStage
 from rail_adhesion.scenario.loader import Scenario
 from rail_adhesion.sim.longitudinal import simulator_for
-from rail_adhesion.sim.sensors import SensorSuite
+from rail_adhesion.sim.sensors import SensorSuite, load_weigh
 
 __all__ = ["PART_SAMPLES", "Progress", "RunTally", "StreamResult", "run_stream"]
 
@@ -165,21 +171,27 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     if longitudinal:
         variances.update({name: spec.white_std**2
                           for name, spec in sensors.longitudinal_specs.items()})
+    # what the train knows: the nominal vehicle at the load-weigh reading (published at the
+    # first stamp, before any sensor), the database track
+    lw = load_weigh(scenario)
     stage = EstimatorStage(scenario.vehicle, scenario.database_track, estimator_config,
                            scenario.sensors.rate_hz)
+    stage.set_axle_load(lw.load_n)
     if stage.estimator.config.backend != "numpy":
         batch = False
-    detector = PartDetector(scenario.vehicle, scenario.database_track, detector_config)
+    detector = PartDetector(vehicle_with_load(scenario.vehicle, lw.load_n),
+                            scenario.database_track, detector_config)
     tally = RunTally()
     detections: list = []
     guard = _GuardTail(stage)
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
-    n_total, n_est, part_no = simulator.n_samples, 0, 0
+    n_total, n_est, part_no, first = simulator.n_samples, 0, 0, 0
     try:
         if bag is not None:
             write_run_info(bag, scenario)
             extra = topics.LONGITUDINAL_TOPICS if longitudinal else ()
-            for topic in (*topics.SIMULATOR_TOPICS, *extra, *topics.ESTIMATE_TOPICS):
+            for topic in (*topics.SIMULATOR_TOPICS, topics.AXLE_LOAD, *extra,
+                          *topics.ESTIMATE_TOPICS):
                 bag.add_topic(topic)
         while not simulator.done:
             truth = simulator.take(part_samples)
@@ -198,11 +210,12 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
                                    record.force_covariance, record.response_log_likelihood,
                                    record.response_nis)
             if bag is not None:
-                _write_part(bag, part, t_ns, record, outputs)
+                _write_part(bag, part, t_ns, record, outputs, lw, first)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
             detections += outputs
             n_est += len(record)
+            first += len(truth)
             part_no += 1
             if on_part is not None:
                 on_part(part, record)
@@ -222,9 +235,14 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
 
 
 def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,
-                outputs: list) -> None:
-    """The part's simulation topics (per sample, in the recorder's topic order), its
-    estimates, then the detector's outputs."""
+                outputs: list, lw, first: int) -> None:
+    """The part's load-weigh readings (``lw`` at the run's samples ``first``.. of the part),
+    its simulation topics (per sample, in the recorder's topic order), its estimates, then the
+    detector's outputs."""
+    loads = [k for k in range(len(t_ns)) if (first + k) % lw.every == 0]
+    if loads:
+        bag.write_many(topics.AXLE_LOAD.name, [t_ns[k] for k in loads],
+                       [axle_load_blob(lw, t_ns[k]) for k in loads])
     extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in part.readings else ()
     names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
              topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
