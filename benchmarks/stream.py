@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchmarks.run import route_scenario
+from benchmarks.scenarios import route_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 CLI = ROOT / "bin" / "rail-adhesion"
