@@ -511,7 +511,8 @@ def test_end_to_end_low_patch_near_balanced_speed(contact):
     assert abs(closed.start_chainage_m - 300.0) <= 10.0
     assert abs(closed.end_chainage_m - 360.0) <= 10.0
     dry_body = [s for s in states(out) if s.window_start_m >= 180 and s.chainage_m <= 290]
-    assert dry_body and all(s.condition in (DRY, WET) for s in dry_body)
+    # not Low nor Very Low (NORMAL: Dry or Wet where the evidence cannot tell which)
+    assert dry_body and all(s.condition in (DRY, WET, NORMAL_CODE) for s in dry_body)
 
 
 def test_creepage_noise_correction_undoes_errors_in_variables_attenuation(vehicle):

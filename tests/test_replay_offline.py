@@ -53,6 +53,8 @@ def test_offline_replay_gives_the_ros_replays_outputs(tmp_path):
                                 capture_output=True, text=True, timeout=600)
         assert result.returncode == 0, result.stderr[-2000:]
     a, b = BagReader(ros).message_counts, BagReader(offline).message_counts
+    # the same topics and counts, but for the nodes' /diagnostics (no node runs offline)
+    assert a.pop("/diagnostics", 0) > 0
     assert a == b
     assert all(a[topic] == BagReader(bag).message_counts[topic] for topic in SENSOR_TOPICS)
     # the filter: bit for bit; the response bank steps per sample on the node, in vectorised

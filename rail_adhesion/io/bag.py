@@ -539,9 +539,10 @@ class BagReader:
                 summary = make_reader(f).get_summary()
             except Exception as exc:  # the mcap library raises several types on bad input
                 reason = _short(f"{type(exc).__name__}: {exc}", 80)
-                raise BagError(f"{self.path}: unreadable MCAP summary ({reason}); if the "
-                               "recording was cut short, recover it with `rail-adhesion "
-                               f"reindex {_short(path, 80)}`") from None
+                # the way out before the reason: a line cut to its limit keeps the hint
+                raise BagError(f"{self.path}: unreadable MCAP summary; if the recording was "
+                               f"cut short, recover it with `rail-adhesion reindex "
+                               f"{_short(path, 80)}` ({reason})") from None
         _check_summary_crc(self.path, path)
         self.skipped: list[str] = []
         self.on_skip = _warn_skipped
