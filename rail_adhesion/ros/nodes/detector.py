@@ -82,7 +82,7 @@ class DetectorNode(Node):
         self.create_subscription(CreepForceEstimate, relative(topics.CREEP_FORCES.name),
                                  self._on_estimate, qos_profile("stream"), raw=True)
         # the load-weigh signal (§7.10), not counted: it comes from the sensors' producer
-        self.create_subscription(AxleLoad, topics.AXLE_LOAD.name,
+        self.create_subscription(AxleLoad, relative(topics.AXLE_LOAD.name),
                                  lambda msg: self.stage.set_axle_load(msg.load_n),
                                  qos_profile("sensor"))
         self.stream = ConsumerStream(

@@ -112,7 +112,7 @@ class EstimatorNode(Node):
                 sensor_qos, raw=True)
         self.received[topics.AXLE_LOAD.name] = 0
         self.load_ignored = 0  # load-weigh readings that came after the first sensor reading
-        self.create_subscription(AxleLoad, topics.AXLE_LOAD.name, self._on_axle_load,
+        self.create_subscription(AxleLoad, relative(topics.AXLE_LOAD.name), self._on_axle_load,
                                  sensor_qos)
         self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
         self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
