@@ -50,6 +50,8 @@ def test_two_namespaced_pipelines_each_estimate_their_own_wheelset(ros_graph, no
         procs[ns] = node_process(
             "container", "--ros-args", "-r", f"__ns:={ns}",
             "-p", "nodes:=[simulator,estimator,detector,recorder]",
+            # at real-time pace (4–5 s) the pipelines last long enough to be seen in the graph
+            "-p", "pace:=realtime",
             "-p", f"scenario:={path}", "-p", f"output:={tmp_path / direction}")
     observer = ros_graph.node("ns_observer")
     # the graph holds each pipeline's topics under its namespace, none in the root
