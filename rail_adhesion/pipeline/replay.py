@@ -37,6 +37,7 @@ from rail_adhesion.pipeline.stream import (
     _estimate_part,
     _GuardTail,
     _NeedsMessagePath,
+    detect_part,
 )
 from rail_adhesion.scenario.loader import Scenario
 
@@ -107,11 +108,7 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
                                         part_no > 0)
             else:
                 record = _estimate_messages(_message_groups(raw), stage)
-            outputs = detector.add(record.t_ns * 1e-9, record.chainage_m,
-                                   record.lateral_force_n, record.yaw_moment_nm,
-                                   record.creepage_lateral, record.creepage_longitudinal_left,
-                                   record.force_covariance, record.response_log_likelihood,
-                                   record.response_nis)
+            outputs = detect_part(detector, record)
             if bag is not None:
                 _write_part(bag, raw, record, outputs)
             tally.add_outputs(outputs)

@@ -204,11 +204,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
                 record = _estimate_part(part, stage, guard, part_no > 0)
             else:
                 record = _estimate_messages(sensor_messages(part), stage)
-            outputs = detector.add(record.t_ns * 1e-9, record.chainage_m,
-                                   record.lateral_force_n, record.yaw_moment_nm,
-                                   record.creepage_lateral, record.creepage_longitudinal_left,
-                                   record.force_covariance, record.response_log_likelihood,
-                                   record.response_nis)
+            outputs = detect_part(detector, record)
             if bag is not None:
                 _write_part(bag, part, t_ns, record, outputs, lw, first)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
@@ -232,6 +228,15 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
         if bag is not None:
             bag.close()
     return StreamResult(n_total, n_est, detections, tally, counts, not batch)
+
+
+def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
+    """The detector's outputs for one part's estimates (the whole run's detector, fed in
+    parts)."""
+    return detector.add(record.t_ns * 1e-9, record.chainage_m, record.lateral_force_n,
+                        record.yaw_moment_nm, record.creepage_lateral,
+                        record.creepage_longitudinal_left, record.force_covariance,
+                        record.response_log_likelihood, record.response_nis)
 
 
 def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,
