@@ -125,6 +125,16 @@ detector:
                                   #   could curve creep-only at the window's |a_nc| (§4.4): flange contact
                                   #   is evidence of low adhesion; not 0, because irregularity can also
                                   #   push a dry wheelset briefly onto the flange
+    tangent_flange_evidence_factor: 0.3  # [-] likelihood factor for Dry and Wet in a flange-
+                                  #   contact window on straight track (mean |kappa| below
+                                  #   longitudinal_min_curvature_per_m): the creep forces of Dry
+                                  #   and Wet centre the wheelset against irregularity; those of
+                                  #   Low and Very Low, bounded by mu0 Q (physics.md §2.5), let it
+                                  #   reach the flange. 1 = no such evidence. 0.3 as above (not 0:
+                                  #   irregularity); tuning suite (5 seeds): patches found 80.0 ->
+                                  #   95.3 %, false alarms unchanged; 0.1 gave the same; on the
+                                  #   tuning mismatch set (tuning_mismatch/) 63 -> 68 % found,
+                                  #   false alarms 15 -> 16 (detection.md "Detection under mismatch")
 
     # -- events (§8.5, §9.2) ----------------------------------------------------------------------
     open_after_windows: 3         # [-] consecutive LOW/VERY_LOW windows needed to open an event (N)

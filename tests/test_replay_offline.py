@@ -103,3 +103,41 @@ def test_replay_batch_on_processes_and_on_a_dask_local_cluster(tmp_path, capsys)
         assert a[name][2] == b[name][2] == c[name][2]
     assert a["low_patch"][1]  # events, so the comparison covers them
     shutil.rmtree(tmp_path / "local")
+
+
+def _track_estimates(path):
+    rows = [(t, m.source, m.chainage_m, m.curvature_per_m, m.cant_rad,
+             m.onboard_curvature_per_m, m.onboard_cant_rad)
+            for _, t, m in BagReader(path).messages(["/track/estimate"])]
+    return np.array(rows, dtype=float)
+
+
+def test_offline_replay_without_track_database_gives_the_runs_numbers(tmp_path):
+    """``replay --no-track-database`` rebuilds κ and θ_c from the bag's own odometry and
+    suspended-mass IMU, as ``run --no-track-database`` did from the same readings: the same
+    estimates, states, events and /track/estimate; with the database the numbers differ."""
+    scenario = Path(__file__).resolve().parent.parent / "config" / "scenarios" / \
+        "left_curve_wet.yaml"
+    run, replay, with_db = tmp_path / "run", tmp_path / "replay", tmp_path / "with_db"
+    assert main(["run", str(scenario), "--engine", "offline", "--no-track-database",
+                 "--out", str(run)]) == 0
+    assert main(["replay", str(run), "--engine", "offline", "--no-track-database",
+                 "--out", str(replay)]) == 0
+    assert main(["replay", str(run), "--engine", "offline", "--out", str(with_db)]) == 0
+    track = _track_estimates(replay)
+    assert track.size and np.all(track[:, 1] == 2)  # TrackEstimate.ON_BOARD
+    np.testing.assert_array_equal(track, _track_estimates(run))
+    assert _track_estimates(with_db).size == 0
+    np.testing.assert_array_equal(_estimates(replay), _estimates(run))
+    (states, events), (ref_states, ref_events) = _detections(replay), _detections(run)
+    np.testing.assert_array_equal(states, ref_states)
+    assert events  # the Very Low patch
+    # no database, no positions: latitude and longitude are NaN in both
+    np.testing.assert_array_equal(np.array(events, float), np.array(ref_events, float))
+    assert not np.array_equal(_estimates(with_db), _estimates(run))
+
+
+def test_ros_replay_refuses_no_track_database(tmp_path, capsys):
+    assert main(["replay", str(BAGS / "low_patch"), "--no-track-database",
+                 "--out", str(tmp_path / "out")]) == 2
+    assert "only with --engine offline" in capsys.readouterr().err

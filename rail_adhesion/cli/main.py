@@ -82,6 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="skip this much of the bag from its start [s]")
     replay.add_argument("--scenario", default=None,
                         help="scenario (track database) to use instead of the one in the bag")
+    add_track_source_options(replay)
 
     report = sub.add_parser("report", help="plots and a summary of a recorded run")
     report.add_argument("dir", help="rosbag2 directory written by run or replay")

@@ -10,7 +10,14 @@ import time
 from pathlib import Path
 
 from rail_adhesion.cli.checks import check_replay_options, check_scheduler, finite_option
-from rail_adhesion.cli.common import EXIT_BAD_INPUT, EXIT_FAILURE, InputError, one_line, output_dir
+from rail_adhesion.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILURE,
+    InputError,
+    one_line,
+    output_dir,
+    track_source,
+)
 from rail_adhesion.cli.run import Progress
 from rail_adhesion.evaluation.batch import ReplayTask, map_tasks, replay_one
 from rail_adhesion.io.bag import BagReader, extract_scenario
@@ -22,6 +29,8 @@ from rail_adhesion.scenario.loader import load_scenario
 def run_replay_command(args: argparse.Namespace) -> int:
     if args.engine == "offline":
         return run_offline_replay(args)
+    if track_source(args) not in (None, "database"):
+        raise InputError("--no-track-database / --track-source: only with --engine offline")
     if len(args.bag) != 1:
         raise InputError("several bags: only with --engine offline")
     if args.workers is not None or args.scheduler is not None:
@@ -64,8 +73,10 @@ def run_offline_replay(args: argparse.Namespace) -> int:
         raise InputError("several input bags with one name: their outputs would collide")
     outs = [out] if len(args.bag) == 1 else [out / Path(n).stem for n in names]
     scenario = str(Path(args.scenario).resolve()) if args.scenario else None
+    source = track_source(args) or "database"
     tasks = [ReplayTask(str(Path(b).resolve()), str(o), scenario,
-                        tuple(args.topics) if args.topics else None, args.start_offset_s)
+                        tuple(args.topics) if args.topics else None, args.start_offset_s,
+                        source)
              for b, o in zip(args.bag, outs, strict=True)]
     started = time.monotonic()
 

@@ -43,6 +43,7 @@ class _WindowFits:
     cant_deficiency_mps2: float
     limits_mps2: np.ndarray
     bank: np.ndarray | None
+    tangent: bool = False  # straighter than longitudinal_min_curvature_per_m (no M_z fit)
 
     @property
     def ratio_y(self) -> float:
@@ -67,6 +68,12 @@ class WindowClassifier:
         bl = config.bin_length_m
         self._n_eff_scale = min(1.0, config.residual_correlation_length_m / bl)
         self._cov_scale = min(1.0, config.estimate_correlation_length_m / bl)
+        # flange contact on straight track: the creep forces of Dry and Wet centre the
+        # wheelset against irregularity, those of Low and Very Low (≤ μ0 Q, a few per cent
+        # of Q, physics.md §2.5) may not
+        self._tangent_flange_ll = np.array([
+            0.0 if code in LOW_CODES else math.log(config.tangent_flange_evidence_factor)
+            for code in range(len(CONDITIONS))])
 
     def limits(self, speed_mps: float) -> np.ndarray:
         """The creep-only cant-deficiency limit per preset at this speed (to 0.1 m/s)."""
@@ -150,7 +157,7 @@ class WindowClassifier:
         # creepages, which can be biased (§8.4); true flange contact shows as the bank's own
         # misfit (NIS), which response_evidence checks
         bank = response_evidence(cfg, response)
-        return _WindowFits(fits, flange, excitation, a_nc, limits, bank)
+        return _WindowFits(fits, flange, excitation, a_nc, limits, bank, not use_x)
 
     def _fit(self, force, creep, scale, var, floor, mask) -> SlopeFit | None:
         return fit_slope(self.config, force, creep, scale, var, floor, mask, self._cov_scale,
@@ -183,6 +190,8 @@ class WindowClassifier:
             can_creep = w.limits_mps2 >= abs(w.cant_deficiency_mps2)
             if can_creep.any() and not can_creep.all():
                 ll = ll + np.where(can_creep, math.log(cfg.flange_evidence_factor), 0.0)
+            elif w.tangent and can_creep.all():  # straight track: no curving pushes it out
+                ll = ll + self._tangent_flange_ll
         return ll
 
     def _predicted_ratios(self, w: _WindowFits, arr: Mapping[str, np.ndarray],

@@ -178,6 +178,7 @@ class ReplayTask:
     scenario_path: str | None = None
     topics: tuple[str, ...] | None = None
     start_offset_s: float = 0.0
+    track_source: str = "database"  # track_matching.SOURCES (--no-track-database: on_board)
 
 
 def replay_one(task: ReplayTask) -> dict:
@@ -193,7 +194,8 @@ def replay_one(task: ReplayTask) -> dict:
                 raise ValueError("the bag carries no scenario (track database); give one "
                                  "with --scenario")
             result = replay_bag(task.bag, task.out_dir, load_scenario(path),
-                                topics=task.topics, start_offset_s=task.start_offset_s)
+                                topics=task.topics, start_offset_s=task.start_offset_s,
+                                track_source=task.track_source)
     except Exception as exc:  # reported per input: the batch goes on
         return {"bag": task.bag, "error": f"{type(exc).__name__}: {exc}"}
     return {"bag": task.bag, "out": task.out_dir, "samples": result.samples,

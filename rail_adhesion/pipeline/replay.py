@@ -21,12 +21,18 @@ import numpy as np
 
 from rail_adhesion.detection.detector import PartDetector
 from rail_adhesion.estimation.load_weigh import vehicle_with_load
+from rail_adhesion.estimation.track_matching import (
+    SOURCES,
+    grid_track,
+    load_track_match_config,
+    onboard_profile,
+)
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics as t
 from rail_adhesion.io.bag import BagError, BagReader, BagWriter, message_class, write_run_info
 from rail_adhesion.io.mcap_reader import ordered_messages
 from rail_adhesion.pipeline.engine import EstimateRecord, SimulationRun
-from rail_adhesion.pipeline.recording import write_estimates, write_outputs
+from rail_adhesion.pipeline.recording import write_estimates, write_outputs, write_track_estimate
 from rail_adhesion.pipeline.stages import EstimatorStage, SensorMessage
 from rail_adhesion.pipeline.stream import (
     PART_SAMPLES,
@@ -56,11 +62,16 @@ KIND = {topic: kind for kind, (topic, _) in enumerate(READINGS)}
 def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
                topics: Sequence[str] | None = None, start_offset_s: float = 0.0,
                progress: Callable[[Progress], None] | None = None,
-               part_samples: int = PART_SAMPLES, batch: bool | None = None) -> StreamResult:
+               part_samples: int = PART_SAMPLES, batch: bool | None = None,
+               track_source: str = "database") -> StreamResult:
     """Replay ``bag`` through the estimator and the detector into the bag ``out_dir`` (None:
     none), ``scenario`` the track database and vehicle (module docstring). ``topics`` to
     replay (default: the sensor topics and the ground truth, those the bag has);
-    ``start_offset_s`` skips that much of the bag's start."""
+    ``start_offset_s`` skips that much of the bag's start. ``track_source`` "matched" or
+    "on_board" (``--no-track-database``): κ and θ_c from the bag's own odometry and
+    suspended-mass IMU (:func:`_track_of_bag`), as ``run --engine offline`` takes them."""
+    if track_source not in SOURCES:
+        raise ValueError(f"track source must be one of {SOURCES} (got {track_source!r})")
     reader = BagReader(bag)
     wanted = list(topics) if topics else [x.name for x in (*t.SENSOR_TOPICS, t.FIX,
                                                            t.GROUND_TRUTH, t.AXLE_LOAD)]
@@ -68,27 +79,55 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
     if missing:
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")
     recorded = [x for x in wanted if x in reader.topics]
+    track = None if track_source == "database" else _track_of_bag(
+        reader, scenario, recorded, start_offset_s, part_samples, track_source)
     if batch is None or batch:
         try:
             return _replay(reader, out_dir, scenario, recorded, start_offset_s, progress,
-                           part_samples, True)
+                           part_samples, True, track)
         except _NeedsMessagePath:
             if out_dir is not None:
                 shutil.rmtree(out_dir, ignore_errors=True)
     return _replay(reader, out_dir, scenario, recorded, start_offset_s, progress, part_samples,
-                   False)
+                   False, track)
+
+
+def _track_of_bag(reader: BagReader, scenario, recorded, start_offset_s: float,
+                  part_samples: int, source: str) -> SimulationRun:
+    """The bag's readings as a run whose track in use is ``source``: the on-board profile of
+    its odometry and suspended-mass IMU (causal: a cell holds what was measured before it),
+    alone or aligning the database (estimation/track_matching.py)."""
+    stamps: list[int] = []
+    columns: dict[str, list] = {}
+    for _raw, part in _parts(reader, recorded, start_offset_s, part_samples):
+        if part is None:
+            raise BagError(f"{reader.path}: the track from on board needs every sensor at "
+                           "every stamp, in order")
+        stamps += part[0]
+        for name, values in part[1].items():
+            columns.setdefault(name, []).append(values)
+    readings = {name: np.concatenate(v) for name, v in columns.items()}
+    cfg = load_track_match_config()
+    profile = onboard_profile(readings["odometry_chainage"], readings["odometry_speed"],
+                              readings["bogie_gyro"], readings["bogie_accelerometer"], cfg,
+                              float(scenario.vehicle.gravity_mps2))
+    track, match = grid_track(source, profile, scenario.database_track, cfg)
+    run = _part_run(scenario, stamps, readings)
+    run.track_source = source
+    run._track = (source, track, profile, match)
+    return run
 
 
 def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, progress,
-            part_samples, batch) -> StreamResult:
-    stage = EstimatorStage(scenario.vehicle, scenario.database_track, None,
-                           scenario.sensors.rate_hz)
+            part_samples, batch, on_board: SimulationRun | None = None) -> StreamResult:
+    track = scenario.database_track if on_board is None else on_board._track[1]
+    stage = EstimatorStage(scenario.vehicle, track, None, scenario.sensors.rate_hz)
     load_n = _first_axle_load(reader) if t.AXLE_LOAD.name in recorded else None
     if load_n is not None:  # the load-weigh reading, before any sensor (as the nodes take it)
         stage.set_axle_load(load_n)
     if stage.estimator.config.backend != "numpy":
         batch = False
-    detector = PartDetector(vehicle_with_load(scenario.vehicle, load_n), scenario.database_track)
+    detector = PartDetector(vehicle_with_load(scenario.vehicle, load_n), track)
     guard, tally, detections = _GuardTail(stage), RunTally(), []
     total = max(1, sum(reader.message_counts.get(x, 0) for x in recorded))
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
@@ -99,6 +138,8 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
             write_run_info(bag, scenario)
             for name in (*recorded, *(x.name for x in t.ESTIMATE_TOPICS)):
                 bag.add_topic(name)
+            if on_board is not None:  # /track/estimate: the κ and θ_c in use
+                write_track_estimate(bag, on_board)
         for raw, stamps in _parts(reader, recorded, start_offset_s, part_samples):
             complete = stamps is not None
             if batch and not complete:

@@ -1,0 +1,107 @@
+"""Detector tuning on cached estimates: each run of a scenario set is simulated and estimated
+once (``cache``), then only the detector runs again for each candidate setting (``score``).
+
+    python scripts/tune_detector.py cache DIR --seeds 5 config/scenarios/suite/*.yaml
+    python scripts/tune_detector.py score DIR [--set key=value ...]
+
+For the tuning sets only (config/scenarios/suite, config/scenarios/tuning_mismatch): the
+validation set is measured once with ``rail-adhesion evaluate``, never tuned on."""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import dataclasses
+import json
+import pickle
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from rail_adhesion.detection.settings import load_detector_config
+from rail_adhesion.evaluation.batch import scenario_with_seed
+from rail_adhesion.evaluation.detection import aggregate, score_run
+from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
+
+
+def _cache_one(job) -> str:
+    path, k, out = job
+    scenario = scenario_with_seed(path, k)
+    target = Path(out) / f"{scenario.name}__seed{scenario.seed}.pkl"
+    if target.exists():
+        return target.name
+    sim = simulate(scenario)
+    est = estimate(sim)
+    est._build, est._estimates = None, None
+    sim._track = None
+    with open(target, "wb") as fh:
+        pickle.dump((sim, est), fh, protocol=pickle.HIGHEST_PROTOCOL)
+    return target.name
+
+
+def _score_one(job) -> dict:
+    path, overrides = job
+    with open(path, "rb") as fh:
+        sim, est = pickle.load(fh)
+    cfg = dataclasses.replace(load_detector_config(), **overrides)
+    return score_run(PipelineRun(sim, est, detect(sim, est, cfg)))
+
+
+def _overrides(items: list[str]) -> dict:
+    out = {}
+    for item in items:
+        key, _, value = item.partition("=")
+        out[key] = ast.literal_eval(value)
+    return out
+
+
+def summary(m: dict) -> dict:
+    """The issue's targets of one aggregate."""
+    conf = m["window_confusion"]["counts"]
+    return {"found": f"{m['detected_ge_min']}/{m['patches_ge_min']}",
+            "found_rate": m["detection_rate"], "start_med": m["start_error_abs_m"]["median"],
+            "fa_km_all": m["false_alarms_per_km"], "fa_all": m["false_alarms"],
+            "fa_km_clean": m["false_alarms_per_km_clean_runs"],
+            "low_vs_vlow": m["condition_accuracy"],
+            "normal_not_low": m["normal_running_not_low"],
+            "normal_share": m["normal_fraction"], "unknown": m["unknown_fraction"],
+            "conf_low_vlow": [row[2:4] for row in conf[2:4]]}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser()
+    sub = p.add_subparsers(dest="verb", required=True)
+    c = sub.add_parser("cache")
+    c.add_argument("dir")
+    c.add_argument("scenarios", nargs="+")
+    c.add_argument("--seeds", type=int, default=1)
+    c.add_argument("--workers", type=int, default=2)
+    s = sub.add_parser("score")
+    s.add_argument("dir", nargs="+")
+    s.add_argument("--set", nargs="*", default=[])
+    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--json", default=None)
+    s.add_argument("--only", default=None, help="globs of cached runs, comma-separated")
+    a = p.parse_args(argv)
+    if a.verb == "cache":
+        Path(a.dir).mkdir(parents=True, exist_ok=True)
+        jobs = [(str(Path(f).resolve()), k, a.dir) for f in a.scenarios for k in range(a.seeds)]
+        with ProcessPoolExecutor(a.workers) as pool:
+            for i, name in enumerate(pool.map(_cache_one, jobs), 1):
+                print(f"[{i}/{len(jobs)}] {name}", file=sys.stderr, flush=True)
+        return 0
+    ov = _overrides(a.set)
+    globs = (a.only or "*.pkl").split(",")
+    files = sorted({f for d in a.dir for g in globs for f in Path(d).glob(g)})
+    with ProcessPoolExecutor(a.workers) as pool:
+        runs = list(pool.map(_score_one, [(str(f), ov) for f in files]))
+    m = aggregate(runs)
+    out = summary(m)
+    print(json.dumps({"set": ov, "runs": len(runs), **out}))
+    if a.json:
+        Path(a.json).write_text(json.dumps({"set": ov, "metrics": m}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
