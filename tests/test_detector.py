@@ -460,9 +460,12 @@ def test_stream_rejects_decreasing_chainage(vehicle):
     "earlier",
     pytest.param("current", marks=pytest.mark.xfail(
         strict=True, reason="with each wheel's force limited to μQ (physics.md §2.5) the "
-        "wheelset reaches the flange (7.2 mm) in the Low patch and a Very Low event trails "
-        "it (367–439 m): the detector was tuned on the earlier contact (detection.md "
-        "'Tuning suite and validation set')")),
+        "wheelset reaches the flange (7.2 mm) in the Low patch; after it the estimated "
+        "longitudinal creepage takes ≈ 80 m to return to the truth (−8.6e-4 against −5e-5 "
+        "10 m after the patch, forces right), so the yaw-moment slope reads Very Low and an "
+        "event trails the patch (367–439 m); inside it ŝ_xL overshoots and the event is "
+        "Very Low. An estimator matter, not a detector setting (detection.md 'Detection "
+        "under mismatch')")),
 ])
 def test_end_to_end_low_patch_near_balanced_speed(contact):
     """§5.2: at 26 m/s in the R = 800 m, 120 mm curve |a_nc| = 0.06 m/s² < 0.072 (Low's

@@ -48,7 +48,10 @@ Pipeline
    flange moment in the §4.2 model) remains. Flange contact is itself evidence: presets that
    could curve creep-only at this |a_nc| get the factor ``flange_evidence_factor`` (< 1); if
    |a_nc| exceeds even the Dry/Wet limits the flange says nothing about adhesion (excessive
-   cant deficiency) and no factor applies.
+   cant deficiency) and no factor applies. On straight track (mean |κ| below
+   ``longitudinal_min_curvature_per_m``), where every preset curves creep-only, Dry and Wet get
+   ``tangent_flange_evidence_factor``: their creep forces keep the wheelset off the flange
+   against irregularity, those of Low and Very Low (≤ μ0 Q, physics.md §2.5) need not.
 7. **Events**: ``open_after_windows`` consecutive LOW/VERY_LOW windows open an event (if its
    extent ≥ ``min_event_length_m``), each further low window updates it, and
    ``close_after_windows`` consecutive windows that are not low close it (hysteresis). Start and
