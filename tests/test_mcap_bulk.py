@@ -241,3 +241,36 @@ def test_background_chunk_errors_reach_the_caller():
         for k in range(20_000):
             w.add_message(c, k, rng.bytes(50), k)
         w.flush()
+
+
+def test_adhesion_outputs_encoded_in_batch_decode_to_their_values():
+    """States and events of several frame ids, encoded a batch per type and frame: each
+    message decodes (rclpy) to the values it was built from, in the given order."""
+    from rail_adhesion_msgs.msg import AdhesionEvent as EventMsg
+    from rail_adhesion_msgs.msg import AdhesionState as StateMsg
+    from rclpy.serialization import deserialize_message
+
+    from rail_adhesion.detection.outputs import AdhesionEvent, AdhesionState
+    from rail_adhesion.pipeline.recording import output_blobs
+
+    outputs = [
+        AdhesionState(1.5, "track", 10.0, 5.0, 2, (0.125, 0.25, 0.5, 0.125), True, 1e-6,
+                      0.3, float("nan"), 0.5, False),
+        AdhesionEvent(1.5, "map", 7, 0, 3, 2.5, 10.0, 51.5, -0.1, 51.6, -0.2, 0.75,
+                      float("nan")),
+        AdhesionState(2.0, "other_frame", 15.0, 10.0, 255, (0.0, 0.0, 0.0, 0.0), False, 0.0,
+                      float("nan"), 0.7, 0.0, True),
+        AdhesionState(3.25, "track", 20.0, 15.0, 4, (0.5, 0.25, 0.125, 0.125), True, 2e-6,
+                      1.0, 0.9, 0.75, True),
+    ]
+    blobs = output_blobs(outputs)
+    assert len(blobs) == len(outputs)
+    for d, blob in zip(outputs, blobs, strict=True):
+        msg = deserialize_message(blob, EventMsg if isinstance(d, AdhesionEvent) else StateMsg)
+        assert msg.header.frame_id == d.frame_id
+        assert msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec == d.stamp_s
+        for name, value in vars(d).items():
+            if name in ("stamp_s", "frame_id"):
+                continue
+            got = getattr(msg, name)
+            np.testing.assert_array_equal(np.asarray(got, float), np.asarray(value, float))

@@ -3,14 +3,15 @@
 The fixed-layout topics (sensors, position, ground truth, creep-force estimates) are encoded in
 batch with :mod:`rail_adhesion.io.cdr` from the run's arrays, using the messages that
 :mod:`rail_adhesion.io.messages` builds — the nodes' conversions — as templates, so the offline
-bag decodes to the same message contents as the ROS engine's. The few adhesion states and events
-are encoded one by one from their own layout (zeroed padding). Messages are written in the
+bag decodes to the same message contents as the ROS engine's. The adhesion states and events are
+encoded in batch too, from their own layout (zeroed padding). Messages are written in the
 same order as before: per sample the wheelset IMU, suspended-mass IMU, deflection, position,
 the position as a GNSS fix and ground truth.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ from rail_adhesion.detection.detector import AdhesionEvent
 from rail_adhesion.io import cdr, topics
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io.bag import BagWriter, write_run_info
+from rail_adhesion.io.stamps import seconds_to_ns
 from rail_adhesion.pipeline.engine import (
     EstimateRecord,
     PipelineRun,
@@ -228,14 +230,33 @@ def write_estimates(bag: BagWriter, estimates: EstimateRecord) -> None:
 
 def write_outputs(bag: BagWriter, detections: list) -> None:
     """The detector's adhesion states and events, in publication order."""
-    for d in detections:
-        if isinstance(d, AdhesionEvent):
-            msg, topic = rm.adhesion_event_message(d), topics.ADHESION_EVENTS.name
-        else:
-            msg, topic = rm.adhesion_state_message(d), topics.ADHESION_STATE.name
-        # encoded from the message's layout, not by rclpy, whose CDR leaves the alignment
-        # padding unset: two identical runs give byte-identical bags
-        bag.write(topic, rm.stamp_ns(msg.header), cdr.CdrLayout(msg).encode({}, 1).tobytes())
+    for d, blob in zip(detections, output_blobs(detections), strict=True):
+        topic = (topics.ADHESION_EVENTS if isinstance(d, AdhesionEvent)
+                 else topics.ADHESION_STATE).name
+        bag.write(topic, seconds_to_ns(d.stamp_s), blob)
+
+
+def output_blobs(detections: list) -> list[bytes]:
+    """CDR of each adhesion state and event, in order: encoded from the message's layout, not
+    by rclpy, whose CDR leaves the alignment padding unset (two identical runs give
+    byte-identical bags); one layout and one batch per message type and frame id (building a
+    layout costs ≈ 0.5 ms, a few hundred times a part's encoding of one message)."""
+    blobs = [b""] * len(detections)
+    groups: dict[tuple, list[int]] = {}
+    for i, d in enumerate(detections):
+        groups.setdefault((isinstance(d, AdhesionEvent), d.frame_id), []).append(i)
+    for (event, _frame), rows in groups.items():
+        items = [detections[i] for i in rows]
+        template = (rm.adhesion_event_message if event else rm.adhesion_state_message)(items[0])
+        columns = cdr.stamp_columns([seconds_to_ns(d.stamp_s) for d in items])
+        for f in dataclasses.fields(items[0]):
+            if f.name not in ("stamp_s", "frame_id"):
+                columns[f.name] = np.array([getattr(d, f.name) for d in items])
+        encoded = cdr.encode_rows(template, columns, len(items)).tobytes()
+        size = len(encoded) // len(items)
+        for k, i in enumerate(rows):
+            blobs[i] = encoded[k * size:(k + 1) * size]
+    return blobs
 
 
 def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
