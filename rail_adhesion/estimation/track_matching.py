@@ -30,7 +30,6 @@ from types import SimpleNamespace
 import numpy as np
 from numpy.typing import NDArray
 from scipy.ndimage import maximum_filter1d
-from scipy.signal import lfilter
 
 from rail_adhesion.config import Reader, default_config_dir, load_yaml
 
@@ -89,8 +88,18 @@ def load_track_match_config(path: str | Path | None = None) -> TrackMatchConfig:
     return TrackMatchConfig(**values)
 
 
+def _lfilter():
+    """``scipy.signal.lfilter``, imported on first use: importing scipy.signal (it imports
+    scipy.stats) costs ≈ 1.4 s of CPU, most of every command's start-up, and only the on-board
+    track matching filters with it."""
+    from scipy.signal import lfilter  # deferred: scipy.signal, ≈ 1.4 s of start-up
+
+    return lfilter
+
+
 def _lowpass(u: NDArray, grid_m: float, length_m: float, initial: float = 0.0) -> NDArray:
     """First-order low-pass in distance on a uniform grid: y_k = y_{k-1} + α (u_k − y_{k-1})."""
+    lfilter = _lfilter()
     alpha = grid_m / (length_m + grid_m)
     y, _ = lfilter([alpha], [1.0, alpha - 1.0], u, zi=[(1.0 - alpha) * initial])
     return y
@@ -156,6 +165,7 @@ def _straight_bias(k_lp, a_lp, config: TrackMatchConfig) -> NDArray:
     # straight by curvature alone: the offset itself would make a straight look canted
     w = (np.abs(k_lp) < config.straight_curvature_per_m).astype(float)
     decay = math.exp(-config.grid_m / config.bias_memory_m)
+    lfilter = _lfilter()
     num = lfilter([1.0], [1.0, -decay], w * a_lp)
     den = lfilter([1.0], [1.0, -decay], w)
     bias = np.where(den > 0.5, num / np.maximum(den, 1e-12), 0.0)
