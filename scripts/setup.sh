@@ -56,7 +56,8 @@ if [[ $needs_build == 1 ]]; then
   rm -rf "$ROOT"/rail_adhesion.egg-info
   # Compile the numba hot loops (rk4_kernel, recursion, kalman_kernel: the per-stamp step, the
   # batch run and the health rules the reference filter calls; stamp_kernel: the node path's
-  # whole stamp, fed whole and faulty stamps below) into their caches, in the install tree and
+  # whole stamp, fed whole and faulty stamps below; window_kernel: the detector's windows, on a
+  # run long enough to complete some) into their caches, in the install tree and
   # the source tree, so that no node or test pays the first-use compile.
   warm='import numpy as np
 from rail_adhesion.pipeline import engine
@@ -82,7 +83,10 @@ reference = CreepForceEstimator(short.vehicle, load_estimator_config().with_chan
     backend="filterpy"), short.track)
 for k in range(3):
     reference.process_many({"wheelset_gyro": 0.0, "wheelset_accelerometer": 1e3 * k}, 2e-3 * k,
-                           0.05 * k, 25.0)'
+                           0.05 * k, 25.0)
+from rail_adhesion.pipeline.stream import run_stream
+run_stream(scenario_from_dict({"name": "warm_up_windows", "speed_mps": 25.0, "track": {
+    "sections": [{"kind": "straight", "length_m": 120}]}}, "."), None)'
   site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
   for dir in "$site" "$ROOT"; do
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \

@@ -142,6 +142,7 @@ class Detector:
         self._classifier = WindowClassifier(cfg, vehicle, track, self.presets)
         localiser = ChangePointLocaliser(cfg, self._store.arrays, self._classifier.bank_usable)
         self._events = EventTracker(cfg, track, localiser.locate)
+        self._windows_kernel = None
         self._cur: Bin | None = None
         self._first_bin: int | None = None
         self._next_end: int | None = None
@@ -215,37 +216,43 @@ class Detector:
                         ) -> Outputs:
         """:meth:`add_bin_columns` for final bins followed by bin ``next_index`` (None: the end
         of the run follows them; the events stay as they are)."""
-        out: Outputs = []
         base = self._store.extend_columns(columns)
         index = columns["index"].tolist()
-        following = [*index[1:], next_index]
-        for i, k in enumerate(index):
-            if self._first_bin is None:
-                self._init_grid(k)
-            self._store.final = base + i
-            nxt = following[i]
-            if nxt is not None and self._next_end <= nxt:
-                out += self._complete_windows(upto_bin=nxt)
-            elif nxt is not None:
-                self._store.drop_before(nxt - self._keep_bins)
-        if index and next_index is None:
-            out += self._complete_windows(upto_bin=index[-1] + 1)
-        return out
+        if not index:
+            return []
+        if self._first_bin is None:
+            self._init_grid(index[0])
+        # every bin given is final, so the windows due before ``next_index`` (or the end) are
+        # classified in one pass, in the order the stream completes them
+        self._store.final = base + len(index) - 1
+        return self._complete_windows(upto_bin=index[-1] + 1 if next_index is None
+                                      else next_index)
 
     def _complete_windows(self, upto_bin: int) -> Outputs:
-        """Evaluate every window whose end bin ≤ ``upto_bin`` (all its bins are final)."""
+        """Evaluate every window whose end bin ≤ ``upto_bin`` (all its bins are final), the
+        windows' arithmetic in one compiled pass (:mod:`~rail_adhesion.detection.window_kernel`)."""
         cfg = self.config
         out: Outputs = []
-        while self._next_end is not None and self._next_end <= upto_bin:
-            end = self._next_end
-            start = end - cfg.window_bins
-            res = self._classifier.classify(self._store.arrays(start, end), start, end)
-            self.windows.append(res.state)
-            out.append(res.state)
-            out += self._events.add(res)
-            self._next_end = end + cfg.hop_bins
+        if self._next_end is not None and self._next_end <= upto_bin:
+            ends = np.arange(self._next_end, upto_bin + 1, cfg.hop_bins, dtype=np.int64)
+            starts = ends - cfg.window_bins
+            arr = self._store.arrays(int(starts[0]), int(ends[-1]))
+            for res in self._compiled().classify(arr, starts, ends):
+                self.windows.append(res.state)
+                out.append(res.state)
+                out += self._events.add(res)
+            self._next_end = int(ends[-1]) + cfg.hop_bins
         self._store.drop_before(upto_bin - self._keep_bins)
         return out
+
+    def _compiled(self):
+        if self._windows_kernel is None:
+            from rail_adhesion.detection.window_kernel import (  # deferred: numba
+                CompiledWindows,
+            )
+
+            self._windows_kernel = CompiledWindows(self._classifier)
+        return self._windows_kernel
 
 
 class PartDetector:
