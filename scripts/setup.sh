@@ -84,9 +84,10 @@ reference = CreepForceEstimator(short.vehicle, load_estimator_config().with_chan
 for k in range(3):
     reference.process_many({"wheelset_gyro": 0.0, "wheelset_accelerometer": 1e3 * k}, 2e-3 * k,
                            0.05 * k, 25.0)
-from rail_adhesion.pipeline.stream import run_stream
-run_stream(scenario_from_dict({"name": "warm_up_windows", "speed_mps": 25.0, "track": {
-    "sections": [{"kind": "straight", "length_m": 120}]}}, "."), None)'
+longer = scenario_from_dict({"name": "warm_up_windows", "speed_mps": 25.0, "track": {
+    "sections": [{"kind": "straight", "length_m": 120}]}}, ".")
+longer_run = engine.simulate(longer)
+engine.detect(longer_run, engine.estimate(longer_run))'
   site="$(ls -d "$ROOT"/install/rail_adhesion/lib/python3*/site-packages | head -1)"
   for dir in "$site" "$ROOT"; do
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \
