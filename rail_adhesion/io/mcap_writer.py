@@ -68,7 +68,11 @@ def _headers(ch, t, seq, sizes) -> np.ndarray:
 #: zstd level of the chunks: zstd's fast mode (-1), not the mcap library's 3. Measured on a
 #: 10 km run's bag (sensor, position, ground-truth and estimate messages): 103.0 MB against
 #: 101.6 MB (level 3) and 101.3 MB (level 1), for 1.6 µs of compression per sample against 2.6
-#: (level 1) and 3.1 (level 3); uncompressed, the bag is 295 MB.
+#: (level 1) and 3.1 (level 3); uncompressed, the bag is 295 MB. Measured again on the chunks of
+#: the 2 km benchmark route (61.0 MB of records, CPU time per sample): level −1 18.7 MB 3.3 µs,
+#: −3 19.3 MB 2.7 µs, −7 23.3 MB 2.3 µs, 1 18.4 MB 4.5 µs, lz4 22.4 MB 2.1 µs, none 61.0 MB;
+#: −1 kept: faster settings save ≤ 1.2 µs a sample (≈ 5 % of the engine) for bags 3–20 % larger
+#: (docs/performance.md "Speed of the streamed engine").
 ZSTD_LEVEL = -1
 
 
