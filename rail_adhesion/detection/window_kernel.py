@@ -51,7 +51,6 @@ PARAMETER_NAMES = (
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
 )
-_P = {name: i for i, name in enumerate(PARAMETER_NAMES)}
 (_BL, _MIN_COV, _WB, _MIN_V, _FL_FRAC, _USE_BANK, _BANK_COV, _BANK_TAU, _BANK_FL_NIS,
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
@@ -67,7 +66,7 @@ _LL0, _NIS0 = 13, 17
 #: Columns of a window's result row.
 (_STATUS, _EXC, _RY, _RX, _FLANGE, _P0, _CLS, _REPORTED, _CONF) = (0, 1, 2, 3, 4, 5, 9, 10, 11)
 N_OUT = 12
-UNKNOWN_PLAIN, UNKNOWN_WITH_FITS, DECIDED = 0.0, 1.0, 2.0
+UNKNOWN_WITH_FITS, DECIDED = 1.0, 2.0  # status column (else NaN: not classified)
 
 _jit = numba.njit(cache=True, nogil=True)
 
