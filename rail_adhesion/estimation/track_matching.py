@@ -29,7 +29,6 @@ from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import maximum_filter1d
 
 from rail_adhesion.config import Reader, default_config_dir, load_yaml
 
@@ -251,6 +250,8 @@ def match_database(profile: OnboardProfile, database, config: TrackMatchConfig
 def _ramp_fraction(t_db: NDArray, config: TrackMatchConfig) -> NDArray:
     """|θ_db| over the largest |θ_db| within ``cant_reach_m``: 1 in a curve body, the ramp's
     fraction in a transition (the database's own knowledge of the route ahead)."""
+    from scipy.ndimage import maximum_filter1d  # deferred: scipy.ndimage, ≈ 0.1 s of start-up
+
     reach = max(1, round(config.cant_reach_m / config.grid_m))
     body = maximum_filter1d(np.abs(t_db), size=2 * reach + 1, mode="nearest")
     return np.where(body > 0, np.abs(t_db) / np.where(body > 0, body, 1.0), 0.0)
