@@ -90,6 +90,7 @@ CONFIGS = {
     "no saturation check": {"saturation_check": False},
     "low pair shared": {"response_split_low": False},
     "no bank": {"use_response_bank": False},
+    "no tangent flange evidence": {"tangent_flange_evidence_factor": 1.0},
 }
 
 

@@ -46,7 +46,7 @@ PARAMETER_NAMES = (
     "min_rms_creepage", "fit_intercept", "min_fit_r2", "creepage_noise_correction",
     "min_signal_fraction", "max_model_distance_sigma", "saturation_check",
     "saturation_quantile", "saturation_margin", "flange_evidence_factor",
-    "normal_min_dry_wet_share", "cov_scale", "n_eff_scale",
+    "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -54,14 +54,15 @@ PARAMETER_NAMES = (
 (_BL, _MIN_COV, _WB, _MIN_V, _FL_FRAC, _USE_BANK, _BANK_COV, _BANK_TAU, _BANK_FL_NIS,
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
- _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _A, _F11, _F22, _C11, _C22, _EPS_F,
- _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
+ _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _A, _F11, _F22,
+ _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
 #: Bin columns, the rows of the ``bins`` array.
 BIN_ROWS = ("n", "t_first", "t_last", "x_first", "x_last", "f_y", "m_z", "s_y", "s_x",
             "var_f", "var_m", "hint", "n_bank", *LL, *NIS)
 (_N, _T0, _T1, _X0, _X1, _FY, _MZ, _SY, _SX, _VF, _VM, _HINT, _NBANK) = range(13)
 _LL0, _NIS0 = 13, 17
+_LOW, _VERY_LOW = LOW_CODES
 
 #: Columns of a window's result row.
 (_STATUS, _EXC, _RY, _RX, _FLANGE, _P0, _CLS, _REPORTED, _CONF) = (0, 1, 2, 3, 4, 5, 9, 10, 11)
@@ -380,6 +381,10 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
             for c in range(k):
                 if limits[c] >= abs(a_nc_mean):
                     ll[c] += math.log(prm[_FL_FACTOR])
+        elif not use_x and n_creep == k:  # straight track: flange contact speaks against Dry, Wet
+            for c in range(k):
+                if c != _LOW and c != _VERY_LOW:
+                    ll[c] += math.log(prm[_TANGENT_FL_FACTOR])
     logp = ll + log_prior
     logp -= logp.max()
     p = np.exp(logp) * (prior > 0)
