@@ -7,6 +7,7 @@ give the same numbers as the core it adapts.
 from __future__ import annotations
 
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -362,6 +363,11 @@ def test_estimator_and_detector_end_after_lost_messages(ros_graph, scenario, off
     status.publish(_status("simulator", counts, finished=True))
     assert ros_graph.spin_until(lambda: est.finished, timeout_s=30)
     assert est.received["/train/position"] == n
+    # the loss reported: what was announced and did not come, per topic, on /diagnostics
+    assert est.stream.missing == dict.fromkeys(counts, 5)
+    level, message, values = est.health()
+    assert level >= 1 and "20 announced message(s) never arrived" in message
+    assert values["missing./suspension/deflection"] == "5"
     # the detector: an upstream that announced estimates it never sent
     feed = tester.create_publisher(CreepForceEstimate, "/adhesion/creep_forces",
                                    qos_profile("stream"))
@@ -383,9 +389,11 @@ def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
     from rail_adhesion.ros.nodes.recorder import RecorderNode
     from rail_adhesion.ros.qos import qos_profile
 
+    # /diagnostics recorded, as by default: the recorder's own status, once a second, is no
+    # arrival of what the producer announced (it kept the bag open for ever)
     node = ros_graph.add(RecorderNode(ros_graph.context, {
-        "output": str(tmp_path / "bag"), "topics": ["/train/position"],
-        "producers": ["simulator"], "end_idle_s": 0.5}))
+        "output": str(tmp_path / "bag"), "topics": ["/train/position", "/diagnostics"],
+        "producers": ["simulator"], "end_idle_s": 1.5}))
     tester = ros_graph.node("recorder_loss_tester")
     pos = tester.create_publisher(TrackPosition, "/train/position", qos_profile("sensor"))
     status = _status_publisher(tester)
@@ -395,5 +403,14 @@ def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
         pos.publish(TrackPosition(header=rm.imu_message(t_ns, "map", 0, 0, 0, 0).header,
                                   chainage_m=0.3 * k))
     status.publish(_status("simulator", {"/train/position": 12}, True))  # 2 never arrive
+    announced = time.monotonic()
     assert ros_graph.spin_until(lambda: node.done, timeout_s=30)
-    assert BagReader(tmp_path / "bag").message_counts == {"/train/position": 10}
+    assert time.monotonic() - announced < 1.5 + 5.0  # the grace time, and the checks' slack
+    reader = BagReader(tmp_path / "bag")
+    assert reader.message_counts["/train/position"] == 10
+    # the loss is in the bag: the recorder's last status, WARN, names the topic and the count
+    last = [m.status[0] for _, _, m in reader.messages(["/diagnostics"])
+            if m.status[0].name == "rail_adhesion/recorder"][-1]
+    values = {kv.key: kv.value for kv in last.values}
+    assert last.level == b"\x01" and "/train/position 2" in last.message
+    assert values["missing./train/position"] == "2" and values["missing_messages"] == "2"

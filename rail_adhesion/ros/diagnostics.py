@@ -62,7 +62,8 @@ class Diagnostics:
         if self.due():
             self.publish(stamp_ns, level, message, values)
 
-    def publish(self, stamp_ns: int, level: int, message: str, values: dict) -> None:
+    def publish(self, stamp_ns: int, level: int, message: str, values: dict) -> DiagnosticArray:
+        """Publish a status now; returns the message."""
         self._last = time.monotonic()
         array = DiagnosticArray()
         array.header.stamp = stamp(stamp_ns)
@@ -74,3 +75,4 @@ class Diagnostics:
                          for k, v in values.items()]
         array.status = [status]
         self.publisher.publish(array)
+        return array

@@ -315,19 +315,20 @@ class StreamMonitor:
         return missing
 
     def ended(self, producers: Iterable[str], received: dict[str, int], idle_s: float,
-              last_arrival_s: float) -> dict[str, int] | None:
+              quiet_since_s: float) -> dict[str, int] | None:
         """End of this node's input: ``{}`` when :meth:`complete`; the shortfall per topic
-        when every producer has finished but announced messages are missing and nothing has
-        arrived for ``idle_s`` (> 0) since ``last_arrival_s`` (monotonic) — lost in
-        transport, which at real-time pace can happen (producers do not wait for a consumer
-        more than the queue depth behind); None while the stream goes on."""
+        when every producer has finished but announced messages are missing and the input
+        has made no progress for ``idle_s`` (> 0) since ``quiet_since_s`` (monotonic: the
+        later of the producers' end and the last message on a topic they announced) — lost
+        in transport, which under load can happen (a reliable writer's history is bounded);
+        None while the stream goes on."""
         producers = list(producers)
         if not self.all_finished(producers):
             return None
         missing = self.shortfall(producers, received)
         if not missing:
             return {}
-        if idle_s > 0 and time.monotonic() - last_arrival_s > idle_s:
+        if idle_s > 0 and time.monotonic() - quiet_since_s > idle_s:
             return missing
         return None
 
@@ -378,6 +379,10 @@ class ProducerStream:
                 f"consumer {name} silent for {silent_s:.0f} s (stopped or hung): no longer "
                 f"waiting for it; the other consumers go on")
 
+    def loss(self) -> tuple[int, str, dict[str, str]]:
+        """The consumers given up as lost, for the node's /diagnostics (:func:`loss_report`)."""
+        return loss_report({}, self.lost, "consumer")
+
     def start(self) -> str:
         """WAITING, RUNNING (from now on) or GAVE_UP (the consumers never appeared)."""
         if self.started is not None:
@@ -411,7 +416,14 @@ class ConsumerStream:
     status arrives (the end goes down a chain of nodes: at a tick each it would take a tick per
     node). Once :meth:`StreamMonitor.ended` says the input is over, ``on_end(missing)`` is
     called, once: ``missing`` is ``{}`` when every announced message arrived, else the shortfall
-    per topic. The node then announces its own end with :meth:`finish`.
+    per topic. The node then announces its own end with :meth:`finish`, and reports the loss
+    (:meth:`loss`) in its last /diagnostics status.
+
+    Grace time: once every producer has announced its end, the missing messages are waited
+    for ``end_idle_s`` at most, counted from the end or from the last message on a topic the
+    producers announced, whichever is later (a backlog still arriving is no loss). Only those
+    topics count as progress: the node's own /diagnostics, recorded by the recorder, arrives
+    every second and once kept the bag open for ever.
 
     The first status goes out from the timer too (see :class:`StreamReporter`), once the
     node spins."""
@@ -420,12 +432,10 @@ class ConsumerStream:
 
     def __init__(self, node, topics: Iterable[str], *, every: int, producers: Iterable[str],
                  received: dict[str, int] | None, end_idle_s: float,
-                 last_arrival_s: Callable[[], float], on_end: Callable[[dict], None],
-                 publishers: dict | None = None,
+                 on_end: Callable[[dict], None], publishers: dict | None = None,
                  on_check: Callable[[], None] | None = None) -> None:
-        """``received``: messages received per consumed topic (None: the reporter's counts);
-        ``last_arrival_s``: the monotonic time of the newest arrival, read at each check only
-        (the callbacks keep it, nothing is added per message); ``on_check``: the node's own
+        """``received``: messages received per consumed topic (None: the reporter's counts;
+        read at each check only, nothing is added per message); ``on_check``: the node's own
         periodic work, run first at each check."""
         name = node.get_name()
         self.reporter = StreamReporter(node, name, topics, every=every, publishers=publishers)
@@ -433,12 +443,29 @@ class ConsumerStream:
         self.producers = [p for p in producers if p]
         self.received = self.reporter.counts if received is None else received
         self.end_idle_s = end_idle_s
-        self.last_arrival_s = last_arrival_s
         self.on_end = on_end
         self.on_check = on_check
         self.finished = False
-        self.lost: dict[str, float] = {}
+        self.lost: dict[str, float] = {}  # producers given up as lost → their silence [s]
+        self.missing: dict[str, int] = {}  # announced, never arrived, per topic (at the end)
+        self._arrived = -1  # messages on the producers' topics at the last check
+        self._arrival_s = time.monotonic()  # when that number last grew
+        self._ends_seen_s: float | None = None  # when every producer was first seen finished
         node.create_timer(self.CHECK_PERIOD_S, self.check)
+
+    def quiet_since_s(self) -> float:
+        """The input's last progress (monotonic): the last check that found a new message on
+        a topic the producers announced, or the producers' end if later."""
+        announced: set[str] = set()
+        for producer in self.producers:
+            announced.update(self.monitor.counts(producer))
+        arrived = sum(n for topic, n in self.received.items() if topic in announced)
+        now = time.monotonic()
+        if arrived != self._arrived:
+            self._arrived, self._arrival_s = arrived, now
+        if self._ends_seen_s is None and self.monitor.all_finished(self.producers):
+            self._ends_seen_s = now
+        return max(self._arrival_s, self._ends_seen_s or -math.inf)
 
     def check(self) -> None:
         if self.on_check is not None:
@@ -452,20 +479,22 @@ class ConsumerStream:
         self.reporter.heartbeat()
         if self.finished or not self.producers:
             return
+        quiet_since_s = self.quiet_since_s()
         missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
-                                     self.last_arrival_s())
+                                     quiet_since_s)
         if missing is None:
-            missing = self._without_lost_producers()
+            missing = self._without_lost_producers(quiet_since_s)
         if missing is not None:
+            self.missing = dict(missing)
             self.on_end(missing)
             self.finish()  # the node's on_end normally did; never check again either way
 
-    def _without_lost_producers(self) -> dict[str, int] | None:
+    def _without_lost_producers(self, quiet_since_s: float) -> dict[str, int] | None:
         """End of input when a producer has gone silent (killed, hung) and nothing has
         arrived for LOST_AFTER_S: the shortfall of the rest (an error names the lost), or None
         while the stream goes on."""
         lost = self.monitor.lost(self.producers)
-        if not lost or time.monotonic() - self.last_arrival_s() <= LOST_AFTER_S:
+        if not lost or time.monotonic() - quiet_since_s <= LOST_AFTER_S:
             return None
         self.lost = lost
         rest = [p for p in self.producers if p not in lost]
@@ -480,3 +509,29 @@ class ConsumerStream:
         if not self.finished:
             self.finished = True
             self.reporter.publish(finished=True)
+
+    def loss(self) -> tuple[int, str, dict[str, str]]:
+        """What the input lost, for the node's /diagnostics: (level, text, values); level 0
+        and text "" when nothing was lost, WARN for missing messages, ERROR for a lost
+        producer. Values: ``missing_messages`` (total), ``missing.<topic>``,
+        ``lost_producers``."""
+        return loss_report(self.missing, self.lost, "producer")
+
+
+def loss_report(missing: dict[str, int], lost: dict[str, float], role: str
+                ) -> tuple[int, str, dict[str, str]]:
+    """(level, text, values) of a stream's loss: messages ``missing`` per topic, nodes
+    ``lost`` (name → silence [s]) in the ``role`` of producer or consumer."""
+    parts, values = [], {}
+    if missing:
+        total = sum(missing.values())
+        parts.append(f"{total} announced message(s) never arrived ("
+                     + ", ".join(f"{t} {n}" for t, n in sorted(missing.items())) + ")")
+        values["missing_messages"] = str(total)
+        values.update({f"missing.{t}": str(n) for t, n in sorted(missing.items())})
+    if lost:
+        names = ",".join(sorted(lost))
+        parts.append(f"lost {role}(s): {names}")
+        values[f"lost_{role}s"] = names
+    level = 2 if lost else 1 if missing else 0
+    return level, "; ".join(parts), values

@@ -71,7 +71,6 @@ class DetectorNode(Node):
         self.scenario = load_scenario(node_p["scenario"] or None)
         self.stage = DetectorStage(self.scenario.vehicle, self.scenario.database_track, config)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
-        self._arrival = time.monotonic()
         self.states = self.create_publisher(AdhesionState, relative(topics.ADHESION_STATE.name),
                                             qos_profile("stream"))
         self.events = self.create_publisher(AdhesionEvent, relative(topics.ADHESION_EVENTS.name),
@@ -91,7 +90,7 @@ class DetectorNode(Node):
             publishers={topics.ADHESION_STATE.name: self.states,
                         topics.ADHESION_EVENTS.name: self.events},
             producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
-            last_arrival_s=lambda: self._arrival, on_end=self._end_of_stream)
+            on_end=self._end_of_stream)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
         self.diagnostics = Diagnostics(self, name)
         self.open_events = 0
@@ -104,7 +103,7 @@ class DetectorNode(Node):
         return self.stream.finished
 
     def _on_estimate(self, data) -> None:
-        arrival = self._arrival = time.monotonic()
+        arrival = time.monotonic()
         self.received[topics.CREEP_FORCES.name] += 1
         values = self._codec.decode(data)
         if values is None:
@@ -137,17 +136,23 @@ class DetectorNode(Node):
             else:
                 self.states.publish(msg)
                 self.reporter.count(topics.ADHESION_STATE.name)
-        if not self.diagnostics.due():
-            return
+        if self.diagnostics.due():
+            self._diagnose(t_ns)
+
+    def _diagnose(self, t_ns: int) -> None:
         bad = self.nonfinite_inputs + self.withheld
         level = 2 if bad else 0
-        text = (f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
-                "non-finite output(s) withheld") if bad else "ok"
-        self.diagnostics.publish(t_ns, level, text, {
+        problems = [f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
+                    "non-finite output(s) withheld"] if bad else []
+        loss_level, loss, loss_values = self.stream.loss()  # the input's end, if short
+        if loss:
+            level = max(level, loss_level)
+            problems.append(loss)
+        self.diagnostics.publish(t_ns, level, "; ".join(problems) or "ok", {
             "estimates": self.stage.received,
             "rejected": self.stage.detector.rejected_samples,
             "nonfinite_inputs": self.nonfinite_inputs,
-            "nonfinite_withheld": self.withheld})
+            "nonfinite_withheld": self.withheld, **loss_values})
 
     def _message(self, out):
         """The ROS message of a detector output, or None (withheld, counted) if it holds a
@@ -176,6 +181,7 @@ class DetectorNode(Node):
         """The detector's last outputs (open windows, open events), then the end announced."""
         self._publish(self.stage.finish(), self.reporter.stamp_ns)
         self.stream.finish()
+        self._diagnose(self.reporter.stamp_ns)  # the last status: with the loss, if any
 
     def close(self) -> None:
         if not self.finished:

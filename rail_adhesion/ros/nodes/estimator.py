@@ -121,7 +121,7 @@ class EstimatorNode(Node):
             self, [*self.received, topics.CREEP_FORCES.name], every=250,
             publishers={topics.CREEP_FORCES.name: self.publisher},
             producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
-            last_arrival_s=lambda: self._arrival, on_end=self._end_of_stream)
+            on_end=self._end_of_stream)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
         self.diagnostics = Diagnostics(self, name)
         self._last_level = 0
@@ -256,8 +256,12 @@ class EstimatorNode(Node):
                             "estimate(s) withheld")
         if guard.total:
             problems.append(f"{guard.total} sensor fault(s), last {guard.last_fault}")
+        loss_level, loss, loss_values = self.stream.loss()  # the input's end, if short
+        if loss:
+            level = max(level, loss_level)
+            problems.append(loss)
         message = "; ".join(problems) if problems else "ok"
-        values = {"applied": stage.applied, "rejected": stage.rejected,
+        values = {**loss_values, "applied": stage.applied, "rejected": stage.rejected,
                   "late": self.late + self.buffer.late, "restarts": stage.restarts,
                   "load_weigh_late": self.load_ignored,
                   "nonfinite_withheld": self.withheld + stage.nonfinite_outputs,

@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 import struct
 import sys
-import time
 
 from rclpy.node import Node
+from rclpy.serialization import serialize_message
 
 from rail_adhesion.io import topics
 from rail_adhesion.io.bag import BagWriter, message_class, write_run_info
@@ -71,13 +71,11 @@ class RecorderNode(Node):
                 p["topics"] = [*p["topics"], *(t.name for t in topics.LONGITUDINAL_TOPICS
                                                if t.name not in p["topics"])]
         self.done = False
-        self._last_arrival = time.monotonic()
         self._seen = 0  # messages written at the last check
         # messages received per topic: the reporter's counts (published in the status)
         self.stream = ConsumerStream(
             self, p["topics"], every=250, producers=p["producers"], received=None,
-            end_idle_s=self.end_idle_s, last_arrival_s=lambda: self._last_arrival,
-            on_end=self._end_of_stream, on_check=self._on_check)
+            end_idle_s=self.end_idle_s, on_end=self._end_of_stream, on_check=self._on_check)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
         self.received = self.reporter.counts
         for topic_name in p["topics"]:
@@ -144,18 +142,24 @@ class RecorderNode(Node):
             self._written_at_flush = count
 
     def _on_check(self) -> None:
-        """At each end-of-stream check: the arrivals since the last one (their time and rate
-        for the end of stream and /diagnostics; nothing is taken per message)."""
+        """At each end-of-stream check: the arrivals since the last one (their rate for
+        /diagnostics; nothing is taken per message)."""
         written = self.bag.message_count
         if written != self._seen:
             self.diagnostics.tick(n=written - self._seen)
             self._seen = written
-            self._last_arrival = time.monotonic()
         if not self.done:
             self.diagnostics.maybe_publish(self.reporter.stamp_ns, 0, "recording", {
                 "messages_written": self.bag.message_count, "bag": str(self.bag.directory)})
 
     def _end_of_stream(self, missing: dict) -> None:
+        level, loss, values = self.stream.loss()
+        if loss:  # the last status, into the bag itself (a published one comes too late)
+            status = self.diagnostics.publish(self.reporter.stamp_ns, level, loss, {
+                "messages_written": self.bag.message_count, **values})
+            if topics.DIAGNOSTICS.name in self.received:
+                self.bag.write(topics.DIAGNOSTICS.name, self.reporter.stamp_ns,
+                               serialize_message(status))
         self.close()
         if missing:
             self.get_logger().warning(

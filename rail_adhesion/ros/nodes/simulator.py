@@ -204,8 +204,9 @@ class SimulatorNode(Node):
                 f"published {self.published} samples in {elapsed:.1f} s "
                 f"({self.sim.n_samples / self.sim.rate_hz / max(elapsed, 1e-9):.1f}x real "
                 "time)")
-            self.diagnostics.publish(self.reporter.stamp_ns, 0, "finished",
-                                     {"samples_published": self.published})
+            level, loss, values = self.stream.loss()  # consumers given up as lost
+            self.diagnostics.publish(self.reporter.stamp_ns, level, loss or "finished",
+                                     {"samples_published": self.published, **values})
         if outcome is False:
             self.get_logger().warning("consumers did not finish; stopping anyway")
         self.done = outcome is not None
