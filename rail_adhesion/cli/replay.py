@@ -11,7 +11,7 @@ from pathlib import Path
 
 from rail_adhesion.cli.checks import check_replay_options, check_scheduler, finite_option
 from rail_adhesion.cli.common import EXIT_BAD_INPUT, EXIT_FAILURE, InputError, one_line, output_dir
-from rail_adhesion.cli.run import Progress
+from rail_adhesion.cli.run import Progress, warn_losses
 from rail_adhesion.evaluation.batch import ReplayTask, map_tasks, replay_one
 from rail_adhesion.io.bag import BagReader, extract_scenario
 from rail_adhesion.reporting.summary import print_summary
@@ -42,7 +42,7 @@ def run_replay_command(args: argparse.Namespace) -> int:
                              progress=Progress(f"replay {scenario.name}"))
     print(f"replayed {summary['replayed']} messages of {args.bag} in "
           f"{time.monotonic() - started:.1f} s")
-    print_summary(out)
+    warn_losses("replay", print_summary(out))
     return 0
 
 

@@ -8,7 +8,7 @@ import sys
 import time
 
 from rail_adhesion.cli.checks import check_run_size
-from rail_adhesion.cli.common import InputError, output_dir, track_source
+from rail_adhesion.cli.common import InputError, one_line, output_dir, track_source
 from rail_adhesion.estimation.track_matching import load_track_match_config
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
@@ -103,5 +103,13 @@ def run_scenario(args: argparse.Namespace) -> int:
     if result is not None:
         print_run_summary(out, result)
     else:
-        print_summary(out)
+        warn_losses("run", print_summary(out))
     return 0
+
+
+def warn_losses(verb: str, losses: list[str]) -> None:
+    """One warning line on stderr when the stream lost messages or nodes (the run is
+    complete, its bag holds what arrived; the summary has one line per node)."""
+    if losses:
+        print(one_line(f"rail-adhesion {verb}: warning: incomplete stream: "
+                       + "; ".join(losses)), file=sys.stderr)

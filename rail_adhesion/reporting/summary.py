@@ -22,8 +22,24 @@ def final_events(reader: BagReader) -> list:
     return [last[k] for k in sorted(last)]
 
 
-def print_summary(path: str | Path) -> None:
-    """The summary of the bag at ``path``, read back from it."""
+def stream_losses(reader: BagReader) -> list[str]:
+    """What the ROS graph's stream lost, from each node's last /diagnostics status that
+    reports it (``missing.<topic>``, ``lost_producers``, ``lost_consumers``: the stream's
+    end, docs/reliability.md): one ``node: what`` line per node; empty for a whole run."""
+    if "/diagnostics" not in reader.topics:
+        return []
+    last = {}
+    for _, _, msg in reader.messages(["/diagnostics"]):
+        for status in msg.status:
+            keys = {kv.key for kv in status.values}
+            if "missing_messages" in keys or keys & {"lost_producers", "lost_consumers"}:
+                last[status.hardware_id or status.name] = status.message
+    return [f"{node}: {text}" for node, text in sorted(last.items())]
+
+
+def print_summary(path: str | Path) -> list[str]:
+    """The summary of the bag at ``path``, read back from it; returns the stream's losses
+    (:func:`stream_losses`), which it prints too."""
     reader = BagReader(path)
     events = final_events(reader) if "/adhesion/events" in reader.topics else None
     rms, flange = None, 0.0
@@ -43,6 +59,10 @@ def print_summary(path: str | Path) -> None:
                    for seg, label in SEGMENTS if (sel := ok & (e[:, 2] == seg)).any()]
             flange = float((~ok).mean())
     print_summary_lines(path, reader.message_counts, events, rms, flange)
+    losses = stream_losses(reader)
+    for line in losses:
+        print(f"  lost on the way: {line}")
+    return losses
 
 
 def print_run_summary(path: str | Path, result) -> None:

@@ -174,8 +174,8 @@ def run_nodes(build: Callable, args: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         pass
     finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+        # closing (the recorder's bag: summary, metadata.yaml) under this process's own
+        # handlers: a signal meanwhile must not cut it short with a KeyboardInterrupt
         for node in reversed(nodes):
             close = getattr(node, "close", None)
             if close is not None:
@@ -183,4 +183,6 @@ def run_nodes(build: Callable, args: Sequence[str] | None = None) -> int:
             node.destroy_node()
         if context.ok():
             rclpy.shutdown(context=context)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
     return 0

@@ -285,10 +285,13 @@ class StreamMonitor:
 
     def horizon(self, consumers: Iterable[str], lead_ns: int) -> float:
         """The last stamp a producer may publish now: ``lead_ns`` past the slowest consumer
-        (:meth:`behind`); infinite without consumers, and infinite when every consumer has
-        caught up with all this producer has published (nothing in flight: a stamp far ahead,
-        a time jump, must not wait for a progress that only it can bring)."""
-        consumers = list(consumers)
+        (:meth:`behind`); infinite without consumers (finished ones do not count), and
+        infinite when every consumer has caught up with all this producer has published
+        (nothing in flight: a stamp far ahead, a time jump, must not wait for a progress that
+        only it can bring)."""
+        # a consumer that has ended its input takes nothing more: it paces no one (a detector
+        # whose estimator was killed ends, its progress frozen, and held the simulator)
+        consumers = [c for c in consumers if not self.finished(c)]
         own = self.producer
         if (own is not None and consumers and any(own.counts.values())
                 and all(self.stamp_ns(c) >= own.stamp_ns for c in consumers)):
@@ -315,12 +318,12 @@ class StreamMonitor:
         return missing
 
     def ended(self, producers: Iterable[str], received: dict[str, int], idle_s: float,
-              quiet_since_s: float) -> dict[str, int] | None:
+              quiet_since_s: Callable[[dict[str, int]], float]) -> dict[str, int] | None:
         """End of this node's input: ``{}`` when :meth:`complete`; the shortfall per topic
-        when every producer has finished but announced messages are missing and the input
-        has made no progress for ``idle_s`` (> 0) since ``quiet_since_s`` (monotonic: the
-        later of the producers' end and the last message on a topic they announced) — lost
-        in transport, which under load can happen (a reliable writer's history is bounded);
+        when every producer has finished but announced messages are missing and the missing
+        topics have made no progress for ``idle_s`` (> 0) since ``quiet_since_s(missing)``
+        (monotonic: the later of their producers' end and their last message) — lost in
+        transport, which under load can happen (a reliable writer's history is bounded);
         None while the stream goes on."""
         producers = list(producers)
         if not self.all_finished(producers):
@@ -328,7 +331,7 @@ class StreamMonitor:
         missing = self.shortfall(producers, received)
         if not missing:
             return {}
-        if idle_s > 0 and time.monotonic() - quiet_since_s > idle_s:
+        if idle_s > 0 and time.monotonic() - quiet_since_s(missing) > idle_s:
             return missing
         return None
 
@@ -419,11 +422,11 @@ class ConsumerStream:
     per topic. The node then announces its own end with :meth:`finish`, and reports the loss
     (:meth:`loss`) in its last /diagnostics status.
 
-    Grace time: once every producer has announced its end, the missing messages are waited
-    for ``end_idle_s`` at most, counted from the end or from the last message on a topic the
-    producers announced, whichever is later (a backlog still arriving is no loss). Only those
-    topics count as progress: the node's own /diagnostics, recorded by the recorder, arrives
-    every second and once kept the bag open for ever.
+    Grace time: once every producer has announced its end, the missing messages of a topic
+    are waited for ``end_idle_s`` at most, counted from the end of the producers short of it
+    or from the topic's last message, whichever is later (a backlog still arriving is no
+    loss; another topic's progress, such as the node's own /diagnostics that the recorder
+    records every second, is none: it once kept the bag open for ever).
 
     The first status goes out from the timer too (see :class:`StreamReporter`), once the
     node spins."""
@@ -448,24 +451,43 @@ class ConsumerStream:
         self.finished = False
         self.lost: dict[str, float] = {}  # producers given up as lost → their silence [s]
         self.missing: dict[str, int] = {}  # announced, never arrived, per topic (at the end)
-        self._arrived = -1  # messages on the producers' topics at the last check
-        self._arrival_s = time.monotonic()  # when that number last grew
-        self._ends_seen_s: float | None = None  # when every producer was first seen finished
+        start = time.monotonic()
+        # per topic: (messages received, monotonic time of the check that saw that number)
+        self._progress = {topic: (n, start) for topic, n in self.received.items()}
+        self._finished_seen: dict[str, float] = {}  # producer → when first seen finished
         node.create_timer(self.CHECK_PERIOD_S, self.check)
 
-    def quiet_since_s(self) -> float:
-        """The input's last progress (monotonic): the last check that found a new message on
-        a topic the producers announced, or the producers' end if later."""
+    def _track(self) -> None:
+        """At each check: which topics made progress, which producers have finished (a few
+        dict look-ups; nothing is taken per message)."""
+        now = time.monotonic()
+        progress = self._progress
+        for topic, n in self.received.items():
+            if progress.get(topic, (None,))[0] != n:
+                progress[topic] = (n, now)
+        for producer in self.producers:
+            if producer not in self._finished_seen and self.monitor.finished(producer):
+                self._finished_seen[producer] = now
+
+    def quiet_since_s(self, missing: dict[str, int]) -> float:
+        """When the ``missing`` topics last made progress (monotonic): their last message, or
+        the end of a producer that announced more of them than arrived, if later."""
+        since = -math.inf
+        for topic in missing:
+            n, at = self._progress.get(topic, (0, -math.inf))
+            since = max(since, at)
+            for producer in self.producers:
+                if self.monitor.counts(producer).get(topic, 0) > n:
+                    since = max(since, self._finished_seen.get(producer, math.inf))
+        return since
+
+    def _last_arrival_s(self) -> float:
+        """The last progress on any topic a producer announced (monotonic)."""
         announced: set[str] = set()
         for producer in self.producers:
             announced.update(self.monitor.counts(producer))
-        arrived = sum(n for topic, n in self.received.items() if topic in announced)
-        now = time.monotonic()
-        if arrived != self._arrived:
-            self._arrived, self._arrival_s = arrived, now
-        if self._ends_seen_s is None and self.monitor.all_finished(self.producers):
-            self._ends_seen_s = now
-        return max(self._arrival_s, self._ends_seen_s or -math.inf)
+        return max((at for topic, (_, at) in self._progress.items() if topic in announced),
+                   default=-math.inf)
 
     def check(self) -> None:
         if self.on_check is not None:
@@ -479,22 +501,22 @@ class ConsumerStream:
         self.reporter.heartbeat()
         if self.finished or not self.producers:
             return
-        quiet_since_s = self.quiet_since_s()
+        self._track()
         missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
-                                     quiet_since_s)
+                                     self.quiet_since_s)
         if missing is None:
-            missing = self._without_lost_producers(quiet_since_s)
+            missing = self._without_lost_producers()
         if missing is not None:
             self.missing = dict(missing)
             self.on_end(missing)
             self.finish()  # the node's on_end normally did; never check again either way
 
-    def _without_lost_producers(self, quiet_since_s: float) -> dict[str, int] | None:
+    def _without_lost_producers(self) -> dict[str, int] | None:
         """End of input when a producer has gone silent (killed, hung) and nothing has
         arrived for LOST_AFTER_S: the shortfall of the rest (an error names the lost), or None
         while the stream goes on."""
         lost = self.monitor.lost(self.producers)
-        if not lost or time.monotonic() - quiet_since_s <= LOST_AFTER_S:
+        if not lost or time.monotonic() - self._last_arrival_s() <= LOST_AFTER_S:
             return None
         self.lost = lost
         rest = [p for p in self.producers if p not in lost]

@@ -180,8 +180,8 @@ class DetectorNode(Node):
     def _end(self) -> None:
         """The detector's last outputs (open windows, open events), then the end announced."""
         self._publish(self.stage.finish(), self.reporter.stamp_ns)
-        self.stream.finish()
-        self._diagnose(self.reporter.stamp_ns)  # the last status: with the loss, if any
+        self._diagnose(self.reporter.stamp_ns)  # the last status (the loss, if any), then
+        self.stream.finish()  # the end: a recorder closes its bag once it has the end
 
     def close(self) -> None:
         if not self.finished:

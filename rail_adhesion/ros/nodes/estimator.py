@@ -287,8 +287,9 @@ class EstimatorNode(Node):
             self._apply(message)
         if self.group:
             self._flush_group()
-        self.stream.finish()
+        # the last status before the end: a recorder closes its bag once it has the end
         self._diagnose(self.reporter.stamp_ns, force=True)
+        self.stream.finish()
         if missing:
             self.get_logger().warning(
                 f"end of stream with sensor messages missing (announced but not received "

@@ -161,11 +161,11 @@ class RecorderNode(Node):
                 self.bag.write(topics.DIAGNOSTICS.name, self.reporter.stamp_ns,
                                serialize_message(status))
         self.close()
-        if missing:
+        if loss:
             self.get_logger().warning(
-                f"bag closed with messages missing (announced but not received within "
-                f"{self.end_idle_s:g} s of the producers' end): {missing}; "
-                f"{self.bag.message_count} messages in {self.bag.directory}")
+                f"bag closed incomplete: {loss} (messages waited for {self.end_idle_s:g} s "
+                f"after the producers' end); {self.bag.message_count} messages in "
+                f"{self.bag.directory}")
         else:
             self.get_logger().info(
                 f"bag complete: {self.bag.message_count} messages in {self.bag.directory}")
