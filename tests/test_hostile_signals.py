@@ -73,16 +73,8 @@ RUNS = {
 }
 
 
-#: a known fault (docs/reliability.md "Known faults"): the process layout sometimes does not
-#: reach its end of stream when a sensor message is lost under load, and then does not end
-#: on a signal either; the case runs, and is reported when it fails
-_PROCESSES_END = pytest.mark.xfail(
-    strict=False, reason="run --processes: the end of stream after a lost message (known)")
-
-
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-@pytest.mark.parametrize("verb", [pytest.param(v, marks=_PROCESSES_END)
-                                  if v == "run_ros_processes" else v for v in sorted(RUNS)])
+@pytest.mark.parametrize("verb", sorted(RUNS))
 def test_interrupt_leaves_a_complete_bag(tmp_path, verb, sig):
     out = tmp_path / "out"
     proc = _start([*RUNS[verb], "--out", str(out)])

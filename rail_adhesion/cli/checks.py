@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import socket
+import sys
 from urllib.parse import urlsplit
 
 from rail_adhesion.cli.common import InputError
@@ -43,7 +44,11 @@ def check_replay_options(args, reader) -> None:
         raise InputError(f"--start-offset-s: {args.start_offset_s:g} s is beyond the bag's end "
                          f"({(reader.end_ns - reader.start_ns) * 1e-9:.3f} s long)")
     if args.topics is not None:
-        check_replay_topics(args.topics, reader)
+        left_out = check_replay_topics(args.topics, reader)
+        if left_out:
+            print(f"rail-adhesion replay: note: without {', '.join(left_out)}: the estimator "
+                  "goes on with the other sensors (reported silent on /diagnostics)",
+                  file=sys.stderr)
     for name in (args.topics or [x.name for x in t.SENSOR_TOPICS]):
         known = t.BY_NAME.get(name)
         stored = reader.topics.get(name)
@@ -52,20 +57,28 @@ def check_replay_options(args, reader) -> None:
                              f"expected {known.type_name}")
 
 
-def check_replay_topics(names: list[str], reader) -> None:
-    """Every topic known and in the bag; all four sensor topics, which the estimator needs for
-    every time stamp (with fewer it would never produce an estimate)."""
-    known = {x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)}
+#: what the estimator needs of a replay: the odometry (chainage and speed, the track look-up
+#: of every stamp) and at least one measurement topic; the others may be left out
+ESTIMATOR_NEEDS = (t.POSITION.name, (t.WHEELSET_IMU.name, t.BOGIE_IMU.name, t.SUSPENSION.name))
+
+
+def check_replay_topics(names: list[str], reader) -> list[str]:
+    """Every topic known and in the bag, and a set the estimator can run on
+    (:data:`ESTIMATOR_NEEDS`: with less it would never produce an estimate, and the replay
+    would end with none); returns the sensor topics left out (the estimator goes on
+    without them, reporting them silent)."""
+    known = {x.name for x in (*t.SENSOR_TOPICS, t.FIX, t.GROUND_TRUTH, t.AXLE_LOAD)}
     for name in names:
         if name not in known:
             raise InputError(f"--topics: {clip(name, 80)} is not a replayable topic (one of "
                              f"{', '.join(sorted(known))})")
         if name not in reader.topics:
             raise InputError(f"--topics: {name} is not in the bag {reader.path}")
-    missing = [x.name for x in t.SENSOR_TOPICS if x.name not in names]
-    if missing:
-        raise InputError(f"--topics: the estimator needs every sensor topic; missing "
-                         f"{', '.join(missing)}")
+    odometry, measurements = ESTIMATOR_NEEDS
+    if odometry not in names or not any(m in names for m in measurements):
+        raise InputError(f"--topics: the estimator needs {odometry} and at least one of "
+                         f"{', '.join(measurements)}; given {', '.join(names)}")
+    return [x.name for x in t.SENSOR_TOPICS if x.name not in names]
 
 
 def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
