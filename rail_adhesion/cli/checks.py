@@ -103,20 +103,45 @@ def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
                          f"({exc.strerror or type(exc).__name__})") from None
 
 
+def run_time_s(scenario) -> tuple[float, float]:
+    """(sensor time of the run, the part of it standing at stops) [s]: the route at constant
+    speed, or the ideal driver's time over the speed profile — ∫ds/v between the points (v²
+    linear in s: 2L/(v₀ + v₁) per segment) plus each stop's dwell (docs/physics.md §5.4);
+    a stop at the route's end adds no dwell."""
+    if not scenario.varying_speed:
+        return scenario.track.length_m / scenario.speed_mps, 0.0
+    profile, length_m = scenario.speed_profile, scenario.track.length_m
+    dwell_s = sum(p.dwell_s for p in profile.points
+                  if p.speed_mps == 0.0 and p.chainage_m < length_m)
+    return profile.duration_s(length_m), dwell_s
+
+
+def _run_text(scenario, seconds: float, dwell_s: float) -> str:
+    """How the run's time comes about, for a refusal."""
+    rate = f"{scenario.sensors.rate_hz:g} Hz"
+    if not scenario.varying_speed:
+        return f"{scenario.track.length_m:g} m at {scenario.speed_mps:g} m/s, {rate}"
+    return (f"{seconds:.6g} s over the {scenario.track.length_m:g} m speed profile, "
+            f"{dwell_s:.6g} s of it at stops, {rate}")
+
+
 def check_run_size(scenario) -> None:
     """Refuse a run whose sample count or memory would exceed the stated limits, or whose
-    route is too short or speed out of range for the estimator to give anything."""
-    samples = scenario.duration_s * scenario.sensors.rate_hz
+    route is too short or speed out of range for the estimator to give anything. The sample
+    count is the run's sensor time (:func:`run_time_s`: the speed profile and its stops
+    included) times the sensor rate."""
+    seconds, dwell_s = run_time_s(scenario)
+    samples = seconds * scenario.sensors.rate_hz
     if samples > MAX_SAMPLES or samples * BYTES_PER_SAMPLE > MAX_RUN_BYTES:
+        how = _run_text(scenario, seconds, dwell_s)
         raise InputError(
-            f"scenario {scenario.name}: {samples:.3g} samples ({scenario.track.length_m:g} m at "
-            f"{scenario.speed_mps:g} m/s, {scenario.sensors.rate_hz:g} Hz) exceed the limit of "
-            f"{MAX_SAMPLES:.3g} samples / {MAX_RUN_BYTES / 1024**3:.0f} GB of one run; split the "
-            "route")
+            f"scenario {scenario.name}: {samples:.3g} samples ({how}) exceed the limit of "
+            f"{MAX_SAMPLES:.3g} samples / {MAX_RUN_BYTES / 1024**3:.0f} GB of one run; split "
+            "the route")
     if samples < MIN_STAMPS:
         raise InputError(
-            f"scenario {scenario.name}: only {samples:.3g} samples ({scenario.track.length_m:g} "
-            f"m at {scenario.speed_mps:g} m/s); at least {MIN_STAMPS} are needed")
+            f"scenario {scenario.name}: only {samples:.3g} samples "
+            f"({_run_text(scenario, seconds, dwell_s)}); at least {MIN_STAMPS} are needed")
     # the fault guard drops every position outside its speed range, and without positions
     # the estimator gives nothing: such a run would end "successfully" with no estimate
     low, high = load_fault_config().ranges.get("speed_mps", (0.0, math.inf))
