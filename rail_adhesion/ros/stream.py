@@ -5,7 +5,8 @@ consumer's end of input.
 Flow control and end of stream rest on these statuses alone: a producer starts once every
 consumer has reported and every link is matched, runs at most ``lead_s`` ahead of its slowest
 consumer, and a consumer's input ends when its producers have finished and what they announced
-has arrived (or, after ``end_idle_s`` of silence, with the shortfall logged).
+has arrived (or, after ``end_idle_s`` without progress on the short topics, with the
+shortfall reported on /diagnostics: :meth:`ConsumerStream.loss`).
 
 Watchdog (docs/reliability.md "Hangs"): every node sends its status at least every
 :data:`KEEPALIVE_S`, so silence means a node is gone. A consumer that has received everything
