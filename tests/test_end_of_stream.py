@@ -322,3 +322,16 @@ def test_sigkill_of_a_node_the_rest_end_and_report_it(nodes, scenario, tmp_path,
         assert level == 2 and victim in values["lost_producers"], (node, message)
     if victim != "simulator":  # the simulator stops waiting for it, and says so
         assert f"consumer {victim} silent" in nodes.output("simulator")
+
+
+def test_the_loss_is_one_warning_line_of_at_most_300_characters(capsys):
+    from rail_adhesion.cli.run import warn_losses
+
+    warn_losses("run", [])
+    assert capsys.readouterr().err == ""
+    many = [f"node{k}: {k} announced message(s) never arrived (/wheelset/imu {k})"
+            for k in range(50)]
+    warn_losses("run", many)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and len(lines[0]) <= 300
+    assert lines[0].startswith("rail-adhesion run: warning: incomplete stream: node0: 0 ")
