@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import socket
+import sys
 from urllib.parse import urlsplit
 
 from rail_adhesion.cli.common import InputError
@@ -43,7 +44,11 @@ def check_replay_options(args, reader) -> None:
         raise InputError(f"--start-offset-s: {args.start_offset_s:g} s is beyond the bag's end "
                          f"({(reader.end_ns - reader.start_ns) * 1e-9:.3f} s long)")
     if args.topics is not None:
-        check_replay_topics(args.topics, reader)
+        left_out = check_replay_topics(args.topics, reader)
+        if left_out:
+            print(f"rail-adhesion replay: note: without {', '.join(left_out)}: the estimator "
+                  "goes on with the other sensors (reported silent on /diagnostics)",
+                  file=sys.stderr)
     for name in (args.topics or [x.name for x in t.SENSOR_TOPICS]):
         known = t.BY_NAME.get(name)
         stored = reader.topics.get(name)
@@ -52,20 +57,28 @@ def check_replay_options(args, reader) -> None:
                              f"expected {known.type_name}")
 
 
-def check_replay_topics(names: list[str], reader) -> None:
-    """Every topic known and in the bag; all four sensor topics, which the estimator needs for
-    every time stamp (with fewer it would never produce an estimate)."""
-    known = {x.name for x in (*t.SENSOR_TOPICS, t.GROUND_TRUTH)}
+#: what the estimator needs of a replay: the odometry (chainage and speed, the track look-up
+#: of every stamp) and at least one measurement topic; the others may be left out
+ESTIMATOR_NEEDS = (t.POSITION.name, (t.WHEELSET_IMU.name, t.BOGIE_IMU.name, t.SUSPENSION.name))
+
+
+def check_replay_topics(names: list[str], reader) -> list[str]:
+    """Every topic known and in the bag, and a set the estimator can run on
+    (:data:`ESTIMATOR_NEEDS`: with less it would never produce an estimate, and the replay
+    would end with none); returns the sensor topics left out (the estimator goes on
+    without them, reporting them silent)."""
+    known = {x.name for x in (*t.SENSOR_TOPICS, t.FIX, t.GROUND_TRUTH, t.AXLE_LOAD)}
     for name in names:
         if name not in known:
             raise InputError(f"--topics: {clip(name, 80)} is not a replayable topic (one of "
                              f"{', '.join(sorted(known))})")
         if name not in reader.topics:
             raise InputError(f"--topics: {name} is not in the bag {reader.path}")
-    missing = [x.name for x in t.SENSOR_TOPICS if x.name not in names]
-    if missing:
-        raise InputError(f"--topics: the estimator needs every sensor topic; missing "
-                         f"{', '.join(missing)}")
+    odometry, measurements = ESTIMATOR_NEEDS
+    if odometry not in names or not any(m in names for m in measurements):
+        raise InputError(f"--topics: the estimator needs {odometry} and at least one of "
+                         f"{', '.join(measurements)}; given {', '.join(names)}")
+    return [x.name for x in t.SENSOR_TOPICS if x.name not in names]
 
 
 def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
@@ -90,20 +103,45 @@ def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
                          f"({exc.strerror or type(exc).__name__})") from None
 
 
+def run_time_s(scenario) -> tuple[float, float]:
+    """(sensor time of the run, the part of it standing at stops) [s]: the route at constant
+    speed, or the ideal driver's time over the speed profile — ∫ds/v between the points (v²
+    linear in s: 2L/(v₀ + v₁) per segment) plus each stop's dwell (docs/physics.md §5.4);
+    a stop at the route's end adds no dwell."""
+    if not scenario.varying_speed:
+        return scenario.track.length_m / scenario.speed_mps, 0.0
+    profile, length_m = scenario.speed_profile, scenario.track.length_m
+    dwell_s = sum(p.dwell_s for p in profile.points
+                  if p.speed_mps == 0.0 and p.chainage_m < length_m)
+    return profile.duration_s(length_m), dwell_s
+
+
+def _run_text(scenario, seconds: float, dwell_s: float) -> str:
+    """How the run's time comes about, for a refusal."""
+    rate = f"{scenario.sensors.rate_hz:g} Hz"
+    if not scenario.varying_speed:
+        return f"{scenario.track.length_m:g} m at {scenario.speed_mps:g} m/s, {rate}"
+    return (f"{seconds:.6g} s over the {scenario.track.length_m:g} m speed profile, "
+            f"{dwell_s:.6g} s of it at stops, {rate}")
+
+
 def check_run_size(scenario) -> None:
     """Refuse a run whose sample count or memory would exceed the stated limits, or whose
-    route is too short or speed out of range for the estimator to give anything."""
-    samples = scenario.duration_s * scenario.sensors.rate_hz
+    route is too short or speed out of range for the estimator to give anything. The sample
+    count is the run's sensor time (:func:`run_time_s`: the speed profile and its stops
+    included) times the sensor rate."""
+    seconds, dwell_s = run_time_s(scenario)
+    samples = seconds * scenario.sensors.rate_hz
     if samples > MAX_SAMPLES or samples * BYTES_PER_SAMPLE > MAX_RUN_BYTES:
+        how = _run_text(scenario, seconds, dwell_s)
         raise InputError(
-            f"scenario {scenario.name}: {samples:.3g} samples ({scenario.track.length_m:g} m at "
-            f"{scenario.speed_mps:g} m/s, {scenario.sensors.rate_hz:g} Hz) exceed the limit of "
-            f"{MAX_SAMPLES:.3g} samples / {MAX_RUN_BYTES / 1024**3:.0f} GB of one run; split the "
-            "route")
+            f"scenario {scenario.name}: {samples:.3g} samples ({how}) exceed the limit of "
+            f"{MAX_SAMPLES:.3g} samples / {MAX_RUN_BYTES / 1024**3:.0f} GB of one run; split "
+            "the route")
     if samples < MIN_STAMPS:
         raise InputError(
-            f"scenario {scenario.name}: only {samples:.3g} samples ({scenario.track.length_m:g} "
-            f"m at {scenario.speed_mps:g} m/s); at least {MIN_STAMPS} are needed")
+            f"scenario {scenario.name}: only {samples:.3g} samples "
+            f"({_run_text(scenario, seconds, dwell_s)}); at least {MIN_STAMPS} are needed")
     # the fault guard drops every position outside its speed range, and without positions
     # the estimator gives nothing: such a run would end "successfully" with no estimate
     low, high = load_fault_config().ranges.get("speed_mps", (0.0, math.inf))

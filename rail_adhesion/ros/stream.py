@@ -5,7 +5,8 @@ consumer's end of input.
 Flow control and end of stream rest on these statuses alone: a producer starts once every
 consumer has reported and every link is matched, runs at most ``lead_s`` ahead of its slowest
 consumer, and a consumer's input ends when its producers have finished and what they announced
-has arrived (or, after ``end_idle_s`` of silence, with the shortfall logged).
+has arrived (or, after ``end_idle_s`` without progress on the short topics, with the
+shortfall reported on /diagnostics: :meth:`ConsumerStream.loss`).
 
 Watchdog (docs/reliability.md "Hangs"): every node sends its status at least every
 :data:`KEEPALIVE_S`, so silence means a node is gone. A consumer that has received everything
@@ -285,10 +286,13 @@ class StreamMonitor:
 
     def horizon(self, consumers: Iterable[str], lead_ns: int) -> float:
         """The last stamp a producer may publish now: ``lead_ns`` past the slowest consumer
-        (:meth:`behind`); infinite without consumers, and infinite when every consumer has
-        caught up with all this producer has published (nothing in flight: a stamp far ahead,
-        a time jump, must not wait for a progress that only it can bring)."""
-        consumers = list(consumers)
+        (:meth:`behind`); infinite without consumers (finished ones do not count), and
+        infinite when every consumer has caught up with all this producer has published
+        (nothing in flight: a stamp far ahead, a time jump, must not wait for a progress that
+        only it can bring)."""
+        # a consumer that has ended its input takes nothing more: it paces no one (a detector
+        # whose estimator was killed ends, its progress frozen, and held the simulator)
+        consumers = [c for c in consumers if not self.finished(c)]
         own = self.producer
         if (own is not None and consumers and any(own.counts.values())
                 and all(self.stamp_ns(c) >= own.stamp_ns for c in consumers)):
@@ -315,19 +319,20 @@ class StreamMonitor:
         return missing
 
     def ended(self, producers: Iterable[str], received: dict[str, int], idle_s: float,
-              last_arrival_s: float) -> dict[str, int] | None:
+              quiet_since_s: Callable[[dict[str, int]], float]) -> dict[str, int] | None:
         """End of this node's input: ``{}`` when :meth:`complete`; the shortfall per topic
-        when every producer has finished but announced messages are missing and nothing has
-        arrived for ``idle_s`` (> 0) since ``last_arrival_s`` (monotonic) — lost in
-        transport, which at real-time pace can happen (producers do not wait for a consumer
-        more than the queue depth behind); None while the stream goes on."""
+        when every producer has finished but announced messages are missing and the missing
+        topics have made no progress for ``idle_s`` (> 0) since ``quiet_since_s(missing)``
+        (monotonic: the later of their producers' end and their last message) — lost in
+        transport, which under load can happen (a reliable writer's history is bounded);
+        None while the stream goes on."""
         producers = list(producers)
         if not self.all_finished(producers):
             return None
         missing = self.shortfall(producers, received)
         if not missing:
             return {}
-        if idle_s > 0 and time.monotonic() - last_arrival_s > idle_s:
+        if idle_s > 0 and time.monotonic() - quiet_since_s(missing) > idle_s:
             return missing
         return None
 
@@ -378,6 +383,10 @@ class ProducerStream:
                 f"consumer {name} silent for {silent_s:.0f} s (stopped or hung): no longer "
                 f"waiting for it; the other consumers go on")
 
+    def loss(self) -> tuple[int, str, dict[str, str]]:
+        """The consumers given up as lost, for the node's /diagnostics (:func:`loss_report`)."""
+        return loss_report({}, self.lost, "consumer")
+
     def start(self) -> str:
         """WAITING, RUNNING (from now on) or GAVE_UP (the consumers never appeared)."""
         if self.started is not None:
@@ -411,7 +420,14 @@ class ConsumerStream:
     status arrives (the end goes down a chain of nodes: at a tick each it would take a tick per
     node). Once :meth:`StreamMonitor.ended` says the input is over, ``on_end(missing)`` is
     called, once: ``missing`` is ``{}`` when every announced message arrived, else the shortfall
-    per topic. The node then announces its own end with :meth:`finish`.
+    per topic. The node then announces its own end with :meth:`finish`, and reports the loss
+    (:meth:`loss`) in its last /diagnostics status.
+
+    Grace time: once every producer has announced its end, the missing messages of a topic
+    are waited for ``end_idle_s`` at most, counted from the end of the producers short of it
+    or from the topic's last message, whichever is later (a backlog still arriving is no
+    loss; another topic's progress, such as the node's own /diagnostics that the recorder
+    records every second, is none: it once kept the bag open for ever).
 
     The first status goes out from the timer too (see :class:`StreamReporter`), once the
     node spins."""
@@ -420,12 +436,10 @@ class ConsumerStream:
 
     def __init__(self, node, topics: Iterable[str], *, every: int, producers: Iterable[str],
                  received: dict[str, int] | None, end_idle_s: float,
-                 last_arrival_s: Callable[[], float], on_end: Callable[[dict], None],
-                 publishers: dict | None = None,
+                 on_end: Callable[[dict], None], publishers: dict | None = None,
                  on_check: Callable[[], None] | None = None) -> None:
-        """``received``: messages received per consumed topic (None: the reporter's counts);
-        ``last_arrival_s``: the monotonic time of the newest arrival, read at each check only
-        (the callbacks keep it, nothing is added per message); ``on_check``: the node's own
+        """``received``: messages received per consumed topic (None: the reporter's counts;
+        read at each check only, nothing is added per message); ``on_check``: the node's own
         periodic work, run first at each check."""
         name = node.get_name()
         self.reporter = StreamReporter(node, name, topics, every=every, publishers=publishers)
@@ -433,12 +447,48 @@ class ConsumerStream:
         self.producers = [p for p in producers if p]
         self.received = self.reporter.counts if received is None else received
         self.end_idle_s = end_idle_s
-        self.last_arrival_s = last_arrival_s
         self.on_end = on_end
         self.on_check = on_check
         self.finished = False
-        self.lost: dict[str, float] = {}
+        self.lost: dict[str, float] = {}  # producers given up as lost → their silence [s]
+        self.missing: dict[str, int] = {}  # announced, never arrived, per topic (at the end)
+        start = time.monotonic()
+        # per topic: (messages received, monotonic time of the check that saw that number)
+        self._progress = {topic: (n, start) for topic, n in self.received.items()}
+        self._finished_seen: dict[str, float] = {}  # producer → when first seen finished
         node.create_timer(self.CHECK_PERIOD_S, self.check)
+
+    def _track(self) -> None:
+        """At each check: which topics made progress, which producers have finished (a few
+        dict look-ups; nothing is taken per message)."""
+        now = time.monotonic()
+        progress = self._progress
+        for topic, n in self.received.items():
+            if progress.get(topic, (None,))[0] != n:
+                progress[topic] = (n, now)
+        for producer in self.producers:
+            if producer not in self._finished_seen and self.monitor.finished(producer):
+                self._finished_seen[producer] = now
+
+    def quiet_since_s(self, missing: dict[str, int]) -> float:
+        """When the ``missing`` topics last made progress (monotonic): their last message, or
+        the end of a producer that announced more of them than arrived, if later."""
+        since = -math.inf
+        for topic in missing:
+            n, at = self._progress.get(topic, (0, -math.inf))
+            since = max(since, at)
+            for producer in self.producers:
+                if self.monitor.counts(producer).get(topic, 0) > n:
+                    since = max(since, self._finished_seen.get(producer, math.inf))
+        return since
+
+    def _last_arrival_s(self) -> float:
+        """The last progress on any topic a producer announced (monotonic)."""
+        announced: set[str] = set()
+        for producer in self.producers:
+            announced.update(self.monitor.counts(producer))
+        return max((at for topic, (_, at) in self._progress.items() if topic in announced),
+                   default=-math.inf)
 
     def check(self) -> None:
         if self.on_check is not None:
@@ -452,11 +502,13 @@ class ConsumerStream:
         self.reporter.heartbeat()
         if self.finished or not self.producers:
             return
+        self._track()
         missing = self.monitor.ended(self.producers, self.received, self.end_idle_s,
-                                     self.last_arrival_s())
+                                     self.quiet_since_s)
         if missing is None:
             missing = self._without_lost_producers()
         if missing is not None:
+            self.missing = dict(missing)
             self.on_end(missing)
             self.finish()  # the node's on_end normally did; never check again either way
 
@@ -465,7 +517,7 @@ class ConsumerStream:
         arrived for LOST_AFTER_S: the shortfall of the rest (an error names the lost), or None
         while the stream goes on."""
         lost = self.monitor.lost(self.producers)
-        if not lost or time.monotonic() - self.last_arrival_s() <= LOST_AFTER_S:
+        if not lost or time.monotonic() - self._last_arrival_s() <= LOST_AFTER_S:
             return None
         self.lost = lost
         rest = [p for p in self.producers if p not in lost]
@@ -480,3 +532,29 @@ class ConsumerStream:
         if not self.finished:
             self.finished = True
             self.reporter.publish(finished=True)
+
+    def loss(self) -> tuple[int, str, dict[str, str]]:
+        """What the input lost, for the node's /diagnostics: (level, text, values); level 0
+        and text "" when nothing was lost, WARN for missing messages, ERROR for a lost
+        producer. Values: ``missing_messages`` (total), ``missing.<topic>``,
+        ``lost_producers``."""
+        return loss_report(self.missing, self.lost, "producer")
+
+
+def loss_report(missing: dict[str, int], lost: dict[str, float], role: str
+                ) -> tuple[int, str, dict[str, str]]:
+    """(level, text, values) of a stream's loss: messages ``missing`` per topic, nodes
+    ``lost`` (name → silence [s]) in the ``role`` of producer or consumer."""
+    parts, values = [], {}
+    if missing:
+        total = sum(missing.values())
+        parts.append(f"{total} announced message(s) never arrived ("
+                     + ", ".join(f"{t} {n}" for t, n in sorted(missing.items())) + ")")
+        values["missing_messages"] = str(total)
+        values.update({f"missing.{t}": str(n) for t, n in sorted(missing.items())})
+    if lost:
+        names = ",".join(sorted(lost))
+        parts.append(f"lost {role}(s): {names}")
+        values[f"lost_{role}s"] = names
+    level = 2 if lost else 1 if missing else 0
+    return level, "; ".join(parts), values
