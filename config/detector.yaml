@@ -145,3 +145,26 @@ detector:
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point
     change_point_min_gain: 9.0    # [-] the change point must cut the normalised SSE by this (chi^2-
                                   #   like, ~3 sigma) over a single slope, else the midpoint is used
+
+    # -- traction and braking (§8.6, detection/braking.py): the longitudinal creep curve and WSP ----
+    braking_evidence: true        # use the longitudinal channel (runs with a speed profile) beside the
+                                  #   lateral one; false -> lateral channel only
+    braking_min_demand_n: 3000.0  # [N] |demand| at the rails from which a sample counts (0.26 m/s^2 at
+                                  #   m_t = 11.4 t): below it the creepage (< 1.7e-4 on Dry) is within a
+                                  #   few times the reference-speed bias left after calibration
+    braking_min_speed_mps: 3.0    # [m/s] slower samples do not count: the creepage's error b/V from
+                                  #   the reference speed grows as the train stops
+    braking_min_fraction: 0.8     # [-] share of a window's longitudinal samples that must count (a
+                                  #   window that only starts or ends a brake application says little)
+    braking_force_std_n: 300.0    # [N] per wheel: noise of F = m_t a + R from the reference speed's
+                                  #   two-state filter over a window (0.05 m/s^2 of acceleration)
+    braking_force_model_std: 0.1  # [-] relative error of the predicted creep force: mass (load-weigh
+                                  #   3 %), running resistance, contact law (Kalker coefficients)
+    braking_creepage_std: 5.0e-5  # [-] creepage error left after the coasting calibration of the
+                                  #   reference-speed bias (0.001 m/s at 20 m/s), tachometer noise
+    braking_wsp_factor: 1.0e-3    # [-] likelihood factor, in a window with WSP activity, of the
+                                  #   presets that would have carried the demand without a slide
+    braking_wsp_margin: 0.2       # [-] a preset "carries" the demand when its peak force exceeds the
+                                  #   demand by this fraction (the WSP releases at 5 % creepage)
+    braking_max_penalty: 30.0     # [-] a preset's braking log-likelihood is bounded this far below the
+                                  #   best one: an unmodelled effect does not outvote every channel

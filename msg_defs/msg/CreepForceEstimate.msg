@@ -24,5 +24,14 @@ uint32 nis_dof                  # degrees of freedom of nis (size of the block)
 # minimum speed, or when this stamp did not bring every one of its five sensor blocks.
 float64[4] response_log_likelihood
 float64[4] response_nis
+# Longitudinal channel (physics.md §4.6; runs with a speed profile): from the reference speed,
+# the axle tachometer and the control system's demand. NaN where nothing is estimated (no
+# longitudinal sensors, below the minimum speed); demand NaN and wsp_active false without them.
+float64 longitudinal_speed_mps  # filtered reference ground speed V [m/s]
+float64 longitudinal_acceleration_mps2  # its rate dV/dt [m/s^2]
+float64 longitudinal_force_n    # creep force F_xL + F_xR = m_t dV/dt + R(V) [N]
+float64 creepage_x              # common longitudinal creepage (V - r0 omega) / V [-]
+float64 demand_force_n          # the demand at the rails, traction + / brake - [N]
+bool wsp_active                 # wheel-slide protection acting at this stamp
 string last_sensor              # name of the last measurement block applied
 bool healthy                    # false after a divergence reset or while no sensor is arriving

@@ -82,8 +82,11 @@ class WindowClassifier:
         cfg = self.config
         return response_evidence(cfg, response_stats(cfg, arr)) is not None
 
-    def classify(self, arr: dict[str, np.ndarray], start: int, end: int) -> WindowResult:
-        """The window of bins [start, end): its state (class, probabilities, ratios, flange)."""
+    def classify(self, arr: dict[str, np.ndarray], start: int, end: int,
+                 braking: np.ndarray | None = None) -> WindowResult:
+        """The window of bins [start, end): its state (class, probabilities, ratios, flange);
+        ``braking``: the traction/braking channel's log-likelihood per class (§8.6), added to
+        the others, and deciding alone where they say nothing."""
         cfg = self.config
         nb = arr["n"].size
         stamp = float(np.max(arr["t_last"])) if nb else math.nan
@@ -97,13 +100,18 @@ class WindowClassifier:
         arr = self._covered_bins(arr, end - start)
         speed = _window_speed(arr) if arr is not None else math.nan
         if arr is None or not speed >= cfg.min_speed_mps:
-            return unknown()
+            if braking is None or not math.isfinite(stamp):
+                return unknown()
+            none = np.full(len(CONDITIONS), math.nan)
+            return self._decide(_WindowFits({}, False, 0.0, math.nan, none, None),
+                                braking, stamp, start, end)
         w = self._fits(arr, speed)
-        if not w.fits and w.bank is None and not w.flange:
+        ll = None if not w.fits and w.bank is None and not w.flange else self._class_loglik(
+            w, arr, speed)
+        if ll is None and braking is None:
             return unknown(w)
-        ll = self._class_loglik(w, arr, speed)
-        if ll is None:
-            return unknown(w)
+        if braking is not None:
+            ll = braking if ll is None else ll + braking
         return self._decide(w, ll, stamp, start, end)
 
     def _covered_bins(self, arr: dict[str, np.ndarray], window_bins: int

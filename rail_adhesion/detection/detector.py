@@ -77,6 +77,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rail_adhesion.detection.bins import Bin, BinStore, accepted_samples, add_sample, bin_columns
+from rail_adhesion.detection.braking import BrakingEvidence, braking_bin_sums
 from rail_adhesion.detection.classify import WindowClassifier
 from rail_adhesion.detection.events import EventTracker
 from rail_adhesion.detection.evidence import (
@@ -140,6 +141,7 @@ class Detector:
         self.rejected_samples = 0
         self._store = BinStore()
         self._classifier = WindowClassifier(cfg, vehicle, track, self.presets)
+        self._braking = BrakingEvidence(cfg, vehicle, self.presets)  # §8.6
         localiser = ChangePointLocaliser(cfg, self._store.arrays, self._classifier.bank_usable)
         self._events = EventTracker(cfg, track, localiser.locate)
         self._cur: Bin | None = None
@@ -158,12 +160,14 @@ class Detector:
                flange_hint: bool | None = None,
                response_log_likelihood: Sequence[float] | None = None,
                response_nis: Sequence[float] | None = None,
+               longitudinal: Sequence[float] | None = None,
                ) -> Outputs:
         """Add one estimate. ``covariance`` = 2×2 covariance of (F̂_y, M̂_z) or None;
         ``flange_hint`` = caller's flange-contact indication for this sample, or None;
         ``response_log_likelihood``, ``response_nis`` = the estimator's response-bank outputs
         per condition (:mod:`rail_adhesion.estimation.response_bank`), or None / NaN when it gave
-        none."""
+        none; ``longitudinal`` = the estimator's longitudinal channel (6 numbers of
+        :class:`~rail_adhesion.estimation.longitudinal.LongitudinalOutput`) or None."""
         x = float(chainage_m)
         if not x >= self._last_x:
             self.rejected_samples += 1
@@ -186,6 +190,8 @@ class Detector:
         add_sample(self._cur, float(t_s), x, float(lateral_force_n), float(yaw_moment_nm),
                    float(creepage_y), float(creepage_x_left), var_f, var_m, flange_hint,
                    response_log_likelihood, response_nis)
+        if longitudinal is not None:
+            self._braking.add(b, longitudinal)
         return out
 
     def finish(self) -> Outputs:
@@ -239,12 +245,14 @@ class Detector:
         while self._next_end is not None and self._next_end <= upto_bin:
             end = self._next_end
             start = end - cfg.window_bins
-            res = self._classifier.classify(self._store.arrays(start, end), start, end)
+            res = self._classifier.classify(self._store.arrays(start, end), start, end,
+                                            self._braking.loglik(start, end))
             self.windows.append(res.state)
             out.append(res.state)
             out += self._events.add(res)
             self._next_end = end + cfg.hop_bins
         self._store.drop_before(upto_bin - self._keep_bins)
+        self._braking.drop_before(upto_bin - self._keep_bins)
         return out
 
 
@@ -262,7 +270,7 @@ class PartDetector:
         self._pending: tuple | None = None  # the last bin's samples, as columns
 
     def add(self, t_s, chainage_m, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left,
-            covariance, response_log_likelihood, response_nis) -> Outputs:
+            covariance, response_log_likelihood, response_nis, longitudinal=None) -> Outputs:
         """One part of the estimates (arrays as for :func:`detect_batch`); the outputs due."""
         det = self.detector
         x = np.asarray(chainage_m, float)
@@ -272,9 +280,11 @@ class PartDetector:
         keep = accepted_samples(x, self._max_x)
         self._max_x = np.maximum.accumulate(np.concatenate([[self._max_x], x]))[-1]
         det.rejected_samples += int((~keep).sum())
+        if longitudinal is None:
+            longitudinal = np.full((n, 6), np.nan)
         part = tuple(np.asarray(a, float)[keep] for a in (
             t_s, x, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left,
-            covariance, response_log_likelihood, response_nis))
+            covariance, response_log_likelihood, response_nis, longitudinal))
         if self._pending is not None:
             part = tuple(np.concatenate([a, b]) for a, b in zip(self._pending, part,
                                                                 strict=True))
@@ -285,7 +295,7 @@ class PartDetector:
         self._pending = tuple(a[cut:] for a in part)
         if cut == 0:
             return []
-        columns = _bin_part(det.config.bin_length_m, tuple(a[:cut] for a in part))
+        columns = _bin_part(det, tuple(a[:cut] for a in part))
         return det._add_final_bins(columns, int(bins[-1]))
 
     def finish(self) -> Outputs:
@@ -293,13 +303,16 @@ class PartDetector:
         det = self.detector
         out: Outputs = []
         if self._pending is not None and self._pending[0].size:
-            out = det._add_final_bins(_bin_part(det.config.bin_length_m, self._pending), None)
+            out = det._add_final_bins(_bin_part(det, self._pending), None)
         self._pending = None
         return out + det._events.finish()
 
 
-def _bin_part(bin_length_m: float, part: tuple) -> dict[str, np.ndarray]:
-    t, x, f_y, m_z, s_y, s_x, cov, ll, q = part
+def _bin_part(det: Detector, part: tuple) -> dict[str, np.ndarray]:
+    """The bins of a part's samples (all kept); their braking sums go to the detector."""
+    t, x, f_y, m_z, s_y, s_x, cov, ll, q, lon = part
+    bin_length_m = det.config.bin_length_m
+    det._braking.extend(*braking_bin_sums(det.config, np.floor(x / bin_length_m), lon))
     return bin_columns(bin_length_m, np.ones(x.size, bool), t, x, (f_y, m_z, s_y, s_x), cov,
                        None, ll, q)
 
@@ -326,11 +339,13 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
                  presets: Mapping[str, AdhesionPreset] | None = None,
                  response_log_likelihood: ArrayLike | None = None,
                  response_nis: ArrayLike | None = None,
+                 longitudinal: ArrayLike | None = None,
                  ) -> Outputs:
     """Whole-run detection over arrays; identical to streaming + ``finish()``.
 
     ``covariance``: (n, 2, 2) array or None; ``flange_hint``: (n,) bool array or None;
-    ``response_log_likelihood``, ``response_nis``: (n, 4) arrays or None. The bins
+    ``response_log_likelihood``, ``response_nis``: (n, 4) arrays or None; ``longitudinal``:
+    (n, 6) the longitudinal channel (§8.6) or None. The bins
     are accumulated vectorised (:func:`~rail_adhesion.detection.bins.bin_columns`: the same
     additions in the same order as the streaming path) and fed through the same window and
     event logic (:meth:`Detector.add_bin_columns`).
@@ -344,4 +359,8 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
     det.rejected_samples = int((~keep).sum())
     columns = bin_columns(det.config.bin_length_m, keep, t, x, (f_y, m_z, s_y, s_x), covariance,
                           flange_hint, response_log_likelihood, response_nis)
+    if longitudinal is not None:
+        lon = np.asarray(longitudinal, float).reshape(n, 6)[keep]
+        det._braking.extend(*braking_bin_sums(
+            det.config, np.floor(x[keep] / det.config.bin_length_m), lon))
     return [] if columns is None else det.add_bin_columns(columns)

@@ -70,6 +70,16 @@ class DetectorConfig:
     localise_change_point: bool = True
     change_point_min_bins: int = 3
     change_point_min_gain: float = 9.0
+    braking_evidence: bool = True
+    braking_min_demand_n: float = 3000.0
+    braking_min_speed_mps: float = 3.0
+    braking_min_fraction: float = 0.8
+    braking_force_std_n: float = 300.0
+    braking_force_model_std: float = 0.1
+    braking_creepage_std: float = 5.0e-5
+    braking_wsp_factor: float = 1.0e-3
+    braking_wsp_margin: float = 0.2
+    braking_max_penalty: float = 30.0
     source: str = field(default=SOURCE, compare=False)
 
     @property
@@ -127,6 +137,16 @@ _FIELDS: dict[str, Field] = {
     "localise_change_point": boolean(),
     "change_point_min_bins": integer(ge=1),
     "change_point_min_gain": number(ge=0.0),
+    "braking_evidence": boolean(),
+    "braking_min_demand_n": number(gt=0.0, unit="N"),
+    "braking_min_speed_mps": number(gt=0.0, unit="m/s"),
+    "braking_min_fraction": _FRACTION,
+    "braking_force_std_n": number(gt=0.0, unit="N"),
+    "braking_force_model_std": _POSITIVE,
+    "braking_creepage_std": _POSITIVE,
+    "braking_wsp_factor": _FRACTION,
+    "braking_wsp_margin": number(ge=0.0),
+    "braking_max_penalty": _POSITIVE,
 }
 
 

@@ -10,6 +10,12 @@ V_m; then
     ξ̂  = (V̂ − r0 ω_m) / max(V̂, V_min)      (the common longitudinal creepage)
 
 Below ``min_speed_mps`` nothing is estimated (NaN): the creepage is undefined at standstill.
+
+:class:`LongitudinalChannel` is what the pipeline runs (the estimator stage, every engine): the
+estimator above per stamp, with the control system's demand and WSP state passed on, the
+reference-speed bias learnt while coasting (|demand| below ``coast_max_demand_n``, where the
+true creepage is ≈ 0: b̂ is the running mean of V_m − r0 ω_m there, and ξ̂ uses V̂ − b̂), a
+restart on a time gap, and a stamp whose readings are not finite skipped (NaN out).
 """
 
 from __future__ import annotations
@@ -21,7 +27,13 @@ import numpy as np
 
 from rail_adhesion.physics.vehicle import Vehicle
 
-__all__ = ["LongitudinalEstimate", "LongitudinalEstimator"]
+__all__ = [
+    "NAN_OUTPUT",
+    "LongitudinalChannel",
+    "LongitudinalEstimate",
+    "LongitudinalEstimator",
+    "LongitudinalOutput",
+]
 
 
 class LongitudinalEstimate(NamedTuple):
@@ -72,3 +84,75 @@ class LongitudinalEstimator:
             return LongitudinalEstimate(v, a, math.nan, math.nan)
         force = self.m_t * a + self._resistance(v)
         return LongitudinalEstimate(v, a, force, (v - self.r0 * angular_velocity_radps) / v)
+
+
+class LongitudinalOutput(NamedTuple):
+    """The longitudinal channel of one stamp (the CreepForceEstimate message's fields)."""
+
+    speed_mps: float        # V̂ − b̂
+    accel_mps2: float
+    force_n: float          # F̂_x = F_xL + F_xR
+    creepage: float         # ξ̂ with the learnt reference-speed bias removed
+    demand_force_n: float   # the control system's demand at the rails (traction +, brake −)
+    wsp_active: bool
+
+
+NAN_OUTPUT = LongitudinalOutput(math.nan, math.nan, math.nan, math.nan, math.nan, False)
+
+
+class LongitudinalChannel:
+    """The longitudinal estimate of the pipeline (module docstring): one :meth:`update` per
+    stamp with the tachometer, the reference speed and the demand of that stamp."""
+
+    def __init__(self, vehicle: Vehicle, speed_variance: float, dt_s: float,
+                 accel_noise_density: float = 0.1, coast_max_demand_n: float = 1000.0,
+                 max_gap_s: float = 0.5) -> None:
+        self._make = lambda: LongitudinalEstimator(vehicle, speed_variance, dt_s,
+                                                   accel_noise_density)
+        self.estimator = self._make()
+        self.r0 = vehicle.rolling_radius_m
+        self.coast_max_demand_n = float(coast_max_demand_n)
+        self.max_gap_ns = int(max_gap_s * 1e9)
+        self._last_ns: int | None = None
+        self._bias_sum = 0.0   # Σ (V_m − r0 ω_m) over coasting stamps (kept across restarts)
+        self._bias_n = 0
+        self.restarts = 0
+        self.skipped = 0
+
+    @property
+    def bias_mps(self) -> float:
+        """The learnt reference-speed bias b̂ (0 before any coasting stamp)."""
+        return self._bias_sum / self._bias_n if self._bias_n else 0.0
+
+    def update(self, t_ns: int, speed_mps: float, angular_velocity_radps: float,
+               demand_force_n: float, wsp_active: bool) -> LongitudinalOutput:
+        """One stamp; NaN force and creepage below the minimum speed or on a bad reading."""
+        if not (math.isfinite(speed_mps) and math.isfinite(angular_velocity_radps)):
+            self.skipped += 1
+            return LongitudinalOutput(math.nan, math.nan, math.nan, math.nan,
+                                      float(demand_force_n), bool(wsp_active))
+        if self._last_ns is not None and not (
+                0 < t_ns - self._last_ns <= self.max_gap_ns):
+            self.estimator = self._make()  # a gap or a step back: start again from the reading
+            self.restarts += 1
+        self._last_ns = t_ns
+        est = self.estimator.update(speed_mps, angular_velocity_radps)
+        demand = float(demand_force_n)
+        if (abs(demand) < self.coast_max_demand_n and not wsp_active
+                and est.speed_mps >= self.estimator.lon.min_speed_mps):
+            self._bias_sum += speed_mps - self.r0 * angular_velocity_radps
+            self._bias_n += 1
+        v = est.speed_mps - self.bias_mps
+        creepage = math.nan
+        if math.isfinite(est.creepage) and v >= self.estimator.lon.min_speed_mps:
+            creepage = (v - self.r0 * angular_velocity_radps) / v
+        return LongitudinalOutput(v, est.accel_mps2, est.force_n, creepage, demand,
+                                  bool(wsp_active))
+
+    def run(self, t_ns, speed_mps, angular_velocity_radps, demand_force_n, wsp_active
+            ) -> list[LongitudinalOutput]:
+        """:meth:`update` over columns (a run, or a part of one after the previous parts)."""
+        return [self.update(t, v, w, d, bool(a)) for t, v, w, d, a in zip(
+            list(t_ns), np.asarray(speed_mps, float).tolist(),
+            np.asarray(angular_velocity_radps, float).tolist(),
+            np.asarray(demand_force_n, float).tolist(), list(wsp_active), strict=True)]

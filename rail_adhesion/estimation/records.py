@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from rail_adhesion.estimation.longitudinal import LongitudinalOutput
 from rail_adhesion.estimation.model import FY, MZ
 
 __all__ = ["BatchEstimate", "CreepForceEstimate", "Health", "TrackInputs", "make_estimate"]
@@ -103,6 +104,9 @@ class CreepForceEstimate:
     force_rate: tuple[float, float] = (0.0, 0.0)
     response_log_likelihood: tuple[float, float, float, float] = _NAN4
     response_nis: tuple[float, float, float, float] = _NAN4
+    #: the longitudinal channel of this stamp (:class:`~rail_adhesion.estimation.longitudinal.
+    #: LongitudinalOutput`), None without the longitudinal sensors
+    longitudinal: LongitudinalOutput | None = None
 
     @property
     def lateral_force_std_n(self) -> float:

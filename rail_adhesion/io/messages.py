@@ -237,16 +237,22 @@ def estimate_message(out, t_ns: int):
 
 
 #: the CreepForceEstimate fields :func:`estimate_values` gives (after the stamp)
+#: the longitudinal channel's fields (physics.md §4.6), in LongitudinalOutput order
+LONGITUDINAL_FIELDS = ("longitudinal_speed_mps", "longitudinal_acceleration_mps2",
+                       "longitudinal_force_n", "creepage_x", "demand_force_n", "wsp_active")
 ESTIMATE_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm", "covariance",
                    "creepage_y", "creepage_x_left", "state", "state_variance", "nis", "nis_dof",
-                   "response_log_likelihood", "response_nis", "healthy")
+                   "response_log_likelihood", "response_nis", *LONGITUDINAL_FIELDS, "healthy")
 #: numbers per field of :data:`ESTIMATE_FIELDS` after the stamp (the message's array sizes)
 ESTIMATE_SIZES = tuple(int(np.size(getattr(CreepForceEstimate(), name)))
                        for name in ESTIMATE_FIELDS[2:])
 #: the fields the detector reads (:func:`estimate_inputs`)
 ESTIMATE_INPUT_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm",
                          "creepage_y", "creepage_x_left", "covariance",
-                         "response_log_likelihood", "response_nis")
+                         "response_log_likelihood", "response_nis", *LONGITUDINAL_FIELDS)
+
+
+_NO_LONGITUDINAL = (math.nan, math.nan, math.nan, math.nan, math.nan, False)
 
 
 def estimate_numbers(out, healthy: bool = True) -> list:
@@ -261,6 +267,8 @@ def estimate_numbers(out, healthy: bool = True) -> list:
                float(out.nis) if math.isfinite(out.nis) else 0.0, int(out.nis_dof)]
     numbers += map(float, out.response_log_likelihood)
     numbers += map(float, out.response_nis)
+    lon = out.longitudinal
+    numbers += _NO_LONGITUDINAL if lon is None else (*map(float, lon[:5]), bool(lon[5]))
     numbers.append(bool(healthy))
     return numbers
 
@@ -317,10 +325,12 @@ def adhesion_event_message(event) -> AdhesionEvent:
 
 def estimate_inputs(values) -> tuple:
     """The detector's inputs (t_s, x, F_y, M_z, s_y, s_xL, 2×2 covariance, bank
-    log-likelihoods, bank NIS) from the :data:`ESTIMATE_INPUT_FIELDS` values."""
-    sec, nanosec, x, f_y, m_z, s_y, s_x, cov, ll, nis = values
+    log-likelihoods, bank NIS, the longitudinal channel's 6 numbers with WSP as 1/0) from the
+    :data:`ESTIMATE_INPUT_FIELDS` values."""
+    sec, nanosec, x, f_y, m_z, s_y, s_x, cov, ll, nis = values[:10]
+    lon = (*values[10:15], 1.0 if values[15] else 0.0)
     return (sec + 1e-9 * nanosec, x, f_y, m_z, s_y, s_x,
-            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis))
+            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis), lon)
 
 
 # -- codecs of the hot paths (cdr.MessageCodec: the same contents as the builders above) -------
@@ -331,6 +341,9 @@ READING_FIELDS = {
     "/wheelset/imu": ("angular_velocity.z", "linear_acceleration.y"),
     "/bogie/imu": ("angular_velocity.z", "linear_acceleration.y"),
     "/suspension/deflection": ("lateral_m", "yaw_rad"),
+    "/wheelset/tacho": ("angular_velocity_radps", "variance"),
+    "/train/reference_speed": ("speed_mps", "variance"),
+    "/vehicle/demand": ("force_n", "wsp_active"),
 }
 
 
@@ -342,6 +355,9 @@ def reading_codec(topic_name: str) -> MessageCodec:
         "/wheelset/imu": lambda: Imu(header=_header(FRAME_WHEELSET)),
         "/bogie/imu": lambda: Imu(header=_header(FRAME_BOGIE)),
         "/suspension/deflection": lambda: SuspensionDeflection(header=_header(FRAME_WHEELSET)),
+        "/wheelset/tacho": lambda: AxleSpeed(header=_header(FRAME_WHEELSET)),
+        "/train/reference_speed": lambda: ReferenceSpeed(header=_header(FRAME_MAP)),
+        "/vehicle/demand": lambda: TractionDemand(header=_header(FRAME_WHEELSET)),
     }
     return MessageCodec(templates[topic_name](), (*STAMP_FIELDS, *READING_FIELDS[topic_name]))
 

@@ -6,6 +6,7 @@ scenario they produce the same numbers.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -26,7 +27,10 @@ from rail_adhesion.io.stamps import seconds_to_ns_array
 from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
     DEFLECTION,
+    DEMAND,
     POSITION,
+    REFERENCE_SPEED,
+    TACHO,
     WHEELSET_IMU,
     DetectorStage,
     EstimatorStage,
@@ -65,12 +69,27 @@ def simulate(scenario: Scenario, progress: Callable[[float], None] | None = None
     readings = sensors.measure(truth)
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
     if scenario.varying_speed:  # tachometer and reference speed (physics.md §4.6)
-        readings.update(sensors.measure_longitudinal(truth))
+        readings.update(longitudinal_readings(sensors, truth))
         variances.update({name: spec.white_std**2
                           for name, spec in sensors.longitudinal_specs.items()})
     if progress is not None:
         progress(1.0)
     return SimulationRun(scenario, truth, readings, variances, load_weigh(scenario))
+
+
+def longitudinal_readings(sensors: SensorSuite, truth: TruthRecord) -> dict[str, np.ndarray]:
+    """The tachometer and the reference speed (noisy, their streams going on), and the control
+    system's demand and WSP state as /vehicle/demand carries them (physics.md §4.6)."""
+    out = sensors.measure_longitudinal(truth)
+    out["traction_demand"] = np.asarray(truth.traction_demand_n, dtype=float)
+    out["wsp_active"] = (np.asarray(truth.wsp_active) != 0).astype(float)
+    return out
+
+
+#: the readings of the longitudinal kinds, (a, b) as the stage takes them
+LONGITUDINAL_READINGS = {TACHO: ("axle_tacho", "axle_tacho"),
+                         REFERENCE_SPEED: ("reference_speed", "reference_speed"),
+                         DEMAND: ("traction_demand", "wsp_active")}
 
 
 def measured_vehicle(run: SimulationRun):
@@ -137,6 +156,12 @@ def sensor_messages(run: SimulationRun):
 
     stamps = sample_stamps_ns(run)
     lists = [(kind, a.tolist(), b.tolist()) for kind, (a, b) in _sensor_columns(run).items()]
+    r, var = run.readings, run.sensor_variances
+    if "axle_tacho" in r:  # the message's variance with each tachometer / reference reading
+        n = len(stamps)
+        for kind, (a, b) in LONGITUDINAL_READINGS.items():
+            second = r[b].tolist() if kind == DEMAND else [var.get(b, 0.0)] * n
+            lists.append((kind, r[a].tolist(), second))
     for k, t_ns in enumerate(stamps):
         yield [SensorMessage(kind, t_ns, a[k], b[k]) for kind, a, b in lists]
 
@@ -166,6 +191,8 @@ class EstimateRecord:
     response_nis: np.ndarray  # (n, 4)
     calibrated: np.ndarray  # (n,) bool
     sensor: list[str]  # the last message's sensor name(s) of each estimate
+    #: (n, 6) the longitudinal channel (LongitudinalOutput fields, WSP as 1/0), None without it
+    longitudinal: np.ndarray | None = None
     _estimates: list | None = field(default=None, repr=False, compare=False)
     _build: Callable[[int, int], list] | None = field(default=None, repr=False,
                                                        compare=False)
@@ -204,7 +231,8 @@ class EstimateRecord:
                 [e.response_log_likelihood for e in estimates], float).reshape(-1, 4),
             response_nis=np.array([e.response_nis for e in estimates], float).reshape(-1, 4),
             calibrated=np.array([bool(e.calibrated) for e in estimates], dtype=bool),
-            sensor=[e.sensor for e in estimates], _estimates=list(estimates))
+            sensor=[e.sensor for e in estimates], _estimates=list(estimates),
+            longitudinal=longitudinal_array([e.longitudinal for e in estimates]))
 
 
 def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None,
@@ -270,8 +298,41 @@ def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
             and np.isfinite(b.state_variance).all()):
         return None  # the stage would restart the filter there: the message path handles it
     ll, q = _batch_response(est, b, t_s, np.asarray(r["odometry_speed"], float), resume)
-    return _batch_record(b, np.asarray(t_ns, dtype=np.int64),
-                         np.asarray(r["odometry_chainage"], dtype=float), ll, q)
+    record = _batch_record(b, np.asarray(t_ns, dtype=np.int64),
+                           np.asarray(r["odometry_chainage"], dtype=float), ll, q)
+    if "axle_tacho" in r:
+        _add_longitudinal(record, run, stage, t_ns)
+    return record
+
+
+def longitudinal_array(outputs) -> np.ndarray | None:
+    """The (n, 6) column block of longitudinal outputs (None where a stamp had none: NaN, no
+    WSP); None when no estimate carries one."""
+    if all(o is None for o in outputs):
+        return None
+    nan = (np.nan,) * 5 + (0.0,)
+    return np.array([nan if o is None else tuple(o) for o in outputs], dtype=float
+                    ).reshape(-1, 6)
+
+
+def _add_longitudinal(record: EstimateRecord, run: SimulationRun, stage, t_ns: list) -> None:
+    """The batch path's longitudinal channel: the stage's, over the part's stamps in order
+    (the message path's numbers), attached to the record and to its estimates."""
+    r = run.readings
+    channel = stage.longitudinal_channel(run.sensor_variances.get("reference_speed", 0.0))
+    outs = channel.run(t_ns, r["reference_speed"], r["axle_tacho"], r["traction_demand"],
+                       (np.asarray(r["wsp_active"]) != 0.0).tolist())
+    stage.longitudinal_received += 3 * len(outs)
+    if outs:
+        stage._lon = (t_ns[-1], outs[-1])
+    record.longitudinal = longitudinal_array(outs)
+    build = record._build
+
+    def with_longitudinal(lo: int, hi: int) -> list:
+        return [dataclasses.replace(e, longitudinal=outs[lo + i])
+                for i, e in enumerate(build(lo, hi))]
+
+    record._build = with_longitudinal
 
 
 def _batch_response(est, b, t_s, speed, resume: bool = False
@@ -361,7 +422,8 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
                         estimates.yaw_moment_nm, estimates.creepage_lateral,
                         estimates.creepage_longitudinal_left, estimates.force_covariance,
                         response_log_likelihood=estimates.response_log_likelihood,
-                        response_nis=estimates.response_nis)
+                        response_nis=estimates.response_nis,
+                        longitudinal=estimates.longitudinal)
 
 
 def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
@@ -372,12 +434,14 @@ def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=No
     cov = estimates.force_covariance.tolist()
     ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]
     q = [tuple(row) for row in estimates.response_nis.tolist()]
+    lon = (estimates.longitudinal.tolist() if estimates.longitudinal is not None
+           else [None] * len(estimates))
     for k, (t_ns, x, fy, mz, sy, sx) in enumerate(zip(
             estimates.t_ns.tolist(), estimates.chainage_m.tolist(),
             estimates.lateral_force_n.tolist(), estimates.yaw_moment_nm.tolist(),
             estimates.creepage_lateral.tolist(), estimates.creepage_longitudinal_left.tolist(),
             strict=True)):
-        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k])
+        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k], lon[k])
     outputs += stage.finish()
     return outputs
 

@@ -183,6 +183,10 @@ def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.nda
         "response_log_likelihood": estimates.response_log_likelihood,
         "response_nis": estimates.response_nis,
     }
+    lon = estimates.longitudinal
+    if lon is not None:  # the longitudinal channel (else the template's NaN)
+        columns.update(zip(rm.LONGITUDINAL_FIELDS[:5], lon[:, :5].T, strict=True))
+        columns["wsp_active"] = lon[:, 5] != 0.0
     sensors = estimates.sensor
     names = list(dict.fromkeys(sensors))
     groups = []

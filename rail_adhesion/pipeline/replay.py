@@ -27,7 +27,7 @@ from rail_adhesion.io.bag import BagError, BagReader, BagWriter, message_class, 
 from rail_adhesion.io.mcap_reader import ordered_messages
 from rail_adhesion.pipeline.engine import EstimateRecord, SimulationRun
 from rail_adhesion.pipeline.recording import write_estimates, write_outputs
-from rail_adhesion.pipeline.stages import EstimatorStage, SensorMessage
+from rail_adhesion.pipeline.stages import LONGITUDINAL_KINDS, EstimatorStage, SensorMessage
 from rail_adhesion.pipeline.stream import (
     PART_SAMPLES,
     Progress,
@@ -50,7 +50,15 @@ READINGS = (
     (t.BOGIE_IMU.name, ("bogie_gyro", "bogie_accelerometer")),
     (t.SUSPENSION.name, ("suspension_lateral_deflection", "suspension_yaw_deflection")),
 )
+#: with a speed profile: the longitudinal topics and their (a, b) readings (physics.md §4.6)
+LONGITUDINAL = (
+    (t.AXLE_SPEED.name, ("axle_tacho", "axle_tacho_variance")),
+    (t.REFERENCE_SPEED.name, ("reference_speed", "reference_speed_variance")),
+    (t.TRACTION_DEMAND.name, ("traction_demand", "wsp_active")),
+)
 KIND = {topic: kind for kind, (topic, _) in enumerate(READINGS)}
+KIND.update({topic: kind for kind, (topic, _) in zip(LONGITUDINAL_KINDS, LONGITUDINAL,
+                                                     strict=True)})
 
 
 def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
@@ -62,8 +70,8 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
     replay (default: the sensor topics and the ground truth, those the bag has);
     ``start_offset_s`` skips that much of the bag's start."""
     reader = BagReader(bag)
-    wanted = list(topics) if topics else [x.name for x in (*t.SENSOR_TOPICS, t.FIX,
-                                                           t.GROUND_TRUTH, t.AXLE_LOAD)]
+    wanted = list(topics) if topics else [x.name for x in (
+        *t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS, t.FIX, t.GROUND_TRUTH, t.AXLE_LOAD)]
     missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
     if missing:
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")
@@ -139,7 +147,7 @@ def _parts(reader: BagReader, recorded: list, start_offset_s: float, part_sample
     """The bag in parts of ``part_samples`` stamps (log times; a stamp's messages share one):
     (raw messages per topic as (log time, CDR) lists, the part's stamps and readings when
     every stamp is complete, in order and decodable, else None)."""
-    codecs = {topic: rm.reading_codec(topic) for topic, _ in READINGS}
+    codecs = {topic: rm.reading_codec(topic) for topic, _ in (*READINGS, *LONGITUDINAL)}
     raw: dict[str, list] = {x: [] for x in recorded}
     first_ns = current = None
     count = 0
@@ -174,7 +182,10 @@ def _columns(raw: dict, codecs: dict) -> tuple | None:
     in the same order, all decodable by the fixed-layout codecs; else None."""
     stamps = None
     readings: dict[str, np.ndarray] = {}
-    for topic, names in READINGS:
+    longitudinal = [x for x in LONGITUDINAL if x[0] in raw]
+    if longitudinal and len(longitudinal) != len(LONGITUDINAL):
+        return None  # a part of the longitudinal topics: message by message
+    for topic, names in (*READINGS, *longitudinal):
         values = [codecs[topic].decode(data) for _, data in raw.get(topic, [])]
         if not values or any(v is None for v in values):
             return None
@@ -190,15 +201,17 @@ def _columns(raw: dict, codecs: dict) -> tuple | None:
 
 def _part_run(scenario, stamps: list, readings: dict) -> SimulationRun:
     run = SimulationRun(scenario, None, readings)
+    if "reference_speed_variance" in readings:  # what the messages carry (as the node reads)
+        run.sensor_variances["reference_speed"] = float(readings["reference_speed_variance"][0])
     run._stamps_ns = stamps
     return run
 
 
 def _message_groups(raw: dict) -> list[list[SensorMessage]]:
     """A part's sensor messages as the estimator node orders them: by stamp, then kind."""
-    codecs = {topic: rm.reading_codec(topic) for topic, _ in READINGS}
+    codecs = {topic: rm.reading_codec(topic) for topic, _ in (*READINGS, *LONGITUDINAL)}
     msgs = []
-    for topic, _ in READINGS:
+    for topic, _ in (*READINGS, *LONGITUDINAL):
         cls = None
         for _, data in raw.get(topic, []):
             v = codecs[topic].decode(data)

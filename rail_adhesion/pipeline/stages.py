@@ -6,7 +6,9 @@ in the same order, so they produce the same numbers.
 
 Order within one time stamp (also the reorder buffer's tie-break): position first (it carries
 the chainage and speed the track database is read at), then the wheelset IMU, the suspended-mass
-IMU and the suspension deflection.
+IMU and the suspension deflection; in runs with a speed profile the tachometer, the reference
+speed and the demand follow (they go to the longitudinal channel, physics.md §4.6, whose output
+the stamp's estimate carries).
 """
 
 from __future__ import annotations
@@ -37,9 +39,20 @@ from rail_adhesion.estimation.faults import (
     SensorGuard,
 )
 from rail_adhesion.estimation.load_weigh import plausible_load, vehicle_with_load
+from rail_adhesion.estimation.longitudinal import (
+    NAN_OUTPUT,
+    LongitudinalChannel,
+    LongitudinalOutput,
+)
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
 
 _READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
+#: the longitudinal sensor kinds (after the four of faults.TOPIC_NAMES): a = ω [rad/s], b = its
+#: variance; a = reference speed [m/s], b = its variance; a = demand [N], b = WSP active (1/0)
+TACHO, REFERENCE_SPEED, DEMAND = 4, 5, 6
+LONGITUDINAL_KINDS = (TACHO, REFERENCE_SPEED, DEMAND)
+#: the smallest reference-speed variance the longitudinal filter takes (noise-free sensors)
+MIN_SPEED_VARIANCE = 1e-6
 
 
 class SensorMessage(NamedTuple):
@@ -49,6 +62,7 @@ class SensorMessage(NamedTuple):
     t_ns: int
     a: float  # position: chainage [m]; IMU: yaw rate [rad/s]; deflection: lateral [m]
     b: float  # position: speed [m/s]; IMU: lateral specific force [m/s²]; deflection: yaw [rad]
+    # (the longitudinal kinds: LONGITUDINAL_KINDS)
 
 
 class EstimatorStage:
@@ -78,6 +92,10 @@ class EstimatorStage:
         self.axle_load_n: float | None = None  # the load-weigh reading in use (None: nominal)
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
         self.guard = SensorGuard(faults)
+        self._rate_hz = rate_hz
+        self.longitudinal: LongitudinalChannel | None = None  # built at the first reading
+        self._lon: tuple[int, LongitudinalOutput] | None = None  # the latest (stamp, output)
+        self.longitudinal_received = 0
         self.enabled = set(self.estimator.sensors)
         # every reading of the four messages is an enabled block (_feed_whole applies)
         self._whole = self.enabled >= {"wheelset_gyro", "wheelset_accelerometer",
@@ -151,7 +169,49 @@ class EstimatorStage:
         message by message, one output, one call of the filter's step). A restart, a
         position message or a change of the chainage they are taken at applies what was
         collected before it first. A whole stamp — the four topics in canonical order, each
-        message passed as it is — takes a shorter way to the same call (:meth:`_feed_whole`)."""
+        message passed as it is — takes a shorter way to the same call (:meth:`_feed_whole`).
+        The longitudinal messages go to the longitudinal channel first; the estimate of the
+        same stamp carries its output."""
+        if messages and messages[-1].kind >= TACHO:
+            messages = self._take_longitudinal(messages)
+            estimate = self._feed_lateral(messages) if messages else None
+            lon = self._lon
+            if estimate is not None and lon is not None and lon[0] == self._position_ns:
+                estimate = dataclasses.replace(estimate, longitudinal=lon[1])
+            return estimate
+        return self._feed_lateral(messages)
+
+    def _take_longitudinal(self, messages) -> list:
+        """The longitudinal messages of one stamp (the tail of a canonical group) into the
+        channel; the other messages."""
+        rest, lon = [], {}
+        for m in messages:
+            if m.kind >= TACHO:
+                lon[m.kind] = m
+            else:
+                rest.append(m)
+        self.longitudinal_received += len(lon)
+        tacho, ref, demand = (lon.get(k) for k in LONGITUDINAL_KINDS)
+        t_ns = next(iter(lon.values())).t_ns
+        force, wsp = (math.nan, False) if demand is None else (demand.a, demand.b != 0.0)
+        if tacho is None or ref is None:
+            out = NAN_OUTPUT._replace(demand_force_n=force, wsp_active=wsp)
+        else:
+            out = self.longitudinal_channel(ref.b).update(t_ns, ref.a, tacho.a, force, wsp)
+        self._lon = (t_ns, out)
+        return rest
+
+    def longitudinal_channel(self, speed_variance: float) -> LongitudinalChannel:
+        """The longitudinal channel, built on the first reference-speed reading's variance."""
+        if self.longitudinal is None:
+            rate = self._rate_hz or self.estimator.config.sensors["wheelset_gyro"].rate_hz
+            var = speed_variance if speed_variance > MIN_SPEED_VARIANCE else MIN_SPEED_VARIANCE
+            vehicle = vehicle_with_load(self._build[0], self.axle_load_n)  # the measured mass
+            self.longitudinal = LongitudinalChannel(vehicle, var, 1.0 / float(rate))
+        return self.longitudinal
+
+    def _feed_lateral(self, messages) -> CreepForceEstimate | None:
+        """:meth:`feed_group` of the four lateral topics."""
         if len(messages) == 4 and self._whole:
             position, wheelset, bogie, deflection = messages
             t_ns = position.t_ns
@@ -425,12 +485,12 @@ class DetectorStage:
 
     def feed(self, t_s: float, chainage_m: float, lateral_force_n: float, yaw_moment_nm: float,
              creepage_y: float, creepage_x_left: float, covariance=None,
-             response_log_likelihood=None, response_nis=None) -> list:
+             response_log_likelihood=None, response_nis=None, longitudinal=None) -> list:
         self.received += 1
         return self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
                                     creepage_y, creepage_x_left, covariance,
                                     response_log_likelihood=response_log_likelihood,
-                                    response_nis=response_nis)
+                                    response_nis=response_nis, longitudinal=longitudinal)
 
     def finish(self) -> list:
         return self.detector.finish()

@@ -39,6 +39,7 @@ from rail_adhesion.pipeline.engine import (
     SimulationRun,
     _estimate_batch,
     _sensor_columns,
+    longitudinal_readings,
     sample_stamps_ns,
     sensor_messages,
 )
@@ -197,7 +198,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             truth = simulator.take(part_samples)
             readings = sensors.measure(truth)
             if longitudinal:  # the random streams go on from part to part
-                readings.update(sensors.measure_longitudinal(truth))
+                readings.update(longitudinal_readings(sensors, truth))
             part = SimulationRun(scenario, truth, readings, variances)
             t_ns = sample_stamps_ns(part)
             if batch:
@@ -236,7 +237,8 @@ def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
     return detector.add(record.t_ns * 1e-9, record.chainage_m, record.lateral_force_n,
                         record.yaw_moment_nm, record.creepage_lateral,
                         record.creepage_longitudinal_left, record.force_covariance,
-                        record.response_log_likelihood, record.response_nis)
+                        record.response_log_likelihood, record.response_nis,
+                        record.longitudinal)
 
 
 def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,

@@ -7,10 +7,13 @@ import math
 
 import numpy as np
 
+from rail_adhesion.io.messages import LONGITUDINAL_FIELDS
+
 #: Fields whose message definition gives NaN a meaning ("not fitted", "no geographic origin").
 DOCUMENTED_NAN = frozenset({"slope_ratio_lateral", "slope_ratio_longitudinal", "min_slope_ratio",
                             "latitude_deg", "longitude_deg", "end_latitude_deg",
-                            "end_longitude_deg", "response_log_likelihood", "response_nis"})
+                            "end_longitude_deg", "response_log_likelihood", "response_nis",
+                            *LONGITUDINAL_FIELDS})
 
 
 _FLOAT_TYPES = ("double", "float")

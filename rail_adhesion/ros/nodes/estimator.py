@@ -21,9 +21,12 @@ import time
 
 from rail_adhesion_msgs.msg import (
     AxleLoad,
+    AxleSpeed,
     CreepForceEstimate,
+    ReferenceSpeed,
     SuspensionDeflection,
     TrackPosition,
+    TractionDemand,
 )
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
@@ -37,7 +40,11 @@ from rail_adhesion.io.cdr import stamp_values
 from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
     DEFLECTION,
+    DEMAND,
+    LONGITUDINAL_KINDS,
     POSITION,
+    REFERENCE_SPEED,
+    TACHO,
     WHEELSET_IMU,
     EstimatorStage,
     ReorderBuffer,
@@ -73,6 +80,10 @@ SENSORS = ((topics.POSITION.name, TrackPosition, POSITION),
            (topics.WHEELSET_IMU.name, Imu, WHEELSET_IMU),
            (topics.BOGIE_IMU.name, Imu, BOGIE_IMU),
            (topics.SUSPENSION.name, SuspensionDeflection, DEFLECTION))
+#: with a speed profile: the longitudinal sensors (physics.md §4.6)
+LONGITUDINAL_SENSORS = ((topics.AXLE_SPEED.name, AxleSpeed, TACHO),
+                        (topics.REFERENCE_SPEED.name, ReferenceSpeed, REFERENCE_SPEED),
+                        (topics.TRACTION_DEMAND.name, TractionDemand, DEMAND))
 
 
 class EstimatorNode(Node):
@@ -87,9 +98,13 @@ class EstimatorNode(Node):
         self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.database_track, config,
                                     self.scenario.sensors.rate_hz, faults=faults)
         self.stage.prepare(self.scenario.speed_mps)  # the first samples' set-up, now
-        # a stamp goes to the filter as soon as its four messages are in (no added latency)
+        # a stamp goes to the filter as soon as its four messages are in (no added latency);
+        # with a speed profile its seven (the in-order shortcut is for the four alone)
+        self._longitudinal = bool(self.scenario.varying_speed)
+        self.kinds = ALL_KINDS | (frozenset(LONGITUDINAL_KINDS) if self._longitudinal
+                                  else frozenset())
         self.buffer = ReorderBuffer(int(node_p["reorder_window_s"] * 1e9),
-                                    complete_kinds=ALL_KINDS)
+                                    complete_kinds=self.kinds)
         self._jump_ns = int(faults.time_jump_s * 1e9) if faults.enabled else None
         self.late = 0  # late messages of earlier buffers (before a time-jump restart)
         self.withheld = 0
@@ -103,7 +118,8 @@ class EstimatorNode(Node):
             CreepForceEstimate, relative(topics.CREEP_FORCES.name), qos_profile("stream"))
         sensor_qos = qos_profile("sensor")
         self.received = {}
-        for topic, cls, kind in SENSORS:
+        for topic, cls, kind in (*SENSORS, *(LONGITUDINAL_SENSORS if self._longitudinal
+                                             else ())):
             self.received[topic] = 0
             # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
             # message of another layout (another frame id) is deserialised instead
@@ -171,6 +187,7 @@ class EstimatorNode(Node):
                 buffer.late = 0
             stamp = self._stamp
             if (kind == len(stamp) and not self.group and not len(buffer)
+                    and not self._longitudinal
                     and (t_ns == self._stamp_ns if kind else t_ns > buffer.released_until)):
                 # in order: what the reorder buffer would release is this stamp, whole
                 self._stamp_ns = t_ns
@@ -207,7 +224,7 @@ class EstimatorNode(Node):
         if self.group and message.t_ns != self.group[0].t_ns:
             self._flush_group()
         self.group.append(message)
-        if len(self.group) == len(ALL_KINDS) and {m.kind for m in self.group} == ALL_KINDS:
+        if len(self.group) == len(self.kinds) and {m.kind for m in self.group} == self.kinds:
             self._flush_group()  # complete: publish now rather than at the next stamp
 
     def _flush_group(self) -> None:

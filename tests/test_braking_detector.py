@@ -1,0 +1,138 @@
+"""The traction/braking evidence (docs/detection.md §8.6) and the longitudinal channel of the
+estimator (physics.md §4.6) against hand calculations."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rail_adhesion.config import ConfigError
+from rail_adhesion.detection.braking import BrakingEvidence, braking_bin_sums
+from rail_adhesion.detection.settings import detector_config_from_dict, load_detector_config
+from rail_adhesion.estimation.longitudinal import LongitudinalChannel
+from rail_adhesion.physics.contact import PAPER_PRESETS
+from rail_adhesion.physics.vehicle import load_vehicle
+
+DRY, WET, LOW, VERY_LOW = range(4)
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return load_vehicle()
+
+
+@pytest.fixture(scope="module")
+def evidence(vehicle):
+    return BrakingEvidence(load_detector_config(), vehicle, PAPER_PRESETS)
+
+
+def _polach_force(s, q_n, speed_mps, patch, preset):
+    """The §2.1 Polach force of a pure longitudinal creepage, written out here."""
+    mu = preset.mu0 * ((1.0 - preset.a_ratio) * math.exp(-preset.b_spm * speed_mps * s)
+                       + preset.a_ratio)
+    eps = math.pi * patch.shear_modulus_pa * patch.semi_axis_x_m * patch.semi_axis_y_m \
+        * patch.c11 * s / (4.0 * q_n * mu)
+    return 2.0 * q_n * mu / math.pi * (preset.k_a * eps / (1.0 + (preset.k_a * eps) ** 2)
+                                       + math.atan(preset.k_s * eps))
+
+
+def test_held_brake_on_dry_excludes_low(vehicle, evidence):
+    """1.0 m/s² held on Dry at 20 m/s: m_t a / 2 per wheel at the creepage the Dry curve gives
+    for it (bisection here); Low and Very Low cannot give that force at that creepage."""
+    q = 0.5 * vehicle.axle_load_n
+    m_t = vehicle.wheelset_mass_kg + vehicle.suspended_mass_kg
+    f_w = 0.5 * m_t * 1.0
+    lo, hi = 0.0, 5e-3
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _polach_force(mid, q, 20.0, vehicle.patch,
+                                            PAPER_PRESETS["dry"]) < f_w else (lo, mid)
+    ll = evidence.window_loglik(f_w, 0.5 * (lo + hi), 20.0, 0.0)
+    assert ll[DRY] == pytest.approx(0.0, abs=1e-6)
+    assert ll[WET] > -1.0  # 6.0 against 5.9e-4: tied in service braking (§8.3)
+    assert ll[LOW] < -20.0 and ll[VERY_LOW] < -20.0
+
+
+def test_slide_on_low_tells_low_from_very_low(vehicle, evidence):
+    """A slide at 3 % creepage on Low at 20 m/s: the rails give Low's sliding force (written
+    out here, μ(w) of eq 6); Very Low gives half of it, Dry and Wet many times more."""
+    q = 0.5 * vehicle.axle_load_n
+    f_w = _polach_force(0.03, q, 20.0, vehicle.patch, PAPER_PRESETS["low"])
+    assert 0.04 * q < f_w < 0.06 * q
+    ll = evidence.window_loglik(f_w, 0.03, 20.0, 0.0)
+    assert int(np.argmax(ll)) == LOW
+    assert ll[VERY_LOW] < -3.0
+    assert ll[DRY] < -25.0 and ll[WET] < -25.0
+    # with WSP acting, the slide says Low or Very Low, not which
+    ll = evidence.window_loglik(f_w, 0.03, 20.0, 0.5, demand_wheel_n=5700.0)
+    assert ll[LOW] == ll[VERY_LOW] == 0.0
+    assert ll[DRY] < -25.0 and ll[WET] < -25.0
+
+
+def test_wsp_counts_against_presets_that_carry_the_demand(vehicle):
+    """The same held-brake point with and without WSP (no penalty bound): the factor applies
+    to Dry and Wet (peak far above a 5.7 kN demand per wheel), not to Low and Very Low (peak
+    below it)."""
+    import dataclasses
+
+    cfg = dataclasses.replace(load_detector_config(), braking_max_penalty=1e9)
+    evidence = BrakingEvidence(cfg, vehicle, PAPER_PRESETS)
+    args = (5400.0, 6.2e-4, 20.0)
+    without = evidence.window_loglik(*args, 0.0)
+    with_wsp = evidence.window_loglik(*args, 0.3, demand_wheel_n=5700.0)
+    drop = without - with_wsp
+    peak = evidence.max_force(20.0)
+    assert peak[LOW] < 5700.0 < peak[WET]
+    assert with_wsp[LOW] == with_wsp[VERY_LOW] == max(without[LOW], without[VERY_LOW])
+    assert drop[DRY] == pytest.approx(math.log(1.0 / cfg.braking_wsp_factor))
+    assert drop[WET] == pytest.approx(math.log(1.0 / cfg.braking_wsp_factor))
+
+
+def test_stream_bins_equal_batch_bins(vehicle):
+    cfg = load_detector_config()
+    rng = np.random.default_rng(3)
+    n = 500
+    lon = np.column_stack([20 + rng.normal(0, 1, n), rng.normal(0, 0.1, n),
+                           -8000 + rng.normal(0, 500, n), 4e-4 + rng.normal(0, 1e-4, n),
+                           np.where(rng.random(n) < 0.3, -100.0, -9000.0),
+                           (rng.random(n) < 0.2).astype(float)])
+    lon[7, 0] = np.nan
+    bins = np.sort(rng.integers(0, 12, n))
+    stream = BrakingEvidence(cfg, vehicle, PAPER_PRESETS)
+    for b, row in zip(bins.tolist(), lon.tolist(), strict=True):
+        stream.add(b, row)
+    index, sums = braking_bin_sums(cfg, bins.astype(float), lon)
+    assert sorted(stream._bins) == index.tolist()
+    for k, row in zip(index.tolist(), sums.tolist(), strict=True):
+        assert stream._bins[k] == row  # the same additions in the same order
+    assert sums[:, 0].sum() == n - 1
+
+
+def test_bad_braking_setting_names_the_key():
+    from rail_adhesion.config import default_config_dir, load_yaml
+
+    d = load_yaml(default_config_dir() / "detector.yaml")
+    d["detector"]["ros__parameters"]["braking_wsp_factor"] = 2.0
+    with pytest.raises(ConfigError, match="braking_wsp_factor"):
+        detector_config_from_dict(d)
+
+
+def test_channel_learns_the_reference_bias_while_coasting(vehicle):
+    """Coasting at 25 m/s with a +0.05 m/s reference bias, then a gap and a stop: ξ̂ near 0
+    while coasting (the bias learnt), restart after the gap, NaN only below V_min."""
+    r0 = vehicle.rolling_radius_m
+    ch = LongitudinalChannel(vehicle, 0.05**2, 0.002)
+    rng = np.random.default_rng(1)
+    outs = []
+    for k in range(3000):
+        v = 25.0
+        outs.append(ch.update(k * 2_000_000, v + 0.05 + rng.normal(0, 0.05), v / r0, 0.0,
+                              False))
+    assert ch.bias_mps == pytest.approx(0.05, abs=0.005)
+    assert abs(np.mean([o.creepage for o in outs[-500:]])) < 2e-4  # bias/V would be 2e-3
+    after = ch.update(3000 * 2_000_000 + 2_000_000_000, 0.0, 0.0, -5000.0, False)
+    assert ch.restarts == 1
+    assert math.isnan(after.creepage) and math.isnan(after.force_n)
+    assert after.demand_force_n == -5000.0
