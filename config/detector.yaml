@@ -160,8 +160,12 @@ detector:
                                   #   two-state filter over a window (0.05 m/s^2 of acceleration)
     braking_force_model_std: 0.1  # [-] relative error of the predicted creep force: mass (load-weigh
                                   #   3 %), running resistance, contact law (Kalker coefficients)
-    braking_creepage_std: 5.0e-5  # [-] creepage error left after the coasting calibration of the
-                                  #   reference-speed bias (0.001 m/s at 20 m/s), tachometer noise
+    braking_creepage_std: 2.0e-5  # [-] creepage error of a window's mean from the tachometer noise
+                                  #   (0.02 rad/s per sample, ~500 samples)
+    braking_speed_error_mps: 0.004  # [m/s] reference-speed error left after the coasting calibration;
+                                  #   the creepage error is this / V. Measured on the tuning scenario
+                                  #   s14 (Dry braking at 25-20 m/s: window-mean creepage 1.5e-4 above
+                                  #   the truth)
     braking_wsp_factor: 1.0e-3    # [-] likelihood factor, in a window with WSP activity, of the
                                   #   presets that would have carried the demand without a slide
     braking_wsp_margin: 0.2       # [-] a preset "carries" the demand when its peak force exceeds the

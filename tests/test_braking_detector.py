@@ -136,3 +136,26 @@ def test_channel_learns_the_reference_bias_while_coasting(vehicle):
     assert ch.restarts == 1
     assert math.isnan(after.creepage) and math.isnan(after.force_n)
     assert after.demand_force_n == -5000.0
+
+
+def test_generated_braking_profiles(tmp_path):
+    """generate-suite --profile braking: the routes, patches and sensors of the constant-speed
+    suite; one brake whose deceleration (v² linear in chainage, physics.md §5.4) is within the
+    service range, starting 20–80 m before the first patch it can reach; every file loads."""
+    from rail_adhesion.config import load_yaml
+    from rail_adhesion.scenario.generate import generate_suite
+
+    braking = generate_suite(tmp_path / "b", 8, seed=9, profile="braking")
+    constant = generate_suite(tmp_path / "c", 8, seed=9)
+    for pb, pc in zip(braking, constant, strict=True):
+        b, c = load_yaml(pb), load_yaml(pc)
+        assert b["track"] == c["track"] and b["adhesion"] == c["adhesion"]
+        points = b["speed_profile"]
+        assert points[0]["speed_mps"] == points[1]["speed_mps"] == c["speed_mps"]
+        p1, p2 = points[1], points[2]
+        decel = (p1["speed_mps"] ** 2 - p2["speed_mps"] ** 2) / (
+            2.0 * (p2["chainage_m"] - p1["chainage_m"]))
+        assert 0.6 - 1e-3 <= decel <= 1.2 + 1e-3
+        if any(p["start_m"] - 80.0 >= 650.0 for p in b["adhesion"]["patches"]):
+            leads = [p["start_m"] - p1["chainage_m"] for p in b["adhesion"]["patches"]]
+            assert any(20.0 - 0.1 <= lead <= 80.0 + 0.1 for lead in leads)

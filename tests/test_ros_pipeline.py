@@ -66,9 +66,15 @@ def ros_bag(tmp_path_factory, scenario_path):
     return out
 
 
+def longitudinal_fields(m) -> tuple:
+    """The longitudinal channel's fields of a CreepForceEstimate (NaN without a profile)."""
+    return (m.longitudinal_speed_mps, m.longitudinal_acceleration_mps2, m.longitudinal_force_n,
+            m.creepage_x, m.demand_force_n, float(m.wsp_active))
+
+
 def _estimates(path):
     rows = [(t, m.chainage_m, m.lateral_force_n, m.yaw_moment_nm, m.creepage_y,
-             m.creepage_x_left, *m.covariance)
+             m.creepage_x_left, *m.covariance, *longitudinal_fields(m))
             for _, t, m in BagReader(path).messages(["/adhesion/creep_forces"])]
     return np.array(rows, dtype=float)
 
@@ -94,7 +100,7 @@ def test_no_sample_lost_and_every_sample_reaches_the_estimator(ros_bag):
 
 def test_ros_and_offline_engines_agree(ros_bag, offline_bag):
     ros, offline = _estimates(ros_bag), _estimates(offline_bag)
-    assert ros.shape == offline.shape == (N_SAMPLES, 10)
+    assert ros.shape == offline.shape == (N_SAMPLES, 16)
     # the same filter arithmetic on both (the node's message path, the offline engine's
     # compiled whole-run path: kalman_kernel), so the same estimates bit for bit
     np.testing.assert_array_equal(ros, offline)

@@ -6,7 +6,7 @@ import argparse
 
 from rail_adhesion.cli.common import InputError, output_dir
 from rail_adhesion.cli.run import Progress
-from rail_adhesion.scenario.generate import MISMATCH_MODES, generate_suite
+from rail_adhesion.scenario.generate import MISMATCH_MODES, PROFILES, generate_suite
 
 #: more files than any evaluation would run (a typo guard, not a resource limit)
 MAX_COUNT = 100_000
@@ -21,6 +21,10 @@ def add_parser(sub) -> None:
     gen.add_argument("--mismatch", choices=MISMATCH_MODES, default="none",
                      help="none: the model is the truth; realistic: vehicle, contact, track "
                           "database and positioning differ from the nominal")
+    gen.add_argument("--profile", choices=PROFILES, default="constant",
+                     help="constant: one speed per run; braking: a speed profile with a service "
+                          "brake through the first patch, some to a stop (docs/detection.md "
+                          "\"Generated suites\")")
 
 
 def run_generate_suite(args: argparse.Namespace) -> int:
@@ -30,7 +34,7 @@ def run_generate_suite(args: argparse.Namespace) -> int:
         raise InputError(f"--seed {args.seed}: must be an integer >= 0")
     out = output_dir(args.out)
     paths = generate_suite(out, args.count, args.seed, args.mismatch,
-                           progress=Progress(f"generate-suite {out}"))
+                           progress=Progress(f"generate-suite {out}"), profile=args.profile)
     print(f"{len(paths)} scenarios (mismatch {args.mismatch}, seed {args.seed}) in {out}, "
           f"index {out / 'index.csv'}")
     return 0

@@ -14,6 +14,7 @@ Q = W/2):
 
     f_w = f̄/2 (per wheel),  F_c = F_c(ξ̄, V̄)
     σ² = σ_f² + (ρ F_c)² + (F_c′ σ_ξ)²       (force noise, contact-law error, creepage error)
+    σ_ξ² = σ_s² + (σ_v / V̄)²                 (tachometer noise; reference-speed error over V)
     ln L_c = −½ ((f_w − F_c)/σ)²
 
 which is the slope of the creep curve where the brake holds (F_c on the rising branch: Low's
@@ -118,8 +119,10 @@ class BrakingEvidence:
         f_c = np.array([self._force(p, s, speed_mps) for p in self.presets])
         slope = np.array([(self._force(p, s + _CREEPAGE_STEP, speed_mps) - f_c[i])
                           / _CREEPAGE_STEP for i, p in enumerate(self.presets)])
+        creepage_var = (cfg.braking_creepage_std ** 2
+                        + (cfg.braking_speed_error_mps / max(speed_mps, 1e-3)) ** 2)
         var = (cfg.braking_force_std_n ** 2 + (cfg.braking_force_model_std * f_c) ** 2
-               + (slope * cfg.braking_creepage_std) ** 2)
+               + slope * slope * creepage_var)
         ll = -0.5 * (wheel_force_n - f_c) ** 2 / var
         if wsp_fraction > 0.0:
             demand = wheel_force_n if demand_wheel_n is None else demand_wheel_n

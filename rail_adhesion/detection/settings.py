@@ -76,7 +76,8 @@ class DetectorConfig:
     braking_min_fraction: float = 0.8
     braking_force_std_n: float = 300.0
     braking_force_model_std: float = 0.1
-    braking_creepage_std: float = 5.0e-5
+    braking_creepage_std: float = 2.0e-5
+    braking_speed_error_mps: float = 0.004
     braking_wsp_factor: float = 1.0e-3
     braking_wsp_margin: float = 0.2
     braking_max_penalty: float = 30.0
@@ -144,6 +145,7 @@ _FIELDS: dict[str, Field] = {
     "braking_force_std_n": number(gt=0.0, unit="N"),
     "braking_force_model_std": _POSITIVE,
     "braking_creepage_std": _POSITIVE,
+    "braking_speed_error_mps": number(gt=0.0, unit="m/s"),
     "braking_wsp_factor": _FRACTION,
     "braking_wsp_margin": number(ge=0.0),
     "braking_max_penalty": _POSITIVE,

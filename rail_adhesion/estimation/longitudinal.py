@@ -14,8 +14,10 @@ Below ``min_speed_mps`` nothing is estimated (NaN): the creepage is undefined at
 :class:`LongitudinalChannel` is what the pipeline runs (the estimator stage, every engine): the
 estimator above per stamp, with the control system's demand and WSP state passed on, the
 reference-speed bias learnt while coasting (|demand| below ``coast_max_demand_n``, where the
-true creepage is ≈ 0: b̂ is the running mean of V_m − r0 ω_m there, and ξ̂ uses V̂ − b̂), a
-restart on a time gap, and a stamp whose readings are not finite skipped (NaN out).
+true creepage is ≈ 0: b̂ is the running mean of V_m − r0 ω_m there, and ξ̂ uses V̂ − b̂; ξ̂ is
+NaN until ``calibration_min_s`` of coasting have been averaged: an uncalibrated bias of
+0.02 m/s is 4·10⁻³ of creepage at 5 m/s, six times a service brake's on Dry), a restart on a
+time gap, and a stamp whose readings are not finite skipped (NaN out).
 """
 
 from __future__ import annotations
@@ -106,13 +108,14 @@ class LongitudinalChannel:
 
     def __init__(self, vehicle: Vehicle, speed_variance: float, dt_s: float,
                  accel_noise_density: float = 0.1, coast_max_demand_n: float = 1000.0,
-                 max_gap_s: float = 0.5) -> None:
+                 max_gap_s: float = 0.5, calibration_min_s: float = 2.0) -> None:
         self._make = lambda: LongitudinalEstimator(vehicle, speed_variance, dt_s,
                                                    accel_noise_density)
         self.estimator = self._make()
         self.r0 = vehicle.rolling_radius_m
         self.coast_max_demand_n = float(coast_max_demand_n)
         self.max_gap_ns = int(max_gap_s * 1e9)
+        self.calibration_min_samples = max(1, round(calibration_min_s / dt_s))
         self._last_ns: int | None = None
         self._bias_sum = 0.0   # Σ (V_m − r0 ω_m) over coasting stamps (kept across restarts)
         self._bias_n = 0
@@ -144,7 +147,8 @@ class LongitudinalChannel:
             self._bias_n += 1
         v = est.speed_mps - self.bias_mps
         creepage = math.nan
-        if math.isfinite(est.creepage) and v >= self.estimator.lon.min_speed_mps:
+        if (math.isfinite(est.creepage) and v >= self.estimator.lon.min_speed_mps
+                and self._bias_n >= self.calibration_min_samples):
             creepage = (v - self.r0 * angular_velocity_radps) / v
         return LongitudinalOutput(v, est.accel_mps2, est.force_n, creepage, demand,
                                   bool(wsp_active))

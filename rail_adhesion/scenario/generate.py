@@ -19,6 +19,15 @@ them with their sources):
   cant ± 12 mm and chainage ± 25 m off, positioning with 0.5–1.5 % odometry scale error
   (either sign) and 2–5 m GNSS noise.
 
+* with ``profile="braking"``: a ``speed_profile`` instead of the constant speed (physics.md
+  §5.4): the run's speed through the lead-in, then one service brake at 0.6–1.2 m/s² (the
+  published service range) from 20–80 m before the first patch (or, without a patch, from a
+  point 700 m to 300 m before the end) down to 30–60 % of the speed, at least 8 m/s; in a
+  quarter of the runs it brakes to a stop instead, stands 10–30 s and leaves at 0.5–1.0 m/s²
+  back to min(speed, 25 m/s). These draws come from their own stream
+  (``SeedSequence([seed, i, 1])``), so route, patches and sensors are those of the constant
+  speed suite.
+
 Scenario i is drawn from ``SeedSequence([seed, i])`` only, so a suite is reproducible and its
 first k files do not depend on ``count``.
 """
@@ -37,9 +46,13 @@ import yaml
 from rail_adhesion.config import default_config_dir, load_yaml
 from rail_adhesion.scenario.loader import scenario_from_dict
 
-__all__ = ["MISMATCH_MODES", "GeneratedScenario", "draw_scenario", "generate_suite"]
+__all__ = ["MISMATCH_MODES", "PROFILES", "GeneratedScenario", "braking_profile",
+           "draw_scenario", "generate_suite"]
 
 MISMATCH_MODES = ("none", "realistic")
+PROFILES = ("constant", "braking")
+BRAKE_RANGE_MPS2 = (0.6, 1.2)
+MIN_BRAKED_SPEED_MPS = 8.0
 GRAVITY_MPS2 = 9.81
 RAIL_SPACING_M = 1.5
 MAX_CANT_MM = 150.0
@@ -161,9 +174,46 @@ def _mismatch(rng: np.random.Generator) -> tuple[dict, dict]:
     return keys, draws
 
 
+def braking_profile(rng: np.random.Generator, speed_mps: float, length_m: float,
+                    patches: list[dict]) -> list[dict]:
+    """The braking ``speed_profile`` of the module docstring."""
+    decel = float(rng.uniform(*BRAKE_RANGE_MPS2))
+    lead = float(rng.uniform(20.0, 80.0))
+    stop = bool(rng.random() < 0.25)
+    end_fraction = float(rng.uniform(0.3, 0.6))
+    target = next((p for p in patches if p["start_m"] - lead >= 650.0), None)
+    start = (target["start_m"] - lead if target is not None
+             else float(rng.uniform(700.0, max(700.0, length_m - 300.0))))
+    start = round(max(650.0, start), 1)
+    room = length_m - 20.0 - start  # the brake ends on the route
+    points = [{"chainage_m": 0, "speed_mps": speed_mps},
+              {"chainage_m": start, "speed_mps": speed_mps}]
+    to_stop = speed_mps**2 / (2.0 * decel)
+    if stop and to_stop + 100.0 <= room:
+        at = round(start + to_stop, 1)
+        accel = float(rng.uniform(0.5, 1.0))
+        v_dep = min(speed_mps, 25.0)
+        dep = min(v_dep**2 / (2.0 * accel), length_m - 10.0 - at)
+        points += [{"chainage_m": at, "speed_mps": 0, "dwell_s": round(float(
+            rng.uniform(10.0, 30.0)), 1)},
+                   {"chainage_m": round(at + dep, 1),
+                    "speed_mps": round(math.sqrt(2.0 * accel * dep), 2)}]
+        return points
+    v_end = max(MIN_BRAKED_SPEED_MPS, end_fraction * speed_mps)
+    dist = (speed_mps**2 - v_end**2) / (2.0 * decel)
+    if dist > room:  # the route ends first: brake as far as it goes
+        dist = room
+        v_end = math.sqrt(speed_mps**2 - 2.0 * decel * dist)
+    points.append({"chainage_m": round(start + dist, 1), "speed_mps": round(v_end, 2)})
+    return points
+
+
 def draw_scenario(seed: int, index: int, mismatch: str = "none",
-                  nominal_vehicle: dict | None = None) -> GeneratedScenario:
+                  nominal_vehicle: dict | None = None, profile: str = "constant"
+                  ) -> GeneratedScenario:
     """Scenario ``index`` of the suite with ``seed`` (module docstring)."""
+    if profile not in PROFILES:
+        raise ValueError(f"profile must be one of {', '.join(PROFILES)} (got {profile!r})")
     if mismatch not in MISMATCH_MODES:
         raise ValueError(f"mismatch must be one of {', '.join(MISMATCH_MODES)} (got {mismatch!r})")
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(index)]))
@@ -196,7 +246,17 @@ def draw_scenario(seed: int, index: int, mismatch: str = "none",
         scenario["truth"] = {"vehicle": f"vehicles/{name}.yaml",
                              "creep_coefficient_scale": draws["creep_coefficient_scale"]}
         scenario.update(keys)
-    return GeneratedScenario(name, scenario, truth_vehicle, _index_row(scenario, draws))
+    row = _index_row(scenario, draws)
+    if profile == "braking":
+        prng = np.random.default_rng(np.random.SeedSequence([int(seed), int(index), 1]))
+        points = braking_profile(prng, speed, length, scenario["adhesion"]["patches"])
+        scenario = {("speed_profile" if k == "speed_mps" else k): (points if k == "speed_mps"
+                                                                   else v)
+                    for k, v in scenario.items()}
+        row["speed_profile"] = ";".join(
+            f"{p['chainage_m']:g}:{p['speed_mps']:g}" + (f"/{p['dwell_s']:g}s" if "dwell_s" in p
+                                                         else "") for p in points)
+    return GeneratedScenario(name, scenario, truth_vehicle, row)
 
 
 def _index_row(sc: dict, draws: dict) -> dict:
@@ -220,7 +280,8 @@ def _index_row(sc: dict, draws: dict) -> dict:
 
 
 def generate_suite(out_dir: str | Path, count: int, seed: int = 0, mismatch: str = "none",
-                   progress: Callable[[float], None] | None = None) -> list[Path]:
+                   progress: Callable[[float], None] | None = None,
+                   profile: str = "constant") -> list[Path]:
     """Write ``count`` scenarios (and their truth vehicles) into ``out_dir`` plus index.csv;
     every file is loaded back through the scenario loader before the next is drawn."""
     out = Path(out_dir)
@@ -228,14 +289,15 @@ def generate_suite(out_dir: str | Path, count: int, seed: int = 0, mismatch: str
     nominal = load_yaml(default_config_dir() / "vehicle.yaml")
     paths, rows = [], []
     for i in range(count):
-        g = draw_scenario(seed, i, mismatch, nominal)
+        g = draw_scenario(seed, i, mismatch, nominal, profile)
         if g.truth_vehicle is not None:
             (out / "vehicles").mkdir(exist_ok=True)
             (out / "vehicles" / f"{g.name}.yaml").write_text(
                 yaml.safe_dump(g.truth_vehicle, sort_keys=False))
         path = out / f"{g.name}.yaml"
-        path.write_text(f"# rail-adhesion generate-suite --seed {seed} --mismatch {mismatch}: "
-                        f"scenario {i}\n" + yaml.safe_dump(g.scenario, sort_keys=False))
+        option = f" --profile {profile}" if profile != "constant" else ""
+        path.write_text(f"# rail-adhesion generate-suite --seed {seed} --mismatch {mismatch}"
+                        f"{option}: scenario {i}\n" + yaml.safe_dump(g.scenario, sort_keys=False))
         scenario_from_dict(load_yaml(path), base_dir=out, source=path.name)  # valid, or raise
         paths.append(path)
         rows.append(g.row)
