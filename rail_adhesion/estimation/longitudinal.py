@@ -13,8 +13,9 @@ Below ``min_speed_mps`` nothing is estimated (NaN): the creepage is undefined at
 
 :class:`LongitudinalChannel` is what the pipeline runs (the estimator stage, every engine): the
 estimator above per stamp, with the control system's demand and WSP state passed on, the
-reference-speed bias learnt while coasting (|demand| below ``coast_max_demand_n``, where the
-true creepage is ≈ 0: b̂ is the running mean of V_m − r0 ω_m there, and ξ̂ uses V̂ − b̂; ξ̂ is
+reference-speed bias learnt while coasting or cruising (|demand| below ``coast_max_demand_n``,
+where the creepage is the linear Kalker one of the demand, ξ = −F_d/(2 f11), Dry and Wet alike:
+b̂ is the running mean of V_m − r0 ω_m + V̂ F_d/(2 f11) there, and ξ̂ uses V̂ − b̂; ξ̂ is
 NaN until ``calibration_min_s`` of coasting have been averaged: an uncalibrated bias of
 0.02 m/s is 4·10⁻³ of creepage at 5 m/s, six times a service brake's on Dry), a restart on a
 time gap, and a stamp whose readings are not finite skipped (NaN out).
@@ -107,12 +108,13 @@ class LongitudinalChannel:
     stamp with the tachometer, the reference speed and the demand of that stamp."""
 
     def __init__(self, vehicle: Vehicle, speed_variance: float, dt_s: float,
-                 accel_noise_density: float = 0.1, coast_max_demand_n: float = 1000.0,
+                 accel_noise_density: float = 0.1, coast_max_demand_n: float = 2500.0,
                  max_gap_s: float = 0.5, calibration_min_s: float = 2.0) -> None:
         self._make = lambda: LongitudinalEstimator(vehicle, speed_variance, dt_s,
                                                    accel_noise_density)
         self.estimator = self._make()
         self.r0 = vehicle.rolling_radius_m
+        self.creep_per_n = 0.5 / float(vehicle.patch.f11_n)  # linear Kalker: ξ per N of F_x
         self.coast_max_demand_n = float(coast_max_demand_n)
         self.max_gap_ns = int(max_gap_s * 1e9)
         self.calibration_min_samples = max(1, round(calibration_min_s / dt_s))
@@ -143,7 +145,8 @@ class LongitudinalChannel:
         demand = float(demand_force_n)
         if (abs(demand) < self.coast_max_demand_n and not wsp_active
                 and est.speed_mps >= self.estimator.lon.min_speed_mps):
-            self._bias_sum += speed_mps - self.r0 * angular_velocity_radps
+            self._bias_sum += (speed_mps - self.r0 * angular_velocity_radps
+                               + est.speed_mps * demand * self.creep_per_n)
             self._bias_n += 1
         v = est.speed_mps - self.bias_mps
         creepage = math.nan
