@@ -159,3 +159,29 @@ def test_generated_braking_profiles(tmp_path):
         if any(p["start_m"] - 80.0 >= 650.0 for p in b["adhesion"]["patches"]):
             leads = [p["start_m"] - p1["chainage_m"] for p in b["adhesion"]["patches"]]
             assert any(20.0 - 0.1 <= lead <= 80.0 + 0.1 for lead in leads)
+
+
+def test_longitudinal_filter_on_a_speed_ramp_matches_the_closed_form(vehicle):
+    """Noise-free reference speed on a ramp V = 30 − 1.0 t (and a tachometer at ξ = 6e-4):
+    after settling the two-state filter's acceleration is the ramp's, −1.0 m/s², its speed
+    the ramp's, F̂_x = m_t·(−1.0) + R(V) with the Davis form written out here, and ξ̂ = 6e-4;
+    the same at 100 Hz and at 1 kHz (a step ten times finer)."""
+    lon = vehicle.longitudinal
+    m_t = vehicle.wheelset_mass_kg + vehicle.suspended_mass_kg
+    r0 = vehicle.rolling_radius_m
+    for rate_hz in (100.0, 1000.0):
+        dt = 1.0 / rate_hz
+        ch = LongitudinalChannel(vehicle, 1e-6, dt, calibration_min_s=0.5)
+        n_coast = int(1.0 * rate_hz)
+        for k in range(n_coast):  # cruising at 30 m/s, no demand: the calibration
+            ch.update(round(k * dt * 1e9), 30.0, 30.0 / r0, 0.0, False)
+        for k in range(int(10.0 * rate_hz)):
+            t = k * dt
+            v = 30.0 - 1.0 * t
+            out = ch.update(round((n_coast + k) * dt * 1e9), v, v * (1.0 - 6e-4) / r0,
+                            -11000.0, False)
+        resistance = lon.davis_a_n + lon.davis_b_nspm * v + lon.davis_c_ns2pm2 * v * v
+        assert out.accel_mps2 == pytest.approx(-1.0, abs=1e-3)
+        assert out.speed_mps == pytest.approx(v, abs=1e-3)
+        assert out.force_n == pytest.approx(-m_t + resistance, abs=0.002 * m_t)
+        assert out.creepage == pytest.approx(6e-4, abs=2e-6)

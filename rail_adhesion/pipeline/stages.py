@@ -173,10 +173,11 @@ class EstimatorStage:
         The longitudinal messages go to the longitudinal channel first; the estimate of the
         same stamp carries its output."""
         if messages and messages[-1].kind >= TACHO:
+            t_ns = messages[-1].t_ns
             messages = self._take_longitudinal(messages)
             estimate = self._feed_lateral(messages) if messages else None
             lon = self._lon
-            if estimate is not None and lon is not None and lon[0] == self._position_ns:
+            if estimate is not None and lon is not None and lon[0] == t_ns:
                 estimate = dataclasses.replace(estimate, longitudinal=lon[1])
             return estimate
         return self._feed_lateral(messages)
