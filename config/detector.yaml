@@ -162,10 +162,10 @@ detector:
                                   #   3 %), running resistance, contact law (Kalker coefficients)
     braking_creepage_std: 2.0e-5  # [-] creepage error of a window's mean from the tachometer noise
                                   #   (0.02 rad/s per sample, ~500 samples)
-    braking_speed_error_mps: 0.004  # [m/s] reference-speed error left after the coasting calibration;
-                                  #   the creepage error is this / V. Measured on the tuning scenario
-                                  #   s14 (Dry braking at 25-20 m/s: window-mean creepage 1.5e-4 above
-                                  #   the truth)
+    braking_speed_error_mps: 0.004  # [m/s] reference-speed error left after the cruising calibration;
+                                  #   the creepage error is this / V. Measured on the tuning suite
+                                  #   s14-s19 (braking on Dry/Wet: mean (creepage - truth) x V of
+                                  #   -0.0003 ... +0.0032 m/s per run), rounded up
     braking_wsp_factor: 1.0e-3    # [-] likelihood factor, in a window with WSP activity, of the
                                   #   presets that would have carried the demand without a slide
     braking_wsp_margin: 0.2       # [-] a preset "carries" the demand when its peak force exceeds the
