@@ -299,10 +299,11 @@ def test_whole_stamp_check_decides_as_four_checks():
                 a = (rng.choice((7.0, math.nan, math.inf)) if rng.random() < 0.03
                      else 0.5 if rng.random() < 0.3 else rng.random())
                 group.append(SensorMessage(kind, t, a, 0.25 if a == 0.5 else rng.random()))
-            verdicts = whole.check_whole(group)
+            verdicts = whole.check_whole(t, [(m.a, m.b) for m in group])
             if verdicts is None:
                 verdicts = [whole.check(m.kind, m.t_ns, m.a, m.b) for m in group]
             else:
+                verdicts = list(verdicts)
                 decided += 1
             assert verdicts == [single.check(m.kind, m.t_ns, m.a, m.b) for m in group], seed
             assert whole.counts == single.counts, seed

@@ -1,23 +1,30 @@
 """The estimator's stamp on the fast backend: one compiled call per time stamp.
 
-:class:`CompiledStamp` turns one stamp's messages into arrays — the readings in message order
+:class:`CompiledStamp` turns one stamp's readings into arrays — the readings in message order
 and a :class:`StampLayout` of what each is (filter row, auto-zero index, D term, response-bank
-column), made once per set of blocks — runs :func:`rail_adhesion.estimation.stamp_kernel.stamp`
-(auto-zero, z − D u, the filter's step, the response bank's step, the estimate's numbers) on
-named records whose arrays are made once and filled in place, called through
+column), made once per message shape — runs :func:`rail_adhesion.estimation.stamp_kernel.stamp`
+(the track inputs now and for the predict, the pseudo-reading, auto-zero, z − D u, the
+filter's step, the response bank's step, the estimate's numbers) on named records whose arrays
+are made once and filled in place, called through
 :class:`~rail_adhesion.estimation.direct_call.DirectCall`, and builds the
 :class:`~rail_adhesion.estimation.records.CreepForceEstimate` from the numbers
-(:func:`~rail_adhesion.estimation.records.make_estimate`). The clock, the track inputs and the
-pseudo-reading stay with :class:`~rail_adhesion.estimation.estimator.CreepForceEstimator`,
-which calls :meth:`CompiledStamp.run` from ``_process``; the reference backend (filterpy) runs
-the same stamp through the estimator's Python path.
+(:func:`~rail_adhesion.estimation.records.make_estimate`).
+
+What it knows of its estimator is one :class:`StampModel`, made by
+:class:`~rail_adhesion.estimation.estimator.CreepForceEstimator` (its filter, blocks,
+calibrator, discretisation, track table and output scales); the estimator keeps the clock, the
+counters and the response bank's collection of readings, and calls :meth:`CompiledStamp.run`
+(:class:`StampClock` in, :class:`StampResult` out) and :meth:`CompiledStamp.estimate`. The
+track look-up is in the kernel when the track is a table (``StampModel.track``), else the
+estimator gives the inputs (:class:`GivenInputs`). The reference backend (filterpy) runs the
+same stamp through the estimator's Python path.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -27,10 +34,40 @@ from rail_adhesion.estimation.model import N_STATE, PSI, PSID, YD, Y, creepages
 from rail_adhesion.estimation.records import CreepForceEstimate, Health, TrackInputs, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
 
-__all__ = ["CompiledStamp", "StampLayout"]
+__all__ = ["CompiledStamp", "GivenInputs", "StampClock", "StampLayout", "StampModel",
+           "StampResult"]
 
 _MAX_LAYOUTS = 64  # distinct message shapes kept (a stream has a handful)
-_NO_INPUTS = (0.0, 0.0, 0.0)  # the inputs of no predict
+
+
+class StampModel(NamedTuple):
+    """What the compiled stamp is told of its estimator, once.
+
+    ``blocks``: per enabled block, (filter row, whether z − D u has the gyro's −cos θ_c Vκ
+    term, the constant D row or None); ``pseudo_block`` the pseudo-measurement's row and D
+    (row −1: none); ``pseudo_lateral``: (a r0, λ) of its reading a r0 κ/λ; ``scales`` the
+    states' scales, ``force_scale_sq`` the force covariance's (2 × 2), ``rate_rows`` the
+    force-rate states (None: none); ``track`` the track as a
+    :class:`~rail_adhesion.estimation.track_inputs.TrackLookup` (None: the estimator gives
+    the inputs) and ``gravity_mps2``; ``model`` the augmented model (creepages) and
+    ``min_speed_mps`` below which they are NaN; the filter, calibrator, discretisation and
+    response bank (or None) it works on."""
+
+    filter: Any
+    sensors: tuple[str, ...]
+    blocks: Mapping[str, tuple[int, bool, tuple | None]]
+    pseudo_block: tuple[int, bool, tuple | None]
+    pseudo_lateral: tuple[float, float]
+    scales: np.ndarray
+    force_scale_sq: np.ndarray
+    rate_rows: tuple[int | None, int | None]
+    track: Any
+    gravity_mps2: float
+    model: Any
+    min_speed_mps: float
+    calibration: Any
+    discretisation: Any
+    response_bank: Any
 
 
 class StampLayout(NamedTuple):
@@ -46,28 +83,89 @@ class StampLayout(NamedTuple):
     readings: sk.StampReadings
 
 
-class CompiledStamp:
-    """The compiled stamp of one :class:`~rail_adhesion.estimation.estimator.
-    CreepForceEstimator` (``backend: numpy``)."""
+class StampClock(NamedTuple):
+    """The estimator's clock for a stamp (``CreepForceEstimator._clock``): the predict's Δt
+    (0: none), its mid-point chainage and speed (chainage None: no last one, the inputs now
+    are taken), whether the pseudo-measurement is due, whether the chainage and speed are
+    the last stamp's (its inputs now are reused), the acceleration."""
 
-    def __init__(self, est) -> None:
+    dt_s: float
+    x_mid: float | None
+    v_mid: float
+    due: bool
+    same: bool
+    accel_mps2: float
+
+
+class GivenInputs(NamedTuple):
+    """The inputs of a stamp worked out by the estimator (a track that is not a table): the
+    effective inputs now, the predict's (None: no predict), the pseudo-measurement's (block
+    row, reading) (row −1: none)."""
+
+    now: TrackInputs
+    mid: TrackInputs | None
+    pseudo: tuple[int, float]
+
+
+class StampResult(NamedTuple):
+    """The kernel's numbers of a stamp (``o`` the output array, ``v`` its list), the inputs
+    now, the stamp's non-finite readings, whether the estimate's chainage, state, variances
+    and force covariance are finite, and whether the response bank stepped."""
+
+    o: np.ndarray
+    v: list
+    now: TrackInputs
+    nonfinite: int
+    finite: bool
+    stepped: bool
+
+
+def _track_table(model: StampModel) -> sk.TrackTable | None:
+    """The kernel's :class:`~rail_adhesion.estimation.stamp_kernel.TrackTable` (None: no
+    table)."""
+    _, cos_cant, d_row = model.pseudo_block
+    constants = np.zeros(sk.N_CONSTANTS)
+    constants[sk.K_GRAVITY] = model.gravity_mps2
+    constants[sk.K_AR0], constants[sk.K_CONICITY] = model.pseudo_lateral
+    constants[sk.K_PSEUDO_D] = sk.D_GYRO if cos_cant else (sk.D_ROW if d_row else sk.D_NONE)
+    constants[sk.K_PSEUDO_ROW:] = d_row or (0.0, 0.0, 0.0)
+    if model.track is None:
+        return None
+    bp, k0, dk, t0, dt = model.track.arrays
+    constants[sk.K_LENGTH] = model.track.length_m
+    return sk.TrackTable(bp, np.ascontiguousarray(bp[1:-1]), k0, dk, t0, dt, constants)
+
+
+class CompiledStamp:
+    """The compiled stamp of one estimator (``backend: numpy``) on its :class:`StampModel`."""
+
+    def __init__(self, model: StampModel) -> None:
         if sk.OUT_VAR - sk.OUT_STATE != N_STATE:
             raise ValueError("stamp_kernel's output holds the public state of N_STATE")
-        self.est = est
+        self.model = model
         self._call = DirectCall(sk.stamp)
         self._layouts: dict[tuple, StampLayout] = {}
         self._steps: dict[int, tuple[object, sk.Step]] = {}
-        rate_rows = np.array([-1 if i is None else i for i in est._out_rate], dtype=np.int64)
-        self._scales = sk.OutputScales(np.array(est._scales, dtype=np.float64),
-                                       np.array(np.ravel(est._force_scale_sq), dtype=np.float64),
-                                       rate_rows)
-        bank = est.response_bank
+        rate_rows = np.array([-1 if i is None else i for i in model.rate_rows], dtype=np.int64)
+        self._scales = sk.OutputScales(np.array(model.scales, dtype=np.float64),
+                                       np.array(np.ravel(model.force_scale_sq),
+                                                dtype=np.float64), rate_rows)
+        bank = model.response_bank
         self._conditions = np.array(bank.condition_index if bank is not None else (0, 0, 0, 0),
                                     dtype=np.int64)
         self._no_bank = sk.BankStep(np.zeros((1, 1)), np.zeros(1), np.zeros(1), np.zeros((2, 1)),
                                     self._conditions)
         self._bank: sk.BankStep = self._no_bank
         self._zero: sk.AutoZero | None = None
+        self._table = _track_table(model)
+        #: whether the kernel looks the track up (else the estimator gives the inputs)
+        self.looks_up = self._table is not None
+        if self._table is None:  # never read (TRACK_GIVEN); typed as a real one
+            one = np.zeros(2)
+            self._table = sk.TrackTable(one, one[:0], one[:1], one[:1], one[:1], one[:1],
+                                        np.zeros(sk.N_CONSTANTS))
+        n = model.filter.x.size
+        self._no_step = sk.Step(np.zeros((n, n)), np.zeros((n, 3)), np.zeros((n, n)))
         self._values = np.zeros(sk.N_VALUES)
         self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
 
@@ -82,22 +180,22 @@ class CompiledStamp:
         return lay
 
     def _new_layout(self, key: tuple) -> StampLayout:
-        est = self.est
+        blocks = self.model.blocks
         names = tuple(name for message in key for name in message)
         for name in names:
-            if name not in est._block:
+            if name not in blocks:
                 raise KeyError(f"sensor {name!r} is not enabled "
-                               f"(enabled: {', '.join(est.sensors)})")
+                               f"(enabled: {', '.join(self.model.sensors)})")
         last = next((m for m in reversed(key) if m), None)
         bank = len(set(names)) == len(names) and set(BANK_SENSORS) <= set(names)
-        zeroed = est.calibration.index
+        zeroed = self.model.calibration.index
         layout = np.array([
-            [est._index[s] for s in names], [zeroed.get(s, -1) for s in names],
-            [sk.D_GYRO if est._block[s][1] else (sk.D_ROW if est._block[s][2] else sk.D_NONE)
+            [blocks[s][0] for s in names], [zeroed.get(s, -1) for s in names],
+            [sk.D_GYRO if blocks[s][1] else (sk.D_ROW if blocks[s][2] else sk.D_NONE)
              for s in names],
             [BANK_SENSORS.index(s) if bank and s in BANK_SENSORS else -1 for s in names]],
             dtype=np.int64).reshape(4, len(names))
-        d_rows = np.array([est._block[s][2] or (0.0, 0.0, 0.0) for s in names],
+        d_rows = np.array([blocks[s][2] or (0.0, 0.0, 0.0) for s in names],
                           dtype=np.float64).reshape(len(names), 3)
         m = len(names)
         readings = sk.StampReadings(layout, d_rows, np.zeros(m), np.empty(sk.out_size(m)))
@@ -115,7 +213,7 @@ class CompiledStamp:
         return held[1]
 
     def _auto_zero(self) -> sk.AutoZero:
-        cal, rec = self.est.calibration, self._zero
+        cal, rec = self.model.calibration, self._zero
         if rec is None or rec.table is not cal.table or rec.hint is not cal.zone_hint:
             rec = self._zero = sk.AutoZero(cal.zone_bounds, cal.zone_hint, cal.table,
                                            np.array((cal.max_gap_s, cal.decay_per_m)))
@@ -124,87 +222,97 @@ class CompiledStamp:
     def _bank_step(self, stepping) -> sk.BankStep:
         if stepping is None:
             return self._no_bank
-        bank, rec = self.est.response_bank, self._bank
+        bank, rec = self.model.response_bank, self._bank
         if (rec.fused is not stepping.fused or rec.x is not bank.state
                 or rec.log_det is not stepping.log_det or rec.llq is not bank.step_arrays):
             rec = self._bank = sk.BankStep(stepping.fused, bank.state, stepping.log_det,
                                            bank.step_arrays, self._conditions)
         return rec
 
-    def warm(self, d, inputs: TrackInputs) -> None:
-        """Load the compiled stamp (a predict step with Φ̃, Γ̃, Q̃_d of ``d`` at ``inputs``), on
-        scratch copies of the filter and the auto-zero (the state is not changed)."""
-        est = self.est
-        f = est.filter
+    def warm(self, d, speed_mps: float) -> None:
+        """Load the compiled stamp (a predict step with Φ̃, Γ̃, Q̃_d of ``d``, straight, at
+        ``speed_mps``; the track look-up too where the kernel does it), on scratch copies of
+        the filter and the auto-zero (the state is not changed)."""
+        f = self.model.filter
         scratch = type(f)(f.x.size, f.gate, f.blocks)
         scratch.install(f.x, f.p)
         zero = self._auto_zero()
         zero = sk.AutoZero(zero.zones, zero.hint.copy(), zero.table.copy(), zero.limits)
-        names = [s for s in est.sensors if s != "lateral_pseudo"]
+        names = [s for s in self.model.sensors if s != "lateral_pseudo"]
         lay = self.layout([dict.fromkeys(names, 0.0)])
-        values = np.array((0.0, 0.0, inputs.speed_mps, *inputs[:5], 0.0, *inputs[:3]))
-        counts = np.array((1, -1, 0, lay.last), dtype=np.int64)
-        self._call(scratch.state(), f.gate, f.blocks, scratch.work, self._step(d),
-                   lay.readings, zero, self._no_bank, self._scales, values, counts)
+        values = np.zeros(sk.N_VALUES)
+        values[sk.V_SPEED] = speed_mps
+        counts = np.array((1, -1, 0, lay.last, sk.TRACK_GIVEN, sk.MID_POINT), dtype=np.int64)
+        for track in (sk.TRACK_GIVEN, sk.TRACK_LOOKUP) if self.looks_up else (sk.TRACK_GIVEN,):
+            counts[sk.C_TRACK] = track
+            self._call(scratch.state(), f.gate, f.blocks, scratch.work, self._step(d),
+                       lay.readings, zero, self._no_bank, self._scales, self._table, values,
+                       counts)
 
-    def run(self, messages: Sequence[Mapping[str, float]], t_s: float, chainage_m: float,
-            speed_mps: float, inputs: TrackInputs, dt_s: float, mid: TrackInputs | None,
-            pseudo: tuple[int, float], bank: bool) -> CreepForceEstimate | None:
-        """The stamp (``CreepForceEstimator._process`` after the clock): ``inputs`` the
-        effective inputs now, a predict over ``dt_s`` at ``mid`` (none for Δt ≤ 0 or no
-        inputs), ``pseudo`` (row, reading) of the pseudo-measurement (row −1: none); the
-        response bank steps when ``bank``."""
-        est = self.est
-        lay = self._layouts.get(tuple([tuple(m) for m in messages])) or self.layout(messages)
+    def run(self, lay: StampLayout, z, t_s: float, chainage_m: float, speed_mps: float,
+            clock: StampClock, given: GivenInputs | None, stepping) -> StampResult:
+        """The stamp of readings ``z`` (in ``lay``'s order): the predict and the
+        pseudo-measurement of ``clock``, the inputs looked up here or ``given``; the response
+        bank steps on ``stepping`` (its hypotheses, None: no step here)."""
         rd = lay.readings
-        rd.z[:] = [v for m in messages for v in m.values()]
-        steps, d, u = 0, est._no_predict, _NO_INPUTS
-        if mid is not None and dt_s > 0.0:
-            steps, d = est.discretisation.steps(dt_s)
-            u = est._effective(mid)[:3]
-        rb = est.response_bank if bank else None
-        stepping = None
-        if rb is not None and lay.bank and (est._bank_t != t_s or not est._bank_z):
-            stepping = rb.stepping(t_s, inputs.speed_mps)
-        self._values[:] = (t_s, chainage_m, speed_mps, *inputs[:5], pseudo[1], *u)
-        self._counts[:] = (steps, pseudo[0], stepping is not None, lay.last)
-        f = est.filter
-        self._call(f.state(), f.gate, f.blocks, f.work, self._step(d), rd, self._auto_zero(),
-                   self._bank_step(stepping), self._scales, self._values, self._counts)
+        rd.z[:] = z
+        values, counts = self._values, self._counts
+        steps, step = 0, self._no_step
+        if clock.dt_s > 0.0:
+            steps, d = self.model.discretisation.steps(clock.dt_s)
+            step = self._step(d)
+        if given is None:
+            pseudo_row = self.model.pseudo_block[0] if clock.due else -1
+            values[:sk.V_NOW] = (t_s, chainage_m, speed_mps)
+            values[sk.V_X_MID:] = (clock.x_mid or 0.0, clock.v_mid, clock.accel_mps2)
+            track = sk.TRACK_LOOKUP_MID if clock.same else sk.TRACK_LOOKUP
+            counts[:] = (steps, pseudo_row, stepping is not None, lay.last, track,
+                         sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
+        else:
+            u = given.mid[:3] if given.mid is not None and steps else (0.0, 0.0, 0.0)
+            values[:sk.V_X_MID] = (t_s, chainage_m, speed_mps, *given.now[:5], given.pseudo[1],
+                                   *u)
+            counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
+                         sk.TRACK_GIVEN, sk.MID_POINT)
+        f = self.model.filter
+        self._call(f.state(), f.gate, f.blocks, f.work, step, rd, self._auto_zero(),
+                   self._bank_step(stepping), self._scales, self._table, values, counts)
         o = rd.out.copy()
         v = o.tolist()
-        est.nonfinite_readings += int(v[sk.OUT_NONFINITE])
-        if lay.sensor is None:
-            return None
-        est.published_finite = v[sk.OUT_FINITE] == 1.0
-        response = None
-        if stepping is not None:
-            est._bank_t, est._bank_z = t_s, {}
-            if v[sk.OUT_BANK] < 0.0:  # a non-finite reading: the bank restarts (its update)
-                rb.reset()
-            elif rb.stepped(t_s):
-                response = (tuple(v[sk.OUT_LL:sk.OUT_Q]), tuple(v[sk.OUT_Q:sk.OUT_READINGS]))
-        elif rb is not None:
-            m = len(lay.names)
-            corrected = v[sk.OUT_READINGS + m:sk.OUT_READINGS + 2 * m]
-            response = est._bank_step(t_s, lay.names, corrected, inputs)
-        return self._estimate(o, v, lay, t_s, chainage_m, inputs, response)
+        now = (given.now if given is not None
+               else TrackInputs(*v[sk.OUT_NOW:sk.OUT_READINGS], speed_mps))
+        return StampResult(o, v, now, int(v[sk.OUT_NONFINITE]), v[sk.OUT_FINITE] == 1.0,
+                           stepping is not None)
 
-    def _estimate(self, o, v, lay: StampLayout, t_s, chainage_m, inputs: TrackInputs,
-                  response) -> CreepForceEstimate:
-        """The estimate from the kernel's numbers (``o`` and its list ``v``)."""
-        est = self.est
-        speed = inputs.speed_mps
+    def corrected(self, lay: StampLayout, result: StampResult) -> list:
+        """The stamp's auto-zeroed readings (``lay``'s order)."""
+        m = len(lay.names)
+        return result.v[sk.OUT_READINGS + m:sk.OUT_READINGS + 2 * m]
+
+    def response(self, result: StampResult) -> tuple | None:
+        """The response bank's (log-likelihoods, NIS) of a stamp it stepped; None if a
+        non-finite reading refused the step (the bank then restarts, as its update does)."""
+        v = result.v
+        if v[sk.OUT_BANK] < 0.0:
+            return None
+        return tuple(v[sk.OUT_LL:sk.OUT_Q]), tuple(v[sk.OUT_Q:sk.OUT_NOW])
+
+    def estimate(self, result: StampResult, lay: StampLayout, t_s: float, chainage_m: float,
+                 nonfinite_readings: int, response) -> CreepForceEstimate:
+        """The estimate from the kernel's numbers (``nonfinite_readings``: the estimator's
+        count so far)."""
+        model, o, v = self.model, result.o, result.v
+        speed = result.now.speed_mps
         s = (math.nan, math.nan)
-        if speed >= est.config.min_speed_mps:
-            s = creepages(est.model, v[Y], v[YD], v[PSI], v[PSID], speed,
-                          inputs.curvature_per_m)
+        if speed >= model.min_speed_mps:
+            s = creepages(model.model, v[Y], v[YD], v[PSI], v[PSID], speed,
+                          result.now.curvature_per_m)
         c = sk.OUT_COUNTS
-        health = Health(int(v[c]), int(v[c + 1]), est.nonfinite_readings, int(v[c + 2]),
+        health = Health(int(v[c]), int(v[c + 1]), nonfinite_readings, int(v[c + 2]),
                         v[c + 3] > 0.0)
         m = len(lay.names)
         nu = o[sk.OUT_READINGS + m - lay.last:sk.OUT_READINGS + m]
-        cal = est.calibration
+        cal = model.calibration
         return make_estimate(t_s, chainage_m, lay.sensor, o[sk.OUT_STATE:sk.OUT_VAR],
                              o[sk.OUT_VAR:sk.OUT_FORCE_COV],
                              o[sk.OUT_FORCE_COV:sk.OUT_RATE].reshape(2, 2), s,

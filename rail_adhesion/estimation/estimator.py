@@ -182,11 +182,32 @@ class CreepForceEstimator:
         self.calibration = OffsetCalibrator(cfg.calibration, track, self.sensors)
         self.response_bank = self._make_response_bank(vehicle)
         self._compiled = None  # the fast backend's stamp as one compiled call
+        self._whole = None
         if isinstance(self.filter, self._kk.FastFilter):
-            from rail_adhesion.estimation.compiled_stamp import CompiledStamp  # deferred: numba
+            from rail_adhesion.estimation import compiled_stamp as cs  # deferred: numba
 
-            self._compiled = CompiledStamp(self)
+            self._cs = cs
+            self._compiled = cs.CompiledStamp(self._stamp_model(cs.StampModel))
+            # the layout of a whole stamp (STAMP_GROUPS, every block enabled), else None
+            whole = [dict.fromkeys(g, 0.0) for g in self.STAMP_GROUPS]
+            self._whole = (self._compiled.layout(whole)
+                           if all(s in self._block for g in self.STAMP_GROUPS for s in g)
+                           else None)
         self.reset()
+
+    def _stamp_model(self, stamp_model):
+        """The :class:`~rail_adhesion.estimation.compiled_stamp.StampModel` of this estimator
+        (``stamp_model`` the class: its module is loaded with numba)."""
+        blocks = {s: (self._index[s], cos_cant, d_row)
+                  for s, (_, cos_cant, d_row) in self._block.items()}
+        m = self.model
+        return stamp_model(
+            self.filter, tuple(self.sensors), blocks,
+            blocks.get("lateral_pseudo", (-1, False, None)),
+            (m.half_spacing_m * m.rolling_radius_m, m.conicity), self._scales,
+            self._force_scale_sq, self._out_rate, self.track_inputs.table,
+            self.track_inputs.gravity_mps2, m, self.config.min_speed_mps, self.calibration,
+            self.discretisation, self.response_bank)
 
     # -- set-up ----------------------------------------------------------------------------
     def _setup_blocks(self, rates: dict[str, float]) -> None:
@@ -321,7 +342,7 @@ class CreepForceEstimator:
                 scratch = kk.FastFilter(self._n, f.gate, f.blocks)
                 scratch.install(f.x, f.p)
                 scratch.stamp(step, self._readings([0], [0.0], -1, 0.0))
-                self._compiled.warm(d, TrackInputs.straight(speed_mps))
+                self._compiled.warm(d, speed_mps)
         if self.response_bank is not None and speed_mps > 1.0:
             self.response_bank.prepare(speed_mps)
 
@@ -453,12 +474,17 @@ class CreepForceEstimator:
                 due = True
         return dt_s, x_mid, v_mid, due
 
+    def _same_place(self, chainage_m: float, speed_mps: float) -> bool:
+        """Whether the inputs now are the last stamp's (the same chainage and speed: several
+        sensors of one message)."""
+        return (self._inputs is not None and chainage_m == self._chainage_m
+                and speed_mps == self._speed_mps)
+
     def _schedule(self, t_s: float, chainage_m: float, speed_mps: float, accel_mps2: float
                   ) -> tuple[TrackInputs, TrackInputs | None, float, bool] | None:
         """:meth:`_clock`, with the track inputs: (inputs at t, inputs of the predict to t or
         None, its Δt, whether the pseudo-measurement is due). None if t is in the past."""
-        same = (self._inputs is not None and chainage_m == self._chainage_m
-                and speed_mps == self._speed_mps)  # several sensors of one message
+        same = self._same_place(chainage_m, speed_mps)
         last_inputs = self._inputs
         clock = self._clock(t_s, chainage_m, speed_mps)
         if clock is None:
@@ -499,21 +525,37 @@ class CreepForceEstimator:
         updates are one call of the filter's step."""
         return self._process(messages, t_s, chainage_m, speed_mps, accel_mps2, True)
 
+    def process_whole_stamp(self, z: Sequence[float], t_s: float, chainage_m: float,
+                            speed_mps: float) -> CreepForceEstimate | None:
+        """:meth:`process_stamp` of the three messages of :data:`STAMP_GROUPS` with their
+        readings ``z`` in that order (every block of them enabled): the same numbers; on the
+        fast backend without building the messages."""
+        if self._whole is None:
+            readings = iter(z)
+            return self.process_stamp([{s: next(readings) for s in g} for g in self.STAMP_GROUPS],
+                                      t_s, chainage_m, speed_mps)
+        self.published_finite = False
+        if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)):
+            self.nonfinite_readings += 1
+            return None
+        return self._process_compiled(self._whole, z, t_s, chainage_m, speed_mps, 0.0, True)
+
     def _process(self, messages, t_s, chainage_m, speed_mps, accel_mps2, bank: bool):
         self.published_finite = False
         if not (math.isfinite(t_s) and math.isfinite(chainage_m) and math.isfinite(speed_mps)
                 and math.isfinite(accel_mps2)):
             self.nonfinite_readings += 1
             return None
+        if self._compiled is not None:  # the fast backend: one compiled call
+            return self._process_compiled(self._compiled.layout(messages),
+                                          [v for m in messages for v in m.values()], t_s,
+                                          chainage_m, speed_mps, accel_mps2, bank)
         schedule = self._schedule(t_s, chainage_m, speed_mps, accel_mps2)
         if schedule is None:
             return None
         now, mid, dt_s, due = schedule
         inputs_eff = self._effective(now)
         pseudo = self._pseudo(due, inputs_eff)
-        if self._compiled is not None:  # the fast backend: one compiled call
-            return self._compiled.run(messages, t_s, chainage_m, speed_mps, inputs_eff, dt_s,
-                                      mid, pseudo, bank)
         step = self._predict_step(dt_s, mid)
         # offset-corrected readings, in order (the auto-zero depends on the readings only)
         cal = self.calibration
@@ -536,6 +578,52 @@ class CreepForceEstimator:
         return self._output("+".join(last), np.array([r[0] for r in tail]),
                             sum(r[1] for r in tail), sum(r[2] for r in tail), inputs_eff, t_s,
                             chainage_m, response)
+
+    def _process_compiled(self, lay, z, t_s, chainage_m, speed_mps, accel_mps2, bank: bool):
+        """:meth:`_process` on the fast backend: the clock, then the stamp as one compiled call
+        (:class:`~rail_adhesion.estimation.compiled_stamp.CompiledStamp`), the track looked
+        up inside it when the track is a table."""
+        cs, compiled = self._cs, self._compiled
+        same = self._same_place(chainage_m, speed_mps)
+        if compiled.looks_up:
+            clock = self._clock(t_s, chainage_m, speed_mps)
+            if clock is None:
+                return None
+            given = None
+            clock = cs.StampClock(*clock, same, accel_mps2)
+        else:
+            schedule = self._schedule(t_s, chainage_m, speed_mps, accel_mps2)
+            if schedule is None:
+                return None
+            now, mid, dt_s, due = schedule
+            now = self._effective(now)
+            given = cs.GivenInputs(now, None if mid is None else self._effective(mid),
+                                   self._pseudo(due, now))
+            clock = cs.StampClock(dt_s, None, speed_mps, due, same, accel_mps2)
+        rb = self.response_bank if bank else None
+        stepping = None
+        if rb is not None and lay.bank and (self._bank_t != t_s or not self._bank_z):
+            stepping = rb.stepping(t_s, speed_mps)
+        result = compiled.run(lay, z, t_s, chainage_m, speed_mps, clock, given, stepping)
+        if given is None:
+            self._inputs = result.now  # as _schedule keeps them
+        self.nonfinite_readings += result.nonfinite
+        if lay.sensor is None:
+            return None
+        self.published_finite = result.finite
+        response = None
+        if result.stepped:
+            self._bank_t, self._bank_z = t_s, {}
+            response = compiled.response(result)
+            if response is None:  # a non-finite reading: the bank restarts (its update)
+                rb.reset()
+            elif not rb.stepped(t_s):
+                response = None
+        elif rb is not None:
+            response = self._bank_step(t_s, lay.names, compiled.corrected(lay, result),
+                                       result.now)
+        return compiled.estimate(result, lay, t_s, chainage_m, self.nonfinite_readings,
+                                 response)
 
     def _bank_step(self, t_s: float, names, zs, inputs: TrackInputs):
         """Collect the stamp's auto-zeroed readings for the response bank; its step once all

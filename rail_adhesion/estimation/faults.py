@@ -170,6 +170,8 @@ class Verdict:
 
 #: the verdict on a message passed as it is (the same object every time)
 CLEAN = Verdict(True)
+#: :meth:`SensorGuard.check_whole`'s verdicts on a whole stamp passed as it is
+WHOLE_CLEAN = (CLEAN, CLEAN, CLEAN, CLEAN)
 
 
 class SensorGuard:
@@ -184,6 +186,8 @@ class SensorGuard:
         self._stuck_ns = round(c.stuck_duration_s * 1e9)
         self._ranges = {kind: tuple(c.ranges.get(n, (-math.inf, math.inf)) for n in names)
                         for kind, names in FIELD_NAMES.items()}
+        # (min a, max a, min b, max b) per topic in kind order
+        self._range_rows = tuple((*self._ranges[k][0], *self._ranges[k][1]) for k in TOPIC_NAMES)
         self.counts = dict.fromkeys(FAULT_KINDS, 0)
         self.by_topic = {name: dict.fromkeys(FAULT_KINDS, 0) for name in TOPIC_NAMES.values()}
         self.newest_ns: int | None = None
@@ -252,40 +256,44 @@ class SensorGuard:
             return CLEAN
         return self._check(kind, t_ns, a, b)
 
-    def check_whole(self, messages: Sequence) -> list[Verdict] | None:
-        """:meth:`check` of each message of a whole stamp (one message per topic, one stamp,
-        canonical order; ``kind``, ``t_ns``, ``a``, ``b`` each) when it would take the common
-        case on every one — decided for all four at once: the stamp follows the newest by no
-        time jump and opens no gap, each topic follows its last message by at most the gap
-        timeout, every reading is finite and in range (the stuck test still runs) — else None,
-        with nothing changed."""
+    def check_whole(self, t_ns: int, readings: Sequence[tuple[float, float]]
+                    ) -> Sequence[Verdict] | None:
+        """:meth:`check` of each message of a whole stamp (one message per topic at stamp
+        ``t_ns``, their (a, b) ``readings`` as tuples in canonical order) when it would take
+        the common case on every one — decided for all four at once: the stamp follows the
+        newest by no time jump and opens no gap, each topic follows its last message by at
+        most the gap timeout, every reading is finite and in range (the stuck test still
+        runs) — else None, with nothing changed. Every message passed as it is:
+        :data:`WHOLE_CLEAN` (the same object every time)."""
         if not self.config.enabled:
-            return [CLEAN] * len(messages)
-        t_ns, newest, gap = messages[0].t_ns, self.newest_ns, self._gap_ns
+            return WHOLE_CLEAN
+        newest, gap = self.newest_ns, self._gap_ns
         if (newest is None or not newest - self._jump_ns <= t_ns <= newest + self._restart_ns
                 or t_ns - self._quiet_since_ns > gap):
             return None
-        topics, ranges = self._topics, self._ranges
-        for m in messages:
-            st = topics[m.kind]
+        topics = self._topics.values()  # in kind order
+        for st, (lo_a, hi_a, lo_b, hi_b), (a, b) in zip(topics, self._range_rows, readings,
+                                                        strict=True):
             last = st.last_ns
-            (lo_a, hi_a), (lo_b, hi_b) = ranges[m.kind]
-            a, b = m.a, m.b
             if (last is None or st.in_gap or not last < t_ns <= last + gap
                     or not (lo_a <= a <= hi_a and lo_b <= b <= hi_b and math.isfinite(a + b))):
                 return None
         if t_ns > newest:
             self.newest_ns = t_ns
-        verdicts = []
-        for m in messages:
-            st = topics[m.kind]
+        verdicts: Sequence[Verdict] = WHOLE_CLEAN
+        stuck_test = self._stuck_ns > 0
+        for kind, (st, values) in enumerate(zip(topics, readings, strict=True)):
             st.last_ns = t_ns
-            verdict = CLEAN
-            if self._stuck_ns > 0 and m.kind != POSITION:
-                faults: list[str] = []
-                if self._is_stuck(st, m.kind, t_ns, (m.a, m.b), faults) or faults:
-                    verdict = Verdict(False, (False, False), False, tuple(faults))
-            verdicts.append(verdict)
+            if not stuck_test or kind == POSITION:
+                continue
+            if values != st.last_values:  # _is_stuck's common case: the readings changed
+                st.last_values, st.same_since_ns, st.same_count = values, t_ns, 0
+                st.stuck = False
+                continue
+            faults: list[str] = []
+            if self._is_stuck(st, kind, t_ns, values, faults) or faults:
+                verdicts = list(verdicts)
+                verdicts[kind] = Verdict(False, (False, False), False, tuple(faults))
         return verdicts
 
     def _gap_opens(self, kind: int, t_ns: int) -> bool:

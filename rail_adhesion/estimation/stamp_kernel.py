@@ -25,8 +25,8 @@ import numpy as np
 
 from rail_adhesion.estimation.kalman_kernel import Predict, Readings, filter_stamp
 
-__all__ = ["AutoZero", "BankStep", "OutputScales", "StampReadings", "Step", "auto_zero",
-           "bank_step", "in_zone", "stamp"]
+__all__ = ["AutoZero", "BankStep", "OutputScales", "StampReadings", "Step", "TrackTable",
+           "auto_zero", "bank_step", "in_zone", "stamp"]
 
 #: rows of a stamp's ``layout`` (int64, (4, m), one column per reading in stamp order): the
 #: filter's block row, the calibrator's index (−1: not auto-zeroed), the D term of z − D u
@@ -37,15 +37,15 @@ D_NONE, D_GYRO, D_ROW = range(3)
 
 #: a stamp's output numbers: the public state (8) and its variances (8), the force covariance
 #: (2 × 2 row-major), the force rates (2), the counters (repairs, rejected, resets, whether a
-#: reset is reported), the non-finite readings of the stamp, the last message's NIS sum and
-#: applied count, the bank's step (1 stepped, −1 refused on a non-finite reading, 0 none),
-#: whether the chainage, state, variances and force covariance are finite (1/0), the
-#: auto-zero's shortest averaged length [m], the bank's log-likelihood and NIS per condition
-#: (4 each, after a step), then per reading (m each) the innovations and the auto-zeroed
-#: readings
+#: reset is reported), the non-finite readings of the stamp (the pseudo-reading's included),
+#: the last message's NIS sum and applied count, the bank's step (1 stepped, −1 refused on a
+#: non-finite reading, 0 none), whether the chainage, state, variances and force covariance
+#: are finite (1/0), the auto-zero's shortest averaged length [m], the bank's log-likelihood
+#: and NIS per condition (4 each, after a step), the effective inputs now (a_nc, Vκ,
+#: d(Vκ)/dt, κ, θ_c), then per reading (m each) the innovations and the auto-zeroed readings
 OUT_STATE, OUT_VAR, OUT_FORCE_COV, OUT_RATE, OUT_COUNTS = 0, 8, 16, 20, 22
 OUT_NONFINITE, OUT_NIS, OUT_DOF, OUT_BANK, OUT_FINITE, OUT_CAL_LENGTH = 26, 27, 28, 29, 30, 31
-OUT_LL, OUT_Q, OUT_READINGS = 32, 36, 40
+OUT_LL, OUT_Q, OUT_NOW, OUT_READINGS = 32, 36, 40, 45
 
 
 def out_size(m: int) -> int:
@@ -211,11 +211,27 @@ def _readings(z, layout, d_rows, zones, zone_hint, cal, max_gap_s, decay_per_m, 
 
 
 #: a stamp's ``values``: its time, chainage and speed, the effective inputs now (a_nc, Vκ,
-#: d(Vκ)/dt, κ, θ_c), the pseudo-reading and the predict's inputs (a_nc, Vκ, d(Vκ)/dt)
-V_T, V_CHAINAGE, V_SPEED, V_NOW, V_PSEUDO, V_MID, N_VALUES = 0, 1, 2, 3, 8, 9, 12
+#: d(Vκ)/dt, κ, θ_c), the pseudo-reading and the predict's inputs (a_nc, Vκ, d(Vκ)/dt) — given
+#: by the caller, or looked up here (``C_TRACK``) —, then the predict's mid-point chainage and
+#: speed and the acceleration (the look-up's)
+V_T, V_CHAINAGE, V_SPEED, V_NOW, V_PSEUDO, V_MID, V_X_MID, V_V_MID, V_ACCEL, N_VALUES = (
+    0, 1, 2, 3, 8, 9, 12, 13, 14, 15)
 #: a stamp's ``counts``: predict steps (0: none), the pseudo-measurement's block row (−1: not
-#: due), whether the response bank steps (1/0), how many readings are the last message's
-C_STEPS, C_PSEUDO_ROW, C_BANK_ON, C_LAST, N_COUNTS = 0, 1, 2, 3, 4
+#: due), whether the response bank steps (1/0), how many readings are the last message's,
+#: where the track inputs come from (``TRACK_*``), for a look-up where the predict's inputs
+#: are taken (``MID_*``)
+C_STEPS, C_PSEUDO_ROW, C_BANK_ON, C_LAST, C_TRACK, C_MID, N_COUNTS = 0, 1, 2, 3, 4, 5, 6
+#: the track inputs: given in ``values`` (and the pseudo-reading), looked up in the
+#: :class:`TrackTable` now and for the predict, or the predict's only (the inputs now are the
+#: last stamp's, left in ``values``: the same chainage and speed)
+TRACK_GIVEN, TRACK_LOOKUP, TRACK_LOOKUP_MID = 0, 1, 2
+#: the predict's inputs of a look-up: at the mid-point (``V_X_MID``, ``V_V_MID``), or the ones
+#: now (no last chainage)
+MID_POINT, MID_NOW = 0, 1
+#: :class:`TrackTable` ``constants``: route length [m], g [m/s²], a r0 [m²] and λ of the
+#: pseudo-reading a r0 κ/λ, the pseudo block's D kind (``D_*``) and row (3)
+K_LENGTH, K_GRAVITY, K_AR0, K_CONICITY, K_PSEUDO_D, K_PSEUDO_ROW, N_CONSTANTS = (
+    0, 1, 2, 3, 4, 5, 8)
 
 
 class Step(NamedTuple):
@@ -267,16 +283,79 @@ class OutputScales(NamedTuple):
     rate_rows: np.ndarray
 
 
+class TrackTable(NamedTuple):
+    """A piecewise-linear track as :class:`rail_adhesion.estimation.track_inputs.TrackLookup`
+    holds it: breakpoints [m], their inner ones, κ at each section start and dκ/dx, θ_c at
+    each start and dθ_c/dx (one per section); ``constants`` (``K_*``)."""
+
+    breakpoints: np.ndarray
+    inner: np.ndarray
+    k0: np.ndarray
+    dk: np.ndarray
+    t0: np.ndarray
+    dt: np.ndarray
+    constants: np.ndarray
+
+
 @numba.njit(cache=True, nogil=True)
-def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, values, counts):
+def _inputs_at(track, x, v, accel, out):
+    """The effective inputs at chainage x, speed v, acceleration ``accel`` into ``out`` (a_nc,
+    Vκ, d(Vκ)/dt, κ, θ_c): ``TrackLookup.lookup`` (clipped to the route, section by
+    breakpoint, dκ/dx 0 off the route) and ``TrackInputs.from_track``, operation for
+    operation."""
+    length = track.constants[K_LENGTH]
+    xc = 0.0 if x < 0.0 else (length if x > length else x)
+    i = np.searchsorted(track.inner, xc, side="right")
+    d = xc - track.breakpoints[i]
+    grad = track.dk[i] if 0.0 <= x <= length else 0.0
+    kappa = track.k0[i] + track.dk[i] * d
+    cant = track.t0[i] + track.dt[i] * d
+    out[0] = v * v * kappa - track.constants[K_GRAVITY] * cant
+    out[1] = v * kappa
+    out[2] = v * v * grad + accel * kappa
+    out[3] = kappa
+    out[4] = cant
+
+
+@numba.njit(cache=True, nogil=True)
+def _look_up(track, values, counts):
+    """``CreepForceEstimator._schedule``'s inputs and ``_pseudo``'s reading, from the
+    :class:`TrackTable` into ``values`` (``C_TRACK`` not ``TRACK_GIVEN``); returns 1 if the
+    pseudo-reading is not finite (then not applied), else 0."""
+    now = values[V_NOW:V_NOW + 5]
+    speed, accel = values[V_SPEED], values[V_ACCEL]
+    if counts[C_TRACK] == TRACK_LOOKUP:
+        _inputs_at(track, values[V_CHAINAGE], speed, accel, now)
+    if counts[C_STEPS] > 0:
+        if counts[C_MID] == MID_NOW:
+            values[V_MID:V_MID + 3] = now[:3]
+        else:
+            mid = np.empty(5)
+            _inputs_at(track, values[V_X_MID], values[V_V_MID], accel, mid)
+            values[V_MID:V_MID + 3] = mid[:3]
+    if counts[C_PSEUDO_ROW] < 0:
+        return 0
+    c = track.constants
+    z = c[K_AR0] * now[3] / c[K_CONICITY]
+    if not math.isfinite(z):
+        counts[C_PSEUDO_ROW] = -1
+        return 1
+    values[V_PSEUDO] = _minus_d_u(z, int(c[K_PSEUDO_D]), c[K_PSEUDO_ROW:N_CONSTANTS], now)
+    return 0
+
+
+@numba.njit(cache=True, nogil=True)
+def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, track, values, counts):
     """One stamp (module docstring): the filter's :class:`~rail_adhesion.estimation.
     kalman_kernel.State`, ``Gate``, ``Blocks`` and ``Work``, the predict's :class:`Step`, the
     stamp's :class:`StampReadings`, the :class:`AutoZero`, the :class:`BankStep` (used when
-    ``counts[C_BANK_ON]``), the :class:`OutputScales`, and the stamp's ``values`` (``V_*``)
-    and ``counts`` (``C_*``). A non-finite reading is neither auto-zeroed nor applied
+    ``counts[C_BANK_ON]``), the :class:`OutputScales`, the :class:`TrackTable` (used unless
+    ``counts[C_TRACK]`` is ``TRACK_GIVEN``), and the stamp's ``values`` (``V_*``) and
+    ``counts`` (``C_*``). A non-finite reading is neither auto-zeroed nor applied
     (innovation 0)."""
     z, out, last = rd.z, rd.out, counts[C_LAST]
     m = z.size
+    bad_pseudo = 0 if counts[C_TRACK] == TRACK_GIVEN else _look_up(track, values, counts)
     innovation = out[OUT_READINGS:OUT_READINGS + m]
     corrected = out[OUT_READINGS + m:OUT_READINGS + 2 * m]
     rows, z_eff = np.empty(m, dtype=np.int64), np.empty(m)
@@ -288,7 +367,7 @@ def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, values, counts):
     predict = Predict(step.phi, step.gamma, step.qd, values[V_MID:N_VALUES].copy(),
                       counts[C_STEPS])
     filter_stamp(st, gate, blocks, predict, readings, work)
-    out[OUT_NONFINITE] = m - k
+    out[OUT_NONFINITE] = m - k + bad_pseudo
     total, dof, k = 0.0, 0, 0
     for j in range(m):
         if math.isfinite(z[j]):
@@ -306,6 +385,7 @@ def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, values, counts):
     out[OUT_FINITE] = 1.0 if finite and math.isfinite(values[V_CHAINAGE]) else 0.0
     lengths = zero.table[2]
     out[OUT_CAL_LENGTH] = lengths.min() if lengths.size else 0.0
+    out[OUT_NOW:OUT_NOW + 5] = values[V_NOW:V_NOW + 5]
     out[OUT_BANK] = 0.0
     if counts[C_BANK_ON] != 0:
         llq = bank.llq

@@ -28,11 +28,11 @@ from rail_adhesion.estimation.estimator import (
 )
 from rail_adhesion.estimation.faults import (
     BOGIE_IMU,
-    CLEAN,
     DEFLECTION,
     POSITION,
     TOPIC_NAMES,
     WHEELSET_IMU,
+    WHOLE_CLEAN,
     FaultConfig,
     SensorGuard,
 )
@@ -159,39 +159,45 @@ class EstimatorStage:
                     and bogie.kind == BOGIE_IMU and deflection.kind == DEFLECTION
                     and wheelset.t_ns == t_ns and bogie.t_ns == t_ns
                     and deflection.t_ns == t_ns):
-                return self._feed_whole(messages)
+                return self._feed_whole(t_ns, [(m.a, m.b) for m in messages], messages)
         return self._feed(messages)
 
     def feed_stamp(self, t_ns: int, readings) -> CreepForceEstimate | None:
         """:meth:`feed_group` of one stamp's four messages in canonical order (POSITION …
-        DEFLECTION), given as their (a, b) readings."""
-        return self.feed_group([SensorMessage(kind, t_ns, a, b)
-                                for kind, (a, b) in enumerate(readings)])
+        DEFLECTION), given as their (a, b) readings (tuples)."""
+        if self._whole:
+            return self._feed_whole(t_ns, readings)
+        return self._feed([SensorMessage(kind, t_ns, a, b)
+                           for kind, (a, b) in enumerate(readings)])
 
-    def _feed_whole(self, messages) -> CreepForceEstimate | None:
-        """A whole stamp (:meth:`feed_group`): what :meth:`_feed` does with it when the guard
-        passes every message as it is and the position is known — the position taken, the
-        three reading messages applied together — else :meth:`_feed` on the guard's
+    def _feed_whole(self, t_ns: int, readings, messages=None) -> CreepForceEstimate | None:
+        """A whole stamp (:meth:`feed_group`; ``messages`` its messages if at hand): what
+        :meth:`_feed` does with it when the guard passes every message as it is and the
+        position is known — the position taken, the three reading messages applied together
+        (:meth:`CreepForceEstimator.process_whole_stamp`) — else :meth:`_feed` on the guard's
         verdicts."""
-        verdicts = self.guard.check_whole(messages)
-        if verdicts is None:
-            check = self.guard.check
-            verdicts = [check(m.kind, m.t_ns, m.a, m.b) for m in messages]
-        position, wheelset, bogie, deflection = messages
-        if (verdicts[0] is not CLEAN or verdicts[1] is not CLEAN or verdicts[2] is not CLEAN
-                or verdicts[3] is not CLEAN or math.isnan(position.a)):
+        verdicts = self.guard.check_whole(t_ns, readings)
+        (chainage_m, speed_mps), (gyro, accel), (_, bogie), (lateral, yaw) = readings
+        if verdicts is not WHOLE_CLEAN or math.isnan(chainage_m):
+            if messages is None:
+                messages = [SensorMessage(kind, t_ns, a, b)
+                            for kind, (a, b) in enumerate(readings)]
+            if verdicts is None:
+                check = self.guard.check
+                verdicts = [check(m.kind, m.t_ns, m.a, m.b) for m in messages]
             return self._feed(messages, verdicts)
         received = self.received
         for kind in TOPIC_NAMES:
             received[kind] += 1
-        self.chainage_m, self.speed_mps = position.a, position.b
-        self._position_ns = t_ns = position.t_ns
+        self.chainage_m, self.speed_mps = chainage_m, speed_mps
+        self._position_ns = t_ns
         self.applied[POSITION] += 1
-        readings = ({"wheelset_gyro": wheelset.a, "wheelset_accelerometer": wheelset.b},
-                    {"bogie_accelerometer": bogie.b},
-                    {"suspension_lateral_deflection": deflection.a,
-                     "suspension_yaw_deflection": deflection.b})
-        return self._apply_readings(_READING_KINDS, readings, position.a, position.b, t_ns)
+        try:
+            estimate = self.estimator.process_whole_stamp((gyro, accel, bogie, lateral, yaw),
+                                                          t_ns * 1e-9, chainage_m, speed_mps)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            return self._failed(exc)
+        return self._applied(_READING_KINDS, estimate)
 
     def _feed(self, messages, verdicts=()) -> CreepForceEstimate | None:
         """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
@@ -254,6 +260,12 @@ class EstimatorStage:
                                                     speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
+        return self._applied(kinds, estimate)
+
+    def _applied(self, kinds, estimate: CreepForceEstimate | None
+                 ) -> CreepForceEstimate | None:
+        """The filter's estimate after the readings of messages of ``kinds``, screened
+        (:meth:`_finite`); the messages count as applied if it is published."""
         if estimate is None:
             return None
         estimate = self._finite(estimate, self.estimator.published_finite)

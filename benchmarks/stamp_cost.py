@@ -1,0 +1,170 @@
+"""The estimator node's cost per time stamp in two source trees, measured alternately
+(docs/performance.md, "The estimator node's stamp against the tree before the restructuring").
+
+    . scripts/env.sh && python -m benchmarks.stamp_cost BASE_TREE NEW_TREE
+    python -m benchmarks.stamp_cost /work/wt_base . --rounds 5 --stamps 5000 --passes 5
+
+Both trees read the same stream: the first ``--stamps`` stamps of the benchmark route
+(:func:`benchmarks.scenarios.route_scenario`, 500 Hz), simulated once in NEW_TREE and saved,
+fed to a fresh ``EstimatorStage`` per pass through ``feed_stamp`` — the call the estimator
+node makes for a stamp whose four topics came in order. Each measurement is a fresh process
+of one tree (its own package on the path, its own compiled cache): CPU time
+(``time.process_time``, so that other jobs on a shared machine weigh less than on the wall
+clock), best of ``--passes`` passes after one untimed warm-up pass. The trees take turns,
+BASE first in odd rounds and NEW first in even ones, so that a change of the machine's load
+falls on both. Reports each round, each tree's best and median, and the ratio NEW / BASE of
+the medians and of the per-round ratios' median. Asserts nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+
+def _stage_class():
+    """``EstimatorStage`` and ``load_scenario`` of the tree on the path (the package layout
+    after the restructuring, or the flat one before it)."""
+    try:
+        from rail_adhesion.pipeline.stages import EstimatorStage
+        from rail_adhesion.scenario.loader import load_scenario
+    except ImportError:
+        from rail_adhesion.pipeline import EstimatorStage
+        from rail_adhesion.scenario import load_scenario
+    return EstimatorStage, load_scenario
+
+
+def _simulate(scenario_path: str, stamps: int, out_path: str) -> None:
+    """The first ``stamps`` stamps of the route's sensor messages → ``out_path`` (npz:
+    stamps [ns] and the (a, b) readings of the four topics, canonical order)."""
+    import numpy as np
+
+    from rail_adhesion.pipeline import engine
+    from rail_adhesion.scenario.loader import load_scenario
+
+    run = engine.simulate(load_scenario(scenario_path))
+    t_ns, readings = [], []
+    for group in engine.sensor_messages(run):
+        t_ns.append(group[0].t_ns)
+        readings.append([(m.a, m.b) for m in group])
+        if len(t_ns) == stamps:
+            break
+    np.savez(out_path, t_ns=np.array(t_ns, dtype=np.int64), readings=np.array(readings))
+
+
+def _measure(scenario_path: str, inputs_path: str, passes: int) -> dict:
+    """Best and all CPU times of ``passes`` passes (after a warm-up) over the saved stamps."""
+    import time
+
+    import numpy as np
+
+    estimator_stage, load_scenario = _stage_class()
+    scenario = load_scenario(scenario_path)
+    track = getattr(scenario, "database_track", scenario.track)
+    data = np.load(inputs_path)
+    stamps = [(t, [tuple(r) for r in rows])
+              for t, rows in zip(data["t_ns"].tolist(), data["readings"].tolist(), strict=True)]
+    speed_mps = stamps[0][1][0][1]
+    times, estimates = [], 0
+    for k in range(passes + 1):
+        stage = estimator_stage(scenario.vehicle, track, None, scenario.sensors.rate_hz)
+        stage.prepare(speed_mps)
+        feed = stage.feed_stamp
+        t0 = time.process_time()
+        out = [feed(t_ns, readings) for t_ns, readings in stamps]
+        elapsed = time.process_time() - t0
+        estimates = sum(e is not None for e in out)
+        if k:
+            times.append(elapsed)
+    per_stamp_us = [1e6 * t / len(stamps) for t in times]
+    return {"best_us": min(per_stamp_us), "passes_us": per_stamp_us, "estimates": estimates}
+
+
+def _child(tree: Path, *args: str) -> dict:
+    """``python benchmarks/stamp_cost.py --child ARGS`` with ``tree``'s package first on the
+    path (the script's own directory holds no package, so ``rail_adhesion`` is the tree's)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(tree), env.get("PYTHONPATH", "")])
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", *args],
+                          cwd=tree, env=env, capture_output=True, text=True, check=False)
+    if proc.returncode != 0:
+        raise SystemExit(f"stamp_cost: the measurement in {tree} failed: "
+                         f"{proc.stderr.strip().splitlines()[-1:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def _report(trees: dict, rounds: list) -> dict:
+    """Per tree best and median µs a stamp, and the ratios NEW / BASE."""
+    summary = {}
+    for name in trees:
+        bests = [r[name]["best_us"] for r in rounds]
+        summary[name] = {"best_us": min(bests), "median_us": statistics.median(bests),
+                         "rounds_us": bests}
+    ratios = [r["new"]["best_us"] / r["base"]["best_us"] for r in rounds]
+    summary["ratio_of_medians"] = summary["new"]["median_us"] / summary["base"]["median_us"]
+    summary["ratio_median_per_round"] = statistics.median(ratios)
+    summary["ratios_per_round"] = ratios
+    return summary
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("base", type=Path, help="the tree measured against (e.g. before a change)")
+    ap.add_argument("new", type=Path, help="the tree measured")
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--stamps", type=int, default=5000)
+    ap.add_argument("--passes", type=int, default=5)
+    ap.add_argument("--json", type=Path, help="also write the figures here")
+    args = ap.parse_args(argv)
+    from benchmarks.scenarios import route_scenario  # not on the path of a child process
+
+    trees = {"base": args.base.resolve(), "new": args.new.resolve()}
+    for name, tree in trees.items():
+        if not (tree / "rail_adhesion" / "__init__.py").is_file():
+            print(f"stamp_cost: {tree} ({name}) holds no rail_adhesion package", file=sys.stderr)
+            return 2
+    with tempfile.TemporaryDirectory() as tmp:
+        scenario = str(route_scenario(2.0, 500.0, Path(tmp) / "route.yaml"))
+        inputs = str(Path(tmp) / "stamps.npz")
+        _child(trees["new"], "simulate", scenario, str(args.stamps), inputs)
+        rounds = []
+        for k in range(args.rounds):
+            order = ("base", "new") if k % 2 == 0 else ("new", "base")
+            result = {name: _child(trees[name], "measure", scenario, inputs,
+                                   str(args.passes)) for name in order}
+            rounds.append(result)
+            print(f"round {k + 1}/{args.rounds}: base {result['base']['best_us']:.1f} µs, "
+                  f"new {result['new']['best_us']:.1f} µs a stamp "
+                  f"(ratio {result['new']['best_us'] / result['base']['best_us']:.3f})",
+                  flush=True)
+    summary = _report(trees, rounds)
+    print(f"base {summary['base']['median_us']:.1f} µs (best {summary['base']['best_us']:.1f}), "
+          f"new {summary['new']['median_us']:.1f} µs (best {summary['new']['best_us']:.1f}) a "
+          f"stamp; ratio new/base {summary['ratio_of_medians']:.3f} of the medians, "
+          f"{summary['ratio_median_per_round']:.3f} median per round")
+    if args.json is not None:
+        args.json.write_text(json.dumps({"trees": {k: str(v) for k, v in trees.items()},
+                                         **summary}, indent=2))
+    return 0
+
+
+def _child_main(args: list[str]) -> int:
+    verb, *rest = args
+    if verb == "simulate":
+        _simulate(rest[0], int(rest[1]), rest[2])
+        print("{}")
+    else:
+        print(json.dumps(_measure(rest[0], rest[1], int(rest[2]))))
+    return 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] == "--child":
+        sys.exit(_child_main(sys.argv[2:]))
+    sys.exit(main())
