@@ -1,9 +1,10 @@
-# Low-adhesion detector (rail_adhesion.detection.detector, docs/detection.md §8, §9.2): creep-force estimates ->
-# adhesion class per distance window -> low-adhesion events.
-# ROS 2 parameter-file layout (node "detector"); rail_adhesion.detection.detector.load_detector_config()
-# reads the same file. Every key is required; unknown keys and bad values are rejected with the
-# key named (rail_adhesion.config.ConfigError). The paper's post-processing is not available
-# (§8.1): every number here is our default, with the reason next to it.
+# Low-adhesion detector (rail_adhesion.detection.detector, docs/detection.md §8, §9.2): creep-force
+# estimates -> adhesion class per distance window -> low-adhesion events.
+# ROS 2 parameter-file layout (node "detector");
+# rail_adhesion.detection.detector.load_detector_config() reads the same file. Every key is
+# required; unknown keys and bad values are rejected with the key named
+# (rail_adhesion.config.ConfigError). The paper's post-processing is not available (§8.1): every
+# number here is our default, with the reason next to it.
 #
 # NO CLASS THRESHOLD APPEARS HERE. The classes are scored against the slope ratios that the
 # configured Polach presets (contact.preset_family) predict at each window's observed creepages
@@ -20,128 +21,146 @@ detector:
                                   #   scores -400 to -9000, a Low one +200 to +450), so only wholly
                                   #   covered windows turn low; 20 m is still ~0.7 s at 30 m/s
                                   #   against the slowest wheelset mode (tau 0.1-0.35 s, §4.4)
-    window_hop_m: 5.0             # [m] spacing of window ends (overlap = length - hop); a multiple of
-                                  #   bin_length_m. Sets the event localisation granularity before the
-                                  #   change-point refinement
+    window_hop_m: 5.0             # [m] spacing of window ends (overlap = length - hop); a multiple
+                                  #   of bin_length_m. Sets the event localisation granularity
+                                  #   before the change-point refinement
     bin_length_m: 1.0             # [m] samples are averaged in bins of this length before fitting:
-                                  #   a quasi-static low-pass that cuts estimate noise (and with it the
-                                  #   errors-in-variables attenuation of the fit, §8.4) and decimates.
-                                  #   1 m = 33 ms at 30 m/s, above the estimator's ~7 ms correlation
+                                  #   a quasi-static low-pass that cuts estimate noise (and with it
+                                  #   the errors-in-variables attenuation of the fit, §8.4) and
+                                  #   decimates. 1 m = 33 ms at 30 m/s, above the estimator's ~7 ms
+                                  #   correlation
     min_window_coverage: 0.8      # [-] fraction of a window's bins that must hold valid samples;
                                   #   otherwise the window is UNKNOWN (dropouts, standstill)
     min_bins_per_fit: 5           # [-] fewest bins a slope fit may use (>= 2)
     min_speed_mps: 1.0            # [m/s] windows slower than this are UNKNOWN (creepage = slip/V)
 
-    # -- excitation and fit quality gates (§8.4: report UNKNOWN, never a guess) ---------------------
-    min_rms_creepage: 2.0e-5      # [-] RMS creepage a channel needs in a window to be fitted. Steady
-                                  #   curving at a_nc = 0.34 m/s^2 gives ~2.3e-4 (§8.3); at balance
-                                  #   the creepages are a few 1e-6 and the window is UNKNOWN. 2e-5 is
-                                  #   ~10x the bin-mean creepage noise of the estimator
-    min_fit_r2: 0.5               # [-] origin-fit R^2 = (sum F s)^2/(sum F^2 sum s^2) = forward/reverse
-                                  #   regression slope; below it the errors-in-variables bracket of the
-                                  #   slope is wider than a factor 2 and the channel is not used
+    # -- excitation and fit quality gates (§8.4: report UNKNOWN, never a guess) --------------------
+    min_rms_creepage: 2.0e-5      # [-] RMS creepage a channel needs in a window to be fitted.
+                                  #   Steady curving at a_nc = 0.34 m/s^2 gives ~2.3e-4 (§8.3); at
+                                  #   balance the creepages are a few 1e-6 and the window is
+                                  #   UNKNOWN. 2e-5 is ~10x the bin-mean creepage noise of the
+                                  #   estimator
+    min_fit_r2: 0.5               # [-] origin-fit R^2 = (sum F s)^2/(sum F^2 sum s^2) =
+                                  #   forward/reverse regression slope; below it the
+                                  #   errors-in-variables bracket of the slope is wider than a
+                                  #   factor 2 and the channel is not used
     creepage_noise_correction: false # correct the errors-in-variables attenuation of the slope
-                                  #   (§8.4) by the signal fraction 1 - n sigma_s^2 / sum s^2, sigma_s^2 from
-                                  #   successive bin differences of s-hat; when true, min_fit_r2 should be
-                                  #   0 (a LOW window has a small force, hence a small R^2, by nature)
-    min_signal_fraction: 0.5      # [-] fewest share of the creepage sum of squares that is excitation,
-                                  #   not estimate noise; below it the channel is not used (UNKNOWN)
-    fit_intercept: false          # false: F = -2 k s through the origin (§8.2), uses the steady curving
-                                  #   level (the main excitation). true: F = c - 2 k s, robust to
-                                  #   constant creepage/force biases but blind to steady curving
+                                  #   (§8.4) by the signal fraction 1 - n sigma_s^2 / sum s^2,
+                                  #   sigma_s^2 from successive bin differences of s-hat; when true,
+                                  #   min_fit_r2 should be 0 (a LOW window has a small force, hence
+                                  #   a small R^2, by nature)
+    min_signal_fraction: 0.5      # [-] fewest share of the creepage sum of squares that is
+                                  #   excitation, not estimate noise; below it the channel is not
+                                  #   used (UNKNOWN)
+    fit_intercept: false          # false: F = -2 k s through the origin (§8.2), uses the steady
+                                  #   curving level (the main excitation). true: F = c - 2 k s,
+                                  #   robust to constant creepage/force biases but blind to steady
+                                  #   curving
     longitudinal_min_curvature_per_m: 3.333e-4  # [1/m] (R <= 3000 m) the k_x fit is used only in
-                                  #   curves: elsewhere the excitation of s_xL is irregularity-driven
-                                  #   and its unmeasured -lambda y_t/r0 term biases k_x toward LOW
-                                  #   (§8.4); the lateral fit carries straight track
+                                  #   curves: elsewhere the excitation of s_xL is
+                                  #   irregularity-driven and its unmeasured -lambda y_t/r0 term
+                                  #   biases k_x toward LOW (§8.4); the lateral fit carries straight
+                                  #   track
 
-    # -- noise model of the fitted slope ratios -----------------------------------------------------
+    # -- noise model of the fitted slope ratios ----------------------------------------------------
     residual_correlation_length_m: 3.0   # [m] residual correlation length: effective number of
                                   #   independent bins = n * min(1, this/bin_length_m) in the slope
                                   #   standard error (dynamic response ~ V*tau = 3-10 m)
     estimate_correlation_length_m: 0.3   # [m] correlation length of the estimator's force error
-                                  #   (~V/omega = 30/150 m): bin-mean force variance = P*min(1, this/bin)
-                                  #   is a floor under the residual variance
+                                  #   (~V/omega = 30/150 m): bin-mean force variance = P*min(1,
+                                  #   this/bin) is a floor under the residual variance
     slope_ratio_model_std_lateral: 0.05  # [-] model-error std added to the lateral slope ratio: the
-                                  #   estimator/contact-law mismatch (spin, K_gy, roll-rate term, c_jj)
-                                  #   of a few %; also what keeps Dry/Wet honestly tied at small creepage
+                                  #   estimator/contact-law mismatch (spin, K_gy, roll-rate term,
+                                  #   c_jj) of a few %; also what keeps Dry/Wet honestly tied at
+                                  #   small creepage
     slope_ratio_model_std_longitudinal: 0.15  # [-] same for the longitudinal ratio: s_xL is a small
-                                  #   difference a kappa - lambda y/r0, so a 0.1 mm error in y-hat moves
-                                  #   it by ~15 % in steady curving (§7.3 z6, §8.2)
+                                  #   difference a kappa - lambda y/r0, so a 0.1 mm error in y-hat
+                                  #   moves it by ~15 % in steady curving (§7.3 z6, §8.2)
     max_model_distance_sigma: 6.0 # [sigma] if no preset explains the fitted ratios within this RMS
-                                  #   distance the window is UNKNOWN (estimate or model failure, not a
-                                  #   condition)
+                                  #   distance the window is UNKNOWN (estimate or model failure, not
+                                  #   a condition)
 
-    # -- classes --------------------------------------------------------------------------------------
+    # -- classes -----------------------------------------------------------------------------------
     preset_family: null           # Polach preset family for the class models: null -> the vehicle's
-                                  #   contact.preset_family; paper | polach2005 (the latter has only dry
-                                  #   and wet; low and very_low then come from the paper's Table 2)
-    prior_probabilities: [0.25, 0.25, 0.25, 0.25]  # [-] prior P(DRY, WET, LOW, VERY_LOW), normalised;
+                                  #   contact.preset_family; paper | polach2005 (the latter has only
+                                  #   dry and wet; low and very_low then come from the paper's Table
+                                  #   2)
+    prior_probabilities: [0.25, 0.25, 0.25, 0.25]  # [-] prior P(DRY, WET, LOW, VERY_LOW),
+                                                   #   normalised;
                                   #   uniform = decide on the data alone
     normal_min_dry_wet_share: 0.8 # [-] a Dry or Wet window is called so only when that class holds
-                                  #   at least this share of P(DRY) + P(WET); else NORMAL (4): Dry or
-                                  #   Wet, undecided (§8.3: their slopes are nearly equal at normal-
-                                  #   running creepage). 0.8 from the reasoning that a coin flip is not
-                                  #   a call (Dry/Wet right in 60-69 % of curve windows of the tuning
-                                  #   suite); 0.5 = always Dry or Wet. Probabilities are kept as they are
-    saturation_check: true        # multiply each class likelihood by P(|F_wheel| <= mu0 Q (1+margin)),
-                                  #   per-wheel force from M_z/(2a) and F_y/2 (§8.3, §8.5): a force
-                                  #   above a preset's friction limit excludes it, whatever the creepage
-    saturation_margin: 0.1        # [-] allowance above mu0 Q (linear spin is not friction-bounded, §2.5)
+                                  #   at least this share of P(DRY) + P(WET); else NORMAL (4): Dry
+                                  #   or Wet, undecided (§8.3: their slopes are nearly equal at
+                                  #   normal- running creepage). 0.8 from the reasoning that a coin
+                                  #   flip is not a call (Dry/Wet right in 60-69 % of curve windows
+                                  #   of the tuning suite); 0.5 = always Dry or Wet. Probabilities
+                                  #   are kept as they are
+    saturation_check: true        # multiply each class likelihood by P(|F_wheel| <= mu0 Q
+                                  #   (1+margin)), per-wheel force from M_z/(2a) and F_y/2 (§8.3,
+                                  #   §8.5): a force above a preset's friction limit excludes it,
+                                  #   whatever the creepage
+    saturation_margin: 0.1        # [-] allowance above mu0 Q (linear spin is not friction-bounded,
+                                  #   §2.5)
     saturation_quantile: 0.9      # [-] the window's force statistic compared with each mu0 Q: this
-                                  #   quantile of the 1 m bin wheel forces. A saturated contact under
-                                  #   irregularity swings between 0 and mu0 Q, so its mean (0.5 would be
-                                  #   ~the median) understates mu0; 0.9 keeps one noisy bin from deciding
+                                  #   quantile of the 1 m bin wheel forces. A saturated contact
+                                  #   under irregularity swings between 0 and mu0 Q, so its mean
+                                  #   (0.5 would be ~the median) understates mu0; 0.9 keeps one
+                                  #   noisy bin from deciding
 
-    # -- dynamic-response evidence (rail_adhesion.estimation.response_bank, published with each estimate) -------
-    use_response_bank: true       # use the bank's log-likelihoods (false: slope fits and friction limit
-                                  #   only, the detector without the bank)
-    response_correlation_time_s: 0.1  # [s] the bank's per-sample log-likelihoods count every sample as
+    # -- dynamic-response evidence (rail_adhesion.estimation.response_bank, each estimate's) -----
+    use_response_bank: true       # use the bank's log-likelihoods (false: slope fits and friction
+                                  #   limit only, the detector without the bank)
+    response_correlation_time_s: 0.1  # [s] the bank's per-sample log-likelihoods count every sample
+                                      #   as
                                   #   independent; its model errors are correlated over about the
-                                  #   wheelset modes' time constant (0.1-0.35 s, §4.4), so a window is
-                                  #   weighted by sample interval / this (0.02 at 500 Hz). Measured on
-                                  #   the 5-seed suite: weights 0.01-0.03 all meet the targets (Low vs
-                                  #   Very Low 82.5-83.8 %), 0.1 lets the bank's Low/Very Low bias win
-                                  #   (77.8 %), 0.2 75 %
+                                  #   wheelset modes' time constant (0.1-0.35 s, §4.4), so a window
+                                  #   is weighted by sample interval / this (0.02 at 500 Hz).
+                                  #   Measured on the 5-seed suite: weights 0.01-0.03 all meet the
+                                  #   targets (Low vs Very Low 82.5-83.8 %), 0.1 lets the bank's
+                                  #   Low/Very Low bias win (77.8 %), 0.2 75 %
     response_min_coverage: 0.8    # [-] share of a window's samples that must carry bank outputs
     response_split_low: true      # true: the bank also ranks Low against Very Low (their tangent
                                   #   slopes differ by 2x); false: it only separates {Dry, Wet} from
-                                  #   {Low, Very Low} and the split is left to the slope fits and the
-                                  #   saturation check
+                                  #   {Low, Very Low} and the split is left to the slope fits and
+                                  #   the saturation check
     response_max_nis_ratio: 6.0   # [-] the bank is used only if its best hypothesis has a window
                                   #   mean NIS <= this x 5 dof: in flange contact, or with a sensor
-                                  #   fault, every linear creep model misfits and the bank says nothing.
-                                  #   Measured: creep-only windows 2.7-3.3 at the configured sensor
-                                  #   noise, ~4x that with twice the noise (noise_scale 2 runs);
-                                  #   flange contact 50-460
+                                  #   fault, every linear creep model misfits and the bank says
+                                  #   nothing. Measured: creep-only windows 2.7-3.3 at the
+                                  #   configured sensor noise, ~4x that with twice the noise
+                                  #   (noise_scale 2 runs); flange contact 50-460
     response_flange_nis_ratio: 10.0  # [-] above this x 5 dof the misfit itself flags the window as
                                   #   flange contact (§8.5 flange logic applies); >= the above
 
     # -- flange contact (§4.2, §4.4, §7.2, §8.5) --------------------------------------------------
     flange_window_fraction: 0.3   # [-] a window is in flange contact if the caller's flange_hint is
                                   #   true in at least this fraction of its bins
-    flange_clearance_fraction: 0.9  # [-] ... or if the quasi-static displacement r0(a kappa - s_xL)/lambda
+    flange_clearance_fraction: 0.9  # [-] ... or if the quasi-static displacement r0(a kappa -
+                                    #   s_xL)/lambda
                                   #   reaches this fraction of the vehicle's flange clearance
-    flange_evidence_factor: 0.3   # [-] likelihood factor, in a flange-contact window, for classes that
-                                  #   could curve creep-only at the window's |a_nc| (§4.4): flange contact
-                                  #   is evidence of low adhesion; not 0, because irregularity can also
-                                  #   push a dry wheelset briefly onto the flange
+    flange_evidence_factor: 0.3   # [-] likelihood factor, in a flange-contact window, for classes
+                                  #   that could curve creep-only at the window's |a_nc| (§4.4):
+                                  #   flange contact is evidence of low adhesion; not 0, because
+                                  #   irregularity can also push a dry wheelset briefly onto the
+                                  #   flange
 
     # -- events (§8.5, §9.2) ----------------------------------------------------------------------
     open_after_windows: 3         # [-] consecutive LOW/VERY_LOW windows needed to open an event (N)
-    close_after_windows: 3        # [-] consecutive not-low windows (incl. UNKNOWN) that close it (M,
-                                  #   hysteresis); with the 5 m hop = 15 m of contrary evidence
+    close_after_windows: 3        # [-] consecutive not-low windows (incl. UNKNOWN) that close it
+                                  #   (M, hysteresis); with the 5 m hop = 15 m of contrary evidence
     min_event_length_m: 20.0      # [m] an event opens only once its localised extent reaches this
     worst_condition_min_probability: 0.5  # [-] an event is VERY_LOW only if
                                   #   worst_condition_min_windows consecutive windows classified
-                                  #   VERY_LOW with at least this probability (edge windows, which mix
-                                  #   dry and very-low data, look LOW and do not downgrade it)
+                                  #   VERY_LOW with at least this probability (edge windows, which
+                                  #   mix dry and very-low data, look LOW and do not downgrade it)
     worst_condition_min_windows: 3  # [windows] ... that many in a row (as open_after_windows: one
-                                  #   window at the Low/Very Low boundary does not make the event Very
-                                  #   Low). Measured on the 5-seed suite: "any one window" called 13 of
-                                  #   44 Low patches Very Low; the mean log-odds of all the event's
-                                  #   windows called 19 of 37 Very Low patches Low (edge windows)
-    localise_change_point: true   # refine event start/end by a two-slope change point over the bins of
-                                  #   the first/last low window; false -> window midpoint
+                                  #   window at the Low/Very Low boundary does not make the event
+                                  #   Very Low). Measured on the 5-seed suite: "any one window"
+                                  #   called 13 of 44 Low patches Very Low; the mean log-odds of all
+                                  #   the event's windows called 19 of 37 Very Low patches Low (edge
+                                  #   windows)
+    localise_change_point: true   # refine event start/end by a two-slope change point over the bins
+                                  #   of the first/last low window; false -> window midpoint
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point
     change_point_min_gain: 9.0    # [-] the change point must cut the normalised SSE by this (chi^2-
                                   #   like, ~3 sigma) over a single slope, else the midpoint is used

@@ -1,9 +1,10 @@
-# Creep-force estimator (rail_adhesion.estimation.estimator, docs/estimator.md §7): sampled-data Kalman–Bucy filter
-# on the §7.2 augmented model x = [y, ẏ, ψ, ψ̇, y_s, ẏ_s, F_y, M_z], u = [a_nc, Vκ, d(Vκ)/dt].
-# ROS 2 parameter-file layout (node "estimator"); rail_adhesion.estimation.estimator.load_estimator_config()
-# reads the same file. Every key is required; unknown keys are rejected (the key is named).
-# The paper's estimator settings are not available (docs/physics.md §6.1, docs/estimator.md §7.5): every number here is
-# our default, with the reasoning given next to it. SI units.
+# Creep-force estimator (rail_adhesion.estimation.estimator, docs/estimator.md §7): sampled-data
+# Kalman–Bucy filter on the §7.2 augmented model x = [y, ẏ, ψ, ψ̇, y_s, ẏ_s, F_y, M_z], u = [a_nc,
+# Vκ, d(Vκ)/dt]. ROS 2 parameter-file layout (node "estimator");
+# rail_adhesion.estimation.estimator.load_estimator_config() reads the same file. Every key is
+# required; unknown keys are rejected (the key is named). The paper's estimator settings are not
+# available (docs/physics.md §6.1, docs/estimator.md §7.5): every number here is our default, with
+# the reasoning given next to it. SI units.
 #
 # TUNING METHOD (§7.5 bandwidth reasoning)
 #   * Measurement intensities R_v come from the sensor noise: R_v = σ²·Δt_s = white_std²/rate_hz
@@ -43,9 +44,10 @@ estimator:
     bias_robust_observability: true  # observability test assumes an unknown constant bias on each
                                   #   accelerometer, so the gφ term does not count as a measurement
                                   #   of y (it would "observe" mode (ii) only through the DC level)
-    dt_relative_tolerance: 1.0e-3 # [-] reuse a cached Φ, Γ, Q_d while |Δt − Δt_cached| ≤ tol·Δt_cached
-                                  #   (A is speed-independent, so Δt is the only key). 1e-3 keeps the
-                                  #   propagation error far below the sensor noise; 0 = exact always
+    dt_relative_tolerance: 1.0e-3 # [-] reuse a cached Φ, Γ, Q_d while |Δt − Δt_cached| ≤
+                                  #   tol·Δt_cached (A is speed-independent, so Δt is the only key).
+                                  #   1e-3 keeps the propagation error far below the sensor noise; 0
+                                  #   = exact always
     dt_cache_size: 32             # [-] number of distinct Δt kept (multi-rate/asynchronous sensors
                                   #   produce a few recurring intervals)
     max_predict_step_s: 0.05      # [s] longer gaps (dropouts) are propagated in equal sub-steps
@@ -87,12 +89,13 @@ estimator:
       divergence_std_factor: 20.0  # [-] reset when a force std exceeds this × its initial_std
                                   #   (covariance blow-up; a 20 s sensor dropout stays below)
 
-    response_bank:                # dynamic-response likelihood bank (rail_adhesion.estimation.response_bank):
-                                  #   one steady-state Kalman filter per distinct preset slope ratio
-                                  #   (k_A + k_S)/2 on the §4.3 linear model with linear creep; its
-                                  #   per-sample innovation log-likelihoods are published with every
-                                  #   estimate and give the detector Dry/Wet vs Low/Very Low from
-                                  #   the raw readings (no errors-in-variables, §8.4)
+    response_bank:                # dynamic-response likelihood bank
+                                  #   (rail_adhesion.estimation.response_bank): one steady-state
+                                  #   Kalman filter per distinct preset slope ratio (k_A + k_S)/2 on
+                                  #   the §4.3 linear model with linear creep; its per-sample
+                                  #   innovation log-likelihoods are published with every estimate
+                                  #   and give the detector Dry/Wet vs Low/Very Low from the raw
+                                  #   readings (no errors-in-variables, §8.4)
       enabled: true               # needs all five blocks z1-z5 enabled at one rate; off otherwise
       irregularity_level: low     # German-spectrum level of the y_t shaping filter (§5.3): low or
                                   #   high. The unit does not know the track's level; low is the
@@ -101,9 +104,9 @@ estimator:
       lateral_accel_m2ps3: 1.0e-3 # [(m/s²)²/Hz] unmodelled wheelset lateral acceleration (spin,
                                   #   profile and load-transfer terms the linear model leaves out).
                                   #   Tuned on the suite's s01, s02, s04, s07 (truth known): 1e-2
-                                  #   gave 9 % of Wet windows at 22 m/s favouring Low, 1e-3 2 %, with
-                                  #   every Low/Very Low window of s01 and s07 still favouring Low;
-                                  #   1e-4 lost Low windows on the noisier s02
+                                  #   gave 9 % of Wet windows at 22 m/s favouring Low, 1e-3 2 %,
+                                  #   with every Low/Very Low window of s01 and s07 still favouring
+                                  #   Low; 1e-4 lost Low windows on the noisier s02
       yaw_accel_rad2ps3: 1.0e-2   # [(rad/s²)²/Hz] unmodelled wheelset yaw acceleration (same runs)
       residual_force_n2ps: 1.0e+2 # [N²/s] random walk of the residual lateral force F_r: absorbs
                                   #   the quasi-static misfit (steady-curving saturation, offsets
@@ -126,16 +129,18 @@ estimator:
       lateral_force_n2ps: 2.3e+6  # q_F [N²/s], random walk of F_y. Method above gives 7.7e+4 for
                                   #   ω ≈ 150 rad/s; first simulator pass (default scenario without
                                   #   the patch, biases removed) favoured ×30 (ω ≈ 800 rad/s):
-                                  #   RMS error 11 % → 1.7 % (straight) / 3.6 % (curve body) of |F_y|;
-                                  #   ×0.1 (2.3e5) raised Dry/Wet F_y 1.5-3.6 % → 4.8-10.2 % (lag)
-      yaw_moment_n2m2ps: 1.0e+5   # q_M [N² m²/s], white part of Ṁ_z. Error spectra (docs/estimator.md):
-                                  #   with the previous q_M = 1.75e7 (random walk ≈ 1/ω² up to the
-                                  #   gyro's Nyquist) ≈ 215 of the ≈ 240-350 N m RMS M_z error lay
-                                  #   in 30-250 Hz, where the truth has no content: gyro and yaw-
-                                  #   deflection noise let through. q_M 1.75e7 / 1e6 / 1e5 at q_Ṁ 1e11
-                                  #   on four runs (Dry R600 22 m/s, Wet R1200 22, Low R800 25, Dry
-                                  #   R1200 35): Dry/Wet curve body 4.3-6.3 / 3.9-5.0 / 3.8-4.9 %;
-                                  #   1e4 gives the 1e5 figures on the whole set (q_Ṁ 3e10)
+                                  #   RMS error 11 % → 1.7 % (straight) / 3.6 % (curve body) of
+                                  #   |F_y|; ×0.1 (2.3e5) raised Dry/Wet F_y 1.5-3.6 % → 4.8-10.2 %
+                                  #   (lag)
+      yaw_moment_n2m2ps: 1.0e+5   # q_M [N² m²/s], white part of Ṁ_z. Error spectra
+                                  #   (docs/estimator.md): with the previous q_M = 1.75e7 (random
+                                  #   walk ≈ 1/ω² up to the gyro's Nyquist) ≈ 215 of the ≈ 240-350 N
+                                  #   m RMS M_z error lay in 30-250 Hz, where the truth has no
+                                  #   content: gyro and yaw- deflection noise let through. q_M
+                                  #   1.75e7 / 1e6 / 1e5 at q_Ṁ 1e11 on four runs (Dry R600 22 m/s,
+                                  #   Wet R1200 22, Low R800 25, Dry R1200 35): Dry/Wet curve body
+                                  #   4.3-6.3 / 3.9-5.0 / 3.8-4.9 %; 1e4 gives the 1e5 figures on
+                                  #   the whole set (q_Ṁ 3e10)
       lateral_accel_m2ps3: 0.0    # [(m/s²)²/s] optional model-error noise on ÿ   (row 1)
       yaw_accel_rad2ps3: 0.0      # [(rad/s²)²/s] optional model-error noise on ψ̈ (row 3)
       mass_accel_m2ps3: 0.0       # [(m/s²)²/s] optional model-error noise on ÿ_s (row 5); raise it
@@ -144,8 +149,8 @@ estimator:
                                   #   integrated_random_walk lateral_force; must then be > 0)
       yaw_moment_rate_n2m2ps3: 3.0e+10  # q_Ṁ [N² m²/s³], drives the M_z rate state; start value
                                   #   ≈ 2σ_Ṁ²ω_b = 1e11 (σ_Ṁ ≈ 2π·3 Hz·2.9 kN m, the irregularity
-                                  #   yaw moment, ω_b ≈ 20 rad/s). Same four runs, q_M 1e5: q_Ṁ 1e12 /
-                                  #   3e11 / 1e11 / 3e10 / 1e10 / 3e9 → worst Dry/Wet curve body
+                                  #   yaw moment, ω_b ≈ 20 rad/s). Same four runs, q_M 1e5: q_Ṁ 1e12
+                                  #   / 3e11 / 1e11 / 3e10 / 1e10 / 3e9 → worst Dry/Wet curve body
                                   #   8.6 / 6.4 / 4.9 / 4.4 / 5.3 / 7.1 % (the 35 m/s Dry run lags
                                   #   below 3e10), Low 20.4 / 15.0 / 11.4 / 8.7 / 7.3 / 6.9 %. Whole
                                   #   set, q_Ṁ 5e10 / 3e10 / 2e10: worst Dry/Wet 4.5 / 4.4 / 4.6 %,
@@ -199,12 +204,13 @@ estimator:
         noise_intensity: 0.0
 
     calibration:                  # straight-track auto-zero of sensor offsets
-                                  #   (rail_adhesion.estimation.calibration). On straight track away from
-                                  #   curves/transitions the true means of the zeroed readings are
-                                  #   ≈ 0 (a_nc = 0, zero-mean irregularity response): each offset is
-                                  #   the running distance-weighted mean there, subtracted from every
-                                  #   reading. Residual: the irregularity response averaged over the
-                                  #   calibration length (yaw deflection ≈ Δy_t/L) + noise/sqrt(n)
+                                  #   (rail_adhesion.estimation.calibration). On straight track away
+                                  #   from curves/transitions the true means of the zeroed readings
+                                  #   are ≈ 0 (a_nc = 0, zero-mean irregularity response): each
+                                  #   offset is the running distance-weighted mean there, subtracted
+                                  #   from every reading. Residual: the irregularity response
+                                  #   averaged over the calibration length (yaw deflection ≈ Δy_t/L)
+                                  #   + noise/sqrt(n)
       enabled: true
       margin_m: 50.0              # [m] distance kept from any curve/transition: the wheelset
                                   #   modes decay in < 0.4 s (§4.4), i.e. < 15 m at 35 m/s

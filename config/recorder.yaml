@@ -21,8 +21,8 @@ recorder:
                               #   [""] = record until SIGINT/SIGTERM
     end_idle_s: 10.0          # [s] once every producer has finished, close the bag when nothing has
                               #   arrived for this long even if announced messages are missing (lost
-                              #   in transport: at real-time pace a consumer that falls more than the
-                              #   queue depth behind loses messages), logging the shortfall per
+                              #   in transport: at real-time pace a consumer that falls more than
+                              #   the queue depth behind loses messages), logging the shortfall per
                               #   topic; 0 = wait for every announced message
     chunk_size: 262144        # [bytes] MCAP chunk size; a chunk is the most a crash can lose
     compression: zstd         # zstd | lz4 | none

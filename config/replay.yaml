@@ -14,7 +14,8 @@ replay:
       - /sim/ground_truth
     start_offset_s: 0.0       # [s] skip this much of the bag from its first message
     clock_period_s: 0.01      # [s] recorded time between /clock messages; 0 = no /clock
-    consumers: [estimator, detector, recorder]  # nodes that must be up before the first message, whose
+    consumers: [estimator, detector, recorder]  # nodes that must be up before the first message,
+                                                #   whose
                               #   progress paces rate 0; [""] = start at once, no pacing
     lead_s: 0.5               # [s] rate 0: how far ahead of the slowest consumer
     batch: 100                # messages published per timer tick at most

@@ -1,14 +1,15 @@
 # Base sensor noise (before the scenario's sensors.noise_scale). Loaded by
-# rail_adhesion.physics.vehicle.load_sensor_noise(). white_std is the per-sample standard deviation at
-# reference_rate_hz (scale by sqrt(rate/reference) at other rates, i.e. a constant noise
+# rail_adhesion.physics.vehicle.load_sensor_noise(). white_std is the per-sample standard deviation
+# at reference_rate_hz (scale by sqrt(rate/reference) at other rates, i.e. a constant noise
 # density); bias_std is the standard deviation of a constant bias drawn once per run.
 #
-# Basis: typical industrial MEMS IMU datasheet figures (gyro noise density ~0.008-0.015 deg/s/sqrt(Hz),
-# accelerometer ~100-200 ug/sqrt(Hz)), over a 250 Hz bandwidth at 500 Hz sampling, with biases as
-# left after a standstill calibration; displacement transducers (LVDT/laser) of ~10 um resolution;
-# tacho/GNSS odometry. These are our defaults, not the paper's (its estimator settings are not
-# available, docs/physics.md §6.1). Real axle-box accelerometers also see large high-frequency vibration
-# from wheel/rail roughness, which is not modelled here: raise noise_scale for that.
+# Basis: typical industrial MEMS IMU datasheet figures (gyro noise density ~0.008-0.015
+# deg/s/sqrt(Hz), accelerometer ~100-200 ug/sqrt(Hz)), over a 250 Hz bandwidth at 500 Hz sampling,
+# with biases as left after a standstill calibration; displacement transducers (LVDT/laser) of ~10
+# um resolution; tacho/GNSS odometry. These are our defaults, not the paper's (its estimator
+# settings are not available, docs/physics.md §6.1). Real axle-box accelerometers also see large
+# high-frequency vibration from wheel/rail roughness, which is not modelled here: raise noise_scale
+# for that.
 
 reference_rate_hz: 500.0
 
@@ -41,7 +42,8 @@ sensors:
     bias_std: 5.0e-5              # 50 um mounting/zero offset
   suspension_yaw_deflection:      # psi, differential of two longitudinal transducers at +-b_1 (z5)
     unit: rad
-    white_std: 1.0e-5             # ~10 um differential over 2 b_1 = 2 m, cf. the 1e-5 rad need of §7.3
+    white_std: 1.0e-5             # ~10 um differential over 2 b_1 = 2 m, cf. the 1e-5 rad need of
+                                  #   §7.3
     bias_std: 2.0e-5
   odometry_chainage:              # chainage from tacho, corrected at balises/GNSS
     unit: m
@@ -57,7 +59,8 @@ sensors:
     unit: rad/s
     white_std: 0.02               # ~0.03 % of 65 rad/s (30 m/s) per sample
     bias_std: 0.0                 # counts teeth: no offset
-  reference_speed:                # ground speed from GNSS Doppler or radar, independent of the wheels
+  reference_speed:                # ground speed from GNSS Doppler or radar, independent of the
+                                  #   wheels
     unit: m/s
     white_std: 0.05               # 0.05 m/s per sample (GNSS Doppler ~0.03-0.1 m/s)
     bias_std: 0.02

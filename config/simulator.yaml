@@ -2,14 +2,16 @@
 # Use with: simulator --ros-args --params-file config/simulator.yaml [-p name:=value]
 simulator:
   ros__parameters:
-    scenario: ""              # scenario YAML (docs/interface.md); "" = the packaged default scenario
+    scenario: ""              # scenario YAML (docs/interface.md); "" = the packaged default
+                              #   scenario
     pace: max                 # max: as fast as the graph allows without losing a message (paced
                               #   by the consumers' progress); realtime: sensor time follows the
                               #   wall clock scaled by real_time_factor
     real_time_factor: 1.0     # [-] realtime pace only: 2.0 runs twice as fast as real time
     publish_truth: true       # publish /sim/ground_truth (the simulator's truth, for scoring)
     clock_period_s: 0.01      # [s] simulated time between /clock messages; 0 = no /clock
-    consumers: [estimator, detector, recorder]  # nodes that must be up before the first sample, whose
+    consumers: [estimator, detector, recorder]  # nodes that must be up before the first sample,
+                                                #   whose
                               #   progress paces the max mode; [""] = start at once, no pacing
     lead_s: 0.5               # [s] max pace: how far sensor time may run ahead of the slowest
                               #   consumer; with 1000-deep queues 0.5 s at up to 1 kHz cannot

@@ -152,19 +152,14 @@ def dispatch(args: argparse.Namespace) -> int:
     if args.verb == "curves":
         return cmd_curves(args)
     if args.verb == "report":
-
         return run_report(args)
     if args.verb == "replay":
-
         return run_replay_command(args)
     if args.verb == "reindex":
-
         return run_reindex(args)
     if args.verb == "run":
-
         return run_scenario(args)
     if args.verb == "evaluate":
-
         return run_evaluate(args)
     if args.verb == "generate-suite":
         return run_generate_suite(args)
