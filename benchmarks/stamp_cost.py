@@ -1,19 +1,20 @@
-"""The estimator node's cost per time stamp in two source trees, measured alternately
+"""The estimator node's cost per time stamp in source trees, measured alternately
 (docs/performance.md, "The estimator node's stamp against the tree before the restructuring").
 
-    . scripts/env.sh && python -m benchmarks.stamp_cost BASE_TREE NEW_TREE
+    . scripts/env.sh && python -m benchmarks.stamp_cost BASE_TREE TREE [TREE ...]
     python -m benchmarks.stamp_cost /work/wt_base . --rounds 5 --stamps 5000 --passes 5
 
-Both trees read the same stream: the first ``--stamps`` stamps of the benchmark route
-(:func:`benchmarks.scenarios.route_scenario`, 500 Hz), simulated once in NEW_TREE and saved,
-fed to a fresh ``EstimatorStage`` per pass through ``feed_stamp`` — the call the estimator
-node makes for a stamp whose four topics came in order. Each measurement is a fresh process
-of one tree (its own package on the path, its own compiled cache): CPU time
+Every tree reads the same stream: the first ``--stamps`` stamps of the benchmark route
+(:func:`benchmarks.scenarios.route_scenario`, 500 Hz), simulated once in the last tree and
+saved, fed to a fresh ``EstimatorStage`` per pass through ``feed_stamp`` — the call the
+estimator node makes for a stamp whose four topics came in order. Each measurement is a fresh
+process of one tree (its own package on the path, its own compiled cache): CPU time
 (``time.process_time``, so that other jobs on a shared machine weigh less than on the wall
-clock), best of ``--passes`` passes after one untimed warm-up pass. The trees take turns,
-BASE first in odd rounds and NEW first in even ones, so that a change of the machine's load
-falls on both. Reports each round, each tree's best and median, and the ratio NEW / BASE of
-the medians and of the per-round ratios' median. Asserts nothing.
+clock), best of ``--passes`` passes after one untimed warm-up pass. The trees take turns, in
+an order that rotates from round to round, so that a change of the machine's load falls on
+all of them. Reports each round, each tree's best and median, and for each tree after the
+first the ratio to BASE_TREE: of the medians, and the median of the per-round ratios.
+Asserts nothing.
 """
 
 from __future__ import annotations
@@ -99,24 +100,27 @@ def _child(tree: Path, *args: str) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def _report(trees: dict, rounds: list) -> dict:
-    """Per tree best and median µs a stamp, and the ratios NEW / BASE."""
-    summary = {}
-    for name in trees:
+def _report(names: list[str], rounds: list) -> dict:
+    """Per tree best and median µs a stamp, and the ratios to the first tree."""
+    summary: dict = {}
+    for name in names:
         bests = [r[name]["best_us"] for r in rounds]
         summary[name] = {"best_us": min(bests), "median_us": statistics.median(bests),
                          "rounds_us": bests}
-    ratios = [r["new"]["best_us"] / r["base"]["best_us"] for r in rounds]
-    summary["ratio_of_medians"] = summary["new"]["median_us"] / summary["base"]["median_us"]
-    summary["ratio_median_per_round"] = statistics.median(ratios)
-    summary["ratios_per_round"] = ratios
+    base = names[0]
+    for name in names[1:]:
+        ratios = [r[name]["best_us"] / r[base]["best_us"] for r in rounds]
+        summary[name].update(ratio_of_medians=summary[name]["median_us"]
+                             / summary[base]["median_us"],
+                             ratio_median_per_round=statistics.median(ratios),
+                             ratios_per_round=ratios)
     return summary
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("base", type=Path, help="the tree measured against (e.g. before a change)")
-    ap.add_argument("new", type=Path, help="the tree measured")
+    ap.add_argument("trees", type=Path, nargs="+", help="the trees measured")
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--stamps", type=int, default=5000)
     ap.add_argument("--passes", type=int, default=5)
@@ -124,33 +128,35 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     from benchmarks.scenarios import route_scenario  # not on the path of a child process
 
-    trees = {"base": args.base.resolve(), "new": args.new.resolve()}
-    for name, tree in trees.items():
+    trees = [p.resolve() for p in (args.base, *args.trees)]
+    names = [f"{k}:{p.name}" for k, p in enumerate(trees)]
+    for tree in trees:
         if not (tree / "rail_adhesion" / "__init__.py").is_file():
-            print(f"stamp_cost: {tree} ({name}) holds no rail_adhesion package", file=sys.stderr)
+            print(f"stamp_cost: {tree} holds no rail_adhesion package", file=sys.stderr)
             return 2
     with tempfile.TemporaryDirectory() as tmp:
         scenario = str(route_scenario(2.0, 500.0, Path(tmp) / "route.yaml"))
         inputs = str(Path(tmp) / "stamps.npz")
-        _child(trees["new"], "simulate", scenario, str(args.stamps), inputs)
+        _child(trees[-1], "simulate", scenario, str(args.stamps), inputs)
         rounds = []
         for k in range(args.rounds):
-            order = ("base", "new") if k % 2 == 0 else ("new", "base")
-            result = {name: _child(trees[name], "measure", scenario, inputs,
-                                   str(args.passes)) for name in order}
+            order = [*range(len(trees))][k % len(trees):] + [*range(len(trees))][:k % len(trees)]
+            result = {names[i]: _child(trees[i], "measure", scenario, inputs, str(args.passes))
+                      for i in order}
             rounds.append(result)
-            print(f"round {k + 1}/{args.rounds}: base {result['base']['best_us']:.1f} µs, "
-                  f"new {result['new']['best_us']:.1f} µs a stamp "
-                  f"(ratio {result['new']['best_us'] / result['base']['best_us']:.3f})",
-                  flush=True)
-    summary = _report(trees, rounds)
-    print(f"base {summary['base']['median_us']:.1f} µs (best {summary['base']['best_us']:.1f}), "
-          f"new {summary['new']['median_us']:.1f} µs (best {summary['new']['best_us']:.1f}) a "
-          f"stamp; ratio new/base {summary['ratio_of_medians']:.3f} of the medians, "
-          f"{summary['ratio_median_per_round']:.3f} median per round")
+            print(f"round {k + 1}/{args.rounds}: " + ", ".join(
+                f"{n} {result[n]['best_us']:.1f}" for n in names) + " µs a stamp", flush=True)
+    summary = _report(names, rounds)
+    for name in names:
+        s = summary[name]
+        line = f"{name}: median {s['median_us']:.1f} µs a stamp (best {s['best_us']:.1f})"
+        if "ratio_of_medians" in s:
+            line += (f"; / {names[0]}: {s['ratio_of_medians']:.3f} of the medians, "
+                     f"{s['ratio_median_per_round']:.3f} median per round")
+        print(line)
     if args.json is not None:
-        args.json.write_text(json.dumps({"trees": {k: str(v) for k, v in trees.items()},
-                                         **summary}, indent=2))
+        args.json.write_text(json.dumps({"trees": [str(t) for t in trees], **summary},
+                                        indent=2))
     return 0
 
 

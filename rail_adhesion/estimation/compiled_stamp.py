@@ -263,15 +263,15 @@ class CompiledStamp:
             step = self._step(d)
         if given is None:
             pseudo_row = self.model.pseudo_block[0] if clock.due else -1
-            values[:sk.V_NOW] = (t_s, chainage_m, speed_mps)
-            values[sk.V_X_MID:] = (clock.x_mid or 0.0, clock.v_mid, clock.accel_mps2)
+            values[:sk.V_NOW] = (t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
+                                 clock.accel_mps2)
             track = sk.TRACK_LOOKUP_MID if clock.same else sk.TRACK_LOOKUP
             counts[:] = (steps, pseudo_row, stepping is not None, lay.last, track,
                          sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
         else:
             u = given.mid[:3] if given.mid is not None and steps else (0.0, 0.0, 0.0)
-            values[:sk.V_X_MID] = (t_s, chainage_m, speed_mps, *given.now[:5], given.pseudo[1],
-                                   *u)
+            values[:] = (t_s, chainage_m, speed_mps, 0.0, speed_mps, 0.0, *given.now[:5],
+                         given.pseudo[1], *u)
             counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
                          sk.TRACK_GIVEN, sk.MID_POINT)
         f = self.model.filter

@@ -120,29 +120,11 @@ def _counter(name: str, doc: str):
     return property(get, set, doc=doc)
 
 
-class CreepForceEstimator:
-    """Sampled-data Kalman–Bucy filter with F_y, M_z as augmented random-walk states (§7).
-
-    Parameters
-    ----------
-    vehicle:
-        :class:`rail_adhesion.physics.vehicle.Vehicle` (masses, stiffnesses, a, r0, λ, load
-        transfer).
-    config:
-        :class:`EstimatorConfig`; ``None`` → the packaged ``config/estimator.yaml``.
-    track:
-        Any object with ``curvature(x)``, ``cant_rad(x)``, ``curvature_gradient(x)``
-        (:class:`rail_adhesion.physics.track.Track`). ``None`` → straight.
-    sensor_rates_hz:
-        Actual sample rates that override the configured ``rate_hz`` (R_v is kept, so
-        R_d = R_v·rate: constant noise density, as :mod:`rail_adhesion.sim.sensors` models it).
-
-    Raises :class:`UnobservableSensorSetError` (a ``ConfigError``/``ValueError``) when the
-    enabled sensors cannot observe F_y and M_z (scaled PBH test, §7.3).
-
-    Internally the states are scaled (x = S x̃, :data:`~rail_adhesion.estimation.model.
-    STATE_SCALES`); every public quantity is in physical units.
-    """
+class EstimatorSetup:
+    """What :class:`CreepForceEstimator` is built of — the augmented model, the measurement
+    blocks, the filter of its backend, the auto-zero, the response bank, the compiled stamp,
+    the discretisation and the track inputs — and its reset; :class:`CreepForceEstimator`
+    runs the stamps on them (its parameters are this class's)."""
 
     #: the reading blocks of a full stamp, grouped by message (wheelset IMU, suspended-mass
     #: IMU, deflection): the order the stage feeds them and the batch runs them
@@ -367,6 +349,31 @@ class CreepForceEstimator:
         if self.config.use_curve_inputs:
             return inputs
         return TrackInputs.straight(inputs.speed_mps)
+
+
+class CreepForceEstimator(EstimatorSetup):
+    """Sampled-data Kalman–Bucy filter with F_y, M_z as augmented random-walk states (§7).
+
+    Parameters
+    ----------
+    vehicle:
+        :class:`rail_adhesion.physics.vehicle.Vehicle` (masses, stiffnesses, a, r0, λ, load
+        transfer).
+    config:
+        :class:`EstimatorConfig`; ``None`` → the packaged ``config/estimator.yaml``.
+    track:
+        Any object with ``curvature(x)``, ``cant_rad(x)``, ``curvature_gradient(x)``
+        (:class:`rail_adhesion.physics.track.Track`). ``None`` → straight.
+    sensor_rates_hz:
+        Actual sample rates that override the configured ``rate_hz`` (R_v is kept, so
+        R_d = R_v·rate: constant noise density, as :mod:`rail_adhesion.sim.sensors` models it).
+
+    Raises :class:`UnobservableSensorSetError` (a ``ConfigError``/``ValueError``) when the
+    enabled sensors cannot observe F_y and M_z (scaled PBH test, §7.3).
+
+    Internally the states are scaled (x = S x̃, :data:`~rail_adhesion.estimation.model.
+    STATE_SCALES`); every public quantity is in physical units.
+    """
 
     # -- the stamp -------------------------------------------------------------------------
     def _readings(self, rows, z_eff, pseudo_row: int, z_pseudo: float):

@@ -186,8 +186,8 @@ class SensorGuard:
         self._stuck_ns = round(c.stuck_duration_s * 1e9)
         self._ranges = {kind: tuple(c.ranges.get(n, (-math.inf, math.inf)) for n in names)
                         for kind, names in FIELD_NAMES.items()}
-        # (min a, max a, min b, max b) per topic in kind order
-        self._range_rows = tuple((*self._ranges[k][0], *self._ranges[k][1]) for k in TOPIC_NAMES)
+        # (min a, max a, min b, max b) of each topic in kind order, flat
+        self._range_flat = tuple(v for k in TOPIC_NAMES for pair in self._ranges[k] for v in pair)
         self.counts = dict.fromkeys(FAULT_KINDS, 0)
         self.by_topic = {name: dict.fromkeys(FAULT_KINDS, 0) for name in TOPIC_NAMES.values()}
         self.newest_ns: int | None = None
@@ -272,12 +272,17 @@ class SensorGuard:
                 or t_ns - self._quiet_since_ns > gap):
             return None
         topics = self._topics.values()  # in kind order
-        for st, (lo_a, hi_a, lo_b, hi_b), (a, b) in zip(topics, self._range_rows, readings,
-                                                        strict=True):
+        for st in topics:
             last = st.last_ns
-            if (last is None or st.in_gap or not last < t_ns <= last + gap
-                    or not (lo_a <= a <= hi_a and lo_b <= b <= hi_b and math.isfinite(a + b))):
+            if last is None or st.in_gap or not last < t_ns <= last + gap:
                 return None
+        (a0, b0), (a1, b1), (a2, b2), (a3, b3) = readings
+        r = self._range_flat
+        if not (r[0] <= a0 <= r[1] and r[2] <= b0 <= r[3] and r[4] <= a1 <= r[5]
+                and r[6] <= b1 <= r[7] and r[8] <= a2 <= r[9] and r[10] <= b2 <= r[11]
+                and r[12] <= a3 <= r[13] and r[14] <= b3 <= r[15]
+                and math.isfinite(a0 + b0 + a1 + b1 + a2 + b2 + a3 + b3)):
+            return None  # (a sum that overflows declines too: the rules decide then)
         if t_ns > newest:
             self.newest_ns = t_ns
         verdicts: Sequence[Verdict] = WHOLE_CLEAN

@@ -210,12 +210,12 @@ def _readings(z, layout, d_rows, zones, zone_hint, cal, max_gap_s, decay_per_m, 
     return k
 
 
-#: a stamp's ``values``: its time, chainage and speed, the effective inputs now (a_nc, Vκ,
-#: d(Vκ)/dt, κ, θ_c), the pseudo-reading and the predict's inputs (a_nc, Vκ, d(Vκ)/dt) — given
-#: by the caller, or looked up here (``C_TRACK``) —, then the predict's mid-point chainage and
-#: speed and the acceleration (the look-up's)
-V_T, V_CHAINAGE, V_SPEED, V_NOW, V_PSEUDO, V_MID, V_X_MID, V_V_MID, V_ACCEL, N_VALUES = (
-    0, 1, 2, 3, 8, 9, 12, 13, 14, 15)
+#: a stamp's ``values``: its time, chainage and speed, the predict's mid-point chainage and
+#: speed and the acceleration (the look-up's: the caller's six numbers), then the effective
+#: inputs now (a_nc, Vκ, d(Vκ)/dt, κ, θ_c), the pseudo-reading and the predict's inputs (a_nc,
+#: Vκ, d(Vκ)/dt) — given by the caller, or looked up here (``C_TRACK``)
+V_T, V_CHAINAGE, V_SPEED, V_X_MID, V_V_MID, V_ACCEL, V_NOW, V_PSEUDO, V_MID, N_VALUES = (
+    0, 1, 2, 3, 4, 5, 6, 11, 12, 15)
 #: a stamp's ``counts``: predict steps (0: none), the pseudo-measurement's block row (−1: not
 #: due), whether the response bank steps (1/0), how many readings are the last message's,
 #: where the track inputs come from (``TRACK_*``), for a look-up where the predict's inputs
