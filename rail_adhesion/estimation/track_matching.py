@@ -29,8 +29,6 @@ from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import maximum_filter1d
-from scipy.signal import lfilter
 
 from rail_adhesion.config import Reader, default_config_dir, load_yaml
 
@@ -89,8 +87,18 @@ def load_track_match_config(path: str | Path | None = None) -> TrackMatchConfig:
     return TrackMatchConfig(**values)
 
 
+def _lfilter():
+    """``scipy.signal.lfilter``, imported on first use: importing scipy.signal (it imports
+    scipy.stats) costs ≈ 1.4 s of CPU, most of every command's start-up, and only the on-board
+    track matching filters with it."""
+    from scipy.signal import lfilter  # deferred: scipy.signal, ≈ 1.4 s of start-up
+
+    return lfilter
+
+
 def _lowpass(u: NDArray, grid_m: float, length_m: float, initial: float = 0.0) -> NDArray:
     """First-order low-pass in distance on a uniform grid: y_k = y_{k-1} + α (u_k − y_{k-1})."""
+    lfilter = _lfilter()
     alpha = grid_m / (length_m + grid_m)
     y, _ = lfilter([alpha], [1.0, alpha - 1.0], u, zi=[(1.0 - alpha) * initial])
     return y
@@ -156,6 +164,7 @@ def _straight_bias(k_lp, a_lp, config: TrackMatchConfig) -> NDArray:
     # straight by curvature alone: the offset itself would make a straight look canted
     w = (np.abs(k_lp) < config.straight_curvature_per_m).astype(float)
     decay = math.exp(-config.grid_m / config.bias_memory_m)
+    lfilter = _lfilter()
     num = lfilter([1.0], [1.0, -decay], w * a_lp)
     den = lfilter([1.0], [1.0, -decay], w)
     bias = np.where(den > 0.5, num / np.maximum(den, 1e-12), 0.0)
@@ -241,6 +250,8 @@ def match_database(profile: OnboardProfile, database, config: TrackMatchConfig
 def _ramp_fraction(t_db: NDArray, config: TrackMatchConfig) -> NDArray:
     """|θ_db| over the largest |θ_db| within ``cant_reach_m``: 1 in a curve body, the ramp's
     fraction in a transition (the database's own knowledge of the route ahead)."""
+    from scipy.ndimage import maximum_filter1d  # deferred: scipy.ndimage, ≈ 0.1 s of start-up
+
     reach = max(1, round(config.cant_reach_m / config.grid_m))
     body = maximum_filter1d(np.abs(t_db), size=2 * reach + 1, mode="nearest")
     return np.where(body > 0, np.abs(t_db) / np.where(body > 0, body, 1.0), 0.0)
