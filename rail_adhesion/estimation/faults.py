@@ -170,6 +170,8 @@ class Verdict:
 
 #: the verdict on a message passed as it is (the same object every time)
 CLEAN = Verdict(True)
+#: :meth:`SensorGuard.check_whole`'s verdicts on a whole stamp passed as it is
+WHOLE_CLEAN = (CLEAN, CLEAN, CLEAN, CLEAN)
 
 
 class SensorGuard:
@@ -184,6 +186,8 @@ class SensorGuard:
         self._stuck_ns = round(c.stuck_duration_s * 1e9)
         self._ranges = {kind: tuple(c.ranges.get(n, (-math.inf, math.inf)) for n in names)
                         for kind, names in FIELD_NAMES.items()}
+        # (min a, max a, min b, max b) of each topic in kind order, flat
+        self._range_flat = tuple(v for k in TOPIC_NAMES for pair in self._ranges[k] for v in pair)
         self.counts = dict.fromkeys(FAULT_KINDS, 0)
         self.by_topic = {name: dict.fromkeys(FAULT_KINDS, 0) for name in TOPIC_NAMES.values()}
         self.newest_ns: int | None = None
@@ -252,40 +256,49 @@ class SensorGuard:
             return CLEAN
         return self._check(kind, t_ns, a, b)
 
-    def check_whole(self, messages: Sequence) -> list[Verdict] | None:
-        """:meth:`check` of each message of a whole stamp (one message per topic, one stamp,
-        canonical order; ``kind``, ``t_ns``, ``a``, ``b`` each) when it would take the common
-        case on every one — decided for all four at once: the stamp follows the newest by no
-        time jump and opens no gap, each topic follows its last message by at most the gap
-        timeout, every reading is finite and in range (the stuck test still runs) — else None,
-        with nothing changed."""
+    def check_whole(self, t_ns: int, readings: Sequence[tuple[float, float]]
+                    ) -> Sequence[Verdict] | None:
+        """:meth:`check` of each message of a whole stamp (one message per topic at stamp
+        ``t_ns``, their (a, b) ``readings`` as tuples in canonical order) when it would take
+        the common case on every one — decided for all four at once: the stamp follows the
+        newest by no time jump and opens no gap, each topic follows its last message by at
+        most the gap timeout, every reading is finite and in range (the stuck test still
+        runs) — else None, with nothing changed. Every message passed as it is:
+        :data:`WHOLE_CLEAN` (the same object every time)."""
         if not self.config.enabled:
-            return [CLEAN] * len(messages)
-        t_ns, newest, gap = messages[0].t_ns, self.newest_ns, self._gap_ns
+            return WHOLE_CLEAN
+        newest, gap = self.newest_ns, self._gap_ns
         if (newest is None or not newest - self._jump_ns <= t_ns <= newest + self._restart_ns
                 or t_ns - self._quiet_since_ns > gap):
             return None
-        topics, ranges = self._topics, self._ranges
-        for m in messages:
-            st = topics[m.kind]
+        topics = self._topics.values()  # in kind order
+        for st in topics:
             last = st.last_ns
-            (lo_a, hi_a), (lo_b, hi_b) = ranges[m.kind]
-            a, b = m.a, m.b
-            if (last is None or st.in_gap or not last < t_ns <= last + gap
-                    or not (lo_a <= a <= hi_a and lo_b <= b <= hi_b and math.isfinite(a + b))):
+            if last is None or st.in_gap or not last < t_ns <= last + gap:
                 return None
+        (a0, b0), (a1, b1), (a2, b2), (a3, b3) = readings
+        r = self._range_flat
+        if not (r[0] <= a0 <= r[1] and r[2] <= b0 <= r[3] and r[4] <= a1 <= r[5]
+                and r[6] <= b1 <= r[7] and r[8] <= a2 <= r[9] and r[10] <= b2 <= r[11]
+                and r[12] <= a3 <= r[13] and r[14] <= b3 <= r[15]
+                and math.isfinite(a0 + b0 + a1 + b1 + a2 + b2 + a3 + b3)):
+            return None  # (a sum that overflows declines too: the rules decide then)
         if t_ns > newest:
             self.newest_ns = t_ns
-        verdicts = []
-        for m in messages:
-            st = topics[m.kind]
+        verdicts: Sequence[Verdict] = WHOLE_CLEAN
+        stuck_test = self._stuck_ns > 0
+        for kind, (st, values) in enumerate(zip(topics, readings, strict=True)):
             st.last_ns = t_ns
-            verdict = CLEAN
-            if self._stuck_ns > 0 and m.kind != POSITION:
-                faults: list[str] = []
-                if self._is_stuck(st, m.kind, t_ns, (m.a, m.b), faults) or faults:
-                    verdict = Verdict(False, (False, False), False, tuple(faults))
-            verdicts.append(verdict)
+            if not stuck_test or kind == POSITION:
+                continue
+            if values != st.last_values:  # _is_stuck's common case: the readings changed
+                st.last_values, st.same_since_ns, st.same_count = values, t_ns, 0
+                st.stuck = False
+                continue
+            faults: list[str] = []
+            if self._is_stuck(st, kind, t_ns, values, faults) or faults:
+                verdicts = list(verdicts)
+                verdicts[kind] = Verdict(False, (False, False), False, tuple(faults))
         return verdicts
 
     def _gap_opens(self, kind: int, t_ns: int) -> bool:
