@@ -107,7 +107,7 @@ def _estimator_stage(run: SimulationRun, config) -> EstimatorStage:
     stage = EstimatorStage(scenario.vehicle, track_in_use(run)[0], config,
                            scenario.sensors.rate_hz)
     if run.load_weigh is not None:
-        stage.set_axle_load(run.load_weigh.load_n)
+        stage.set_axle_load(run.load_weigh.load_n, run.load_weigh.variance_n2)
     return stage
 
 
@@ -261,17 +261,63 @@ def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
     if any(s not in stage.enabled or s not in r for s in names):
         return None
     t_s = np.array([k * 1e-9 for k in t_ns])
+    xc, v = np.asarray(r["odometry_chainage"], float), np.asarray(r["odometry_speed"], float)
+    readings = {s: np.asarray(r[s], float) for s in names}
+    ident = stage.identification
+    split = None
+    if ident is not None:
+        split = ident.feed(t_s, r["bogie_accelerometer"], r["suspension_lateral_deflection"], v,
+                           est.track_inputs.over(xc, v)[3] if ident.pending else None)
+    if split is None:
+        return _batch_part(stage, t_ns, t_s, xc, v, readings, resume)
+    first = _batch_part(stage, t_ns[:split], t_s[:split], xc[:split], v[:split],
+                        {s: z[:split] for s, z in readings.items()}, resume)
+    if first is None:
+        return None
+    stage.switch_model()  # §7.12: the identified stiffness from the next stamp on
+    if split == t_s.size:
+        return first
+    if ident is not None:
+        ident.feed(t_s[split:], r["bogie_accelerometer"][split:],
+                   r["suspension_lateral_deflection"][split:], v[split:], None)
+    rest = _batch_part(stage, t_ns[split:], t_s[split:], xc[split:], v[split:],
+                       {s: z[split:] for s, z in readings.items()}, True)
+    return None if rest is None else concat_records(first, rest)
+
+
+def _batch_part(stage, t_ns, t_s, xc, v, readings, resume: bool) -> EstimateRecord | None:
+    """The compiled batch over samples that the estimator's model holds for."""
+    est = stage.estimator
     try:
-        b = est.run_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
-                          {s: r[s] for s in names}, resume)
+        b = est.run_batch(t_s, xc, v, readings, resume)
     except ValueError:
         return None
     if not (np.isfinite(b.state).all() and np.isfinite(b.force_covariance).all()
             and np.isfinite(b.state_variance).all()):
         return None  # the stage would restart the filter there: the message path handles it
-    ll, q = _batch_response(est, b, t_s, np.asarray(r["odometry_speed"], float), resume)
-    return _batch_record(b, np.asarray(t_ns, dtype=np.int64),
-                         np.asarray(r["odometry_chainage"], dtype=float), ll, q)
+    ll, q = _batch_response(est, b, t_s, v, resume)
+    return _batch_record(b, np.asarray(t_ns, dtype=np.int64), xc, ll, q)
+
+
+def concat_records(first: EstimateRecord, rest: EstimateRecord) -> EstimateRecord:
+    """Two records of successive stamps as one."""
+    n = len(first)
+    cat = {f: np.concatenate([getattr(first, f), getattr(rest, f)]) for f in (
+        "t_ns", "chainage_m", "lateral_force_n", "yaw_moment_nm", "force_covariance",
+        "creepage_lateral", "creepage_longitudinal_left", "state", "state_variance", "nis",
+        "nis_dof", "response_log_likelihood", "response_nis", "calibrated")}
+
+    def part(record: EstimateRecord, lo: int, hi: int) -> list:
+        if hi <= lo:
+            return []
+        if record._estimates is not None or record._build is None:
+            return record.estimates[lo:hi]
+        return record._build(lo, hi)
+
+    def build(lo: int, hi: int) -> list:
+        return part(first, lo, min(hi, n)) + part(rest, max(lo, n) - n, hi - n)
+
+    return EstimateRecord(**cat, sensor=first.sensor + rest.sensor, _build=build)
 
 
 def _batch_response(est, b, t_s, speed, resume: bool = False

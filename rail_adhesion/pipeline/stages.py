@@ -36,6 +36,11 @@ from rail_adhesion.estimation.faults import (
     FaultConfig,
     SensorGuard,
 )
+from rail_adhesion.estimation.identification import (
+    IdentificationConfig,
+    OnlineIdentification,
+    load_identification_config,
+)
 from rail_adhesion.estimation.load_weigh import plausible_load, vehicle_with_load
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
 
@@ -68,7 +73,8 @@ class EstimatorStage:
     """
 
     def __init__(self, vehicle, track, config: EstimatorConfig | None = None,
-                 rate_hz: float | None = None, faults: FaultConfig | None = None) -> None:
+                 rate_hz: float | None = None, faults: FaultConfig | None = None,
+                 identification: IdentificationConfig | None = None) -> None:
         rates = None
         if rate_hz is not None:
 
@@ -77,6 +83,9 @@ class EstimatorStage:
         self._prepared_mps: float | None = None
         self.axle_load_n: float | None = None  # the load-weigh reading in use (None: nominal)
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
+        self._identification_config = (identification if identification is not None
+                                       else load_identification_config())
+        self.identification = self._identifier(vehicle, 0.0)
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
         # every reading of the four messages is an enabled block (_feed_whole applies)
@@ -101,10 +110,42 @@ class EstimatorStage:
         self._prepared_mps = speed_mps
         self.estimator.prepare(speed_mps)
 
-    def set_axle_load(self, load_n: float) -> bool:
+    def _identifier(self, vehicle, mass_relative_std: float) -> OnlineIdentification | None:
+        """The on-line identification beside the estimator (§7.12), None when disabled."""
+        cfg = self._identification_config
+        if not cfg.enabled or not {"bogie_accelerometer", "suspension_lateral_deflection"} \
+                <= set(self.estimator.sensors):
+            return None
+        return OnlineIdentification(vehicle, self._build[0], cfg, mass_relative_std)
+
+    def _estimator_on(self, vehicle) -> CreepForceEstimator:
+        """A new estimator of the stage's settings on ``vehicle``."""
+        _, config, track, rates = self._build
+        return CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
+
+    def switch_model(self) -> None:
+        """The estimator changes to the identified stiffness, going on from its state."""
+        self.estimator = self.identification.switch(self.estimator, self._estimator_on)
+
+    def _identify(self, messages, speed_mps: float, t_ns: int) -> None:
+        """The stamp's z3 and z4 to the identifier; the model change when it is due."""
+        ident = self.identification
+        z3 = z4 = None
+        for readings in messages:
+            z3 = readings.get("bogie_accelerometer", z3)
+            z4 = readings.get("suspension_lateral_deflection", z4)
+        if ident is None or z3 is None or z4 is None:
+            return
+        inputs = self.estimator._inputs
+        kappa = inputs.curvature_per_m if inputs is not None else math.inf
+        if ident.add(t_ns * 1e-9, z3, z4, speed_mps, kappa):
+            self.switch_model()
+
+    def set_axle_load(self, load_n: float, variance_n2: float | None = None) -> bool:
         """A load-weigh reading (/vehicle/axle_load, §7.10). Before the filter's first reading
         the estimator is rebuilt on the measured load; later readings are not used (the load
         changes only at stops, and a model change mid-run would be a step in the forces).
+        ``variance_n2``: the reading's, which the identified stiffness's 1σ includes (§7.12).
         Returns whether the model uses this reading."""
         vehicle, config, track, rates = self._build
         if not plausible_load(float(vehicle.axle_load_n), float(load_n)):
@@ -114,8 +155,13 @@ class EstimatorStage:
         if any(self.applied.values()):
             return False
         self.axle_load_n = float(load_n)
-        self.estimator = CreepForceEstimator(vehicle_with_load(vehicle, load_n), config, track,
-                                             sensor_rates_hz=rates)
+        in_use = vehicle_with_load(vehicle, load_n)
+        self.estimator = CreepForceEstimator(in_use, config, track, sensor_rates_hz=rates)
+        mass_std = 0.0
+        if variance_n2 is not None and math.isfinite(variance_n2) and variance_n2 > 0:
+            mass_std = math.sqrt(variance_n2) / float(in_use.gravity_mps2) / float(
+                in_use.suspended_mass_kg)
+        self.identification = self._identifier(in_use, mass_std)
         if self._prepared_mps is not None:
             self.estimator.prepare(self._prepared_mps)
         return True
@@ -260,6 +306,7 @@ class EstimatorStage:
         if estimate is not None:
             for kind in kinds:
                 self.applied[kind] += 1
+            self._identify(messages, speed_mps, t_ns)
         return estimate
 
     def _failed(self, exc: Exception) -> None:

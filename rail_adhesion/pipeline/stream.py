@@ -176,7 +176,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     lw = load_weigh(scenario)
     stage = EstimatorStage(scenario.vehicle, scenario.database_track, estimator_config,
                            scenario.sensors.rate_hz)
-    stage.set_axle_load(lw.load_n)
+    stage.set_axle_load(lw.load_n, lw.variance_n2)
     if stage.estimator.config.backend != "numpy":
         batch = False
     detector = PartDetector(vehicle_with_load(scenario.vehicle, lw.load_n),
