@@ -15,7 +15,7 @@ identification:
                                 #   identified stiffness: 2 % of k_y is ≈ 0.2 kN of F_y at
                                 #   a_nc = 1 m/s², a tenth of the error a 20 % stiffness error
                                 #   causes
-  straight_curvature_per_m: 5.0e-5  # [1/m] the model changes only where the track input is
+  straight_curvature_per_m: 1.0  # [1/m] the model changes only where the track input is
                                 #   straighter than this (R > 20 km): there the deflection is
                                 #   ≈ 0 and the change puts no step into the forces
   min_speed_mps: 2.0            # [m/s] samples slower than this are not used

@@ -77,7 +77,7 @@ def load_identification_config(path: str | Path | None = None) -> Identification
         max_relative_std=rd.number(m["max_relative_std"], key + "max_relative_std", gt=0,
                                    le=1.0),
         straight_curvature_per_m=rd.number(m["straight_curvature_per_m"],
-                                           key + "straight_curvature_per_m", gt=0, le=1e-2,
+                                           key + "straight_curvature_per_m", gt=0, le=10.0,
                                            unit="1/m"),
         min_speed_mps=rd.number(m["min_speed_mps"], key + "min_speed_mps", ge=0, le=100,
                                 unit="m/s"),
