@@ -262,16 +262,20 @@ class PartDetector:
         self._pending: tuple | None = None  # the last bin's samples, as columns
 
     def add(self, t_s, chainage_m, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left,
-            covariance, response_log_likelihood, response_nis) -> Outputs:
+            covariance, response_log_likelihood, response_nis, valid=None) -> Outputs:
         """One part of the estimates (arrays as for :func:`detect_batch`); the outputs due."""
         det = self.detector
         x = np.asarray(chainage_m, float)
         n = x.size
         if n == 0:
             return []
-        keep = accepted_samples(x, self._max_x)
-        self._max_x = np.maximum.accumulate(np.concatenate([[self._max_x], x]))[-1]
-        det.rejected_samples += int((~keep).sum())
+        keep = np.zeros(n, dtype=bool)
+        judged = np.ones(n, dtype=bool) if valid is None else np.asarray(valid, bool).reshape(n)
+        xj = x[judged]
+        keep[judged] = accepted_samples(xj, self._max_x)
+        if xj.size:
+            self._max_x = np.maximum.accumulate(np.concatenate([[self._max_x], xj]))[-1]
+        det.rejected_samples += int((judged & ~keep).sum())
         part = tuple(np.asarray(a, float)[keep] for a in (
             t_s, x, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left,
             covariance, response_log_likelihood, response_nis))
@@ -326,11 +330,14 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
                  presets: Mapping[str, AdhesionPreset] | None = None,
                  response_log_likelihood: ArrayLike | None = None,
                  response_nis: ArrayLike | None = None,
+                 valid: ArrayLike | None = None,
                  ) -> Outputs:
     """Whole-run detection over arrays; identical to streaming + ``finish()``.
 
     ``covariance``: (n, 2, 2) array or None; ``flange_hint``: (n,) bool array or None;
-    ``response_log_likelihood``, ``response_nis``: (n, 4) arrays or None. The bins
+    ``response_log_likelihood``, ``response_nis``: (n, 4) arrays or None; ``valid``: (n,) bool
+    or None, the estimates that may be judged (the others are held back, as the streaming
+    path's stage holds them, docs/estimator.md §7.13). The bins
     are accumulated vectorised (:func:`~rail_adhesion.detection.bins.bin_columns`: the same
     additions in the same order as the streaming path) and fed through the same window and
     event logic (:meth:`Detector.add_bin_columns`).
@@ -340,8 +347,11 @@ def detect_batch(vehicle, track, config: DetectorConfig | None, t_s: ArrayLike,
     n = x.size
     t, f_y, m_z, s_y, s_x = (np.asarray(v, float).reshape(n) for v in (
         t_s, lateral_force_n, yaw_moment_nm, creepage_y, creepage_x_left))
-    keep = accepted_samples(x)  # the stream's rule: a sample below the running maximum drops
-    det.rejected_samples = int((~keep).sum())
+    keep = np.zeros(n, dtype=bool)
+    judged = np.ones(n, dtype=bool) if valid is None else np.asarray(valid, bool).reshape(n)
+    # the stream's rule over the judged samples: a sample below the running maximum drops
+    keep[judged] = accepted_samples(x[judged])
+    det.rejected_samples = int((judged & ~keep).sum())
     columns = bin_columns(det.config.bin_length_m, keep, t, x, (f_y, m_z, s_y, s_x), covariance,
                           flange_hint, response_log_likelihood, response_nis)
     return [] if columns is None else det.add_bin_columns(columns)

@@ -105,6 +105,13 @@ class CreepForceEstimate:
     response_nis: tuple[float, float, float, float] = _NAN4
 
     @property
+    def valid(self) -> bool:
+        """Whether the estimate may be judged (§7.13): the auto-zero is calibrated, or there
+        is no sensor to zero. Until then the sensors' offsets are in the forces and, through
+        the yaw deflection, in ŝ_y; the detector holds its judgement."""
+        return bool(self.calibrated) or not self.sensor_offsets
+
+    @property
     def lateral_force_std_n(self) -> float:
         return math.sqrt(self.force_covariance[0, 0])
 

@@ -246,7 +246,7 @@ ESTIMATE_SIZES = tuple(int(np.size(getattr(CreepForceEstimate(), name)))
 #: the fields the detector reads (:func:`estimate_inputs`)
 ESTIMATE_INPUT_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm",
                          "creepage_y", "creepage_x_left", "covariance",
-                         "response_log_likelihood", "response_nis")
+                         "response_log_likelihood", "response_nis", "healthy")
 
 
 def estimate_numbers(out, healthy: bool = True) -> list:
@@ -261,7 +261,7 @@ def estimate_numbers(out, healthy: bool = True) -> list:
                float(out.nis) if math.isfinite(out.nis) else 0.0, int(out.nis_dof)]
     numbers += map(float, out.response_log_likelihood)
     numbers += map(float, out.response_nis)
-    numbers.append(bool(healthy))
+    numbers.append(bool(healthy) and bool(getattr(out, "valid", True)))
     return numbers
 
 
@@ -317,10 +317,11 @@ def adhesion_event_message(event) -> AdhesionEvent:
 
 def estimate_inputs(values) -> tuple:
     """The detector's inputs (t_s, x, F_y, M_z, s_y, s_xL, 2×2 covariance, bank
-    log-likelihoods, bank NIS) from the :data:`ESTIMATE_INPUT_FIELDS` values."""
-    sec, nanosec, x, f_y, m_z, s_y, s_x, cov, ll, nis = values
+    log-likelihoods, bank NIS, whether the estimate may be judged: ``healthy``) from the
+    :data:`ESTIMATE_INPUT_FIELDS` values."""
+    sec, nanosec, x, f_y, m_z, s_y, s_x, cov, ll, nis, healthy = values
     return (sec + 1e-9 * nanosec, x, f_y, m_z, s_y, s_x,
-            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis))
+            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis), bool(healthy))
 
 
 # -- codecs of the hot paths (cdr.MessageCodec: the same contents as the builders above) -------

@@ -166,6 +166,8 @@ class EstimateRecord:
     response_nis: np.ndarray  # (n, 4)
     calibrated: np.ndarray  # (n,) bool
     sensor: list[str]  # the last message's sensor name(s) of each estimate
+    #: (n,) bool, whether each estimate may be judged (CreepForceEstimate.valid; None: all)
+    valid: np.ndarray | None = None
     _estimates: list | None = field(default=None, repr=False, compare=False)
     _build: Callable[[int, int], list] | None = field(default=None, repr=False,
                                                        compare=False)
@@ -204,7 +206,8 @@ class EstimateRecord:
                 [e.response_log_likelihood for e in estimates], float).reshape(-1, 4),
             response_nis=np.array([e.response_nis for e in estimates], float).reshape(-1, 4),
             calibrated=np.array([bool(e.calibrated) for e in estimates], dtype=bool),
-            sensor=[e.sensor for e in estimates], _estimates=list(estimates))
+            sensor=[e.sensor for e in estimates], _estimates=list(estimates),
+            valid=np.array([e.valid for e in estimates], dtype=bool))
 
 
 def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None,
@@ -305,7 +308,7 @@ def concat_records(first: EstimateRecord, rest: EstimateRecord) -> EstimateRecor
     cat = {f: np.concatenate([getattr(first, f), getattr(rest, f)]) for f in (
         "t_ns", "chainage_m", "lateral_force_n", "yaw_moment_nm", "force_covariance",
         "creepage_lateral", "creepage_longitudinal_left", "state", "state_variance", "nis",
-        "nis_dof", "response_log_likelihood", "response_nis", "calibrated")}
+        "nis_dof", "response_log_likelihood", "response_nis", "calibrated", "valid")}
 
     def part(record: EstimateRecord, lo: int, hi: int) -> list:
         if hi <= lo:
@@ -391,7 +394,7 @@ def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.nda
         state=np.asarray(b.state, dtype=float).reshape(-1, 8), state_variance=var.copy(),
         nis=nis, nis_dof=dof.astype(float),
         response_log_likelihood=ll, response_nis=q, calibrated=cal, sensor=[sensor] * n,
-        _build=build)
+        _build=build, valid=cal | (len(b.offset_sensors) == 0))
 
 
 def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
@@ -407,7 +410,7 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
                         estimates.yaw_moment_nm, estimates.creepage_lateral,
                         estimates.creepage_longitudinal_left, estimates.force_covariance,
                         response_log_likelihood=estimates.response_log_likelihood,
-                        response_nis=estimates.response_nis)
+                        response_nis=estimates.response_nis, valid=estimates.valid)
 
 
 def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
@@ -418,12 +421,14 @@ def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=No
     cov = estimates.force_covariance.tolist()
     ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]
     q = [tuple(row) for row in estimates.response_nis.tolist()]
+    valid = (np.ones(len(estimates), bool) if estimates.valid is None
+             else estimates.valid).tolist()
     for k, (t_ns, x, fy, mz, sy, sx) in enumerate(zip(
             estimates.t_ns.tolist(), estimates.chainage_m.tolist(),
             estimates.lateral_force_n.tolist(), estimates.yaw_moment_nm.tolist(),
             estimates.creepage_lateral.tolist(), estimates.creepage_longitudinal_left.tolist(),
             strict=True)):
-        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k])
+        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k], valid[k])
     outputs += stage.finish()
     return outputs
 

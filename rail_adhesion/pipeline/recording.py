@@ -182,6 +182,8 @@ def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.nda
         "nis": nis, "nis_dof": estimates.nis_dof.astype(np.uint32),
         "response_log_likelihood": estimates.response_log_likelihood,
         "response_nis": estimates.response_nis,
+        "healthy": (np.ones(n, dtype=bool) if estimates.valid is None
+                    else np.asarray(estimates.valid, dtype=bool)),
     }
     sensors = estimates.sensor
     names = list(dict.fromkeys(sensors))

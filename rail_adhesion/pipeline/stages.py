@@ -86,6 +86,7 @@ class EstimatorStage:
         self._identification_config = (identification if identification is not None
                                        else load_identification_config())
         self.identification = self._identifier(vehicle, 0.0)
+        self._pair: list = [None, None, None]  # the stamp, z3 and z4 the identifier waits for
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
         # every reading of the four messages is an enabled block (_feed_whole applies)
@@ -128,14 +129,21 @@ class EstimatorStage:
         self.estimator = self.identification.switch(self.estimator, self._estimator_on)
 
     def _identify(self, messages, speed_mps: float, t_ns: int) -> None:
-        """The stamp's z3 and z4 to the identifier; the model change when it is due."""
+        """The stamp's z3 and z4 to the identifier once both have been applied (in one call or
+        message by message); the model change when it is due."""
         ident = self.identification
-        z3 = z4 = None
-        for readings in messages:
-            z3 = readings.get("bogie_accelerometer", z3)
-            z4 = readings.get("suspension_lateral_deflection", z4)
-        if ident is None or z3 is None or z4 is None:
+        if ident is None:
             return
+        if self._pair[0] != t_ns:
+            self._pair = [t_ns, None, None]
+        pair = self._pair
+        for readings in messages:
+            pair[1] = readings.get("bogie_accelerometer", pair[1])
+            pair[2] = readings.get("suspension_lateral_deflection", pair[2])
+        _, z3, z4 = pair
+        if z3 is None or z4 is None:
+            return
+        self._pair = [None, None, None]
         inputs = self.estimator._inputs
         kappa = inputs.curvature_per_m if inputs is not None else math.inf
         if ident.add(t_ns * 1e-9, z3, z4, speed_mps, kappa):
@@ -455,6 +463,7 @@ class DetectorStage:
         self.axle_load_n: float | None = None
         self.detector = Detector(vehicle, track, config)
         self.received = 0
+        self.held = 0  # estimates not yet valid (§7.13), not judged
 
     def set_axle_load(self, load_n: float) -> bool:
         """A load-weigh reading (§7.10): before the first estimate the detector is rebuilt on
@@ -472,8 +481,12 @@ class DetectorStage:
 
     def feed(self, t_s: float, chainage_m: float, lateral_force_n: float, yaw_moment_nm: float,
              creepage_y: float, creepage_x_left: float, covariance=None,
-             response_log_likelihood=None, response_nis=None) -> list:
+             response_log_likelihood=None, response_nis=None, valid: bool = True) -> list:
+        """One estimate; ``valid`` false (not yet calibrated, §7.13): held, not judged."""
         self.received += 1
+        if not valid:
+            self.held += 1
+            return []
         return self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
                                     creepage_y, creepage_x_left, covariance,
                                     response_log_likelihood=response_log_likelihood,

@@ -236,7 +236,7 @@ def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
     return detector.add(record.t_ns * 1e-9, record.chainage_m, record.lateral_force_n,
                         record.yaw_moment_nm, record.creepage_lateral,
                         record.creepage_longitudinal_left, record.force_covariance,
-                        record.response_log_likelihood, record.response_nis)
+                        record.response_log_likelihood, record.response_nis, record.valid)
 
 
 def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,

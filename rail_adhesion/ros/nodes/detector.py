@@ -111,12 +111,12 @@ class DetectorNode(Node):
             values = self._codec.values_of(deserialize_message(data, CreepForceEstimate))
         t_ns = values[0] * 1_000_000_000 + values[1]
         self.reporter.count(topics.CREEP_FORCES.name, t_ns)
-        t_s, x, f, m, s_y, s_x, cov, ll, nis = rm.estimate_inputs(values)
+        t_s, x, f, m, s_y, s_x, cov, ll, nis, valid = rm.estimate_inputs(values)
         if not all(math.isfinite(v) for v in (x, f, m, *cov[0], *cov[1])):
             self.nonfinite_inputs += 1  # an upstream fault: keep it out of the windows
             self._publish([], t_ns)
         else:
-            self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov, ll, nis), t_ns)
+            self._publish(self.stage.feed(t_s, x, f, m, s_y, s_x, cov, ll, nis, valid), t_ns)
         self.diagnostics.tick(time.monotonic() - arrival)
         self.reporter.progress()
 
