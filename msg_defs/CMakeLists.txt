@@ -22,6 +22,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TractionDemand.msg"
   "msg/AxleLoad.msg"
   "msg/TrackEstimate.msg"
+  "msg/SuspensionIdentification.msg"
   DEPENDENCIES std_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

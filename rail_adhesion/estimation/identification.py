@@ -103,6 +103,10 @@ class Identification(NamedTuple):
     usable: bool
 
 
+_NAN = math.nan
+_NO_IDENTIFICATION = Identification(_NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, _NAN, 0, False)
+
+
 class SuspensionIdentifier:
     """The instrumental-variable fit of M_s z3 = k_y z4 + c_y ż4 (module docstring).
 
@@ -135,6 +139,10 @@ class SuspensionIdentifier:
         # Σζφᵀ (2×2), Σζy, Σζζᵀ, Σφφᵀ, Σφy, Σy², blocks
         self._s = [0.0] * 14
         self.blocks = 0
+        self._current = _NO_IDENTIFICATION
+        #: (stamp of the block's last sample, identification after it) per closed block, until
+        #: :meth:`drain`
+        self.history: list[tuple[float, Identification]] = []
 
     # -- samples -----------------------------------------------------------------------------
     def add(self, t_s: float, z3: float, z4: float, speed_mps: float) -> bool:
@@ -226,8 +234,15 @@ class SuspensionIdentifier:
         s[11] += y * y
         s[12] += 1.0
         self.blocks += 1
-        self._usable = self._check_usable()
+        self._current = self._identify()
+        self._usable = self._current.usable
+        self.history.append((t1, self._current))
         return True
+
+    def drain(self) -> list[tuple[float, Identification]]:
+        """:attr:`history` so far, emptied (a run in parts keeps flat memory)."""
+        out, self.history = self.history, []
+        return out
 
     # -- the estimate ------------------------------------------------------------------------
     def fit(self) -> tuple[np.ndarray, np.ndarray] | None:
@@ -259,30 +274,24 @@ class SuspensionIdentifier:
         of the last closed block."""
         return self._usable
 
-    def _check_usable(self) -> bool:
-        if self.blocks < self.config.min_blocks:
-            return False
-        fitted = self.fit()
-        if fitted is None:
-            return False
-        theta, cov = fitted
-        return theta[0] > 0 and math.sqrt(cov[0, 0]) / theta[0] < self.config.max_relative_std
-
     def identification(self) -> Identification:
-        """The current :class:`Identification`."""
+        """The :class:`Identification` as of the last closed block."""
+        return self._current
+
+    def _identify(self) -> Identification:
         fitted = self.fit()
         if fitted is None:
-            nan = math.nan
-            return Identification(nan, nan, nan, nan, nan, nan, nan, nan, self.blocks, False)
+            return _NO_IDENTIFICATION._replace(blocks=self.blocks)
         theta, cov = fitted
         ratio, ratio_std = float(theta[0]), math.sqrt(float(cov[0, 0]))
         scale = ratio * self.mass_kg / self.nominal_npm
-        rel = math.hypot(ratio_std / abs(ratio), self.mass_relative_std) if ratio else math.inf
-        scale_std = abs(scale) * rel
+        relative = ratio_std / abs(ratio) if ratio else math.inf
+        scale_std = abs(scale) * math.hypot(relative, self.mass_relative_std)
         yaw = (scale, scale_std) if self.config.yaw_follows_lateral else (1.0, math.nan)
+        usable = (self.blocks >= self.config.min_blocks and ratio > 0
+                  and relative < self.config.max_relative_std)
         return Identification(scale, scale_std, yaw[0], yaw[1], ratio, ratio_std,
-                              float(theta[1]), math.sqrt(float(cov[1, 1])), self.blocks,
-                              self.usable)
+                              float(theta[1]), math.sqrt(float(cov[1, 1])), self.blocks, usable)
 
 
 def identified_vehicle(vehicle, identification: Identification):
@@ -369,4 +378,12 @@ class OnlineIdentification:
         return new
 
     def identification(self) -> Identification:
+        """The identification as of the last closed block."""
         return self.identifier.identification()
+
+    def drain(self) -> list[tuple[float, Identification, bool]]:
+        """(stamp, identification, whether the estimator's model was the identified one by
+        then) per block closed since the last call."""
+        switched = self.switched_at_s
+        return [(t, ident, switched is not None and t >= switched)
+                for t, ident in self.identifier.drain()]

@@ -103,13 +103,10 @@ class CreepForceEstimate:
     force_rate: tuple[float, float] = (0.0, 0.0)
     response_log_likelihood: tuple[float, float, float, float] = _NAN4
     response_nis: tuple[float, float, float, float] = _NAN4
-
-    @property
-    def valid(self) -> bool:
-        """Whether the estimate may be judged (§7.13): the auto-zero is calibrated, or there
-        is no sensor to zero. Until then the sensors' offsets are in the forces and, through
-        the yaw deflection, in ŝ_y; the detector holds its judgement."""
-        return bool(self.calibrated) or not self.sensor_offsets
+    #: whether the estimate may be judged (§7.13; the estimator stage sets it): false while
+    #: the filter settles after its start or a reset, and (when required) until the auto-zero
+    #: is calibrated; the detector holds its judgement until then
+    valid: bool = True
 
     @property
     def lateral_force_std_n(self) -> float:

@@ -26,6 +26,7 @@ from rail_adhesion_msgs.msg import (
     GroundTruth,
     ReferenceSpeed,
     SuspensionDeflection,
+    SuspensionIdentification,
     TrackEstimate,
     TrackPosition,
     TractionDemand,
@@ -165,6 +166,28 @@ def track_estimate_message(t_ns: int, source: str) -> TrackEstimate:
     msg.header.stamp = stamp(t_ns)
     msg.header.frame_id = FRAME_MAP
     msg.source = TRACK_SOURCE_CODES[source]
+    return msg
+
+
+def identification_message(t_ns: int, identification, in_use: bool
+                           ) -> SuspensionIdentification:
+    """/estimator/identification from a core
+    :class:`rail_adhesion.estimation.identification.Identification`."""
+    msg = SuspensionIdentification()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_TRACK
+    i = identification
+    msg.lateral_stiffness_scale = float(i.lateral_scale)
+    msg.lateral_stiffness_scale_std = float(i.lateral_scale_std)
+    msg.yaw_stiffness_scale = float(i.yaw_scale)
+    msg.yaw_stiffness_scale_std = float(i.yaw_scale_std)
+    msg.stiffness_to_mass_per_s2 = float(i.ratio_per_s2)
+    msg.stiffness_to_mass_std_per_s2 = float(i.ratio_std_per_s2)
+    msg.offset_mps2 = float(i.offset_mps2)
+    msg.offset_std_mps2 = float(i.offset_std_mps2)
+    msg.blocks = int(i.blocks)
+    msg.usable = bool(i.usable)
+    msg.in_use = bool(in_use)
     return msg
 
 

@@ -66,12 +66,15 @@ STATUS = Topic("/pipeline/status", MSGS + "StreamStatus", "status")
 # the load-weigh signal: a reading a second from the first stamp (docs/estimator.md §7.10)
 AXLE_LOAD = Topic("/vehicle/axle_load", MSGS + "AxleLoad", "sensor")
 TRACK_ESTIMATE = Topic("/track/estimate", MSGS + "TrackEstimate", "stream")
+# the identified suspension (docs/estimator.md §7.12), one message per averaging block
+IDENTIFICATION = Topic("/estimator/identification", MSGS + "SuspensionIdentification", "stream")
 
 SENSOR_TOPICS = (WHEELSET_IMU, BOGIE_IMU, SUSPENSION, POSITION)
 SIMULATOR_TOPICS = (*SENSOR_TOPICS, FIX, GROUND_TRUTH)
 ESTIMATE_TOPICS = (CREEP_FORCES, ADHESION_STATE, ADHESION_EVENTS)
 ALL_TOPICS = (*SIMULATOR_TOPICS, AXLE_LOAD, *ESTIMATE_TOPICS, DIAGNOSTICS)
-BY_NAME = {t.name: t for t in (*ALL_TOPICS, *LONGITUDINAL_TOPICS, CLOCK, STATUS, TRACK_ESTIMATE)}
+BY_NAME = {t.name: t for t in (*ALL_TOPICS, *LONGITUDINAL_TOPICS, CLOCK, STATUS, TRACK_ESTIMATE,
+                               IDENTIFICATION)}
 
 _INFINITE = {"sec": 9223372036, "nsec": 854775807}  # rmw's "infinite" duration as rosbag2 writes it
 

@@ -168,6 +168,9 @@ class EstimateRecord:
     sensor: list[str]  # the last message's sensor name(s) of each estimate
     #: (n,) bool, whether each estimate may be judged (CreepForceEstimate.valid; None: all)
     valid: np.ndarray | None = None
+    #: the identification per closed block, (stamp [s], Identification, in use), when the
+    #: estimator ran one (docs/estimator.md §7.12)
+    identification: list | None = None
     _estimates: list | None = field(default=None, repr=False, compare=False)
     _build: Callable[[int, int], list] | None = field(default=None, repr=False,
                                                        compare=False)
@@ -232,6 +235,7 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
         if record is not None:
             if progress is not None:
                 progress(1.0)
+            record.identification = _identification_of(stage)
             return record
         stage = _estimator_stage(run, config)
     stamps, outs = [], []
@@ -244,7 +248,14 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
             outs.append(out)
         if progress is not None and k % every == 0:
             progress(k / n)
-    return EstimateRecord.from_estimates(stamps, outs)
+    record = EstimateRecord.from_estimates(stamps, outs)
+    record.identification = _identification_of(stage)
+    return record
+
+
+def _identification_of(stage) -> list | None:
+    """The stage's identification snapshots so far (None: it runs none)."""
+    return stage.identification.drain() if stage.identification is not None else None
 
 
 def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
@@ -299,7 +310,8 @@ def _batch_part(stage, t_ns, t_s, xc, v, readings, resume: bool) -> EstimateReco
             and np.isfinite(b.state_variance).all()):
         return None  # the stage would restart the filter there: the message path handles it
     ll, q = _batch_response(est, b, t_s, v, resume)
-    return _batch_record(b, np.asarray(t_ns, dtype=np.int64), xc, ll, q)
+    valid = stage.validity.many(xc, b.reset, b.calibrated)
+    return _batch_record(b, np.asarray(t_ns, dtype=np.int64), xc, ll, q, valid)
 
 
 def concat_records(first: EstimateRecord, rest: EstimateRecord) -> EstimateRecord:
@@ -350,8 +362,8 @@ def _batch_response(est, b, t_s, speed, resume: bool = False
     return ll, q
 
 
-def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.ndarray
-                  ) -> EstimateRecord:
+def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.ndarray,
+                  valid: np.ndarray) -> EstimateRecord:
     """The record of a batch run; the message-by-message path keeps the estimate after each
     stamp's last message, the deflection message, whose blocks give its innovation, NIS,
     degrees of freedom (the blocks applied) and sensor name."""
@@ -381,9 +393,11 @@ def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.nda
                 zip(*cols, strict=True)):
             k = lo + i
             health = Health(repk, rejk, 0, resk, rk)
-            out.append(make_estimate(ts, xk, sensor, b.state[k], var[k], fc[k], (syk, sxk),
-                                     (rates[i][0], rates[i][1]), innov[k], nk, dofk, health,
-                                     calk, b.sensor_offsets(k), (tuple(llk[i]), tuple(qk[i]))))
+            e = make_estimate(ts, xk, sensor, b.state[k], var[k], fc[k], (syk, sxk),
+                              (rates[i][0], rates[i][1]), innov[k], nk, dofk, health, calk,
+                              b.sensor_offsets(k), (tuple(llk[i]), tuple(qk[i])))
+            e.valid = bool(valid[k])
+            out.append(e)
         return out
 
     return EstimateRecord(
@@ -394,7 +408,7 @@ def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.nda
         state=np.asarray(b.state, dtype=float).reshape(-1, 8), state_variance=var.copy(),
         nis=nis, nis_dof=dof.astype(float),
         response_log_likelihood=ll, response_nis=q, calibrated=cal, sensor=[sensor] * n,
-        _build=build, valid=cal | (len(b.offset_sensors) == 0))
+        _build=build, valid=np.asarray(valid, dtype=bool))
 
 
 def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:

@@ -19,6 +19,7 @@ from rail_adhesion.detection.detector import AdhesionEvent
 from rail_adhesion.io import cdr, topics
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io.bag import BagWriter, write_run_info
+from rail_adhesion.io.stamps import seconds_to_ns
 from rail_adhesion.pipeline.engine import (
     EstimateRecord,
     PipelineRun,
@@ -271,6 +272,19 @@ def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
     return int(cells.size)
 
 
+def write_identification(bag: BagWriter, snapshots) -> int:
+    """/estimator/identification: one message per (stamp [s], identification, in use)
+    snapshot (estimation/identification.py); the message count."""
+    if not snapshots:
+        return 0
+    bag.add_topic(topics.IDENTIFICATION)
+    for t_s, ident, in_use in snapshots:
+        msg = rm.identification_message(seconds_to_ns(t_s), ident, in_use)
+        bag.write(topics.IDENTIFICATION.name, rm.stamp_ns(msg.header),
+                  cdr.CdrLayout(msg).encode({}, 1).tobytes())
+    return len(snapshots)
+
+
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
     with BagWriter(out_dir, bulk=True) as bag:
         write_simulation(bag, run)
@@ -283,5 +297,6 @@ def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
         write_run_info(bag, result.simulation.scenario)
         write_simulation(bag, result.simulation)
         write_track_estimate(bag, result.simulation)
+        write_identification(bag, result.estimates.identification)
         write_detections(bag, result.estimates, result.detections)
     return Path(out_dir)

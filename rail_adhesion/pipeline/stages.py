@@ -43,6 +43,7 @@ from rail_adhesion.estimation.identification import (
 )
 from rail_adhesion.estimation.load_weigh import plausible_load, vehicle_with_load
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
+from rail_adhesion.estimation.start_up import StartUpConfig, StartUpValidity, load_start_up_config
 
 _READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
 
@@ -74,7 +75,8 @@ class EstimatorStage:
 
     def __init__(self, vehicle, track, config: EstimatorConfig | None = None,
                  rate_hz: float | None = None, faults: FaultConfig | None = None,
-                 identification: IdentificationConfig | None = None) -> None:
+                 identification: IdentificationConfig | None = None,
+                 start_up: StartUpConfig | None = None) -> None:
         rates = None
         if rate_hz is not None:
 
@@ -87,6 +89,10 @@ class EstimatorStage:
                                        else load_identification_config())
         self.identification = self._identifier(vehicle, 0.0)
         self._pair: list = [None, None, None]  # the stamp, z3 and z4 the identifier waits for
+        #: which estimates may be judged (§7.13)
+        self.validity = StartUpValidity(
+            start_up if start_up is not None else load_start_up_config(),
+            bool(self.estimator.calibration.sensors))
         self.guard = SensorGuard(faults)
         self.enabled = set(self.estimator.sensors)
         # every reading of the four messages is an enabled block (_feed_whole applies)
@@ -189,6 +195,7 @@ class EstimatorStage:
     def reset(self) -> None:
         """Restart the stream: filter back to its initial state, position unknown."""
         self.estimator.reset()
+        self.validity.restart()
         self.chainage_m = math.nan
         self.speed_mps = math.nan
         self.restarts += 1
@@ -314,6 +321,8 @@ class EstimatorStage:
         if estimate is not None:
             for kind in kinds:
                 self.applied[kind] += 1
+            estimate.valid = self.validity.one(estimate.chainage_m, estimate.reset,
+                                               estimate.calibrated)
             self._identify(messages, speed_mps, t_ns)
         return estimate
 

@@ -46,6 +46,7 @@ from rail_adhesion.pipeline.recording import (
     axle_load_blob,
     simulation_rows,
     write_estimates,
+    write_identification,
     write_outputs,
 )
 from rail_adhesion.pipeline.stages import EstimatorStage
@@ -82,6 +83,7 @@ class RunTally:
     flange: int = 0
     scored: int = 0
     events: dict = field(default_factory=dict)
+    identification: tuple | None = None  # the last (stamp, Identification, in use)
 
     def add_errors(self, truth, t_ns: np.ndarray, estimates: EstimateRecord) -> None:
         """The errors of the part's estimates against the truth at the same stamps."""
@@ -205,8 +207,13 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             else:
                 record = _estimate_messages(sensor_messages(part), stage)
             outputs = detect_part(detector, record)
+            snapshots = (stage.identification.drain() if stage.identification is not None
+                         else [])
+            if snapshots:
+                tally.identification = snapshots[-1]
             if bag is not None:
                 _write_part(bag, part, t_ns, record, outputs, lw, first)
+                write_identification(bag, snapshots)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
             detections += outputs

@@ -42,23 +42,55 @@ def print_summary(path: str | Path) -> None:
                     float(np.sqrt(np.mean(e[sel, 1] ** 2))))
                    for seg, label in SEGMENTS if (sel := ok & (e[:, 2] == seg)).any()]
             flange = float((~ok).mean())
-    print_summary_lines(path, reader.message_counts, events, rms, flange)
+    ident = None
+    if "/estimator/identification" in reader.topics:
+        for _, _, msg in reader.messages(["/estimator/identification"]):
+            ident = msg
+    line = None
+    if ident is not None:
+        line = _identification_line(
+            ident.lateral_stiffness_scale, ident.lateral_stiffness_scale_std,
+            ident.yaw_stiffness_scale, ident.yaw_stiffness_scale_std, ident.blocks,
+            ident.usable, ident.in_use)
+    print_summary_lines(path, reader.message_counts, events, rms, flange, line)
 
 
 def print_run_summary(path: str | Path, result) -> None:
     """The same summary from what a streamed offline run accumulated on the way
     (:class:`rail_adhesion.pipeline.stream.StreamResult`): no read-back of the bag."""
     tally = result.tally
+    line = None
+    if tally.identification is not None:
+        _, i, in_use = tally.identification
+        line = _identification_line(i.lateral_scale, i.lateral_scale_std, i.yaw_scale,
+                                    i.yaw_scale_std, i.blocks, i.usable, in_use)
     print_summary_lines(path, result.message_counts, tally.final_events(),
-                        tally.rms_errors() if tally.scored else None, tally.flange_fraction)
+                        tally.rms_errors() if tally.scored else None, tally.flange_fraction,
+                        line)
+
+
+def _identification_line(lateral: float, lateral_std: float, yaw: float, yaw_std: float,
+                         blocks: int, usable: bool, in_use: bool) -> str:
+    """The last identification (docs/estimator.md §7.12) as one line: the stiffness scales
+    against the nominal vehicle with their 1σ."""
+    if not math.isfinite(lateral):
+        return f"suspension identification: no fit yet ({blocks} blocks)"
+    use = "in use" if in_use else "usable, not in use" if usable else "not yet usable"
+    yaw_text = (f"k_psi x {yaw:.3f} +- {yaw_std:.3f}" if math.isfinite(yaw_std)
+                else "k_psi nominal")
+    return (f"suspension identification: k_y x {lateral:.3f} +- {lateral_std:.3f} (1 sigma), "
+            f"{yaw_text}; {blocks} blocks, {use}")
 
 
 def print_summary_lines(path, counts: dict, events: list | None,
-                        rms: list | None, flange_fraction: float) -> None:
+                        rms: list | None, flange_fraction: float,
+                        identification: str | None = None) -> None:
     """Topics and counts; the events (None: the bag has no event topic); the RMS estimate
     error per segment, (label, F_y [N], M_z [N m]) rows (None: no estimates or no truth),
-    and the fraction of samples in flange contact."""
+    the fraction of samples in flange contact, and the identification's line (None: none)."""
     print(f"bag {path}: " + ", ".join(f"{t} {n}" for t, n in sorted(counts.items())))
+    if identification is not None:
+        print(identification)
     if events is not None:
         print(f"low-adhesion events: {len(events)}")
         for e in events:
