@@ -64,6 +64,7 @@ class WindowClassifier:
         self.config, self.vehicle, self.track, self.presets = config, vehicle, track, presets
         self._prior = np.array(config.prior_probabilities, float)
         self._limit_cache: dict[float, np.ndarray] = {}
+        self._last_stamp_s = 0.0  # the stamp of the last window with a sample
         bl = config.bin_length_m
         self._n_eff_scale = min(1.0, config.residual_correlation_length_m / bl)
         self._cov_scale = min(1.0, config.estimate_correlation_length_m / bl)
@@ -86,7 +87,10 @@ class WindowClassifier:
         """The window of bins [start, end): its state (class, probabilities, ratios, flange)."""
         cfg = self.config
         nb = arr["n"].size
-        stamp = float(np.max(arr["t_last"])) if nb else math.nan
+        # a window without a sample (estimates held back, docs/estimator.md §7.13) takes the
+        # stamp of the last window that had one
+        stamp = float(np.max(arr["t_last"])) if nb else self._last_stamp_s
+        self._last_stamp_s = stamp
 
         def unknown(w: _WindowFits | None = None) -> WindowResult:
             if w is None:

@@ -169,14 +169,23 @@ class EstimateRecord:
     #: (n,) bool, whether each estimate may be judged (CreepForceEstimate.valid; None: all)
     valid: np.ndarray | None = None
     #: the identification per closed block, (stamp [s], Identification, in use), when the
-    #: estimator ran one (docs/estimator.md §7.12)
-    identification: list | None = None
+    #: estimator ran one (docs/estimator.md §7.12): of the run, not a per-estimate column
+    _identification: list | None = field(default=None, repr=False, compare=False)
     _estimates: list | None = field(default=None, repr=False, compare=False)
     _build: Callable[[int, int], list] | None = field(default=None, repr=False,
                                                        compare=False)
 
     def __len__(self) -> int:
         return int(self.t_ns.size)
+
+    @property
+    def identification(self) -> list | None:
+        """The run's identification snapshots (stamp [s], Identification, in use), or None."""
+        return self._identification
+
+    @identification.setter
+    def identification(self, snapshots: list | None) -> None:
+        self._identification = snapshots
 
     @property
     def estimates(self) -> list:
