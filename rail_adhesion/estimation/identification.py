@@ -305,6 +305,18 @@ def identified_vehicle(vehicle, identification: Identification):
         longitudinal_stiffness_npm=float(vehicle.longitudinal_stiffness_npm) * yaw)
 
 
+def _rebank(bank, vehicle) -> None:
+    """The response bank's models on ``vehicle``, its state kept (the states mean the same:
+    the stiffness changes the matrices only); the models of the current speed are rebuilt
+    now, so that the next stamp steps on."""
+    speed = bank._h.speed_mps if bank._h is not None else None
+    bank.vehicle = vehicle
+    bank._models = {}
+    bank._h = None
+    if speed is not None:
+        bank._h = bank._hypotheses(speed)
+
+
 def hand_over(old, new) -> None:
     """Give ``new`` (a :class:`~rail_adhesion.estimation.estimator.CreepForceEstimator` on the
     identified vehicle, freshly built) everything ``old`` carries, so that it goes on from
@@ -326,6 +338,8 @@ def hand_over(old, new) -> None:
                  "nonfinite_readings", "_bank_t", "calibration", "response_bank"):
         setattr(new, name, getattr(old, name))
     new._bank_z = dict(old._bank_z)
+    if new.response_bank is not None and new.response_bank.vehicle is not new.vehicle:
+        _rebank(new.response_bank, new.vehicle)
     if new._compiled is not None:
         from rail_adhesion.estimation.compiled_stamp import CompiledStamp  # deferred: numba
 
