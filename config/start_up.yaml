@@ -4,8 +4,9 @@
 # reasoning given here, checked on config/scenarios/suite (the tuning set) and the cold-start
 # runs of docs/estimator.md §7.13; nothing here was chosen on the validation set.
 start_up:
-  settle_m: 50.0                # [m] the estimates of the first metres after a start or a reset
-                                #   are held back from the detector: the forces converge in
+  settle_m: 50.0                # [m] the estimates of the first metres after a start (or a
+                                #   stream restart; not after a divergence reset, which re-converges
+                                #   in ≈ 0.1 s) are held back from the detector: the forces converge in
                                 #   < 0.2 s (11 m at 55 m/s), and the first 20 m windows that hold
                                 #   the transient must not be judged (measured in §7.13)
   require_calibration: false    # true: also hold everything until the auto-zero is calibrated

@@ -25,12 +25,12 @@ CONFIG = Path(__file__).resolve().parents[1] / "config"
 LOW, VERY_LOW = 2, 3  # AdhesionState.condition
 
 
-def test_settling_counts_from_the_start_and_from_every_reset():
+def test_settling_counts_from_the_start_and_from_a_restart_not_from_a_reset():
     v = StartUpValidity(StartUpConfig(settle_m=50.0), zeroes=True)
     x = np.arange(0.0, 300.0, 1.0) + 7.0
     reset = np.zeros(x.size, bool)
-    reset[120] = True  # a divergence reset at 127 m
-    expected = ((x >= 57.0) & (x < 127.0)) | (x >= 177.0)
+    reset[120] = True  # a divergence reset at 127 m: the filter re-converges in ≈ 0.1 s
+    expected = x >= 57.0
     np.testing.assert_array_equal(v.many(x, reset, np.zeros(x.size, bool)), expected)
     # one estimate at a time, and in two parts, give the same
     one = StartUpValidity(StartUpConfig(settle_m=50.0), zeroes=True)
@@ -39,6 +39,8 @@ def test_settling_counts_from_the_start_and_from_every_reset():
     both = np.concatenate([parts.many(x[:100], reset[:100], np.zeros(100, bool)),
                            parts.many(x[100:], reset[100:], np.zeros(x.size - 100, bool))])
     np.testing.assert_array_equal(both, expected)
+    parts.restart()  # the stream restarts (a time jump): the settling starts again
+    np.testing.assert_array_equal(parts.many(x, reset, np.zeros(x.size, bool)), x >= 57.0)
 
 
 def test_calibration_is_required_only_when_asked_and_when_something_is_zeroed():

@@ -6,9 +6,12 @@ returns there; for its first ≈ 0.2 s the forces are converging, and the detect
 would take the transient for a low slope. Until the straight-track auto-zero is calibrated the
 sensors' offsets are in the forces and, through the yaw deflection, directly in ŝ_y (20 µrad
 of offset is 2e-4 of creepage, the size of a curve's creepage at 55 m/s). An estimate is
-therefore *valid* once the filter has run ``settle_m`` since its start or its last reset and,
+therefore *valid* once the filter has run ``settle_m`` since its start (or a restart of the
+stream) and,
 with ``require_calibration``, once the auto-zero is calibrated (or zeroes nothing). The detector
-holds back what is not valid.
+holds back what is not valid. A divergence reset does not start the settling again: the
+filter re-converges within ≈ 0.1 s, and resets come in runs on Low patches and in flange
+contact (holding 50 m after each lost a third of the tuning suite's patches).
 """
 
 from __future__ import annotations
@@ -58,9 +61,9 @@ class StartUpValidity:
         self._settled_from_m: float | None = None
 
     def one(self, chainage_m: float, reset: bool, calibrated: bool) -> bool:
-        """Whether one estimate (its chainage, whether it reports a divergence reset, whether
-        the auto-zero is calibrated) is valid."""
-        if reset or self._settled_from_m is None:
+        """Whether one estimate (its chainage, whether it reports a divergence reset — which
+        does not restart the settling —, whether the auto-zero is calibrated) is valid."""
+        if self._settled_from_m is None:
             self._settled_from_m = float(chainage_m) + self.config.settle_m
         return (float(chainage_m) >= self._settled_from_m
                 and (calibrated or not self.zeroes or not self.config.require_calibration))
@@ -69,16 +72,9 @@ class StartUpValidity:
         """:meth:`one` over a run's estimates at once (a part of a run goes on from the
         previous one)."""
         x = np.asarray(chainage_m, float)
-        reset = np.asarray(reset, bool)
-        starts = np.flatnonzero(reset)
         if self._settled_from_m is None and x.size:
-            starts = np.union1d([0], starts)
-        settled_from = np.full(x.size, math.nan if self._settled_from_m is None
-                               else self._settled_from_m)
-        for k in starts.tolist():
-            settled_from[k:] = x[k] + self.config.settle_m
-        if x.size:
-            self._settled_from_m = float(settled_from[-1])
+            self._settled_from_m = float(x[0]) + self.config.settle_m
+        settled_from = math.nan if self._settled_from_m is None else self._settled_from_m
         ok = x >= settled_from
         if self.zeroes and self.config.require_calibration:
             ok &= np.asarray(calibrated, bool)
