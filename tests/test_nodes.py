@@ -16,17 +16,18 @@ from rail_adhesion.io import messages as rm
 
 pytestmark = pytest.mark.ros
 
+# 70 m of lead-in: the detector judges from start_up.settle_m (50 m, docs/estimator.md §7.13) on
 SCENARIO = textwrap.dedent("""\
     name: node_test
     seed: 11
     speed_mps: 20.0
     track:
       sections:
-        - {kind: straight, length_m: 20}
+        - {kind: straight, length_m: 70}
         - {kind: transition, length_m: 20}
         - {kind: curve, length_m: 40, radius_m: 500, cant_mm: 80, direction: right}
       irregularity: {kind: psd, level: low}
-    adhesion: {default: dry, patches: [{start_m: 50, end_m: 70, condition: very_low}]}
+    adhesion: {default: dry, patches: [{start_m: 100, end_m: 120, condition: very_low}]}
     sensors: {rate_hz: 100, noise_scale: 1.0}
     """)
 
