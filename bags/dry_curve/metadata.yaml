@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 38330000000
   starting_time:
     nanoseconds_since_epoch: 0
-  message_count: 46228
+  message_count: 53949
   topics_with_message_count:
   - topic_metadata:
       name: /wheelset/imu
@@ -96,6 +96,28 @@ rosbag2_bagfile_information:
       type_description_hash: RIHS01_4461be08e5f51b17472a0d038747f4afb38f4905721d59ff25ee19f654673091
     message_count: 7667
   - topic_metadata:
+      name: /train/fix
+      type: sensor_msgs/msg/NavSatFix
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_62223ab3fe210a15976021da7afddc9e200dc9ec75231c1b6a557fc598a65404
+    message_count: 7667
+  - topic_metadata:
       name: /sim/ground_truth
       type: rail_adhesion_msgs/msg/GroundTruth
       serialization_format: cdr
@@ -117,6 +139,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_a687803926327335dddd863f23ee5baf5cad28b402f59e3de6c739ff162a2244
     message_count: 7667
+  - topic_metadata:
+      name: /vehicle/axle_load
+      type: rail_adhesion_msgs/msg/AxleLoad
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_3387a6ac1df073f3683826b97c3c9942dfbbe32796fdfbaf6814f91ebd9e2f94
+    message_count: 39
   - topic_metadata:
       name: /adhesion/creep_forces
       type: rail_adhesion_msgs/msg/CreepForceEstimate
@@ -160,7 +204,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5c4bb883d82d070b3e381fcc4986caceebdadb552a55ef23b3f2ca54d48552f2
-    message_count: 226
+    message_count: 216
   - topic_metadata:
       name: /adhesion/events
       type: rail_adhesion_msgs/msg/AdhesionEvent
@@ -183,6 +227,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_ad436a5aec00d396cd2268dcca7fb7f385cb34ad1abd05c29470b1bc7ae66b6c
     message_count: 0
+  - topic_metadata:
+      name: /diagnostics
+      type: diagnostic_msgs/msg/DiagnosticArray
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
+    message_count: 25
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -193,7 +259,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 0
     duration:
       nanoseconds: 38330000000
-    message_count: 46228
+    message_count: 53949
   custom_data:
     scenario_name: dry_curve
   ros_distro: kilted
