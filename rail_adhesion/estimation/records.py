@@ -107,6 +107,10 @@ class CreepForceEstimate:
     #: the longitudinal channel of this stamp (:class:`~rail_adhesion.estimation.longitudinal.
     #: LongitudinalOutput`), None without the longitudinal sensors
     longitudinal: LongitudinalOutput | None = None
+    #: whether the estimate may be judged (§7.13; the estimator stage sets it): false while
+    #: the filter settles after its start or a reset, and (when required) until the auto-zero
+    #: is calibrated; the detector holds its judgement until then
+    valid: bool = True
 
     @property
     def lateral_force_std_n(self) -> float:

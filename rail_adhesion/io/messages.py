@@ -26,6 +26,7 @@ from rail_adhesion_msgs.msg import (
     GroundTruth,
     ReferenceSpeed,
     SuspensionDeflection,
+    SuspensionIdentification,
     TrackEstimate,
     TrackPosition,
     TractionDemand,
@@ -168,6 +169,28 @@ def track_estimate_message(t_ns: int, source: str) -> TrackEstimate:
     return msg
 
 
+def identification_message(t_ns: int, identification, in_use: bool
+                           ) -> SuspensionIdentification:
+    """/estimator/identification from a core
+    :class:`rail_adhesion.estimation.identification.Identification`."""
+    msg = SuspensionIdentification()
+    msg.header.stamp = stamp(t_ns)
+    msg.header.frame_id = FRAME_TRACK
+    i = identification
+    msg.lateral_stiffness_scale = float(i.lateral_scale)
+    msg.lateral_stiffness_scale_std = float(i.lateral_scale_std)
+    msg.yaw_stiffness_scale = float(i.yaw_scale)
+    msg.yaw_stiffness_scale_std = float(i.yaw_scale_std)
+    msg.stiffness_to_mass_per_s2 = float(i.ratio_per_s2)
+    msg.stiffness_to_mass_std_per_s2 = float(i.ratio_std_per_s2)
+    msg.offset_mps2 = float(i.offset_mps2)
+    msg.offset_std_mps2 = float(i.offset_std_mps2)
+    msg.blocks = int(i.blocks)
+    msg.usable = bool(i.usable)
+    msg.in_use = bool(in_use)
+    return msg
+
+
 def position_track_values(chainage_m, track) -> tuple[np.ndarray, ...]:
     """(latitude, longitude, heading [deg], curvature [1/m], cant [rad]) the track database
     gives at a chainage or an array of them: the track part of a TrackPosition (heading NaN
@@ -249,7 +272,8 @@ ESTIMATE_SIZES = tuple(int(np.size(getattr(CreepForceEstimate(), name)))
 #: the fields the detector reads (:func:`estimate_inputs`)
 ESTIMATE_INPUT_FIELDS = (*STAMP_FIELDS, "chainage_m", "lateral_force_n", "yaw_moment_nm",
                          "creepage_y", "creepage_x_left", "covariance",
-                         "response_log_likelihood", "response_nis", *LONGITUDINAL_FIELDS)
+                         "response_log_likelihood", "response_nis", *LONGITUDINAL_FIELDS,
+                         "healthy")
 
 
 _NO_LONGITUDINAL = (math.nan, math.nan, math.nan, math.nan, math.nan, False)
@@ -269,7 +293,7 @@ def estimate_numbers(out, healthy: bool = True) -> list:
     numbers += map(float, out.response_nis)
     lon = out.longitudinal
     numbers += _NO_LONGITUDINAL if lon is None else (*map(float, lon[:5]), bool(lon[5]))
-    numbers.append(bool(healthy))
+    numbers.append(bool(healthy) and bool(getattr(out, "valid", True)))
     return numbers
 
 
@@ -325,12 +349,12 @@ def adhesion_event_message(event) -> AdhesionEvent:
 
 def estimate_inputs(values) -> tuple:
     """The detector's inputs (t_s, x, F_y, M_z, s_y, s_xL, 2×2 covariance, bank
-    log-likelihoods, bank NIS, the longitudinal channel's 6 numbers with WSP as 1/0) from the
-    :data:`ESTIMATE_INPUT_FIELDS` values."""
+    log-likelihoods, bank NIS, the longitudinal channel's 6 numbers with WSP as 1/0, whether
+    the estimate may be judged: ``healthy``) from the :data:`ESTIMATE_INPUT_FIELDS` values."""
     sec, nanosec, x, f_y, m_z, s_y, s_x, cov, ll, nis = values[:10]
     lon = (*values[10:15], 1.0 if values[15] else 0.0)
     return (sec + 1e-9 * nanosec, x, f_y, m_z, s_y, s_x,
-            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis), lon)
+            ((cov[0], cov[1]), (cov[2], cov[3])), tuple(ll), tuple(nis), lon, bool(values[16]))
 
 
 # -- codecs of the hot paths (cdr.MessageCodec: the same contents as the builders above) -------

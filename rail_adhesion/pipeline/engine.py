@@ -126,7 +126,7 @@ def _estimator_stage(run: SimulationRun, config) -> EstimatorStage:
     stage = EstimatorStage(scenario.vehicle, track_in_use(run)[0], config,
                            scenario.sensors.rate_hz)
     if run.load_weigh is not None:
-        stage.set_axle_load(run.load_weigh.load_n)
+        stage.set_axle_load(run.load_weigh.load_n, run.load_weigh.variance_n2)
     return stage
 
 
@@ -193,12 +193,26 @@ class EstimateRecord:
     sensor: list[str]  # the last message's sensor name(s) of each estimate
     #: (n, 6) the longitudinal channel (LongitudinalOutput fields, WSP as 1/0), None without it
     longitudinal: np.ndarray | None = None
+    #: (n,) bool, whether each estimate may be judged (CreepForceEstimate.valid; None: all)
+    valid: np.ndarray | None = None
+    #: the identification per closed block, (stamp [s], Identification, in use), when the
+    #: estimator ran one (docs/estimator.md §7.12): of the run, not a per-estimate column
+    _identification: list | None = field(default=None, repr=False, compare=False)
     _estimates: list | None = field(default=None, repr=False, compare=False)
     _build: Callable[[int, int], list] | None = field(default=None, repr=False,
                                                        compare=False)
 
     def __len__(self) -> int:
         return int(self.t_ns.size)
+
+    @property
+    def identification(self) -> list | None:
+        """The run's identification snapshots (stamp [s], Identification, in use), or None."""
+        return self._identification
+
+    @identification.setter
+    def identification(self, snapshots: list | None) -> None:
+        self._identification = snapshots
 
     @property
     def estimates(self) -> list:
@@ -232,7 +246,8 @@ class EstimateRecord:
             response_nis=np.array([e.response_nis for e in estimates], float).reshape(-1, 4),
             calibrated=np.array([bool(e.calibrated) for e in estimates], dtype=bool),
             sensor=[e.sensor for e in estimates], _estimates=list(estimates),
-            longitudinal=longitudinal_array([e.longitudinal for e in estimates]))
+            longitudinal=longitudinal_array([e.longitudinal for e in estimates]),
+            valid=np.array([e.valid for e in estimates], dtype=bool))
 
 
 def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] | None = None,
@@ -257,6 +272,7 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
         if record is not None:
             if progress is not None:
                 progress(1.0)
+            record.identification = _identification_of(stage)
             return record
         stage = _estimator_stage(run, config)
     stamps, outs = [], []
@@ -269,7 +285,14 @@ def estimate(run: SimulationRun, config=None, progress: Callable[[float], None] 
             outs.append(out)
         if progress is not None and k % every == 0:
             progress(k / n)
-    return EstimateRecord.from_estimates(stamps, outs)
+    record = EstimateRecord.from_estimates(stamps, outs)
+    record.identification = _identification_of(stage)
+    return record
+
+
+def _identification_of(stage) -> list | None:
+    """The stage's identification snapshots so far (None: it runs none)."""
+    return stage.identification.drain() if stage.identification is not None else None
 
 
 def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
@@ -289,20 +312,57 @@ def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
     if any(s not in stage.enabled or s not in r for s in names):
         return None
     t_s = np.array([k * 1e-9 for k in t_ns])
+    xc, v = np.asarray(r["odometry_chainage"], float), np.asarray(r["odometry_speed"], float)
+    readings = {s: np.asarray(r[s], float) for s in names}
+    ident = stage.identification
+    split = None
+    if ident is not None:
+        split = ident.feed(t_s, r["bogie_accelerometer"], r["suspension_lateral_deflection"], v,
+                           est.track_inputs.over(xc, v)[3] if ident.pending else None)
+    if split is None:
+        record = _batch_part(stage, t_ns, t_s, xc, v, readings, resume)
+    else:
+        z3_z4 = (r["bogie_accelerometer"], r["suspension_lateral_deflection"])
+        record = _batch_parts_at_switch(stage, split, t_ns, t_s, xc, v, readings, z3_z4,
+                                        resume)
+    if record is not None and "axle_tacho" in r:
+        _add_longitudinal(record, run, stage, t_ns)
+    return record
+
+
+def _batch_parts_at_switch(stage, split: int, t_ns, t_s, xc, v, readings, z3_z4,
+                           resume: bool) -> EstimateRecord | None:
+    """:func:`_batch_part` before the stamp ``split`` where the estimator changes to the
+    identified model (§7.12) and after it, as one record (``z3_z4``: the identifier's two
+    readings over the run)."""
+    ident = stage.identification
+    first = _batch_part(stage, t_ns[:split], t_s[:split], xc[:split], v[:split],
+                        {s: z[:split] for s, z in readings.items()}, resume)
+    if first is None:
+        return None
+    stage.switch_model()  # §7.12: the identified stiffness from the next stamp on
+    if split == t_s.size:
+        return first
+    if ident is not None:
+        ident.feed(t_s[split:], z3_z4[0][split:], z3_z4[1][split:], v[split:], None)
+    rest = _batch_part(stage, t_ns[split:], t_s[split:], xc[split:], v[split:],
+                       {s: z[split:] for s, z in readings.items()}, True)
+    return None if rest is None else concat_records(first, rest)
+
+
+def _batch_part(stage, t_ns, t_s, xc, v, readings, resume: bool) -> EstimateRecord | None:
+    """The compiled batch over samples that the estimator's model holds for."""
+    est = stage.estimator
     try:
-        b = est.run_batch(t_s, r["odometry_chainage"], r["odometry_speed"],
-                          {s: r[s] for s in names}, resume)
+        b = est.run_batch(t_s, xc, v, readings, resume)
     except ValueError:
         return None
     if not (np.isfinite(b.state).all() and np.isfinite(b.force_covariance).all()
             and np.isfinite(b.state_variance).all()):
         return None  # the stage would restart the filter there: the message path handles it
-    ll, q = _batch_response(est, b, t_s, np.asarray(r["odometry_speed"], float), resume)
-    record = _batch_record(b, np.asarray(t_ns, dtype=np.int64),
-                           np.asarray(r["odometry_chainage"], dtype=float), ll, q)
-    if "axle_tacho" in r:
-        _add_longitudinal(record, run, stage, t_ns)
-    return record
+    ll, q = _batch_response(est, b, t_s, v, resume)
+    valid = stage.validity.many(xc, b.reset, b.calibrated)
+    return _batch_record(b, np.asarray(t_ns, dtype=np.int64), xc, ll, q, valid)
 
 
 def longitudinal_array(outputs) -> np.ndarray | None:
@@ -335,6 +395,27 @@ def _add_longitudinal(record: EstimateRecord, run: SimulationRun, stage, t_ns: l
     record._build = with_longitudinal
 
 
+def concat_records(first: EstimateRecord, rest: EstimateRecord) -> EstimateRecord:
+    """Two records of successive stamps as one."""
+    n = len(first)
+    cat = {f: np.concatenate([getattr(first, f), getattr(rest, f)]) for f in (
+        "t_ns", "chainage_m", "lateral_force_n", "yaw_moment_nm", "force_covariance",
+        "creepage_lateral", "creepage_longitudinal_left", "state", "state_variance", "nis",
+        "nis_dof", "response_log_likelihood", "response_nis", "calibrated", "valid")}
+
+    def part(record: EstimateRecord, lo: int, hi: int) -> list:
+        if hi <= lo:
+            return []
+        if record._estimates is not None or record._build is None:
+            return record.estimates[lo:hi]
+        return record._build(lo, hi)
+
+    def build(lo: int, hi: int) -> list:
+        return part(first, lo, min(hi, n)) + part(rest, max(lo, n) - n, hi - n)
+
+    return EstimateRecord(**cat, sensor=first.sensor + rest.sensor, _build=build)
+
+
 def _batch_response(est, b, t_s, speed, resume: bool = False
                     ) -> tuple[np.ndarray, np.ndarray]:
     """The response bank's log-likelihoods and NIS per sample (NaN where it gives none, or
@@ -362,8 +443,8 @@ def _batch_response(est, b, t_s, speed, resume: bool = False
     return ll, q
 
 
-def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.ndarray
-                  ) -> EstimateRecord:
+def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.ndarray,
+                  valid: np.ndarray) -> EstimateRecord:
     """The record of a batch run; the message-by-message path keeps the estimate after each
     stamp's last message, the deflection message, whose blocks give its innovation, NIS,
     degrees of freedom (the blocks applied) and sensor name."""
@@ -393,9 +474,11 @@ def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.nda
                 zip(*cols, strict=True)):
             k = lo + i
             health = Health(repk, rejk, 0, resk, rk)
-            out.append(make_estimate(ts, xk, sensor, b.state[k], var[k], fc[k], (syk, sxk),
-                                     (rates[i][0], rates[i][1]), innov[k], nk, dofk, health,
-                                     calk, b.sensor_offsets(k), (tuple(llk[i]), tuple(qk[i]))))
+            e = make_estimate(ts, xk, sensor, b.state[k], var[k], fc[k], (syk, sxk),
+                              (rates[i][0], rates[i][1]), innov[k], nk, dofk, health, calk,
+                              b.sensor_offsets(k), (tuple(llk[i]), tuple(qk[i])))
+            e.valid = bool(valid[k])
+            out.append(e)
         return out
 
     return EstimateRecord(
@@ -406,7 +489,7 @@ def _batch_record(b, t_ns: np.ndarray, xc: np.ndarray, ll: np.ndarray, q: np.nda
         state=np.asarray(b.state, dtype=float).reshape(-1, 8), state_variance=var.copy(),
         nis=nis, nis_dof=dof.astype(float),
         response_log_likelihood=ll, response_nis=q, calibrated=cal, sensor=[sensor] * n,
-        _build=build)
+        _build=build, valid=np.asarray(valid, dtype=bool))
 
 
 def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
@@ -423,7 +506,7 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
                         estimates.creepage_longitudinal_left, estimates.force_covariance,
                         response_log_likelihood=estimates.response_log_likelihood,
                         response_nis=estimates.response_nis,
-                        longitudinal=estimates.longitudinal)
+                        longitudinal=estimates.longitudinal, valid=estimates.valid)
 
 
 def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
@@ -436,12 +519,15 @@ def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=No
     q = [tuple(row) for row in estimates.response_nis.tolist()]
     lon = (estimates.longitudinal.tolist() if estimates.longitudinal is not None
            else [None] * len(estimates))
+    valid = (np.ones(len(estimates), bool) if estimates.valid is None
+             else estimates.valid).tolist()
     for k, (t_ns, x, fy, mz, sy, sx) in enumerate(zip(
             estimates.t_ns.tolist(), estimates.chainage_m.tolist(),
             estimates.lateral_force_n.tolist(), estimates.yaw_moment_nm.tolist(),
             estimates.creepage_lateral.tolist(), estimates.creepage_longitudinal_left.tolist(),
             strict=True)):
-        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k], lon[k])
+        outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k], lon[k],
+                              valid[k])
     outputs += stage.finish()
     return outputs
 

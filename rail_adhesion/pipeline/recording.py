@@ -184,6 +184,8 @@ def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.nda
         "nis": nis, "nis_dof": estimates.nis_dof.astype(np.uint32),
         "response_log_likelihood": estimates.response_log_likelihood,
         "response_nis": estimates.response_nis,
+        "healthy": (np.ones(n, dtype=bool) if estimates.valid is None
+                    else np.asarray(estimates.valid, dtype=bool)),
     }
     lon = estimates.longitudinal
     if lon is not None:  # the longitudinal channel (else the template's NaN)
@@ -294,6 +296,19 @@ def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
     return int(cells.size)
 
 
+def write_identification(bag: BagWriter, snapshots) -> int:
+    """/estimator/identification: one message per (stamp [s], identification, in use)
+    snapshot (estimation/identification.py); the message count."""
+    if not snapshots:
+        return 0
+    bag.add_topic(topics.IDENTIFICATION)
+    for t_s, ident, in_use in snapshots:
+        msg = rm.identification_message(seconds_to_ns(t_s), ident, in_use)
+        bag.write(topics.IDENTIFICATION.name, rm.stamp_ns(msg.header),
+                  cdr.CdrLayout(msg).encode({}, 1).tobytes())
+    return len(snapshots)
+
+
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:
     with BagWriter(out_dir, bulk=True) as bag:
         write_simulation(bag, run)
@@ -306,5 +321,6 @@ def record_pipeline(out_dir: str | Path, result: PipelineRun) -> Path:
         write_run_info(bag, result.simulation.scenario)
         write_simulation(bag, result.simulation)
         write_track_estimate(bag, result.simulation)
+        write_identification(bag, result.estimates.identification)
         write_detections(bag, result.estimates, result.detections)
     return Path(out_dir)

@@ -38,6 +38,11 @@ from rail_adhesion.estimation.faults import (
     FaultConfig,
     SensorGuard,
 )
+from rail_adhesion.estimation.identification import (
+    IdentificationConfig,
+    OnlineIdentification,
+    load_identification_config,
+)
 from rail_adhesion.estimation.load_weigh import plausible_load, vehicle_with_load
 from rail_adhesion.estimation.longitudinal import (
     NAN_OUTPUT,
@@ -45,6 +50,7 @@ from rail_adhesion.estimation.longitudinal import (
     LongitudinalOutput,
 )
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
+from rail_adhesion.estimation.start_up import StartUpConfig, StartUpValidity, load_start_up_config
 
 _READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
 #: the longitudinal sensor kinds (after the four of faults.TOPIC_NAMES): a = ω [rad/s], b = its
@@ -82,7 +88,9 @@ class EstimatorStage:
     """
 
     def __init__(self, vehicle, track, config: EstimatorConfig | None = None,
-                 rate_hz: float | None = None, faults: FaultConfig | None = None) -> None:
+                 rate_hz: float | None = None, faults: FaultConfig | None = None,
+                 identification: IdentificationConfig | None = None,
+                 start_up: StartUpConfig | None = None) -> None:
         rates = None
         if rate_hz is not None:
 
@@ -91,6 +99,14 @@ class EstimatorStage:
         self._prepared_mps: float | None = None
         self.axle_load_n: float | None = None  # the load-weigh reading in use (None: nominal)
         self.estimator = CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
+        self._identification_config = (identification if identification is not None
+                                       else load_identification_config())
+        self.identification = self._identifier(vehicle, 0.0)
+        self._pair: list = [None, None, None]  # the stamp, z3 and z4 the identifier waits for
+        #: which estimates may be judged (§7.13)
+        self.validity = StartUpValidity(
+            start_up if start_up is not None else load_start_up_config(),
+            bool(self.estimator.calibration.sensors))
         self.guard = SensorGuard(faults)
         self._rate_hz = rate_hz
         self.longitudinal: LongitudinalChannel | None = None  # built at the first reading
@@ -119,10 +135,49 @@ class EstimatorStage:
         self._prepared_mps = speed_mps
         self.estimator.prepare(speed_mps)
 
-    def set_axle_load(self, load_n: float) -> bool:
+    def _identifier(self, vehicle, mass_relative_std: float) -> OnlineIdentification | None:
+        """The on-line identification beside the estimator (§7.12), None when disabled."""
+        cfg = self._identification_config
+        if not cfg.enabled or not {"bogie_accelerometer", "suspension_lateral_deflection"} \
+                <= set(self.estimator.sensors):
+            return None
+        return OnlineIdentification(vehicle, self._build[0], cfg, mass_relative_std)
+
+    def _estimator_on(self, vehicle) -> CreepForceEstimator:
+        """A new estimator of the stage's settings on ``vehicle``."""
+        _, config, track, rates = self._build
+        return CreepForceEstimator(vehicle, config, track, sensor_rates_hz=rates)
+
+    def switch_model(self) -> None:
+        """The estimator changes to the identified stiffness, going on from its state."""
+        self.estimator = self.identification.switch(self.estimator, self._estimator_on)
+
+    def _identify(self, messages, speed_mps: float, t_ns: int) -> None:
+        """The stamp's z3 and z4 to the identifier once both have been applied (in one call or
+        message by message); the model change when it is due."""
+        ident = self.identification
+        if ident is None:
+            return
+        if self._pair[0] != t_ns:
+            self._pair = [t_ns, None, None]
+        pair = self._pair
+        for readings in messages:
+            pair[1] = readings.get("bogie_accelerometer", pair[1])
+            pair[2] = readings.get("suspension_lateral_deflection", pair[2])
+        _, z3, z4 = pair
+        if z3 is None or z4 is None:
+            return
+        self._pair = [None, None, None]
+        inputs = self.estimator._inputs
+        kappa = inputs.curvature_per_m if inputs is not None else math.inf
+        if ident.add(t_ns * 1e-9, z3, z4, speed_mps, kappa):
+            self.switch_model()
+
+    def set_axle_load(self, load_n: float, variance_n2: float | None = None) -> bool:
         """A load-weigh reading (/vehicle/axle_load, §7.10). Before the filter's first reading
         the estimator is rebuilt on the measured load; later readings are not used (the load
         changes only at stops, and a model change mid-run would be a step in the forces).
+        ``variance_n2``: the reading's, which the identified stiffness's 1σ includes (§7.12).
         Returns whether the model uses this reading."""
         vehicle, config, track, rates = self._build
         if not plausible_load(float(vehicle.axle_load_n), float(load_n)):
@@ -132,8 +187,13 @@ class EstimatorStage:
         if any(self.applied.values()):
             return False
         self.axle_load_n = float(load_n)
-        self.estimator = CreepForceEstimator(vehicle_with_load(vehicle, load_n), config, track,
-                                             sensor_rates_hz=rates)
+        in_use = vehicle_with_load(vehicle, load_n)
+        self.estimator = CreepForceEstimator(in_use, config, track, sensor_rates_hz=rates)
+        mass_std = 0.0
+        if variance_n2 is not None and math.isfinite(variance_n2) and variance_n2 > 0:
+            mass_std = math.sqrt(variance_n2) / float(in_use.gravity_mps2) / float(
+                in_use.suspended_mass_kg)
+        self.identification = self._identifier(in_use, mass_std)
         if self._prepared_mps is not None:
             self.estimator.prepare(self._prepared_mps)
         return True
@@ -153,6 +213,7 @@ class EstimatorStage:
     def reset(self) -> None:
         """Restart the stream: filter back to its initial state, position unknown."""
         self.estimator.reset()
+        self.validity.restart()
         self.chainage_m = math.nan
         self.speed_mps = math.nan
         self.restarts += 1
@@ -258,7 +319,8 @@ class EstimatorStage:
                                                           t_ns * 1e-9, chainage_m, speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
-        return self._applied(_READING_KINDS, estimate)
+        return self._applied(_READING_KINDS, estimate, speed_mps, t_ns, (
+            {"bogie_accelerometer": bogie, "suspension_lateral_deflection": lateral},))
 
     def _feed(self, messages, verdicts=()) -> CreepForceEstimate | None:
         """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
@@ -321,18 +383,22 @@ class EstimatorStage:
                                                     speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
-        return self._applied(kinds, estimate)
+        return self._applied(kinds, estimate, speed_mps, t_ns, messages)
 
-    def _applied(self, kinds, estimate: CreepForceEstimate | None
-                 ) -> CreepForceEstimate | None:
-        """The filter's estimate after the readings of messages of ``kinds``, screened
-        (:meth:`_finite`); the messages count as applied if it is published."""
+    def _applied(self, kinds, estimate: CreepForceEstimate | None, speed_mps: float,
+                 t_ns: int, messages) -> CreepForceEstimate | None:
+        """The filter's estimate after the readings of messages of ``kinds`` (``messages``:
+        their readings by name, for the identifier), screened (:meth:`_finite`); the messages
+        count as applied if it is published."""
         if estimate is None:
             return None
         estimate = self._finite(estimate, self.estimator.published_finite)
         if estimate is not None:
             for kind in kinds:
                 self.applied[kind] += 1
+            estimate.valid = self.validity.one(estimate.chainage_m, estimate.reset,
+                                               estimate.calibrated)
+            self._identify(messages, speed_mps, t_ns)
         return estimate
 
     def _failed(self, exc: Exception) -> None:
@@ -481,6 +547,7 @@ class DetectorStage:
         self.axle_load_n: float | None = None
         self.detector = Detector(vehicle, track, config)
         self.received = 0
+        self.held = 0  # estimates not yet valid (§7.13), not judged
 
     def set_axle_load(self, load_n: float) -> bool:
         """A load-weigh reading (§7.10): before the first estimate the detector is rebuilt on
@@ -498,8 +565,13 @@ class DetectorStage:
 
     def feed(self, t_s: float, chainage_m: float, lateral_force_n: float, yaw_moment_nm: float,
              creepage_y: float, creepage_x_left: float, covariance=None,
-             response_log_likelihood=None, response_nis=None, longitudinal=None) -> list:
+             response_log_likelihood=None, response_nis=None, longitudinal=None,
+             valid: bool = True) -> list:
+        """One estimate; ``valid`` false (not yet calibrated, §7.13): held, not judged."""
         self.received += 1
+        if not valid:
+            self.held += 1
+            return []
         return self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
                                     creepage_y, creepage_x_left, covariance,
                                     response_log_likelihood=response_log_likelihood,

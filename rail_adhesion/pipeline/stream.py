@@ -47,6 +47,7 @@ from rail_adhesion.pipeline.recording import (
     axle_load_blob,
     simulation_rows,
     write_estimates,
+    write_identification,
     write_outputs,
 )
 from rail_adhesion.pipeline.stages import EstimatorStage
@@ -83,6 +84,7 @@ class RunTally:
     flange: int = 0
     scored: int = 0
     events: dict = field(default_factory=dict)
+    identification: tuple | None = None  # the last (stamp, Identification, in use)
 
     def add_errors(self, truth, t_ns: np.ndarray, estimates: EstimateRecord) -> None:
         """The errors of the part's estimates against the truth at the same stamps."""
@@ -177,7 +179,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     lw = load_weigh(scenario)
     stage = EstimatorStage(scenario.vehicle, scenario.database_track, estimator_config,
                            scenario.sensors.rate_hz)
-    stage.set_axle_load(lw.load_n)
+    stage.set_axle_load(lw.load_n, lw.variance_n2)
     if stage.estimator.config.backend != "numpy":
         batch = False
     detector = PartDetector(vehicle_with_load(scenario.vehicle, lw.load_n),
@@ -206,8 +208,13 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             else:
                 record = _estimate_messages(sensor_messages(part), stage)
             outputs = detect_part(detector, record)
+            snapshots = (stage.identification.drain() if stage.identification is not None
+                         else [])
+            if snapshots:
+                tally.identification = snapshots[-1]
             if bag is not None:
                 _write_part(bag, part, t_ns, record, outputs, lw, first)
+                write_identification(bag, snapshots)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
             detections += outputs
@@ -238,7 +245,7 @@ def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
                         record.yaw_moment_nm, record.creepage_lateral,
                         record.creepage_longitudinal_left, record.force_covariance,
                         record.response_log_likelihood, record.response_nis,
-                        record.longitudinal)
+                        record.longitudinal, record.valid)
 
 
 def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,
