@@ -25,17 +25,16 @@ ROUTES = ("s03_right_r800_v30_dry_clean", "s04_left_r600_v22_wet_clean")
 
 #: the ends of the generated suites' realistic ranges (docs/detection.md "Generated suites"):
 #: primary stiffness × 0.85–1.30, axle load × 0.90–1.25, Kalker coefficients × 0.8–1.2
-STIFFER = pytest.mark.xfail(
+STIFFER_WET = pytest.mark.xfail(
     strict=True, reason="with the primary stiffness 30 % above the model the estimator's "
-    "creepages are several times the truth in the curve (forces right), so the slope ratios "
-    "read as Low: a detector setting cannot undo it; on-line identification of the stiffness "
-    "(estimator) is the remedy (docs/detection.md 'Detection under mismatch')")
-VARIANTS = [
-    pytest.param("stiffer", marks=STIFFER),
-    "softer",
-    "heavier",
-    "creep_coefficients",
-]
+    "creepages in the Wet R 600 m curve stay several times the truth (forces right) even after "
+    "the on-line identification (docs/estimator.md §7.12) has changed the model, and the slope "
+    "ratios read as Low; the Dry R 800 m case passes since the identification "
+    "(docs/detection.md 'Detection under mismatch')")
+VARIANTS = ("stiffer", "softer", "heavier", "creep_coefficients")
+CASES = [pytest.param(route, variant, marks=STIFFER_WET)
+         if (route, variant) == (ROUTES[1], "stiffer") else (route, variant)
+         for route in ROUTES for variant in VARIANTS]
 
 
 def _truth(variant: str, tmp_path) -> dict:
@@ -54,8 +53,7 @@ def _truth(variant: str, tmp_path) -> dict:
     return {"vehicle": str(path)}
 
 
-@pytest.mark.parametrize("variant", VARIANTS)
-@pytest.mark.parametrize("route", ROUTES)
+@pytest.mark.parametrize(("route", "variant"), CASES)
 def test_dry_and_wet_with_vehicle_apart_from_model_not_called_low(route, variant, tmp_path):
     data = copy.deepcopy(load_yaml(SUITE / f"{route}.yaml"))
     data["truth"] = _truth(variant, tmp_path)

@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 53040000000
   starting_time:
     nanoseconds_since_epoch: 0
-  message_count: 74593
+  message_count: 74581
   topics_with_message_count:
   - topic_metadata:
       name: /wheelset/imu
@@ -181,7 +181,7 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_c219c5a882581f4de1f1d2fee4398620ba76bbd7f7423abbd77009ac25aad583
+      type_description_hash: RIHS01_c2e0d660f8904b6fb1dd9369fbbaf74e56eb5c02079c2091413ae590ac0982f5
     message_count: 10609
   - topic_metadata:
       name: /adhesion/state
@@ -248,7 +248,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-    message_count: 31
+    message_count: 19
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -259,7 +259,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 0
     duration:
       nanoseconds: 53040000000
-    message_count: 74593
+    message_count: 74581
   custom_data:
     scenario_name: low_patch
   ros_distro: kilted

@@ -33,5 +33,6 @@ float64 longitudinal_force_n    # creep force F_xL + F_xR = m_t dV/dt + R(V) [N]
 float64 creepage_x              # common longitudinal creepage (V - r0 omega) / V [-]
 float64 demand_force_n          # the demand at the rails, traction + / brake - [N]
 bool wsp_active                 # wheel-slide protection acting at this stamp
+# healthy: before last_sensor, so that the detector reads all its inputs at fixed offsets
+bool healthy                    # false after a divergence reset, with no sensor, or not yet valid
 string last_sensor              # name of the last measurement block applied
-bool healthy                    # false after a divergence reset or while no sensor is arriving

@@ -452,6 +452,7 @@ class ConsumerStream:
         self.finished = False
         self.lost: dict[str, float] = {}  # producers given up as lost → their silence [s]
         self.missing: dict[str, int] = {}  # announced, never arrived, per topic (at the end)
+        self._loss_seen_s: float | None = None  # when a producer was first seen lost
         start = time.monotonic()
         # per topic: (messages received, monotonic time of the check that saw that number)
         self._progress = {topic: (n, start) for topic, n in self.received.items()}
@@ -519,8 +520,14 @@ class ConsumerStream:
         lost = self.monitor.lost(self.producers)
         if not lost or time.monotonic() - self._last_arrival_s() <= LOST_AFTER_S:
             return None
-        self.lost = lost
         rest = [p for p in self.producers if p not in lost]
+        now = time.monotonic()
+        if self._loss_seen_s is None:
+            self._loss_seen_s = now
+        alive = [p for p in rest if self.monitor.seen(p) and not self.monitor.finished(p)]
+        if alive and now - self._loss_seen_s <= LOST_AFTER_S:
+            return None  # their input is cut too: they end soon, and their last status counts
+        self.lost = lost
         names = ", ".join(f"{n} ({s:.0f} s)" for n, s in lost.items())
         self.reporter.node.get_logger().error(
             f"producer(s) silent, stopped or hung: {names}; ending the input without them "
