@@ -120,3 +120,30 @@ def test_sigkill_of_a_node_ends_the_run_and_names_it(tmp_path, node):
     assert code == 1, stderr[-2000:]
     assert f"{node} exited with code -9" in stderr.strip().splitlines()[-1]
     _assert_complete_bag(out)  # the recorder was interrupted cleanly: what it had is kept
+
+
+def test_finalizer_failure_is_one_line_while_running_and_quiet_after():
+    """An object left half-built by an interrupt fails in its finalizer: one line (no
+    traceback) while the verb runs, nothing once it has ended."""
+    import io
+    import sys
+
+    from rail_adhesion.cli import main as cli_main
+
+    class HalfBuilt:
+        def __del__(self):
+            raise AttributeError("no attribute '_ptr'")
+
+    before, err = sys.unraisablehook, io.StringIO()
+    real_stderr, sys.stderr = sys.stderr, err
+    try:
+        ended = cli_main._quiet_finalizers("replay")
+        HalfBuilt()  # collected at once: its finalizer's exception is unraisable
+        running = err.getvalue()
+        ended.set()
+        HalfBuilt()
+    finally:
+        sys.stderr, sys.unraisablehook = real_stderr, before
+    assert running.count("\n") == 1 and "Traceback" not in running
+    assert "AttributeError: no attribute '_ptr'" in running
+    assert err.getvalue() == running  # nothing more after the end

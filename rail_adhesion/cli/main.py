@@ -11,6 +11,7 @@ import argparse
 import os
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from rail_adhesion.cli import _interrupted_while_starting
@@ -173,14 +174,34 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
     previous = _terminate_as_interrupt()
+    ended = _quiet_finalizers(args.verb)
     try:
         return _dispatch_reporting(args)
     except KeyboardInterrupt:
         print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
         return 130
     finally:
+        ended.set()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def _quiet_finalizers(verb: str) -> threading.Event:
+    """An interrupt that lands inside a library's half-built object (numba's llvmlite, loading
+    compiled code) leaves a finalizer that fails later, which Python reports as an ignored
+    exception with a traceback. While the verb runs, one line says so; once it has ended (its
+    outcome and exit code are settled) such teardown noise is dropped. Returns the event to set
+    at the end."""
+    ended = threading.Event()
+
+    def hook(unraisable) -> None:
+        if not ended.is_set():
+            exc = unraisable.exc_value
+            print(one_line(f"rail-adhesion {verb}: warning: ignored in a finalizer: "
+                           f"{type(exc).__name__}: {exc}"), file=sys.stderr)
+
+    sys.unraisablehook = hook
+    return ended
 
 
 def _terminate_as_interrupt() -> dict:
