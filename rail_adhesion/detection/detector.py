@@ -248,12 +248,17 @@ class Detector:
             arr = self._store.arrays(int(starts[0]), int(ends[-1]))
             braking = [self._braking.loglik(st, en)
                        for st, en in zip(starts.tolist(), ends.tolist(), strict=True)]
-            results = self._compiled().classify(arr, starts, ends)
-            for i, ll in enumerate(braking):
-                if ll is not None:  # §8.6: the braking channel is in the readable path only
-                    st, en = int(starts[i]), int(ends[i])
-                    results[i] = self._classifier.classify(self._store.arrays(st, en), st, en,
-                                                           ll)
+            plain = np.array([ll is None for ll in braking])
+            results = [None] * len(braking)
+            # §8.6: the braking channel is in the readable path only; the rest in one pass
+            if plain.any():
+                compiled = self._compiled().classify(arr, starts[plain], ends[plain])
+                for i, res in zip(np.flatnonzero(plain).tolist(), compiled, strict=True):
+                    results[i] = res
+            for i in np.flatnonzero(~plain).tolist():
+                st, en = int(starts[i]), int(ends[i])
+                results[i] = self._classifier.classify(self._store.arrays(st, en), st, en,
+                                                       braking[i])
             for res in results:
                 self.windows.append(res.state)
                 out.append(res.state)

@@ -343,8 +343,7 @@ def _batch_parts_at_switch(stage, split: int, t_ns, t_s, xc, v, readings, z3_z4,
     stage.switch_model()  # §7.12: the identified stiffness from the next stamp on
     if split == t_s.size:
         return first
-    if ident is not None:
-        ident.feed(t_s[split:], z3_z4[0][split:], z3_z4[1][split:], v[split:], None)
+    ident.feed(t_s[split:], z3_z4[0][split:], z3_z4[1][split:], v[split:], None)
     rest = _batch_part(stage, t_ns[split:], t_s[split:], xc[split:], v[split:],
                        {s: z[split:] for s, z in readings.items()}, True)
     return None if rest is None else concat_records(first, rest)
