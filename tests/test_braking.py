@@ -177,11 +177,17 @@ def test_constant_braking_on_dry_settles_at_the_polach_creepage(vehicle):
     assert not rec.wsp_active.any() and not rec.wheel_slide.any()
 
 
-def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle):
+@pytest.fixture(scope="module")
+def low_braking(vehicle):
+    """1.0 m/s² demanded from 30 to 10 m/s on Low: more than the adhesion carries."""
+    return _run(vehicle, _straight(900.0), "low", _profile((0, 30), (400, 10)))
+
+
+def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle, low_braking):
     """Demand 1.0 m/s² (≈ 11.7 kN) on Low (μ0 Q·2 ≈ 6.8 kN): the wheel slides, WSP releases
     in cycles of 0.2–1 s, and the train decelerates no faster than friction allows."""
     lon = vehicle.longitudinal
-    sim, rec = _run(vehicle, _straight(900.0), "low", _profile((0, 30), (400, 10)))
+    sim, rec = low_braking
     assert rec.wheel_slide.any()
     releasing = (sim.extra["wsp_mode"] == 1.0).astype(int)
     assert np.array_equal(rec.wsp_active != 0, sim.extra["wsp_mode"] != 0.0)
@@ -208,6 +214,48 @@ def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle):
     # demanded 10 m/s at 400 m; on Low the train is still faster there
     k400 = int(np.searchsorted(rec.chainage_m, 400.0))
     assert rec.speed_mps[k400] > 12.0
+
+
+def _capped_wheel_force(sx, phi, q, v, patch, k_a, k_s, mu0, a_ratio, b_spm):
+    """(F_x, F_y) on a wheel at longitudinal creepage s_x (s_y = 0) and spin φ, written out
+    from physics.md §2.1 and §2.5: the Polach force, the linear spin term −f23 φ, then the
+    pair scaled back to μ(w)Q."""
+    mu = mu0 * ((1.0 - a_ratio) * math.exp(-b_spm * v * abs(sx)) + a_ratio)
+    eps = math.pi * patch.shear_modulus_pa * patch.semi_axis_x_m * patch.semi_axis_y_m \
+        * patch.c11 * abs(sx) / (4.0 * q * mu)
+    f = 2.0 * q * mu / math.pi * (k_a * eps / (1.0 + (k_a * eps) ** 2) + math.atan(k_s * eps))
+    fx, fy = -math.copysign(f, sx), -patch.f23_nm * phi
+    scale = min(1.0, mu * q / math.hypot(fx, fy))
+    return fx * scale, fy * scale, -math.copysign(f, sx)
+
+
+def test_sliding_force_on_low_is_shared_with_the_conicity_spin(vehicle, low_braking):
+    """Why the simulated slide on Low carries half the pure-longitudinal Polach force
+    (physics.md §4.6 "Sliding force"): on a coned tread each wheel spins at φ = ∓sin δ0/r0,
+    the linear spin term f23 φ (≈ 6.2 kN) alone exceeds μQ (≈ 2.9 kN), so the friction limit
+    of §2.5 scales the combined force with the spin's direction kept. Each sliding sample's
+    F_x equals the hand computation from its own creepage and spin, and is ≈ 0.43 of the
+    Polach force at that creepage."""
+    _, rec = low_braking
+    patch = vehicle.patch
+    spin = math.sin(vehicle.contact_angle_rad) / vehicle.rolling_radius_m
+    sliding = np.flatnonzero(rec.wheel_slide == 1)
+    assert sliding.size > 50
+    ratios = []
+    for k in sliding[::10]:
+        assert rec.creepage_y_left[k] == pytest.approx(0.0, abs=1e-6)   # a straight: no s_y
+        assert rec.spin_left_per_m[k] == pytest.approx(-spin, rel=1e-3)
+        assert rec.spin_right_per_m[k] == pytest.approx(spin, rel=1e-3)
+        for side in ("left", "right"):
+            sx = getattr(rec, f"creepage_x_{side}")[k]
+            phi = getattr(rec, f"spin_{side}_per_m")[k]
+            fx, fy, polach = _capped_wheel_force(sx, phi, getattr(rec, f"normal_{side}_n")[k],
+                                                 rec.speed_mps[k], patch, 0.6, 0.2, 0.06,
+                                                 0.4, 0.2)
+            assert getattr(rec, f"force_x_{side}_n")[k] == pytest.approx(fx, rel=1e-3)
+            assert getattr(rec, f"force_y_{side}_n")[k] == pytest.approx(fy, rel=1e-3)
+            ratios.append(fx / polach)
+    assert 0.38 < min(ratios) and max(ratios) < 0.48
 
 
 def test_stop_and_restart_leaves_no_nan(vehicle):

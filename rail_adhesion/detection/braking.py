@@ -25,7 +25,8 @@ only as the force nears Wet's μ0 Q (§8.3): at 1.2 m/s² their creepages differ
 WSP activity in a window multiplies by ``braking_wsp_factor`` the presets that would carry the
 demand, max F_c ≥ (1 + ``braking_wsp_margin``) |F_d|/2, without sliding; in such a window Low
 and Very Low get the larger of their two likelihoods (the sliding force does not split them:
-the simulated slide on Low gives 0.023 Q, the Polach curve 0.05 Q at the same creepage).
+the simulated slide on Low gives 0.023 Q, the Polach curve 0.05 Q at the same creepage, the
+conicity spin taking most of the friction limit, docs/physics.md §4.6 "Sliding force").
 Each preset's penalty is bounded by ``braking_max_penalty`` below the best one (an unmodelled
 effect must not outvote every other channel).
 """
@@ -130,6 +131,7 @@ class BrakingEvidence:
             ll = ll + np.where(carries, math.log(cfg.braking_wsp_factor), 0.0)
             # the sliding force does not split Low from Very Low: the simulated slide on Low
             # gives 0.023 Q (s14, truth), half the Polach curve's 0.05 Q at the same creepage
+            # (the conicity spin shares the friction limit, docs/physics.md §4.6)
             ll[2] = ll[3] = max(ll[2], ll[3])
         return np.maximum(ll, ll.max() - cfg.braking_max_penalty)
 
