@@ -365,6 +365,71 @@ def test_fast_filter_matches_the_reference_cycle_at_varying_speed(stop_run):
     assert max(worst.values()) <= REL_TOL, worst
 
 
+RAMP_SCENARIO = {
+    "name": "ramp_into_a_curve_stop", "seed": 7,
+    "speed_profile": [{"chainage_m": 0, "speed_mps": 8}, {"chainage_m": 8, "speed_mps": 8},
+                      {"chainage_m": 35, "speed_mps": 0, "dwell_s": 0.5},
+                      {"chainage_m": 41, "speed_mps": 3.5}],
+    "track": {"sections": [{"kind": "straight", "length_m": 12},
+                           {"kind": "transition", "length_m": 20},
+                           {"kind": "curve", "length_m": 12, "radius_m": 600, "cant_mm": 100,
+                            "direction": "right"}],
+              "irregularity": {"kind": "psd", "level": "low"}},
+}
+FINE_STEPS = 10
+#: the sensor-rate predict holds the inputs (a_nc = V²κ − gθ, Vκ, d(Vκ)/dt) at the interval's
+#: midpoint: second order in a smooth ramp, first order only in an interval holding a kink of
+#: κ(s) (a section boundary). Measured here: 5e-6 (F_y) and 1.5e-4 (M_z) of the run's largest
+#: value; 1e-3 is 50 × below the 5 % force-accuracy target, so the discretisation is not what
+#: limits the estimate at varying speed.
+FINE_STEP_REL_TOL = 1e-3
+
+
+@pytest.mark.slow
+def test_filter_at_a_speed_ramp_matches_a_fine_step_reference():
+    """Braking at 1.2 m/s² from 8 m/s through a transition into a canted curve, a stop with
+    a dwell there and the departure: the lateral filter at the sensor rate against the same
+    filter predicting in 10 × finer steps (nine reading-free stamps between two sensor stamps,
+    the chainage and speed interpolated linearly), which resolves the inputs' change with
+    speed and curvature inside each interval. Their F̂_y, M̂_z differ by at most 1e-3 of the
+    run's largest (FINE_STEP_REL_TOL), and not by nothing (the reference does step finer)."""
+    from rail_adhesion.estimation.estimator import CreepForceEstimator
+    from rail_adhesion.estimation.model import SENSOR_BLOCKS
+    from rail_adhesion.estimation.settings import load_estimator_config
+    from rail_adhesion.pipeline import engine
+
+    scenario = scenario_from_dict(RAMP_SCENARIO, default_config_dir() / "scenarios")
+    rate_hz = scenario.sensors.rate_hz
+    run = engine.simulate(scenario)
+    assert (run.truth.speed_mps == 0.0).sum() >= 0.4 * rate_hz      # it stood in the curve
+    assert run.truth.segment[run.truth.speed_mps == 0.0].min() == 2
+    r, t = run.readings, run.truth.t_s
+    x, v = r["odometry_chainage"], r["odometry_speed"]
+    # the response bank is the detector's input, not the filter under test
+    config = load_estimator_config().with_changes(response_bank={"enabled": False})
+    rates = {name: rate_hz for name in SENSOR_BLOCKS if name != "lateral_pseudo"}
+    coarse, fine = (CreepForceEstimator(scenario.vehicle, config, scenario.track,
+                                        sensor_rates_hz=rates) for _ in range(2))
+    out = []
+    for k in range(len(t)):
+        if k > 0:
+            for j in range(1, FINE_STEPS):
+                f = j / FINE_STEPS
+                fine.process_stamp([{}], t[k - 1] + f * (t[k] - t[k - 1]),
+                                   x[k - 1] + f * (x[k] - x[k - 1]),
+                                   v[k - 1] + f * (v[k] - v[k - 1]))
+        msgs = [{name: float(r[name][k]) for name in group}
+                for group in CreepForceEstimator.STAMP_GROUPS]
+        a, b = (e.process_stamp(msgs, t[k], x[k], v[k]) for e in (coarse, fine))
+        out.append((a.lateral_force_n, a.yaw_moment_nm, b.lateral_force_n, b.yaw_moment_nm))
+    out = np.array(out)
+    assert np.isfinite(out).all()
+    for i in (0, 1):
+        diff = np.max(np.abs(out[:, i] - out[:, i + 2]))
+        scale = np.max(np.abs(out[:, i + 2]))
+        assert 0.0 < diff <= FINE_STEP_REL_TOL * scale, (i, diff, scale)
+
+
 def test_longitudinal_sensors_are_optional_in_a_noise_file(tmp_path):
     from rail_adhesion.physics.vehicle import load_sensor_noise
     from rail_adhesion.sim.sensors import SensorSuite
