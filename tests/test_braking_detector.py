@@ -38,6 +38,17 @@ def _polach_force(s, q_n, speed_mps, patch, preset):
                                        + math.atan(preset.k_s * eps))
 
 
+def _wheel_force_with_spin(s, q_n, speed_mps, vehicle, preset):
+    """The longitudinal force of a wheel at creepage s with the conicity spin sin δ0/r0:
+    the Polach force, the linear spin term f23 φ beside it, the pair scaled back to μ(w)Q
+    (physics.md §2.5 "Friction limit", §4.6 "Sliding force"), written out here."""
+    mu = preset.mu0 * ((1.0 - preset.a_ratio) * math.exp(-preset.b_spm * speed_mps * s)
+                       + preset.a_ratio)
+    fx = _polach_force(s, q_n, speed_mps, vehicle.patch, preset)
+    fy = vehicle.patch.f23_nm * math.sin(vehicle.contact_angle_rad) / vehicle.rolling_radius_m
+    return fx * min(1.0, mu * q_n / math.hypot(fx, fy))
+
+
 def test_held_brake_on_dry_excludes_low(vehicle, evidence):
     """1.0 m/s² held on Dry at 20 m/s: m_t a / 2 per wheel at the creepage the Dry curve gives
     for it (bisection here); Low and Very Low cannot give that force at that creepage."""
@@ -56,18 +67,21 @@ def test_held_brake_on_dry_excludes_low(vehicle, evidence):
 
 
 def test_slide_on_low_tells_low_from_very_low(vehicle, evidence):
-    """A slide at 3 % creepage on Low at 20 m/s: the rails give Low's sliding force (written
-    out here, μ(w) of eq 6); Very Low gives half of it, Dry and Wet many times more."""
+    """A slide at 3 % creepage on Low at 20 m/s: the rails give Low's sliding force with the
+    conicity spin sharing the friction limit (written out here, μ(w) of eq 6): less than half
+    the pure-longitudinal curve's; Very Low gives a third of it, Dry and Wet many times more."""
     q = 0.5 * vehicle.axle_load_n
-    f_w = _polach_force(0.03, q, 20.0, vehicle.patch, PAPER_PRESETS["low"])
-    assert 0.04 * q < f_w < 0.06 * q
+    f_w = _wheel_force_with_spin(0.03, q, 20.0, vehicle, PAPER_PRESETS["low"])
+    assert 0.018 * q < f_w < 0.026 * q
+    assert f_w < 0.5 * _polach_force(0.03, q, 20.0, vehicle.patch, PAPER_PRESETS["low"])
+    assert _wheel_force_with_spin(0.03, q, 20.0, vehicle, PAPER_PRESETS["very_low"]) < f_w / 3
     ll = evidence.window_loglik(f_w, 0.03, 20.0, 0.0)
     assert int(np.argmax(ll)) == LOW
     assert ll[VERY_LOW] < -3.0
     assert ll[DRY] < -25.0 and ll[WET] < -25.0
     # with WSP acting, the slide says Low or Very Low, not which
     ll = evidence.window_loglik(f_w, 0.03, 20.0, 0.5, demand_wheel_n=5700.0)
-    assert ll[LOW] == ll[VERY_LOW] == 0.0
+    assert ll[LOW] == ll[VERY_LOW] == pytest.approx(0.0, abs=1e-9)
     assert ll[DRY] < -25.0 and ll[WET] < -25.0
 
 

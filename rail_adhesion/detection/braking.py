@@ -9,8 +9,10 @@ force > 0; ξ = −ξ̂ sign F_d, > 0). Per chainage bin the sums of f, ξ, V̂,
 the counts are kept (stream and batch: the same additions in the same order).
 
 A window whose counted samples are at least ``braking_min_fraction`` of its longitudinal ones
-gives, per preset c (Polach law of physics.md §2.1, pure longitudinal creepage, wheel load
-Q = W/2):
+gives, per preset c (the vehicle's contact: Polach law of physics.md §2.1 at longitudinal
+creepage ξ with each coned wheel's spin sin δ0/r0 beside it and the friction limit of §2.5
+when the vehicle file has them, wheel load Q = W/2; on Low and Very Low the spin takes most of
+the limit, physics.md §4.6 "Sliding force"):
 
     f_w = f̄/2 (per wheel),  F_c = F_c(ξ̄, V̄)
     σ² = σ_f² + (ρ F_c)² + (F_c′ σ_ξ)²       (force noise, contact-law error, creepage error)
@@ -18,15 +20,17 @@ Q = W/2):
     ln L_c = −½ ((f_w − F_c)/σ)²
 
 which is the slope of the creep curve where the brake holds (F_c on the rising branch: Low's
-slope is 0.3–0.4 of Dry's) and its saturation where the wheel slides (ξ̄ past the peak: F_c is
-the preset's sliding force, Low ≈ 2 × Very Low, Dry and Wet many times more). Dry and Wet differ
+is 0.1–0.2 of Dry's with the spin, 0.3–0.4 without) and its saturation where the wheel
+slides (ξ̄ past the peak: F_c is the preset's sliding force, Low ≈ 3 × Very Low, Dry and Wet
+many times more). Dry and Wet differ
 only as the force nears Wet's μ0 Q (§8.3): at 1.2 m/s² their creepages differ by 5 %, at
 0.6 m/s² by 1 %, so they stay tied in service braking unless the creepage is measured better.
 WSP activity in a window multiplies by ``braking_wsp_factor`` the presets that would carry the
 demand, max F_c ≥ (1 + ``braking_wsp_margin``) |F_d|/2, without sliding; in such a window Low
-and Very Low get the larger of their two likelihoods (the sliding force does not split them:
-the simulated slide on Low gives 0.023 Q, the Polach curve 0.05 Q at the same creepage, the
-conicity spin taking most of the friction limit, docs/physics.md §4.6 "Sliding force").
+and Very Low get the larger of their two likelihoods (the split of a slide is left to the
+lateral channel: with the pure-longitudinal curve the sliding force did not match the
+simulated one, 0.023 Q against 0.05 Q on Low; with the spin it does, but that split is not yet
+measured on the tuning suite).
 Each preset's penalty is bounded by ``braking_max_penalty`` below the best one (an unmodelled
 effect must not outvote every other channel).
 """
@@ -39,7 +43,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from rail_adhesion.detection.settings import DetectorConfig
-from rail_adhesion.physics.contact import CONDITIONS, AdhesionPreset, polach_force
+from rail_adhesion.physics.contact import CONDITIONS, AdhesionPreset, wheel_creep_forces
 
 __all__ = ["BRAKING_FIELDS", "BrakingEvidence", "braking_bin_sums"]
 
@@ -63,6 +67,12 @@ class BrakingEvidence:
         self.presets = [presets[c] for c in CONDITIONS]
         self.patch = vehicle.patch
         self.wheel_load_n = 0.5 * float(vehicle.axle_load_n)
+        # the vehicle's contact (physics.md §2.5, §4.6 "Sliding force"): each coned wheel spins
+        # at ∓sin δ0/r0 and the spin shares the friction limit (|F_x| is the same either sign)
+        self.spin_method = vehicle.spin_method
+        self.limit_to_friction = bool(vehicle.limit_to_friction)
+        self.spin_per_m = (0.0 if vehicle.spin_method == "none" else
+                           math.sin(vehicle.contact_angle_rad) / vehicle.rolling_radius_m)
         self._bins: dict[int, list[float]] = {}
         self._max_cache: dict[float, np.ndarray] = {}
 
@@ -129,24 +139,27 @@ class BrakingEvidence:
             demand = wheel_force_n if demand_wheel_n is None else demand_wheel_n
             carries = self.max_force(speed_mps) >= (1.0 + cfg.braking_wsp_margin) * demand
             ll = ll + np.where(carries, math.log(cfg.braking_wsp_factor), 0.0)
-            # the sliding force does not split Low from Very Low: the simulated slide on Low
-            # gives 0.023 Q (s14, truth), half the Polach curve's 0.05 Q at the same creepage
-            # (the conicity spin shares the friction limit, docs/physics.md §4.6)
+            # a slide's Low vs Very Low is left to the lateral channel (module docstring)
             ll[2] = ll[3] = max(ll[2], ll[3])
         return np.maximum(ll, ll.max() - cfg.braking_max_penalty)
 
+    def _wheel_force_x(self, preset: AdhesionPreset, creepage, speed_mps: float):
+        """−F_x per wheel at longitudinal creepage ξ (s_y = 0) with the conicity spin."""
+        fx, _, _ = wheel_creep_forces(creepage, 0.0 * creepage, self.spin_per_m,
+                                      self.wheel_load_n, speed_mps, preset, self.patch,
+                                      self.spin_method, self.limit_to_friction)
+        return -fx
+
     def _force(self, preset: AdhesionPreset, creepage: float, speed_mps: float) -> float:
-        fx, _ = polach_force(creepage, 0.0, self.wheel_load_n, speed_mps, preset, self.patch)
-        return float(-fx)
+        return float(self._wheel_force_x(preset, creepage, speed_mps))
 
     def max_force(self, speed_mps: float) -> np.ndarray:
-        """The peak of each preset's pure longitudinal creep curve per wheel at this speed."""
+        """The peak of each preset's longitudinal creep curve per wheel at this speed."""
         key = round(speed_mps, 0)
         if key not in self._max_cache:
             s = np.geomspace(1e-5, 0.2, 400)
             self._max_cache[key] = np.array([
-                float(np.max(-polach_force(s, 0.0 * s, self.wheel_load_n, key, p,
-                                           self.patch)[0])) for p in self.presets])
+                float(np.max(self._wheel_force_x(p, s, key))) for p in self.presets])
         return self._max_cache[key]
 
 
