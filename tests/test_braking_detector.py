@@ -79,9 +79,10 @@ def test_slide_on_low_tells_low_from_very_low(vehicle, evidence):
     assert int(np.argmax(ll)) == LOW
     assert ll[VERY_LOW] < -3.0
     assert ll[DRY] < -25.0 and ll[WET] < -25.0
-    # with WSP acting, the slide says Low or Very Low, not which
+    # with WSP acting (a demand of 5.7 kN per wheel that Low cannot carry): still Low
     ll = evidence.window_loglik(f_w, 0.03, 20.0, 0.5, demand_wheel_n=5700.0)
-    assert ll[LOW] == ll[VERY_LOW] == pytest.approx(0.0, abs=1e-9)
+    assert ll[LOW] == pytest.approx(0.0, abs=1e-9)
+    assert ll[VERY_LOW] < -3.0
     assert ll[DRY] < -25.0 and ll[WET] < -25.0
 
 
@@ -99,7 +100,7 @@ def test_wsp_counts_against_presets_that_carry_the_demand(vehicle):
     drop = without - with_wsp
     peak = evidence.max_force(20.0)
     assert peak[LOW] < 5700.0 < peak[WET]
-    assert with_wsp[LOW] == with_wsp[VERY_LOW] == max(without[LOW], without[VERY_LOW])
+    assert with_wsp[LOW] == without[LOW] and with_wsp[VERY_LOW] == without[VERY_LOW]
     assert drop[DRY] == pytest.approx(math.log(1.0 / cfg.braking_wsp_factor))
     assert drop[WET] == pytest.approx(math.log(1.0 / cfg.braking_wsp_factor))
 

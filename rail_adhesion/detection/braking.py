@@ -26,11 +26,10 @@ many times more). Dry and Wet differ
 only as the force nears Wet's μ0 Q (§8.3): at 1.2 m/s² their creepages differ by 5 %, at
 0.6 m/s² by 1 %, so they stay tied in service braking unless the creepage is measured better.
 WSP activity in a window multiplies by ``braking_wsp_factor`` the presets that would carry the
-demand, max F_c ≥ (1 + ``braking_wsp_margin``) |F_d|/2, without sliding; in such a window Low
-and Very Low get the larger of their two likelihoods (the split of a slide is left to the
-lateral channel: with the pure-longitudinal curve the sliding force did not match the
-simulated one, 0.023 Q against 0.05 Q on Low; with the spin it does, but that split is not yet
-measured on the tuning suite).
+demand, max F_c ≥ (1 + ``braking_wsp_margin``) |F_d|/2, without sliding; the sliding force
+itself splits Low from Very Low (with the spin sharing the limit it is the simulated one,
+0.022 Q against 0.0067 Q; the pure-longitudinal curve gave 0.05 Q where the slide gave 0.023 Q,
+so that split used to be left to the lateral channel).
 Each preset's penalty is bounded by ``braking_max_penalty`` below the best one (an unmodelled
 effect must not outvote every other channel).
 """
@@ -139,8 +138,6 @@ class BrakingEvidence:
             demand = wheel_force_n if demand_wheel_n is None else demand_wheel_n
             carries = self.max_force(speed_mps) >= (1.0 + cfg.braking_wsp_margin) * demand
             ll = ll + np.where(carries, math.log(cfg.braking_wsp_factor), 0.0)
-            # a slide's Low vs Very Low is left to the lateral channel (module docstring)
-            ll[2] = ll[3] = max(ll[2], ll[3])
         return np.maximum(ll, ll.max() - cfg.braking_max_penalty)
 
     def _wheel_force_x(self, preset: AdhesionPreset, creepage, speed_mps: float):
