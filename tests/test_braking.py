@@ -177,11 +177,17 @@ def test_constant_braking_on_dry_settles_at_the_polach_creepage(vehicle):
     assert not rec.wsp_active.any() and not rec.wheel_slide.any()
 
 
-def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle):
+@pytest.fixture(scope="module")
+def low_braking(vehicle):
+    """1.0 m/s² demanded from 30 to 10 m/s on Low: more than the adhesion carries."""
+    return _run(vehicle, _straight(900.0), "low", _profile((0, 30), (400, 10)))
+
+
+def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle, low_braking):
     """Demand 1.0 m/s² (≈ 11.7 kN) on Low (μ0 Q·2 ≈ 6.8 kN): the wheel slides, WSP releases
     in cycles of 0.2–1 s, and the train decelerates no faster than friction allows."""
     lon = vehicle.longitudinal
-    sim, rec = _run(vehicle, _straight(900.0), "low", _profile((0, 30), (400, 10)))
+    sim, rec = low_braking
     assert rec.wheel_slide.any()
     releasing = (sim.extra["wsp_mode"] == 1.0).astype(int)
     assert np.array_equal(rec.wsp_active != 0, sim.extra["wsp_mode"] != 0.0)
@@ -208,6 +214,48 @@ def test_braking_above_adhesion_on_low_slides_and_wsp_cycles(vehicle):
     # demanded 10 m/s at 400 m; on Low the train is still faster there
     k400 = int(np.searchsorted(rec.chainage_m, 400.0))
     assert rec.speed_mps[k400] > 12.0
+
+
+def _capped_wheel_force(sx, phi, q, v, patch, k_a, k_s, mu0, a_ratio, b_spm):
+    """(F_x, F_y) on a wheel at longitudinal creepage s_x (s_y = 0) and spin φ, written out
+    from physics.md §2.1 and §2.5: the Polach force, the linear spin term −f23 φ, then the
+    pair scaled back to μ(w)Q."""
+    mu = mu0 * ((1.0 - a_ratio) * math.exp(-b_spm * v * abs(sx)) + a_ratio)
+    eps = math.pi * patch.shear_modulus_pa * patch.semi_axis_x_m * patch.semi_axis_y_m \
+        * patch.c11 * abs(sx) / (4.0 * q * mu)
+    f = 2.0 * q * mu / math.pi * (k_a * eps / (1.0 + (k_a * eps) ** 2) + math.atan(k_s * eps))
+    fx, fy = -math.copysign(f, sx), -patch.f23_nm * phi
+    scale = min(1.0, mu * q / math.hypot(fx, fy))
+    return fx * scale, fy * scale, -math.copysign(f, sx)
+
+
+def test_sliding_force_on_low_is_shared_with_the_conicity_spin(vehicle, low_braking):
+    """Why the simulated slide on Low carries half the pure-longitudinal Polach force
+    (physics.md §4.6 "Sliding force"): on a coned tread each wheel spins at φ = ∓sin δ0/r0,
+    the linear spin term f23 φ (≈ 6.2 kN) alone exceeds μQ (≈ 2.9 kN), so the friction limit
+    of §2.5 scales the combined force with the spin's direction kept. Each sliding sample's
+    F_x equals the hand computation from its own creepage and spin, and is ≈ 0.43 of the
+    Polach force at that creepage."""
+    _, rec = low_braking
+    patch = vehicle.patch
+    spin = math.sin(vehicle.contact_angle_rad) / vehicle.rolling_radius_m
+    sliding = np.flatnonzero(rec.wheel_slide == 1)
+    assert sliding.size > 50
+    ratios = []
+    for k in sliding[::10]:
+        assert rec.creepage_y_left[k] == pytest.approx(0.0, abs=1e-6)   # a straight: no s_y
+        assert rec.spin_left_per_m[k] == pytest.approx(-spin, rel=1e-3)
+        assert rec.spin_right_per_m[k] == pytest.approx(spin, rel=1e-3)
+        for side in ("left", "right"):
+            sx = getattr(rec, f"creepage_x_{side}")[k]
+            phi = getattr(rec, f"spin_{side}_per_m")[k]
+            fx, fy, polach = _capped_wheel_force(sx, phi, getattr(rec, f"normal_{side}_n")[k],
+                                                 rec.speed_mps[k], patch, 0.6, 0.2, 0.06,
+                                                 0.4, 0.2)
+            assert getattr(rec, f"force_x_{side}_n")[k] == pytest.approx(fx, rel=1e-3)
+            assert getattr(rec, f"force_y_{side}_n")[k] == pytest.approx(fy, rel=1e-3)
+            ratios.append(fx / polach)
+    assert 0.38 < min(ratios) and max(ratios) < 0.48
 
 
 def test_stop_and_restart_leaves_no_nan(vehicle):
@@ -315,6 +363,71 @@ def test_fast_filter_matches_the_reference_cycle_at_varying_speed(stop_run):
     groups = list(engine.sensor_messages(run))[lo:hi]
     worst = _compare(_feed(fast, groups), _feed(ref, groups))
     assert max(worst.values()) <= REL_TOL, worst
+
+
+RAMP_SCENARIO = {
+    "name": "ramp_into_a_curve_stop", "seed": 7,
+    "speed_profile": [{"chainage_m": 0, "speed_mps": 8}, {"chainage_m": 8, "speed_mps": 8},
+                      {"chainage_m": 35, "speed_mps": 0, "dwell_s": 0.5},
+                      {"chainage_m": 41, "speed_mps": 3.5}],
+    "track": {"sections": [{"kind": "straight", "length_m": 12},
+                           {"kind": "transition", "length_m": 20},
+                           {"kind": "curve", "length_m": 12, "radius_m": 600, "cant_mm": 100,
+                            "direction": "right"}],
+              "irregularity": {"kind": "psd", "level": "low"}},
+}
+FINE_STEPS = 10
+#: the sensor-rate predict holds the inputs (a_nc = V²κ − gθ, Vκ, d(Vκ)/dt) at the interval's
+#: midpoint: second order in a smooth ramp, first order only in an interval holding a kink of
+#: κ(s) (a section boundary). Measured here: 5e-6 (F_y) and 1.5e-4 (M_z) of the run's largest
+#: value; 1e-3 is 50 × below the 5 % force-accuracy target, so the discretisation is not what
+#: limits the estimate at varying speed.
+FINE_STEP_REL_TOL = 1e-3
+
+
+@pytest.mark.slow
+def test_filter_at_a_speed_ramp_matches_a_fine_step_reference():
+    """Braking at 1.2 m/s² from 8 m/s through a transition into a canted curve, a stop with
+    a dwell there and the departure: the lateral filter at the sensor rate against the same
+    filter predicting in 10 × finer steps (nine reading-free stamps between two sensor stamps,
+    the chainage and speed interpolated linearly), which resolves the inputs' change with
+    speed and curvature inside each interval. Their F̂_y, M̂_z differ by at most 1e-3 of the
+    run's largest (FINE_STEP_REL_TOL), and not by nothing (the reference does step finer)."""
+    from rail_adhesion.estimation.estimator import CreepForceEstimator
+    from rail_adhesion.estimation.model import SENSOR_BLOCKS
+    from rail_adhesion.estimation.settings import load_estimator_config
+    from rail_adhesion.pipeline import engine
+
+    scenario = scenario_from_dict(RAMP_SCENARIO, default_config_dir() / "scenarios")
+    rate_hz = scenario.sensors.rate_hz
+    run = engine.simulate(scenario)
+    assert (run.truth.speed_mps == 0.0).sum() >= 0.4 * rate_hz      # it stood in the curve
+    assert run.truth.segment[run.truth.speed_mps == 0.0].min() == 2
+    r, t = run.readings, run.truth.t_s
+    x, v = r["odometry_chainage"], r["odometry_speed"]
+    # the response bank is the detector's input, not the filter under test
+    config = load_estimator_config().with_changes(response_bank={"enabled": False})
+    rates = {name: rate_hz for name in SENSOR_BLOCKS if name != "lateral_pseudo"}
+    coarse, fine = (CreepForceEstimator(scenario.vehicle, config, scenario.track,
+                                        sensor_rates_hz=rates) for _ in range(2))
+    out = []
+    for k in range(len(t)):
+        if k > 0:
+            for j in range(1, FINE_STEPS):
+                f = j / FINE_STEPS
+                fine.process_stamp([{}], t[k - 1] + f * (t[k] - t[k - 1]),
+                                   x[k - 1] + f * (x[k] - x[k - 1]),
+                                   v[k - 1] + f * (v[k] - v[k - 1]))
+        msgs = [{name: float(r[name][k]) for name in group}
+                for group in CreepForceEstimator.STAMP_GROUPS]
+        a, b = (e.process_stamp(msgs, t[k], x[k], v[k]) for e in (coarse, fine))
+        out.append((a.lateral_force_n, a.yaw_moment_nm, b.lateral_force_n, b.yaw_moment_nm))
+    out = np.array(out)
+    assert np.isfinite(out).all()
+    for i in (0, 1):
+        diff = np.max(np.abs(out[:, i] - out[:, i + 2]))
+        scale = np.max(np.abs(out[:, i + 2]))
+        assert 0.0 < diff <= FINE_STEP_REL_TOL * scale, (i, diff, scale)
 
 
 def test_longitudinal_sensors_are_optional_in_a_noise_file(tmp_path):
