@@ -23,6 +23,7 @@ from io import StringIO
 from pathlib import Path
 from typing import NamedTuple
 
+import numpy as np
 import yaml
 
 from rail_adhesion.config import default_config_dir, parse_yaml, read_text_file
@@ -252,6 +253,10 @@ class BagWriter:
         self._counts[topic.name] = 0
         return channel_id
 
+    def channel_id(self, topic_name: str) -> int | None:
+        """The channel id of a topic added, None for another."""
+        return self._channels.get(topic_name)
+
     def add_channel(self, topic_name: str, type_name: str, schema_data: bytes,
                     channel_metadata: dict[str, str]) -> int:
         """Register a topic as another bag stored it (schema text and channel metadata copied
@@ -363,6 +368,47 @@ class BagWriter:
         self._writer.add_messages([ids[name] for name in topic_names], stamps, blobs,
                                   range(self._sequence, self._sequence + len(stamps)))
         self._account(Counter(topic_names), stamps)
+
+    def write_records(self, names: Mapping[int, str], records) -> None:
+        """Copy message records read from another bag (a
+        :class:`rail_adhesion.io.mcap_reader.RecordBatch` packed in order, channel ids of
+        that bag, ``names`` their topics): the same as :meth:`write` of each message in
+        order, the CDR bytes copied as they are (one call into the MCAP writer when bulk)."""
+        n = len(records)
+        if n == 0:
+            return
+        if not self._bulk or self._flush_ns is not None:
+            channel = records.channel.tolist()
+            self.write_columns([names[c] for c in channel], records.log_ns.tolist(),
+                               [records.data(k) for k in range(n)])
+            return
+        if records.offset[0] != 0 or (np.diff(records.offset) != records.size[:-1] + 31).any():
+            raise ValueError("write_records needs records packed in order (RecordBatch.take)")
+        present = np.unique(records.channel)
+        lut = np.zeros(int(present[-1]) + 1, dtype=np.uint16)
+        for cid in present.tolist():
+            lut[cid] = self._channels.get(names[cid]) or self.add_topic(names[cid])
+        self._writer.add_records(lut[records.channel], records.log_ns, self._sequence,
+                                 records.buffer, records.size)
+        counts = np.bincount(records.channel, minlength=lut.size)
+        self._account({names[c]: int(counts[c]) for c in present.tolist()},
+                      [int(records.log_ns.min()), int(records.log_ns.max())])
+
+    def copy_chunk(self, names: Mapping[int, str], chunk: bytes, message_indexes: bytes,
+                   index) -> None:
+        """Copy a chunk of another bag as it is (:func:`rail_adhesion.io.mcap_reader.
+        chunk_bytes`; ``index`` its chunk index there, ``names`` that bag's channel id →
+        topic): its messages are this bag's when each of its channel ids is this bag's id
+        for the same topic (else ValueError); bulk writing only."""
+        if not self._bulk or self._flush_ns is not None:
+            raise ValueError("copy_chunk needs bulk writing without a flush period")
+        counts = _message_index_counts(message_indexes)
+        wrong = [c for c in counts if self._channels.get(names.get(c, "")) != c]
+        if wrong:
+            raise ValueError(f"channel id(s) {wrong} are not this bag's for their topics")
+        self._writer.add_chunk(chunk, message_indexes, index, counts)
+        self._account({names[c]: n for c, n in counts.items()},
+                      [index.message_start_time, index.message_end_time])
 
     def _account(self, counts: Mapping[str, int], stamps: Sequence[int]) -> None:
         """Sequence numbers, per-topic counts and the time span of a bulk write (what
@@ -570,6 +616,14 @@ class BagReader:
             else {}
         )
 
+    @property
+    def channel_ids(self) -> dict[str, list[int]]:
+        """The file's channel ids of each topic."""
+        ids: dict[str, list[int]] = {}
+        for cid, channel in sorted(self._summary.channels.items()):
+            ids.setdefault(channel.topic, []).append(cid)
+        return ids
+
     def raw(self, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
         """(topic, log_time_ns, CDR bytes) in log-time order.
 
@@ -600,6 +654,20 @@ class BagReader:
         classes = {name: message_class(t) for name, t in self.topics.items()}
         for topic, t_ns, data in self.raw(topics):
             yield topic, t_ns, deserialize_message(data, classes[topic])
+
+
+def _message_index_counts(records: bytes) -> dict[int, int]:
+    """Messages per channel that a chunk's message index records list."""
+    import struct
+
+    counts, at = {}, 0
+    while at + 9 <= len(records):
+        opcode, length = struct.unpack_from("<BQ", records, at)
+        if opcode == 0x07:  # message index: channel, then 16 bytes an entry
+            channel, n_bytes = struct.unpack_from("<HI", records, at + 9)
+            counts[channel] = counts.get(channel, 0) + n_bytes // 16
+        at += 9 + length
+    return counts
 
 
 def _warn_skipped(what: str) -> None:

@@ -132,6 +132,7 @@ class CdrLayout:
 _STRUCT_CODES = {"<f8": "d", "<f4": "f", "<i8": "q", "<u8": "Q", "<i4": "i", "<u4": "I",
                  "<i2": "h", "<u2": "H", "i1": "b", "u1": "B"}
 STAMP_FIELDS = ("header.stamp.sec", "header.stamp.nanosec")
+_NUMPY_CODES = {code: dtype for dtype, code in _STRUCT_CODES.items()}
 
 
 class MessageCodec:
@@ -239,6 +240,35 @@ class MessageCodec:
                 value = getattr(value, name)
             out.append(value if np.ndim(value) == 0 else tuple(value))
         return tuple(out)
+
+    @property
+    def size_needed(self) -> int:
+        """Bytes of a message up to the end of the last field (what :meth:`decode_rows` reads)."""
+        return self._end
+
+    @property
+    def columns_needed(self) -> np.ndarray:
+        """The byte positions :meth:`decode_rows` reads (layout bytes and fields), sorted:
+        the other bytes of its rows may be anything."""
+        spans = [(lo, hi) for lo, hi, _ in self._layout_bytes] + [
+            (offset, offset + packer.size) for offset, packer, _, _ in self._packs]
+        return np.unique(np.concatenate([np.arange(lo, hi) for lo, hi in spans]))
+
+    def decode_rows(self, rows: np.ndarray) -> list[np.ndarray] | None:
+        """:meth:`decode` of many messages at once: ``rows`` an (n, width) uint8 array of
+        their first ``width`` ≥ :attr:`size_needed` bytes; per field an array of n values
+        (of the field's dtype; (n, count) for arrays), None if any row's layout differs."""
+        if rows.ndim != 2 or rows.shape[1] < self._end:
+            return None
+        for lo, hi, expected in self._layout_bytes:
+            if (rows[:, lo:hi] != np.frombuffer(expected, dtype=np.uint8)).any():
+                return None
+        out = []
+        for offset, packer, count, _ in self._packs:
+            dtype = _NUMPY_CODES[packer.format.lstrip("<")[0]]
+            values = np.ascontiguousarray(rows[:, offset:offset + packer.size]).view(dtype)
+            out.append(values[:, 0] if count == 1 else values)
+        return out
 
     def decode(self, data: bytes) -> tuple | None:
         """The fields' values from CDR bytes of the template's layout, else None."""

@@ -297,6 +297,66 @@ class McapBulkWriter:
             self._chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
                         sizes[lo:hi])
 
+    def add_records(self, channel_ids: np.ndarray, log_times: np.ndarray,
+                    first_sequence: int, records: np.ndarray, sizes: np.ndarray) -> None:
+        """Message records copied from another file: ``records`` (uint8) holds them back to
+        back, record k with ``sizes[k]`` bytes of data; their headers are rewritten (channel
+        ``channel_ids[k]``, sequence first_sequence + k, log = publish time ``log_times[k]``),
+        the data is not touched. Pending messages are written first; the records then fill
+        chunks as :meth:`add_messages` followed by :meth:`flush` would."""
+        self._write_chunks(final=True)
+        ch = np.asarray(channel_ids, dtype=np.uint16)
+        t = np.asarray(log_times, dtype=np.int64)
+        sizes = np.asarray(sizes, dtype=np.int64)
+        n = sizes.size
+        starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
+        if ch.shape != (n,) or t.shape != (n,) or records.shape != (int(starts[-1]),):
+            raise ValueError("records, sizes, channel_ids and log_times do not agree")
+        unknown = set(np.unique(ch).tolist()) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if n == 0:
+            return
+        if (t < 0).any():
+            raise ValueError("log times must be >= 0")
+        buf = np.array(records, dtype=np.uint8)  # a copy: the caller's bytes stay as they were
+        seq = (first_sequence + np.arange(n)).astype(np.uint32)
+        head = _headers(ch, t, seq, sizes).view(np.uint8).reshape(n, _HEADER_SIZE)
+        buf[starts[:-1, None] + np.arange(_HEADER_SIZE)] = head
+        for lo, hi in self._chunk_bounds(sizes):
+            self._chunk(ch[lo:hi], t[lo:hi], buf[starts[lo]:starts[hi]].tobytes(), sizes[lo:hi])
+
+    def add_chunk(self, chunk: bytes, message_indexes: bytes, index: ChunkIndex,
+                  counts: dict[int, int]) -> None:
+        """A chunk record and its message index records copied from another file as they
+        are (compressed data untouched): ``index`` its chunk index there, ``counts`` its
+        messages per channel. Its channel ids must be this file's for the same topics (the
+        caller's check); pending messages are written first."""
+        unknown = set(counts) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if len(chunk) != index.chunk_length or len(message_indexes) != (
+                index.message_index_length):
+            raise ValueError("chunk bytes do not match their index")
+        self.flush()
+        chunk_start = self._offset
+        self._write(chunk)
+        self._write(message_indexes)
+        shift = chunk_start - index.chunk_start_offset
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=index.message_start_time,
+            message_end_time=index.message_end_time, chunk_start_offset=chunk_start,
+            chunk_length=index.chunk_length,
+            message_index_offsets={c: o + shift for c, o in index.message_index_offsets.items()},
+            message_index_length=index.message_index_length, compression=index.compression,
+            compressed_size=index.compressed_size, uncompressed_size=index.uncompressed_size))
+        for channel, n in counts.items():
+            self._counts[channel] += int(n)
+            self._message_count += int(n)
+        lo, hi = index.message_start_time, index.message_end_time
+        self._start = lo if self._start is None else min(self._start, lo)
+        self._end = hi if self._end is None else max(self._end, hi)
+
     def _write_chunk(self, ch, t, records: bytes, sizes) -> None:
         """One chunk of message records (``sizes``: their data lengths) and its indexes."""
         n = sizes.size

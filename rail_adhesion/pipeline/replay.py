@@ -16,6 +16,7 @@ from __future__ import annotations
 import shutil
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -30,7 +31,14 @@ from rail_adhesion.estimation.track_matching import (
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics as t
 from rail_adhesion.io.bag import BagError, BagReader, BagWriter, message_class, write_run_info
-from rail_adhesion.io.mcap_reader import ordered_messages
+from rail_adhesion.io.mcap_reader import (
+    ChunkInfo,
+    RecordBatch,
+    chunk_bytes,
+    concat_batches,
+    ordered_batches,
+    ordered_messages,
+)
 from rail_adhesion.pipeline.engine import EstimateRecord, SimulationRun
 from rail_adhesion.pipeline.recording import write_estimates, write_outputs, write_track_estimate
 from rail_adhesion.pipeline.stages import LONGITUDINAL_KINDS, EstimatorStage, SensorMessage
@@ -140,15 +148,14 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
     total = max(1, sum(reader.message_counts.get(x, 0) for x in recorded))
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
     n_stamps = n_est = part_no = done = 0
-    t0_ns = None
+    t0_ns = copier = None
     try:
         if bag is not None:
             write_run_info(bag, scenario)
-            for name in (*recorded, *(x.name for x in t.ESTIMATE_TOPICS)):
-                bag.add_topic(name)
+            copier = _register_topics(bag, reader, recorded, start_offset_s)
             if on_board is not None:  # /track/estimate: the κ and θ_c in use
                 write_track_estimate(bag, on_board)
-        for raw, stamps in _parts(reader, recorded, start_offset_s, part_samples):
+        for part, stamps in _parts(reader, recorded, start_offset_s, part_samples):
             complete = stamps is not None
             if batch and not complete:
                 raise _NeedsMessagePath
@@ -156,16 +163,16 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
                 record = _estimate_part(_part_run(scenario, *stamps), stage, guard,
                                         part_no > 0)
             else:
-                record = _estimate_messages(_message_groups(raw), stage)
+                record = _estimate_messages(_message_groups(part.raw(recorded)), stage)
             outputs = detect_part(detector, record)
             if bag is not None:
-                _write_part(bag, raw, record, outputs)
+                _write_part(bag, part, recorded, record, outputs, copier)
             tally.add_outputs(outputs)
             detections += outputs
             n_est += len(record)
             n_stamps += len(stamps[0]) if complete else 0
             part_no += 1
-            done += sum(len(v) for v in raw.values())
+            done += len(part.records)
             if len(record):
                 t0_ns = int(record.t_ns[0]) if t0_ns is None else t0_ns
                 if progress is not None:
@@ -183,30 +190,65 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
     return StreamResult(n_stamps, n_est, detections, tally, counts, not batch)
 
 
+class _Part(NamedTuple):
+    """A part's records (in log-time order) and the bag's channel id → topic."""
+
+    records: RecordBatch
+    names: dict[int, str]
+    chunks: list[ChunkInfo]  # the input's chunks read so far (``records.chunk`` indexes it)
+
+    def raw(self, recorded: list) -> dict[str, list[tuple[int, bytes]]]:
+        """(log time, CDR) per topic of ``recorded``, in the records' order (the message
+        path's input)."""
+        raw: dict[str, list] = {x: [] for x in recorded}
+        channel, log_ns = self.records.channel.tolist(), self.records.log_ns.tolist()
+        for k in range(len(self.records)):
+            raw[self.names[channel[k]]].append((log_ns[k], self.records.data(k)))
+        return raw
+
+    def rows_of(self, topic: str) -> np.ndarray:
+        """Indexes of the records of ``topic``."""
+        ids = [cid for cid, name in self.names.items() if name == topic]
+        return np.flatnonzero(np.isin(self.records.channel, ids))
+
+
 def _parts(reader: BagReader, recorded: list, start_offset_s: float, part_samples: int
-           ) -> Iterator[tuple[dict, tuple | None]]:
+           ) -> Iterator[tuple[_Part, tuple | None]]:
     """The bag in parts of ``part_samples`` stamps (log times; a stamp's messages share one):
-    (raw messages per topic as (log time, CDR) lists, the part's stamps and readings when
-    every stamp is complete, in order and decodable, else None)."""
+    (the part's records, its stamps and readings when every stamp is complete, in order and
+    decodable, else None)."""
     codecs = {topic: rm.reading_codec(topic) for topic, _ in (*READINGS, *LONGITUDINAL)}
-    raw: dict[str, list] = {x: [] for x in recorded}
+    names, batches, chunks = ordered_batches(reader.path, recorded)
     first_ns = current = None
-    count = 0
-    for topic, log_ns, data in ordered_messages(reader.path, recorded):
-        if first_ns is None:
-            first_ns = log_ns
-        if log_ns - first_ns < start_offset_s * 1e9:
+    stamps_before = 0  # stamps of the records taken so far
+    pending: list[RecordBatch] = []
+    part_no = 0
+    for batch in batches:
+        if first_ns is None and len(batch):
+            first_ns = int(batch.log_ns[0])
+        if len(batch) and start_offset_s > 0:
+            batch = batch.select(np.flatnonzero(batch.log_ns - first_ns >= start_offset_s * 1e9))
+        if not len(batch):
             continue
-        if log_ns != current:
-            current = log_ns
-            count += 1
-            if count > part_samples:  # a new stamp begins: the part ends before it
-                yield raw, _columns(raw, codecs)
-                raw = {x: [] for x in recorded}
-                count = 1
-        raw[topic].append((log_ns, data))
-    if any(raw.values()):
-        yield raw, _columns(raw, codecs)
+        log_ns = batch.log_ns
+        new = np.empty(log_ns.size, dtype=bool)
+        new[0] = current is None or int(log_ns[0]) != current
+        np.not_equal(log_ns[1:], log_ns[:-1], out=new[1:])
+        stamp = stamps_before + np.cumsum(new)  # 1-based stamp number of each record
+        current, stamps_before = int(log_ns[-1]), int(stamp[-1])
+        part_of = (stamp - 1) // part_samples
+        for p in range(part_no, int(part_of[-1])):  # parts that end in this batch
+            pending.append(batch.select(np.flatnonzero(part_of == p)))
+            yield _columns_of(_Part(concat_batches(pending), names, chunks), recorded, codecs)
+            pending = []
+        part_no = int(part_of[-1])
+        pending.append(batch.select(np.flatnonzero(part_of == part_no)))
+    if pending:
+        yield _columns_of(_Part(concat_batches(pending), names, chunks), recorded, codecs)
+
+
+def _columns_of(part: _Part, recorded: list, codecs: dict) -> tuple[_Part, tuple | None]:
+    return part, _columns(part, recorded, codecs)
 
 
 def _first_axle_load(reader: BagReader) -> float | None:
@@ -218,25 +260,32 @@ def _first_axle_load(reader: BagReader) -> float | None:
     return None
 
 
-def _columns(raw: dict, codecs: dict) -> tuple | None:
+def _columns(part: _Part, recorded: list, codecs: dict) -> tuple | None:
     """(stamps [ns], readings) when every sensor topic has one message at each position stamp,
-    in the same order, all decodable by the fixed-layout codecs; else None."""
+    in the same order, all decodable by the fixed-layout codecs (decoded a topic at a time,
+    :meth:`~rail_adhesion.io.cdr.MessageCodec.decode_rows`); else None."""
     stamps = None
     readings: dict[str, np.ndarray] = {}
-    longitudinal = [x for x in LONGITUDINAL if x[0] in raw]
+    longitudinal = [x for x in LONGITUDINAL if x[0] in recorded]
     if longitudinal and len(longitudinal) != len(LONGITUDINAL):
         return None  # a part of the longitudinal topics: message by message
+    records = part.records
     for topic, names in (*READINGS, *longitudinal):
-        values = [codecs[topic].decode(data) for _, data in raw.get(topic, [])]
-        if not values or any(v is None for v in values):
+        codec = codecs[topic]
+        rows = part.rows_of(topic) if topic in recorded else np.zeros(0, dtype=np.int64)
+        if not rows.size or (records.size[rows] < codec.size_needed).any():
             return None
-        a = np.array(values, dtype=float)
-        t_ns = np.array([v[0] * 1_000_000_000 + v[1] for v in values], dtype=np.int64)
+        values = codec.decode_rows(records.prefix_rows(rows, codec.size_needed,
+                                                       codec.columns_needed))
+        if values is None:
+            return None
+        t_ns = values[0].astype(np.int64) * 1_000_000_000 + values[1].astype(np.int64)
         if stamps is None:
             stamps = t_ns
         elif t_ns.shape != stamps.shape or (t_ns != stamps).any():
             return None
-        readings[names[0]], readings[names[1]] = a[:, 2], a[:, 3]
+        readings[names[0]] = values[2].astype(np.float64)
+        readings[names[1]] = values[3].astype(np.float64)
     return stamps.tolist(), readings
 
 
@@ -272,9 +321,62 @@ def _message_groups(raw: dict) -> list[list[SensorMessage]]:
     return groups
 
 
-def _write_part(bag: BagWriter, raw: dict, record: EstimateRecord, outputs: list) -> None:
-    for topic, items in raw.items():
-        if items:
-            bag.write_many(topic, [x[0] for x in items], [x[1] for x in items])
+def _register_topics(bag: BagWriter, reader: BagReader, recorded: list,
+                     start_offset_s: float) -> _ChunkCopier | None:
+    """The output's topics: the replayed ones, then the estimator's and the detector's. When
+    the replayed topics are the input's channels 1..n they keep those ids (in that order),
+    so that the input's chunks that hold only them can be copied whole (:class:`_ChunkCopier`;
+    not with ``start_offset_s``, which cuts chunks); else in ``recorded`` order."""
+    ids = reader.channel_ids
+    same = (start_offset_s <= 0 and all(len(ids[x]) == 1 for x in recorded)
+            and sorted(ids[x][0] for x in recorded) == list(range(1, len(recorded) + 1)))
+    order = sorted(recorded, key=lambda x: ids[x][0]) if same else recorded
+    for name in (*order, *(x.name for x in t.ESTIMATE_TOPICS)):
+        bag.add_topic(name)
+    if not same or any(bag.channel_id(x) != ids[x][0] for x in recorded):
+        return None
+    return _ChunkCopier(reader.path, {ids[x][0] for x in recorded})
+
+
+class _ChunkCopier:
+    """Copies the input's chunks that hold only replayed topics into the output as they are
+    (compressed bytes and message indexes: no decoding, no re-encoding, no compression), each
+    once, when the first part that has its messages is written."""
+
+    def __init__(self, path: Path, channel_ids: set[int]) -> None:
+        self.path = path
+        self.channel_ids = frozenset(channel_ids)
+        self.whole: list[bool] = []  # per input chunk read: copied whole
+        self.copied: set[int] = set()
+
+    def write(self, bag: BagWriter, part: _Part) -> np.ndarray:
+        """Copy the part's whole chunks not copied yet; which of its records they hold."""
+        for info in part.chunks[len(self.whole):]:
+            self.whole.append(info.only_messages and bool(info.channels)
+                              and info.channels <= self.channel_ids)
+        held = np.asarray(self.whole, dtype=bool)[part.records.chunk]
+        for c in np.unique(part.records.chunk[held]).tolist():
+            if c not in self.copied:
+                index = part.chunks[c].index
+                bag.copy_chunk(part.names, *chunk_bytes(self.path, index), index)
+                self.copied.add(c)
+        return held
+
+
+def _write_part(bag: BagWriter, part: _Part, recorded: list, record: EstimateRecord,
+                outputs: list, copier: _ChunkCopier | None) -> None:
+    """The part's input records copied as they are — the input's chunks that hold only
+    replayed topics whole, the other records a topic at a time, in ``recorded`` order, as the
+    ROS replay's recorder files them by topic — then the estimates and the detector's
+    outputs."""
+    records = part.records
+    held = copier.write(bag, part) if copier is not None else np.zeros(len(records), bool)
+    rank = np.full(max(part.names, default=0) + 1, len(recorded), dtype=np.int64)
+    for cid, name in part.names.items():
+        if name in recorded:
+            rank[cid] = recorded.index(name)
+    rows = np.flatnonzero(~held)
+    bag.write_records(part.names,
+                      records.take(rows[np.argsort(rank[records.channel[rows]], kind="stable")]))
     write_estimates(bag, record)
     write_outputs(bag, outputs)
