@@ -141,3 +141,42 @@ def test_ros_replay_refuses_no_track_database(tmp_path, capsys):
     assert main(["replay", str(BAGS / "low_patch"), "--no-track-database",
                  "--out", str(tmp_path / "out")]) == 2
     assert "only with --engine offline" in capsys.readouterr().err
+
+
+def _chunk_payloads(path) -> set[bytes]:
+    from mcap.reader import make_reader
+
+    from rail_adhesion.io.mcap_reader import chunk_bytes
+
+    reader = BagReader(path)
+    with open(reader.path, "rb") as f:
+        indexes = make_reader(f).get_summary().chunk_indexes
+    return {chunk_bytes(reader.path, i)[0][9:] for i in indexes}
+
+
+@pytest.mark.parametrize("source", ["engine", "ros"])
+def test_replayed_bag_holds_the_input_messages_as_recorded(tmp_path, source):
+    """The replayed topics of the output bag are the input's messages, byte for byte, in
+    the same order (CRCs checked by the mcap library); a bag of the offline engine, whose
+    sensor chunks hold nothing else, has them copied whole, a bag of the ROS recorder (topics
+    interleaved with the estimates) record by record."""
+    from mcap.reader import make_reader
+
+    if source == "engine":
+        bag = tmp_path / "run"
+        scenario = Path(__file__).resolve().parent.parent / "config" / "scenarios" / \
+            "left_curve_wet.yaml"
+        assert main(["run", str(scenario), "--engine", "offline", "--out", str(bag)]) == 0
+    else:
+        bag = BAGS / "low_patch"
+    out = tmp_path / "replayed"
+    assert main(["replay", str(bag), "--engine", "offline", "--out", str(out)]) == 0
+    replayed = [x for x in (*SENSOR_TOPICS, "/train/fix", "/sim/ground_truth")
+                if x in BagReader(bag).topics]
+    for topic in replayed:
+        assert list(BagReader(out).raw([topic])) == list(BagReader(bag).raw([topic]))
+    with open(BagReader(out).path, "rb") as f:
+        counted = sum(1 for _ in make_reader(f, validate_crcs=True).iter_messages())
+    assert counted == sum(BagReader(out).message_counts.values())
+    copied = _chunk_payloads(bag) & _chunk_payloads(out)
+    assert bool(copied) == (source == "engine")
