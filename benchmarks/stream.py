@@ -109,8 +109,12 @@ def bench_stream_rss(args, work: Path) -> dict:
 
 
 def bench_fleet(args, work: Path) -> dict:
-    """Offline replay of a batch of bags (one route, several recordings) on one worker
-    process, then on two: throughput ratio, same run."""
+    """Offline replay of a batch of bags (one route, several recordings) on one worker (this
+    process, as ``--workers 1`` runs) and on two worker processes, alternately, twice each
+    (the best of each: the machine is shared): throughput ratio, wall and CPU time (this
+    process's and its workers'), the load average before each."""
+    import resource
+
     from rail_adhesion.evaluation.batch import ReplayTask, map_tasks, replay_one
     from rail_adhesion.pipeline.stream import run_stream
     from rail_adhesion.scenario.loader import load_scenario
@@ -121,17 +125,28 @@ def bench_fleet(args, work: Path) -> dict:
     for i in range(n_bags):
         bags.append(work / f"unit{i}")
         run_stream(load_scenario(route), bags[-1])
-    out = {}
-    for workers in (1, 2):
-        tasks = [ReplayTask(str(b), str(work / f"w{workers}" / b.name)) for b in bags]
-        t0 = time.perf_counter()
-        results = map_tasks(replay_one, tasks, workers=workers)
-        wall = time.perf_counter() - t0
-        if any("error" in r for r in results):
-            raise RuntimeError(str([r["error"] for r in results if "error" in r]))
-        out[str(workers)] = {"seconds": wall, "bags_per_s": n_bags / wall}
-    return {"bags": n_bags, "route_km": km, "runs": out,
-            "speedup_1_to_2": out["1"]["seconds"] / out["2"]["seconds"]}
+    out: dict = {"1": [], "2": []}
+    for rep in range(2):
+        for workers in (1, 2):
+            target = work / f"w{workers}_{rep}"
+            tasks = [ReplayTask(str(b), str(target / b.name)) for b in bags]
+            load = os.getloadavg()[0]
+            kids0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            c0, t0 = time.process_time(), time.perf_counter()
+            results = map_tasks(replay_one, tasks, workers=workers)
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            kids1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu += (kids1.ru_utime + kids1.ru_stime) - (kids0.ru_utime + kids0.ru_stime)
+            shutil.rmtree(target, ignore_errors=True)
+            if any("error" in r for r in results):
+                raise RuntimeError(str([r["error"] for r in results if "error" in r]))
+            out[str(workers)].append({
+                "seconds": wall, "cpu_seconds": cpu, "bags_per_s": n_bags / wall,
+                "task_cpu_seconds": [r["cpu_seconds"] for r in results], "load": load})
+    best = {w: min(runs, key=lambda r: r["seconds"]) for w, runs in out.items()}
+    return {"bags": n_bags, "route_km": km, "runs": best, "all_runs": out,
+            "speedup_1_to_2": best["1"]["seconds"] / best["2"]["seconds"],
+            "cpu_ratio_2_to_1": best["2"]["cpu_seconds"] / best["1"]["cpu_seconds"]}
 
 
 def stream_rows(res: dict, fmt) -> list[tuple[str, str, str]]:
@@ -167,9 +182,12 @@ def stream_rows(res: dict, fmt) -> list[tuple[str, str, str]]:
     fl = res.get("fleet", {})
     if "runs" in fl:
         rows.append(("fleet replay batch, 1 -> 2 workers", f"{fmt(fl['speedup_1_to_2'], '.2f')}x",
-                     f"{fl['bags']} bags of {fl['route_km']:g} km: "
+                     f"{fl['bags']} bags of {fl['route_km']:g} km, best of 2 each: "
                      f"{fmt(fl['runs']['1']['seconds'], '.1f')} s / "
-                     f"{fmt(fl['runs']['2']['seconds'], '.1f')} s"))
+                     f"{fmt(fl['runs']['2']['seconds'], '.1f')} s wall, "
+                     f"{fmt(fl['runs']['1']['cpu_seconds'], '.1f')} s / "
+                     f"{fmt(fl['runs']['2']['cpu_seconds'], '.1f')} s CPU, load average "
+                     f"{fl['runs']['1']['load']:.1f} / {fl['runs']['2']['load']:.1f}"))
     return rows
 
 

@@ -10,6 +10,8 @@ A section whose keys are fixed is described as a table of :class:`Field` (built 
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 import os
 import re
@@ -229,7 +231,21 @@ def _file_kind(mode: int) -> str:
 
 
 def parse_yaml(text: str) -> Any:
-    """Parse YAML text with the bounded loader; errors are ``yaml.YAMLError``."""
+    """Parse YAML text with the bounded loader; errors are ``yaml.YAMLError``. The documents
+    of the last texts parsed are kept (by their whole text): a process that replays or runs
+    many inputs builds its estimators from the same configuration files again and again, and
+    parsing ``estimator.yaml`` takes ≈ 0.1 s of CPU; each caller gets its own copy. Texts
+    over :data:`_CACHED_CHARS` are parsed every time (the cache stays small)."""
+    if len(text) > _CACHED_CHARS:
+        return _parsed.__wrapped__(text)
+    return copy.deepcopy(_parsed(text))
+
+
+_CACHED_CHARS = 256 * 1024
+
+
+@functools.lru_cache(maxsize=64)
+def _parsed(text: str) -> Any:
     loader = _Loader(text)
     try:
         return loader.get_single_data()

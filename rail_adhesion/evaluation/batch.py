@@ -186,7 +186,7 @@ def replay_one(task: ReplayTask) -> dict:
     failed input comes back as ``{"bag", "error"}`` so that the other inputs finish."""
     import tempfile
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         with tempfile.TemporaryDirectory(prefix="rail_adhesion_replay_") as tmp:
             path = task.scenario_path or extract_scenario(task.bag, tmp)
@@ -200,4 +200,5 @@ def replay_one(task: ReplayTask) -> dict:
         return {"bag": task.bag, "error": f"{type(exc).__name__}: {exc}"}
     return {"bag": task.bag, "out": task.out_dir, "samples": result.samples,
             "estimates": result.estimates, "events": len(result.tally.events),
-            "message_path": result.message_path, "seconds": time.perf_counter() - t0}
+            "message_path": result.message_path, "seconds": time.perf_counter() - t0,
+            "cpu_seconds": time.process_time() - c0}
