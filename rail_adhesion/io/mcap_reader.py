@@ -33,6 +33,8 @@ _MESSAGE = struct.Struct("<HIQQ")
 _CHUNK_HEAD = struct.Struct("<QQQII")  # start, end, uncompressed size, crc, compression length
 #: a message record's header: opcode, length, channel, sequence, log time, publish time
 HEADER_SIZE = _RECORD.size + _MESSAGE.size  # 31
+_HEADER = np.dtype([("op", "u1"), ("length", "<u8"), ("channel", "<u2"), ("sequence", "<u4"),
+                    ("log", "<u8"), ("publish", "<u8")])
 
 
 class RecordBatch(NamedTuple):
@@ -167,13 +169,15 @@ def _released(f, chunks: list, wanted: np.ndarray, read: list) -> Iterator[Recor
     import zstandard
 
     decompress = zstandard.ZstdDecompressor()
+    is_wanted = np.zeros(65536, dtype=bool)  # by channel id (u16)
+    is_wanted[wanted] = True
     pending = _empty()
     with f:
         for i, index in enumerate(chunks):
             got, only_messages = _chunk_records(f, index, decompress, len(read))
             read.append(ChunkInfo(index, only_messages,
                                   frozenset(np.unique(got.channel).tolist())))
-            got = got.select(np.flatnonzero(np.isin(got.channel, wanted)))
+            got = got.select(np.flatnonzero(is_wanted[got.channel]))
             pending = concat_batches([pending, got])
             order = np.argsort(pending.log_ns, kind="stable")  # file order among equal times
             cut = order.size
@@ -219,13 +223,18 @@ def _chunk_records(f, index, decompress, ordinal: int) -> tuple[RecordBatch, boo
         raise ValueError(f"chunk compression {compression!r} is not supported")
     buffer = np.frombuffer(records, dtype=np.uint8)
     offset, only_messages = _message_offsets(f, index, records, buffer)
-    if offset.size and (buffer[offset] != _OP_MESSAGE).any():
-        raise ValueError(f"chunk at offset {index.chunk_start_offset}: its message index "
-                         "points at a record that is not a message")
-    length = _field(buffer, offset + 1, "<u8")
-    return RecordBatch(buffer, offset, length - (HEADER_SIZE - _RECORD.size),
-                       _field(buffer, offset + 15, "<u8"),
-                       _field(buffer, offset + 9, "<u2").astype(np.uint16),
+    where = f"chunk at offset {index.chunk_start_offset}"
+    if offset.size and (offset[-1] + HEADER_SIZE > buffer.size or offset[0] < 0):
+        raise ValueError(f"{where}: its message index points past its records")
+    head = np.ascontiguousarray(buffer[offset[:, None] + np.arange(HEADER_SIZE)])
+    head = head.view(_HEADER).reshape(-1)
+    size = head["length"].astype(np.int64) - (HEADER_SIZE - _RECORD.size)
+    if (head["op"] != _OP_MESSAGE).any() or (size < 0).any() or (
+            offset + HEADER_SIZE + size > buffer.size).any():
+        raise ValueError(f"{where}: its message index points at a record that is not a "
+                         "message")
+    return RecordBatch(buffer, offset, size, head["log"].astype(np.int64),
+                       head["channel"].astype(np.uint16),
                        np.full(offset.size, ordinal, dtype=np.int64)), only_messages
 
 
@@ -241,6 +250,9 @@ def _message_offsets(f, index, records: bytes, buffer: np.ndarray) -> tuple[np.n
     list, and any found by walking the bytes the indexed records leave uncovered; and whether
     the indexed records cover the whole chunk."""
     indexed = _indexed_offsets(f, index)
+    if indexed.size and (indexed[0] < 0 or indexed[-1] + HEADER_SIZE > len(records)):
+        raise ValueError(f"chunk at offset {index.chunk_start_offset}: its message index "
+                         "points past its records")
     if indexed.size:
         ends = indexed + _RECORD.size + _field(buffer, indexed + 1, "<u8")
         starts = np.concatenate([[0], ends])

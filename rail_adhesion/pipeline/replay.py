@@ -9,6 +9,14 @@ writes the replayed topics, the estimates, the states and the events. Here the s
 objects take the same stamps: a part whose stamps are all complete and clean runs on the
 compiled batch path (the message path's numbers; the response bank's within 1e-9, as for a
 simulated run), any other part message by message, and the output bag holds the same topics.
+
+The bag is read a chunk at a time as numpy columns (:mod:`rail_adhesion.io.mcap_reader`) and
+each part's sensor messages are decoded a topic at a time (one structured view per topic, no
+Python per message). The replayed topics go into the output as they were recorded: an input
+chunk that holds only replayed topics is copied whole (compressed bytes and message indexes;
+the output gives the replayed topics the input's channel ids for that), any other message as
+its record's bytes with the header rewritten (channel, sequence); each topic's messages are
+the input's, in the input's order.
 """
 
 from __future__ import annotations
@@ -208,8 +216,9 @@ class _Part(NamedTuple):
 
     def rows_of(self, topic: str) -> np.ndarray:
         """Indexes of the records of ``topic``."""
-        ids = [cid for cid, name in self.names.items() if name == topic]
-        return np.flatnonzero(np.isin(self.records.channel, ids))
+        mask = np.zeros(65536, dtype=bool)  # by channel id (u16)
+        mask[[cid for cid, name in self.names.items() if name == topic]] = True
+        return np.flatnonzero(mask[self.records.channel])
 
 
 def _parts(reader: BagReader, recorded: list, start_offset_s: float, part_samples: int
