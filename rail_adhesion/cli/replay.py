@@ -8,6 +8,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 from rail_adhesion.cli.checks import check_replay_options, check_scheduler, finite_option
 from rail_adhesion.cli.common import (
@@ -21,7 +22,7 @@ from rail_adhesion.cli.common import (
 from rail_adhesion.cli.run import Progress, warn_losses
 from rail_adhesion.evaluation.batch import ReplayTask, map_tasks, replay_one
 from rail_adhesion.io.bag import BagReader, extract_scenario
-from rail_adhesion.reporting.summary import print_summary
+from rail_adhesion.reporting.summary import print_run_summary, print_summary
 from rail_adhesion.ros.engine import run_replay
 from rail_adhesion.scenario.loader import load_scenario
 
@@ -90,9 +91,10 @@ def run_offline_replay(args: argparse.Namespace) -> int:
     failed = [r for r in results if "error" in r]
     print(f"replayed {len(results) - len(failed)} of {len(results)} bags offline in "
           f"{time.monotonic() - started:.1f} s")
-    for r in results:
+    for r in results:  # from what each replay tallied on the way: no read-back of its bag
         if "error" not in r:
-            print_summary(r["out"])
+            print_run_summary(r["out"], SimpleNamespace(tally=r["tally"],
+                                                        message_counts=r["message_counts"]))
     for r in failed:
         print(f"rail-adhesion replay: {r['bag']}: {one_line(r['error'])}", file=sys.stderr)
     if failed and len(results) == 1:

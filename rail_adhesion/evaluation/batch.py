@@ -200,5 +200,6 @@ def replay_one(task: ReplayTask) -> dict:
         return {"bag": task.bag, "error": f"{type(exc).__name__}: {exc}"}
     return {"bag": task.bag, "out": task.out_dir, "samples": result.samples,
             "estimates": result.estimates, "events": len(result.tally.events),
-            "message_path": result.message_path, "seconds": time.perf_counter() - t0,
+            "message_path": result.message_path, "tally": result.tally,
+            "message_counts": result.message_counts, "seconds": time.perf_counter() - t0,
             "cpu_seconds": time.process_time() - c0}

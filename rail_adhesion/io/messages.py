@@ -386,6 +386,17 @@ def reading_codec(topic_name: str) -> MessageCodec:
     return MessageCodec(templates[topic_name](), (*STAMP_FIELDS, *READING_FIELDS[topic_name]))
 
 
+#: the GroundTruth fields the run summary scores the estimates by (:func:`truth_codec`)
+SUMMARY_TRUTH_FIELDS = ("lateral_force_n", "yaw_moment_nm", "segment", "flange_force_n")
+
+
+def truth_codec() -> MessageCodec:
+    """Reads (stamp sec, nanosec, *:data:`SUMMARY_TRUTH_FIELDS`) from a GroundTruth message
+    in the track frame (the simulator's)."""
+    return MessageCodec(GroundTruth(header=_header(FRAME_TRACK)),
+                        (*STAMP_FIELDS, *SUMMARY_TRUTH_FIELDS))
+
+
 def _header(frame: str):
     from std_msgs.msg import Header
 

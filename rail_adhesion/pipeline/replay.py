@@ -24,6 +24,7 @@ from __future__ import annotations
 import shutil
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
@@ -157,6 +158,7 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
     n_stamps = n_est = part_no = done = 0
     t0_ns = copier = None
+    truth_codec = rm.truth_codec()
     try:
         if bag is not None:
             write_run_info(bag, scenario)
@@ -173,6 +175,9 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
             else:
                 record = _estimate_messages(_message_groups(part.raw(recorded)), stage)
             outputs = detect_part(detector, record)
+            if t.GROUND_TRUTH.name in recorded:  # the summary's errors, as run tallies them
+                truth_ns, truth = _truth_of(part, truth_codec)
+                tally.add_errors(truth, truth_ns, record)
             if bag is not None:
                 _write_part(bag, part, recorded, record, outputs, copier)
             tally.add_outputs(outputs)
@@ -296,6 +301,30 @@ def _columns(part: _Part, recorded: list, codecs: dict) -> tuple | None:
         readings[names[0]] = values[2].astype(np.float64)
         readings[names[1]] = values[3].astype(np.float64)
     return stamps.tolist(), readings
+
+
+def _truth_of(part: _Part, codec) -> tuple[np.ndarray, SimpleNamespace]:
+    """The part's ground truth as the summary's tally reads it: (log times [ns], the
+    :data:`~rail_adhesion.io.messages.SUMMARY_TRUTH_FIELDS` as arrays), decoded in one view
+    (message by message through rclpy for another layout)."""
+    records = part.records
+    rows = part.rows_of(t.GROUND_TRUTH.name)
+    values = None
+    if rows.size and not (records.size[rows] < codec.size_needed).any():
+        values = codec.decode_rows(records.prefix_rows(rows, codec.size_needed,
+                                                       codec.columns_needed))
+    if values is not None:
+        columns = values[2:]
+    else:
+        from rclpy.serialization import deserialize_message  # deferred: rclpy
+
+        cls = message_class(t.GROUND_TRUTH.type_name)
+        msgs = [deserialize_message(records.data(k), cls) for k in rows.tolist()]
+        columns = [np.array([getattr(m, f) for m in msgs]) for f in rm.SUMMARY_TRUTH_FIELDS]
+    order = np.argsort(records.log_ns[rows], kind="stable")
+    truth = SimpleNamespace(**{f: np.asarray(c)[order] for f, c in zip(
+        rm.SUMMARY_TRUTH_FIELDS, columns, strict=True)})
+    return records.log_ns[rows][order], truth
 
 
 def _part_run(scenario, stamps: list, readings: dict) -> SimulationRun:
