@@ -198,3 +198,17 @@ def test_batch_run_equals_the_per_sample_update(vehicle):
     gap = t.copy()
     gap[200:] += 0.5
     assert batch.run_batch(gap, z, a_nc, vk, dvk, cant, speed) is None
+
+
+@pytest.mark.parametrize("rate_hz, speed_mps", [(100.0, 1.5), (100.0, 2.0), (250.0, 1.01)])
+def test_bank_gives_no_output_where_its_sampled_model_has_no_riccati_solution(
+        vehicle, rate_hz, speed_mps):
+    """At a few m/s the creep damping (∝ 1/V) makes Φ over one sample nearly singular and the
+    discrete Riccati equation has no stabilising solution (scipy raises): the bank must then
+    give nothing, as below 1 m/s, not stop the run; at cruising speed it reports again."""
+    bank = ResponseBank(vehicle, ResponseBankConfig(settle_s=0.01),
+                        dict.fromkeys(BANK_SENSORS, 1e-6), rate_hz)
+    slow, fast = TrackInputs.straight(speed_mps), TrackInputs.straight(30.0)
+    assert all(bank.update(k / rate_hz, [0.0] * 5, slow) is None for k in range(10))
+    outs = [bank.update(1.0 + k / rate_hz, [0.0] * 5, fast) for k in range(10)]
+    assert outs[-1] is not None and all(np.isfinite(v).all() for v in outs[-1])

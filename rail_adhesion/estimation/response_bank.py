@@ -196,6 +196,8 @@ class _Hypotheses:
             sm = 0.5 * (sm + sm.T)
             kg = p @ c_s.T @ np.linalg.inv(sm)
             ev, evec = np.linalg.eigh(sm)
+            if not (np.isfinite(kg).all() and (ev > 0.0).all()):
+                raise np.linalg.LinAlgError("no positive innovation covariance")
             sl, xl = slice(i * n, (i + 1) * n), slice(i * m, (i + 1) * m)
             self.phi[sl, sl], self.gamma[sl], self.c[xl, sl], self.d[xl] = phi, gam, c_s, dm
             self.k[sl, xl] = kg
@@ -253,7 +255,7 @@ class ResponseBank:
         self.condition_index = tuple(self._of_condition)  # condition → hypothesis
         self._rd = np.diag([float(noise_variance[s]) for s in BANK_SENSORS])
         self.dt_s = 1.0 / float(rate_hz)
-        self._models: dict[float, _Hypotheses] = {}
+        self._models: dict[float, _Hypotheses | None] = {}
         self._h: _Hypotheses | None = None
         self._x: NDArray | None = None
         self._t: float | None = None
@@ -264,7 +266,7 @@ class ResponseBank:
         self._llq = np.empty((2, len(self.ratios)))  # a step's log-likelihoods and NIS
         self._ll, self._q = self._llq
 
-    def _hypotheses(self, speed_mps: float) -> _Hypotheses:
+    def _hypotheses(self, speed_mps: float) -> _Hypotheses | None:
         tol = self.config.speed_relative_tolerance
         h = self._h
         if h is not None and abs(speed_mps - h.speed_mps) <= tol * h.speed_mps:
@@ -275,9 +277,20 @@ class ResponseBank:
         if key not in self._models:
             if len(self._models) >= 32:
                 self._models.pop(next(iter(self._models)))
-            self._models[key] = _Hypotheses(self.vehicle, key, self.dt_s, self.ratios,
-                                            self._rd, self.config)
+            self._models[key] = self._build(key)
         return self._models[key]
+
+    def _build(self, speed_mps: float) -> _Hypotheses | None:
+        """The hypotheses at ``speed_mps``, or None where the sampled model has no stabilising
+        Riccati solution: at a few m/s the creep damping ∝ 1/V makes Φ nearly singular over
+        one sample interval (at 100 Hz below ≈ 3 m/s, at 250 Hz near 1 m/s). The bank then
+        gives no output there, as at V ≤ 1 m/s; the slope evidence it feeds is meaningless at
+        walking pace anyway."""
+        try:
+            return _Hypotheses(self.vehicle, speed_mps, self.dt_s, self.ratios, self._rd,
+                               self.config)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
 
     def prepare(self, speed_mps: float) -> None:
         """Build the hypotheses' models for ``speed_mps`` now (a cache: the state is kept)."""
@@ -317,6 +330,8 @@ class ResponseBank:
             self.reset()
             self._h = None
             h = self._hypotheses(float(v[0]))
+            if h is None:
+                return None
         tol = self.config.speed_relative_tolerance
         if (np.abs(v - h.speed_mps) > tol * h.speed_mps).any() or (
                 np.abs(np.diff(t) - self.dt_s) > 0.05 * self.dt_s).any():
@@ -385,6 +400,9 @@ class ResponseBank:
         h = self.stepping(t_s, v)
         if h is None:  # (re)start: a new speed model, the first sample, or a gap
             h = self._h = self._hypotheses(v)
+            if h is None:  # no stabilising model at this speed (_build)
+                self.reset()
+                return None
             self._settle_until = t_s + self.config.settle_s
             self._t = float(t_s)
             # update the zero state, no prediction
