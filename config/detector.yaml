@@ -170,6 +170,19 @@ detector:
                                   #   called 13 of 44 Low patches Very Low; the mean log-odds of all
                                   #   the event's windows called 19 of 37 Very Low patches Low (edge
                                   #   windows)
+    very_low_max_utilised_adhesion: 0.01  # [-] an event is VERY_LOW when the median utilised
+                                  #   adhesion F/Q (the saturation_quantile of the wheel force
+                                  #   over the wheel load) of its windows without flange contact
+                                  #   is at most this, else LOW; 0 = off (the rule above alone).
+                                  #   The force level, not the slope: errors of the estimated
+                                  #   creepages, which make the slope fits and the bank read
+                                  #   Low as Very Low, do not move it. Tuning suite (5 seeds):
+                                  #   such windows carry F/Q 0.013-0.023 on Low, 0.003-0.013 on
+                                  #   Very Low (5-95 %); 0.008-0.011 give the same calls
+                                  #   (detection.md §8.5 "Low or Very Low for an event")
+    utilised_adhesion_min_windows: 1  # [windows] fewest such windows for the rule above; with
+                                  #   fewer (an event wholly in flange contact) the rule above
+                                  #   decides
     localise_change_point: true   # refine event start/end by a two-slope change point over the bins
                                   #   of the first/last low window; false -> window midpoint
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point

@@ -107,7 +107,7 @@ def test_compiled_windows_equal_the_readable_classifier(changes):
     ends = np.arange(cfg.window_bins, int(track.length_m), cfg.hop_bins, dtype=np.int64)
     starts = ends - cfg.window_bins
     got = CompiledWindows(classifier).classify(store.arrays(0, int(ends[-1])), starts, ends)
-    seen = {"decided": 0, "unknown": 0, "low": 0, "flange": 0, "fits": 0}
+    seen = {"decided": 0, "unknown": 0, "low": 0, "flange": 0, "fits": 0, "utilised": 0}
     for s, e, g in zip(starts.tolist(), ends.tolist(), got, strict=True):
         r = classifier.classify(store.arrays(s, e), s, e)
         a, b = r.state, g.state
@@ -115,15 +115,18 @@ def test_compiled_windows_equal_the_readable_classifier(changes):
         assert (a.condition, a.excitation_ok, a.flange_contact, r.low) == (
             b.condition, b.excitation_ok, b.flange_contact, g.low), where
         for u, v in zip((a.stamp_s, a.excitation, a.slope_ratio_lateral,
-                         a.slope_ratio_longitudinal, a.confidence, r.min_ratio, *a.probabilities),
+                         a.slope_ratio_longitudinal, a.confidence, r.min_ratio,
+                         r.utilised_adhesion, *a.probabilities),
                         (b.stamp_s, b.excitation, b.slope_ratio_lateral,
-                         b.slope_ratio_longitudinal, b.confidence, g.min_ratio, *b.probabilities),
+                         b.slope_ratio_longitudinal, b.confidence, g.min_ratio,
+                         g.utilised_adhesion, *b.probabilities),
                         strict=True):
             assert _same(u, v), where
         assert (a.chainage_m, a.window_start_m) == (b.chainage_m, b.window_start_m)
         seen["decided" if a.excitation_ok else "unknown"] += 1
         seen["low"] += r.low
         seen["flange"] += a.flange_contact
+        seen["utilised"] += math.isfinite(r.utilised_adhesion)
         seen["fits"] += math.isfinite(a.slope_ratio_lateral) + math.isfinite(
             a.slope_ratio_longitudinal)
     # the bins reach the branches the comparison is about

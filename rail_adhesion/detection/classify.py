@@ -22,6 +22,7 @@ from rail_adhesion.detection.evidence import (
     response_evidence,
     response_misfit,
     response_stats,
+    wheel_force_statistic_n,
 )
 from rail_adhesion.detection.outputs import LOW_CODES, NORMAL_CODE, AdhesionState, WindowResult
 from rail_adhesion.detection.settings import DetectorConfig
@@ -123,7 +124,11 @@ class WindowClassifier:
             return unknown(w)
         if braking is not None:
             ll = braking if ll is None else ll + braking
-        return self._decide(w, ll, stamp, start, end)
+        # utilised adhesion F/Q of a window without flange contact (the event's Low / Very
+        # Low call, events.py): in flange contact M_z also holds the flange's moment
+        util = math.nan if w.flange else wheel_force_statistic_n(
+            self.config, self.vehicle, arr, False) / self.vehicle.wheel_load_n
+        return self._decide(w, ll, stamp, start, end, util)
 
     def _covered_bins(self, arr: dict[str, np.ndarray], window_bins: int
                       ) -> dict[str, np.ndarray] | None:
@@ -231,7 +236,7 @@ class WindowClassifier:
             del w.fits["y"]
 
     def _decide(self, w: _WindowFits, ll: np.ndarray, stamp: float, start: int,
-                end: int) -> WindowResult:
+                end: int, utilised_adhesion: float = math.nan) -> WindowResult:
         """Posterior ∝ prior × likelihood; the class is the most probable one."""
         bl = self.config.bin_length_m
         logp = ll + np.log(self._prior + 1e-300)
@@ -248,7 +253,8 @@ class WindowClassifier:
         st = AdhesionState(stamp, "track", end * bl, start * bl, reported, probs, True,
                            w.excitation, float(ry), float(rx), confidence, bool(w.flange))
         ratios = [r for r in (ry, rx) if math.isfinite(r)]
-        return WindowResult(st, start, end, cls in LOW_CODES, min(ratios) if ratios else math.nan)
+        return WindowResult(st, start, end, cls in LOW_CODES, min(ratios) if ratios else math.nan,
+                            float(utilised_adhesion))
 
 
 def _window_speed(arr: Mapping[str, np.ndarray]) -> float:

@@ -118,12 +118,21 @@ class EventTracker:
                              float(min(ratios)) if ratios else math.nan)
 
     def _worst_condition(self, wins: list[WindowResult]) -> int:
-        """The worst condition *sustained*: VERY_LOW only if worst_condition_min_windows
-        consecutive windows said so, each with at least worst_condition_min_probability (a
-        window at the Low/Very Low boundary does not make the event Very Low, as one low
-        window does not make an event)."""
+        """Low or Very Low for the whole event. With at least utilised_adhesion_min_windows
+        windows without flange contact: VERY_LOW when the median of their utilised adhesion
+        F/Q is at most very_low_max_utilised_adhesion (0: this rule off), the level of the
+        force itself, which the errors of the estimated creepages do not move (§8.5 "Low or
+        Very Low for an event"). Otherwise the worst condition *sustained*: VERY_LOW only if
+        worst_condition_min_windows consecutive windows said so, each with at least
+        worst_condition_min_probability (a window at the Low/Very Low boundary does not make
+        the event Very Low, as one low window does not make an event)."""
         cfg = self.config
         vl = CONDITION_CODES["very_low"]
+        util = [w.utilised_adhesion for w in wins if math.isfinite(w.utilised_adhesion)]
+        if cfg.very_low_max_utilised_adhesion > 0.0 and \
+                len(util) >= cfg.utilised_adhesion_min_windows:
+            level = float(np.median(util))
+            return vl if level <= cfg.very_low_max_utilised_adhesion else CONDITION_CODES["low"]
         run = longest = 0
         for w in wins:
             hit = (w.state.condition == vl

@@ -25,7 +25,7 @@ from rail_adhesion.physics.contact import (
 __all__ = ["BANK_DOF", "SlopeFit", "combine_with_response",
            "creep_only_cant_deficiency_limit_mps2",
            "fit_slope", "friction_limit_loglik", "predicted_slope_ratios", "response_evidence",
-           "response_misfit", "response_stats"]
+           "response_misfit", "response_stats", "wheel_force_statistic_n"]
 
 BANK_DOF = 5  # the response bank's blocks z1-z5
 
@@ -176,6 +176,19 @@ def fit_slope(cfg: DetectorConfig, force: np.ndarray, creep: np.ndarray, scale: 
 # Friction limit (§8.3, §8.5)
 
 
+def _wheel_forces_n(vehicle, arr: Mapping[str, np.ndarray], flange: bool) -> np.ndarray:
+    """Per-bin wheel force |(M̂_z/(2a), F̂_y/2)|, in flange contact |M̂_z|/(2a) alone [N]."""
+    wheel_x = arr["m_z"] / (2.0 * vehicle.half_contact_spacing_m)
+    return np.abs(wheel_x) if flange else np.hypot(wheel_x, 0.5 * arr["f_y"])
+
+
+def wheel_force_statistic_n(cfg: DetectorConfig, vehicle, arr: Mapping[str, np.ndarray],
+                            flange: bool) -> float:
+    """The ``saturation_quantile`` of the per-bin wheel force [N]: the statistic the friction
+    limit is checked on."""
+    return quantile_linear(_wheel_forces_n(vehicle, arr, flange), cfg.saturation_quantile)
+
+
 def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, AdhesionPreset],
                           arr: Mapping[str, np.ndarray], flange: bool, cov_scale: float,
                           n_eff_scale: float) -> np.ndarray:
@@ -188,8 +201,7 @@ def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, Ad
     covariance (or the bin spread without it). In flange contact only M̂_z/(2a) is a creep
     force (the flange force is in F̂_y)."""
     a = vehicle.half_contact_spacing_m
-    wheel_x = arr["m_z"] / (2.0 * a)
-    wheel = np.abs(wheel_x) if flange else np.hypot(wheel_x, 0.5 * arr["f_y"])
+    wheel = _wheel_forces_n(vehicle, arr, flange)
     f_stat = quantile_linear(wheel, cfg.saturation_quantile)
     var_m = arr["var_m"]
     if np.isfinite(var_m).any():

@@ -64,14 +64,17 @@ class AdhesionEvent:
 
 @dataclass
 class WindowResult:
-    """One evaluated window: its state, its bins [start_bin, end_bin), whether it is low, and
-    the smaller of its finite slope ratios (NaN without one)."""
+    """One evaluated window: its state, its bins [start_bin, end_bin), whether it is low, the
+    smaller of its finite slope ratios (NaN without one) and, for a decided window without
+    flange contact, its utilised adhesion: the friction-limit statistic of the wheel force over
+    the wheel load, F/Q (§8.5; NaN otherwise), which the event's Low / Very Low call reads."""
 
     state: AdhesionState
     start_bin: int
     end_bin: int
     low: bool
     min_ratio: float
+    utilised_adhesion: float = math.nan
 
     @classmethod
     def unknown(cls, stamp_s: float, start_bin: int, end_bin: int, bin_length_m: float,

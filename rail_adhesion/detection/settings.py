@@ -68,6 +68,8 @@ class DetectorConfig:
     min_event_length_m: float = 20.0
     worst_condition_min_probability: float = 0.5
     worst_condition_min_windows: int = 3
+    very_low_max_utilised_adhesion: float = 0.0
+    utilised_adhesion_min_windows: int = 1
     localise_change_point: bool = True
     change_point_min_bins: int = 3
     change_point_min_gain: float = 9.0
@@ -137,6 +139,8 @@ _FIELDS: dict[str, Field] = {
     "min_event_length_m": number(ge=0.0, unit="m"),
     "worst_condition_min_probability": _UNIT_INTERVAL,
     "worst_condition_min_windows": integer(ge=1),
+    "very_low_max_utilised_adhesion": number(ge=0.0, lt=1.0),
+    "utilised_adhesion_min_windows": integer(ge=1),
     "localise_change_point": boolean(),
     "change_point_min_bins": integer(ge=1),
     "change_point_min_gain": number(ge=0.0),

@@ -65,8 +65,9 @@ _LL0, _NIS0 = 13, 17
 _LOW, _VERY_LOW = LOW_CODES
 
 #: Columns of a window's result row.
-(_STATUS, _EXC, _RY, _RX, _FLANGE, _P0, _CLS, _REPORTED, _CONF) = (0, 1, 2, 3, 4, 5, 9, 10, 11)
-N_OUT = 12
+(_STATUS, _EXC, _RY, _RX, _FLANGE, _P0, _CLS, _REPORTED, _CONF, _UTIL) = (
+    0, 1, 2, 3, 4, 5, 9, 10, 11, 12)
+N_OUT = 13
 UNKNOWN_WITH_FITS, DECIDED = 1.0, 2.0  # status column (else NaN: not classified)
 
 _jit = numba.njit(cache=True, nogil=True)
@@ -244,14 +245,23 @@ def _log_norm_cdf(z):
 
 
 @_jit
-def _friction(fy, mz, var_m, flange, presets, prm):
-    """:func:`rail_adhesion.detection.evidence.friction_limit_loglik`."""
+def _wheel_forces(fy, mz, flange, prm):
+    """Per-bin wheel force of :func:`~rail_adhesion.detection.evidence.wheel_force_statistic_n`."""
     a = prm[_A]
     n = fy.size
     wheel = np.empty(n)
     for i in range(n):
         wx = mz[i] / (2.0 * a)
         wheel[i] = abs(wx) if flange else math.hypot(wx, 0.5 * fy[i])
+    return wheel
+
+
+@_jit
+def _friction(fy, mz, var_m, flange, presets, prm):
+    """:func:`rail_adhesion.detection.evidence.friction_limit_loglik`."""
+    a = prm[_A]
+    n = fy.size
+    wheel = _wheel_forces(fy, mz, flange, prm)
     f_stat = _quantile(wheel, prm[_SAT_Q])
     if np.isfinite(var_m).any():
         noise = math.sqrt(_nanmean(var_m) * prm[_COV_SCALE]) / (2.0 * a)
@@ -401,6 +411,8 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
     out[_CLS] = cls
     out[_REPORTED] = reported
     out[_CONF] = confidence
+    if not flange:  # utilised adhesion F/Q (classify.py: the event's Low / Very Low call)
+        out[_UTIL] = _quantile(_wheel_forces(fy, mz, False, prm), prm[_SAT_Q]) / prm[_Q]
 
 
 @_jit
@@ -509,4 +521,5 @@ def _result(row: np.ndarray, stamp: float, start: int, end: int, bl: float) -> W
     st = AdhesionState(stamp, "track", end * bl, start * bl, int(row[_REPORTED]), probs, True,
                        _float(row[_EXC]), ry, rx, _float(row[_CONF]), flange)
     ratios = [r for r in (ry, rx) if math.isfinite(r)]
-    return WindowResult(st, start, end, cls in LOW_CODES, min(ratios) if ratios else math.nan)
+    return WindowResult(st, start, end, cls in LOW_CODES, min(ratios) if ratios else math.nan,
+                        _float(row[_UTIL]))
