@@ -183,6 +183,10 @@ detector:
     utilised_adhesion_min_windows: 1  # [windows] fewest such windows for the rule above; with
                                   #   fewer (an event wholly in flange contact) the rule above
                                   #   decides
+    low_max_utilised_adhesion: 1.0  # [-] an event opens only while the median utilised adhesion
+                                  #   of its windows without flange contact is at most this (a
+                                  #   force no Low contact carries is Dry or Wet read as Low);
+                                  #   1 = off
     localise_change_point: true   # refine event start/end by a two-slope change point over the bins
                                   #   of the first/last low window; false -> window midpoint
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point

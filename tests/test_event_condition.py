@@ -113,3 +113,30 @@ def test_utilised_adhesion_is_the_wheel_force_over_the_load():
     assert res.utilised_adhesion == pytest.approx(0.005, rel=1e-9)
     arr["hint"] = np.ones(n, bool)
     assert math.isnan(clf.classify(arr, 0, n).utilised_adhesion)
+
+
+def _events(cfg, windows) -> list:
+    tracker = EventTracker(cfg, _Track(), lambda w, edge: w.state.window_start_m)
+    return [m for w in windows for m in tracker.add(w)] + tracker.finish()
+
+
+@pytest.mark.parametrize("utilised, opens", [(0.05, False), (0.02, True), (math.nan, True)])
+def test_no_event_on_a_force_no_low_contact_carries(utilised, opens):
+    """Low windows whose median F/Q (0.05) is above a 0.035 limit open no event; at 0.02,
+    or all in flange contact (NaN), they do."""
+    cfg = _cfg(low_max_utilised_adhesion=0.035)
+    wins = [_window(k, LOW, 0.9, utilised, not math.isfinite(utilised)) for k in range(6)]
+    assert bool(_events(cfg, wins)) is opens
+    assert _events(_cfg(low_max_utilised_adhesion=1.0), wins)  # 1 = off
+
+
+def test_event_opens_once_the_median_falls():
+    """Two high windows first, then low ones: the event opens when the median of the run
+    comes under the limit, not before."""
+    cfg = _cfg(low_max_utilised_adhesion=0.035)
+    util = [0.05, 0.05, 0.02, 0.02, 0.02, 0.02]
+    wins = [_window(k, LOW, 0.9, u, False) for k, u in enumerate(util)]
+    tracker = EventTracker(cfg, _Track(), lambda w, edge: w.state.window_start_m)
+    opened = [k for k, w in enumerate(wins) if tracker.add(w)]
+    # runs: [.05 .05 .02] median .05, [.05 .05 .02 .02] median .035 (not above): opens at 3
+    assert opened[0] == 3

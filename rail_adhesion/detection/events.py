@@ -79,6 +79,8 @@ class EventTracker:
         self._run.append(res)
         if len(self._run) < cfg.open_after_windows:
             return []
+        if _median_utilised(self._run) > cfg.low_max_utilised_adhesion:
+            return []  # a force no Low contact carries: wait for more windows
         start = self._localise(self._run[0], "start")
         end = self._run[-1].state.chainage_m
         if end - start < cfg.min_event_length_m:
@@ -128,10 +130,10 @@ class EventTracker:
         the event Very Low, as one low window does not make an event)."""
         cfg = self.config
         vl = CONDITION_CODES["very_low"]
-        util = [w.utilised_adhesion for w in wins if math.isfinite(w.utilised_adhesion)]
-        if cfg.very_low_max_utilised_adhesion > 0.0 and \
-                len(util) >= cfg.utilised_adhesion_min_windows:
-            level = float(np.median(util))
+        if cfg.very_low_max_utilised_adhesion > 0.0 and sum(
+                math.isfinite(w.utilised_adhesion) for w in wins) >= \
+                cfg.utilised_adhesion_min_windows:
+            level = _median_utilised(wins)
             return vl if level <= cfg.very_low_max_utilised_adhesion else CONDITION_CODES["low"]
         run = longest = 0
         for w in wins:
@@ -140,3 +142,9 @@ class EventTracker:
             run = run + 1 if hit else 0
             longest = max(longest, run)
         return vl if longest >= cfg.worst_condition_min_windows else CONDITION_CODES["low"]
+
+
+def _median_utilised(wins: list[WindowResult]) -> float:
+    """Median utilised adhesion F/Q of the windows without flange contact (NaN without one)."""
+    util = [w.utilised_adhesion for w in wins if math.isfinite(w.utilised_adhesion)]
+    return float(np.median(util)) if util else math.nan

@@ -70,6 +70,7 @@ class DetectorConfig:
     worst_condition_min_windows: int = 3
     very_low_max_utilised_adhesion: float = 0.0
     utilised_adhesion_min_windows: int = 1
+    low_max_utilised_adhesion: float = 1.0
     localise_change_point: bool = True
     change_point_min_bins: int = 3
     change_point_min_gain: float = 9.0
@@ -141,6 +142,7 @@ _FIELDS: dict[str, Field] = {
     "worst_condition_min_windows": integer(ge=1),
     "very_low_max_utilised_adhesion": number(ge=0.0, lt=1.0),
     "utilised_adhesion_min_windows": integer(ge=1),
+    "low_max_utilised_adhesion": number(gt=0.0, le=1.0),
     "localise_change_point": boolean(),
     "change_point_min_bins": integer(ge=1),
     "change_point_min_gain": number(ge=0.0),
