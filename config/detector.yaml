@@ -170,7 +170,7 @@ detector:
                                   #   called 13 of 44 Low patches Very Low; the mean log-odds of all
                                   #   the event's windows called 19 of 37 Very Low patches Low (edge
                                   #   windows)
-    very_low_max_utilised_adhesion: 0.01  # [-] an event is VERY_LOW when the median utilised
+    very_low_max_utilised_adhesion: 0.012 # [-] an event is VERY_LOW when the median utilised
                                   #   adhesion F/Q (the saturation_quantile of the wheel force
                                   #   over the wheel load) of its windows without flange contact
                                   #   is at most this, else LOW; 0 = off (the rule above alone).
