@@ -177,8 +177,8 @@ detector:
                                   #   The force level, not the slope: errors of the estimated
                                   #   creepages, which make the slope fits and the bank read
                                   #   Low as Very Low, do not move it. Tuning suite (5 seeds):
-                                  #   such windows carry F/Q 0.013-0.023 on Low, 0.003-0.013 on
-                                  #   Very Low (5-95 %); 0.008-0.011 give the same calls
+                                  #   patch medians <= 0.008 on Very Low, >= 0.0116 on Low; the
+                                  #   Polach law at steady-curving creepage 0.011 / 0.022
                                   #   (detection.md §8.5 "Low or Very Low for an event")
     utilised_adhesion_min_windows: 1  # [windows] fewest such windows for the rule above; with
                                   #   fewer (an event wholly in flange contact) the rule above
