@@ -79,6 +79,8 @@ class EventTracker:
         self._run.append(res)
         if len(self._run) < cfg.open_after_windows:
             return []
+        if _median_utilised(self._run) > cfg.low_max_utilised_adhesion:
+            return []  # a force no Low contact carries: wait for more windows
         start = self._localise(self._run[0], "start")
         end = self._run[-1].state.chainage_m
         if end - start < cfg.min_event_length_m:
@@ -118,12 +120,21 @@ class EventTracker:
                              float(min(ratios)) if ratios else math.nan)
 
     def _worst_condition(self, wins: list[WindowResult]) -> int:
-        """The worst condition *sustained*: VERY_LOW only if worst_condition_min_windows
-        consecutive windows said so, each with at least worst_condition_min_probability (a
-        window at the Low/Very Low boundary does not make the event Very Low, as one low
-        window does not make an event)."""
+        """Low or Very Low for the whole event. With at least utilised_adhesion_min_windows
+        windows without flange contact: VERY_LOW when the median of their utilised adhesion
+        F/Q is at most very_low_max_utilised_adhesion (0: this rule off), the level of the
+        force itself, which the errors of the estimated creepages do not move (§8.5 "Low or
+        Very Low for an event"). Otherwise the worst condition *sustained*: VERY_LOW only if
+        worst_condition_min_windows consecutive windows said so, each with at least
+        worst_condition_min_probability (a window at the Low/Very Low boundary does not make
+        the event Very Low, as one low window does not make an event)."""
         cfg = self.config
         vl = CONDITION_CODES["very_low"]
+        if cfg.very_low_max_utilised_adhesion > 0.0 and sum(
+                math.isfinite(w.utilised_adhesion) for w in wins) >= \
+                cfg.utilised_adhesion_min_windows:
+            level = _median_utilised(wins)
+            return vl if level <= cfg.very_low_max_utilised_adhesion else CONDITION_CODES["low"]
         run = longest = 0
         for w in wins:
             hit = (w.state.condition == vl
@@ -131,3 +142,9 @@ class EventTracker:
             run = run + 1 if hit else 0
             longest = max(longest, run)
         return vl if longest >= cfg.worst_condition_min_windows else CONDITION_CODES["low"]
+
+
+def _median_utilised(wins: list[WindowResult]) -> float:
+    """Median utilised adhesion F/Q of the windows without flange contact (NaN without one)."""
+    util = [w.utilised_adhesion for w in wins if math.isfinite(w.utilised_adhesion)]
+    return float(np.median(util)) if util else math.nan
