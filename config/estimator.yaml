@@ -69,6 +69,10 @@ estimator:
       lateral_rate_decay_per_s: 0.0  # [1/s] β of the F_y rate state (0: integrated random walk;
                                   #   > 0: the rate is first-order Gauss–Markov, coloured noise)
       yaw_rate_decay_per_s: 0.0   # [1/s] β of the M_z rate state
+      cant_deficiency_error: true # true: a random-walk state δa = a_nc − a_nc(track input) that
+                                  #   enters where a_nc does (docs/estimator.md §7.2 "Cant
+                                  #   deficiency error"); a wrong cant or radius then moves δa,
+                                  #   not F_y and y. false: the track's a_nc is taken as exact
 
     gating:                       # innovation χ² gate and divergence reset (robustness)
       enabled: true
@@ -155,6 +159,8 @@ estimator:
                                   #   below 3e10), Low 20.4 / 15.0 / 11.4 / 8.7 / 7.3 / 6.9 %. Whole
                                   #   set, q_Ṁ 5e10 / 3e10 / 2e10: worst Dry/Wet 4.5 / 4.4 / 4.6 %,
                                   #   worst balanced Low/Very Low 22.5 / 21.2 / 20.4 %: 3e10 kept
+      cant_deficiency_error_m2ps5: 1.0e-2  # [(m/s²)²/s] random walk of δa (used only with
+                                  #   force_model.cant_deficiency_error)
 
     initial_std:                  # P0 = diag(std²); x̂0 = 0 (§7.4). Large on the forces
       lateral_m: 5.0e-3           # [m]
@@ -167,6 +173,8 @@ estimator:
       yaw_moment_nm: 5.0e+3        # [N m] above a curving M_z of ≈ 3.3 kN m
       lateral_force_rate_nps: 1.0e+5  # [N/s] rate states (integrated_random_walk only):
       yaw_moment_rate_nmps: 1.0e+5    #   ≈ 1 kN × 2π·15 Hz, the irregularity-driven rates
+      cant_deficiency_error_mps2: 0.3  # [m/s²] δa (cant_deficiency_error only): ±20 mm of cant
+                                  #   and ±10 % of radius at a_nc ≈ 1 m/s² are ≈ 0.2 m/s²
 
     sensors:                      # §7.3 blocks; white_std per sample at rate_hz [sensor unit];
                                   # R_v = white_std²/rate_hz unless noise_intensity > 0 [unit² s]

@@ -39,6 +39,7 @@ from rail_adhesion.estimation.discrete import Discrete, Discretisation, steady_s
 from rail_adhesion.estimation.model import (
     FY,
     MZ,
+    ANC_ERROR_NAME,
     N_STATE,
     NOISE_NAMES,
     PSI,
@@ -137,7 +138,10 @@ class EstimatorSetup:
         self.vehicle = vehicle
         self.track = track
         self.model: AugmentedModel = augmented_model(
-            vehicle, cfg.accel_roll_term, cfg.force_model.kinds, cfg.force_model.decays)
+            vehicle, cfg.accel_roll_term, cfg.force_model.kinds, cfg.force_model.decays,
+            # δa is seen through the lateral deflection (§7.2): without z4 it is left out
+            cfg.force_model.cant_deficiency_error
+            and "suspension_lateral_deflection" in cfg.enabled_sensors)
         self._n = self.model.n_state
         self._rate_index = {name: i for i, name in enumerate(self.model.state_names)
                             if name in RATE_STATE_NAMES}
@@ -152,7 +156,7 @@ class EstimatorSetup:
         self._scales_sq = self._scales[:N_STATE] ** 2
         self._force_scale_sq = np.outer(self._scales[FY:MZ + 1], self._scales[FY:MZ + 1])
         self._a_s, self._b_s, self._g_s = self.model.scaled()
-        qw = np.array([cfg.process_noise[n] for n in NOISE_NAMES])
+        qw = np.array([cfg.process_noise.get(n, 0.0) for n in NOISE_NAMES])
         self._gqg_s = (self._g_s * qw) @ self._g_s.T
         self._setup_blocks(dict(sensor_rates_hz or {}))
         self.track_inputs = TrackInputSource(track, cfg.use_curve_inputs, self._gravity)
@@ -667,6 +671,15 @@ class CreepForceEstimator(EstimatorSetup):
     def state(self) -> NDArray[np.float64]:
         """x̂ in physical units (STATE_NAMES order; rate states not included)."""
         return self.filter.x[:N_STATE] * self._scales[:N_STATE]
+
+    @property
+    def cant_deficiency_error(self) -> tuple[float, float] | None:
+        """(δa, its 1σ) [m/s²]: the estimated error of the track input's cant deficiency
+        (``force_model.cant_deficiency_error``, §7.2); ``None`` without that state."""
+        if self.model.state_names[-1] != ANC_ERROR_NAME:
+            return None
+        s = self._scales[-1]
+        return float(self.filter.x[-1] * s), float(math.sqrt(max(self.filter.p[-1, -1], 0.0)) * s)
 
     @property
     def covariance(self) -> NDArray[np.float64]:

@@ -88,11 +88,16 @@ FORCE_MODELS: tuple[str, ...] = ("random_walk", "integrated_random_walk")
 #: order, only for the forces that use it); never part of the public 8-element state.
 RATE_STATE_NAMES: tuple[str, ...] = ("lateral_force_rate_nps", "yaw_moment_rate_nmps")
 RATE_SCALE = 1e5  # [N/s, N m/s]: ≈ 1e3 N × 2π·15 Hz, the irregularity-driven force rates
+#: Internal state of the cant-deficiency error δa = a_nc − a_nc(track input) (§7.2 "Cant
+#: deficiency error"), appended after any rate state when ``cant_deficiency_error`` is on.
+ANC_ERROR_NAME = "cant_deficiency_error_mps2"
+ANC_ERROR_SCALE = 0.1  # [m/s²]: a cant error of 15 mm is 0.1 m/s² of a_nc
 
 #: Process-noise channels and the state row each one drives (§7.2 G); the two rate channels
 #: drive the rate states and are unused (zero column) for a random-walk force.
 NOISE_NAMES: tuple[str, ...] = ("lateral_force", "yaw_moment", "lateral_accel", "yaw_accel",
-                                "mass_accel", "lateral_force_rate", "yaw_moment_rate")
+                                "mass_accel", "lateral_force_rate", "yaw_moment_rate",
+                                "cant_deficiency_error")
 _NOISE_ROWS = (FY, MZ, YD, PSID, YSD)
 
 #: Measurement blocks (§7.3) in their canonical order.
@@ -183,7 +188,8 @@ class AugmentedModel:
 
 def augmented_model(vehicle, accel_roll_term: bool = True,
                     force_models: Sequence[str] = ("random_walk", "random_walk"),
-                    rate_decay_per_s: Sequence[float] = (0.0, 0.0)) -> AugmentedModel:
+                    rate_decay_per_s: Sequence[float] = (0.0, 0.0),
+                    cant_deficiency_error: bool = False) -> AugmentedModel:
     """Build the §7.2 A, B, G and the §7.3 blocks from a
     :class:`rail_adhesion.physics.vehicle.Vehicle`.
 
@@ -203,6 +209,10 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
 
     ``accel_roll_term`` adds g dφ/dy to C of z2 (the accelerometer rolls with the wheelset,
     §7.3); dφ/dy comes from the profile at y = 0 (λ/a for a cone).
+
+    ``cant_deficiency_error`` appends the random-walk state δa (:data:`ANC_ERROR_NAME`), the
+    error of the track input's a_nc: it enters wherever a_nc does (its column of A is B's a_nc
+    column, z2 sees it as D does), so a wrong cant or radius moves δa, not F_y and y (§7.2).
     """
     lam = float(vehicle.conicity)
     a_half = float(vehicle.half_contact_spacing_m)
@@ -214,6 +224,7 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
     rate_of = {f: N_STATE + k for k, f in enumerate(
         f for f, m in zip((FY, MZ), force_models, strict=True) if m == "integrated_random_walk")}
     names = STATE_NAMES + tuple(RATE_STATE_NAMES[(FY, MZ).index(f)] for f in rate_of)
+    names += (ANC_ERROR_NAME,) if cant_deficiency_error else ()
     n = len(names)
     a = _state_matrix(vehicle, n, k_gy_y, k_gy_ys)
     for f, r in rate_of.items():
@@ -229,12 +240,19 @@ def augmented_model(vehicle, accel_roll_term: bool = True,
     for f, r in rate_of.items():
         gm[r, len(_NOISE_ROWS) + (FY, MZ).index(f)] = 1.0
     scales = np.concatenate([STATE_SCALES, np.full(n - N_STATE, RATE_SCALE)])
+    if cant_deficiency_error:
+        a[:, -1] = b[:, 0]  # δa acts as a_nc does
+        gm[-1, NOISE_NAMES.index("cant_deficiency_error")] = 1.0
+        scales[-1] = ANC_ERROR_SCALE
     profile = getattr(vehicle, "profile", None)
     roll_per_m = float(profile.evaluate(0.0).roll_per_m) if profile is not None else lam / a_half
     c_accel = a[YD].copy()
     if accel_roll_term:
         c_accel[Y] += g * roll_per_m
     blocks = _measurement_blocks(n, c_accel, a[YSD].copy(), b_anc)
+    if cant_deficiency_error:  # z2 reads δa as it reads a_nc: D[0] = B[1,0] − 1
+        blocks["wheelset_accelerometer"].c[-1] = b_anc - 1.0
+        blocks["bogie_accelerometer"].c[-1] = 0.0
     r0 = float(vehicle.rolling_radius_m)
     k_psi = float(vehicle.yaw_stiffness_nmprad) + float(vehicle.yaw_gravitational_stiffness_nmprad)
     load_transfer = bool(getattr(vehicle, "load_transfer", False))

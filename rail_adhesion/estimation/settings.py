@@ -16,6 +16,7 @@ from typing import Any
 from rail_adhesion.config import ConfigError, Reader, default_config_dir, load_yaml
 from rail_adhesion.estimation.calibration import CALIBRATABLE_SENSORS, CalibrationConfig
 from rail_adhesion.estimation.model import (
+    ANC_ERROR_NAME,
     FORCE_MODELS,
     RATE_STATE_NAMES,
     SENSOR_BLOCKS,
@@ -70,6 +71,8 @@ class ForceModelConfig:
     yaw_moment: str = "random_walk"
     lateral_rate_decay_per_s: float = 0.0
     yaw_rate_decay_per_s: float = 0.0
+    #: the random-walk state of the track input's a_nc error (estimation.model.ANC_ERROR_NAME)
+    cant_deficiency_error: bool = False
 
     @property
     def kinds(self) -> tuple[str, str]:
@@ -149,7 +152,10 @@ _PROCESS_KEYS = {
     "mass_accel_m2ps3": "mass_accel",
     "lateral_force_rate_n2ps3": "lateral_force_rate",
     "yaw_moment_rate_n2m2ps3": "yaw_moment_rate",
+    "cant_deficiency_error_m2ps5": "cant_deficiency_error",
 }
+#: optional keys (older files): the cant-deficiency error state and its noise and initial std
+_OPTIONAL_PROCESS_KEYS = {"cant_deficiency_error_m2ps5"}
 _TOP_KEYS = {
     "mode", "backend", "use_curve_inputs", "accel_roll_term", "bias_robust_observability",
     "dt_relative_tolerance", "dt_cache_size", "max_predict_step_s", "min_speed_mps",
@@ -161,6 +167,7 @@ _RESPONSE_BANK_KEYS = {"enabled", "irregularity_level", "lateral_accel_m2ps3",
                        "settle_s", "speed_relative_tolerance", "operating_creepage"}
 _FORCE_MODEL_KEYS = {"lateral_force", "yaw_moment", "lateral_rate_decay_per_s",
                      "yaw_rate_decay_per_s"}
+_OPTIONAL_FORCE_MODEL_KEYS = {"cant_deficiency_error"}
 _GATING_KEYS = {"enabled", "nis_threshold", "max_consecutive_rejections",
                 "divergence_window_updates", "divergence_nis_ratio", "divergence_std_factor"}
 _CALIBRATION_KEYS = {"enabled", "margin_m", "min_length_m", "memory_length_m", "max_gap_s",
@@ -188,8 +195,15 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
     force_model = _force_model(ck, top, key, process)
     gating = _gating(ck, top, key)
     ist = ck.mapping(top["initial_std"], key("initial_std"),
-                     set(STATE_NAMES) | set(RATE_STATE_NAMES), set())
+                     set(STATE_NAMES) | set(RATE_STATE_NAMES), {ANC_ERROR_NAME})
     initial = {k: ck.number(v, key(f"initial_std.{k}"), gt=0.0) for k, v in ist.items()}
+    if force_model.cant_deficiency_error:
+        for name, value in ((f"initial_std.{ANC_ERROR_NAME}", initial.get(ANC_ERROR_NAME)),
+                            ("process_noise.cant_deficiency_error_m2ps5",
+                             process["cant_deficiency_error"] or None)):
+            if value is None:
+                raise ck.fail(key(name), "must be given (> 0) with "
+                                         "force_model.cant_deficiency_error: true")
     sensors = _sensors(ck, top, key)
     calibration = _calibration(ck, top, key)
     response_bank = _response_bank(ck, top, key)
@@ -221,10 +235,12 @@ def estimator_config_from_dict(d: Any, source: str = SOURCE) -> EstimatorConfig:
 
 def _process_noise(ck: Reader, top: dict, key) -> dict[str, float]:
     """The ``process_noise`` block."""
-    pn = ck.mapping(top["process_noise"], key("process_noise"), set(_PROCESS_KEYS), set())
-    process = {
+    pn = ck.mapping(top["process_noise"], key("process_noise"),
+                    set(_PROCESS_KEYS) - _OPTIONAL_PROCESS_KEYS, _OPTIONAL_PROCESS_KEYS)
+    process = dict.fromkeys((_PROCESS_KEYS[k] for k in _OPTIONAL_PROCESS_KEYS), 0.0)
+    process.update({
         _PROCESS_KEYS[k]: ck.number(v, key(f"process_noise.{k}"), ge=0.0) for k, v in pn.items()
-    }
+    })
     if process["lateral_force"] <= 0 or process["yaw_moment"] <= 0:
         bad = "lateral_force_n2ps" if process["lateral_force"] <= 0 else "yaw_moment_n2m2ps"
         raise ck.fail(key(f"process_noise.{bad}"), "must be > 0 (random-walk force states)")
@@ -233,7 +249,8 @@ def _process_noise(ck: Reader, top: dict, key) -> dict[str, float]:
 
 def _force_model(ck: Reader, top: dict, key, process: dict) -> ForceModelConfig:
     """The ``force_model`` block."""
-    fm = ck.mapping(top["force_model"], key("force_model"), _FORCE_MODEL_KEYS, set())
+    fm = ck.mapping(top["force_model"], key("force_model"), _FORCE_MODEL_KEYS,
+                    _OPTIONAL_FORCE_MODEL_KEYS)
     force_model = ForceModelConfig(
         lateral_force=ck.string(fm["lateral_force"], key("force_model.lateral_force"),
                                 FORCE_MODELS),
@@ -242,6 +259,8 @@ def _force_model(ck: Reader, top: dict, key, process: dict) -> ForceModelConfig:
                                            key("force_model.lateral_rate_decay_per_s"), ge=0.0),
         yaw_rate_decay_per_s=ck.number(fm["yaw_rate_decay_per_s"],
                                        key("force_model.yaw_rate_decay_per_s"), ge=0.0),
+        cant_deficiency_error=ck.boolean(fm.get("cant_deficiency_error", False),
+                                         key("force_model.cant_deficiency_error")),
     )
     for kind, qkey in zip(force_model.kinds, ("lateral_force_rate", "yaw_moment_rate"),
                           strict=True):
