@@ -12,7 +12,6 @@ import pytest
 from rail_adhesion.estimation.estimator import CreepForceEstimator, load_estimator_config
 from rail_adhesion.estimation.model import (
     ANC_ERROR_NAME,
-    FY,
     YD,
     YSD,
     augmented_model,

@@ -37,9 +37,9 @@ from rail_adhesion.estimation.batch import run as run_batch
 from rail_adhesion.estimation.calibration import OffsetCalibrator
 from rail_adhesion.estimation.discrete import Discrete, Discretisation, steady_state_gains
 from rail_adhesion.estimation.model import (
+    ANC_ERROR_NAME,
     FY,
     MZ,
-    ANC_ERROR_NAME,
     N_STATE,
     NOISE_NAMES,
     PSI,
