@@ -159,7 +159,7 @@ estimator:
                                   #   below 3e10), Low 20.4 / 15.0 / 11.4 / 8.7 / 7.3 / 6.9 %. Whole
                                   #   set, q_Ṁ 5e10 / 3e10 / 2e10: worst Dry/Wet 4.5 / 4.4 / 4.6 %,
                                   #   worst balanced Low/Very Low 22.5 / 21.2 / 20.4 %: 3e10 kept
-      cant_deficiency_error_m2ps5: 1.0e-2  # [(m/s²)²/s] random walk of δa (used only with
+      cant_deficiency_error_m2ps5: 1.0e-4  # [(m/s²)²/s] random walk of δa (used only with
                                   #   force_model.cant_deficiency_error)
 
     initial_std:                  # P0 = diag(std²); x̂0 = 0 (§7.4). Large on the forces

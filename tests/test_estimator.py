@@ -490,8 +490,10 @@ def test_without_curve_inputs_the_force_estimate_is_biased_by_m_t_a_nc(vehicle, 
     p = Params.of(vehicle)
     tr, v = curve_run.track, curve_run.speed
     a_nc = v**2 * tr.k - p.g * tr.c
-    # gate off: the wrong model is what is measured here, not the gate's response to it
-    cfg = config.with_changes(use_curve_inputs=False, gating={"enabled": False})
+    # gate off: the wrong model is what is measured here, not the gate's response to it; no
+    # cant-deficiency error state (§7.2), which would learn a_nc on board
+    cfg = config.with_changes(use_curve_inputs=False, gating={"enabled": False},
+                              force_model={"cant_deficiency_error": False})
     est = CreepForceEstimator(vehicle, cfg, track=tr)
     outs = run_filter(est, curve_run)
     f, m = _mean_force(outs, 4.0)
@@ -673,7 +675,7 @@ def test_integrated_random_walk_block_matches_the_closed_form_q_d(vehicle):
     q_Ṁ [[Δt³/3, Δt²/2], [Δt²/2, Δt]] + q_M [[Δt, 0], [0, 0]], and Φ[M_z, rate] = Δt."""
     model = augmented_model(vehicle, force_models=("random_walk", "integrated_random_walk"))
     assert model.n_state == 9 and model.state_names[8] == "yaw_moment_rate_nmps"
-    q = np.zeros(7)
+    q = np.zeros(model.g.shape[1])
     q[1], q[6] = 2.0e7, 3.0e11
     dt = 2e-3
     phi, _, qd = discretise(model.a, model.b, (model.g * q) @ model.g.T, dt)

@@ -125,11 +125,15 @@ def test_without_curve_inputs_the_simulator_curve_is_biased(dry_right, dry_right
     a_nc = float(np.mean(run.truth.cant_deficiency_mps2[: body.size][body]))
     assert a_nc == pytest.approx(30.0**2 / 800 - 9.81 * math.asin(0.12 / 1.5), rel=1e-3)
     truth = run.truth.lateral_force_n[: body.size][body]
-    plain = estimate(run, short_config(use_curve_inputs=False, gating={"enabled": False}))
+    plain = estimate(run, short_config(use_curve_inputs=False, gating={"enabled": False},
+                                       force_model={"cant_deficiency_error": False}))
     bias = float(np.mean(plain.lateral_force_n[body] - truth))
     good = float(np.mean(dry_right_estimate.lateral_force_n[body] - truth))
     assert 0.5 * m_t * abs(a_nc) < abs(bias) < 2.0 * m_t * abs(a_nc)
     assert abs(good) < 0.05 * m_t * abs(a_nc)
+    # the cant-deficiency error state (§7.2) takes the whole a_nc when the inputs are zero
+    learnt = estimate(run, short_config(use_curve_inputs=False, gating={"enabled": False}))
+    assert abs(float(np.mean(learnt.lateral_force_n[body] - truth))) < 0.1 * m_t * abs(a_nc)
     m_bias = float(np.mean(plain.yaw_moment_nm[body] - run.truth.yaw_moment_nm[: body.size][body]))
     assert abs(m_bias) > 0.3 * float(np.sqrt(np.mean(run.truth.yaw_moment_nm[: body.size][body]
                                                      ** 2)))
