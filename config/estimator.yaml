@@ -159,8 +159,13 @@ estimator:
                                   #   below 3e10), Low 20.4 / 15.0 / 11.4 / 8.7 / 7.3 / 6.9 %. Whole
                                   #   set, q_Ṁ 5e10 / 3e10 / 2e10: worst Dry/Wet 4.5 / 4.4 / 4.6 %,
                                   #   worst balanced Low/Very Low 22.5 / 21.2 / 20.4 %: 3e10 kept
-      cant_deficiency_error_m2ps5: 1.0e-4  # [(m/s²)²/s] random walk of δa (used only with
-                                  #   force_model.cant_deficiency_error)
+      cant_deficiency_error_m2ps5: 1.0e-7  # [(m/s²)²/s] random walk of δa (used only with
+                                  #   force_model.cant_deficiency_error). Tuning set
+                                  #   config/scenarios/tuning_mismatch/ (24 runs), curve-body F_y
+                                  #   median 20.0 % without the state; 1e-4 / 1e-6 / 1e-7 → 9.7 /
+                                  #   9.9 / 11.9 %, false alarms 21 / 18 / 15 (15 without). Above
+                                  #   1e-7 the near-balance Low patch of tests/test_detector.py
+                                  #   (earlier contact) ends 22-46 m late: 1e-7 kept
 
     initial_std:                  # P0 = diag(std²); x̂0 = 0 (§7.4). Large on the forces
       lateral_m: 5.0e-3           # [m]

@@ -26,10 +26,12 @@ ROUTES = ("s03_right_r800_v30_dry_clean", "s04_left_r600_v22_wet_clean")
 #: the ends of the generated suites' realistic ranges (docs/detection.md "Generated suites"):
 #: primary stiffness × 0.85–1.30, axle load × 0.90–1.25, Kalker coefficients × 0.8–1.2
 STIFFER_WET = pytest.mark.xfail(
-    strict=True, reason="with the primary stiffness 30 % above the model the estimator's "
-    "creepages in the Wet R 600 m curve stay several times the truth (forces right) even after "
-    "the on-line identification (docs/estimator.md §7.12) has changed the model, and the slope "
-    "ratios read as Low; the Dry R 800 m case passes since the identification "
+    strict=True, reason="with the primary stiffness 30 % above the model 4 of the 159 scored "
+    "Wet windows are Low or Very Low (target <= 2 %): 600-680 m on the straight before the "
+    "first curve, where the stiffness is not identified yet (docs/estimator.md §7.12), and "
+    "780-805 m in the entry transition, all decided by the response bank's likelihood (no "
+    "slope ratio in those windows); the cant-deficiency error state (docs/estimator.md §7.2) "
+    "does not change them. The Dry R 800 m case passes since the identification "
     "(docs/detection.md 'Detection under mismatch')")
 VARIANTS = ("stiffer", "softer", "heavier", "creep_coefficients")
 CASES = [pytest.param(route, variant, marks=STIFFER_WET)

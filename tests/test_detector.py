@@ -460,12 +460,13 @@ def test_stream_rejects_decreasing_chainage(vehicle):
     "earlier",
     pytest.param("current", marks=pytest.mark.xfail(
         strict=True, reason="with each wheel's force limited to μQ (physics.md §2.5) the "
-        "wheelset reaches the flange (7.2 mm) in the Low patch; after it the estimated "
-        "longitudinal creepage takes ≈ 80 m to return to the truth (−8.6e-4 against −5e-5 "
-        "10 m after the patch, forces right), so the yaw-moment slope reads Very Low and an "
-        "event trails the patch (367–439 m); inside it ŝ_xL overshoots and the event is "
-        "Very Low. An estimator matter, not a detector setting (detection.md 'Detection "
-        "under mismatch')")),
+        "Low patch drives the wheelset from 3 mm to 6-7 mm and back; the estimator's common "
+        "lateral mode is held only by the pseudo-measurement and the cant-deficiency error "
+        "state (estimator.md §7.2), which takes part of that shift and lets it go slowly: 80 m "
+        "after the patch ŷ is 1.4 mm inside the truth (ŝ_xL +4.2e-4 against -0.4e-4), the "
+        "event turns Very Low and a second one follows the patch (375-395 m). A faster state "
+        "(q >= 1e-6) passes this case but ends the earlier contact's event 22-46 m late. An "
+        "estimator matter, not a detector setting (detection.md 'Detection under mismatch')")),
 ])
 def test_end_to_end_low_patch_near_balanced_speed(contact):
     """§5.2: at 26 m/s in the R = 800 m, 120 mm curve |a_nc| = 0.06 m/s² < 0.072 (Low's

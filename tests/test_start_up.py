@@ -87,12 +87,14 @@ def test_a_run_starting_in_a_curve_raises_no_false_alarm(tmp_path, monkeypatch, 
     outputs = detect(run, held)
     assert not _low_windows(outputs)
     assert not [o for o in outputs if isinstance(o, AdhesionEvent)]
-    # without the settling these seeds' first windows (ending 20–35 m in) are called Low
+    # without the settling these seeds' first windows (ending 20–35 m in) were called Low;
+    # with the cant-deficiency error state (docs/estimator.md §7.2) the start-up transient
+    # is smaller and may raise none, but whatever it raises lies within the settling distance
     monkeypatch.setattr(stages, "load_start_up_config", lambda: StartUpConfig(settle_m=0.0))
     judged = estimate(run)
     assert judged.valid.all()
     early = _low_windows(detect(run, judged))
-    assert early and max(early) <= 50.0
+    assert max(early, default=0.0) <= load_start_up_config().settle_m
 
 
 def test_forces_reach_their_accuracy_within_the_settling_distance(tmp_path):
