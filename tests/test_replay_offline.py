@@ -14,6 +14,7 @@ from conftest import INSTALL_LIB
 
 from rail_adhesion.cli.main import main
 from rail_adhesion.io.bag import BagReader
+from rail_adhesion.io.topics import ESTIMATE_TOPICS
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"
 SENSOR_TOPICS = ("/wheelset/imu", "/bogie/imu", "/suspension/deflection", "/train/position")
@@ -143,6 +144,14 @@ def test_ros_replay_refuses_no_track_database(tmp_path, capsys):
     assert "only with --engine offline" in capsys.readouterr().err
 
 
+def _channel_ids(path, topics) -> set[int]:
+    from mcap.reader import make_reader
+
+    with open(BagReader(path).path, "rb") as f:
+        channels = make_reader(f).get_summary().channels
+    return {i for i, c in channels.items() if c.topic in topics}
+
+
 def _chunk_payloads(path) -> set[bytes]:
     from mcap.reader import make_reader
 
@@ -162,6 +171,8 @@ def test_replayed_bag_holds_the_input_messages_as_recorded(tmp_path, source):
     interleaved with the estimates) record by record."""
     from mcap.reader import make_reader
 
+    from rail_adhesion.io.mcap_reader import chunk_bytes
+
     if source == "engine":
         bag = tmp_path / "run"
         scenario = Path(__file__).resolve().parent.parent / "config" / "scenarios" / \
@@ -179,4 +190,12 @@ def test_replayed_bag_holds_the_input_messages_as_recorded(tmp_path, source):
         counted = sum(1 for _ in make_reader(f, validate_crcs=True).iter_messages())
     assert counted == sum(BagReader(out).message_counts.values())
     copied = _chunk_payloads(bag) & _chunk_payloads(out)
-    assert bool(copied) == (source == "engine")
+    if source == "engine":
+        assert copied
+    # a chunk is copied whole only when it holds none of the topics the replay writes anew
+    estimate_ids = _channel_ids(bag, {x.name for x in ESTIMATE_TOPICS})
+    assert estimate_ids
+    with open(BagReader(bag).path, "rb") as f:
+        for index in make_reader(f).get_summary().chunk_indexes:
+            if chunk_bytes(BagReader(bag).path, index)[0][9:] in copied:
+                assert not set(index.message_index_offsets) & estimate_ids
