@@ -152,7 +152,7 @@ def _channel_ids(path, topics) -> set[int]:
     return {i for i, c in channels.items() if c.topic in topics}
 
 
-def _chunk_payloads(path) -> set[bytes]:
+def _chunk_payloads(path, without: set[int] = frozenset()) -> set[bytes]:
     from mcap.reader import make_reader
 
     from rail_adhesion.io.mcap_reader import chunk_bytes
@@ -160,18 +160,18 @@ def _chunk_payloads(path) -> set[bytes]:
     reader = BagReader(path)
     with open(reader.path, "rb") as f:
         indexes = make_reader(f).get_summary().chunk_indexes
-    return {chunk_bytes(reader.path, i)[0][9:] for i in indexes}
+    return {chunk_bytes(reader.path, i)[0][9:] for i in indexes
+            if not set(i.message_index_offsets) & without}
 
 
 @pytest.mark.parametrize("source", ["engine", "ros"])
 def test_replayed_bag_holds_the_input_messages_as_recorded(tmp_path, source):
     """The replayed topics of the output bag are the input's messages, byte for byte, in
     the same order (CRCs checked by the mcap library); a bag of the offline engine, whose
-    sensor chunks hold nothing else, has them copied whole, a bag of the ROS recorder (topics
-    interleaved with the estimates) record by record."""
+    sensor chunks hold nothing else, has them copied whole; a bag of the ROS recorder (topics
+    interleaved with the estimates) mostly record by record."""
     from mcap.reader import make_reader
 
-    from rail_adhesion.io.mcap_reader import chunk_bytes
 
     if source == "engine":
         bag = tmp_path / "run"
@@ -189,13 +189,10 @@ def test_replayed_bag_holds_the_input_messages_as_recorded(tmp_path, source):
     with open(BagReader(out).path, "rb") as f:
         counted = sum(1 for _ in make_reader(f, validate_crcs=True).iter_messages())
     assert counted == sum(BagReader(out).message_counts.values())
-    copied = _chunk_payloads(bag) & _chunk_payloads(out)
-    if source == "engine":
-        assert copied
-    # a chunk is copied whole only when it holds none of the topics the replay writes anew
+    # the input's chunks without estimates (the replay writes those anew, and may write an
+    # estimates-only chunk to the same bytes): an engine bag's sensor chunks are copied whole
     estimate_ids = _channel_ids(bag, {x.name for x in ESTIMATE_TOPICS})
     assert estimate_ids
-    with open(BagReader(bag).path, "rb") as f:
-        for index in make_reader(f).get_summary().chunk_indexes:
-            if chunk_bytes(BagReader(bag).path, index)[0][9:] in copied:
-                assert not set(index.message_index_offsets) & estimate_ids
+    sensor_chunks = _chunk_payloads(bag, without=estimate_ids)
+    if source == "engine":
+        assert sensor_chunks & _chunk_payloads(out)
