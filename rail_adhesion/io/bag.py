@@ -23,10 +23,11 @@ from io import StringIO
 from pathlib import Path
 from typing import NamedTuple
 
+import numpy as np
 import yaml
 
 from rail_adhesion.config import default_config_dir, parse_yaml, read_text_file
-from rail_adhesion.io.mcap_writer import McapBulkWriter
+from rail_adhesion.io.mcap_writer import McapBulkWriter, RecordRows
 from rail_adhesion.io.topics import BY_NAME, Topic, qos_profile_dict
 
 ROS_DISTRO = "kilted"
@@ -139,6 +140,7 @@ def message_class(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
 
 
+@cache
 def _qos_yaml(kind: str) -> str:
     stream = StringIO()
     yaml.safe_dump([qos_profile_dict(kind)], stream, sort_keys=False)
@@ -344,6 +346,32 @@ class BagWriter:
         ids = [self._channels.get(name) or self.add_topic(name) for name in topic_names]
         self._writer.add_rows(ids, stamps, rows, self._sequence)
         self._account(dict.fromkeys(topic_names, n), stamps)
+
+    def record_rows(self, topic_names: Sequence[str],
+                    payloads: Sequence[tuple[np.dtype, bytes]]) -> RecordRows:
+        """The record layout of :meth:`write_record_rows` for these topics (registered here
+        if new), each with its CDR layout and template bytes."""
+        ids = [self._channels.get(name) or self.add_topic(name) for name in topic_names]
+        return RecordRows(ids, payloads)
+
+    def write_record_rows(self, layout: RecordRows, topic_names: Sequence[str],
+                          stamps_ns: Sequence[int], rows: np.ndarray) -> None:
+        """:meth:`write_rows` of rows already laid out as the chunk's records
+        (:meth:`RecordRows.rows`, their payload fields filled): no copy of the messages when
+        bulk."""
+        stamps = [int(t) for t in stamps_ns]
+        if not stamps:
+            return
+        if not self._bulk or self._flush_ns is not None:
+            raw = rows.view(np.uint8).reshape(len(stamps), -1)
+            payloads, at = [], 0
+            for size in layout.payload_sizes:
+                payloads.append(raw[:, at + 31:at + 31 + size])
+                at += 31 + size
+            self.write_rows(topic_names, stamps, payloads)
+            return
+        self._writer.add_record_rows(layout, rows, stamps, self._sequence)
+        self._account(dict.fromkeys(topic_names, len(stamps)), stamps)
 
     def write_columns(self, topic_names: Sequence[str], stamps_ns: Iterable[int],
                       blobs: Sequence[bytes]) -> None:

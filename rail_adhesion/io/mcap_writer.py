@@ -43,7 +43,7 @@ from mcap.records import (
     SummaryOffset,
 )
 
-__all__ = ["McapBulkWriter"]
+__all__ = ["McapBulkWriter", "RecordRows"]
 
 MAGIC = b"\x89MCAP0\r\n"
 #: Message record header: opcode, record length, channel id, sequence, log time, publish time.
@@ -63,6 +63,82 @@ def _headers(ch, t, seq, sizes) -> np.ndarray:
     head["log"] = t
     head["publish"] = t
     return head
+
+
+def _message_indexes(ch: np.ndarray, t: np.ndarray, offsets: np.ndarray, start: int
+                     ) -> tuple[bytes, dict[int, tuple[int, int]]]:
+    """A chunk's message index records, one per channel in first-appearance order (as the
+    library writes them), laid out in one buffer: their bytes and, per channel, (file offset
+    of its record, message count). ``start``: the file offset of the first record."""
+    ids, first, counts = np.unique(ch, return_index=True, return_counts=True)
+    order = np.argsort(first, kind="stable")
+    ids, counts = ids[order], counts[order]
+    rank = np.empty(int(ids.max()) + 1, dtype=np.int64)
+    rank[ids] = np.arange(ids.size)
+    by_channel = np.argsort(rank[ch], kind="stable")  # each channel's rows, in order
+    entries = np.empty((ch.size, 2), dtype="<u8")
+    entries[:, 0] = t[by_channel]
+    entries[:, 1] = offsets[by_channel]
+    out = bytearray(15 * ids.size + 16 * ch.size)
+    view = memoryview(out)
+    where: dict[int, tuple[int, int]] = {}
+    at, row = 0, 0
+    flat = entries.view(np.uint8).reshape(-1)
+    for channel, count in zip(ids.tolist(), counts.tolist(), strict=True):
+        _INDEX_HEAD.pack_into(out, at, int(Opcode.MESSAGE_INDEX), 6 + 16 * count, channel,
+                              16 * count)
+        view[at + 15:at + 15 + 16 * count] = flat[16 * row:16 * (row + count)]
+        where[channel] = (start + at, count)
+        at += 15 + 16 * count
+        row += count
+    return bytes(out), where
+
+
+#: a message index record's opcode, record length, channel id and entries' byte length
+_INDEX_HEAD = struct.Struct("<BQHI")
+
+
+class RecordRows:
+    """Rows of message records for :meth:`McapBulkWriter.add_record_rows`: per row (a
+    sample) one record per channel, in ``channel_ids`` order, each its 31-byte header then
+    its payload. ``payloads[j]``: the CDR layout (a numpy structured dtype of fixed size,
+    :class:`rail_adhesion.io.cdr.CdrLayout`) and the template bytes of channel j's message.
+    Field ``"j:path"`` of a row is payload field ``path`` of channel j, so a caller encodes
+    its columns straight into the chunk's bytes."""
+
+    def __init__(self, channel_ids: Sequence[int],
+                 payloads: Sequence[tuple[np.dtype, bytes]]) -> None:
+        if len(channel_ids) != len(payloads):
+            raise ValueError("one payload layout per channel")
+        self.channel_ids = tuple(int(c) for c in channel_ids)
+        self.payload_sizes = tuple(int(dt.itemsize) for dt, _ in payloads)
+        names, formats, offsets, template, base = [], [], [], bytearray(), 0
+        for j, (channel, (dt, data)) in enumerate(zip(self.channel_ids, payloads, strict=True)):
+            if len(data) != dt.itemsize:
+                raise ValueError(f"channel {channel}: template of {len(data)} bytes for a "
+                                 f"layout of {dt.itemsize}")
+            template += _headers(np.array([channel]), np.zeros(1, np.int64), np.zeros(1),
+                                 np.array([dt.itemsize])).tobytes() + bytes(data)
+            for name in ("sequence", "log", "publish"):
+                f_dtype, f_offset = _MESSAGE_HEADER.fields[name][:2]
+                names.append(f"{j}.{name}")
+                formats.append(f_dtype)
+                offsets.append(base + f_offset)
+            for name in dt.names:
+                f_dtype, f_offset = dt.fields[name][:2]
+                names.append(f"{j}:{name}")
+                formats.append(f_dtype)
+                offsets.append(base + _HEADER_SIZE + f_offset)
+            base += _HEADER_SIZE + dt.itemsize
+        self.dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                               "itemsize": base})
+        self._template = np.frombuffer(bytes(template), dtype=np.uint8)
+
+    def rows(self, n: int) -> np.ndarray:
+        """``n`` rows holding the templates (headers' sequence and times set by the writer)."""
+        raw = np.empty((n, self._template.size), dtype=np.uint8)
+        raw[:] = self._template
+        return raw.view(self.dtype).reshape(n)
 
 
 #: zstd level of the chunks: zstd's fast mode (-1), not the mcap library's 3. Measured on a
@@ -297,36 +373,61 @@ class McapBulkWriter:
             self._chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
                         sizes[lo:hi])
 
-    def _write_chunk(self, ch, t, records: bytes, sizes) -> None:
-        """One chunk of message records (``sizes``: their data lengths) and its indexes."""
+    def add_record_rows(self, layout: RecordRows, rows: np.ndarray, log_times: Sequence[int],
+                        first_sequence: int) -> None:
+        """The messages of :meth:`add_rows` from rows of ``layout`` whose payload fields the
+        caller has filled (:meth:`RecordRows.rows`): the headers' sequence and times are set
+        here and the rows' bytes go to the chunks as they are (no copy of the payloads)."""
+        self._write_chunks(final=True)
+        t = np.asarray(log_times, dtype=np.int64)
+        n, c = t.size, len(layout.channel_ids)
+        if rows.shape != (n,) or rows.dtype != layout.dtype:
+            raise ValueError("rows need one record row of the layout per log time")
+        unknown = set(layout.channel_ids) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if n == 0:
+            return
+        if (t < 0).any():
+            raise ValueError("log times must be >= 0")
+        base = np.arange(n, dtype=np.int64) * c + first_sequence
+        for j in range(c):
+            rows[f"{j}.sequence"] = base + j
+            rows[f"{j}.log"] = t
+            rows[f"{j}.publish"] = t
+        ch = np.tile(np.asarray(layout.channel_ids, dtype=np.uint16), n)
+        tt = np.repeat(t, c)
+        sizes = np.tile(np.asarray(layout.payload_sizes, dtype=np.int64), n)
+        flat = rows.view(np.uint8).reshape(-1)
+        starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
+        for lo, hi in self._chunk_bounds(sizes):
+            self._chunk(ch[lo:hi], tt[lo:hi], memoryview(flat[starts[lo]:starts[hi]]),
+                        sizes[lo:hi])
+
+    def _write_chunk(self, ch, t, records, sizes) -> None:
+        """One chunk of message records (bytes, or a memoryview of them; ``sizes``: their
+        data lengths) and its indexes."""
         n = sizes.size
         offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
-        data = self._zstd.compress(records) if self._zstd is not None else records
+        if self._zstd is not None:
+            data = self._zstd.compress(records)
+        else:
+            data = bytes(records)
         t_lo, t_hi = int(t.min()), int(t.max())
         chunk_start = self._offset
         chunk_length = self._write_record(Chunk(
             message_start_time=t_lo, message_end_time=t_hi, uncompressed_size=len(records),
             uncompressed_crc=zlib.crc32(records), compression=self._compression, data=data))
-        index_offsets: dict[int, int] = {}
         index_start = self._offset
-        pieces = []
-        at = index_start
-        for channel in dict.fromkeys(ch.tolist()):  # first-appearance order, as the library
-            rows = np.flatnonzero(ch == channel)
-            entries = np.empty((rows.size, 2), dtype="<u8")
-            entries[:, 0] = t[rows]
-            entries[:, 1] = offsets[rows]
-            body = struct.pack("<HI", channel, rows.size * 16) + entries.tobytes()
-            piece = struct.pack("<BQ", int(Opcode.MESSAGE_INDEX), len(body)) + body
-            index_offsets[channel] = at
-            at += len(piece)
-            pieces.append(piece)
-            self._counts[channel] += int(rows.size)
-        self._write(b"".join(pieces))
+        index, index_offsets = _message_indexes(ch, t, offsets, index_start)
+        for channel, (_, count) in index_offsets.items():
+            self._counts[channel] += count
+        self._write(index)
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=t_lo, message_end_time=t_hi, chunk_start_offset=chunk_start,
-            chunk_length=chunk_length, message_index_offsets=index_offsets,
-            message_index_length=at - index_start, compression=self._compression,
+            chunk_length=chunk_length,
+            message_index_offsets={ch_id: at for ch_id, (at, _) in index_offsets.items()},
+            message_index_length=len(index), compression=self._compression,
             compressed_size=len(data), uncompressed_size=len(records)))
         self._message_count += n
         self._start = t_lo if self._start is None else min(self._start, t_lo)

@@ -12,6 +12,8 @@ the position as a GNSS fix and ground truth.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -44,34 +46,48 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
     """:func:`simulation_blobs` as one (m, size) uint8 array per topic (a message per row),
     for samples ``lo``..``hi``-1 (default: all); without the ground truth if not ``with_truth``.
     The simulator node publishes these rows too."""
-    var = run.sensor_variances
-    track = run.scenario.database_track  # what the train's database says
     t_ns = sample_stamps_ns(run) if stamps_ns is None else stamps_ns
     hi = len(t_ns) if hi is None else hi
     n = hi - lo
+    out = {}
+    for name, (template, columns) in simulation_columns(run, t_ns, lo, hi, with_truth).items():
+        out[name] = (cdr.encode_rows(template(), columns, n)
+                     if n > 0 or name != topics.GROUND_TRUTH.name  # no sample for its template
+                     else np.zeros((0, 0), dtype=np.uint8))
+    return out
+
+
+def simulation_columns(run: SimulationRun, t_ns: list[int], lo: int, hi: int,
+                       with_truth: bool = True) -> dict[str, tuple[Callable, dict]]:
+    """Per topic of :func:`simulation_rows`, in its order: (a function building the message
+    template, the columns of samples ``lo``..``hi``-1 for :func:`rail_adhesion.io.cdr.
+    encode_rows`). The templates hold a run's constants only (frame ids, variances, the
+    track's name): every per-sample field is a column."""
+    var = run.sensor_variances
+    track = run.scenario.database_track  # what the train's database says
     r = {k: v[lo:hi] for k, v in run.readings.items()}
     stamp = cdr.stamp_columns(t_ns[lo:hi])
-    out = {}
+    out: dict[str, tuple[Callable, dict]] = {}
     for topic, frame, gyro, accel in (
             (topics.WHEELSET_IMU, rm.FRAME_WHEELSET, "wheelset_gyro", "wheelset_accelerometer"),
             (topics.BOGIE_IMU, rm.FRAME_BOGIE, "bogie_gyro", "bogie_accelerometer")):
-        template = rm.imu_message(0, frame, 0.0, 0.0, var[gyro], var[accel])
-        out[topic.name] = cdr.encode_rows(template, {
-            **stamp, "angular_velocity.z": r[gyro], "linear_acceleration.y": r[accel]}, n)
-    template = rm.deflection_message(0, 0.0, 0.0, var["suspension_lateral_deflection"],
-                                     var["suspension_yaw_deflection"])
-    out[topics.SUSPENSION.name] = cdr.encode_rows(template, {
-        **stamp, "lateral_m": r["suspension_lateral_deflection"],
-        "yaw_rad": r["suspension_yaw_deflection"]}, n)
-    template = rm.position_message(0, 0.0, 0.0, track, var["odometry_chainage"],
-                                   var["odometry_speed"])
+        out[topic.name] = (partial(rm.imu_message, 0, frame, 0.0, 0.0, var[gyro], var[accel]),
+                           {**stamp, "angular_velocity.z": r[gyro],
+                            "linear_acceleration.y": r[accel]})
+    out[topics.SUSPENSION.name] = (
+        partial(rm.deflection_message, 0, 0.0, 0.0, var["suspension_lateral_deflection"],
+                var["suspension_yaw_deflection"]),
+        {**stamp, "lateral_m": r["suspension_lateral_deflection"],
+         "yaw_rad": r["suspension_yaw_deflection"]})
     position = position_columns(run, lo, hi)
-    out[topics.POSITION.name] = cdr.encode_rows(template, {**stamp, **position}, n)
-    template = rm.fix_message(0, 0.0, 0.0, var["odometry_chainage"])
-    out[topics.FIX.name] = cdr.encode_rows(template, {
-        **stamp, "latitude": position["latitude_deg"], "longitude": position["longitude_deg"]}, n)
+    out[topics.POSITION.name] = (
+        partial(rm.position_message, 0, 0.0, 0.0, track, var["odometry_chainage"],
+                var["odometry_speed"]), {**stamp, **position})
+    out[topics.FIX.name] = (
+        partial(rm.fix_message, 0, 0.0, 0.0, var["odometry_chainage"]),
+        {**stamp, "latitude": position["latitude_deg"], "longitude": position["longitude_deg"]})
     if "axle_tacho" in r:
-        out.update(longitudinal_rows(run, stamp, r, lo, hi))
+        out.update(longitudinal_columns(run, stamp, r, lo, hi))
     if not with_truth:
         return out
     truth = run.truth
@@ -79,28 +95,38 @@ def simulation_rows(run: SimulationRun, stamps_ns: list[int] | None = None,
     for side in ("left", "right"):
         for f, c in rm.WHEEL_FIELDS.items():
             columns[f"{side}.{f}"] = getattr(truth, c.format(side=side))[lo:hi]
-    template = rm.truth_message(0, truth.sample(lo)) if n > 0 else None
-    out[topics.GROUND_TRUTH.name] = (cdr.encode_rows(template, columns, n) if n > 0
-                                      else np.zeros((0, 0), dtype=np.uint8))
+    out[topics.GROUND_TRUTH.name] = (partial(_truth_template, truth, lo), columns)
     return out
+
+
+def _truth_template(truth, k: int):
+    """The ground-truth message of sample ``k`` (every field of it a column but the frame)."""
+    return rm.truth_message(0, truth.sample(k))
 
 
 def longitudinal_rows(run: SimulationRun, stamp: dict, r: dict, lo: int, hi: int
                       ) -> dict[str, np.ndarray]:
     """/wheelset/tacho, /train/reference_speed and /vehicle/demand rows of a run with a speed
     profile (physics.md §4.6): the two sensors' readings and the control system's demand."""
-    var, n, truth = run.sensor_variances, hi - lo, run.truth
+    return {name: cdr.encode_rows(template(), columns, hi - lo)
+            for name, (template, columns) in longitudinal_columns(run, stamp, r, lo, hi).items()}
+
+
+def longitudinal_columns(run: SimulationRun, stamp: dict, r: dict, lo: int, hi: int
+                         ) -> dict[str, tuple[Callable, dict]]:
+    """:func:`longitudinal_rows` as (template function, columns) per topic."""
+    var, truth = run.sensor_variances, run.truth
     return {
-        topics.AXLE_SPEED.name: cdr.encode_rows(
-            rm.axle_speed_message(0, 0.0, var["axle_tacho"]),
-            {**stamp, "angular_velocity_radps": r["axle_tacho"]}, n),
-        topics.REFERENCE_SPEED.name: cdr.encode_rows(
-            rm.reference_speed_message(0, 0.0, var["reference_speed"]),
-            {**stamp, "speed_mps": r["reference_speed"]}, n),
-        topics.TRACTION_DEMAND.name: cdr.encode_rows(
-            rm.traction_demand_message(0, 0.0, False),
+        topics.AXLE_SPEED.name: (
+            partial(rm.axle_speed_message, 0, 0.0, var["axle_tacho"]),
+            {**stamp, "angular_velocity_radps": r["axle_tacho"]}),
+        topics.REFERENCE_SPEED.name: (
+            partial(rm.reference_speed_message, 0, 0.0, var["reference_speed"]),
+            {**stamp, "speed_mps": r["reference_speed"]}),
+        topics.TRACTION_DEMAND.name: (
+            partial(rm.traction_demand_message, 0, 0.0, False),
             {**stamp, "force_n": truth.traction_demand_n[lo:hi],
-             "wsp_active": truth.wsp_active[lo:hi] != 0}, n),
+             "wsp_active": truth.wsp_active[lo:hi] != 0}),
     }
 
 
@@ -173,9 +199,27 @@ def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.nda
     if n == 0:
         return []
     t_ns = estimates.t_ns
+    columns = estimate_columns(estimates)
+    sensors = estimates.sensor
+    names = list(dict.fromkeys(sensors))
+    groups = []
+    for name in names:
+        rows = (np.arange(n) if len(names) == 1
+                else np.flatnonzero(np.array(sensors, dtype=object) == name))
+        template = rm.estimate_message(estimates.estimate_at(int(rows[0])), int(t_ns[rows[0]]))
+        part = {k: np.asarray(v) if len(names) == 1 else np.asarray(v)[rows]
+                for k, v in columns.items()}
+        groups.append((rows, cdr.encode_rows(template, part, rows.size)))
+    return groups
+
+
+def estimate_columns(estimates: EstimateRecord) -> dict[str, np.ndarray]:
+    """The CreepForceEstimate columns of a record (every field but the frame id and
+    ``last_sensor``; without a longitudinal channel its fields are the template's NaN)."""
+    n = len(estimates)
     nis = np.where(np.isfinite(estimates.nis), estimates.nis, 0.0)
     columns = {
-        **cdr.stamp_columns(t_ns), "chainage_m": estimates.chainage_m,
+        **cdr.stamp_columns(estimates.t_ns), "chainage_m": estimates.chainage_m,
         "lateral_force_n": estimates.lateral_force_n, "yaw_moment_nm": estimates.yaw_moment_nm,
         "covariance": estimates.force_covariance.reshape(n, 4),
         "creepage_y": estimates.creepage_lateral,
@@ -191,17 +235,7 @@ def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.nda
     if lon is not None:  # the longitudinal channel (else the template's NaN)
         columns.update(zip(rm.LONGITUDINAL_FIELDS[:5], lon[:, :5].T, strict=True))
         columns["wsp_active"] = lon[:, 5] != 0.0
-    sensors = estimates.sensor
-    names = list(dict.fromkeys(sensors))
-    groups = []
-    for name in names:
-        rows = (np.arange(n) if len(names) == 1
-                else np.flatnonzero(np.array(sensors, dtype=object) == name))
-        template = rm.estimate_message(estimates.estimate_at(int(rows[0])), int(t_ns[rows[0]]))
-        part = {k: np.asarray(v) if len(names) == 1 else np.asarray(v)[rows]
-                for k, v in columns.items()}
-        groups.append((rows, cdr.encode_rows(template, part, rows.size)))
-    return groups
+    return columns
 
 
 def estimate_blobs(estimates: EstimateRecord) -> list[bytes]:
@@ -307,6 +341,71 @@ def write_identification(bag: BagWriter, snapshots) -> int:
         bag.write(topics.IDENTIFICATION.name, rm.stamp_ns(msg.header),
                   cdr.CdrLayout(msg).encode({}, 1).tobytes())
     return len(snapshots)
+
+
+class PartRecorder:
+    """The streamed engine's recording of a run's parts into an open bag: the CDR layouts of
+    the simulation topics and of the creep-force estimates are built at the first part and
+    reused (a layout costs ≈ 0.5 ms, several per part), and each part's columns are encoded
+    straight into the chunks' record rows (:class:`~rail_adhesion.io.mcap_writer.RecordRows`:
+    one copy of the numbers, no per-topic arrays copied again into records). The messages
+    are the bytes :func:`simulation_rows` and :func:`write_estimates` encode (their templates
+    hold the run's constants only), in the same order."""
+
+    def __init__(self, bag: BagWriter) -> None:
+        self.bag = bag
+        self._layouts: dict[tuple, tuple] = {}
+
+    def simulation(self, part: SimulationRun, t_ns: list[int]) -> None:
+        """Every sample's simulation topics, per sample in the recorder's topic order."""
+        extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in part.readings else ()
+        names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
+                 topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
+                 topics.GROUND_TRUTH.name]
+        if not t_ns:
+            return
+        specs = simulation_columns(part, t_ns, 0, len(t_ns))
+        self._write(("simulation", *names), names, [specs[name] for name in names], t_ns)
+
+    def estimates(self, record: EstimateRecord) -> None:
+        """The part's creep-force estimates (one sensor name: cached layout; else as
+        :func:`write_estimates`)."""
+        if len(record) == 0:
+            return
+        sensors = list(dict.fromkeys(record.sensor))
+        if len(sensors) != 1:
+            write_estimates(self.bag, record)
+            return
+        key = ("estimate", sensors[0], record.longitudinal is None)
+        template = partial(_estimate_template, record)
+        self._write(key, [topics.CREEP_FORCES.name], [(template, estimate_columns(record))],
+                    record.t_ns.tolist())
+
+    def _write(self, key: tuple, names: list[str], specs: list[tuple[Callable, dict]],
+               t_ns: list[int]) -> None:
+        found = self._layouts.get(key)
+        if found is None:
+            payloads, paths = [], []
+            for make, _ in specs:
+                layout = cdr.CdrLayout(make())
+                payloads.append((layout.dtype, layout.encode({}, 1).tobytes()))
+                paths.append(layout.paths)
+            found = self._layouts[key] = (self.bag.record_rows(names, payloads), paths)
+        layout, paths = found
+        rows = layout.rows(len(t_ns))
+        for j, (_, columns) in enumerate(specs):
+            unknown = set(columns) - paths[j]
+            if unknown:
+                raise KeyError(f"no such field(s): {', '.join(sorted(unknown))}")
+            for path, values in columns.items():
+                rows[f"{j}:{path}"] = np.asarray(values)
+        self.bag.write_record_rows(layout, names, t_ns, rows)
+
+
+def _estimate_template(record: EstimateRecord):
+    """The record's first estimate as a message (its sensor name and, without a
+    longitudinal channel, those fields' NaN are what the columns do not set)."""
+    return rm.estimate_message(record.estimate_at(0), int(record.t_ns[0]))
 
 
 def record_simulation(out_dir: str | Path, run: SimulationRun) -> Path:

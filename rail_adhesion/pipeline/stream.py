@@ -44,9 +44,8 @@ from rail_adhesion.pipeline.engine import (
     sensor_messages,
 )
 from rail_adhesion.pipeline.recording import (
+    PartRecorder,
     axle_load_blob,
-    simulation_rows,
-    write_estimates,
     write_identification,
     write_outputs,
 )
@@ -188,6 +187,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     detections: list = []
     guard = _GuardTail(stage)
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
+    recorder = PartRecorder(bag) if bag is not None else None
     n_total, n_est, part_no, first = simulator.n_samples, 0, 0, 0
     try:
         if bag is not None:
@@ -213,7 +213,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             if snapshots:
                 tally.identification = snapshots[-1]
             if bag is not None:
-                _write_part(bag, part, t_ns, record, outputs, lw, first)
+                _write_part(recorder, part, t_ns, record, outputs, lw, first)
                 write_identification(bag, snapshots)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
@@ -248,23 +248,19 @@ def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
                         record.longitudinal, record.valid)
 
 
-def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,
-                outputs: list, lw, first: int) -> None:
+def _write_part(recorder: PartRecorder, part: SimulationRun, t_ns: list,
+                record: EstimateRecord, outputs: list, lw, first: int) -> None:
     """The part's load-weigh readings (``lw`` at the run's samples ``first``.. of the part),
     its simulation topics (per sample, in the recorder's topic order), its estimates, then the
     detector's outputs."""
-    loads = [k for k in range(len(t_ns)) if (first + k) % lw.every == 0]
+    bag = recorder.bag
+    loads = range((-first) % lw.every, len(t_ns), lw.every)  # (first + k) % every == 0
     if loads:
         bag.write_many(topics.AXLE_LOAD.name, [t_ns[k] for k in loads],
                        [axle_load_blob(lw, t_ns[k]) for k in loads])
-    extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in part.readings else ()
-    names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
-             topics.GROUND_TRUTH.name]
-    rows = simulation_rows(part, t_ns)
-    bag.write_rows(names, t_ns, [rows[name] for name in names])
-    write_estimates(bag, record)
-    write_outputs(bag, outputs)
+    recorder.simulation(part, t_ns)
+    recorder.estimates(record)
+    write_outputs(recorder.bag, outputs)
 
 
 class _GuardTail:
