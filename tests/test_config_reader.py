@@ -83,3 +83,20 @@ def test_choice_is_a_string_from_the_list():
     assert rd.choice("low", "k", ("low", "high")) == "low"
     with pytest.raises(ConfigError, match=r"^p: k: must be one of low, high"):
         rd.choice("medium", "k", ("low", "high"))
+
+
+def test_a_file_read_again_is_a_fresh_copy_and_a_changed_file_is_read_anew(tmp_path):
+    """Parsed files are kept by their text: what a caller changes in one load is not in the
+    next, and a file whose text changed gives the new values."""
+    from rail_adhesion.config import load_yaml
+
+    path = tmp_path / "c.yaml"
+    path.write_text("a: {b: [1, 2]}\n")
+    first = load_yaml(path)
+    first["a"]["b"].append(3)
+    assert load_yaml(path) == {"a": {"b": [1, 2]}}
+    path.write_text("a: {b: [4]}\n")
+    assert load_yaml(path) == {"a": {"b": [4]}}
+    path.write_text("a: 1\na: 2\n")
+    with pytest.raises(ConfigError, match="duplicate key"):
+        load_yaml(path)

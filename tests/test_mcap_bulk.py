@@ -13,7 +13,7 @@ from mcap.reader import make_reader
 from mcap.records import Chunk, MessageIndex
 from mcap.stream_reader import StreamReader
 
-from rail_adhesion.io.mcap_writer import McapBulkWriter
+from rail_adhesion.io.mcap_writer import McapBulkWriter, RecordRows
 
 
 def _write(stream, messages, chunk_size, compression="zstd"):
@@ -145,34 +145,48 @@ def test_offline_bag_bulk_equals_streaming(tmp_path):
 
 
 def test_rows_write_the_same_file_as_messages():
-    """add_rows (fixed-size messages, a sample per row) writes byte for byte what add_messages
-    followed by flush writes for the same messages in the same order — and so does each with
-    the chunks compressed and written by the worker thread (background)."""
+    """add_rows (fixed-size messages, a sample per row) and add_record_rows (the same rows laid
+    out as records, filled in place) write byte for byte what add_messages followed by flush
+    writes for the same messages in the same order — and so does each with the chunks
+    compressed and written by the worker thread (background)."""
     rng = np.random.default_rng(2)
     n = 1500
     payloads = [rng.integers(0, 256, (n, w), dtype=np.uint8) for w in (40, 97, 300)]
     t = np.sort(rng.integers(0, 10**9, n))
     files = []
-    for rows, background in ((True, False), (False, False), (True, True), (False, True)):
-        buf = io.BytesIO()
-        w = McapBulkWriter(buf, chunk_size=30_000, background=background)
-        w.start(profile="ros2", library="test")
-        s = w.register_schema("pkg/msg/A", "ros2msg", b"")
-        ids = [w.register_channel(f"/t{i}", "cdr", s, {}) for i in range(3)]
-        if rows:
-            w.add_rows(ids, t, payloads, first_sequence=5)
-        else:
-            w.add_messages([ids[j] for _ in range(n) for j in range(3)], np.repeat(t, 3),
-                           [payloads[j][k].tobytes() for k in range(n) for j in range(3)],
-                           range(5, 5 + 3 * n))
-            w.flush()
-        w.finish()
-        files.append(buf.getvalue())
-    assert files[0] == files[1] == files[2] == files[3]
+    for mode in ("rows", "messages", "records"):
+        for background in (False, True):
+            buf = io.BytesIO()
+            w = McapBulkWriter(buf, chunk_size=30_000, background=background)
+            w.start(profile="ros2", library="test")
+            s = w.register_schema("pkg/msg/A", "ros2msg", b"")
+            ids = [w.register_channel(f"/t{i}", "cdr", s, {}) for i in range(3)]
+            if mode == "rows":
+                w.add_rows(ids, t, payloads, first_sequence=5)
+            elif mode == "records":
+                layout = RecordRows(ids, [(np.dtype([("data", "u1", (p.shape[1],))]),
+                                           bytes(p.shape[1])) for p in payloads])
+                rows = layout.rows(n)
+                for j, p in enumerate(payloads):
+                    rows[f"{j}:data"] = p
+                w.add_record_rows(layout, rows, t, first_sequence=5)
+            else:
+                w.add_messages([ids[j] for _ in range(n) for j in range(3)], np.repeat(t, 3),
+                               [payloads[j][k].tobytes() for k in range(n) for j in range(3)],
+                               range(5, 5 + 3 * n))
+                w.flush()
+            w.finish()
+            files.append(buf.getvalue())
+    assert all(f == files[0] for f in files)
     reader = make_reader(io.BytesIO(files[0]), validate_crcs=True)
     assert reader.get_summary().statistics.message_count == 3 * n
     first = next(iter(reader.iter_messages(log_time_order=False)))
     assert first[2].sequence == 5 and bytes(first[2].data) == payloads[0][0].tobytes()
+
+
+def test_record_rows_refuse_a_template_of_another_size():
+    with pytest.raises(ValueError, match="template"):
+        RecordRows([1], [(np.dtype([("x", "<f8")]), bytes(4))])
 
 
 def test_bulk_bag_written_message_by_message_with_flushes(tmp_path):

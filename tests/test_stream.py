@@ -195,3 +195,40 @@ def test_a_speed_profile_streams_as_the_whole_run(tmp_path):
                 assert a == b, f.name
             else:
                 np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12, err_msg=f.name)
+
+
+class _ReadableRecorder:
+    """The recording of a part with the readable encoders (per-topic rows, then records)."""
+
+    def __init__(self, bag) -> None:
+        self.bag = bag
+
+    def simulation(self, part, t_ns) -> None:
+        from rail_adhesion.io import topics
+        from rail_adhesion.pipeline.recording import simulation_rows
+
+        rows = simulation_rows(part, t_ns)
+        names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
+                 topics.POSITION.name, topics.FIX.name, topics.GROUND_TRUTH.name]
+        assert list(rows) == names
+        self.bag.write_rows(names, t_ns, [rows[name] for name in names])
+
+    def estimates(self, record) -> None:
+        from rail_adhesion.pipeline.recording import write_estimates
+
+        write_estimates(self.bag, record)
+
+
+def test_the_part_recorder_writes_the_bag_of_the_readable_encoders(route, tmp_path,
+                                                                   monkeypatch):
+    """Columns encoded straight into the chunks' records, with layouts reused from part to
+    part, and the chunks written on a second thread: the same file, byte for byte, as each
+    topic's rows encoded on their own (recording.simulation_rows, write_estimates)."""
+    import rail_adhesion.pipeline.stream as stream
+
+    run_stream(load_scenario(route), tmp_path / "a" / "bag", part_samples=997, background=True)
+    monkeypatch.setattr(stream, "PartRecorder", _ReadableRecorder)
+    run_stream(load_scenario(route), tmp_path / "b" / "bag", part_samples=997)
+    for name in ("bag_0.mcap", "metadata.yaml"):
+        a = (tmp_path / "a" / "bag" / name).read_bytes()
+        assert a == (tmp_path / "b" / "bag" / name).read_bytes(), name

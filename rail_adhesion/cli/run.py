@@ -88,7 +88,7 @@ def run_scenario(args: argparse.Namespace) -> int:
         if (source or load_track_match_config().source) == "database":  # streamed (map
             # matching and the on-board profile need the whole run)
             result = run_stream(scenario, out, progress=StreamProgress(
-                f"{scenario.name} (offline)", scenario.track.length_m))
+                f"{scenario.name} (offline)", scenario.track.length_m), background=True)
         else:
             record_pipeline(out, run_offline(scenario, progress=progress, track_source=source))
     else:

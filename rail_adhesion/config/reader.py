@@ -10,6 +10,7 @@ A section whose keys are fixed is described as a table of :class:`Field` (built 
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import re
@@ -237,6 +238,23 @@ def parse_yaml(text: str) -> Any:
         loader.dispose()
 
 
+#: parsed files by their text: a run reads the same configuration files several times (the
+#: estimator's on every model switch), and the pure-Python parser costs ≈ 30 ms a file
+_PARSED: dict[str, Any] = {}
+_PARSED_MAX = 64
+
+
+def _parsed(text: str) -> Any:
+    """:func:`parse_yaml` of ``text``, from the cache when read before (a deep copy: callers
+    may change what they get)."""
+    if text not in _PARSED:
+        data = parse_yaml(text)
+        if len(_PARSED) >= _PARSED_MAX:
+            _PARSED.pop(next(iter(_PARSED)))
+        _PARSED[text] = data
+    return copy.deepcopy(_PARSED[text])
+
+
 def load_yaml(path: str | Path, error: type[ConfigError] = ConfigError) -> Any:
     """Parse a YAML file; a missing, special, oversized, non-UTF-8 or malformed file, an
     alias bomb or too deep a nesting becomes ``error`` (one line)."""
@@ -247,7 +265,7 @@ def load_yaml(path: str | Path, error: type[ConfigError] = ConfigError) -> Any:
     except ValueError as exc:
         raise error(name, "", str(exc)) from None
     try:
-        return parse_yaml(text)
+        return _parsed(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"

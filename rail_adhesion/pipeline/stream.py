@@ -148,24 +148,27 @@ class _NeedsMessagePath(Exception):
 def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=None,
                detector_config=None, progress: Callable[[Progress], None] | None = None,
                part_samples: int = PART_SAMPLES, batch: bool | None = None,
-               on_part: Callable | None = None) -> StreamResult:
+               on_part: Callable | None = None, background: bool = False) -> StreamResult:
     """Simulate, estimate, detect and record ``scenario`` part by part (module docstring) into
     the bag ``out_dir`` (None: no bag). ``batch`` as for
     :func:`rail_adhesion.pipeline.engine.estimate` (None: the compiled batch path when the
-    stream allows it). ``on_part(simulation, estimates)`` sees every part (tests)."""
+    stream allows it). ``on_part(simulation, estimates)`` sees every part (tests).
+    ``background``: the bag's chunks are compressed and written on a second thread while the
+    next part is computed (zstd, the CRC and the file write release the GIL: the command's
+    wall time on two cores; the same bytes)."""
     if batch is None or batch:
         try:
             return _stream(scenario, out_dir, estimator_config, detector_config, progress,
-                           part_samples, True, on_part)
+                           part_samples, True, on_part, background)
         except _NeedsMessagePath:
             if out_dir is not None:
                 shutil.rmtree(out_dir, ignore_errors=True)
     return _stream(scenario, out_dir, estimator_config, detector_config, progress,
-                   part_samples, False, on_part)
+                   part_samples, False, on_part, background)
 
 
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
-            batch, on_part) -> StreamResult:
+            batch, on_part, background) -> StreamResult:
     simulator = simulator_for(scenario)
     sensors = SensorSuite.from_scenario(scenario)
     variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
@@ -186,7 +189,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     tally = RunTally()
     detections: list = []
     guard = _GuardTail(stage)
-    bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
+    bag = BagWriter(out_dir, bulk=True, background=background) if out_dir is not None else None
     recorder = PartRecorder(bag) if bag is not None else None
     n_total, n_est, part_no, first = simulator.n_samples, 0, 0, 0
     try:
