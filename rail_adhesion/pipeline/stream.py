@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import math
 import shutil
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
@@ -169,13 +170,8 @@ def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=
 
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
             batch, on_part, background) -> StreamResult:
-    simulator = simulator_for(scenario)
-    sensors = SensorSuite.from_scenario(scenario)
-    variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
-    longitudinal = scenario.varying_speed  # tachometer, reference speed (physics.md §4.6)
-    if longitudinal:
-        variances.update({name: spec.white_std**2
-                          for name, spec in sensors.longitudinal_specs.items()})
+    parts = _Parts(scenario, part_samples, ahead=background)  # the first starts now
+    longitudinal = parts.longitudinal
     # what the train knows: the nominal vehicle at the load-weigh reading (published at the
     # first stamp, before any sensor), the database track
     lw = load_weigh(scenario)
@@ -191,7 +187,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     guard = _GuardTail(stage)
     bag = BagWriter(out_dir, bulk=True, background=background) if out_dir is not None else None
     recorder = PartRecorder(bag) if bag is not None else None
-    n_total, n_est, part_no, first = simulator.n_samples, 0, 0, 0
+    n_total, n_est, part_no, first = parts.n_samples, 0, 0, 0
     try:
         if bag is not None:
             write_run_info(bag, scenario)
@@ -199,13 +195,8 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             for topic in (*topics.SIMULATOR_TOPICS, topics.AXLE_LOAD, *extra,
                           *topics.ESTIMATE_TOPICS):
                 bag.add_topic(topic)
-        while not simulator.done:
-            truth = simulator.take(part_samples)
-            readings = sensors.measure(truth)
-            if longitudinal:  # the random streams go on from part to part
-                readings.update(longitudinal_readings(sensors, truth))
-            part = SimulationRun(scenario, truth, readings, variances)
-            t_ns = sample_stamps_ns(part)
+        for part, t_ns in parts:
+            truth = part.truth
             if batch:
                 record = _estimate_part(part, stage, guard, part_no > 0)
             else:
@@ -227,7 +218,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             if on_part is not None:
                 on_part(part, record)
             if progress is not None:
-                progress(Progress(simulator._k / max(n_total, 1), float(truth.chainage_m[-1]),
+                progress(Progress(first / max(n_total, 1), float(truth.chainage_m[-1]),
                                   float(truth.t_s[-1])))
         outputs = detector.finish()
         if bag is not None:
@@ -236,9 +227,58 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
         detections += outputs
         counts = bag.message_counts if bag is not None else {}
     finally:
+        parts.close()
         if bag is not None:
             bag.close()
     return StreamResult(n_total, n_est, detections, tally, counts, not batch)
+
+
+class _Parts:
+    """The simulator's and the sensors' parts of a run, in order (the simulator integrates on
+    from its state, the sensors' random streams draw on). ``ahead``: each next part is made on
+    a second thread while the caller works on this one (the compiled integration releases the
+    GIL; the first part starts while the estimator is built): the same parts, in the same
+    order, made by one thread at a time."""
+
+    def __init__(self, scenario: Scenario, part_samples: int, ahead: bool) -> None:
+        self.scenario, self.part_samples = scenario, part_samples
+        self.simulator = simulator_for(scenario)
+        self.n_samples = self.simulator.n_samples
+        self.sensors = SensorSuite.from_scenario(scenario)
+        specs = dict(self.sensors.specs)
+        self.longitudinal = scenario.varying_speed  # tachometer, reference speed (§4.6)
+        if self.longitudinal:
+            specs.update(self.sensors.longitudinal_specs)
+        self.variances = {name: spec.white_std**2 for name, spec in specs.items()}
+        self._pool = ThreadPoolExecutor(1, thread_name_prefix="simulator") if ahead else None
+        self._next = self._pool.submit(self._make) if self._pool is not None else None
+
+    def _make(self) -> tuple[SimulationRun, list] | None:
+        if self.simulator.done:
+            return None
+        truth = self.simulator.take(self.part_samples)
+        readings = self.sensors.measure(truth)
+        if self.longitudinal:  # the random streams go on from part to part
+            readings.update(longitudinal_readings(self.sensors, truth))
+        part = SimulationRun(self.scenario, truth, readings, self.variances)
+        return part, sample_stamps_ns(part)
+
+    def __iter__(self) -> Iterator[tuple[SimulationRun, list]]:
+        while True:
+            if self._next is None:
+                item = self._make()
+            else:
+                item = self._next.result()  # raises what the thread raised
+                if item is not None:
+                    self._next = self._pool.submit(self._make)
+            if item is None:
+                return
+            yield item
+
+    def close(self) -> None:
+        """Wait for the part in the making (a run that stopped early)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
