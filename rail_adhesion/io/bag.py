@@ -359,19 +359,20 @@ class BagWriter:
         """:meth:`write_rows` of rows already laid out as the chunk's records
         (:meth:`RecordRows.rows`, their payload fields filled): no copy of the messages when
         bulk."""
-        stamps = [int(t) for t in stamps_ns]
-        if not stamps:
+        stamps = np.asarray(stamps_ns, dtype=np.int64)
+        if not stamps.size:
             return
         if not self._bulk or self._flush_ns is not None:
-            raw = rows.view(np.uint8).reshape(len(stamps), -1)
+            raw = rows.view(np.uint8).reshape(stamps.size, -1)
             payloads, at = [], 0
             for size in layout.payload_sizes:
                 payloads.append(raw[:, at + 31:at + 31 + size])
                 at += 31 + size
-            self.write_rows(topic_names, stamps, payloads)
+            self.write_rows(topic_names, stamps.tolist(), payloads)
             return
         self._writer.add_record_rows(layout, rows, stamps, self._sequence)
-        self._account(dict.fromkeys(topic_names, len(stamps)), stamps)
+        self._account(dict.fromkeys(topic_names, stamps.size),
+                      [int(stamps.min()), int(stamps.max())])
 
     def write_columns(self, topic_names: Sequence[str], stamps_ns: Iterable[int],
                       blobs: Sequence[bytes]) -> None:

@@ -65,11 +65,11 @@ def _headers(ch, t, seq, sizes) -> np.ndarray:
     return head
 
 
-def _message_indexes(ch: np.ndarray, t: np.ndarray, offsets: np.ndarray, start: int
+def _message_indexes(ch: np.ndarray, t: np.ndarray, offsets: np.ndarray
                      ) -> tuple[bytes, dict[int, tuple[int, int]]]:
     """A chunk's message index records, one per channel in first-appearance order (as the
-    library writes them), laid out in one buffer: their bytes and, per channel, (file offset
-    of its record, message count). ``start``: the file offset of the first record."""
+    library writes them), laid out in one buffer: their bytes and, per channel, (offset of
+    its record in them, message count)."""
     ids, first, counts = np.unique(ch, return_index=True, return_counts=True)
     order = np.argsort(first, kind="stable")
     ids, counts = ids[order], counts[order]
@@ -88,10 +88,32 @@ def _message_indexes(ch: np.ndarray, t: np.ndarray, offsets: np.ndarray, start: 
         _INDEX_HEAD.pack_into(out, at, int(Opcode.MESSAGE_INDEX), 6 + 16 * count, channel,
                               16 * count)
         view[at + 15:at + 15 + 16 * count] = flat[16 * row:16 * (row + count)]
-        where[channel] = (start + at, count)
+        where[channel] = (at, count)
         at += 15 + 16 * count
         row += count
     return bytes(out), where
+
+
+def _grid_indexes(lo: int, hi: int, ids: tuple[int, ...], t: np.ndarray, starts: np.ndarray
+                  ) -> tuple[bytes, dict[int, tuple[int, int]]]:
+    """:func:`_message_indexes` of messages ``lo``..``hi``-1 of a grid of rows with one message
+    per channel of ``ids`` (distinct) each, in that order: channel ``ids[k % c]`` for message
+    k, whose log time is ``t[k]`` and record offset ``starts[k]``. Each channel's messages are
+    every c-th, so its index entries are strided slices (no search)."""
+    c = len(ids)
+    pieces, where, at = [], {}, 0
+    for k0 in range(lo, min(lo + c, hi)):  # first-appearance order: from message lo on
+        entries = np.empty(((hi - k0 + c - 1) // c, 2), dtype="<u8")
+        entries[:, 0] = t[k0:hi:c]
+        entries[:, 1] = starts[k0:hi:c] - starts[lo]
+        count = entries.shape[0]
+        channel = ids[k0 % c]
+        pieces.append(_INDEX_HEAD.pack(int(Opcode.MESSAGE_INDEX), 6 + 16 * count, channel,
+                                       16 * count))
+        pieces.append(entries.tobytes())
+        where[channel] = (at, count)
+        at += 15 + 16 * count
+    return b"".join(pieces), where
 
 
 #: a message index record's opcode, record length, channel id and entries' byte length
@@ -288,14 +310,15 @@ class McapBulkWriter:
         self._drain()
         self._stream.flush()
 
-    def _chunk(self, ch, t, records: bytes, sizes) -> None:
+    def _chunk(self, ch, t, records, sizes, index=None) -> None:
         """:meth:`_write_chunk` now, or queued for the worker (at most a few in flight)."""
         if self._worker is None:
-            self._write_chunk(ch, t, records, sizes)
+            self._write_chunk(ch, t, records, sizes, index)
             return
         while self._in_flight and (self._in_flight[0].done() or len(self._in_flight) >= 4):
             self._in_flight.popleft().result()  # raises what the worker raised
-        self._in_flight.append(self._worker.submit(self._write_chunk, ch, t, records, sizes))
+        self._in_flight.append(self._worker.submit(self._write_chunk, ch, t, records, sizes,
+                                                   index))
 
     def _drain(self) -> None:
         """Wait for the chunks in flight (their errors are raised here)."""
@@ -400,15 +423,17 @@ class McapBulkWriter:
         sizes = np.tile(np.asarray(layout.payload_sizes, dtype=np.int64), n)
         flat = rows.view(np.uint8).reshape(-1)
         starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
+        grid = len(set(layout.channel_ids)) == c
         for lo, hi in self._chunk_bounds(sizes):
+            index = (_grid_indexes(lo, hi, layout.channel_ids, tt, starts) if grid else None)
             self._chunk(ch[lo:hi], tt[lo:hi], memoryview(flat[starts[lo]:starts[hi]]),
-                        sizes[lo:hi])
+                        sizes[lo:hi], index)
 
-    def _write_chunk(self, ch, t, records, sizes) -> None:
+    def _write_chunk(self, ch, t, records, sizes, index=None) -> None:
         """One chunk of message records (bytes, or a memoryview of them; ``sizes``: their
-        data lengths) and its indexes."""
+        data lengths) and its message indexes (``index``: as :func:`_message_indexes` gives
+        them, else made here)."""
         n = sizes.size
-        offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
         if self._zstd is not None:
             data = self._zstd.compress(records)
         else:
@@ -418,15 +443,19 @@ class McapBulkWriter:
         chunk_length = self._write_record(Chunk(
             message_start_time=t_lo, message_end_time=t_hi, uncompressed_size=len(records),
             uncompressed_crc=zlib.crc32(records), compression=self._compression, data=data))
+        if index is None:
+            offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
+            index = _message_indexes(ch, t, offsets)
+        index, index_offsets = index
         index_start = self._offset
-        index, index_offsets = _message_indexes(ch, t, offsets, index_start)
         for channel, (_, count) in index_offsets.items():
             self._counts[channel] += count
         self._write(index)
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=t_lo, message_end_time=t_hi, chunk_start_offset=chunk_start,
             chunk_length=chunk_length,
-            message_index_offsets={ch_id: at for ch_id, (at, _) in index_offsets.items()},
+            message_index_offsets={ch_id: index_start + at
+                                   for ch_id, (at, _) in index_offsets.items()},
             message_index_length=len(index), compression=self._compression,
             compressed_size=len(data), uncompressed_size=len(records)))
         self._message_count += n

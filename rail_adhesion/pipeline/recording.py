@@ -332,15 +332,29 @@ def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
 
 def write_identification(bag: BagWriter, snapshots) -> int:
     """/estimator/identification: one message per (stamp [s], identification, in use)
-    snapshot (estimation/identification.py); the message count."""
+    snapshot (estimation/identification.py); the message count. The messages are encoded in
+    one batch (one layout: the frame id, the only string, is the same in every message)."""
     if not snapshots:
         return 0
     bag.add_topic(topics.IDENTIFICATION)
-    for t_s, ident, in_use in snapshots:
-        msg = rm.identification_message(seconds_to_ns(t_s), ident, in_use)
-        bag.write(topics.IDENTIFICATION.name, rm.stamp_ns(msg.header),
-                  cdr.CdrLayout(msg).encode({}, 1).tobytes())
+    msgs = [rm.identification_message(seconds_to_ns(t_s), ident, in_use)
+            for t_s, ident, in_use in snapshots]
+    layout = cdr.CdrLayout(msgs[0])
+    numeric = [f.path for f in layout.fields
+               if not f.path.startswith("_") and "#" not in f.path and f.dtype[0] != "S"]
+    if any(m.header.frame_id != msgs[0].header.frame_id for m in msgs):
+        blobs = [cdr.CdrLayout(m).encode({}, 1).tobytes() for m in msgs]
+    else:
+        columns = {path: np.array([_field(m, path) for m in msgs]) for path in numeric}
+        blobs = cdr.split_blobs(layout.encode(columns, len(msgs)))
+    bag.write_many(topics.IDENTIFICATION.name, [rm.stamp_ns(m.header) for m in msgs], blobs)
     return len(snapshots)
+
+
+def _field(msg, path: str):
+    for name in path.split("."):
+        msg = getattr(msg, name)
+    return msg
 
 
 class PartRecorder:
