@@ -100,3 +100,29 @@ def test_a_file_read_again_is_a_fresh_copy_and_a_changed_file_is_read_anew(tmp_p
     path.write_text("a: 1\na: 2\n")
     with pytest.raises(ConfigError, match="duplicate key"):
         load_yaml(path)
+
+
+def test_the_compiled_parser_reads_every_packaged_file_as_the_python_loader():
+    """The fast path (libyaml, bounds checked on its events) gives what the bounded Python
+    loader gives for every configuration and scenario file; aliases, too deep a nesting and
+    duplicate keys go to the Python loader (its errors and alias bounds)."""
+    from pathlib import Path
+
+    from rail_adhesion.config import default_config_dir, reader
+
+    if reader._FastLoader is None:
+        pytest.skip("PyYAML without libyaml")
+    config = default_config_dir()
+    files = sorted(config.glob("*.yaml")) + sorted((config / "scenarios").rglob("*.yaml"))
+    assert len(files) > 20
+    for path in files:
+        text = reader.read_text_file(Path(path))
+        loader = reader._Loader(text)
+        try:
+            expected = loader.get_single_data()
+        finally:
+            loader.dispose()
+        assert repr(reader._fast_parse(text)) == repr(expected), path
+    for text in ("a: &x [1]\nb: *x\n", "a: 1\na: 2\n", "[" * 70 + "]" * 70,
+                 "a: 1" + "0" * 500 + "\n"):
+        assert reader._fast_parse(text) is reader._NOT_PARSED

@@ -128,17 +128,22 @@ class _Loader(yaml.SafeLoader):
             raise yaml.constructor.ConstructorError(
                 None, None, f"integer of {len(node.value)} digits is too large",
                 node.start_mark)
-        return super().construct_yaml_int(node)
+        return yaml.constructor.SafeConstructor.construct_yaml_int(self, node)  # both loaders
 
     def construct_mapping(self, node, deep=False):
-        seen = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if isinstance(key, str) and key in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {clip(key)}", key_node.start_mark)
-            seen.add(key)
-        return super().construct_mapping(node, deep=deep)
+        return _unique_keys_mapping(self, node, deep)
+
+
+def _unique_keys_mapping(loader, node, deep: bool) -> dict:
+    """A mapping node's value; a key given twice is an error (both loaders)."""
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if isinstance(key, str) and key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {clip(key)}", key_node.start_mark)
+        seen.add(key)
+    return yaml.constructor.SafeConstructor.construct_mapping(loader, node, deep=deep)
 
 
 _Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
@@ -230,10 +235,54 @@ def _file_kind(mode: int) -> str:
 
 
 def parse_yaml(text: str) -> Any:
-    """Parse YAML text with the bounded loader; errors are ``yaml.YAMLError``."""
+    """Parse YAML text with the bounded loader; errors are ``yaml.YAMLError``. The compiled
+    parser (libyaml, ≈ 10× faster) reads a text within the bounds (checked on its events
+    before anything is composed); a text it refuses or finds out of bounds is parsed again by
+    the Python loader, whose value or error is the answer."""
+    data = _fast_parse(text) if _FastLoader is not None else _NOT_PARSED
+    if data is not _NOT_PARSED:
+        return data
     loader = _Loader(text)
     try:
         return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
+_NOT_PARSED = object()
+_CSafeLoader = getattr(yaml, "CSafeLoader", None)
+if _CSafeLoader is not None:
+    class _FastLoader(_CSafeLoader):  # the resolvers and constructors of _Loader
+        yaml_implicit_resolvers = _Loader.yaml_implicit_resolvers
+        yaml_constructors = _Loader.yaml_constructors
+        def construct_mapping(self, node, deep=False):
+            return _unique_keys_mapping(self, node, deep)
+else:
+    _FastLoader = None
+
+
+def _fast_parse(text: str) -> Any:
+    """``text``'s value by the compiled parser, or :data:`_NOT_PARSED` (an error, too deep,
+    too many values, with aliases or not)."""
+    depth, nodes = 0, 0
+    loader = _FastLoader(text)
+    try:
+        while loader.check_event():  # the bounds, from the events (no recursion)
+            event = loader.get_event()
+            if isinstance(event, yaml.AliasEvent):
+                return _NOT_PARSED  # alias expansion: the Python loader counts it
+            if isinstance(event, yaml.CollectionStartEvent):
+                depth += 1
+            elif isinstance(event, yaml.CollectionEndEvent):
+                depth -= 1
+            nodes += isinstance(event, (yaml.ScalarEvent, yaml.CollectionStartEvent))
+            if depth + 1 > MAX_YAML_DEPTH or nodes > MAX_YAML_NODES:
+                return _NOT_PARSED
+        loader.dispose()
+        loader = _FastLoader(text)
+        return loader.get_single_data()
+    except (yaml.YAMLError, ValueError, TypeError, RecursionError):
+        return _NOT_PARSED
     finally:
         loader.dispose()
 
