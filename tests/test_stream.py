@@ -203,7 +203,10 @@ class _ReadableRecorder:
     def __init__(self, bag) -> None:
         self.bag = bag
 
-    def simulation(self, part, t_ns) -> None:
+    def encode_simulation(self, part, t_ns):
+        return part
+
+    def write_encoded(self, part, t_ns) -> None:
         from rail_adhesion.io import topics
         from rail_adhesion.pipeline.recording import simulation_rows
 

@@ -372,14 +372,26 @@ class PartRecorder:
 
     def simulation(self, part: SimulationRun, t_ns: list[int]) -> None:
         """Every sample's simulation topics, per sample in the recorder's topic order."""
+        self.write_encoded(self.encode_simulation(part, t_ns), t_ns)
+
+    def encode_simulation(self, part: SimulationRun, t_ns: list[int]):
+        """:meth:`simulation`'s records, encoded (for :meth:`write_encoded`; any thread,
+        once the bag's topics are registered)."""
         extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in part.readings else ()
         names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
                  topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
                  topics.GROUND_TRUTH.name]
         if not t_ns:
-            return
+            return None
         specs = simulation_columns(part, t_ns, 0, len(t_ns))
-        self._write(("simulation", *names), names, [specs[name] for name in names], t_ns)
+        return self._encode(("simulation", *names), names, [specs[name] for name in names],
+                            len(t_ns))
+
+    def write_encoded(self, encoded, t_ns: list[int]) -> None:
+        """Records of :meth:`encode_simulation` or :meth:`_encode` (None: no samples)."""
+        if encoded is not None:
+            layout, names, rows = encoded
+            self.bag.write_record_rows(layout, names, t_ns, rows)
 
     def estimates(self, record: EstimateRecord) -> None:
         """The part's creep-force estimates (one sensor name: cached layout; else as
@@ -397,6 +409,12 @@ class PartRecorder:
 
     def _write(self, key: tuple, names: list[str], specs: list[tuple[Callable, dict]],
                t_ns: list[int]) -> None:
+        self.write_encoded(self._encode(key, names, specs, len(t_ns)), t_ns)
+
+    def _encode(self, key: tuple, names: list[str], specs: list[tuple[Callable, dict]],
+                n: int) -> tuple:
+        """(layout, topic names, rows) of ``n`` samples' records, their payloads encoded
+        from ``specs``' columns (the layout of ``key`` built at its first use)."""
         found = self._layouts.get(key)
         if found is None:
             payloads, paths = [], []
@@ -406,14 +424,14 @@ class PartRecorder:
                 paths.append(layout.paths)
             found = self._layouts[key] = (self.bag.record_rows(names, payloads), paths)
         layout, paths = found
-        rows = layout.rows(len(t_ns))
+        rows = layout.rows(n)
         for j, (_, columns) in enumerate(specs):
             unknown = set(columns) - paths[j]
             if unknown:
                 raise KeyError(f"no such field(s): {', '.join(sorted(unknown))}")
             for path, values in columns.items():
                 rows[f"{j}:{path}"] = np.asarray(values)
-        self.bag.write_record_rows(layout, names, t_ns, rows)
+        return layout, names, rows
 
 
 def _estimate_template(record: EstimateRecord):

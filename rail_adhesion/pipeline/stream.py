@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import shutil
+import threading
 from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -195,7 +196,8 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             for topic in (*topics.SIMULATOR_TOPICS, topics.AXLE_LOAD, *extra,
                           *topics.ESTIMATE_TOPICS):
                 bag.add_topic(topic)
-        for part, t_ns in parts:
+        parts.encode_with(recorder.encode_simulation if recorder is not None else None)
+        for part, t_ns, encoded in parts:
             truth = part.truth
             if batch:
                 record = _estimate_part(part, stage, guard, part_no > 0)
@@ -207,7 +209,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             if snapshots:
                 tally.identification = snapshots[-1]
             if bag is not None:
-                _write_part(recorder, part, t_ns, record, outputs, lw, first)
+                _write_part(recorder, part, t_ns, encoded, record, outputs, lw, first)
                 write_identification(bag, snapshots)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
@@ -238,7 +240,9 @@ class _Parts:
     from its state, the sensors' random streams draw on). ``ahead``: each next part is made on
     a second thread while the caller works on this one (the compiled integration releases the
     GIL; the first part starts while the estimator is built): the same parts, in the same
-    order, made by one thread at a time."""
+    order, made by one thread at a time. Each part comes with its simulation topics encoded
+    by the function given to :meth:`encode_with` (once the bag's topics are registered, so
+    that their channel ids are the serial run's)."""
 
     def __init__(self, scenario: Scenario, part_samples: int, ahead: bool) -> None:
         self.scenario, self.part_samples = scenario, part_samples
@@ -250,10 +254,17 @@ class _Parts:
         if self.longitudinal:
             specs.update(self.sensors.longitudinal_specs)
         self.variances = {name: spec.white_std**2 for name, spec in specs.items()}
+        self._encode: Callable | None = None
+        self._ready = threading.Event()
         self._pool = ThreadPoolExecutor(1, thread_name_prefix="simulator") if ahead else None
         self._next = self._pool.submit(self._make) if self._pool is not None else None
 
-    def _make(self) -> tuple[SimulationRun, list] | None:
+    def encode_with(self, encode: Callable | None) -> None:
+        """``encode(part, stamps)``: what comes with each part (None: nothing)."""
+        self._encode = encode
+        self._ready.set()
+
+    def _make(self) -> tuple[SimulationRun, list, object] | None:
         if self.simulator.done:
             return None
         truth = self.simulator.take(self.part_samples)
@@ -261,9 +272,12 @@ class _Parts:
         if self.longitudinal:  # the random streams go on from part to part
             readings.update(longitudinal_readings(self.sensors, truth))
         part = SimulationRun(self.scenario, truth, readings, self.variances)
-        return part, sample_stamps_ns(part)
+        t_ns = sample_stamps_ns(part)
+        self._ready.wait()
+        encode = self._encode
+        return part, t_ns, (encode(part, t_ns) if encode is not None else None)
 
-    def __iter__(self) -> Iterator[tuple[SimulationRun, list]]:
+    def __iter__(self) -> Iterator[tuple[SimulationRun, list, object]]:
         while True:
             if self._next is None:
                 item = self._make()
@@ -278,6 +292,7 @@ class _Parts:
     def close(self) -> None:
         """Wait for the part in the making (a run that stopped early)."""
         if self._pool is not None:
+            self._ready.set()  # a run that stopped before its bag was set up: no encoding
             self._pool.shutdown(wait=True, cancel_futures=True)
 
 
@@ -291,7 +306,7 @@ def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
                         record.longitudinal, record.valid)
 
 
-def _write_part(recorder: PartRecorder, part: SimulationRun, t_ns: list,
+def _write_part(recorder: PartRecorder, part: SimulationRun, t_ns: list, encoded,
                 record: EstimateRecord, outputs: list, lw, first: int) -> None:
     """The part's load-weigh readings (``lw`` at the run's samples ``first``.. of the part),
     its simulation topics (per sample, in the recorder's topic order), its estimates, then the
@@ -301,7 +316,7 @@ def _write_part(recorder: PartRecorder, part: SimulationRun, t_ns: list,
     if loads:
         bag.write_many(topics.AXLE_LOAD.name, [t_ns[k] for k in loads],
                        [axle_load_blob(lw, t_ns[k]) for k in loads])
-    recorder.simulation(part, t_ns)
+    recorder.write_encoded(encoded, t_ns)  # encoded with the part (_Parts)
     recorder.estimates(record)
     write_outputs(recorder.bag, outputs)
 
