@@ -235,3 +235,21 @@ def test_the_part_recorder_writes_the_bag_of_the_readable_encoders(route, tmp_pa
     for name in ("bag_0.mcap", "metadata.yaml"):
         a = (tmp_path / "a" / "bag" / name).read_bytes()
         assert a == (tmp_path / "b" / "bag" / name).read_bytes(), name
+
+
+def test_a_run_stopped_while_its_estimator_is_built_leaves_no_thread_behind(route, tmp_path,
+                                                                           monkeypatch):
+    """The part made ahead on the second thread is waited for whatever stops the run (an
+    interrupt at start-up, here an error building the estimator): no thread is left that
+    would keep the process from exiting."""
+    import threading
+
+    import rail_adhesion.pipeline.stream as stream
+
+    def fail(*args, **kwargs):
+        raise RuntimeError("no estimator")
+
+    monkeypatch.setattr(stream, "EstimatorStage", fail)
+    with pytest.raises(RuntimeError, match="no estimator"):
+        run_stream(load_scenario(route), tmp_path / "bag", background=True)
+    assert not [t for t in threading.enumerate() if t.name.startswith("simulator")]

@@ -172,6 +172,15 @@ def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
             batch, on_part, background) -> StreamResult:
     parts = _Parts(scenario, part_samples, ahead=background)  # the first starts now
+    try:  # whatever stops the run (an interrupt while the estimator is built too)
+        return _stream_parts(parts, scenario, out_dir, estimator_config, detector_config,
+                             progress, batch, on_part, background)
+    finally:
+        parts.close()
+
+
+def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, progress,
+                  batch, on_part, background) -> StreamResult:
     longitudinal = parts.longitudinal
     # what the train knows: the nominal vehicle at the load-weigh reading (published at the
     # first stamp, before any sensor), the database track
@@ -229,7 +238,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
         detections += outputs
         counts = bag.message_counts if bag is not None else {}
     finally:
-        parts.close()
+        parts.close()  # before the bag: the part in the making may be encoding into it
         if bag is not None:
             bag.close()
     return StreamResult(n_total, n_est, detections, tally, counts, not batch)
