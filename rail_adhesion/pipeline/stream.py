@@ -171,7 +171,7 @@ def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=
 
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
             batch, on_part, background) -> StreamResult:
-    parts = _Parts(scenario, part_samples, ahead=background)  # the first starts now
+    parts = _Parts(scenario, part_samples, ahead=background)
     try:  # whatever stops the run (an interrupt while the estimator is built too)
         return _stream_parts(parts, scenario, out_dir, estimator_config, detector_config,
                              progress, batch, on_part, background)
@@ -248,7 +248,7 @@ class _Parts:
     """The simulator's and the sensors' parts of a run, in order (the simulator integrates on
     from its state, the sensors' random streams draw on). ``ahead``: each next part is made on
     a second thread while the caller works on this one (the compiled integration releases the
-    GIL; the first part starts while the estimator is built): the same parts, in the same
+    GIL): the same parts, in the same
     order, made by one thread at a time. Each part comes with its simulation topics encoded
     by the function given to :meth:`encode_with` (once the bag's topics are registered, so
     that their channel ids are the serial run's)."""
@@ -266,12 +266,16 @@ class _Parts:
         self._encode: Callable | None = None
         self._ready = threading.Event()
         self._pool = ThreadPoolExecutor(1, thread_name_prefix="simulator") if ahead else None
-        self._next = self._pool.submit(self._make) if self._pool is not None else None
+        self._next = None
 
     def encode_with(self, encode: Callable | None) -> None:
-        """``encode(part, stamps)``: what comes with each part (None: nothing)."""
+        """``encode(part, stamps)``: what comes with each part (None: nothing); the first
+        part is started here (after the estimator and the bag are set up: a start-up as
+        long as the serial run's)."""
         self._encode = encode
         self._ready.set()
+        if self._pool is not None and self._next is None:
+            self._next = self._pool.submit(self._make)
 
     def _make(self) -> tuple[SimulationRun, list, object] | None:
         if self.simulator.done:
