@@ -83,3 +83,46 @@ def test_choice_is_a_string_from_the_list():
     assert rd.choice("low", "k", ("low", "high")) == "low"
     with pytest.raises(ConfigError, match=r"^p: k: must be one of low, high"):
         rd.choice("medium", "k", ("low", "high"))
+
+
+def test_a_file_read_again_is_a_fresh_copy_and_a_changed_file_is_read_anew(tmp_path):
+    """Parsed files are kept by their text: what a caller changes in one load is not in the
+    next, and a file whose text changed gives the new values."""
+    from rail_adhesion.config import load_yaml
+
+    path = tmp_path / "c.yaml"
+    path.write_text("a: {b: [1, 2]}\n")
+    first = load_yaml(path)
+    first["a"]["b"].append(3)
+    assert load_yaml(path) == {"a": {"b": [1, 2]}}
+    path.write_text("a: {b: [4]}\n")
+    assert load_yaml(path) == {"a": {"b": [4]}}
+    path.write_text("a: 1\na: 2\n")
+    with pytest.raises(ConfigError, match="duplicate key"):
+        load_yaml(path)
+
+
+def test_the_compiled_parser_reads_every_packaged_file_as_the_python_loader():
+    """The fast path (libyaml, bounds checked on its events) gives what the bounded Python
+    loader gives for every configuration and scenario file; aliases, too deep a nesting and
+    duplicate keys go to the Python loader (its errors and alias bounds)."""
+    from pathlib import Path
+
+    from rail_adhesion.config import default_config_dir, reader
+
+    if reader._FastLoader is None:
+        pytest.skip("PyYAML without libyaml")
+    config = default_config_dir()
+    files = sorted(config.glob("*.yaml")) + sorted((config / "scenarios").rglob("*.yaml"))
+    assert len(files) > 20
+    for path in files:
+        text = reader.read_text_file(Path(path))
+        loader = reader._Loader(text)
+        try:
+            expected = loader.get_single_data()
+        finally:
+            loader.dispose()
+        assert repr(reader._fast_parse(text)) == repr(expected), path
+    for text in ("a: &x [1]\nb: *x\n", "a: 1\na: 2\n", "[" * 70 + "]" * 70,
+                 "a: 1" + "0" * 500 + "\n"):
+        assert reader._fast_parse(text) is reader._NOT_PARSED

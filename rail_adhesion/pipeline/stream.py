@@ -23,7 +23,9 @@ from __future__ import annotations
 
 import math
 import shutil
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
@@ -44,9 +46,8 @@ from rail_adhesion.pipeline.engine import (
     sensor_messages,
 )
 from rail_adhesion.pipeline.recording import (
+    PartRecorder,
     axle_load_blob,
-    simulation_rows,
-    write_estimates,
     write_identification,
     write_outputs,
 )
@@ -149,31 +150,38 @@ class _NeedsMessagePath(Exception):
 def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=None,
                detector_config=None, progress: Callable[[Progress], None] | None = None,
                part_samples: int = PART_SAMPLES, batch: bool | None = None,
-               on_part: Callable | None = None) -> StreamResult:
+               on_part: Callable | None = None, background: bool = False) -> StreamResult:
     """Simulate, estimate, detect and record ``scenario`` part by part (module docstring) into
     the bag ``out_dir`` (None: no bag). ``batch`` as for
     :func:`rail_adhesion.pipeline.engine.estimate` (None: the compiled batch path when the
-    stream allows it). ``on_part(simulation, estimates)`` sees every part (tests)."""
+    stream allows it). ``on_part(simulation, estimates)`` sees every part (tests).
+    ``background``: the bag's chunks are compressed and written on a second thread while the
+    next part is computed (zstd, the CRC and the file write release the GIL: the command's
+    wall time on two cores; the same bytes)."""
     if batch is None or batch:
         try:
             return _stream(scenario, out_dir, estimator_config, detector_config, progress,
-                           part_samples, True, on_part)
+                           part_samples, True, on_part, background)
         except _NeedsMessagePath:
             if out_dir is not None:
                 shutil.rmtree(out_dir, ignore_errors=True)
     return _stream(scenario, out_dir, estimator_config, detector_config, progress,
-                   part_samples, False, on_part)
+                   part_samples, False, on_part, background)
 
 
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
-            batch, on_part) -> StreamResult:
-    simulator = simulator_for(scenario)
-    sensors = SensorSuite.from_scenario(scenario)
-    variances = {name: spec.white_std**2 for name, spec in sensors.specs.items()}
-    longitudinal = scenario.varying_speed  # tachometer, reference speed (physics.md §4.6)
-    if longitudinal:
-        variances.update({name: spec.white_std**2
-                          for name, spec in sensors.longitudinal_specs.items()})
+            batch, on_part, background) -> StreamResult:
+    parts = _Parts(scenario, part_samples, ahead=background)
+    try:  # whatever stops the run (an interrupt while the estimator is built too)
+        return _stream_parts(parts, scenario, out_dir, estimator_config, detector_config,
+                             progress, batch, on_part, background)
+    finally:
+        parts.close()
+
+
+def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, progress,
+                  batch, on_part, background) -> StreamResult:
+    longitudinal = parts.longitudinal
     # what the train knows: the nominal vehicle at the load-weigh reading (published at the
     # first stamp, before any sensor), the database track
     lw = load_weigh(scenario)
@@ -187,8 +195,9 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
     tally = RunTally()
     detections: list = []
     guard = _GuardTail(stage)
-    bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
-    n_total, n_est, part_no, first = simulator.n_samples, 0, 0, 0
+    bag = BagWriter(out_dir, bulk=True, background=background) if out_dir is not None else None
+    recorder = PartRecorder(bag) if bag is not None else None
+    n_total, n_est, part_no, first = parts.n_samples, 0, 0, 0
     try:
         if bag is not None:
             write_run_info(bag, scenario)
@@ -196,13 +205,9 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             for topic in (*topics.SIMULATOR_TOPICS, topics.AXLE_LOAD, *extra,
                           *topics.ESTIMATE_TOPICS):
                 bag.add_topic(topic)
-        while not simulator.done:
-            truth = simulator.take(part_samples)
-            readings = sensors.measure(truth)
-            if longitudinal:  # the random streams go on from part to part
-                readings.update(longitudinal_readings(sensors, truth))
-            part = SimulationRun(scenario, truth, readings, variances)
-            t_ns = sample_stamps_ns(part)
+        parts.encode_with(recorder.encode_simulation if recorder is not None else None)
+        for part, t_ns, encoded in parts:
+            truth = part.truth
             if batch:
                 record = _estimate_part(part, stage, guard, part_no > 0)
             else:
@@ -213,7 +218,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             if snapshots:
                 tally.identification = snapshots[-1]
             if bag is not None:
-                _write_part(bag, part, t_ns, record, outputs, lw, first)
+                _write_part(recorder, part, t_ns, encoded, record, outputs, lw, first)
                 write_identification(bag, snapshots)
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
@@ -224,7 +229,7 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
             if on_part is not None:
                 on_part(part, record)
             if progress is not None:
-                progress(Progress(simulator._k / max(n_total, 1), float(truth.chainage_m[-1]),
+                progress(Progress(first / max(n_total, 1), float(truth.chainage_m[-1]),
                                   float(truth.t_s[-1])))
         outputs = detector.finish()
         if bag is not None:
@@ -233,9 +238,75 @@ def _stream(scenario, out_dir, estimator_config, detector_config, progress, part
         detections += outputs
         counts = bag.message_counts if bag is not None else {}
     finally:
+        parts.close()  # before the bag: the part in the making may be encoding into it
         if bag is not None:
             bag.close()
     return StreamResult(n_total, n_est, detections, tally, counts, not batch)
+
+
+class _Parts:
+    """The simulator's and the sensors' parts of a run, in order (the simulator integrates on
+    from its state, the sensors' random streams draw on). ``ahead``: each next part is made on
+    a second thread while the caller works on this one (the compiled integration releases the
+    GIL): the same parts, in the same
+    order, made by one thread at a time. Each part comes with its simulation topics encoded
+    by the function given to :meth:`encode_with` (once the bag's topics are registered, so
+    that their channel ids are the serial run's)."""
+
+    def __init__(self, scenario: Scenario, part_samples: int, ahead: bool) -> None:
+        self.scenario, self.part_samples = scenario, part_samples
+        self.simulator = simulator_for(scenario)
+        self.n_samples = self.simulator.n_samples
+        self.sensors = SensorSuite.from_scenario(scenario)
+        specs = dict(self.sensors.specs)
+        self.longitudinal = scenario.varying_speed  # tachometer, reference speed (§4.6)
+        if self.longitudinal:
+            specs.update(self.sensors.longitudinal_specs)
+        self.variances = {name: spec.white_std**2 for name, spec in specs.items()}
+        self._encode: Callable | None = None
+        self._ready = threading.Event()
+        self._pool = ThreadPoolExecutor(1, thread_name_prefix="simulator") if ahead else None
+        self._next = None
+
+    def encode_with(self, encode: Callable | None) -> None:
+        """``encode(part, stamps)``: what comes with each part (None: nothing); the first
+        part is started here (after the estimator and the bag are set up: a start-up as
+        long as the serial run's)."""
+        self._encode = encode
+        self._ready.set()
+        if self._pool is not None and self._next is None:
+            self._next = self._pool.submit(self._make)
+
+    def _make(self) -> tuple[SimulationRun, list, object] | None:
+        if self.simulator.done:
+            return None
+        truth = self.simulator.take(self.part_samples)
+        readings = self.sensors.measure(truth)
+        if self.longitudinal:  # the random streams go on from part to part
+            readings.update(longitudinal_readings(self.sensors, truth))
+        part = SimulationRun(self.scenario, truth, readings, self.variances)
+        t_ns = sample_stamps_ns(part)
+        self._ready.wait()
+        encode = self._encode
+        return part, t_ns, (encode(part, t_ns) if encode is not None else None)
+
+    def __iter__(self) -> Iterator[tuple[SimulationRun, list, object]]:
+        while True:
+            if self._next is None:
+                item = self._make()
+            else:
+                item = self._next.result()  # raises what the thread raised
+                if item is not None:
+                    self._next = self._pool.submit(self._make)
+            if item is None:
+                return
+            yield item
+
+    def close(self) -> None:
+        """Wait for the part in the making (a run that stopped early)."""
+        if self._pool is not None:
+            self._ready.set()  # a run that stopped before its bag was set up: no encoding
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
@@ -248,23 +319,19 @@ def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
                         record.longitudinal, record.valid)
 
 
-def _write_part(bag: BagWriter, part: SimulationRun, t_ns: list, record: EstimateRecord,
-                outputs: list, lw, first: int) -> None:
+def _write_part(recorder: PartRecorder, part: SimulationRun, t_ns: list, encoded,
+                record: EstimateRecord, outputs: list, lw, first: int) -> None:
     """The part's load-weigh readings (``lw`` at the run's samples ``first``.. of the part),
     its simulation topics (per sample, in the recorder's topic order), its estimates, then the
     detector's outputs."""
-    loads = [k for k in range(len(t_ns)) if (first + k) % lw.every == 0]
+    bag = recorder.bag
+    loads = range((-first) % lw.every, len(t_ns), lw.every)  # (first + k) % every == 0
     if loads:
         bag.write_many(topics.AXLE_LOAD.name, [t_ns[k] for k in loads],
                        [axle_load_blob(lw, t_ns[k]) for k in loads])
-    extra = topics.LONGITUDINAL_TOPICS if "axle_tacho" in part.readings else ()
-    names = [topics.WHEELSET_IMU.name, topics.BOGIE_IMU.name, topics.SUSPENSION.name,
-             topics.POSITION.name, topics.FIX.name, *(t.name for t in extra),
-             topics.GROUND_TRUTH.name]
-    rows = simulation_rows(part, t_ns)
-    bag.write_rows(names, t_ns, [rows[name] for name in names])
-    write_estimates(bag, record)
-    write_outputs(bag, outputs)
+    recorder.write_encoded(encoded, t_ns)  # encoded with the part (_Parts)
+    recorder.estimates(record)
+    write_outputs(recorder.bag, outputs)
 
 
 class _GuardTail:
