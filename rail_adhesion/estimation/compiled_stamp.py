@@ -128,7 +128,12 @@ def _track_table(model: StampModel) -> sk.TrackTable | None:
     constants[sk.K_GRAVITY] = model.gravity_mps2
     constants[sk.K_AR0], constants[sk.K_CONICITY] = model.pseudo_lateral
     constants[sk.K_PSEUDO_D] = sk.D_GYRO if cos_cant else (sk.D_ROW if d_row else sk.D_NONE)
-    constants[sk.K_PSEUDO_ROW:] = d_row or (0.0, 0.0, 0.0)
+    constants[sk.K_PSEUDO_ROW:sk.K_PSEUDO_ROW + 3] = d_row or (0.0, 0.0, 0.0)
+    m = model.model  # the creepages' constants, as model.creepages forms them
+    constants[sk.K_HALF_SPACING] = m.half_spacing_m
+    constants[sk.K_ROLLING_RADIUS] = m.rolling_radius_m
+    constants[sk.K_ROLL_FACTOR] = 1.0 + m.rolling_radius_m * m.roll_per_m
+    constants[sk.K_MIN_SPEED] = model.min_speed_mps
     if model.track is None:
         return None
     bp, k0, dk, t0, dt = model.track.arrays
@@ -143,6 +148,8 @@ class CompiledStamp:
         if sk.OUT_VAR - sk.OUT_STATE != N_STATE:
             raise ValueError("stamp_kernel's output holds the public state of N_STATE")
         self.model = model
+        self._filter, self._discretisation = model.filter, model.discretisation
+        self._pseudo_row = model.pseudo_block[0]
         self._call = DirectCall(sk.stamp)
         self._layouts: dict[tuple, StampLayout] = {}
         self._steps: dict[int, tuple[object, sk.Step]] = {}
@@ -166,6 +173,7 @@ class CompiledStamp:
                                         np.zeros(sk.N_CONSTANTS))
         n = model.filter.x.size
         self._no_step = sk.Step(np.zeros((n, n)), np.zeros((n, 3)), np.zeros((n, n)))
+        self._held_offsets: tuple | None = None  # (values, dict, calibrator) of the last stamp
         self._values = np.zeros(sk.N_VALUES)
         self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
 
@@ -259,10 +267,10 @@ class CompiledStamp:
         values, counts = self._values, self._counts
         steps, step = 0, self._no_step
         if clock.dt_s > 0.0:
-            steps, d = self.model.discretisation.steps(clock.dt_s)
+            steps, d = self._discretisation.steps(clock.dt_s)
             step = self._step(d)
         if given is None:
-            pseudo_row = self.model.pseudo_block[0] if clock.due else -1
+            pseudo_row = self._pseudo_row if clock.due else -1
             values[:sk.V_NOW] = (t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
                                  clock.accel_mps2)
             track = sk.TRACK_LOOKUP_MID if clock.same else sk.TRACK_LOOKUP
@@ -274,13 +282,13 @@ class CompiledStamp:
                          given.pseudo[1], *u)
             counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
                          sk.TRACK_GIVEN, sk.MID_POINT)
-        f = self.model.filter
+        f = self._filter
         self._call(f.state(), f.gate, f.blocks, f.work, step, rd, self._auto_zero(),
                    self._bank_step(stepping), self._scales, self._table, values, counts)
         o = rd.out.copy()
         v = o.tolist()
         now = (given.now if given is not None
-               else TrackInputs(*v[sk.OUT_NOW:sk.OUT_READINGS], speed_mps))
+               else TrackInputs(*v[sk.OUT_NOW:sk.OUT_CREEPAGE], speed_mps))
         return StampResult(o, v, now, int(v[sk.OUT_NONFINITE]), v[sk.OUT_FINITE] == 1.0,
                            stepping is not None)
 
@@ -302,11 +310,14 @@ class CompiledStamp:
         """The estimate from the kernel's numbers (``nonfinite_readings``: the estimator's
         count so far)."""
         model, o, v = self.model, result.o, result.v
-        speed = result.now.speed_mps
-        s = (math.nan, math.nan)
-        if speed >= model.min_speed_mps:
-            s = creepages(model.model, v[Y], v[YD], v[PSI], v[PSID], speed,
-                          result.now.curvature_per_m)
+        if self.looks_up:  # the kernel's creepages
+            s = (v[sk.OUT_CREEPAGE], v[sk.OUT_CREEPAGE + 1])
+        else:
+            speed = result.now.speed_mps
+            s = (math.nan, math.nan)
+            if speed >= model.min_speed_mps:
+                s = creepages(model.model, v[Y], v[YD], v[PSI], v[PSID], speed,
+                              result.now.curvature_per_m)
         c = sk.OUT_COUNTS
         health = Health(int(v[c]), int(v[c + 1]), nonfinite_readings, int(v[c + 2]),
                         v[c + 3] > 0.0)
@@ -318,4 +329,14 @@ class CompiledStamp:
                              o[sk.OUT_FORCE_COV:sk.OUT_RATE].reshape(2, 2), s,
                              (v[sk.OUT_RATE], v[sk.OUT_RATE + 1]), nu, v[sk.OUT_NIS],
                              int(v[sk.OUT_DOF]), health,
-                             cal.calibrated_at(v[sk.OUT_CAL_LENGTH]), cal.offsets, response)
+                             cal.calibrated_at(v[sk.OUT_CAL_LENGTH]), self._offsets(cal),
+                             response)
+
+    def _offsets(self, cal) -> dict[str, float]:
+        """The calibrator's offsets by sensor; the last stamp's dict while they are unchanged
+        (outside the zones: most stamps), since no estimate's dict is ever changed."""
+        values = cal.table[4].tobytes()  # bit for bit
+        held = self._held_offsets
+        if held is None or held[0] != values or held[2] is not cal:
+            held = self._held_offsets = (values, cal.offsets, cal)
+        return held[1]

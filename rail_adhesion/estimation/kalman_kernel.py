@@ -122,7 +122,7 @@ def new_work(n: int) -> Work:
 # Health: written once, for the fast step and the reference filter
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _diverge(st, gate):
     """Divergence reset: force (and rate) states and non-finite states to 0, P to the reset
     covariance, gate and window cleared; counted, and reported on the next output."""
@@ -140,7 +140,7 @@ def _diverge(st, gate):
     t.reset_pending = True
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _check_divergence(st, gate):
     """Over a full window: the mean of the NIS clipped at the gate (a refused update counts as
     the gate value; clipping keeps a single outlier such as a flange impact from resetting)
@@ -176,7 +176,7 @@ def _guard_covariance(st, gate):
     p[:, :] = q
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def book_applied(st, gate, b, nis):
     """An applied update of block ``b``: its refusals cleared, the PSD check every
     ``check_interval`` updates (not in steady_state), the divergence window."""
@@ -192,7 +192,7 @@ def book_applied(st, gate, b, nis):
         _check_divergence(st, gate)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def book_refused(st, gate, b):
     """A refused update of block ``b``: counted; after ``max_consecutive`` refusals in a row the
     block's next update is applied ungated (the gate must not lock the filter out after a
@@ -212,7 +212,7 @@ def book_refused(st, gate, b):
 # The step
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _predict(x, p, step, steady, work):
     """x̃ ← Φ̃x̃ + Γ̃u; P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d, symmetrised (not in steady_state)."""
     phi, gamma, u, xp, tmp = step.phi, step.gamma, step.u, work.xp, work.tmp
@@ -248,7 +248,7 @@ def _predict(x, p, step, steady, work):
             p[j, i] = avg
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _scalar_update(x, p, blocks, b, z, gated, gate, work):
     """Block ``b``: with ph = P̃c̃ᵀ, s = c̃ph + R_d, ν = z − c̃x̃, NIS = ν²/s, the update
     x̃ += (ph/s)ν, P̃ −= g gᵀ with g = ph/√s (the Joseph form for the optimal gain, exactly
@@ -296,7 +296,7 @@ def _scalar_update(x, p, blocks, b, z, gated, gate, work):
     return True, nu, nis
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _gated_update(st, gate, blocks, b, z, work):
     """One block behind the gate (never gated in steady_state, whose covariance cannot grow
     while updates are refused), booked. Returns (ν, NIS, applied); a refused update has NIS

@@ -24,6 +24,10 @@ import numba
 import numpy as np
 
 from rail_adhesion.estimation.kalman_kernel import Predict, Readings, filter_stamp
+from rail_adhesion.estimation.model import PSI as STATE_PSI
+from rail_adhesion.estimation.model import PSID as STATE_PSID
+from rail_adhesion.estimation.model import YD as STATE_YD
+from rail_adhesion.estimation.model import Y as STATE_Y
 
 __all__ = ["AutoZero", "BankStep", "OutputScales", "StampReadings", "Step", "TrackTable",
            "auto_zero", "bank_step", "in_zone", "stamp"]
@@ -42,10 +46,12 @@ D_NONE, D_GYRO, D_ROW = range(3)
 #: non-finite reading, 0 none), whether the chainage, state, variances and force covariance
 #: are finite (1/0), the auto-zero's shortest averaged length [m], the bank's log-likelihood
 #: and NIS per condition (4 each, after a step), the effective inputs now (a_nc, Vκ,
-#: d(Vκ)/dt, κ, θ_c), then per reading (m each) the innovations and the auto-zeroed readings
+#: d(Vκ)/dt, κ, θ_c), the creepages ŝ_y, ŝ_xL (NaN below the minimum speed; written only
+#: when the kernel looks the track up), then per reading (m each) the innovations and the
+#: auto-zeroed readings
 OUT_STATE, OUT_VAR, OUT_FORCE_COV, OUT_RATE, OUT_COUNTS = 0, 8, 16, 20, 22
 OUT_NONFINITE, OUT_NIS, OUT_DOF, OUT_BANK, OUT_FINITE, OUT_CAL_LENGTH = 26, 27, 28, 29, 30, 31
-OUT_LL, OUT_Q, OUT_NOW, OUT_READINGS = 32, 36, 40, 45
+OUT_LL, OUT_Q, OUT_NOW, OUT_CREEPAGE, OUT_READINGS = 32, 36, 40, 45, 47
 
 
 def out_size(m: int) -> int:
@@ -53,7 +59,7 @@ def out_size(m: int) -> int:
     return OUT_READINGS + 2 * m
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def in_zone(lo, hi, hint, x):
     """Whether chainage x lies in a calibration zone [lo_j, hi_j]; ``hint`` (int64[1]) is the
     zone found last, tried first."""
@@ -69,7 +75,7 @@ def in_zone(lo, hi, hint, x):
     return False
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def auto_zero(i, z, t, v, zone, max_gap, decay_per_m, sums, weights, lengths, last_t,
               offsets):
     """The reading z of zeroed sensor ``i`` at time t, speed v, minus its offset so far; then,
@@ -130,7 +136,7 @@ def bank_step(fused, x, u, z, n_hyp, m, log_det, ll_out, q_out):
         ll_out[h] = -0.5 * (q + log_det[h])
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _minus_d_u(z, kind, d_row, now):
     """z − D(θ_c) u of one block (``now``: a_nc, Vκ, d(Vκ)/dt, κ, θ_c), as
     ``estimator._minus_d_u`` writes it."""
@@ -141,7 +147,7 @@ def _minus_d_u(z, kind, d_row, now):
     return z
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _bank(fused, bank_x, log_det, llq, layout, corrected, now):
     """The response bank's step on the stamp's auto-zeroed readings (``ResponseBank.update``
     once it is stepping): 1, or −1 without a step if a reading is not finite."""
@@ -160,7 +166,7 @@ def _bank(fused, bank_x, log_det, llq, layout, corrected, now):
     return 1.0
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _output(st, fy, mz, scales, force_scale_sq, rate_rows, out):
     """The state, variances, force covariance, force rates and counters of the estimate
     (``CreepForceEstimator._output``); the reported reset is taken. Returns whether the
@@ -187,7 +193,7 @@ def _output(st, fy, mz, scales, force_scale_sq, rate_rows, out):
     return finite
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _readings(z, layout, d_rows, zones, zone_hint, cal, max_gap_s, decay_per_m, values,
               corrected, rows, z_eff):
     """Each finite reading auto-zeroed (into ``corrected``; a non-finite one as it is) and
@@ -229,9 +235,10 @@ TRACK_GIVEN, TRACK_LOOKUP, TRACK_LOOKUP_MID = 0, 1, 2
 #: now (no last chainage)
 MID_POINT, MID_NOW = 0, 1
 #: :class:`TrackTable` ``constants``: route length [m], g [m/s²], a r0 [m²] and λ of the
-#: pseudo-reading a r0 κ/λ, the pseudo block's D kind (``D_*``) and row (3)
-K_LENGTH, K_GRAVITY, K_AR0, K_CONICITY, K_PSEUDO_D, K_PSEUDO_ROW, N_CONSTANTS = (
-    0, 1, 2, 3, 4, 5, 8)
+#: pseudo-reading a r0 κ/λ, the pseudo block's D kind (``D_*``) and row (3); for the
+#: creepages (``model.creepages``) a [m], r0 [m], 1 + r0 dφ/dy and the minimum speed [m/s]
+K_LENGTH, K_GRAVITY, K_AR0, K_CONICITY, K_PSEUDO_D, K_PSEUDO_ROW = 0, 1, 2, 3, 4, 5
+K_HALF_SPACING, K_ROLLING_RADIUS, K_ROLL_FACTOR, K_MIN_SPEED, N_CONSTANTS = 8, 9, 10, 11, 12
 
 
 class Step(NamedTuple):
@@ -297,7 +304,7 @@ class TrackTable(NamedTuple):
     constants: np.ndarray
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _inputs_at(track, x, v, accel, out):
     """The effective inputs at chainage x, speed v, acceleration ``accel`` into ``out`` (a_nc,
     Vκ, d(Vκ)/dt, κ, θ_c): ``TrackLookup.lookup`` (clipped to the route, section by
@@ -317,7 +324,7 @@ def _inputs_at(track, x, v, accel, out):
     out[4] = cant
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _look_up(track, values, counts):
     """``CreepForceEstimator._schedule``'s inputs and ``_pseudo``'s reading, from the
     :class:`TrackTable` into ``values`` (``C_TRACK`` not ``TRACK_GIVEN``); returns 1 if the
@@ -340,8 +347,24 @@ def _look_up(track, values, counts):
     if not math.isfinite(z):
         counts[C_PSEUDO_ROW] = -1
         return 1
-    values[V_PSEUDO] = _minus_d_u(z, int(c[K_PSEUDO_D]), c[K_PSEUDO_ROW:N_CONSTANTS], now)
+    values[V_PSEUDO] = _minus_d_u(z, int(c[K_PSEUDO_D]), c[K_PSEUDO_ROW:K_PSEUDO_ROW + 3],
+                                 now)
     return 0
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _creepages(c, out, speed, kappa):
+    """``model.creepages`` of the estimate's state (``out``) at ``speed`` and κ, operation
+    for operation, into ``out``; NaN below the minimum speed."""
+    if not speed >= c[K_MIN_SPEED]:
+        out[OUT_CREEPAGE] = math.nan
+        out[OUT_CREEPAGE + 1] = math.nan
+        return
+    a, r0 = c[K_HALF_SPACING], c[K_ROLLING_RADIUS]
+    y, yd = out[OUT_STATE + STATE_Y], out[OUT_STATE + STATE_YD]
+    psi, psid = out[OUT_STATE + STATE_PSI], out[OUT_STATE + STATE_PSID]
+    out[OUT_CREEPAGE] = (yd * c[K_ROLL_FACTOR]) / speed - psi
+    out[OUT_CREEPAGE + 1] = a * kappa - c[K_CONICITY] * y / r0 - a * psid / speed
 
 
 @numba.njit(cache=True, nogil=True)
@@ -386,6 +409,8 @@ def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, track, values, c
     lengths = zero.table[2]
     out[OUT_CAL_LENGTH] = lengths.min() if lengths.size else 0.0
     out[OUT_NOW:OUT_NOW + 5] = values[V_NOW:V_NOW + 5]
+    if counts[C_TRACK] != TRACK_GIVEN:
+        _creepages(track.constants, out, values[V_SPEED], values[V_NOW + 3])
     out[OUT_BANK] = 0.0
     if counts[C_BANK_ON] != 0:
         llq = bank.llq

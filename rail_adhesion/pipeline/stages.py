@@ -167,7 +167,15 @@ class EstimatorStage:
         _, z3, z4 = pair
         if z3 is None or z4 is None:
             return
-        self._pair = [None, None, None]
+        self._identify_pair(t_ns, z3, z4, speed_mps)
+
+    def _identify_pair(self, t_ns: int, z3: float, z4: float, speed_mps: float) -> None:
+        """A stamp's z3 and z4, both applied, to the identifier (:meth:`_identify`)."""
+        ident = self.identification
+        if ident is None:
+            return
+        if self._pair[0] is not None:
+            self._pair = [None, None, None]
         inputs = self.estimator._inputs
         kappa = inputs.curvature_per_m if inputs is not None else math.inf
         if ident.add(t_ns * 1e-9, z3, z4, speed_mps, kappa):
@@ -319,8 +327,7 @@ class EstimatorStage:
                                                           t_ns * 1e-9, chainage_m, speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
-        return self._applied(_READING_KINDS, estimate, speed_mps, t_ns, (
-            {"bogie_accelerometer": bogie, "suspension_lateral_deflection": lateral},))
+        return self._applied(_READING_KINDS, estimate, speed_mps, t_ns, pair=(bogie, lateral))
 
     def _feed(self, messages, verdicts=()) -> CreepForceEstimate | None:
         """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
@@ -386,10 +393,10 @@ class EstimatorStage:
         return self._applied(kinds, estimate, speed_mps, t_ns, messages)
 
     def _applied(self, kinds, estimate: CreepForceEstimate | None, speed_mps: float,
-                 t_ns: int, messages) -> CreepForceEstimate | None:
+                 t_ns: int, messages=(), pair=None) -> CreepForceEstimate | None:
         """The filter's estimate after the readings of messages of ``kinds`` (``messages``:
-        their readings by name, for the identifier), screened (:meth:`_finite`); the messages
-        count as applied if it is published."""
+        their readings by name, for the identifier; ``pair``: instead, a whole stamp's z3 and
+        z4), screened (:meth:`_finite`); the messages count as applied if it is published."""
         if estimate is None:
             return None
         estimate = self._finite(estimate, self.estimator.published_finite)
@@ -398,7 +405,10 @@ class EstimatorStage:
                 self.applied[kind] += 1
             estimate.valid = self.validity.one(estimate.chainage_m, estimate.reset,
                                                estimate.calibrated)
-            self._identify(messages, speed_mps, t_ns)
+            if pair is None:
+                self._identify(messages, speed_mps, t_ns)
+            else:
+                self._identify_pair(t_ns, pair[0], pair[1], speed_mps)
         return estimate
 
     def _failed(self, exc: Exception) -> None:
