@@ -22,8 +22,10 @@ same stamp through the estimator's Python path.
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Mapping, Sequence
+import struct
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -74,13 +76,24 @@ class StampLayout(NamedTuple):
     """What the readings of one message shape are: their names in order, the estimate's
     ``sensor`` (the last non-empty message's names joined, None without any reading) and
     that message's reading count, whether the readings are exactly the response bank's blocks;
-    the kernel's :class:`~rail_adhesion.estimation.stamp_kernel.StampReadings`."""
+    the kernel's :class:`~rail_adhesion.estimation.stamp_kernel.StampReadings`; ``fill(*z)``
+    writes a stamp's readings into them (:func:`_filler`)."""
 
     names: tuple[str, ...]
     sensor: str | None
     last: int
     bank: bool
     readings: sk.StampReadings
+    fill: Callable[..., None]
+
+
+def _filler(array: np.ndarray) -> Callable[..., None]:
+    """``fill(*numbers)`` writes the numbers into the whole of ``array`` (float64 or int64,
+    contiguous), bit for bit: packing them into its buffer costs a third of assigning a
+    tuple to a slice, which first makes an array of it."""
+    code = "d" if array.dtype == np.float64 else "q"
+    return functools.partial(struct.Struct(f"{array.size}{code}").pack_into, memoryview(array),
+                             0)
 
 
 class StampClock(NamedTuple):
@@ -176,6 +189,8 @@ class CompiledStamp:
         self._held_offsets: tuple | None = None  # (values, dict, calibrator) of the last stamp
         self._values = np.zeros(sk.N_VALUES)
         self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
+        self._fill_clock = _filler(self._values[:sk.V_NOW])  # the caller's six numbers
+        self._fill_counts = _filler(self._counts)
 
     def layout(self, messages: Sequence[Mapping[str, float]]) -> StampLayout:
         """The :class:`StampLayout` of a stamp's messages (cached by their names)."""
@@ -208,7 +223,7 @@ class CompiledStamp:
         m = len(names)
         readings = sk.StampReadings(layout, d_rows, np.zeros(m), np.empty(sk.out_size(m)))
         return StampLayout(names, "+".join(last) if last else None, len(last or ()), bank,
-                           readings)
+                           readings, _filler(readings.z))
 
     # -- the kernel's records (made when their arrays are replaced, else the same objects) ---
     def _step(self, d) -> sk.Step:
@@ -263,7 +278,7 @@ class CompiledStamp:
         pseudo-measurement of ``clock``, the inputs looked up here or ``given``; the response
         bank steps on ``stepping`` (its hypotheses, None: no step here)."""
         rd = lay.readings
-        rd.z[:] = z
+        lay.fill(*z)
         values, counts = self._values, self._counts
         steps, step = 0, self._no_step
         if clock.dt_s > 0.0:
@@ -271,11 +286,11 @@ class CompiledStamp:
             step = self._step(d)
         if given is None:
             pseudo_row = self._pseudo_row if clock.due else -1
-            values[:sk.V_NOW] = (t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
-                                 clock.accel_mps2)
+            self._fill_clock(t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
+                             clock.accel_mps2)
             track = sk.TRACK_LOOKUP_MID if clock.same else sk.TRACK_LOOKUP
-            counts[:] = (steps, pseudo_row, stepping is not None, lay.last, track,
-                         sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
+            self._fill_counts(steps, pseudo_row, stepping is not None, lay.last, track,
+                              sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
         else:
             u = given.mid[:3] if given.mid is not None and steps else (0.0, 0.0, 0.0)
             values[:] = (t_s, chainage_m, speed_mps, 0.0, speed_mps, 0.0, *given.now[:5],
