@@ -13,7 +13,10 @@ block and the covariance held.
 Arguments travel as a few named records: the filter's :class:`Gate` settings and measurement
 :class:`Blocks`, the filter's :class:`State` (x̃, P̃, the :data:`TALLY` counters, the gate's
 per-block book-keeping), one :class:`Predict`, the stamp's :class:`Readings` (a run's
-:class:`RunInputs` and :class:`RunOutputs`) and :class:`Work` arrays.
+:class:`RunInputs` and :class:`RunOutputs`) and :class:`Work` arrays. The helpers of a scalar
+update and of the predict are inlined into their callers (``inline="always"``): a call between
+compiled functions takes and releases a reference to each array of each record it passes, which
+cost more than a 9-state scalar update's arithmetic.
 """
 
 from __future__ import annotations

@@ -12,7 +12,9 @@ The estimator converts a stamp's messages to arrays and builds the estimate from
 (``CreepForceEstimator._process``). Its arguments are named records whose arrays are made
 once and filled in place per stamp; the estimator calls the compiled code through
 :class:`~rail_adhesion.estimation.direct_call.DirectCall`, which types each record once
-instead of on every call.
+instead of on every call. Its helpers are inlined into it (``inline="always"``, as the
+filter's: no reference counting of the records' arrays between compiled calls), and it forms
+the estimate's creepages too when it looks the track up.
 """
 
 from __future__ import annotations
