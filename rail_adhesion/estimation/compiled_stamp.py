@@ -22,8 +22,10 @@ same stamp through the estimator's Python path.
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Mapping, Sequence
+import struct
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -74,13 +76,24 @@ class StampLayout(NamedTuple):
     """What the readings of one message shape are: their names in order, the estimate's
     ``sensor`` (the last non-empty message's names joined, None without any reading) and
     that message's reading count, whether the readings are exactly the response bank's blocks;
-    the kernel's :class:`~rail_adhesion.estimation.stamp_kernel.StampReadings`."""
+    the kernel's :class:`~rail_adhesion.estimation.stamp_kernel.StampReadings`; ``fill(*z)``
+    writes a stamp's readings into them (:func:`_filler`)."""
 
     names: tuple[str, ...]
     sensor: str | None
     last: int
     bank: bool
     readings: sk.StampReadings
+    fill: Callable[..., None]
+
+
+def _filler(array: np.ndarray) -> Callable[..., None]:
+    """``fill(*numbers)`` writes the numbers into the whole of ``array`` (float64 or int64,
+    contiguous), bit for bit: packing them into its buffer costs a third of assigning a
+    tuple to a slice, which first makes an array of it."""
+    code = "d" if array.dtype == np.float64 else "q"
+    return functools.partial(struct.Struct(f"{array.size}{code}").pack_into, memoryview(array),
+                             0)
 
 
 class StampClock(NamedTuple):
@@ -128,7 +141,12 @@ def _track_table(model: StampModel) -> sk.TrackTable | None:
     constants[sk.K_GRAVITY] = model.gravity_mps2
     constants[sk.K_AR0], constants[sk.K_CONICITY] = model.pseudo_lateral
     constants[sk.K_PSEUDO_D] = sk.D_GYRO if cos_cant else (sk.D_ROW if d_row else sk.D_NONE)
-    constants[sk.K_PSEUDO_ROW:] = d_row or (0.0, 0.0, 0.0)
+    constants[sk.K_PSEUDO_ROW:sk.K_PSEUDO_ROW + 3] = d_row or (0.0, 0.0, 0.0)
+    m = model.model  # the creepages' constants, as model.creepages forms them
+    constants[sk.K_HALF_SPACING] = m.half_spacing_m
+    constants[sk.K_ROLLING_RADIUS] = m.rolling_radius_m
+    constants[sk.K_ROLL_FACTOR] = 1.0 + m.rolling_radius_m * m.roll_per_m
+    constants[sk.K_MIN_SPEED] = model.min_speed_mps
     if model.track is None:
         return None
     bp, k0, dk, t0, dt = model.track.arrays
@@ -143,6 +161,8 @@ class CompiledStamp:
         if sk.OUT_VAR - sk.OUT_STATE != N_STATE:
             raise ValueError("stamp_kernel's output holds the public state of N_STATE")
         self.model = model
+        self._filter, self._discretisation = model.filter, model.discretisation
+        self._pseudo_row = model.pseudo_block[0]
         self._call = DirectCall(sk.stamp)
         self._layouts: dict[tuple, StampLayout] = {}
         self._steps: dict[int, tuple[object, sk.Step]] = {}
@@ -166,8 +186,11 @@ class CompiledStamp:
                                         np.zeros(sk.N_CONSTANTS))
         n = model.filter.x.size
         self._no_step = sk.Step(np.zeros((n, n)), np.zeros((n, 3)), np.zeros((n, n)))
+        self._held_offsets: tuple | None = None  # (values, dict, calibrator) of the last stamp
         self._values = np.zeros(sk.N_VALUES)
         self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
+        self._fill_clock = _filler(self._values[:sk.V_NOW])  # the caller's six numbers
+        self._fill_counts = _filler(self._counts)
 
     def layout(self, messages: Sequence[Mapping[str, float]]) -> StampLayout:
         """The :class:`StampLayout` of a stamp's messages (cached by their names)."""
@@ -200,7 +223,7 @@ class CompiledStamp:
         m = len(names)
         readings = sk.StampReadings(layout, d_rows, np.zeros(m), np.empty(sk.out_size(m)))
         return StampLayout(names, "+".join(last) if last else None, len(last or ()), bank,
-                           readings)
+                           readings, _filler(readings.z))
 
     # -- the kernel's records (made when their arrays are replaced, else the same objects) ---
     def _step(self, d) -> sk.Step:
@@ -255,32 +278,32 @@ class CompiledStamp:
         pseudo-measurement of ``clock``, the inputs looked up here or ``given``; the response
         bank steps on ``stepping`` (its hypotheses, None: no step here)."""
         rd = lay.readings
-        rd.z[:] = z
+        lay.fill(*z)
         values, counts = self._values, self._counts
         steps, step = 0, self._no_step
         if clock.dt_s > 0.0:
-            steps, d = self.model.discretisation.steps(clock.dt_s)
+            steps, d = self._discretisation.steps(clock.dt_s)
             step = self._step(d)
         if given is None:
-            pseudo_row = self.model.pseudo_block[0] if clock.due else -1
-            values[:sk.V_NOW] = (t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
-                                 clock.accel_mps2)
+            pseudo_row = self._pseudo_row if clock.due else -1
+            self._fill_clock(t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
+                             clock.accel_mps2)
             track = sk.TRACK_LOOKUP_MID if clock.same else sk.TRACK_LOOKUP
-            counts[:] = (steps, pseudo_row, stepping is not None, lay.last, track,
-                         sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
+            self._fill_counts(steps, pseudo_row, stepping is not None, lay.last, track,
+                              sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
         else:
             u = given.mid[:3] if given.mid is not None and steps else (0.0, 0.0, 0.0)
             values[:] = (t_s, chainage_m, speed_mps, 0.0, speed_mps, 0.0, *given.now[:5],
                          given.pseudo[1], *u)
             counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
                          sk.TRACK_GIVEN, sk.MID_POINT)
-        f = self.model.filter
+        f = self._filter
         self._call(f.state(), f.gate, f.blocks, f.work, step, rd, self._auto_zero(),
                    self._bank_step(stepping), self._scales, self._table, values, counts)
         o = rd.out.copy()
         v = o.tolist()
         now = (given.now if given is not None
-               else TrackInputs(*v[sk.OUT_NOW:sk.OUT_READINGS], speed_mps))
+               else TrackInputs(*v[sk.OUT_NOW:sk.OUT_CREEPAGE], speed_mps))
         return StampResult(o, v, now, int(v[sk.OUT_NONFINITE]), v[sk.OUT_FINITE] == 1.0,
                            stepping is not None)
 
@@ -302,11 +325,14 @@ class CompiledStamp:
         """The estimate from the kernel's numbers (``nonfinite_readings``: the estimator's
         count so far)."""
         model, o, v = self.model, result.o, result.v
-        speed = result.now.speed_mps
-        s = (math.nan, math.nan)
-        if speed >= model.min_speed_mps:
-            s = creepages(model.model, v[Y], v[YD], v[PSI], v[PSID], speed,
-                          result.now.curvature_per_m)
+        if self.looks_up:  # the kernel's creepages
+            s = (v[sk.OUT_CREEPAGE], v[sk.OUT_CREEPAGE + 1])
+        else:
+            speed = result.now.speed_mps
+            s = (math.nan, math.nan)
+            if speed >= model.min_speed_mps:
+                s = creepages(model.model, v[Y], v[YD], v[PSI], v[PSID], speed,
+                              result.now.curvature_per_m)
         c = sk.OUT_COUNTS
         health = Health(int(v[c]), int(v[c + 1]), nonfinite_readings, int(v[c + 2]),
                         v[c + 3] > 0.0)
@@ -318,4 +344,14 @@ class CompiledStamp:
                              o[sk.OUT_FORCE_COV:sk.OUT_RATE].reshape(2, 2), s,
                              (v[sk.OUT_RATE], v[sk.OUT_RATE + 1]), nu, v[sk.OUT_NIS],
                              int(v[sk.OUT_DOF]), health,
-                             cal.calibrated_at(v[sk.OUT_CAL_LENGTH]), cal.offsets, response)
+                             cal.calibrated_at(v[sk.OUT_CAL_LENGTH]), self._offsets(cal),
+                             response)
+
+    def _offsets(self, cal) -> dict[str, float]:
+        """The calibrator's offsets by sensor; the last stamp's dict while they are unchanged
+        (outside the zones: most stamps), since no estimate's dict is ever changed."""
+        values = cal.table[4].tobytes()  # bit for bit
+        held = self._held_offsets
+        if held is None or held[0] != values or held[2] is not cal:
+            held = self._held_offsets = (values, cal.offsets, cal)
+        return held[1]
