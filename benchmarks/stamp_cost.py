@@ -3,6 +3,7 @@
 
     . scripts/env.sh && python -m benchmarks.stamp_cost BASE_TREE TREE [TREE ...]
     python -m benchmarks.stamp_cost /work/wt_base . --rounds 5 --stamps 5000 --passes 5
+    python -m benchmarks.stamp_cost OLD_TREE . --features base   # like for like
 
 Every tree reads the same stream: the first ``--stamps`` stamps of the benchmark route
 (:func:`benchmarks.scenarios.route_scenario`, 500 Hz), simulated once in the last tree and
@@ -59,7 +60,29 @@ def _simulate(scenario_path: str, stamps: int, out_path: str) -> None:
     np.savez(out_path, t_ns=np.array(t_ns, dtype=np.int64), readings=np.array(readings))
 
 
-def _measure(scenario_path: str, inputs_path: str, passes: int) -> dict:
+def _stage_options(features: str) -> dict:
+    """Keyword arguments of ``EstimatorStage`` for ``features``: "all" (the packaged
+    configuration) or "base" (what the tree before the restructuring did: no on-line
+    identification, no cant-deficiency error state; the options a tree lacks are left out)."""
+    if features == "all":
+        return {}
+    options: dict = {}
+    try:
+        from rail_adhesion.estimation.identification import IdentificationConfig
+        options["identification"] = IdentificationConfig(enabled=False)
+    except ImportError:
+        pass
+    try:
+        from rail_adhesion.estimation.settings import load_estimator_config
+        config = load_estimator_config()
+        if hasattr(config.force_model, "cant_deficiency_error"):
+            options["config"] = config.with_changes(force_model={"cant_deficiency_error": False})
+    except ImportError:
+        pass
+    return options
+
+
+def _measure(scenario_path: str, inputs_path: str, passes: int, features: str = "all") -> dict:
     """Best and all CPU times of ``passes`` passes (after a warm-up) over the saved stamps."""
     import time
 
@@ -74,7 +97,8 @@ def _measure(scenario_path: str, inputs_path: str, passes: int) -> dict:
     speed_mps = stamps[0][1][0][1]
     times, estimates = [], 0
     for k in range(passes + 1):
-        stage = estimator_stage(scenario.vehicle, track, None, scenario.sensors.rate_hz)
+        stage = estimator_stage(scenario.vehicle, track, rate_hz=scenario.sensors.rate_hz,
+                                **_stage_options(features))
         stage.prepare(speed_mps)
         feed = stage.feed_stamp
         t0 = time.process_time()
@@ -125,6 +149,9 @@ def main(argv=None) -> int:
     ap.add_argument("--stamps", type=int, default=5000)
     ap.add_argument("--passes", type=int, default=5)
     ap.add_argument("--json", type=Path, help="also write the figures here")
+    ap.add_argument("--features", choices=("all", "base"), default="all",
+                    help="base: every tree without the features added after the restructuring "
+                         "(on-line identification, the cant-deficiency error state)")
     args = ap.parse_args(argv)
     from benchmarks.scenarios import route_scenario  # not on the path of a child process
 
@@ -141,8 +168,8 @@ def main(argv=None) -> int:
         rounds = []
         for k in range(args.rounds):
             order = [*range(len(trees))][k % len(trees):] + [*range(len(trees))][:k % len(trees)]
-            result = {names[i]: _child(trees[i], "measure", scenario, inputs, str(args.passes))
-                      for i in order}
+            result = {names[i]: _child(trees[i], "measure", scenario, inputs, str(args.passes),
+                                       args.features) for i in order}
             rounds.append(result)
             print(f"round {k + 1}/{args.rounds}: " + ", ".join(
                 f"{n} {result[n]['best_us']:.1f}" for n in names) + " µs a stamp", flush=True)
@@ -166,7 +193,7 @@ def _child_main(args: list[str]) -> int:
         _simulate(rest[0], int(rest[1]), rest[2])
         print("{}")
     else:
-        print(json.dumps(_measure(rest[0], rest[1], int(rest[2]))))
+        print(json.dumps(_measure(rest[0], rest[1], int(rest[2]), *rest[3:])))
     return 0
 
 
