@@ -2,8 +2,8 @@
 (docs/performance.md, "The estimator node's stamp against the tree before the restructuring").
 
     . scripts/env.sh && python -m benchmarks.stamp_cost BASE_TREE TREE [TREE ...]
-    python -m benchmarks.stamp_cost /work/wt_base . --rounds 5 --stamps 5000 --passes 5
-    python -m benchmarks.stamp_cost OLD_TREE . --features base   # like for like
+    python -m benchmarks.stamp_cost BASE_TREE . --rounds 5 --stamps 5000 --passes 5
+    python -m benchmarks.stamp_cost BASE_TREE . --features base   # like for like
 
 Every tree reads the same stream: the first ``--stamps`` stamps of the benchmark route
 (:func:`benchmarks.scenarios.route_scenario`, 500 Hz), simulated once in the last tree and
