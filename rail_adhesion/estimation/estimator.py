@@ -231,6 +231,11 @@ class EstimatorSetup:
             raise ConfigError(self.config.source, "mode",
                               f"steady_state: no stabilising CARE solution ({exc})") from None
 
+    def _kept_at_reset(self) -> int:
+        """First state a divergence reset keeps: δa (its index), or the state count."""
+        names = self.model.state_names
+        return names.index(ANC_ERROR_NAME) if ANC_ERROR_NAME in names else len(names)
+
     def _make_filter(self):
         """The filter of ``backend``, with its gate settings and measurement blocks."""
         from rail_adhesion.estimation import kalman_kernel as kk  # deferred: numba ≈ 0.6 s
@@ -243,7 +248,7 @@ class EstimatorSetup:
             np.ascontiguousarray(gate.divergence_std_factor**2 * p0_force_var), FY, MZ,
             bool(gate.enabled), float(gate.nis_threshold), int(gate.max_consecutive_rejections),
             int(gate.divergence_window_updates), float(gate.divergence_nis_ratio),
-            int(cfg.covariance_check_interval), steady is not None)
+            int(cfg.covariance_check_interval), steady is not None, self._kept_at_reset())
         blocks = kk.Blocks(
             np.ascontiguousarray([self._c_s[s] for s in self.sensors], dtype=np.float64),
             np.array([self._rd[s] for s in self.sensors], dtype=np.float64),

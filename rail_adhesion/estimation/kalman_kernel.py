@@ -72,6 +72,7 @@ class Gate(NamedTuple):
     ratio: float  # mean clipped NIS that counts as divergence
     check_interval: int  # applied updates between PSD checks
     steady: bool  # constant gain, covariance held (mode steady_state)
+    kept: int  # first state a reset keeps (value and variance): δa, or n without it
 
 
 class Blocks(NamedTuple):
@@ -128,12 +129,25 @@ def new_work(n: int) -> Work:
 @numba.njit(cache=True, nogil=True, inline="always")
 def _diverge(st, gate):
     """Divergence reset: force (and rate) states and non-finite states to 0, P to the reset
-    covariance, gate and window cleared; counted, and reported on the next output."""
-    x = st.x
-    for i in range(x.size):
-        if not math.isfinite(x[i]) or i >= gate.fy:
+    covariance, gate and window cleared; counted, and reported on the next output. The states
+    from ``gate.kept`` on (δa, a property of the track database, not of the contact that
+    diverged) keep their value and variance, uncorrelated with the rest: with P0's wide δa the
+    filter put the kinematic states' error at the reset into δa (estimator.md §7.4)."""
+    x, p, n = st.x, st.p, st.x.size
+    kept_var = np.empty(n - gate.kept)
+    for j in range(gate.kept, n):
+        v = p[j, j]
+        kept_var[j - gate.kept] = v if math.isfinite(v) and v > 0.0 and math.isfinite(x[j]) \
+            else -1.0
+    for i in range(n):
+        if not math.isfinite(x[i]) or gate.fy <= i < gate.kept:
             x[i] = 0.0
-    st.p[:, :] = gate.p_reset
+    p[:, :] = gate.p_reset
+    for j in range(gate.kept, n):
+        if kept_var[j - gate.kept] > 0.0 and not gate.steady:
+            p[j, :] = 0.0
+            p[:, j] = 0.0
+            p[j, j] = kept_var[j - gate.kept]
     st.consecutive[:] = 0
     st.released[:] = False
     t = st.tally[0]
