@@ -101,3 +101,35 @@ def test_wrong_database_cant_goes_into_the_state_not_into_the_lateral_force():
     m_t = scenario.vehicle.wheelset_mass_kg + scenario.vehicle.suspended_mass_kg
     assert err(without) > 0.5 * m_t * expected / fy_rms
     assert err(with_state) < 0.03 and err(exact) < 0.03
+
+
+def _reset_of(kept: int, steady: bool = False):
+    """x and P after one divergence reset of a hand-built 5-state filter: kinematic states 0–1,
+    forces 2–3 (F_y at 2), δa at 4; P0 = 9·I, P before the reset fully correlated."""
+    from rail_adhesion.estimation import kalman_kernel as kk  # deferred: numba
+
+    x = np.array([0.01, -0.2, 800.0, -300.0, 0.07])
+    p = np.full((5, 5), 0.5) + np.diag([1.0, 2.0, 3.0, 4.0, 0.0025])
+    st = kk.State(x, p, kk.new_tally(), np.zeros(5, dtype=np.int64), np.zeros(5, dtype=bool))
+    gate = kk.Gate(9.0 * np.eye(5), np.array([1e9, 1e9]), 2, 3, True, 37.33, 10, 100, 10.0,
+                   100, steady, kept)
+    kk._diverge(st, gate)
+    return st
+
+
+def test_divergence_reset_keeps_the_cant_deficiency_error():
+    """A reset zeroes the forces and installs P0, but δa (from ``kept`` on) keeps its value and
+    its variance, uncorrelated: it is the database's error, not the contact's."""
+    st = _reset_of(kept=4)
+    np.testing.assert_array_equal(st.x, [0.01, -0.2, 0.0, 0.0, 0.07])
+    expected = 9.0 * np.eye(5)
+    expected[4, 4] = 0.5 + 0.0025  # the variance before the reset, by hand
+    np.testing.assert_array_equal(st.p, expected)
+    assert st.tally[0]["resets"] == 1 and st.tally[0]["reset_pending"]
+
+
+def test_divergence_reset_without_the_state_resets_everything_from_the_forces():
+    """kept = n (no δa): every state from F_y on is zeroed and P = P0 (the reset as before)."""
+    st = _reset_of(kept=5)
+    np.testing.assert_array_equal(st.x, [0.01, -0.2, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(st.p, 9.0 * np.eye(5))
