@@ -179,7 +179,11 @@ estimator:
       lateral_force_rate_nps: 1.0e+5  # [N/s] rate states (integrated_random_walk only):
       yaw_moment_rate_nmps: 1.0e+5    #   ≈ 1 kN × 2π·15 Hz, the irregularity-driven rates
       cant_deficiency_error_mps2: 0.3  # [m/s²] δa (cant_deficiency_error only): ±20 mm of cant
-                                  #   and ±10 % of radius at a_nc ≈ 1 m/s² are ≈ 0.2 m/s²
+                                  #   and ±10 % of radius at a_nc ≈ 1 m/s² are ≈ 0.2 m/s². At the
+                                  #   start only: a divergence reset keeps δa and its variance
+                                  #   (re-installed, it opened false alarms after patches: tuning
+                                  #   suite s16, docs/detection.md "False alarms with the
+                                  #   cant-deficiency error state δa")
 
     sensors:                      # §7.3 blocks; white_std per sample at rate_hz [sensor unit];
                                   # R_v = white_std²/rate_hz unless noise_intensity > 0 [unit² s]
