@@ -13,6 +13,7 @@ recorder:
       - /sim/ground_truth
       - /vehicle/axle_load
       - /adhesion/creep_forces
+      - /estimator/identification  # the on-line suspension identification (one per block)
       - /adhesion/state
       - /adhesion/events
       - /diagnostics            # every node's health and fault counters

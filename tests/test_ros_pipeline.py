@@ -111,6 +111,26 @@ def test_ros_and_offline_engines_agree(ros_bag, offline_bag):
     assert ros_events == off_events
 
 
+def _identification(path):
+    return [(t, m.header.frame_id, m.lateral_stiffness_scale, m.lateral_stiffness_scale_std,
+             m.yaw_stiffness_scale, m.yaw_stiffness_scale_std, m.stiffness_to_mass_per_s2,
+             m.stiffness_to_mass_std_per_s2, m.offset_mps2, m.offset_std_mps2, m.blocks,
+             m.usable, m.in_use)
+            for _, t, m in BagReader(path).messages(["/estimator/identification"])]
+
+
+def test_ros_engine_publishes_the_offline_identification(ros_bag, offline_bag):
+    """/estimator/identification: the estimator node publishes one message per closed
+    averaging block (estimator.md §7.12), the offline engine's messages field for field."""
+    ros, offline = _identification(ros_bag), _identification(offline_bag)
+    # 6 s of running in 0.5 s blocks: blocks close on the straight and in the curve body
+    assert len(offline) >= 5
+    assert [row[10] for row in offline] == sorted(row[10] for row in offline)
+    np.testing.assert_array_equal(np.array([r[2:10] for r in ros], dtype=float),
+                                  np.array([r[2:10] for r in offline], dtype=float))
+    assert [r[:2] + r[10:] for r in ros] == [r[:2] + r[10:] for r in offline]
+
+
 def test_simulator_node_sends_the_offline_recorders_bytes(ros_bag, offline_bag):
     """Both engines encode the simulation topics with recording.simulation_rows: every sensor,
     position and ground-truth message is the same bytes, sample for sample."""
@@ -217,6 +237,8 @@ def test_independent_reader_opens_every_topic_with_type_and_qos(ros_bag):
         "/diagnostics": ("diagnostic_msgs/msg/DiagnosticArray", "VOLATILE"),
         "/vehicle/axle_load": ("rail_adhesion_msgs/msg/AxleLoad", "VOLATILE"),
         "/adhesion/creep_forces": ("rail_adhesion_msgs/msg/CreepForceEstimate", "VOLATILE"),
+        "/estimator/identification": ("rail_adhesion_msgs/msg/SuspensionIdentification",
+                                      "VOLATILE"),
         "/adhesion/state": ("rail_adhesion_msgs/msg/AdhesionState", "VOLATILE"),
         "/adhesion/events": ("rail_adhesion_msgs/msg/AdhesionEvent", "TRANSIENT_LOCAL"),
     }

@@ -207,7 +207,8 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
         graph.add(DetectorNode(ctx, {"scenario": scenario}))
         rec = graph.add(RecorderNode(ctx, {
             "output": str(Path(out_dir).resolve()), "scenario": scenario,
-            "topics": [*recorded, *(x.name for x in (*t.ESTIMATE_TOPICS, t.DIAGNOSTICS))],
+            "topics": [*recorded, *(x.name for x in (*t.ESTIMATE_TOPICS, t.IDENTIFICATION,
+                                                     t.DIAGNOSTICS))],
             "producers": ["replay", "estimator", "detector"]}))
         seconds = graph.spin(player, rec, total, timeout_s, progress)
         return {"replayed": player.published, "recorded": rec.bag.message_count,

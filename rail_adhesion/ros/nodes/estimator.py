@@ -25,6 +25,7 @@ from rail_adhesion_msgs.msg import (
     CreepForceEstimate,
     ReferenceSpeed,
     SuspensionDeflection,
+    SuspensionIdentification,
     TrackPosition,
     TractionDemand,
 )
@@ -37,6 +38,7 @@ from rail_adhesion.estimation.faults import SECTION, fault_config_from_dict
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
 from rail_adhesion.io.cdr import stamp_values
+from rail_adhesion.io.stamps import seconds_to_ns
 from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
     DEFLECTION,
@@ -116,6 +118,11 @@ class EstimatorNode(Node):
         self._arrival = time.monotonic()
         self.publisher = self.create_publisher(
             CreepForceEstimate, relative(topics.CREEP_FORCES.name), qos_profile("stream"))
+        # /estimator/identification: one message per closed averaging block (§7.12), as the
+        # offline recorder writes them
+        self.identification_publisher = self.create_publisher(
+            SuspensionIdentification, relative(topics.IDENTIFICATION.name),
+            qos_profile("stream"))
         sensor_qos = qos_profile("sensor")
         self.received = {}
         for topic, cls, kind in (*SENSORS, *(LONGITUDINAL_SENSORS if self._longitudinal
@@ -134,8 +141,10 @@ class EstimatorNode(Node):
         self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
         self.stream = ConsumerStream(
-            self, [*self.received, topics.CREEP_FORCES.name], every=250,
-            publishers={topics.CREEP_FORCES.name: self.publisher},
+            self, [*self.received, topics.CREEP_FORCES.name, topics.IDENTIFICATION.name],
+            every=250,
+            publishers={topics.CREEP_FORCES.name: self.publisher,
+                        topics.IDENTIFICATION.name: self.identification_publisher},
             producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
             on_end=self._end_of_stream)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
@@ -209,7 +218,9 @@ class EstimatorNode(Node):
         self._arrival = time.monotonic()
         self.received[topics.AXLE_LOAD.name] += 1
         self.reporter.count(topics.AXLE_LOAD.name, rm.stamp_ns(msg.header))
-        if not self.stage.set_axle_load(msg.load_n) and self.stage.axle_load_n is None:
+        # with its variance: the identified stiffness's 1σ includes it (§7.12), as offline
+        if (not self.stage.set_axle_load(msg.load_n, msg.variance)
+                and self.stage.axle_load_n is None):
             self.load_ignored += 1
 
     def _spill_stamp(self) -> None:
@@ -251,9 +262,21 @@ class EstimatorNode(Node):
             self.reporter.count(topics.CREEP_FORCES.name, t_ns)
         else:
             self.reporter.stamp_ns = max(self.reporter.stamp_ns, t_ns)
+        ident = self.stage.identification
+        if ident is not None and ident.identifier.history:  # a block closed at this stamp
+            self._publish_identification(ident.drain())
         # delay: from the arrival of the stamp's last message to the estimate's publication
         self.diagnostics.tick(time.monotonic() - self._arrival)
         self._diagnose(t_ns, out)
+
+    def _publish_identification(self, snapshots) -> None:
+        """/estimator/identification: one message per (stamp [s], identification, in use)
+        snapshot, stamped as the offline recorder stamps them."""
+        for t_s, identification, in_use in snapshots:
+            t_ns = seconds_to_ns(t_s)
+            self.identification_publisher.publish(
+                rm.identification_message(t_ns, identification, in_use))
+            self.reporter.count(topics.IDENTIFICATION.name, t_ns)
 
     def health(self, out=None) -> tuple[int, str, dict]:
         """(level, message, values) of this node's DiagnosticStatus."""
