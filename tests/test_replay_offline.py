@@ -138,10 +138,43 @@ def test_offline_replay_without_track_database_gives_the_runs_numbers(tmp_path):
     assert not np.array_equal(_estimates(with_db), _estimates(run))
 
 
-def test_ros_replay_refuses_no_track_database(tmp_path, capsys):
-    assert main(["replay", str(BAGS / "low_patch"), "--no-track-database",
-                 "--out", str(tmp_path / "out")]) == 2
-    assert "only with --engine offline" in capsys.readouterr().err
+def _identification(path):
+    rows = [(t, m.lateral_stiffness_scale, m.lateral_stiffness_scale_std, m.yaw_stiffness_scale,
+             m.yaw_stiffness_scale_std, m.stiffness_to_mass_per_s2,
+             m.stiffness_to_mass_std_per_s2, m.offset_mps2, m.offset_std_mps2, m.blocks,
+             m.usable, m.in_use)
+            for _, t, m in BagReader(path).messages(["/estimator/identification"])]
+    return np.array(rows, dtype=float)
+
+
+@pytest.mark.ros
+def test_ros_replay_without_track_database_gives_the_offline_replays_numbers(tmp_path):
+    """``replay --no-track-database`` on the ROS engine: the estimator and detector nodes read
+    κ and θ_c from the on-board estimate of the bag's own readings, as the offline replay
+    does: the same estimates bit for bit, the same /track/estimate and
+    /estimator/identification, the same states and events (positions unknown: NaN)."""
+    bag = BAGS / "low_patch"
+    ros, offline = tmp_path / "ros", tmp_path / "offline"
+    assert main(["replay", str(bag), "--no-track-database", "--out", str(ros)]) == 0
+    assert main(["replay", str(bag), "--engine", "offline", "--no-track-database",
+                 "--out", str(offline)]) == 0
+    a, b = BagReader(ros).message_counts, BagReader(offline).message_counts
+    assert a.pop("/diagnostics", 0) > 0
+    assert a == b
+    track = _track_estimates(ros)
+    assert track.size and np.all(track[:, 1] == 2)  # TrackEstimate.ON_BOARD
+    np.testing.assert_array_equal(track, _track_estimates(offline))
+    np.testing.assert_array_equal(_estimates(ros), _estimates(offline))
+    np.testing.assert_allclose(_bank(ros), _bank(offline), rtol=1e-9, atol=1e-9)
+    ident = _identification(ros)
+    assert len(ident) >= 10  # one a 0.5 s block
+    np.testing.assert_array_equal(ident, _identification(offline))
+    (states, events), (ref_states, ref_events) = _detections(ros), _detections(offline)
+    np.testing.assert_allclose(states, ref_states, rtol=1e-9, atol=1e-9)
+    assert events  # the low patch
+    # no database, no positions: the detector node read the on-board track too
+    assert np.isnan(np.array(events, float)[:, 5:]).all()
+    np.testing.assert_array_equal(np.array(events, float), np.array(ref_events, float))
 
 
 def _channel_ids(path, topics) -> set[int]:

@@ -30,8 +30,6 @@ from rail_adhesion.scenario.loader import load_scenario
 def run_replay_command(args: argparse.Namespace) -> int:
     if args.engine == "offline":
         return run_offline_replay(args)
-    if track_source(args) not in (None, "database"):
-        raise InputError("--no-track-database / --track-source: only with --engine offline")
     if len(args.bag) != 1:
         raise InputError("several bags: only with --engine offline")
     if args.workers is not None or args.scheduler is not None:
@@ -49,7 +47,8 @@ def run_replay_command(args: argparse.Namespace) -> int:
         started = time.monotonic()
         summary = run_replay(args.bag, out, scenario_path, rate=args.rate,
                              topics=args.topics, start_offset_s=args.start_offset_s,
-                             progress=Progress(f"replay {scenario.name}"))
+                             progress=Progress(f"replay {scenario.name}"),
+                             track_source=track_source(args) or "database")
     print(f"replayed {summary['replayed']} messages of {args.bag} in "
           f"{time.monotonic() - started:.1f} s")
     warn_losses("replay", print_summary(out))

@@ -303,14 +303,25 @@ def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
     """/track/estimate: the curvature and cant the estimator used, one message a grid cell at
     the first stamp the odometry reached it (only when they are not the database as stored,
     which /train/position already carries); the message count."""
-    if run.track_source == "database":
+    t_ns, blobs = track_estimate_blobs(run)
+    if not t_ns:
         return 0
+    bag.add_topic(topics.TRACK_ESTIMATE)
+    bag.write_many(topics.TRACK_ESTIMATE.name, t_ns, blobs)
+    return len(t_ns)
+
+
+def track_estimate_blobs(run: SimulationRun) -> tuple[list[int], list[bytes]]:
+    """The stamps [ns] and CDR of the /track/estimate messages of :func:`write_track_estimate`
+    (none with the database as stored), in stamp order."""
+    if run.track_source == "database":
+        return [], []
     track, profile, match = track_in_use(run)
     reached = np.maximum.accumulate(np.asarray(run.readings["odometry_chainage"], float))
     first = np.searchsorted(reached, profile.grid_m, side="left")
     cells = np.flatnonzero(first < reached.size)
     if cells.size == 0:
-        return 0
+        return [], []
     t_ns = np.asarray(sample_stamps_ns(run), dtype=np.int64)[first[cells]]
     x = profile.grid_m[cells]
     nan = np.full(cells.size, np.nan)
@@ -324,10 +335,7 @@ def write_track_estimate(bag: BagWriter, run: SimulationRun) -> int:
         "chainage_offset_variance_m2": (match.offset_variance_m2[cells] if match is not None
                                         else nan)}
     template = rm.track_estimate_message(0, run.track_source)
-    bag.add_topic(topics.TRACK_ESTIMATE)
-    bag.write_many(topics.TRACK_ESTIMATE.name, t_ns.tolist(),
-                   cdr.split_blobs(cdr.encode_rows(template, columns, cells.size)))
-    return int(cells.size)
+    return t_ns.tolist(), cdr.split_blobs(cdr.encode_rows(template, columns, cells.size))
 
 
 def write_identification(bag: BagWriter, snapshots) -> int:

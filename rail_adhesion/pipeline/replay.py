@@ -49,7 +49,12 @@ from rail_adhesion.io.mcap_reader import (
     ordered_messages,
 )
 from rail_adhesion.pipeline.engine import EstimateRecord, SimulationRun
-from rail_adhesion.pipeline.recording import write_estimates, write_outputs, write_track_estimate
+from rail_adhesion.pipeline.recording import (
+    write_estimates,
+    write_identification,
+    write_outputs,
+    write_track_estimate,
+)
 from rail_adhesion.pipeline.stages import LONGITUDINAL_KINDS, EstimatorStage, SensorMessage
 from rail_adhesion.pipeline.stream import (
     PART_SAMPLES,
@@ -64,7 +69,7 @@ from rail_adhesion.pipeline.stream import (
 )
 from rail_adhesion.scenario.loader import Scenario
 
-__all__ = ["replay_bag"]
+__all__ = ["replay_bag", "track_of_bag"]
 
 #: the sensor topics in the pipeline's kind order, and the readings each carries
 READINGS = (
@@ -100,10 +105,7 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
     reader = BagReader(bag)
     wanted = list(topics) if topics else [x.name for x in (
         *t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS, t.FIX, t.GROUND_TRUTH, t.AXLE_LOAD)]
-    missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
-    if missing:
-        raise BagError(f"{bag}: no {', '.join(missing)} to replay")
-    recorded = [x for x in wanted if x in reader.topics]
+    recorded = _recorded(reader, bag, wanted)
     track = None if track_source == "database" else _track_of_bag(
         reader, scenario, recorded, start_offset_s, part_samples, track_source)
     if batch is None or batch:
@@ -115,6 +117,28 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
                 shutil.rmtree(out_dir, ignore_errors=True)
     return _replay(reader, out_dir, scenario, recorded, start_offset_s, progress, part_samples,
                    False, track)
+
+
+def _recorded(reader: BagReader, bag, wanted: list) -> list:
+    """The topics of ``wanted`` that the bag holds (every sensor topic wanted, or BagError)."""
+    missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
+    if missing:
+        raise BagError(f"{bag}: no {', '.join(missing)} to replay")
+    return [x for x in wanted if x in reader.topics]
+
+
+def track_of_bag(bag: str | Path, scenario: Scenario, track_source: str,
+                 start_offset_s: float = 0.0) -> SimulationRun:
+    """The track in use of a replay of ``bag`` from ``start_offset_s`` with ``track_source``
+    "matched" or "on_board", built as :func:`replay_bag` builds it (the bag's readings as a
+    run: ``run._track`` is (source, track, profile, match)); the ROS replay's nodes take it."""
+    if track_source not in SOURCES[1:]:
+        raise ValueError(f"track source must be one of {SOURCES[1:]} (got {track_source!r})")
+    reader = BagReader(bag)
+    wanted = [x.name for x in (*t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS, t.FIX, t.GROUND_TRUTH,
+                               t.AXLE_LOAD)]
+    return _track_of_bag(reader, scenario, _recorded(reader, bag, wanted), start_offset_s,
+                         PART_SAMPLES, track_source)
 
 
 def _track_of_bag(reader: BagReader, scenario, recorded, start_offset_s: float,
@@ -147,9 +171,11 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
             part_samples, batch, on_board: SimulationRun | None = None) -> StreamResult:
     track = scenario.database_track if on_board is None else on_board._track[1]
     stage = EstimatorStage(scenario.vehicle, track, None, scenario.sensors.rate_hz)
-    load_n = _first_axle_load(reader) if t.AXLE_LOAD.name in recorded else None
-    if load_n is not None:  # the load-weigh reading, before any sensor (as the nodes take it)
-        stage.set_axle_load(load_n)
+    load = _first_axle_load(reader) if t.AXLE_LOAD.name in recorded else None
+    load_n = None
+    if load is not None:  # the load-weigh reading, before any sensor (as the nodes take it)
+        load_n = load[0]
+        stage.set_axle_load(*load)
     if stage.estimator.config.backend != "numpy":
         batch = False
     detector = PartDetector(vehicle_with_load(scenario.vehicle, load_n), track)
@@ -175,11 +201,16 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
             else:
                 record = _estimate_messages(_message_groups(part.raw(recorded)), stage)
             outputs = detect_part(detector, record)
+            snapshots = (stage.identification.drain() if stage.identification is not None
+                         else [])
+            if snapshots:
+                tally.identification = snapshots[-1]
             if t.GROUND_TRUTH.name in recorded:  # the summary's errors, as run tallies them
                 truth_ns, truth = _truth_of(part, truth_codec)
                 tally.add_errors(truth, truth_ns, record)
             if bag is not None:
                 _write_part(bag, part, recorded, record, outputs, copier)
+                write_identification(bag, snapshots)
             tally.add_outputs(outputs)
             detections += outputs
             n_est += len(record)
@@ -265,12 +296,14 @@ def _columns_of(part: _Part, recorded: list, codecs: dict) -> tuple[_Part, tuple
     return part, _columns(part, recorded, codecs)
 
 
-def _first_axle_load(reader: BagReader) -> float | None:
-    """The bag's first load-weigh reading [N] (/vehicle/axle_load), None without one."""
+def _first_axle_load(reader: BagReader) -> tuple[float, float] | None:
+    """The bag's first load-weigh reading [N] and its variance [N²] (/vehicle/axle_load),
+    None without one."""
     for _topic, _log_ns, data in ordered_messages(reader.path, [t.AXLE_LOAD.name]):
         from rclpy.serialization import deserialize_message  # deferred: rclpy
 
-        return float(deserialize_message(data, message_class(t.AXLE_LOAD.type_name)).load_n)
+        msg = deserialize_message(data, message_class(t.AXLE_LOAD.type_name))
+        return float(msg.load_n), float(msg.variance)
     return None
 
 

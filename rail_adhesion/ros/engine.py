@@ -182,8 +182,12 @@ def _run_processes(scenario: str, out: str, pace: str, real_time_factor: float,
 def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, *,
                rate: float = 0.0, topics: list[str] | None = None,
                start_offset_s: float = 0.0, timeout_s: float = 3600.0,
-               progress: Callable[[float], None] | None = None) -> dict:
-    """Replay a bag's sensor topics through estimator and detector into a new bag."""
+               progress: Callable[[float], None] | None = None,
+               track_source: str = "database") -> dict:
+    """Replay a bag's sensor topics through estimator and detector into a new bag.
+    ``track_source`` "matched" or "on_board" (``--no-track-database``): the estimator and the
+    detector read κ and θ_c from the on-board estimate of the bag's own readings (ros/track.py),
+    the estimator publishes /track/estimate."""
     from rail_adhesion.ros.nodes.detector import DetectorNode  # deferred: rclpy
     from rail_adhesion.ros.nodes.estimator import EstimatorNode  # deferred: rclpy
     from rail_adhesion.ros.nodes.recorder import RecorderNode  # deferred: rclpy
@@ -198,17 +202,20 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
     recorded = [x for x in wanted if x in reader.topics]
     total = sum(reader.message_counts.get(x, 0) for x in recorded)
     scenario = str(Path(scenario_path).resolve())
+    track = {"track_source": track_source, "track_bag": str(Path(bag).resolve()),
+             "track_start_offset_s": float(start_offset_s)} if track_source != "database" else {}
+    outputs = (*t.ESTIMATE_TOPICS, t.IDENTIFICATION, *((t.TRACK_ESTIMATE,) if track else ()),
+               t.DIAGNOSTICS)
     with _Graph() as graph:
         ctx = graph.context
         player = graph.add(ReplayNode(ctx, {
             "bag": str(Path(bag).resolve()), "rate": float(rate), "topics": recorded,
             "start_offset_s": float(start_offset_s)}))
-        graph.add(EstimatorNode(ctx, {"scenario": scenario, "producers": ["replay"]}))
-        graph.add(DetectorNode(ctx, {"scenario": scenario}))
+        graph.add(EstimatorNode(ctx, {"scenario": scenario, "producers": ["replay"], **track}))
+        graph.add(DetectorNode(ctx, {"scenario": scenario, **track}))
         rec = graph.add(RecorderNode(ctx, {
             "output": str(Path(out_dir).resolve()), "scenario": scenario,
-            "topics": [*recorded, *(x.name for x in (*t.ESTIMATE_TOPICS, t.IDENTIFICATION,
-                                                     t.DIAGNOSTICS))],
+            "topics": [*recorded, *(x.name for x in outputs)],
             "producers": ["replay", "estimator", "detector"]}))
         seconds = graph.spin(player, rec, total, timeout_s, progress)
         return {"replayed": player.published, "recorded": rec.bag.message_count,

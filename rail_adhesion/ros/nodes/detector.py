@@ -43,6 +43,7 @@ from rail_adhesion.ros.params import (
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
 from rail_adhesion.ros.stream import ConsumerStream
+from rail_adhesion.ros.track import TRACK_PARAMETERS, node_track
 from rail_adhesion.scenario.loader import load_scenario
 
 NODE_NAME = "detector"
@@ -52,6 +53,7 @@ NODE_PARAMETERS = {
     "producers": (["estimator"], "nodes whose end of stream ends this node's input"),
     "end_idle_s": END_IDLE_PARAMETER,
     "niceness": NICENESS_PARAMETER,
+    **TRACK_PARAMETERS,  # the estimator's track, read the same way
 }
 
 _STATUS_NAMES = {EVENT_OPEN: "opened", EVENT_UPDATE: "updated", EVENT_CLOSED: "closed"}
@@ -69,7 +71,8 @@ class DetectorNode(Node):
         config = detector_config_from_dict({NODE_NAME: {"ros__parameters": p}},
                                            source=f"{name} parameters")
         self.scenario = load_scenario(node_p["scenario"] or None)
-        self.stage = DetectorStage(self.scenario.vehicle, self.scenario.database_track, config)
+        self.stage = DetectorStage(self.scenario.vehicle, node_track(node_p, self.scenario)[0],
+                                   config)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
         self.states = self.create_publisher(AdhesionState, relative(topics.ADHESION_STATE.name),
                                             qos_profile("stream"))

@@ -26,6 +26,7 @@ from rail_adhesion_msgs.msg import (
     ReferenceSpeed,
     SuspensionDeflection,
     SuspensionIdentification,
+    TrackEstimate,
     TrackPosition,
     TractionDemand,
 )
@@ -39,6 +40,7 @@ from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
 from rail_adhesion.io.cdr import stamp_values
 from rail_adhesion.io.stamps import seconds_to_ns
+from rail_adhesion.pipeline.recording import track_estimate_blobs
 from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
     DEFLECTION,
@@ -64,6 +66,7 @@ from rail_adhesion.ros.params import (
 from rail_adhesion.ros.qos import qos_profile
 from rail_adhesion.ros.spin import spin_node
 from rail_adhesion.ros.stream import ConsumerStream
+from rail_adhesion.ros.track import TRACK_PARAMETERS, node_track
 from rail_adhesion.scenario.loader import load_scenario
 
 NODE_NAME = "estimator"
@@ -74,6 +77,7 @@ NODE_PARAMETERS = {
                                "order (topics arrive independently)"),
     "producers": (["simulator"], "nodes whose end of stream ends this node's input"),
     "end_idle_s": END_IDLE_PARAMETER,
+    **TRACK_PARAMETERS,
 }
 
 ALL_KINDS = frozenset((POSITION, WHEELSET_IMU, BOGIE_IMU, DEFLECTION))
@@ -97,7 +101,8 @@ class EstimatorNode(Node):
                          parameter_overrides=parameter_overrides(overrides))
         node_p, config, faults = self._declare_parameters()
         self.scenario = load_scenario(node_p["scenario"] or None)
-        self.stage = EstimatorStage(self.scenario.vehicle, self.scenario.database_track, config,
+        track, on_board = node_track(node_p, self.scenario)
+        self.stage = EstimatorStage(self.scenario.vehicle, track, config,
                                     self.scenario.sensors.rate_hz, faults=faults)
         self.stage.prepare(self.scenario.speed_mps)  # the first samples' set-up, now
         # a stamp goes to the filter as soon as its four messages are in (no added latency);
@@ -123,6 +128,17 @@ class EstimatorNode(Node):
         self.identification_publisher = self.create_publisher(
             SuspensionIdentification, relative(topics.IDENTIFICATION.name),
             qos_profile("stream"))
+        publishers = {topics.CREEP_FORCES.name: self.publisher,
+                      topics.IDENTIFICATION.name: self.identification_publisher}
+        # /track/estimate (a track not the database as stored): each message once the
+        # stream has reached its stamp, the offline recorder's messages
+        self._track_messages = None
+        if on_board is not None:
+            self._track_messages = list(zip(*track_estimate_blobs(on_board), strict=True))
+            self._track_messages.reverse()  # popped from the end, oldest first
+            self._track_publisher = publishers[topics.TRACK_ESTIMATE.name] = \
+                self.create_publisher(TrackEstimate, relative(topics.TRACK_ESTIMATE.name),
+                                      qos_profile("stream"))
         sensor_qos = qos_profile("sensor")
         self.received = {}
         for topic, cls, kind in (*SENSORS, *(LONGITUDINAL_SENSORS if self._longitudinal
@@ -141,10 +157,7 @@ class EstimatorNode(Node):
         self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
         self.stream = ConsumerStream(
-            self, [*self.received, topics.CREEP_FORCES.name, topics.IDENTIFICATION.name],
-            every=250,
-            publishers={topics.CREEP_FORCES.name: self.publisher,
-                        topics.IDENTIFICATION.name: self.identification_publisher},
+            self, [*self.received, *publishers], every=250, publishers=publishers,
             producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
             on_end=self._end_of_stream)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
@@ -265,6 +278,8 @@ class EstimatorNode(Node):
         ident = self.stage.identification
         if ident is not None and ident.identifier.history:  # a block closed at this stamp
             self._publish_identification(ident.drain())
+        if self._track_messages:
+            self._publish_track(t_ns)
         # delay: from the arrival of the stamp's last message to the estimate's publication
         self.diagnostics.tick(time.monotonic() - self._arrival)
         self._diagnose(t_ns, out)
@@ -277,6 +292,15 @@ class EstimatorNode(Node):
             self.identification_publisher.publish(
                 rm.identification_message(t_ns, identification, in_use))
             self.reporter.count(topics.IDENTIFICATION.name, t_ns)
+
+    def _publish_track(self, t_ns: int) -> None:
+        """The /track/estimate messages stamped up to ``t_ns``."""
+        pending = self._track_messages
+        reporter = self.reporter
+        while pending and pending[-1][0] <= t_ns:
+            stamp_ns, blob = pending.pop()
+            self._track_publisher.publish(blob)
+            reporter.count(topics.TRACK_ESTIMATE.name, stamp_ns)
 
     def health(self, out=None) -> tuple[int, str, dict]:
         """(level, message, values) of this node's DiagnosticStatus."""
@@ -327,6 +351,8 @@ class EstimatorNode(Node):
             self._apply(message)
         if self.group:
             self._flush_group()
+        if self._track_messages:  # cells reached after the last published stamp
+            self._publish_track(2**63 - 1)
         # the last status before the end: a recorder closes its bag once it has the end
         self._diagnose(self.reporter.stamp_ns, force=True)
         self.stream.finish()
