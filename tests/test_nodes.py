@@ -415,3 +415,19 @@ def test_recorder_closes_after_lost_messages(ros_graph, tmp_path):
     values = {kv.key: kv.value for kv in last.values}
     assert last.level == b"\x01" and "/train/position 2" in last.message
     assert values["missing./train/position"] == "2" and values["missing_messages"] == "2"
+
+
+@pytest.mark.parametrize("node_name", ["estimator", "detector"])
+@pytest.mark.parametrize(("overrides", "message"), [
+    ({"track_source": "survey"}, "parameter track_source: one of database, matched, on_board"),
+    ({"track_source": "on_board"}, "parameter track_bag: required with track_source on_board"),
+    ({"track_source": "on_board", "track_bag": "b", "track_start_offset_s": -1.0},
+     "parameter track_start_offset_s: must be >= 0"),
+])
+def test_track_parameters_are_validated(ros_graph, scenario, node_name, overrides, message):
+    """A bad track parameter of the estimator or detector node: a ValueError naming it."""
+    from rail_adhesion.ros.nodes.container import NODE_CLASSES
+
+    with pytest.raises(ValueError, match=message):
+        NODE_CLASSES[node_name](ros_graph.context, {"scenario": str(scenario.source_path),
+                                                    **overrides}, name=f"{node_name}_bad")

@@ -126,6 +126,11 @@ def test_ros_engine_publishes_the_offline_identification(ros_bag, offline_bag):
     # 6 s of running in 0.5 s blocks: blocks close on the straight and in the curve body
     assert len(offline) >= 5
     assert [row[10] for row in offline] == sorted(row[10] for row in offline)
+    _assert_same_identification(ros, offline)
+
+
+def _assert_same_identification(ros, offline) -> None:
+    """Field for field (the numbers bit for bit, NaN before the first fit in both)."""
     np.testing.assert_array_equal(np.array([r[2:10] for r in ros], dtype=float),
                                   np.array([r[2:10] for r in offline], dtype=float))
     assert [r[:2] + r[10:] for r in ros] == [r[:2] + r[10:] for r in offline]
@@ -265,3 +270,44 @@ def test_realtime_pace_never_runs_ahead_of_the_clock(tmp_path, scenario_path):
     assert summary["seconds"] >= 0.9 * 6.0 / 3.0
     counts = BagReader(tmp_path / "bag").message_counts
     assert counts["/wheelset/imu"] == counts["/adhesion/creep_forces"] == N_SAMPLES
+
+
+def _track_estimates(path):
+    rows = [(t, m.source, m.chainage_m, m.curvature_per_m, m.cant_rad,
+             m.onboard_curvature_per_m, m.onboard_cant_rad)
+            for _, t, m in BagReader(path).messages(["/track/estimate"])]
+    return np.array(rows, dtype=float)
+
+
+def test_ros_run_without_track_database_gives_the_offline_runs_numbers(tmp_path, scenario_path):
+    """``run --engine ros --no-track-database``: the estimator and detector nodes on the
+    on-board track of the recorded stream give the offline engine's estimates bit for bit,
+    its /track/estimate and /estimator/identification; the database's estimates differ."""
+    from rail_adhesion.cli.main import main
+
+    ros, offline = tmp_path / "ros", tmp_path / "offline"
+    assert main(["run", str(scenario_path), "--no-track-database", "--out", str(ros)]) == 0
+    assert main(["run", str(scenario_path), "--engine", "offline", "--no-track-database",
+                 "--out", str(offline)]) == 0
+    counts = BagReader(ros).message_counts
+    for topic in (*SENSOR_TOPICS, "/sim/ground_truth", "/adhesion/creep_forces"):
+        assert counts[topic] == N_SAMPLES, topic
+    track = _track_estimates(ros)
+    assert len(track) >= 140 and np.all(track[:, 1] == 2)  # a cell a metre, ON_BOARD
+    np.testing.assert_array_equal(track, _track_estimates(offline))
+    estimates = _estimates(ros)
+    np.testing.assert_array_equal(estimates, _estimates(offline))
+    assert len(_identification(ros)) >= 5
+    _assert_same_identification(_identification(ros), _identification(offline))
+    (states, events), (ref_states, ref_events) = _detections(ros), _detections(offline)
+    np.testing.assert_allclose(states, ref_states, rtol=1e-6, atol=1e-9)
+    assert events  # the low patch
+    # no database, no positions: NaN latitude and longitude in both
+    np.testing.assert_array_equal(np.array(events, float), np.array(ref_events, float))
+    # the on-board curvature lags the database's in the transition: other forces there
+    from rail_adhesion.pipeline.engine import run_offline
+    from rail_adhesion.pipeline.recording import record_pipeline
+    from rail_adhesion.scenario.loader import load_scenario
+
+    record_pipeline(tmp_path / "db", run_offline(load_scenario(scenario_path)))
+    assert not np.array_equal(estimates, _estimates(tmp_path / "db"))

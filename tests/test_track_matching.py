@@ -6,11 +6,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import subprocess
 
 import numpy as np
 import pytest
-from conftest import INSTALL_LIB
 
 from rail_adhesion.estimation.track_inputs import TrackLookup
 from rail_adhesion.estimation.track_matching import (
@@ -112,14 +110,6 @@ def test_estimates_without_a_track_database_follow_the_curve(run):
     err = est.lateral_force_n[body] - tr.lateral_force_n[body]
     rms_true = math.sqrt(float(np.mean(tr.lateral_force_n[body] ** 2)))
     assert math.sqrt(float(np.mean(err**2))) < 0.15 * rms_true
-
-
-def test_no_track_database_needs_the_offline_engine(tmp_path):
-    proc = subprocess.run([str(INSTALL_LIB / "rail-adhesion"), "run",
-                           "--out", str(tmp_path / "o"), "--no-track-database"],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2
-    assert "--engine offline" in proc.stderr.strip().splitlines()[-1]
 
 
 def test_the_bag_carries_the_track_in_use(tmp_path, run):

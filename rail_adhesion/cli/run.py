@@ -78,14 +78,12 @@ def run_scenario(args: argparse.Namespace) -> int:
     out = output_dir(args.out, must_be_new=True)
     if args.processes and args.engine != "ros":
         raise InputError("--processes: only with --engine ros")
-    source = track_source(args)
-    if source not in (None, "database") and args.engine != "offline":
-        raise InputError("--no-track-database / --track-source: only with --engine offline")
+    source = track_source(args) or load_track_match_config().source
     progress = Progress(f"{scenario.name} ({args.engine})")
     started = time.monotonic()
     result = None
     if args.engine == "offline":
-        if (source or load_track_match_config().source) == "database":  # streamed (map
+        if source == "database":  # streamed (map
             # matching and the on-board profile need the whole run)
             result = run_stream(scenario, out, progress=StreamProgress(
                 f"{scenario.name} (offline)", scenario.track.length_m), background=True)
@@ -94,7 +92,7 @@ def run_scenario(args: argparse.Namespace) -> int:
     else:
         progress = Progress(f"{scenario.name} ({args.engine})")
         run_pipeline(args.scenario, out, processes=args.processes,
-                     progress=None if args.processes else progress)
+                     progress=None if args.processes else progress, track_source=source)
     elapsed = time.monotonic() - started
 
     print(f"scenario {scenario.name}: {scenario.track.length_m:.0f} m at "

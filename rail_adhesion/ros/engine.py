@@ -11,6 +11,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -24,15 +25,39 @@ from rail_adhesion.ros.spin import make_executor, ros_environment, spin_until
 def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = "max",
                  real_time_factor: float = 1.0, processes: bool = False,
                  timeout_s: float = 3600.0,
-                 progress: Callable[[float], None] | None = None) -> dict:
-    """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary."""
+                 progress: Callable[[float], None] | None = None,
+                 track_source: str = "database") -> dict:
+    """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary.
+    ``track_source`` "matched" or "on_board" (``--no-track-database``): the on-board track is
+    the profile of the whole recorded stream, as the offline engine builds it from the whole
+    run, so the run is recorded first and then replayed on that track (:func:`run_replay`)."""
     if not scenario_path:
         scenario_path = default_config_dir() / "scenarios" / "default.yaml"
     scenario = str(Path(scenario_path).resolve())
     out = str(Path(out_dir).resolve())
+    if track_source != "database":
+        return _run_on_board(scenario, out, pace, real_time_factor, processes, timeout_s,
+                             progress, track_source)
     if processes:
         return _run_processes(scenario, out, pace, real_time_factor, timeout_s)
     return _run_in_process(scenario, out, pace, real_time_factor, timeout_s, progress)
+
+
+def _run_on_board(scenario: str, out: str, pace: str, real_time_factor: float,
+                  processes: bool, timeout_s: float, progress, track_source: str) -> dict:
+    """:func:`run_pipeline` with the on-board track: the run into a scratch bag, then its
+    replay on the on-board track of its readings into ``out`` (the replayed topics: the
+    sensors, the fix, the ground truth and the load-weigh signal)."""
+    half = None if progress is None else (lambda f: progress(0.5 * f))
+    with tempfile.TemporaryDirectory(prefix="rail_adhesion_run_") as tmp:
+        first = Path(tmp) / "recorded"
+        run_pipeline(scenario, first, pace=pace, real_time_factor=real_time_factor,
+                     processes=processes, timeout_s=timeout_s, progress=half)
+        summary = run_replay(first, out, scenario, timeout_s=timeout_s,
+                             track_source=track_source,
+                             progress=None if progress is None
+                             else (lambda f: progress(0.5 + 0.5 * f)))
+    return {**summary, "track_source": track_source}
 
 
 class _Graph:
