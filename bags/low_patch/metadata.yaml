@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 53040000000
   starting_time:
     nanoseconds_since_epoch: 0
-  message_count: 74671
+  message_count: 74714
   topics_with_message_count:
   - topic_metadata:
       name: /wheelset/imu
@@ -184,6 +184,28 @@ rosbag2_bagfile_information:
       type_description_hash: RIHS01_c2e0d660f8904b6fb1dd9369fbbaf74e56eb5c02079c2091413ae590ac0982f5
     message_count: 10609
   - topic_metadata:
+      name: /estimator/identification
+      type: rail_adhesion_msgs/msg/SuspensionIdentification
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 1000
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_ba5d74b55b6e829e77dc94889047aa5a2e5fe1df563e5f083a9b683729d0bdbd
+    message_count: 105
+  - topic_metadata:
       name: /adhesion/state
       type: rail_adhesion_msgs/msg/AdhesionState
       serialization_format: cdr
@@ -248,7 +270,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-    message_count: 109
+    message_count: 47
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -259,7 +281,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 0
     duration:
       nanoseconds: 53040000000
-    message_count: 74671
+    message_count: 74714
   custom_data:
     scenario_name: low_patch
   ros_distro: kilted
