@@ -11,6 +11,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -24,15 +25,39 @@ from rail_adhesion.ros.spin import make_executor, ros_environment, spin_until
 def run_pipeline(scenario_path: str | None, out_dir: str | Path, *, pace: str = "max",
                  real_time_factor: float = 1.0, processes: bool = False,
                  timeout_s: float = 3600.0,
-                 progress: Callable[[float], None] | None = None) -> dict:
-    """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary."""
+                 progress: Callable[[float], None] | None = None,
+                 track_source: str = "database") -> dict:
+    """Run the four-node pipeline on a scenario into the bag ``out_dir``; returns a summary.
+    ``track_source`` "matched" or "on_board" (``--no-track-database``): the on-board track is
+    the profile of the whole recorded stream, as the offline engine builds it from the whole
+    run, so the run is recorded first and then replayed on that track (:func:`run_replay`)."""
     if not scenario_path:
         scenario_path = default_config_dir() / "scenarios" / "default.yaml"
     scenario = str(Path(scenario_path).resolve())
     out = str(Path(out_dir).resolve())
+    if track_source != "database":
+        return _run_on_board(scenario, out, pace, real_time_factor, processes, timeout_s,
+                             progress, track_source)
     if processes:
         return _run_processes(scenario, out, pace, real_time_factor, timeout_s)
     return _run_in_process(scenario, out, pace, real_time_factor, timeout_s, progress)
+
+
+def _run_on_board(scenario: str, out: str, pace: str, real_time_factor: float,
+                  processes: bool, timeout_s: float, progress, track_source: str) -> dict:
+    """:func:`run_pipeline` with the on-board track: the run into a scratch bag, then its
+    replay on the on-board track of its readings into ``out`` (the replayed topics: the
+    sensors, the fix, the ground truth and the load-weigh signal)."""
+    half = None if progress is None else (lambda f: progress(0.5 * f))
+    with tempfile.TemporaryDirectory(prefix="rail_adhesion_run_") as tmp:
+        first = Path(tmp) / "recorded"
+        run_pipeline(scenario, first, pace=pace, real_time_factor=real_time_factor,
+                     processes=processes, timeout_s=timeout_s, progress=half)
+        summary = run_replay(first, out, scenario, timeout_s=timeout_s,
+                             track_source=track_source,
+                             progress=None if progress is None
+                             else (lambda f: progress(0.5 + 0.5 * f)))
+    return {**summary, "track_source": track_source}
 
 
 class _Graph:
@@ -182,8 +207,12 @@ def _run_processes(scenario: str, out: str, pace: str, real_time_factor: float,
 def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, *,
                rate: float = 0.0, topics: list[str] | None = None,
                start_offset_s: float = 0.0, timeout_s: float = 3600.0,
-               progress: Callable[[float], None] | None = None) -> dict:
-    """Replay a bag's sensor topics through estimator and detector into a new bag."""
+               progress: Callable[[float], None] | None = None,
+               track_source: str = "database") -> dict:
+    """Replay a bag's sensor topics through estimator and detector into a new bag.
+    ``track_source`` "matched" or "on_board" (``--no-track-database``): the estimator and the
+    detector read κ and θ_c from the on-board estimate of the bag's own readings (ros/track.py),
+    the estimator publishes /track/estimate."""
     from rail_adhesion.ros.nodes.detector import DetectorNode  # deferred: rclpy
     from rail_adhesion.ros.nodes.estimator import EstimatorNode  # deferred: rclpy
     from rail_adhesion.ros.nodes.recorder import RecorderNode  # deferred: rclpy
@@ -198,16 +227,20 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
     recorded = [x for x in wanted if x in reader.topics]
     total = sum(reader.message_counts.get(x, 0) for x in recorded)
     scenario = str(Path(scenario_path).resolve())
+    track = {"track_source": track_source, "track_bag": str(Path(bag).resolve()),
+             "track_start_offset_s": float(start_offset_s)} if track_source != "database" else {}
+    outputs = (*t.ESTIMATE_TOPICS, t.IDENTIFICATION, *((t.TRACK_ESTIMATE,) if track else ()),
+               t.DIAGNOSTICS)
     with _Graph() as graph:
         ctx = graph.context
         player = graph.add(ReplayNode(ctx, {
             "bag": str(Path(bag).resolve()), "rate": float(rate), "topics": recorded,
             "start_offset_s": float(start_offset_s)}))
-        graph.add(EstimatorNode(ctx, {"scenario": scenario, "producers": ["replay"]}))
-        graph.add(DetectorNode(ctx, {"scenario": scenario}))
+        graph.add(EstimatorNode(ctx, {"scenario": scenario, "producers": ["replay"], **track}))
+        graph.add(DetectorNode(ctx, {"scenario": scenario, **track}))
         rec = graph.add(RecorderNode(ctx, {
             "output": str(Path(out_dir).resolve()), "scenario": scenario,
-            "topics": [*recorded, *(x.name for x in (*t.ESTIMATE_TOPICS, t.DIAGNOSTICS))],
+            "topics": [*recorded, *(x.name for x in outputs)],
             "producers": ["replay", "estimator", "detector"]}))
         seconds = graph.spin(player, rec, total, timeout_s, progress)
         return {"replayed": player.published, "recorded": rec.bag.message_count,
