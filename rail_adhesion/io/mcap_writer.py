@@ -396,6 +396,18 @@ class McapBulkWriter:
             self._chunk(ch[lo:hi], tt[lo:hi], flat[starts[lo]:starts[hi]].tobytes(),
                         sizes[lo:hi])
 
+    def _check_batch(self, channel_ids, log_times: np.ndarray) -> bool:
+        """Whether a batch of messages on ``channel_ids`` at ``log_times`` has any; raises
+        for an unregistered channel or a negative time."""
+        unknown = set(channel_ids) - set(self._channels)
+        if unknown:
+            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
+        if log_times.size == 0:
+            return False
+        if (log_times < 0).any():
+            raise ValueError("log times must be >= 0")
+        return True
+
     def add_records(self, channel_ids: np.ndarray, log_times: np.ndarray,
                     first_sequence: int, records: np.ndarray, sizes: np.ndarray) -> None:
         """Message records copied from another file: ``records`` (uint8) holds them back to
@@ -411,13 +423,8 @@ class McapBulkWriter:
         starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
         if ch.shape != (n,) or t.shape != (n,) or records.shape != (int(starts[-1]),):
             raise ValueError("records, sizes, channel_ids and log_times do not agree")
-        unknown = set(np.unique(ch).tolist()) - set(self._channels)
-        if unknown:
-            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
-        if n == 0:
+        if not self._check_batch(np.unique(ch).tolist(), t):
             return
-        if (t < 0).any():
-            raise ValueError("log times must be >= 0")
         buf = np.array(records, dtype=np.uint8)  # a copy: the caller's bytes stay as they were
         seq = (first_sequence + np.arange(n)).astype(np.uint32)
         head = _headers(ch, t, seq, sizes).view(np.uint8).reshape(n, _HEADER_SIZE)
@@ -466,13 +473,8 @@ class McapBulkWriter:
         n, c = t.size, len(layout.channel_ids)
         if rows.shape != (n,) or rows.dtype != layout.dtype:
             raise ValueError("rows need one record row of the layout per log time")
-        unknown = set(layout.channel_ids) - set(self._channels)
-        if unknown:
-            raise ValueError(f"unregistered channel id(s) {sorted(unknown)}")
-        if n == 0:
+        if not self._check_batch(layout.channel_ids, t):
             return
-        if (t < 0).any():
-            raise ValueError("log times must be >= 0")
         base = np.arange(n, dtype=np.int64) * c + first_sequence
         for j in range(c):
             rows[f"{j}.sequence"] = base + j
