@@ -103,8 +103,7 @@ def replay_bag(bag: str | Path, out_dir: str | Path | None, scenario: Scenario,
     if track_source not in SOURCES:
         raise ValueError(f"track source must be one of {SOURCES} (got {track_source!r})")
     reader = BagReader(bag)
-    wanted = list(topics) if topics else [x.name for x in (
-        *t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS, t.FIX, t.GROUND_TRUTH, t.AXLE_LOAD)]
+    wanted = list(topics) if topics else [x.name for x in t.REPLAYED_TOPICS]
     recorded = _recorded(reader, bag, wanted)
     track = None if track_source == "database" else _track_of_bag(
         reader, scenario, recorded, start_offset_s, part_samples, track_source)
@@ -135,8 +134,7 @@ def track_of_bag(bag: str | Path, scenario: Scenario, track_source: str,
     if track_source not in SOURCES[1:]:
         raise ValueError(f"track source must be one of {SOURCES[1:]} (got {track_source!r})")
     reader = BagReader(bag)
-    wanted = [x.name for x in (*t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS, t.FIX, t.GROUND_TRUTH,
-                               t.AXLE_LOAD)]
+    wanted = [x.name for x in t.REPLAYED_TOPICS]
     return _track_of_bag(reader, scenario, _recorded(reader, bag, wanted), start_offset_s,
                          PART_SAMPLES, track_source)
 

@@ -219,8 +219,7 @@ def run_replay(bag: str | Path, out_dir: str | Path, scenario_path: str | Path, 
     from rail_adhesion.ros.nodes.replay import ReplayNode  # deferred: rclpy
 
     reader = BagReader(bag)
-    wanted = topics or [x.name for x in (*t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS, t.FIX,
-                                         t.GROUND_TRUTH, t.AXLE_LOAD)]
+    wanted = topics or [x.name for x in t.REPLAYED_TOPICS]
     missing = [x.name for x in t.SENSOR_TOPICS if x.name in wanted and x.name not in reader.topics]
     if missing:
         raise BagError(f"{bag}: no {', '.join(missing)} to replay")
