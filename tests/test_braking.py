@@ -469,3 +469,63 @@ def test_longitudinal_force_and_creepage_from_tacho_and_reference_speed(vehicle)
         if scale == 0.0:
             xi = np.array([o.creepage for o in out])[steady]
             np.testing.assert_allclose(xi, rec.longitudinal_creepage[steady], rtol=0.01)
+
+
+def _replayed_forces(bag, out, capsys, *topics):
+    """(stderr, F_x, F_y) of an offline replay of ``bag`` with ``--topics topics``."""
+    from rail_adhesion.cli.main import main
+    from rail_adhesion.io.bag import BagReader
+
+    code = main(["replay", str(bag), "--out", str(out), "--engine", "offline",
+                 "--topics", *topics])
+    err = capsys.readouterr().err
+    assert code == 0, err[-2000:]
+    msgs = [m for _, _, m in BagReader(out).messages(["/adhesion/creep_forces"])]
+    return (err, np.array([m.longitudinal_force_n for m in msgs]),
+            np.array([m.lateral_force_n for m in msgs]))
+
+
+SENSORS = ["/train/position", "/wheelset/imu", "/bogie/imu", "/suspension/deflection",
+           "/vehicle/axle_load"]
+LONGITUDINAL = ["/wheelset/tacho", "/train/reference_speed", "/vehicle/demand"]
+
+
+def test_replay_topics_name_the_longitudinal_topics(stop_run, tmp_path, capsys):
+    """`replay --topics` takes the longitudinal topics: all three give the run's longitudinal
+    estimate (the ground truth and the fix feed no estimate); one of them alone gives none,
+    says so in a note, and leaves the lateral estimate as it was."""
+    from rail_adhesion.estimation.longitudinal import LongitudinalOutput
+
+    result, bag = stop_run
+    err, fx, fy = _replayed_forces(bag, tmp_path / "all", capsys, *SENSORS, *LONGITUDINAL)
+    assert "longitudinal" not in err
+    force_column = LongitudinalOutput._fields.index("force_n")
+    np.testing.assert_array_equal(fx, result.estimates.longitudinal[:, force_column])
+    np.testing.assert_array_equal(fy, result.estimates.lateral_force_n)
+    err, fx_part, fy_part = _replayed_forces(bag, tmp_path / "tacho", capsys, *SENSORS,
+                                             "/wheelset/tacho")
+    assert ("note: without /train/reference_speed, /vehicle/demand: no longitudinal "
+            "estimate") in err
+    assert np.isnan(fx_part).all()
+    np.testing.assert_array_equal(fy_part, fy)
+
+
+def test_replay_on_the_onboard_track_needs_the_bogie_imu_among_topics(stop_run, tmp_path,
+                                                                        capsys):
+    """Without /bogie/imu among --topics the on-board track cannot be built: one line, exit 2,
+    on either engine (checked before any node starts)."""
+    from rail_adhesion.cli.main import main
+
+    _, bag = stop_run
+    topics = ["/train/position", "/wheelset/imu", "/suspension/deflection"]
+    for engine in ("offline", "ros"):
+        out = tmp_path / engine
+        code = main(["replay", str(bag), "--out", str(out), "--engine", engine,
+                     "--no-track-database", "--topics", *topics])
+        err = capsys.readouterr().err
+        assert code == 2, err[-600:]
+        lines = [x for x in err.splitlines() if x.strip()]
+        assert len(lines) == 1 and "Traceback" not in err
+        assert "--no-track-database: the on-board track needs /train/position and /bogie/imu" \
+            in lines[0]
+        assert not out.exists()

@@ -94,6 +94,9 @@ def test_interrupt_leaves_a_complete_bag(tmp_path, verb, sig):
     if last.endswith("interrupted while starting (nothing written)"):
         assert not out.exists()  # before any work: nothing to complete
         return
+    if last.endswith("interrupted (nothing written)"):  # before the first record (a loaded
+        assert not any(out.iterdir())  # machine's start-up outlasts the 3 s): nothing to complete
+        return
     assert last.endswith("interrupted")
     _assert_complete_bag(out)
 

@@ -12,7 +12,7 @@ import socket
 import sys
 from urllib.parse import urlsplit
 
-from rail_adhesion.cli.common import InputError
+from rail_adhesion.cli.common import InputError, track_source
 from rail_adhesion.config import clip
 from rail_adhesion.estimation.faults import load_fault_config
 from rail_adhesion.io import topics as t
@@ -45,10 +45,16 @@ def check_replay_options(args, reader) -> None:
                          f"({(reader.end_ns - reader.start_ns) * 1e-9:.3f} s long)")
     if args.topics is not None:
         left_out = check_replay_topics(args.topics, reader)
-        if left_out:
-            print(f"rail-adhesion replay: note: without {', '.join(left_out)}: the estimator "
+        sensors = [x for x in left_out if x not in LONGITUDINAL_NAMES]
+        longitudinal = [x for x in left_out if x in LONGITUDINAL_NAMES]
+        if sensors:
+            print(f"rail-adhesion replay: note: without {', '.join(sensors)}: the estimator "
                   "goes on with the other sensors (reported silent on /diagnostics)",
                   file=sys.stderr)
+        if longitudinal:
+            print(f"rail-adhesion replay: note: without {', '.join(longitudinal)}: no "
+                  "longitudinal estimate (the lateral channel goes on alone)", file=sys.stderr)
+        check_onboard_track_topics(args)
     for name in (args.topics or [x.name for x in t.SENSOR_TOPICS]):
         known = t.BY_NAME.get(name)
         stored = reader.topics.get(name)
@@ -57,17 +63,35 @@ def check_replay_options(args, reader) -> None:
                              f"expected {known.type_name}")
 
 
+LONGITUDINAL_NAMES = frozenset(x.name for x in t.LONGITUDINAL_TOPICS)
+
 #: what the estimator needs of a replay: the odometry (chainage and speed, the track look-up
 #: of every stamp) and at least one measurement topic; the others may be left out
 ESTIMATOR_NEEDS = (t.POSITION.name, (t.WHEELSET_IMU.name, t.BOGIE_IMU.name, t.SUSPENSION.name))
+
+
+def check_onboard_track_topics(args) -> None:
+    """A replay on the on-board track (``--no-track-database``, ``--track-source matched`` or
+    ``on_board``) builds it from the odometry and the suspended-mass IMU: both must be among
+    ``--topics``, on either engine (the ROS nodes would otherwise build it from topics the
+    user left out)."""
+    source = track_source(args)
+    needed = (t.POSITION.name, t.BOGIE_IMU.name)
+    if source in (None, "database") or all(x in args.topics for x in needed):
+        return
+    option = "--no-track-database" if getattr(args, "no_track_database", False) else \
+        f"--track-source {source}"
+    raise InputError(f"{option}: the on-board track needs {' and '.join(needed)} among "
+                     f"--topics; given {', '.join(args.topics)}")
 
 
 def check_replay_topics(names: list[str], reader) -> list[str]:
     """Every topic known and in the bag, and a set the estimator can run on
     (:data:`ESTIMATOR_NEEDS`: with less it would never produce an estimate, and the replay
     would end with none); returns the sensor topics left out (the estimator goes on
-    without them, reporting them silent)."""
-    known = {x.name for x in (*t.SENSOR_TOPICS, t.FIX, t.GROUND_TRUTH, t.AXLE_LOAD)}
+    without them, reporting them silent) and the longitudinal ones the bag has but ``names``
+    leaves out (no longitudinal estimate without them)."""
+    known = {x.name for x in t.REPLAYED_TOPICS}
     for name in names:
         if name not in known:
             raise InputError(f"--topics: {clip(name, 80)} is not a replayable topic (one of "
@@ -78,7 +102,8 @@ def check_replay_topics(names: list[str], reader) -> list[str]:
     if odometry not in names or not any(m in names for m in measurements):
         raise InputError(f"--topics: the estimator needs {odometry} and at least one of "
                          f"{', '.join(measurements)}; given {', '.join(names)}")
-    return [x.name for x in t.SENSOR_TOPICS if x.name not in names]
+    return [x.name for x in (*t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS)
+            if x.name not in names and (x in t.SENSOR_TOPICS or x.name in reader.topics)]
 
 
 def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:

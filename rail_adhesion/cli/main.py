@@ -13,6 +13,7 @@ import signal
 import sys
 import threading
 from collections.abc import Sequence
+from pathlib import Path
 
 from rail_adhesion.cli import _interrupted_while_starting
 from rail_adhesion.cli.common import (
@@ -178,12 +179,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _dispatch_reporting(args)
     except KeyboardInterrupt:
-        print(f"rail-adhesion {args.verb}: interrupted", file=sys.stderr)
+        nothing = " (nothing written)" if _nothing_in(getattr(args, "out", None)) else ""
+        print(f"rail-adhesion {args.verb}: interrupted{nothing}", file=sys.stderr)
         return 130
     finally:
         ended.set()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def _nothing_in(out: str | None) -> bool:
+    """True when the verb's ``--out`` directory holds nothing yet (interrupted before its first
+    record)."""
+    if not out:
+        return False
+    path = Path(out)
+    try:
+        return path.is_dir() and not any(path.iterdir())
+    except OSError:
+        return False
 
 
 def _quiet_finalizers(verb: str) -> threading.Event:
