@@ -87,6 +87,7 @@ from rail_adhesion.detection.evidence import (
     creep_only_cant_deficiency_limit_mps2,
     predicted_slope_ratios,
 )
+from rail_adhesion.detection.flange_level import flange_moment_level
 from rail_adhesion.detection.localise import ChangePointLocaliser
 from rail_adhesion.detection.outputs import (
     EVENT_CLOSED,
@@ -260,6 +261,10 @@ class Detector:
                 results[i] = self._classifier.classify(self._store.arrays(st, en), st, en,
                                                        braking[i])
             for res in results:
+                if res.low and res.state.flange_contact:
+                    # the tread's level between the flange's impacts (§8.5), for the event's call
+                    res.flange_moment_level = flange_moment_level(
+                        self.vehicle, self._store.arrays(res.start_bin, res.end_bin))
                 self.windows.append(res.state)
                 out.append(res.state)
                 out += self._events.add(res)

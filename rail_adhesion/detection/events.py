@@ -124,7 +124,10 @@ class EventTracker:
         windows without flange contact: VERY_LOW when the median of their utilised adhesion
         F/Q is at most very_low_max_utilised_adhesion (0: this rule off), the level of the
         force itself, which the errors of the estimated creepages do not move (§8.5 "Low or
-        Very Low for an event"). Otherwise the worst condition *sustained*: VERY_LOW only if
+        Very Low for an event"). Else, with windows in flange contact: VERY_LOW when the
+        median of their tread moment level (median |M̂_z|/(2a Q) of each window's bins) is
+        at most very_low_max_flange_moment_level (0: off; §8.5 "Low or Very Low in flange
+        contact"). Otherwise the worst condition *sustained*: VERY_LOW only if
         worst_condition_min_windows consecutive windows said so, each with at least
         worst_condition_min_probability (a window at the Low/Very Low boundary does not make
         the event Very Low, as one low window does not make an event)."""
@@ -135,6 +138,10 @@ class EventTracker:
                 cfg.utilised_adhesion_min_windows:
             level = _median_utilised(wins)
             return vl if level <= cfg.very_low_max_utilised_adhesion else CONDITION_CODES["low"]
+        flange = [w.flange_moment_level for w in wins if math.isfinite(w.flange_moment_level)]
+        if cfg.very_low_max_flange_moment_level > 0.0 and flange:
+            level = float(np.median(flange))
+            return vl if level <= cfg.very_low_max_flange_moment_level else CONDITION_CODES["low"]
         run = longest = 0
         for w in wins:
             hit = (w.state.condition == vl

@@ -67,7 +67,10 @@ class WindowResult:
     """One evaluated window: its state, its bins [start_bin, end_bin), whether it is low, the
     smaller of its finite slope ratios (NaN without one) and, for a decided window without
     flange contact, its utilised adhesion: the friction-limit statistic of the wheel force over
-    the wheel load, F/Q (§8.5; NaN otherwise), which the event's Low / Very Low call reads."""
+    the wheel load, F/Q (§8.5; NaN otherwise), which the event's Low / Very Low call reads;
+    for a window in flange contact the tread's moment level, the median |M̂_z|/(2a Q) of its
+    bins (§8.5 "Low or Very Low in flange contact"; NaN otherwise), which that call reads when
+    the event has no window without flange contact."""
 
     state: AdhesionState
     start_bin: int
@@ -75,6 +78,7 @@ class WindowResult:
     low: bool
     min_ratio: float
     utilised_adhesion: float = math.nan
+    flange_moment_level: float = math.nan
 
     @classmethod
     def unknown(cls, stamp_s: float, start_bin: int, end_bin: int, bin_length_m: float,

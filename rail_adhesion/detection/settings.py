@@ -71,6 +71,7 @@ class DetectorConfig:
     very_low_max_utilised_adhesion: float = 0.0
     utilised_adhesion_min_windows: int = 1
     low_max_utilised_adhesion: float = 1.0
+    very_low_max_flange_moment_level: float = 0.0
     localise_change_point: bool = True
     change_point_min_bins: int = 3
     change_point_min_gain: float = 9.0
@@ -143,6 +144,7 @@ _FIELDS: dict[str, Field] = {
     "very_low_max_utilised_adhesion": number(ge=0.0, lt=1.0),
     "utilised_adhesion_min_windows": integer(ge=1),
     "low_max_utilised_adhesion": number(gt=0.0, le=1.0),
+    "very_low_max_flange_moment_level": number(ge=0.0, lt=1.0),
     "localise_change_point": boolean(),
     "change_point_min_bins": integer(ge=1),
     "change_point_min_gain": number(ge=0.0),
