@@ -181,21 +181,22 @@ detector:
                                   #   Polach law at steady-curving creepage 0.011 / 0.022
                                   #   (detection.md §8.5 "Low or Very Low for an event")
     utilised_adhesion_min_windows: 1  # [windows] fewest such windows for the rule above; with
-                                  #   fewer (an event wholly in flange contact) the rule above
-                                  #   decides
+                                  #   fewer (an event wholly in flange contact) the flange rule
+                                  #   below decides, with that off the consecutive-windows rule
     low_max_utilised_adhesion: 1.0  # [-] an event opens only while the median utilised adhesion
                                   #   of its windows without flange contact is at most this (a
                                   #   force no Low contact carries is Dry or Wet read as Low);
                                   #   1 = off
     # -- Low or Very Low in flange contact (detection.md §8.5 "Low or Very Low in flange contact")
-    very_low_max_flange_moment_level: 0.010  # [-] an event with no window outside flange contact
-                                  #   is VERY_LOW when the median over its flange windows of the
-                                  #   tread moment level (median |M_z|/(2a Q) of a window's bins:
-                                  #   the tread's saturated creep moment between the flange's
-                                  #   impacts, which scales with mu0) is at most this, else LOW;
-                                  #   0 = off (the consecutive-windows rule decides). Tuning suite
-                                  #   (5 seeds), flange windows per patch: Very Low <= 0.0075,
-                                  #   Low >= 0.0127 but one; confirmed on tuning_mismatch
+    very_low_max_flange_moment_level: 0.0085  # [-] an event with no window outside flange
+                                  #   contact is VERY_LOW when the median over its flange windows
+                                  #   of the tread moment level (median |M_z|/(2a Q) of a window's
+                                  #   bins: the tread's saturated creep moment between the
+                                  #   flange's impacts, which scales with mu0) is at most this,
+                                  #   else LOW; 0 = off (the consecutive-windows rule decides).
+                                  #   Tuning suite (5 seeds), per flange-only patch: Low median
+                                  #   0.0166, Very Low 0.0044; this is their geometric mean
+                                  #   (detection.md §8.5 "Low or Very Low in flange contact")
     localise_change_point: true   # refine event start/end by a two-slope change point over the bins
                                   #   of the first/last low window; false -> window midpoint
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point
