@@ -89,3 +89,45 @@ def test_rule_off_keeps_the_consecutive_windows_rule():
     wins = [_window(k, LOW, 0.001) for k in range(5)]
     assert _event_condition(_cfg(very_low_max_flange_moment_level=0.0), wins) == LOW
     assert _event_condition(_cfg(very_low_max_flange_moment_level=0.01), wins) == VERY_LOW
+
+
+@pytest.mark.parametrize("level, expected", [(0.004, VERY_LOW), (0.02, LOW)])
+def test_detector_calls_a_bouncing_flange_patch_from_its_tread_level(level, expected):
+    """The flange case of tests/test_detector.py (a Low-like patch of a curve above its
+    creep-only limit: F̂_y = −m a_nc, creep plus flange; the same creepages) with a wheelset
+    bouncing between the flanges: |M̂_z| = 2a·level·Q of alternating sign each metre, and every
+    fourth metre an impact at 2a·0.05 Q. The median of a window's bins reads the tread level,
+    so the event is Very Low at 0.004 (below the 0.0085 split) and Low at 0.02; every window
+    is the same with the rule off (0), which leaves the consecutive-windows rule: Low."""
+    from test_detector import SPEED, curve_track, patch_map, synthetic  # the shared stream
+
+    from rail_adhesion.detection.detector import detect_batch
+
+    vehicle = load_vehicle()
+    track = curve_track()
+    t, x, f_y, m_z, s_y, s_x = synthetic(vehicle, track, patch_map(500.0, 600.0, "low"))[:6]
+    inside = (x >= 500.0) & (x < 600.0)
+    a, q = vehicle.half_contact_spacing_m, vehicle.wheel_load_n
+    curve = np.asarray(track.curvature(x)) * 800.0
+    s_x = np.where(inside, -1.3e-3 * curve, s_x)
+    s_y = np.where(inside, 2.1e-4 * curve, s_y)
+    metre = np.floor(x).astype(int)
+    bouncing = np.where(metre % 2 == 0, 1.0, -1.0) * 2.0 * a * level * q
+    bouncing = np.where(metre % 4 == 0, 2.0 * a * 0.05 * q, bouncing)
+    m_z = np.where(inside, bouncing, m_z)
+    a_nc = np.asarray(track.cant_deficiency_mps2(x, SPEED))
+    f_y = np.where(inside, -vehicle.total_mass_kg * a_nc, f_y)
+    outs = {}
+    for split in (0.0085, 0.0):
+        cfg = _cfg(very_low_max_flange_moment_level=split)
+        outs[split] = detect_batch(vehicle, track, cfg, t, x, f_y, m_z, s_y, s_x,
+                                   flange_hint=inside)
+    closed = {k: [o for o in out if not isinstance(o, AdhesionState) and o.status == 2]
+              for k, out in outs.items()}
+    assert len(closed[0.0085]) == 1 and abs(closed[0.0085][0].start_chainage_m - 500.0) <= 15.0
+    assert closed[0.0085][0].condition == expected
+    assert closed[0.0][0].condition == LOW
+    windows = {k: [o for o in out if isinstance(o, AdhesionState)] for k, out in outs.items()}
+    assert windows[0.0085] == windows[0.0]
+    assert all(w.flange_contact for w in windows[0.0] if 505.0 <= w.window_start_m
+               and w.chainage_m <= 595.0)
