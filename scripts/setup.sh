@@ -41,6 +41,9 @@ fi
 if [[ $needs_build == 1 ]]; then
   start=$SECONDS
   say "building rail_adhesion_msgs and rail_adhesion with colcon"
+  # the stamp takes the time the build starts: a source edited during the build or the
+  # warm-up below is newer than it, so the next set-up builds again
+  touch "$STAMPS/build.next"
   export VIRTUAL_ENV="$VENV"
   export PATH="$VENV/bin:$PATH"
   export AMENT_PREFIX_PATH="$VENV"
@@ -93,7 +96,7 @@ engine.detect(longer_run, engine.estimate(longer_run))'
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \
       || { say "compiling the numba hot loops failed" >&2; exit 1; }
   done
-  touch "$STAMPS/build"
+  mv "$STAMPS/build.next" "$STAMPS/build"
   say "built in $((SECONDS - start)) s"
 fi
 
