@@ -29,6 +29,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+_WARM_PASSES = 2  # untimed passes first: compiled code loaded, caches and branch history warm
+_BLOCK_STAMPS = 250  # stamps timed together (≈ 10 ms)
+
 
 def _stage_class():
     """``EstimatorStage`` and ``load_scenario`` of the tree on the path (the package layout
@@ -83,7 +86,14 @@ def _stage_options(features: str) -> dict:
 
 
 def _measure(scenario_path: str, inputs_path: str, passes: int, features: str = "all") -> dict:
-    """Best and all CPU times of ``passes`` passes (after a warm-up) over the saved stamps."""
+    """The CPU time a stamp of ``passes`` passes (after ``_WARM_PASSES`` untimed ones) over
+    the saved stamps: each pass timed in blocks of ``_BLOCK_STAMPS``, ``best_us`` the sum over
+    the blocks of each block's fastest pass (what a pass costs without the interruptions that
+    other jobs cause, which seldom fall on the same block twice). Before each pass the objects
+    made so far are frozen (the cyclic garbage collector no longer scans them, as it seldom
+    scans a long-running node's start-up objects); each estimate is dropped when the next
+    stamp comes, as the node does."""
+    import gc
     import time
 
     import numpy as np
@@ -94,21 +104,30 @@ def _measure(scenario_path: str, inputs_path: str, passes: int, features: str = 
     data = np.load(inputs_path)
     stamps = [(t, [tuple(r) for r in rows])
               for t, rows in zip(data["t_ns"].tolist(), data["readings"].tolist(), strict=True)]
+    blocks = [stamps[i:i + _BLOCK_STAMPS] for i in range(0, len(stamps), _BLOCK_STAMPS)]
     speed_mps = stamps[0][1][0][1]
-    times, estimates = [], 0
-    for k in range(passes + 1):
+    clock = time.process_time_ns
+    passes_ns, estimates = [], 0
+    for k in range(passes + _WARM_PASSES):
         stage = estimator_stage(scenario.vehicle, track, rate_hz=scenario.sensors.rate_hz,
                                 **_stage_options(features))
         stage.prepare(speed_mps)
         feed = stage.feed_stamp
-        t0 = time.process_time()
-        out = [feed(t_ns, readings) for t_ns, readings in stamps]
-        elapsed = time.process_time() - t0
-        estimates = sum(e is not None for e in out)
-        if k:
-            times.append(elapsed)
-    per_stamp_us = [1e6 * t / len(stamps) for t in times]
-    return {"best_us": min(per_stamp_us), "passes_us": per_stamp_us, "estimates": estimates}
+        block_ns, estimates = [], 0
+        gc.collect()
+        gc.freeze()  # what exists now is never scanned again
+        for block in blocks:
+            t0 = clock()
+            for t_ns, readings in block:
+                estimates += feed(t_ns, readings) is not None
+            block_ns.append(clock() - t0)
+        gc.unfreeze()
+        if k >= _WARM_PASSES:
+            passes_ns.append(block_ns)
+    best_ns = sum(min(column) for column in zip(*passes_ns, strict=True))
+    return {"best_us": 1e-3 * best_ns / len(stamps),
+            "passes_us": [1e-3 * sum(p) / len(stamps) for p in passes_ns],
+            "estimates": estimates}
 
 
 def _child(tree: Path, *args: str) -> dict:
@@ -116,6 +135,7 @@ def _child(tree: Path, *args: str) -> dict:
     path (the script's own directory holds no package, so ``rail_adhesion`` is the tree's)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(tree), env.get("PYTHONPATH", "")])
+    env["PYTHONHASHSEED"] = "0"  # the same dict and set layouts in every process
     proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", *args],
                           cwd=tree, env=env, capture_output=True, text=True, check=False)
     if proc.returncode != 0:
