@@ -309,6 +309,7 @@ def test_whole_stamp_check_decides_as_four_checks():
             assert whole.counts == single.counts, seed
             assert whole.newest_ns == single.newest_ns, seed
             assert whole._topics == single._topics, seed
+            assert whole._quiet_since_ns == single._quiet_since_ns, seed
     assert decided > 3000
 
 
