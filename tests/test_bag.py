@@ -82,3 +82,33 @@ def test_bad_bags_raise_bag_error(tmp_path, content):
         path.write_bytes(content)
     with pytest.raises(BagError):
         BagReader(path)
+
+
+def _packaged_scenarios() -> list[Path]:
+    root = Path(__file__).resolve().parents[1] / "config" / "scenarios"
+    return sorted(root.glob("*.yaml")) + sorted((root / "suite").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", _packaged_scenarios(), ids=lambda p: p.stem)
+def test_libyaml_emitter_writes_the_python_emitters_text(path, tmp_path):
+    """dump_yaml (libyaml's emitter where available) gives yaml.safe_dump's text, byte for
+    byte, on what a bag stores: a packaged scenario made self-contained, every file it names,
+    and a bag's metadata.yaml with that scenario's run information."""
+    from rail_adhesion.io.bag import dump_yaml, scenario_files
+    from rail_adhesion.scenario.loader import load_scenario
+
+    scenario = load_scenario(path)
+    raw = yaml.safe_load(scenario_files(scenario)["scenario.yaml"])
+    assert dump_yaml(raw) == yaml.safe_dump(raw, sort_keys=False)
+    assert dump_yaml(dict(scenario.raw)) == yaml.safe_dump(dict(scenario.raw), sort_keys=False)
+    bag = BagWriter(tmp_path / "bag")
+    try:
+        for topic in (*topics.SIMULATOR_TOPICS, *topics.ESTIMATE_TOPICS):
+            bag.add_topic(topic)
+        bag.add_run_info({"scenario_name": scenario.name, "note": "§ µ — ünïcode"})
+        meta = bag.metadata()
+    finally:
+        bag.close()
+    assert dump_yaml(meta) == yaml.safe_dump(meta, sort_keys=False)
+    assert (tmp_path / "bag" / "metadata.yaml").read_text() == yaml.safe_dump(
+        meta, sort_keys=False)

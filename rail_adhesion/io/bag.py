@@ -140,10 +140,21 @@ def message_class(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
 
 
+#: libyaml's emitter where PyYAML has it: the same text as the pure-Python one (the same
+#: representer; tests/test_bag.py compares the two on every packaged scenario's bag texts),
+#: several times faster (≈ 15 ms of a run's metadata.yaml)
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+def dump_yaml(data, stream=None):
+    """``yaml.safe_dump(data, stream, sort_keys=False)`` (the text when ``stream`` is None)."""
+    return yaml.dump(data, stream, Dumper=_DUMPER, sort_keys=False)
+
+
 @cache
 def _qos_yaml(kind: str) -> str:
     stream = StringIO()
-    yaml.safe_dump([qos_profile_dict(kind)], stream, sort_keys=False)
+    dump_yaml([qos_profile_dict(kind)], stream)
     return stream.getvalue().strip()
 
 
@@ -507,7 +518,7 @@ class BagWriter:
         if self.closed:
             return
         self.closed = True
-        text = yaml.safe_dump(self.metadata(), sort_keys=False)
+        text = dump_yaml(self.metadata())
         self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
         if self._run_info and self._run_info != self._run_info_written:
             self._writer.add_metadata(RUN_INFO, self._run_info)
@@ -838,7 +849,7 @@ def scenario_files(scenario) -> dict[str, str]:
                 sensors["noise_file"] = "sensors.yaml"
                 raw["sensors"] = sensors
                 break
-    files["scenario.yaml"] = yaml.safe_dump(raw, sort_keys=False)
+    files["scenario.yaml"] = dump_yaml(raw)
     return files
 
 

@@ -178,8 +178,16 @@ def write_simulation(bag: BagWriter, run: SimulationRun) -> int:
 def axle_load_blob(load, t_ns: int) -> bytes:
     """CDR of one /vehicle/axle_load message of a :class:`~rail_adhesion.sim.sensors.LoadWeigh`
     (the simulator node publishes these bytes too)."""
+    return axle_load_blobs_at(load, [t_ns])[0]
+
+
+def axle_load_blobs_at(load, t_ns: list[int]) -> list[bytes]:
+    """:func:`axle_load_blob` at each stamp of ``t_ns``, encoded as one batch (one template:
+    only the stamp changes)."""
+    if not t_ns:
+        return []
     template = rm.axle_load_message(0, load.load_n, load.variance_n2)
-    return cdr.split_blobs(cdr.encode_rows(template, cdr.stamp_columns([t_ns]), 1))[0]
+    return cdr.split_blobs(cdr.encode_rows(template, cdr.stamp_columns(t_ns), len(t_ns)))
 
 
 def axle_load_blobs(run: SimulationRun, t_ns: list[int]) -> list[tuple[int, int, bytes]]:
@@ -188,7 +196,9 @@ def axle_load_blobs(run: SimulationRun, t_ns: list[int]) -> list[tuple[int, int,
     lw = run.load_weigh
     if lw is None:
         return []
-    return [(k, t_ns[k], axle_load_blob(lw, t_ns[k])) for k in lw.sample_indices(len(t_ns))]
+    ks = list(lw.sample_indices(len(t_ns)))
+    stamps = [t_ns[k] for k in ks]
+    return list(zip(ks, stamps, axle_load_blobs_at(lw, stamps), strict=True))
 
 
 def _estimate_groups(estimates: EstimateRecord) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -338,31 +348,42 @@ def track_estimate_blobs(run: SimulationRun) -> tuple[list[int], list[bytes]]:
     return t_ns.tolist(), cdr.split_blobs(cdr.encode_rows(template, columns, cells.size))
 
 
+#: /estimator/identification's numeric fields and the Identification field each takes
+#: (io/messages.py ``identification_message``)
+_IDENTIFICATION_FIELDS = (
+    ("lateral_stiffness_scale", "lateral_scale"),
+    ("lateral_stiffness_scale_std", "lateral_scale_std"),
+    ("yaw_stiffness_scale", "yaw_scale"),
+    ("yaw_stiffness_scale_std", "yaw_scale_std"),
+    ("stiffness_to_mass_per_s2", "ratio_per_s2"),
+    ("stiffness_to_mass_std_per_s2", "ratio_std_per_s2"),
+    ("offset_mps2", "offset_mps2"),
+    ("offset_std_mps2", "offset_std_mps2"),
+)
+
+
 def write_identification(bag: BagWriter, snapshots) -> int:
     """/estimator/identification: one message per (stamp [s], identification, in use)
     snapshot (estimation/identification.py); the message count. The messages are encoded in
-    one batch (one layout: the frame id, the only string, is the same in every message)."""
+    one batch from columns of the snapshots (one layout: the frame id, the only string, is the
+    same in every message; the first message is the template, the others are not built)."""
     if not snapshots:
         return 0
     bag.add_topic(topics.IDENTIFICATION)
-    msgs = [rm.identification_message(seconds_to_ns(t_s), ident, in_use)
-            for t_s, ident, in_use in snapshots]
-    layout = cdr.CdrLayout(msgs[0])
-    numeric = [f.path for f in layout.fields
-               if not f.path.startswith("_") and "#" not in f.path and f.dtype[0] != "S"]
-    if any(m.header.frame_id != msgs[0].header.frame_id for m in msgs):
-        blobs = [cdr.CdrLayout(m).encode({}, 1).tobytes() for m in msgs]
-    else:
-        columns = {path: np.array([_field(m, path) for m in msgs]) for path in numeric}
-        blobs = cdr.split_blobs(layout.encode(columns, len(msgs)))
-    bag.write_many(topics.IDENTIFICATION.name, [rm.stamp_ns(m.header) for m in msgs], blobs)
+    t_ns = [seconds_to_ns(t_s) for t_s, _, _ in snapshots]
+    idents = [ident for _, ident, _ in snapshots]
+    layout = cdr.CdrLayout(rm.identification_message(t_ns[0], idents[0], snapshots[0][2]))
+    sec_ns = [divmod(int(t), 1_000_000_000) for t in t_ns]  # as messages.stamp
+    columns = {"header.stamp.sec": np.array([s for s, _ in sec_ns]),
+               "header.stamp.nanosec": np.array([n for _, n in sec_ns]),
+               "blocks": np.array([int(i.blocks) for i in idents]),
+               "usable": np.array([bool(i.usable) for i in idents]),
+               "in_use": np.array([bool(in_use) for _, _, in_use in snapshots])}
+    for path, name in _IDENTIFICATION_FIELDS:
+        columns[path] = np.array([float(getattr(i, name)) for i in idents])
+    bag.write_many(topics.IDENTIFICATION.name, t_ns,
+                   cdr.split_blobs(layout.encode(columns, len(snapshots))))
     return len(snapshots)
-
-
-def _field(msg, path: str):
-    for name in path.split("."):
-        msg = getattr(msg, name)
-    return msg
 
 
 class PartRecorder:

@@ -47,7 +47,7 @@ from rail_adhesion.pipeline.engine import (
 )
 from rail_adhesion.pipeline.recording import (
     PartRecorder,
-    axle_load_blob,
+    axle_load_blobs_at,
     write_identification,
     write_outputs,
 )
@@ -327,8 +327,8 @@ def _write_part(recorder: PartRecorder, part: SimulationRun, t_ns: list, encoded
     bag = recorder.bag
     loads = range((-first) % lw.every, len(t_ns), lw.every)  # (first + k) % every == 0
     if loads:
-        bag.write_many(topics.AXLE_LOAD.name, [t_ns[k] for k in loads],
-                       [axle_load_blob(lw, t_ns[k]) for k in loads])
+        stamps = [t_ns[k] for k in loads]
+        bag.write_many(topics.AXLE_LOAD.name, stamps, axle_load_blobs_at(lw, stamps))
     recorder.write_encoded(encoded, t_ns)  # encoded with the part (_Parts)
     recorder.estimates(record)
     write_outputs(recorder.bag, outputs)
