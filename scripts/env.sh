@@ -13,6 +13,8 @@ export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( $$ % 90 + 10 ))}"
 export ROS_HOME="${ROS_HOME:-$_ra_root/.ros}"
 export MPLCONFIGDIR="$_ra_root/.cache/matplotlib"
 export MPLBACKEND=Agg
+# One BLAS thread (rail_adhesion/__init__.py says why).
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 if [[ -f "$_ra_root/install/setup.bash" ]]; then
   _ra_u=$-; set +u
   # shellcheck disable=SC1091

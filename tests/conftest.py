@@ -20,6 +20,8 @@ import pytest
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 90 + 10))
 os.environ.setdefault("MPLBACKEND", "Agg")
+# as rail_adhesion/__init__.py, before a test module loads numpy: the same numbers as the CLI
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("ROS_HOME", str(Path(__file__).resolve().parents[1] / ".ros"))
 
 try:
