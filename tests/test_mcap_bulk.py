@@ -288,3 +288,25 @@ def test_adhesion_outputs_encoded_in_batch_decode_to_their_values():
                 continue
             got = getattr(msg, name)
             np.testing.assert_array_equal(np.asarray(got, float), np.asarray(value, float))
+
+
+@pytest.mark.parametrize("compression", ["zstd", ""])
+def test_chunk_record_is_the_mcap_librarys(compression):
+    """The writer's chunk record (written without the library's buffer) holds the bytes of
+    the mcap library's own Chunk record for the same fields, and says its length."""
+    from mcap.data_stream import RecordBuilder
+
+    data = bytes(range(256)) * 7 + b"tail"
+    fields = dict(message_start_time=1_000_000_007, message_end_time=2**40 + 3,
+                  uncompressed_size=123_456, uncompressed_crc=zlib.crc32(data))
+    builder = RecordBuilder()
+    Chunk(compression=compression, data=data, **fields).write(builder)
+    expected = builder.end()
+    out = io.BytesIO()
+    writer = McapBulkWriter(out, compression=compression)
+    length = writer._write_chunk_record(fields["message_start_time"],
+                                        fields["message_end_time"],
+                                        fields["uncompressed_size"],
+                                        fields["uncompressed_crc"], data)
+    assert out.getvalue() == expected
+    assert length == len(expected)

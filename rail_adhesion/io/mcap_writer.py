@@ -31,7 +31,6 @@ from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import (
     Channel,
-    Chunk,
     ChunkIndex,
     DataEnd,
     Footer,
@@ -223,6 +222,19 @@ class McapBulkWriter:
         data = builder.end()
         self._write(data)
         return len(data)
+
+    def _write_chunk_record(self, t_lo: int, t_hi: int, uncompressed_size: int, crc: int,
+                            data) -> int:
+        """The bytes of :class:`mcap.records.Chunk`'s ``write`` (opcode, record length, start
+        and end time, uncompressed size and CRC, compression name, data length, data), with
+        the data written as it is instead of copied through a buffer twice; its length."""
+        name = self._compression.encode()
+        fields = struct.pack("<QQQI", t_lo, t_hi, uncompressed_size, crc)
+        tail = struct.pack("<I", len(name)) + name + struct.pack("<Q", len(data))
+        length = len(fields) + len(tail) + len(data)
+        self._write(struct.pack("<BQ", Opcode.CHUNK, length) + fields + tail)
+        self._write(data)
+        return 9 + length
 
     def start(self, profile: str = "", library: str = "") -> None:
         self._write(MAGIC)
@@ -502,9 +514,8 @@ class McapBulkWriter:
             data = bytes(records)
         t_lo, t_hi = int(t.min()), int(t.max())
         chunk_start = self._offset
-        chunk_length = self._write_record(Chunk(
-            message_start_time=t_lo, message_end_time=t_hi, uncompressed_size=len(records),
-            uncompressed_crc=zlib.crc32(records), compression=self._compression, data=data))
+        chunk_length = self._write_chunk_record(t_lo, t_hi, len(records), zlib.crc32(records),
+                                                data)
         if index is None:
             offsets = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)[:-1]])
             index = _message_indexes(ch, t, offsets)
