@@ -219,3 +219,11 @@ detector:
                                   #   demand by this fraction (the WSP releases at 5 % creepage)
     braking_max_penalty: 30.0     # [-] a preset's braking log-likelihood is bounded this far below the
                                   #   best one: an unmodelled effect does not outvote every channel
+
+    # -- detection under mismatch (detection.md "Detection under mismatch: the flange windows") --
+    flange_friction_allowance: 0.0  # [-] x Q added to each preset's friction limit mu0 Q (1 +
+                                  #   saturation_margin) in flange-contact windows: there only
+                                  #   |M_z|/2a is taken as the tread force, but M_z also holds the
+                                  #   flange's own friction moment (measured up to 0.1 Q inside
+                                  #   Low and Very Low patches), which would otherwise exclude Low
+                                  #   and Very Low where the tread runs at its mu0 Q. 0 = none

@@ -211,8 +211,11 @@ def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, Ad
         noise = (float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0) / math.sqrt(n_eff)
     sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
     q = vehicle.wheel_load_n
+    # in flange contact M̂_z also holds the flange's own friction moment (measured up to
+    # 0.1 Q inside Low patches): the tread's μ0 Q is exceeded by that much more (§8.5)
+    extra = cfg.flange_friction_allowance * q if flange else 0.0
     return np.array([log_norm_cdf((presets[c].mu0 * q * (1.0 + cfg.saturation_margin)
-                                   - f_stat) / sig) for c in CONDITIONS])
+                                   + extra - f_stat) / sig) for c in CONDITIONS])
 
 
 # ---------------------------------------------------------------------------------------------

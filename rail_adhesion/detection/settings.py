@@ -63,6 +63,7 @@ class DetectorConfig:
     flange_clearance_fraction: float = 0.9
     flange_evidence_factor: float = 0.3
     tangent_flange_evidence_factor: float = 1.0
+    flange_friction_allowance: float = 0.0
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -135,6 +136,7 @@ _FIELDS: dict[str, Field] = {
     "flange_clearance_fraction": _POSITIVE,
     "flange_evidence_factor": _FRACTION,
     "tangent_flange_evidence_factor": _FRACTION,
+    "flange_friction_allowance": number(ge=0.0),
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),

@@ -47,6 +47,7 @@ PARAMETER_NAMES = (
     "min_signal_fraction", "max_model_distance_sigma", "saturation_check",
     "saturation_quantile", "saturation_margin", "flange_evidence_factor",
     "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
+    "flange_friction_allowance",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -54,7 +55,8 @@ PARAMETER_NAMES = (
 (_BL, _MIN_COV, _WB, _MIN_V, _FL_FRAC, _USE_BANK, _BANK_COV, _BANK_TAU, _BANK_FL_NIS,
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
- _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _A, _F11, _F22,
+ _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _A,
+ _F11, _F22,
  _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
 #: Bin columns, the rows of the ``bins`` array.
@@ -273,10 +275,11 @@ def _friction(fy, mz, var_m, flange, presets, prm):
             spread = math.sqrt(_dot(wheel - centre, wheel - centre) / (n - 1))
         noise = spread / math.sqrt(n_eff)
     sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
+    extra = prm[_FL_FRICTION] * prm[_Q] if flange else 0.0
     out = np.empty(presets.shape[0])
     for c in range(presets.shape[0]):
-        out[c] = _log_norm_cdf((presets[c, 2] * prm[_Q] * (1.0 + prm[_SAT_MARGIN]) - f_stat)
-                               / sig)
+        out[c] = _log_norm_cdf((presets[c, 2] * prm[_Q] * (1.0 + prm[_SAT_MARGIN]) + extra
+                                - f_stat) / sig)
     return out
 
 
