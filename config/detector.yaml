@@ -221,8 +221,16 @@ detector:
                                   #   best one: an unmodelled effect does not outvote every channel
 
     # -- detection under mismatch (detection.md "Detection under mismatch: the flange windows") --
+    hard_flange_nis_ratio: 1.0e9  # [-] a flange-contact window whose response bank misfits
+                                  #   with a best mean NIS above this x 5 dof is *hard* flange
+                                  #   contact: the wheelset thrown onto the flange, as the nearly
+                                  #   free wheelset of a Low contact is (>= response_flange_nis_
+                                  #   ratio). Below it the flange is touched in steady curving
+    hard_flange_evidence_factor: 1.0  # [-] likelihood factor for Dry and Wet in a hard flange-
+                                  #   contact window (instead of flange_evidence_factor and
+                                  #   tangent_flange_evidence_factor); 1 = no such evidence
     flange_friction_allowance: 0.0  # [-] x Q added to each preset's friction limit mu0 Q (1 +
-                                  #   saturation_margin) in flange-contact windows: there only
+                                  #   saturation_margin) in hard flange-contact windows: there only
                                   #   |M_z|/2a is taken as the tread force, but M_z also holds the
                                   #   flange's own friction moment (measured up to 0.1 Q inside
                                   #   Low and Very Low patches), which would otherwise exclude Low

@@ -32,7 +32,8 @@ def _window(wheel_over_q: float, n: int = 20) -> dict[str, np.ndarray]:
 
 
 def _excluded(cfg, wheel_over_q: float, flange: bool) -> set[str]:
-    ll = friction_limit_loglik(cfg, VEHICLE, PRESETS, _window(wheel_over_q), flange, 1.0, 1.0)
+    ll = friction_limit_loglik(cfg, VEHICLE, PRESETS, _window(wheel_over_q), flange, 1.0, 1.0,
+                               hard_flange=flange)
     return {c for c, v in zip(CONDITIONS, ll, strict=True) if v < np.log(1e-3)}
 
 

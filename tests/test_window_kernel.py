@@ -91,6 +91,10 @@ CONFIGS = {
     "low pair shared": {"response_split_low": False},
     "no bank": {"use_response_bank": False},
     "no tangent flange evidence": {"tangent_flange_evidence_factor": 1.0},
+    # the bins at 800-850 m misfit with NIS 200 = 40 x 5 dof: hard flange contact
+    "hard flange": {"hard_flange_nis_ratio": 30.0, "hard_flange_evidence_factor": 0.2,
+                    "flange_friction_allowance": 0.05},
+    "no hard flange": {"hard_flange_nis_ratio": 1.0e9, "flange_friction_allowance": 0.0},
 }
 
 

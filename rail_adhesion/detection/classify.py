@@ -18,6 +18,7 @@ from rail_adhesion.detection.evidence import (
     creep_only_cant_deficiency_limit_mps2,
     fit_slope,
     friction_limit_loglik,
+    hard_flange,
     predicted_slope_ratios,
     response_evidence,
     response_misfit,
@@ -45,6 +46,7 @@ class _WindowFits:
     limits_mps2: np.ndarray
     bank: np.ndarray | None
     tangent: bool = False  # straighter than longitudinal_min_curvature_per_m (no M_z fit)
+    hard: bool = False  # thrown onto the flange: the bank's misfit above hard_flange_nis_ratio
 
     @property
     def ratio_y(self) -> float:
@@ -75,6 +77,9 @@ class WindowClassifier:
         # of Q, physics.md §2.5) may not
         self._tangent_flange_ll = np.array([
             0.0 if code in LOW_CODES else math.log(config.tangent_flange_evidence_factor)
+            for code in range(len(CONDITIONS))])
+        self._hard_flange_ll = np.array([
+            0.0 if code in LOW_CODES else math.log(config.hard_flange_evidence_factor)
             for code in range(len(CONDITIONS))])
 
     def limits(self, speed_mps: float) -> np.ndarray:
@@ -174,7 +179,8 @@ class WindowClassifier:
         # creepages, which can be biased (§8.4); true flange contact shows as the bank's own
         # misfit (NIS), which response_evidence checks
         bank = response_evidence(cfg, response)
-        return _WindowFits(fits, flange, excitation, a_nc, limits, bank, not use_x)
+        return _WindowFits(fits, flange, excitation, a_nc, limits, bank, not use_x,
+                           hard_flange(cfg, response))
 
     def _fit(self, force, creep, scale, var, floor, mask) -> SlopeFit | None:
         return fit_slope(self.config, force, creep, scale, var, floor, mask, self._cov_scale,
@@ -202,8 +208,10 @@ class WindowClassifier:
         # saturation check (§8.3, §8.5): per-wheel force vs μ0 Q
         if cfg.saturation_check:
             ll = ll + friction_limit_loglik(cfg, self.vehicle, self.presets, arr, w.flange,
-                                            self._cov_scale, self._n_eff_scale)
-        if w.flange:
+                                            self._cov_scale, self._n_eff_scale, w.hard)
+        if w.hard:  # thrown onto the flange: the nearly free wheelset of a Low contact
+            ll = ll + self._hard_flange_ll
+        elif w.flange:
             can_creep = w.limits_mps2 >= abs(w.cant_deficiency_mps2)
             if can_creep.any() and not can_creep.all():
                 ll = ll + np.where(can_creep, math.log(cfg.flange_evidence_factor), 0.0)

@@ -24,7 +24,8 @@ from rail_adhesion.physics.contact import (
 
 __all__ = ["BANK_DOF", "SlopeFit", "combine_with_response",
            "creep_only_cant_deficiency_limit_mps2",
-           "fit_slope", "friction_limit_loglik", "predicted_slope_ratios", "response_evidence",
+           "fit_slope", "friction_limit_loglik", "hard_flange", "predicted_slope_ratios",
+           "response_evidence",
            "response_misfit", "response_stats", "wheel_force_statistic_n"]
 
 BANK_DOF = 5  # the response bank's blocks z1-z5
@@ -191,7 +192,7 @@ def wheel_force_statistic_n(cfg: DetectorConfig, vehicle, arr: Mapping[str, np.n
 
 def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, AdhesionPreset],
                           arr: Mapping[str, np.ndarray], flange: bool, cov_scale: float,
-                          n_eff_scale: float) -> np.ndarray:
+                          n_eff_scale: float, hard_flange: bool = False) -> np.ndarray:
     """log P(force statistic ≤ μ0 Q (1 + margin)) per preset (§8.3, §8.5).
 
     |F_wheel| ≤ μ0 Q whatever the creepage (§2.1): a high quantile of the per-bin wheel
@@ -211,9 +212,9 @@ def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, Ad
         noise = (float(wheel.std(ddof=1)) if wheel.size > 1 else 0.0) / math.sqrt(n_eff)
     sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
     q = vehicle.wheel_load_n
-    # in flange contact M̂_z also holds the flange's own friction moment (measured up to
-    # 0.1 Q inside Low patches): the tread's μ0 Q is exceeded by that much more (§8.5)
-    extra = cfg.flange_friction_allowance * q if flange else 0.0
+    # in hard flange contact M̂_z also holds the flange's own friction moment (measured up
+    # to 0.1 Q inside Low patches): the tread's μ0 Q is exceeded by that much more (§8.5)
+    extra = cfg.flange_friction_allowance * q if hard_flange else 0.0
     return np.array([log_norm_cdf((presets[c].mu0 * q * (1.0 + cfg.saturation_margin)
                                    + extra - f_stat) / sig) for c in CONDITIONS])
 
@@ -252,6 +253,15 @@ def response_misfit(cfg: DetectorConfig, stats: ResponseStats | None) -> bool:
     bank's noise model is the estimator's, and noisier sensors alone raise the NIS."""
     return stats is not None and float(stats[1].min()) > (
         cfg.response_flange_nis_ratio * BANK_DOF)
+
+
+def hard_flange(cfg: DetectorConfig, stats: ResponseStats | None) -> bool:
+    """True when even the bank's best hypothesis misfits by more than
+    ``hard_flange_nis_ratio`` × 5 dof: the wheelset is thrown onto the flange, as a nearly
+    free wheelset of a Low contact is (tuning_mismatch, flange windows: best mean NIS median
+    1000 in Low and Very Low patches, 77 on Dry and Wet, where the flange is touched in
+    steady curving; docs/detection.md "Detection under mismatch: the flange windows")."""
+    return stats is not None and float(stats[1].min()) > cfg.hard_flange_nis_ratio * BANK_DOF
 
 
 def response_evidence(cfg: DetectorConfig, stats: ResponseStats | None) -> np.ndarray | None:

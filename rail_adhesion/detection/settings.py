@@ -64,6 +64,8 @@ class DetectorConfig:
     flange_evidence_factor: float = 0.3
     tangent_flange_evidence_factor: float = 1.0
     flange_friction_allowance: float = 0.0
+    hard_flange_nis_ratio: float = 1.0e9
+    hard_flange_evidence_factor: float = 1.0
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -137,6 +139,8 @@ _FIELDS: dict[str, Field] = {
     "flange_evidence_factor": _FRACTION,
     "tangent_flange_evidence_factor": _FRACTION,
     "flange_friction_allowance": number(ge=0.0),
+    "hard_flange_nis_ratio": _POSITIVE,
+    "hard_flange_evidence_factor": _FRACTION,
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),
@@ -209,6 +213,9 @@ def _check_consistency(rd: Reader, cfg: DetectorConfig, prefix: str) -> None:
     if cfg.response_flange_nis_ratio < cfg.response_max_nis_ratio:
         raise rd.fail(prefix + "response_flange_nis_ratio",
                       f"must be >= response_max_nis_ratio ({cfg.response_max_nis_ratio:g})")
+    if cfg.hard_flange_nis_ratio < cfg.response_flange_nis_ratio:
+        raise rd.fail(prefix + "hard_flange_nis_ratio",
+                      f"must be >= response_flange_nis_ratio ({cfg.response_flange_nis_ratio:g})")
     if cfg.window_bins < cfg.min_bins_per_fit:
         raise rd.fail(prefix + "min_bins_per_fit",
                       f"exceeds the bins per window ({cfg.window_bins})")

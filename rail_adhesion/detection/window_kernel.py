@@ -47,7 +47,7 @@ PARAMETER_NAMES = (
     "min_signal_fraction", "max_model_distance_sigma", "saturation_check",
     "saturation_quantile", "saturation_margin", "flange_evidence_factor",
     "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
-    "flange_friction_allowance",
+    "flange_friction_allowance", "hard_flange_nis_ratio", "hard_flange_evidence_factor",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -55,7 +55,8 @@ PARAMETER_NAMES = (
 (_BL, _MIN_COV, _WB, _MIN_V, _FL_FRAC, _USE_BANK, _BANK_COV, _BANK_TAU, _BANK_FL_NIS,
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
- _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _A,
+ _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _HARD_NIS,
+ _HARD_FACTOR, _A,
  _F11, _F22,
  _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
@@ -259,7 +260,7 @@ def _wheel_forces(fy, mz, flange, prm):
 
 
 @_jit
-def _friction(fy, mz, var_m, flange, presets, prm):
+def _friction(fy, mz, var_m, flange, hard, presets, prm):
     """:func:`rail_adhesion.detection.evidence.friction_limit_loglik`."""
     a = prm[_A]
     n = fy.size
@@ -275,7 +276,7 @@ def _friction(fy, mz, var_m, flange, presets, prm):
             spread = math.sqrt(_dot(wheel - centre, wheel - centre) / (n - 1))
         noise = spread / math.sqrt(n_eff)
     sig = math.sqrt(noise**2 + 1e-6 * f_stat**2) + 1e-9
-    extra = prm[_FL_FRICTION] * prm[_Q] if flange else 0.0
+    extra = prm[_FL_FRICTION] * prm[_Q] if hard else 0.0
     out = np.empty(presets.shape[0])
     for c in range(presets.shape[0]):
         out[c] = _log_norm_cdf((presets[c, 2] * prm[_Q] * (1.0 + prm[_SAT_MARGIN]) + extra
@@ -286,10 +287,10 @@ def _friction(fy, mz, var_m, flange, presets, prm):
 @_jit
 def _bank(bins, pos, prm):
     """:func:`~rail_adhesion.detection.evidence.response_stats`, then ``response_misfit`` and
-    ``response_evidence``: (misfit, usable, tempered log-likelihoods)."""
+    ``response_evidence``: (misfit, hard flange, usable, tempered log-likelihoods)."""
     evidence = np.zeros(4)
     if prm[_USE_BANK] == 0.0:
-        return False, False, evidence
+        return False, False, False, evidence
     n, n_bank, t_lo, t_hi = 0.0, 0.0, np.inf, -np.inf
     ll, nis = np.zeros(4), np.zeros(4)
     for j in pos:
@@ -300,14 +301,15 @@ def _bank(bins, pos, prm):
             ll[h] += bins[_LL0 + h, j]
             nis[h] += bins[_NIS0 + h, j]
     if n_bank <= 0 or n_bank < prm[_BANK_COV] * n:
-        return False, False, evidence
+        return False, False, False, evidence
     span = t_hi - t_lo
     dt = span / (n - 1.0) if n > 1 and span > 0 else 0.0
     weight = min(1.0, dt / prm[_BANK_TAU])
     best_nis = np.min(nis / n_bank)
     misfit = best_nis > prm[_BANK_FL_NIS] * BANK_DOF
+    hard = best_nis > prm[_HARD_NIS] * BANK_DOF
     if best_nis > prm[_BANK_MAX_NIS] * BANK_DOF:
-        return misfit, False, evidence
+        return misfit, hard, False, evidence
     normal = max(ll[0], ll[1])
     evidence[0] = normal
     evidence[1] = normal
@@ -316,7 +318,7 @@ def _bank(bins, pos, prm):
         evidence[3] = ll[3]
     else:
         evidence[2] = evidence[3] = max(ll[2], ll[3])
-    return misfit, True, weight * (evidence - evidence.max())
+    return misfit, hard, True, weight * (evidence - evidence.max())
 
 
 # one window's decision kept in one function, so that its branches read as classify.py's
@@ -331,7 +333,7 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
     nb = pos.size
     a_nc_mean = _mean(a_nc)
     flange = (_mean(hint.astype(np.float64)) >= prm[_FL_FRAC]) if nb else False
-    misfit, bank_ok, bank = _bank(bins, pos, prm)
+    misfit, hard, bank_ok, bank = _bank(bins, pos, prm)
     flange = flange or misfit
     use_x = _mean(np.abs(kappa)) >= prm[_LONG_CURV]
     has_x = has_y = False
@@ -384,8 +386,13 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
         ll[2:4] -= ll[2:4].max()
         ll = ll + bank
     if prm[_SAT] != 0.0:
-        ll = ll + _friction(fy, mz, bins[_VM, pos], flange, presets, prm)
-    if flange:
+        ll = ll + _friction(fy, mz, bins[_VM, pos], flange, hard, presets, prm)
+    k_hard = prm[_HARD_FACTOR]
+    if hard:   # thrown onto the flange: the nearly free wheelset of a Low contact
+        for c in range(k):
+            if c != _LOW and c != _VERY_LOW:
+                ll[c] += math.log(k_hard)
+    elif flange:
         n_creep = 0
         for c in range(k):
             if limits[c] >= abs(a_nc_mean):
