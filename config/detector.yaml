@@ -138,11 +138,14 @@ detector:
     flange_clearance_fraction: 0.9  # [-] ... or if the quasi-static displacement r0(a kappa -
                                     #   s_xL)/lambda
                                   #   reaches this fraction of the vehicle's flange clearance
-    flange_evidence_factor: 0.3   # [-] likelihood factor, in a flange-contact window, for classes
-                                  #   that could curve creep-only at the window's |a_nc| (§4.4):
-                                  #   flange contact is evidence of low adhesion; not 0, because
-                                  #   irregularity can also push a dry wheelset briefly onto the
-                                  #   flange
+    flange_evidence_factor: 1.0   # [-] likelihood factor, in a flange-contact window that is
+                                  #   not hard flange contact (hard_flange_nis_ratio below), for
+                                  #   classes that could curve creep-only at the window's |a_nc|
+                                  #   (§4.4). 1 = no such evidence: with the vehicle apart from
+                                  #   the model a Dry or Wet wheelset touches the flange in curves
+                                  #   the nominal model takes creep-only (0.3 called 10 such
+                                  #   stretches of tuning_mismatch Low, detection.md "Detection
+                                  #   under mismatch: the flange windows")
     tangent_flange_evidence_factor: 0.3  # [-] likelihood factor for Dry and Wet in a flange-
                                   #   contact window on straight track (mean |kappa| below
                                   #   longitudinal_min_curvature_per_m): the creep forces of Dry
@@ -221,17 +224,24 @@ detector:
                                   #   best one: an unmodelled effect does not outvote every channel
 
     # -- detection under mismatch (detection.md "Detection under mismatch: the flange windows") --
-    hard_flange_nis_ratio: 1.0e9  # [-] a flange-contact window whose response bank misfits
+    hard_flange_nis_ratio: 60.0   # [-] a flange-contact window whose response bank misfits
                                   #   with a best mean NIS above this x 5 dof is *hard* flange
                                   #   contact: the wheelset thrown onto the flange, as the nearly
                                   #   free wheelset of a Low contact is (>= response_flange_nis_
-                                  #   ratio). Below it the flange is touched in steady curving
-    hard_flange_evidence_factor: 1.0  # [-] likelihood factor for Dry and Wet in a hard flange-
+                                  #   ratio). Below it the flange is touched in steady curving.
+                                  #   tuning_mismatch flange windows: best NIS > 300 in 78 % of
+                                  #   those in Low/Very Low patches, 14 % on Dry/Wet; 40 and 100
+                                  #   tried (found 37 / 34 of 38, start error 16.1 / 11.5 m)
+    hard_flange_evidence_factor: 0.3  # [-] likelihood factor for Dry and Wet in a hard flange-
                                   #   contact window (instead of flange_evidence_factor and
-                                  #   tangent_flange_evidence_factor); 1 = no such evidence
-    flange_friction_allowance: 0.0  # [-] x Q added to each preset's friction limit mu0 Q (1 +
+                                  #   tangent_flange_evidence_factor); 1 = no such evidence.
+                                  #   0.3 as tangent_flange_evidence_factor (not tuned)
+    flange_friction_allowance: 0.05  # [-] x Q added to each preset's friction limit mu0 Q (1 +
                                   #   saturation_margin) in hard flange-contact windows: there only
                                   #   |M_z|/2a is taken as the tread force, but M_z also holds the
                                   #   flange's own friction moment (measured up to 0.1 Q inside
                                   #   Low and Very Low patches), which would otherwise exclude Low
-                                  #   and Very Low where the tread runs at its mu0 Q. 0 = none
+                                  #   and Very Low where the tread runs at its mu0 Q. 0 = none.
+                                  #   tuning_mismatch: 0.05 keeps Low to 0.116 Q (flange windows
+                                  #   in its patches: median 0.067 Q; on Dry/Wet 0.158 Q); 1.0
+                                  #   (no limit there) found 37/38 but 19 false alarms against 12

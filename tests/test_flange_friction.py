@@ -15,7 +15,7 @@ import pytest
 
 from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
 from rail_adhesion.detection.detector import load_detector_config
-from rail_adhesion.detection.evidence import friction_limit_loglik
+from rail_adhesion.detection.evidence import friction_limit_loglik, hard_flange
 from rail_adhesion.detection.settings import detector_config_from_dict
 from rail_adhesion.physics.contact import CONDITIONS, preset_family
 from rail_adhesion.physics.vehicle import load_vehicle
@@ -55,4 +55,26 @@ def test_allowance_is_validated_at_load():
     data = copy.deepcopy(load_yaml(default_config_dir() / "detector.yaml"))
     data["detector"]["ros__parameters"]["flange_friction_allowance"] = -0.1
     with pytest.raises(ConfigError, match="flange_friction_allowance"):
+        detector_config_from_dict(data)
+
+
+def _stats(best_nis: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Response-bank statistics of a window whose best hypothesis has mean NIS ``best_nis``."""
+    return np.zeros(4), np.array([best_nis * 2.0, best_nis, best_nis * 3.0, best_nis * 4.0]), 0.02
+
+
+@pytest.mark.parametrize("best_nis, hard", [(250.0, False), (350.0, True)])
+def test_hard_flange_by_the_best_hypothesis_misfit(best_nis, hard):
+    """Hard flange contact: the *best* hypothesis' mean NIS above ratio × 5 dof (60 × 5 =
+    300); the other hypotheses' larger NIS do not count."""
+    cfg = dataclasses.replace(load_detector_config(), hard_flange_nis_ratio=60.0)
+    assert hard_flange(cfg, _stats(best_nis)) is hard
+    assert hard_flange(cfg, None) is False  # no bank over the window: never hard
+
+
+def test_hard_flange_ratio_not_below_the_flange_ratio():
+    data = copy.deepcopy(load_yaml(default_config_dir() / "detector.yaml"))
+    params = data["detector"]["ros__parameters"]
+    params["hard_flange_nis_ratio"] = params["response_flange_nis_ratio"] / 2.0
+    with pytest.raises(ConfigError, match="hard_flange_nis_ratio"):
         detector_config_from_dict(data)
