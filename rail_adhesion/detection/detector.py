@@ -52,6 +52,11 @@ Pipeline
    ``longitudinal_min_curvature_per_m``), where every preset curves creep-only, Dry and Wet get
    ``tangent_flange_evidence_factor``: their creep forces keep the wheelset off the flange
    against irregularity, those of Low and Very Low (≤ μ0 Q, physics.md §2.5) need not.
+   *Hard* flange contact (the bank's best mean NIS above ``hard_flange_nis_ratio`` × 5 dof:
+   the wheelset thrown onto the flange, as a nearly free Low wheelset is) gives Dry and Wet
+   ``hard_flange_evidence_factor`` instead, and its friction limit allows
+   ``flange_friction_allowance`` × Q for the flange's moment in M̂_z (docs/detection.md
+   "Detection under mismatch: the flange windows").
 7. **Events**: ``open_after_windows`` consecutive LOW/VERY_LOW windows open an event (if its
    extent ≥ ``min_event_length_m``), each further low window updates it, and
    ``close_after_windows`` consecutive windows that are not low close it (hysteresis). Start and
