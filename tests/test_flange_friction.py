@@ -14,10 +14,13 @@ import numpy as np
 import pytest
 
 from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
+from rail_adhesion.detection.bins import BinStore
+from rail_adhesion.detection.classify import WindowClassifier
 from rail_adhesion.detection.detector import load_detector_config
 from rail_adhesion.detection.evidence import friction_limit_loglik, hard_flange
 from rail_adhesion.detection.settings import detector_config_from_dict
 from rail_adhesion.physics.contact import CONDITIONS, preset_family
+from rail_adhesion.physics.track import Section, Track
 from rail_adhesion.physics.vehicle import load_vehicle
 
 VEHICLE = load_vehicle()
@@ -78,3 +81,51 @@ def test_hard_flange_ratio_not_below_the_flange_ratio():
     params["hard_flange_nis_ratio"] = params["response_flange_nis_ratio"] / 2.0
     with pytest.raises(ConfigError, match="hard_flange_nis_ratio"):
         detector_config_from_dict(data)
+
+
+def _curve_bins(best_nis: float, wheel_over_q: float, length_m: int = 40) -> BinStore:
+    """1 m bins of a window in a curve: no creepage (no slope fit), |M_z|/2a = ``wheel_over_q``
+    × Q in every bin, a bank whose four hypotheses fit equally badly (mean NIS ``best_nis``,
+    equal log-likelihoods)."""
+    q, a, n = VEHICLE.wheel_load_n, VEHICLE.half_contact_spacing_m, 12.0
+    x = np.arange(length_m) + 0.5
+    t0 = x / SPEED_MPS
+    one = np.ones(length_m)
+    cols = {"n": n * one, "t_first": t0, "t_last": t0 + 0.9 / SPEED_MPS, "x_first": x - 0.45,
+            "x_last": x + 0.45, "f_y": 0.0 * one, "m_z": wheel_over_q * q * 2.0 * a * n * one,
+            "s_y": 0.0 * one, "s_x": 0.0 * one, "var_f": 1e4 * n * one, "var_m": 2e4 * n * one,
+            "n_var": n * one, "n_hint": n * one, "n_hint_true": 0.0 * one, "n_bank": n * one,
+            "index": np.arange(length_m)}
+    for j in range(4):
+        cols[f"ll_{j}"] = -best_nis * n * one
+        cols[f"nis_{j}"] = best_nis * n * one
+    store = BinStore()
+    store.set_columns(cols)
+    store.final = length_m - 1
+    return store
+
+
+SPEED_MPS = 30.0
+
+
+@pytest.mark.parametrize("best_nis, wheel_over_q, expected", [
+    (400.0, 0.09, (0.3 / 1.6, 0.3 / 1.6, 1.0 / 1.6, 0.0)),  # hard: Dry, Wet × 0.3; Very Low
+    #                                                          over its limit
+    (100.0, 0.09, (0.5, 0.5, 0.0, 0.0)),         # touched: no flange evidence; Low and Very Low
+    (400.0, 0.02, (0.3 / 2.6, 0.3 / 2.6, 1.0 / 2.6, 1.0 / 2.6))])  # hard, under every limit
+def test_hard_flange_window_in_a_curve(best_nis, wheel_over_q, expected):
+    """A flange-contact window in a curve (the bank misfits: NIS 100 or 400 > 10 × 5 dof)
+    with no slope fit: its posterior by hand (uniform prior). Hard (400 > 60 × 5): Dry and
+    Wet × 0.3, the
+    limits with 0.05 Q for the flange: Low's 0.116 Q holds 0.09 Q, Very Low's 0.083 Q not.
+    Touched (100): the limits without the allowance exclude both (0.066, 0.033 Q < 0.09 Q),
+    and the curve's flange contact is no evidence (flange_evidence_factor 1)."""
+    cfg = dataclasses.replace(load_detector_config(), hard_flange_nis_ratio=60.0,
+                              hard_flange_evidence_factor=0.3, flange_friction_allowance=0.05,
+                              flange_evidence_factor=1.0, saturation_margin=0.1,
+                              prior_probabilities=(0.25, 0.25, 0.25, 0.25))
+    track = Track([Section("curve", 100.0, radius_m=600.0, cant_mm=150.0, direction="right")])
+    classifier = WindowClassifier(cfg, VEHICLE, track, PRESETS)
+    res = classifier.classify(_curve_bins(best_nis, wheel_over_q).arrays(10, 30), 10, 30)
+    assert res.state.flange_contact
+    assert res.state.probabilities == pytest.approx(expected, abs=1e-3)
