@@ -116,8 +116,8 @@ SPEED_MPS = 30.0
 def test_hard_flange_window_in_a_curve(best_nis, wheel_over_q, expected):
     """A flange-contact window in a curve (the bank misfits: NIS 100 or 400 > 10 × 5 dof)
     with no slope fit: its posterior by hand (uniform prior). Hard (400 > 60 × 5): Dry and
-    Wet × 0.3, the
-    limits with 0.05 Q for the flange: Low's 0.116 Q holds 0.09 Q, Very Low's 0.083 Q not.
+    Wet × 0.3, the limits with 0.05 Q for the flange: Low's 0.116 Q holds 0.09 Q, Very Low's
+    0.083 Q not.
     Touched (100): the limits without the allowance exclude both (0.066, 0.033 Q < 0.09 Q),
     and the curve's flange contact is no evidence (flange_evidence_factor 1)."""
     cfg = dataclasses.replace(load_detector_config(), hard_flange_nis_ratio=60.0,
