@@ -119,7 +119,10 @@ def test_detector_calls_a_bouncing_flange_patch_from_its_tread_level(level, expe
     f_y = np.where(inside, -vehicle.total_mass_kg * a_nc, f_y)
     outs = {}
     for split in (0.0085, 0.0):
-        cfg = _cfg(very_low_max_flange_moment_level=split)
+        # the stream has no response bank, so the packaged hard-flange evidence (the bank's
+        # misfit) cannot open the event: the curve's flange contact counts for Low as it did
+        # before that rule (flange_evidence_factor 0.3); this test is about the event's call
+        cfg = _cfg(very_low_max_flange_moment_level=split, flange_evidence_factor=0.3)
         outs[split] = detect_batch(vehicle, track, cfg, t, x, f_y, m_z, s_y, s_x,
                                    flange_hint=inside)
     closed = {k: [o for o in out if not isinstance(o, AdhesionState) and o.status == 2]

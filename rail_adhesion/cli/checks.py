@@ -45,6 +45,7 @@ def check_replay_options(args, reader) -> None:
                          f"({(reader.end_ns - reader.start_ns) * 1e-9:.3f} s long)")
     if args.topics is not None:
         left_out = check_replay_topics(args.topics, reader)
+        check_onboard_track_topics(args)  # refused before any note
         sensors = [x for x in left_out if x not in LONGITUDINAL_NAMES]
         longitudinal = [x for x in left_out if x in LONGITUDINAL_NAMES]
         if sensors:
@@ -54,7 +55,6 @@ def check_replay_options(args, reader) -> None:
         if longitudinal:
             print(f"rail-adhesion replay: note: without {', '.join(longitudinal)}: no "
                   "longitudinal estimate (the lateral channel goes on alone)", file=sys.stderr)
-        check_onboard_track_topics(args)
     for name in (args.topics or [x.name for x in t.SENSOR_TOPICS]):
         known = t.BY_NAME.get(name)
         stored = reader.topics.get(name)
