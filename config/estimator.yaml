@@ -56,18 +56,26 @@ estimator:
                                   #   eigenvalues are checked and negative ones clipped (PSD guard)
 
     force_model:                  # model of each force state (rail_adhesion.estimation.model)
-      lateral_force: random_walk  # random_walk: Ḟ = w_F (first order); integrated_random_walk:
-                                  #   Ḟ = Ḟ_r + w_F, Ḟ_r = −β Ḟ_r + w_Ḟ (second order: an internal
-                                  #   rate state, not exported in `state`; follows a ramp without
-                                  #   lag). F_y integrated (q_F 1e4, q_Ḟ 1e11) lowered the Dry/Wet
-                                  #   transition errors 2.0-6.5 % → 1.8-3.5 %, but its step
-                                  #   response overshoots where the adhesion changes: the end of a
-                                  #   Low patch came out 21 m late (noise-free end-to-end detector
-                                  #   test, 360 → 381 m). F_y stays first order
+      lateral_force: integrated_random_walk  # random_walk: Ḟ = w_F (first order);
+                                  #   integrated_random_walk: Ḟ = Ḟ_r + w_F, Ḟ_r = −β Ḟ_r + w_Ḟ (an
+                                  #   internal rate state, not exported in `state`). F_y: the white
+                                  #   part q_F of the random walk is kept and a first-order
+                                  #   Gauss–Markov rate (β below) added: at 46-48 m/s on high-level
+                                  #   irregularity the curve-body F_y is ≈ 3.3 kN with ≈ 2.5 kN at
+                                  #   2-5 Hz (the wheelset's kinematic oscillation, rate ≈ 70 kN/s
+                                  #   rms), which the random walk alone followed ≈ 5 ms late
+                                  #   (docs/estimator.md "Lateral force at high speed"): tuning
+                                  #   suite s16 / s19 curve body 7.7 / 11.3 % → 3.8 / 3.3 %. With
+                                  #   β = 0 (q_F 1e4) the step response overshot where the adhesion
+                                  #   changes (a Low patch's end 21 m late, noise-free end-to-end
+                                  #   detector test); β > 0 forgets the rate within 1/β
       yaw_moment: integrated_random_walk  # curve-body M_z error Dry/Wet 5.4-7.6 % (random walk)
                                   #   → 2.9-4.4 % with the intensities below
-      lateral_rate_decay_per_s: 0.0  # [1/s] β of the F_y rate state (0: integrated random walk;
-                                  #   > 0: the rate is first-order Gauss–Markov, coloured noise)
+      lateral_rate_decay_per_s: 30.0  # [1/s] β of the F_y rate state (0: integrated random walk;
+                                  #   > 0: the rate is first-order Gauss–Markov, coloured noise).
+                                  #   30 rad/s ≈ 2π·4.8 Hz, the kinematic frequency
+                                  #   (V/2π)·sqrt(λ/(a r0)) at 46 m/s: the rate is forgotten within
+                                  #   ≈ 33 ms, so a step does not overshoot for long
       yaw_rate_decay_per_s: 0.0   # [1/s] β of the M_z rate state
       cant_deficiency_error: true # true: a random-walk state δa = a_nc − a_nc(track input) that
                                   #   enters where a_nc does (docs/estimator.md §7.2 "Cant
@@ -149,8 +157,13 @@ estimator:
       yaw_accel_rad2ps3: 0.0      # [(rad/s²)²/s] optional model-error noise on ψ̈ (row 3)
       mass_accel_m2ps3: 0.0       # [(m/s²)²/s] optional model-error noise on ÿ_s (row 5); raise it
                                   #   on real data (car-body roll, §7.3), 0 for the model truth
-      lateral_force_rate_n2ps3: 0.0  # q_Ḟ [N²/s³], drives the F_y rate state (used only by an
-                                  #   integrated_random_walk lateral_force; must then be > 0)
+      lateral_force_rate_n2ps3: 1.0e+11  # q_Ḟ [N²/s³], drives the F_y rate state (used only by an
+                                  #   integrated_random_walk lateral_force; must then be > 0). Rate
+                                  #   std sqrt(q_Ḟ/2β) = 41 kN/s, between the irregularity-driven
+                                  #   rates at 21 m/s (≈ 8 kN/s) and 47 m/s (≈ 70 kN/s). Tuning
+                                  #   suite s16 / s17 / s19 curve body F_y with q_F 2.3e5: q_Ḟ 1e11
+                                  #   4.4 / 6.1 / 3.4 %, 3e11 4.0 / 6.3 / 3.3 %; with q_F 2.3e6 and
+                                  #   1e11 3.8 / 6.3 / 3.3 % (kept: the white part unchanged)
       yaw_moment_rate_n2m2ps3: 3.0e+10  # q_Ṁ [N² m²/s³], drives the M_z rate state; start value
                                   #   ≈ 2σ_Ṁ²ω_b = 1e11 (σ_Ṁ ≈ 2π·3 Hz·2.9 kN m, the irregularity
                                   #   yaw moment, ω_b ≈ 20 rad/s). Same four runs, q_M 1e5: q_Ṁ 1e12
