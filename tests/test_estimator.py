@@ -685,6 +685,28 @@ def test_integrated_random_walk_block_matches_the_closed_form_q_d(vehicle):
     np.testing.assert_allclose(qd[np.ix_([7, 8], [7, 8])], expect, rtol=1e-9)
 
 
+def test_gauss_markov_rate_block_matches_the_closed_form_q_d(vehicle):
+    """F_y with a first-order Gauss–Markov rate (Ḟ = r + w_F, ṙ = −β r + w_r; nothing feeds
+    back into the pair): Φ[F, r] = (1 − e^(−βΔt))/β, Φ[r, r] = e^(−βΔt), and Q_d is the
+    integral over the interval of the impulse responses g_F(τ) = (1 − e^(−βτ))/β, g_r = e^(−βτ)
+    (hand-integrated), plus q_F Δt on F."""
+    beta, dt = 30.0, 2e-3
+    model = augmented_model(vehicle, force_models=("integrated_random_walk", "random_walk"),
+                            rate_decay_per_s=(beta, 0.0))
+    f, r = 6, model.state_names.index("lateral_force_rate_nps")
+    q = np.zeros(model.g.shape[1])
+    q[0], q[5] = 2.3e6, 1.0e11
+    phi, _, qd = discretise(model.a, model.b, (model.g * q) @ model.g.T, dt)
+    e1, e2 = math.exp(-beta * dt), math.exp(-2.0 * beta * dt)
+    assert phi[f, r] == pytest.approx((1.0 - e1) / beta, rel=1e-10)
+    assert phi[r, r] == pytest.approx(e1, rel=1e-12)
+    q_rr = q[5] * (1.0 - e2) / (2.0 * beta)
+    q_fr = q[5] / beta * ((1.0 - e1) / beta - (1.0 - e2) / (2.0 * beta))
+    q_ff = q[5] / beta**2 * (dt - 2.0 * (1.0 - e1) / beta + (1.0 - e2) / (2.0 * beta))
+    expect = np.array([[q_ff + q[0] * dt, q_fr], [q_fr, q_rr]])
+    np.testing.assert_allclose(qd[np.ix_([f, r], [f, r])], expect, rtol=1e-7)
+
+
 @pytest.mark.parametrize("models", [("integrated_random_walk", "integrated_random_walk"),
                                     ("random_walk", "integrated_random_walk")])
 def test_observability_with_rate_states(vehicle, models):
