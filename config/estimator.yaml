@@ -60,10 +60,11 @@ estimator:
                                   #   integrated_random_walk: Ḟ = Ḟ_r + w_F, Ḟ_r = −β Ḟ_r + w_Ḟ (an
                                   #   internal rate state, not exported in `state`). F_y: the white
                                   #   part q_F of the random walk is kept and a first-order
-                                  #   Gauss–Markov rate (β below) added: at 46-48 m/s on high-level
-                                  #   irregularity the curve-body F_y is ≈ 3.3 kN with ≈ 2.5 kN at
-                                  #   2-5 Hz (the wheelset's kinematic oscillation, rate ≈ 70 kN/s
-                                  #   rms), which the random walk alone followed ≈ 5 ms late
+                                  #   Gauss–Markov rate (β below) added: at 46-48 m/s on
+                                  #   high-level irregularity the curve-body F_y is 4.1-4.5 kN
+                                  #   rms, ≈ 2.5 kN of it at 2-5 Hz (the wheelset's kinematic
+                                  #   oscillation, rate 63-68 kN/s rms), which the random walk
+                                  #   alone followed ≈ 5 ms late
                                   #   (docs/estimator.md "Lateral force at high speed"): tuning
                                   #   suite s16 / s19 curve body 7.7 / 11.3 % → 3.8 / 3.3 %. With
                                   #   β = 0 (q_F 1e4) the step response overshot where the adhesion
@@ -160,7 +161,7 @@ estimator:
       lateral_force_rate_n2ps3: 1.0e+11  # q_Ḟ [N²/s³], drives the F_y rate state (used only by an
                                   #   integrated_random_walk lateral_force; must then be > 0). Rate
                                   #   std sqrt(q_Ḟ/2β) = 41 kN/s, between the irregularity-driven
-                                  #   rates at 21 m/s (≈ 8 kN/s) and 47 m/s (≈ 70 kN/s). Tuning
+                                  #   rates at 21 m/s (11 kN/s) and 47 m/s (63-68 kN/s). Tuning
                                   #   suite s16 / s17 / s19 curve body F_y with q_F 2.3e5: q_Ḟ 1e11
                                   #   4.4 / 6.1 / 3.4 %, 3e11 4.0 / 6.3 / 3.3 %; with q_F 2.3e6 and
                                   #   1e11 3.8 / 6.3 / 3.3 % (kept: the white part unchanged)
