@@ -268,17 +268,14 @@ class SensorGuard:
         if not self.config.enabled:
             return WHOLE_CLEAN
         newest, gap = self.newest_ns, self._gap_ns
-        if newest is None or not newest - self._jump_ns <= t_ns <= newest + self._restart_ns:
+        if (newest is None or not newest - self._jump_ns <= t_ns <= newest + self._restart_ns
+                or t_ns - self._quiet_since_ns > gap):
             return None
         topics = self._topics.values()  # in kind order
         for st in topics:
             last = st.last_ns
             if last is None or st.in_gap or not last < t_ns <= last + gap:
                 return None
-        if t_ns - self._quiet_since_ns > gap:
-            # what the first message's _gap_opens finds: no topic silent (each follows its
-            # last by at most the timeout), the bound moved to the oldest last stamp
-            self._quiet_since_ns = min(st.last_ns for st in topics)
         (a0, b0), (a1, b1), (a2, b2), (a3, b3) = readings
         r = self._range_flat
         if not (r[0] <= a0 <= r[1] and r[2] <= b0 <= r[3] and r[4] <= a1 <= r[5]
