@@ -166,7 +166,6 @@ class CompiledStamp:
         self._call = DirectCall(sk.stamp)
         self._layouts: dict[tuple, StampLayout] = {}
         self._steps: dict[int, tuple[object, sk.Step]] = {}
-        self._last_step: tuple[object, sk.Step | None] = (None, None)
         rate_rows = np.array([-1 if i is None else i for i in model.rate_rows], dtype=np.int64)
         self._scales = sk.OutputScales(np.array(model.scales, dtype=np.float64),
                                        np.array(np.ravel(model.force_scale_sq),
@@ -229,15 +228,11 @@ class CompiledStamp:
     # -- the kernel's records (made when their arrays are replaced, else the same objects) ---
     def _step(self, d) -> sk.Step:
         """The :class:`~rail_adhesion.estimation.stamp_kernel.Step` of a discretisation."""
-        held = self._last_step  # most stamps: the last stamp's step
-        if held[0] is d:
-            return held[1]
         held = self._steps.get(id(d))
         if held is None or held[0] is not d:
             if len(self._steps) >= _MAX_LAYOUTS:
                 self._steps.clear()
             held = self._steps[id(d)] = (d, sk.Step(d.phi, d.gamma, d.qd))
-        self._last_step = held
         return held[1]
 
     def _auto_zero(self) -> sk.AutoZero:

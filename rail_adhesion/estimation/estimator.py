@@ -600,8 +600,7 @@ class CreepForceEstimator(EstimatorSetup):
         (:class:`~rail_adhesion.estimation.compiled_stamp.CompiledStamp`), the track looked
         up inside it when the track is a table."""
         cs, compiled = self._cs, self._compiled
-        same = (self._inputs is not None and chainage_m == self._chainage_m  # _same_place
-                and speed_mps == self._speed_mps)
+        same = self._same_place(chainage_m, speed_mps)
         if compiled.looks_up:
             clock = self._clock(t_s, chainage_m, speed_mps)
             if clock is None:

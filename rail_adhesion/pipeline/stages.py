@@ -316,30 +316,18 @@ class EstimatorStage:
                 check = self.guard.check
                 verdicts = [check(m.kind, m.t_ns, m.a, m.b) for m in messages]
             return self._feed(messages, verdicts)
-        received, applied = self.received, self.applied
+        received = self.received
         for kind in TOPIC_NAMES:
             received[kind] += 1
         self.chainage_m, self.speed_mps = chainage_m, speed_mps
         self._position_ns = t_ns
-        applied[POSITION] += 1
-        estimator = self.estimator
+        self.applied[POSITION] += 1
         try:
-            estimate = estimator.process_whole_stamp((gyro, accel, bogie, lateral, yaw),
-                                                     t_ns * 1e-9, chainage_m, speed_mps)
+            estimate = self.estimator.process_whole_stamp((gyro, accel, bogie, lateral, yaw),
+                                                          t_ns * 1e-9, chainage_m, speed_mps)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
             return self._failed(exc)
-        if estimate is None or not estimator.published_finite:
-            return self._applied(_READING_KINDS, estimate, speed_mps, t_ns, pair=(bogie, lateral))
-        # _applied's common case, written out: the published numbers known to be finite
-        if not (math.isfinite(estimate.creepage_lateral)
-                and math.isfinite(estimate.creepage_longitudinal_left)):
-            estimate = self._finite(estimate, True)
-        for kind in _READING_KINDS:
-            applied[kind] += 1
-        estimate.valid = self.validity.one(estimate.chainage_m, estimate.reset,
-                                           estimate.calibrated)
-        self._identify_pair(t_ns, bogie, lateral, speed_mps)
-        return estimate
+        return self._applied(_READING_KINDS, estimate, speed_mps, t_ns, pair=(bogie, lateral))
 
     def _feed(self, messages, verdicts=()) -> CreepForceEstimate | None:
         """:meth:`feed_group` message by message; ``verdicts``: the guard's verdicts on the
