@@ -44,10 +44,8 @@ def check_replay_options(args, reader) -> None:
         raise InputError(f"--start-offset-s: {args.start_offset_s:g} s is beyond the bag's end "
                          f"({(reader.end_ns - reader.start_ns) * 1e-9:.3f} s long)")
     if args.topics is not None:
-        left_out = check_replay_topics(args.topics, reader)
+        sensors, longitudinal = check_replay_topics(args.topics, reader)
         check_onboard_track_topics(args)  # refused before any note
-        sensors = [x for x in left_out if x not in LONGITUDINAL_NAMES]
-        longitudinal = [x for x in left_out if x in LONGITUDINAL_NAMES]
         if sensors:
             print(f"rail-adhesion replay: note: without {', '.join(sensors)}: the estimator "
                   "goes on with the other sensors (reported silent on /diagnostics)",
@@ -62,8 +60,6 @@ def check_replay_options(args, reader) -> None:
             raise InputError(f"{reader.path}: topic {name} has type {clip(stored, 80)}, "
                              f"expected {known.type_name}")
 
-
-LONGITUDINAL_NAMES = frozenset(x.name for x in t.LONGITUDINAL_TOPICS)
 
 #: what the estimator needs of a replay: the odometry (chainage and speed, the track look-up
 #: of every stamp) and at least one measurement topic; the others may be left out
@@ -85,7 +81,7 @@ def check_onboard_track_topics(args) -> None:
                      f"--topics; given {', '.join(args.topics)}")
 
 
-def check_replay_topics(names: list[str], reader) -> list[str]:
+def check_replay_topics(names: list[str], reader) -> tuple[list[str], list[str]]:
     """Every topic known and in the bag, and a set the estimator can run on
     (:data:`ESTIMATOR_NEEDS`: with less it would never produce an estimate, and the replay
     would end with none); returns the sensor topics left out (the estimator goes on
@@ -102,8 +98,10 @@ def check_replay_topics(names: list[str], reader) -> list[str]:
     if odometry not in names or not any(m in names for m in measurements):
         raise InputError(f"--topics: the estimator needs {odometry} and at least one of "
                          f"{', '.join(measurements)}; given {', '.join(names)}")
-    return [x.name for x in (*t.SENSOR_TOPICS, *t.LONGITUDINAL_TOPICS)
-            if x.name not in names and (x in t.SENSOR_TOPICS or x.name in reader.topics)]
+    sensors = [x.name for x in t.SENSOR_TOPICS if x.name not in names]
+    longitudinal = [x.name for x in t.LONGITUDINAL_TOPICS
+                    if x.name not in names and x.name in reader.topics]
+    return sensors, longitudinal
 
 
 def check_scheduler(address: str | None, timeout_s: float = 5.0) -> None:
