@@ -5,8 +5,10 @@ and a :class:`StampLayout` of what each is (filter row, auto-zero index, D term,
 column), made once per message shape — runs :func:`rail_adhesion.estimation.stamp_kernel.stamp`
 (the track inputs now and for the predict, the pseudo-reading, auto-zero, z − D u, the
 filter's step, the response bank's step, the estimate's numbers) on named records whose arrays
-are made once and filled in place, called through
-:class:`~rail_adhesion.estimation.direct_call.DirectCall`, and builds the
+are made once and filled in place, held in one
+:class:`~rail_adhesion.estimation.stamp_kernel.StampContext` (made anew when a record is
+replaced) and called through :class:`~rail_adhesion.estimation.direct_call.DirectCall`, and
+builds the
 :class:`~rail_adhesion.estimation.records.CreepForceEstimate` from the numbers
 (:func:`~rail_adhesion.estimation.records.make_estimate`).
 
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 import struct
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NamedTuple
@@ -163,7 +166,9 @@ class CompiledStamp:
         self.model = model
         self._filter, self._discretisation = model.filter, model.discretisation
         self._pseudo_row = model.pseudo_block[0]
-        self._call = DirectCall(sk.stamp)
+        self._call = DirectCall(sk.stamp_context)
+        self._records: tuple = ()  # the records of the context (CONTEXT_FIELDS order)
+        self._context: sk.StampContext | None = None
         self._layouts: dict[tuple, StampLayout] = {}
         self._steps: dict[int, tuple[object, sk.Step]] = {}
         rate_rows = np.array([-1 if i is None else i for i in model.rate_rows], dtype=np.int64)
@@ -252,6 +257,14 @@ class CompiledStamp:
                                            bank.step_arrays, self._conditions)
         return rec
 
+    def _context_of(self, records: tuple) -> sk.StampContext:
+        """The :class:`~rail_adhesion.estimation.stamp_kernel.StampContext` of ``records``: the
+        last one while every record is the same object, else a new one."""
+        if self._context is None or any(map(operator.is_not, records, self._records)):
+            self._context = sk.new_context(*records)
+            self._records = records
+        return self._context
+
     def warm(self, d, speed_mps: float) -> None:
         """Load the compiled stamp (a predict step with Φ̃, Γ̃, Q̃_d of ``d``, straight, at
         ``speed_mps``; the track look-up too where the kernel does it), on scratch copies of
@@ -268,9 +281,9 @@ class CompiledStamp:
         counts = np.array((1, -1, 0, lay.last, sk.TRACK_GIVEN, sk.MID_POINT), dtype=np.int64)
         for track in (sk.TRACK_GIVEN, sk.TRACK_LOOKUP) if self.looks_up else (sk.TRACK_GIVEN,):
             counts[sk.C_TRACK] = track
-            self._call(scratch.state(), f.gate, f.blocks, scratch.work, self._step(d),
-                       lay.readings, zero, self._no_bank, self._scales, self._table, values,
-                       counts)
+            sk.stamp_context(sk.new_context(
+                scratch.state(), f.gate, f.blocks, scratch.work, self._step(d), lay.readings,
+                zero, self._no_bank, self._scales, self._table, values, counts))
 
     def run(self, lay: StampLayout, z, t_s: float, chainage_m: float, speed_mps: float,
             clock: StampClock, given: GivenInputs | None, stepping) -> StampResult:
@@ -298,8 +311,9 @@ class CompiledStamp:
             counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
                          sk.TRACK_GIVEN, sk.MID_POINT)
         f = self._filter
-        self._call(f.state(), f.gate, f.blocks, f.work, step, rd, self._auto_zero(),
-                   self._bank_step(stepping), self._scales, self._table, values, counts)
+        self._call(self._context_of((f.state(), f.gate, f.blocks, f.work, step, rd,
+                                     self._auto_zero(), self._bank_step(stepping),
+                                     self._scales, self._table, values, counts)))
         o = rd.out.copy()
         v = o.tolist()
         now = (given.now if given is not None

@@ -10,11 +10,14 @@ filter_stamp`, the one compiled filter arithmetic, which the offline batch loops
 response bank's step and the numbers of the estimate, in a preallocated array (``OUT_*``).
 The estimator converts a stamp's messages to arrays and builds the estimate from the numbers
 (``CreepForceEstimator._process``). Its arguments are named records whose arrays are made
-once and filled in place per stamp; the estimator calls the compiled code through
-:class:`~rail_adhesion.estimation.direct_call.DirectCall`, which types each record once
-instead of on every call. Its helpers are inlined into it (``inline="always"``, as the
-filter's: no reference counting of the records' arrays between compiled calls), and it forms
-the estimate's creepages too when it looks the track up.
+once and filled in place per stamp. The estimator holds them in one :class:`StampContext`
+(a ``numba.experimental.structref``: the compiled code reads the records through one pointer)
+and calls :func:`stamp_context` on it through
+:class:`~rail_adhesion.estimation.direct_call.DirectCall`: a call unboxes one object instead
+of the twelve records' ≈ 50 arrays (≈ 0.4 µs against ≈ 4 µs), and the context is made anew
+only when one of the records is replaced. The helpers are inlined (``inline="always"``, as the
+filter's: no reference counting of the records' arrays between compiled calls), and the stamp
+forms the estimate's creepages too when it looks the track up.
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.experimental import structref
 
 from rail_adhesion.estimation.kalman_kernel import Predict, Readings, filter_stamp
 from rail_adhesion.estimation.model import PSI as STATE_PSI
@@ -31,8 +36,9 @@ from rail_adhesion.estimation.model import PSID as STATE_PSID
 from rail_adhesion.estimation.model import YD as STATE_YD
 from rail_adhesion.estimation.model import Y as STATE_Y
 
-__all__ = ["AutoZero", "BankStep", "OutputScales", "StampReadings", "Step", "TrackTable",
-           "auto_zero", "bank_step", "in_zone", "stamp"]
+__all__ = ["CONTEXT_FIELDS", "AutoZero", "BankStep", "OutputScales", "StampContext",
+           "StampReadings", "Step", "TrackTable", "auto_zero", "bank_step", "in_zone",
+           "new_context", "stamp", "stamp_context"]
 
 #: rows of a stamp's ``layout`` (int64, (4, m), one column per reading in stamp order): the
 #: filter's block row, the calibrator's index (−1: not auto-zeroed), the D term of z − D u
@@ -369,7 +375,7 @@ def _creepages(c, out, speed, kappa):
     out[OUT_CREEPAGE + 1] = a * kappa - c[K_CONICITY] * y / r0 - a * psid / speed
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, track, values, counts):
     """One stamp (module docstring): the filter's :class:`~rail_adhesion.estimation.
     kalman_kernel.State`, ``Gate``, ``Blocks`` and ``Work``, the predict's :class:`Step`, the
@@ -421,3 +427,41 @@ def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, track, values, c
         for k in range(4):  # per condition (ResponseBank.outputs)
             out[OUT_LL + k] = llq[0, bank.conditions[k]]
             out[OUT_Q + k] = llq[1, bank.conditions[k]]
+
+
+#: the records of a :class:`StampContext`, in :func:`stamp`'s argument order
+CONTEXT_FIELDS = ("state", "gate", "blocks", "work", "step", "rd", "zero", "bank", "scales",
+                  "track", "values", "counts")
+
+
+@structref.register
+class StampContextType(types.StructRef):
+    """The numba type of a :class:`StampContext` (one per combination of record types)."""
+
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(t)) for name, t in fields)
+
+
+class StampContext(structref.StructRefProxy):
+    """The twelve records of :func:`stamp` (:data:`CONTEXT_FIELDS`) as one compiled object,
+    made by :func:`new_context`; its records are not changed, a new context replaces it."""
+
+    __slots__ = ()
+
+
+structref.define_proxy(StampContext, StampContextType, CONTEXT_FIELDS)
+
+
+@numba.njit(cache=True, nogil=True)
+def new_context(state, gate, blocks, work, step, rd, zero, bank, scales, track, values, counts):
+    """A :class:`StampContext` of :func:`stamp`'s records (it holds their arrays; no field may be
+    called ``st``, the name structref's constructor gives the new object)."""
+    return StampContext(state, gate, blocks, work, step, rd, zero, bank, scales, track, values,
+                        counts)
+
+
+@numba.njit(cache=True, nogil=True)
+def stamp_context(ctx):
+    """:func:`stamp` on the records of a :class:`StampContext`."""
+    stamp(ctx.state, ctx.gate, ctx.blocks, ctx.work, ctx.step, ctx.rd, ctx.zero, ctx.bank,
+          ctx.scales, ctx.track, ctx.values, ctx.counts)
