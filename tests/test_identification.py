@@ -174,3 +174,54 @@ def test_a_bad_setting_names_its_key(tmp_path):
     (tmp_path / "identification.yaml").write_text(text)
     with pytest.raises(ConfigError, match=r"identification\.block_s"):
         load_identification_config(tmp_path / "identification.yaml")
+
+
+def _numpy_fit(s):
+    """The IV fit written with numpy's linear algebra (the textbook form of
+    SuspensionIdentifier.fit): θ = A⁻¹c, cov = RSS/(n − 2) A⁻¹ Σζζᵀ A⁻ᵀ."""
+    n = s[12]
+    a = np.array([[s[0], s[1]], [s[2], s[3]]])
+    try:
+        theta = np.linalg.solve(a, np.array([s[4], s[5]]))
+        a_inv = np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        return None
+    sff = np.array([[s[8], s[9]], [s[9], n]])
+    rss = max(s[11] - 2.0 * float(theta @ np.array([s[10], s[5]])) + float(theta @ sff @ theta),
+              0.0)
+    cov = rss / (n - 2.0) * (a_inv @ np.array([[s[6], s[7]], [s[7], n]]) @ a_inv.T)
+    if not (np.isfinite(theta).all() and np.isfinite(cov).all()):
+        return None
+    return theta, cov
+
+
+def test_compiled_block_fit_gives_numpys_numbers_bit_for_bit():
+    """The compiled fit against numpy's solve, inverse and products, every bit, on sums of
+    random block means (slopes, offsets and scales over decades) and on singular and
+    non-finite sums."""
+    rng = np.random.default_rng(7)
+    cases = []
+    for _ in range(3000):
+        n = int(rng.integers(3, 120))
+        means4 = rng.normal(0.0, 10.0 ** rng.integers(-5, 0), n + 1)
+        y = rng.normal(200.0, 100.0) * means4[1:] + rng.normal(0.0, 1e-3, n)
+        z, phi = means4[:-1], means4[1:]
+        cases.append([float(v) for v in (
+            z @ phi, z.sum(), phi.sum(), n, z @ y, y.sum(), z @ z, z.sum(), phi @ phi,
+            phi.sum(), phi @ y, y @ y, n)] + [0.0])
+    cases += [[0.0] * 12 + [5.0, 0.0], [1.0] * 12 + [5.0, 0.0],
+              [math.nan] + [1.0] * 11 + [5.0, 0.0],
+              [math.inf, 1.0, 2.0, 3.0] + [1.0] * 8 + [5.0, 0.0]]
+    vehicle = type("V", (), {"suspended_mass_kg": 1e4, "lateral_damping_nspm": 0.0,
+                             "lateral_stiffness_npm": 3e6})()
+    identifier = SuspensionIdentifier(vehicle, IdentificationConfig())
+    fitted = 0
+    for s in cases:
+        identifier._s = s
+        expected, got = _numpy_fit(s), identifier.fit()
+        assert (expected is None) == (got is None)
+        if expected is not None:
+            fitted += 1
+            assert expected[0].tobytes() == got[0].tobytes()
+            assert expected[1].tobytes() == got[1].tobytes()
+    assert fitted > 2900
