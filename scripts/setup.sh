@@ -96,6 +96,10 @@ engine.detect(longer_run, engine.estimate(longer_run))'
     (cd "$dir" && PYTHONPATH="$dir:${PYTHONPATH:-}" "$VENV/bin/python" -c "$warm") \
       || { say "compiling the numba hot loops failed" >&2; exit 1; }
   done
+  # Byte-compile the install tree: a shell with PYTHONDONTWRITEBYTECODE set never writes the
+  # .pyc files, and every command would compile ≈ 90 modules from source at start-up (≈ 0.3 s)
+  "$VENV/bin/python" -m compileall -q "$site/rail_adhesion" >/dev/null \
+    || { say "byte-compiling the install tree failed" >&2; exit 1; }
   mv "$STAMPS/build.next" "$STAMPS/build"
   say "built in $((SECONDS - start)) s"
 fi
