@@ -4,7 +4,8 @@
 - estimation and detection import neither ``sim`` nor ``scenario`` (the truth cannot leak in);
 - the modules' import graph has no cycle;
 - an import of the project's own code inside a function is marked ``# deferred: <reason>``
-  and defers one of the measured start-up costs (numba, rclpy, matplotlib, dask, filterpy).
+  and defers one of the measured start-up costs (numba, rclpy, matplotlib, dask, filterpy, the
+  other verbs' modules: verb start-up).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "rail_adhesion"
 LAYERS = ("config", "physics", "scenario", "sim", "estimation", "detection", "io", "pipeline",
           "ros", "reporting", "network", "evaluation", "cli")
 FORBIDDEN = {"estimation": {"sim", "scenario"}, "detection": {"sim", "scenario"}}
-DEFERRED_REASONS = ("numba", "rclpy", "matplotlib", "dask", "filterpy")
+DEFERRED_REASONS = ("numba", "rclpy", "matplotlib", "dask", "filterpy", "verb start-up")
 
 
 def module_name(path: Path) -> str:

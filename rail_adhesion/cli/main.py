@@ -24,15 +24,7 @@ from rail_adhesion.cli.common import (
     add_track_source_options,
     one_line,
 )
-from rail_adhesion.cli.curves import run_curves
-from rail_adhesion.cli.evaluate import run_evaluate
 from rail_adhesion.cli.generate_suite import add_parser as add_generate_suite_parser
-from rail_adhesion.cli.generate_suite import run_generate_suite
-from rail_adhesion.cli.map import add_map_parser, run_map
-from rail_adhesion.cli.reindex import run_reindex
-from rail_adhesion.cli.replay import run_replay_command
-from rail_adhesion.cli.report import run_report
-from rail_adhesion.cli.run import run_scenario
 from rail_adhesion.config import ConfigError
 from rail_adhesion.io.bag import BagError
 
@@ -110,7 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     _add_curves_parser(sub)
     add_generate_suite_parser(sub)
-    add_map_parser(sub)
+    _add_map_parser(sub)
     return parser
 
 
@@ -142,33 +134,51 @@ def _add_curves_parser(sub) -> None:
     curves.add_argument("--vehicle", default=None, help="vehicle YAML (default: the packaged one)")
 
 
+def _add_map_parser(sub) -> None:
+    """The ``map`` verb's options."""
+    p = sub.add_parser("map", help="low-adhesion sites merged across runs: GeoJSON, CSV, "
+                                   "HTML, PNG, and a GeoPackage site store")
+    p.add_argument("runs", nargs="*", metavar="RUN_OR_BAG",
+                   help="run directories or bags (directories are searched for bags)")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--merge-m", type=float, default=None,
+                   help="merge distance [m] (default: from the runs' chainage uncertainty)")
+    p.add_argument("--db", default=None, help="GeoPackage site store to merge the runs into")
+
+
 def _not_yet(verb: str) -> int:
     raise NotAvailable(f"rail-adhesion {verb}: not available in this version yet")
 
 
-def cmd_curves(args: argparse.Namespace) -> int:
-
-    return run_curves(args)
-
-
 def dispatch(args: argparse.Namespace) -> int:
-    if args.verb == "curves":
-        return cmd_curves(args)
-    if args.verb == "report":
+    """The verb's own module is imported here: each verb loads only what it needs (the
+    other verbs' modules were ≈ 0.3 s of every command's start-up)."""
+    verb = args.verb
+    if verb == "curves":
+        from rail_adhesion.cli.curves import run_curves  # deferred: verb start-up
+        return run_curves(args)
+    if verb == "report":
+        from rail_adhesion.cli.report import run_report  # deferred: verb start-up
         return run_report(args)
-    if args.verb == "replay":
+    if verb == "replay":
+        from rail_adhesion.cli.replay import run_replay_command  # deferred: verb start-up
         return run_replay_command(args)
-    if args.verb == "reindex":
+    if verb == "reindex":
+        from rail_adhesion.cli.reindex import run_reindex  # deferred: verb start-up
         return run_reindex(args)
-    if args.verb == "run":
+    if verb == "run":
+        from rail_adhesion.cli.run import run_scenario  # deferred: verb start-up
         return run_scenario(args)
-    if args.verb == "evaluate":
+    if verb == "evaluate":
+        from rail_adhesion.cli.evaluate import run_evaluate  # deferred: verb start-up
         return run_evaluate(args)
-    if args.verb == "generate-suite":
+    if verb == "generate-suite":
+        from rail_adhesion.cli.generate_suite import run_generate_suite  # deferred: verb start-up
         return run_generate_suite(args)
-    if args.verb == "map":
+    if verb == "map":
+        from rail_adhesion.cli.map import run_map  # deferred: verb start-up
         return run_map(args)
-    return _not_yet(args.verb)
+    return _not_yet(verb)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

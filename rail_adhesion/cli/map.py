@@ -21,17 +21,6 @@ from rail_adhesion.network.runs import find_bags, read_run, run_id_of
 from rail_adhesion.network.sites import load_settings, merge_sites, routes
 
 
-def add_map_parser(sub) -> None:
-    p = sub.add_parser("map", help="low-adhesion sites merged across runs: GeoJSON, CSV, "
-                                   "HTML, PNG, and a GeoPackage site store")
-    p.add_argument("runs", nargs="*", metavar="RUN_OR_BAG",
-                   help="run directories or bags (directories are searched for bags)")
-    p.add_argument("--out", required=True, help="output directory")
-    p.add_argument("--merge-m", type=float, default=None,
-                   help="merge distance [m] (default: from the runs' chainage uncertainty)")
-    p.add_argument("--db", default=None, help="GeoPackage site store to merge the runs into")
-
-
 def run_map(args: argparse.Namespace) -> int:
     if args.merge_m is not None and not (math.isfinite(args.merge_m) and args.merge_m >= 0):
         raise InputError(f"--merge-m {args.merge_m}: must be a finite distance >= 0")
