@@ -22,6 +22,7 @@ import zlib
 from collections import defaultdict, deque
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
+from functools import partial
 from itertools import chain
 from typing import IO
 
@@ -499,15 +500,19 @@ class McapBulkWriter:
         starts = np.concatenate([[0], np.cumsum(sizes + _HEADER_SIZE)])
         grid = len(set(layout.channel_ids)) == c
         for lo, hi in self._chunk_bounds(sizes):
-            index = (_grid_indexes(lo, hi, layout.channel_ids, tt, starts) if grid else None)
+            # the index is laid out where the chunk is compressed (the worker, if any)
+            index = (partial(_grid_indexes, lo, hi, layout.channel_ids, tt, starts) if grid
+                     else None)
             self._chunk(ch[lo:hi], tt[lo:hi], memoryview(flat[starts[lo]:starts[hi]]),
                         sizes[lo:hi], index)
 
     def _write_chunk(self, ch, t, records, sizes, index=None) -> None:
         """One chunk of message records (bytes, or a memoryview of them; ``sizes``: their
         data lengths) and its message indexes (``index``: as :func:`_message_indexes` gives
-        them, else made here)."""
+        them, or a function giving them, else made here)."""
         n = sizes.size
+        if callable(index):
+            index = index()
         if self._zstd is not None:
             data = self._zstd.compress(records)
         else:
