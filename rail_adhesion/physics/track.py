@@ -246,25 +246,37 @@ class TabulatedIrregularity:
         self.x_min_m = float(x_min_m)
         n_int = max(1, math.ceil((x_max_m - x_min_m) / step_m))
         self.x_max_m = self.x_min_m + n_int * self.step_m
-        w, amp, phase = exact.omega_radpm, exact.amplitude_m, exact.phase_rad
+        w, amp = exact.omega_radpm, exact.amplitude_m
         d = np.arange(self._BLOCK) * self.step_m
         n_blocks = (n_int + 1 + self._BLOCK - 1) // self._BLOCK
-        base = self.x_min_m + np.arange(n_blocks) * (self._BLOCK * self.step_m)
+        self._base = self.x_min_m + np.arange(n_blocks) * (self._BLOCK * self.step_m)
         rot = np.exp(1j * np.outer(w, d))  # (K, D)
         # S_p = Σ A Ω^p e^{iθ}: y = Re S0, y′ = −Im S1, y″ = −Re S2, y‴ = Im S3.
-        weights = np.concatenate([(amp * w**p)[:, None] * rot for p in range(4)], axis=1)
-        nodes = np.empty((4, n_blocks * self._BLOCK))
-        chunk = max(1, 2**18 // w.size)
-        for i in range(0, n_blocks, chunk):
-            e_base = np.exp(1j * (np.outer(base[i:i + chunk], w) + phase))
-            s = (e_base @ weights).reshape(-1, 4, self._BLOCK)
-            sl = slice(i * self._BLOCK, (i + s.shape[0]) * self._BLOCK)
-            nodes[0, sl] = s[:, 0].real.ravel()
-            nodes[1, sl] = -s[:, 1].imag.ravel()
-            nodes[2, sl] = -s[:, 2].real.ravel()
-            nodes[3, sl] = s[:, 3].imag.ravel()
-        self._nodes = np.ascontiguousarray(nodes[:, :n_int + 1])
+        self._weights = np.concatenate([(amp * w**p)[:, None] * rot for p in range(4)], axis=1)
+        self._nodes = np.zeros((4, n_blocks * self._BLOCK))
+        # the nodes are computed a group of blocks at a time, each group when a point first
+        # needs it (a simulator in parts pays as it goes, on its own thread); the groups are
+        # the whole table's, so every node has the value it has when all are computed at once
+        self._group = max(1, 2**18 // w.size)  # blocks per product: bounds the temporaries
+        self._computed = np.zeros((n_blocks + self._group - 1) // self._group, dtype=bool)
         self._n_int = n_int
+
+    def _compute_nodes(self, j_lo: int, j_hi: int) -> None:
+        """Nodes ``j_lo``..``j_hi`` (and the rest of their groups), if not yet computed."""
+        span = self._group * self._BLOCK
+        for g in range(j_lo // span, min(j_hi // span, self._computed.size - 1) + 1):
+            if self._computed[g]:
+                continue
+            i = g * self._group
+            e_base = np.exp(1j * (np.outer(self._base[i:i + self._group], self.exact.omega_radpm)
+                                  + self.exact.phase_rad))
+            s = (e_base @ self._weights).reshape(-1, 4, self._BLOCK)
+            sl = slice(i * self._BLOCK, (i + s.shape[0]) * self._BLOCK)
+            self._nodes[0, sl] = s[:, 0].real.ravel()
+            self._nodes[1, sl] = -s[:, 1].imag.ravel()
+            self._nodes[2, sl] = -s[:, 2].real.ravel()
+            self._nodes[3, sl] = s[:, 3].imag.ravel()
+            self._computed[g] = True
 
     def error_bound(self) -> tuple[float, float]:
         """Interpolation bounds (|Δy_t| [m], |Δy_t′| [-]) of the class docstring."""
@@ -277,6 +289,8 @@ class TabulatedIrregularity:
         flat = xa.reshape(-1)
         u = (flat - self.x_min_m) / self.step_m
         j = np.clip(np.floor(u), 0, self._n_int - 1).astype(np.intp)
+        if j.size:
+            self._compute_nodes(int(j.min()), int(j.max()) + 1)
         t = u - j
         t2 = t * t
         t3 = t2 * t
