@@ -27,6 +27,7 @@ import numpy as np
 import yaml
 
 from rail_adhesion.config import default_config_dir, parse_yaml, read_text_file
+from rail_adhesion.io.mcap_reader import read_summary
 from rail_adhesion.io.mcap_writer import McapBulkWriter, RecordRows
 from rail_adhesion.io.topics import BY_NAME, Topic, qos_profile_dict
 
@@ -617,11 +618,9 @@ class BagReader:
             raise BagError(f"{self.path}: not an MCAP file")
         self.topics: dict[str, str] = {}
         self.qos: dict[str, str] = {}
-        from mcap.reader import make_reader
-
         with open(self.path, "rb") as f:
             try:
-                summary = make_reader(f).get_summary()
+                summary = read_summary(self.path, f)
             except Exception as exc:  # the mcap library raises several types on bad input
                 reason = _short(f"{type(exc).__name__}: {exc}", 80)
                 # the way out before the reason: a line cut to its limit keeps the hint

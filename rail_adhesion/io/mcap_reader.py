@@ -23,7 +23,7 @@ from typing import NamedTuple
 import numpy as np
 
 __all__ = ["HEADER_SIZE", "ChunkInfo", "ChunkLog", "RecordBatch", "chunk_bytes",
-           "concat_batches", "ordered_batches", "ordered_messages"]
+           "concat_batches", "ordered_batches", "ordered_messages", "read_summary"]
 
 _OP_CHUNK = 0x06
 _OP_MESSAGE = 0x05
@@ -148,14 +148,37 @@ class ChunkLog(NamedTuple):
     chunks: list[ChunkInfo]
 
 
+#: summaries read, by file (path, inode, size, modification time): the last few
+_SUMMARIES: dict[tuple, object] = {}
+
+
+def read_summary(path: str | Path, f=None):
+    """The mcap library's summary of the file at ``path`` (None: it has none), read once per
+    version of the file: a bag's reader, its replay's input and its first axle load each ask
+    for it (≈ 1500 chunk indexes read in Python on a 12 km bag). Read from ``f`` if given
+    (an open binary file of ``path``). Callers only read it."""
+    from mcap.reader import make_reader
+
+    st = Path(path).stat()
+    key = (str(Path(path).resolve()), st.st_ino, st.st_size, st.st_mtime_ns)
+    if key not in _SUMMARIES:
+        if f is None:
+            with open(path, "rb") as g:
+                summary = make_reader(g).get_summary()
+        else:
+            summary = make_reader(f).get_summary()
+        while len(_SUMMARIES) >= 8:
+            _SUMMARIES.pop(next(iter(_SUMMARIES)))
+        _SUMMARIES[key] = summary
+    return _SUMMARIES[key]
+
+
 def ordered_batches(path: str | Path, topics: Iterable[str] | None = None) -> ChunkLog:
     """The records of ``topics`` (None: all) in log-time order, one :class:`RecordBatch`
     per chunk read (module docstring)."""
-    from mcap.reader import make_reader
-
     f = open(path, "rb")  # closed by the generator
     try:
-        summary = make_reader(f).get_summary()
+        summary = read_summary(path, f)
     except BaseException:
         f.close()
         raise
