@@ -82,18 +82,22 @@ class RecordBatch(NamedTuple):
         """The first ``width`` data bytes of the records ``rows`` as an (n, width) uint8 array
         (every one of them holds at least ``width``: callers check ``size``); with
         ``columns`` (byte positions < width) only those are read, the others left 0."""
-        start = self.offset[rows] + HEADER_SIZE
-        if start.size == 0 or width == 0:
-            return np.zeros((start.size, width), dtype=np.uint8)
-        # whole rows gathered from a sliding-window view (a copy of ``width`` bytes per
-        # record), then the bytes outside ``columns`` zeroed: ≈ 8× faster than gathering
-        # the columns byte by byte
-        out = np.lib.stride_tricks.sliding_window_view(self.buffer, width)[start]
+        # whole rows gathered, then the bytes outside ``columns`` zeroed: faster than
+        # gathering the columns byte by byte
+        out = byte_rows(self.buffer, self.offset[rows] + HEADER_SIZE, width)
         if columns is not None:
             keep = np.zeros(width, dtype=np.uint8)
             keep[columns] = 1
             out *= keep
         return out
+
+
+def byte_rows(buffer: np.ndarray, at: np.ndarray, width: int) -> np.ndarray:
+    """``buffer[at[k]:at[k] + width]`` for every k as a new (n, width) uint8 array, gathered
+    a row at a time from a sliding-window view (≈ 8× faster than indexing byte by byte)."""
+    if at.size == 0 or width == 0:
+        return np.zeros((at.size, width), dtype=np.uint8)
+    return np.lib.stride_tricks.sliding_window_view(buffer, width)[at]
 
 
 def gather_index(offset: np.ndarray, lengths: np.ndarray, starts: np.ndarray) -> np.ndarray:
@@ -255,8 +259,7 @@ def _chunk_records(f, index, decompress, ordinal: int) -> tuple[RecordBatch, boo
     where = f"chunk at offset {index.chunk_start_offset}"
     if offset.size and (offset[-1] + HEADER_SIZE > buffer.size or offset[0] < 0):
         raise ValueError(f"{where}: its message index points past its records")
-    head = np.ascontiguousarray(buffer[offset[:, None] + np.arange(HEADER_SIZE)])
-    head = head.view(_HEADER).reshape(-1)
+    head = byte_rows(buffer, offset, HEADER_SIZE).view(_HEADER).reshape(-1)
     size = head["length"].astype(np.int64) - (HEADER_SIZE - _RECORD.size)
     if (head["op"] != _OP_MESSAGE).any() or (size < 0).any() or (
             offset + HEADER_SIZE + size > buffer.size).any():
@@ -270,8 +273,7 @@ def _chunk_records(f, index, decompress, ordinal: int) -> tuple[RecordBatch, boo
 def _field(buffer: np.ndarray, at: np.ndarray, dtype: str) -> np.ndarray:
     """The little-endian integers of ``dtype`` at the byte positions ``at``, as int64."""
     width = np.dtype(dtype).itemsize
-    raw = np.ascontiguousarray(buffer[at[:, None] + np.arange(width)])
-    return raw.view(dtype).reshape(-1).astype(np.int64)
+    return byte_rows(buffer, at, width).view(dtype).reshape(-1).astype(np.int64)
 
 
 def _message_offsets(f, index, records: bytes, buffer: np.ndarray) -> tuple[np.ndarray, bool]:
