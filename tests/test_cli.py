@@ -68,3 +68,35 @@ def test_help_lists_every_verb_of_the_contract():
     assert result.returncode == 0
     for verb in ("run", "replay", "report", "evaluate", "curves"):
         assert verb in result.stdout
+
+
+_START_UP_PROBE = """
+import sys
+import rail_adhesion.cli.main
+import rail_adhesion.estimation.kalman_kernel  # numba
+from numba.misc import coverage_support
+print(sorted(m for m in ('coverage', 'rail_adhesion.evaluation.batch', 'rail_adhesion.network.runs',
+                         'rail_adhesion.reporting.report') if m in sys.modules))
+print(coverage_support.coverage_available)
+try:
+    import coverage  # noqa: F401
+    print('later import ok')
+except ImportError:
+    print('no coverage installed')
+"""
+
+
+def test_start_up_loads_neither_other_verbs_nor_coverage():
+    """The command's parser and numba load no verb's own modules and no coverage (which numba
+    would import only for a running coverage session); a later ``import coverage`` still
+    works where it is installed."""
+    import os
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("COV_CORE")}
+    result = subprocess.run([sys.executable, "-c", _START_UP_PROBE], capture_output=True,
+                            text=True, env=env, timeout=120)
+    assert result.returncode == 0, result.stderr
+    loaded, available, later = result.stdout.strip().splitlines()
+    assert loaded == "[]" and available == "False"
+    assert later in ("later import ok", "no coverage installed")

@@ -40,3 +40,21 @@ def test_bound_is_not_trivially_loose():
     err = np.max(np.abs(coarse(x)[0] - exact(x)[0]))
     assert err > fine.error_bound()[0] * 100
     assert err <= coarse.error_bound()[0]
+
+
+def test_values_do_not_depend_on_the_order_points_are_asked_for():
+    """The nodes are computed a group at a time when first needed: a table asked from the far
+    end back, one asked along the track and one asked everywhere at once give the same bits."""
+    exact = AlignmentIrregularity("high", seed=7)
+    x = np.random.default_rng(3).uniform(-2.0, 6002.0, 30000)
+    pieces = [np.sort(x[(x >= lo) & (x < lo + 500.0)]) for lo in np.arange(-2.0, 6002.0, 500.0)]
+    at_once = exact.tabulated(0.0, 6000.0)(x)
+    forward, backward = exact.tabulated(0.0, 6000.0), exact.tabulated(0.0, 6000.0)
+    along = [forward(p) for p in pieces]
+    back = [backward(p) for p in pieces[::-1]][::-1]
+    for p, a, b in zip(pieces, along, back, strict=True):
+        k = np.searchsorted(np.sort(x), p)
+        order = np.argsort(x, kind="stable")
+        want_y, want_dy = at_once[0][order][k], at_once[1][order][k]
+        assert np.array_equal(a[0], want_y) and np.array_equal(a[1], want_dy)
+        assert np.array_equal(b[0], want_y) and np.array_equal(b[1], want_dy)

@@ -116,3 +116,28 @@ def test_records_that_do_not_add_up_are_refused():
     with pytest.raises(ValueError, match="do not agree"):
         w.add_records(np.array([c]), np.array([1]), 0, np.zeros(HEADER_SIZE + 3, np.uint8),
                       np.array([4]))
+
+
+def test_byte_rows_are_the_slices_of_the_buffer():
+    from rail_adhesion.io.mcap_reader import byte_rows
+
+    buffer = np.frombuffer(np.random.default_rng(4).bytes(5000), dtype=np.uint8)
+    at = np.array([0, 17, 17, 4000, 4969], dtype=np.int64)
+    rows = byte_rows(buffer, at, 31)
+    assert rows.shape == (5, 31) and rows.flags.c_contiguous
+    for k, a in enumerate(at.tolist()):
+        assert rows[k].tobytes() == buffer.tobytes()[a:a + 31]
+    assert byte_rows(buffer, at[:0], 31).shape == (0, 31)
+
+
+def test_a_rewritten_file_has_its_new_summary_read(tmp_path):
+    from rail_adhesion.io.mcap_reader import read_summary
+
+    path = tmp_path / "a.mcap"
+    _library_file(path, _messages(1, 300))
+    first = read_summary(path)
+    assert read_summary(path) is first  # read once per version of the file
+    _library_file(path, _messages(2, 900))
+    again = read_summary(path)
+    counts = again.statistics.channel_message_counts
+    assert again is not first and sum(counts.values()) == 900
