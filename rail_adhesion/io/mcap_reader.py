@@ -23,7 +23,7 @@ from typing import NamedTuple
 import numpy as np
 
 __all__ = ["HEADER_SIZE", "ChunkInfo", "ChunkLog", "RecordBatch", "chunk_bytes",
-           "concat_batches", "ordered_batches", "ordered_messages"]
+           "concat_batches", "ordered_batches", "ordered_messages", "read_summary"]
 
 _OP_CHUNK = 0x06
 _OP_MESSAGE = 0x05
@@ -82,12 +82,22 @@ class RecordBatch(NamedTuple):
         """The first ``width`` data bytes of the records ``rows`` as an (n, width) uint8 array
         (every one of them holds at least ``width``: callers check ``size``); with
         ``columns`` (byte positions < width) only those are read, the others left 0."""
-        start = self.offset[rows] + HEADER_SIZE
-        if columns is None:
-            return self.buffer[start[:, None] + np.arange(width)]
-        out = np.zeros((start.size, width), dtype=np.uint8)
-        out[:, columns] = self.buffer[start[:, None] + columns]
+        # whole rows gathered, then the bytes outside ``columns`` zeroed: faster than
+        # gathering the columns byte by byte
+        out = byte_rows(self.buffer, self.offset[rows] + HEADER_SIZE, width)
+        if columns is not None:
+            keep = np.zeros(width, dtype=np.uint8)
+            keep[columns] = 1
+            out *= keep
         return out
+
+
+def byte_rows(buffer: np.ndarray, at: np.ndarray, width: int) -> np.ndarray:
+    """``buffer[at[k]:at[k] + width]`` for every k as a new (n, width) uint8 array, gathered
+    a row at a time from a sliding-window view (≈ 8× faster than indexing byte by byte)."""
+    if at.size == 0 or width == 0:
+        return np.zeros((at.size, width), dtype=np.uint8)
+    return np.lib.stride_tricks.sliding_window_view(buffer, width)[at]
 
 
 def gather_index(offset: np.ndarray, lengths: np.ndarray, starts: np.ndarray) -> np.ndarray:
@@ -142,14 +152,37 @@ class ChunkLog(NamedTuple):
     chunks: list[ChunkInfo]
 
 
+#: summaries read, by file (path, inode, size, modification time): the last few
+_SUMMARIES: dict[tuple, object] = {}
+
+
+def read_summary(path: str | Path, f=None):
+    """The mcap library's summary of the file at ``path`` (None: it has none), read once per
+    version of the file: a bag's reader, its replay's input and its first axle load each ask
+    for it (≈ 1500 chunk indexes read in Python on a 12 km bag). Read from ``f`` if given
+    (an open binary file of ``path``). Callers only read it."""
+    from mcap.reader import make_reader
+
+    st = Path(path).stat()
+    key = (str(Path(path).resolve()), st.st_ino, st.st_size, st.st_mtime_ns)
+    if key not in _SUMMARIES:
+        if f is None:
+            with open(path, "rb") as g:
+                summary = make_reader(g).get_summary()
+        else:
+            summary = make_reader(f).get_summary()
+        while len(_SUMMARIES) >= 8:
+            _SUMMARIES.pop(next(iter(_SUMMARIES)))
+        _SUMMARIES[key] = summary
+    return _SUMMARIES[key]
+
+
 def ordered_batches(path: str | Path, topics: Iterable[str] | None = None) -> ChunkLog:
     """The records of ``topics`` (None: all) in log-time order, one :class:`RecordBatch`
     per chunk read (module docstring)."""
-    from mcap.reader import make_reader
-
     f = open(path, "rb")  # closed by the generator
     try:
-        summary = make_reader(f).get_summary()
+        summary = read_summary(path, f)
     except BaseException:
         f.close()
         raise
@@ -226,8 +259,7 @@ def _chunk_records(f, index, decompress, ordinal: int) -> tuple[RecordBatch, boo
     where = f"chunk at offset {index.chunk_start_offset}"
     if offset.size and (offset[-1] + HEADER_SIZE > buffer.size or offset[0] < 0):
         raise ValueError(f"{where}: its message index points past its records")
-    head = np.ascontiguousarray(buffer[offset[:, None] + np.arange(HEADER_SIZE)])
-    head = head.view(_HEADER).reshape(-1)
+    head = byte_rows(buffer, offset, HEADER_SIZE).view(_HEADER).reshape(-1)
     size = head["length"].astype(np.int64) - (HEADER_SIZE - _RECORD.size)
     if (head["op"] != _OP_MESSAGE).any() or (size < 0).any() or (
             offset + HEADER_SIZE + size > buffer.size).any():
@@ -241,8 +273,7 @@ def _chunk_records(f, index, decompress, ordinal: int) -> tuple[RecordBatch, boo
 def _field(buffer: np.ndarray, at: np.ndarray, dtype: str) -> np.ndarray:
     """The little-endian integers of ``dtype`` at the byte positions ``at``, as int64."""
     width = np.dtype(dtype).itemsize
-    raw = np.ascontiguousarray(buffer[at[:, None] + np.arange(width)])
-    return raw.view(dtype).reshape(-1).astype(np.int64)
+    return byte_rows(buffer, at, width).view(dtype).reshape(-1).astype(np.int64)
 
 
 def _message_offsets(f, index, records: bytes, buffer: np.ndarray) -> tuple[np.ndarray, bool]:
