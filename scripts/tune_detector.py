@@ -20,6 +20,7 @@ from pathlib import Path
 
 from rail_adhesion.detection.settings import load_detector_config
 from rail_adhesion.evaluation.batch import scenario_with_seed
+from rail_adhesion.evaluation.braking import aggregate_braking, braking_scores_of_run
 from rail_adhesion.evaluation.detection import aggregate, score_run
 from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
 
@@ -44,7 +45,11 @@ def _score_one(job) -> dict:
     with open(path, "rb") as fh:
         sim, est = pickle.load(fh)
     cfg = dataclasses.replace(load_detector_config(), **overrides)
-    return score_run(PipelineRun(sim, est, detect(sim, est, cfg)))
+    run = PipelineRun(sim, est, detect(sim, est, cfg))
+    scores = score_run(run)
+    if sim.scenario.varying_speed:
+        scores["braking"] = braking_scores_of_run(run, scores["scored_from_m"])
+    return scores
 
 
 def _overrides(items: list[str]) -> dict:
@@ -65,7 +70,11 @@ def summary(m: dict) -> dict:
             "low_vs_vlow": m["condition_accuracy"],
             "normal_not_low": m["normal_running_not_low"],
             "normal_share": m["normal_fraction"], "unknown": m["unknown_fraction"],
-            "conf_low_vlow": [row[2:4] for row in conf[2:4]]}
+            "conf_low_vlow": [row[2:4] for row in conf[2:4]],
+            "braking": None if m.get("braking") is None else {
+                k: m["braking"][k] for k in ("found", "braked_patches", "start_error_median_m",
+                                             "start_error_p90_m", "condition_right",
+                                             "false_alarms_braking", "braked_dry_wet_km")}}
 
 
 def main(argv=None) -> int:
@@ -96,6 +105,7 @@ def main(argv=None) -> int:
     with ProcessPoolExecutor(a.workers) as pool:
         runs = list(pool.map(_score_one, [(str(f), ov) for f in files]))
     m = aggregate(runs)
+    m["braking"] = aggregate_braking(runs)
     out = summary(m)
     print(json.dumps({"set": ov, "runs": len(runs), **out}))
     if a.json:

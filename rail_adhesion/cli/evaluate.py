@@ -6,8 +6,10 @@ Output directory::
                                        vs truth, segments shaded), report_adhesion.png (detected
                                        windows and events vs the true condition), summary.*
     DIR/metrics.json                   suite metrics (evaluation.detection.aggregate, with the
-                                       per-segment force accuracy under "force_accuracy") and the
-                                       per-run scores; depends on the inputs only
+                                       per-segment force accuracy under "force_accuracy", the
+                                       braking measures under "braking" when a run has a
+                                       speed profile) and the per-run scores; depends on the
+                                       inputs only
     DIR/report.md                      the metrics table, misses and false alarms
     DIR/confusion.png                  window and patch confusion matrices
     DIR/events.png                     every run: true patches vs detected events along chainage
@@ -27,6 +29,7 @@ from rail_adhesion.cli.checks import check_run_size, check_scheduler
 from rail_adhesion.cli.common import InputError, output_dir, track_source
 from rail_adhesion.config import clip
 from rail_adhesion.evaluation.batch import make_tasks, run_batch, scenario_with_seed
+from rail_adhesion.evaluation.braking import aggregate_braking, braking_markdown
 from rail_adhesion.evaluation.detection import aggregate, markdown_report
 from rail_adhesion.evaluation.force_summary import aggregate_forces, force_markdown
 
@@ -156,13 +159,17 @@ def run_evaluate(args: argparse.Namespace) -> int:
     runs = sorted((o["run"] for o in outputs), key=lambda r: (r["scenario"], r["seed"]))
     metrics = aggregate(runs)
     metrics["force_accuracy"] = aggregate_forces(runs)
+    braking = aggregate_braking(runs)
+    if braking is not None:  # runs with a speed profile
+        metrics["braking"] = braking
     (out / "metrics.json").write_text(json.dumps({"suite": metrics, "runs": runs}, indent=1,
                                                  sort_keys=True))
     (out / "timing.json").write_text(json.dumps(
         {"wall_s": time.monotonic() - started, "executor": where,
          "runs": {f"{o['run']['scenario']}__seed{o['run']['seed']}": o["seconds"]
                   for o in outputs}}, indent=1))
-    text = markdown_report(metrics) + force_markdown(metrics["force_accuracy"])
+    text = (markdown_report(metrics) + force_markdown(metrics["force_accuracy"])
+            + braking_markdown(braking))
     (out / "report.md").write_text("# Detection evaluation\n\n" + text)
     plot_confusion(metrics, out / "confusion.png")
     plot_events(runs, out / "events.png")

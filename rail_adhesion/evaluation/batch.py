@@ -6,8 +6,9 @@ derives from it), runs :func:`rail_adhesion.pipeline.engine.run_offline`, writes
 :func:`rail_adhesion.pipeline.recording.record_pipeline` and its plots with
 :func:`rail_adhesion.reporting.report.write_report` into ``OUT/runs/<name>__seed<seed>/``, and
 returns the
-scores of :mod:`rail_adhesion.evaluation.detection` and the per-segment force scores of
-:mod:`rail_adhesion.evaluation.force_summary` as plain data. The result of a run depends
+scores of :mod:`rail_adhesion.evaluation.detection`, the per-segment force scores of
+:mod:`rail_adhesion.evaluation.force_summary` and, with a speed profile, the braking measures
+of :mod:`rail_adhesion.evaluation.braking` as plain data. The result of a run depends
 on its inputs only, so the local process pool and a Dask distributed cluster produce the same
 metrics (the aggregation sorts the runs by scenario and seed, not by completion order).
 
@@ -33,6 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rail_adhesion.config import load_yaml
+from rail_adhesion.evaluation.braking import braking_scores_of_run
 from rail_adhesion.evaluation.detection import score_run
 from rail_adhesion.evaluation.force_summary import force_scores
 from rail_adhesion.io.bag import extract_scenario
@@ -99,6 +101,8 @@ def run_one(task: RunTask) -> dict:
             write_report(bag_dir)
     scores = score_run(result)
     scores["forces"] = force_scores(result)
+    if scenario.varying_speed:  # the braking measures (evaluation/braking.py)
+        scores["braking"] = braking_scores_of_run(result, scores["scored_from_m"])
     scores["scenario_file"] = Path(task.scenario_path).name
     scores["seed_index"] = task.seed_index
     scores["bag"] = str(bag_dir.relative_to(task.out_dir))

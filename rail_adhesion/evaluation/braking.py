@@ -1,0 +1,196 @@
+"""Braking measures of ``rail-adhesion evaluate`` (docs/detection.md "Braking: tuning and
+validation side by side"), for runs with a ``speed_profile``.
+
+Definitions (on the run's ground truth, its final events and its windows):
+
+* **Braking.** A truth sample brakes when the control system's demand is a brake of at least
+  :data:`BRAKE_DEMAND_N` (F_d ≤ −3 kN).
+* **Braked-through patch.** A Low / Very Low patch of at least :data:`MIN_PATCH_M` whose
+  truth samples brake in at least :data:`BRAKED_THROUGH_FRACTION` of them. It is *found* when
+  a final event overlaps the patch itself (no tolerance band); its *start error* is
+  |start of the first overlapping event − patch start|; its *detected condition* that of the
+  overlapping event that covers most of it.
+* **False alarm with braking.** A final event more than :data:`CLEARANCE_M` from every Low /
+  Very Low patch (of any length) that overlaps track where the truth brakes; the rate is per
+  km of Dry / Wet track braked over (the chainage advanced by braking samples on Dry or Wet).
+* **Dry / Wet windows while braking.** Windows whose truth samples are all Dry or all Wet and
+  brake in at least :data:`BRAKED_THROUGH_FRACTION` of them, tallied by the detected class:
+  right, NORMAL, Low or Very Low, UNKNOWN, the other of Dry and Wet.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from rail_adhesion.detection.outputs import NORMAL_CODE, AdhesionState
+from rail_adhesion.evaluation.detection import final_events
+from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
+
+__all__ = ["BRAKED_THROUGH_FRACTION", "BRAKE_DEMAND_N", "CLEARANCE_M", "MIN_PATCH_M",
+           "aggregate_braking", "braking_markdown", "braking_scores", "braking_scores_of_run"]
+
+#: a sample brakes when the demand is a brake of at least this (N)
+BRAKE_DEMAND_N = 3000.0
+#: share of a patch's (or window's) samples that must brake for it to count as braked through
+BRAKED_THROUGH_FRACTION = 0.8
+#: patches at least this long count (the issue's "patches ≥ 30 m")
+MIN_PATCH_M = 30.0
+#: an event further than this from every patch is a false alarm (m)
+CLEARANCE_M = 20.0
+_LOW = (CONDITION_CODES["low"], CONDITION_CODES["very_low"])
+_DRY_WET = (CONDITION_CODES["dry"], CONDITION_CODES["wet"])
+WINDOW_TALLIES = ("right", "normal", "low_or_very_low", "unknown", "other_dry_wet")
+
+
+def _overlap(a0: float, a1: float, b0: float, b1: float) -> float:
+    return min(a1, b1) - max(a0, b0)
+
+
+def _braked_km(chainage_m: np.ndarray, braking: np.ndarray, condition: np.ndarray) -> float:
+    """Chainage advanced by braking samples on Dry / Wet track (km)."""
+    step = np.abs(np.diff(chainage_m))
+    dry_wet = np.isin(condition[1:], _DRY_WET)
+    return float(np.sum(step[braking[1:] & dry_wet]) / 1e3)
+
+
+def _braking_stretches(chainage_m: np.ndarray, braking: np.ndarray) -> list[tuple[float, float]]:
+    """[first, last] chainage of every run of consecutive braking samples."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], braking.astype(np.int8), [0]))))
+    return [(float(chainage_m[a]), float(chainage_m[b - 1]))
+            for a, b in zip(edges[0::2], edges[1::2], strict=True)]
+
+
+def _patch_row(p0: float, p1: float, code: int, fraction: float,
+               events: Sequence[tuple[float, float, int]]) -> dict:
+    hits = [e for e in events if _overlap(p0, p1, e[0], e[1]) >= 0.0]
+    row = {"start_m": p0, "end_m": p1, "condition": CONDITIONS[code],
+           "braking_fraction": fraction, "found": bool(hits), "start_error_m": None,
+           "detected_condition": None}
+    if hits:
+        best = max(hits, key=lambda e: _overlap(p0, p1, e[0], e[1]))
+        row.update(start_error_m=abs(min(e[0] for e in hits) - p0),
+                   detected_condition=CONDITIONS[best[2]])
+    return row
+
+
+def _window_tally(windows, chainage_m, condition, braking) -> dict:
+    tally = dict.fromkeys(WINDOW_TALLIES, 0)
+    for w0, w1, detected in windows:
+        inside = (chainage_m >= w0) & (chainage_m < w1)
+        if not inside.any():
+            continue
+        codes = np.unique(condition[inside])
+        if codes.size != 1 or int(codes[0]) not in _DRY_WET \
+                or braking[inside].mean() < BRAKED_THROUGH_FRACTION:
+            continue
+        key = ("right" if detected == int(codes[0]) else "normal" if detected == NORMAL_CODE
+               else "low_or_very_low" if detected in _LOW else
+               "unknown" if detected == UNKNOWN_CODE else "other_dry_wet")
+        tally[key] += 1
+    return tally
+
+
+def braking_scores(chainage_m, demand_n, condition, patches: Sequence[tuple[float, float, int]],
+                   events: Sequence[tuple[float, float, int]],
+                   windows: Sequence[tuple[float, float, int]]) -> dict:
+    """The braking measures of one run (module docstring; plain data, JSON-ready).
+
+    ``chainage_m``, ``demand_n``, ``condition``: the truth samples; ``patches``: the run's Low
+    / Very Low patches (start, end, code); ``events``: its final events (start, end, code);
+    ``windows``: its windows (start, end, detected code)."""
+    x = np.asarray(chainage_m, float)
+    cond = np.asarray(condition).astype(int)
+    braking = np.asarray(demand_n, float) <= -BRAKE_DEMAND_N
+    rows = []
+    for p0, p1, code in patches:
+        inside = (x >= p0) & (x < p1)
+        fraction = float(braking[inside].mean()) if inside.any() else 0.0
+        if p1 - p0 >= MIN_PATCH_M and fraction >= BRAKED_THROUGH_FRACTION:
+            rows.append(_patch_row(p0, p1, code, fraction, events))
+    stretches = _braking_stretches(x, braking)
+    false_alarms = [e for e in events
+                    if all(_overlap(p0 - CLEARANCE_M, p1 + CLEARANCE_M, e[0], e[1]) < 0.0
+                           for p0, p1, _ in patches)]
+    with_braking = [e for e in false_alarms
+                    if any(_overlap(a, b, e[0], e[1]) >= 0.0 for a, b in stretches)]
+    return {"patches": rows, "false_alarms": len(false_alarms),
+            "false_alarms_braking": len(with_braking),
+            "braked_dry_wet_km": _braked_km(x, braking, cond),
+            "windows": _window_tally(windows, x, cond, braking)}
+
+
+def braking_scores_of_run(result, scored_from_m: float) -> dict:
+    """:func:`braking_scores` of a :class:`~rail_adhesion.pipeline.engine.PipelineRun`: its
+    final events ending after ``scored_from_m``, its windows starting there or later, every
+    Low / Very Low patch of its scenario."""
+    truth = result.simulation.truth
+    adhesion = result.simulation.scenario.adhesion
+    patches = [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
+               if CONDITION_CODES[c] in _LOW]
+    events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
+              for e in final_events(result.detections) if e.end_chainage_m >= scored_from_m]
+    windows = [(float(d.window_start_m), float(d.chainage_m), int(d.condition))
+               for d in result.detections
+               if isinstance(d, AdhesionState) and d.window_start_m >= scored_from_m]
+    return braking_scores(truth.chainage_m, truth.traction_demand_n, truth.condition,
+                          patches, events, windows)
+
+
+def _median_p90(values: list[float]) -> tuple[float | None, float | None]:
+    if not values:
+        return None, None
+    return float(np.median(values)), float(np.percentile(values, 90))
+
+
+def aggregate_braking(runs: Sequence[dict]) -> dict | None:
+    """The braking measures over the runs that have them (None: no run brakes)."""
+    scored = [r["braking"] for r in runs if r.get("braking") is not None]
+    if not scored:
+        return None
+    patches = [p for r in scored for p in r["patches"]]
+    found = [p for p in patches if p["found"]]
+    median, p90 = _median_p90([p["start_error_m"] for p in found])
+    fa_braking = sum(r["false_alarms_braking"] for r in scored)
+    km = sum(r["braked_dry_wet_km"] for r in scored)
+    windows = {k: sum(r["windows"][k] for r in scored) for k in WINDOW_TALLIES}
+    n_windows = sum(windows.values())
+    return {"runs": len(scored), "braked_patches": len(patches), "found": len(found),
+            "found_rate": len(found) / len(patches) if patches else None,
+            "start_error_median_m": median, "start_error_p90_m": p90,
+            "condition_right": sum(p["detected_condition"] == p["condition"] for p in found),
+            "false_alarms_braking": fa_braking, "braked_dry_wet_km": km,
+            "false_alarms_braking_per_km": fa_braking / km if km > 0.0 else None,
+            "dry_wet_windows": windows, "dry_wet_windows_total": n_windows,
+            "dry_wet_right_share": windows["right"] / n_windows if n_windows else None}
+
+
+def _f(v: float | None, fmt: str = ".1f") -> str:
+    return "–" if v is None or not math.isfinite(v) else format(v, fmt)
+
+
+def braking_markdown(m: dict | None) -> str:
+    """The braking table of the evaluate report ('' when no run brakes)."""
+    if m is None:
+        return ""
+    w = m["dry_wet_windows"]
+    rate = m["found_rate"]
+    share = m["dry_wet_right_share"]
+    lines = ["", f"Braking ({m['runs']} runs with a speed profile):", "",
+             "| measure | value | target |", "|---|---|---|",
+             f"| braked-through patches ≥ {MIN_PATCH_M:g} m found | {m['found']}/"
+             f"{m['braked_patches']} = {_f(rate and 100 * rate)} % | ≥ 95 % |",
+             f"| their start error, median / p90 | {_f(m['start_error_median_m'])} / "
+             f"{_f(m['start_error_p90_m'])} m | median ≤ 10 m |",
+             f"| their condition right (Low / Very Low) | {m['condition_right']}/{m['found']} "
+             "| – |",
+             f"| false alarms with braking (Dry/Wet track braked over) | "
+             f"{m['false_alarms_braking']} in {m['braked_dry_wet_km']:.2f} km = "
+             f"{_f(m['false_alarms_braking_per_km'], '.2f')} /km | ≤ 0.1 /km |",
+             f"| Dry/Wet windows while braking: right / NORMAL / Low or Very Low / UNKNOWN / "
+             f"the other of Dry, Wet | {' / '.join(str(w[k]) for k in WINDOW_TALLIES)} of "
+             f"{m['dry_wet_windows_total']} = {_f(share and 100 * share)} % right | ≥ 90 % "
+             "right |"]
+    return "\n".join(lines) + "\n"
