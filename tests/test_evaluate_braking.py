@@ -77,9 +77,28 @@ def test_dry_wet_windows_while_braking_tallied_by_class():
                             "other_dry_wet": 1}
 
 
+def test_positioning_error_is_reported_and_windows_read_in_the_true_frame():
+    x, demand, cond, patches = _truth()
+    reported = 1.01 * x  # odometry reading 1 % long
+    # reported 606–626.2 m is true 600–620 m: Dry, braking; reported 722–742 m is true
+    # 714.9–734.7 m: Low up to 720 m, then Dry (read as true chainage it would be all Dry)
+    windows = [(606.0, 626.2, DRY), (722.0, 742.0, DRY)]
+    s = braking_scores(x, demand, cond, patches, [(510.0, 570.0, LOW)], windows, reported)
+    (p,) = s["patches"]
+    assert p["position_error_m"] == pytest.approx(5.0)  # 1 % of 500 m
+    assert p["signed_start_error_m"] == pytest.approx(10.0) and p["start_error_m"] == 10.0
+    # the event's reported 510 m is true 510 / 1.01 = 504.95 m: 4.95 m of it is the detector's
+    assert p["detector_start_error_m"] == pytest.approx(510.0 / 1.01 - 500.0)
+    assert s["windows"]["right"] == 1 and sum(s["windows"].values()) == 1
+    # without the reported chainage the second window is taken as true 722–742 m: Dry
+    assert braking_scores(x, demand, cond, patches, [], windows)["windows"]["right"] == 2
+
+
 def _run(start_errors, found_flags, fa_braking, km, windows=None):
     patches = [{"start_m": 0.0, "end_m": 50.0, "condition": "low", "braking_fraction": 1.0,
                 "found": f, "start_error_m": e if f else None,
+                "signed_start_error_m": -e if f else None, "position_error_m": 1.0,
+                "detector_start_error_m": 0.5 * e if f else None,
                 "detected_condition": "low" if f else None}
                for e, f in zip(start_errors, found_flags, strict=True)]
     return {"scenario": "x", "seed": 0,
@@ -99,6 +118,9 @@ def test_aggregate_braking_counts_by_hand():
     assert m["runs"] == 2 and (m["found"], m["braked_patches"]) == (3, 4)
     assert m["start_error_median_m"] == pytest.approx(4.0)
     assert m["start_error_p90_m"] == pytest.approx(8.8)  # 4 + 0.8 · (10 − 4)
+    assert m["signed_start_error_median_m"] == pytest.approx(-4.0)
+    assert m["position_error_abs_median_m"] == pytest.approx(1.0)
+    assert m["detector_start_error_median_m"] == pytest.approx(2.0)
     assert m["false_alarms_braking_per_km"] == pytest.approx(0.5)  # 1 in 2 km
     assert m["dry_wet_windows_total"] == 10 and m["dry_wet_right_share"] == pytest.approx(0.3)
     text = braking_markdown(m)

@@ -16,6 +16,12 @@ Definitions (on the run's ground truth, its final events and its windows):
 * **Dry / Wet windows while braking.** Windows whose truth samples are all Dry or all Wet and
   brake in at least :data:`BRAKED_THROUGH_FRACTION` of them, tallied by the detected class:
   right, NORMAL, Low or Very Low, UNKNOWN, the other of Dry and Wet.
+* **Positioning.** Events and windows are in the chainage the train reports (odometry); given
+  that chainage at every truth sample, a window's ends are taken to the true chainage before
+  its truth samples are read, and each braked-through patch carries the *position error* at
+  its start (reported − true chainage as the train passes it), the part of the start error
+  that is the train's position, and the *detector's start error*: |true chainage at which the
+  first overlapping event starts − patch start|, the part that is the detector's.
 """
 
 from __future__ import annotations
@@ -64,22 +70,26 @@ def _braking_stretches(chainage_m: np.ndarray, braking: np.ndarray) -> list[tupl
 
 
 def _patch_row(p0: float, p1: float, code: int, fraction: float,
-               events: Sequence[tuple[float, float, int]]) -> dict:
+               events: Sequence[tuple[float, float, int]], position_error_m: float,
+               to_true) -> dict:
     hits = [e for e in events if _overlap(p0, p1, e[0], e[1]) >= 0.0]
     row = {"start_m": p0, "end_m": p1, "condition": CONDITIONS[code],
            "braking_fraction": fraction, "found": bool(hits), "start_error_m": None,
-           "detected_condition": None}
+           "signed_start_error_m": None, "detected_condition": None,
+           "position_error_m": position_error_m, "detector_start_error_m": None}
     if hits:
         best = max(hits, key=lambda e: _overlap(p0, p1, e[0], e[1]))
-        row.update(start_error_m=abs(min(e[0] for e in hits) - p0),
-                   detected_condition=CONDITIONS[best[2]])
+        first = min(e[0] for e in hits)
+        row.update(start_error_m=abs(first - p0), signed_start_error_m=first - p0,
+                   detected_condition=CONDITIONS[best[2]],
+                   detector_start_error_m=abs(to_true(first) - p0))
     return row
 
 
-def _window_tally(windows, chainage_m, condition, braking) -> dict:
+def _window_tally(windows, chainage_m, condition, braking, to_true) -> dict:
     tally = dict.fromkeys(WINDOW_TALLIES, 0)
     for w0, w1, detected in windows:
-        inside = (chainage_m >= w0) & (chainage_m < w1)
+        inside = (chainage_m >= to_true(w0)) & (chainage_m < to_true(w1))
         if not inside.any():
             continue
         codes = np.unique(condition[inside])
@@ -95,21 +105,30 @@ def _window_tally(windows, chainage_m, condition, braking) -> dict:
 
 def braking_scores(chainage_m, demand_n, condition, patches: Sequence[tuple[float, float, int]],
                    events: Sequence[tuple[float, float, int]],
-                   windows: Sequence[tuple[float, float, int]]) -> dict:
+                   windows: Sequence[tuple[float, float, int]],
+                   reported_chainage_m=None) -> dict:
     """The braking measures of one run (module docstring; plain data, JSON-ready).
 
     ``chainage_m``, ``demand_n``, ``condition``: the truth samples; ``patches``: the run's Low
     / Very Low patches (start, end, code); ``events``: its final events (start, end, code);
-    ``windows``: its windows (start, end, detected code)."""
+    ``windows``: its windows (start, end, detected code); ``reported_chainage_m``: the chainage
+    the train reports at each truth sample (None: the true one)."""
     x = np.asarray(chainage_m, float)
     cond = np.asarray(condition).astype(int)
     braking = np.asarray(demand_n, float) <= -BRAKE_DEMAND_N
+    reported = x if reported_chainage_m is None else np.asarray(reported_chainage_m, float)
+
+    def to_true(xr: float) -> float:
+        return float(np.interp(xr, reported, x))
+
     rows = []
     for p0, p1, code in patches:
         inside = (x >= p0) & (x < p1)
         fraction = float(braking[inside].mean()) if inside.any() else 0.0
         if p1 - p0 >= MIN_PATCH_M and fraction >= BRAKED_THROUGH_FRACTION:
-            rows.append(_patch_row(p0, p1, code, fraction, events))
+            k = int(np.argmax(x >= p0))
+            rows.append(_patch_row(p0, p1, code, fraction, events, float(reported[k] - x[k]),
+                                   to_true))
     stretches = _braking_stretches(x, braking)
     false_alarms = [e for e in events
                     if all(_overlap(p0 - CLEARANCE_M, p1 + CLEARANCE_M, e[0], e[1]) < 0.0
@@ -119,13 +138,13 @@ def braking_scores(chainage_m, demand_n, condition, patches: Sequence[tuple[floa
     return {"patches": rows, "false_alarms": len(false_alarms),
             "false_alarms_braking": len(with_braking),
             "braked_dry_wet_km": _braked_km(x, braking, cond),
-            "windows": _window_tally(windows, x, cond, braking)}
+            "windows": _window_tally(windows, x, cond, braking, to_true)}
 
 
 def braking_scores_of_run(result, scored_from_m: float) -> dict:
     """:func:`braking_scores` of a :class:`~rail_adhesion.pipeline.engine.PipelineRun`: its
     final events ending after ``scored_from_m``, its windows starting there or later, every
-    Low / Very Low patch of its scenario."""
+    Low / Very Low patch of its scenario, the chainage it reported."""
     truth = result.simulation.truth
     adhesion = result.simulation.scenario.adhesion
     patches = [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
@@ -135,8 +154,11 @@ def braking_scores_of_run(result, scored_from_m: float) -> dict:
     windows = [(float(d.window_start_m), float(d.chainage_m), int(d.condition))
                for d in result.detections
                if isinstance(d, AdhesionState) and d.window_start_m >= scored_from_m]
+    est = result.estimates
+    # the chainage the train reported as it passed each truth sample (its odometry)
+    reported = np.interp(truth.t_s, np.asarray(est.t_ns) * 1e-9, est.chainage_m)
     return braking_scores(truth.chainage_m, truth.traction_demand_n, truth.condition,
-                          patches, events, windows)
+                          patches, events, windows, reported)
 
 
 def _median_p90(values: list[float]) -> tuple[float | None, float | None]:
@@ -153,6 +175,9 @@ def aggregate_braking(runs: Sequence[dict]) -> dict | None:
     patches = [p for r in scored for p in r["patches"]]
     found = [p for p in patches if p["found"]]
     median, p90 = _median_p90([p["start_error_m"] for p in found])
+    signed, _ = _median_p90([p["signed_start_error_m"] for p in found])
+    position, _ = _median_p90([abs(p["position_error_m"]) for p in found])
+    detector, detector_p90 = _median_p90([p["detector_start_error_m"] for p in found])
     fa_braking = sum(r["false_alarms_braking"] for r in scored)
     km = sum(r["braked_dry_wet_km"] for r in scored)
     windows = {k: sum(r["windows"][k] for r in scored) for k in WINDOW_TALLIES}
@@ -160,6 +185,9 @@ def aggregate_braking(runs: Sequence[dict]) -> dict | None:
     return {"runs": len(scored), "braked_patches": len(patches), "found": len(found),
             "found_rate": len(found) / len(patches) if patches else None,
             "start_error_median_m": median, "start_error_p90_m": p90,
+            "signed_start_error_median_m": signed, "position_error_abs_median_m": position,
+            "detector_start_error_median_m": detector,
+            "detector_start_error_p90_m": detector_p90,
             "condition_right": sum(p["detected_condition"] == p["condition"] for p in found),
             "false_alarms_braking": fa_braking, "braked_dry_wet_km": km,
             "false_alarms_braking_per_km": fa_braking / km if km > 0.0 else None,
@@ -183,7 +211,13 @@ def braking_markdown(m: dict | None) -> str:
              f"| braked-through patches ≥ {MIN_PATCH_M:g} m found | {m['found']}/"
              f"{m['braked_patches']} = {_f(rate and 100 * rate)} % | ≥ 95 % |",
              f"| their start error, median / p90 | {_f(m['start_error_median_m'])} / "
-             f"{_f(m['start_error_p90_m'])} m | median ≤ 10 m |",
+             f"{_f(m['start_error_p90_m'])} m (signed median {_f(m['signed_start_error_median_m'])}"
+             f" m) | median ≤ 10 m |",
+             f"| the train's position error at their start, abs median | "
+             f"{_f(m['position_error_abs_median_m'])} m | – |",
+             f"| the detector's start error (event start in true chainage), median / p90 | "
+             f"{_f(m['detector_start_error_median_m'])} / {_f(m['detector_start_error_p90_m'])} m "
+             "| – |",
              f"| their condition right (Low / Very Low) | {m['condition_right']}/{m['found']} "
              "| – |",
              f"| false alarms with braking (Dry/Wet track braked over) | "
