@@ -60,6 +60,8 @@ def test_false_alarms_with_braking_and_the_braked_dry_km():
     s = braking_scores(x, demand, cond, patches, events, [])
     assert s["false_alarms"] == 4
     assert s["false_alarms_braking"] == 2
+    assert [(f["start_m"], f["end_m"]) for f in s["false_alarms_braking_list"]] == [
+        (800.0, 810.0), (895.0, 899.0)]
     # braking samples 400…900 m (501 of them, 1 m each) less the 80 on Low: 421 m of Dry
     assert s["braked_dry_wet_km"] == pytest.approx(0.421)
 

@@ -137,6 +137,8 @@ def braking_scores(chainage_m, demand_n, condition, patches: Sequence[tuple[floa
                     if any(_overlap(a, b, e[0], e[1]) >= 0.0 for a, b in stretches)]
     return {"patches": rows, "false_alarms": len(false_alarms),
             "false_alarms_braking": len(with_braking),
+            "false_alarms_braking_list": [{"start_m": e[0], "end_m": e[1],
+                                           "condition": CONDITIONS[e[2]]} for e in with_braking],
             "braked_dry_wet_km": _braked_km(x, braking, cond),
             "windows": _window_tally(windows, x, cond, braking, to_true)}
 
