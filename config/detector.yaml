@@ -232,6 +232,13 @@ detector:
                                   #   demand by this fraction (the WSP releases at 5 % creepage)
     braking_max_penalty: 30.0     # [-] a preset's braking log-likelihood is bounded this far below the
                                   #   best one: an unmodelled effect does not outvote every channel
+    braking_slide_condition: true # an event with worst_condition_min_windows or more windows whose
+                                  #   braking evidence had WSP activity takes Low / Very Low from those
+                                  #   windows (the sliding force splits them, §8.6) by the sustained-
+                                  #   windows rule, not from the utilised adhesion (a lateral force
+                                  #   level); false -> the utilised adhesion decides as elsewhere.
+                                  #   Tuning suite s14-s19 x 5 seeds, braked-through patches' condition
+                                  #   13/35 -> see detection.md "The braking measures from evaluate"
 
     # -- detection under mismatch (detection.md "Detection under mismatch: the flange windows") --
     hard_flange_nis_ratio: 60.0   # [-] a flange-contact window whose response bank misfits

@@ -105,20 +105,32 @@ class BrakingEvidence:
             del self._bins[k]
 
     # -- evidence --------------------------------------------------------------------------
-    def loglik(self, start: int, end: int) -> np.ndarray | None:
-        """Per-class log-likelihood of bins [start, end), or None (too little braking)."""
-        cfg = self.config
-        if not cfg.braking_evidence:
-            return None
+    def _sums(self, start: int, end: int) -> list[float]:
         tot = [0.0] * len(BRAKING_FIELDS)
         for k in range(start, end):
             b = self._bins.get(k)
             if b is not None:
                 tot = [x + y for x, y in zip(tot, b, strict=True)]
-        n_all, n, f, s, v, n_wsp, d = tot
-        if n == 0.0 or n < cfg.braking_min_fraction * n_all:
+        return tot
+
+    def _used(self, tot: list[float]) -> bool:
+        n_all, n = tot[0], tot[1]
+        return (self.config.braking_evidence and n > 0.0
+                and n >= self.config.braking_min_fraction * n_all)
+
+    def loglik(self, start: int, end: int) -> np.ndarray | None:
+        """Per-class log-likelihood of bins [start, end), or None (too little braking)."""
+        tot = self._sums(start, end)
+        if not self._used(tot):
             return None
+        _, n, f, s, v, n_wsp, d = tot
         return self.window_loglik(0.5 * f / n, s / n, v / n, n_wsp / n, 0.5 * d / n)
+
+    def slide(self, start: int, end: int) -> bool:
+        """Whether bins [start, end) give braking evidence in which the WSP acted: the window's
+        Low / Very Low split is then the sliding force's (the event's call, events.py)."""
+        tot = self._sums(start, end)
+        return self._used(tot) and tot[5] > 0.0
 
     def window_loglik(self, wheel_force_n: float, creepage: float, speed_mps: float,
                       wsp_fraction: float, demand_wheel_n: float | None = None) -> np.ndarray:

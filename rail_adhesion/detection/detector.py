@@ -265,6 +265,7 @@ class Detector:
                 st, en = int(starts[i]), int(ends[i])
                 results[i] = self._classifier.classify(self._store.arrays(st, en), st, en,
                                                        braking[i])
+                results[i].braking_slide = self._braking.slide(st, en)
             for res in results:
                 if res.low and res.state.flange_contact:
                     # the tread's level between the flange's impacts (§8.5), for the event's call

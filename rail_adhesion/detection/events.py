@@ -130,9 +130,16 @@ class EventTracker:
         contact"). Otherwise the worst condition *sustained*: VERY_LOW only if
         worst_condition_min_windows consecutive windows said so, each with at least
         worst_condition_min_probability (a window at the Low/Very Low boundary does not make
-        the event Very Low, as one low window does not make an event)."""
+        the event Very Low, as one low window does not make an event). Before all of these,
+        with braking_slide_condition and at least worst_condition_min_windows windows decided
+        with braking evidence in which the WSP acted: the sustained rule over those windows
+        (the sliding force splits Low from Very Low, §8.6)."""
         cfg = self.config
         vl = CONDITION_CODES["very_low"]
+        slide = [w for w in wins if w.braking_slide]
+        if cfg.braking_slide_condition and len(slide) >= cfg.worst_condition_min_windows:
+            # under a braking slide the sliding force splits Low from Very Low (§8.6)
+            return self._sustained(slide)
         if cfg.very_low_max_utilised_adhesion > 0.0 and sum(
                 math.isfinite(w.utilised_adhesion) for w in wins) >= \
                 cfg.utilised_adhesion_min_windows:
@@ -142,6 +149,13 @@ class EventTracker:
         if cfg.very_low_max_flange_moment_level > 0.0 and flange:
             level = float(np.median(flange))
             return vl if level <= cfg.very_low_max_flange_moment_level else CONDITION_CODES["low"]
+        return self._sustained(wins)
+
+    def _sustained(self, wins: list[WindowResult]) -> int:
+        """VERY_LOW if worst_condition_min_windows consecutive windows said so, each with at
+        least worst_condition_min_probability; else LOW."""
+        cfg = self.config
+        vl = CONDITION_CODES["very_low"]
         run = longest = 0
         for w in wins:
             hit = (w.state.condition == vl

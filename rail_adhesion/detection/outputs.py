@@ -70,7 +70,9 @@ class WindowResult:
     the wheel load, F/Q (§8.5; NaN otherwise), which the event's Low / Very Low call reads;
     for a window in flange contact the tread's moment level, the median |M̂_z|/(2a Q) of its
     bins (§8.5 "Low or Very Low in flange contact"; NaN otherwise), which that call reads when
-    the event has no window without flange contact."""
+    the event has no window without flange contact. ``braking_slide``: the window was decided
+    with braking evidence in which the wheel-slide protection acted (§8.6), so its own Low /
+    Very Low split is the sliding force's."""
 
     state: AdhesionState
     start_bin: int
@@ -79,6 +81,7 @@ class WindowResult:
     min_ratio: float
     utilised_adhesion: float = math.nan
     flange_moment_level: float = math.nan
+    braking_slide: bool = False
 
     @classmethod
     def unknown(cls, stamp_s: float, start_bin: int, end_bin: int, bin_length_m: float,

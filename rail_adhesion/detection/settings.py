@@ -89,6 +89,7 @@ class DetectorConfig:
     braking_wsp_factor: float = 1.0e-3
     braking_wsp_margin: float = 0.2
     braking_max_penalty: float = 30.0
+    braking_slide_condition: bool = True
     source: str = field(default=SOURCE, compare=False)
 
     @property
@@ -165,6 +166,7 @@ _FIELDS: dict[str, Field] = {
     "braking_wsp_factor": _FRACTION,
     "braking_wsp_margin": number(ge=0.0),
     "braking_max_penalty": _POSITIVE,
+    "braking_slide_condition": boolean(),
 }
 
 
