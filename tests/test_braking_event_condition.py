@@ -10,10 +10,12 @@ import math
 import numpy as np
 import pytest
 
+from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
 from rail_adhesion.detection.braking import BRAKING_FIELDS, BrakingEvidence
 from rail_adhesion.detection.detector import load_detector_config
 from rail_adhesion.detection.events import EventTracker
 from rail_adhesion.detection.outputs import AdhesionState, WindowResult
+from rail_adhesion.detection.settings import detector_config_from_dict
 from rail_adhesion.physics.contact import CONDITION_CODES, PAPER_PRESETS
 from rail_adhesion.physics.vehicle import load_vehicle
 
@@ -76,3 +78,10 @@ def test_slide_window_is_braking_evidence_with_wsp(n, n_wsp, expected):
     _bins(evidence, 10.0, n, n_wsp)
     assert evidence.slide(0, 20) is expected
     assert (evidence.loglik(0, 20) is not None) is (n >= 8.0)
+
+
+def test_bad_braking_slide_condition_is_refused_naming_the_key():
+    d = load_yaml(default_config_dir() / "detector.yaml")
+    d["detector"]["ros__parameters"]["braking_slide_condition"] = "sometimes"
+    with pytest.raises(ConfigError, match="braking_slide_condition"):
+        detector_config_from_dict(d)
