@@ -201,7 +201,16 @@ detector:
                                   #   0.0166, Very Low 0.0044; this is their geometric mean
                                   #   (detection.md §8.5 "Low or Very Low in flange contact")
     localise_change_point: true   # refine event start/end by a two-slope change point over the bins
-                                  #   of the first/last low window; false -> window midpoint
+                                  #   of the first/last low window; false -> the fallback point
+    localise_fallback_fraction: 0.0 # [-] where in the first (last) low window an event starts
+                                  #   (ends) when no significant change point is found: this
+                                  #   share of the window from its start (from its end for the
+                                  #   event's end); 0.5 = the midpoint. A window turns low only
+                                  #   once the patch covers nearly all of it (window_length_m), so
+                                  #   the change is near its leading edge. tuning_mismatch: median
+                                  #   start error 10.1 / 8.4 / 7.4 m at 0.5 / 0.25 / 0; the tuning
+                                  #   suite (5 seeds) 3.0 -> 2.0 m (detection.md "Detection apart
+                                  #   from the model: the tread on the flange and the event edge")
     change_point_min_bins: 3      # [-] fewest bins on either side of a change point
     change_point_min_gain: 9.0    # [-] the change point must cut the normalised SSE by this (chi^2-
                                   #   like, ~3 sigma) over a single slope, else the midpoint is used
@@ -255,3 +264,17 @@ detector:
                                   #   tuning_mismatch: 0.05 keeps Low to 0.116 Q (flange windows
                                   #   in its patches: median 0.067 Q; on Dry/Wet 0.158 Q); 1.0
                                   #   (no limit there) found 37/38 but 19 false alarms against 12
+    flange_tread_min_share: 0.033 # [-] in a flange-contact window a preset whose mu0 Q times this
+                                  #   exceeds the tread moment level (median |M_z|/(2a Q) of the
+                                  #   window's bins, detection/flange_level.py) takes the factor
+                                  #   below: at the flangeway clearance the treads run at large
+                                  #   longitudinal creepage, their moment a share of mu0 Q whatever
+                                  #   the railhead (detection.md §8.5). 0 = off. 0.033 puts Wet's
+                                  #   bound at a level of 0.01 (Dry's 0.018): tuning_mismatch flange
+                                  #   windows below 0.01: 6 of 1842 on Dry/Wet, 240 of 623 in Low
+                                  #   and Very Low patches; the tuning suite 0 of 99, 299 of 802.
+                                  #   0.025 / 0.04 / 0.05 tried (detection.md "Detection apart
+                                  #   from the model: the tread on the flange and the event edge")
+    flange_tread_evidence_factor: 0.3  # [-] that factor; 1 = no such evidence. 0.3 as
+                                  #   hard_flange_evidence_factor (0.1 gave the same on
+                                  #   tuning_mismatch)

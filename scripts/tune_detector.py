@@ -19,18 +19,20 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from rail_adhesion.detection.settings import load_detector_config
+from rail_adhesion.estimation.track_matching import SOURCES
 from rail_adhesion.evaluation.batch import scenario_with_seed
 from rail_adhesion.evaluation.detection import aggregate, score_run
 from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
 
 
 def _cache_one(job) -> str:
-    path, k, out = job
+    path, k, out, source = job
     scenario = scenario_with_seed(path, k)
     target = Path(out) / f"{scenario.name}__seed{scenario.seed}.pkl"
     if target.exists():
         return target.name
     sim = simulate(scenario)
+    sim.track_source = source
     est = estimate(sim)
     est._build, est._estimates = None, None
     sim._track = None
@@ -76,6 +78,9 @@ def main(argv=None) -> int:
     c.add_argument("scenarios", nargs="+")
     c.add_argument("--seeds", type=int, default=1)
     c.add_argument("--workers", type=int, default=2)
+    c.add_argument("--track-source", default="database", choices=SOURCES,
+                   help="where the estimator and detector read the track (on_board: "
+                        "evaluate --no-track-database)")
     s = sub.add_parser("score")
     s.add_argument("dir", nargs="+")
     s.add_argument("--set", nargs="*", default=[])
@@ -85,7 +90,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.verb == "cache":
         Path(a.dir).mkdir(parents=True, exist_ok=True)
-        jobs = [(str(Path(f).resolve()), k, a.dir) for f in a.scenarios for k in range(a.seeds)]
+        jobs = [(str(Path(f).resolve()), k, a.dir, a.track_source) for f in a.scenarios
+                for k in range(a.seeds)]
         with ProcessPoolExecutor(a.workers) as pool:
             for i, name in enumerate(pool.map(_cache_one, jobs), 1):
                 print(f"[{i}/{len(jobs)}] {name}", file=sys.stderr, flush=True)

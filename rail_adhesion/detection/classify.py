@@ -25,6 +25,7 @@ from rail_adhesion.detection.evidence import (
     response_stats,
     wheel_force_statistic_n,
 )
+from rail_adhesion.detection.flange_level import flange_moment_level
 from rail_adhesion.detection.outputs import LOW_CODES, NORMAL_CODE, AdhesionState, WindowResult
 from rail_adhesion.detection.settings import DetectorConfig
 from rail_adhesion.detection.stats import mean
@@ -217,7 +218,21 @@ class WindowClassifier:
                 ll = ll + np.where(can_creep, math.log(cfg.flange_evidence_factor), 0.0)
             elif w.tangent and can_creep.all():  # straight track: no curving pushes it out
                 ll = ll + self._tangent_flange_ll
+        if w.flange and cfg.flange_tread_min_share > 0.0:
+            ll = ll + self._tread_level_ll(arr)
         return ll
+
+    def _tread_level_ll(self, arr: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Flange contact: the wheelset at the flangeway clearance runs its treads at large
+        longitudinal creepage, so their moment between the flange's impacts (the tread
+        moment level, :func:`~rail_adhesion.detection.flange_level.flange_moment_level`)
+        is a share of the railhead's μ0 Q; a level under ``flange_tread_min_share`` × μ0
+        speaks against that preset (factor ``flange_tread_evidence_factor``; §8.5)."""
+        cfg = self.config
+        level = flange_moment_level(self.vehicle, arr)
+        mu0 = np.array([self.presets[c].mu0 for c in CONDITIONS])
+        return np.where(level < cfg.flange_tread_min_share * mu0,
+                        math.log(cfg.flange_tread_evidence_factor), 0.0)
 
     def _predicted_ratios(self, w: _WindowFits, arr: Mapping[str, np.ndarray],
                           speed: float) -> dict[str, np.ndarray]:

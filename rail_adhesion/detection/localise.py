@@ -30,9 +30,9 @@ class ChangePointLocaliser:
     def locate(self, win: WindowResult, edge: str) -> float:
         """Chainage of the adhesion change inside ``win`` (``edge``: "start" or "end" of an
         event): the response bank's split when it covers the bins, else the two-slope change
-        point, else the window midpoint."""
+        point, else the window's fallback point (:meth:`_fallback`)."""
         cfg = self.config
-        mid = 0.5 * (win.state.window_start_m + win.state.chainage_m)
+        mid = self._fallback(win, edge)
         if not cfg.localise_change_point:
             return mid
         half = cfg.window_bins // 2
@@ -41,6 +41,15 @@ class ChangePointLocaliser:
             return self._response_split(arr, edge)
         split = self._slope_change(arr, win)
         return mid if split is None else split
+
+    def _fallback(self, win: WindowResult, edge: str) -> float:
+        """Where the change is put without a significant split: ``localise_fallback_fraction``
+        of the window from its leading edge (its start for an event's start, its end for the
+        event's end; 0.5 = the midpoint). A window turns low only once the patch covers
+        nearly all of it, so the change lies near that edge rather than at the middle."""
+        x0, x1 = win.state.window_start_m, win.state.chainage_m
+        f = self.config.localise_fallback_fraction
+        return x0 + f * (x1 - x0) if edge == "start" else x1 - f * (x1 - x0)
 
     def _response_split(self, arr: Mapping[str, np.ndarray], edge: str) -> float:
         """Change point of the response-bank evidence (maximum-likelihood split): with d_i =

@@ -66,6 +66,8 @@ class DetectorConfig:
     flange_friction_allowance: float = 0.0
     hard_flange_nis_ratio: float = 1.0e9
     hard_flange_evidence_factor: float = 1.0
+    flange_tread_min_share: float = 0.0
+    flange_tread_evidence_factor: float = 1.0
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -76,6 +78,7 @@ class DetectorConfig:
     low_max_utilised_adhesion: float = 1.0
     very_low_max_flange_moment_level: float = 0.0
     localise_change_point: bool = True
+    localise_fallback_fraction: float = 0.5
     change_point_min_bins: int = 3
     change_point_min_gain: float = 9.0
     braking_evidence: bool = True
@@ -142,6 +145,8 @@ _FIELDS: dict[str, Field] = {
     "flange_friction_allowance": number(ge=0.0),
     "hard_flange_nis_ratio": _POSITIVE,
     "hard_flange_evidence_factor": _FRACTION,
+    "flange_tread_min_share": _UNIT_INTERVAL,
+    "flange_tread_evidence_factor": _FRACTION,
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),
@@ -152,6 +157,7 @@ _FIELDS: dict[str, Field] = {
     "low_max_utilised_adhesion": number(gt=0.0, le=1.0),
     "very_low_max_flange_moment_level": number(ge=0.0, lt=1.0),
     "localise_change_point": boolean(),
+    "localise_fallback_fraction": _UNIT_INTERVAL,
     "change_point_min_bins": integer(ge=1),
     "change_point_min_gain": number(ge=0.0),
     "braking_evidence": boolean(),

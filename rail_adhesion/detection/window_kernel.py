@@ -48,6 +48,7 @@ PARAMETER_NAMES = (
     "saturation_quantile", "saturation_margin", "flange_evidence_factor",
     "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
     "flange_friction_allowance", "hard_flange_nis_ratio", "hard_flange_evidence_factor",
+    "flange_tread_min_share", "flange_tread_evidence_factor",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -56,7 +57,7 @@ PARAMETER_NAMES = (
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
  _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _HARD_NIS,
- _HARD_FACTOR, _A,
+ _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _A,
  _F11, _F22,
  _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
@@ -405,6 +406,11 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
             for c in range(k):
                 if c != _LOW and c != _VERY_LOW:
                     ll[c] += math.log(prm[_TANGENT_FL_FACTOR])
+    if flange and prm[_TREAD_SHARE] > 0.0:  # the tread's level on the flange (classify.py)
+        level = np.median(np.abs(mz) / (2.0 * prm[_A])) / prm[_Q]
+        for c in range(k):
+            if level < prm[_TREAD_SHARE] * presets[c, 2]:
+                ll[c] += math.log(prm[_TREAD_FACTOR])
     logp = ll + log_prior
     logp -= logp.max()
     p = np.exp(logp) * (prior > 0)
