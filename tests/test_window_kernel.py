@@ -95,6 +95,9 @@ CONFIGS = {
     "hard flange": {"hard_flange_nis_ratio": 30.0, "hard_flange_evidence_factor": 0.2,
                     "flange_friction_allowance": 0.05},
     "no hard flange": {"hard_flange_nis_ratio": 1.0e9, "flange_friction_allowance": 0.0},
+    "no tread level": {"flange_tread_min_share": 0.0},
+    "tread level in most flange windows": {"flange_tread_min_share": 0.2,
+                                           "flange_tread_evidence_factor": 0.2},
 }
 
 
