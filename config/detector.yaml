@@ -278,3 +278,12 @@ detector:
     flange_tread_evidence_factor: 0.3  # [-] that factor; 1 = no such evidence. 0.3 as
                                   #   hard_flange_evidence_factor (0.1 gave the same on
                                   #   tuning_mismatch)
+    hard_flange_tread_limit: true # in a hard flange-contact window also check the median per-bin
+                                  #   wheel force |(M_z/2a, F_y/2)| against each preset's mu0 Q (1 +
+                                  #   saturation_margin): a wheelset thrown onto the flange touches
+                                  #   it in a minority of the bins, between the impacts the force is
+                                  #   the tread's alone (detection.md §8.5). tuning_mismatch: false
+                                  #   alarms 12 -> 9, normal running 95.4 -> 96.8 %, patches found
+                                  #   unchanged; the tuning suite (5 seeds) unchanged but Low vs
+                                  #   Very Low 91.8 -> 92.9 % (detection.md "Detection apart from
+                                  #   the model: the tread on the flange and the event edge")

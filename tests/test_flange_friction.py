@@ -47,7 +47,8 @@ def test_allowance_moves_the_limit_in_flange_contact_only(allowance, excluded):
     0.05 Q allowed for the flange's moment, Low's limit is 0.116 Q (kept), Very Low's 0.083 Q
     (still excluded); with 0.1 Q both are kept. Outside the flange nothing moves."""
     cfg = dataclasses.replace(load_detector_config(), saturation_margin=0.1,
-                              flange_friction_allowance=allowance)
+                              flange_friction_allowance=allowance,
+                              hard_flange_tread_limit=False)  # the allowance alone
     assert {PRESETS[c].mu0 for c in ("low", "very_low")} == {0.06, 0.03}
     assert _excluded(cfg, 0.09, flange=True) == excluded
     assert _excluded(cfg, 0.09, flange=False) == {"low", "very_low"}
@@ -123,7 +124,8 @@ def test_hard_flange_window_in_a_curve(best_nis, wheel_over_q, expected):
     cfg = dataclasses.replace(load_detector_config(), hard_flange_nis_ratio=60.0,
                               hard_flange_evidence_factor=0.3, flange_friction_allowance=0.05,
                               flange_evidence_factor=1.0, saturation_margin=0.1,
-                              prior_probabilities=(0.25, 0.25, 0.25, 0.25))
+                              prior_probabilities=(0.25, 0.25, 0.25, 0.25),
+                              hard_flange_tread_limit=False)  # tests/test_flange_tread.py
     track = Track([Section("curve", 100.0, radius_m=600.0, cant_mm=150.0, direction="right")])
     classifier = WindowClassifier(cfg, VEHICLE, track, PRESETS)
     res = classifier.classify(_curve_bins(best_nis, wheel_over_q).arrays(10, 30), 10, 30)

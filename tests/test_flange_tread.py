@@ -31,16 +31,17 @@ PRESETS = preset_family("paper")
 SPEED_MPS = 30.0
 
 
-def _flange_bins(level: float, best_nis: float = 100.0, length_m: int = 40) -> BinStore:
+def _flange_bins(level: float, best_nis: float = 100.0, length_m: int = 40,
+                 lateral_over_q: float = 0.0) -> BinStore:
     """1 m bins in a curve: no creepage (no slope fit), |M_z|/(2a Q) = ``level`` in every bin,
     a bank whose four hypotheses misfit equally (mean NIS ``best_nis`` > 10 × 5 dof: flange
-    contact; < 60 × 5: touched, not hard)."""
+    contact; < 60 × 5: touched, not hard), F_y/2 = ``lateral_over_q`` × Q in every bin."""
     q, a, n = VEHICLE.wheel_load_n, VEHICLE.half_contact_spacing_m, 12.0
     x = np.arange(length_m) + 0.5
     t0 = x / SPEED_MPS
     one = np.ones(length_m)
     cols = {"n": n * one, "t_first": t0, "t_last": t0 + 0.9 / SPEED_MPS, "x_first": x - 0.45,
-            "x_last": x + 0.45, "f_y": 0.0 * one, "m_z": level * q * 2.0 * a * n * one,
+            "x_last": x + 0.45, "f_y": 2.0 * lateral_over_q * q * n * one, "m_z": level * q * 2.0 * a * n * one,
             "s_y": 0.0 * one, "s_x": 0.0 * one, "var_f": 1e4 * n * one, "var_m": 2e4 * n * one,
             "n_var": n * one, "n_hint": n * one, "n_hint_true": 0.0 * one, "n_bank": n * one,
             "index": np.arange(length_m)}
@@ -57,7 +58,8 @@ def _config(**changes):
     base = dict(hard_flange_nis_ratio=60.0, hard_flange_evidence_factor=0.3,
                 flange_friction_allowance=0.05, flange_evidence_factor=1.0,
                 saturation_margin=0.1, prior_probabilities=(0.25, 0.25, 0.25, 0.25),
-                flange_tread_min_share=0.033, flange_tread_evidence_factor=0.3)
+                flange_tread_min_share=0.033, flange_tread_evidence_factor=0.3,
+                hard_flange_tread_limit=False)
     base.update(changes)
     return dataclasses.replace(load_detector_config(), **base)
 
@@ -109,9 +111,32 @@ def test_fallback_point_from_the_leading_edge(fraction, start_m, end_m):
 @pytest.mark.parametrize("key, value", [("flange_tread_min_share", -0.1),
                                         ("flange_tread_min_share", 1.5),
                                         ("flange_tread_evidence_factor", 0.0),
-                                        ("localise_fallback_fraction", 1.2)])
+                                        ("localise_fallback_fraction", 1.2),
+                                        ("hard_flange_tread_limit", 0.5)])
 def test_settings_validated_at_load(key, value):
     data = copy.deepcopy(load_yaml(default_config_dir() / "detector.yaml"))
     data["detector"]["ros__parameters"][key] = value
     with pytest.raises(ConfigError, match=key):
         detector_config_from_dict(data)
+
+
+@pytest.mark.parametrize("lateral_over_q, tread_limit, expected", [
+    # |(0.02, 0.08)| = 0.0825 Q > Low's 0.066 Q: Low and Very Low excluded; Dry, Wet x 0.3 alike
+    (0.08, True, (0.5, 0.5, 0.0, 0.0)),
+    # |(0.02, 0.05)| = 0.0539 Q: under Low's limit, over Very Low's 0.033 Q
+    (0.05, True, (0.3 / 1.6, 0.3 / 1.6, 1.0 / 1.6, 0.0)),
+    # the check off: |M_z|/2a = 0.02 Q alone is under every limit, Dry and Wet x 0.3
+    (0.08, False, (0.3 / 2.6, 0.3 / 2.6, 1.0 / 2.6, 1.0 / 2.6)),
+])
+def test_hard_flange_tread_limit_on_the_median_wheel_force(lateral_over_q, tread_limit, expected):
+    """A hard flange-contact window (NIS 400 > 60 × 5 dof) in a curve with |M_z|/(2a Q) = 0.02
+    (over every tread-level bound, under every friction limit with the flange allowance) and a
+    steady F_y/2 in every bin: with ``hard_flange_tread_limit`` the median wheel force
+    |(M_z/2a, F_y/2)| is checked against μ0 Q (1 + 0.1); its posterior by hand."""
+    track = Track([Section("curve", 100.0, radius_m=600.0, cant_mm=150.0, direction="right")])
+    cfg = _config(hard_flange_tread_limit=tread_limit)
+    classifier = WindowClassifier(cfg, VEHICLE, track, PRESETS)
+    bins = _flange_bins(0.02, best_nis=400.0, lateral_over_q=lateral_over_q)
+    res = classifier.classify(bins.arrays(10, 30), 10, 30)
+    assert res.state.flange_contact
+    assert res.state.probabilities == pytest.approx(expected, abs=1e-3)

@@ -94,8 +94,10 @@ CONFIGS = {
     # the bins at 800-850 m misfit with NIS 200 = 40 x 5 dof: hard flange contact
     "hard flange": {"hard_flange_nis_ratio": 30.0, "hard_flange_evidence_factor": 0.2,
                     "flange_friction_allowance": 0.05},
+    "hard flange, no tread limit": {"hard_flange_nis_ratio": 30.0,
+                                    "hard_flange_tread_limit": False},
     "no hard flange": {"hard_flange_nis_ratio": 1.0e9, "flange_friction_allowance": 0.0},
-    "no tread level": {"flange_tread_min_share": 0.0},
+    "no tread level": {"flange_tread_min_share": 0.0, "hard_flange_tread_limit": False},
     "tread level in most flange windows": {"flange_tread_min_share": 0.2,
                                            "flange_tread_evidence_factor": 0.2},
 }

@@ -200,7 +200,9 @@ def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, Ad
     under irregularity the force of a saturated contact swings between 0 and μ0 Q, so its
     mean says little about μ0 (Low vs Very Low). σ = the bin force noise from the estimate
     covariance (or the bin spread without it). In flange contact only M̂_z/(2a) is a creep
-    force (the flange force is in F̂_y)."""
+    force (the flange force is in F̂_y). In hard flange contact with
+    ``hard_flange_tread_limit`` the median per-bin wheel force |(M̂_z/(2a), F̂_y/2)|, the
+    tread's between the flange's impacts, is checked against μ0 Q (1 + margin) as well."""
     a = vehicle.half_contact_spacing_m
     wheel = _wheel_forces_n(vehicle, arr, flange)
     f_stat = quantile_linear(wheel, cfg.saturation_quantile)
@@ -215,8 +217,15 @@ def friction_limit_loglik(cfg: DetectorConfig, vehicle, presets: Mapping[str, Ad
     # in hard flange contact M̂_z also holds the flange's own friction moment (measured up
     # to 0.1 Q inside Low patches): the tread's μ0 Q is exceeded by that much more (§8.5)
     extra = cfg.flange_friction_allowance * q if hard_flange else 0.0
-    return np.array([log_norm_cdf((presets[c].mu0 * q * (1.0 + cfg.saturation_margin)
-                                   + extra - f_stat) / sig) for c in CONDITIONS])
+    limit = np.array([presets[c].mu0 * q * (1.0 + cfg.saturation_margin) for c in CONDITIONS])
+    out = np.array([log_norm_cdf((lim + extra - f_stat) / sig) for lim in limit])
+    if hard_flange and cfg.hard_flange_tread_limit:
+        # thrown onto the flange: between the impacts, in most bins, the wheel force F_y/2
+        # and M_z/2a is the tread's alone, so its median is bounded by μ0 Q (§8.5)
+        tread = quantile_linear(_wheel_forces_n(vehicle, arr, False), 0.5)
+        sig_t = math.sqrt(noise**2 + 1e-6 * tread**2) + 1e-9
+        out = out + np.array([log_norm_cdf((lim - tread) / sig_t) for lim in limit])
+    return out
 
 
 # ---------------------------------------------------------------------------------------------

@@ -68,6 +68,7 @@ class DetectorConfig:
     hard_flange_evidence_factor: float = 1.0
     flange_tread_min_share: float = 0.0
     flange_tread_evidence_factor: float = 1.0
+    hard_flange_tread_limit: bool = False
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -147,6 +148,7 @@ _FIELDS: dict[str, Field] = {
     "hard_flange_evidence_factor": _FRACTION,
     "flange_tread_min_share": _UNIT_INTERVAL,
     "flange_tread_evidence_factor": _FRACTION,
+    "hard_flange_tread_limit": boolean(),
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),

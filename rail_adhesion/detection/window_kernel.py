@@ -48,7 +48,7 @@ PARAMETER_NAMES = (
     "saturation_quantile", "saturation_margin", "flange_evidence_factor",
     "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
     "flange_friction_allowance", "hard_flange_nis_ratio", "hard_flange_evidence_factor",
-    "flange_tread_min_share", "flange_tread_evidence_factor",
+    "flange_tread_min_share", "flange_tread_evidence_factor", "hard_flange_tread_limit",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -57,7 +57,7 @@ PARAMETER_NAMES = (
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
  _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _HARD_NIS,
- _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _A,
+ _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _TREAD_LIMIT, _A,
  _F11, _F22,
  _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
@@ -282,6 +282,12 @@ def _friction(fy, mz, var_m, flange, hard, presets, prm):
     for c in range(presets.shape[0]):
         out[c] = _log_norm_cdf((presets[c, 2] * prm[_Q] * (1.0 + prm[_SAT_MARGIN]) + extra
                                 - f_stat) / sig)
+    if hard and prm[_TREAD_LIMIT] != 0.0:  # the tread between the impacts (evidence.py)
+        tread = _quantile(_wheel_forces(fy, mz, False, prm), 0.5)
+        sig_t = math.sqrt(noise**2 + 1e-6 * tread**2) + 1e-9
+        for c in range(presets.shape[0]):
+            out[c] += _log_norm_cdf((presets[c, 2] * prm[_Q] * (1.0 + prm[_SAT_MARGIN])
+                                     - tread) / sig_t)
     return out
 
 
