@@ -41,7 +41,8 @@ def _flange_bins(level: float, best_nis: float = 100.0, length_m: int = 40,
     t0 = x / SPEED_MPS
     one = np.ones(length_m)
     cols = {"n": n * one, "t_first": t0, "t_last": t0 + 0.9 / SPEED_MPS, "x_first": x - 0.45,
-            "x_last": x + 0.45, "f_y": 2.0 * lateral_over_q * q * n * one, "m_z": level * q * 2.0 * a * n * one,
+            "x_last": x + 0.45, "f_y": 2.0 * lateral_over_q * q * n * one,
+            "m_z": level * q * 2.0 * a * n * one,
             "s_y": 0.0 * one, "s_x": 0.0 * one, "var_f": 1e4 * n * one, "var_m": 2e4 * n * one,
             "n_var": n * one, "n_hint": n * one, "n_hint_true": 0.0 * one, "n_bank": n * one,
             "index": np.arange(length_m)}
