@@ -12,6 +12,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from curve_bins import curve_bins
 
 from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
 from rail_adhesion.detection.bins import BinStore
@@ -88,22 +89,7 @@ def _curve_bins(best_nis: float, wheel_over_q: float, length_m: int = 40) -> Bin
     """1 m bins of a window in a curve: no creepage (no slope fit), |M_z|/2a = ``wheel_over_q``
     × Q in every bin, a bank whose four hypotheses fit equally badly (mean NIS ``best_nis``,
     equal log-likelihoods)."""
-    q, a, n = VEHICLE.wheel_load_n, VEHICLE.half_contact_spacing_m, 12.0
-    x = np.arange(length_m) + 0.5
-    t0 = x / SPEED_MPS
-    one = np.ones(length_m)
-    cols = {"n": n * one, "t_first": t0, "t_last": t0 + 0.9 / SPEED_MPS, "x_first": x - 0.45,
-            "x_last": x + 0.45, "f_y": 0.0 * one, "m_z": wheel_over_q * q * 2.0 * a * n * one,
-            "s_y": 0.0 * one, "s_x": 0.0 * one, "var_f": 1e4 * n * one, "var_m": 2e4 * n * one,
-            "n_var": n * one, "n_hint": n * one, "n_hint_true": 0.0 * one, "n_bank": n * one,
-            "index": np.arange(length_m)}
-    for j in range(4):
-        cols[f"ll_{j}"] = -best_nis * n * one
-        cols[f"nis_{j}"] = best_nis * n * one
-    store = BinStore()
-    store.set_columns(cols)
-    store.final = length_m - 1
-    return store
+    return curve_bins(VEHICLE, SPEED_MPS, wheel_over_q, best_nis, length_m)
 
 
 SPEED_MPS = 30.0
