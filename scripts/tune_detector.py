@@ -67,6 +67,8 @@ def summary(m: dict) -> dict:
     conf = m["window_confusion"]["counts"]
     return {"found": f"{m['detected_ge_min']}/{m['patches_ge_min']}",
             "found_rate": m["detection_rate"], "start_med": m["start_error_abs_m"]["median"],
+            "start_true_med": m["detector_start_error_abs_m"]["median"],
+            "position_err_med": m["position_error_abs_m"]["median"],
             "fa_km_all": m["false_alarms_per_km"], "fa_all": m["false_alarms"],
             "fa_km_clean": m["false_alarms_per_km_clean_runs"],
             "low_vs_vlow": m["condition_accuracy"],

@@ -65,7 +65,9 @@ def _patch(cond, length, detected, got=None, start_err=None):
             "segment": "curve", "detected": detected, "detected_condition": got,
             "start_error_m": start_err, "end_error_m": None if start_err is None else 1.0,
             "latency_m": None if start_err is None else 5.0,
-            "latency_s": None if start_err is None else 0.2, "confidence": 0.9, "events": 1}
+            "latency_s": None if start_err is None else 0.2, "confidence": 0.9, "events": 1,
+            "position_error_m": None if start_err is None else 3.0,  # odometry 3 m ahead
+            "detector_start_error_m": None if start_err is None else start_err - 3.0}
 
 
 def test_aggregate_counts_by_hand():
@@ -82,6 +84,8 @@ def test_aggregate_counts_by_hand():
     assert m["detection_rate"] == pytest.approx(2 / 3)
     assert (m["short_patches"], m["short_detected"]) == (1, 1)
     assert m["start_error_abs_m"]["median"] == pytest.approx(8.0)  # |−4|, |12|
+    assert m["position_error_abs_m"]["median"] == pytest.approx(3.0)
+    assert m["detector_start_error_abs_m"]["median"] == pytest.approx(8.0)  # |−7|, |9|
     assert m["false_alarms_per_km_clean_runs"] == pytest.approx(1 / 0.5)
     assert m["false_alarms_per_km"] == pytest.approx(1 / 0.8)
     assert m["condition_accuracy"] == pytest.approx(0.5)  # low right, very_low seen as low

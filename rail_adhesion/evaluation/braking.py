@@ -32,7 +32,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rail_adhesion.detection.outputs import NORMAL_CODE, AdhesionState
-from rail_adhesion.evaluation.detection import final_events
+from rail_adhesion.evaluation.detection import final_events, reported_chainage
 from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
 
 __all__ = ["BRAKED_THROUGH_FRACTION", "BRAKE_DEMAND_N", "CLEARANCE_M", "MIN_PATCH_M",
@@ -156,11 +156,8 @@ def braking_scores_of_run(result, scored_from_m: float) -> dict:
     windows = [(float(d.window_start_m), float(d.chainage_m), int(d.condition))
                for d in result.detections
                if isinstance(d, AdhesionState) and d.window_start_m >= scored_from_m]
-    est = result.estimates
-    # the chainage the train reported as it passed each truth sample (its odometry)
-    reported = np.interp(truth.t_s, np.asarray(est.t_ns) * 1e-9, est.chainage_m)
     return braking_scores(truth.chainage_m, truth.traction_demand_n, truth.condition,
-                          patches, events, windows, reported)
+                          patches, events, windows, reported_chainage(result))
 
 
 def _median_p90(values: list[float]) -> tuple[float | None, float | None]:

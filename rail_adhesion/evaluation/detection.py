@@ -15,6 +15,12 @@ Definitions (tolerance ``tol_m``, default :data:`DEFAULT_TOLERANCE_M`):
   matching event was OPENed minus the patch start: what a train has run past the patch start
   before the alarm is raised. The *detected condition* is that of the matching event that
   overlaps the patch most.
+* **Position error and the detector's own start error.** Event chainages are the train's
+  reported chainage (its odometry, ``/train/position``), patches are in true chainage. A
+  detected patch's *position error* is (reported − true chainage) as the train passes its
+  start; its *detector start error* is the first matching event's start mapped to true
+  chainage (at the truth sample where the train reported it) minus the patch start: the start
+  error less what the odometry adds.
 * **False alarms** are final events that overlap no patch's tolerance band; the rate is per km
   of *patch-free* scored track (scored length minus the union of the tolerance bands).
 * **Windows** (``AdhesionState``) are scored if they lie in the scored stretch and entirely in
@@ -42,6 +48,7 @@ __all__ = [
     "final_events",
     "markdown_report",
     "match_patches",
+    "reported_chainage",
     "score_run",
 ]
 
@@ -113,6 +120,13 @@ def _segment_of(track, x0: float, x1: float) -> str:
     return SEGMENT_NAMES[int(codes[0])] if codes.size == 1 else "mixed"
 
 
+def reported_chainage(result) -> np.ndarray:
+    """The chainage the train reported (its odometry) as it passed each truth sample of a
+    :class:`~rail_adhesion.pipeline.engine.PipelineRun`."""
+    est = result.estimates
+    return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, est.chainage_m)
+
+
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     """Scores of one :class:`~rail_adhesion.pipeline.engine.PipelineRun` (plain data,
     JSON-ready)."""
@@ -166,6 +180,8 @@ def _patch_rows(result, patches, matches, events_all, events) -> list[dict]:
     truth = result.simulation.truth
     track = result.simulation.scenario.track
     opened = _opened_at_s(result.detections)
+    x_true = np.asarray(truth.chainage_m, float)
+    reported = reported_chainage(result)
 
     def opened_x(j: int) -> float:
         t = opened.get(events_all[j].event_id, math.nan)
@@ -176,7 +192,8 @@ def _patch_rows(result, patches, matches, events_all, events) -> list[dict]:
         row = {"start_m": p0, "end_m": p1, "length_m": p1 - p0, "condition": CONDITIONS[code],
                "segment": _segment_of(track, p0, p1), "detected": bool(m),
                "detected_condition": None, "start_error_m": None, "end_error_m": None,
-               "latency_m": None, "latency_s": None, "confidence": None, "events": len(m)}
+               "latency_m": None, "latency_s": None, "confidence": None, "events": len(m),
+               "position_error_m": None, "detector_start_error_m": None}
         if m:
             first = min(m, key=lambda j: events[j][0])
             last = max(m, key=lambda j: events[j][1])
@@ -187,7 +204,10 @@ def _patch_rows(result, patches, matches, events_all, events) -> list[dict]:
             row.update(detected_condition=CONDITIONS[events[best][2]],
                        start_error_m=events[first][0] - p0, end_error_m=events[last][1] - p1,
                        latency_m=x_open - p0, latency_s=t_open - t_start,
-                       confidence=float(events_all[best].confidence))
+                       confidence=float(events_all[best].confidence),
+                       position_error_m=float(np.interp(p0, x_true, reported)) - p0,
+                       detector_start_error_m=float(np.interp(events[first][0], reported,
+                                                              x_true)) - p0)
         rows.append(row)
     return rows
 
@@ -294,6 +314,8 @@ def _error_stats(det: list[dict]) -> dict:
         "end_error_signed_m": _stats([p["end_error_m"] for p in det]),
         "latency_m": _stats([p["latency_m"] for p in det]),
         "latency_s": _stats([p["latency_s"] for p in det]),
+        "position_error_abs_m": _stats([abs(p["position_error_m"]) for p in det]),
+        "detector_start_error_abs_m": _stats([abs(p["detector_start_error_m"]) for p in det]),
     }
 
 
@@ -350,6 +372,7 @@ def markdown_report(m: dict) -> str:
 def _targets_table(m: dict) -> list[str]:
     """The suite metrics against their targets."""
     se, ee, lat = m["start_error_abs_m"], m["end_error_abs_m"], m["latency_m"]
+    dse = m["detector_start_error_abs_m"]
     rate = m["detection_rate"]
     lines = [
         f"Runs: {m['runs']}; tolerance ±{m['tolerance_m']:g} m; patches ≥ "
@@ -361,6 +384,10 @@ def _targets_table(m: dict) -> list[str]:
         f"| shorter patches detected | {m['short_detected']}/{m['short_patches']} | – |",
         f"| start error abs, median / p90 / max | {_f(se['median'])} / {_f(se['p90'])} / "
         f"{_f(se['max'])} m | median ≤ 10 m |",
+        f"| · the train's position error at the patch start, abs median | "
+        f"{_f(m['position_error_abs_m']['median'])} m | – |",
+        f"| · start error in true chainage (the detector's own), abs median / p90 | "
+        f"{_f(dse['median'])} / {_f(dse['p90'])} m | – |",
         f"| end error abs, median / p90 / max | {_f(ee['median'])} / {_f(ee['p90'])} / "
         f"{_f(ee['max'])} m | – |",
         f"| latency (open − patch start), median / p90 | {_f(lat['median'])} / "
