@@ -180,12 +180,9 @@ def test_a_bad_setting_names_its_key(tmp_path):
 def test_compiled_block_fit_gives_the_reference_numbers():
     """The compiled fit against the reference (numpy's solve, inverse and products) on sums of
     random block means (slopes, offsets and scales over decades) and on singular and
-    non-finite sums. It copies LAPACK's and OpenBLAS's order of operations, and in a fresh
-    process every bit agrees; within the whole test suite's process the two have differed by
-    5e-11 of a result's largest entry (the cause, some process state left by earlier tests, is
-    not found; the RSS's cancellation amplifies a last-bit difference). Hence the bound of 1e-7
-    of each result's largest entry: four orders below the fit's own uncertainty (~1e-3 of
-    it)."""
+    non-finite sums. It copies LAPACK's and OpenBLAS's order of operations, so on this
+    machine every bit agrees; on a BLAS with other kernels the last bits may not, hence the
+    bound of 1e-12 of each result's largest entry (the fit's own noise is ~1e-3 of it)."""
     rng = np.random.default_rng(7)
     cases = []
     for _ in range(3000):
@@ -210,6 +207,6 @@ def test_compiled_block_fit_gives_the_reference_numbers():
         if expected is not None:
             fitted += 1
             for want, have in zip(expected, got, strict=True):
-                bound = 1e-7 * np.abs(want).max()
+                bound = 1e-12 * np.abs(want).max()
                 assert np.abs(have - want).max() <= bound
     assert fitted > 2900
