@@ -17,7 +17,6 @@ from rail_adhesion.config import ConfigError
 from rail_adhesion.estimation.identification import (
     IdentificationConfig,
     SuspensionIdentifier,
-    iv_fit_reference,
     load_identification_config,
 )
 from rail_adhesion.pipeline.engine import (
@@ -177,12 +176,29 @@ def test_a_bad_setting_names_its_key(tmp_path):
         load_identification_config(tmp_path / "identification.yaml")
 
 
-def test_compiled_block_fit_gives_the_reference_numbers():
-    """The compiled fit against the reference (numpy's solve, inverse and products) on sums of
+def _numpy_fit(s):
+    """The IV fit written with numpy's linear algebra (the textbook form of
+    SuspensionIdentifier.fit): θ = A⁻¹c, cov = RSS/(n − 2) A⁻¹ Σζζᵀ A⁻ᵀ."""
+    n = s[12]
+    a = np.array([[s[0], s[1]], [s[2], s[3]]])
+    try:
+        theta = np.linalg.solve(a, np.array([s[4], s[5]]))
+        a_inv = np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        return None
+    sff = np.array([[s[8], s[9]], [s[9], n]])
+    rss = max(s[11] - 2.0 * float(theta @ np.array([s[10], s[5]])) + float(theta @ sff @ theta),
+              0.0)
+    cov = rss / (n - 2.0) * (a_inv @ np.array([[s[6], s[7]], [s[7], n]]) @ a_inv.T)
+    if not (np.isfinite(theta).all() and np.isfinite(cov).all()):
+        return None
+    return theta, cov
+
+
+def test_compiled_block_fit_gives_numpys_numbers_bit_for_bit():
+    """The compiled fit against numpy's solve, inverse and products, every bit, on sums of
     random block means (slopes, offsets and scales over decades) and on singular and
-    non-finite sums. It copies LAPACK's and OpenBLAS's order of operations, so on this
-    machine every bit agrees; on a BLAS with other kernels the last bits may not, hence the
-    bound of 1e-12 of each result's largest entry (the fit's own noise is ~1e-3 of it)."""
+    non-finite sums."""
     rng = np.random.default_rng(7)
     cases = []
     for _ in range(3000):
@@ -202,11 +218,10 @@ def test_compiled_block_fit_gives_the_reference_numbers():
     fitted = 0
     for s in cases:
         identifier._s = s
-        expected, got = iv_fit_reference(s), identifier.fit()
+        expected, got = _numpy_fit(s), identifier.fit()
         assert (expected is None) == (got is None)
         if expected is not None:
             fitted += 1
-            for want, have in zip(expected, got, strict=True):
-                bound = 1e-12 * np.abs(want).max()
-                assert np.abs(have - want).max() <= bound
+            assert expected[0].tobytes() == got[0].tobytes()
+            assert expected[1].tobytes() == got[1].tobytes()
     assert fitted > 2900

@@ -287,27 +287,6 @@ class SuspensionIdentifier:
                               float(theta[1]), math.sqrt(float(cov[1, 1])), self.blocks, usable)
 
 
-def iv_fit_reference(s) -> tuple[np.ndarray, np.ndarray] | None:
-    """The instrumental-variable fit of the block sums ``s`` as the textbook writes it, the
-    reference that :func:`_iv_fit` is held to (tests/test_identification.py):
-    θ = A⁻¹ Σζy with A = Σζφᵀ; RSS = Σy² − 2 θᵀΣφy + θᵀΣφφᵀθ; cov θ = RSS/(n − 2) A⁻¹ Σζζᵀ A⁻ᵀ.
-    None when A is singular or a number is not finite."""
-    n = s[12]
-    a = np.array([[s[0], s[1]], [s[2], s[3]]])
-    try:
-        theta = np.linalg.solve(a, np.array([s[4], s[5]]))
-        a_inv = np.linalg.inv(a)
-    except np.linalg.LinAlgError:
-        return None
-    sff = np.array([[s[8], s[9]], [s[9], n]])
-    rss = max(s[11] - 2.0 * float(theta @ np.array([s[10], s[5]])) + float(theta @ sff @ theta),
-              0.0)
-    cov = rss / (n - 2.0) * (a_inv @ np.array([[s[6], s[7]], [s[7], n]]) @ a_inv.T)
-    if not (np.isfinite(theta).all() and np.isfinite(cov).all()):
-        return None
-    return theta, cov
-
-
 _SAFE_MIN = float(np.finfo(np.float64).tiny)  # LAPACK's safe minimum (a pivot below divides)
 
 
@@ -329,9 +308,8 @@ def _iv_fit(s):
     (whether fitted: A not singular and every number finite, θ, cov). Compiled, operation
     for operation as numpy's solve and inverse (LAPACK: LU with partial pivoting, the pivot's
     reciprocal scaling the column; one right-hand side divides, the inverse's several multiply
-    by the reciprocals) and products (BLAS: each matrix entry's second product fused), so
-    that it gives :func:`iv_fit_reference`'s numbers: numpy's calls took ≈ 300 µs once every
-    block in a stream."""
+    by the reciprocals) and products (BLAS: each matrix entry's second product fused): numpy's
+    calls took ≈ 300 µs once every block in a stream, for the same numbers."""
     n = s[12]
     a00, a01, a10, a11, c0, c1 = s[0], s[1], s[2], s[3], s[4], s[5]
     swap = abs(a10) > abs(a00)
