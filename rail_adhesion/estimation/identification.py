@@ -147,11 +147,6 @@ class SuspensionIdentifier:
         #: :meth:`drain`
         self.history: list[tuple[float, Identification]] = []
 
-    def prepare(self) -> None:
-        """Load the compiled fit (:func:`_iv_fit`) now: else a stream's first block fit loads
-        it, or compiles it on a fresh install (seconds), in the middle of the stream."""
-        _iv_fit(np.zeros(14))
-
     # -- samples -----------------------------------------------------------------------------
     def add(self, t_s: float, z3: float, z4: float, speed_mps: float) -> bool:
         """One sample; True when a block closed with it (the identification may have changed).
@@ -413,10 +408,6 @@ class OnlineIdentification:
                                                mass_relative_std)
         self.switched_at_s: float | None = None  # stamp after which the model changed
         self.in_use: Identification | None = None  # the identification the model took
-
-    def prepare(self) -> None:
-        """:meth:`SuspensionIdentifier.prepare`."""
-        self.identifier.prepare()
 
     @property
     def pending(self) -> bool:

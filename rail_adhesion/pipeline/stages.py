@@ -130,13 +130,10 @@ class EstimatorStage:
 
     def prepare(self, speed_mps: float) -> None:
         """Compute ahead what the first sample would (the discretisation at the sensor rate,
-        the response bank's models at ``speed_mps``) and load the identifier's compiled fit:
-        caches only, no filter state changes — so that a live stream's first samples (and its
-        first block fit) are not late."""
+        the response bank's models at ``speed_mps``): caches only, no filter state changes —
+        so that a live stream's first samples are not late."""
         self._prepared_mps = speed_mps
         self.estimator.prepare(speed_mps)
-        if self.identification is not None:
-            self.identification.prepare()
 
     def _identifier(self, vehicle, mass_relative_std: float) -> OnlineIdentification | None:
         """The on-line identification beside the estimator (§7.12), None when disabled."""
@@ -206,7 +203,7 @@ class EstimatorStage:
                 in_use.suspended_mass_kg)
         self.identification = self._identifier(in_use, mass_std)
         if self._prepared_mps is not None:
-            self.prepare(self._prepared_mps)
+            self.estimator.prepare(self._prepared_mps)
         return True
 
     def _readings(self, message: SensorMessage, valid=(True, True)) -> dict[str, float]:
