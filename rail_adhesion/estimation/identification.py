@@ -32,10 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-import numba
 import numpy as np
-from numba.core import types
-from numba.extending import intrinsic
 
 from rail_adhesion.config import Reader, default_config_dir, load_yaml
 
@@ -250,11 +247,26 @@ class SuspensionIdentifier:
     # -- the estimate ------------------------------------------------------------------------
     def fit(self) -> tuple[np.ndarray, np.ndarray] | None:
         """(θ = [k_y/M_s, constant], its covariance), or None with fewer than 3 blocks or a
-        singular fit (:func:`_iv_fit`)."""
-        if self._s[12] < 3:
+        singular fit."""
+        s = self._s
+        n = s[12]
+        if n < 3:
             return None
-        fitted, theta, cov = _iv_fit(np.array(self._s))
-        return (theta, cov) if fitted else None
+        a = np.array([[s[0], s[1]], [s[2], s[3]]])
+        c = np.array([s[4], s[5]])
+        szz = np.array([[s[6], s[7]], [s[7], n]])
+        sff = np.array([[s[8], s[9]], [s[9], n]])
+        sfy = np.array([s[10], s[5]])
+        try:
+            theta = np.linalg.solve(a, c)
+            a_inv = np.linalg.inv(a)
+        except np.linalg.LinAlgError:
+            return None
+        rss = max(s[11] - 2.0 * float(theta @ sfy) + float(theta @ sff @ theta), 0.0)
+        cov = rss / (n - 2.0) * (a_inv @ szz @ a_inv.T)
+        if not (np.isfinite(theta).all() and np.isfinite(cov).all()):
+            return None
+        return theta, cov
 
     @property
     def usable(self) -> bool:
@@ -280,68 +292,6 @@ class SuspensionIdentifier:
                   and relative < self.config.max_relative_std)
         return Identification(scale, scale_std, yaw[0], yaw[1], ratio, ratio_std,
                               float(theta[1]), math.sqrt(float(cov[1, 1])), self.blocks, usable)
-
-
-_SAFE_MIN = float(np.finfo(np.float64).tiny)  # LAPACK's safe minimum (a pivot below divides)
-
-
-@intrinsic
-def _fma(typingctx, a, b, c):
-    """a b + c rounded once (LLVM's fma), as the BLAS kernels form their products."""
-    sig = types.float64(types.float64, types.float64, types.float64)
-
-    def codegen(context, builder, signature, args):
-        return builder.fma(*args)
-
-    return sig, codegen
-
-
-@numba.njit(cache=True, nogil=True)
-def _iv_fit(s):
-    """The instrumental-variable fit of the sums ``s`` (:meth:`SuspensionIdentifier.fit`):
-    θ = A⁻¹ Σζy (A = Σζφᵀ), RSS = Σy² − 2 θᵀΣφy + θᵀΣφφᵀθ, cov θ = RSS/(n − 2) A⁻¹ Σζζᵀ A⁻ᵀ;
-    (whether fitted: A not singular and every number finite, θ, cov). Compiled, operation
-    for operation as numpy's solve and inverse (LAPACK: LU with partial pivoting, the pivot's
-    reciprocal scaling the column; one right-hand side divides, the inverse's several multiply
-    by the reciprocals) and products (BLAS: each matrix entry's second product fused): numpy's
-    calls took ≈ 300 µs once every block in a stream, for the same numbers."""
-    n = s[12]
-    a00, a01, a10, a11, c0, c1 = s[0], s[1], s[2], s[3], s[4], s[5]
-    swap = abs(a10) > abs(a00)
-    if swap:
-        a00, a01, a10, a11, c0, c1 = a10, a11, a00, a01, c1, c0
-    theta, cov = np.zeros(2), np.zeros((2, 2))
-    if a00 == 0.0:
-        return False, theta, cov
-    lower = a10 * (1.0 / a00) if abs(a00) >= _SAFE_MIN else a10 / a00
-    u11 = a11 - lower * a01
-    if u11 == 0.0:
-        return False, theta, cov
-    theta[1] = (c1 - lower * c0) / u11
-    theta[0] = (c0 - a01 * theta[1]) / a00
-    inv = np.empty((2, 2))
-    r00, r11 = 1.0 / a00, 1.0 / u11
-    for j in range(2):
-        e0, e1 = (0.0, 1.0) if (j == 1) != swap else (1.0, 0.0)
-        inv[1, j] = (e1 - lower * e0) * r11
-        inv[0, j] = (e0 - a01 * inv[1, j]) * r00
-    szz = ((s[6], s[7]), (s[7], n))
-    left = np.empty((2, 2))
-    for i in range(2):
-        for j in range(2):
-            left[i, j] = _fma(inv[i, 1], szz[1][j], inv[i, 0] * szz[0][j])
-    t0, t1 = theta[0], theta[1]
-    fy = t0 * s[10] + t1 * s[5]
-    fff = (t0 * s[8] + t1 * s[9]) * t0 + (t0 * s[9] + t1 * n) * t1
-    rss = s[11] - 2.0 * fy + fff
-    rss = 0.0 if 0.0 > rss else rss  # Python's max(rss, 0.0), NaN kept
-    factor = rss / (n - 2.0)
-    finite = math.isfinite(t0) and math.isfinite(t1)
-    for i in range(2):
-        for j in range(2):
-            cov[i, j] = factor * _fma(left[i, 1], inv[j, 1], left[i, 0] * inv[j, 0])
-            finite = finite and math.isfinite(cov[i, j])
-    return finite, theta, cov
 
 
 def identified_vehicle(vehicle, identification: Identification):
