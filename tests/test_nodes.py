@@ -14,6 +14,7 @@ import pytest
 from conftest import sensor_publishers, sensor_ros_message
 
 from rail_adhesion.io import messages as rm
+from rail_adhesion.pipeline.stages import DEFLECTION as DEFLECTION_KIND
 
 pytestmark = pytest.mark.ros
 
@@ -67,6 +68,47 @@ def _status_publisher(node):
     return node.create_publisher(StreamStatus, "/pipeline/status", qos_profile("status"))
 
 
+def _estimator_fed(ros_graph, scenario, offline, name):
+    """An estimator node and a test node to feed it: (node, sensor publishers, status
+    publisher, estimates received, diagnostics received), the load-weigh reading sent first,
+    as the simulator sends it (the model takes it at the start)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rail_adhesion_msgs.msg import AxleLoad, CreepForceEstimate
+
+    from rail_adhesion.ros.nodes.estimator import EstimatorNode
+    from rail_adhesion.ros.qos import qos_profile
+
+    node = ros_graph.add(EstimatorNode(ros_graph.context, {"scenario": str(scenario.source_path)}))
+    tester = ros_graph.node(name)
+    pubs = sensor_publishers(tester)
+    status = _status_publisher(tester)
+    got, diagnostics = [], []
+    tester.create_subscription(CreepForceEstimate, "/adhesion/creep_forces", got.append,
+                               qos_profile("stream"))
+    tester.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append,
+                               qos_profile("stream"))
+    for pub in pubs.values():
+        assert ros_graph.wait_for_subscribers(pub)
+    assert ros_graph.spin_until(lambda: node.publisher.get_subscription_count() > 0)
+    lw = offline.simulation.load_weigh
+    load_pub = tester.create_publisher(AxleLoad, "/vehicle/axle_load", qos_profile("sensor"))
+    assert ros_graph.wait_for_subscribers(load_pub)
+    load_pub.publish(rm.axle_load_message(0, lw.load_n, lw.variance_n2))
+    assert ros_graph.spin_until(lambda: node.stage.axle_load_n == lw.load_n, timeout_s=10)
+    return node, pubs, status, got, diagnostics
+
+
+def _assert_offline_estimates(got, offline) -> None:
+    values = np.array([(m.lateral_force_n, m.yaw_moment_nm, m.creepage_y) for m in got])
+    ref = offline.estimates
+    expected = np.column_stack([ref.lateral_force_n, ref.yaw_moment_nm, ref.creepage_lateral])
+    np.testing.assert_allclose(values, expected, rtol=1e-9, atol=1e-9)
+    assert [rm.stamp_ns(m.header) for m in got] == ref.t_ns.tolist()
+
+
+SENSOR_TOPIC_NAMES = ("/train/position", "/wheelset/imu", "/bogie/imu", "/suspension/deflection")
+
+
 @pytest.mark.parametrize("order", ["canonical", "shuffled"])
 def test_estimator_node_alone(ros_graph, scenario, offline, order):
     """The estimates of the offline engine, whether each stamp's topics arrive in canonical
@@ -74,36 +116,10 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
     stamp's (the reorder buffer)."""
     import random
 
-    from rail_adhesion_msgs.msg import CreepForceEstimate
-
     from rail_adhesion.pipeline.engine import sensor_messages
-    from rail_adhesion.ros.nodes.estimator import EstimatorNode
-    from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(EstimatorNode(ros_graph.context, {"scenario": str(scenario.source_path)}))
-    tester = ros_graph.node("estimator_tester")
-    pubs = sensor_publishers(tester)
-    status = _status_publisher(tester)
-    got = []
-    tester.create_subscription(CreepForceEstimate, "/adhesion/creep_forces", got.append,
-                               qos_profile("stream"))
-    from diagnostic_msgs.msg import DiagnosticArray
-
-    diagnostics = []
-    tester.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append,
-                               qos_profile("stream"))
-    for pub in pubs.values():
-        assert ros_graph.wait_for_subscribers(pub)
-    assert ros_graph.spin_until(lambda: node.publisher.get_subscription_count() > 0)
-    # the load-weigh reading first, as the simulator sends it: the model takes it at the start
-    from rail_adhesion_msgs.msg import AxleLoad
-
-    lw = offline.simulation.load_weigh
-    load_pub = tester.create_publisher(AxleLoad, "/vehicle/axle_load", qos_profile("sensor"))
-    assert ros_graph.wait_for_subscribers(load_pub)
-    load_pub.publish(rm.axle_load_message(0, lw.load_n, lw.variance_n2))
-    assert ros_graph.spin_until(lambda: node.stage.axle_load_n == lw.load_n, timeout_s=10)
-
+    node, pubs, status, got, diagnostics = _estimator_fed(ros_graph, scenario, offline,
+                                                          "estimator_tester")
     track = scenario.track
     rng = random.Random(3)
     n = 0
@@ -127,15 +143,9 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
             ros_graph.spin_until(lambda: False, timeout_s=0.05)  # let the node drain
     if held is not None:
         pubs[held.kind].publish(sensor_ros_message(held, track))
-    counts = {t: n for t in ("/train/position", "/wheelset/imu", "/bogie/imu",
-                             "/suspension/deflection")}
-    status.publish(_status("simulator", counts, finished=True))
+    status.publish(_status("simulator", dict.fromkeys(SENSOR_TOPIC_NAMES, n), finished=True))
     assert ros_graph.spin_until(lambda: len(got) >= n and node.finished, timeout_s=30)
-    values = np.array([(m.lateral_force_n, m.yaw_moment_nm, m.creepage_y) for m in got])
-    ref = offline.estimates
-    expected = np.column_stack([ref.lateral_force_n, ref.yaw_moment_nm, ref.creepage_lateral])
-    np.testing.assert_allclose(values, expected, rtol=1e-9, atol=1e-9)
-    assert [rm.stamp_ns(m.header) for m in got] == ref.t_ns.tolist()
+    _assert_offline_estimates(got, offline)
     # health on /diagnostics: the node's processing rate and delay, level OK on a clean stream
     assert ros_graph.spin_until(lambda: any(
         st.name == "rail_adhesion/estimator" for d in diagnostics for st in d.status))
@@ -143,6 +153,41 @@ def test_estimator_node_alone(ros_graph, scenario, offline, order):
     values = {kv.key: kv.value for kv in last.values}
     assert {"rate_hz", "delay_ms_mean", "delay_ms_max"} <= set(values)
     assert float(values["delay_ms_max"]) >= 0.0 and last.level == b"\x00"
+
+
+def test_estimator_waits_for_a_topic_held_up_in_transport(ros_graph, scenario, offline):
+    """A reliable writer that repairs a lost sample holds back its topic's later samples
+    (≈ 1 s, in order): the deflection of stamps 100–299 arrives only after the other topics
+    of stamp 399, while the producer's status already counts it as sent. The estimator waits
+    for it (not the 20 ms reorder window: the others would overtake it, its late messages
+    would read as a backward time jump and a second of estimates would be lost) and gives
+    the offline engine's estimates, none late, no restart."""
+    from rail_adhesion.pipeline.engine import sensor_messages
+
+    node, pubs, status, got, _ = _estimator_fed(ros_graph, scenario, offline, "transport_tester")
+    track = scenario.track
+    held, n = [], 0
+    for group in sensor_messages(offline.simulation):
+        for m in group:
+            if m.kind == DEFLECTION_KIND and (100 <= n < 300 or held):
+                held.append(m)  # sent, still in transport
+            else:
+                pubs[m.kind].publish(sensor_ros_message(m, track))
+        if n == 399:
+            for m in held:
+                pubs[m.kind].publish(sensor_ros_message(m, track))
+            held = []
+        n += 1
+        if n % 20 == 0:
+            status.publish(_status("simulator", dict.fromkeys(SENSOR_TOPIC_NAMES, n),
+                                   finished=False, stamp_ns=group[0].t_ns))
+            ros_graph.spin_until(lambda: False, timeout_s=0.05)  # its checks run
+    assert not held and n > 400
+    status.publish(_status("simulator", dict.fromkeys(SENSOR_TOPIC_NAMES, n), finished=True,
+                           stamp_ns=group[0].t_ns))
+    assert ros_graph.spin_until(lambda: len(got) >= n and node.finished, timeout_s=30)
+    _assert_offline_estimates(got, offline)
+    assert node.buffer.late == 0 and node.stage.restarts == 0
 
 
 def test_detector_node_alone(ros_graph, scenario, offline):

@@ -64,3 +64,56 @@ def test_a_message_older_than_what_was_released_is_counted_late():
     list(buffer.push(SensorMessage(POSITION, 10 * STEP, 0.0, 0.0)))
     assert list(buffer.push(SensorMessage(POSITION, 5 * STEP, 0.0, 0.0))) == []
     assert buffer.late == 1
+
+
+def _held_up(n: int, held: range) -> list[SensorMessage]:
+    """Each stamp's four topics in order, except the deflection of the ``held`` stamps: it
+    arrives after everything else (a topic held back in transport, in order within itself)."""
+    out, late = [], []
+    for t in range(n):
+        for kind in KINDS:
+            message = SensorMessage(kind, t * STEP, float(t), float(kind))
+            (late if kind == DEFLECTION and (t in held or late) else out).append(message)
+    return out + late
+
+
+def test_a_topic_the_producer_still_sends_is_waited_for_past_the_window():
+    """The producer's word (every kind reported, some still on its way) replaces the window:
+    the held-up topic's stamps come out whole and in order, none late. With the window alone
+    the others overtake it and its messages are lost as late."""
+    expected = [(t * STEP, k) for t in range(100) for k in KINDS]
+    waited = ReorderBuffer(window_ns=4 * STEP, complete_kinds=KINDS)
+    assert waited.confirm(dict.fromkeys(KINDS)) == []  # all reported, nothing confirmed yet
+    released = [m for msg in _held_up(100, range(20, 60)) for m in waited.push(msg)]
+    assert [(m.t_ns, m.kind) for m in released] == expected and waited.late == 0
+    windowed = ReorderBuffer(window_ns=4 * STEP, complete_kinds=KINDS)
+    for msg in _held_up(100, range(20, 60)):
+        windowed.push(msg)
+    assert windowed.late == 75  # the deflection of stamps 20–94: overtaken
+
+
+def test_a_kind_the_producer_has_sent_no_more_of_is_released_up_to_its_stamp():
+    """The bogie IMU stopped after stamp 9; the producer's count (all its bogie messages
+    arrived) up to stamp 29 releases the other kinds' stamps up to 29 at once, not by the
+    window, and nothing after it."""
+    buffer = ReorderBuffer(window_ns=50 * STEP, complete_kinds=KINDS)
+    buffer.confirm(dict.fromkeys(KINDS))
+    released = []
+    for t in range(40):
+        for kind in KINDS:
+            if kind != BOGIE_IMU or t < 10:
+                released += buffer.push(SensorMessage(kind, t * STEP, 0.0, 0.0))
+    assert max(m.t_ns for m in released) == 9 * STEP
+    released += buffer.confirm({BOGIE_IMU: 30 * STEP - 1})
+    assert max(m.t_ns for m in released) == 29 * STEP
+    assert [(m.t_ns, m.kind) for m in released] == sorted((m.t_ns, m.kind) for m in released)
+
+
+def test_given_up_waiting_the_window_releases():
+    buffer = ReorderBuffer(window_ns=5 * STEP, complete_kinds=KINDS)
+    buffer.confirm(dict.fromkeys(KINDS))
+    for msg in _held_up(30, range(10, 30)):
+        if msg.kind != DEFLECTION or msg.t_ns < 10 * STEP:
+            buffer.push(msg)
+    out = buffer.release_by_window()
+    assert [m.t_ns // STEP for m in out] == [t for t in range(10, 25) for _ in range(3)]

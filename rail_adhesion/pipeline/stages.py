@@ -461,6 +461,13 @@ class ReorderBuffer:
 
     The usual stream — one stamp at a time, its messages in any order — is held in a plain
     list until complete; a message of another stamp before that moves it to the heap.
+
+    A kind whose producer reports what it has sent (:meth:`confirm`, from the producer's stream
+    status in a pipeline) is waited for instead: its stamps are final up to its newest message
+    or up to where the producer's count says nothing more of it is on its way. A topic held
+    up in transport (a reliable writer repairing a lost sample holds back that topic's later
+    ones, ≈ 1 s) then delays the others rather than being overtaken by the window, which
+    would lose its late messages and every estimate of that second.
     """
 
     def __init__(self, window_ns: int, complete_kinds=None) -> None:
@@ -474,6 +481,10 @@ class ReorderBuffer:
         self._newest = -(2**63)
         self.released_until = -(2**63)
         self.late = 0
+        self._newest_of: dict[int, int] = {}  # kind → its newest stamp pushed
+        # kind → stamp up to which its producer has nothing more on its way (None: unknown yet,
+        # but the producer reports: the kind is waited for, not released by the window)
+        self._confirmed: dict[int, int | None] = {}
 
     def push(self, message: SensorMessage) -> list[SensorMessage]:
         """Add a message; the messages that are now due, in order."""
@@ -481,6 +492,7 @@ class ReorderBuffer:
         if t_ns < self.released_until:
             self.late += 1  # older than what was already released: would go back in time
             return []
+        self._newest_of[message.kind] = t_ns  # each kind arrives in stamp order
         if self._fast and not self._heap:
             current = self._current
             if not current or current[0].t_ns == t_ns:
@@ -502,8 +514,37 @@ class ReorderBuffer:
         if self.complete_kinds is not None:
             while self._heap and self._kinds[self._heap[0][0]] >= self.complete_kinds:
                 out += self._release(self._heap[0][0])
-        out += self._release(self._newest - self.window_ns)
+        out += self._release(self._final_ns())
         return out
+
+    def confirm(self, confirmed: dict[int, int | None]) -> list[SensorMessage]:
+        """The producers' word per kind: the stamp up to which nothing more of it is on its
+        way (every message they announced has arrived), or None (some is still on its way).
+        A kind named here is no longer released by the window; the messages now due."""
+        self._confirmed.update(confirmed)
+        self._spill()
+        return self._release(self._final_ns())
+
+    def release_by_window(self) -> list[SensorMessage]:
+        """What the window alone would release (the producer's word is overdue: the held-up
+        topic is given up, its messages will count as late)."""
+        self._spill()
+        return self._release(self._newest - self.window_ns)
+
+    def _final_ns(self) -> int:
+        """The newest stamp every kind is final up to: nothing older can still arrive."""
+        by_window = self._newest - self.window_ns
+        if not self._confirmed or self.complete_kinds is None:
+            return by_window
+        final = []
+        for kind in self.complete_kinds:
+            if kind not in self._confirmed:
+                final.append(by_window)  # no word from its producer: the window
+                continue
+            confirmed = self._confirmed[kind]
+            final.append(max(self._newest_of.get(kind, self.released_until), self.released_until,
+                             -(2**63) if confirmed is None else confirmed))
+        return min(final)
 
     def _hold(self, message: SensorMessage) -> None:
         """Into the heap, with its kind noted for its stamp."""
@@ -526,6 +567,8 @@ class ReorderBuffer:
         out = self.flush()
         self._newest = -(2**63)
         self.released_until = -(2**63)
+        self._newest_of.clear()
+        self._confirmed = dict.fromkeys(self._confirmed)  # the producers' word is to come again
         return out
 
     def _release(self, until_ns: int) -> list[SensorMessage]:

@@ -170,13 +170,14 @@ class StreamMonitor:
     second from every node, and building each as a rosidl object cost more than the rest of
     their handling."""
 
-    def __init__(self, node, own_name: str, on_finished: Callable[[], None] | None = None
+    def __init__(self, node, own_name: str, on_news: Callable[[], None] | None = None
                  ) -> None:
-        """``on_finished``: called when a node's first finished status arrives — a consumer
-        checks for its end of stream then rather than at its next timer tick (the end goes
-        down a chain of nodes, a tick each)."""
+        """``on_news``: called when a node's first status, or its first finished status,
+        arrives — a consumer checks then rather than at its next timer tick (the end goes down
+        a chain of nodes, at a tick each; a producer's first word must be in before its first
+        message, which the estimator's reorder buffer waits for on that word)."""
         self.own_name = own_name
-        self.on_finished = on_finished
+        self.on_news = on_news
         self.latest: dict[str, StatusView] = {}
         self.heard: dict[str, float] = {}  # node → monotonic time of its latest status
         self._awake = time.monotonic()
@@ -196,9 +197,9 @@ class StreamMonitor:
         before = self.latest.get(status.node)
         self.latest[status.node] = status
         self.heard[status.node] = time.monotonic()
-        if (status.finished and self.on_finished is not None
-                and (before is None or not before.finished)):
-            self.on_finished()
+        if self.on_news is not None and (
+                before is None or (status.finished and not before.finished)):
+            self.on_news()
 
     def seen(self, name: str) -> bool:
         return name in self.latest
@@ -416,8 +417,8 @@ class ConsumerStream:
     """The stream side of a consumer node (estimator, detector, recorder): its status, the
     other nodes' statuses, and the end of its input — checked in one place for all of them.
 
-    The end is checked every :attr:`CHECK_PERIOD_S` and as soon as a producer's first finished
-    status arrives (the end goes down a chain of nodes: at a tick each it would take a tick per
+    The end is checked every :attr:`CHECK_PERIOD_S` and as soon as a producer's first status or
+    its first finished status arrives (the end goes down a chain of nodes: at a tick each it would take a tick per
     node). Once :meth:`StreamMonitor.ended` says the input is over, ``on_end(missing)`` is
     called, once: ``missing`` is ``{}`` when every announced message arrived, else the shortfall
     per topic. The node then announces its own end with :meth:`finish`, and reports the loss
@@ -443,7 +444,7 @@ class ConsumerStream:
         periodic work, run first at each check."""
         name = node.get_name()
         self.reporter = StreamReporter(node, name, topics, every=every, publishers=publishers)
-        self.monitor = StreamMonitor(node, name, on_finished=self.check)
+        self.monitor = StreamMonitor(node, name, on_news=self.check)
         self.producers = [p for p in producers if p]
         self.received = self.reporter.counts if received is None else received
         self.end_idle_s = end_idle_s

@@ -1,7 +1,9 @@
 """Estimator node: the Kalman–Bucy creep-force estimate from the sensor topics (§7).
 
 Each sensor topic has its own subscription; messages go through a small reorder buffer so
-the filter applies them in time-stamp order (asynchronous topics, multi-rate sensors), then
+the filter applies them in time-stamp order (asynchronous topics, multi-rate sensors; a topic
+whose producer reports what it sent is waited for rather than overtaken: docs/reliability.md
+"A topic held up in transport is waited for"), then
 through :class:`rail_adhesion.pipeline.stages.EstimatorStage` — the same code the offline engine
 runs, with its :class:`rail_adhesion.estimation.faults.SensorGuard` (parameters
 ``fault_detection.*``
@@ -75,6 +77,9 @@ NODE_PARAMETERS = {
                      "(\"\" = the packaged default)"),
     "reorder_window_s": (0.02, "[s] hold sensor messages this long to apply them in stamp "
                                "order (topics arrive independently)"),
+    "transport_hold_s": (10.0, "[s] a stamp whose missing message a producer has announced "
+                               "(still on its way) is held this long at most (wall time), "
+                               "then the reorder window releases it"),
     "producers": (["simulator"], "nodes whose end of stream ends this node's input"),
     "end_idle_s": END_IDLE_PARAMETER,
     **TRACK_PARAMETERS,
@@ -141,9 +146,13 @@ class EstimatorNode(Node):
                                       qos_profile("stream"))
         sensor_qos = qos_profile("sensor")
         self.received = {}
+        self._topic_kinds: dict[str, int] = {}
+        self._transport_hold_s = node_p["transport_hold_s"]
+        self._held_since: float | None = None  # wall time the buffer's oldest stamp is held from
         for topic, cls, kind in (*SENSORS, *(LONGITUDINAL_SENSORS if self._longitudinal
                                              else ())):
             self.received[topic] = 0
+            self._topic_kinds[topic] = kind
             # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
             # message of another layout (another frame id) is deserialised instead
             self.create_subscription(
@@ -159,7 +168,7 @@ class EstimatorNode(Node):
         self.stream = ConsumerStream(
             self, [*self.received, *publishers], every=250, publishers=publishers,
             producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
-            on_end=self._end_of_stream)
+            on_end=self._end_of_stream, on_check=self._release_confirmed)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
         self.diagnostics = Diagnostics(self, name)
         self._last_level = 0
@@ -170,10 +179,10 @@ class EstimatorNode(Node):
         name = self.get_name()
         p = declare_from_file(self, "estimator.yaml", NODE_NAME, NODE_PARAMETERS)
         node_p = {k: p.pop(k) for k in NODE_PARAMETERS}
-        window = node_p["reorder_window_s"]
-        if not (math.isfinite(window) and 0 <= window <= 10.0):
-            raise ValueError(f"parameter reorder_window_s: must be within [0, 10] s "
-                             f"(got {window})")
+        for key in ("reorder_window_s", "transport_hold_s"):
+            value = node_p[key]
+            if not (math.isfinite(value) and 0 <= value <= 10.0):
+                raise ValueError(f"parameter {key}: must be within [0, 10] s (got {value})")
         fd = declare_from_file(self, "faults.yaml", NODE_NAME)[SECTION]
         faults = fault_config_from_dict(fd, source=f"{name} parameters")
         config = estimator_config_from_dict({NODE_NAME: {"ros__parameters": p}},
@@ -243,6 +252,44 @@ class EstimatorNode(Node):
         for kind, (a, b) in enumerate(stamp):
             for message in self.buffer.push(SensorMessage(kind, self._stamp_ns, a, b)):
                 self._apply(message)
+
+    def _release_confirmed(self) -> None:
+        """While stamps are held (at each stream check): what the producers' statuses say has
+        nothing more on its way goes out (:meth:`ReorderBuffer.confirm`) — a topic held up in
+        transport is waited for, a silent one is not; held past ``transport_hold_s``, the
+        reorder window decides."""
+        buffer = self.buffer
+        word = self._producers_word()
+        released = buffer.confirm(word) if word else []  # from the first status on
+        if not len(buffer):
+            self._held_since = None
+            for message in released:
+                self._apply(message)
+            return
+        now = time.monotonic()
+        if self._held_since is None or released:
+            self._held_since = now
+        elif now - self._held_since > self._transport_hold_s:
+            released = buffer.release_by_window()
+            self.get_logger().warning(
+                f"sensor messages announced but not arrived within {self._transport_hold_s:g} s: "
+                f"{len(released)} held message(s) released by the reorder window")
+            self._held_since = now
+        for message in released:
+            self._apply(message)
+
+    def _producers_word(self) -> dict[int, int | None]:
+        """Per sensor kind a producer reports: the stamp up to which all it announced has
+        arrived (its status's stamp less 1 ns: that stamp may be part-published), or None
+        while some is still on its way."""
+        word: dict[int, int | None] = {}
+        for producer in self.stream.producers:
+            counts = self.monitor.counts(producer)
+            final_ns = self.monitor.stamp_ns(producer) - 1
+            for topic, kind in self._topic_kinds.items():
+                if topic in counts:
+                    word[kind] = final_ns if self.received[topic] >= counts[topic] else None
+        return word
 
     def _apply(self, message) -> None:
         if self.group and message.t_ns != self.group[0].t_ns:
