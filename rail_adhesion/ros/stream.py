@@ -418,11 +418,11 @@ class ConsumerStream:
     other nodes' statuses, and the end of its input — checked in one place for all of them.
 
     The end is checked every :attr:`CHECK_PERIOD_S` and as soon as a producer's first status or
-    its first finished status arrives (the end goes down a chain of nodes: at a tick each it would take a tick per
-    node). Once :meth:`StreamMonitor.ended` says the input is over, ``on_end(missing)`` is
-    called, once: ``missing`` is ``{}`` when every announced message arrived, else the shortfall
-    per topic. The node then announces its own end with :meth:`finish`, and reports the loss
-    (:meth:`loss`) in its last /diagnostics status.
+    its first finished status arrives (the end goes down a chain of nodes: at a tick each it
+    would take a tick per node). Once :meth:`StreamMonitor.ended` says the input is over,
+    ``on_end(missing)`` is called, once: ``missing`` is ``{}`` when every announced message
+    arrived, else the shortfall per topic. The node then announces its own end with
+    :meth:`finish`, and reports the loss (:meth:`loss`) in its last /diagnostics status.
 
     Grace time: once every producer has announced its end, the missing messages of a topic
     are waited for ``end_idle_s`` at most, counted from the end of the producers short of it
