@@ -30,6 +30,7 @@ from rail_adhesion.estimation.estimator import (
 )
 from rail_adhesion.estimation.faults import (
     BOGIE_IMU,
+    CLEAN,
     DEFLECTION,
     POSITION,
     TOPIC_NAMES,
@@ -305,16 +306,20 @@ class EstimatorStage:
         :meth:`_feed` does with it when the guard passes every message as it is and the
         position is known — the position taken, the three reading messages applied together
         (:meth:`CreepForceEstimator.process_whole_stamp`) — else :meth:`_feed` on the guard's
-        verdicts."""
+        verdicts. A stamp the whole-stamp test declines is checked message by message; if
+        each message passes as it is, it takes the same way (what :meth:`_feed` would do with
+        it: no dead reckoning, the position being the stamp's)."""
         verdicts = self.guard.check_whole(t_ns, readings)
+        if verdicts is None:  # declined (e.g. a scan for silent topics is due): each message
+            check = self.guard.check
+            verdicts = [check(kind, t_ns, a, b) for kind, (a, b) in enumerate(readings)]
+            if all(v is CLEAN for v in verdicts):  # each passed as it is: as the common case
+                verdicts = WHOLE_CLEAN
         (chainage_m, speed_mps), (gyro, accel), (_, bogie), (lateral, yaw) = readings
         if verdicts is not WHOLE_CLEAN or math.isnan(chainage_m):
             if messages is None:
                 messages = [SensorMessage(kind, t_ns, a, b)
                             for kind, (a, b) in enumerate(readings)]
-            if verdicts is None:
-                check = self.guard.check
-                verdicts = [check(m.kind, m.t_ns, m.a, m.b) for m in messages]
             return self._feed(messages, verdicts)
         received = self.received
         for kind in TOPIC_NAMES:
