@@ -16,7 +16,7 @@ What it knows of its estimator is one :class:`StampModel`, made by
 :class:`~rail_adhesion.estimation.estimator.CreepForceEstimator` (its filter, blocks,
 calibrator, discretisation, track table and output scales); the estimator keeps the clock, the
 counters and the response bank's collection of readings, and calls :meth:`CompiledStamp.run`
-(:class:`StampClock` in, :class:`StampResult` out) and :meth:`CompiledStamp.estimate`. The
+once per stamp (its clock's numbers in, the estimate out; no record in between). The
 track look-up is in the kernel when the track is a table (``StampModel.track``), else the
 estimator gives the inputs (:class:`GivenInputs`). The reference backend (filterpy) runs the
 same stamp through the estimator's Python path.
@@ -39,8 +39,7 @@ from rail_adhesion.estimation.model import N_STATE, PSI, PSID, YD, Y, creepages
 from rail_adhesion.estimation.records import CreepForceEstimate, Health, TrackInputs, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
 
-__all__ = ["CompiledStamp", "GivenInputs", "StampClock", "StampLayout", "StampModel",
-           "StampResult"]
+__all__ = ["CompiledStamp", "GivenInputs", "StampLayout", "StampModel"]
 
 _MAX_LAYOUTS = 64  # distinct message shapes kept (a stream has a handful)
 
@@ -99,20 +98,6 @@ def _filler(array: np.ndarray) -> Callable[..., None]:
                              0)
 
 
-class StampClock(NamedTuple):
-    """The estimator's clock for a stamp (``CreepForceEstimator._clock``): the predict's Δt
-    (0: none), its mid-point chainage and speed (chainage None: no last one, the inputs now
-    are taken), whether the pseudo-measurement is due, whether the chainage and speed are
-    the last stamp's (its inputs now are reused), the acceleration."""
-
-    dt_s: float
-    x_mid: float | None
-    v_mid: float
-    due: bool
-    same: bool
-    accel_mps2: float
-
-
 class GivenInputs(NamedTuple):
     """The inputs of a stamp worked out by the estimator (a track that is not a table): the
     effective inputs now, the predict's (None: no predict), the pseudo-measurement's (block
@@ -121,19 +106,6 @@ class GivenInputs(NamedTuple):
     now: TrackInputs
     mid: TrackInputs | None
     pseudo: tuple[int, float]
-
-
-class StampResult(NamedTuple):
-    """The kernel's numbers of a stamp (``o`` the output array, ``v`` its list), the inputs
-    now, the stamp's non-finite readings, whether the estimate's chainage, state, variances
-    and force covariance are finite, and whether the response bank stepped."""
-
-    o: np.ndarray
-    v: list
-    now: TrackInputs
-    nonfinite: int
-    finite: bool
-    stepped: bool
 
 
 def _track_table(model: StampModel) -> sk.TrackTable | None:
@@ -196,6 +168,11 @@ class CompiledStamp:
         self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
         self._fill_clock = _filler(self._values[:sk.V_NOW])  # the caller's six numbers
         self._fill_counts = _filler(self._counts)
+        #: the last stamp's inputs now, its non-finite readings and whether its estimate is
+        #: finite (:meth:`run`)
+        self.now: TrackInputs | None = None
+        self.nonfinite = 0
+        self.finite = False
 
     def layout(self, messages: Sequence[Mapping[str, float]]) -> StampLayout:
         """The :class:`StampLayout` of a stamp's messages (cached by their names)."""
@@ -286,78 +263,96 @@ class CompiledStamp:
                 zero, self._no_bank, self._scales, self._table, values, counts))
 
     def run(self, lay: StampLayout, z, t_s: float, chainage_m: float, speed_mps: float,
-            clock: StampClock, given: GivenInputs | None, stepping) -> StampResult:
-        """The stamp of readings ``z`` (in ``lay``'s order): the predict and the
-        pseudo-measurement of ``clock``, the inputs looked up here or ``given``; the response
-        bank steps on ``stepping`` (its hypotheses, None: no step here)."""
-        rd = lay.readings
+            accel_mps2: float, clock: tuple, same: bool, given: GivenInputs | None, stepping,
+            collect, counted: int) -> CreepForceEstimate | None:
+        """The stamp of readings ``z`` (in ``lay``'s order) and its estimate (None: no
+        reading in ``lay``), in one call from the estimator.
+
+        ``clock`` is ``CreepForceEstimator._clock``'s (Δt of the predict, 0: none; its
+        mid-point chainage, None: the inputs now are taken; its speed; whether the
+        pseudo-measurement is due); ``same``: the chainage and speed are the last stamp's
+        (its inputs now are reused). The inputs are looked up here, or ``given``. The response
+        bank steps on ``stepping`` (its hypotheses); without a step here ``collect(t_s,
+        names, readings, inputs)`` (None: no bank) gives the bank its auto-zeroed readings and
+        returns its response. ``counted``: the estimator's non-finite readings before this
+        stamp. Leaves the stamp's inputs now, its non-finite readings and whether the
+        estimate is finite in :attr:`now`, :attr:`nonfinite` and :attr:`finite`, for the
+        estimator's books."""
+        o, v = self._call_kernel(lay, z, t_s, chainage_m, speed_mps, accel_mps2, clock, same,
+                                 given, stepping)
+        self.now = now = (given.now if given is not None
+                          else TrackInputs(*v[sk.OUT_NOW:sk.OUT_CREEPAGE], speed_mps))
+        self.nonfinite = nonfinite = int(v[sk.OUT_NONFINITE])
+        self.finite = False
+        if lay.sensor is None:
+            return None
+        self.finite = v[sk.OUT_FINITE] == 1.0
+        response = None
+        if stepping is not None:
+            bank = self.model.response_bank
+            if v[sk.OUT_BANK] < 0.0:  # a non-finite reading: the bank restarts (its update)
+                bank.reset()
+            elif bank.stepped(t_s):
+                response = tuple(v[sk.OUT_LL:sk.OUT_Q]), tuple(v[sk.OUT_Q:sk.OUT_NOW])
+        elif collect is not None:
+            m = len(lay.names)
+            response = collect(t_s, lay.names, v[sk.OUT_READINGS + m:sk.OUT_READINGS + 2 * m],
+                               now)
+        return self._estimate(o, v, lay, t_s, chainage_m, counted + nonfinite, response)
+
+    def _call_kernel(self, lay: StampLayout, z, t_s: float, chainage_m: float,
+                     speed_mps: float, accel_mps2: float, clock: tuple, same: bool,
+                     given: GivenInputs | None, stepping) -> tuple[np.ndarray, list]:
+        """:func:`~rail_adhesion.estimation.stamp_kernel.stamp` on the stamp's records
+        (:meth:`run`); its output numbers as an array of their own and as a list."""
         lay.fill(*z)
-        values, counts = self._values, self._counts
+        dt_s, x_mid, v_mid, due = clock
         steps, step = 0, self._no_step
-        if clock.dt_s > 0.0:
-            steps, d = self._discretisation.steps(clock.dt_s)
+        if dt_s > 0.0:
+            steps, d = self._discretisation.steps(dt_s)
             step = self._step(d)
         if given is None:
-            pseudo_row = self._pseudo_row if clock.due else -1
-            self._fill_clock(t_s, chainage_m, speed_mps, clock.x_mid or 0.0, clock.v_mid,
-                             clock.accel_mps2)
-            track = sk.TRACK_LOOKUP_MID if clock.same else sk.TRACK_LOOKUP
-            self._fill_counts(steps, pseudo_row, stepping is not None, lay.last, track,
-                              sk.MID_NOW if clock.x_mid is None else sk.MID_POINT)
+            self._fill_clock(t_s, chainage_m, speed_mps, x_mid or 0.0, v_mid, accel_mps2)
+            self._fill_counts(steps, self._pseudo_row if due else -1, stepping is not None,
+                              lay.last, sk.TRACK_LOOKUP_MID if same else sk.TRACK_LOOKUP,
+                              sk.MID_NOW if x_mid is None else sk.MID_POINT)
         else:
             u = given.mid[:3] if given.mid is not None and steps else (0.0, 0.0, 0.0)
-            values[:] = (t_s, chainage_m, speed_mps, 0.0, speed_mps, 0.0, *given.now[:5],
-                         given.pseudo[1], *u)
-            counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
-                         sk.TRACK_GIVEN, sk.MID_POINT)
+            self._values[:] = (t_s, chainage_m, speed_mps, 0.0, speed_mps, 0.0,
+                               *given.now[:5], given.pseudo[1], *u)
+            self._counts[:] = (steps, given.pseudo[0], stepping is not None, lay.last,
+                               sk.TRACK_GIVEN, sk.MID_POINT)
         f = self._filter
-        self._call(self._context_of((f.state(), f.gate, f.blocks, f.work, step, rd,
+        self._call(self._context_of((f.state(), f.gate, f.blocks, f.work, step, lay.readings,
                                      self._auto_zero(), self._bank_step(stepping),
-                                     self._scales, self._table, values, counts)))
-        o = rd.out.copy()
-        v = o.tolist()
-        now = (given.now if given is not None
-               else TrackInputs(*v[sk.OUT_NOW:sk.OUT_CREEPAGE], speed_mps))
-        return StampResult(o, v, now, int(v[sk.OUT_NONFINITE]), v[sk.OUT_FINITE] == 1.0,
-                           stepping is not None)
+                                     self._scales, self._table, self._values, self._counts)))
+        o = lay.readings.out.copy()
+        return o, o.tolist()
 
-    def corrected(self, lay: StampLayout, result: StampResult) -> list:
-        """The stamp's auto-zeroed readings (``lay``'s order)."""
-        m = len(lay.names)
-        return result.v[sk.OUT_READINGS + m:sk.OUT_READINGS + 2 * m]
-
-    def response(self, result: StampResult) -> tuple | None:
-        """The response bank's (log-likelihoods, NIS) of a stamp it stepped; None if a
-        non-finite reading refused the step (the bank then restarts, as its update does)."""
-        v = result.v
-        if v[sk.OUT_BANK] < 0.0:
-            return None
-        return tuple(v[sk.OUT_LL:sk.OUT_Q]), tuple(v[sk.OUT_Q:sk.OUT_NOW])
-
-    def estimate(self, result: StampResult, lay: StampLayout, t_s: float, chainage_m: float,
-                 nonfinite_readings: int, response) -> CreepForceEstimate:
-        """The estimate from the kernel's numbers (``nonfinite_readings``: the estimator's
-        count so far)."""
-        model, o, v = self.model, result.o, result.v
+    def _estimate(self, o: np.ndarray, v: list, lay: StampLayout, t_s: float,
+                  chainage_m: float, nonfinite_readings: int, response) -> CreepForceEstimate:
+        """The estimate from the kernel's numbers (``o``, its list ``v``;
+        ``nonfinite_readings``: the estimator's count with this stamp's)."""
+        model = self.model
         if self.looks_up:  # the kernel's creepages
             s = (v[sk.OUT_CREEPAGE], v[sk.OUT_CREEPAGE + 1])
         else:
-            speed = result.now.speed_mps
+            speed = self.now.speed_mps
             s = (math.nan, math.nan)
             if speed >= model.min_speed_mps:
                 s = creepages(model.model, v[Y], v[YD], v[PSI], v[PSID], speed,
-                              result.now.curvature_per_m)
+                              self.now.curvature_per_m)
         c = sk.OUT_COUNTS
         health = Health(int(v[c]), int(v[c + 1]), nonfinite_readings, int(v[c + 2]),
                         v[c + 3] > 0.0)
         m = len(lay.names)
-        nu = o[sk.OUT_READINGS + m - lay.last:sk.OUT_READINGS + m]
         cal = model.calibration
         return make_estimate(t_s, chainage_m, lay.sensor, o[sk.OUT_STATE:sk.OUT_VAR],
                              o[sk.OUT_VAR:sk.OUT_FORCE_COV],
                              o[sk.OUT_FORCE_COV:sk.OUT_RATE].reshape(2, 2), s,
-                             (v[sk.OUT_RATE], v[sk.OUT_RATE + 1]), nu, v[sk.OUT_NIS],
-                             int(v[sk.OUT_DOF]), health,
+                             (v[sk.OUT_RATE], v[sk.OUT_RATE + 1]),
+                             o[sk.OUT_READINGS + m - lay.last:sk.OUT_READINGS + m],
+                             v[sk.OUT_NIS], int(v[sk.OUT_DOF]), health,
                              cal.calibrated_at(v[sk.OUT_CAL_LENGTH]), self._offsets(cal),
                              response)
 

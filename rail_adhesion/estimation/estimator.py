@@ -597,49 +597,39 @@ class CreepForceEstimator(EstimatorSetup):
 
     def _process_compiled(self, lay, z, t_s, chainage_m, speed_mps, accel_mps2, bank: bool):
         """:meth:`_process` on the fast backend: the clock, then the stamp as one compiled call
-        (:class:`~rail_adhesion.estimation.compiled_stamp.CompiledStamp`), the track looked
+        (:meth:`~rail_adhesion.estimation.compiled_stamp.CompiledStamp.run`), the track looked
         up inside it when the track is a table."""
-        cs, compiled = self._cs, self._compiled
+        compiled = self._compiled
         same = self._same_place(chainage_m, speed_mps)
         if compiled.looks_up:
             clock = self._clock(t_s, chainage_m, speed_mps)
             if clock is None:
                 return None
             given = None
-            clock = cs.StampClock(*clock, same, accel_mps2)
         else:
             schedule = self._schedule(t_s, chainage_m, speed_mps, accel_mps2)
             if schedule is None:
                 return None
             now, mid, dt_s, due = schedule
             now = self._effective(now)
-            given = cs.GivenInputs(now, None if mid is None else self._effective(mid),
-                                   self._pseudo(due, now))
-            clock = cs.StampClock(dt_s, None, speed_mps, due, same, accel_mps2)
+            given = self._cs.GivenInputs(now, None if mid is None else self._effective(mid),
+                                         self._pseudo(due, now))
+            clock = (dt_s, None, speed_mps, due)
         rb = self.response_bank if bank else None
-        stepping = None
-        if rb is not None and lay.bank and (self._bank_t != t_s or not self._bank_z):
-            stepping = rb.stepping(t_s, speed_mps)
-        result = compiled.run(lay, z, t_s, chainage_m, speed_mps, clock, given, stepping)
-        if given is None:
-            self._inputs = result.now  # as _schedule keeps them
-        self.nonfinite_readings += result.nonfinite
-        if lay.sensor is None:
-            return None
-        self.published_finite = result.finite
-        response = None
-        if result.stepped:
+        stepping = collect = None
+        if rb is not None:
+            collect = self._bank_step
+            if lay.bank and (self._bank_t != t_s or not self._bank_z):
+                stepping = rb.stepping(t_s, speed_mps)
+        estimate = compiled.run(lay, z, t_s, chainage_m, speed_mps, accel_mps2, clock, same,
+                                given, stepping, collect, self.nonfinite_readings)
+        if stepping is not None:  # the bank stepped: nothing collected for this stamp
             self._bank_t, self._bank_z = t_s, {}
-            response = compiled.response(result)
-            if response is None:  # a non-finite reading: the bank restarts (its update)
-                rb.reset()
-            elif not rb.stepped(t_s):
-                response = None
-        elif rb is not None:
-            response = self._bank_step(t_s, lay.names, compiled.corrected(lay, result),
-                                       result.now)
-        return compiled.estimate(result, lay, t_s, chainage_m, self.nonfinite_readings,
-                                 response)
+        if given is None:
+            self._inputs = compiled.now  # as _schedule keeps them
+        self.nonfinite_readings += compiled.nonfinite
+        self.published_finite = compiled.finite
+        return estimate
 
     def _bank_step(self, t_s: float, names, zs, inputs: TrackInputs):
         """Collect the stamp's auto-zeroed readings for the response bank; its step once all
