@@ -294,3 +294,11 @@ detector:
                                   #   unchanged; the tuning suite (5 seeds) unchanged but Low vs
                                   #   Very Low 91.8 -> 92.9 % (detection.md "Detection apart from
                                   #   the model: the tread on the flange and the event edge")
+
+    # -- the slope fits without the response bank (detection.md "False alarms without the
+    #    response bank") ------------------------------------------------------------------------
+    fit_pair_weight_without_bank: 1.0  # [-] weight of the slope fits' split between {Dry, Wet}
+                                  #   and {Low, Very Low} in a window where the response bank
+                                  #   gives no evidence; the split inside each pair keeps its
+                                  #   full weight. 1 = as the fits say, 0 = the fits never decide
+                                  #   between the pairs (as with the bank)

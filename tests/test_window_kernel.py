@@ -90,6 +90,12 @@ CONFIGS = {
     "no saturation check": {"saturation_check": False},
     "low pair shared": {"response_split_low": False},
     "no bank": {"use_response_bank": False},
+    "no bank, fits decide the pairs": {"use_response_bank": False,
+                                       "fit_pair_weight_without_bank": 1.0},
+    "no bank, fits' pair split weighted": {"use_response_bank": False,
+                                           "fit_pair_weight_without_bank": 0.3},
+    # the bank is absent in 950-1000 m
+    "fits inside the pairs only without the bank": {"fit_pair_weight_without_bank": 0.0},
     "no tangent flange evidence": {"tangent_flange_evidence_factor": 1.0},
     # the bins at 800-850 m misfit with NIS 200 = 40 x 5 dof: hard flange contact
     "hard flange": {"hard_flange_nis_ratio": 30.0, "hard_flange_evidence_factor": 0.2,

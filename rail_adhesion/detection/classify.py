@@ -17,6 +17,7 @@ from rail_adhesion.detection.evidence import (
     combine_with_response,
     creep_only_cant_deficiency_limit_mps2,
     fit_slope,
+    fits_without_bank,
     friction_limit_loglik,
     hard_flange,
     predicted_slope_ratios,
@@ -206,6 +207,8 @@ class WindowClassifier:
             ll = np.zeros(len(CONDITIONS))  # the fits are off (estimate error): the bank decides
         if w.bank is not None:
             ll = combine_with_response(ll, w.bank)
+        elif w.fits:
+            ll = fits_without_bank(ll, cfg.fit_pair_weight_without_bank)
         # saturation check (§8.3, §8.5): per-wheel force vs μ0 Q
         if cfg.saturation_check:
             ll = ll + friction_limit_loglik(cfg, self.vehicle, self.presets, arr, w.flange,

@@ -24,7 +24,7 @@ from rail_adhesion.physics.contact import (
 
 __all__ = ["BANK_DOF", "SlopeFit", "combine_with_response",
            "creep_only_cant_deficiency_limit_mps2",
-           "fit_slope", "friction_limit_loglik", "hard_flange", "predicted_slope_ratios",
+           "fit_slope", "fits_without_bank", "friction_limit_loglik", "hard_flange", "predicted_slope_ratios",
            "response_evidence",
            "response_misfit", "response_stats", "wheel_force_statistic_n"]
 
@@ -306,3 +306,20 @@ def combine_with_response(ll: np.ndarray, bank: np.ndarray) -> np.ndarray:
     for idx in (np.array([0, 1]), np.array([2, 3])):
         out[idx] -= out[idx].max()
     return out + bank
+
+
+def fits_without_bank(ll: np.ndarray, pair_weight: float) -> np.ndarray:
+    """Slope-fit log-likelihoods ``ll`` where the response bank gives no evidence: the split
+    inside each pair as with the bank, the split between the pairs {Dry, Wet} and {Low, Very
+    Low} weighted by ``pair_weight`` (1: as the fits say). The fits read the estimated force
+    against the estimated creepage, whose errors bias the slope toward LOW (§8.4); with the
+    bank that bias never decides between the pairs, without it (the bank restarting at every
+    change of its speed model while the train brakes, accelerates or its odometry speed is
+    noisy) it called Dry curves Low (docs/detection.md "False alarms without the response
+    bank")."""
+    out = ll.copy()
+    pair = np.zeros(ll.size)
+    for idx in (np.array([0, 1]), np.array([2, 3])):
+        pair[idx] = out[idx].max()
+        out[idx] -= pair[idx]
+    return out + pair_weight * (pair - pair.max())

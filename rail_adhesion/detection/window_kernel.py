@@ -49,6 +49,7 @@ PARAMETER_NAMES = (
     "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
     "flange_friction_allowance", "hard_flange_nis_ratio", "hard_flange_evidence_factor",
     "flange_tread_min_share", "flange_tread_evidence_factor", "hard_flange_tread_limit",
+    "fit_pair_weight_without_bank",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -57,7 +58,7 @@ PARAMETER_NAMES = (
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
  _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _HARD_NIS,
- _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _TREAD_LIMIT, _A,
+ _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _TREAD_LIMIT, _PAIR_WEIGHT, _A,
  _F11, _F22,
  _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
@@ -392,6 +393,11 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
         ll[0:2] -= ll[0:2].max()
         ll[2:4] -= ll[2:4].max()
         ll = ll + bank
+    elif n_fits:  # fits_without_bank: their split between the pairs weighted
+        m_dw, m_low = ll[0:2].max(), ll[2:4].max()
+        top = max(m_dw, m_low)
+        ll[0:2] = (ll[0:2] - m_dw) + prm[_PAIR_WEIGHT] * (m_dw - top)
+        ll[2:4] = (ll[2:4] - m_low) + prm[_PAIR_WEIGHT] * (m_low - top)
     if prm[_SAT] != 0.0:
         ll = ll + _friction(fy, mz, bins[_VM, pos], flange, hard, presets, prm)
     k_hard = prm[_HARD_FACTOR]
