@@ -24,8 +24,8 @@ from rail_adhesion.physics.contact import (
 
 __all__ = ["BANK_DOF", "SlopeFit", "combine_with_response",
            "creep_only_cant_deficiency_limit_mps2",
-           "fit_slope", "fits_without_bank", "friction_limit_loglik", "hard_flange", "predicted_slope_ratios",
-           "response_evidence",
+           "fit_slope", "fits_without_bank", "friction_limit_loglik", "hard_flange",
+           "predicted_slope_ratios", "response_evidence",
            "response_misfit", "response_stats", "wheel_force_statistic_n"]
 
 BANK_DOF = 5  # the response bank's blocks z1-z5
