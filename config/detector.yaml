@@ -297,8 +297,23 @@ detector:
 
     # -- the slope fits without the response bank (detection.md "False alarms without the
     #    response bank") ------------------------------------------------------------------------
-    fit_pair_weight_without_bank: 1.0  # [-] weight of the slope fits' split between {Dry, Wet}
+    fit_pair_weight_without_bank: 0.05  # [-] weight of the slope fits' split between {Dry, Wet}
                                   #   and {Low, Very Low} in a window where the response bank
-                                  #   gives no evidence; the split inside each pair keeps its
-                                  #   full weight. 1 = as the fits say, 0 = the fits never decide
-                                  #   between the pairs (as with the bank)
+                                  #   gives no evidence; the split inside each pair keeps its full
+                                  #   weight. 1 = as the fits say, 0 = the fits never decide
+                                  #   between the pairs (as with the bank). The fits read the
+                                  #   estimated force against the estimated creepage, biased toward
+                                  #   LOW (§8.4); the bank is absent wherever its speed model
+                                  #   restarts (braking, accelerating, a noisy odometry speed).
+                                  #   Tuning suite s14-s19 x 5 seeds: false alarms with braking
+                                  #   5 -> 1 (0 at 0, 1 at 0.1, 4 at 0.3); tuning_braking 5 -> 1;
+                                  #   0 lost two patches of the 5-seed suite and one of
+                                  #   tuning_mismatch, 0.05 and 0.1 none
+    response_min_speed_mps: 15.0  # [m/s] windows slower than this take no evidence from the
+                                  #   response bank (its misfit still flags flange contact);
+                                  #   0 = the bank at every speed. tuning_braking: below 13 m/s
+                                  #   the bank favoured Low or Very Low in 249 of 272 Dry/Wet
+                                  #   windows, at 13-18 m/s in 2 of 124; s14-s19 x 5 seeds: false
+                                  #   alarms 14 -> 8 (12 m/s: 14), tuning_braking 28 -> 13. The
+                                  #   generated suites cruise at 15-55 m/s, so only the slow ends
+                                  #   of speed profiles are affected

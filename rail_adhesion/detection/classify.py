@@ -180,7 +180,11 @@ class WindowClassifier:
         # the bank is not skipped on the flange flags above: those come from the estimated
         # creepages, which can be biased (§8.4); true flange contact shows as the bank's own
         # misfit (NIS), which response_evidence checks
-        bank = response_evidence(cfg, response)
+        # slower than response_min_speed_mps the bank's hypotheses no longer tell the pairs
+        # apart (they all follow the track nearly kinematically; docs/detection.md "False
+        # alarms without the response bank"): its misfit still flags the flange, its evidence
+        # is not used
+        bank = response_evidence(cfg, response) if speed >= cfg.response_min_speed_mps else None
         return _WindowFits(fits, flange, excitation, a_nc, limits, bank, not use_x,
                            hard_flange(cfg, response))
 

@@ -70,6 +70,7 @@ class DetectorConfig:
     flange_tread_evidence_factor: float = 1.0
     hard_flange_tread_limit: bool = False
     fit_pair_weight_without_bank: float = 1.0
+    response_min_speed_mps: float = 0.0
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -152,6 +153,7 @@ _FIELDS: dict[str, Field] = {
     "flange_tread_evidence_factor": _FRACTION,
     "hard_flange_tread_limit": boolean(),
     "fit_pair_weight_without_bank": _UNIT_INTERVAL,
+    "response_min_speed_mps": number(ge=0.0, unit="m/s"),
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),

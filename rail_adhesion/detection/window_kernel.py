@@ -49,7 +49,7 @@ PARAMETER_NAMES = (
     "normal_min_dry_wet_share", "cov_scale", "n_eff_scale", "tangent_flange_evidence_factor",
     "flange_friction_allowance", "hard_flange_nis_ratio", "hard_flange_evidence_factor",
     "flange_tread_min_share", "flange_tread_evidence_factor", "hard_flange_tread_limit",
-    "fit_pair_weight_without_bank",
+    "fit_pair_weight_without_bank", "response_min_speed_mps",
     # the vehicle
     "half_spacing_m", "f11_n", "f22_n", "c11", "c22", "eps_factor", "rolling_radius_m",
     "conicity", "flange_clearance_m", "wheel_load_n",
@@ -58,7 +58,8 @@ PARAMETER_NAMES = (
  _BANK_MAX_NIS, _SPLIT_LOW, _LONG_CURV, _FL_CLEAR_FRAC, _STD_X, _STD_Y, _MIN_BINS, _MIN_RMS,
  _INTERCEPT, _MIN_R2, _NOISE_CORR, _MIN_SIGNAL, _MAX_DIST, _SAT, _SAT_Q, _SAT_MARGIN,
  _FL_FACTOR, _NORMAL_SHARE, _COV_SCALE, _NEFF_SCALE, _TANGENT_FL_FACTOR, _FL_FRICTION, _HARD_NIS,
- _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _TREAD_LIMIT, _PAIR_WEIGHT, _A,
+ _HARD_FACTOR, _TREAD_SHARE, _TREAD_FACTOR, _TREAD_LIMIT, _PAIR_WEIGHT, _BANK_MIN_V,
+ _A,
  _F11, _F22,
  _C11, _C22, _EPS_F, _R0, _LAMBDA, _CLEARANCE, _Q) = range(len(PARAMETER_NAMES))
 
@@ -343,6 +344,7 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
     flange = (_mean(hint.astype(np.float64)) >= prm[_FL_FRAC]) if nb else False
     misfit, hard, bank_ok, bank = _bank(bins, pos, prm)
     flange = flange or misfit
+    bank_ok = bank_ok and speed >= prm[_BANK_MIN_V]  # classify.py: slower, no bank evidence
     use_x = _mean(np.abs(kappa)) >= prm[_LONG_CURV]
     has_x = has_y = False
     rx = sig_x = ry = sig_y = np.nan
