@@ -17,6 +17,7 @@ from rail_adhesion.detection.evidence import (
     combine_with_response,
     creep_only_cant_deficiency_limit_mps2,
     fit_slope,
+    fits_without_bank,
     friction_limit_loglik,
     hard_flange,
     predicted_slope_ratios,
@@ -179,7 +180,11 @@ class WindowClassifier:
         # the bank is not skipped on the flange flags above: those come from the estimated
         # creepages, which can be biased (§8.4); true flange contact shows as the bank's own
         # misfit (NIS), which response_evidence checks
-        bank = response_evidence(cfg, response)
+        # slower than response_min_speed_mps the bank's hypotheses no longer tell the pairs
+        # apart (they all follow the track nearly kinematically; docs/detection.md "False
+        # alarms without the response bank"): its misfit still flags the flange, its evidence
+        # is not used
+        bank = response_evidence(cfg, response) if speed >= cfg.response_min_speed_mps else None
         return _WindowFits(fits, flange, excitation, a_nc, limits, bank, not use_x,
                            hard_flange(cfg, response))
 
@@ -206,6 +211,8 @@ class WindowClassifier:
             ll = np.zeros(len(CONDITIONS))  # the fits are off (estimate error): the bank decides
         if w.bank is not None:
             ll = combine_with_response(ll, w.bank)
+        elif w.fits:
+            ll = fits_without_bank(ll, cfg.fit_pair_weight_without_bank)
         # saturation check (§8.3, §8.5): per-wheel force vs μ0 Q
         if cfg.saturation_check:
             ll = ll + friction_limit_loglik(cfg, self.vehicle, self.presets, arr, w.flange,
