@@ -16,7 +16,8 @@ Definitions (tolerance ``tol_m``, default :data:`DEFAULT_TOLERANCE_M`):
   before the alarm is raised. The *detected condition* is that of the matching event that
   overlaps the patch most.
 * **Position error and the detector's own start error.** Event chainages are the train's
-  reported chainage (its odometry, ``/train/position``), patches are in true chainage. A
+  reported chainage (its position: the odometry of ``/train/position`` placed by the fixes,
+  estimator.md §7.14), patches are in true chainage. A
   detected patch's *position error* is (reported − true chainage) as the train passes its
   start; its *detector start error* is the first matching event's start mapped to true
   chainage (at the truth sample where the train reported it) minus the patch start: the start
@@ -40,6 +41,8 @@ import numpy as np
 
 from rail_adhesion.detection.detector import EVENT_OPEN, AdhesionEvent, AdhesionState
 from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
+from rail_adhesion.pipeline.engine import sample_stamps_ns
+from rail_adhesion.pipeline.positioning import run_chainage
 
 __all__ = [
     "DEFAULT_TOLERANCE_M",
@@ -121,10 +124,13 @@ def _segment_of(track, x0: float, x1: float) -> str:
 
 
 def reported_chainage(result) -> np.ndarray:
-    """The chainage the train reported (its odometry) as it passed each truth sample of a
-    :class:`~rail_adhesion.pipeline.engine.PipelineRun`."""
-    est = result.estimates
-    return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, est.chainage_m)
+    """The chainage the train reported as it passed each truth sample of a
+    :class:`~rail_adhesion.pipeline.engine.PipelineRun`: its position (estimator.md §7.14),
+    the odometry placed by the fixes as the detector's outputs are placed."""
+    est, sim = result.estimates, result.simulation
+    placed = run_chainage(sim, sample_stamps_ns(sim), est.t_ns, est.chainage_m,
+                          getattr(sim, "positioning", None))
+    return np.interp(sim.truth.t_s, np.asarray(est.t_ns) * 1e-9, placed)
 
 
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:

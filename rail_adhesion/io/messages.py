@@ -386,6 +386,16 @@ def reading_codec(topic_name: str) -> MessageCodec:
     return MessageCodec(templates[topic_name](), (*STAMP_FIELDS, *READING_FIELDS[topic_name]))
 
 
+#: what the train's position reads from /train/position: the odometry and the fix (§7.14)
+FIX_FIELDS = ("chainage_m", "latitude_deg", "longitude_deg")
+
+
+def fix_codec() -> MessageCodec:
+    """Reads (stamp sec, nanosec, *:data:`FIX_FIELDS`) from a TrackPosition message in the
+    frame the simulator uses for it."""
+    return MessageCodec(TrackPosition(header=_header(FRAME_MAP)), (*STAMP_FIELDS, *FIX_FIELDS))
+
+
 #: the GroundTruth fields the run summary scores the estimates by (:func:`truth_codec`)
 SUMMARY_TRUTH_FIELDS = ("lateral_force_n", "yaw_moment_nm", "segment", "flange_force_n")
 

@@ -46,6 +46,16 @@ _WGS84_E2 = _WGS84_F * (2.0 - _WGS84_F)
 _GEO_STEP_M = 0.25
 
 
+def local_plane_radii_m(lat_deg: float) -> tuple[float, float]:
+    """(meridian radius M, parallel radius N cos φ0) [m] of the WGS84 local plane at latitude
+    φ0: north = M Δφ, east = N cos φ0 Δλ (:meth:`Track.latlon`)."""
+    lat0 = math.radians(lat_deg)
+    w = 1.0 - _WGS84_E2 * math.sin(lat0) ** 2
+    meridian = _WGS84_A_M * (1.0 - _WGS84_E2) / w**1.5
+    prime_vertical = _WGS84_A_M / math.sqrt(w)
+    return meridian, prime_vertical * math.cos(lat0)
+
+
 def _as_array(x: ArrayLike) -> tuple[np.ndarray, bool]:
     return np.asarray(x, dtype=float), np.ndim(x) == 0
 
@@ -501,14 +511,26 @@ class Track:
         east, north = self.local_en_m(xa)
         east = np.asarray(east) + east_offset_m
         north = np.asarray(north) + north_offset_m
-        lat0 = math.radians(self.geo_origin.lat_deg)
-        w = 1.0 - _WGS84_E2 * math.sin(lat0) ** 2
-        meridian = _WGS84_A_M * (1.0 - _WGS84_E2) / w**1.5
-        prime_vertical = _WGS84_A_M / math.sqrt(w)
+        meridian, parallel = self._plane_radii_m()
         lat = self.geo_origin.lat_deg + np.degrees(np.asarray(north) / meridian)
-        lon = self.geo_origin.lon_deg + np.degrees(
-            np.asarray(east) / (prime_vertical * math.cos(lat0)))
+        lon = self.geo_origin.lon_deg + np.degrees(np.asarray(east) / parallel)
         return _out(lat, scalar), _out(lon, scalar)
+
+    def _plane_radii_m(self) -> tuple[float, float]:
+        return local_plane_radii_m(self.geo_origin.lat_deg)
+
+    def en_of_latlon(self, lat_deg: ArrayLike, lon_deg: ArrayLike):
+        """(east, north) [m] from chainage 0 of a latitude/longitude in the local plane of
+        :meth:`latlon` (its inverse; a GNSS fix on the plan); NaN without a geo origin."""
+        lat, scalar = _as_array(lat_deg)
+        lon = np.asarray(lon_deg, dtype=float)
+        if self.geo_origin is None:
+            nan = np.full_like(lat, np.nan)
+            return _out(nan, scalar), _out(nan.copy(), scalar)
+        meridian, parallel = self._plane_radii_m()
+        north = np.radians(lat - self.geo_origin.lat_deg) * meridian
+        east = np.radians(lon - self.geo_origin.lon_deg) * parallel
+        return _out(east, scalar), _out(north, scalar)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ import numpy as np
 from rail_adhesion.detection.detector import AdhesionEvent, detect_batch
 from rail_adhesion.estimation.estimator import TrackInputs
 from rail_adhesion.estimation.load_weigh import vehicle_with_load
+from rail_adhesion.estimation.positioning import PositioningConfig
 from rail_adhesion.estimation.records import Health, make_estimate
 from rail_adhesion.estimation.response_bank import BANK_SENSORS
 from rail_adhesion.estimation.track_matching import (
@@ -24,6 +25,7 @@ from rail_adhesion.estimation.track_matching import (
     onboard_profile,
 )
 from rail_adhesion.io.stamps import seconds_to_ns_array
+from rail_adhesion.pipeline.positioning import place_run_outputs, run_readings, train_position
 from rail_adhesion.pipeline.stages import (
     BOGIE_IMU,
     DEFLECTION,
@@ -53,6 +55,8 @@ class SimulationRun:
     sensor_variances: dict[str, float] = field(default_factory=dict)
     load_weigh: LoadWeigh | None = None  # /vehicle/axle_load (None: the train has none)
     track_source: str = "database"  # track_matching.SOURCES: where κ, θ_c are read from
+    #: the train's position (estimator.md §7.14; None: config/positioning.yaml)
+    positioning: PositioningConfig | None = None
     _track: tuple | None = field(default=None, init=False, repr=False, compare=False)
     _stamps_ns: list[int] | None = field(default=None, init=False, repr=False, compare=False)
 
@@ -498,20 +502,26 @@ def detect(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     — the same additions in the same order as the detector node's message-by-message
     ``DetectorStage.feed``, so the same outputs; tests/test_engine_batch.py)."""
 
-    return detect_batch(measured_vehicle(run), track_in_use(run)[0], config,
-                        estimates.t_ns * 1e-9,
-                        estimates.chainage_m, estimates.lateral_force_n,
-                        estimates.yaw_moment_nm, estimates.creepage_lateral,
-                        estimates.creepage_longitudinal_left, estimates.force_covariance,
-                        response_log_likelihood=estimates.response_log_likelihood,
-                        response_nis=estimates.response_nis,
-                        longitudinal=estimates.longitudinal, valid=estimates.valid)
+    outputs = detect_batch(measured_vehicle(run), track_in_use(run)[0], config,
+                           estimates.t_ns * 1e-9,
+                           estimates.chainage_m, estimates.lateral_force_n,
+                           estimates.yaw_moment_nm, estimates.creepage_lateral,
+                           estimates.creepage_longitudinal_left, estimates.force_covariance,
+                           response_log_likelihood=estimates.response_log_likelihood,
+                           response_nis=estimates.response_nis,
+                           longitudinal=estimates.longitudinal, valid=estimates.valid)
+    # the reported chainage is the train's position (§7.14), the detector's own the odometry's
+    return place_run_outputs(outputs, run, sample_stamps_ns(run), run.positioning)
 
 
 def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=None) -> list:
     """:func:`detect` one estimate at a time through the detector node's ``DetectorStage``."""
 
-    stage = DetectorStage(measured_vehicle(run), track_in_use(run)[0], config)
+    stage = DetectorStage(measured_vehicle(run), track_in_use(run)[0], config,
+                          train_position(run.scenario.database_track, run.track_source,
+                                         run.positioning))
+    readings = zip(*run_readings(run, sample_stamps_ns(run)), strict=True)
+    pending = next(readings, None)
     outputs = []
     cov = estimates.force_covariance.tolist()
     ll = [tuple(row) for row in estimates.response_log_likelihood.tolist()]
@@ -525,6 +535,9 @@ def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=No
             estimates.lateral_force_n.tolist(), estimates.yaw_moment_nm.tolist(),
             estimates.creepage_lateral.tolist(), estimates.creepage_longitudinal_left.tolist(),
             strict=True)):
+        while pending is not None and pending[0] <= t_ns:  # /train/position of the stamp first
+            outputs += stage.add_position(*pending)
+            pending = next(readings, None)
         outputs += stage.feed(t_ns * 1e-9, x, fy, mz, sy, sx, cov[k], ll[k], q[k], lon[k],
                               valid[k])
     outputs += stage.finish()

@@ -30,7 +30,7 @@ from rail_adhesion.pipeline.engine import (
     sample_stamps_ns,
     track_in_use,
 )
-from rail_adhesion.sim.sensors import GNSS_ERRORS
+from rail_adhesion.pipeline.positioning import fix_latlon
 
 
 def simulation_blobs(run: SimulationRun, stamps_ns: list[int] | None = None
@@ -138,10 +138,8 @@ def position_columns(run: SimulationRun, lo: int = 0, hi: int | None = None
     r = run.readings
     hi = len(r["odometry_chainage"]) if hi is None else hi
     x = np.asarray(r["odometry_chainage"][lo:hi], dtype=float)
-    lat, lon, heading, kappa, cant = rm.position_track_values(x, run.scenario.database_track)
-    if GNSS_ERRORS[0] in r:
-        lat, lon = run.scenario.track.latlon(run.truth.chainage_m[lo:hi],
-                                             r[GNSS_ERRORS[0]][lo:hi], r[GNSS_ERRORS[1]][lo:hi])
+    _, _, heading, kappa, cant = rm.position_track_values(x, run.scenario.database_track)
+    lat, lon = fix_latlon(run, lo, hi)
     return {"chainage_m": x, "speed_mps": r["odometry_speed"][lo:hi], "latitude_deg": lat,
             "longitude_deg": lon, "heading_deg": heading, "curvature_per_m": kappa,
             "cant_rad": cant}

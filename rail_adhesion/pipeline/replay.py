@@ -49,6 +49,7 @@ from rail_adhesion.io.mcap_reader import (
     ordered_messages,
 )
 from rail_adhesion.pipeline.engine import EstimateRecord, SimulationRun
+from rail_adhesion.pipeline.positioning import feed_fixes, place_outputs, train_position
 from rail_adhesion.pipeline.recording import (
     write_estimates,
     write_identification,
@@ -177,6 +178,10 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
     if stage.estimator.config.backend != "numpy":
         batch = False
     detector = PartDetector(vehicle_with_load(scenario.vehicle, load_n), track)
+    # the outputs' chainage (§7.14): the fixes on the database, chained without one
+    position = train_position(scenario.database_track,
+                              "database" if on_board is None else on_board.track_source)
+    fix_codec = rm.fix_codec()
     guard, tally, detections = _GuardTail(stage), RunTally(), []
     total = max(1, sum(reader.message_counts.get(x, 0) for x in recorded))
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
@@ -198,7 +203,9 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
                                         part_no > 0)
             else:
                 record = _estimate_messages(_message_groups(part.raw(recorded)), stage)
-            outputs = detect_part(detector, record)
+            if position.config.enabled:
+                feed_fixes(position, *_fixes_of(part, fix_codec))
+            outputs = place_outputs(detect_part(detector, record), position)
             snapshots = (stage.identification.drain() if stage.identification is not None
                          else [])
             if snapshots:
@@ -220,7 +227,7 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
                 if progress is not None:
                     progress(Progress(done / total, float(record.chainage_m[-1]),
                                       (int(record.t_ns[-1]) - t0_ns) * 1e-9))
-        outputs = detector.finish()
+        outputs = place_outputs(detector.finish(), position)
         if bag is not None:
             write_outputs(bag, outputs)
         tally.add_outputs(outputs)
@@ -332,6 +339,30 @@ def _columns(part: _Part, recorded: list, codecs: dict) -> tuple | None:
         readings[names[0]] = values[2].astype(np.float64)
         readings[names[1]] = values[3].astype(np.float64)
     return stamps.tolist(), readings
+
+
+def _fixes_of(part: _Part, codec) -> tuple:
+    """(stamps [ns], odometry, latitude, longitude) of the part's /train/position messages in
+    stamp order (decoded in one view; message by message through rclpy for another layout)."""
+    records = part.records
+    rows = part.rows_of(t.POSITION.name)
+    values = None
+    if rows.size and not (records.size[rows] < codec.size_needed).any():
+        values = codec.decode_rows(records.prefix_rows(rows, codec.size_needed,
+                                                       codec.columns_needed))
+    if values is not None:
+        t_ns = values[0].astype(np.int64) * 1_000_000_000 + values[1].astype(np.int64)
+        columns = [np.asarray(v, dtype=np.float64) for v in values[2:]]
+    else:
+        from rclpy.serialization import deserialize_message  # deferred: rclpy
+
+        cls = message_class(t.POSITION.type_name)
+        msgs = [deserialize_message(records.data(k), cls) for k in rows.tolist()]
+        t_ns = np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+                         for m in msgs], dtype=np.int64)
+        columns = [np.array([getattr(m, f) for m in msgs], dtype=float) for f in rm.FIX_FIELDS]
+    order = np.argsort(t_ns, kind="stable")
+    return (t_ns[order], *(c[order] for c in columns))
 
 
 def _truth_of(part: _Part, codec) -> tuple[np.ndarray, SimpleNamespace]:

@@ -50,7 +50,9 @@ from rail_adhesion.estimation.longitudinal import (
     LongitudinalOutput,
 )
 from rail_adhesion.estimation.model import SENSOR_BLOCKS
+from rail_adhesion.estimation.positioning import TrainPosition
 from rail_adhesion.estimation.start_up import StartUpConfig, StartUpValidity, load_start_up_config
+from rail_adhesion.pipeline.positioning import HeldOutputs
 
 _READING_KINDS = (WHEELSET_IMU, BOGIE_IMU, DEFLECTION)
 #: the longitudinal sensor kinds (after the four of faults.TOPIC_NAMES): a = ω [rad/s], b = its
@@ -551,13 +553,24 @@ class DetectorStage:
     """Feeds creep-force estimates to the :class:`~rail_adhesion.detection.detector.Detector`
     (§8)."""
 
-    def __init__(self, vehicle, track, config=None) -> None:
+    def __init__(self, vehicle, track, config=None, position: TrainPosition | None = None
+                 ) -> None:
 
         self._build = (vehicle, track, config)
         self.axle_load_n: float | None = None
         self.detector = Detector(vehicle, track, config)
         self.received = 0
         self.held = 0  # estimates not yet valid (§7.13), not judged
+        # the outputs' chainage placed by the train's position (§7.14); None: the odometry's
+        self.outputs = HeldOutputs(position) if position is not None else None
+
+    def add_position(self, t_ns: int, odometry_m: float, latitude_deg: float,
+                     longitude_deg: float) -> list:
+        """A /train/position reading (odometry and fix, §7.14); the outputs it makes due."""
+        if self.outputs is None:
+            return []
+        self.outputs.position.add_fix(int(t_ns), odometry_m, latitude_deg, longitude_deg)
+        return self.outputs.release()
 
     def set_axle_load(self, load_n: float) -> bool:
         """A load-weigh reading (§7.10): before the first estimate the detector is rebuilt on
@@ -582,10 +595,14 @@ class DetectorStage:
         if not valid:
             self.held += 1
             return []
-        return self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
-                                    creepage_y, creepage_x_left, covariance,
-                                    response_log_likelihood=response_log_likelihood,
-                                    response_nis=response_nis, longitudinal=longitudinal)
+        out = self.detector.update(t_s, chainage_m, lateral_force_n, yaw_moment_nm,
+                                   creepage_y, creepage_x_left, covariance,
+                                   response_log_likelihood=response_log_likelihood,
+                                   response_nis=response_nis, longitudinal=longitudinal)
+        return out if self.outputs is None else self.outputs.add(out)
 
     def finish(self) -> list:
-        return self.detector.finish()
+        out = self.detector.finish()
+        if self.outputs is None:
+            return out
+        return self.outputs.add(out) + self.outputs.release(all_=True)

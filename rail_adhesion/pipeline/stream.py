@@ -45,6 +45,7 @@ from rail_adhesion.pipeline.engine import (
     sample_stamps_ns,
     sensor_messages,
 )
+from rail_adhesion.pipeline.positioning import feed_fixes, fix_latlon, place_outputs, train_position
 from rail_adhesion.pipeline.recording import (
     PartRecorder,
     axle_load_blobs_at,
@@ -192,6 +193,7 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
         batch = False
     detector = PartDetector(vehicle_with_load(scenario.vehicle, lw.load_n),
                             scenario.database_track, detector_config)
+    position = train_position(scenario.database_track)  # the outputs' chainage (§7.14)
     tally = RunTally()
     detections: list = []
     guard = _GuardTail(stage)
@@ -212,7 +214,10 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
                 record = _estimate_part(part, stage, guard, part_no > 0)
             else:
                 record = _estimate_messages(sensor_messages(part), stage)
-            outputs = detect_part(detector, record)
+            if position.config.enabled:
+                feed_fixes(position, t_ns, part.readings["odometry_chainage"],
+                           *fix_latlon(part))
+            outputs = place_outputs(detect_part(detector, record), position)
             snapshots = (stage.identification.drain() if stage.identification is not None
                          else [])
             if snapshots:
@@ -231,7 +236,7 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
             if progress is not None:
                 progress(Progress(first / max(n_total, 1), float(truth.chainage_m[-1]),
                                   float(truth.t_s[-1])))
-        outputs = detector.finish()
+        outputs = place_outputs(detector.finish(), position)
         if bag is not None:
             write_outputs(bag, outputs)
         tally.add_outputs(outputs)

@@ -2,7 +2,9 @@
 
 Converts each CreepForceEstimate and calls :class:`rail_adhesion.pipeline.stages.DetectorStage` (the
 offline engine's code path); publishes /adhesion/state per window and /adhesion/events on open,
-update and close. Events are RELIABLE + TRANSIENT_LOCAL: a late subscriber still gets them.
+update and close. The chainage they report is the train's position (docs/estimator.md §7.14):
+the node reads /train/position (odometry and fix), and an output waits until the readings up
+to its stamp are in. Events are RELIABLE + TRANSIENT_LOCAL: a late subscriber still gets them.
 
 Nothing non-finite is published: an input estimate with a non-finite force or chainage is
 dropped before the detector (``nonfinite_inputs``), and an output whose numbers are NaN/inf
@@ -16,7 +18,13 @@ import math
 import sys
 import time
 
-from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, AxleLoad, CreepForceEstimate
+from rail_adhesion_msgs.msg import (
+    AdhesionEvent,
+    AdhesionState,
+    AxleLoad,
+    CreepForceEstimate,
+    TrackPosition,
+)
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 
@@ -29,6 +37,7 @@ from rail_adhesion.detection.detector import (
 from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
 from rail_adhesion.io import messages as rm
 from rail_adhesion.io import topics
+from rail_adhesion.pipeline.positioning import train_position
 from rail_adhesion.pipeline.stages import DetectorStage
 from rail_adhesion.ros.diagnostics import Diagnostics
 from rail_adhesion.ros.names import relative
@@ -71,24 +80,32 @@ class DetectorNode(Node):
         config = detector_config_from_dict({NODE_NAME: {"ros__parameters": p}},
                                            source=f"{name} parameters")
         self.scenario = load_scenario(node_p["scenario"] or None)
+        # the outputs' chainage is the train's position from /train/position (§7.14)
+        position = train_position(self.scenario.database_track, node_p["track_source"])
         self.stage = DetectorStage(self.scenario.vehicle, node_track(node_p, self.scenario)[0],
-                                   config)
+                                   config, position)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
         self.states = self.create_publisher(AdhesionState, relative(topics.ADHESION_STATE.name),
                                             qos_profile("stream"))
         self.events = self.create_publisher(AdhesionEvent, relative(topics.ADHESION_EVENTS.name),
                                             qos_profile("events"))
-        self.received = {topics.CREEP_FORCES.name: 0}
+        # /train/position counted too: the producers then wait for this node's subscription,
+        # and its input ends once it has every reading the estimator had
+        self.received = {topics.CREEP_FORCES.name: 0, topics.POSITION.name: 0}
         # raw: the inputs are read from the CDR (cdr.MessageCodec), else deserialised
         self._codec = rm.estimate_input_codec()
         self.create_subscription(CreepForceEstimate, relative(topics.CREEP_FORCES.name),
                                  self._on_estimate, qos_profile("stream"), raw=True)
+        # the odometry and the fix of each stamp (§7.14)
+        self._fix_codec = rm.fix_codec()
+        self.create_subscription(TrackPosition, relative(topics.POSITION.name),
+                                 self._on_position, qos_profile("sensor"), raw=True)
         # the load-weigh signal (§7.10), not counted: it comes from the sensors' producer
         self.create_subscription(AxleLoad, relative(topics.AXLE_LOAD.name),
                                  lambda msg: self.stage.set_axle_load(msg.load_n),
                                  qos_profile("sensor"))
         self.stream = ConsumerStream(
-            self, [topics.CREEP_FORCES.name, topics.ADHESION_STATE.name,
+            self, [topics.CREEP_FORCES.name, topics.POSITION.name, topics.ADHESION_STATE.name,
                    topics.ADHESION_EVENTS.name], every=100,
             publishers={topics.ADHESION_STATE.name: self.states,
                         topics.ADHESION_EVENTS.name: self.events},
@@ -122,6 +139,19 @@ class DetectorNode(Node):
                           t_ns)
         self.diagnostics.tick(time.monotonic() - arrival)
         self.reporter.progress()
+
+    def _on_position(self, data) -> None:
+        values = self._fix_codec.decode(data)
+        if values is None:
+            msg = deserialize_message(data, TrackPosition)
+            values = (msg.header.stamp.sec, msg.header.stamp.nanosec, msg.chainage_m,
+                      msg.latitude_deg, msg.longitude_deg)
+        t_ns = values[0] * 1_000_000_000 + values[1]
+        self.received[topics.POSITION.name] += 1
+        self.reporter.count(topics.POSITION.name)  # no stamp: the estimates' is this node's
+        outputs = self.stage.add_position(t_ns, *values[2:5])
+        if outputs:
+            self._publish(outputs, t_ns)
 
     def _publish(self, outputs, t_ns: int) -> None:
         for out in outputs:

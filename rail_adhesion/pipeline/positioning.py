@@ -1,0 +1,165 @@
+"""The train's position in the detector's outputs, on every path (docs/estimator.md §7.14).
+
+The detector bins and judges on the odometry's chainage (its windows and rules are the
+odometry's); what it *reports* — a window's chainage, an event's start, end and their
+latitude/longitude — is placed by :class:`~rail_adhesion.estimation.positioning.
+TrainPosition` from the /train/position readings (odometry and fix), with the filter's state
+at the output's own stamp. So the offline engine (a whole run at once), the streamed engine
+and the offline replay (part by part) and the detector node (message by message, outputs held
+until the fixes up to their stamp are in) give the same numbers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import deque
+
+import numpy as np
+
+from rail_adhesion.detection.outputs import AdhesionEvent, AdhesionState
+from rail_adhesion.estimation.positioning import (
+    PositioningConfig,
+    TrainPosition,
+    load_positioning_config,
+)
+from rail_adhesion.sim.sensors import GNSS_ERRORS
+
+__all__ = ["HeldOutputs", "feed_fixes", "fix_latlon", "place_outputs", "place_run_outputs",
+           "run_chainage", "train_position"]
+
+
+def train_position(database, track_source: str = "database",
+                   config: PositioningConfig | None = None) -> TrainPosition:
+    """The position tracker of a run: fixes projected on the database, or chained without
+    one (``track_source`` "on_board": the train has no database)."""
+    cfg = config if config is not None else load_positioning_config()
+    return TrainPosition(cfg, None if track_source == "on_board" else database)
+
+
+def fix_latlon(run, lo: int = 0, hi: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The fix /train/position carries for samples ``lo``..``hi``-1 of a simulated run: with a
+    scenario ``positioning`` block the GNSS one (true position + the receiver's error), else
+    the database's latitude/longitude at the odometry chainage."""
+    r = run.readings
+    hi = len(r["odometry_chainage"]) if hi is None else hi
+    if GNSS_ERRORS[0] in r:
+        return run.scenario.track.latlon(run.truth.chainage_m[lo:hi],
+                                         r[GNSS_ERRORS[0]][lo:hi], r[GNSS_ERRORS[1]][lo:hi])
+    x = np.asarray(r["odometry_chainage"][lo:hi], dtype=float)
+    return run.scenario.database_track.latlon(x)
+
+
+def feed_fixes(position: TrainPosition, t_ns, odometry_m, lat_deg, lon_deg) -> None:
+    """Readings in stamp order into ``position`` (only one per receiver period is a fix)."""
+    for t, s, la, lo in zip(np.asarray(t_ns).tolist(), np.asarray(odometry_m).tolist(),
+                            np.asarray(lat_deg).tolist(), np.asarray(lon_deg).tolist(),
+                            strict=True):
+        position.add_fix(int(t), s, la, lo)
+
+
+def run_readings(run, stamps_ns) -> tuple[list, list, list, list]:
+    """(stamps [ns], odometry, latitude, longitude) of a simulated run's /train/position."""
+    lat, lon = fix_latlon(run)
+    return (list(stamps_ns), np.asarray(run.readings["odometry_chainage"], float).tolist(),
+            np.asarray(lat, float).tolist(), np.asarray(lon, float).tolist())
+
+
+def place_run_outputs(outputs: list, run, stamps_ns,
+                      config: PositioningConfig | None = None) -> list:
+    """A whole run's detector outputs placed as the streamed paths place them: the readings
+    fed up to each output's stamp, then the output placed (so the tracker's bounded history
+    is never asked for a state it has dropped)."""
+    position = train_position(run.scenario.database_track, run.track_source, config)
+    if not position.config.enabled:
+        return outputs
+    t_ns, odo, lat, lon = run_readings(run, stamps_ns)
+    k, n, placed = 0, len(t_ns), []
+    for out in outputs:
+        while k < n and t_ns[k] * 1e-9 <= out.stamp_s:
+            position.add_fix(t_ns[k], odo[k], lat[k], lon[k])
+            k += 1
+        placed.append(_placed(out, position))
+    return placed
+
+
+def run_chainage(run, stamps_ns, t_ns, odometry_m,
+                 config: PositioningConfig | None = None) -> np.ndarray:
+    """The placed chainage of readings at (``t_ns``, ``odometry_m``), in stamp order: what the
+    train reported as its position then (the odometry where positioning is off)."""
+    position = train_position(run.scenario.database_track, run.track_source, config)
+    x = np.asarray(odometry_m, dtype=float)
+    if not position.config.enabled:
+        return x.copy()
+    f_ns, odo, lat, lon = run_readings(run, stamps_ns)
+    out = np.empty_like(x)
+    k, n = 0, len(f_ns)
+    for i, (t, s) in enumerate(zip(np.asarray(t_ns).tolist(), x.tolist(), strict=True)):
+        while k < n and f_ns[k] <= t:
+            position.add_fix(f_ns[k], odo[k], lat[k], lon[k])
+            k += 1
+        out[i] = position.chainage(s, t * 1e-9)
+    return out
+
+
+def place_outputs(outputs: list, position: TrainPosition) -> list:
+    """The detector's outputs with their chainages placed by ``position`` at each output's
+    stamp, and an event's latitude/longitude the database's at the placed chainages (kept as
+    the detector gave them without a database). Disabled: the outputs as they are."""
+    if not position.config.enabled:
+        return outputs
+    return [_placed(out, position) for out in outputs]
+
+
+def _placed(out, position: TrainPosition):
+    t = out.stamp_s
+    if isinstance(out, AdhesionState):
+        return dataclasses.replace(out, chainage_m=position.chainage(out.chainage_m, t),
+                                   window_start_m=position.chainage(out.window_start_m, t))
+    if isinstance(out, AdhesionEvent):
+        x0 = position.chainage(out.start_chainage_m, t)
+        x1 = position.chainage(out.end_chainage_m, t)
+        lat0, lon0, lat1, lon1 = (out.latitude_deg, out.longitude_deg, out.end_latitude_deg,
+                                  out.end_longitude_deg)
+        db = position.database
+        if db is not None and getattr(db, "geo_origin", None) is not None:
+            lat, lon = db.latlon(np.array([x0, x1]))
+            lat0, lat1, lon0, lon1 = float(lat[0]), float(lat[1]), float(lon[0]), float(lon[1])
+        return dataclasses.replace(out, start_chainage_m=x0, end_chainage_m=x1,
+                                   latitude_deg=lat0, longitude_deg=lon0,
+                                   end_latitude_deg=lat1, end_longitude_deg=lon1)
+    return out
+
+
+class HeldOutputs:
+    """The detector node's outputs, each held until the fixes up to its stamp are in (a
+    reading on another topic may arrive after the estimate that completed a window), then
+    placed as :func:`place_outputs` places them; ``release(all_=True)`` at the end."""
+
+    def __init__(self, position: TrainPosition) -> None:
+        self.position = position
+        self._held: deque = deque()
+
+    def add(self, outputs: list) -> list:
+        """Hold ``outputs``; the outputs now due, placed, in their order."""
+        self._held.extend(outputs)
+        return self.release()
+
+    def release(self, all_: bool = False) -> list:
+        if not self.position.config.enabled:
+            out, self._held = list(self._held), deque()
+            return out
+        t_fix = self.position.fix_time_ns
+        due = []
+        while self._held and (all_ or (t_fix is not None
+                                       and self._held[0].stamp_s <= t_fix * 1e-9)):
+            due.append(_placed(self._held.popleft(), self.position))
+        return due
+
+    def __len__(self) -> int:
+        return len(self._held)
+
+
+def chainage_std(position: TrainPosition, odometry_m: float, t_s: float) -> float:
+    """1σ of a placed chainage [m] (NaN before the first fix)."""
+    return position.std_m(odometry_m, t_s) if position.config.enabled else math.nan
