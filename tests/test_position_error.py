@@ -1,5 +1,6 @@
-"""The detection scores split the start error into the odometry's part and the detector's
-(rail_adhesion/evaluation/detection.py, docs/detection.md §9.2). The simulated odometry reports
+"""The detection scores split the start error into the position's part and the detector's
+(rail_adhesion/evaluation/detection.py, docs/detection.md §9.2). With the train's position left
+at the odometry (positioning off), the simulated odometry reports
 b + (1 + e)·x for the true chainage x (b: the odometry sensor's constant bias, config/sensors.yaml;
 e: the scenario's positioning.odometry_scale_error), so the position error at a patch start p0
 is b + e·p0, and an event reported to start at x_e starts at (x_e − b)/(1 + e) in true
@@ -8,10 +9,12 @@ chainage (closed forms; b is read off one patch and checked on the others)."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 
 from rail_adhesion.config import default_config_dir, load_yaml
+from rail_adhesion.estimation.positioning import load_positioning_config
 from rail_adhesion.evaluation.detection import aggregate, score_run
-from rail_adhesion.pipeline.engine import run_offline
+from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
 from rail_adhesion.scenario.loader import scenario_from_dict
 
 SUITE = default_config_dir() / "scenarios" / "suite"
@@ -19,10 +22,17 @@ ROUTE = "s01_straight_dry_low_verylow.yaml"  # patches at 800 m (Low, 60 m), 110
 TOL_M = 0.1  # the odometry's white noise (0.1 m) is averaged away by the interpolation
 
 
-def _found(scale_error: float) -> list[dict]:
+def _found(scale_error: float, fixes: bool = False, gnss_noise_m: float = 0.0) -> list[dict]:
+    """Found patches of the route with the scale error; ``fixes`` false: the train's
+    position left at the odometry (positioning.enabled false), so its error is the closed
+    form's."""
     data = copy.deepcopy(load_yaml(SUITE / ROUTE))
-    data["positioning"] = {"odometry_scale_error": scale_error}
-    scores = score_run(run_offline(scenario_from_dict(data, base_dir=SUITE)))
+    data["positioning"] = {"odometry_scale_error": scale_error, "gnss_noise_m": gnss_noise_m}
+    sim = simulate(scenario_from_dict(data, base_dir=SUITE))
+    if not fixes:
+        sim.positioning = dataclasses.replace(load_positioning_config(), enabled=False)
+    est = estimate(sim)
+    scores = score_run(PipelineRun(sim, est, detect(sim, est)))
     found = [p for p in scores["patches"] if p["detected"]]
     assert len(found) >= 2
     assert aggregate([scores])["position_error_abs_m"]["n"] == len(found)
@@ -48,3 +58,13 @@ def test_without_a_scale_error_the_position_error_is_the_odometrys_bias():
     for p in found:
         assert abs(p["position_error_m"] - bias) < 2 * TOL_M
         assert abs(p["detector_start_error_m"] - (p["start_error_m"] - bias)) < 2 * TOL_M
+
+
+def test_with_gnss_fixes_the_position_error_is_the_fixes_not_the_odometrys():
+    """The same route with 1 % of scale error and fixes of 3 m noise (docs/estimator.md
+    §7.14): at the patches (800 and 1100 m) the odometry is 8–11 m out (the closed form above);
+    the reported position within 2 m, so the start error is the detector's own."""
+    found = _found(0.01, fixes=True, gnss_noise_m=3.0)
+    for p in found:
+        assert abs(p["position_error_m"]) < 2.0
+        assert abs(p["start_error_m"] - p["detector_start_error_m"]) < 2.0

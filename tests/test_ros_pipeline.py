@@ -1,7 +1,9 @@
 """The pipeline on a real ROS 2 graph: engines agree, nothing is lost, replay reproduces.
 
 The scenario is short (150 m at 200 Hz, 1201 samples) so that the whole file runs in well under
-a minute; the ROS engine runs the four nodes in one process, and once as separate processes.
+a minute; the ROS engine runs the four nodes in one process, and once as separate processes. Its
+odometry reads 1.5 % long and its fixes have 3 m of noise, so the detector's outputs are placed
+by the train's position (docs/estimator.md §7.14) on both engines.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ SCENARIO = textwrap.dedent("""\
       patches:
         - {start_m: 100, end_m: 140, condition: low}
     sensors: {rate_hz: 200, noise_scale: 1.0}
+    positioning: {odometry_scale_error: 0.015, gnss_noise_m: 3.0}
     """)
 N_SAMPLES = 1 + round(150.0 / 25.0 * 200)
 SENSOR_TOPICS = ("/wheelset/imu", "/bogie/imu", "/suspension/deflection", "/train/position")
