@@ -10,9 +10,11 @@ import math
 import numpy as np
 import pytest
 
+from rail_adhesion.config import default_config_dir, load_yaml
 from rail_adhesion.estimation.estimator import load_estimator_config
+from rail_adhesion.estimation.positioning import load_positioning_config
 from rail_adhesion.pipeline import engine
-from rail_adhesion.scenario.loader import load_scenario
+from rail_adhesion.scenario.loader import load_scenario, scenario_from_dict
 
 
 @pytest.fixture(scope="module")
@@ -23,6 +25,16 @@ def steady_runs():
     batch = engine.estimate(sim, cfg)
     per_sample = engine.estimate(sim, cfg, batch=False)
     return sim, cfg, batch, per_sample
+
+
+@pytest.fixture(scope="module")
+def positioned_run():
+    """The default scenario with an odometry 1.2 % short and GNSS fixes of 3 m noise: the
+    detector's outputs are placed by the train's position (docs/estimator.md §7.14)."""
+    data = load_yaml(default_config_dir() / "scenarios" / "default.yaml")
+    data["positioning"] = {"odometry_scale_error": -0.012, "gnss_noise_m": 3.0}
+    sim = engine.simulate(scenario_from_dict(data, base_dir=default_config_dir() / "scenarios"))
+    return sim, engine.estimate(sim)
 
 
 def _close(a, b, scale_floor: float, rel: float = 1e-9) -> None:
@@ -78,6 +90,28 @@ def test_whole_record_detection_equals_the_node_path(steady_runs, which):
     for a, b in zip(whole, streamed, strict=True):
         assert type(a) is type(b)
         assert repr(a) == repr(b)  # floats bit for bit (repr also matches NaN fields)
+
+
+def test_placed_outputs_of_the_whole_record_equal_the_node_paths(positioned_run):
+    """With fixes the whole record's outputs (readings fed up to each output's stamp) are the
+    node stage's (each output held until its stamp's reading is in), bit for bit; and they are
+    placed: an event starts elsewhere than on the odometry's chainage."""
+    sim, record = positioned_run
+    whole = engine.detect(sim, record)
+    streamed = engine.detect_per_estimate(sim, record)
+    assert len(whole) == len(streamed) > 10
+    for a, b in zip(whole, streamed, strict=True):
+        assert repr(a) == repr(b)
+    sim.positioning = dataclasses.replace(load_positioning_config(), enabled=False)
+    try:
+        odometry = engine.detect(sim, record)
+    finally:
+        sim.positioning = None
+    starts = [e.start_chainage_m for e in whole if isinstance(e, engine.AdhesionEvent)]
+    odo_starts = [e.start_chainage_m for e in odometry if isinstance(e, engine.AdhesionEvent)]
+    assert len(starts) == len(odo_starts) > 0
+    # the patch lies ≈ 500 m in: the odometry 6 m short there, the placement within 3 m
+    assert all(abs(a - b) > 2.0 for a, b in zip(starts, odo_starts, strict=True))
 
 
 def test_batch_path_gives_the_same_detections(steady_runs):

@@ -123,14 +123,21 @@ def _segment_of(track, x0: float, x1: float) -> str:
     return SEGMENT_NAMES[int(codes[0])] if codes.size == 1 else "mixed"
 
 
-def reported_chainage(result) -> np.ndarray:
-    """The chainage the train reported as it passed each truth sample of a
+def placed_chainage(result) -> np.ndarray:
+    """The chainage the train reported at each estimate of a
     :class:`~rail_adhesion.pipeline.engine.PipelineRun`: its position (estimator.md §7.14),
     the odometry placed by the fixes as the detector's outputs are placed."""
     est, sim = result.estimates, result.simulation
-    placed = run_chainage(sim, sample_stamps_ns(sim), est.t_ns, est.chainage_m,
-                          getattr(sim, "positioning", None))
-    return np.interp(sim.truth.t_s, np.asarray(est.t_ns) * 1e-9, placed)
+    return run_chainage(sim, sample_stamps_ns(sim), est.t_ns, est.chainage_m,
+                        getattr(sim, "positioning", None))
+
+
+def reported_chainage(result, placed: np.ndarray | None = None) -> np.ndarray:
+    """The chainage the train reported as it passed each truth sample (``placed``: the
+    :func:`placed_chainage` of the estimates, if known)."""
+    est = result.estimates
+    placed = placed_chainage(result) if placed is None else placed
+    return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, placed)
 
 
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
@@ -142,8 +149,9 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     track, adhesion = scenario.track, scenario.adhesion
     est = result.estimates
     calibrated = est.calibrated
+    placed = placed_chainage(result)  # the events' frame: the train's reported position
     # a route too short to calibrate (unit-test routes) is scored whole, and says so
-    scored_from = float(est.chainage_m[calibrated][0]) if calibrated.any() else 0.0
+    scored_from = float(placed[calibrated][0]) if calibrated.any() else 0.0
     length = float(track.length_m)
     background = CONDITION_CODES[adhesion.default]
 
@@ -155,7 +163,7 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
               for e in events_all]
     matches, false_idx = match_patches(patches, events, tol_m)
-    patch_rows = _patch_rows(result, patches, matches, events_all, events)
+    patch_rows = _patch_rows(result, patches, matches, events_all, events, placed)
 
     bands = [(p0 - tol_m, p1 + tol_m) for p0, p1, _ in patches]
     scored_len = max(length - scored_from, 0.0)
@@ -180,14 +188,14 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     }
 
 
-def _patch_rows(result, patches, matches, events_all, events) -> list[dict]:
+def _patch_rows(result, patches, matches, events_all, events, placed) -> list[dict]:
     """One row per scored patch: detected or not, by which class, start/end errors against
     its first/last matching event, latency to the first opening, confidence."""
     truth = result.simulation.truth
     track = result.simulation.scenario.track
     opened = _opened_at_s(result.detections)
     x_true = np.asarray(truth.chainage_m, float)
-    reported = reported_chainage(result)
+    reported = reported_chainage(result, placed)
 
     def opened_x(j: int) -> float:
         t = opened.get(events_all[j].event_id, math.nan)
