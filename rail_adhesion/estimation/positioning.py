@@ -51,6 +51,7 @@ __all__ = [
     "PositioningConfig",
     "TrainPosition",
     "load_positioning_config",
+    "stamp_ns",
 ]
 
 
@@ -206,6 +207,11 @@ class ChordDistance:
         return z
 
 
+def stamp_ns(t_s: float) -> int:
+    """A stamp in seconds as integer nanoseconds (rounded: the same on every path)."""
+    return round(t_s * 1e9)
+
+
 class TrainPosition:
     """The position of the train as the detector reports it: fixes in (at the receiver's
     rate), the filter's state kept by stamp, readings placed with the state at their time.
@@ -224,8 +230,10 @@ class TrainPosition:
         self._period_ns = round(1e9 / config.fix_rate_hz)
         self._next_ns: int | None = None
         self.fix_time_ns: int | None = None  # the newest fix stamp taken in (used or not)
-        # (stamp [s], b, c, var(b), cov(b, c), var(c)) after each fix used, oldest first
-        self._times: deque[float] = deque()
+        # (stamp [s], b, c, var(b), cov(b, c), var(c)) after each fix used, oldest first, and
+        # its stamp in integer ns: a reading's float stamp may differ by an ulp between paths
+        # (sec + 1e-9 nanosec against ns × 1e-9), so the look-up rounds it to ns first
+        self._times: deque[int] = deque()
         self._states: deque[tuple] = deque()
 
     def add_fix(self, t_ns: int, odometry_m: float, lat_deg: float, lon_deg: float) -> None:
@@ -247,18 +255,17 @@ class TrainPosition:
         if z is None or not self.filter.update(odometry_m, z, noise):
             return
         f = self.filter
-        t_s = t_ns * 1e-9
-        self._times.append(t_s)
-        self._states.append((t_s, float(f.x[0]), float(f.x[1]), float(f.P[0, 0]),
+        self._times.append(int(t_ns))
+        self._states.append((t_ns * 1e-9, float(f.x[0]), float(f.x[1]), float(f.P[0, 0]),
                              float(f.P[0, 1]), float(f.P[1, 1])))
-        while self._times and self._times[0] < t_s - self.config.history_s:
+        while self._times and self._times[0] < t_ns - self.config.history_s * 1e9:
             self._times.popleft()
             self._states.popleft()
 
     def state_at(self, t_s: float) -> tuple | None:
         """The filter's (stamp, b, c, var b, cov bc, var c) after the last fix at or before
         ``t_s``; None before the first fix used."""
-        i = bisect.bisect_right(self._times, t_s)
+        i = bisect.bisect_right(self._times, stamp_ns(t_s))
         return self._states[i - 1] if i else None
 
     def chainage(self, odometry_m: float, t_s: float) -> float:

@@ -22,6 +22,7 @@ from rail_adhesion.estimation.positioning import (
     PositioningConfig,
     TrainPosition,
     load_positioning_config,
+    stamp_ns,
 )
 from rail_adhesion.sim.sensors import GNSS_ERRORS
 
@@ -76,7 +77,7 @@ def place_run_outputs(outputs: list, run, stamps_ns,
     t_ns, odo, lat, lon = run_readings(run, stamps_ns)
     k, n, placed = 0, len(t_ns), []
     for out in outputs:
-        while k < n and t_ns[k] * 1e-9 <= out.stamp_s:
+        while k < n and t_ns[k] <= stamp_ns(out.stamp_s):
             position.add_fix(t_ns[k], odo[k], lat[k], lon[k])
             k += 1
         placed.append(_placed(out, position))
@@ -152,7 +153,7 @@ class HeldOutputs:
         t_fix = self.position.fix_time_ns
         due = []
         while self._held and (all_ or (t_fix is not None
-                                       and self._held[0].stamp_s <= t_fix * 1e-9)):
+                                       and stamp_ns(self._held[0].stamp_s) <= t_fix)):
             due.append(_placed(self._held.popleft(), self.position))
         return due
 

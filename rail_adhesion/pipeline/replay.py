@@ -181,7 +181,6 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
     # the outputs' chainage (§7.14): the fixes on the database, chained without one
     position = train_position(scenario.database_track,
                               "database" if on_board is None else on_board.track_source)
-    fix_codec = rm.fix_codec()
     guard, tally, detections = _GuardTail(stage), RunTally(), []
     total = max(1, sum(reader.message_counts.get(x, 0) for x in recorded))
     bag = BagWriter(out_dir, bulk=True) if out_dir is not None else None
@@ -203,9 +202,7 @@ def _replay(reader: BagReader, out_dir, scenario, recorded, start_offset_s, prog
                                         part_no > 0)
             else:
                 record = _estimate_messages(_message_groups(part.raw(recorded)), stage)
-            if position.config.enabled:
-                feed_fixes(position, *_fixes_of(part, fix_codec))
-            outputs = place_outputs(detect_part(detector, record), position)
+            outputs = _placed(position, part, detect_part(detector, record))
             snapshots = (stage.identification.drain() if stage.identification is not None
                          else [])
             if snapshots:
@@ -339,6 +336,13 @@ def _columns(part: _Part, recorded: list, codecs: dict) -> tuple | None:
         readings[names[0]] = values[2].astype(np.float64)
         readings[names[1]] = values[3].astype(np.float64)
     return stamps.tolist(), readings
+
+
+def _placed(position, part: _Part, outputs: list) -> list:
+    """A part's detector outputs placed by the train's position after the part's readings."""
+    if position.config.enabled:
+        feed_fixes(position, *_fixes_of(part, rm.fix_codec()))
+    return place_outputs(outputs, position)
 
 
 def _fixes_of(part: _Part, codec) -> tuple:

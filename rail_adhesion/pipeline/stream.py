@@ -214,10 +214,7 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
                 record = _estimate_part(part, stage, guard, part_no > 0)
             else:
                 record = _estimate_messages(sensor_messages(part), stage)
-            if position.config.enabled:
-                feed_fixes(position, t_ns, part.readings["odometry_chainage"],
-                           *fix_latlon(part))
-            outputs = place_outputs(detect_part(detector, record), position)
+            outputs = _placed(position, part, t_ns, detect_part(detector, record))
             snapshots = (stage.identification.drain() if stage.identification is not None
                          else [])
             if snapshots:
@@ -312,6 +309,13 @@ class _Parts:
         if self._pool is not None:
             self._ready.set()  # a run that stopped before its bag was set up: no encoding
             self._pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _placed(position, part: SimulationRun, t_ns: list, outputs: list) -> list:
+    """A part's detector outputs placed by the train's position after the part's readings."""
+    if position.config.enabled:
+        feed_fixes(position, t_ns, part.readings["odometry_chainage"], *fix_latlon(part))
+    return place_outputs(outputs, position)
 
 
 def detect_part(detector: PartDetector, record: EstimateRecord) -> list:
