@@ -207,9 +207,10 @@ class ChordDistance:
         return z
 
 
-def stamp_ns(t_s: float) -> int:
-    """A stamp in seconds as integer nanoseconds (rounded: the same on every path)."""
-    return round(t_s * 1e9)
+def stamp_ns(t_s: float) -> int | None:
+    """A stamp in seconds as integer nanoseconds (rounded: the same on every path); None for
+    a non-finite one."""
+    return round(t_s * 1e9) if math.isfinite(t_s) else None
 
 
 class TrainPosition:
@@ -265,7 +266,10 @@ class TrainPosition:
     def state_at(self, t_s: float) -> tuple | None:
         """The filter's (stamp, b, c, var b, cov bc, var c) after the last fix at or before
         ``t_s``; None before the first fix used."""
-        i = bisect.bisect_right(self._times, stamp_ns(t_s))
+        t_ns = stamp_ns(t_s)
+        if t_ns is None:  # no time: no state (the odometry)
+            return None
+        i = bisect.bisect_right(self._times, t_ns)
         return self._states[i - 1] if i else None
 
     def chainage(self, odometry_m: float, t_s: float) -> float:

@@ -77,7 +77,8 @@ def place_run_outputs(outputs: list, run, stamps_ns,
     t_ns, odo, lat, lon = run_readings(run, stamps_ns)
     k, n, placed = 0, len(t_ns), []
     for out in outputs:
-        while k < n and t_ns[k] <= stamp_ns(out.stamp_s):
+        t_out = stamp_ns(out.stamp_s)
+        while t_out is not None and k < n and t_ns[k] <= t_out:
             position.add_fix(t_ns[k], odo[k], lat[k], lon[k])
             k += 1
         placed.append(_placed(out, position))
@@ -152,10 +153,16 @@ class HeldOutputs:
             return out
         t_fix = self.position.fix_time_ns
         due = []
-        while self._held and (all_ or (t_fix is not None
-                                       and stamp_ns(self._held[0].stamp_s) <= t_fix)):
+        while self._held and (all_ or self._due(self._held[0], t_fix)):
             due.append(_placed(self._held.popleft(), self.position))
         return due
+
+    @staticmethod
+    def _due(out, t_fix: int | None) -> bool:
+        """The readings up to the output's stamp are in (an output without a finite stamp is
+        due at once: no state is looked up for it)."""
+        t = stamp_ns(out.stamp_s)
+        return t is None or (t_fix is not None and t <= t_fix)
 
     def __len__(self) -> int:
         return len(self._held)
