@@ -12,7 +12,6 @@ until the fixes up to their stamp are in) give the same numbers.
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections import deque
 
 import numpy as np
@@ -166,8 +165,3 @@ class HeldOutputs:
 
     def __len__(self) -> int:
         return len(self._held)
-
-
-def chainage_std(position: TrainPosition, odometry_m: float, t_s: float) -> float:
-    """1σ of a placed chainage [m] (NaN before the first fix)."""
-    return position.std_m(odometry_m, t_s) if position.config.enabled else math.nan
