@@ -16,7 +16,8 @@ Definitions (tolerance ``tol_m``, default :data:`DEFAULT_TOLERANCE_M`):
   before the alarm is raised. The *detected condition* is that of the matching event that
   overlaps the patch most.
 * **Position error and the detector's own start error.** Event chainages are the train's
-  reported chainage (its odometry, ``/train/position``), patches are in true chainage. A
+  reported chainage (its position: the odometry of ``/train/position`` placed by the fixes,
+  estimator.md §7.14), patches are in true chainage. A
   detected patch's *position error* is (reported − true chainage) as the train passes its
   start; its *detector start error* is the first matching event's start mapped to true
   chainage (at the truth sample where the train reported it) minus the patch start: the start
@@ -40,6 +41,8 @@ import numpy as np
 
 from rail_adhesion.detection.detector import EVENT_OPEN, AdhesionEvent, AdhesionState
 from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
+from rail_adhesion.pipeline.engine import sample_stamps_ns
+from rail_adhesion.pipeline.positioning import run_chainage
 
 __all__ = [
     "DEFAULT_TOLERANCE_M",
@@ -120,11 +123,21 @@ def _segment_of(track, x0: float, x1: float) -> str:
     return SEGMENT_NAMES[int(codes[0])] if codes.size == 1 else "mixed"
 
 
-def reported_chainage(result) -> np.ndarray:
-    """The chainage the train reported (its odometry) as it passed each truth sample of a
-    :class:`~rail_adhesion.pipeline.engine.PipelineRun`."""
+def placed_chainage(result) -> np.ndarray:
+    """The chainage the train reported at each estimate of a
+    :class:`~rail_adhesion.pipeline.engine.PipelineRun`: its position (estimator.md §7.14),
+    the odometry placed by the fixes as the detector's outputs are placed."""
+    est, sim = result.estimates, result.simulation
+    return run_chainage(sim, sample_stamps_ns(sim), est.t_ns, est.chainage_m,
+                        getattr(sim, "positioning", None))
+
+
+def reported_chainage(result, placed: np.ndarray | None = None) -> np.ndarray:
+    """The chainage the train reported as it passed each truth sample (``placed``: the
+    :func:`placed_chainage` of the estimates, if known)."""
     est = result.estimates
-    return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, est.chainage_m)
+    placed = placed_chainage(result) if placed is None else placed
+    return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, placed)
 
 
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
@@ -136,8 +149,9 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     track, adhesion = scenario.track, scenario.adhesion
     est = result.estimates
     calibrated = est.calibrated
+    placed = placed_chainage(result)  # the events' frame: the train's reported position
     # a route too short to calibrate (unit-test routes) is scored whole, and says so
-    scored_from = float(est.chainage_m[calibrated][0]) if calibrated.any() else 0.0
+    scored_from = float(placed[calibrated][0]) if calibrated.any() else 0.0
     length = float(track.length_m)
     background = CONDITION_CODES[adhesion.default]
 
@@ -149,7 +163,7 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
               for e in events_all]
     matches, false_idx = match_patches(patches, events, tol_m)
-    patch_rows = _patch_rows(result, patches, matches, events_all, events)
+    patch_rows = _patch_rows(result, patches, matches, events_all, events, placed)
 
     bands = [(p0 - tol_m, p1 + tol_m) for p0, p1, _ in patches]
     scored_len = max(length - scored_from, 0.0)
@@ -174,14 +188,14 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     }
 
 
-def _patch_rows(result, patches, matches, events_all, events) -> list[dict]:
+def _patch_rows(result, patches, matches, events_all, events, placed) -> list[dict]:
     """One row per scored patch: detected or not, by which class, start/end errors against
     its first/last matching event, latency to the first opening, confidence."""
     truth = result.simulation.truth
     track = result.simulation.scenario.track
     opened = _opened_at_s(result.detections)
     x_true = np.asarray(truth.chainage_m, float)
-    reported = reported_chainage(result)
+    reported = reported_chainage(result, placed)
 
     def opened_x(j: int) -> float:
         t = opened.get(events_all[j].event_id, math.nan)
