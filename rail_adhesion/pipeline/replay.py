@@ -345,48 +345,40 @@ def _placed(position, part: _Part, outputs: list) -> list:
     return place_outputs(outputs, position)
 
 
-def _fixes_of(part: _Part, codec) -> tuple:
-    """(stamps [ns], odometry, latitude, longitude) of the part's /train/position messages in
-    stamp order (decoded in one view; message by message through rclpy for another layout)."""
+def _topic_columns(part: _Part, topic, fields, codec) -> tuple[np.ndarray, np.ndarray, list]:
+    """(rows, stamps [ns], the other columns) of the part's messages on ``topic``:
+    decoded in one view, or message by message through rclpy (``fields``) for a layout the
+    codec does not read."""
     records = part.records
-    rows = part.rows_of(t.POSITION.name)
-    values = None
+    rows = part.rows_of(topic.name)
     if rows.size and not (records.size[rows] < codec.size_needed).any():
         values = codec.decode_rows(records.prefix_rows(rows, codec.size_needed,
                                                        codec.columns_needed))
-    if values is not None:
-        t_ns = values[0].astype(np.int64) * 1_000_000_000 + values[1].astype(np.int64)
-        columns = [np.asarray(v, dtype=np.float64) for v in values[2:]]
-    else:
-        from rclpy.serialization import deserialize_message  # deferred: rclpy
+        if values is not None:
+            stamp_ns = values[0].astype(np.int64) * 1_000_000_000 + values[1].astype(np.int64)
+            return rows, stamp_ns, list(values[2:])
+    from rclpy.serialization import deserialize_message  # deferred: rclpy
 
-        cls = message_class(t.POSITION.type_name)
-        msgs = [deserialize_message(records.data(k), cls) for k in rows.tolist()]
-        t_ns = np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+    cls = message_class(topic.type_name)
+    msgs = [deserialize_message(records.data(k), cls) for k in rows.tolist()]
+    stamp_ns = np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
                          for m in msgs], dtype=np.int64)
-        columns = [np.array([getattr(m, f) for m in msgs], dtype=float) for f in rm.FIX_FIELDS]
+    return rows, stamp_ns, [np.array([getattr(m, f) for m in msgs]) for f in fields]
+
+
+def _fixes_of(part: _Part, codec) -> tuple:
+    """(stamps [ns], odometry, latitude, longitude) of the part's /train/position messages in
+    stamp order."""
+    _, t_ns, columns = _topic_columns(part, t.POSITION, rm.FIX_FIELDS, codec)
     order = np.argsort(t_ns, kind="stable")
-    return (t_ns[order], *(c[order] for c in columns))
+    return (t_ns[order], *(np.asarray(c, dtype=np.float64)[order] for c in columns))
 
 
 def _truth_of(part: _Part, codec) -> tuple[np.ndarray, SimpleNamespace]:
     """The part's ground truth as the summary's tally reads it: (log times [ns], the
-    :data:`~rail_adhesion.io.messages.SUMMARY_TRUTH_FIELDS` as arrays), decoded in one view
-    (message by message through rclpy for another layout)."""
+    :data:`~rail_adhesion.io.messages.SUMMARY_TRUTH_FIELDS` as arrays)."""
     records = part.records
-    rows = part.rows_of(t.GROUND_TRUTH.name)
-    values = None
-    if rows.size and not (records.size[rows] < codec.size_needed).any():
-        values = codec.decode_rows(records.prefix_rows(rows, codec.size_needed,
-                                                       codec.columns_needed))
-    if values is not None:
-        columns = values[2:]
-    else:
-        from rclpy.serialization import deserialize_message  # deferred: rclpy
-
-        cls = message_class(t.GROUND_TRUTH.type_name)
-        msgs = [deserialize_message(records.data(k), cls) for k in rows.tolist()]
-        columns = [np.array([getattr(m, f) for m in msgs]) for f in rm.SUMMARY_TRUTH_FIELDS]
+    rows, _, columns = _topic_columns(part, t.GROUND_TRUTH, rm.SUMMARY_TRUTH_FIELDS, codec)
     order = np.argsort(records.log_ns[rows], kind="stable")
     truth = SimpleNamespace(**{f: np.asarray(c)[order] for f, c in zip(
         rm.SUMMARY_TRUTH_FIELDS, columns, strict=True)})
