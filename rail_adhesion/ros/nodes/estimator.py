@@ -144,24 +144,9 @@ class EstimatorNode(Node):
             self._track_publisher = publishers[topics.TRACK_ESTIMATE.name] = \
                 self.create_publisher(TrackEstimate, relative(topics.TRACK_ESTIMATE.name),
                                       qos_profile("stream"))
-        sensor_qos = qos_profile("sensor")
-        self.received = {}
-        self._topic_kinds: dict[str, int] = {}
         self._transport_hold_s = node_p["transport_hold_s"]
         self._held_since: float | None = None  # wall time the buffer's oldest stamp is held from
-        for topic, cls, kind in (*SENSORS, *(LONGITUDINAL_SENSORS if self._longitudinal
-                                             else ())):
-            self.received[topic] = 0
-            self._topic_kinds[topic] = kind
-            # raw: the two readings (ros_messages.READING_FIELDS) are read from the CDR; a
-            # message of another layout (another frame id) is deserialised instead
-            self.create_subscription(
-                cls, relative(topic), self._callback(topic, kind, cls, rm.reading_codec(topic)),
-                sensor_qos, raw=True)
-        self.received[topics.AXLE_LOAD.name] = 0
-        self.load_ignored = 0  # load-weigh readings that came after the first sensor reading
-        self.create_subscription(AxleLoad, relative(topics.AXLE_LOAD.name), self._on_axle_load,
-                                 sensor_qos)
+        self._subscribe_sensors()
         self._estimate_codecs: dict = {}  # last_sensor → MessageCodec
         self._screen = NonfiniteScreen(rm.ESTIMATE_FIELDS[2:], rm.ESTIMATE_SIZES)
         self.end_idle_s = end_idle_s(node_p["end_idle_s"])
@@ -173,6 +158,25 @@ class EstimatorNode(Node):
         self.diagnostics = Diagnostics(self, name)
         self._last_level = 0
         self.done = False
+
+    def _subscribe_sensors(self) -> None:
+        """One subscription per sensor topic (raw: the two readings,
+        ros_messages.READING_FIELDS, are read from the CDR; a message of another layout,
+        another frame id, is deserialised instead) and the load-weigh signal's."""
+        sensor_qos = qos_profile("sensor")
+        self.received = {}
+        self._topic_kinds: dict[str, int] = {}
+        for topic, cls, kind in (*SENSORS, *(LONGITUDINAL_SENSORS if self._longitudinal
+                                             else ())):
+            self.received[topic] = 0
+            self._topic_kinds[topic] = kind
+            self.create_subscription(
+                cls, relative(topic), self._callback(topic, kind, cls, rm.reading_codec(topic)),
+                sensor_qos, raw=True)
+        self.received[topics.AXLE_LOAD.name] = 0
+        self.load_ignored = 0  # load-weigh readings that came after the first sensor reading
+        self.create_subscription(AxleLoad, relative(topics.AXLE_LOAD.name), self._on_axle_load,
+                                 sensor_qos)
 
     def _declare_parameters(self) -> tuple:
         """(this node's own parameters, the estimator's configuration, the fault guard's)."""
