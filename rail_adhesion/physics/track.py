@@ -511,13 +511,10 @@ class Track:
         east, north = self.local_en_m(xa)
         east = np.asarray(east) + east_offset_m
         north = np.asarray(north) + north_offset_m
-        meridian, parallel = self._plane_radii_m()
+        meridian, parallel = local_plane_radii_m(self.geo_origin.lat_deg)
         lat = self.geo_origin.lat_deg + np.degrees(np.asarray(north) / meridian)
         lon = self.geo_origin.lon_deg + np.degrees(np.asarray(east) / parallel)
         return _out(lat, scalar), _out(lon, scalar)
-
-    def _plane_radii_m(self) -> tuple[float, float]:
-        return local_plane_radii_m(self.geo_origin.lat_deg)
 
     def en_of_latlon(self, lat_deg: ArrayLike, lon_deg: ArrayLike):
         """(east, north) [m] from chainage 0 of a latitude/longitude in the local plane of
@@ -527,7 +524,7 @@ class Track:
         if self.geo_origin is None:
             nan = np.full_like(lat, np.nan)
             return _out(nan, scalar), _out(nan.copy(), scalar)
-        meridian, parallel = self._plane_radii_m()
+        meridian, parallel = local_plane_radii_m(self.geo_origin.lat_deg)
         north = np.radians(lat - self.geo_origin.lat_deg) * meridian
         east = np.radians(lon - self.geo_origin.lon_deg) * parallel
         return _out(east, scalar), _out(north, scalar)

@@ -73,13 +73,12 @@ def place_run_outputs(outputs: list, run, stamps_ns,
     position = train_position(run.scenario.database_track, run.track_source, config)
     if not position.config.enabled:
         return outputs
-    t_ns, odo, lat, lon = run_readings(run, stamps_ns)
-    k, n, placed = 0, len(t_ns), []
+    readings = _RunReadings(position, run, stamps_ns)
+    placed = []
     for out in outputs:
         t_out = stamp_ns(out.stamp_s)
-        while t_out is not None and k < n and t_ns[k] <= t_out:
-            position.add_fix(t_ns[k], odo[k], lat[k], lon[k])
-            k += 1
+        if t_out is not None:
+            readings.feed_until(t_out)
         placed.append(_placed(out, position))
     return placed
 
@@ -92,15 +91,31 @@ def run_chainage(run, stamps_ns, t_ns, odometry_m,
     x = np.asarray(odometry_m, dtype=float)
     if not position.config.enabled:
         return x.copy()
-    f_ns, odo, lat, lon = run_readings(run, stamps_ns)
+    readings = _RunReadings(position, run, stamps_ns)
     out = np.empty_like(x)
-    k, n = 0, len(f_ns)
     for i, (t, s) in enumerate(zip(np.asarray(t_ns).tolist(), x.tolist(), strict=True)):
-        while k < n and f_ns[k] <= t:
-            position.add_fix(f_ns[k], odo[k], lat[k], lon[k])
-            k += 1
+        readings.feed_until(t)
         out[i] = position.chainage(s, t * 1e-9)
     return out
+
+
+class _RunReadings:
+    """A simulated run's /train/position readings, fed into a position tracker in stamp order
+    up to a given stamp."""
+
+    def __init__(self, position: TrainPosition, run, stamps_ns) -> None:
+        self.position = position
+        self._readings = run_readings(run, stamps_ns)
+        self._next = 0
+
+    def feed_until(self, t_ns: int) -> None:
+        """Every reading stamped at or before ``t_ns`` not fed yet."""
+        t, odo, lat, lon = self._readings
+        k, n = self._next, len(t)
+        while k < n and t[k] <= t_ns:
+            self.position.add_fix(t[k], odo[k], lat[k], lon[k])
+            k += 1
+        self._next = k
 
 
 def place_outputs(outputs: list, position: TrainPosition) -> list:

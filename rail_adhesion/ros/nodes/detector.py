@@ -142,10 +142,8 @@ class DetectorNode(Node):
 
     def _on_position(self, data) -> None:
         values = self._fix_codec.decode(data)
-        if values is None:
-            msg = deserialize_message(data, TrackPosition)
-            values = (msg.header.stamp.sec, msg.header.stamp.nanosec, msg.chainage_m,
-                      msg.latitude_deg, msg.longitude_deg)
+        if values is None:  # another layout: through rclpy
+            values = self._fix_codec.values_of(deserialize_message(data, TrackPosition))
         t_ns = values[0] * 1_000_000_000 + values[1]
         self.received[topics.POSITION.name] += 1
         self.reporter.count(topics.POSITION.name)  # no stamp: the estimates' is this node's
