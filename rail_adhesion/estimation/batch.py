@@ -135,7 +135,7 @@ def run(est, t_s, chainage_m, speed_mps,
     r = form_inputs(est, t_s, chainage_m, speed_mps, readings, resume)
     n = r.t.size
     d, kk = r.discrete, est._kk
-    step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1)
+    step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1, d.nz)
     out = est.filter.run(step, r.u_mid, [est._index[s] for s in r.names], r.z_eff.T, r.due,
                          r.z_pseudo if r.z_pseudo is not None else np.zeros(n), est._pseudo_row,
                          int(resume))

@@ -162,7 +162,8 @@ class CompiledStamp:
             self._table = sk.TrackTable(one, one[:0], one[:1], one[:1], one[:1], one[:1],
                                         np.zeros(sk.N_CONSTANTS))
         n = model.filter.x.size
-        self._no_step = sk.Step(np.zeros((n, n)), np.zeros((n, 3)), np.zeros((n, n)))
+        self._no_step = sk.Step(np.zeros((n, n)), np.zeros((n, 3)), np.zeros((n, n)),
+                                np.zeros((n, n + 1), dtype=np.int64))
         self._held_offsets: tuple | None = None  # (values, dict, calibrator) of the last stamp
         self._values = np.zeros(sk.N_VALUES)
         self._counts = np.zeros(sk.N_COUNTS, dtype=np.int64)
@@ -214,7 +215,7 @@ class CompiledStamp:
         if held is None or held[0] is not d:
             if len(self._steps) >= _MAX_LAYOUTS:
                 self._steps.clear()
-            held = self._steps[id(d)] = (d, sk.Step(d.phi, d.gamma, d.qd))
+            held = self._steps[id(d)] = (d, sk.Step(d.phi, d.gamma, d.qd, d.nz))
         return held[1]
 
     def _auto_zero(self) -> sk.AutoZero:

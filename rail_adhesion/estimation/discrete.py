@@ -19,24 +19,37 @@ from scipy.linalg import solve_continuous_are
 
 from rail_adhesion.estimation.model import discretise
 
-__all__ = ["Discrete", "Discretisation", "SteadyState", "steady_state_gains"]
+__all__ = ["Discrete", "Discretisation", "SteadyState", "nonzero_pattern", "steady_state_gains"]
+
+
+def nonzero_pattern(a) -> NDArray[np.int64]:
+    """Where a (rows, n) matrix is not zero, as the compiled filter reads it: row i holds its
+    count of non-zero entries, then their columns in order (the rest of the row unused). The
+    random-walk and Gauss–Markov rows of Φ̃ and most of each C̃ row are zero."""
+    a = np.asarray(a)
+    nz = np.zeros((a.shape[0], a.shape[1] + 1), dtype=np.int64)
+    for i, row in enumerate(a):
+        cols = np.flatnonzero(row)
+        nz[i, 0] = cols.size
+        nz[i, 1:1 + cols.size] = cols
+    return nz
 
 
 @dataclass
 class Discrete:
     """Scaled Φ̃, Γ̃, Q̃_d of one interval Δt [s] (C-contiguous float64, as the kernel takes
-    them)."""
+    them) and Φ̃'s non-zero pattern (:func:`nonzero_pattern`), found once here."""
 
     dt_s: float
     phi: NDArray[np.float64]
     gamma: NDArray[np.float64]
     qd: NDArray[np.float64]
-    phi_t: NDArray[np.float64] = field(init=False)
+    nz: NDArray[np.int64] = field(init=False)
 
     def __post_init__(self) -> None:
         for name in ("phi", "gamma", "qd"):
             setattr(self, name, np.ascontiguousarray(getattr(self, name), dtype=np.float64))
-        self.phi_t = np.ascontiguousarray(self.phi.T)
+        self.nz = nonzero_pattern(self.phi)
 
 
 class Discretisation:

@@ -35,7 +35,12 @@ from numpy.typing import NDArray
 from rail_adhesion.config import ConfigError
 from rail_adhesion.estimation.batch import run as run_batch
 from rail_adhesion.estimation.calibration import OffsetCalibrator
-from rail_adhesion.estimation.discrete import Discrete, Discretisation, steady_state_gains
+from rail_adhesion.estimation.discrete import (
+    Discrete,
+    Discretisation,
+    nonzero_pattern,
+    steady_state_gains,
+)
 from rail_adhesion.estimation.model import (
     ANC_ERROR_NAME,
     FY,
@@ -249,14 +254,14 @@ class EstimatorSetup:
             bool(gate.enabled), float(gate.nis_threshold), int(gate.max_consecutive_rejections),
             int(gate.divergence_window_updates), float(gate.divergence_nis_ratio),
             int(cfg.covariance_check_interval), steady is not None, self._kept_at_reset())
+        c_rows = np.ascontiguousarray([self._c_s[s] for s in self.sensors], dtype=np.float64)
         blocks = kk.Blocks(
-            np.ascontiguousarray([self._c_s[s] for s in self.sensors], dtype=np.float64),
-            np.array([self._rd[s] for s in self.sensors], dtype=np.float64),
+            c_rows, np.array([self._rd[s] for s in self.sensors], dtype=np.float64),
             steady.gain if steady is not None else np.zeros((nb, n)),
-            steady.s if steady is not None else np.zeros(nb))
+            steady.s if steady is not None else np.zeros(nb), nonzero_pattern(c_rows))
         nu = self._b_s.shape[1]
         self._no_predict = kk.Predict(np.zeros((n, n)), np.zeros((n, nu)), np.zeros((n, n)),
-                                      np.zeros(nu), 0)
+                                      np.zeros(nu), 0, np.zeros((n, n + 1), dtype=np.int64))
         self._kk = kk
         self._out = (np.empty(2 * nb), np.empty(2 * nb), np.empty(2 * nb, dtype=np.bool_))
         if cfg.backend == "filterpy":
@@ -329,7 +334,7 @@ class EstimatorSetup:
             d = self.discrete(1.0 / max(rates))
             kk, f = self._kk, self.filter
             if self._compiled is not None:  # load the compiled steps, on scratch copies
-                step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1)
+                step = kk.Predict(d.phi, d.gamma, d.qd, np.zeros(d.gamma.shape[1]), 1, d.nz)
                 scratch = kk.FastFilter(self._n, f.gate, f.blocks)
                 scratch.install(f.x, f.p)
                 scratch.stamp(step, self._readings([0], [0.0], -1, 0.0))
@@ -401,7 +406,8 @@ class CreepForceEstimator(EstimatorSetup):
         if inputs is None or not dt_s > 0.0:
             return self._no_predict
         steps, d = self.discretisation.steps(dt_s)
-        return self._kk.Predict(d.phi, d.gamma, d.qd, self._effective(inputs).vector(), steps)
+        return self._kk.Predict(d.phi, d.gamma, d.qd, self._effective(inputs).vector(), steps,
+                                d.nz)
 
     def _pseudo(self, due: bool, inputs: TrackInputs) -> tuple[int, float]:
         """The pseudo-measurement's (block row, reading z − D u) when ``due``, else (−1, 0); a

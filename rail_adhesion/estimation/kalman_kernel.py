@@ -76,23 +76,27 @@ class Gate(NamedTuple):
 
 
 class Blocks(NamedTuple):
-    """Every enabled measurement block by row: C̃ rows (nb, n), R_d (nb,), and for steady_state
-    the constant gains (nb, n) and innovation variances (nb,)."""
+    """Every enabled measurement block by row: C̃ rows (nb, n), R_d (nb,), for steady_state
+    the constant gains (nb, n) and innovation variances (nb,), and the C̃ rows' non-zero
+    pattern (:func:`rail_adhesion.estimation.discrete.nonzero_pattern`)."""
 
     c: np.ndarray
     r: np.ndarray
     gain: np.ndarray
     s: np.ndarray
+    nz: np.ndarray
 
 
 class Predict(NamedTuple):
-    """``steps`` equal predicts with Φ̃, Γ̃, Q̃_d of one step and the inputs ``u`` held."""
+    """``steps`` equal predicts with Φ̃, Γ̃, Q̃_d of one step and the inputs ``u`` held; ``nz``
+    Φ̃'s non-zero pattern (:func:`rail_adhesion.estimation.discrete.nonzero_pattern`)."""
 
     phi: np.ndarray
     gamma: np.ndarray
     qd: np.ndarray
     u: np.ndarray
     steps: int
+    nz: np.ndarray
 
 
 class Readings(NamedTuple):
@@ -230,64 +234,111 @@ def book_refused(st, gate, b):
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _predict(x, p, step, steady, work):
-    """x̃ ← Φ̃x̃ + Γ̃u; P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d, symmetrised (not in steady_state)."""
+def _all_finite(a):
+    """Whether every entry of ``a`` (any shape, C-contiguous) is finite."""
+    flat = a.reshape(a.size)
+    ok = True
+    for i in range(flat.size):
+        ok &= math.isfinite(flat[i])
+    return ok
+
+
+@numba.njit(cache=True, nogil=True)
+def _dense_pattern(rows, n):
+    """The pattern of a (rows, n) matrix with no zero (:func:`nonzero_pattern`'s layout)."""
+    nz = np.empty((rows, n + 1), dtype=np.int64)
+    for i in range(rows):
+        nz[i, 0] = n
+        for j in range(n):
+            nz[i, j + 1] = j
+    return nz
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _predict(x, p, step, steady, work, finite):
+    """x̃ ← Φ̃x̃ + Γ̃u; P̃ ← Φ̃P̃Φ̃ᵀ + Q̃_d, symmetrised (not in steady_state).
+
+    Only Φ̃'s non-zero entries (``step.nz``) enter: a zero's term is an exact zero that leaves
+    each sum as it was while x̃ and P̃ are finite, so the sums are the dense ones bit for bit,
+    in the same order; with a non-finite entry every term enters (0·∞ is NaN, as in the dense
+    product). T = Φ̃P̃ and U = Φ̃Tᵀ (= (Φ̃P̃Φ̃ᵀ)ᵀ) are formed a row at a time as sums of rows
+    (a contiguous inner index, vectorised), Tᵀ by transposing T in place. ``finite``: x̃ and
+    P̃ are finite."""
     phi, gamma, u, xp, tmp = step.phi, step.gamma, step.u, work.xp, work.tmp
     dim = x.size
+    nz = step.nz if finite else _dense_pattern(dim, dim)
     for i in range(dim):
         gu = 0.0
         for j in range(gamma.shape[1]):
             gu += gamma[i, j] * u[j]
         acc = 0.0
-        for j in range(dim):
+        for k in range(1, nz[i, 0] + 1):
+            j = nz[i, k]
             acc += phi[i, j] * x[j]
         xp[i] = acc + gu
     for i in range(dim):
         x[i] = xp[i]
     if steady:
         return
-    for i in range(dim):
-        for j in range(dim):
-            acc = 0.0
-            for q in range(dim):
-                acc += phi[i, q] * p[q, j]
-            tmp[i, j] = acc
-    for i in range(dim):
-        for j in range(dim):
-            acc = 0.0
-            for q in range(dim):
-                acc += tmp[i, q] * phi[j, q]
-            p[i, j] = acc + step.qd[i, j]
+    _rows_product(phi, nz, p, tmp)  # T = Φ̃P̃
     for i in range(dim):
         for j in range(i + 1, dim):
-            avg = 0.5 * (p[i, j] + p[j, i])
+            t = tmp[i, j]
+            tmp[i, j] = tmp[j, i]
+            tmp[j, i] = t
+    _rows_product(phi, nz, tmp, p)  # U = Φ̃Tᵀ; P̃⁻ᵢⱼ = Uⱼᵢ + Q̃_d,ᵢⱼ
+    qd = step.qd
+    for i in range(dim):
+        p[i, i] = p[i, i] + qd[i, i]
+        for j in range(i + 1, dim):
+            avg = 0.5 * ((p[j, i] + qd[i, j]) + (p[i, j] + qd[j, i]))
             p[i, j] = avg
             p[j, i] = avg
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _scalar_update(x, p, blocks, b, z, gated, gate, work):
+def _rows_product(a, nz, b, out):
+    """out = A B, row i the sum over A's non-zero columns q of row i (``nz``, in order) of
+    A_iq B_q,: (the dot products' terms in their order)."""
+    n = b.shape[1]
+    for i in range(a.shape[0]):
+        for j in range(n):
+            out[i, j] = 0.0
+        for k in range(1, nz[i, 0] + 1):
+            q = nz[i, k]
+            f = a[i, q]
+            for j in range(n):
+                out[i, j] += f * b[q, j]
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _scalar_update(x, p, blocks, b, z, gated, gate, work, nz):
     """Block ``b``: with ph = P̃c̃ᵀ, s = c̃ph + R_d, ν = z − c̃x̃, NIS = ν²/s, the update
     x̃ += (ph/s)ν, P̃ −= g gᵀ with g = ph/√s (the Joseph form for the optimal gain, exactly
     symmetric); steady_state: the constant gain and s. Not applied if s ≤ 0, the NIS is not
     finite, the gate refuses it or the new state would not be finite. Returns (applied, ν,
-    NIS)."""
+    NIS). Only c̃'s non-zero entries (row ``b`` of the pattern ``nz``) enter, as in
+    :func:`_predict`."""
     n = x.size
     h, ph, x_new = blocks.c[b], work.ph, work.x_new
+    m = nz[b, 0]
     hx = 0.0
-    for i in range(n):
-        hx += h[i] * x[i]
+    for k in range(1, m + 1):
+        j = nz[b, k]
+        hx += h[j] * x[j]
     if gate.steady:
         s = blocks.s[b]
     else:
         for i in range(n):
             acc = 0.0
-            for j in range(n):
+            for k in range(1, m + 1):
+                j = nz[b, k]
                 acc += p[i, j] * h[j]
             ph[i] = acc
         hph = 0.0
-        for i in range(n):
-            hph += h[i] * ph[i]
+        for k in range(1, m + 1):
+            j = nz[b, k]
+            hph += h[j] * ph[j]
         s = hph + blocks.r[b]
     nu = z - hx
     if not s > 0.0:
@@ -308,18 +359,20 @@ def _scalar_update(x, p, blocks, b, z, gated, gate, work):
     for i in range(n):
         ph[i] = ph[i] * inv
     for i in range(n):
-        for j in range(n):
-            p[i, j] = p[i, j] - ph[i] * ph[j]
+        g = ph[i]
+        if g != 0.0:  # a row of another block of P̃ (ph's zeros are exact)
+            for j in range(n):
+                p[i, j] = p[i, j] - g * ph[j]
     return True, nu, nis
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _gated_update(st, gate, blocks, b, z, work):
+def _gated_update(st, gate, blocks, b, z, work, nz):
     """One block behind the gate (never gated in steady_state, whose covariance cannot grow
     while updates are refused), booked. Returns (ν, NIS, applied); a refused update has NIS
     0 (and ν 0 if not finite)."""
     gated = gate.gate_on and not gate.steady and not st.released[b]
-    applied, nu, nis = _scalar_update(st.x, st.p, blocks, b, z, gated, gate, work)
+    applied, nu, nis = _scalar_update(st.x, st.p, blocks, b, z, gated, gate, work, nz)
     if applied:
         book_applied(st, gate, b, nis)
         return nu, nis, True
@@ -332,12 +385,23 @@ def filter_stamp(st, gate, blocks, step, readings, work):
     """One time stamp: ``step.steps`` predicts, the pseudo-measurement when
     ``readings.pseudo_row`` ≥ 0, then each reading in order, behind the gate; ν, NIS and applied
     of each reading go to ``readings``."""
+    _stamp(st, gate, blocks, step, readings, work)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _stamp(st, gate, blocks, step, readings, work):
+    """:func:`filter_stamp`, inlined into :func:`run_stamps`. Zero entries of Φ̃ and c̃ are
+    skipped while x̃ and P̃ are finite (:func:`_predict`); an update keeps x̃ finite, and
+    P̃ − ggᵀ cannot overflow."""
+    finite = _all_finite(st.x) and (gate.steady or _all_finite(st.p))
     for _ in range(step.steps):
-        _predict(st.x, st.p, step, gate.steady, work)
+        _predict(st.x, st.p, step, gate.steady, work, finite)
+        finite = finite and _all_finite(st.x)  # the inputs u may not be finite
+    nz = blocks.nz if finite else _dense_pattern(blocks.c.shape[0], st.x.size)
     if readings.pseudo_row >= 0:
-        _gated_update(st, gate, blocks, readings.pseudo_row, readings.z_pseudo, work)
+        _gated_update(st, gate, blocks, readings.pseudo_row, readings.z_pseudo, work, nz)
     for j in range(readings.rows.size):
-        nu, q, ok = _gated_update(st, gate, blocks, readings.rows[j], readings.z[j], work)
+        nu, q, ok = _gated_update(st, gate, blocks, readings.rows[j], readings.z[j], work, nz)
         readings.nu[j] = nu
         readings.nis[j] = q
         readings.applied[j] = ok
@@ -393,11 +457,11 @@ def run_stamps(st, gate, blocks, step, run, work, out):
     fy, mz = gate.fy, gate.mz
     for k in range(n):
         stamp = Predict(step.phi, step.gamma, step.qd, run.u_mid[max(k - 1 + run.lead, 0)],
-                        min(k + run.lead, 1))
+                        min(k + run.lead, 1), step.nz)
         row = run.pseudo_row if run.due[k] else -1
         readings = Readings(run.rows, run.z[k], row, run.z_pseudo[k], out.nu[k], out.nis[k],
                             out.applied[k])
-        filter_stamp(st, gate, blocks, stamp, readings, work)
+        _stamp(st, gate, blocks, stamp, readings, work)
         t = st.tally[0]
         out.reset[k] = t.reset_pending  # reported on the sample's output
         t.reset_pending = False

@@ -250,11 +250,13 @@ K_HALF_SPACING, K_ROLLING_RADIUS, K_ROLL_FACTOR, K_MIN_SPEED, N_CONSTANTS = 8, 9
 
 
 class Step(NamedTuple):
-    """Φ̃, Γ̃, Q̃_d of one predict step (the step count is in ``counts``)."""
+    """Φ̃, Γ̃, Q̃_d of one predict step (the step count is in ``counts``) and Φ̃'s non-zero
+    pattern (``Discrete.nz``)."""
 
     phi: np.ndarray
     gamma: np.ndarray
     qd: np.ndarray
+    nz: np.ndarray
 
 
 class StampReadings(NamedTuple):
@@ -396,7 +398,7 @@ def stamp(st, gate, blocks, work, step, rd, zero, bank, scales, track, values, c
     readings = Readings(rows[:k], z_eff[:k], counts[C_PSEUDO_ROW], values[V_PSEUDO], nu[:k],
                         nis[:k], applied[:k])
     predict = Predict(step.phi, step.gamma, step.qd, values[V_MID:N_VALUES].copy(),
-                      counts[C_STEPS])
+                      counts[C_STEPS], step.nz)
     filter_stamp(st, gate, blocks, predict, readings, work)
     out[OUT_NONFINITE] = m - k + bad_pseudo
     total, dof, k = 0.0, 0, 0
