@@ -177,10 +177,39 @@ def _check_divergence(st, gate):
         _diverge(st, gate)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _clearly_positive(q):
+    """Whether q − δI has a Cholesky factor, δ = 1e-9·max(tr q, 1). Then q's least eigenvalue
+    is about δ or more, far above the guard's floor 1e-15·max(λ_max, 1) (λ_max ≤ tr q), and
+    the eigenvalues' own rounding (≈ 1e-15·tr q) cannot bring it below: the eigen-
+    decomposition would repair nothing."""
+    n = q.shape[0]
+    tr = 0.0
+    for i in range(n):
+        tr += q[i, i]
+    delta = 1e-9 * max(tr, 1.0)
+    low = np.zeros((n, n))
+    for j in range(n):
+        d = q[j, j] - delta
+        for k in range(j):
+            d -= low[j, k] * low[j, k]
+        if not d > 0.0:
+            return False
+        diag = math.sqrt(d)
+        for i in range(j + 1, n):
+            acc = q[i, j]
+            for k in range(j):
+                acc -= low[i, k] * low[j, k]
+            low[i, j] = acc / diag
+        low[j, j] = diag
+    return True
+
+
 @numba.njit(cache=True, nogil=True)
 def _guard_covariance(st, gate):
     """PSD check: P symmetrised; non-finite → divergence reset; eigenvalues below a floor
-    clipped (counted in ``repairs``)."""
+    clipped (counted in ``repairs``). The eigendecomposition only when a Cholesky factor does
+    not show P clearly positive (:func:`_clearly_positive`, ≈ 1/30 of its cost)."""
     p = st.p
     n = p.shape[0]
     q = 0.5 * (p + p.T)
@@ -189,11 +218,12 @@ def _guard_covariance(st, gate):
             if not math.isfinite(q[i, j]):
                 _diverge(st, gate)
                 return
-    w, v = np.linalg.eigh(q)
-    floor = 1e-12 * max(w[-1], 1.0)
-    if w[0] < floor * 1e-3:
-        st.tally[0].repairs += 1
-        q = (v * np.maximum(w, floor)) @ v.T
+    if not _clearly_positive(q):
+        w, v = np.linalg.eigh(q)
+        floor = 1e-12 * max(w[-1], 1.0)
+        if w[0] < floor * 1e-3:
+            st.tally[0].repairs += 1
+            q = (v * np.maximum(w, floor)) @ v.T
     p[:, :] = q
 
 
