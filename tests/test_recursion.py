@@ -37,3 +37,30 @@ def test_recursion_refuses_mismatched_shapes():
     with pytest.raises(ValueError, match="shapes do not match"):
         linear_recursion(np.stack([np.eye(2)] * 2), np.zeros((4, 2)), np.zeros(2),
                          np.array([0, 1, 2, 0]))
+
+
+def _written_out(a, b, x0):
+    """Every term of A x, zeros included (0·∞ = NaN), then b."""
+    x, out = x0.copy(), []
+    for bk in b:
+        x = (a * x[None, :]).sum(axis=1) + bk
+        out.append(x)
+    return np.array(out)
+
+
+def test_block_diagonal_recursion_skips_zeros_and_keeps_the_dense_nan():
+    """A block-diagonal A (two uncoupled 3-state blocks, like the bank's hypotheses): the same
+    numbers as every term written out; with a non-finite x_0 every term enters, so it spreads
+    into the uncoupled block as in the dense product (0·∞ = NaN)."""
+    rng = np.random.default_rng(6)
+    a = np.zeros((6, 6))
+    a[:3, :3], a[3:, 3:] = 0.3 * rng.normal(size=(3, 3)), 0.3 * rng.normal(size=(3, 3))
+    b, x0 = rng.normal(size=(40, 6)), rng.normal(size=6)
+    np.testing.assert_allclose(linear_recursion(a, b, x0), _written_out(a, b, x0), rtol=1e-12,
+                               atol=1e-12)
+    x0[4] = np.inf
+    with np.errstate(invalid="ignore"):
+        want = _written_out(a, b, x0)
+    got = linear_recursion(a, b, x0)
+    assert not np.isfinite(want[0, 0])
+    np.testing.assert_array_equal(np.isfinite(got), np.isfinite(want))
