@@ -4,7 +4,8 @@
 the pseudo-measurement when due, the stamp's scalar updates behind the gate, and the
 book-keeping of the gate, of divergence and of the covariance guard. The estimator calls it once
 per stamp (the ROS node's path, through ``pipeline.stages.EstimatorStage``) and the offline batch
-calls it once per sample from :func:`run_stamps`, so both give the same numbers bit for bit. The
+runs the same step, inlined, once per sample in :func:`run_stamps`, so both give the same
+numbers bit for bit. The
 reference filter (:mod:`rail_adhesion.estimation.filter`) runs the textbook equations on
 filterpy and books its updates through :func:`book_applied` / :func:`book_refused`, the one
 statement of the health rules. ``mode: steady_state`` is the same step with the CARE gain per
