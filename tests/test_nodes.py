@@ -190,14 +190,17 @@ def test_estimator_waits_for_a_topic_held_up_in_transport(ros_graph, scenario, o
     assert node.buffer.late == 0 and node.stage.restarts == 0
 
 
-def test_detector_node_alone(ros_graph, scenario, offline):
+def _detector_fed(ros_graph, scenario, offline, overrides=None, spin_after_s=0.0):
+    """A detector node fed the offline engine's estimates (no /train/position), spun
+    ``spin_after_s`` more before the estimator's finished status; (node, states, events,
+    states received before that status)."""
     from rail_adhesion_msgs.msg import AdhesionEvent, AdhesionState, CreepForceEstimate
 
-    from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
     from rail_adhesion.ros.nodes.detector import DetectorNode
     from rail_adhesion.ros.qos import qos_profile
 
-    node = ros_graph.add(DetectorNode(ros_graph.context, {"scenario": str(scenario.source_path)}))
+    node = ros_graph.add(DetectorNode(ros_graph.context, {
+        "scenario": str(scenario.source_path), **(overrides or {})}))
     tester = ros_graph.node("detector_tester")
     pub = tester.create_publisher(CreepForceEstimate, "/adhesion/creep_forces",
                                   qos_profile("stream"))
@@ -214,7 +217,16 @@ def test_detector_node_alone(ros_graph, scenario, offline):
         pub.publish(rm.estimate_message(e, t_ns))
         if k % 50 == 0:
             ros_graph.spin_until(lambda: False, timeout_s=0.05)
+    if spin_after_s:
+        ros_graph.spin_until(lambda: False, timeout_s=spin_after_s)
+    before_end = len(states)
     status.publish(_status("estimator", {"/adhesion/creep_forces": len(est.estimates)}, True))
+    return node, states, events, before_end
+
+
+def _assert_offline_detections(ros_graph, node, states, events, offline):
+    from rail_adhesion.detection.detector import AdhesionEvent as CoreEvent
+
     expected_states = [d for d in offline.detections if not isinstance(d, CoreEvent)]
     expected_events = [d for d in offline.detections if isinstance(d, CoreEvent)]
     assert len(expected_states) > 5
@@ -224,6 +236,24 @@ def test_detector_node_alone(ros_graph, scenario, offline):
         (d.chainage_m, d.condition) for d in expected_states]
     assert [(e.event_id, e.status, e.condition) for e in events] == [
         (d.event_id, d.status, d.condition) for d in expected_events]
+
+
+def test_detector_node_alone(ros_graph, scenario, offline):
+    node, states, events, _ = _detector_fed(ros_graph, scenario, offline)
+    _assert_offline_detections(ros_graph, node, states, events, offline)
+    assert node.stage.outputs.unplaced == 0  # released at the end, as the fixes would
+
+
+def test_detector_without_position_readings_is_not_silenced(ros_graph, scenario, offline):
+    """No /train/position at all (its topic stopped): the outputs held for the readings of
+    their stamps go out once none has come for position_hold_s, before the stream ends, on
+    the odometry as it reads (no fix: the offline engine's placement without fixes), counted
+    as unplaced."""
+    node, states, events, before_end = _detector_fed(
+        ros_graph, scenario, offline, {"position_hold_s": 0.2}, spin_after_s=1.0)
+    assert before_end > 5
+    _assert_offline_detections(ros_graph, node, states, events, offline)
+    assert node.stage.outputs.unplaced >= before_end
 
 
 @pytest.mark.parametrize("kind", ["estimator", "detector", "recorder"])

@@ -155,6 +155,7 @@ class HeldOutputs:
     def __init__(self, position: TrainPosition) -> None:
         self.position = position
         self._held: deque = deque()
+        self.unplaced = 0  # outputs released without the position reading of their stamp
 
     def add(self, outputs: list) -> list:
         """Hold ``outputs``; the outputs now due, placed, in their order."""
@@ -170,6 +171,15 @@ class HeldOutputs:
         while self._held and (all_ or self._due(self._held[0], t_fix)):
             due.append(_placed(self._held.popleft(), self.position))
         return due
+
+    def release_unplaced(self) -> list:
+        """Every held output: those due as :meth:`release` gives them, the rest placed on the
+        position as it stands (the odometry carried on from the last fix), counted in
+        ``unplaced`` — for a position topic that has stopped, so the detector is not silenced."""
+        due = self.release()
+        rest = self.release(all_=True)
+        self.unplaced += len(rest)
+        return due + rest
 
     @staticmethod
     def _due(out, t_fix: int | None) -> bool:

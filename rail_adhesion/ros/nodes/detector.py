@@ -60,6 +60,10 @@ NODE_PARAMETERS = {
     "scenario": ("", "scenario YAML giving the vehicle and the track database "
                      "(\"\" = the packaged default)"),
     "producers": (["estimator"], "nodes whose end of stream ends this node's input"),
+    "position_hold_s": (10.0, "[s] an output waits this long at most (wall time) for the "
+                              "/train/position reading of its stamp, then is placed on the "
+                              "position as it stands (the odometry carried on from the last "
+                              "fix), counted on /diagnostics"),
     "end_idle_s": END_IDLE_PARAMETER,
     "niceness": NICENESS_PARAMETER,
     **TRACK_PARAMETERS,  # the estimator's track, read the same way
@@ -110,12 +114,18 @@ class DetectorNode(Node):
             publishers={topics.ADHESION_STATE.name: self.states,
                         topics.ADHESION_EVENTS.name: self.events},
             producers=node_p["producers"], received=self.received, end_idle_s=self.end_idle_s,
-            on_end=self._end_of_stream)
+            on_end=self._end_of_stream, on_check=self._release_overdue)
         self.reporter, self.monitor = self.stream.reporter, self.stream.monitor
         self.diagnostics = Diagnostics(self, name)
         self.open_events = 0
         self.nonfinite_inputs = 0
         self.withheld = 0
+        self._position_hold_s = float(node_p["position_hold_s"])
+        if not self._position_hold_s > 0.0:
+            raise ValueError(f"parameter position_hold_s: must be > 0 s (got "
+                             f"{self._position_hold_s})")
+        self._held_since = time.monotonic()  # outputs held, no position reading since then
+        self._readings_seen = 0
 
     @property
     def finished(self) -> bool:
@@ -151,6 +161,23 @@ class DetectorNode(Node):
         if outputs:
             self._publish(outputs, t_ns)
 
+    def _release_overdue(self) -> None:
+        """At each stream check: outputs held for the /train/position reading of their stamp,
+        while no reading has come for ``position_hold_s``, go out on the position as it stands
+        (a position topic that has stopped must not silence the detector)."""
+        held = self.stage.outputs
+        readings = self.received[topics.POSITION.name]
+        now = time.monotonic()
+        if held is None or not len(held) or readings != self._readings_seen:
+            self._held_since = now
+        elif now - self._held_since > self._position_hold_s:
+            outputs = held.release_unplaced()
+            self.get_logger().warning(
+                f"no /train/position reading for {self._position_hold_s:g} s: {len(outputs)} "
+                "output(s) placed on the position as it stands")
+            self._publish(outputs, self.reporter.stamp_ns)
+        self._readings_seen = readings
+
     def _publish(self, outputs, t_ns: int) -> None:
         for out in outputs:
             msg = self._message(out)
@@ -176,6 +203,11 @@ class DetectorNode(Node):
         level = 2 if bad else 0
         problems = [f"{self.nonfinite_inputs} non-finite estimate(s) dropped, {self.withheld} "
                     "non-finite output(s) withheld"] if bad else []
+        unplaced = self.stage.outputs.unplaced if self.stage.outputs is not None else 0
+        if unplaced:
+            level = max(level, 1)
+            problems.append(f"{unplaced} output(s) placed without the /train/position reading "
+                            "of their stamp")
         loss_level, loss, loss_values = self.stream.loss()  # the input's end, if short
         if loss:
             level = max(level, loss_level)
@@ -184,7 +216,7 @@ class DetectorNode(Node):
             "estimates": self.stage.received,
             "rejected": self.stage.detector.rejected_samples,
             "nonfinite_inputs": self.nonfinite_inputs,
-            "nonfinite_withheld": self.withheld, **loss_values})
+            "nonfinite_withheld": self.withheld, "outputs_unplaced": unplaced, **loss_values})
 
     def _message(self, out):
         """The ROS message of a detector output, or None (withheld, counted) if it holds a
