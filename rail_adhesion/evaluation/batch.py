@@ -2,13 +2,17 @@
 
 Each run (one scenario file, one seed index k) is self-contained: it rebuilds the scenario with
 seed = the file's ``seed`` + k (every random draw — irregularity, sensor noise, sensor biases —
-derives from it), runs :func:`rail_adhesion.pipeline.engine.run_offline`, writes its bag with
-:func:`rail_adhesion.pipeline.recording.record_pipeline` and its plots with
-:func:`rail_adhesion.reporting.report.write_report` into ``OUT/runs/<name>__seed<seed>/``, and
-returns the
-scores of :mod:`rail_adhesion.evaluation.detection`, the per-segment force scores of
+derives from it), runs it on the streamed engine
+(:func:`rail_adhesion.pipeline.stream.run_stream`: memory flat in the route's length) into its
+bag, its scores accumulated as it goes (:mod:`rail_adhesion.evaluation.stream_scores`), writes
+its plots with :func:`rail_adhesion.reporting.report.write_report` into
+``OUT/runs/<name>__seed<seed>/``, and returns the scores of
+:mod:`rail_adhesion.evaluation.detection`, the per-segment force scores of
 :mod:`rail_adhesion.evaluation.force_summary` and, with a speed profile, the braking measures
-of :mod:`rail_adhesion.evaluation.braking` as plain data. The result of a run depends
+of :mod:`rail_adhesion.evaluation.braking` as plain data. A run whose track inputs are not
+the database's (``--track-source``: map matching, the on-board profile read the whole run)
+goes through the whole-run engine (:func:`rail_adhesion.pipeline.engine.run_offline`,
+:func:`rail_adhesion.pipeline.recording.record_pipeline`). The result of a run depends
 on its inputs only, so the local process pool and a Dask distributed cluster produce the same
 metrics (the aggregation sorts the runs by scenario and seed, not by completion order).
 
@@ -34,13 +38,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rail_adhesion.config import load_yaml
+from rail_adhesion.estimation.track_matching import load_track_match_config
 from rail_adhesion.evaluation.braking import braking_scores_of_run
 from rail_adhesion.evaluation.detection import score_run
 from rail_adhesion.evaluation.force_summary import force_scores
+from rail_adhesion.evaluation.stream_scores import StreamScorer
 from rail_adhesion.io.bag import extract_scenario
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
 from rail_adhesion.pipeline.replay import replay_bag
+from rail_adhesion.pipeline.stream import run_stream
 from rail_adhesion.reporting.report import write_report
 from rail_adhesion.scenario.loader import ScenarioError, load_scenario, scenario_from_dict
 
@@ -88,25 +95,36 @@ def run_one(task: RunTask) -> dict:
 
     t0 = time.perf_counter()
     scenario = scenario_with_seed(task.scenario_path, task.seed_index)
-    result = run_offline(scenario, track_source=task.track_source)
     bag_dir = Path(task.out_dir) / "runs" / run_directory_name(scenario)
     if bag_dir.exists():
         import shutil
 
         shutil.rmtree(bag_dir)
-    record_pipeline(bag_dir, result)
+    source = task.track_source or load_track_match_config().source
+    if source == "database":  # streamed: memory flat in the route's length
+        scorer = StreamScorer()
+        run_stream(scenario, bag_dir, observer=scorer)
+        scores = scorer.scores()
+    else:  # map matching and the on-board profile read the whole run
+        scores = _whole_run_scores(scenario, bag_dir, source)
     if task.plots:
-
         with _PLOT_LOCK:
             write_report(bag_dir)
-    scores = score_run(result)
-    scores["forces"] = force_scores(result)
-    if scenario.varying_speed:  # the braking measures (evaluation/braking.py)
-        scores["braking"] = braking_scores_of_run(result, scores["scored_from_m"])
     scores["scenario_file"] = Path(task.scenario_path).name
     scores["seed_index"] = task.seed_index
     scores["bag"] = str(bag_dir.relative_to(task.out_dir))
     return {"run": scores, "seconds": time.perf_counter() - t0}
+
+
+def _whole_run_scores(scenario, bag_dir: Path, track_source: str) -> dict:
+    """The scores of a run through the whole-run engine (its bag recorded)."""
+    result = run_offline(scenario, track_source=track_source)
+    record_pipeline(bag_dir, result)
+    scores = score_run(result)
+    scores["forces"] = force_scores(result)
+    if scenario.varying_speed:  # the braking measures (evaluation/braking.py)
+        scores["braking"] = braking_scores_of_run(result, scores["scored_from_m"])
+    return scores
 
 
 def make_tasks(scenario_paths: Sequence[str | Path], seeds: int, out_dir: str | Path,

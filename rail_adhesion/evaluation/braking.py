@@ -36,7 +36,9 @@ from rail_adhesion.evaluation.detection import final_events, reported_chainage
 from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
 
 __all__ = ["BRAKED_THROUGH_FRACTION", "BRAKE_DEMAND_N", "CLEARANCE_M", "MIN_PATCH_M",
-           "aggregate_braking", "braking_markdown", "braking_scores", "braking_scores_of_run"]
+           "SampleFacts", "aggregate_braking", "braking_markdown", "braking_scores",
+           "braking_scores_from", "braking_scores_of_run", "run_braking_inputs",
+           "window_verdict"]
 
 #: a sample brakes when the demand is a brake of at least this (N)
 BRAKE_DEMAND_N = 3000.0
@@ -59,7 +61,7 @@ def _braked_km(chainage_m: np.ndarray, braking: np.ndarray, condition: np.ndarra
     """Chainage advanced by braking samples on Dry / Wet track (km)."""
     step = np.abs(np.diff(chainage_m))
     dry_wet = np.isin(condition[1:], _DRY_WET)
-    return float(np.sum(step[braking[1:] & dry_wet]) / 1e3)
+    return math.fsum(step[braking[1:] & dry_wet].tolist()) / 1e3  # exact: as in parts
 
 
 def _braking_stretches(chainage_m: np.ndarray, braking: np.ndarray) -> list[tuple[float, float]]:
@@ -67,6 +69,53 @@ def _braking_stretches(chainage_m: np.ndarray, braking: np.ndarray) -> list[tupl
     edges = np.flatnonzero(np.diff(np.concatenate(([0], braking.astype(np.int8), [0]))))
     return [(float(chainage_m[a]), float(chainage_m[b - 1]))
             for a, b in zip(edges[0::2], edges[1::2], strict=True)]
+
+
+def window_verdict(codes: np.ndarray, braking_share: float, detected: int) -> str | None:
+    """The tally a window goes to, from the conditions of its truth samples and the share of
+    them that brake (None: not a Dry / Wet window braked through)."""
+    if codes.size != 1 or int(codes[0]) not in _DRY_WET \
+            or braking_share < BRAKED_THROUGH_FRACTION:
+        return None
+    return ("right" if detected == int(codes[0]) else "normal" if detected == NORMAL_CODE
+            else "low_or_very_low" if detected in _LOW else
+            "unknown" if detected == UNKNOWN_CODE else "other_dry_wet")
+
+
+class SampleFacts:
+    """What the braking measures read from a run's truth samples, over the whole arrays (a
+    streamed run keeps the same figures as it goes: evaluation/stream_scores.py)."""
+
+    def __init__(self, chainage_m, demand_n, condition, reported_chainage_m=None) -> None:
+        self.x = np.asarray(chainage_m, float)
+        self.cond = np.asarray(condition).astype(int)
+        self.braking = np.asarray(demand_n, float) <= -BRAKE_DEMAND_N
+        self.reported = (self.x if reported_chainage_m is None
+                         else np.asarray(reported_chainage_m, float))
+        self.stretches = _braking_stretches(self.x, self.braking)
+        self.braked_km = _braked_km(self.x, self.braking, self.cond)
+
+    def to_true(self, xr: float) -> float:
+        """The true chainage where the train reported ``xr``."""
+        return float(np.interp(xr, self.reported, self.x))
+
+    def patch_braking(self, p0: float, p1: float) -> float:
+        """Share of the samples in [p0, p1) that brake (0 with none)."""
+        inside = (self.x >= p0) & (self.x < p1)
+        return float(self.braking[inside].mean()) if inside.any() else 0.0
+
+    def position_error(self, p0: float) -> float:
+        """Reported − true chainage at the first sample at or past ``p0``."""
+        k = int(np.argmax(self.x >= p0))
+        return float(self.reported[k] - self.x[k])
+
+    def window_samples(self, w0: float, w1: float) -> tuple[np.ndarray, float] | None:
+        """(the conditions, the braking share) of the samples of a window [w0, w1) in
+        reported chainage (None: no sample)."""
+        inside = (self.x >= self.to_true(w0)) & (self.x < self.to_true(w1))
+        if not inside.any():
+            return None
+        return np.unique(self.cond[inside]), float(self.braking[inside].mean())
 
 
 def _patch_row(p0: float, p1: float, code: int, fraction: float,
@@ -86,20 +135,13 @@ def _patch_row(p0: float, p1: float, code: int, fraction: float,
     return row
 
 
-def _window_tally(windows, chainage_m, condition, braking, to_true) -> dict:
+def _window_tally(windows, facts) -> dict:
     tally = dict.fromkeys(WINDOW_TALLIES, 0)
     for w0, w1, detected in windows:
-        inside = (chainage_m >= to_true(w0)) & (chainage_m < to_true(w1))
-        if not inside.any():
-            continue
-        codes = np.unique(condition[inside])
-        if codes.size != 1 or int(codes[0]) not in _DRY_WET \
-                or braking[inside].mean() < BRAKED_THROUGH_FRACTION:
-            continue
-        key = ("right" if detected == int(codes[0]) else "normal" if detected == NORMAL_CODE
-               else "low_or_very_low" if detected in _LOW else
-               "unknown" if detected == UNKNOWN_CODE else "other_dry_wet")
-        tally[key] += 1
+        samples = facts.window_samples(w0, w1)
+        key = None if samples is None else window_verdict(*samples, detected)
+        if key is not None:
+            tally[key] += 1
     return tally
 
 
@@ -113,23 +155,22 @@ def braking_scores(chainage_m, demand_n, condition, patches: Sequence[tuple[floa
     / Very Low patches (start, end, code); ``events``: its final events (start, end, code);
     ``windows``: its windows (start, end, detected code); ``reported_chainage_m``: the chainage
     the train reports at each truth sample (None: the true one)."""
-    x = np.asarray(chainage_m, float)
-    cond = np.asarray(condition).astype(int)
-    braking = np.asarray(demand_n, float) <= -BRAKE_DEMAND_N
-    reported = x if reported_chainage_m is None else np.asarray(reported_chainage_m, float)
+    return braking_scores_from(SampleFacts(chainage_m, demand_n, condition,
+                                           reported_chainage_m), patches, events, windows)
 
-    def to_true(xr: float) -> float:
-        return float(np.interp(xr, reported, x))
 
+def braking_scores_from(facts, patches: Sequence[tuple[float, float, int]],
+                        events: Sequence[tuple[float, float, int]],
+                        windows: Sequence[tuple[float, float, int]]) -> dict:
+    """:func:`braking_scores` from what the truth samples give (:class:`SampleFacts` or a
+    streamed run's)."""
     rows = []
     for p0, p1, code in patches:
-        inside = (x >= p0) & (x < p1)
-        fraction = float(braking[inside].mean()) if inside.any() else 0.0
+        fraction = facts.patch_braking(p0, p1)
         if p1 - p0 >= MIN_PATCH_M and fraction >= BRAKED_THROUGH_FRACTION:
-            k = int(np.argmax(x >= p0))
-            rows.append(_patch_row(p0, p1, code, fraction, events, float(reported[k] - x[k]),
-                                   to_true))
-    stretches = _braking_stretches(x, braking)
+            rows.append(_patch_row(p0, p1, code, fraction, events, facts.position_error(p0),
+                                   facts.to_true))
+    stretches = facts.stretches
     false_alarms = [e for e in events
                     if all(_overlap(p0 - CLEARANCE_M, p1 + CLEARANCE_M, e[0], e[1]) < 0.0
                            for p0, p1, _ in patches)]
@@ -139,8 +180,21 @@ def braking_scores(chainage_m, demand_n, condition, patches: Sequence[tuple[floa
             "false_alarms_braking": len(with_braking),
             "false_alarms_braking_list": [{"start_m": e[0], "end_m": e[1],
                                            "condition": CONDITIONS[e[2]]} for e in with_braking],
-            "braked_dry_wet_km": _braked_km(x, braking, cond),
-            "windows": _window_tally(windows, x, cond, braking, to_true)}
+            "braked_dry_wet_km": facts.braked_km,
+            "windows": _window_tally(windows, facts)}
+
+
+def run_braking_inputs(detections, adhesion, scored_from_m: float) -> tuple[list, list, list]:
+    """(every Low / Very Low patch, the final events ending after ``scored_from_m``, the
+    windows starting there or later) of a run, as :func:`braking_scores` takes them."""
+    patches = [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
+               if CONDITION_CODES[c] in _LOW]
+    events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
+              for e in final_events(detections) if e.end_chainage_m >= scored_from_m]
+    windows = [(float(d.window_start_m), float(d.chainage_m), int(d.condition))
+               for d in detections
+               if isinstance(d, AdhesionState) and d.window_start_m >= scored_from_m]
+    return patches, events, windows
 
 
 def braking_scores_of_run(result, scored_from_m: float) -> dict:
@@ -148,14 +202,8 @@ def braking_scores_of_run(result, scored_from_m: float) -> dict:
     final events ending after ``scored_from_m``, its windows starting there or later, every
     Low / Very Low patch of its scenario, the chainage it reported."""
     truth = result.simulation.truth
-    adhesion = result.simulation.scenario.adhesion
-    patches = [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
-               if CONDITION_CODES[c] in _LOW]
-    events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
-              for e in final_events(result.detections) if e.end_chainage_m >= scored_from_m]
-    windows = [(float(d.window_start_m), float(d.chainage_m), int(d.condition))
-               for d in result.detections
-               if isinstance(d, AdhesionState) and d.window_start_m >= scored_from_m]
+    patches, events, windows = run_braking_inputs(
+        result.detections, result.simulation.scenario.adhesion, scored_from_m)
     return braking_scores(truth.chainage_m, truth.traction_demand_n, truth.condition,
                           patches, events, windows, reported_chainage(result))
 

@@ -47,12 +47,15 @@ from rail_adhesion.pipeline.positioning import run_chainage
 __all__ = [
     "DEFAULT_TOLERANCE_M",
     "MIN_SCORED_PATCH_M",
+    "RunLookups",
     "aggregate",
     "final_events",
     "markdown_report",
     "match_patches",
     "reported_chainage",
+    "score_detections",
     "score_run",
+    "scored_patches",
 ]
 
 DEFAULT_TOLERANCE_M = 30.0
@@ -140,30 +143,66 @@ def reported_chainage(result, placed: np.ndarray | None = None) -> np.ndarray:
     return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, placed)
 
 
+class RunLookups:
+    """The truth look-ups the scores make, over a whole run's per-sample arrays (a streamed
+    run answers the same questions from what it kept: evaluation/stream_scores.py).
+
+    ``true_x_at(t)``: true chainage at time t; ``time_at(x)``: time at true chainage x;
+    ``reported_at(x)``: the chainage the train reported as it passed true chainage x;
+    ``true_x_of(xr)``: the true chainage where the train reported xr."""
+
+    def __init__(self, result, placed: np.ndarray | None = None) -> None:
+        truth = result.simulation.truth
+        self.t_s = np.asarray(truth.t_s, float)
+        self.x_m = np.asarray(truth.chainage_m, float)
+        self.reported_m = reported_chainage(result, placed)
+
+    def true_x_at(self, t_s: float) -> float:
+        return float(np.interp(t_s, self.t_s, self.x_m))
+
+    def time_at(self, x_m: float) -> float:
+        return float(np.interp(x_m, self.x_m, self.t_s))
+
+    def reported_at(self, x_m: float) -> float:
+        return float(np.interp(x_m, self.x_m, self.reported_m))
+
+    def true_x_of(self, reported_m: float) -> float:
+        return float(np.interp(reported_m, self.reported_m, self.x_m))
+
+
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     """Scores of one :class:`~rail_adhesion.pipeline.engine.PipelineRun` (plain data,
     JSON-ready)."""
 
-    sim = result.simulation
-    scenario = sim.scenario
-    track, adhesion = scenario.track, scenario.adhesion
-    est = result.estimates
-    calibrated = est.calibrated
+    calibrated = result.estimates.calibrated
     placed = placed_chainage(result)  # the events' frame: the train's reported position
     # a route too short to calibrate (unit-test routes) is scored whole, and says so
     scored_from = float(placed[calibrated][0]) if calibrated.any() else 0.0
-    length = float(track.length_m)
-    background = CONDITION_CODES[adhesion.default]
+    return score_detections(result.simulation.scenario, bool(calibrated.any()), scored_from,
+                            result.detections, RunLookups(result, placed), tol_m)
 
-    patches = [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
-               if CONDITION_CODES[c] in LOW_CODES and background not in LOW_CODES
-               and s >= scored_from]
-    events_all = [e for e in final_events(result.detections)
-                  if e.end_chainage_m >= scored_from]
+
+def scored_patches(adhesion, scored_from: float) -> list[tuple[float, float, int]]:
+    """The run's Low / Very Low patches on a Dry or Wet background starting in the scored
+    stretch (start, end, code)."""
+    background = CONDITION_CODES[adhesion.default]
+    return [(float(s), float(e), CONDITION_CODES[c]) for s, e, c in adhesion.patches
+            if CONDITION_CODES[c] in LOW_CODES and background not in LOW_CODES
+            and s >= scored_from]
+
+
+def score_detections(scenario, calibrated: bool, scored_from: float, detections: Sequence,
+                     lookups, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
+    """The scores of :func:`score_run` from a run's detector outputs, where the scored stretch
+    starts, and its truth look-ups (:class:`RunLookups` or a streamed run's)."""
+    track, adhesion = scenario.track, scenario.adhesion
+    length = float(track.length_m)
+    patches = scored_patches(adhesion, scored_from)
+    events_all = [e for e in final_events(detections) if e.end_chainage_m >= scored_from]
     events = [(float(e.start_chainage_m), float(e.end_chainage_m), int(e.condition))
               for e in events_all]
     matches, false_idx = match_patches(patches, events, tol_m)
-    patch_rows = _patch_rows(result, patches, matches, events_all, events, placed)
+    patch_rows = _patch_rows(track, detections, patches, matches, events_all, events, lookups)
 
     bands = [(p0 - tol_m, p1 + tol_m) for p0, p1, _ in patches]
     scored_len = max(length - scored_from, 0.0)
@@ -173,11 +212,11 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
                    "segment": _segment_of(track, events[j][0], max(events[j][1],
                                                                    events[j][0] + 1.0)),
                    "confidence": float(events_all[j].confidence)} for j in false_idx]
-    confusion, dw_total, dw_right = _window_confusion(result.detections, track, adhesion,
+    confusion, dw_total, dw_right = _window_confusion(detections, track, adhesion,
                                                       scored_from)
     return {
         "scenario": scenario.name, "seed": int(scenario.seed), "length_m": length,
-        "background": adhesion.default, "calibrated": bool(calibrated.any()),
+        "background": adhesion.default, "calibrated": calibrated,
         "scored_from_m": scored_from,
         "scored_length_m": scored_len, "patch_free_length_m": free_len,
         "patches": patch_rows, "false_alarms": false_rows,
@@ -188,18 +227,15 @@ def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:
     }
 
 
-def _patch_rows(result, patches, matches, events_all, events, placed) -> list[dict]:
+def _patch_rows(track, detections, patches, matches, events_all, events, lookups
+                ) -> list[dict]:
     """One row per scored patch: detected or not, by which class, start/end errors against
     its first/last matching event, latency to the first opening, confidence."""
-    truth = result.simulation.truth
-    track = result.simulation.scenario.track
-    opened = _opened_at_s(result.detections)
-    x_true = np.asarray(truth.chainage_m, float)
-    reported = reported_chainage(result, placed)
+    opened = _opened_at_s(detections)
 
     def opened_x(j: int) -> float:
         t = opened.get(events_all[j].event_id, math.nan)
-        return float(np.interp(t, truth.t_s, truth.chainage_m)) if math.isfinite(t) else math.nan
+        return lookups.true_x_at(t) if math.isfinite(t) else math.nan
 
     rows = []
     for (p0, p1, code), m in zip(patches, matches, strict=True):
@@ -213,15 +249,14 @@ def _patch_rows(result, patches, matches, events_all, events, placed) -> list[di
             last = max(m, key=lambda j: events[j][1])
             best = max(m, key=lambda j: _overlap(p0, p1, events[j][0], events[j][1]))
             x_open = min(opened_x(j) for j in m)
-            t_open = float(np.interp(x_open, truth.chainage_m, truth.t_s))
-            t_start = float(np.interp(p0, truth.chainage_m, truth.t_s))
+            t_open = lookups.time_at(x_open)
+            t_start = lookups.time_at(p0)
             row.update(detected_condition=CONDITIONS[events[best][2]],
                        start_error_m=events[first][0] - p0, end_error_m=events[last][1] - p1,
                        latency_m=x_open - p0, latency_s=t_open - t_start,
                        confidence=float(events_all[best].confidence),
-                       position_error_m=float(np.interp(p0, x_true, reported)) - p0,
-                       detector_start_error_m=float(np.interp(events[first][0], reported,
-                                                              x_true)) - p0)
+                       position_error_m=lookups.reported_at(p0) - p0,
+                       detector_start_error_m=lookups.true_x_of(events[first][0]) - p0)
         rows.append(row)
     return rows
 

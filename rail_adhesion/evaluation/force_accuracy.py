@@ -131,7 +131,10 @@ class ScenarioAccuracy:
 
 
 def _rms(x: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(x**2))) if x.size else math.nan
+    """RMS with the sum of squares exact, rounded once (math.fsum): the same number whatever
+    the order of the samples, so a run scored part by part (evaluation/stream_scores.py)
+    gives it bit for bit."""
+    return math.sqrt(math.fsum((x**2).tolist()) / x.size) if x.size else math.nan
 
 
 def _describe(scenario) -> tuple[str, float, str, float, str]:

@@ -151,37 +151,44 @@ class _NeedsMessagePath(Exception):
 def run_stream(scenario: Scenario, out_dir: str | Path | None, estimator_config=None,
                detector_config=None, progress: Callable[[Progress], None] | None = None,
                part_samples: int = PART_SAMPLES, batch: bool | None = None,
-               on_part: Callable | None = None, background: bool = False) -> StreamResult:
+               on_part: Callable | None = None, background: bool = False,
+               observer=None) -> StreamResult:
     """Simulate, estimate, detect and record ``scenario`` part by part (module docstring) into
     the bag ``out_dir`` (None: no bag). ``batch`` as for
     :func:`rail_adhesion.pipeline.engine.estimate` (None: the compiled batch path when the
     stream allows it). ``on_part(simulation, estimates)`` sees every part (tests).
     ``background``: the bag's chunks are compressed and written on a second thread while the
     next part is computed (zstd, the CRC and the file write release the GIL: the command's
-    wall time on two cores; the same bytes)."""
+    wall time on two cores; the same bytes). ``observer`` (the scores of ``evaluate``,
+    evaluation/stream_scores.py) is told ``begin(scenario)`` at each start,
+    ``part(simulation, estimates, position, outputs)`` after each part's outputs are placed
+    (``position``: the train's position tracker fed with the part's readings) and
+    ``finish(outputs)`` with the detector's last ones."""
     if batch is None or batch:
         try:
             return _stream(scenario, out_dir, estimator_config, detector_config, progress,
-                           part_samples, True, on_part, background)
+                           part_samples, True, on_part, background, observer)
         except _NeedsMessagePath:
             if out_dir is not None:
                 shutil.rmtree(out_dir, ignore_errors=True)
     return _stream(scenario, out_dir, estimator_config, detector_config, progress,
-                   part_samples, False, on_part, background)
+                   part_samples, False, on_part, background, observer)
 
 
 def _stream(scenario, out_dir, estimator_config, detector_config, progress, part_samples,
-            batch, on_part, background) -> StreamResult:
+            batch, on_part, background, observer) -> StreamResult:
     parts = _Parts(scenario, part_samples, ahead=background)
+    if observer is not None:
+        observer.begin(scenario)
     try:  # whatever stops the run (an interrupt while the estimator is built too)
         return _stream_parts(parts, scenario, out_dir, estimator_config, detector_config,
-                             progress, batch, on_part, background)
+                             progress, batch, on_part, background, observer)
     finally:
         parts.close()
 
 
 def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, progress,
-                  batch, on_part, background) -> StreamResult:
+                  batch, on_part, background, observer) -> StreamResult:
     longitudinal = parts.longitudinal
     # what the train knows: the nominal vehicle at the load-weigh reading (published at the
     # first stamp, before any sensor), the database track
@@ -225,6 +232,8 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
             tally.add_errors(truth, np.asarray(t_ns, dtype=np.int64), record)
             tally.add_outputs(outputs)
             detections += outputs
+            if observer is not None:
+                observer.part(part, record, position, outputs)
             n_est += len(record)
             first += len(truth)
             part_no += 1
@@ -238,6 +247,8 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
             write_outputs(bag, outputs)
         tally.add_outputs(outputs)
         detections += outputs
+        if observer is not None:
+            observer.finish(outputs)
         counts = bag.message_counts if bag is not None else {}
     finally:
         parts.close()  # before the bag: the part in the making may be encoding into it
