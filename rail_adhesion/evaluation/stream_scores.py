@@ -16,7 +16,8 @@ ways, and both are kept small here:
   keys the run will ask, as the truth passes them: the detector's outputs name the keys, and
   a trail of the latest :data:`TRAIL_M` metres of truth (longer while an event is open)
   holds what the answers need. Each answer is the whole run's ``np.interp`` over the same
-  two bracketing samples: the same number.
+  two bracketing samples (the reported chainage's first crossing of a value:
+  ``detection.true_chainage_of``, the running maximum carried): the same number.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from rail_adhesion.evaluation.braking import (
     braking_scores_from,
     run_braking_inputs,
 )
-from rail_adhesion.evaluation.detection import score_detections
+from rail_adhesion.evaluation.detection import score_detections, true_chainage_of
 from rail_adhesion.evaluation.force_accuracy import (
     DEFAULT_SETTLE_M,
     FLANGE_CASE_FRACTION,
@@ -181,7 +182,7 @@ class _Trail:
     """The latest truth samples with the chainage the train reported at each (time [s], true
     chainage [m], reported chainage [m], condition code, braking), and the run's first."""
 
-    FIELDS: ClassVar[tuple[str, ...]] = ("t", "x", "rep", "cond", "brk")
+    FIELDS: ClassVar[tuple[str, ...]] = ("t", "x", "rep", "rmax", "cond", "brk")
 
     def __init__(self) -> None:
         self.cols = {k: np.empty(0) for k in self.FIELDS}
@@ -204,6 +205,15 @@ class _Trail:
                                f"({xp} from {arr[0]})")
         return float(np.interp(key, arr, self.cols[fp]))
 
+    def true_x_of(self, key: float) -> float:
+        """:func:`~rail_adhesion.evaluation.detection.true_chainage_of` over the trail (its
+        first crossing is the run's: the running maximum goes on from the whole run's)."""
+        rmax = self.cols["rmax"]
+        if self.trimmed and not key > rmax[0]:
+            raise RuntimeError(f"streamed scores: {key} precedes the truth kept "
+                               f"(reported from {rmax[0]})")
+        return true_chainage_of(key, self.cols["rep"], self.cols["x"], rmax)
+
     def passed(self, key: float, xp: str) -> bool:
         arr = self.cols[xp]
         return bool(arr.size) and bool(arr[-1] > key)
@@ -216,7 +226,7 @@ class _Queries:
     #: (argument column, answer column) of each kind of look-up
     KINDS: ClassVar[dict[str, tuple[str, str]]] = {
         "true_x_at": ("t", "x"), "time_at": ("x", "t"), "reported_at": ("x", "rep"),
-        "true_x_of": ("rep", "x")}
+        "true_x_of": ("rmax", "x")}
 
     def __init__(self) -> None:
         self.answers: dict[str, dict[float, float]] = {k: {} for k in self.KINDS}
@@ -231,7 +241,9 @@ class _Queries:
         done = []
         for kind, (xp, fp) in self.KINDS.items():
             for key in [k for k in self.pending[kind] if final or trail.passed(k, xp)]:
-                self.answers[kind][key] = value = trail.interp(key, xp, fp)
+                value = (trail.true_x_of(key) if kind == "true_x_of"
+                         else trail.interp(key, xp, fp))
+                self.answers[kind][key] = value
                 self.pending[kind].discard(key)
                 done.append((kind, key, value))
         return done
@@ -260,7 +272,7 @@ class StreamScorer:
         self.scored_from: float | None = None
         self._est: tuple = (np.empty(0), np.empty(0))  # the last estimate: stamp [s], placed
         self._pending: dict | None = None  # samples waiting for the estimate after them
-        self._first: dict | None = None  # the run's first sample (the look-ups' left end)
+        self._rmax = -math.inf  # the running maximum of the reported chainage
         self._open: dict[int, float] = {}  # open events' start [m]
         self._opened: set[int] = set()
         self._braking = _BrakingTally(scenario) if scenario is not None and \
@@ -285,6 +297,7 @@ class StreamScorer:
                         else np.zeros(len(truth), bool))}
         self._reported(cols, t_est, placed, final=False)
         self._outputs(outputs)
+        self._trim()
 
     def finish(self, outputs: list) -> None:
         """The detector's last outputs; the look-ups still open answered at the run's end."""
@@ -313,14 +326,20 @@ class StreamScorer:
         if not n_ready:
             return
         ready["rep"] = np.interp(ready["t"], xp, fp) if xp.size else ready["x"].copy()
-        if self._first is None:
-            self._first = {k: v[:1] for k, v in ready.items()}
+        ready["rmax"] = np.maximum.accumulate(np.concatenate([[self._rmax], ready["rep"]]))[1:]
+        self._rmax = float(ready["rmax"][-1])
         if self._braking is not None:
             self._braking.add(ready)
         self.trail.extend(ready)
         self._resolve(final=False)
-        x_now = float(ready["x"][-1])
-        keep = min([x_now, *self._open.values()]) - TRAIL_M
+
+    def _trim(self) -> None:
+        """Drop the truth no look-up can ask for any more: more than :data:`TRAIL_M` behind
+        the train, an open event's start and a window still waiting for its samples."""
+        x = self.trail.cols["x"]
+        if not x.size:
+            return
+        keep = min([float(x[-1]), *self._open.values()]) - TRAIL_M
         if self._braking is not None:
             keep = min(keep, self._braking.oldest_window_m() - TRAIL_M)
         self.trail.trim(keep)
