@@ -25,8 +25,8 @@ from pathlib import Path
 
 from benchmarks.scenarios import route_scenario, short_scenario
 
-SECTIONS = ("stream", "stream_rss", "fleet", "offline", "offline_steady", "estimator",
-            "ros_ceiling", "ros_fanout", "ros_engine", "live")
+SECTIONS = ("stream", "stream_rss", "evaluate_rss", "fleet", "offline", "offline_steady",
+            "estimator", "ros_ceiling", "ros_fanout", "ros_engine", "live")
 
 def _peak_rss_mb() -> dict:
     own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -492,6 +492,13 @@ def bench_stream_rss(args, work: Path) -> dict:
     from benchmarks import stream
 
     return stream.bench_stream_rss(args, work)
+
+
+def bench_evaluate_rss(args, work: Path) -> dict:
+    """Peak RSS of ``evaluate`` on a route and on one five times longer (benchmarks/stream.py)."""
+    from benchmarks import stream
+
+    return stream.bench_evaluate_rss(args, work)
 
 
 def bench_fleet(args, work: Path) -> dict:

@@ -1,7 +1,8 @@
 """Benchmarks of the streamed offline engine (docs/performance.md, "Streaming offline engine"):
 the whole ``run --engine offline`` command, the engine alone with a profile of its stages,
-peak RSS on a route and on one ten times as long, the offline replay, a fleet batch on one and
-two workers. Sections of :mod:`benchmarks.run` (each in a fresh interpreter)."""
+peak RSS on a route and on one ten times as long, ``evaluate``'s peak RSS on a route and on one
+five times as long, the offline replay, a fleet batch on one and two workers. Sections of
+:mod:`benchmarks.run` (each in a fresh interpreter)."""
 
 from __future__ import annotations
 
@@ -108,6 +109,36 @@ def bench_stream_rss(args, work: Path) -> dict:
     return {"routes_km": [short, long_], "runs": out}
 
 
+def _run_evaluate(route: Path, out: Path) -> dict:
+    """``rail-adhesion evaluate ROUTE --seeds 1 --no-plots --workers 1 --out OUT`` (the run in
+    the command's own process): wall time, peak RSS [MB]."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen([str(CLI), "evaluate", str(route), "--seeds", "1", "--no-plots",
+                             "--workers", "1", "--out", str(out)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    _pid, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    if status != 0:
+        text = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
+        raise RuntimeError(f"evaluate {route.name}: status {status}: {text[-300:]}")
+    return {"seconds": wall, "peak_rss_mb": usage.ru_maxrss / 1024.0,
+            "cpu_seconds": usage.ru_utime + usage.ru_stime}
+
+
+def bench_evaluate_rss(args, work: Path) -> dict:
+    """Peak RSS and wall time of ``evaluate`` (one run: simulate, estimate, detect, record
+    and score on the streamed engine) on a route and on one five times longer."""
+    short, long_ = (2.0, 10.0) if args.quick else (12.0, 60.0)
+    out = {}
+    for km in (short, long_):
+        route = route_scenario(km, 500.0, work / f"route_{km:g}.yaml")
+        r = _run_evaluate(route, work / f"eval_{km:g}")
+        shutil.rmtree(work / f"eval_{km:g}", ignore_errors=True)
+        r["rtf"] = km * 1000.0 / 30.0 / r["seconds"]
+        out[f"{km:g}"] = r
+    return {"routes_km": [short, long_], "runs": out}
+
+
 def bench_fleet(args, work: Path) -> dict:
     """Offline replay of a batch of bags (one route, several recordings) on one worker (this
     process, as ``--workers 1`` runs) and on two worker processes, alternately, twice each
@@ -179,6 +210,14 @@ def stream_rows(res: dict, fmt) -> list[tuple[str, str, str]]:
                          f"{r['peak_rss_mb']:.0f} MB",
                          f"{fmt(r['seconds'], '.1f')} s, {fmt(r['rtf'])}x real time "
                          f"({fmt(r['cpu_seconds'], '.1f')} s CPU)"))
+    ev = res.get("evaluate_rss", {})
+    if "runs" in ev:
+        for km in ev["routes_km"]:
+            r = ev["runs"][f"{km:g}"]
+            rows.append((f"peak RSS, evaluate, {km:g} km route (one run)",
+                         f"{r['peak_rss_mb']:.0f} MB",
+                         f"{fmt(r['seconds'], '.1f')} s, {fmt(r['rtf'])}x real time "
+                         f"({fmt(r['cpu_seconds'], '.1f')} s CPU)"))
     fl = res.get("fleet", {})
     if "runs" in fl:
         rows.append(("fleet replay batch, 1 -> 2 workers", f"{fmt(fl['speedup_1_to_2'], '.2f')}x",
@@ -192,4 +231,4 @@ def stream_rows(res: dict, fmt) -> list[tuple[str, str, str]]:
 
 
 if __name__ == "__main__":
-    sys.exit("run through benchmarks.run (--only stream stream_rss fleet)")
+    sys.exit("run through benchmarks.run (--only stream stream_rss evaluate_rss fleet)")
