@@ -14,7 +14,14 @@ import pytest
 
 from rail_adhesion.evaluation import stream_scores
 from rail_adhesion.evaluation.batch import RunTask, _whole_run_scores, run_one
-from rail_adhesion.evaluation.stream_scores import ExactSum, ForceTally, StreamScorer
+from rail_adhesion.evaluation.braking import BRAKE_DEMAND_N, SampleFacts
+from rail_adhesion.evaluation.detection import true_chainage_of
+from rail_adhesion.evaluation.stream_scores import (
+    ExactSum,
+    ForceTally,
+    StreamScorer,
+    _BrakingTally,
+)
 from rail_adhesion.pipeline.stream import run_stream
 from rail_adhesion.scenario.loader import load_scenario
 
@@ -204,3 +211,36 @@ def test_force_tally_by_hand(cuts):
     assert curve["norm_err_fy"] == pytest.approx(9.0 / 100.0, rel=1e-15)
     assert curve["norm_err_mz"] == pytest.approx(18.0 / 200.0, rel=1e-15)
     assert s["flange_fraction_curve"] == 1 / 5 and not s["flange_case"]
+
+
+def test_true_chainage_of_takes_the_first_crossing_by_hand():
+    reported = np.array([0.0, 1.0, 0.8, 1.2, 2.0])  # set back by 0.2 m after the second sample
+    true_m = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    assert true_chainage_of(0.9, reported, true_m) == pytest.approx(0.9, rel=1e-15)
+    # 1.1 is first reached between the third (0.8) and fourth (1.2) samples
+    assert true_chainage_of(1.1, reported, true_m) == pytest.approx(2.75, rel=1e-15)
+    assert true_chainage_of(1.0, reported, true_m) == 1.0  # reached exactly at a sample
+    assert true_chainage_of(-1.0, reported, true_m) == 0.0  # before the run: its start
+    assert true_chainage_of(5.0, reported, true_m) == 4.0  # never reached: its end
+    assert math.isnan(true_chainage_of(math.nan, reported, true_m))
+
+
+@pytest.mark.parametrize("cuts", [(0, 12), (0, 3, 12), (0, 1, 2, 5, 6, 9, 12)])
+def test_braking_tally_in_parts_by_hand_and_against_the_whole_series(cuts):
+    # 12 samples 2 m apart, braking at 1-3, 5 and 8-11; Low (code 2) from 16 m; a Low patch
+    # 14-20 m: braked Dry/Wet chainage = the steps into samples 1, 2, 3, 5 (4 × 2 m)
+    x = np.arange(12) * 2.0
+    demand = np.where(np.isin(np.arange(12), [1, 2, 3, 5, 8, 9, 10, 11]), -5000.0, 0.0)
+    cond = np.where(x >= 16.0, 2, 0)
+    scenario = SimpleNamespace(adhesion=SimpleNamespace(patches=[(14.0, 20.0, "low")]))
+    tally = _BrakingTally(scenario)
+    for lo, hi in itertools.pairwise(cuts):
+        tally.add({"x": x[lo:hi], "brk": demand[lo:hi] <= -BRAKE_DEMAND_N,
+                   "cond": cond[lo:hi], "rep": x[lo:hi] + 0.5})
+    facts = tally.facts(SimpleNamespace(true_x_of=lambda v: v))
+    whole = SampleFacts(x, demand, cond, x + 0.5)
+    assert facts.stretches == whole.stretches == [(2.0, 6.0), (10.0, 10.0), (16.0, 22.0)]
+    assert facts.braked_km == whole.braked_km == 8.0 / 1e3
+    # samples at 14, 16, 18 m lie in the patch; 16 and 18 brake
+    assert facts.patch_braking(14.0, 20.0) == whole.patch_braking(14.0, 20.0) == 2 / 3
+    assert facts.position_error(14.0) == whole.position_error(14.0) == 0.5
