@@ -15,7 +15,6 @@ import pytest
 from rail_adhesion.evaluation import stream_scores
 from rail_adhesion.evaluation.batch import RunTask, _whole_run_scores, run_one
 from rail_adhesion.evaluation.braking import BRAKE_DEMAND_N, SampleFacts
-from rail_adhesion.evaluation.detection import true_chainage_of
 from rail_adhesion.evaluation.stream_scores import (
     ExactSum,
     ForceTally,
@@ -213,16 +212,27 @@ def test_force_tally_by_hand(cuts):
     assert s["flange_fraction_curve"] == 1 / 5 and not s["flange_case"]
 
 
-def test_true_chainage_of_takes_the_first_crossing_by_hand():
-    reported = np.array([0.0, 1.0, 0.8, 1.2, 2.0])  # set back by 0.2 m after the second sample
-    true_m = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
-    assert true_chainage_of(0.9, reported, true_m) == pytest.approx(0.9, rel=1e-15)
-    # 1.1 is first reached between the third (0.8) and fourth (1.2) samples
-    assert true_chainage_of(1.1, reported, true_m) == pytest.approx(2.75, rel=1e-15)
-    assert true_chainage_of(1.0, reported, true_m) == 1.0  # reached exactly at a sample
-    assert true_chainage_of(-1.0, reported, true_m) == 0.0  # before the run: its start
-    assert true_chainage_of(5.0, reported, true_m) == 4.0  # never reached: its end
-    assert math.isnan(true_chainage_of(math.nan, reported, true_m))
+@pytest.mark.parametrize("n", [3, 5, 64, 1000, 4097])
+def test_crossings_of_a_series_that_goes_back_are_np_interps(n):
+    # a reported chainage with set-backs (noise of 0.1 m on 0.06 m steps): each value is
+    # crossed a few times, np.interp takes the crossing its bisection finds; the captured
+    # samples around the crossings and the run's length give the same one
+    rng = np.random.default_rng(n)
+    x = np.cumsum(np.full(n, 0.06))
+    rep = x + rng.normal(scale=0.1, size=n)
+    trail = stream_scores._Trail()
+    trail.extend({"i": np.arange(n, dtype=float), "t": x / 30.0, "x": x, "rep": rep,
+                  "cond": np.zeros(n), "brk": np.zeros(n)})
+    crossings = stream_scores._Crossings()
+    keys = [*rng.uniform(rep.min() - 1.0, rep.max() + 1.0, size=200), *rep[::7],
+            rep.min() - 5.0, rep.max() + 5.0, float(rep[0]), float(rep[-1])]
+    for key in keys:
+        crossings.ask(float(key))
+    crossings.capture(trail, float(rep.max()), final=True)
+    crossings.n_samples = n
+    for key in keys:
+        assert crossings.answer(float(key)) == float(np.interp(key, rep, x)), key
+    assert math.isnan(crossings.answer(math.nan))
 
 
 @pytest.mark.parametrize("cuts", [(0, 12), (0, 3, 12), (0, 1, 2, 5, 6, 9, 12)])

@@ -17,8 +17,7 @@ Definitions (on the run's ground truth, its final events and its windows):
   brake in at least :data:`BRAKED_THROUGH_FRACTION` of them, tallied by the detected class:
   right, NORMAL, Low or Very Low, UNKNOWN, the other of Dry and Wet.
 * **Positioning.** Events and windows are in the chainage the train reports (odometry); given
-  that chainage at every truth sample, a window's ends are taken to the true chainage (where
-  the train first reported them: ``detection.true_chainage_of``) before
+  that chainage at every truth sample, a window's ends are taken to the true chainage before
   its truth samples are read, and each braked-through patch carries the *position error* at
   its start (reported − true chainage as the train passes it), the part of the start error
   that is the train's position, and the *detector's start error*: |true chainage at which the
@@ -33,7 +32,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rail_adhesion.detection.outputs import NORMAL_CODE, AdhesionState
-from rail_adhesion.evaluation.detection import final_events, reported_chainage, true_chainage_of
+from rail_adhesion.evaluation.detection import final_events, reported_chainage
 from rail_adhesion.physics.contact import CONDITION_CODES, CONDITIONS, UNKNOWN_CODE
 
 __all__ = ["BRAKED_THROUGH_FRACTION", "BRAKE_DEMAND_N", "CLEARANCE_M", "MIN_PATCH_M",
@@ -93,13 +92,12 @@ class SampleFacts:
         self.braking = np.asarray(demand_n, float) <= -BRAKE_DEMAND_N
         self.reported = (self.x if reported_chainage_m is None
                          else np.asarray(reported_chainage_m, float))
-        self.reported_max = np.maximum.accumulate(self.reported)
         self.stretches = _braking_stretches(self.x, self.braking)
         self.braked_km = _braked_km(self.x, self.braking, self.cond)
 
     def to_true(self, xr: float) -> float:
-        """The true chainage where the train first reported ``xr``."""
-        return true_chainage_of(xr, self.reported, self.x, self.reported_max)
+        """The true chainage where the train reported ``xr``."""
+        return float(np.interp(xr, self.reported, self.x))
 
     def patch_braking(self, p0: float, p1: float) -> float:
         """Share of the samples in [p0, p1) that brake (0 with none)."""

@@ -20,8 +20,8 @@ Definitions (tolerance ``tol_m``, default :data:`DEFAULT_TOLERANCE_M`):
   estimator.md §7.14), patches are in true chainage. A
   detected patch's *position error* is (reported − true chainage) as the train passes its
   start; its *detector start error* is the first matching event's start mapped to true
-  chainage (where the train first reported it: :func:`true_chainage_of`) minus the patch
-  start: the start error less what the odometry adds.
+  chainage (at the truth sample where the train reported it) minus the patch start: the start
+  error less what the odometry adds.
 * **False alarms** are final events that overlap no patch's tolerance band; the rate is per km
   of *patch-free* scored track (scored length minus the union of the tolerance bands).
 * **Windows** (``AdhesionState``) are scored if they lie in the scored stretch and entirely in
@@ -56,7 +56,6 @@ __all__ = [
     "score_detections",
     "score_run",
     "scored_patches",
-    "true_chainage_of",
 ]
 
 DEFAULT_TOLERANCE_M = 30.0
@@ -144,27 +143,6 @@ def reported_chainage(result, placed: np.ndarray | None = None) -> np.ndarray:
     return np.interp(result.simulation.truth.t_s, np.asarray(est.t_ns) * 1e-9, placed)
 
 
-def true_chainage_of(reported_m: float, reported: np.ndarray, true_m: np.ndarray,
-                     reported_max: np.ndarray | None = None) -> float:
-    """The true chainage where the train first reported ``reported_m``: linear between the
-    two truth samples of the first crossing (``reported`` and ``true_m`` per truth sample;
-    ``reported_max`` their running maximum, if known). The reported chainage is the odometry
-    placed by the fixes: at low speed a fix sets it back by more than a sample's travel, so
-    it crosses a value up to a few times within a metre, and the first crossing is the one
-    defined (an interpolation over the whole non-monotone series would pick one by its
-    bisection path). Before the first sample: the first true chainage; never reached: the
-    last."""
-    if not math.isfinite(reported_m):
-        return math.nan
-    rmax = np.maximum.accumulate(reported) if reported_max is None else reported_max
-    k = int(np.searchsorted(rmax, reported_m, side="left"))  # rmax[k-1] < value <= rmax[k]
-    if k == 0:
-        return float(true_m[0])
-    if k >= len(rmax):
-        return float(true_m[-1])
-    return float(np.interp(reported_m, reported[k - 1:k + 1], true_m[k - 1:k + 1]))
-
-
 class RunLookups:
     """The truth look-ups the scores make, over a whole run's per-sample arrays (a streamed
     run answers the same questions from what it kept: evaluation/stream_scores.py).
@@ -178,7 +156,6 @@ class RunLookups:
         self.t_s = np.asarray(truth.t_s, float)
         self.x_m = np.asarray(truth.chainage_m, float)
         self.reported_m = reported_chainage(result, placed)
-        self.reported_max_m = np.maximum.accumulate(self.reported_m)
 
     def true_x_at(self, t_s: float) -> float:
         return float(np.interp(t_s, self.t_s, self.x_m))
@@ -190,7 +167,7 @@ class RunLookups:
         return float(np.interp(x_m, self.x_m, self.reported_m))
 
     def true_x_of(self, reported_m: float) -> float:
-        return true_chainage_of(reported_m, self.reported_m, self.x_m, self.reported_max_m)
+        return float(np.interp(reported_m, self.reported_m, self.x_m))
 
 
 def score_run(result, tol_m: float = DEFAULT_TOLERANCE_M) -> dict:

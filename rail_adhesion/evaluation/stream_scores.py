@@ -34,7 +34,7 @@ from rail_adhesion.evaluation.braking import (
     braking_scores_from,
     run_braking_inputs,
 )
-from rail_adhesion.evaluation.detection import score_detections, true_chainage_of
+from rail_adhesion.evaluation.detection import score_detections
 from rail_adhesion.evaluation.force_accuracy import (
     DEFAULT_SETTLE_M,
     FLANGE_CASE_FRACTION,
@@ -46,6 +46,9 @@ __all__ = ["TRAIL_M", "ExactSum", "ForceTally", "StreamScorer"]
 #: truth kept behind the train [m]: a window (20 m) and the position's correction (a few m)
 #: with a wide margin; an open event keeps its whole length
 TRAIL_M = 300.0
+#: a reported value's crossings are taken once the train has reported this much more [m]
+#: (its set-backs are below a metre)
+CAPTURE_M = 20.0
 
 
 class ExactSum:
@@ -179,10 +182,10 @@ class ForceTally:
 
 
 class _Trail:
-    """The latest truth samples with the chainage the train reported at each (time [s], true
-    chainage [m], reported chainage [m], condition code, braking), and the run's first."""
+    """The latest truth samples: their index in the run, time [s], true chainage [m], the
+    chainage the train reported then [m], condition code, braking."""
 
-    FIELDS: ClassVar[tuple[str, ...]] = ("t", "x", "rep", "rmax", "cond", "brk")
+    FIELDS: ClassVar[tuple[str, ...]] = ("i", "t", "x", "rep", "cond", "brk")
 
     def __init__(self) -> None:
         self.cols = {k: np.empty(0) for k in self.FIELDS}
@@ -199,20 +202,13 @@ class _Trail:
             self.trimmed = True
 
     def interp(self, key: float, xp: str, fp: str) -> float:
+        """``np.interp`` over the trail: the whole run's where ``xp`` rises (time, true
+        chainage), once the trail holds the bracket."""
         arr = self.cols[xp]
         if self.trimmed and not key >= arr[0]:
             raise RuntimeError(f"streamed scores: {key} precedes the truth kept "
                                f"({xp} from {arr[0]})")
         return float(np.interp(key, arr, self.cols[fp]))
-
-    def true_x_of(self, key: float) -> float:
-        """:func:`~rail_adhesion.evaluation.detection.true_chainage_of` over the trail (its
-        first crossing is the run's: the running maximum goes on from the whole run's)."""
-        rmax = self.cols["rmax"]
-        if self.trimmed and not key > rmax[0]:
-            raise RuntimeError(f"streamed scores: {key} precedes the truth kept "
-                               f"(reported from {rmax[0]})")
-        return true_chainage_of(key, self.cols["rep"], self.cols["x"], rmax)
 
     def passed(self, key: float, xp: str) -> bool:
         arr = self.cols[xp]
@@ -220,13 +216,12 @@ class _Trail:
 
 
 class _Queries:
-    """Look-ups asked of the truth, answered once the trail holds their bracket: ``kind`` →
+    """Look-ups over rising columns, answered once the trail holds their bracket: ``kind`` →
     {key: answer}; a key is asked once."""
 
     #: (argument column, answer column) of each kind of look-up
     KINDS: ClassVar[dict[str, tuple[str, str]]] = {
-        "true_x_at": ("t", "x"), "time_at": ("x", "t"), "reported_at": ("x", "rep"),
-        "true_x_of": ("rmax", "x")}
+        "true_x_at": ("t", "x"), "time_at": ("x", "t"), "reported_at": ("x", "rep")}
 
     def __init__(self) -> None:
         self.answers: dict[str, dict[float, float]] = {k: {} for k in self.KINDS}
@@ -241,15 +236,127 @@ class _Queries:
         done = []
         for kind, (xp, fp) in self.KINDS.items():
             for key in [k for k in self.pending[kind] if final or trail.passed(k, xp)]:
-                value = (trail.true_x_of(key) if kind == "true_x_of"
-                         else trail.interp(key, xp, fp))
-                self.answers[kind][key] = value
+                self.answers[kind][key] = value = trail.interp(key, xp, fp)
                 self.pending[kind].discard(key)
                 done.append((kind, key, value))
         return done
 
     def get(self, kind: str, key: float) -> float:
         return self.answers[kind][key] if math.isfinite(key) else math.nan
+
+
+def numpy_search(key: float, value, n: int, guess: int = 0) -> int:
+    """numpy's ``binary_search_with_guess`` (what ``np.interp`` brackets a value with) over a
+    series of ``n`` values given by ``value(i)``: the bracket j it finds, -1 below, n
+    above. On a series that does not rise it is one of the crossings, picked by the path
+    of the bisection (which depends on n)."""
+    if key > value(n - 1):
+        return n
+    if key < value(0):
+        return -1
+    if n <= 4:
+        i = 1
+        while i < n and key >= value(i):
+            i += 1
+        return i - 1
+    guess = max(min(guess, n - 3), 1)
+    imin, imax = 0, n
+    if key < value(guess):
+        if key >= value(guess - 1):
+            return guess - 1
+        imax = guess - 1
+        if guess > _IN_CACHE and key >= value(guess - _IN_CACHE):
+            imin = guess - _IN_CACHE
+    elif key < value(guess + 1):
+        return guess
+    elif key < value(guess + 2):
+        return guess + 1
+    else:
+        imin = guess + 2
+        if guess < n - _IN_CACHE - 1 and key < value(guess + _IN_CACHE):
+            imax = guess + _IN_CACHE
+    while imin < imax:
+        imid = imin + ((imax - imin) >> 1)
+        if key >= value(imid):
+            imin = imid + 1
+        else:
+            imax = imid
+    return imin - 1
+
+
+#: numpy's LIKELY_IN_CACHE_SIZE: the search looks this far from its guess first
+_IN_CACHE = 8
+
+
+class _Crossings:
+    """The true chainage where the train reported a value: the whole run's
+    ``np.interp(value, reported, true)``. The reported chainage (the odometry placed by the
+    fixes) does not rise monotonically — its noise and the fixes' corrections set it back by
+    up to half a metre — so a value is crossed a few times within a metre, and which
+    crossing ``np.interp`` takes depends on its bisection over the whole run. Kept for each
+    value: the samples from the last one below it before its first crossing to the first one
+    above it after its last (captured once the train has reported :data:`CAPTURE_M` more);
+    every sample before lies below the value, every one after above, so the search over the
+    whole run (:func:`numpy_search`) sees the same comparisons, and the answer is
+    ``np.interp`` over the same two samples."""
+
+    def __init__(self) -> None:
+        self.pending: set[float] = set()
+        self.regions: dict[float, tuple[int, np.ndarray, np.ndarray]] = {}
+        self._answers: dict[float, float] = {}
+        self.n_samples: int | None = None  # the run's, at its end
+        self._max_key = -math.inf
+
+    def ask(self, key: float) -> None:
+        if math.isfinite(key) and key not in self.regions:
+            self.pending.add(key)
+
+    def capture(self, trail: _Trail, reported_max_m: float, final: bool) -> None:
+        rep = trail.cols["rep"]
+        for key in [k for k in self.pending if final or reported_max_m > k + CAPTURE_M]:
+            if trail.trimmed and not rep[0] < key:
+                raise RuntimeError(f"streamed scores: {key} precedes the truth kept")
+            above = np.flatnonzero(rep >= key)
+            below = np.flatnonzero(rep <= key)
+            lo = max((above[0] if above.size else rep.size) - 1, 0)
+            hi = min((below[-1] if below.size else -1) + 1, rep.size - 1)
+            self.regions[key] = (int(trail.cols["i"][lo]), rep[lo:hi + 1].copy(),
+                                 trail.cols["x"][lo:hi + 1].copy())
+            self.pending.discard(key)
+            self._max_key = max(self._max_key, key)
+
+    def check(self, reported_m: np.ndarray) -> None:
+        """Samples after a capture must lie above its value (a set-back of more than
+        :data:`CAPTURE_M` would break it)."""
+        if reported_m.size and float(reported_m.min()) <= self._max_key:
+            late = [k for k in self.regions if k >= float(reported_m.min())]
+            raise RuntimeError(f"streamed scores: the reported chainage came back below "
+                               f"{late[:3]} after {CAPTURE_M} m")
+
+    def bounds(self, key: float) -> tuple[float, float] | None:
+        """The true chainage range the answer lies in (None: not captured yet)."""
+        region = self.regions.get(key)
+        return None if region is None else (float(region[2][0]), float(region[2][-1]))
+
+    def answer(self, key: float) -> float:
+        if not math.isfinite(key):
+            return math.nan
+        if key not in self._answers:
+            i0, rep, x = self.regions[key]
+            n = int(self.n_samples)
+
+            def value(i: int) -> float:
+                k = i - i0
+                return -math.inf if k < 0 else math.inf if k >= rep.size else float(rep[k])
+
+            j = numpy_search(key, value, n)
+            if j in (-1, n, n - 1):
+                k = 0 if j == -1 else rep.size - 1
+                self._answers[key] = float(x[k])
+            else:
+                k = j - i0
+                self._answers[key] = float(np.interp(key, rep[k:k + 2], x[k:k + 2]))
+        return self._answers[key]
 
 
 class StreamScorer:
@@ -268,6 +375,8 @@ class StreamScorer:
         self.forces = ForceTally(self.settle_m)
         self.trail = _Trail()
         self.queries = _Queries()
+        self.crossings = _Crossings()
+        self._n_samples = 0
         self.detections: list = []
         self.scored_from: float | None = None
         self._est: tuple = (np.empty(0), np.empty(0))  # the last estimate: stamp [s], placed
@@ -326,8 +435,10 @@ class StreamScorer:
         if not n_ready:
             return
         ready["rep"] = np.interp(ready["t"], xp, fp) if xp.size else ready["x"].copy()
-        ready["rmax"] = np.maximum.accumulate(np.concatenate([[self._rmax], ready["rep"]]))[1:]
-        self._rmax = float(ready["rmax"][-1])
+        ready["i"] = np.arange(self._n_samples, self._n_samples + n_ready, dtype=float)
+        self._n_samples += n_ready
+        self._rmax = max(self._rmax, float(ready["rep"].max()))
+        self.crossings.check(ready["rep"])
         if self._braking is not None:
             self._braking.add(ready)
         self.trail.extend(ready)
@@ -348,7 +459,7 @@ class StreamScorer:
         q = self.queries
         for d in outputs:
             if isinstance(d, AdhesionEvent):
-                q.ask("true_x_of", float(d.start_chainage_m))
+                self.crossings.ask(float(d.start_chainage_m))
                 if d.status == EVENT_OPEN and d.event_id not in self._opened:
                     self._opened.add(d.event_id)
                     q.ask("true_x_at", float(d.stamp_s))
@@ -357,8 +468,8 @@ class StreamScorer:
                 else:
                     self._open[d.event_id] = float(d.start_chainage_m)
             elif isinstance(d, AdhesionState) and self._braking is not None:
-                q.ask("true_x_of", float(d.window_start_m))
-                q.ask("true_x_of", float(d.chainage_m))
+                self.crossings.ask(float(d.window_start_m))
+                self.crossings.ask(float(d.chainage_m))
                 self._braking.windows.add((float(d.window_start_m), float(d.chainage_m)))
         self.detections += outputs
         if not final:
@@ -370,8 +481,11 @@ class StreamScorer:
                 self.queries.ask("time_at", value)
         if final:  # the chainages just asked
             self.queries.resolve(self.trail, True)
+        self.crossings.capture(self.trail, self._rmax, final)
+        if final:
+            self.crossings.n_samples = self._n_samples
         if self._braking is not None:
-            self._braking.resolve(self.trail, self.queries, final)
+            self._braking.resolve(self.trail, self.crossings, final)
 
     # -- the look-ups of evaluation/detection.py (RunLookups) and braking.py (SampleFacts) --
 
@@ -385,7 +499,7 @@ class StreamScorer:
         return self.queries.get("reported_at", x_m)
 
     def true_x_of(self, reported_m: float) -> float:
-        return self.queries.get("true_x_of", reported_m)
+        return self.crossings.answer(reported_m)
 
     def scores(self) -> dict:
         """The run's scores, as :func:`rail_adhesion.evaluation.batch.run_one` gives them."""
@@ -425,7 +539,7 @@ class _BrakingTally:
         self.stretches: list[tuple[float, float]] = []
         self.braked = ExactSum()
         self.windows: set[tuple[float, float]] = set()  # asked, not answered yet
-        self.window_answers: dict[tuple[float, float], tuple | None] = {}
+        self.window_samples: dict[tuple[float, float], tuple] = {}
         self._run_start: float | None = None  # the braking stretch going on
         self._last_x = math.nan  # its last sample's chainage
         self._prev: tuple[float, bool] | None = None  # the previous sample's x, braking
@@ -472,19 +586,37 @@ class _BrakingTally:
     def oldest_window_m(self) -> float:
         return min((w0 for w0, _ in self.windows), default=math.inf)
 
-    def resolve(self, trail: _Trail, queries: _Queries, final: bool) -> None:
+    def resolve(self, trail: _Trail, crossings: _Crossings, final: bool) -> None:
+        """Keep what a window's verdict needs once its ends' crossings are captured and the
+        truth has passed them: its truth samples between the ranges its ends can take in
+        true chainage as counts, those within the ranges one by one (the ends themselves
+        are known at the run's end, :meth:`_Crossings.answer`)."""
         x = trail.cols["x"]
         for w in list(self.windows):
-            a, b = (queries.answers["true_x_of"].get(v) for v in w)
-            if a is None or b is None or not (final or (x.size and x[-1] >= b)):
+            ra, rb = crossings.bounds(w[0]), crossings.bounds(w[1])
+            if ra is None or rb is None or not (final or (x.size and x[-1] >= rb[1])):
                 continue
-            if trail.trimmed and not x[0] < a:
+            if trail.trimmed and not x[0] < ra[0]:
                 raise RuntimeError(f"streamed scores: window {w} precedes the truth kept")
-            inside = (x >= a) & (x < b)
-            self.window_answers[w] = (np.unique(trail.cols["cond"][inside]),
-                                      float(trail.cols["brk"][inside].astype(bool).mean())
-                                      ) if inside.any() else None
+            span = (x >= ra[0]) & (x < rb[1])
+            core = span & (x > ra[1]) & (x < rb[0])  # inside whatever the ends turn out
+            edge = span & ~core
+            cond, brk = trail.cols["cond"], trail.cols["brk"].astype(bool)
+            self.window_samples[w] = (int(core.sum()), int(brk[core].sum()),
+                                      np.unique(cond[core]), x[edge].copy(),
+                                      cond[edge].copy(), brk[edge].copy())
             self.windows.discard(w)
+
+    def window_answer(self, w: tuple[float, float], to_true) -> tuple | None:
+        """(the conditions, the braking share) of the window's truth samples, as braking.py
+        ``SampleFacts.window_samples`` (None: no sample)."""
+        n_core, brk_core, codes, x, cond, brk = self.window_samples[w]
+        inside = (x >= to_true(w[0])) & (x < to_true(w[1]))
+        n = n_core + int(inside.sum())
+        if n == 0:
+            return None
+        return (np.unique(np.concatenate([codes, cond[inside]])),
+                (brk_core + int(brk[inside].sum())) / n)
 
     def facts(self, scorer: StreamScorer) -> _StreamFacts:
         if self._run_start is not None:  # a stretch still braking at the run's end
@@ -513,4 +645,4 @@ class _StreamFacts:
         return float(rep0 - x0)
 
     def window_samples(self, w0: float, w1: float):
-        return self.tally.window_answers[(w0, w1)]
+        return self.tally.window_answer((w0, w1), self.to_true)
