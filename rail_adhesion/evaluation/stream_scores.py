@@ -16,8 +16,10 @@ ways, and both are kept small here:
   keys the run will ask, as the truth passes them: the detector's outputs name the keys, and
   a trail of the latest :data:`TRAIL_M` metres of truth (longer while an event is open)
   holds what the answers need. Each answer is the whole run's ``np.interp`` over the same
-  two bracketing samples (the reported chainage's first crossing of a value:
-  ``detection.true_chainage_of``, the running maximum carried): the same number.
+  two bracketing samples: where the series rises (time, true chainage) the trail holds the
+  bracket; the reported chainage does not rise monotonically, and there the few samples
+  around a value's crossings are kept and numpy's search is followed over the run's length
+  (:class:`_Crossings`). The same number, bit for bit.
 """
 
 from __future__ import annotations
