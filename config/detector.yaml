@@ -317,3 +317,29 @@ detector:
                                   #   alarms 14 -> 8 (12 m/s: 14), tuning_braking 28 -> 13. The
                                   #   generated suites cruise at 15-55 m/s, so only the slow ends
                                   #   of speed profiles are affected
+
+    # -- the vehicle's creep coefficient identified on line (detection.md "The creep coefficient
+    #    identified on line") ----------------------------------------------------------------------
+    creep_scale_identification: false # identify the vehicle's creep-coefficient scale: the running
+                                  #   median of ln(r_y / r_y,Dry) over the qualifying windows
+                                  #   before each window; the presets' slopes are predicted on a
+                                  #   contact of that scale × the nominal creep coefficients
+    creep_scale_min: 0.5          # [-] lower bound of the scale: measured Kalker coefficients of
+                                  #   real contacts are 0.5-1.0 of the theory
+    creep_scale_max: 1.2          # [-] upper bound (a preset's ±20 %)
+    creep_scale_min_windows: 80   # [-] qualifying windows before the scale is used (400 m of
+                                  #   5 m hops); before, the nominal coefficients hold
+    creep_scale_max_windows: 2000 # [-] the baseline: the latest this many qualifying windows
+                                  #   (10 km of hops)
+    creep_scale_max_sigma: 0.05   # [-] the scale is used only while the standard error of its
+                                  #   log median is at most this
+    creep_scale_max_rms_creepage: 3.0e-4 # [-] a window qualifies only up to this RMS lateral
+                                  #   creepage (the linear range: the slope is the creep
+                                  #   coefficient's, not the friction's; §8.3 steady curving
+                                  #   2-3e-4)
+    bank_baseline_correction: false # take the response bank's persistent preference for {Low, Very
+                                  #   Low} (the running median of its tempered pair log-odds over
+                                  #   the same baseline, when above 0) off each window's odds: the
+                                  #   bank's hypotheses are the nominal creep coefficients
+    bank_baseline_max: 10.0       # [-] bound of that correction (tempered log-likelihood): a
+                                  #   patch's windows give +1 to +12 (detection.md §8.5)

@@ -24,6 +24,7 @@ from rail_adhesion.detection.evidence import (
     response_evidence,
     response_misfit,
     response_stats,
+    shift_bank_pairs,
     wheel_force_statistic_n,
 )
 from rail_adhesion.detection.flange_level import flange_moment_level
@@ -32,7 +33,7 @@ from rail_adhesion.detection.settings import DetectorConfig
 from rail_adhesion.detection.stats import mean
 from rail_adhesion.physics.contact import CONDITIONS, AdhesionPreset
 
-__all__ = ["WindowClassifier"]
+__all__ = ["WindowClassifier", "window_speed_mps"]
 
 
 @dataclass
@@ -99,10 +100,14 @@ class WindowClassifier:
         return response_evidence(cfg, response_stats(cfg, arr)) is not None
 
     def classify(self, arr: dict[str, np.ndarray], start: int, end: int,
-                 braking: np.ndarray | None = None) -> WindowResult:
+                 braking: np.ndarray | None = None, creep_scale: float = 1.0,
+                 bank_offset: float = 0.0) -> WindowResult:
         """The window of bins [start, end): its state (class, probabilities, ratios, flange);
         ``braking``: the traction/braking channel's log-likelihood per class (§8.6), added to
-        the others, and deciding alone where they say nothing."""
+        the others, and deciding alone where they say nothing; ``creep_scale``: the vehicle's
+        creep-coefficient scale the presets' slopes are predicted with, ``bank_offset``: the
+        bank's persistent log-odds for {Low, Very Low} taken off its evidence
+        (:mod:`~rail_adhesion.detection.creep_scale`)."""
         cfg = self.config
         nb = arr["n"].size
         # a window without a sample (estimates held back, docs/estimator.md §7.13) takes the
@@ -117,7 +122,7 @@ class WindowClassifier:
                                         w.ratio_y, w.ratio_x, w.flange)
 
         arr = self._covered_bins(arr, end - start)
-        speed = _window_speed(arr) if arr is not None else math.nan
+        speed = window_speed_mps(arr) if arr is not None else math.nan
         if arr is None or not speed >= cfg.min_speed_mps:
             if braking is None or not math.isfinite(stamp):
                 return unknown()
@@ -125,8 +130,10 @@ class WindowClassifier:
             return self._decide(_WindowFits({}, False, 0.0, math.nan, none, None),
                                 braking, stamp, start, end)
         w = self._fits(arr, speed)
+        if w.bank is not None:
+            w.bank = shift_bank_pairs(w.bank, bank_offset)
         ll = None if not w.fits and w.bank is None and not w.flange else self._class_loglik(
-            w, arr, speed)
+            w, arr, speed, creep_scale)
         if ll is None and braking is None:
             return unknown(w)
         if braking is not None:
@@ -193,12 +200,12 @@ class WindowClassifier:
                          self._n_eff_scale)
 
     def _class_loglik(self, w: _WindowFits, arr: Mapping[str, np.ndarray],
-                      speed: float) -> np.ndarray | None:
+                      speed: float, creep_scale: float = 1.0) -> np.ndarray | None:
         """Log-likelihood per class: slope ratios against each preset's prediction at the
         observed creepages (§8.2), the response bank, the friction limit and the flange
         evidence; None when the fits are off every preset and the bank cannot decide."""
         cfg = self.config
-        preds = self._predicted_ratios(w, arr, speed)
+        preds = self._predicted_ratios(w, arr, speed, creep_scale)
         self._flange_from_disagreement(w, preds)
         ll = _ratio_loglik(w.fits, preds, w.fits)
         # consistency: the data must be explained by at least one preset
@@ -242,14 +249,20 @@ class WindowClassifier:
                         math.log(cfg.flange_tread_evidence_factor), 0.0)
 
     def _predicted_ratios(self, w: _WindowFits, arr: Mapping[str, np.ndarray],
-                          speed: float) -> dict[str, np.ndarray]:
-        """Per channel, the slope ratio each preset predicts at the fit's creepages (§8.2)."""
+                          speed: float, creep_scale: float = 1.0) -> dict[str, np.ndarray]:
+        """Per channel, the slope ratio each preset predicts at the fit's creepages (§8.2), on
+        a contact whose creep coefficients are ``creep_scale`` × the nominal ones: Polach's
+        force depends on the creep coefficient through ε ∝ C s only, so that contact's force
+        at s is the nominal one's at ``creep_scale`` × s, and its ratio to the nominal slope
+        ``creep_scale`` × the nominal ratio there."""
         preds = {}
         for key, ch in w.fits.items():
             m = ch.mask
-            pr = predicted_slope_ratios(arr["s_y"][m], arr["s_x"][m], self.vehicle, speed,
-                                        self.presets, self.config.fit_intercept)
-            preds[key] = np.array([pr[c][0 if key == "y" else 1] for c in CONDITIONS])
+            pr = predicted_slope_ratios(creep_scale * arr["s_y"][m], creep_scale * arr["s_x"][m],
+                                        self.vehicle, speed, self.presets,
+                                        self.config.fit_intercept)
+            preds[key] = creep_scale * np.array([pr[c][0 if key == "y" else 1]
+                                                 for c in CONDITIONS])
         return preds
 
     def _flange_from_disagreement(self, w: _WindowFits, preds: dict[str, np.ndarray]) -> None:
@@ -287,7 +300,7 @@ class WindowClassifier:
                             float(utilised_adhesion))
 
 
-def _window_speed(arr: Mapping[str, np.ndarray]) -> float:
+def window_speed_mps(arr: Mapping[str, np.ndarray]) -> float:
     """Mean speed over the window: chainage span over time span (NaN without a time span)."""
     dt = float(arr["t_last"].max() - arr["t_first"].min())
     dx = float(arr["x_last"].max() - arr["x_first"].min())

@@ -86,7 +86,15 @@ from numpy.typing import ArrayLike
 
 from rail_adhesion.detection.bins import Bin, BinStore, accepted_samples, add_sample, bin_columns
 from rail_adhesion.detection.braking import BrakingEvidence, braking_bin_sums
-from rail_adhesion.detection.classify import WindowClassifier
+from rail_adhesion.detection.classify import WindowClassifier, window_speed_mps
+from rail_adhesion.detection.creep_scale import (
+    NOMINAL,
+    BankBaseline,
+    CreepScale,
+    CreepScaleIdentifier,
+    bank_pair_log_odds,
+    window_log_ratio,
+)
 from rail_adhesion.detection.events import EventTracker
 from rail_adhesion.detection.evidence import (
     creep_only_cant_deficiency_limit_mps2,
@@ -151,6 +159,13 @@ class Detector:
         self._store = BinStore()
         self._classifier = WindowClassifier(cfg, vehicle, track, self.presets)
         self._braking = BrakingEvidence(cfg, vehicle, self.presets)  # §8.6
+        self._creep = CreepScaleIdentifier(cfg)
+        self._bank_baseline = BankBaseline(cfg)
+        #: the bank's persistent {Low, Very Low} log-odds taken off the latest window
+        self.bank_offset = 0.0
+        #: the creep-coefficient scale the latest window was judged with (docs/detection.md
+        #: "The creep coefficient identified on line")
+        self.creep_scale: CreepScale = NOMINAL
         localiser = ChangePointLocaliser(cfg, self._store.arrays, self._classifier.bank_usable)
         self._events = EventTracker(cfg, track, localiser.locate)
         self._windows_kernel = None
@@ -256,15 +271,18 @@ class Detector:
                        for st, en in zip(starts.tolist(), ends.tolist(), strict=True)]
             plain = np.array([ll is None for ll in braking])
             results = [None] * len(braking)
+            scales, shifts = self._persistent(starts, ends)
             # §8.6: the braking channel is in the readable path only; the rest in one pass
             if plain.any():
-                compiled = self._compiled().classify(arr, starts[plain], ends[plain])
+                compiled = self._compiled().classify(arr, starts[plain], ends[plain],
+                                                     scales[plain], shifts[plain])
                 for i, res in zip(np.flatnonzero(plain).tolist(), compiled, strict=True):
                     results[i] = res
             for i in np.flatnonzero(~plain).tolist():
                 st, en = int(starts[i]), int(ends[i])
                 results[i] = self._classifier.classify(self._store.arrays(st, en), st, en,
-                                                       braking[i])
+                                                       braking[i], float(scales[i]),
+                                                       float(shifts[i]))
                 results[i].braking_slide = self._braking.slide(st, en)
             for res in results:
                 if res.low and res.state.flange_contact:
@@ -278,6 +296,32 @@ class Detector:
         self._store.drop_before(upto_bin - self._keep_bins)
         self._braking.drop_before(upto_bin - self._keep_bins)
         return out
+
+    def _persistent(self, starts: np.ndarray, ends: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """The creep-coefficient scale and the bank offset of each window, in order: the
+        identifiers' estimates from the windows before it, then the window's own values added
+        (neither depends on a window's class, so the windows are then classified in one pass;
+        docs/detection.md "The creep coefficient identified on line")."""
+        cfg = self.config
+        scales, shifts = np.ones(len(starts)), np.zeros(len(starts))
+        if not (cfg.creep_scale_identification or cfg.bank_baseline_correction):
+            return scales, shifts
+        cl = self._classifier
+        for i, (st, en) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
+            self.creep_scale = self._creep.estimate()
+            self.bank_offset = self._bank_baseline.offset()
+            scales[i], shifts[i] = self.creep_scale.value, self.bank_offset
+            arr = cl._covered_bins(self._store.arrays(st, en), en - st)
+            if arr is None:
+                continue
+            speed = window_speed_mps(arr)
+            if cfg.creep_scale_identification:
+                self._creep.add(window_log_ratio(cfg, self.vehicle, self.presets, arr, speed,
+                                                 cl._cov_scale, cl._n_eff_scale))
+            if cfg.bank_baseline_correction:
+                self._bank_baseline.add(bank_pair_log_odds(cfg, arr, speed))
+        return scales, shifts
 
     def _compiled(self):
         if self._windows_kernel is None:

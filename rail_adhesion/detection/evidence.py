@@ -26,7 +26,7 @@ __all__ = ["BANK_DOF", "SlopeFit", "combine_with_response",
            "creep_only_cant_deficiency_limit_mps2",
            "fit_slope", "fits_without_bank", "friction_limit_loglik", "hard_flange",
            "predicted_slope_ratios", "response_evidence",
-           "response_misfit", "response_stats", "wheel_force_statistic_n"]
+           "response_misfit", "response_stats", "shift_bank_pairs", "wheel_force_statistic_n"]
 
 BANK_DOF = 5  # the response bank's blocks z1-z5
 
@@ -295,6 +295,17 @@ def response_evidence(cfg: DetectorConfig, stats: ResponseStats | None) -> np.nd
         low = max(ll[2], ll[3])
         out = np.array([normal, normal, low, low])
     return weight * (out - out.max())
+
+
+def shift_bank_pairs(bank: np.ndarray, offset: float) -> np.ndarray:
+    """The bank's tempered log-likelihoods with {Low, Very Low} lowered by ``offset`` (the
+    vehicle's persistent share of its odds, :class:`~rail_adhesion.detection.creep_scale.
+    BankBaseline`), the best again at 0."""
+    if not offset > 0.0:
+        return bank
+    out = bank.copy()
+    out[2:4] -= offset
+    return out - out.max()
 
 
 def combine_with_response(ll: np.ndarray, bank: np.ndarray) -> np.ndarray:

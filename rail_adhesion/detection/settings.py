@@ -71,6 +71,15 @@ class DetectorConfig:
     hard_flange_tread_limit: bool = False
     fit_pair_weight_without_bank: float = 1.0
     response_min_speed_mps: float = 0.0
+    creep_scale_identification: bool = False
+    creep_scale_min: float = 0.5
+    creep_scale_max: float = 1.2
+    creep_scale_min_windows: int = 80
+    creep_scale_max_windows: int = 2000
+    creep_scale_max_sigma: float = 0.05
+    creep_scale_max_rms_creepage: float = 3.0e-4
+    bank_baseline_correction: bool = False
+    bank_baseline_max: float = 10.0
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -154,6 +163,15 @@ _FIELDS: dict[str, Field] = {
     "hard_flange_tread_limit": boolean(),
     "fit_pair_weight_without_bank": _UNIT_INTERVAL,
     "response_min_speed_mps": number(ge=0.0, unit="m/s"),
+    "creep_scale_identification": boolean(),
+    "creep_scale_min": number(gt=0.0, le=1.0),
+    "creep_scale_max": number(ge=1.0),
+    "creep_scale_min_windows": integer(ge=1),
+    "creep_scale_max_windows": integer(ge=1),
+    "creep_scale_max_sigma": _POSITIVE,
+    "creep_scale_max_rms_creepage": _POSITIVE,
+    "bank_baseline_correction": boolean(),
+    "bank_baseline_max": number(ge=0.0),
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),
@@ -232,6 +250,9 @@ def _check_consistency(rd: Reader, cfg: DetectorConfig, prefix: str) -> None:
     if cfg.hard_flange_nis_ratio < cfg.response_flange_nis_ratio:
         raise rd.fail(prefix + "hard_flange_nis_ratio",
                       f"must be >= response_flange_nis_ratio ({cfg.response_flange_nis_ratio:g})")
+    if cfg.creep_scale_max_windows < cfg.creep_scale_min_windows:
+        raise rd.fail(prefix + "creep_scale_max_windows",
+                      f"must be >= creep_scale_min_windows ({cfg.creep_scale_min_windows})")
     if cfg.window_bins < cfg.min_bins_per_fit:
         raise rd.fail(prefix + "min_bins_per_fit",
                       f"exceeds the bins per window ({cfg.window_bins})")

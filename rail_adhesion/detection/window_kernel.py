@@ -333,9 +333,11 @@ def _bank(bins, pos, prm):
 # one window's decision kept in one function, so that its branches read as classify.py's
 # long kernel: the readable form's steps in their order, side by side with classify.py
 @_jit
-def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, out):
-    """One window over its covered bins ``pos`` (``kappa``, ``a_nc`` at their centres): the
-    result row ``out`` (:data:`N_OUT` columns)."""
+def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, scale, offset,
+                  out):
+    """One window over its covered bins ``pos`` (``kappa``, ``a_nc`` at their centres), the
+    presets' slopes predicted at the creep-coefficient scale ``scale``, the bank's {Low, Very
+    Low} lowered by ``offset``: the result row ``out`` (:data:`N_OUT` columns)."""
     fy, mz, sy, sx = bins[_FY, pos], bins[_MZ, pos], bins[_SY, pos], bins[_SX, pos]
     hint = bins[_HINT, pos] != 0.0
     m_y = np.logical_not(hint)
@@ -345,6 +347,9 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
     misfit, hard, bank_ok, bank = _bank(bins, pos, prm)
     flange = flange or misfit
     bank_ok = bank_ok and speed >= prm[_BANK_MIN_V]  # classify.py: slower, no bank evidence
+    if bank_ok and offset > 0.0:  # evidence.shift_bank_pairs
+        bank[2:4] -= offset
+        bank = bank - bank.max()
     use_x = _mean(np.abs(kappa)) >= prm[_LONG_CURV]
     has_x = has_y = False
     rx = sig_x = ry = sig_y = np.nan
@@ -367,8 +372,11 @@ def _classify_one(bins, pos, kappa, a_nc, speed, limits, presets, prior, prm, ou
         _unknown(out, ry, rx, flange)
         return
     k = presets.shape[0]
-    pred_y = _predicted(sy[m_y], sx[m_y], speed, presets, prm, True) if has_y else np.zeros(k)
-    pred_x = _predicted(sy, sx, speed, presets, prm, False) if has_x else np.zeros(k)
+    # classify.py: the scaled contact's ratio is scale × the nominal one at scale × ŝ
+    pred_y = (scale * _predicted(scale * sy[m_y], scale * sx[m_y], speed, presets, prm, True)
+              if has_y else np.zeros(k))
+    pred_x = (scale * _predicted(scale * sy, scale * sx, speed, presets, prm, False)
+              if has_x else np.zeros(k))
     log_prior = np.log(prior + 1e-300)
     if has_x and has_y:   # flange (c): the two channels disagree about curving creep-only
         bx = np.argmax(-0.5 * ((rx - pred_x) / sig_x) ** 2 + log_prior)
@@ -454,15 +462,17 @@ def _unknown(out, ry, rx, flange):
 
 
 @_jit
-def classify_many(bins, offsets, pos, kappa, a_nc, speed, limits, presets, prior, prm):
-    """Windows w whose covered bins are ``pos[offsets[w]:offsets[w + 1]]``: one result row
-    each."""
+def classify_many(bins, offsets, pos, kappa, a_nc, speed, limits, presets, prior, prm,
+                  scale, bank_offset):
+    """Windows w whose covered bins are ``pos[offsets[w]:offsets[w + 1]]``, judged at the
+    creep-coefficient scale ``scale[w]`` and the bank offset ``bank_offset[w]``: one result
+    row each."""
     nw = speed.size
     out = np.full((nw, N_OUT), np.nan)
     for w in range(nw):
         a, b = offsets[w], offsets[w + 1]
         _classify_one(bins, pos[a:b], kappa[a:b], a_nc[a:b], speed[w], limits[w], presets,
-                      prior, prm, out[w])
+                      prior, prm, scale[w], bank_offset[w], out[w])
     return out
 
 
@@ -504,9 +514,13 @@ class CompiledWindows:
         self.presets = preset_table(classifier.presets)
         self.prior = np.asarray(classifier._prior, float)
 
-    def classify(self, arr, starts: np.ndarray, ends: np.ndarray) -> list[WindowResult]:
+    def classify(self, arr, starts: np.ndarray, ends: np.ndarray,
+                 creep_scale: np.ndarray | None = None,
+                 bank_offset: np.ndarray | None = None) -> list[WindowResult]:
         """The windows [starts[w], ends[w]) of bins over ``arr`` (the store's arrays spanning
-        them), as :meth:`WindowClassifier.classify` gives them one by one."""
+        them), as :meth:`WindowClassifier.classify` gives them one by one; ``creep_scale``:
+        each window's creep-coefficient scale (None: 1), ``bank_offset`` its bank offset
+        (None: 0)."""
         cl = self.classifier
         cfg, track = cl.config, cl.track
         bins = bin_matrix(arr)
@@ -525,8 +539,12 @@ class CompiledWindows:
                           float)
         limits = np.array([cl.limits(float(s)) for s in speed[sel]]).reshape(sel.size, 4)
         offsets = np.concatenate([np.zeros(1, np.int64), np.cumsum(counts)])
+        scale = (np.ones(len(starts)) if creep_scale is None
+                 else np.asarray(creep_scale, float).reshape(len(starts)))
+        shift = (np.zeros(len(starts)) if bank_offset is None
+                 else np.asarray(bank_offset, float).reshape(len(starts)))
         rows = classify_many(bins, offsets, pos, kappa, a_nc, speed[sel], limits,
-                             self.presets, self.prior, self.prm)
+                             self.presets, self.prior, self.prm, scale[sel], shift[sel])
         bl = cfg.bin_length_m
         out = [WindowResult.unknown(_float(stamp[w]), int(starts[w]), int(ends[w]), bl)
                for w in range(len(starts))]
