@@ -320,7 +320,7 @@ detector:
 
     # -- the vehicle's creep coefficient identified on line (detection.md "The creep coefficient
     #    identified on line") ----------------------------------------------------------------------
-    creep_scale_identification: false # identify the vehicle's creep-coefficient scale: the running
+    creep_scale_identification: true # identify the vehicle's creep-coefficient scale: the running
                                   #   median of ln(r_y / r_y,Dry) over the qualifying windows
                                   #   before each window; the presets' slopes are predicted on a
                                   #   contact of that scale × the nominal creep coefficients
@@ -337,9 +337,11 @@ detector:
                                   #   creepage (the linear range: the slope is the creep
                                   #   coefficient's, not the friction's; §8.3 steady curving
                                   #   2-3e-4)
-    bank_baseline_correction: false # take the response bank's persistent preference for {Low, Very
+    bank_baseline_correction: true # take the response bank's persistent preference for {Low, Very
                                   #   Low} (the running median of its tempered pair log-odds over
                                   #   the same baseline, when above 0) off each window's odds: the
                                   #   bank's hypotheses are the nominal creep coefficients
     bank_baseline_max: 10.0       # [-] bound of that correction (tempered log-likelihood): a
                                   #   patch's windows give +1 to +12 (detection.md §8.5)
+    bank_baseline_spread: 1.5     # [-] what is taken off is the median + this × the odds' spread
+                                  #   (1.4826 MAD over the baseline)

@@ -101,15 +101,17 @@ class RunningMedian:
             old = self._recent.popleft()
             del self._sorted[bisect.bisect_left(self._sorted, old)]
 
-    def median(self) -> tuple[float, float]:
-        """(median, its standard error): 1.2533 × 1.4826 MAD / √(independent values)."""
+    def median(self) -> tuple[float, float, float]:
+        """(median, its standard error, the values' spread): spread = 1.4826 MAD (a normal
+        sample's σ), standard error = 1.2533 spread / √(independent values)."""
         n = len(self._sorted)
         if n == 0:
-            return math.nan, math.nan
+            return math.nan, math.nan, math.nan
         values = np.asarray(self._sorted)
         centre = float(np.median(values))
         spread = MAD_TO_SIGMA * float(np.median(np.abs(values - centre)))
-        return centre, MEDIAN_EFFICIENCY * spread / math.sqrt(max(n * self.independent, 1.0))
+        sigma = MEDIAN_EFFICIENCY * spread / math.sqrt(max(n * self.independent, 1.0))
+        return centre, sigma, spread
 
 
 class CreepScaleIdentifier:
@@ -131,7 +133,7 @@ class CreepScaleIdentifier:
         n = len(self._values)
         if n == 0 or not cfg.creep_scale_identification:
             return NOMINAL
-        centre, sigma = self._values.median()
+        centre, sigma, _ = self._values.median()
         bounded = min(max(math.exp(centre), cfg.creep_scale_min), cfg.creep_scale_max)
         used = n >= cfg.creep_scale_min_windows and sigma <= cfg.creep_scale_max_sigma
         return CreepScale(bounded if used else 1.0, bounded, sigma, n, used)
@@ -155,7 +157,9 @@ class BankBaseline:
     odds shift on every window of the run, while a patch shifts them over tens to hundreds of
     metres. A median that favours {Low, Very Low} is the vehicle's, so it is taken off each
     window's odds (bounded to ``bank_baseline_max``; used after ``creep_scale_min_windows``
-    windows; a median favouring {Dry, Wet} changes nothing)."""
+    windows; a median favouring {Dry, Wet} changes nothing). What is taken off is the median
+    plus ``bank_baseline_spread`` × the odds' spread (1.4826 MAD): the windows of the vehicle
+    scatter about its level, a patch's stand out of that scatter."""
 
     def __init__(self, config: DetectorConfig) -> None:
         self.config = config
@@ -170,4 +174,9 @@ class BankBaseline:
         cfg = self.config
         if not cfg.bank_baseline_correction or len(self._values) < cfg.creep_scale_min_windows:
             return 0.0
-        return min(max(self._values.median()[0], 0.0), cfg.bank_baseline_max)
+        centre, _, spread = self._values.median()
+        if not centre > 0.0:
+            return 0.0
+        # the vehicle's level and its window-to-window scatter: a window is a patch's
+        # evidence only beyond the run's own spread
+        return min(centre + cfg.bank_baseline_spread * spread, cfg.bank_baseline_max)

@@ -80,6 +80,7 @@ class DetectorConfig:
     creep_scale_max_rms_creepage: float = 3.0e-4
     bank_baseline_correction: bool = False
     bank_baseline_max: float = 10.0
+    bank_baseline_spread: float = 1.0
     open_after_windows: int = 3
     close_after_windows: int = 3
     min_event_length_m: float = 20.0
@@ -172,6 +173,7 @@ _FIELDS: dict[str, Field] = {
     "creep_scale_max_rms_creepage": _POSITIVE,
     "bank_baseline_correction": boolean(),
     "bank_baseline_max": number(ge=0.0),
+    "bank_baseline_spread": number(ge=0.0),
     "open_after_windows": integer(ge=1),
     "close_after_windows": integer(ge=1),
     "min_event_length_m": number(ge=0.0, unit="m"),
