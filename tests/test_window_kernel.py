@@ -146,3 +146,34 @@ def test_compiled_windows_equal_the_readable_classifier(changes):
             a.slope_ratio_longitudinal)
     # the bins reach the branches the comparison is about
     assert all(v > 0 for v in seen.values()), seen
+
+
+def test_compiled_windows_equal_the_readable_classifier_at_a_creep_scale_and_bank_offset():
+    """Per window a creep-coefficient scale (0.6, 0.85, 1.2) and a bank offset (0, 2.5, 7):
+    the compiled pass and the readable one agree window for window, and the scale and the
+    offset change some windows' probabilities (they are not ignored)."""
+    vehicle, track = load_vehicle(), _track()
+    cfg = load_detector_config()
+    presets = Detector(vehicle, track, cfg).presets
+    classifier = WindowClassifier(cfg, vehicle, track, presets)
+    store = BinStore()
+    store.set_columns(_bins(vehicle, track, seed=3))
+    store.final = store._columns["index"].size - 1
+    ends = np.arange(cfg.window_bins, int(track.length_m), cfg.hop_bins, dtype=np.int64)
+    starts = ends - cfg.window_bins
+    scale = np.array([0.6, 0.85, 1.2])[np.arange(ends.size) % 3]
+    offset = np.array([0.0, 2.5, 7.0])[(np.arange(ends.size) // 3) % 3]
+    arr = store.arrays(0, int(ends[-1]))
+    got = CompiledWindows(classifier).classify(arr, starts, ends, scale, offset)
+    plain = CompiledWindows(classifier).classify(arr, starts, ends)
+    changed = 0
+    for k, (s, e) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
+        r = classifier.classify(store.arrays(s, e), s, e, None, float(scale[k]),
+                                float(offset[k]))
+        a, b = r.state, got[k].state
+        assert (a.condition, r.low, a.flange_contact) == (b.condition, got[k].low,
+                                                          b.flange_contact), (s, e)
+        for u, v in zip(a.probabilities, b.probabilities, strict=True):
+            assert _same(u, v), (s, e)
+        changed += a.probabilities != plain[k].state.probabilities
+    assert changed > 0
