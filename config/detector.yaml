@@ -327,8 +327,10 @@ detector:
     creep_scale_min: 0.5          # [-] lower bound of the scale: measured Kalker coefficients of
                                   #   real contacts are 0.5-1.0 of the theory
     creep_scale_max: 1.2          # [-] upper bound (a preset's ±20 %)
-    creep_scale_min_windows: 80   # [-] qualifying windows before the scale is used (400 m of
-                                  #   5 m hops); before, the nominal coefficients hold
+    creep_scale_min_windows: 80   # [-] qualifying windows before the scale (and the bank
+                                  #   offset) is used (400 m of 5 m hops); before, the nominal
+                                  #   coefficients hold, so an early patch is not absorbed.
+                                  #   tuning_mismatch: 40 the same
     creep_scale_max_windows: 2000 # [-] the baseline: the latest this many qualifying windows
                                   #   (10 km of hops)
     creep_scale_max_sigma: 0.05   # [-] the scale is used only while the standard error of its
@@ -342,6 +344,10 @@ detector:
                                   #   the same baseline, when above 0) off each window's odds: the
                                   #   bank's hypotheses are the nominal creep coefficients
     bank_baseline_max: 10.0       # [-] bound of that correction (tempered log-likelihood): a
-                                  #   patch's windows give +1 to +12 (detection.md §8.5)
+                                  #   patch's windows give +1 to +12 (detection.md §8.5);
+                                  #   tuning_mismatch: 20 the same
     bank_baseline_spread: 1.5     # [-] what is taken off is the median + this × the odds' spread
-                                  #   (1.4826 MAD over the baseline)
+                                  #   (1.4826 MAD over the baseline). tuning_mismatch: false
+                                  #   alarms 8 -> 7 / 6 / 4 / 3 at 0 / 0.5 / 1 / 1.5 (2 and 3 the
+                                  #   same as 1.5), patches found unchanged; the 5-seed suite
+                                  #   unchanged (offset 0 on every run)

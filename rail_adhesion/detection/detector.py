@@ -161,9 +161,9 @@ class Detector:
         self._braking = BrakingEvidence(cfg, vehicle, self.presets)  # §8.6
         self._creep = CreepScaleIdentifier(cfg)
         self._bank_baseline = BankBaseline(cfg)
-        #: the bank's persistent {Low, Very Low} log-odds taken off the latest window
+        #: the bank's persistent {Low, Very Low} log-odds, as taken off the next window
         self.bank_offset = 0.0
-        #: the creep-coefficient scale the latest window was judged with (docs/detection.md
+        #: the identified creep-coefficient scale after the latest window (docs/detection.md
         #: "The creep coefficient identified on line")
         self.creep_scale: CreepScale = NOMINAL
         localiser = ChangePointLocaliser(cfg, self._store.arrays, self._classifier.bank_usable)
@@ -321,6 +321,8 @@ class Detector:
                                                  cl._cov_scale, cl._n_eff_scale))
             if cfg.bank_baseline_correction:
                 self._bank_baseline.add(bank_pair_log_odds(cfg, arr, speed))
+        # what the summary reports: the estimates with every window so far
+        self.creep_scale, self.bank_offset = self._creep.estimate(), self._bank_baseline.offset()
         return scales, shifts
 
     def _compiled(self):

@@ -87,6 +87,9 @@ class RunTally:
     scored: int = 0
     events: dict = field(default_factory=dict)
     identification: tuple | None = None  # the last (stamp, Identification, in use)
+    # the detector's creep-coefficient scale and bank offset at the run's end
+    # (docs/detection.md "The creep coefficient identified on line")
+    creep_scale: tuple | None = None
 
     def add_errors(self, truth, t_ns: np.ndarray, estimates: EstimateRecord) -> None:
         """The errors of the part's estimates against the truth at the same stamps."""
@@ -234,6 +237,7 @@ def _stream_parts(parts, scenario, out_dir, estimator_config, detector_config, p
                 progress(Progress(first / max(n_total, 1), float(truth.chainage_m[-1]),
                                   float(truth.t_s[-1])))
         outputs = place_outputs(detector.finish(), position)
+        tally.creep_scale = (detector.detector.creep_scale, detector.detector.bank_offset)
         if bag is not None:
             write_outputs(bag, outputs)
         tally.add_outputs(outputs)

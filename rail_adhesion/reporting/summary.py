@@ -87,6 +87,20 @@ def print_run_summary(path: str | Path, result) -> None:
     print_summary_lines(path, result.message_counts, tally.final_events(),
                         tally.rms_errors() if tally.scored else None, tally.flange_fraction,
                         line)
+    if tally.creep_scale is not None:
+        print(creep_scale_line(*tally.creep_scale))
+
+
+def creep_scale_line(scale, bank_offset: float) -> str:
+    """The detector's identified creep-coefficient scale (a
+    :class:`~rail_adhesion.detection.creep_scale.CreepScale`) and the response bank's offset
+    at the run's end as one line (docs/detection.md "The creep coefficient identified on
+    line")."""
+    if scale.windows == 0:
+        return "creep coefficient: nominal (no qualifying window)"
+    use = "in use" if scale.used else "not yet in use"
+    return (f"creep coefficient: x {scale.estimate:.3f} (log sigma {scale.sigma_log:.3f}), "
+            f"{scale.windows} windows, {use}; bank offset {bank_offset:.2f}")
 
 
 def _identification_line(lateral: float, lateral_std: float, yaw: float, yaw_std: float,
