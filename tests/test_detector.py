@@ -57,6 +57,15 @@ def curve_track(body_m: float = 800.0, radius_m: float = 800.0) -> Track:
                  geo_origin=GeoOrigin(52.765, -1.23, 90.0))
 
 
+def per_window_config():
+    """The packaged detector without its run-level identification: for streams that are one
+    condition from start to end, which that identification would take for the vehicle's
+    creep coefficient (docs/detection.md "The creep coefficient identified on line", "What is
+    left"); the tests using it are about each window's class."""
+    return dataclasses.replace(load_detector_config(), creep_scale_identification=False,
+                               bank_baseline_correction=False)
+
+
 def straight_track(length_m: float = 600.0) -> Track:
     return Track([Section("straight", length_m)])
 
@@ -176,8 +185,9 @@ def test_creep_only_limits_match_section_4_4(vehicle):
 
 @pytest.mark.parametrize("condition,code", [("low", LOW), ("very_low", VERY_LOW)])
 def test_low_conditions_classified_in_curve(vehicle, condition, code):
+    cfg = per_window_config()
     track = curve_track()
-    out = detect_batch(vehicle, track, None, *synthetic(vehicle, track, lambda x: np.full(
+    out = detect_batch(vehicle, track, cfg, *synthetic(vehicle, track, lambda x: np.full(
         x.shape, condition)))
     body = [s for s in states(out) if in_body(s)]
     assert len(body) > 100
@@ -365,8 +375,8 @@ def test_thresholds_follow_the_presets(vehicle):
     track = curve_track()
     data = synthetic(vehicle, track, lambda x: np.full(x.shape, "low"))
     swapped = dict(PAPER_PRESETS, low=PAPER_PRESETS["very_low"], very_low=PAPER_PRESETS["low"])
-    body = [s for s in states(detect_batch(vehicle, track, None, *data, presets=swapped))
-            if in_body(s)]
+    body = [s for s in states(detect_batch(vehicle, track, per_window_config(), *data,
+                                           presets=swapped)) if in_body(s)]
     assert all(s.condition == VERY_LOW for s in body)
     # a "low" preset with a slope ratio of 0.9 makes the same Dry-like data ambiguous/low
     soft = dict(PAPER_PRESETS, low=AdhesionPreset("soft", 0.9, 0.9, 0.3, 0.4, 0.2))

@@ -13,7 +13,7 @@ from rail_adhesion.estimation.track_matching import load_track_match_config
 from rail_adhesion.pipeline.engine import run_offline
 from rail_adhesion.pipeline.recording import record_pipeline
 from rail_adhesion.pipeline.stream import run_stream
-from rail_adhesion.reporting.summary import print_run_summary, print_summary
+from rail_adhesion.reporting.summary import creep_scale_line, print_run_summary, print_summary
 from rail_adhesion.ros.engine import run_pipeline
 from rail_adhesion.scenario.loader import load_scenario
 
@@ -100,6 +100,8 @@ def run_scenario(args: argparse.Namespace) -> int:
           f"({scenario.duration_s / max(elapsed, 1e-9):.1f}x real time), engine {args.engine}")
     if result is not None:
         print_run_summary(out, result)
+        if result.tally.creep_scale is not None:  # the detector's, not in the bag
+            print(creep_scale_line(*result.tally.creep_scale))
     else:
         warn_losses("run", print_summary(out))
     return 0

@@ -87,8 +87,6 @@ def print_run_summary(path: str | Path, result) -> None:
     print_summary_lines(path, result.message_counts, tally.final_events(),
                         tally.rms_errors() if tally.scored else None, tally.flange_fraction,
                         line)
-    if tally.creep_scale is not None:
-        print(creep_scale_line(*tally.creep_scale))
 
 
 def creep_scale_line(scale, bank_offset: float) -> str:
