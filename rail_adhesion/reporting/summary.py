@@ -89,6 +89,18 @@ def print_run_summary(path: str | Path, result) -> None:
                         line)
 
 
+def creep_scale_line(scale, bank_offset: float) -> str:
+    """The detector's identified creep-coefficient scale (a
+    :class:`~rail_adhesion.detection.creep_scale.CreepScale`) and the response bank's offset
+    at the run's end as one line (docs/detection.md "The creep coefficient identified on
+    line")."""
+    if scale.windows == 0:
+        return "creep coefficient: nominal (no qualifying window)"
+    use = "in use" if scale.used else "not yet in use"
+    return (f"creep coefficient: x {scale.estimate:.3f} (log sigma {scale.sigma_log:.3f}), "
+            f"{scale.windows} windows, {use}; bank offset {bank_offset:.2f}")
+
+
 def _identification_line(lateral: float, lateral_std: float, yaw: float, yaw_std: float,
                          blocks: int, usable: bool, in_use: bool) -> str:
     """The last identification (docs/estimator.md §7.12) as one line: the stiffness scales
