@@ -134,32 +134,31 @@ class PositionFilter:
 
 
 class FixProjector:
-    """A fix (latitude, longitude) as a chainage of a track with a plan: the nearest point of
-    its centre line within ``search_m`` of a predicted chainage, refined on the tangent
-    there; None when that point is farther than ``max_lateral_m`` from the fix."""
-
-    STEP_M = 1.0  # the centre line sampled every metre; the tangent refines within a step
+    """A fix (latitude, longitude) as a chainage of a track with a plan: the nearest node of
+    its centre line (:meth:`~rail_adhesion.physics.track.Track.plan_nodes`, every ≈ 0.25 m)
+    within ``search_m`` of a predicted chainage, refined on the segment from there; None when
+    that point is farther than ``max_lateral_m`` from the fix."""
 
     def __init__(self, track, config: PositioningConfig) -> None:
         self.track, self.config = track, config
+        self._grid, self._east, self._north = track.plan_nodes()
 
     def chainage(self, lat_deg: float, lon_deg: float, predicted_m: float) -> float | None:
         east, north = self.track.en_of_latlon(lat_deg, lon_deg)
         if not (math.isfinite(east) and math.isfinite(north)):
             return None
-        length = float(self.track.length_m)
-        w = self.config.search_m
-        lo, hi = max(0.0, predicted_m - w), min(length, predicted_m + w)
-        if hi - lo < self.STEP_M:
+        grid, w = self._grid, self.config.search_m
+        i0 = int(np.searchsorted(grid, predicted_m - w, side="left"))
+        i1 = int(np.searchsorted(grid, predicted_m + w, side="right"))
+        if i1 - i0 < 2:
             return None
-        grid = np.linspace(lo, hi, math.ceil((hi - lo) / self.STEP_M) + 1)
-        ce, cn = self.track.local_en_m(grid)
+        ce, cn = self._east[i0:i1], self._north[i0:i1]
         d2 = (ce - east) ** 2 + (cn - north) ** 2
-        i = min(int(np.argmin(d2)), grid.size - 2)
+        i = min(int(np.argmin(d2)), d2.size - 2)
         te, tn = ce[i + 1] - ce[i], cn[i + 1] - cn[i]
-        step = float(grid[i + 1] - grid[i])
+        step = float(grid[i0 + i + 1] - grid[i0 + i])
         along = ((east - ce[i]) * te + (north - cn[i]) * tn) / (te * te + tn * tn)
-        x = float(np.clip(grid[i] + along * step, 0.0, length))
+        x = float(np.clip(grid[i0 + i] + along * step, 0.0, grid[-1]))
         lateral = abs((east - ce[i]) * tn - (north - cn[i]) * te) / math.hypot(te, tn)
         return x if lateral <= self.config.max_lateral_m else None
 
@@ -243,6 +242,31 @@ class TrainPosition:
         self.fix_time_ns = t_ns
         if not self.config.enabled or (self._next_ns is not None and t_ns < self._next_ns):
             return
+        self._take_fix(t_ns, odometry_m, lat_deg, lon_deg)
+
+    def add_fixes(self, t_ns, odometry_m, lat_deg, lon_deg) -> None:
+        """Readings in stamp order, taken as :meth:`add_fix` one by one takes them: only the
+        first reading of each receiver period reaches the filter (found here at once)."""
+        t = np.asarray(t_ns, dtype=np.int64)
+        if not t.size:
+            return
+        if np.any(t[1:] < t[:-1]):  # out of order: add_fix's own rule, reading by reading
+            for args in zip(t.tolist(), odometry_m, lat_deg, lon_deg, strict=True):
+                self.add_fix(*args)
+            return
+        if self.config.enabled:
+            period = t // self._period_ns
+            first = np.ones(t.size, dtype=bool)
+            first[1:] = period[1:] != period[:-1]
+            if self._next_ns is not None:
+                first &= t >= self._next_ns
+            for k in np.flatnonzero(first).tolist():
+                self._take_fix(int(t[k]), float(odometry_m[k]), float(lat_deg[k]),
+                               float(lon_deg[k]))
+        self.fix_time_ns = int(t[-1])
+
+    def _take_fix(self, t_ns: int, odometry_m: float, lat_deg: float, lon_deg: float) -> None:
+        """The first reading of a receiver period: a fix for the filter, if it has one."""
         self._next_ns = (t_ns // self._period_ns + 1) * self._period_ns
         if not (math.isfinite(odometry_m) and math.isfinite(lat_deg)
                 and math.isfinite(lon_deg)):

@@ -488,6 +488,11 @@ class Track:
         heading0 = self.geo_origin.heading_deg if self.geo_origin else 0.0
         return _out(heading0 + np.degrees(self._heading_change(xa)), scalar)
 
+    def plan_nodes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The centre line as the plan holds it: chainages every ≈ 0.25 m and their (east,
+        north) from chainage 0 [m]; :meth:`local_en_m` interpolates linearly between them."""
+        return self._geo_grid, self._east, self._north
+
     def local_en_m(self, x: ArrayLike):
         """(east, north) displacement of the centre line from chainage 0 [m]."""
         xa, scalar = _as_array(x)

@@ -52,10 +52,8 @@ def fix_latlon(run, lo: int = 0, hi: int | None = None) -> tuple[np.ndarray, np.
 
 def feed_fixes(position: TrainPosition, t_ns, odometry_m, lat_deg, lon_deg) -> None:
     """Readings in stamp order into ``position`` (only one per receiver period is a fix)."""
-    for t, s, la, lo in zip(np.asarray(t_ns).tolist(), np.asarray(odometry_m).tolist(),
-                            np.asarray(lat_deg).tolist(), np.asarray(lon_deg).tolist(),
-                            strict=True):
-        position.add_fix(int(t), s, la, lo)
+    position.add_fixes(t_ns, np.asarray(odometry_m, dtype=float),
+                       np.asarray(lat_deg, dtype=float), np.asarray(lon_deg, dtype=float))
 
 
 def run_readings(run, stamps_ns) -> tuple[list, list, list, list]:
@@ -105,17 +103,20 @@ class _RunReadings:
 
     def __init__(self, position: TrainPosition, run, stamps_ns) -> None:
         self.position = position
-        self._readings = run_readings(run, stamps_ns)
+        lat, lon = fix_latlon(run)
+        self._t = np.asarray(stamps_ns, dtype=np.int64)
+        self._odometry = np.asarray(run.readings["odometry_chainage"], dtype=float)
+        self._lat, self._lon = np.asarray(lat, dtype=float), np.asarray(lon, dtype=float)
         self._next = 0
 
     def feed_until(self, t_ns: int) -> None:
         """Every reading stamped at or before ``t_ns`` not fed yet."""
-        t, odo, lat, lon = self._readings
-        k, n = self._next, len(t)
-        while k < n and t[k] <= t_ns:
-            self.position.add_fix(t[k], odo[k], lat[k], lon[k])
-            k += 1
-        self._next = k
+        k = self._next
+        end = k + int(np.searchsorted(self._t[k:], t_ns, side="right"))
+        if end > k:
+            self.position.add_fixes(self._t[k:end], self._odometry[k:end], self._lat[k:end],
+                                    self._lon[k:end])
+        self._next = end
 
 
 def place_outputs(outputs: list, position: TrainPosition) -> list:
