@@ -5,6 +5,7 @@ point set off the centre line, the chord of an arc, and the odometry itself with
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -182,3 +183,27 @@ def test_a_bad_value_names_its_key(tmp_path):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match=r"positioning\.fix_rate_hz"):
         load_positioning_config(path)
+
+
+def test_readings_fed_in_bulk_are_taken_as_one_by_one():
+    """add_fixes (a run's readings at once) against add_fix reading by reading: jittered
+    stamps at 500 Hz, fixes missing (NaN) for a stretch, the batches split at arbitrary
+    readings (mid receiver period too): the same fixes reach the filter, the same states."""
+    track = _route()
+    cfg = load_positioning_config()
+    rng = np.random.default_rng(7)
+    n = 6000
+    t_ns = np.cumsum(rng.integers(1_500_000, 2_500_000, n)).astype(np.int64)
+    x = np.cumsum(np.full(n, 0.05))
+    lat, lon = track.latlon(x, *(3.0 * rng.standard_normal((2, n))))
+    lat[2000:2600] = math.nan
+    one, bulk = TrainPosition(cfg, track), TrainPosition(cfg, track)
+    for k in range(n):
+        one.add_fix(int(t_ns[k]), 1.01 * x[k], lat[k], lon[k])
+    cuts = [0, 1, 37, 1000, 1001, 2300, 4999, n]
+    for lo, hi in itertools.pairwise(cuts):
+        bulk.add_fixes(t_ns[lo:hi], 1.01 * x[lo:hi], lat[lo:hi], lon[lo:hi])
+    assert one.filter.accepted > 100
+    assert list(bulk._times) == list(one._times)
+    assert list(bulk._states) == list(one._states)
+    assert bulk.fix_time_ns == one.fix_time_ns == int(t_ns[-1])
