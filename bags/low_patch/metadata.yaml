@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 53040000000
   starting_time:
     nanoseconds_since_epoch: 0
-  message_count: 74694
+  message_count: 74710
   topics_with_message_count:
   - topic_metadata:
       name: /wheelset/imu
@@ -270,7 +270,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-    message_count: 27
+    message_count: 43
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
@@ -281,7 +281,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 0
     duration:
       nanoseconds: 53040000000
-    message_count: 74694
+    message_count: 74710
   custom_data:
     scenario_name: low_patch
   ros_distro: kilted
