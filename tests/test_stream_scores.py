@@ -12,8 +12,9 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from rail_adhesion.config import default_config_dir
 from rail_adhesion.evaluation import stream_scores
-from rail_adhesion.evaluation.batch import RunTask, _whole_run_scores, run_one
+from rail_adhesion.evaluation.batch import RunTask, _whole_run_scores, run_one, scenario_with_seed
 from rail_adhesion.evaluation.braking import BRAKE_DEMAND_N, SampleFacts
 from rail_adhesion.evaluation.stream_scores import (
     ExactSum,
@@ -136,6 +137,20 @@ def test_a_speed_profile_scored_in_parts_gives_the_whole_run_braking_measures(
     braking = whole["braking"]
     assert braking["braked_dry_wet_km"] > 0.0 and braking["patches"]
     assert sum(braking["windows"].values()) > 0
+
+
+def test_an_event_reported_a_part_after_it_opened_is_scored(tmp_path):
+    """An event's opening time is answered once its output comes (on this braking run of the
+    tuning set, a part after it opened); the time at the true chainage it opened at is asked
+    then and must be answered before the next trim drops that chainage: the whole run's
+    scores."""
+    path = default_config_dir() / "scenarios" / "tuning_braking" / "g3031_006.yaml"
+    whole = _whole_run_scores(scenario_with_seed(path, 0), tmp_path / "bag", "database")
+    scorer = StreamScorer()
+    run_stream(scenario_with_seed(path, 0), None, observer=scorer)
+    _assert_close(scorer.scores(), whole)
+    assert scorer.trail.trimmed
+    assert any(p["latency_s"] is not None for p in whole["patches"])
 
 
 def test_evaluate_runs_stream_and_write_their_bag(route, tmp_path):

@@ -478,11 +478,13 @@ class StreamScorer:
             self._resolve(final=False)
 
     def _resolve(self, final: bool) -> None:
+        chained = False
         for kind, _, value in self.queries.resolve(self.trail, final):
             if kind == "true_x_at":  # the time at that chainage (an event's latency)
                 self.queries.ask("time_at", value)
-        if final:  # the chainages just asked
-            self.queries.resolve(self.trail, True)
+                chained = True
+        if chained or final:  # the chainages just asked, while the trail still holds them
+            self.queries.resolve(self.trail, final)
         self.crossings.capture(self.trail, self._rmax, final)
         if final:
             self.crossings.n_samples = self._n_samples
