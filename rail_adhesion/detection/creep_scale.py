@@ -55,18 +55,19 @@ NOMINAL = CreepScale(1.0, math.nan, math.nan, 0, False)
 
 def window_log_ratio(cfg: DetectorConfig, vehicle, presets: Mapping[str, AdhesionPreset],
                      arr: Mapping[str, np.ndarray], speed_mps: float, cov_scale: float,
-                     n_eff_scale: float) -> float:
+                     n_eff_scale: float, stats=None) -> float:
     """ln(r̂_y / r_y^Dry) of one window's covered bins, NaN when the window does not qualify:
     no flange (hint, the bank's misfit), a usable lateral fit (§8.2) whose RMS creepage is at
     most ``creep_scale_max_rms_creepage`` (the linear range: there the slope is the creep
     coefficient's, not the friction's), faster than ``response_min_speed_mps``. Independent
-    of the scale itself: the measured fit and the nominal Dry prediction."""
+    of the scale itself: the measured fit and the nominal Dry prediction. ``stats``: the
+    window's :func:`response_stats`, if already formed."""
     if not speed_mps >= max(cfg.min_speed_mps, cfg.response_min_speed_mps):
         return math.nan
     hint = arr["hint"]
     if hint.size == 0 or hint.mean() >= cfg.flange_window_fraction:
         return math.nan
-    if response_misfit(cfg, response_stats(cfg, arr)):
+    if response_misfit(cfg, response_stats(cfg, arr) if stats is None else stats):
         return math.nan
     mask = ~hint
     fit = fit_slope(cfg, arr["f_y"], arr["s_y"], -2.0 * vehicle.patch.f22_n, arr["var_f"],
@@ -81,12 +82,14 @@ def window_log_ratio(cfg: DetectorConfig, vehicle, presets: Mapping[str, Adhesio
 
 class RunningMedian:
     """The median and its standard error over the latest ``size`` finite values (a sorted copy
-    kept beside the arrival order: O(size) per value, a few thousand at most)."""
+    kept beside the arrival order: O(size) per value, a few thousand at most; the median read
+    from its middle, the spread computed once per new value)."""
 
     def __init__(self, size: int, independent: float) -> None:
         self.size, self.independent = size, independent
         self._recent: deque[float] = deque()
         self._sorted: list[float] = []
+        self._result: tuple[float, float, float] | None = None  # of the values as they are
 
     def __len__(self) -> int:
         return len(self._sorted)
@@ -95,6 +98,7 @@ class RunningMedian:
         """One value (NaN: nothing to add)."""
         if not math.isfinite(value):
             return
+        self._result = None
         self._recent.append(value)
         bisect.insort(self._sorted, value)
         if len(self._recent) > self.size:
@@ -104,12 +108,18 @@ class RunningMedian:
     def median(self) -> tuple[float, float, float]:
         """(median, its standard error, the values' spread): spread = 1.4826 MAD (a normal
         sample's σ), standard error = 1.2533 spread / √(independent values)."""
-        n = len(self._sorted)
+        if self._result is None:
+            self._result = self._compute()
+        return self._result
+
+    def _compute(self) -> tuple[float, float, float]:
+        s = self._sorted
+        n = len(s)
         if n == 0:
             return math.nan, math.nan, math.nan
-        values = np.asarray(self._sorted)
-        centre = float(np.median(values))
-        spread = MAD_TO_SIGMA * float(np.median(np.abs(values - centre)))
+        # the middle of the sorted values: numpy's median, the two middle ones' mean
+        centre = s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2.0
+        spread = MAD_TO_SIGMA * float(np.median(np.abs(np.asarray(s) - centre)))
         sigma = MEDIAN_EFFICIENCY * spread / math.sqrt(max(n * self.independent, 1.0))
         return centre, sigma, spread
 
@@ -140,13 +150,13 @@ class CreepScaleIdentifier:
 
 
 def bank_pair_log_odds(cfg: DetectorConfig, arr: Mapping[str, np.ndarray],
-                       speed_mps: float) -> float:
+                       speed_mps: float, stats=None) -> float:
     """The response bank's tempered log-odds of {Low, Very Low} against {Dry, Wet} over one
     window's covered bins (the better hypothesis of each pair, as the detector reads them,
     §8.5), NaN where the bank gives no evidence."""
     if not speed_mps >= max(cfg.min_speed_mps, cfg.response_min_speed_mps):
         return math.nan
-    ev = response_evidence(cfg, response_stats(cfg, arr))
+    ev = response_evidence(cfg, response_stats(cfg, arr) if stats is None else stats)
     return math.nan if ev is None else float(max(ev[2], ev[3]) - ev[0])
 
 

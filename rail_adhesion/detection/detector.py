@@ -99,6 +99,7 @@ from rail_adhesion.detection.events import EventTracker
 from rail_adhesion.detection.evidence import (
     creep_only_cant_deficiency_limit_mps2,
     predicted_slope_ratios,
+    response_stats,
 )
 from rail_adhesion.detection.flange_level import flange_moment_level
 from rail_adhesion.detection.localise import ChangePointLocaliser
@@ -316,11 +317,12 @@ class Detector:
             if arr is None:
                 continue
             speed = window_speed_mps(arr)
+            stats = response_stats(cfg, arr)  # both read the bank's statistics
             if cfg.creep_scale_identification:
                 self._creep.add(window_log_ratio(cfg, self.vehicle, self.presets, arr, speed,
-                                                 cl._cov_scale, cl._n_eff_scale))
+                                                 cl._cov_scale, cl._n_eff_scale, stats))
             if cfg.bank_baseline_correction:
-                self._bank_baseline.add(bank_pair_log_odds(cfg, arr, speed))
+                self._bank_baseline.add(bank_pair_log_odds(cfg, arr, speed, stats))
         # what the summary reports: the estimates with every window so far
         self.creep_scale, self.bank_offset = self._creep.estimate(), self._bank_baseline.offset()
         return scales, shifts
