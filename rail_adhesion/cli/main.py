@@ -189,6 +189,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _dispatch_reporting(args)
     except KeyboardInterrupt:
+        # the outcome is settled: a finalizer failing from here on (another thread's
+        # teardown) is noise, and must not follow the last line that says what happened
+        ended.set()
         nothing = " (nothing written)" if _nothing_in(getattr(args, "out", None)) else ""
         print(f"rail-adhesion {args.verb}: interrupted{nothing}", file=sys.stderr)
         return 130
