@@ -33,7 +33,8 @@ from rail_adhesion.detection.settings import DetectorConfig
 from rail_adhesion.physics.contact import AdhesionPreset
 
 __all__ = ["MAD_TO_SIGMA", "MEDIAN_EFFICIENCY", "BankBaseline", "CreepScale",
-           "CreepScaleIdentifier", "RunningMedian", "bank_pair_log_odds", "window_log_ratio"]
+           "CreepScaleIdentifier", "RunningMedian", "bank_pair_log_odds", "window_baseline",
+           "window_log_ratio"]
 
 MAD_TO_SIGMA = 1.4826      # σ of a normal sample from its median absolute deviation
 MEDIAN_EFFICIENCY = 1.2533  # standard error of a median / that of a mean, normal sample (√(π/2))
@@ -124,14 +125,19 @@ class RunningMedian:
         return centre, sigma, spread
 
 
+def window_baseline(config: DetectorConfig) -> RunningMedian:
+    """The running median over the latest ``creep_scale_max_windows`` windows' values;
+    overlapping windows share their bins, so hop / length of them are independent."""
+    return RunningMedian(config.creep_scale_max_windows,
+                         min(1.0, config.window_hop_m / config.window_length_m))
+
+
 class CreepScaleIdentifier:
     """Running median of the qualifying windows' ln(r̂_y / r_y^Dry) (module docstring)."""
 
     def __init__(self, config: DetectorConfig) -> None:
         self.config = config
-        # overlapping windows share their bins: hop / length of them are independent
-        self._values = RunningMedian(config.creep_scale_max_windows,
-                                     min(1.0, config.window_hop_m / config.window_length_m))
+        self._values = window_baseline(config)
 
     def add(self, log_ratio: float) -> None:
         """One window's log ratio (NaN: the window does not qualify)."""
@@ -173,8 +179,7 @@ class BankBaseline:
 
     def __init__(self, config: DetectorConfig) -> None:
         self.config = config
-        self._values = RunningMedian(config.creep_scale_max_windows,
-                                     min(1.0, config.window_hop_m / config.window_length_m))
+        self._values = window_baseline(config)
 
     def add(self, log_odds: float) -> None:
         self._values.add(log_odds)

@@ -310,9 +310,7 @@ class Detector:
             return scales, shifts
         cl = self._classifier
         for i, (st, en) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
-            self.creep_scale = self._creep.estimate()
-            self.bank_offset = self._bank_baseline.offset()
-            scales[i], shifts[i] = self.creep_scale.value, self.bank_offset
+            scales[i], shifts[i] = self._creep.estimate().value, self._bank_baseline.offset()
             arr = cl._covered_bins(self._store.arrays(st, en), en - st)
             if arr is None:
                 continue

@@ -17,12 +17,13 @@ import numpy as np
 
 from rail_adhesion.evaluation.force_accuracy import SEGMENT_NAMES, TARGETS, evaluate
 
-__all__ = ["aggregate_forces", "force_markdown", "force_scores"]
+__all__ = ["aggregate_forces", "finite_or_none", "force_markdown", "force_scores"]
 
 _SCORES = ("norm_err_fy", "norm_err_mz", "rms_err_fy_n", "rms_err_mz_nm")
 
 
-def _finite_or_none(v: float) -> float | None:
+def finite_or_none(v: float) -> float | None:
+    """A score as JSON keeps it: the float, or None where it is not finite."""
     return float(v) if math.isfinite(v) else None
 
 
@@ -34,7 +35,7 @@ def force_scores(result) -> dict:
         "flange_case": bool(acc.flange_case),
         "flange_fraction_curve": float(acc.flange_fraction_curve),
         "segments": {s.segment: {"n_scored": s.n_scored,
-                                 **{k: _finite_or_none(getattr(s, k)) for k in _SCORES}}
+                                 **{k: finite_or_none(getattr(s, k)) for k in _SCORES}}
                      for s in acc.segments},
     }
 

@@ -42,6 +42,7 @@ from rail_adhesion.evaluation.force_accuracy import (
     FLANGE_CASE_FRACTION,
     SEGMENT_NAMES,
 )
+from rail_adhesion.evaluation.force_summary import finite_or_none
 
 __all__ = ["TRAIL_M", "ExactSum", "ForceTally", "StreamScorer"]
 
@@ -83,9 +84,6 @@ class ExactSum:
 def _rms(total: ExactSum, n: int) -> float:
     return math.sqrt(total.value / n) if n else math.nan
 
-
-def _finite_or_none(v: float) -> float | None:
-    return float(v) if math.isfinite(v) else None
 
 
 class ForceTally:
@@ -175,10 +173,10 @@ class ForceTally:
         for code, name in SEGMENT_NAMES.items():
             n = self.n_scored[code]
             err_fy, err_mz = (_rms(s, n) for s in self.err_sq[code])
-            segments[name] = {"n_scored": n, "norm_err_fy": _finite_or_none(err_fy / rms_fy),
-                              "norm_err_mz": _finite_or_none(err_mz / rms_mz),
-                              "rms_err_fy_n": _finite_or_none(err_fy),
-                              "rms_err_mz_nm": _finite_or_none(err_mz)}
+            segments[name] = {"n_scored": n, "norm_err_fy": finite_or_none(err_fy / rms_fy),
+                              "norm_err_mz": finite_or_none(err_mz / rms_mz),
+                              "rms_err_fy_n": finite_or_none(err_fy),
+                              "rms_err_mz_nm": finite_or_none(err_mz)}
         return {"flange_case": bool(fraction > FLANGE_CASE_FRACTION),
                 "flange_fraction_curve": float(fraction), "segments": segments}
 

@@ -520,7 +520,7 @@ def detect_per_estimate(run: SimulationRun, estimates: EstimateRecord, config=No
     stage = DetectorStage(measured_vehicle(run), track_in_use(run)[0], config,
                           train_position(run.scenario.database_track, run.track_source,
                                          run.positioning))
-    readings = zip(*run_readings(run, sample_stamps_ns(run)), strict=True)
+    readings = zip(*(a.tolist() for a in run_readings(run, sample_stamps_ns(run))), strict=True)
     pending = next(readings, None)
     outputs = []
     cov = estimates.force_covariance.tolist()

@@ -56,11 +56,12 @@ def feed_fixes(position: TrainPosition, t_ns, odometry_m, lat_deg, lon_deg) -> N
                        np.asarray(lat_deg, dtype=float), np.asarray(lon_deg, dtype=float))
 
 
-def run_readings(run, stamps_ns) -> tuple[list, list, list, list]:
+def run_readings(run, stamps_ns) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(stamps [ns], odometry, latitude, longitude) of a simulated run's /train/position."""
     lat, lon = fix_latlon(run)
-    return (list(stamps_ns), np.asarray(run.readings["odometry_chainage"], float).tolist(),
-            np.asarray(lat, float).tolist(), np.asarray(lon, float).tolist())
+    return (np.asarray(stamps_ns, dtype=np.int64),
+            np.asarray(run.readings["odometry_chainage"], dtype=float),
+            np.asarray(lat, dtype=float), np.asarray(lon, dtype=float))
 
 
 def place_run_outputs(outputs: list, run, stamps_ns,
@@ -103,10 +104,7 @@ class _RunReadings:
 
     def __init__(self, position: TrainPosition, run, stamps_ns) -> None:
         self.position = position
-        lat, lon = fix_latlon(run)
-        self._t = np.asarray(stamps_ns, dtype=np.int64)
-        self._odometry = np.asarray(run.readings["odometry_chainage"], dtype=float)
-        self._lat, self._lon = np.asarray(lat, dtype=float), np.asarray(lon, dtype=float)
+        self._t, self._odometry, self._lat, self._lon = run_readings(run, stamps_ns)
         self._next = 0
 
     def feed_until(self, t_ns: int) -> None:
