@@ -31,18 +31,26 @@ STAGES = (
 )
 
 
-def _run_command(route: Path, out: Path) -> dict:
-    """``rail-adhesion run ROUTE --engine offline --out OUT``: wall time, peak RSS [MB]."""
+def _timed(argv: list[str], label: str, output: str = "stdout") -> dict:
+    """One command in a process of its own: wall time, peak RSS [MB], CPU time; ``output``
+    (its stdout or stderr) is kept for the error of a failed run."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen([str(CLI), "run", str(route), "--engine", "offline", "--out",
-                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    pipes = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, output: subprocess.PIPE}
+    proc = subprocess.Popen(argv, **pipes)
     _pid, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
-    text = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
     if status != 0:
-        raise RuntimeError(f"run {route.name}: status {status}: {text[-300:]}")
+        stream = getattr(proc, output)
+        text = stream.read().decode(errors="replace") if stream else ""
+        raise RuntimeError(f"{label}: status {status}: {text[-300:]}")
     return {"seconds": wall, "peak_rss_mb": usage.ru_maxrss / 1024.0,
             "cpu_seconds": usage.ru_utime + usage.ru_stime}
+
+
+def _run_command(route: Path, out: Path) -> dict:
+    """``rail-adhesion run ROUTE --engine offline --out OUT``: wall time, peak RSS [MB]."""
+    return _timed([str(CLI), "run", str(route), "--engine", "offline", "--out", str(out)],
+                  f"run {route.name}")
 
 
 def bench_stream(args, work: Path) -> dict:
@@ -112,17 +120,8 @@ def bench_stream_rss(args, work: Path) -> dict:
 def _run_evaluate(route: Path, out: Path) -> dict:
     """``rail-adhesion evaluate ROUTE --seeds 1 --no-plots --workers 1 --out OUT`` (the run in
     the command's own process): wall time, peak RSS [MB]."""
-    t0 = time.perf_counter()
-    proc = subprocess.Popen([str(CLI), "evaluate", str(route), "--seeds", "1", "--no-plots",
-                             "--workers", "1", "--out", str(out)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE)
-    _pid, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    if status != 0:
-        text = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
-        raise RuntimeError(f"evaluate {route.name}: status {status}: {text[-300:]}")
-    return {"seconds": wall, "peak_rss_mb": usage.ru_maxrss / 1024.0,
-            "cpu_seconds": usage.ru_utime + usage.ru_stime}
+    return _timed([str(CLI), "evaluate", str(route), "--seeds", "1", "--no-plots", "--workers",
+                   "1", "--out", str(out)], f"evaluate {route.name}", output="stderr")
 
 
 def bench_evaluate_rss(args, work: Path) -> dict:
