@@ -18,10 +18,15 @@ from rail_adhesion.detection.creep_scale import (
     BankBaseline,
     CreepScaleIdentifier,
     bank_pair_log_odds,
+    median_deviation,
+    part_window_values,
     window_log_ratio,
 )
-from rail_adhesion.detection.evidence import shift_bank_pairs
+from rail_adhesion.detection.bins import LL, NIS
+from rail_adhesion.detection.classify import window_speed_mps
+from rail_adhesion.detection.evidence import response_stats, shift_bank_pairs
 from rail_adhesion.detection.settings import detector_config_from_dict, load_detector_config
+from rail_adhesion.detection.stats import segment_dots, segment_sums, segments_by_length
 from rail_adhesion.physics.contact import PAPER_PRESETS
 from rail_adhesion.physics.track import Section, Track
 from rail_adhesion.physics.vehicle import load_vehicle
@@ -174,3 +179,89 @@ def test_bad_settings_are_named(key, value):
     raw["detector"]["ros__parameters"][key] = value
     with pytest.raises(ConfigError, match=key):
         detector_config_from_dict(raw)
+
+
+def test_median_deviation_is_numpys_median_of_the_deviations():
+    # the running medians' spread, read off the sorted values, bit for bit numpy's
+    rng = np.random.default_rng(11)
+    for trial in range(3000):
+        n = int(rng.integers(1, 40 if trial % 10 else 2100))
+        values = rng.normal(0.0, 10.0 ** rng.uniform(-3, 3), n)
+        if trial % 3 == 0:
+            values = np.round(values, 1)  # ties
+        s = sorted(values.tolist())
+        middle = s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2.0
+        for centre in (middle, float(rng.normal()), s[0], s[-1]):
+            assert median_deviation(s, centre) == float(np.median(np.abs(np.asarray(s) - centre)))
+
+
+def test_segment_sums_and_dots_are_numpys_of_each_segment_alone():
+    rng = np.random.default_rng(12)
+    lengths = rng.integers(0, 40, 60)
+    lengths[:3] = (0, 129, 300)  # empty, past numpy's pairwise block
+    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    a, b = (rng.normal(4000.0, 10.0 ** rng.uniform(-3, 4, offsets[-1])) for _ in range(2))
+    stacked = np.array([a, b, a * b])
+    groups = segments_by_length(offsets)
+    sums = segment_sums(stacked, groups, lengths.size)
+    dots = segment_dots(a, b, groups, lengths.size)
+    for w, (lo, hi) in enumerate(zip(offsets[:-1], offsets[1:], strict=True)):
+        for row in range(3):
+            assert sums[row, w] == stacked[row, lo:hi].copy().sum()
+        assert dots[w] == a[lo:hi].copy() @ b[lo:hi].copy()
+
+
+def _part_bins(rng, n_bins: int) -> dict[str, np.ndarray]:
+    """Bins of a run's part with every case the identifiers tell apart: the linear range and
+    beyond, flange hints, the covariance missing in places, the bank's coverage and misfit,
+    a stop."""
+    vehicle = load_vehicle()
+    dry = PAPER_PRESETS["dry"]
+    x = np.arange(n_bins) + 0.5
+    speed = np.where(np.arange(n_bins) < 150, 25.0, 8.0)  # the last windows below the bank's
+    t = np.cumsum(1.0 / speed)
+    s_y = 1e-4 * np.sin(x / 7.0) * np.where(np.arange(n_bins) % 90 < 60, 1.0, 8.0)
+    k = rng.uniform(0.6, 1.1)
+    f_y = (-2.0 * k * vehicle.patch.f22_n * 0.5 * (dry.k_a + dry.k_s) * s_y
+           + rng.normal(0.0, 200.0, n_bins))
+    var_f = np.where(rng.random(n_bins) < 0.2, np.nan, rng.uniform(1e4, 1e5, n_bins))
+    arr = {"n": rng.integers(8, 12, n_bins).astype(float), "t_first": t - 0.02, "t_last": t,
+           "x_first": x - 0.4, "x_last": x + 0.4, "f_y": f_y, "s_y": s_y,
+           "s_x": rng.normal(0.0, 2e-5, n_bins), "var_f": var_f,
+           "hint": (np.arange(n_bins) % 70 > 60) | (rng.random(n_bins) < 0.05)}
+    arr["n_bank"] = np.where(np.arange(n_bins) % 110 < 100, arr["n"], 0.0)
+    for i, key in enumerate(LL):
+        arr[key] = rng.normal(-50.0 * (1 + i % 2), 30.0, n_bins) * arr["n"]
+    for key in NIS:
+        arr[key] = rng.uniform(2.0, 8.0, n_bins) * np.where(np.arange(n_bins) % 130 > 120,
+                                                           40.0, 1.0) * arr["n_bank"]
+    return arr
+
+
+@pytest.mark.parametrize("changes", [{}, {"fit_intercept": True},
+                                     {"creepage_noise_correction": True},
+                                     {"use_response_bank": False}])
+def test_part_window_values_equal_the_readable_ones_bit_for_bit(changes):
+    cfg = _config(**changes)
+    vehicle = load_vehicle()
+    cl = WindowClassifier(cfg, vehicle, Track([Section("straight", 500.0)]), PAPER_PRESETS)
+    rng = np.random.default_rng(13)
+    arr = _part_bins(rng, 200)
+    starts = np.arange(0, 181, 5)
+    lengths = np.minimum(rng.integers(6, 21, starts.size), 200 - starts)
+    pos = np.concatenate([np.arange(a, a + n) for a, n in zip(starts, lengths, strict=True)])
+    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    windows = [{k: v[a:a + n] for k, v in arr.items()}
+               for a, n in zip(starts, lengths, strict=True)]
+    speed = np.array([window_speed_mps(w) for w in windows])
+    log_ratio, log_odds = part_window_values(cfg, vehicle, PAPER_PRESETS, arr, pos, offsets,
+                                             speed, cl._cov_scale, cl._n_eff_scale)
+    ref_ratio = [window_log_ratio(cfg, vehicle, PAPER_PRESETS, w, v, cl._cov_scale,
+                                  cl._n_eff_scale, response_stats(cfg, w))
+                 for w, v in zip(windows, speed, strict=True)]
+    ref_odds = [bank_pair_log_odds(cfg, w, v) for w, v in zip(windows, speed, strict=True)]
+    np.testing.assert_array_equal(log_ratio, ref_ratio)  # NaN where NaN, else the same bits
+    np.testing.assert_array_equal(log_odds, ref_odds)
+    assert np.isfinite(ref_ratio).sum() >= 5 and np.isnan(ref_ratio).sum() >= 5
+    if cfg.use_response_bank:
+        assert np.isfinite(ref_odds).sum() >= 5 and np.isnan(ref_odds).sum() >= 3

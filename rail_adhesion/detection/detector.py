@@ -86,20 +86,18 @@ from numpy.typing import ArrayLike
 
 from rail_adhesion.detection.bins import Bin, BinStore, accepted_samples, add_sample, bin_columns
 from rail_adhesion.detection.braking import BrakingEvidence, braking_bin_sums
-from rail_adhesion.detection.classify import WindowClassifier, window_speed_mps
+from rail_adhesion.detection.classify import WindowClassifier
 from rail_adhesion.detection.creep_scale import (
     NOMINAL,
     BankBaseline,
     CreepScale,
     CreepScaleIdentifier,
-    bank_pair_log_odds,
-    window_log_ratio,
+    part_window_values,
 )
 from rail_adhesion.detection.events import EventTracker
 from rail_adhesion.detection.evidence import (
     creep_only_cant_deficiency_limit_mps2,
     predicted_slope_ratios,
-    response_stats,
 )
 from rail_adhesion.detection.flange_level import flange_moment_level
 from rail_adhesion.detection.localise import ChangePointLocaliser
@@ -272,7 +270,7 @@ class Detector:
                        for st, en in zip(starts.tolist(), ends.tolist(), strict=True)]
             plain = np.array([ll is None for ll in braking])
             results = [None] * len(braking)
-            scales, shifts = self._persistent(starts, ends)
+            scales, shifts = self._persistent(arr, starts, ends)
             # §8.6: the braking channel is in the readable path only; the rest in one pass
             if plain.any():
                 compiled = self._compiled().classify(arr, starts[plain], ends[plain],
@@ -298,32 +296,42 @@ class Detector:
         self._braking.drop_before(upto_bin - self._keep_bins)
         return out
 
-    def _persistent(self, starts: np.ndarray, ends: np.ndarray
+    def _persistent(self, arr: dict[str, np.ndarray], starts: np.ndarray, ends: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray]:
         """The creep-coefficient scale and the bank offset of each window, in order: the
         identifiers' estimates from the windows before it, then the window's own values added
         (neither depends on a window's class, so the windows are then classified in one pass;
-        docs/detection.md "The creep coefficient identified on line")."""
+        docs/detection.md "The creep coefficient identified on line"). The windows' values
+        are formed for all of them at once (:func:`~rail_adhesion.detection.creep_scale.
+        part_window_values`) over their covered bins in ``arr``."""
         cfg = self.config
         scales, shifts = np.ones(len(starts)), np.zeros(len(starts))
         if not (cfg.creep_scale_identification or cfg.bank_baseline_correction):
             return scales, shifts
-        cl = self._classifier
-        for i, (st, en) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
+        log_ratio, log_odds = self._window_values(arr, starts, ends)
+        for i, (ratio, odds) in enumerate(zip(log_ratio.tolist(), log_odds.tolist(),
+                                              strict=True)):
             scales[i], shifts[i] = self._creep.estimate().value, self._bank_baseline.offset()
-            arr = cl._covered_bins(self._store.arrays(st, en), en - st)
-            if arr is None:
-                continue
-            speed = window_speed_mps(arr)
-            stats = response_stats(cfg, arr)  # both read the bank's statistics
             if cfg.creep_scale_identification:
-                self._creep.add(window_log_ratio(cfg, self.vehicle, self.presets, arr, speed,
-                                                 cl._cov_scale, cl._n_eff_scale, stats))
+                self._creep.add(ratio)
             if cfg.bank_baseline_correction:
-                self._bank_baseline.add(bank_pair_log_odds(cfg, arr, speed, stats))
+                self._bank_baseline.add(odds)
         # what the summary reports: the estimates with every window so far
         self.creep_scale, self.bank_offset = self._creep.estimate(), self._bank_baseline.offset()
         return scales, shifts
+
+    def _window_values(self, arr: dict[str, np.ndarray], starts: np.ndarray, ends: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """Each window's ln(r̂_y / r_y^Dry) and the bank's pair log-odds (NaN: none), over
+        the bins the compiled pass finds covered."""
+        cover = self._compiled().cover(arr, starts, ends)
+        log_ratio, log_odds = np.full(len(starts), math.nan), np.full(len(starts), math.nan)
+        if cover.windows.size:
+            cl = self._classifier
+            log_ratio[cover.windows], log_odds[cover.windows] = part_window_values(
+                self.config, self.vehicle, self.presets, arr, cover.pos, cover.offsets,
+                cover.speed[cover.windows], cl._cov_scale, cl._n_eff_scale)
+        return log_ratio, log_odds
 
     def _compiled(self):
         if self._windows_kernel is None:

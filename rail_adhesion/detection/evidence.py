@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -22,11 +23,13 @@ from rail_adhesion.physics.contact import (
     stacked_presets,
 )
 
-__all__ = ["BANK_DOF", "SlopeFit", "combine_with_response",
-           "creep_only_cant_deficiency_limit_mps2",
+__all__ = ["BANK_DOF", "SlopeFit", "SlopeSums", "bank_covers", "centred",
+           "combine_with_response", "creep_only_cant_deficiency_limit_mps2",
            "fit_slope", "fits_without_bank", "friction_limit_loglik", "hard_flange",
            "predicted_slope_ratios", "response_evidence",
-           "response_misfit", "response_stats", "shift_bank_pairs", "wheel_force_statistic_n"]
+           "response_misfit", "response_stats", "shift_bank_pairs", "slope_fit_from_sums",
+           "slope_from_sums", "stats_from_sums", "wheel_force_statistic_n",
+           "wheelset_lateral_force_n"]
 
 BANK_DOF = 5  # the response bank's blocks z1-z5
 
@@ -42,29 +45,39 @@ def _wheelset_forces(creepage_y, creepage_x_left, load_n, speed_mps, presets, pa
     :class:`~rail_adhesion.physics.contact.AdhesionPreset` (rows of (n,) results) or
     :class:`~rail_adhesion.physics.contact.StackedPresets` (one row per preset, (k, n)); both wheels
     and all presets in one evaluation, element by element the arithmetic of one at a time.
-    Returns (F_y, F_xR − F_xL).
+    ``speed_mps``: one speed, or one per creepage. Returns (F_y, F_xR − F_xL).
     """
     sx = np.asarray(creepage_x_left, float)
     sy = np.broadcast_to(np.asarray(creepage_y, float), sx.shape)
+    if np.ndim(speed_mps):  # a speed per creepage (many windows at once)
+        speed_mps = np.concatenate([speed_mps, speed_mps])
     fx, fy = polach_force(np.concatenate([sx, -sx]), np.concatenate([sy, sy]), load_n,
                           speed_mps, presets, patch)
     m = sx.shape[0]
     return fy[..., :m] + fy[..., m:], fx[..., m:] - fx[..., :m]
 
 
-def _fit(force, creep, intercept: bool):
-    """Slope b of force ≈ b·creep (+ c): (b, residuals, Σŝ² about the fit centre, R²)."""
+def centred(force, creep, intercept: bool):
+    """The fit's force and creepage: about their means with an intercept, else as they are."""
     if intercept:
         fm, sm = force.mean(), creep.mean()
-        f, s = force - fm, creep - sm
-    else:
-        f, s = force, creep
+        return force - fm, creep - sm
+    return force, creep
+
+
+def slope_from_sums(sxx: float, sff: float, fs: float) -> tuple[float, float]:
+    """Slope b = Σfŝ/Σŝ² and R² = (Σfŝ)²/(Σf² Σŝ²) of a fit from its sums (Σŝ² > 0)."""
+    return fs / sxx, fs ** 2 / (sff * sxx) if sff > 0 else 0.0
+
+
+def _fit(force, creep, intercept: bool):
+    """Slope b of force ≈ b·creep (+ c): (b, residuals, Σŝ² about the fit centre, R²)."""
+    f, s = centred(force, creep, intercept)
     sxx = float(s @ s)
     sff = float(f @ f)
     if sxx <= 0.0:
         return math.nan, force * math.nan, 0.0, 0.0
-    b = float(f @ s) / sxx
-    r2 = float(f @ s) ** 2 / (sff * sxx) if sff > 0 else 0.0
+    b, r2 = slope_from_sums(sxx, sff, float(f @ s))
     return b, f - b * s, sxx, r2
 
 
@@ -89,6 +102,14 @@ def predicted_slope_ratios(creepage_y: ArrayLike, creepage_x_left: ArrayLike, ve
         bx = _fit(np.ascontiguousarray(couple[i]), sx, intercept)[0]
         out[name] = (-by / (2.0 * patch.f22_n), bx / (2.0 * patch.f11_n))
     return out
+
+
+def wheelset_lateral_force_n(creepage_y: np.ndarray, creepage_x_left: np.ndarray, vehicle,
+                             speed_mps, presets: Mapping[str, AdhesionPreset]) -> np.ndarray:
+    """F_y = F_yL + F_yR per preset, (presets, n), as :func:`predicted_slope_ratios` fits it;
+    ``speed_mps`` one speed or one per creepage."""
+    return _wheelset_forces(creepage_y, creepage_x_left, vehicle.wheel_load_n, speed_mps,
+                            stacked_presets(presets), vehicle.patch)[0]
 
 
 def creep_only_cant_deficiency_limit_mps2(vehicle, preset: AdhesionPreset,
@@ -146,23 +167,49 @@ def fit_slope(cfg: DetectorConfig, force: np.ndarray, creep: np.ndarray, scale: 
         return SlopeFit(ms, False)
     b, resid, sxx, r2 = _fit(f, s, cfg.fit_intercept)
     n = f.size
-    dof = max(n - (2 if cfg.fit_intercept else 1), 1)
-    res_var = float(resid @ resid) / dof
     v = var[mask]
     cov_var = nanmean(v) * cov_scale if np.isfinite(v).any() else 0.0
+    # Errors in variables (§8.4): noise in ŝ attenuates the fitted slope by Σs²/(Σs² + nσ²),
+    # i.e. toward LOW. σ² from successive bin differences (the excitation is smooth on the
+    # bin scale: the irregularity PSD falls as Ω⁻⁴ above Ω_c, §5.3; the estimator's creepage
+    # error is white there).
+    noise_ss = ((0.5 * float(np.mean(np.diff(s) ** 2)) * n if n > 2 else math.inf)
+                if cfg.creepage_noise_correction else math.nan)
+    return slope_fit_from_sums(cfg, SlopeSums(n, ms, b, sxx, r2, float(resid @ resid),
+                                              cov_var, noise_ss), scale, floor, n_eff_scale,
+                               mask)
+
+
+class SlopeSums(NamedTuple):
+    """What a slope fit reads of its bins: their count, mean square creepage, the slope, Σŝ²
+    (0 without spread), R², the residuals' Σ², the covariance's mean variance (0 without
+    one) and the creepage noise's Σ (successive differences, NaN when not corrected)."""
+
+    n: int
+    ms: float
+    b: float
+    sxx: float
+    r2: float
+    res_ss: float
+    cov_var: float
+    noise_ss: float
+
+
+def slope_fit_from_sums(cfg: DetectorConfig, sums: SlopeSums, scale: float, floor: float,
+                        n_eff_scale: float, mask: np.ndarray | None = None) -> SlopeFit:
+    """:func:`fit_slope` from the sums of its bins (an excited window's)."""
+    n, ms, b, sxx, r2 = sums.n, sums.ms, sums.b, sums.sxx, sums.r2
+    dof = max(n - (2 if cfg.fit_intercept else 1), 1)
+    res_var = sums.res_ss / dof
     n_eff = max(n * n_eff_scale, 1.0)
-    se_force = math.sqrt(max(res_var, cov_var) * n / n_eff / sxx) if sxx > 0 else math.inf
+    se_force = (math.sqrt(max(res_var, sums.cov_var) * n / n_eff / sxx) if sxx > 0
+                else math.inf)
     gain = 1.0
     fit_ok = r2 >= cfg.min_fit_r2
     if cfg.creepage_noise_correction:
-        # Errors in variables (§8.4): noise in ŝ attenuates the fitted slope by
-        # Σs²/(Σs² + nσ²), i.e. toward LOW. σ² from successive bin differences (the
-        # excitation is smooth on the bin scale: the irregularity PSD falls as Ω⁻⁴
-        # above Ω_c, §5.3; the estimator's creepage error is white there). The
-        # moment correction divides by the signal fraction; a window whose creepage
-        # is mostly noise has no usable excitation (UNKNOWN, not LOW).
-        noise_ss = 0.5 * float(np.mean(np.diff(s) ** 2)) * n if n > 2 else math.inf
-        frac = 1.0 - noise_ss / sxx if sxx > 0 else 0.0
+        # the moment correction divides by the signal fraction; a window whose creepage
+        # is mostly noise has no usable excitation (UNKNOWN, not LOW)
+        frac = 1.0 - sums.noise_ss / sxx if sxx > 0 else 0.0
         fit_ok = frac >= cfg.min_signal_fraction
         gain = 1.0 / frac if frac > 0 else math.nan
     ratio = b / scale * gain
@@ -245,13 +292,24 @@ def response_stats(cfg: DetectorConfig, arr: Mapping[str, np.ndarray]) -> Respon
         return None
     n = float(arr["n"].sum())
     n_bank = float(arr["n_bank"].sum())
-    if n_bank <= 0 or n_bank < cfg.response_min_coverage * n:
+    if not bank_covers(cfg, n, n_bank):
         return None
-    span = float(np.max(arr["t_last"]) - np.min(arr["t_first"]))
-    dt = span / (n - 1.0) if n > 1 and span > 0 else 0.0
+    return stats_from_sums(cfg, n, n_bank, float(np.max(arr["t_last"]) - np.min(arr["t_first"])),
+                           np.array([float(arr[k].sum()) for k in LL]),
+                           np.array([float(arr[k].sum()) for k in NIS]))
+
+
+def bank_covers(cfg: DetectorConfig, n: float, n_bank: float) -> bool:
+    """Whether ``n_bank`` of a window's ``n`` samples carry the bank's outputs enough."""
+    return not (n_bank <= 0 or n_bank < cfg.response_min_coverage * n)
+
+
+def stats_from_sums(cfg: DetectorConfig, n: float, n_bank: float, span_s: float,
+                    ll: np.ndarray, nis_sums: np.ndarray) -> ResponseStats:
+    """:func:`response_stats` of a covered window from its sums and its time span."""
+    dt = span_s / (n - 1.0) if n > 1 and span_s > 0 else 0.0
     weight = min(1.0, dt / cfg.response_correlation_time_s)
-    ll = np.array([float(arr[k].sum()) for k in LL])
-    return ll, np.array([float(arr[k].sum()) for k in NIS]) / n_bank, weight
+    return ll, nis_sums / n_bank, weight
 
 
 def response_misfit(cfg: DetectorConfig, stats: ResponseStats | None) -> bool:

@@ -1,6 +1,7 @@
 """Small numeric functions of the detector: numpy's mean, nanmean and linear quantile without
 their per-call overhead (the same operations, hence the same bits), log Φ, and the prefix SSE of
-an origin (or intercept) fit used by the change-point localisation."""
+an origin (or intercept) fit used by the change-point localisation, and sums and dot products of
+many windows' bins at once that are numpy's of each window alone, bit for bit."""
 
 from __future__ import annotations
 
@@ -8,7 +9,10 @@ import math
 
 import numpy as np
 
-__all__ = ["log_norm_cdf", "mean", "nanmean", "prefix_sse", "quantile_linear"]
+__all__ = ["log_norm_cdf", "mean", "nanmean", "prefix_sse", "quantile_linear", "segment_dots",
+           "segment_sums", "segments_by_length"]
+
+Segments = list[tuple[np.ndarray, np.ndarray]]
 
 
 def prefix_sse(f: np.ndarray, s: np.ndarray, intercept: bool) -> np.ndarray:
@@ -62,3 +66,34 @@ def log_norm_cdf(z: float) -> float:
     """log Φ(z), floored at log(1e-12) so one check never dominates absolutely."""
     return max(math.log(max(0.5 * math.erfc(-z / math.sqrt(2.0)), 1e-300)), math.log(1e-12))
 
+
+
+def segments_by_length(offsets: np.ndarray) -> Segments:
+    """Segments [offsets[w], offsets[w + 1]) of a concatenation grouped by their length: per
+    length > 0, (the segments w, their element positions as a (segments, length) matrix)."""
+    lengths = np.diff(offsets)
+    groups = []
+    for length in np.unique(lengths[lengths > 0]).tolist():
+        w = np.flatnonzero(lengths == length)
+        groups.append((w, offsets[w][:, None] + np.arange(length)))
+    return groups
+
+
+def segment_sums(values: np.ndarray, groups: Segments, count: int) -> np.ndarray:
+    """``np.add.reduce`` of each of ``count`` segments of ``values`` (along its last axis; 0 for
+    an empty one), bit for bit: numpy sums each row of a C-contiguous array pairwise as it
+    sums that row alone (``np.add.reduceat`` would add sequentially)."""
+    out = np.zeros((*values.shape[:-1], count))
+    for w, idx in groups:
+        # contiguous rows: numpy's fancy index leaves the leading axis innermost
+        out[..., w] = np.add.reduce(np.ascontiguousarray(values[..., idx]), axis=-1)
+    return out
+
+
+def segment_dots(a: np.ndarray, b: np.ndarray, groups: Segments, count: int) -> np.ndarray:
+    """``a_w @ b_w`` of each of ``count`` segments, bit for bit: a matmul of stacked vectors
+    calls the same BLAS dot product for each row as ``@`` for the pair alone."""
+    out = np.zeros(count)
+    for w, idx in groups:
+        out[w] = np.matmul(a[idx][:, None, :], b[idx][:, :, None])[:, 0, 0]
+    return out

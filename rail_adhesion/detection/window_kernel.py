@@ -20,6 +20,7 @@ processes.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -34,7 +35,8 @@ from rail_adhesion.detection.outputs import (
 )
 from rail_adhesion.physics.contact import _EPS_CAP, _FLOAT_MAX, _S_CAP, CONDITIONS
 
-__all__ = ["BIN_ROWS", "PARAMETER_NAMES", "CompiledWindows", "classify_many", "window_cover"]
+__all__ = ["BIN_ROWS", "PARAMETER_NAMES", "CompiledWindows", "Cover", "classify_many",
+           "window_cover"]
 
 #: Order of the ``prm`` array.
 PARAMETER_NAMES = (
@@ -504,6 +506,19 @@ def bin_matrix(arr) -> np.ndarray:
         len(BIN_ROWS), arr["n"].size)
 
 
+class Cover(NamedTuple):
+    """Windows over a store's arrays: the kernel's ``bins``, each window's ``stamp`` and
+    ``speed``, the ``windows`` that can be classified and their covered bins, window k's
+    ``pos[offsets[k]:offsets[k + 1]]`` (positions in the arrays)."""
+
+    bins: np.ndarray
+    stamp: np.ndarray
+    speed: np.ndarray
+    windows: np.ndarray
+    pos: np.ndarray
+    offsets: np.ndarray
+
+
 class CompiledWindows:
     """The compiled classification of a :class:`~rail_adhesion.detection.classify.
     WindowClassifier`'s windows: its parameters packed once."""
@@ -514,15 +529,9 @@ class CompiledWindows:
         self.presets = preset_table(classifier.presets)
         self.prior = np.asarray(classifier._prior, float)
 
-    def classify(self, arr, starts: np.ndarray, ends: np.ndarray,
-                 creep_scale: np.ndarray | None = None,
-                 bank_offset: np.ndarray | None = None) -> list[WindowResult]:
-        """The windows [starts[w], ends[w]) of bins over ``arr`` (the store's arrays spanning
-        them), as :meth:`WindowClassifier.classify` gives them one by one; ``creep_scale``:
-        each window's creep-coefficient scale (None: 1), ``bank_offset`` its bank offset
-        (None: 0)."""
-        cl = self.classifier
-        cfg, track = cl.config, cl.track
+    def cover(self, arr, starts: np.ndarray, ends: np.ndarray) -> Cover:
+        """The windows [starts[w], ends[w]) over ``arr`` (the store's arrays spanning them):
+        those covered enough and fast enough to be classified, with their covered bins."""
         bins = bin_matrix(arr)
         index = np.asarray(arr["index"])
         lo = np.searchsorted(index, starts, side="left")
@@ -532,13 +541,29 @@ class CompiledWindows:
         pieces = [lo[w] + np.flatnonzero(finite[lo[w]:hi[w]]) for w in sel]
         counts = np.array([p.size for p in pieces], dtype=np.int64)
         pos = np.concatenate(pieces) if pieces else np.zeros(0, np.int64)
+        offsets = np.concatenate([np.zeros(1, np.int64), np.cumsum(counts)])
+        return Cover(bins, stamp, speed, sel, pos, offsets)
+
+    def classify(self, arr, starts: np.ndarray, ends: np.ndarray,
+                 creep_scale: np.ndarray | None = None,
+                 bank_offset: np.ndarray | None = None) -> list[WindowResult]:
+        """The windows [starts[w], ends[w]) of bins over ``arr`` (the store's arrays spanning
+        them), as :meth:`WindowClassifier.classify` gives them one by one; ``creep_scale``:
+        each window's creep-coefficient scale (None: 1), ``bank_offset`` its bank offset
+        (None: 0)."""
+        cl = self.classifier
+        cfg, track = cl.config, cl.track
+        cover = self.cover(arr, starts, ends)
+        bins, stamp, speed, sel, pos, offsets = (cover.bins, cover.stamp, cover.speed,
+                                                 cover.windows, cover.pos, cover.offsets)
+        counts = np.diff(offsets)
+        index = np.asarray(arr["index"])
         centres = (index[pos] + 0.5) * cfg.bin_length_m
         v = np.repeat(speed[sel], counts)
         kappa = np.asarray(track.curvature(centres), float)
         a_nc = np.asarray(track.cant_deficiency_mps2(centres, v, cl.vehicle.gravity_mps2),
                           float)
         limits = np.array([cl.limits(float(s)) for s in speed[sel]]).reshape(sel.size, 4)
-        offsets = np.concatenate([np.zeros(1, np.int64), np.cumsum(counts)])
         scale = (np.ones(len(starts)) if creep_scale is None
                  else np.asarray(creep_scale, float).reshape(len(starts)))
         shift = (np.zeros(len(starts)) if bank_offset is None
