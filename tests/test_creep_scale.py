@@ -7,13 +7,15 @@ patch inside the baseline, the bank offset by hand, bad settings named."""
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
 import pytest
 
 from rail_adhesion.config import ConfigError, default_config_dir, load_yaml
-from rail_adhesion.detection.classify import WindowClassifier
+from rail_adhesion.detection.bins import LL, NIS
+from rail_adhesion.detection.classify import WindowClassifier, window_speed_mps
 from rail_adhesion.detection.creep_scale import (
     BankBaseline,
     CreepScaleIdentifier,
@@ -22,8 +24,6 @@ from rail_adhesion.detection.creep_scale import (
     part_window_values,
     window_log_ratio,
 )
-from rail_adhesion.detection.bins import LL, NIS
-from rail_adhesion.detection.classify import window_speed_mps
 from rail_adhesion.detection.evidence import response_stats, shift_bank_pairs
 from rail_adhesion.detection.settings import detector_config_from_dict, load_detector_config
 from rail_adhesion.detection.stats import segment_dots, segment_sums, segments_by_length
@@ -205,7 +205,7 @@ def test_segment_sums_and_dots_are_numpys_of_each_segment_alone():
     groups = segments_by_length(offsets)
     sums = segment_sums(stacked, groups, lengths.size)
     dots = segment_dots(a, b, groups, lengths.size)
-    for w, (lo, hi) in enumerate(zip(offsets[:-1], offsets[1:], strict=True)):
+    for w, (lo, hi) in enumerate(itertools.pairwise(offsets)):
         for row in range(3):
             assert sums[row, w] == stacked[row, lo:hi].copy().sum()
         assert dots[w] == a[lo:hi].copy() @ b[lo:hi].copy()
