@@ -133,13 +133,21 @@ class RunningMedian:
             self._result = self._compute()
         return self._result
 
+    def centre(self) -> float:
+        """The median alone (NaN without values): the middle of the sorted values, numpy's
+        median, the two middle ones' mean."""
+        s = self._sorted
+        n = len(s)
+        if n == 0:
+            return math.nan
+        return s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2.0
+
     def _compute(self) -> tuple[float, float, float]:
         s = self._sorted
         n = len(s)
         if n == 0:
             return math.nan, math.nan, math.nan
-        # the middle of the sorted values: numpy's median, the two middle ones' mean
-        centre = s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2.0
+        centre = self.centre()
         spread = MAD_TO_SIGMA * median_deviation(s, centre)
         sigma = MEDIAN_EFFICIENCY * spread / math.sqrt(max(n * self.independent, 1.0))
         return centre, sigma, spread
@@ -150,18 +158,18 @@ def median_deviation(values: list[float], centre: float) -> float:
     the two sorted runs of deviations either side of ``centre`` in O(log n) (no array, no
     partition: the same elements, the same mean of the middle two)."""
     n = len(values)
-    split = bisect.bisect_left(values, centre)
-    if n % 2:
-        return _kth_deviation(values, split, centre, n // 2)
-    return (_kth_deviation(values, split, centre, n // 2 - 1)
-            + _kth_deviation(values, split, centre, n // 2)) / 2.0
+    largest, second = _smallest_deviations(values, bisect.bisect_left(values, centre), centre,
+                                           n // 2)
+    return largest if n % 2 else (second + largest) / 2.0
 
 
-def _kth_deviation(values: list[float], split: int, centre: float, k: int) -> float:
-    """The k-th smallest (from 0) |v − centre|: left of ``split`` the deviations centre − v
-    rise going down, right of it v − centre rise going up (fl(a − b) = −fl(b − a), so both are
-    numpy's |v − centre|); the k + 1 smallest take i from the left run, k + 1 − i from the
-    right, i the least with left[i] ≥ right[k − i]."""
+def _smallest_deviations(values: list[float], split: int, centre: float, k: int
+                         ) -> tuple[float, float]:
+    """The k-th and (k − 1)-th smallest (from 0) |v − centre|: left of ``split`` the
+    deviations centre − v rise going down, right of it v − centre rise going up
+    (fl(a − b) = −fl(b − a), so both are numpy's |v − centre|); the k + 1 smallest take i from
+    the left run, k + 1 − i from the right, i the least with left[i] ≥ right[k − i]; the two
+    largest of them are the last one or two of either run."""
     n_left, n_right = split, len(values) - split
     lo, hi = max(0, k + 1 - n_right), min(k + 1, n_left)
     while lo < hi:
@@ -170,10 +178,17 @@ def _kth_deviation(values: list[float], split: int, centre: float, k: int) -> fl
             lo = i + 1
         else:
             hi = i
-    left = centre - values[split - lo] if lo > 0 else -math.inf
     j = k + 1 - lo
-    right = values[split + j - 1] - centre if j > 0 else -math.inf
-    return max(left, right)
+
+    def left(m):  # the m-th smallest deviation left of the split, −∞ before the run
+        return centre - values[split - 1 - m] if m >= 0 else -math.inf
+
+    def right(m):
+        return values[split + m] - centre if m >= 0 else -math.inf
+
+    if left(lo - 1) >= right(j - 1):
+        return left(lo - 1), max(left(lo - 2), right(j - 1))
+    return right(j - 1), max(left(lo - 1), right(j - 2))
 
 
 def window_baseline(config: DetectorConfig) -> RunningMedian:
@@ -244,9 +259,9 @@ class BankBaseline:
         cfg = self.config
         if not cfg.bank_baseline_correction or len(self._values) < cfg.creep_scale_min_windows:
             return 0.0
-        centre, _, spread = self._values.median()
-        if not centre > 0.0:
+        if not self._values.centre() > 0.0:  # the spread only when it matters
             return 0.0
+        centre, _, spread = self._values.median()
         # the vehicle's level and its window-to-window scatter: a window is a patch's
         # evidence only beyond the run's own spread
         return min(centre + cfg.bank_baseline_spread * spread, cfg.bank_baseline_max)

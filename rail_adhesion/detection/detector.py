@@ -80,6 +80,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -114,6 +115,9 @@ from rail_adhesion.detection.settings import (
     load_detector_config,
 )
 from rail_adhesion.physics.contact import CONDITIONS, AdhesionPreset, preset_family
+
+if TYPE_CHECKING:  # the compiled module loads numba: imported when first used
+    from rail_adhesion.detection.window_kernel import Cover
 
 __all__ = [
     "EVENT_CLOSED",
@@ -270,11 +274,13 @@ class Detector:
                        for st, en in zip(starts.tolist(), ends.tolist(), strict=True)]
             plain = np.array([ll is None for ll in braking])
             results = [None] * len(braking)
-            scales, shifts = self._persistent(arr, starts, ends)
+            cover = self._compiled().cover(arr, starts, ends)
+            scales, shifts = self._persistent(arr, cover, len(starts))
             # §8.6: the braking channel is in the readable path only; the rest in one pass
             if plain.any():
                 compiled = self._compiled().classify(arr, starts[plain], ends[plain],
-                                                     scales[plain], shifts[plain])
+                                                     scales[plain], shifts[plain],
+                                                     cover if plain.all() else None)
                 for i, res in zip(np.flatnonzero(plain).tolist(), compiled, strict=True):
                     results[i] = res
             for i in np.flatnonzero(~plain).tolist():
@@ -296,19 +302,25 @@ class Detector:
         self._braking.drop_before(upto_bin - self._keep_bins)
         return out
 
-    def _persistent(self, arr: dict[str, np.ndarray], starts: np.ndarray, ends: np.ndarray
+    def _persistent(self, arr: dict[str, np.ndarray], cover: Cover, count: int
                     ) -> tuple[np.ndarray, np.ndarray]:
         """The creep-coefficient scale and the bank offset of each window, in order: the
         identifiers' estimates from the windows before it, then the window's own values added
         (neither depends on a window's class, so the windows are then classified in one pass;
         docs/detection.md "The creep coefficient identified on line"). The windows' values
         are formed for all of them at once (:func:`~rail_adhesion.detection.creep_scale.
-        part_window_values`) over their covered bins in ``arr``."""
+        part_window_values`) over the ``count`` windows' covered bins in ``arr`` (``cover``:
+        :meth:`~rail_adhesion.detection.window_kernel.CompiledWindows.cover`)."""
         cfg = self.config
-        scales, shifts = np.ones(len(starts)), np.zeros(len(starts))
+        scales, shifts = np.ones(count), np.zeros(count)
         if not (cfg.creep_scale_identification or cfg.bank_baseline_correction):
             return scales, shifts
-        log_ratio, log_odds = self._window_values(arr, starts, ends)
+        log_ratio, log_odds = np.full(count, math.nan), np.full(count, math.nan)
+        if cover.windows.size:
+            cl = self._classifier
+            log_ratio[cover.windows], log_odds[cover.windows] = part_window_values(
+                cfg, self.vehicle, self.presets, arr, cover.pos, cover.offsets,
+                cover.speed[cover.windows], cl._cov_scale, cl._n_eff_scale)
         for i, (ratio, odds) in enumerate(zip(log_ratio.tolist(), log_odds.tolist(),
                                               strict=True)):
             scales[i], shifts[i] = self._creep.estimate().value, self._bank_baseline.offset()
@@ -319,19 +331,6 @@ class Detector:
         # what the summary reports: the estimates with every window so far
         self.creep_scale, self.bank_offset = self._creep.estimate(), self._bank_baseline.offset()
         return scales, shifts
-
-    def _window_values(self, arr: dict[str, np.ndarray], starts: np.ndarray, ends: np.ndarray
-                       ) -> tuple[np.ndarray, np.ndarray]:
-        """Each window's ln(r̂_y / r_y^Dry) and the bank's pair log-odds (NaN: none), over
-        the bins the compiled pass finds covered."""
-        cover = self._compiled().cover(arr, starts, ends)
-        log_ratio, log_odds = np.full(len(starts), math.nan), np.full(len(starts), math.nan)
-        if cover.windows.size:
-            cl = self._classifier
-            log_ratio[cover.windows], log_odds[cover.windows] = part_window_values(
-                self.config, self.vehicle, self.presets, arr, cover.pos, cover.offsets,
-                cover.speed[cover.windows], cl._cov_scale, cl._n_eff_scale)
-        return log_ratio, log_odds
 
     def _compiled(self):
         if self._windows_kernel is None:

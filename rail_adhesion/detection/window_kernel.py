@@ -546,14 +546,15 @@ class CompiledWindows:
 
     def classify(self, arr, starts: np.ndarray, ends: np.ndarray,
                  creep_scale: np.ndarray | None = None,
-                 bank_offset: np.ndarray | None = None) -> list[WindowResult]:
+                 bank_offset: np.ndarray | None = None,
+                 cover: Cover | None = None) -> list[WindowResult]:
         """The windows [starts[w], ends[w]) of bins over ``arr`` (the store's arrays spanning
         them), as :meth:`WindowClassifier.classify` gives them one by one; ``creep_scale``:
         each window's creep-coefficient scale (None: 1), ``bank_offset`` its bank offset
-        (None: 0)."""
+        (None: 0); ``cover``: :meth:`cover` of these windows, if already formed."""
         cl = self.classifier
         cfg, track = cl.config, cl.track
-        cover = self.cover(arr, starts, ends)
+        cover = self.cover(arr, starts, ends) if cover is None else cover
         bins, stamp, speed, sel, pos, offsets = (cover.bins, cover.stamp, cover.speed,
                                                  cover.windows, cover.pos, cover.offsets)
         counts = np.diff(offsets)
