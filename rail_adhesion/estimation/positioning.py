@@ -34,6 +34,7 @@ order the consumer receives them in.
 from __future__ import annotations
 
 import bisect
+import functools
 import math
 from collections import deque
 from dataclasses import dataclass
@@ -50,6 +51,7 @@ __all__ = [
     "PositionFilter",
     "PositioningConfig",
     "TrainPosition",
+    "compiled_filter_rounds_as_numpy",
     "load_positioning_config",
     "stamp_ns",
 ]
@@ -132,6 +134,43 @@ class PositionFilter:
         self.accepted += 1
         return True
 
+    def packed(self) -> np.ndarray:
+        """The state as the compiled loop carries it (``positioning_kernel.FILTER_FIELDS``)."""
+        s_last = math.nan if self._s_last is None else self._s_last
+        return np.array([*self.x.tolist(), *self.P.ravel().tolist(), s_last, self.accepted,
+                         self.rejected])
+
+    def unpack(self, st: np.ndarray) -> None:
+        """The state from :meth:`packed`'s form."""
+        self.x, self.P = st[0:2].copy(), st[2:6].reshape(2, 2).copy()
+        self._s_last = None if math.isnan(st[6]) else float(st[6])
+        self.accepted, self.rejected = int(st[7]), int(st[8])
+
+
+@functools.cache
+def compiled_filter_rounds_as_numpy() -> bool:
+    """Whether the compiled filter (``positioning_kernel``) gives :class:`PositionFilter`'s
+    bits in this process: numpy's 2×2 products round as the BLAS kernel does, which the
+    compiled loop follows for x86-64's OpenBLAS (one fused multiply–add per two-term sum).
+    Checked once on a made-up run of fixes (a plain two-roundings sum differs in ≈ 3 of 4
+    updates); where it fails the fixes go one by one through the reference."""
+    from rail_adhesion.estimation import positioning_kernel as pk  # deferred: numba
+
+    cfg = PositioningConfig()
+    reference = PositionFilter(cfg)
+    st = reference.packed()
+    odometry = np.linspace(12.5, 2400.0, 24)
+    fixes = 1.013 * odometry + 4.0 * np.sin(odometry)  # 1.3 % scale, metres of noise
+    fixes[9] += 150.0  # one gated out
+    for s, z in zip(odometry.tolist(), fixes.tolist(), strict=True):
+        reference.update(s, z, cfg.fix_noise_m)
+    none = np.empty(0)
+    done = pk.take_fixes(st, odometry, none, none, fixes, none, none, none, cfg.search_m,
+                         cfg.max_lateral_m, cfg.fix_noise_m ** 2, cfg.gate_sigma ** 2,
+                         cfg.offset_drift_m2_per_m, cfg.scale_drift_per_m,
+                         np.zeros(odometry.size, dtype=bool), np.empty((odometry.size, 5)), 0)
+    return done == odometry.size and st.tolist() == reference.packed().tolist()
+
 
 class FixProjector:
     """A fix (latitude, longitude) as a chainage of a track with a plan: the nearest node of
@@ -141,7 +180,12 @@ class FixProjector:
 
     def __init__(self, track, config: PositioningConfig) -> None:
         self.track, self.config = track, config
-        self._grid, self._east, self._north = track.plan_nodes()
+        self._grid, self._east, self._north = (np.ascontiguousarray(a, dtype=float)
+                                               for a in track.plan_nodes())
+
+    def nodes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The centre line's (chainage, east, north) nodes the fixes are projected on [m]."""
+        return self._grid, self._east, self._north
 
     def chainage(self, lat_deg: float, lon_deg: float, predicted_m: float) -> float | None:
         east, north = self.track.en_of_latlon(lat_deg, lon_deg)
@@ -206,6 +250,9 @@ class ChordDistance:
         return z
 
 
+_EMPTY = np.empty(0)
+
+
 def stamp_ns(t_s: float) -> int | None:
     """A stamp in seconds as integer nanoseconds (rounded: the same on every path); None for
     a non-finite one."""
@@ -246,7 +293,8 @@ class TrainPosition:
 
     def add_fixes(self, t_ns, odometry_m, lat_deg, lon_deg) -> None:
         """Readings in stamp order, taken as :meth:`add_fix` one by one takes them: only the
-        first reading of each receiver period reaches the filter (found here at once)."""
+        first reading of each receiver period reaches the filter (found here at once), the
+        fixes then through the compiled loop (:meth:`_take_fixes`)."""
         t = np.asarray(t_ns, dtype=np.int64)
         if not t.size:
             return
@@ -260,9 +308,10 @@ class TrainPosition:
             first[1:] = period[1:] != period[:-1]
             if self._next_ns is not None:
                 first &= t >= self._next_ns
-            for k in np.flatnonzero(first).tolist():
-                self._take_fix(int(t[k]), float(odometry_m[k]), float(lat_deg[k]),
-                               float(lon_deg[k]))
+            k = np.flatnonzero(first)
+            if k.size:
+                self._take_fixes(t[k], *(np.asarray(a, dtype=float)[k]
+                                         for a in (odometry_m, lat_deg, lon_deg)))
         self.fix_time_ns = int(t[-1])
 
     def _take_fix(self, t_ns: int, odometry_m: float, lat_deg: float, lon_deg: float) -> None:
@@ -273,19 +322,75 @@ class TrainPosition:
             return
         if self._projector is not None:
             z = self._projector.chainage(lat_deg, lon_deg, self.filter.position(odometry_m))
-            noise = self.config.fix_noise_m
         else:
             z = self._chords.chainage(lat_deg, lon_deg, odometry_m)
-            noise = self.config.fix_noise_m
-        if z is None or not self.filter.update(odometry_m, z, noise):
+        self._use_fix(t_ns, odometry_m, z)
+
+    def _use_fix(self, t_ns: int, odometry_m: float, z: float | None) -> None:
+        """A fix's chainage ``z`` (None: none) into the filter, its state kept if it was used."""
+        if z is None or not self.filter.update(odometry_m, z, self.config.fix_noise_m):
             return
-        f = self.filter
-        self._times.append(int(t_ns))
-        self._states.append((t_ns * 1e-9, float(f.x[0]), float(f.x[1]), float(f.P[0, 0]),
-                             float(f.P[0, 1]), float(f.P[1, 1])))
-        while self._times and self._times[0] < t_ns - self.config.history_s * 1e9:
+        x, p = self.filter.x, self.filter.P
+        self._keep([int(t_ns)], [(float(x[0]), float(x[1]), float(p[0, 0]), float(p[0, 1]),
+                                  float(p[1, 1]))])
+
+    def _keep(self, t_ns: list[int], states) -> None:
+        """The filter's (b, c, var b, cov bc, var c) after the fixes used at ``t_ns`` (in
+        order), those older than ``history_s`` before the last dropped."""
+        self._times.extend(t_ns)
+        self._states.extend((t * 1e-9, *state) for t, state in zip(t_ns, states, strict=True))
+        while self._times and self._times[0] < t_ns[-1] - self.config.history_s * 1e9:
             self._times.popleft()
             self._states.popleft()
+
+    def _take_fixes(self, t_ns, odometry_m, lat_deg, lon_deg) -> None:
+        """Receiver periods' first readings (arrays, in stamp order), taken as :meth:`_take_fix`
+        takes them one by one: the finite ones through ``positioning_kernel.take_fixes``, a
+        fix it leaves undecided on the reference path (where the compiled filter does not
+        round as numpy does here: every fix, :func:`compiled_filter_rounds_as_numpy`)."""
+        if not compiled_filter_rounds_as_numpy():
+            for args in zip(t_ns.tolist(), odometry_m.tolist(), lat_deg.tolist(),
+                            lon_deg.tolist(), strict=True):
+                self._take_fix(*args)
+            return
+        from rail_adhesion.estimation import positioning_kernel as pk  # deferred: numba
+
+        self._next_ns = (int(t_ns[-1]) // self._period_ns + 1) * self._period_ns
+        finite = np.isfinite(odometry_m) & np.isfinite(lat_deg) & np.isfinite(lon_deg)
+        t, s, lat, lon = t_ns[finite], odometry_m[finite], lat_deg[finite], lon_deg[finite]
+        fixes = self._compiled_fixes(s, lat, lon)
+        cfg = self.config
+        start, used, states = 0, np.zeros(t.size, dtype=bool), np.empty((t.size, 5))
+        while start < t.size:
+            st = self.filter.packed()
+            stop = pk.take_fixes(st, s, *fixes, cfg.search_m, cfg.max_lateral_m,
+                                 cfg.fix_noise_m ** 2, cfg.gate_sigma ** 2,
+                                 cfg.offset_drift_m2_per_m, cfg.scale_drift_per_m, used,
+                                 states, start)
+            self.filter.unpack(st)
+            kept = np.flatnonzero(used[start:stop]) + start
+            if kept.size:
+                self._keep(t[kept].tolist(), states[kept].tolist())
+            if stop < t.size:  # at a threshold: the reference decides
+                z = fixes[2][stop] if self._projector is None else self._projector.chainage(
+                    float(lat[stop]), float(lon[stop]), self.filter.position(float(s[stop])))
+                self._use_fix(int(t[stop]), float(s[stop]), None if z is None or math.isnan(z)
+                              else float(z))
+            start = stop + 1
+
+    def _compiled_fixes(self, odometry_m, lat_deg, lon_deg) -> tuple:
+        """The fixes as ``positioning_kernel.take_fixes`` takes them: (east, north, chainage,
+        the centre line's nodes): with a database the fixes in the plan's east/north, else
+        their chained distances (NaN: none; the chain goes on from fix to fix whatever the
+        filter makes of them)."""
+        if self._projector is not None:
+            east, north = self.database.en_of_latlon(lat_deg, lon_deg)
+            return (np.asarray(east, dtype=float), np.asarray(north, dtype=float), _EMPTY,
+                    *self._projector.nodes())
+        z = [self._chords.chainage(*fix) for fix in zip(
+            lat_deg.tolist(), lon_deg.tolist(), odometry_m.tolist(), strict=True)]
+        return (_EMPTY, _EMPTY, np.array([math.nan if c is None else c for c in z]), _EMPTY,
+                _EMPTY, _EMPTY)
 
     def state_at(self, t_s: float) -> tuple | None:
         """The filter's (stamp, b, c, var b, cov bc, var c) after the last fix at or before
