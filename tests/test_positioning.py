@@ -19,6 +19,7 @@ from rail_adhesion.estimation.positioning import (
     PositionFilter,
     PositioningConfig,
     TrainPosition,
+    compiled_filter_rounds_as_numpy,
     load_positioning_config,
 )
 from rail_adhesion.physics.track import GeoOrigin, Section, Track
@@ -207,3 +208,106 @@ def test_readings_fed_in_bulk_are_taken_as_one_by_one():
     assert list(bulk._times) == list(one._times)
     assert list(bulk._states) == list(one._states)
     assert bulk.fix_time_ns == one.fix_time_ns == int(t_ns[-1])
+
+
+class _EastAxisPlan:
+    """A database whose centre line is the east axis (nodes every 0.25 m) and whose fixes'
+    (latitude, longitude) are their plan (north, east) in metres: a fix lands exactly where
+    a test puts it, at a threshold if need be."""
+
+    geo_origin = GeoOrigin(0.0, 0.0, 90.0)
+
+    def __init__(self, length_m: float) -> None:
+        self._grid = np.arange(0.0, length_m + 0.125, 0.25)
+
+    def plan_nodes(self):
+        return self._grid, self._grid.copy(), np.zeros_like(self._grid)
+
+    def en_of_latlon(self, lat_deg, lon_deg):
+        return lon_deg, lat_deg
+
+
+def _period_edge_readings(rng, n: int, period_ns: int):
+    """Stamps at receiver-period edges (on one, a nanosecond before and after it), several
+    readings in one period and periods without one; the GNSS out for a stretch, one reading
+    without odometry."""
+    edges = np.sort(rng.choice(n, n // 3, replace=False))
+    t_ns = np.cumsum(rng.integers(1_000_000, 40_000_000, n)).astype(np.int64)
+    t_ns[edges] = (t_ns[edges] // period_ns) * period_ns + rng.integers(-1, 2, edges.size)
+    t_ns = np.maximum.accumulate(t_ns)
+    x = 0.5 + np.cumsum(20.0e-9 * np.diff(t_ns, prepend=0))  # 20 m/s
+    odometry = 1.012 * x - 2.0
+    odometry[n // 2] = math.nan
+    return t_ns, x, odometry
+
+
+@pytest.mark.parametrize("database", ["plan", "none"])
+def test_fixes_in_bulk_at_period_edges_gaps_and_thresholds_are_taken_as_one_by_one(
+        database, monkeypatch):
+    """add_fixes against add_fix reading by reading, the compiled loop's edges: readings on
+    the receiver periods' edges, a GNSS gap, fixes gated out and beyond the lateral limit, a
+    short history (states dropped as they go), batches cut at period edges and within
+    periods, the first readings fed one by one; with a database one fix exactly at the
+    lateral limit and one exactly at the gate, which the loop hands to the reference (the
+    filter has no reset). Without one, the fixes chained."""
+    cfg = dataclasses.replace(load_positioning_config(), history_s=30.0)
+    period = round(1e9 / cfg.fix_rate_hz)
+    rng = np.random.default_rng(11)
+    n = 4000
+    t_ns, x, odometry = _period_edge_readings(rng, n, period)
+    north = 3.0 * rng.standard_normal(n)
+    east = x + 3.0 * rng.standard_normal(n)
+    east[rng.random(n) < 0.03] += 80.0  # multipath: gated out
+    north[rng.random(n) < 0.03] += 45.0  # off this line: beyond the lateral limit
+    north[1200:1500] = math.nan  # the GNSS out
+    plan = _EastAxisPlan(float(x[-1]) + 500.0)
+    if database == "none":  # chained fixes on the route's plane
+        track = _route()
+        lat, lon = track.latlon(x, east - x, north)
+    else:
+        lat, lon = north, east
+        first = np.flatnonzero(np.diff(t_ns // period, prepend=-1))
+        at_limit, at_gate = first[300], first[500]
+        lat[at_limit] = cfg.max_lateral_m
+        lon[at_gate] = _at_the_gate(cfg, plan, t_ns, odometry, lat, lon, at_gate)
+    one, bulk = (TrainPosition(cfg, plan if database == "plan" else None) for _ in range(2))
+    for k in range(n):
+        one.add_fix(int(t_ns[k]), float(odometry[k]), float(lat[k]), float(lon[k]))
+    handed_back = []
+    use_fix = TrainPosition._use_fix
+    monkeypatch.setattr(TrainPosition, "_use_fix",
+                        lambda self, *a: handed_back.append(a) or use_fix(self, *a))
+    for k in range(5):
+        bulk.add_fix(int(t_ns[k]), float(odometry[k]), float(lat[k]), float(lon[k]))
+    handed_back.clear()
+    edges = np.flatnonzero(np.diff(t_ns // period))[[10, 300, 301]] + 1
+    cuts = sorted({5, 6, 997, 2500, *edges.tolist(), n})
+    for lo, hi in itertools.pairwise(cuts):
+        bulk.add_fixes(t_ns[lo:hi], odometry[lo:hi], lat[lo:hi], lon[lo:hi])
+
+    assert one.filter.accepted > 200 and one.filter.rejected > 5
+    assert len(one._times) < one.filter.accepted  # the history dropped its oldest states
+    assert list(bulk._times) == list(one._times)
+    assert list(bulk._states) == list(one._states)
+    assert bulk.filter.packed().tolist() == one.filter.packed().tolist()
+    assert (bulk._next_ns, bulk.fix_time_ns) == (one._next_ns, one.fix_time_ns)
+    assert len(handed_back) == (2 if database == "plan" else 0)
+
+
+def _at_the_gate(cfg, plan, t_ns, odometry, lat, lon, k: int) -> float:
+    """The east [m] that puts fix ``k`` at the filter's gate: innovation² = gate² · S to
+    within rounding, from the filter's state over the readings before it (its predict step
+    written out here)."""
+    before = TrainPosition(cfg, plan)
+    for j in range(k):
+        before.add_fix(int(t_ns[j]), float(odometry[j]), float(lat[j]), float(lon[j]))
+    f, s = before.filter, float(odometry[k])
+    p = f.P + np.diag([cfg.offset_drift_m2_per_m, cfg.scale_drift_per_m]) * abs(s - f._s_last)
+    h = np.array([1.0, s])
+    return float(h @ f.x) + cfg.gate_sigma * math.sqrt(float(h @ p @ h) + cfg.fix_noise_m**2)
+
+
+def test_the_compiled_filter_rounds_as_numpy_here():
+    """The bulk feed's compiled filter gives numpy's bits on this machine (its BLAS fuses
+    each two-term sum as the loop does), so add_fixes takes the fixes in one compiled loop."""
+    assert compiled_filter_rounds_as_numpy()
