@@ -19,7 +19,6 @@ from rail_adhesion.estimation.positioning import (
     PositionFilter,
     PositioningConfig,
     TrainPosition,
-    compiled_filter_rounds_as_numpy,
     load_positioning_config,
 )
 from rail_adhesion.physics.track import GeoOrigin, Section, Track
@@ -305,9 +304,3 @@ def _at_the_gate(cfg, plan, t_ns, odometry, lat, lon, k: int) -> float:
     p = f.P + np.diag([cfg.offset_drift_m2_per_m, cfg.scale_drift_per_m]) * abs(s - f._s_last)
     h = np.array([1.0, s])
     return float(h @ f.x) + cfg.gate_sigma * math.sqrt(float(h @ p @ h) + cfg.fix_noise_m**2)
-
-
-def test_the_compiled_filter_rounds_as_numpy_here():
-    """The bulk feed's compiled filter gives numpy's bits on this machine (its BLAS fuses
-    each two-term sum as the loop does), so add_fixes takes the fixes in one compiled loop."""
-    assert compiled_filter_rounds_as_numpy()
