@@ -343,9 +343,13 @@ detector:
                                   #   Low} (the running median of its tempered pair log-odds over
                                   #   the same baseline, when above 0) off each window's odds: the
                                   #   bank's hypotheses are the nominal creep coefficients
-    bank_baseline_max: 10.0       # [-] bound of that correction (tempered log-likelihood): a
-                                  #   patch's windows give +1 to +12 (detection.md §8.5);
-                                  #   tuning_mismatch: 20 the same
+    bank_baseline_max: 20.0       # [-] bound of that correction (tempered log-likelihood): a
+                                  #   patch's windows give +1 to +12 (detection.md §8.5); a
+                                  #   vehicle's own level reached +11 (tuning_mismatch_b g4242_039:
+                                  #   conicity 0.10). tuning_mismatch_b: false alarms 27 -> 20 at
+                                  #   20 (the same at 15 and 30); tuning_mismatch, tuning_braking
+                                  #   and the suite the same as at 10 (detection.md "False alarms
+                                  #   and the wheel's conicity")
     bank_baseline_spread: 1.5     # [-] what is taken off is the median + this × the odds' spread
                                   #   (1.4826 MAD over the baseline). tuning_mismatch: false
                                   #   alarms 8 -> 7 / 6 / 4 / 3 at 0 / 0.5 / 1 / 1.5 (2 and 3 the
