@@ -3,7 +3,7 @@ its start (300 m to 50 m before the end; Low and Very Low in turn), for the chec
 detector's run-level identification does not learn such a run as the vehicle (docs/detection.md
 "False alarms and the wheel's conicity").
 
-    python scripts/long_patch_variants.py OUT_DIR config/scenarios/tuning_mismatch_b/g4242_0[0-2]*.yaml
+    python scripts/long_patch_variants.py OUT config/scenarios/tuning_mismatch_b/g4242_0[0-2]*.yaml
 
 Each variant is written beside a copy of its truth vehicle, under its own name + "_long"."""
 
