@@ -4,8 +4,9 @@ once (``cache``), then only the detector runs again for each candidate setting (
     python scripts/tune_detector.py cache DIR --seeds 5 config/scenarios/suite/*.yaml
     python scripts/tune_detector.py score DIR [--set key=value ...]
 
-For the tuning sets only (config/scenarios/suite, config/scenarios/tuning_mismatch): the
-validation set is measured once with ``rail-adhesion evaluate``, never tuned on."""
+For the tuning sets only (config/scenarios/suite, tuning_mismatch, tuning_mismatch_b,
+tuning_braking): the validation set is measured once with ``rail-adhesion evaluate``, never
+tuned on."""
 
 from __future__ import annotations
 
