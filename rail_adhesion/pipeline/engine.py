@@ -315,7 +315,7 @@ def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
     names = [s for s in est.sensors if s != "lateral_pseudo"]
     if any(s not in stage.enabled or s not in r for s in names):
         return None
-    t_s = np.array([k * 1e-9 for k in t_ns])
+    t_s = np.asarray(t_ns, dtype=np.int64) * 1e-9  # each k * 1e-9 (k < 2**53: exact cast)
     xc, v = np.asarray(r["odometry_chainage"], float), np.asarray(r["odometry_speed"], float)
     readings = {s: np.asarray(r[s], float) for s in names}
     ident = stage.identification
