@@ -250,19 +250,3 @@ def test_a_stamp_as_one_step_equals_its_messages_one_by_one(steady_runs):
     for name in ("received", "applied", "rejected", "restarts", "errors"):
         assert getattr(together, name) == getattr(alone, name), name
     assert together.guard.counts == alone.guard.counts
-
-
-def test_pseudo_clock_jump_equals_the_stamp_by_stamp_test():
-    """The pseudo-measurement's schedule jumps to each next reading: the same indices as the
-    per-stamp test ``t_k − last ≥ period`` (stamps that are not multiples of the interval)."""
-    from rail_adhesion.estimation.batch import _first_due
-
-    rng = np.random.default_rng(7)
-    for start, dt_s, period in ((0.0, 0.002, 0.02 * (1.0 - 1e-6)), (12.3456789, 1 / 500, 0.02),
-                                (3.0, 0.001, 0.0009), (1e5 + 0.1, 0.002, 0.002)):
-        ts = (start + dt_s * np.arange(3000) + rng.uniform(-1e-12, 1e-12, 3000)).tolist()
-        ts.sort()
-        for last in (start - period, start - 0.5 * period, ts[17], ts[17] + 1e-15):
-            for lo in (0, 5, 2999):
-                want = next((j for j in range(lo, len(ts)) if ts[j] - last >= period), len(ts))
-                assert _first_due(ts, last, period, lo) == want

@@ -13,7 +13,6 @@ per stamp; so the numbers and counters are the message path's, bit for bit.
 
 from __future__ import annotations
 
-import bisect
 import math
 from collections.abc import Mapping
 from typing import Any, NamedTuple
@@ -77,27 +76,10 @@ def _pseudo_schedule(est, t: np.ndarray, kappa: np.ndarray, last: float | None =
     if est._pseudo_row < 0:
         return due, None
     period = (1.0 / est._rate["lateral_pseudo"]) * (1.0 - 1e-6)
-    ts, k = t.tolist(), 0
-    while k < len(ts):
-        if last is not None:  # the clock's next reading (the stamps' rule, jumped to)
-            k = _first_due(ts, last, period, k)
-            if k == len(ts):
-                break
-        due[k], last = True, ts[k]
-        k += 1
+    for k, tk in enumerate(t.tolist()):
+        if last is None or tk - last >= period:
+            due[k], last = True, tk
     return due, est.model.pseudo_lateral_m(kappa)
-
-
-def _first_due(ts: list[float], last: float, period: float, lo: int) -> int:
-    """The first index j ≥ ``lo`` of the increasing stamps ``ts`` with ts[j] − last ≥ period
-    (len(ts) if none): the per-stamp test, monotone in j, found by bisection about
-    last + period and then checked stamp by stamp (that sum rounds)."""
-    j = bisect.bisect_left(ts, last + period, lo)
-    while j > lo and ts[j - 1] - last >= period:
-        j -= 1
-    while j < len(ts) and ts[j] - last < period:
-        j += 1
-    return j
 
 
 def form_inputs(est, t_s, chainage_m, speed_mps,
