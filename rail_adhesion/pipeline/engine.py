@@ -315,7 +315,8 @@ def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
     names = [s for s in est.sensors if s != "lateral_pseudo"]
     if any(s not in stage.enabled or s not in r for s in names):
         return None
-    t_s = np.asarray(t_ns, dtype=np.int64) * 1e-9  # each k * 1e-9 (k < 2**53: exact cast)
+    stamps_ns = np.asarray(t_ns, dtype=np.int64)  # once: the record's stamps and the seconds
+    t_s = stamps_ns * 1e-9  # each k * 1e-9 (k < 2**53: an exact cast)
     xc, v = np.asarray(r["odometry_chainage"], float), np.asarray(r["odometry_speed"], float)
     readings = {s: np.asarray(r[s], float) for s in names}
     ident = stage.identification
@@ -324,10 +325,10 @@ def _estimate_batch(run: SimulationRun, stage, resume: bool = False,
         split = ident.feed(t_s, r["bogie_accelerometer"], r["suspension_lateral_deflection"], v,
                            est.track_inputs.over(xc, v)[3] if ident.pending else None)
     if split is None:
-        record = _batch_part(stage, t_ns, t_s, xc, v, readings, resume)
+        record = _batch_part(stage, stamps_ns, t_s, xc, v, readings, resume)
     else:
         z3_z4 = (r["bogie_accelerometer"], r["suspension_lateral_deflection"])
-        record = _batch_parts_at_switch(stage, split, t_ns, t_s, xc, v, readings, z3_z4,
+        record = _batch_parts_at_switch(stage, split, stamps_ns, t_s, xc, v, readings, z3_z4,
                                         resume)
     if record is not None and "axle_tacho" in r:
         _add_longitudinal(record, run, stage, t_ns)

@@ -12,7 +12,7 @@ the position as a GNSS fix and ground truth.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import partial
 from pathlib import Path
 
@@ -414,7 +414,7 @@ class PartRecorder:
         return self._encode(("simulation", *names), names, [specs[name] for name in names],
                             len(t_ns))
 
-    def write_encoded(self, encoded, t_ns: list[int]) -> None:
+    def write_encoded(self, encoded, t_ns: Sequence[int]) -> None:
         """Records of :meth:`encode_simulation` or :meth:`_encode` (None: no samples)."""
         if encoded is not None:
             layout, names, rows = encoded
@@ -432,10 +432,10 @@ class PartRecorder:
         key = ("estimate", sensors[0], record.longitudinal is None)
         template = partial(_estimate_template, record)
         self._write(key, [topics.CREEP_FORCES.name], [(template, estimate_columns(record))],
-                    record.t_ns.tolist())
+                    record.t_ns)
 
     def _write(self, key: tuple, names: list[str], specs: list[tuple[Callable, dict]],
-               t_ns: list[int]) -> None:
+               t_ns: Sequence[int]) -> None:
         self.write_encoded(self._encode(key, names, specs, len(t_ns)), t_ns)
 
     def _encode(self, key: tuple, names: list[str], specs: list[tuple[Callable, dict]],
