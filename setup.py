@@ -39,7 +39,7 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "rail-adhesion = rail_adhesion.cli.main:main",
+            "rail-adhesion = rail_adhesion.cli.main:console_main",
             "simulator = rail_adhesion.ros.nodes.simulator:main",
             "estimator = rail_adhesion.ros.nodes.estimator:main",
             "detector = rail_adhesion.ros.nodes.detector:main",

@@ -8,6 +8,7 @@ Exit codes: 0 success; 2 bad input (one line on stderr naming the problem, no tr
 from __future__ import annotations
 
 import argparse
+import atexit
 import os
 import signal
 import sys
@@ -182,8 +183,35 @@ def dispatch(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)  # argparse itself exits 2 on bad usage
+    args = build_parser().parse_args(argv)  # argparse itself exits 2 on bad usage
+    return _main_parsed(args)
+
+
+def console_main() -> None:
+    """The console script: :func:`main`, then the process ends without the interpreter's
+    teardown where nothing is left for it to do (see :func:`_ends_without_teardown`)."""
+    args = build_parser().parse_args()
+    code = _main_parsed(args)
+    if _ends_without_teardown(args):
+        atexit._run_exitfuncs()  # what was registered still runs (a coverage run's data)
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):  # a closed pipe: nothing more can be said
+                pass
+        os._exit(code)
+    sys.exit(code)
+
+
+def _ends_without_teardown(args: argparse.Namespace) -> bool:
+    """True for ``run --engine offline`` once only the main thread is left: its bag is closed
+    and its summary printed when :func:`main` returns, and the interpreter's teardown (freeing
+    ≈ 900 modules and numba's compiled code) was ≈ 0.3 s of every such command."""
+    return (args.verb == "run" and args.engine == "offline"
+            and threading.active_count() == 1)
+
+
+def _main_parsed(args: argparse.Namespace) -> int:
     previous = _terminate_as_interrupt()
     ended = _quiet_finalizers(args.verb)
     try:
@@ -288,4 +316,4 @@ def _unexpected(args: argparse.Namespace, exc: BaseException) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    console_main()
