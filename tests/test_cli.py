@@ -100,3 +100,39 @@ def test_start_up_loads_neither_other_verbs_nor_coverage():
     loaded, available, later = result.stdout.strip().splitlines()
     assert loaded == "[]" and available == "False"
     assert later in ("later import ok", "no coverage installed")
+
+
+_SHORT_RUN = """\
+name: short_run
+speed_mps: 25.0
+track:
+  sections:
+    - {kind: straight, length_m: 120}
+"""
+
+
+def _summary_without_timings(text: str) -> list[str]:
+    """The printed summary less the line that carries the run's speed."""
+    return [line for line in text.splitlines() if "real time" not in line]
+
+
+def test_offline_run_as_console_script_matches_in_process(tmp_path, capsys):
+    """``run --engine offline`` ends the console script without the interpreter's teardown:
+    its exit code, its printed summary (the pipe flushed) and its bag are those of
+    :func:`main` run in process, byte for byte under the same output name."""
+    from rail_adhesion.cli.main import main
+
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(_SHORT_RUN)
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    result = run_cli("run", "--engine", "offline", "--out", str(tmp_path / "a" / "bag"),
+                     str(scenario))
+    assert result.returncode == 0, result.stderr
+    assert main(["run", "--engine", "offline", "--out", str(tmp_path / "b" / "bag"),
+                 str(scenario)]) == 0
+    printed = capsys.readouterr().out
+    assert _summary_without_timings(result.stdout) == _summary_without_timings(
+        printed.replace(str(tmp_path / "b"), str(tmp_path / "a")))
+    for name in ("bag/bag_0.mcap", "bag/metadata.yaml"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
