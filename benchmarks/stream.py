@@ -106,15 +106,7 @@ def _profile(scenario, work: Path) -> dict:
 
 def bench_stream_rss(args, work: Path) -> dict:
     """Peak RSS and wall time of the whole command on a route and on one ten times longer."""
-    short, long_ = (2.0, 20.0) if args.quick else (12.0, 120.0)
-    out = {}
-    for km in (short, long_):
-        route = route_scenario(km, 500.0, work / f"route_{km:g}.yaml")
-        r = _run_command(route, work / f"bag_{km:g}")
-        shutil.rmtree(work / f"bag_{km:g}", ignore_errors=True)
-        r["rtf"] = km * 1000.0 / 30.0 / r["seconds"]
-        out[f"{km:g}"] = r
-    return {"routes_km": [short, long_], "runs": out}
+    return _on_routes((2.0, 20.0) if args.quick else (12.0, 120.0), work, _run_command, "bag")
 
 
 def _run_evaluate(route: Path, out: Path) -> dict:
@@ -127,15 +119,20 @@ def _run_evaluate(route: Path, out: Path) -> dict:
 def bench_evaluate_rss(args, work: Path) -> dict:
     """Peak RSS and wall time of ``evaluate`` (one run: simulate, estimate, detect, record
     and score on the streamed engine) on a route and on one five times longer."""
-    short, long_ = (2.0, 10.0) if args.quick else (12.0, 60.0)
+    return _on_routes((2.0, 10.0) if args.quick else (12.0, 60.0), work, _run_evaluate, "eval")
+
+
+def _on_routes(routes_km: tuple[float, ...], work: Path, run, out_prefix: str) -> dict:
+    """``run(route, out)`` on the benchmark route of each length (its output removed after),
+    with its real-time factor at the route's 30 m/s."""
     out = {}
-    for km in (short, long_):
+    for km in routes_km:
         route = route_scenario(km, 500.0, work / f"route_{km:g}.yaml")
-        r = _run_evaluate(route, work / f"eval_{km:g}")
-        shutil.rmtree(work / f"eval_{km:g}", ignore_errors=True)
+        r = run(route, work / f"{out_prefix}_{km:g}")
+        shutil.rmtree(work / f"{out_prefix}_{km:g}", ignore_errors=True)
         r["rtf"] = km * 1000.0 / 30.0 / r["seconds"]
         out[f"{km:g}"] = r
-    return {"routes_km": [short, long_], "runs": out}
+    return {"routes_km": list(routes_km), "runs": out}
 
 
 def bench_fleet(args, work: Path) -> dict:
