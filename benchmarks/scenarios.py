@@ -21,8 +21,9 @@ _ROUTE_SECTIONS = """\
 
 
 def route_scenario(length_km: float, rate_hz: float, path: Path) -> Path:
-    """A route of ``length_km`` (2 km blocks of straights, transitions and both-hand curves),
-    low-level irregularity, one Low and one Wet patch per block, at 30 m/s."""
+    """A route of ``length_km`` rounded to whole 2 km blocks, at least one (each block
+    straights, transitions and both-hand curves), low-level irregularity, one Low and one Wet
+    patch per block, at 30 m/s."""
     blocks = max(1, round(length_km / 2.0))
     patches = "".join(
         f"    - {{start_m: {2000 * b + 900}, end_m: {2000 * b + 1000}, condition: low}}\n"
