@@ -3,6 +3,7 @@ once (``cache``), then only the detector runs again for each candidate setting (
 
     python scripts/tune_detector.py cache DIR --seeds 5 config/scenarios/suite/*.yaml
     python scripts/tune_detector.py score DIR [--set key=value ...]
+    python scripts/tune_detector.py cache DIR --known vehicle,track FILES...   (an oracle)
 
 For the tuning sets only (config/scenarios/suite, tuning_mismatch, tuning_mismatch_b,
 tuning_braking): the validation set is measured once with ``rail-adhesion evaluate``, never
@@ -16,6 +17,7 @@ import dataclasses
 import json
 import pickle
 import sys
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -26,10 +28,48 @@ from rail_adhesion.evaluation.braking import aggregate_braking, braking_scores_o
 from rail_adhesion.evaluation.detection import aggregate, score_run
 from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
 
+#: what ``cache --known`` can hand the train from the simulator's truth (an oracle, to measure
+#: what an identification could give at most): the vehicle's fields by group, the track
+KNOWABLE = {
+    "conicity": ("conicity", "contact_angle_rad", "profile"),
+    "stiffness": ("lateral_stiffness_npm", "longitudinal_stiffness_npm"),
+    "damping": ("lateral_damping_nspm", "longitudinal_damping_nspm"),
+    "load": ("axle_load_n", "suspended_mass_kg"),  # the load-weigh reading moves both
+    "patch": ("patch",),
+    "vehicle": ("conicity", "contact_angle_rad", "profile", "lateral_stiffness_npm",
+                "longitudinal_stiffness_npm", "lateral_damping_nspm",
+                "longitudinal_damping_nspm", "axle_load_n", "suspended_mass_kg", "patch"),
+    "track": (),
+}
+
+
+def with_known(scenario, known: Sequence[str]):
+    """``scenario`` whose vehicle model has the truth vehicle's fields of the groups
+    ``known`` (:data:`KNOWABLE`) and whose track database is the true track if "track" is
+    among them: what the estimator and detector would have with a perfect identification."""
+    fields = {f for group in known for f in KNOWABLE[group]}
+    changes = {}
+    if fields:
+        truth = scenario.truth_vehicle
+        changes["vehicle"] = dataclasses.replace(
+            scenario.vehicle, **{f: getattr(truth, f) for f in sorted(fields)})
+    if "track" in known:
+        changes["database_track"] = scenario.track
+    return dataclasses.replace(scenario, **changes) if changes else scenario
+
+
+def _known_groups(text: str) -> tuple[str, ...]:
+    groups = tuple(g for g in text.split(",") if g)
+    bad = [g for g in groups if g not in KNOWABLE]
+    if bad:
+        raise argparse.ArgumentTypeError(
+            f"unknown group {bad[0]!r} (one of {', '.join(KNOWABLE)})")
+    return groups
+
 
 def _cache_one(job) -> str:
-    path, k, out, source = job
-    scenario = scenario_with_seed(path, k)
+    path, k, out, source, known = job
+    scenario = with_known(scenario_with_seed(path, k), known)
     target = Path(out) / f"{scenario.name}__seed{scenario.seed}.pkl"
     if target.exists():
         return target.name
@@ -93,6 +133,9 @@ def main(argv=None) -> int:
     c.add_argument("--track-source", default="database", choices=SOURCES,
                    help="where the estimator and detector read the track (on_board: "
                         "evaluate --no-track-database)")
+    c.add_argument("--known", type=_known_groups, default=(),
+                   help="an oracle: hand the estimator and detector these truths, "
+                        f"comma-separated ({', '.join(KNOWABLE)})")
     s = sub.add_parser("score")
     s.add_argument("dir", nargs="+")
     s.add_argument("--set", nargs="*", default=[])
@@ -102,7 +145,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.verb == "cache":
         Path(a.dir).mkdir(parents=True, exist_ok=True)
-        jobs = [(str(Path(f).resolve()), k, a.dir, a.track_source) for f in a.scenarios
+        jobs = [(str(Path(f).resolve()), k, a.dir, a.track_source, a.known)
+                for f in a.scenarios
                 for k in range(a.seeds)]
         with ProcessPoolExecutor(a.workers) as pool:
             for i, name in enumerate(pool.map(_cache_one, jobs), 1):
