@@ -4,6 +4,7 @@ validated, every record walked) and by rosbags, and against BagWriter's streamin
 from __future__ import annotations
 
 import io
+import time
 import zlib
 
 import numpy as np
@@ -255,6 +256,48 @@ def test_background_chunk_errors_reach_the_caller():
         for k in range(20_000):
             w.add_message(c, k, rng.bytes(50), k)
         w.flush()
+
+
+def test_background_queue_is_bounded_in_bytes(monkeypatch):
+    """With a slow disk the worker falls behind; the caller goes on until
+    MAX_IN_FLIGHT_BYTES of records are queued, never beyond, and the file is byte for byte
+    the one written without the worker."""
+    from rail_adhesion.io import mcap_writer
+
+    limit = 100_000
+    monkeypatch.setattr(mcap_writer, "MAX_IN_FLIGHT_BYTES", limit)
+    rng = np.random.default_rng(8)
+    n = 3000
+    payloads = [rng.integers(0, 256, (n, w), dtype=np.uint8) for w in (40, 97)]
+    t = np.arange(n, dtype=np.int64) * 1000
+
+    class Slow(io.BytesIO):
+        def write(self, data):
+            time.sleep(0.002)
+            return super().write(data)
+
+    files, peaks = [], []
+    for background in (False, True):
+        buf = Slow()
+        w = McapBulkWriter(buf, chunk_size=30_000, background=background)
+        w.start(profile="ros2", library="test")
+        s = w.register_schema("pkg/msg/A", "ros2msg", b"")
+        ids = [w.register_channel(f"/t{i}", "cdr", s, {}) for i in range(2)]
+        peak = [0]
+        if background:
+            submit = w._worker.submit
+
+            def counted(*args, _submit=submit, _w=w, _peak=peak):
+                future = _submit(*args)
+                _peak[0] = max(_peak[0], _w._in_flight_bytes + len(args[3]))
+                return future
+            monkeypatch.setattr(w._worker, "submit", counted)
+        w.add_rows(ids, t, payloads, first_sequence=0)
+        w.finish()
+        files.append(buf.getvalue())
+        peaks.append(peak[0])
+    assert files[0] == files[1]
+    assert 2 * 30_000 < peaks[1] <= limit  # several chunks queued, never more than the bound
 
 
 def test_adhesion_outputs_encoded_in_batch_decode_to_their_values():

@@ -176,6 +176,11 @@ ZSTD_LEVEL = -1
 
 #: messages of single add_message calls taken into the pending columns at a time
 SINGLES_BATCH = 1024
+#: uncompressed chunk bytes the worker may hold queued before the caller waits for it (the
+#: ``background`` writer). A part of the streamed engine at 500 Hz lays ≈ 8 MB of records out
+#: at once; with room for a few parts the caller goes on to the next part while the worker
+#: compresses this one's (with 4 chunks, ≈ 1 MB, it waited ≈ 0.8 s of a 12 km run's 3 s).
+MAX_IN_FLIGHT_BYTES = 32 * 1024 * 1024
 
 
 class McapBulkWriter:
@@ -185,8 +190,9 @@ class McapBulkWriter:
                  compression: str = "zstd", background: bool = False) -> None:
         """``background``: chunks that fill up while messages come in are compressed and
         written by one worker thread, in order (zstd and the file write release the GIL):
-        a live recorder does not stall for them; :meth:`flush`, :meth:`finish` and every
-        other record wait for the chunks before them. The file's bytes are the same."""
+        a live recorder does not stall for them, and the caller waits only once
+        :data:`MAX_IN_FLIGHT_BYTES` of records are queued; :meth:`flush`, :meth:`finish` and
+        every other record wait for the chunks before them. The file's bytes are the same."""
         if compression not in _COMPRESSIONS:
             raise ValueError(f"compression must be one of {_COMPRESSIONS} (got {compression!r})")
         self._stream = stream
@@ -210,7 +216,8 @@ class McapBulkWriter:
         # in flight; the caller's thread touches them only after _drain()
         self._worker = (ThreadPoolExecutor(1, thread_name_prefix="mcap_chunks")
                         if background else None)
-        self._in_flight: deque[Future] = deque()
+        self._in_flight: deque[tuple[Future, int]] = deque()  # with their records' bytes
+        self._in_flight_bytes = 0
 
     # -- records written as they come -------------------------------------------------------
     def _write(self, data: bytes) -> None:
@@ -328,15 +335,23 @@ class McapBulkWriter:
         if self._worker is None:
             self._write_chunk(ch, t, records, sizes, index)
             return
-        while self._in_flight and (self._in_flight[0].done() or len(self._in_flight) >= 4):
-            self._in_flight.popleft().result()  # raises what the worker raised
-        self._in_flight.append(self._worker.submit(self._write_chunk, ch, t, records, sizes,
-                                                   index))
+        while self._in_flight and (self._in_flight[0][0].done() or self._in_flight_bytes
+                                   + len(records) > MAX_IN_FLIGHT_BYTES):
+            self._settle()
+        self._in_flight.append((self._worker.submit(self._write_chunk, ch, t, records, sizes,
+                                                    index), len(records)))
+        self._in_flight_bytes += len(records)
+
+    def _settle(self) -> None:
+        """Wait for the oldest chunk in flight (the worker's error is raised here)."""
+        future, size = self._in_flight.popleft()
+        self._in_flight_bytes -= size
+        future.result()
 
     def _drain(self) -> None:
         """Wait for the chunks in flight (their errors are raised here)."""
         while self._in_flight:
-            self._in_flight.popleft().result()
+            self._settle()
 
     def _write_chunks(self, final: bool) -> None:
         self._take_singles()
