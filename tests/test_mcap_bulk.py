@@ -283,13 +283,14 @@ def test_background_queue_is_bounded_in_bytes(monkeypatch):
         w.start(profile="ros2", library="test")
         s = w.register_schema("pkg/msg/A", "ros2msg", b"")
         ids = [w.register_channel(f"/t{i}", "cdr", s, {}) for i in range(2)]
-        peak = [0]
-        if background:
+        peak, queued = [0], []
+        if background:  # the records' bytes of the chunks handed over and not yet written
             submit = w._worker.submit
 
-            def counted(*args, _submit=submit, _w=w, _peak=peak):
-                future = _submit(*args)
-                _peak[0] = max(_peak[0], _w._in_flight_bytes + len(args[3]))
+            def counted(fn, ch, t, records, *rest, _submit=submit, _queued=queued, _peak=peak):
+                future = _submit(fn, ch, t, records, *rest)
+                _queued.append((future, len(records)))
+                _peak[0] = max(_peak[0], sum(n for f, n in _queued if not f.done()))
                 return future
             monkeypatch.setattr(w._worker, "submit", counted)
         w.add_rows(ids, t, payloads, first_sequence=0)
