@@ -266,9 +266,11 @@ class _Parts:
     from its state, the sensors' random streams draw on). ``ahead``: each next part is made on
     a second thread while the caller works on this one (the compiled integration releases the
     GIL): the same parts, in the same
-    order, made by one thread at a time. Each part comes with its simulation topics encoded
-    by the function given to :meth:`encode_with` (once the bag's topics are registered, so
-    that their channel ids are the serial run's)."""
+    order, made by one thread at a time; the first is started at once, so that its
+    integration (and the compiled loops' loading) goes on while the caller sets up the
+    estimator and the bag. Each part comes with its simulation topics encoded by the function
+    given to :meth:`encode_with` (once the bag's topics are registered, so that their channel
+    ids are the serial run's: the thread waits for that before it encodes)."""
 
     def __init__(self, scenario: Scenario, part_samples: int, ahead: bool) -> None:
         self.scenario, self.part_samples = scenario, part_samples
@@ -283,16 +285,12 @@ class _Parts:
         self._encode: Callable | None = None
         self._ready = threading.Event()
         self._pool = ThreadPoolExecutor(1, thread_name_prefix="simulator") if ahead else None
-        self._next = None
+        self._next = self._pool.submit(self._make) if ahead else None
 
     def encode_with(self, encode: Callable | None) -> None:
-        """``encode(part, stamps)``: what comes with each part (None: nothing); the first
-        part is started here (after the estimator and the bag are set up: a start-up as
-        long as the serial run's)."""
+        """``encode(part, stamps)``: what comes with each part (None: nothing)."""
         self._encode = encode
         self._ready.set()
-        if self._pool is not None and self._next is None:
-            self._next = self._pool.submit(self._make)
 
     def _make(self) -> tuple[SimulationRun, list, object] | None:
         if self.simulator.done:
