@@ -28,19 +28,20 @@ from rail_adhesion.evaluation.braking import aggregate_braking, braking_scores_o
 from rail_adhesion.evaluation.detection import aggregate, score_run
 from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
 
-#: what ``cache --known`` can hand the train from the simulator's truth (an oracle, to measure
-#: what an identification could give at most): the vehicle's fields by group, the track
-KNOWABLE = {
+#: the vehicle's fields that a scenario's truth draws apart from the model, by group
+VEHICLE_GROUPS = {
     "conicity": ("conicity", "contact_angle_rad", "profile"),
     "stiffness": ("lateral_stiffness_npm", "longitudinal_stiffness_npm"),
     "damping": ("lateral_damping_nspm", "longitudinal_damping_nspm"),
     "load": ("axle_load_n", "suspended_mass_kg"),  # the load-weigh reading moves both
     "patch": ("patch",),
-    "vehicle": ("conicity", "contact_angle_rad", "profile", "lateral_stiffness_npm",
-                "longitudinal_stiffness_npm", "lateral_damping_nspm",
-                "longitudinal_damping_nspm", "axle_load_n", "suspended_mass_kg", "patch"),
-    "track": (),
 }
+#: what ``cache --known`` can hand the train from the simulator's truth (an oracle, to measure
+#: what an identification could give at most): a group of the vehicle's fields, the whole
+#: vehicle, the track
+KNOWABLE = {**VEHICLE_GROUPS,
+            "vehicle": tuple(f for fields in VEHICLE_GROUPS.values() for f in fields),
+            "track": ()}
 
 
 def with_known(scenario, known: Sequence[str]):

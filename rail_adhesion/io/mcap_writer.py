@@ -177,7 +177,7 @@ ZSTD_LEVEL = -1
 #: messages of single add_message calls taken into the pending columns at a time
 SINGLES_BATCH = 1024
 #: uncompressed chunk bytes the worker may hold queued before the caller waits for it (the
-#: ``background`` writer). A part of the streamed engine at 500 Hz lays ≈ 8 MB of records out
+#: ``background`` writer). A part of the streamed engine at 500 Hz lays ≈ 7.5 MB of records out
 #: at once; with room for a few parts the caller goes on to the next part while the worker
 #: compresses this one's (with 4 chunks, ≈ 1 MB, it waited ≈ 0.8 s of a 12 km run's 3 s).
 MAX_IN_FLIGHT_BYTES = 32 * 1024 * 1024
