@@ -27,6 +27,7 @@ from rail_adhesion.evaluation.batch import scenario_with_seed
 from rail_adhesion.evaluation.braking import aggregate_braking, braking_scores_of_run
 from rail_adhesion.evaluation.detection import aggregate, score_run
 from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
+from rail_adhesion.scenario.mismatch import TrackDatabase, database_track
 
 #: the vehicle's fields that a scenario's truth draws apart from the model, by group
 VEHICLE_GROUPS = {
@@ -36,18 +37,23 @@ VEHICLE_GROUPS = {
     "load": ("axle_load_n", "suspended_mass_kg"),  # the load-weigh reading moves both
     "patch": ("patch",),
 }
+#: the track database's errors (scenario key ``track_database``) by group, with their values
+#: when known
+DATABASE_GROUPS = {"radius": ("radius_scale", 1.0), "cant": ("cant_offset_mm", 0.0),
+                   "chainage": ("chainage_offset_m", 0.0)}
 #: what ``cache --known`` can hand the train from the simulator's truth (an oracle, to measure
 #: what an identification could give at most): a group of the vehicle's fields, the whole
-#: vehicle, the track
+#: vehicle, one of the database's errors, the true track
 KNOWABLE = {**VEHICLE_GROUPS,
             "vehicle": tuple(f for fields in VEHICLE_GROUPS.values() for f in fields),
-            "track": ()}
+            **{group: () for group in DATABASE_GROUPS}, "track": ()}
 
 
 def with_known(scenario, known: Sequence[str]):
     """``scenario`` whose vehicle model has the truth vehicle's fields of the groups
     ``known`` (:data:`KNOWABLE`) and whose track database is the true track if "track" is
-    among them: what the estimator and detector would have with a perfect identification."""
+    among them, else the database without the errors named: what the estimator and detector
+    would have with a perfect identification."""
     fields = {f for group in known for f in KNOWABLE[group]}
     changes = {}
     if fields:
@@ -56,6 +62,13 @@ def with_known(scenario, known: Sequence[str]):
             scenario.vehicle, **{f: getattr(truth, f) for f in sorted(fields)})
     if "track" in known:
         changes["database_track"] = scenario.track
+    elif any(group in DATABASE_GROUPS for group in known):
+        db = dict(scenario.raw.get("track_database") or {})
+        for group in known:
+            if group in DATABASE_GROUPS:
+                key, value = DATABASE_GROUPS[group]
+                db[key] = value
+        changes["database_track"] = database_track(scenario.track, TrackDatabase(**db))
     return dataclasses.replace(scenario, **changes) if changes else scenario
 
 

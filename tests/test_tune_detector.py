@@ -53,3 +53,19 @@ def test_unknown_group_is_refused(tune):
     with pytest.raises(argparse.ArgumentTypeError, match="unknown group 'wheel'"):
         tune._known_groups("conicity,wheel")
     assert tune._known_groups("vehicle,track") == ("vehicle", "track")
+
+
+def test_known_chainage_keeps_the_databases_radius_and_cant_errors(tune):
+    scenario = scenario_with_seed(_SCENARIO, 0)  # radius × 0.984, cant +1.8 mm, −3.8 m
+    true, stored = scenario.track.sections, scenario.database_track.sections
+    known = tune.with_known(scenario, ("chainage",)).database_track.sections
+    assert stored[0].length_m == pytest.approx(true[0].length_m - 3.8)
+    assert known[0].length_m == true[0].length_m
+    curves = [k for k, s in enumerate(true) if s.kind == "curve"]
+    assert curves
+    for k in curves:
+        assert known[k].radius_m == stored[k].radius_m == pytest.approx(0.984 * true[k].radius_m)
+        assert known[k].cant_mm == stored[k].cant_mm == pytest.approx(true[k].cant_mm + 1.8)
+    radius = tune.with_known(scenario, ("radius",)).database_track.sections
+    assert all(radius[k].radius_m == true[k].radius_m for k in curves)
+    assert radius[0].length_m == stored[0].length_m
