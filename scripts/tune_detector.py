@@ -21,13 +21,14 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from rail_adhesion.config import Reader
 from rail_adhesion.detection.settings import load_detector_config
 from rail_adhesion.estimation.track_matching import SOURCES
 from rail_adhesion.evaluation.batch import scenario_with_seed
 from rail_adhesion.evaluation.braking import aggregate_braking, braking_scores_of_run
 from rail_adhesion.evaluation.detection import aggregate, score_run
 from rail_adhesion.pipeline.engine import PipelineRun, detect, estimate, simulate
-from rail_adhesion.scenario.mismatch import TrackDatabase, database_track
+from rail_adhesion.scenario.mismatch import TrackDatabase, database_track, read_track_database
 
 #: the vehicle's fields that a scenario's truth draws apart from the model, by group
 VEHICLE_GROUPS = {
@@ -63,12 +64,12 @@ def with_known(scenario, known: Sequence[str]):
     if "track" in known:
         changes["database_track"] = scenario.track
     elif any(group in DATABASE_GROUPS for group in known):
-        db = dict(scenario.raw.get("track_database") or {})
-        for group in known:
-            if group in DATABASE_GROUPS:
-                key, value = DATABASE_GROUPS[group]
-                db[key] = value
-        changes["database_track"] = database_track(scenario.track, TrackDatabase(**db))
+        raw = scenario.raw.get("track_database")
+        db = (TrackDatabase() if raw is None
+              else read_track_database(Reader(scenario.name), raw))  # the loader's own reading
+        db = dataclasses.replace(db, **dict(DATABASE_GROUPS[g] for g in known
+                                            if g in DATABASE_GROUPS))
+        changes["database_track"] = database_track(scenario.track, db)
     return dataclasses.replace(scenario, **changes) if changes else scenario
 
 
